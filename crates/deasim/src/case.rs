@@ -1,0 +1,447 @@
+//! Case files and flag values: one key/value vocabulary for the CLI, case TOML files
+//! and (later) study files.
+//!
+//! Keys are the `deasim simulate` flag names; `_` and `-` are interchangeable
+//! (`output_step` = `output-step`). Values are plain SI numbers or unit strings:
+//!
+//! | key | meaning | unit | default |
+//! |---|---|---|---|
+//! | `material` | preset name or material TOML path | — | VHB4910 |
+//! | `prestretch` | λₚ ≥ 1 | — | 1.6 |
+//! | `length` | half-length L₀ | m | 40mm |
+//! | `thickness` | half-thickness H₀ | m | 1mm |
+//! | `voltage` | amplitude V₀ (one-eighth model; 2V₀ across 2H₀) | V | 10kV |
+//! | `frequency` | drive frequency f | Hz | 10Hz |
+//! | `waveform` | sine, square, triangle, sawtooth, dc | — | sine |
+//! | `preload` | dead-load, released | — | dead-load |
+//! | `duration` | simulated time | s | max(5 s, 3/f) |
+//! | `solver` | rk4, dopri5, dop853 | — | dop853 |
+//! | `dt` | RK4 step | s | 1e-5 |
+//! | `rtol`, `atol` | adaptive tolerances | — | 1e-10, 1e-12 |
+//! | `output_step` | output grid spacing | s | 1e-4 |
+//! | `spectrum_window` | rect, hann | — | rect |
+//! | `spectrum_start` | start of the spectrum's range | s | 0 |
+//! | `max_steps` | step budget | — | 1e8 |
+
+use crate::drive::{Drive, Waveform};
+use crate::error::{Error, Result};
+use crate::material::Material;
+use crate::model::{Geometry, Preload};
+use crate::simulate::Case;
+use crate::solver::Method;
+use crate::spectrum::Window;
+use crate::units::{parse_quantity, Dimension};
+use std::path::{Path, PathBuf};
+
+/// The accepted keys, in documentation order.
+pub const CASE_KEYS: [&str; 17] = [
+    "material",
+    "prestretch",
+    "length",
+    "thickness",
+    "voltage",
+    "frequency",
+    "waveform",
+    "preload",
+    "duration",
+    "solver",
+    "dt",
+    "rtol",
+    "atol",
+    "output_step",
+    "spectrum_window",
+    "spectrum_start",
+    "max_steps",
+];
+
+/// A value as written by the user.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RawValue {
+    /// A number (SI units).
+    Number(f64),
+    /// Text: a unit string (`40mm`) or a name (`sine`).
+    Text(String),
+}
+
+impl RawValue {
+    fn describe(&self) -> String {
+        match self {
+            RawValue::Number(x) => x.to_string(),
+            RawValue::Text(s) => s.clone(),
+        }
+    }
+}
+
+/// Canonical spelling of a key (`output-step` → `output_step`).
+pub fn canonical_key(key: &str) -> String {
+    key.trim().replace('-', "_").to_ascii_lowercase()
+}
+
+/// Levenshtein distance, for "did you mean".
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The closest of `candidates` to `key`, if it is close enough to be a typo.
+pub fn suggest<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    candidates
+        .iter()
+        .map(|c| (edit_distance(key, c), *c))
+        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// Collects key/value settings (from a file, then flags) and builds a [`Case`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CaseBuilder {
+    material: Option<Material>,
+    prestretch: Option<f64>,
+    length: Option<f64>,
+    thickness: Option<f64>,
+    voltage: Option<f64>,
+    frequency: Option<f64>,
+    waveform: Option<Waveform>,
+    preload: Option<Preload>,
+    duration: Option<f64>,
+    solver: Option<Method>,
+    dt: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    output_step: Option<f64>,
+    spectrum_window: Option<Window>,
+    spectrum_start: Option<f64>,
+    max_steps: Option<u64>,
+}
+
+impl CaseBuilder {
+    /// An empty builder (everything at the paper's baseline).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets one key. `base_dir` resolves relative material paths (a case file's folder).
+    pub fn set(&mut self, key: &str, value: &RawValue, base_dir: Option<&Path>) -> Result<()> {
+        let key = canonical_key(key);
+        let number = |dim: Dimension| -> Result<f64> {
+            match value {
+                RawValue::Number(x) => {
+                    if x.is_finite() {
+                        Ok(*x)
+                    } else {
+                        Err(Error::invalid(
+                            &key,
+                            &value.describe(),
+                            "must be a finite number",
+                        ))
+                    }
+                }
+                RawValue::Text(s) => parse_quantity(&key, s, dim),
+            }
+        };
+        let text = || -> Result<&str> {
+            match value {
+                RawValue::Text(s) => Ok(s.as_str()),
+                RawValue::Number(x) => Err(Error::invalid(
+                    &key,
+                    &x.to_string(),
+                    "expected a name in quotes",
+                )),
+            }
+        };
+        match key.as_str() {
+            "material" => {
+                let spec = text()?;
+                let resolved = match base_dir {
+                    Some(dir)
+                        if Material::preset(spec).is_none() && Path::new(spec).is_relative() =>
+                    {
+                        let joined: PathBuf = dir.join(spec);
+                        if joined.is_file() {
+                            joined.to_string_lossy().into_owned()
+                        } else {
+                            spec.to_string()
+                        }
+                    }
+                    _ => spec.to_string(),
+                };
+                self.material = Some(Material::resolve(&resolved)?);
+            }
+            "prestretch" => self.prestretch = Some(number(Dimension::Dimensionless)?),
+            "length" => self.length = Some(number(Dimension::Length)?),
+            "thickness" => self.thickness = Some(number(Dimension::Length)?),
+            "voltage" => self.voltage = Some(number(Dimension::Voltage)?),
+            "frequency" => self.frequency = Some(number(Dimension::Frequency)?),
+            "waveform" => self.waveform = Some(text()?.parse()?),
+            "preload" => self.preload = Some(text()?.parse()?),
+            "duration" => self.duration = Some(number(Dimension::Time)?),
+            "solver" => self.solver = Some(text()?.parse()?),
+            "dt" => self.dt = Some(number(Dimension::Time)?),
+            "rtol" => self.rtol = Some(number(Dimension::Dimensionless)?),
+            "atol" => self.atol = Some(number(Dimension::Dimensionless)?),
+            "output_step" => self.output_step = Some(number(Dimension::Time)?),
+            "spectrum_window" => self.spectrum_window = Some(text()?.parse()?),
+            "spectrum_start" => self.spectrum_start = Some(number(Dimension::Time)?),
+            "max_steps" => {
+                let x = number(Dimension::Dimensionless)?;
+                if !(x >= 1.0 && x.fract() == 0.0 && x <= 1e15) {
+                    return Err(Error::out_of_range(
+                        "max_steps",
+                        x,
+                        "must be a whole number >= 1",
+                    ));
+                }
+                self.max_steps = Some(x as u64);
+            }
+            _ => {
+                return Err(Error::UnknownKey {
+                    suggestion: suggest(&key, &CASE_KEYS).map(str::to_string),
+                    key,
+                    accepted: CASE_KEYS.join(", "),
+                })
+            }
+        }
+        Ok(())
+    }
+
+    /// Applies every key of a case TOML text (a flat table). Errors name the file,
+    /// line and column.
+    pub fn merge_toml_str(&mut self, text: &str, path: &Path) -> Result<()> {
+        let file_err = |message: String| Error::File {
+            path: path.to_path_buf(),
+            message,
+        };
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| file_err(e.to_string().trim_end().to_string()))?;
+        let base_dir = path.parent();
+        for (key, value) in &table {
+            let raw = match value {
+                toml::Value::Integer(i) => RawValue::Number(*i as f64),
+                toml::Value::Float(x) => RawValue::Number(*x),
+                toml::Value::String(s) => RawValue::Text(s.clone()),
+                other => {
+                    return Err(file_err(format!(
+                        "{} key '{key}': expected a number or a string, found {}",
+                        locate(text, key),
+                        other.type_str()
+                    )))
+                }
+            };
+            self.set(key, &raw, base_dir)
+                .map_err(|e| file_err(format!("{}{e}", locate(text, key))))?;
+        }
+        Ok(())
+    }
+
+    /// Reads and applies a case TOML file.
+    pub fn merge_toml_file(&mut self, path: &Path) -> Result<()> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        self.merge_toml_str(&text, path)
+    }
+
+    /// Builds and validates the case, filling unset keys from the paper's baseline.
+    pub fn build(&self) -> Result<Case> {
+        let base = Case::paper_baseline();
+        let waveform = self.waveform.unwrap_or(base.drive.waveform());
+        let drive = Drive::new(
+            waveform,
+            self.voltage.unwrap_or(base.drive.amplitude()),
+            self.frequency.unwrap_or(base.drive.frequency()),
+        )?;
+        let geometry = Geometry::new(
+            self.length.unwrap_or(base.geometry.half_length()),
+            self.thickness.unwrap_or(base.geometry.half_thickness()),
+        )?;
+        let mut solver = base.solver;
+        if let Some(m) = self.solver {
+            solver.method = m;
+        }
+        solver.dt = self.dt.unwrap_or(solver.dt);
+        solver.rtol = self.rtol.unwrap_or(solver.rtol);
+        solver.atol = self.atol.unwrap_or(solver.atol);
+        solver.max_steps = self.max_steps.unwrap_or(solver.max_steps);
+        let case = Case {
+            material: self.material.clone().unwrap_or(base.material),
+            prestretch: self.prestretch.unwrap_or(base.prestretch),
+            geometry,
+            drive,
+            preload: self.preload.unwrap_or(base.preload),
+            duration: self
+                .duration
+                .unwrap_or_else(|| Case::default_duration(&drive)),
+            solver,
+            output_step: self.output_step.unwrap_or(base.output_step),
+            spectrum_window: self.spectrum_window.unwrap_or(base.spectrum_window),
+            spectrum_start: self.spectrum_start.unwrap_or(base.spectrum_start),
+            indicator_settings: base.indicator_settings,
+        };
+        case.validate()?;
+        Ok(case)
+    }
+}
+
+/// "line L, column C: " of the first occurrence of `key` as a key in `text`.
+fn locate(text: &str, key: &str) -> String {
+    for (n, line) in text.lines().enumerate() {
+        let trimmed = line.trim_start();
+        let bare = trimmed.trim_start_matches(['"', '\'']);
+        if bare.starts_with(key) {
+            let rest = bare[key.len()..]
+                .trim_start_matches(['"', '\''])
+                .trim_start();
+            if rest.starts_with('=') {
+                let col = line.len() - trimmed.len() + 1;
+                return format!("line {}, column {col}: ", n + 1);
+            }
+        }
+    }
+    String::new()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn text(s: &str) -> RawValue {
+        RawValue::Text(s.to_string())
+    }
+
+    #[test]
+    fn empty_builder_is_the_paper_baseline() {
+        assert_eq!(CaseBuilder::new().build().unwrap(), Case::paper_baseline());
+    }
+
+    #[test]
+    fn units_and_numbers_agree() {
+        let mut a = CaseBuilder::new();
+        a.set("length", &text("20mm"), None).unwrap();
+        a.set("voltage", &text("3kV"), None).unwrap();
+        a.set("output-step", &text("0.2ms"), None).unwrap();
+        let mut b = CaseBuilder::new();
+        b.set("length", &RawValue::Number(0.02), None).unwrap();
+        b.set("voltage", &RawValue::Number(3000.0), None).unwrap();
+        b.set("output_step", &RawValue::Number(2e-4), None).unwrap();
+        let (ca, cb) = (a.build().unwrap(), b.build().unwrap());
+        assert_relative_eq!(ca.geometry.half_length(), cb.geometry.half_length());
+        assert_relative_eq!(ca.drive.amplitude(), cb.drive.amplitude());
+        assert_relative_eq!(ca.output_step, cb.output_step, max_relative = 1e-15);
+    }
+
+    #[test]
+    fn default_duration_follows_frequency() {
+        let mut b = CaseBuilder::new();
+        b.set("frequency", &text("0.2Hz"), None).unwrap();
+        assert_relative_eq!(b.build().unwrap().duration, 15.0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn typo_suggests_key() {
+        let err = CaseBuilder::new()
+            .set("thicknes", &text("1mm"), None)
+            .unwrap_err();
+        assert!(
+            err.to_string().contains("did you mean 'thickness'"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn bad_values_are_rejected_with_their_name() {
+        let cases = [
+            ("thickness", "0mm"),
+            ("thickness", "-1mm"),
+            ("prestretch", "0.9"),
+            ("dt", "0"),
+            ("length", "10kV"),
+            ("waveform", "sinus"),
+            ("material", "unobtainium"),
+            ("duration", "-5s"),
+        ];
+        for (key, value) in cases {
+            let mut b = CaseBuilder::new();
+            let result = b
+                .set(key, &text(value), None)
+                .and_then(|_| b.build().map(|_| ()));
+            let err = result.expect_err(&format!("{key} = {value} accepted"));
+            assert!(err.to_string().contains(key), "{key}: {err}");
+        }
+    }
+
+    #[test]
+    fn output_step_below_dt_is_rejected_for_rk4() {
+        let mut b = CaseBuilder::new();
+        b.set("solver", &text("rk4"), None).unwrap();
+        b.set("output_step", &text("1us"), None).unwrap();
+        assert!(b.build().unwrap_err().to_string().contains("output_step"));
+    }
+
+    #[test]
+    fn toml_errors_name_line_and_column() {
+        let text = "prestretch = 1.4\n  voltage = \"3 parsecs\"\n";
+        let err = CaseBuilder::new()
+            .merge_toml_str(text, Path::new("case.toml"))
+            .unwrap_err();
+        let msg = err.to_string();
+        assert!(
+            msg.contains("case.toml") && msg.contains("line 2, column 3"),
+            "{msg}"
+        );
+        let err = CaseBuilder::new()
+            .merge_toml_str("voltag = 3\n", Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("did you mean 'voltage'"), "{err}");
+        let err = CaseBuilder::new()
+            .merge_toml_str("voltage = [1, 2]\n", Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("array"), "{err}");
+        assert!(CaseBuilder::new()
+            .merge_toml_str("voltage = ", Path::new("c.toml"))
+            .is_err());
+    }
+
+    #[test]
+    fn toml_file_applies_all_keys() {
+        let text = r#"
+material = "PDMS-SC2"
+prestretch = 1.4
+length = "20mm"
+thickness = 0.0005
+voltage = "5kV"
+frequency = "20Hz"
+waveform = "square"
+preload = "released"
+duration = "1s"
+solver = "dopri5"
+rtol = 1e-9
+atol = 1e-11
+output-step = "0.5ms"
+spectrum_window = "hann"
+"#;
+        let mut b = CaseBuilder::new();
+        b.merge_toml_str(text, Path::new("c.toml")).unwrap();
+        let c = b.build().unwrap();
+        assert_eq!(c.material.name(), "PDMS-SC2");
+        assert_eq!(c.drive.waveform(), Waveform::Square);
+        assert_eq!(c.preload, Preload::Released);
+        assert_eq!(c.solver.method, Method::Dopri5);
+        assert_eq!(c.spectrum_window, Window::Hann);
+        assert_relative_eq!(c.drive.frequency(), 20.0);
+        assert_relative_eq!(c.geometry.half_thickness(), 5e-4);
+    }
+}

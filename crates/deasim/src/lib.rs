@@ -1,0 +1,54 @@
+//! # deasim — dynamic design of pre-stretched dielectric elastomer actuators
+//!
+//! A lumped-parameter dynamic model of an equi-biaxially pre-stretched dielectric
+//! elastomer actuator (DEA), after Wu, Cole & Wongratanaphisan, *Actuators* 2026,
+//! 15, 252, with its own error-controlled solvers, performance indicators and spectra.
+//!
+//! ## Conventions (read these once)
+//! - **SI units** everywhere: m, s, V, Hz, Pa, kg/m³, F/m. Unit strings (`40mm`)
+//!   are parsed by [`units`] at the edges.
+//! - **λ is the thickness stretch** λ₃ relative to the undeformed film; the
+//!   in-plane stretches are λ₁ = λ₂ = λ^(−1/2). The pre-stretched film starts at
+//!   λ = λₚ^(−2) (0.390625 for λₚ = 1.6). λ < 1 is compression (thinning).
+//! - **L₀ and H₀ are half-dimensions** of the 2L₀ × 2L₀ × 2H₀ film (the paper's
+//!   one-eighth model). **V₀ is the one-eighth-model voltage**: the field is
+//!   E = V₀/H₀, and the physical voltage across the full thickness 2H₀ is 2V₀.
+//! - **Stresses are nominal** (per reference area), tension positive.
+//! - **Energies** are those of the one-eighth model, J.
+//! - **Spectra** are single-sided amplitudes of λ − mean, in units of λ, ascending
+//!   frequency from 0 Hz ([`spectrum`]).
+//!
+//! ## Example
+//! ```
+//! use deasim::simulate::{simulate, Case};
+//! use deasim::model::Preload;
+//!
+//! let mut case = Case::paper_baseline();          // VHB4910, λp = 1.6, 10 kV, 10 Hz sine
+//! case.duration = 0.2;
+//! case.preload = Preload::Released;               // the film let go at t = 0
+//! let sim = simulate(&case).unwrap();
+//! let ind = sim.indicators.unwrap();
+//! assert!(ind.lambda_max > 1.9);                  // swings far above λ = 1
+//! ```
+//!
+//! ## Modules
+//! [`material`] (Ogden, presets, files) → [`prestretch`] (s(λₚ) and its inverse) →
+//! [`drive`] (waveforms) → [`model`] (Eq. 19, energies) → [`solver`] (RK4, DOPRI5,
+//! DOP853) → [`indicators`], [`spectrum`] → [`simulate`] (one run) and [`case`]
+//! (the key/value vocabulary of flags and case files).
+
+#![warn(missing_docs)]
+
+pub mod case;
+pub mod drive;
+pub mod error;
+pub mod indicators;
+pub mod material;
+pub mod model;
+pub mod prestretch;
+pub mod simulate;
+pub mod solver;
+pub mod spectrum;
+pub mod units;
+
+pub use error::{Error, Result};

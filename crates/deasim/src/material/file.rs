@@ -1,0 +1,115 @@
+//! Material TOML files.
+
+use super::{ConstitutiveLaw, Material, Ogden, VACUUM_PERMITTIVITY};
+use crate::error::{Error, Result};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialFile {
+    name: Option<String>,
+    model: String,
+    density: f64,
+    relative_permittivity: f64,
+    vacuum_permittivity: Option<f64>,
+    mu: Option<Vec<f64>>,
+    alpha: Option<Vec<f64>>,
+}
+
+fn file_error(message: String) -> Error {
+    Error::File {
+        path: PathBuf::from("<material>"),
+        message,
+    }
+}
+
+pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
+    let f: MaterialFile =
+        toml::from_str(text).map_err(|e| file_error(e.to_string().trim_end().to_string()))?;
+    let name = f.name.unwrap_or_else(|| default_name.to_string());
+    let law = match f.model.to_ascii_lowercase().as_str() {
+        "ogden" => {
+            let (Some(mu), Some(alpha)) = (f.mu, f.alpha) else {
+                return Err(file_error(
+                    "model \"ogden\" needs both `mu = [...]` (Pa) and `alpha = [...]`".into(),
+                ));
+            };
+            ConstitutiveLaw::Ogden(Ogden::new(&mu, &alpha)?)
+        }
+        other => {
+            return Err(file_error(format!(
+                "unknown model \"{other}\": supported models are \"ogden\""
+            )))
+        }
+    };
+    Material::new(
+        &name,
+        f.density,
+        f.relative_permittivity,
+        f.vacuum_permittivity.unwrap_or(VACUUM_PERMITTIVITY),
+        law,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::Hyperelastic;
+
+    const VHB: &str = r#"
+name = "my-film"
+model = "ogden"
+density = 960.0
+relative_permittivity = 4.7
+vacuum_permittivity = 8.85e-12
+mu = [3.0e4, -1.5e4]
+alpha = [5.3, -3.8]
+"#;
+
+    #[test]
+    fn file_reproduces_preset() {
+        let m = parse(VHB, "x").unwrap();
+        let p = Material::vhb4910();
+        assert_eq!(m.name(), "my-film");
+        assert_eq!(m.law(), p.law());
+        assert_eq!(m.permittivity(), p.permittivity());
+    }
+
+    #[test]
+    fn any_number_of_terms() {
+        let text = "model = \"ogden\"\ndensity = 1000\nrelative_permittivity = 3\nmu = [1e4, 2e3, -1e2]\nalpha = [2, 4, -2]\n";
+        let m = parse(text, "three").unwrap();
+        assert_eq!(m.name(), "three");
+        assert_eq!(m.vacuum_permittivity(), VACUUM_PERMITTIVITY);
+        approx::assert_relative_eq!(m.law().shear_modulus(), (2e4 + 8e3 + 2e2) / 2.0);
+    }
+
+    #[test]
+    fn typo_is_reported_with_position() {
+        let text = VHB.replace("density", "densty");
+        let err = parse(&text, "x").unwrap_err().to_string();
+        assert!(err.contains("densty"), "{err}");
+        assert!(err.contains("line"), "{err}");
+    }
+
+    #[test]
+    fn unknown_model_and_missing_terms() {
+        let text = VHB.replace("\"ogden\"", "\"gentish\"");
+        assert!(parse(&text, "x")
+            .unwrap_err()
+            .to_string()
+            .contains("gentish"));
+        let text = VHB.replace("alpha = [5.3, -3.8]", "");
+        assert!(parse(&text, "x").unwrap_err().to_string().contains("alpha"));
+    }
+
+    #[test]
+    fn unstable_file_is_rejected() {
+        let text = VHB.replace("mu = [3.0e4, -1.5e4]", "mu = [-3.0e4, 1.5e4]");
+        assert!(matches!(
+            parse(&text, "x"),
+            Err(Error::UnstableMaterial { .. })
+        ));
+    }
+}

@@ -1,0 +1,337 @@
+//! Dielectric elastomer materials: a hyperelastic law, density ρ and permittivity ε.
+//!
+//! A [`Material`] couples an incompressible strain-energy function (the
+//! [`Hyperelastic`] trait; today the N-term [`Ogden`] model) with the density ρ
+//! (kg/m³) and the permittivity ε = ε₀·εᵣ (F/m). Each material carries its own ε₀,
+//! because Table A2 of the paper uses 8.85e-12 F/m for VHB4910 and PDMS-SC1 but
+//! 8.854e-12 F/m for PDMS-SC2.
+//!
+//! Presets (Table A2, run-together digits decoded; α₁ = 5.3 for VHB4910 reproduces
+//! all five VHB pre-stresses the paper states):
+//!
+//! | preset   | ρ    | εᵣ  | ε₀        | μ₁ (Pa) | α₁  | μ₂ (Pa)  | α₂   |
+//! |----------|------|-----|-----------|---------|-----|----------|------|
+//! | VHB4910  | 960  | 4.7 | 8.85e-12  | 3.0e4   | 5.3 | −1.5e4   | −3.8 |
+//! | PDMS-SC1 | 1020 | 2.7 | 8.85e-12  | 2.5e4   | 6   | −1.0e4   | −4   |
+//! | PDMS-SC2 | 1000 | 2.7 | 8.854e-12 | 1.8e4   | 5   | −0.45e4  | −3.5 |
+//!
+//! Note: the tabulated PDMS-SC1 parameters give a pre-stress of 529.57 kPa at
+//! λₚ = 1.6, not the 564.87 kPa the paper's text states; we keep the table.
+//!
+//! User materials are read from TOML files, see [`Material::from_toml_str`].
+
+mod file;
+mod ogden;
+
+pub use ogden::{Ogden, OgdenTerm};
+
+use crate::error::{require_positive, Error, Result};
+use std::path::Path;
+
+/// Vacuum permittivity used when a material file gives none, F/m (CODATA 2018).
+pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_812_8e-12;
+
+/// An incompressible hyperelastic strain-energy function.
+///
+/// All stresses are nominal (force per reference area), in Pa; λ without index is
+/// the thickness stretch λ₃ on the equi-biaxial path λ₁ = λ₂ = λ^(−1/2).
+pub trait Hyperelastic {
+    /// W(λ₁, λ₂, λ₃), Pa, for principal stretches with λ₁λ₂λ₃ = 1.
+    fn strain_energy(&self, l1: f64, l2: f64, l3: f64) -> f64;
+    /// Small-strain shear modulus μ₀, Pa.
+    fn shear_modulus(&self) -> f64;
+    /// W on the equi-biaxial path as a function of the thickness stretch λ.
+    fn thickness_energy(&self, lambda: f64) -> f64;
+    /// dW/dλ on the equi-biaxial path (the generalised elastic force), Pa.
+    fn thickness_force(&self, lambda: f64) -> f64;
+    /// d²W/dλ² on the equi-biaxial path, Pa.
+    fn thickness_stiffness(&self, lambda: f64) -> f64;
+    /// In-plane nominal stress s(λₚ) of an equi-biaxial stretch λₚ, Pa.
+    fn equibiaxial_nominal_stress(&self, lp: f64) -> f64;
+    /// ds/dλₚ, Pa.
+    fn equibiaxial_nominal_stress_slope(&self, lp: f64) -> f64;
+}
+
+/// The constitutive law of a material (statically dispatched).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ConstitutiveLaw {
+    /// N-term Ogden.
+    Ogden(Ogden),
+}
+
+impl ConstitutiveLaw {
+    /// The model name as written in material files.
+    pub fn model_name(&self) -> &'static str {
+        match self {
+            ConstitutiveLaw::Ogden(_) => "ogden",
+        }
+    }
+}
+
+macro_rules! delegate {
+    ($self:ident, $m:ident($($arg:expr),*)) => {
+        match $self {
+            ConstitutiveLaw::Ogden(o) => o.$m($($arg),*),
+        }
+    };
+}
+
+impl Hyperelastic for ConstitutiveLaw {
+    fn strain_energy(&self, l1: f64, l2: f64, l3: f64) -> f64 {
+        delegate!(self, strain_energy(l1, l2, l3))
+    }
+    fn shear_modulus(&self) -> f64 {
+        delegate!(self, shear_modulus())
+    }
+    fn thickness_energy(&self, lambda: f64) -> f64 {
+        delegate!(self, thickness_energy(lambda))
+    }
+    #[inline]
+    fn thickness_force(&self, lambda: f64) -> f64 {
+        delegate!(self, thickness_force(lambda))
+    }
+    fn thickness_stiffness(&self, lambda: f64) -> f64 {
+        delegate!(self, thickness_stiffness(lambda))
+    }
+    fn equibiaxial_nominal_stress(&self, lp: f64) -> f64 {
+        delegate!(self, equibiaxial_nominal_stress(lp))
+    }
+    fn equibiaxial_nominal_stress_slope(&self, lp: f64) -> f64 {
+        delegate!(self, equibiaxial_nominal_stress_slope(lp))
+    }
+}
+
+/// A dielectric elastomer: constitutive law, density and permittivity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    name: String,
+    density: f64,
+    relative_permittivity: f64,
+    vacuum_permittivity: f64,
+    law: ConstitutiveLaw,
+}
+
+/// Names of the built-in presets, in Table A2 order.
+pub const PRESET_NAMES: [&str; 3] = ["VHB4910", "PDMS-SC1", "PDMS-SC2"];
+
+impl Material {
+    /// Builds a material, checking ρ, εᵣ, ε₀ > 0 and the small-strain stability
+    /// μ₀ = Σ μᵢαᵢ/2 > 0.
+    pub fn new(
+        name: &str,
+        density: f64,
+        relative_permittivity: f64,
+        vacuum_permittivity: f64,
+        law: ConstitutiveLaw,
+    ) -> Result<Self> {
+        require_positive("density", density)?;
+        require_positive("relative_permittivity", relative_permittivity)?;
+        require_positive("vacuum_permittivity", vacuum_permittivity)?;
+        let mu0 = law.shear_modulus();
+        if !(mu0.is_finite() && mu0 > 0.0) {
+            return Err(Error::UnstableMaterial {
+                name: name.to_string(),
+                shear_modulus: mu0,
+            });
+        }
+        Ok(Material {
+            name: name.to_string(),
+            density,
+            relative_permittivity,
+            vacuum_permittivity,
+            law,
+        })
+    }
+
+    fn preset_ogden(name: &str, rho: f64, er: f64, e0: f64, mu: [f64; 2], alpha: [f64; 2]) -> Self {
+        let law =
+            ConstitutiveLaw::Ogden(Ogden::new(&mu, &alpha).expect("preset Ogden terms are valid"));
+        Material::new(name, rho, er, e0, law).expect("preset materials are valid")
+    }
+
+    /// VHB4910 (Table A2).
+    pub fn vhb4910() -> Self {
+        Self::preset_ogden(
+            "VHB4910",
+            960.0,
+            4.7,
+            8.85e-12,
+            [3.0e4, -1.5e4],
+            [5.3, -3.8],
+        )
+    }
+
+    /// PDMS-SC1 (Table A2).
+    pub fn pdms_sc1() -> Self {
+        Self::preset_ogden(
+            "PDMS-SC1",
+            1020.0,
+            2.7,
+            8.85e-12,
+            [2.5e4, -1.0e4],
+            [6.0, -4.0],
+        )
+    }
+
+    /// PDMS-SC2 (Table A2).
+    pub fn pdms_sc2() -> Self {
+        Self::preset_ogden(
+            "PDMS-SC2",
+            1000.0,
+            2.7,
+            8.854e-12,
+            [1.8e4, -0.45e4],
+            [5.0, -3.5],
+        )
+    }
+
+    /// All presets, in Table A2 order.
+    pub fn presets() -> Vec<Material> {
+        vec![Self::vhb4910(), Self::pdms_sc1(), Self::pdms_sc2()]
+    }
+
+    /// Looks a preset up by name, ignoring case; `PDMS1`/`PDMS2` (Table A1's
+    /// spelling) are accepted for PDMS-SC1/PDMS-SC2.
+    pub fn preset(name: &str) -> Option<Material> {
+        let key: String = name
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric())
+            .collect::<String>()
+            .to_ascii_uppercase();
+        match key.as_str() {
+            "VHB4910" | "VHB" => Some(Self::vhb4910()),
+            "PDMSSC1" | "PDMS1" => Some(Self::pdms_sc1()),
+            "PDMSSC2" | "PDMS2" => Some(Self::pdms_sc2()),
+            _ => None,
+        }
+    }
+
+    /// Resolves a preset name or, failing that, a path to a material TOML file.
+    pub fn resolve(spec: &str) -> Result<Material> {
+        if let Some(m) = Self::preset(spec) {
+            return Ok(m);
+        }
+        let path = Path::new(spec);
+        if path.is_file() {
+            return Self::from_toml_file(path);
+        }
+        Err(Error::UnknownMaterial {
+            name: spec.to_string(),
+            presets: PRESET_NAMES.join(", "),
+        })
+    }
+
+    /// Reads a material from a TOML file (see [`Material::from_toml_str`]).
+    pub fn from_toml_file(path: &Path) -> Result<Material> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "material".into());
+        Self::from_toml_str(&text, &stem).map_err(|e| match e {
+            Error::File { message, .. } => Error::File {
+                path: path.to_path_buf(),
+                message,
+            },
+            other => Error::File {
+                path: path.to_path_buf(),
+                message: other.to_string(),
+            },
+        })
+    }
+
+    /// Parses a material from TOML text. SI units throughout:
+    ///
+    /// ```toml
+    /// name = "my-film"            # optional; defaults to the file name
+    /// model = "ogden"
+    /// density = 960.0             # kg/m³
+    /// relative_permittivity = 4.7
+    /// vacuum_permittivity = 8.85e-12   # optional, F/m
+    /// mu = [3.0e4, -1.5e4]        # Pa
+    /// alpha = [5.3, -3.8]
+    /// ```
+    ///
+    /// `default_name` is used when the text has no `name`.
+    pub fn from_toml_str(text: &str, default_name: &str) -> Result<Material> {
+        file::parse(text, default_name)
+    }
+
+    /// Material name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Density ρ, kg/m³.
+    pub fn density(&self) -> f64 {
+        self.density
+    }
+    /// Relative permittivity εᵣ.
+    pub fn relative_permittivity(&self) -> f64 {
+        self.relative_permittivity
+    }
+    /// Vacuum permittivity ε₀ used with this material, F/m.
+    pub fn vacuum_permittivity(&self) -> f64 {
+        self.vacuum_permittivity
+    }
+    /// Permittivity ε = ε₀εᵣ, F/m.
+    pub fn permittivity(&self) -> f64 {
+        self.vacuum_permittivity * self.relative_permittivity
+    }
+    /// The constitutive law.
+    pub fn law(&self) -> &ConstitutiveLaw {
+        &self.law
+    }
+    /// Small-strain shear modulus μ₀, Pa.
+    pub fn shear_modulus(&self) -> f64 {
+        self.law.shear_modulus()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_resolve_by_any_spelling() {
+        for (spec, want) in [
+            ("VHB4910", "VHB4910"),
+            ("vhb4910", "VHB4910"),
+            ("pdms-sc1", "PDMS-SC1"),
+            ("PDMS1", "PDMS-SC1"),
+            ("PDMS_SC2", "PDMS-SC2"),
+        ] {
+            assert_eq!(Material::resolve(spec).unwrap().name(), want);
+        }
+        let err = Material::resolve("VHB9999").unwrap_err();
+        assert!(err.to_string().contains("VHB4910, PDMS-SC1, PDMS-SC2"));
+    }
+
+    #[test]
+    fn preset_values_are_table_a2() {
+        let v = Material::vhb4910();
+        assert_eq!(v.density(), 960.0);
+        assert_eq!(v.permittivity(), 8.85e-12 * 4.7);
+        assert_eq!(Material::pdms_sc2().vacuum_permittivity(), 8.854e-12);
+        // μ₀ = (3e4·5.3 + (−1.5e4)(−3.8))/2 = (1.59e5 + 5.7e4)/2 = 1.08e5 Pa.
+        approx::assert_relative_eq!(v.shear_modulus(), 1.08e5, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn rejects_unstable_material() {
+        let law = ConstitutiveLaw::Ogden(Ogden::new(&[1.0e4], &[-2.0]).unwrap());
+        let err = Material::new("bad", 1000.0, 3.0, 8.85e-12, law).unwrap_err();
+        assert!(matches!(err, Error::UnstableMaterial { .. }), "{err}");
+    }
+
+    #[test]
+    fn rejects_nonphysical_constants() {
+        let law = || ConstitutiveLaw::Ogden(Ogden::new(&[1.0e4], &[2.0]).unwrap());
+        assert!(Material::new("m", 0.0, 3.0, 8.85e-12, law()).is_err());
+        assert!(Material::new("m", 1000.0, -1.0, 8.85e-12, law()).is_err());
+        assert!(Material::new("m", 1000.0, 3.0, f64::NAN, law()).is_err());
+    }
+}

@@ -1,0 +1,402 @@
+//! The lumped-parameter dynamic model of an equi-biaxially pre-stretched DEA
+//! (the paper's Eq. 19, re-derived).
+//!
+//! # Kinematics
+//! The one-eighth model is the block 0 ≤ X ≤ L₀, 0 ≤ Y ≤ L₀, 0 ≤ Z ≤ H₀ of a film
+//! 2L₀ × 2L₀ × 2H₀ (L₀, H₀ are the *half*-length and *half*-thickness). The single
+//! degree of freedom is the thickness stretch λ = λ₃ relative to the undeformed
+//! reference; incompressibility and equi-biaxiality give λ₁ = λ₂ = λ^(−1/2).
+//!
+//! # Energies (one-eighth model, J)
+//! With the homogeneous velocity field u̇ = (λ̇₁X, λ̇₂Y, λ̇₃Z),
+//! T = ρ/6 · H₀L₀⁴(λ̇₁² + λ̇₂²) + ρ/6 · H₀³L₀² λ̇₃² = ½ M(λ) λ̇²,
+//! M(λ) = ρH₀L₀⁴ (1 + 2Aλ³) / (6λ³),  A = H₀²/L₀².
+//!
+//! U(λ, t) = H₀L₀² [ W(λ) − ε E(t)² / (2λ²) − 2q (λ^(−1/2) − 1) ],
+//! where W is the strain energy on the equi-biaxial path, E(t) = V₀w(t)/H₀ the nominal
+//! field (the electrical term is the free energy of a voltage-controlled capacitor,
+//! battery included), and the last term the potential of the two dead loads q
+//! (nominal stress) that hold the pre-stretch, doing work on the in-plane
+//! displacements L₀(λ₁ − 1), L₀(λ₂ − 1).
+//!
+//! # Equation of motion
+//! Lagrange's equation d/dt(∂T/∂λ̇) − ∂T/∂λ + ∂U/∂λ = 0 gives M λ̈ + ½M′λ̇² + U′ = 0,
+//! with M′ = −ρH₀L₀⁴/(2λ⁴) and U′ = H₀L₀² [W′(λ) + εE²/λ³ + q λ^(−3/2)]. Dividing by M:
+//!
+//! λ̈ = (3/2)·λ̇² / (λ(1 + 2Aλ³)) − Bλ³/(1 + 2Aλ³) · [W′(λ) + εE(t)²/λ³ + q λ^(−3/2)],
+//! B = 6/(ρL₀²),
+//!
+//! which is the paper's Eq. (19) for the Ogden W′(λ) = Σ μᵢ(λ^(αᵢ−1) − λ^(−(αᵢ+2)/2)).
+//! The state is y = (λ, v = λ̇), y(0) = (λₚ^(−2), 0).
+//!
+//! # Preload modes
+//! - [`Preload::DeadLoad`] (default; the paper's Section 2.1): q = s(λₚ), the
+//!   pre-stress of [`crate::prestretch`]. With no voltage, y(0) is an equilibrium.
+//! - [`Preload::Released`]: q = 0 from the same pre-stretched initial state, i.e. the
+//!   film is let go at t = 0. This is what the paper's published figures show.
+//!
+//! The total energy H = T + U is conserved when E is constant (tested).
+
+use crate::drive::{Drive, Piece};
+use crate::error::{require_positive, Error, Result};
+use crate::material::{ConstitutiveLaw, Hyperelastic, Material};
+use crate::prestretch::{nominal_prestress, thickness_stretch, validate_prestretch};
+use crate::solver::{FailureKind, OdeSystem};
+use std::fmt;
+use std::str::FromStr;
+
+/// Thickness stretch above which a run is declared `diverged` (the in-plane
+/// stretch would be below 0.03).
+pub const DIVERGENCE_LAMBDA: f64 = 1.0e3;
+
+/// Film geometry: half-length L₀ and half-thickness H₀ of the 2L₀ × 2L₀ × 2H₀ film, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geometry {
+    half_length: f64,
+    half_thickness: f64,
+}
+
+impl Geometry {
+    /// Validates L₀ > 0 and H₀ > 0 (m).
+    pub fn new(half_length: f64, half_thickness: f64) -> Result<Self> {
+        require_positive("length", half_length)?;
+        require_positive("thickness", half_thickness)?;
+        Ok(Geometry {
+            half_length,
+            half_thickness,
+        })
+    }
+    /// L₀, m.
+    pub fn half_length(&self) -> f64 {
+        self.half_length
+    }
+    /// H₀, m.
+    pub fn half_thickness(&self) -> f64 {
+        self.half_thickness
+    }
+}
+
+/// How the pre-stretch is held during the dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Preload {
+    /// Constant dead loads q = s(λₚ) keep acting (the paper's equations).
+    #[default]
+    DeadLoad,
+    /// The loads are removed at t = 0 (q = 0); the paper's published behaviour.
+    Released,
+}
+
+impl Preload {
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preload::DeadLoad => "dead-load",
+            Preload::Released => "released",
+        }
+    }
+}
+
+impl fmt::Display for Preload {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Preload {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s.trim().to_ascii_lowercase().replace('_', "-").as_str() {
+            "dead-load" | "deadload" => Ok(Preload::DeadLoad),
+            "released" | "release" => Ok(Preload::Released),
+            _ => Err(Error::invalid(
+                "preload",
+                s,
+                "expected dead-load or released",
+            )),
+        }
+    }
+}
+
+/// The DEA model: material, geometry, pre-stretch, preload and drive, with the
+/// coefficients of Eq. (19) precomputed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeaModel {
+    law: ConstitutiveLaw,
+    density: f64,
+    permittivity: f64,
+    geometry: Geometry,
+    prestretch: f64,
+    preload: Preload,
+    drive: Drive,
+    prestress: f64,
+    a: f64,
+    b: f64,
+    q: f64,
+    field_coeff: f64,
+}
+
+impl DeaModel {
+    /// Builds the model; checks λₚ ≥ 1.
+    pub fn new(
+        material: &Material,
+        geometry: Geometry,
+        prestretch: f64,
+        preload: Preload,
+        drive: Drive,
+    ) -> Result<Self> {
+        validate_prestretch(prestretch)?;
+        let prestress = nominal_prestress(material, prestretch)?;
+        let (l0, h0) = (geometry.half_length, geometry.half_thickness);
+        let eps = material.permittivity();
+        let e0 = drive.amplitude() / h0;
+        Ok(DeaModel {
+            law: material.law().clone(),
+            density: material.density(),
+            permittivity: eps,
+            geometry,
+            prestretch,
+            preload,
+            drive,
+            prestress,
+            a: h0 * h0 / (l0 * l0),
+            b: 6.0 / (material.density() * l0 * l0),
+            q: match preload {
+                Preload::DeadLoad => prestress,
+                Preload::Released => 0.0,
+            },
+            field_coeff: eps * e0 * e0,
+        })
+    }
+
+    /// The drive.
+    pub fn drive(&self) -> &Drive {
+        &self.drive
+    }
+    /// The geometry.
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+    /// The preload mode.
+    pub fn preload(&self) -> Preload {
+        self.preload
+    }
+    /// The pre-stretch λₚ.
+    pub fn prestretch(&self) -> f64 {
+        self.prestretch
+    }
+    /// s(λₚ), Pa: the nominal pre-stress of the pre-stretch (whatever the preload mode).
+    pub fn prestress(&self) -> f64 {
+        self.prestress
+    }
+    /// The dead load q of Eq. (19), Pa: s(λₚ) under dead load, 0 when released.
+    pub fn dead_load(&self) -> f64 {
+        self.q
+    }
+    /// A = H₀²/L₀².
+    pub fn coefficient_a(&self) -> f64 {
+        self.a
+    }
+    /// B = 6/(ρL₀²), m²/kg·… (1/(Pa·s²)).
+    pub fn coefficient_b(&self) -> f64 {
+        self.b
+    }
+
+    /// The initial state (λₚ^(−2), 0).
+    pub fn initial_state(&self) -> [f64; 2] {
+        [thickness_stretch(self.prestretch), 0.0]
+    }
+
+    /// λ̈ from Eq. (19) for a normalised drive value w.
+    #[inline(always)]
+    pub fn acceleration_at(&self, lambda: f64, v: f64, w: f64) -> f64 {
+        let l = lambda;
+        let l3 = l * l * l;
+        let elastic = self.law.thickness_force(l);
+        let den = 1.0 + 2.0 * self.a * l3;
+        let load = self.q * l * l.sqrt();
+        (1.5 * v * v / l - self.b * (l3 * elastic + self.field_coeff * w * w + load)) / den
+    }
+
+    /// λ̈ at time t.
+    pub fn acceleration(&self, t: f64, lambda: f64, v: f64) -> f64 {
+        self.acceleration_at(lambda, v, self.drive.shape(t))
+    }
+
+    /// Kinetic energy T = ½M(λ)λ̇² of the one-eighth model, J.
+    pub fn kinetic_energy(&self, lambda: f64, v: f64) -> f64 {
+        let (l0, h0) = (self.geometry.half_length, self.geometry.half_thickness);
+        let l3 = lambda.powi(3);
+        self.density * h0 * l0.powi(4) * (1.0 + 2.0 * self.a * l3) / (12.0 * l3) * v * v
+    }
+
+    /// Potential energy U(λ) of the one-eighth model for a normalised drive value w,
+    /// J: strain energy, electrical free energy (voltage-controlled) and the
+    /// potential of the dead loads.
+    pub fn potential_energy(&self, lambda: f64, w: f64) -> f64 {
+        let (l0, h0) = (self.geometry.half_length, self.geometry.half_thickness);
+        let w_el = self.law.thickness_energy(lambda);
+        let electric = 0.5 * self.field_coeff * w * w / (lambda * lambda);
+        let load = 2.0 * self.q * (1.0 / lambda.sqrt() - 1.0);
+        h0 * l0 * l0 * (w_el - electric - load)
+    }
+
+    /// Total energy T + U, J.
+    pub fn total_energy(&self, lambda: f64, v: f64, w: f64) -> f64 {
+        self.kinetic_energy(lambda, v) + self.potential_energy(lambda, w)
+    }
+
+    /// The zero-voltage equilibrium: λₚ^(−2) under dead load, 1 when released.
+    pub fn rest_stretch(&self) -> f64 {
+        match self.preload {
+            Preload::DeadLoad => thickness_stretch(self.prestretch),
+            Preload::Released => 1.0,
+        }
+    }
+
+    /// Linearised natural frequency about the zero-voltage equilibrium, Hz:
+    /// ω² = Bλₑ³/(1 + 2Aλₑ³) · (W″(λₑ) − (3/2) q λₑ^(−5/2)).
+    pub fn natural_frequency_hz(&self) -> f64 {
+        let l = self.rest_stretch();
+        let l3 = l.powi(3);
+        let k = self.law.thickness_stiffness(l) - 1.5 * self.q * l.powf(-2.5);
+        let omega2 = self.b * l3 / (1.0 + 2.0 * self.a * l3) * k;
+        omega2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+    }
+}
+
+impl OdeSystem<2> for DeaModel {
+    type Piece = Piece;
+
+    #[inline]
+    fn piece(&self, t: f64) -> Piece {
+        self.drive.piece(t)
+    }
+
+    fn next_breakpoint(&self, t: f64) -> f64 {
+        self.drive.next_breakpoint(t)
+    }
+
+    #[inline(always)]
+    fn rhs(&self, t: f64, y: &[f64; 2], piece: Piece) -> [f64; 2] {
+        let w = self.drive.shape_on(t, piece);
+        [y[1], self.acceleration_at(y[0], y[1], w)]
+    }
+
+    #[inline]
+    fn check(&self, y: &[f64; 2]) -> Option<FailureKind> {
+        if !(y[0].is_finite() && y[1].is_finite()) {
+            Some(FailureKind::NonFinite)
+        } else if y[0] <= 0.0 {
+            Some(FailureKind::Collapsed)
+        } else if y[0] > DIVERGENCE_LAMBDA {
+            Some(FailureKind::Diverged)
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::drive::Waveform;
+    use approx::assert_relative_eq;
+
+    fn model(preload: Preload, volts: f64, waveform: Waveform) -> DeaModel {
+        DeaModel::new(
+            &Material::vhb4910(),
+            Geometry::new(0.04, 0.001).unwrap(),
+            1.6,
+            preload,
+            Drive::new(waveform, volts, 10.0).unwrap(),
+        )
+        .unwrap()
+    }
+
+    /// Euler–Lagrange acceleration computed numerically from L = T − U alone:
+    /// λ̈ = (∂L/∂λ − ∂²L/∂λ∂v · v) / (∂²L/∂v²), by central differences.
+    fn lagrangian_acceleration(m: &DeaModel, l: f64, v: f64, w: f64) -> f64 {
+        let lag = |l: f64, v: f64| m.kinetic_energy(l, v) - m.potential_energy(l, w);
+        let (hl, hv) = (1e-5 * l, 1e-3 * (1.0 + v.abs()));
+        let dl = (lag(l + hl, v) - lag(l - hl, v)) / (2.0 * hl);
+        let dvv = (lag(l, v + hv) - 2.0 * lag(l, v) + lag(l, v - hv)) / (hv * hv);
+        let dlv = (lag(l + hl, v + hv) - lag(l + hl, v - hv) - lag(l - hl, v + hv)
+            + lag(l - hl, v - hv))
+            / (4.0 * hl * hv);
+        (dl - dlv * v) / dvv
+    }
+
+    #[test]
+    fn closed_form_equals_lagrangian_form() {
+        for preload in [Preload::DeadLoad, Preload::Released] {
+            let m = model(preload, 1e4, Waveform::Sine);
+            for &(l, v, w) in &[
+                (0.39, 0.0, 0.0),
+                (0.39, 3.0, 0.7),
+                (0.5, -40.0, 1.0),
+                (0.8, 100.0, -0.3),
+                (1.3, -700.0, 0.9),
+                (2.0, 2000.0, 0.2),
+            ] {
+                let closed = m.acceleration_at(l, v, w);
+                let numeric = lagrangian_acceleration(&m, l, v, w);
+                assert_relative_eq!(
+                    closed,
+                    numeric,
+                    max_relative = 1e-5,
+                    epsilon = 1e-3 * closed.abs().max(1.0)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn prestretched_state_is_dead_load_equilibrium() {
+        let m = model(Preload::DeadLoad, 1e4, Waveform::Sine);
+        let [l, v] = m.initial_state();
+        approx::assert_relative_eq!(l, 0.390625, max_relative = 1e-15);
+        // Zero field at t = 0 for sine: no acceleration (relative to the elastic scale).
+        let scale = m.b * l.powi(3) * m.law.thickness_force(l).abs();
+        assert!(m.acceleration_at(l, v, 0.0).abs() < 1e-12 * scale);
+        // Released: the film is not in equilibrium there and thickens (λ̈ > 0).
+        let r = model(Preload::Released, 1e4, Waveform::Sine);
+        assert!(r.acceleration_at(l, v, 0.0) > 1e5);
+    }
+
+    #[test]
+    fn field_thins_the_film() {
+        let m = model(Preload::DeadLoad, 1e4, Waveform::Dc);
+        let [l, v] = m.initial_state();
+        assert!(m.acceleration_at(l, v, 1.0) < 0.0);
+        // The sign of V does not matter (Maxwell stress ∝ V²).
+        assert_eq!(m.acceleration_at(l, v, 1.0), m.acceleration_at(l, v, -1.0));
+    }
+
+    #[test]
+    fn natural_frequency_matches_small_oscillation_stiffness() {
+        // ω² = −∂λ̈/∂λ at the rest state, by finite difference of the closed form.
+        for preload in [Preload::DeadLoad, Preload::Released] {
+            let m = model(preload, 0.0, Waveform::Sine);
+            let l = m.rest_stretch();
+            let h = 1e-6 * l;
+            let k = -(m.acceleration_at(l + h, 0.0, 0.0) - m.acceleration_at(l - h, 0.0, 0.0))
+                / (2.0 * h);
+            let f = k.sqrt() / (2.0 * std::f64::consts::PI);
+            assert_relative_eq!(m.natural_frequency_hz(), f, max_relative = 1e-7);
+        }
+    }
+
+    #[test]
+    fn parses_preload_names() {
+        assert_eq!("dead-load".parse::<Preload>().unwrap(), Preload::DeadLoad);
+        assert_eq!("Released".parse::<Preload>().unwrap(), Preload::Released);
+        assert!("held".parse::<Preload>().is_err());
+    }
+
+    #[test]
+    fn rejects_bad_geometry() {
+        assert!(Geometry::new(0.0, 1e-3).is_err());
+        assert!(Geometry::new(0.04, -1e-3).is_err());
+        assert!(Geometry::new(f64::INFINITY, 1e-3).is_err());
+    }
+}

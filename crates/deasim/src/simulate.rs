@@ -1,0 +1,304 @@
+//! One simulation: a [`Case`] in, trajectory, indicators and spectrum out.
+//!
+//! [`simulate`] builds the [`DeaModel`], integrates it from the pre-stretched
+//! state (λₚ^(−2), 0) over [0, duration] on the output grid tₖ = k·Δt_out, and
+//! evaluates the indicators and the spectrum of λ − mean over the whole run (like the
+//! paper's figures) or over the window the case asks for. A run that fails
+//! numerically is not an error: its [`RunStatus`] says why and when, and all outputs
+//! are those up to that time.
+
+use crate::drive::{Drive, Waveform};
+use crate::error::{require_positive, Error, Result};
+use crate::indicators::{self, IndicatorSettings, Indicators};
+use crate::material::Material;
+use crate::model::{DeaModel, Geometry, Preload};
+use crate::prestretch::validate_prestretch;
+use crate::solver::{
+    self, FailureKind, Method, OutputGrid, SolverSettings, SolverStats, Termination,
+};
+use crate::spectrum::{amplitude_spectrum, Peak, Spectrum, Window};
+
+/// Everything that defines one run. SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// The elastomer.
+    pub material: Material,
+    /// Equi-biaxial pre-stretch λₚ ≥ 1.
+    pub prestretch: f64,
+    /// Half-length L₀ and half-thickness H₀.
+    pub geometry: Geometry,
+    /// Waveform, amplitude V₀ (one-eighth-model voltage) and frequency.
+    pub drive: Drive,
+    /// How the pre-stretch is held.
+    pub preload: Preload,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Solver and tolerances.
+    pub solver: SolverSettings,
+    /// Output grid spacing, s.
+    pub output_step: f64,
+    /// Window of the spectrum.
+    pub spectrum_window: Window,
+    /// Start of the spectrum's time range, s (default 0: the whole run).
+    pub spectrum_start: f64,
+    /// Indicator definitions.
+    pub indicator_settings: IndicatorSettings,
+}
+
+impl Case {
+    /// The paper's baseline: VHB4910, λₚ = 1.6, L₀ = 40 mm, H₀ = 1 mm, V₀ = 10 kV,
+    /// f = 10 Hz, sine, dead load, 5 s; DOP853 (rtol 1e-10, atol 1e-12), output every
+    /// 0.1 ms.
+    pub fn paper_baseline() -> Case {
+        let drive = Drive::new(Waveform::Sine, 10.0e3, 10.0).expect("baseline drive is valid");
+        Case {
+            material: Material::vhb4910(),
+            prestretch: 1.6,
+            geometry: Geometry::new(0.04, 0.001).expect("baseline geometry is valid"),
+            drive,
+            preload: Preload::DeadLoad,
+            duration: Case::default_duration(&drive),
+            solver: SolverSettings::default(),
+            output_step: 1e-4,
+            spectrum_window: Window::Rectangular,
+            spectrum_start: 0.0,
+            indicator_settings: IndicatorSettings::default(),
+        }
+    }
+
+    /// Default duration max(5 s, 3/f): at least three drive periods.
+    pub fn default_duration(drive: &Drive) -> f64 {
+        match drive.period() {
+            Some(p) => (3.0 * p).max(5.0),
+            None => 5.0,
+        }
+    }
+
+    /// Checks every parameter and their combinations.
+    pub fn validate(&self) -> Result<()> {
+        validate_prestretch(self.prestretch)?;
+        require_positive("duration", self.duration)?;
+        require_positive("output_step", self.output_step)?;
+        self.solver.validate()?;
+        if self.output_step > self.duration {
+            return Err(Error::out_of_range(
+                "output_step",
+                self.output_step,
+                &format!("must not exceed the duration {} s", self.duration),
+            ));
+        }
+        if self.solver.method == Method::Rk4 && self.output_step < self.solver.dt * (1.0 - 1e-9) {
+            return Err(Error::out_of_range(
+                "output_step",
+                self.output_step,
+                &format!(
+                    "must be at least dt = {} s (and a whole multiple of it) with solver rk4",
+                    self.solver.dt
+                ),
+            ));
+        }
+        if !(self.spectrum_start.is_finite()
+            && self.spectrum_start >= 0.0
+            && self.spectrum_start < self.duration)
+        {
+            return Err(Error::out_of_range(
+                "spectrum_start",
+                self.spectrum_start,
+                &format!("must be in [0, duration = {} s)", self.duration),
+            ));
+        }
+        let s = &self.indicator_settings;
+        if !(s.settling_band > 0.0 && s.settling_band < 1.0)
+            || !(s.dc_window_fraction > 0.0 && s.dc_window_fraction < 1.0)
+        {
+            return Err(Error::out_of_range(
+                "indicator settings",
+                s.settling_band,
+                "settling band and DC window fraction must be in (0, 1)",
+            ));
+        }
+        OutputGrid::covering(self.duration, self.output_step)?;
+        Ok(())
+    }
+
+    /// The dynamic model of this case.
+    pub fn model(&self) -> Result<DeaModel> {
+        DeaModel::new(
+            &self.material,
+            self.geometry,
+            self.prestretch,
+            self.preload,
+            self.drive,
+        )
+    }
+}
+
+/// The sampled response.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trajectory {
+    /// t, s.
+    pub time: Vec<f64>,
+    /// λ (thickness stretch).
+    pub lambda: Vec<f64>,
+    /// dλ/dt, 1/s.
+    pub dlambda_dt: Vec<f64>,
+    /// V(t) = V₀ w(t), V (one-eighth-model convention).
+    pub voltage: Vec<f64>,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RunStatus {
+    /// The full duration was simulated.
+    Ok,
+    /// The run stopped early.
+    Failed {
+        /// Why.
+        kind: FailureKind,
+        /// Last admissible time, s.
+        time: f64,
+        /// λ there.
+        lambda: f64,
+        /// dλ/dt there.
+        dlambda_dt: f64,
+    },
+}
+
+impl RunStatus {
+    /// `ok` or the failure's name (`collapsed`, `diverged`, …).
+    pub fn name(&self) -> &'static str {
+        match self {
+            RunStatus::Ok => "ok",
+            RunStatus::Failed { kind, .. } => kind.name(),
+        }
+    }
+
+    /// Whether the run completed.
+    pub fn is_ok(&self) -> bool {
+        matches!(self, RunStatus::Ok)
+    }
+
+    /// A sentence for people, `None` when ok.
+    pub fn describe(&self) -> Option<String> {
+        match *self {
+            RunStatus::Ok => None,
+            RunStatus::Failed {
+                kind,
+                time,
+                lambda,
+                dlambda_dt,
+            } => {
+                let what = match kind {
+                    FailureKind::Collapsed => {
+                        "the film collapsed (λ reached 0: electromechanical pull-in)"
+                    }
+                    FailureKind::Diverged => "the response diverged (λ ran away)",
+                    FailureKind::NonFinite => "the state became non-finite",
+                    FailureKind::StepUnderflow => {
+                        "the step size underflowed (the solution is too stiff or singular here)"
+                    }
+                    FailureKind::TooManySteps => "the step budget was used up",
+                };
+                Some(format!(
+                    "{what} after t = {time:.6e} s (last state λ = {lambda:.6e}, dλ/dt = {dlambda_dt:.6e} /s); outputs end there"
+                ))
+            }
+        }
+    }
+}
+
+/// Everything a run produces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// The response on the output grid (up to the failure, if any).
+    pub trajectory: Trajectory,
+    /// How the run ended.
+    pub status: RunStatus,
+    /// Indicators (`None` if the run failed before three output samples).
+    pub indicators: Option<Indicators>,
+    /// Amplitude spectrum of λ (`None` if fewer than two samples in its range).
+    pub spectrum: Option<Spectrum>,
+    /// The spectrum's dominant peak.
+    pub dominant: Option<Peak>,
+    /// s(λₚ), Pa.
+    pub prestress_pa: f64,
+    /// Dead load q used by the model, Pa (0 when released).
+    pub dead_load_pa: f64,
+    /// Linearised natural frequency about the zero-voltage rest state, Hz.
+    pub natural_frequency_hz: f64,
+    /// Solver work.
+    pub stats: SolverStats,
+}
+
+/// Runs one case.
+///
+/// ```
+/// use deasim::simulate::{simulate, Case};
+/// let mut case = Case::paper_baseline();
+/// case.duration = 0.05;
+/// let sim = simulate(&case).unwrap();
+/// assert!(sim.status.is_ok());
+/// assert!(sim.indicators.unwrap().lambda_min < 1.0 / 2.56);
+/// ```
+pub fn simulate(case: &Case) -> Result<Simulation> {
+    case.validate()?;
+    let model = case.model()?;
+    let grid = OutputGrid::covering(case.duration, case.output_step)?;
+    let sol = solver::solve(
+        &model,
+        model.initial_state(),
+        case.duration,
+        grid,
+        &case.solver,
+    )?;
+    let status = match sol.termination {
+        Termination::Completed => RunStatus::Ok,
+        Termination::Failed(f) => RunStatus::Failed {
+            kind: f.kind,
+            time: f.time,
+            lambda: f.state[0],
+            dlambda_dt: f.state[1],
+        },
+    };
+    let trajectory = Trajectory {
+        voltage: sol.times.iter().map(|&t| case.drive.voltage(t)).collect(),
+        lambda: sol.states.iter().map(|y| y[0]).collect(),
+        dlambda_dt: sol.states.iter().map(|y| y[1]).collect(),
+        time: sol.times,
+    };
+    let indicators = (trajectory.time.len() >= 3)
+        .then(|| {
+            indicators::compute(
+                &trajectory.time,
+                &trajectory.lambda,
+                &trajectory.dlambda_dt,
+                case.drive.period(),
+                &case.indicator_settings,
+            )
+        })
+        .transpose()?;
+    let first = trajectory
+        .time
+        .partition_point(|&t| t < case.spectrum_start - 1e-9 * case.output_step);
+    let spectrum = (trajectory.lambda.len() >= first + 2)
+        .then(|| {
+            amplitude_spectrum(
+                &trajectory.lambda[first..],
+                case.output_step,
+                case.spectrum_window,
+            )
+        })
+        .transpose()?;
+    let dominant = spectrum.as_ref().and_then(Spectrum::dominant);
+    Ok(Simulation {
+        trajectory,
+        status,
+        indicators,
+        dominant,
+        spectrum,
+        prestress_pa: model.prestress(),
+        dead_load_pa: model.dead_load(),
+        natural_frequency_hz: model.natural_frequency_hz(),
+        stats: sol.stats,
+    })
+}

@@ -1,0 +1,259 @@
+//! The shared driver of the embedded (error-controlled) Runge–Kutta pairs.
+//!
+//! Step-size control (Hairer, Nørsett & Wanner, §II.4): with the scaled error norm
+//! `err` of a trial step h,
+//!
+//! fac = err^e / err_prev^β,  h_new = h / clamp(fac/0.9, 1/fac_max, 1/fac_min),
+//!
+//! accepting when err ≤ 1 (e = 1/(q+1) − 0.75β for DOPRI5, 1/8 − 0.2β for DOP853);
+//! after a rejection the step may not grow. The initial step is Hairer's `hinit`.
+
+use super::{
+    Failure, FailureKind, OdeSystem, OutputGrid, Recorder, Solution, SolverSettings, SolverStats,
+    Termination,
+};
+
+/// An embedded explicit Runge–Kutta pair with dense output.
+pub(super) trait EmbeddedPair<const N: usize>: Default {
+    /// Order used by `hinit`.
+    const ORDER: f64;
+    /// Exponent e of the controller.
+    const EXPONENT: f64;
+    /// Lund stabilisation β.
+    const BETA: f64;
+    /// Smallest allowed h_new/h.
+    const FAC_MIN: f64;
+    /// Largest allowed h_new/h.
+    const FAC_MAX: f64;
+
+    /// A trial step from (t, y) with f(t, y) = `f0`; returns y₁ and the scaled error
+    /// norm. `f` evaluates the right-hand side on the current piece.
+    fn attempt(
+        &mut self,
+        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        t: f64,
+        y: &[f64; N],
+        f0: &[f64; N],
+        h: f64,
+        rtol: f64,
+        atol: f64,
+    ) -> ([f64; N], f64);
+
+    /// f(t + h, y₁) after an accepted step (free for FSAL pairs).
+    fn end_derivative(
+        &mut self,
+        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        t_end: f64,
+        y1: &[f64; N],
+    ) -> [f64; N];
+
+    /// Builds the interpolant of the accepted step [t, t + h] (may evaluate f).
+    fn prepare_dense(
+        &mut self,
+        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        t: f64,
+        y: &[f64; N],
+        y1: &[f64; N],
+        f1: &[f64; N],
+        h: f64,
+    );
+
+    /// The interpolant at θ = (τ − t)/h ∈ [0, 1].
+    fn dense(&self, theta: f64) -> [f64; N];
+}
+
+/// Scaled RMS norm of `err` against atol + rtol·max(|y|, |y1|).
+#[inline(always)]
+pub(super) fn error_norm<const N: usize>(
+    err: &[f64; N],
+    y: &[f64; N],
+    y1: &[f64; N],
+    rtol: f64,
+    atol: f64,
+) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let sk = atol + rtol * y[i].abs().max(y1[i].abs());
+        s += (err[i] / sk) * (err[i] / sk);
+    }
+    (s / N as f64).sqrt()
+}
+
+/// Hairer's initial step guess.
+fn initial_step<const N: usize>(
+    f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    order: f64,
+    h_max: f64,
+    rtol: f64,
+    atol: f64,
+) -> f64 {
+    let mut dnf = 0.0;
+    let mut dny = 0.0;
+    for i in 0..N {
+        let sk = atol + rtol * y[i].abs();
+        dnf += (f0[i] / sk) * (f0[i] / sk);
+        dny += (y[i] / sk) * (y[i] / sk);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let mut y1 = *y;
+    for i in 0..N {
+        y1[i] = y[i] + h * f0[i];
+    }
+    let f1 = f(t + h, &y1);
+    let mut der2 = 0.0;
+    for i in 0..N {
+        let sk = atol + rtol * y[i].abs();
+        der2 += ((f1[i] - f0[i]) / sk) * ((f1[i] - f0[i]) / sk);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / order)
+    };
+    let h = (100.0 * h).min(h1).min(h_max);
+    if h.is_finite() && h > 0.0 {
+        h
+    } else {
+        1e-6f64.min(h_max)
+    }
+}
+
+pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
+    sys: &S,
+    y0: [f64; N],
+    end: f64,
+    grid: OutputGrid,
+    settings: &SolverSettings,
+) -> Solution<N> {
+    let (rtol, atol) = (settings.rtol, settings.atol);
+    let mut stats = SolverStats::default();
+    let mut rec = Recorder::new(grid);
+    let fail = |rec: Recorder<N>, stats, kind, time, state| {
+        rec.finish(Termination::Failed(Failure { kind, time, state }), stats)
+    };
+    if let Some(kind) = sys.check(&y0) {
+        return fail(rec, stats, kind, 0.0, y0);
+    }
+    rec.push(y0);
+
+    let mut pair = P::default();
+    let mut t = 0.0f64;
+    let mut y = y0;
+    let mut next_bp = sys.next_breakpoint(t);
+    let mut stop = next_bp.min(end);
+    let mut piece = sys.piece(0.5 * (t + stop));
+    // First stage that left the domain during the current trial step.
+    let mut bad: Option<FailureKind> = None;
+    let evals = std::cell::Cell::new(0u64);
+    macro_rules! rhs {
+        () => {
+            &mut |tt: f64, yy: &[f64; N]| -> [f64; N] {
+                evals.set(evals.get() + 1);
+                if let Some(kind) = sys.check(yy) {
+                    bad.get_or_insert(kind);
+                    return [f64::NAN; N];
+                }
+                sys.rhs(tt, yy, piece)
+            }
+        };
+    }
+    let mut f0 = (rhs!())(t, &y);
+    let h_max = end;
+    let mut h = initial_step(rhs!(), t, &y, &f0, P::ORDER, h_max, rtol, atol);
+    let mut err_prev: f64 = 1e-4;
+    let mut rejected_last = false;
+    let mut last_bad: Option<FailureKind> = None;
+    let mut steps: u64 = 0;
+
+    loop {
+        if steps >= settings.max_steps {
+            stats.rhs_evaluations = evals.get();
+            return fail(rec, stats, FailureKind::TooManySteps, t, y);
+        }
+        let mut h_try = h.min(h_max);
+        let reaches_stop = t + 1.01 * h_try >= stop;
+        if reaches_stop {
+            h_try = stop - t;
+        }
+        if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || !(h_try > 0.0) {
+            stats.rhs_evaluations = evals.get();
+            let kind = last_bad.unwrap_or(FailureKind::StepUnderflow);
+            return fail(rec, stats, kind, t, y);
+        }
+        steps += 1;
+        bad = None;
+        let (y1, err) = pair.attempt(rhs!(), t, &y, &f0, h_try, rtol, atol);
+        let inadmissible = bad.or_else(|| sys.check(&y1));
+        if inadmissible.is_some() || !err.is_finite() {
+            last_bad = inadmissible.or(Some(FailureKind::NonFinite));
+            stats.rejected_steps += 1;
+            rejected_last = true;
+            h = 0.25 * h_try;
+            continue;
+        }
+        let fac11 = err.powf(P::EXPONENT);
+        if err <= 1.0 {
+            last_bad = None;
+            stats.accepted_steps += 1;
+            let t_new = if reaches_stop { stop } else { t + h_try };
+            let f1 = pair.end_derivative(rhs!(), t_new, &y1);
+            // Outputs in (t, t_new].
+            let mut dense_ready = false;
+            while let Some(tk) = rec.pending() {
+                if tk > t_new + rec.slack() {
+                    break;
+                }
+                if tk >= t_new - rec.slack() {
+                    rec.push(y1);
+                } else {
+                    if !dense_ready {
+                        pair.prepare_dense(rhs!(), t, &y, &y1, &f1, h_try);
+                        dense_ready = true;
+                    }
+                    rec.push(pair.dense((tk - t) / h_try));
+                }
+            }
+            // Controller.
+            let fac =
+                (fac11 / err_prev.powf(P::BETA) / 0.9).clamp(1.0 / P::FAC_MAX, 1.0 / P::FAC_MIN);
+            let mut h_new = h_try / fac;
+            if rejected_last {
+                h_new = h_new.min(h_try);
+            }
+            err_prev = err.max(1e-4);
+            rejected_last = false;
+            t = t_new;
+            y = y1;
+            f0 = f1;
+            h = h_new;
+            if reaches_stop {
+                if stop >= end {
+                    stats.rhs_evaluations = evals.get();
+                    return rec.finish(Termination::Completed, stats);
+                }
+                // A breakpoint: restart on the next piece.
+                next_bp = sys.next_breakpoint(stop);
+                stop = next_bp.min(end);
+                let new_piece = sys.piece(0.5 * (t + stop));
+                if new_piece != piece {
+                    piece = new_piece;
+                    f0 = (rhs!())(t, &y);
+                }
+            }
+        } else {
+            stats.rejected_steps += 1;
+            rejected_last = true;
+            h = h_try / (1.0 / P::FAC_MIN).min(fac11 / 0.9);
+        }
+    }
+}

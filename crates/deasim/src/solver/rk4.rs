@@ -1,0 +1,131 @@
+//! Classical fixed-step fourth-order Runge–Kutta.
+//!
+//! k₁ = f(tₙ, yₙ), k₂ = f(tₙ + h/2, yₙ + h k₁/2), k₃ = f(tₙ + h/2, yₙ + h k₂/2),
+//! k₄ = f(tₙ + h, yₙ + h k₃), yₙ₊₁ = yₙ + h (k₁ + 2k₂ + 2k₃ + k₄)/6.
+//!
+//! The grid is tₙ = n·Δt (computed by multiplication, never accumulated). A step
+//! that would straddle a breakpoint of the right-hand side is split there, so the
+//! method keeps its order for piecewise-smooth drives; the last step is shortened to
+//! end exactly at the final time.
+
+use super::{
+    Failure, OdeSystem, OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination,
+};
+use crate::error::{Error, Result};
+
+/// One RK4 step of length h from (t, y) on `piece`.
+#[inline(always)]
+fn step<S: OdeSystem<N>, const N: usize>(
+    sys: &S,
+    piece: S::Piece,
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+) -> [f64; N] {
+    let k1 = sys.rhs(t, y, piece);
+    let mut tmp = *y;
+    for i in 0..N {
+        tmp[i] = y[i] + 0.5 * h * k1[i];
+    }
+    let k2 = sys.rhs(t + 0.5 * h, &tmp, piece);
+    for i in 0..N {
+        tmp[i] = y[i] + 0.5 * h * k2[i];
+    }
+    let k3 = sys.rhs(t + 0.5 * h, &tmp, piece);
+    for i in 0..N {
+        tmp[i] = y[i] + h * k3[i];
+    }
+    let k4 = sys.rhs(t + h, &tmp, piece);
+    let mut out = *y;
+    for i in 0..N {
+        out[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    out
+}
+
+pub(super) fn integrate<S: OdeSystem<N>, const N: usize>(
+    sys: &S,
+    y0: [f64; N],
+    end: f64,
+    grid: OutputGrid,
+    settings: &SolverSettings,
+) -> Result<Solution<N>> {
+    let dt = settings.dt;
+    if dt > end {
+        return Err(Error::out_of_range(
+            "dt",
+            dt,
+            &format!("must not exceed the duration {end} s"),
+        ));
+    }
+    let ratio = grid.step / dt;
+    let every = ratio.round();
+    if every < 1.0 || (ratio - every).abs() > 1e-6 * ratio {
+        return Err(Error::out_of_range(
+            "output_step",
+            grid.step,
+            &format!("with solver rk4 it must be a whole multiple (>= 1) of dt = {dt} s"),
+        ));
+    }
+    let every = every as u64;
+    let steps = (end / dt - 1e-9).ceil().max(1.0) as u64;
+    let mut stats = SolverStats::default();
+    let mut rec = Recorder::new(grid);
+    if let Some(kind) = sys.check(&y0) {
+        let failure = Failure {
+            kind,
+            time: 0.0,
+            state: y0,
+        };
+        return Ok(rec.finish(Termination::Failed(failure), stats));
+    }
+    rec.push(y0);
+    let mut y = y0;
+    let mut next_bp = sys.next_breakpoint(0.0);
+    for n in 0..steps {
+        if stats.accepted_steps >= settings.max_steps {
+            let failure = Failure {
+                kind: super::FailureKind::TooManySteps,
+                time: n as f64 * dt,
+                state: y,
+            };
+            return Ok(rec.finish(Termination::Failed(failure), stats));
+        }
+        let ta = n as f64 * dt;
+        let tb = if n + 1 == steps {
+            end
+        } else {
+            (n + 1) as f64 * dt
+        };
+        let mut t = ta;
+        let mut ynew = y;
+        // Split at breakpoints strictly inside (t, tb).
+        while next_bp < tb - 1e-9 * dt {
+            let piece = sys.piece(0.5 * (t + next_bp));
+            ynew = step(sys, piece, t, &ynew, next_bp - t);
+            stats.rhs_evaluations += 4;
+            t = next_bp;
+            next_bp = sys.next_breakpoint(t);
+        }
+        let piece = sys.piece(0.5 * (t + tb));
+        ynew = step(sys, piece, t, &ynew, tb - t);
+        stats.rhs_evaluations += 4;
+        stats.accepted_steps += 1;
+        if next_bp <= tb + 1e-9 * dt {
+            next_bp = sys.next_breakpoint(tb.max(next_bp));
+        }
+        if let Some(kind) = sys.check(&ynew) {
+            let failure = Failure {
+                kind,
+                time: ta,
+                state: y,
+            };
+            return Ok(rec.finish(Termination::Failed(failure), stats));
+        }
+        y = ynew;
+        if (n + 1) % every == 0 && rec.pending().is_some() {
+            rec.push(y);
+        }
+    }
+    Ok(rec.finish(Termination::Completed, stats))
+}

@@ -1,0 +1,367 @@
+//! Test problems with closed-form solutions, run through every method.
+
+use super::*;
+
+/// x″ = −ω²x, x(0) = 1, x′(0) = 0: x = cos ωt.
+struct Harmonic {
+    omega: f64,
+}
+
+impl OdeSystem<2> for Harmonic {
+    type Piece = ();
+    fn piece(&self, _t: f64) {}
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    fn rhs(&self, _t: f64, y: &[f64; 2], _p: ()) -> [f64; 2] {
+        [y[1], -self.omega * self.omega * y[0]]
+    }
+    fn check(&self, y: &[f64; 2]) -> Option<FailureKind> {
+        (!y[0].is_finite() || !y[1].is_finite()).then_some(FailureKind::NonFinite)
+    }
+}
+
+/// x″ + ω²x = F·sq(t), sq = ±1 square wave of frequency f (+1 first), from rest.
+struct SquareForced {
+    omega: f64,
+    force: f64,
+    freq: f64,
+}
+
+impl SquareForced {
+    fn level(&self, piece: i64) -> f64 {
+        if piece.rem_euclid(2) == 0 {
+            self.force
+        } else {
+            -self.force
+        }
+    }
+
+    /// Exact solution, propagated piece by piece in closed form.
+    fn exact(&self, t: f64) -> [f64; 2] {
+        let w = self.omega;
+        let (mut x, mut v, mut t0) = (0.0, 0.0, 0.0);
+        let mut k = 0i64;
+        loop {
+            let t1 = (k + 1) as f64 / (2.0 * self.freq);
+            let te = t1.min(t);
+            let xp = self.level(k) / (w * w);
+            let tau = te - t0;
+            let (s, c) = (w * tau).sin_cos();
+            let nx = xp + (x - xp) * c + v / w * s;
+            let nv = -(x - xp) * w * s + v * c;
+            x = nx;
+            v = nv;
+            if t1 >= t {
+                return [x, v];
+            }
+            t0 = t1;
+            k += 1;
+        }
+    }
+}
+
+impl OdeSystem<2> for SquareForced {
+    type Piece = i64;
+    fn piece(&self, t: f64) -> i64 {
+        (2.0 * self.freq * t).floor() as i64
+    }
+    fn next_breakpoint(&self, t: f64) -> f64 {
+        let k = (2.0 * self.freq * t).floor() + 1.0;
+        let mut b = k / (2.0 * self.freq);
+        if b <= t {
+            b = (k + 1.0) / (2.0 * self.freq);
+        }
+        b
+    }
+    fn rhs(&self, _t: f64, y: &[f64; 2], piece: i64) -> [f64; 2] {
+        [y[1], self.level(piece) - self.omega * self.omega * y[0]]
+    }
+    fn check(&self, y: &[f64; 2]) -> Option<FailureKind> {
+        (!y[0].is_finite() || !y[1].is_finite()).then_some(FailureKind::NonFinite)
+    }
+}
+
+/// y′ = −1 on the domain y > 0 from y = 1: reaches the edge at t = 1.
+struct Falling;
+
+impl OdeSystem<1> for Falling {
+    type Piece = ();
+    fn piece(&self, _t: f64) {}
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    fn rhs(&self, _t: f64, _y: &[f64; 1], _p: ()) -> [f64; 1] {
+        [-1.0]
+    }
+    fn check(&self, y: &[f64; 1]) -> Option<FailureKind> {
+        if y[0].is_nan() {
+            Some(FailureKind::NonFinite)
+        } else if y[0] <= 0.0 {
+            Some(FailureKind::Collapsed)
+        } else {
+            None
+        }
+    }
+}
+
+/// y′ = y² from y = 1: blows up at t = 1.
+struct BlowUp;
+
+impl OdeSystem<1> for BlowUp {
+    type Piece = ();
+    fn piece(&self, _t: f64) {}
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    fn rhs(&self, _t: f64, y: &[f64; 1], _p: ()) -> [f64; 1] {
+        [y[0] * y[0]]
+    }
+    fn check(&self, y: &[f64; 1]) -> Option<FailureKind> {
+        if !y[0].is_finite() {
+            Some(FailureKind::NonFinite)
+        } else if y[0] > 1e8 {
+            Some(FailureKind::Diverged)
+        } else {
+            None
+        }
+    }
+}
+
+fn settings(method: Method, dt: f64, rtol: f64) -> SolverSettings {
+    SolverSettings {
+        method,
+        dt,
+        rtol,
+        atol: rtol * 1e-2,
+        ..Default::default()
+    }
+}
+
+fn max_error<S: OdeSystem<2>>(
+    sys: &S,
+    exact: impl Fn(f64) -> [f64; 2],
+    end: f64,
+    out: f64,
+    s: &SolverSettings,
+) -> f64 {
+    let grid = OutputGrid::covering(end, out).unwrap();
+    let sol = solve(sys, exact(0.0), end, grid, s).unwrap();
+    assert_eq!(sol.termination, Termination::Completed);
+    assert_eq!(sol.times.len(), grid.len);
+    sol.times
+        .iter()
+        .zip(&sol.states)
+        .map(|(&t, y)| (y[0] - exact(t)[0]).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn rk4_is_fourth_order() {
+    let sys = Harmonic {
+        omega: 2.0 * std::f64::consts::PI,
+    };
+    let exact = |t: f64| {
+        let (s, c) = (sys.omega * t).sin_cos();
+        [c, -sys.omega * s]
+    };
+    let e1 = max_error(&sys, exact, 2.0, 0.01, &settings(Method::Rk4, 1e-2, 1e-6));
+    let e2 = max_error(&sys, exact, 2.0, 0.01, &settings(Method::Rk4, 5e-3, 1e-6));
+    let e3 = max_error(&sys, exact, 2.0, 0.01, &settings(Method::Rk4, 2.5e-3, 1e-6));
+    let (p1, p2) = ((e1 / e2).log2(), (e2 / e3).log2());
+    assert!(
+        (p1 - 4.0).abs() < 0.1 && (p2 - 4.0).abs() < 0.1,
+        "observed orders {p1}, {p2}"
+    );
+}
+
+#[test]
+fn rk4_keeps_its_order_across_jumps() {
+    // Jumps at k/14 s never fall on the Δt grid: splitting the step there keeps O(Δt⁴).
+    let sys = SquareForced {
+        omega: 9.0,
+        force: 3.0,
+        freq: 7.0,
+    };
+    let exact = |t: f64| sys.exact(t);
+    let e1 = max_error(&sys, exact, 1.0, 0.01, &settings(Method::Rk4, 1e-2, 1e-6));
+    let e2 = max_error(&sys, exact, 1.0, 0.01, &settings(Method::Rk4, 5e-3, 1e-6));
+    let p = (e1 / e2).log2();
+    assert!(
+        (p - 4.0).abs() < 0.3,
+        "observed order {p} ({e1:e} → {e2:e})"
+    );
+}
+
+#[test]
+fn adaptive_error_is_proportional_to_tolerance() {
+    let sys = Harmonic {
+        omega: 2.0 * std::f64::consts::PI,
+    };
+    let exact = |t: f64| {
+        let (s, c) = (sys.omega * t).sin_cos();
+        [c, -sys.omega * s]
+    };
+    for method in [Method::Dopri5, Method::Dop853] {
+        let tols = [1e-5, 1e-7, 1e-9, 1e-11];
+        let errs: Vec<f64> = tols
+            .iter()
+            .map(|&tol| max_error(&sys, exact, 5.0, 0.01, &settings(method, 1e-3, tol)))
+            .collect();
+        for (tol, err) in tols.iter().zip(&errs) {
+            assert!(
+                *err < 300.0 * tol,
+                "{method}: error {err:e} at rtol {tol:e}"
+            );
+        }
+        // Log-log slope of error against tolerance over six decades.
+        let slope = (errs[0] / errs[3]).log10() / 6.0;
+        assert!(
+            (0.7..=1.2).contains(&slope),
+            "{method}: slope {slope} from {errs:?}"
+        );
+    }
+}
+
+#[test]
+fn adaptive_steps_onto_jumps() {
+    let sys = SquareForced {
+        omega: 9.0,
+        force: 3.0,
+        freq: 7.0,
+    };
+    let exact = |t: f64| sys.exact(t);
+    for method in [Method::Dopri5, Method::Dop853] {
+        let err = max_error(&sys, exact, 3.0, 1e-3, &settings(method, 1e-3, 1e-10));
+        // Response amplitude ~2F/ω² ≈ 0.07: relative error ~1e-9.
+        assert!(err < 1e-9, "{method}: {err:e}");
+    }
+}
+
+#[test]
+fn dense_output_is_as_accurate_as_the_steps() {
+    let sys = Harmonic {
+        omega: 2.0 * std::f64::consts::PI,
+    };
+    let exact = |t: f64| {
+        let (s, c) = (sys.omega * t).sin_cos();
+        [c, -sys.omega * s]
+    };
+    for method in [Method::Dopri5, Method::Dop853] {
+        // Loose tolerance: large steps, many output points inside each.
+        let coarse = max_error(&sys, exact, 2.0, 1e-3, &settings(method, 1e-3, 1e-6));
+        assert!(coarse < 3e-4, "{method}: {coarse:e}");
+    }
+}
+
+#[test]
+fn failures_are_outcomes() {
+    let grid = OutputGrid::covering(2.0, 0.01).unwrap();
+    for method in Method::ALL {
+        let s = settings(method, 1e-3, 1e-8);
+        let sol = solve(&Falling, [1.0], 2.0, grid, &s).unwrap();
+        let Termination::Failed(f) = sol.termination else {
+            panic!("{method}: completed through the edge")
+        };
+        assert_eq!(f.kind, FailureKind::Collapsed, "{method}");
+        assert!((f.time - 1.0).abs() < 2e-3, "{method}: {}", f.time);
+        assert!(sol.times.last().unwrap() <= &1.0);
+        assert!(sol.states.iter().all(|y| y[0] > 0.0));
+
+        let sol = solve(&BlowUp, [1.0], 2.0, grid, &s).unwrap();
+        let Termination::Failed(f) = sol.termination else {
+            panic!("{method}: completed through a blow-up")
+        };
+        assert!(
+            matches!(f.kind, FailureKind::Diverged | FailureKind::NonFinite),
+            "{method}: {:?}",
+            f.kind
+        );
+        // Fixed-step RK4 lags the singularity slightly.
+        assert!(f.time < 1.01 && f.time > 0.9, "{method}: {}", f.time);
+    }
+}
+
+#[test]
+fn step_budget_is_enforced() {
+    let sys = Harmonic { omega: 1.0 };
+    let grid = OutputGrid::covering(10.0, 0.1).unwrap();
+    let s = SolverSettings {
+        max_steps: 5,
+        ..settings(Method::Dop853, 1e-3, 1e-12)
+    };
+    let sol = solve(&sys, [1.0, 0.0], 10.0, grid, &s).unwrap();
+    assert!(matches!(
+        sol.termination,
+        Termination::Failed(Failure {
+            kind: FailureKind::TooManySteps,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn identical_inputs_identical_bits() {
+    let sys = SquareForced {
+        omega: 9.0,
+        force: 3.0,
+        freq: 7.0,
+    };
+    let grid = OutputGrid::covering(1.0, 1e-3).unwrap();
+    for method in Method::ALL {
+        let s = settings(method, 1e-4, 1e-9);
+        let a = solve(&sys, [0.0, 0.0], 1.0, grid, &s).unwrap();
+        let b = solve(&sys, [0.0, 0.0], 1.0, grid, &s).unwrap();
+        let bits = |sol: &Solution<2>| -> Vec<u64> {
+            sol.states
+                .iter()
+                .flat_map(|y| y.map(f64::to_bits))
+                .collect()
+        };
+        assert_eq!(bits(&a), bits(&b), "{method}");
+    }
+}
+
+#[test]
+fn rk4_rejects_output_step_not_multiple_of_dt() {
+    let sys = Harmonic { omega: 1.0 };
+    let grid = OutputGrid::covering(1.0, 1.5e-3).unwrap();
+    let err = solve(
+        &sys,
+        [1.0, 0.0],
+        1.0,
+        grid,
+        &settings(Method::Rk4, 1e-3, 1e-6),
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("whole multiple"), "{err}");
+}
+
+#[test]
+fn settings_are_validated() {
+    for bad in [
+        SolverSettings {
+            dt: 0.0,
+            ..Default::default()
+        },
+        SolverSettings {
+            dt: f64::NAN,
+            ..Default::default()
+        },
+        SolverSettings {
+            rtol: 0.0,
+            ..Default::default()
+        },
+        SolverSettings {
+            rtol: 1e-17,
+            ..Default::default()
+        },
+        SolverSettings {
+            atol: -1.0,
+            ..Default::default()
+        },
+    ] {
+        assert!(bad.validate().is_err(), "{bad:?}");
+    }
+    assert!(SolverSettings::default().validate().is_ok());
+}
