@@ -209,12 +209,15 @@ impl DeaModel {
     /// λ̈ from Eq. (19) for a normalised drive value w.
     #[inline(always)]
     pub fn acceleration_at(&self, lambda: f64, v: f64, w: f64) -> f64 {
+        // Written so that the divisions run in parallel with ln/exp of the
+        // constitutive law instead of after them: λ³W′ = λ²·(λW′).
         let l = lambda;
-        let l3 = l * l * l;
-        let elastic = self.law.thickness_force(l);
-        let den = 1.0 + 2.0 * self.a * l3;
+        let l2 = l * l;
+        let inv_den = 1.0 / (1.0 + 2.0 * self.a * l2 * l);
+        let inertia = 1.5 * v * v / l;
         let load = self.q * l * l.sqrt();
-        (1.5 * v * v / l - self.b * (l3 * elastic + self.field_coeff * w * w + load)) / den
+        let elastic = l2 * self.law.thickness_force_times_stretch(l);
+        (inertia - self.b * (elastic + self.field_coeff * w * w + load)) * inv_den
     }
 
     /// λ̈ at time t.

@@ -44,6 +44,12 @@ pub trait Hyperelastic {
     fn thickness_energy(&self, lambda: f64) -> f64;
     /// dW/dλ on the equi-biaxial path (the generalised elastic force), Pa.
     fn thickness_force(&self, lambda: f64) -> f64;
+    /// λ·dW/dλ on the equi-biaxial path, Pa (the form the equation of motion uses;
+    /// implementations may avoid a division).
+    #[inline]
+    fn thickness_force_times_stretch(&self, lambda: f64) -> f64 {
+        lambda * self.thickness_force(lambda)
+    }
     /// d²W/dλ² on the equi-biaxial path, Pa.
     fn thickness_stiffness(&self, lambda: f64) -> f64;
     /// In-plane nominal stress s(λₚ) of an equi-biaxial stretch λₚ, Pa.
@@ -90,6 +96,10 @@ impl Hyperelastic for ConstitutiveLaw {
     #[inline]
     fn thickness_force(&self, lambda: f64) -> f64 {
         delegate!(self, thickness_force(lambda))
+    }
+    #[inline]
+    fn thickness_force_times_stretch(&self, lambda: f64) -> f64 {
+        delegate!(self, thickness_force_times_stretch(lambda))
     }
     fn thickness_stiffness(&self, lambda: f64) -> f64 {
         delegate!(self, thickness_stiffness(lambda))

@@ -108,16 +108,20 @@ impl Hyperelastic for Ogden {
 
     #[inline]
     fn thickness_force(&self, lambda: f64) -> f64 {
-        // One ln, then per term one exp and one sqrt:
-        // λ^(α−1) = a/λ and λ^(−α/2−1) = 1/(√a·λ) with a = λ^α.
-        let ln = lambda.ln();
-        let inv = 1.0 / lambda;
+        self.thickness_force_times_stretch(lambda) / lambda
+    }
+
+    #[inline]
+    fn thickness_force_times_stretch(&self, lambda: f64) -> f64 {
+        // λW′(λ) = Σ μᵢ (λ^αᵢ − λ^(−αᵢ/2)) = Σ μᵢ (sᵢ² − 1/sᵢ), sᵢ = λ^(αᵢ/2):
+        // one ln, then one exp and one division per term.
+        let half_ln = 0.5 * lambda.ln();
         let mut sum = 0.0;
         for t in &self.terms {
-            let a = (t.alpha * ln).exp();
-            sum += t.mu * (a - 1.0 / a.sqrt());
+            let s = (t.alpha * half_ln).exp();
+            sum += t.mu * (s * s - 1.0 / s);
         }
-        sum * inv
+        sum
     }
 
     fn thickness_stiffness(&self, lambda: f64) -> f64 {

@@ -13,7 +13,6 @@
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
 use super::adaptive::EmbeddedPair;
-use super::combine;
 
 /// Stage matrix a[i][j], stages 1..=16 as rows 0..16 (row 12 is the FSAL stage
 /// f(t + h, y₁); rows 13..16 are the extra stages of the 7th-order dense output).
@@ -419,8 +418,8 @@ impl<const N: usize> Default for Dop853<N> {
 
 impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
     const ORDER: f64 = 8.0;
-    const EXPONENT: f64 = 1.0 / 8.0;
-    const BETA: f64 = 0.0;
+    const EXPONENT: f64 = 1.0 / 8.0 - 0.04 * 0.2;
+    const BETA: f64 = 0.04;
     const FAC_MIN: f64 = 0.333;
     const FAC_MAX: f64 = 6.0;
 
@@ -436,20 +435,113 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         atol: f64,
     ) -> ([f64; N], f64) {
         self.k[0] = *f0;
-        for s in 1..12 {
-            let ys = combine(y, h, &A[s][..s], &self.k);
-            self.k[s] = f(t + C[s] * h, &ys);
+        let mut ys = [0.0; N];
+        for i in 0..N {
+            ys[i] = y[i] + h * (A[1][0] * self.k[0][i]);
         }
-        let y1 = combine(y, h, &B, &self.k);
+        self.k[1] = f(t + C[1] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i] + h * (A[2][0] * self.k[0][i] + A[2][1] * self.k[1][i]);
+        }
+        self.k[2] = f(t + C[2] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i] + h * (A[3][0] * self.k[0][i] + A[3][2] * self.k[2][i]);
+        }
+        self.k[3] = f(t + C[3] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[4][0] * self.k[0][i] + A[4][2] * self.k[2][i] + A[4][3] * self.k[3][i]);
+        }
+        self.k[4] = f(t + C[4] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[5][0] * self.k[0][i] + A[5][3] * self.k[3][i] + A[5][4] * self.k[4][i]);
+        }
+        self.k[5] = f(t + C[5] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[6][0] * self.k[0][i]
+                    + A[6][3] * self.k[3][i]
+                    + A[6][4] * self.k[4][i]
+                    + A[6][5] * self.k[5][i]);
+        }
+        self.k[6] = f(t + C[6] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[7][0] * self.k[0][i]
+                    + A[7][3] * self.k[3][i]
+                    + A[7][4] * self.k[4][i]
+                    + A[7][5] * self.k[5][i]
+                    + A[7][6] * self.k[6][i]);
+        }
+        self.k[7] = f(t + C[7] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[8][0] * self.k[0][i]
+                    + A[8][3] * self.k[3][i]
+                    + A[8][4] * self.k[4][i]
+                    + A[8][5] * self.k[5][i]
+                    + A[8][6] * self.k[6][i]
+                    + A[8][7] * self.k[7][i]);
+        }
+        self.k[8] = f(t + C[8] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[9][0] * self.k[0][i]
+                    + A[9][3] * self.k[3][i]
+                    + A[9][4] * self.k[4][i]
+                    + A[9][5] * self.k[5][i]
+                    + A[9][6] * self.k[6][i]
+                    + A[9][7] * self.k[7][i]
+                    + A[9][8] * self.k[8][i]);
+        }
+        self.k[9] = f(t + C[9] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[10][0] * self.k[0][i]
+                    + A[10][3] * self.k[3][i]
+                    + A[10][4] * self.k[4][i]
+                    + A[10][5] * self.k[5][i]
+                    + A[10][6] * self.k[6][i]
+                    + A[10][7] * self.k[7][i]
+                    + A[10][8] * self.k[8][i]
+                    + A[10][9] * self.k[9][i]);
+        }
+        self.k[10] = f(t + C[10] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[11][0] * self.k[0][i]
+                    + A[11][3] * self.k[3][i]
+                    + A[11][4] * self.k[4][i]
+                    + A[11][5] * self.k[5][i]
+                    + A[11][6] * self.k[6][i]
+                    + A[11][7] * self.k[7][i]
+                    + A[11][8] * self.k[8][i]
+                    + A[11][9] * self.k[9][i]
+                    + A[11][10] * self.k[10][i]);
+        }
+        self.k[11] = f(t + C[11] * h, &ys);
+        let mut y1 = [0.0; N];
         let mut err5 = 0.0;
         let mut err3 = 0.0;
         for i in 0..N {
-            let mut bk = 0.0;
-            let mut e5 = 0.0;
-            for s in 0..12 {
-                bk += B[s] * self.k[s][i];
-                e5 += E5[s] * self.k[s][i];
-            }
+            let bk = B[0] * self.k[0][i]
+                + B[5] * self.k[5][i]
+                + B[6] * self.k[6][i]
+                + B[7] * self.k[7][i]
+                + B[8] * self.k[8][i]
+                + B[9] * self.k[9][i]
+                + B[10] * self.k[10][i]
+                + B[11] * self.k[11][i];
+            y1[i] = y[i] + h * bk;
+            let e5 = E5[0] * self.k[0][i]
+                + E5[5] * self.k[5][i]
+                + E5[6] * self.k[6][i]
+                + E5[7] * self.k[7][i]
+                + E5[8] * self.k[8][i]
+                + E5[9] * self.k[9][i]
+                + E5[10] * self.k[10][i]
+                + E5[11] * self.k[11][i];
             let e3 = bk - BHH[0] * self.k[0][i] - BHH[1] * self.k[8][i] - BHH[2] * self.k[11][i];
             let sk = atol + rtol * y[i].abs().max(y1[i].abs());
             err5 += (e5 / sk) * (e5 / sk);
@@ -484,10 +576,43 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         h: f64,
     ) {
         self.k[12] = *f1;
-        for s in 13..16 {
-            let ys = combine(y, h, &A[s][..s], &self.k);
-            self.k[s] = f(t + C[s] * h, &ys);
+        let mut ys = [0.0; N];
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[13][0] * self.k[0][i]
+                    + A[13][6] * self.k[6][i]
+                    + A[13][7] * self.k[7][i]
+                    + A[13][8] * self.k[8][i]
+                    + A[13][9] * self.k[9][i]
+                    + A[13][10] * self.k[10][i]
+                    + A[13][11] * self.k[11][i]
+                    + A[13][12] * self.k[12][i]);
         }
+        self.k[13] = f(t + C[13] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[14][0] * self.k[0][i]
+                    + A[14][5] * self.k[5][i]
+                    + A[14][6] * self.k[6][i]
+                    + A[14][7] * self.k[7][i]
+                    + A[14][10] * self.k[10][i]
+                    + A[14][11] * self.k[11][i]
+                    + A[14][12] * self.k[12][i]
+                    + A[14][13] * self.k[13][i]);
+        }
+        self.k[14] = f(t + C[14] * h, &ys);
+        for i in 0..N {
+            ys[i] = y[i]
+                + h * (A[15][0] * self.k[0][i]
+                    + A[15][5] * self.k[5][i]
+                    + A[15][6] * self.k[6][i]
+                    + A[15][7] * self.k[7][i]
+                    + A[15][8] * self.k[8][i]
+                    + A[15][12] * self.k[12][i]
+                    + A[15][13] * self.k[13][i]
+                    + A[15][14] * self.k[14][i]);
+        }
+        self.k[15] = f(t + C[15] * h, &ys);
         for i in 0..N {
             let ydiff = y1[i] - y[i];
             let bspl = h * self.k[0][i] - ydiff;
@@ -495,13 +620,58 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
             self.r[1][i] = ydiff;
             self.r[2][i] = bspl;
             self.r[3][i] = ydiff - h * f1[i] - bspl;
-            for row in 0..4 {
-                let mut d = 0.0;
-                for s in 0..16 {
-                    d += D[row][s] * self.k[s][i];
-                }
-                self.r[4 + row][i] = h * d;
-            }
+            self.r[4][i] = h
+                * (D[0][0] * self.k[0][i]
+                    + D[0][5] * self.k[5][i]
+                    + D[0][6] * self.k[6][i]
+                    + D[0][7] * self.k[7][i]
+                    + D[0][8] * self.k[8][i]
+                    + D[0][9] * self.k[9][i]
+                    + D[0][10] * self.k[10][i]
+                    + D[0][11] * self.k[11][i]
+                    + D[0][12] * self.k[12][i]
+                    + D[0][13] * self.k[13][i]
+                    + D[0][14] * self.k[14][i]
+                    + D[0][15] * self.k[15][i]);
+            self.r[5][i] = h
+                * (D[1][0] * self.k[0][i]
+                    + D[1][5] * self.k[5][i]
+                    + D[1][6] * self.k[6][i]
+                    + D[1][7] * self.k[7][i]
+                    + D[1][8] * self.k[8][i]
+                    + D[1][9] * self.k[9][i]
+                    + D[1][10] * self.k[10][i]
+                    + D[1][11] * self.k[11][i]
+                    + D[1][12] * self.k[12][i]
+                    + D[1][13] * self.k[13][i]
+                    + D[1][14] * self.k[14][i]
+                    + D[1][15] * self.k[15][i]);
+            self.r[6][i] = h
+                * (D[2][0] * self.k[0][i]
+                    + D[2][5] * self.k[5][i]
+                    + D[2][6] * self.k[6][i]
+                    + D[2][7] * self.k[7][i]
+                    + D[2][8] * self.k[8][i]
+                    + D[2][9] * self.k[9][i]
+                    + D[2][10] * self.k[10][i]
+                    + D[2][11] * self.k[11][i]
+                    + D[2][12] * self.k[12][i]
+                    + D[2][13] * self.k[13][i]
+                    + D[2][14] * self.k[14][i]
+                    + D[2][15] * self.k[15][i]);
+            self.r[7][i] = h
+                * (D[3][0] * self.k[0][i]
+                    + D[3][5] * self.k[5][i]
+                    + D[3][6] * self.k[6][i]
+                    + D[3][7] * self.k[7][i]
+                    + D[3][8] * self.k[8][i]
+                    + D[3][9] * self.k[9][i]
+                    + D[3][10] * self.k[10][i]
+                    + D[3][11] * self.k[11][i]
+                    + D[3][12] * self.k[12][i]
+                    + D[3][13] * self.k[13][i]
+                    + D[3][14] * self.k[14][i]
+                    + D[3][15] * self.k[15][i]);
         }
     }
 
