@@ -47,7 +47,7 @@ pub struct Case {
 
 impl Case {
     /// The paper's baseline: VHB4910, λₚ = 1.6, L₀ = 40 mm, H₀ = 1 mm, V₀ = 10 kV,
-    /// f = 10 Hz, sine, dead load, 5 s; DOP853 (rtol 1e-10, atol 1e-12), output every
+    /// f = 10 Hz, sine, dead load, 5 s; DOP853 (rtol 1e-11, atol 1e-13), output every
     /// 0.1 ms.
     pub fn paper_baseline() -> Case {
         let drive = Drive::new(Waveform::Sine, 10.0e3, 10.0).expect("baseline drive is valid");

@@ -152,7 +152,7 @@ impl FromStr for Method {
 
 /// Solver choice and settings.
 ///
-/// The default is DOP853 with rtol = 1e-10, atol = 1e-12: over 0.5 s it keeps
+/// The default is DOP853 with rtol = 1e-11, atol = 1e-13: over 0.5 s it keeps
 /// |λ − λ_ref| below 1e-6 for every case tested, including the `released` film whose
 /// |dλ/dt| reaches ~2,500 /s (fixed-step RK4 at Δt = 1e-5 s is only ~6e-4 accurate
 /// there).
@@ -175,8 +175,8 @@ impl Default for SolverSettings {
         SolverSettings {
             method: Method::Dop853,
             dt: 1e-5,
-            rtol: 1e-10,
-            atol: 1e-12,
+            rtol: 1e-11,
+            atol: 1e-13,
             max_steps: 100_000_000,
         }
     }
