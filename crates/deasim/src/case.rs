@@ -298,10 +298,8 @@ fn locate(text: &str, key: &str) -> String {
     for (n, line) in text.lines().enumerate() {
         let trimmed = line.trim_start();
         let bare = trimmed.trim_start_matches(['"', '\'']);
-        if bare.starts_with(key) {
-            let rest = bare[key.len()..]
-                .trim_start_matches(['"', '\''])
-                .trim_start();
+        if let Some(rest) = bare.strip_prefix(key) {
+            let rest = rest.trim_start_matches(['"', '\'']).trim_start();
             if rest.starts_with('=') {
                 let col = line.len() - trimmed.len() + 1;
                 return format!("line {}, column {col}: ", n + 1);

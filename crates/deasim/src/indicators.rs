@@ -74,9 +74,9 @@ pub struct Indicators {
 fn extremes(t: &[f64], x: &[f64], v: &[f64], i0: usize, i1: usize) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for i in i0..=i1 {
-        lo = lo.min(x[i]);
-        hi = hi.max(x[i]);
+    for &xi in &x[i0..=i1] {
+        lo = lo.min(xi);
+        hi = hi.max(xi);
     }
     for i in i0..i1 {
         if v[i] * v[i + 1] <= 0.0 {

@@ -108,9 +108,8 @@ impl Case {
             ));
         }
         let s = &self.indicator_settings;
-        if !(s.settling_band > 0.0 && s.settling_band < 1.0)
-            || !(s.dc_window_fraction > 0.0 && s.dc_window_fraction < 1.0)
-        {
+        let in_unit = |x: f64| x > 0.0 && x < 1.0;
+        if !(in_unit(s.settling_band) && in_unit(s.dc_window_fraction)) {
             return Err(Error::out_of_range(
                 "indicator settings",
                 s.settling_band,

@@ -185,7 +185,7 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
         if reaches_stop {
             h_try = stop - t;
         }
-        if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || !(h_try > 0.0) {
+        if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
             stats.rhs_evaluations = evals.get();
             let kind = last_bad.unwrap_or(FailureKind::StepUnderflow);
             return fail(rec, stats, kind, t, y);

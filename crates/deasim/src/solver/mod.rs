@@ -19,6 +19,9 @@
 //! caused the rejections. Everything is sequential and allocation-free per step, so
 //! equal inputs give bit-identical outputs.
 
+// Index loops over stages and state components mirror the method tableaux.
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
 mod adaptive;
 mod dop853;
 mod dopri5;

@@ -1,0 +1,198 @@
+//! Argument definitions and dispatch.
+
+use crate::{output, simulate_cmd, tables};
+use anyhow::{bail, Result};
+use clap::{Args, Parser, Subcommand};
+use deasim::material::{Hyperelastic, Material};
+use deasim::prestretch::{nominal_prestress, prestretch_for_stress};
+use deasim::units::{parse_quantity, Dimension};
+use std::path::PathBuf;
+
+/// Dynamic design of pre-stretched dielectric elastomer actuators.
+///
+/// Defaults are the baseline of Wu, Cole & Wongratanaphisan (Actuators 2026, 15,
+/// 252): VHB4910, pre-stretch 1.6, L0 = 40 mm, H0 = 1 mm, V0 = 10 kV, 10 Hz sine.
+/// Values take unit suffixes (40mm, 10kV, 10Hz, 5s, 558kPa); plain numbers are SI.
+#[derive(Debug, Parser)]
+#[command(name = "deasim", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate one actuator: trajectory, indicators and spectrum.
+    Simulate(Box<SimulateArgs>),
+    /// List the built-in materials.
+    Materials {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Pre-stress for a pre-stretch, or the pre-stretch a stress holds.
+    Prestress(PrestressArgs),
+}
+
+/// Flags of `deasim simulate`. Every flag is also a key of `--config` files.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Case file (TOML) with the same keys as these flags; flags override it.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Material: VHB4910, PDMS-SC1, PDMS-SC2 or a material TOML file.
+    #[arg(long)]
+    pub material: Option<String>,
+    /// Equi-biaxial pre-stretch ratio (>= 1). [default: 1.6]
+    #[arg(long, allow_hyphen_values = true)]
+    pub prestretch: Option<String>,
+    /// Half-length L0 of the 2L0 x 2L0 film. [default: 40mm]
+    #[arg(long, allow_hyphen_values = true)]
+    pub length: Option<String>,
+    /// Half-thickness H0 of the film (2H0 thick). [default: 1mm]
+    #[arg(long, allow_hyphen_values = true)]
+    pub thickness: Option<String>,
+    /// Voltage amplitude V0 of the one-eighth model (2V0 across the film). [default: 10kV]
+    #[arg(long, allow_hyphen_values = true)]
+    pub voltage: Option<String>,
+    /// Drive frequency. [default: 10Hz]
+    #[arg(long, allow_hyphen_values = true)]
+    pub frequency: Option<String>,
+    /// sine, square, triangle, sawtooth or dc. [default: sine]
+    #[arg(long)]
+    pub waveform: Option<String>,
+    /// dead-load (pre-stretch held by constant forces) or released. [default: dead-load]
+    #[arg(long)]
+    pub preload: Option<String>,
+    /// Simulated time. [default: max(5s, 3/f)]
+    #[arg(long, allow_hyphen_values = true)]
+    pub duration: Option<String>,
+    /// rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). [default: dop853]
+    #[arg(long)]
+    pub solver: Option<String>,
+    /// Step of rk4. [default: 1e-5]
+    #[arg(long, allow_hyphen_values = true)]
+    pub dt: Option<String>,
+    /// Relative tolerance of the adaptive solvers. [default: 1e-11]
+    #[arg(long, allow_hyphen_values = true)]
+    pub rtol: Option<String>,
+    /// Absolute tolerance of the adaptive solvers. [default: 1e-13]
+    #[arg(long, allow_hyphen_values = true)]
+    pub atol: Option<String>,
+    /// Spacing of the output grid. [default: 1e-4]
+    #[arg(long, allow_hyphen_values = true)]
+    pub output_step: Option<String>,
+    /// Spectrum window: rect or hann. [default: rect]
+    #[arg(long)]
+    pub spectrum_window: Option<String>,
+    /// Start of the time range the spectrum uses. [default: 0]
+    #[arg(long, allow_hyphen_values = true)]
+    pub spectrum_start: Option<String>,
+    /// Step budget of the solver. [default: 1e8]
+    #[arg(long, allow_hyphen_values = true)]
+    pub max_steps: Option<String>,
+    /// Output folder for trajectory.csv, indicators.json and spectrum.csv.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Print the indicators as JSON on stdout instead of the summary table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl SimulateArgs {
+    /// The (key, value) pairs given on the command line.
+    pub fn pairs(&self) -> Vec<(&'static str, &str)> {
+        let all = [
+            ("material", &self.material),
+            ("prestretch", &self.prestretch),
+            ("length", &self.length),
+            ("thickness", &self.thickness),
+            ("voltage", &self.voltage),
+            ("frequency", &self.frequency),
+            ("waveform", &self.waveform),
+            ("preload", &self.preload),
+            ("duration", &self.duration),
+            ("solver", &self.solver),
+            ("dt", &self.dt),
+            ("rtol", &self.rtol),
+            ("atol", &self.atol),
+            ("output_step", &self.output_step),
+            ("spectrum_window", &self.spectrum_window),
+            ("spectrum_start", &self.spectrum_start),
+            ("max_steps", &self.max_steps),
+        ];
+        all.into_iter()
+            .filter_map(|(k, v)| v.as_deref().map(|v| (k, v)))
+            .collect()
+    }
+}
+
+#[derive(Debug, Args)]
+struct PrestressArgs {
+    /// Material: preset name or material TOML file.
+    #[arg(long, default_value = "VHB4910")]
+    material: String,
+    /// Pre-stretch ratio λp (>= 1): prints the nominal pre-stress s(λp).
+    #[arg(long, conflicts_with = "stress", allow_hyphen_values = true)]
+    prestretch: Option<String>,
+    /// Nominal pre-stress (e.g. 558kPa): prints the pre-stretch that it holds.
+    #[arg(long, allow_hyphen_values = true)]
+    stress: Option<String>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Materials { json } => {
+            let presets = Material::presets();
+            if json {
+                let list: Vec<_> = presets.iter().map(output::material_json).collect();
+                println!("{}", serde_json::to_string_pretty(&list)?);
+            } else {
+                print!("{}", tables::materials(&presets));
+            }
+            Ok(())
+        }
+        Command::Prestress(args) => {
+            let material = Material::resolve(&args.material)?;
+            let (lp, s) = match (&args.prestretch, &args.stress) {
+                (Some(x), None) => {
+                    let lp = parse_quantity("prestretch", x, Dimension::Dimensionless)?;
+                    (lp, nominal_prestress(&material, lp)?)
+                }
+                (None, Some(x)) => {
+                    let s = parse_quantity("stress", x, Dimension::Stress)?;
+                    (prestretch_for_stress(&material, s)?, s)
+                }
+                (None, None) => bail!(deasim::Error::invalid(
+                    "prestress",
+                    "",
+                    "give --prestretch X (for the stress) or --stress S (for the pre-stretch)"
+                )),
+                (Some(_), Some(_)) => unreachable!("clap rejects both"),
+            };
+            if args.json {
+                let v = serde_json::json!({
+                    "material": material.name(),
+                    "prestretch": lp,
+                    "prestress_pa": s,
+                    "thickness_stretch": 1.0 / (lp * lp),
+                });
+                println!("{}", serde_json::to_string_pretty(&v)?);
+            } else {
+                println!(
+                    "{}: pre-stretch λp = {lp:.6} ⇔ nominal pre-stress s = {:.2} kPa (thickness stretch λ = {:.6}; small-strain shear modulus {:.1} kPa)",
+                    material.name(),
+                    s / 1e3,
+                    1.0 / (lp * lp),
+                    material.law().shear_modulus() / 1e3
+                );
+            }
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,168 @@
+//! Files written by the CLI: CSV and JSON, written atomically.
+
+use anyhow::{bail, Context, Result};
+use deasim::material::{ConstitutiveLaw, Hyperelastic, Material};
+use deasim::simulate::{Case, RunStatus, Simulation};
+use serde_json::{json, Value};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Refuses an output path that exists and is not a folder.
+pub fn check_output_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!(deasim::Error::invalid(
+            "out",
+            &dir.display().to_string(),
+            "exists and is not a folder; choose another --out"
+        ));
+    }
+    Ok(())
+}
+
+/// Writes `contents` to `path` through a temporary file in the same folder, fsync,
+/// then rename: readers never see a half-written file.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| -> Result<()> {
+        let mut f =
+            fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    let rows = columns.first().map_or(0, |c| c.len());
+    let mut record = Vec::with_capacity(columns.len());
+    for i in 0..rows {
+        record.clear();
+        record.extend(columns.iter().map(|c| format!("{:e}", c[i])));
+        w.write_record(&record)?;
+    }
+    Ok(w.into_inner().map_err(|e| e.into_error())?)
+}
+
+/// Writes trajectory.csv, spectrum.csv and indicators.json into `dir`.
+pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec<PathBuf>> {
+    fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create output folder {}", dir.display()))?;
+    let tr = &sim.trajectory;
+    let mut written = Vec::new();
+    let path = dir.join("trajectory.csv");
+    write_atomic(
+        &path,
+        &csv_bytes(
+            &["t", "lambda", "dlambda_dt", "voltage"],
+            &[&tr.time, &tr.lambda, &tr.dlambda_dt, &tr.voltage],
+        )?,
+    )?;
+    written.push(path);
+    let path = dir.join("spectrum.csv");
+    let (f, a) = sim.spectrum.as_ref().map_or((&[][..], &[][..]), |s| {
+        (&s.frequencies[..], &s.amplitudes[..])
+    });
+    write_atomic(&path, &csv_bytes(&["frequency_hz", "amplitude"], &[f, a])?)?;
+    written.push(path);
+    let path = dir.join("indicators.json");
+    let mut text = serde_json::to_string_pretty(&indicators_json(case, sim))?;
+    text.push('\n');
+    write_atomic(&path, text.as_bytes())?;
+    written.push(path);
+    Ok(written)
+}
+
+/// A material as JSON.
+pub fn material_json(m: &Material) -> Value {
+    let law = match m.law() {
+        ConstitutiveLaw::Ogden(o) => json!({
+            "model": "ogden",
+            "mu": o.terms().iter().map(|t| t.mu).collect::<Vec<_>>(),
+            "alpha": o.terms().iter().map(|t| t.alpha).collect::<Vec<_>>(),
+        }),
+        _ => json!({ "model": m.law().model_name() }),
+    };
+    json!({
+        "name": m.name(),
+        "density": m.density(),
+        "relative_permittivity": m.relative_permittivity(),
+        "vacuum_permittivity": m.vacuum_permittivity(),
+        "shear_modulus_pa": m.law().shear_modulus(),
+        "law": law,
+    })
+}
+
+/// The resolved case as JSON (SI units), so a run can be repeated exactly.
+pub fn case_json(case: &Case) -> Value {
+    json!({
+        "material": material_json(&case.material),
+        "prestretch": case.prestretch,
+        "length_m": case.geometry.half_length(),
+        "thickness_m": case.geometry.half_thickness(),
+        "voltage_v": case.drive.amplitude(),
+        "frequency_hz": case.drive.frequency(),
+        "waveform": case.drive.waveform().name(),
+        "preload": case.preload.name(),
+        "duration_s": case.duration,
+        "output_step_s": case.output_step,
+        "solver": case.solver.method.name(),
+        "dt_s": case.solver.dt,
+        "rtol": case.solver.rtol,
+        "atol": case.solver.atol,
+        "max_steps": case.solver.max_steps,
+        "spectrum_window": case.spectrum_window.name(),
+        "spectrum_start_s": case.spectrum_start,
+    })
+}
+
+/// indicators.json.
+pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
+    let ind = sim.indicators.as_ref();
+    let failure = match sim.status {
+        RunStatus::Ok => Value::Null,
+        RunStatus::Failed {
+            time,
+            lambda,
+            dlambda_dt,
+            ..
+        } => json!({ "time": time, "lambda": lambda, "dlambda_dt": dlambda_dt }),
+    };
+    json!({
+        "steady_amplitude": ind.map(|i| i.steady_amplitude),
+        "overshoot_percent": ind.and_then(|i| i.overshoot_percent),
+        "settling_time": ind.and_then(|i| i.settling_time),
+        "lambda_max": ind.map(|i| i.lambda_max),
+        "lambda_min": ind.map(|i| i.lambda_min),
+        "dominant_frequency_hz": sim.dominant.map(|p| p.frequency_hz),
+        "prestress_pa": sim.prestress_pa,
+        "status": sim.status.name(),
+        "status_detail": sim.status.describe(),
+        "failure": failure,
+        "note": ind.and_then(|i| i.note.clone()),
+        "steady_center": ind.map(|i| i.steady_center),
+        "steady_window_s": ind.map(|i| [i.steady_window.0, i.steady_window.1]),
+        "dead_load_pa": sim.dead_load_pa,
+        "natural_frequency_hz": sim.natural_frequency_hz,
+        "spectrum_resolution_hz": sim.spectrum.as_ref().map(|s| s.resolution()),
+        "solver_stats": {
+            "rhs_evaluations": sim.stats.rhs_evaluations,
+            "accepted_steps": sim.stats.accepted_steps,
+            "rejected_steps": sim.stats.rejected_steps,
+        },
+        "case": case_json(case),
+        "deasim_version": env!("CARGO_PKG_VERSION"),
+    })
+}

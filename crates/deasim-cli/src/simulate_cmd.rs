@@ -1,0 +1,33 @@
+//! `deasim simulate`.
+
+use crate::cli::SimulateArgs;
+use crate::{output, tables};
+use anyhow::Result;
+use deasim::case::{CaseBuilder, RawValue};
+use deasim::simulate::simulate;
+
+/// Builds the case (file, then flags), runs it, writes the files, prints a summary.
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    let mut builder = CaseBuilder::new();
+    if let Some(path) = &args.config {
+        builder.merge_toml_file(path)?;
+    }
+    for (key, value) in args.pairs() {
+        // The library's error names the key, the value and the accepted range.
+        builder.set(key, &RawValue::Text(value.to_string()), None)?;
+    }
+    // Everything is validated here, before any file is touched.
+    let case = builder.build()?;
+    output::check_output_dir(&args.out)?;
+    let sim = simulate(&case)?;
+    let written = output::write_simulation(&args.out, &case, &sim)?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&output::indicators_json(&case, &sim))?
+        );
+    } else {
+        print!("{}", tables::summary(&case, &sim, &written));
+    }
+    Ok(())
+}

@@ -1,0 +1,147 @@
+//! Human-readable terminal output.
+
+use deasim::material::{ConstitutiveLaw, Material};
+use deasim::simulate::{Case, Simulation};
+use std::fmt::Write;
+use std::path::PathBuf;
+
+/// Formats a quantity with an SI prefix: 0.04 m → "40 mm".
+pub fn si(value: f64, unit: &str) -> String {
+    let a = value.abs();
+    let (scale, prefix) = if a == 0.0 {
+        (1.0, "")
+    } else if a >= 1e6 {
+        (1e-6, "M")
+    } else if a >= 1e3 {
+        (1e-3, "k")
+    } else if a >= 1.0 {
+        (1.0, "")
+    } else if a >= 1e-3 {
+        (1e3, "m")
+    } else if a >= 1e-6 {
+        (1e6, "µ")
+    } else {
+        (1e9, "n")
+    };
+    let x = value * scale;
+    let text = format!("{x:.4}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    format!("{text} {prefix}{unit}")
+}
+
+/// The table of `deasim materials`.
+pub fn materials(presets: &[Material]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<10} {:>8} {:>5} {:>10} {:>12}  constitutive law",
+        "name", "ρ kg/m³", "εr", "ε0 F/m", "μ0 (kPa)"
+    );
+    for m in presets {
+        let law = match m.law() {
+            ConstitutiveLaw::Ogden(o) => {
+                let terms: Vec<String> = o
+                    .terms()
+                    .iter()
+                    .map(|t| format!("μ={:.4e} Pa, α={}", t.mu, t.alpha))
+                    .collect();
+                format!("Ogden: {}", terms.join("; "))
+            }
+            other => other.model_name().to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "{:<10} {:>8} {:>5} {:>10.4e} {:>12.2}  {law}",
+            m.name(),
+            m.density(),
+            m.relative_permittivity(),
+            m.vacuum_permittivity(),
+            m.shear_modulus() / 1e3
+        );
+    }
+    s
+}
+
+fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    x.map_or_else(|| "—".to_string(), f)
+}
+
+/// The summary printed by `deasim simulate`.
+pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
+    let mut s = String::new();
+    let drive = &case.drive;
+    let _ = writeln!(
+        s,
+        "deasim simulate: {} | λp = {} ({}, s = {:.2} kPa) | L0 = {}, H0 = {} | V0 = {} {} at {} | {} s, {}",
+        case.material.name(),
+        case.prestretch,
+        case.preload,
+        sim.prestress_pa / 1e3,
+        si(case.geometry.half_length(), "m"),
+        si(case.geometry.half_thickness(), "m"),
+        si(drive.amplitude(), "V"),
+        drive.waveform(),
+        si(drive.frequency(), "Hz"),
+        case.duration,
+        if case.solver.method.is_adaptive() {
+            format!("{} (rtol {:e}, atol {:e})", case.solver.method, case.solver.rtol, case.solver.atol)
+        } else {
+            format!("rk4 (dt {:e} s)", case.solver.dt)
+        }
+    );
+    let row = |s: &mut String, k: &str, v: String| {
+        let _ = writeln!(s, "  {k:<26} {v}");
+    };
+    row(&mut s, "status", sim.status.name().to_string());
+    if let Some(d) = sim.status.describe() {
+        row(&mut s, "", d);
+    }
+    if let Some(ind) = &sim.indicators {
+        row(
+            &mut s,
+            "steady amplitude As",
+            format!("{:.6}", ind.steady_amplitude),
+        );
+        row(
+            &mut s,
+            "overshoot Mp",
+            opt(ind.overshoot_percent, |x| format!("{x:.3} %")),
+        );
+        row(
+            &mut s,
+            "settling time Ts",
+            opt(ind.settling_time, |x| format!("{x:.4} s")),
+        );
+        row(&mut s, "max stretch λmax", format!("{:.6}", ind.lambda_max));
+        row(&mut s, "min stretch λmin", format!("{:.6}", ind.lambda_min));
+        if let Some(note) = &ind.note {
+            row(&mut s, "note", note.clone());
+        }
+    }
+    row(
+        &mut s,
+        "dominant frequency",
+        opt(sim.dominant.map(|p| p.frequency_hz), |f| {
+            format!("{f:.2} Hz")
+        }),
+    );
+    row(
+        &mut s,
+        "natural frequency",
+        format!(
+            "{:.2} Hz (linearised about the rest state at 0 V)",
+            sim.natural_frequency_hz
+        ),
+    );
+    row(
+        &mut s,
+        "solver work",
+        format!(
+            "{} RHS evaluations, {} steps ({} rejected)",
+            sim.stats.rhs_evaluations, sim.stats.accepted_steps, sim.stats.rejected_steps
+        ),
+    );
+    let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    row(&mut s, "wrote", files.join(", "));
+    s
+}

@@ -1,0 +1,261 @@
+//! End-to-end tests of the `deasim` binary.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn deasim(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_deasim"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("deasim-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn simulate_writes_the_three_files() {
+    let dir = scratch("files");
+    let o = deasim(&["simulate", "--duration", "0.3s", "--out", "run"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let traj = std::fs::read_to_string(dir.join("run/trajectory.csv")).unwrap();
+    let mut lines = traj.lines();
+    assert_eq!(lines.next(), Some("t,lambda,dlambda_dt,voltage"));
+    assert_eq!(traj.lines().count(), 1 + 3001);
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(first[0], 0.0);
+    assert!((first[1] - 0.390625).abs() < 1e-15);
+    let spec = std::fs::read_to_string(dir.join("run/spectrum.csv")).unwrap();
+    assert_eq!(spec.lines().next(), Some("frequency_hz,amplitude"));
+    let ind: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run/indicators.json")).unwrap())
+            .unwrap();
+    for key in [
+        "steady_amplitude",
+        "overshoot_percent",
+        "settling_time",
+        "lambda_max",
+        "lambda_min",
+        "dominant_frequency_hz",
+        "prestress_pa",
+        "status",
+    ] {
+        assert!(ind.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(ind["status"], "ok");
+    assert!((ind["prestress_pa"].as_f64().unwrap() / 1e3 - 558.32).abs() < 0.005);
+    assert!(stdout(&o).contains("steady amplitude As"));
+}
+
+#[test]
+fn json_flag_prints_indicators() {
+    let dir = scratch("json");
+    let o = deasim(
+        &[
+            "simulate",
+            "--duration",
+            "0.2",
+            "--preload",
+            "released",
+            "--json",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["lambda_max"].as_f64().unwrap() > 2.0);
+    assert_eq!(v["case"]["preload"], "released");
+}
+
+#[test]
+fn config_file_and_flag_override() {
+    let dir = scratch("config");
+    std::fs::write(
+        dir.join("case.toml"),
+        "prestretch = 1.2\nvoltage = \"5kV\"\nduration = \"0.2s\"\nwaveform = \"square\"\n",
+    )
+    .unwrap();
+    let o = deasim(
+        &[
+            "simulate",
+            "--config",
+            "case.toml",
+            "--voltage",
+            "3kV",
+            "--json",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["case"]["prestretch"], 1.2);
+    assert_eq!(v["case"]["voltage_v"], 3000.0);
+    assert_eq!(v["case"]["waveform"], "square");
+}
+
+#[test]
+fn user_material_file() {
+    let dir = scratch("material");
+    std::fs::write(
+        dir.join("film.toml"),
+        "name = \"my-film\"\nmodel = \"ogden\"\ndensity = 960.0\nrelative_permittivity = 4.7\nvacuum_permittivity = 8.85e-12\nmu = [3.0e4, -1.5e4]\nalpha = [5.3, -3.8]\n",
+    )
+    .unwrap();
+    let o = deasim(
+        &[
+            "prestress",
+            "--material",
+            "film.toml",
+            "--prestretch",
+            "1.6",
+            "--json",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["material"], "my-film");
+    assert!((v["prestress_pa"].as_f64().unwrap() / 1e3 - 558.32).abs() < 0.005);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_and_writes_nothing() {
+    let dir = scratch("bad");
+    std::fs::write(dir.join("typo.toml"), "thicknes = \"1mm\"\n").unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["simulate", "--material", "unobtainium"],
+            "unknown material",
+        ),
+        (&["simulate", "--thickness", "0"], "thickness"),
+        (&["simulate", "--thickness", "-1mm"], "thickness"),
+        (&["simulate", "--prestretch", "0.8"], "prestretch"),
+        (&["simulate", "--solver", "rk4", "--dt", "0"], "dt"),
+        (
+            &["simulate", "--solver", "rk4", "--output-step", "1e-6"],
+            "output_step",
+        ),
+        (&["simulate", "--length", "10kV"], "voltage"),
+        (&["simulate", "--waveform", "sinus"], "waveform"),
+        (
+            &["simulate", "--config", "typo.toml"],
+            "did you mean 'thickness'",
+        ),
+        (&["simulate", "--config", "missing.toml"], "missing.toml"),
+        (&["prestress", "--stress", "-5kPa"], "stress"),
+        (&["prestress"], "--prestretch"),
+    ];
+    for (args, needle) in cases {
+        let mut full = args.to_vec();
+        full.extend(
+            ["--out", "should-not-exist"]
+                .iter()
+                .filter(|_| args[0] == "simulate"),
+        );
+        let o = deasim(&full, &dir);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: not one line: {err}"
+        );
+        assert!(
+            !dir.join("should-not-exist").exists(),
+            "{args:?} wrote files"
+        );
+    }
+}
+
+#[test]
+fn materials_lists_presets() {
+    let dir = scratch("materials");
+    let o = deasim(&["materials", "--json"], &dir);
+    assert!(o.status.success());
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let names: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["VHB4910", "PDMS-SC1", "PDMS-SC2"]);
+    assert_eq!(v[0]["shear_modulus_pa"], 108000.0);
+    let o = deasim(&["materials"], &dir);
+    assert!(stdout(&o).contains("PDMS-SC2"));
+}
+
+#[test]
+fn prestress_inverse_round_trips() {
+    let dir = scratch("prestress");
+    let o = deasim(
+        &[
+            "prestress",
+            "--material",
+            "PDMS-SC2",
+            "--stress",
+            "192.82kPa",
+            "--json",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!((v["prestretch"].as_f64().unwrap() - 1.6).abs() < 1e-4);
+}
+
+#[test]
+fn collapse_is_reported_as_an_outcome() {
+    // A soft single-term film (no strain stiffening) under a high voltage pulls in.
+    let dir = scratch("collapse");
+    std::fs::write(
+        dir.join("soft.toml"),
+        "model = \"ogden\"\ndensity = 1000\nrelative_permittivity = 4.7\nmu = [2.0e4]\nalpha = [2.0]\n",
+    )
+    .unwrap();
+    let o = deasim(
+        &[
+            "simulate",
+            "--material",
+            "soft.toml",
+            "--prestretch",
+            "1",
+            "--waveform",
+            "dc",
+            "--voltage",
+            "30kV",
+            "--duration",
+            "0.2",
+            "--json",
+            "--out",
+            "r",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "collapsed", "{v}");
+    assert!(v["failure"]["time"].as_f64().unwrap() < 0.2);
+    let traj = std::fs::read_to_string(dir.join("r/trajectory.csv")).unwrap();
+    assert!(traj.lines().count() < 2001, "outputs stop at the collapse");
+}
