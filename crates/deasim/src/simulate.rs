@@ -3,7 +3,8 @@
 //! [`simulate`] builds the [`DeaModel`], integrates it from the pre-stretched
 //! state (λₚ^(−2), 0) over [0, duration] on the output grid tₖ = k·Δt_out, and
 //! evaluates the indicators and the spectrum of λ − mean over the whole run (like the
-//! paper's figures) or over the window the case asks for. A run that fails
+//! paper's figures) or from `spectrum_start` on; the spectrum uses the samples of the
+//! half-open range [start, duration), so its resolution is 1/(duration − start). A run that fails
 //! numerically is not an error: its [`RunStatus`] says why and when, and all outputs
 //! are those up to that time.
 
@@ -276,13 +277,16 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
             )
         })
         .transpose()?;
+    // Half-open range [start, end): N·Δt is then the range's length, so a run of
+    // whole drive periods puts the drive harmonics exactly on bins.
     let first = trajectory
         .time
         .partition_point(|&t| t < case.spectrum_start - 1e-9 * case.output_step);
-    let spectrum = (trajectory.lambda.len() >= first + 2)
+    let last = trajectory.lambda.len().saturating_sub(1);
+    let spectrum = (last >= first + 2)
         .then(|| {
             amplitude_spectrum(
-                &trajectory.lambda[first..],
+                &trajectory.lambda[first..last],
                 case.output_step,
                 case.spectrum_window,
             )
