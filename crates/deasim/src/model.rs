@@ -49,6 +49,11 @@ use std::str::FromStr;
 /// stretch would be below 0.03).
 pub const DIVERGENCE_LAMBDA: f64 = 1.0e3;
 
+/// Thickness stretch below which a step-size underflow is reported as a collapse:
+/// the film has thinned to under 5 % of its thickness and is falling through zero
+/// (the inertia term (3/2)λ̇²/λ is singular there).
+pub const COLLAPSE_LAMBDA: f64 = 0.05;
+
 /// Film geometry: half-length L₀ and half-thickness H₀ of the 2L₀ × 2L₀ × 2H₀ film, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Geometry {
@@ -295,6 +300,14 @@ impl OdeSystem<2> for DeaModel {
             Some(FailureKind::Diverged)
         } else {
             None
+        }
+    }
+
+    fn underflow_reason(&self, y: &[f64; 2]) -> FailureKind {
+        if y[0] < COLLAPSE_LAMBDA {
+            FailureKind::Collapsed
+        } else {
+            FailureKind::StepUnderflow
         }
     }
 }

@@ -187,7 +187,7 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
         }
         if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
             stats.rhs_evaluations = evals.get();
-            let kind = last_bad.unwrap_or(FailureKind::StepUnderflow);
+            let kind = last_bad.unwrap_or_else(|| sys.underflow_reason(&y));
             return fail(rec, stats, kind, t, y);
         }
         steps += 1;

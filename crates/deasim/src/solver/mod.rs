@@ -47,6 +47,12 @@ pub trait OdeSystem<const N: usize> {
 
     /// `Some(reason)` when `y` is outside the domain where the system is defined.
     fn check(&self, y: &[f64; N]) -> Option<FailureKind>;
+
+    /// The reason to report when the adaptive step size underflows at state `y`
+    /// (a system may recognise the approach to a singularity of its own).
+    fn underflow_reason(&self, _y: &[f64; N]) -> FailureKind {
+        FailureKind::StepUnderflow
+    }
 }
 
 /// Why a run ended before its final time.

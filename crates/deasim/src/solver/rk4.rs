@@ -9,11 +9,14 @@
 //! end exactly at the final time.
 
 use super::{
-    Failure, OdeSystem, OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination,
+    Failure, FailureKind, OdeSystem, OutputGrid, Recorder, Solution, SolverSettings, SolverStats,
+    Termination,
 };
 use crate::error::{Error, Result};
 
-/// One RK4 step of length h from (t, y) on `piece`.
+/// One RK4 step of length h from (t, y) on `piece`. A stage state outside the
+/// system's domain ends the step with that reason (so a collapse through λ = 0 is
+/// reported as such, not as the NaN it would produce).
 #[inline(always)]
 fn step<S: OdeSystem<N>, const N: usize>(
     sys: &S,
@@ -21,26 +24,30 @@ fn step<S: OdeSystem<N>, const N: usize>(
     t: f64,
     y: &[f64; N],
     h: f64,
-) -> [f64; N] {
-    let k1 = sys.rhs(t, y, piece);
+) -> Result<[f64; N], FailureKind> {
+    let f = |tt: f64, yy: &[f64; N]| match sys.check(yy) {
+        Some(kind) => Err(kind),
+        None => Ok(sys.rhs(tt, yy, piece)),
+    };
+    let k1 = f(t, y)?;
     let mut tmp = *y;
     for i in 0..N {
         tmp[i] = y[i] + 0.5 * h * k1[i];
     }
-    let k2 = sys.rhs(t + 0.5 * h, &tmp, piece);
+    let k2 = f(t + 0.5 * h, &tmp)?;
     for i in 0..N {
         tmp[i] = y[i] + 0.5 * h * k2[i];
     }
-    let k3 = sys.rhs(t + 0.5 * h, &tmp, piece);
+    let k3 = f(t + 0.5 * h, &tmp)?;
     for i in 0..N {
         tmp[i] = y[i] + h * k3[i];
     }
-    let k4 = sys.rhs(t + h, &tmp, piece);
+    let k4 = f(t + h, &tmp)?;
     let mut out = *y;
     for i in 0..N {
         out[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
-    out
+    Ok(out)
 }
 
 pub(super) fn integrate<S: OdeSystem<N>, const N: usize>(
@@ -85,7 +92,7 @@ pub(super) fn integrate<S: OdeSystem<N>, const N: usize>(
     for n in 0..steps {
         if stats.accepted_steps >= settings.max_steps {
             let failure = Failure {
-                kind: super::FailureKind::TooManySteps,
+                kind: FailureKind::TooManySteps,
                 time: n as f64 * dt,
                 state: y,
             };
@@ -98,31 +105,33 @@ pub(super) fn integrate<S: OdeSystem<N>, const N: usize>(
             (n + 1) as f64 * dt
         };
         let mut t = ta;
-        let mut ynew = y;
+        let mut ynew = Ok(y);
         // Split at breakpoints strictly inside (t, tb).
         while next_bp < tb - 1e-9 * dt {
             let piece = sys.piece(0.5 * (t + next_bp));
-            ynew = step(sys, piece, t, &ynew, next_bp - t);
+            ynew = ynew.and_then(|yy| step(sys, piece, t, &yy, next_bp - t));
             stats.rhs_evaluations += 4;
             t = next_bp;
             next_bp = sys.next_breakpoint(t);
         }
         let piece = sys.piece(0.5 * (t + tb));
-        ynew = step(sys, piece, t, &ynew, tb - t);
+        let ynew = ynew.and_then(|yy| step(sys, piece, t, &yy, tb - t));
         stats.rhs_evaluations += 4;
         stats.accepted_steps += 1;
         if next_bp <= tb + 1e-9 * dt {
             next_bp = sys.next_breakpoint(tb.max(next_bp));
         }
-        if let Some(kind) = sys.check(&ynew) {
-            let failure = Failure {
-                kind,
-                time: ta,
-                state: y,
-            };
-            return Ok(rec.finish(Termination::Failed(failure), stats));
+        match ynew.and_then(|yy| sys.check(&yy).map_or(Ok(yy), Err)) {
+            Ok(yy) => y = yy,
+            Err(kind) => {
+                let failure = Failure {
+                    kind,
+                    time: ta,
+                    state: y,
+                };
+                return Ok(rec.finish(Termination::Failed(failure), stats));
+            }
         }
-        y = ynew;
         if (n + 1) % every == 0 && rec.pending().is_some() {
             rec.push(y);
         }
