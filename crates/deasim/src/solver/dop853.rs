@@ -12,7 +12,7 @@
 
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
-use super::adaptive::EmbeddedPair;
+use super::adaptive::{Controller, EmbeddedPair};
 
 /// Stage matrix a[i][j], stages 1..=16 as rows 0..16 (row 12 is the FSAL stage
 /// f(t + h, y₁); rows 13..16 are the extra stages of the 7th-order dense output).
@@ -418,8 +418,7 @@ impl<const N: usize> Default for Dop853<N> {
 
 impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
     const ORDER: f64 = 8.0;
-    const EXPONENT: f64 = 1.0 / 8.0 - 0.04 * 0.2;
-    const BETA: f64 = 0.04;
+    const CONTROLLER: Controller = Controller::H211b;
     const FAC_MIN: f64 = 0.333;
     const FAC_MAX: f64 = 6.0;
 

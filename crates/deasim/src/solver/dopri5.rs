@@ -5,7 +5,7 @@
 //! err = h Σ eᵢkᵢ. The dense output is
 //! y(t + θh) = r₁ + θ(r₂ + (1−θ)(r₃ + θ(r₄ + (1−θ) r₅))).
 
-use super::adaptive::{error_norm, EmbeddedPair};
+use super::adaptive::{error_norm, Controller, EmbeddedPair};
 use super::combine;
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
@@ -75,8 +75,7 @@ impl<const N: usize> Default for Dopri5<N> {
 
 impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
     const ORDER: f64 = 5.0;
-    const EXPONENT: f64 = 0.2 - 0.04 * 0.75;
-    const BETA: f64 = 0.04;
+    const CONTROLLER: Controller = Controller::HairerPi { beta: 0.04 };
     const FAC_MIN: f64 = 0.2;
     const FAC_MAX: f64 = 10.0;
 
