@@ -40,6 +40,7 @@
 #![warn(missing_docs)]
 
 pub mod case;
+pub mod design;
 pub mod drive;
 pub mod error;
 pub mod indicators;
@@ -49,6 +50,7 @@ pub mod prestretch;
 pub mod simulate;
 pub mod solver;
 pub mod spectrum;
+pub mod study;
 pub mod units;
 
 pub use error::{Error, Result};

@@ -1,0 +1,709 @@
+//! Parameter studies: a baseline case plus a parameter space, run in parallel.
+//!
+//! A [`Study`] is a baseline (key/value settings in the vocabulary of [`crate::case`])
+//! and a space:
+//!
+//! - [`SpaceKind::Oat`] — one at a time (the paper's controlled-variable method): each
+//!   listed parameter takes each of its values with every other parameter at the
+//!   baseline; one group of cases per parameter;
+//! - [`SpaceKind::Factorial`] — the Cartesian product of all listed values;
+//! - [`SpaceKind::List`] — an explicit list of cases, each a set of overrides.
+//!
+//! A **modulator** list of pre-stretches repeats the OAT space at each λp (the paper's
+//! "pre-stretch as a global modulator"), so the sensitivity of every parameter can be
+//! compared across pre-stretch values. Extra explicit cases (e.g. the paper's Fig. 2
+//! pair λp = 1.0 vs 1.2) can be appended in named groups.
+//!
+//! [`run`] evaluates the cases on a rayon pool of a given size; results come back in
+//! case order and are bit-identical whatever the thread count (each case is an
+//! independent, sequential, deterministic computation). A case whose parameters are
+//! invalid, or whose run fails, is recorded with its status and reason; the study goes
+//! on.
+
+use crate::case::{canonical_key, suggest, CaseBuilder, RawValue, CASE_KEYS};
+use crate::error::{Error, Result};
+use crate::model::Preload;
+use crate::simulate::{simulate, Case, Simulation};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Default relative tolerance of study cases (a study's `[baseline]` may override it).
+///
+/// Over the whole paper study, in both preload modes, rtol = 1e-10 keeps every
+/// indicator within 0.1 % of a run at rtol = 1e-12 (worst: As 6e-5 relative, λmax
+/// 3e-6, Mp 0.003 percentage points, dominant frequency and Ts identical) at about
+/// 75 % of the cost of the single-run default 1e-11.
+pub const STUDY_RTOL: f64 = 1e-10;
+/// Default absolute tolerance of study cases.
+pub const STUDY_ATOL: f64 = 1e-12;
+
+/// The kind of parameter space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpaceKind {
+    /// One parameter at a time around the baseline.
+    Oat,
+    /// Every combination of the listed values.
+    Factorial,
+    /// An explicit list of cases.
+    List,
+}
+
+impl SpaceKind {
+    /// The name used in study files.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpaceKind::Oat => "oat",
+            SpaceKind::Factorial => "factorial",
+            SpaceKind::List => "list",
+        }
+    }
+}
+
+/// One varied parameter and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Canonical key (`length`, `voltage`, …).
+    pub key: String,
+    /// The values, as written.
+    pub values: Vec<RawValue>,
+}
+
+/// A named group of explicit cases appended to a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExtraGroup {
+    /// Group name.
+    pub name: String,
+    /// Each case's overrides.
+    pub cases: Vec<Vec<(String, RawValue)>>,
+}
+
+/// A parameter study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// Name.
+    pub name: String,
+    /// Baseline overrides (on top of the paper's baseline).
+    pub baseline: Vec<(String, RawValue)>,
+    /// Space kind.
+    pub kind: SpaceKind,
+    /// Varied parameters (OAT, factorial).
+    pub axes: Vec<Axis>,
+    /// Explicit cases (list).
+    pub cases: Vec<Vec<(String, RawValue)>>,
+    /// Pre-stretches at which to repeat the OAT space.
+    pub modulator: Vec<f64>,
+    /// Extra named groups.
+    pub extra: Vec<ExtraGroup>,
+    /// Folder against which relative material paths resolve.
+    pub base_dir: Option<PathBuf>,
+}
+
+/// One case of a study, before it runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedCase {
+    /// Index in the study, from 0.
+    pub id: usize,
+    /// Group: the varied parameter (OAT), `factorial`, `list`, or an extra group;
+    /// OAT groups of a modulator repeat are suffixed `@prestretch=X`.
+    pub group: String,
+    /// The varied parameter of an OAT case.
+    pub parameter: Option<String>,
+    /// The value label of the case within its group.
+    pub label: String,
+    /// λp of the modulator repeat this case belongs to.
+    pub modulator: Option<f64>,
+    /// The overrides applied to the baseline.
+    pub overrides: Vec<(String, RawValue)>,
+    /// The resolved case, or why it is invalid.
+    pub case: std::result::Result<Case, String>,
+}
+
+/// The result of one case.
+#[derive(Debug, Clone)]
+pub struct CaseOutcome {
+    /// The planned case.
+    pub planned: PlannedCase,
+    /// `ok`, a failure status (`collapsed`, …) or `invalid`.
+    pub status: String,
+    /// Why the status is not `ok`.
+    pub reason: Option<String>,
+    /// The simulation, when the case was valid.
+    pub simulation: Option<Simulation>,
+}
+
+fn describe(v: &RawValue) -> String {
+    match v {
+        RawValue::Number(x) => format!("{x}"),
+        RawValue::Text(s) => s.clone(),
+    }
+}
+
+impl Study {
+    /// A study with no variation of the given kind.
+    pub fn new(name: &str, kind: SpaceKind) -> Self {
+        Study {
+            name: name.to_string(),
+            baseline: Vec::new(),
+            kind,
+            axes: Vec::new(),
+            cases: Vec::new(),
+            modulator: Vec::new(),
+            extra: Vec::new(),
+            base_dir: None,
+        }
+    }
+
+    /// The built-in `paper` study (Table A1): OAT around the paper's baseline over
+    /// L0, H0, V0, waveform, f, material and λp; the Fig. 2 pair λp = 1.0 vs 1.2; and
+    /// the OAT space (without λp) repeated at λp ∈ {1.2, 1.4, 1.6, 1.8, 2.0}.
+    pub fn paper(preload: Preload) -> Study {
+        let t = |s: &str| RawValue::Text(s.to_string());
+        let n = RawValue::Number;
+        let mut s = Study::new(&format!("paper ({})", preload.name()), SpaceKind::Oat);
+        s.baseline = vec![("preload".into(), t(preload.name()))];
+        let oat = |key: &str, values: Vec<RawValue>| Axis {
+            key: key.into(),
+            values,
+        };
+        s.axes = vec![
+            oat("length", ["5mm", "10mm", "20mm", "40mm"].map(t).to_vec()),
+            oat("thickness", ["0.2mm", "0.5mm", "1.0mm"].map(t).to_vec()),
+            oat(
+                "voltage",
+                ["1kV", "3kV", "5kV", "7kV", "10kV"].map(t).to_vec(),
+            ),
+            oat(
+                "waveform",
+                ["sine", "square", "triangle", "sawtooth"].map(t).to_vec(),
+            ),
+            oat(
+                "frequency",
+                ["0.2Hz", "5Hz", "10Hz", "20Hz", "30Hz"].map(t).to_vec(),
+            ),
+            oat(
+                "material",
+                ["VHB4910", "PDMS-SC1", "PDMS-SC2"].map(t).to_vec(),
+            ),
+            oat("prestretch", [1.2, 1.4, 1.6, 1.8, 2.0].map(n).to_vec()),
+        ];
+        s.modulator = vec![1.2, 1.4, 1.6, 1.8, 2.0];
+        s.extra = vec![ExtraGroup {
+            name: "fig2".into(),
+            cases: vec![
+                vec![("prestretch".into(), n(1.0))],
+                vec![("prestretch".into(), n(1.2))],
+            ],
+        }];
+        s
+    }
+
+    /// Parses a study TOML file:
+    ///
+    /// ```toml
+    /// name = "voltage and frequency"
+    /// [baseline]            # any case key; the paper's baseline otherwise
+    /// material = "VHB4910"
+    /// [vary]
+    /// mode = "oat"          # or "factorial", or "list" with [[cases]]
+    /// voltage = ["1kV", "3kV", "5kV"]
+    /// frequency = [5, 10, 20]
+    /// [modulate]            # optional: repeat the OAT space at each pre-stretch
+    /// prestretch = [1.2, 1.6, 2.0]
+    /// ```
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Study> {
+        let err = |message: String| Error::File {
+            path: path.to_path_buf(),
+            message,
+        };
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| err(e.to_string().trim_end().to_string()))?;
+        let raw = |key: &str, v: &toml::Value| -> Result<RawValue> {
+            match v {
+                toml::Value::Integer(i) => Ok(RawValue::Number(*i as f64)),
+                toml::Value::Float(x) => Ok(RawValue::Number(*x)),
+                toml::Value::String(s) => Ok(RawValue::Text(s.clone())),
+                other => Err(err(format!(
+                    "key '{key}': expected a number or a string, found {}",
+                    other.type_str()
+                ))),
+            }
+        };
+        let check_key = |key: &str| -> Result<String> {
+            let k = canonical_key(key);
+            if CASE_KEYS.contains(&k.as_str()) {
+                Ok(k)
+            } else {
+                Err(err(Error::UnknownKey {
+                    suggestion: suggest(&k, &CASE_KEYS).map(str::to_string),
+                    key: k,
+                    accepted: CASE_KEYS.join(", "),
+                }
+                .to_string()))
+            }
+        };
+        let flat = |t: &toml::Table| -> Result<Vec<(String, RawValue)>> {
+            t.iter()
+                .map(|(k, v)| Ok((check_key(k)?, raw(k, v)?)))
+                .collect()
+        };
+        let name = match table.get("name") {
+            Some(toml::Value::String(s)) => s.clone(),
+            Some(_) => return Err(err("'name' must be a string".into())),
+            None => path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "study".into()),
+        };
+        for key in table.keys() {
+            if !["name", "baseline", "vary", "modulate", "cases"].contains(&key.as_str()) {
+                let top = ["name", "baseline", "vary", "modulate", "cases"];
+                let hint = suggest(key, &top)
+                    .map(|s| format!(" (did you mean '{s}'?)"))
+                    .unwrap_or_default();
+                return Err(err(format!(
+                    "unknown top-level key '{key}'{hint}; accepted: {}",
+                    top.join(", ")
+                )));
+            }
+        }
+        let sub = |key: &str| -> Result<Option<&toml::Table>> {
+            match table.get(key) {
+                None => Ok(None),
+                Some(toml::Value::Table(t)) => Ok(Some(t)),
+                Some(_) => Err(err(format!("'{key}' must be a table ([{key}])"))),
+            }
+        };
+        let mut study = Study::new(&name, SpaceKind::Oat);
+        study.base_dir = path.parent().map(Path::to_path_buf);
+        if let Some(b) = sub("baseline")? {
+            study.baseline = flat(b)?;
+        }
+        if let Some(v) = sub("vary")? {
+            for (k, value) in v {
+                if k == "mode" {
+                    study.kind = match value.as_str() {
+                        Some("oat") => SpaceKind::Oat,
+                        Some("factorial") => SpaceKind::Factorial,
+                        Some("list") => SpaceKind::List,
+                        _ => return Err(err(format!(
+                            "[vary] mode = {value}: expected \"oat\", \"factorial\" or \"list\""
+                        ))),
+                    };
+                    continue;
+                }
+                let key = check_key(k)?;
+                let values = match value {
+                    toml::Value::Array(a) if !a.is_empty() => {
+                        a.iter().map(|x| raw(k, x)).collect::<Result<Vec<_>>>()?
+                    }
+                    _ => {
+                        return Err(err(format!(
+                            "[vary] {k}: expected a non-empty list of values"
+                        )))
+                    }
+                };
+                study.axes.push(Axis { key, values });
+            }
+        }
+        if let Some(m) = sub("modulate")? {
+            for (k, value) in m {
+                if canonical_key(k) != "prestretch" {
+                    return Err(err(format!(
+                        "[modulate] only takes 'prestretch', not '{k}'"
+                    )));
+                }
+                let list = value.as_array().ok_or_else(|| {
+                    err("[modulate] prestretch: expected a list of numbers".into())
+                })?;
+                for x in list {
+                    let v = x
+                        .as_float()
+                        .or_else(|| x.as_integer().map(|i| i as f64))
+                        .ok_or_else(|| err("[modulate] prestretch: expected numbers".into()))?;
+                    study.modulator.push(v);
+                }
+            }
+        }
+        if let Some(cases) = table.get("cases") {
+            let list = cases
+                .as_array()
+                .ok_or_else(|| err("'cases' must be an array of tables ([[cases]])".into()))?;
+            for c in list {
+                let t = c
+                    .as_table()
+                    .ok_or_else(|| err("each [[cases]] entry must be a table".into()))?;
+                study.cases.push(flat(t)?);
+            }
+            if study.kind != SpaceKind::List {
+                return Err(err("[[cases]] needs [vary] mode = \"list\"".into()));
+            }
+        }
+        match study.kind {
+            SpaceKind::List if study.cases.is_empty() => {
+                return Err(err(
+                    "mode = \"list\" needs at least one [[cases]] table".into()
+                ))
+            }
+            SpaceKind::Oat | SpaceKind::Factorial if study.axes.is_empty() => {
+                return Err(err("[vary] lists no parameter to vary".into()))
+            }
+            _ => {}
+        }
+        if !study.modulator.is_empty() && study.kind != SpaceKind::Oat {
+            return Err(err(
+                "[modulate] repeats an OAT space: use [vary] mode = \"oat\"".into(),
+            ));
+        }
+        study.plan()?; // reject a bad baseline now
+        Ok(study)
+    }
+
+    /// Reads a study TOML file.
+    pub fn from_toml_file(path: &Path) -> Result<Study> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Study::from_toml_str(&text, path)
+    }
+
+    fn builder(&self, overrides: &[(String, RawValue)]) -> std::result::Result<Case, String> {
+        let mut b = CaseBuilder::new();
+        let defaults = [
+            ("rtol".to_string(), RawValue::Number(STUDY_RTOL)),
+            ("atol".to_string(), RawValue::Number(STUDY_ATOL)),
+        ];
+        for (k, v) in defaults.iter().chain(&self.baseline).chain(overrides) {
+            b.set(k, v, self.base_dir.as_deref())
+                .map_err(|e| e.to_string())?;
+        }
+        b.build().map_err(|e| e.to_string())
+    }
+
+    /// Expands the space into cases. Fails only when the baseline itself is invalid;
+    /// an invalid combination becomes a case with an error.
+    pub fn plan(&self) -> Result<Vec<PlannedCase>> {
+        if let Err(e) = self.builder(&[]) {
+            return Err(Error::invalid("baseline", &self.name, &e));
+        }
+        let mut out: Vec<PlannedCase> = Vec::new();
+        let mut push = |group: String,
+                        parameter: Option<String>,
+                        label: String,
+                        modulator: Option<f64>,
+                        overrides: Vec<(String, RawValue)>| {
+            let case = self.builder(&overrides);
+            out.push(PlannedCase {
+                id: out.len(),
+                group,
+                parameter,
+                label,
+                modulator,
+                overrides,
+                case,
+            });
+        };
+        match self.kind {
+            SpaceKind::Oat => {
+                for axis in &self.axes {
+                    for v in &axis.values {
+                        push(
+                            axis.key.clone(),
+                            Some(axis.key.clone()),
+                            describe(v),
+                            None,
+                            vec![(axis.key.clone(), v.clone())],
+                        );
+                    }
+                }
+                for &lp in &self.modulator {
+                    for axis in self.axes.iter().filter(|a| a.key != "prestretch") {
+                        for v in &axis.values {
+                            push(
+                                format!("{}@prestretch={lp}", axis.key),
+                                Some(axis.key.clone()),
+                                describe(v),
+                                Some(lp),
+                                vec![
+                                    ("prestretch".into(), RawValue::Number(lp)),
+                                    (axis.key.clone(), v.clone()),
+                                ],
+                            );
+                        }
+                    }
+                }
+            }
+            SpaceKind::Factorial => {
+                let mut index = vec![0usize; self.axes.len()];
+                'outer: loop {
+                    let overrides: Vec<(String, RawValue)> = self
+                        .axes
+                        .iter()
+                        .zip(&index)
+                        .map(|(a, &i)| (a.key.clone(), a.values[i].clone()))
+                        .collect();
+                    let label = overrides
+                        .iter()
+                        .map(|(k, v)| format!("{k}={}", describe(v)))
+                        .collect::<Vec<_>>()
+                        .join(" ");
+                    push("factorial".into(), None, label, None, overrides);
+                    // Odometer, last axis fastest.
+                    for d in (0..index.len()).rev() {
+                        index[d] += 1;
+                        if index[d] < self.axes[d].values.len() {
+                            continue 'outer;
+                        }
+                        index[d] = 0;
+                    }
+                    break;
+                }
+            }
+            SpaceKind::List => {
+                for (i, c) in self.cases.iter().enumerate() {
+                    let label = if c.is_empty() {
+                        format!("case {i}")
+                    } else {
+                        c.iter()
+                            .map(|(k, v)| format!("{k}={}", describe(v)))
+                            .collect::<Vec<_>>()
+                            .join(" ")
+                    };
+                    push("list".into(), None, label, None, c.clone());
+                }
+            }
+        }
+        for g in &self.extra {
+            for c in &g.cases {
+                let label = c
+                    .iter()
+                    .map(|(_, v)| describe(v))
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                push(
+                    g.name.clone(),
+                    c.first().map(|(k, _)| k.clone()),
+                    label,
+                    None,
+                    c.clone(),
+                );
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Runs one planned case.
+pub fn run_case(planned: &PlannedCase) -> CaseOutcome {
+    match &planned.case {
+        Err(e) => CaseOutcome {
+            planned: planned.clone(),
+            status: "invalid".into(),
+            reason: Some(e.clone()),
+            simulation: None,
+        },
+        Ok(case) => match simulate(case) {
+            Ok(sim) => CaseOutcome {
+                planned: planned.clone(),
+                status: sim.status.name().to_string(),
+                reason: sim.status.describe(),
+                simulation: Some(sim),
+            },
+            Err(e) => CaseOutcome {
+                planned: planned.clone(),
+                status: "invalid".into(),
+                reason: Some(e.to_string()),
+                simulation: None,
+            },
+        },
+    }
+}
+
+/// Runs `cases` on `threads` worker threads (0: all cores), calling `progress` after
+/// each case. With `keep_trajectories = false` the trajectories and spectra are
+/// dropped as soon as the indicators are known, to bound memory.
+pub fn run(
+    cases: &[PlannedCase],
+    threads: usize,
+    keep_trajectories: bool,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<CaseOutcome>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::invalid("threads", &threads.to_string(), &e.to_string()))?;
+    Ok(pool.install(|| {
+        cases
+            .par_iter()
+            .map(|c| {
+                let mut out = run_case(c);
+                if !keep_trajectories {
+                    if let Some(sim) = out.simulation.as_mut() {
+                        sim.trajectory = Default::default();
+                        sim.spectrum = None;
+                    }
+                }
+                progress();
+                out
+            })
+            .collect()
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(s: &str) -> RawValue {
+        RawValue::Text(s.to_string())
+    }
+
+    #[test]
+    fn oat_varies_one_parameter_at_a_time() {
+        let mut s = Study::new("s", SpaceKind::Oat);
+        s.axes = vec![
+            Axis {
+                key: "voltage".into(),
+                values: vec![t("1kV"), t("3kV")],
+            },
+            Axis {
+                key: "length".into(),
+                values: vec![t("5mm"), t("10mm"), t("20mm")],
+            },
+        ];
+        let plan = s.plan().unwrap();
+        assert_eq!(plan.len(), 5);
+        let c = plan[3].case.as_ref().unwrap();
+        assert_eq!(plan[3].group, "length");
+        assert!((c.geometry.half_length() - 0.01).abs() < 1e-15);
+        assert_eq!(c.drive.amplitude(), 1e4, "others stay at the baseline");
+        assert!(plan.iter().enumerate().all(|(i, p)| p.id == i));
+    }
+
+    #[test]
+    fn factorial_is_the_cartesian_product() {
+        let mut s = Study::new("s", SpaceKind::Factorial);
+        s.axes = vec![
+            Axis {
+                key: "voltage".into(),
+                values: vec![t("1kV"), t("3kV")],
+            },
+            Axis {
+                key: "waveform".into(),
+                values: vec![t("sine"), t("square"), t("dc")],
+            },
+        ];
+        let plan = s.plan().unwrap();
+        assert_eq!(plan.len(), 6);
+        let combos: Vec<(f64, &str)> = plan
+            .iter()
+            .map(|p| {
+                let c = p.case.as_ref().unwrap();
+                (c.drive.amplitude(), c.drive.waveform().name())
+            })
+            .collect();
+        assert_eq!(
+            combos,
+            vec![
+                (1e3, "sine"),
+                (1e3, "square"),
+                (1e3, "dc"),
+                (3e3, "sine"),
+                (3e3, "square"),
+                (3e3, "dc")
+            ]
+        );
+    }
+
+    #[test]
+    fn modulator_repeats_oat_at_each_prestretch() {
+        let mut s = Study::new("s", SpaceKind::Oat);
+        s.axes = vec![
+            Axis {
+                key: "voltage".into(),
+                values: vec![t("1kV"), t("3kV")],
+            },
+            Axis {
+                key: "prestretch".into(),
+                values: vec![RawValue::Number(1.2), RawValue::Number(2.0)],
+            },
+        ];
+        s.modulator = vec![1.4, 1.8];
+        let plan = s.plan().unwrap();
+        // 4 OAT cases, then voltage (not prestretch) at each of the two modulators.
+        assert_eq!(plan.len(), 4 + 2 * 2);
+        assert_eq!(plan[5].group, "voltage@prestretch=1.4");
+        assert_eq!(plan[5].case.as_ref().unwrap().prestretch, 1.4);
+        assert_eq!(plan[7].modulator, Some(1.8));
+    }
+
+    #[test]
+    fn invalid_combination_is_a_case_not_an_error() {
+        let mut s = Study::new("s", SpaceKind::List);
+        s.cases = vec![
+            vec![("thickness".into(), t("-1mm"))],
+            vec![("voltage".into(), t("3kV"))],
+        ];
+        let plan = s.plan().unwrap();
+        assert!(plan[0].case.is_err());
+        assert!(plan[1].case.is_ok());
+        let out = run(&plan, 1, false, &|| {}).unwrap();
+        assert_eq!(out[0].status, "invalid");
+        assert!(out[0].reason.as_ref().unwrap().contains("thickness"));
+    }
+
+    #[test]
+    fn paper_study_is_table_a1() {
+        let plan = Study::paper(Preload::DeadLoad).plan().unwrap();
+        let count = |g: &str| plan.iter().filter(|p| p.group == g).count();
+        assert_eq!(
+            [
+                count("length"),
+                count("thickness"),
+                count("voltage"),
+                count("waveform"),
+                count("frequency"),
+                count("material"),
+                count("prestretch")
+            ],
+            [4, 3, 5, 4, 5, 3, 5]
+        );
+        assert_eq!(count("fig2"), 2);
+        assert_eq!(plan.len(), 29 + 2 + 5 * 24);
+        assert!(plan.iter().all(|p| p.case.is_ok()));
+        // f = 0.2 Hz runs three periods.
+        let slow = plan
+            .iter()
+            .find(|p| p.group == "frequency" && p.label == "0.2Hz")
+            .unwrap();
+        assert!((slow.case.as_ref().unwrap().duration - 15.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn study_file_parses_and_reports_typos() {
+        let text = r#"
+name = "demo"
+[baseline]
+voltage = "5kV"
+[vary]
+mode = "factorial"
+length = ["10mm", "20mm"]
+frequency = [5, 10]
+"#;
+        let s = Study::from_toml_str(text, Path::new("demo.toml")).unwrap();
+        assert_eq!(s.kind, SpaceKind::Factorial);
+        assert_eq!(s.plan().unwrap().len(), 4);
+        let bad = text.replace("frequency", "frequncy");
+        let e = Study::from_toml_str(&bad, Path::new("demo.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("did you mean 'frequency'"), "{e}");
+        let bad = text.replace("[vary]", "[varry]");
+        assert!(Study::from_toml_str(&bad, Path::new("d.toml"))
+            .unwrap_err()
+            .to_string()
+            .contains("vary"));
+        let bad = text.replace("voltage = \"5kV\"", "voltage = \"5 bananas\"");
+        assert!(Study::from_toml_str(&bad, Path::new("d.toml")).is_err());
+    }
+}
