@@ -1,10 +1,11 @@
 //! Argument definitions and dispatch.
 
-use crate::{output, simulate_cmd, tables};
+use crate::{output, reproduce_cmd, simulate_cmd, study_cmd, tables};
 use anyhow::{bail, Result};
 use clap::{Args, Parser, Subcommand};
 use deasim::material::{Hyperelastic, Material};
 use deasim::prestretch::{nominal_prestress, prestretch_for_stress};
+use deasim::study::Study;
 use deasim::units::{parse_quantity, Dimension};
 use std::path::PathBuf;
 
@@ -32,6 +33,73 @@ enum Command {
     },
     /// Pre-stress for a pre-stretch, or the pre-stretch a stress holds.
     Prestress(PrestressArgs),
+    /// Run a parameter study (a study TOML file, or `paper` for Table A1).
+    Study(StudyArgs),
+    /// Rank the cases of a study with the radar-chart design method.
+    Rank(RankArgs),
+    /// Run the paper's whole study in both preload modes, rank it, and write the data
+    /// of Figs. 2-11 with a comparison to the paper's findings.
+    Reproduce(ReproduceArgs),
+}
+
+#[derive(Debug, Args)]
+struct StudyArgs {
+    /// A study TOML file, or `paper` for the built-in Table A1 study.
+    study: String,
+    /// Preload mode of the built-in `paper` study.
+    #[arg(long, default_value = "dead-load")]
+    preload: String,
+    /// Output folder for cases.csv and study.json.
+    #[arg(long, default_value = "out/study")]
+    out: PathBuf,
+    /// Worker threads (0: all cores). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Also write each case's trajectory.csv, spectrum.csv and indicators.json under cases/ID/.
+    #[arg(long)]
+    save_trajectories: bool,
+}
+
+#[derive(Debug, Args)]
+struct DesignArgs {
+    /// Weights of the indicators, e.g. As=2,Mp=1,Ts=1,lambda_max=1,lambda_min=1 (default all 1).
+    #[arg(long)]
+    weights: Option<String>,
+    /// Directions, e.g. lambda_min=max (defaults: As, lambda_max max; Mp, Ts, lambda_min min).
+    #[arg(long)]
+    directions: Option<String>,
+}
+
+#[derive(Debug, Args)]
+struct RankArgs {
+    /// The cases.csv of a study.
+    cases: PathBuf,
+    #[command(flatten)]
+    design: DesignArgs,
+    /// Rank the modulator repeat at this pre-stretch instead of the main OAT space.
+    #[arg(long)]
+    modulator: Option<f64>,
+    /// Output folder for ranking.csv, radar.csv, comprehensive.csv, parameter_influence.csv.
+    #[arg(long, default_value = "out/rank")]
+    out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+struct ReproduceArgs {
+    /// Output folder.
+    #[arg(long, default_value = "out/reproduce")]
+    out: PathBuf,
+    #[command(flatten)]
+    design: DesignArgs,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Flags of `deasim simulate`. Every flag is also a key of `--config` files.
@@ -147,6 +215,64 @@ struct PrestressArgs {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Study(args) => {
+            let study = if args.study == "paper" {
+                Study::paper(args.preload.parse()?)
+            } else {
+                Study::from_toml_file(std::path::Path::new(&args.study))?
+            };
+            let opts = study_cmd::RunOptions {
+                threads: args.threads,
+                quiet: args.quiet,
+            };
+            let save = args.save_trajectories;
+            let started = std::time::Instant::now();
+            let (plan, outcomes) = study_cmd::execute(&study, &opts, &|_| save)?;
+            let records = study_cmd::write_study(&args.out, &study, &plan, &outcomes, save)?;
+            let failed = records.iter().filter(|r| r.status != "ok").count();
+            println!(
+                "study '{}': {} cases ({} not ok) in {:.2} s → {}",
+                study.name,
+                records.len(),
+                failed,
+                started.elapsed().as_secs_f64(),
+                args.out.join("cases.csv").display()
+            );
+            for r in records.iter().filter(|r| r.status != "ok") {
+                println!(
+                    "  case {} ({} {}): {} — {}",
+                    r.case_id, r.group, r.value, r.status, r.reason
+                );
+            }
+            Ok(())
+        }
+        Command::Rank(args) => {
+            let settings = study_cmd::design_settings(
+                args.design.weights.as_deref(),
+                args.design.directions.as_deref(),
+            )?;
+            let records = study_cmd::read_cases(&args.cases)?;
+            let rows = study_cmd::design_rows(&records, args.modulator);
+            let ranking = deasim::design::rank(&rows, &settings)?;
+            let files = study_cmd::write_ranking(&args.out, &ranking)?;
+            print!("{}", study_cmd::ranking_table(&ranking, 10));
+            let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+            println!("wrote {}", names.join(", "));
+            Ok(())
+        }
+        Command::Reproduce(args) => {
+            let settings = study_cmd::design_settings(
+                args.design.weights.as_deref(),
+                args.design.directions.as_deref(),
+            )?;
+            let opts = study_cmd::RunOptions {
+                threads: args.threads,
+                quiet: args.quiet,
+            };
+            reproduce_cmd::run(&args.out, &opts, &settings)?;
+            println!("wrote {} (see summary.md)", args.out.display());
+            Ok(())
+        }
         Command::Materials { json } => {
             let presets = Material::presets();
             if json {

@@ -5,7 +5,9 @@
 
 mod cli;
 mod output;
+mod reproduce_cmd;
 mod simulate_cmd;
+mod study_cmd;
 mod tables;
 
 use clap::Parser;

@@ -285,9 +285,11 @@ impl Study {
                         Some("oat") => SpaceKind::Oat,
                         Some("factorial") => SpaceKind::Factorial,
                         Some("list") => SpaceKind::List,
-                        _ => return Err(err(format!(
+                        _ => {
+                            return Err(err(format!(
                             "[vary] mode = {value}: expected \"oat\", \"factorial\" or \"list\""
-                        ))),
+                        )))
+                        }
                     };
                     continue;
                 }
@@ -520,12 +522,13 @@ pub fn run_case(planned: &PlannedCase) -> CaseOutcome {
 }
 
 /// Runs `cases` on `threads` worker threads (0: all cores), calling `progress` after
-/// each case. With `keep_trajectories = false` the trajectories and spectra are
-/// dropped as soon as the indicators are known, to bound memory.
+/// each case. Trajectories and spectra are kept only for the cases where
+/// `keep_trajectories` says so, and dropped as soon as the indicators are known
+/// otherwise, to bound memory.
 pub fn run(
     cases: &[PlannedCase],
     threads: usize,
-    keep_trajectories: bool,
+    keep_trajectories: &(dyn Fn(&PlannedCase) -> bool + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<CaseOutcome>> {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -537,7 +540,7 @@ pub fn run(
             .par_iter()
             .map(|c| {
                 let mut out = run_case(c);
-                if !keep_trajectories {
+                if !keep_trajectories(c) {
                     if let Some(sim) = out.simulation.as_mut() {
                         sim.trajectory = Default::default();
                         sim.spectrum = None;
@@ -647,7 +650,7 @@ mod tests {
         let plan = s.plan().unwrap();
         assert!(plan[0].case.is_err());
         assert!(plan[1].case.is_ok());
-        let out = run(&plan, 1, false, &|| {}).unwrap();
+        let out = run(&plan, 1, &|_| false, &|| {}).unwrap();
         assert_eq!(out[0].status, "invalid");
         assert!(out[0].reason.as_ref().unwrap().contains("thickness"));
     }

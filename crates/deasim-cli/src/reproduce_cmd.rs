@@ -1,0 +1,389 @@
+//! `deasim reproduce`: the paper's whole study, ranked, with the data of every figure
+//! (Figs. 2–11) in both preload modes, and a comparison with the paper's findings.
+
+use crate::output::write_atomic;
+use crate::study_cmd::{
+    design_rows, execute, ranking_table, write_ranking, write_study, CaseRecord, RunOptions,
+};
+use anyhow::Result;
+use deasim::design::{self, DesignSettings, Ranking};
+use deasim::model::Preload;
+use deasim::study::{CaseOutcome, Study};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+/// Figures 3–9: the paper's parameter group of each.
+pub const FIGURE_GROUPS: [(&str, &str); 7] = [
+    ("fig3", "length"),
+    ("fig4", "thickness"),
+    ("fig5", "frequency"),
+    ("fig6", "material"),
+    ("fig7", "waveform"),
+    ("fig8", "voltage"),
+    ("fig9", "prestretch"),
+];
+
+/// The paper's stated best values (Section 3.3) and first parameter (Section 3.4).
+const PAPER_BEST: [(&str, &str); 5] = [
+    ("length", "40mm"),
+    ("thickness", "0.2mm"),
+    ("frequency", "30Hz"),
+    ("material", "VHB4910"),
+    ("prestretch", "2"),
+];
+
+fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    for r in rows {
+        w.write_record(&r)?;
+    }
+    Ok(w.into_inner().map_err(|e| e.into_error())?)
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| format!("{v:e}")).unwrap_or_default()
+}
+
+/// Long-format figure data of the cases of one group.
+fn figure_data(dir: &Path, prefix: &str, cases: &[&CaseOutcome], full_time: bool) -> Result<()> {
+    let label = |o: &CaseOutcome| o.planned.label.clone();
+    let sims: Vec<(&CaseOutcome, &deasim::simulate::Simulation)> = cases
+        .iter()
+        .filter_map(|o| o.simulation.as_ref().map(|s| (*o, s)))
+        .collect();
+    let put = |name: &str, bytes: Vec<u8>| {
+        write_atomic(&dir.join(format!("{prefix}_{name}.csv")), &bytes)
+    };
+    put(
+        "indicators",
+        csv_from_rows(
+            &[
+                "value",
+                "steady_amplitude",
+                "overshoot_percent",
+                "settling_time",
+                "lambda_max",
+                "lambda_min",
+                "dominant_frequency_hz",
+                "status",
+            ],
+            cases.iter().map(|o| {
+                let ind = o.simulation.as_ref().and_then(|s| s.indicators.as_ref());
+                vec![
+                    label(o),
+                    opt(ind.map(|i| i.steady_amplitude)),
+                    opt(ind.and_then(|i| i.overshoot_percent)),
+                    opt(ind.and_then(|i| i.settling_time)),
+                    opt(ind.map(|i| i.lambda_max)),
+                    opt(ind.map(|i| i.lambda_min)),
+                    opt(o
+                        .simulation
+                        .as_ref()
+                        .and_then(|s| s.dominant)
+                        .map(|p| p.frequency_hz)),
+                    o.status.clone(),
+                ]
+            }),
+        )?,
+    )?;
+    put(
+        "spectrum",
+        csv_from_rows(
+            &["value", "frequency_hz", "amplitude"],
+            sims.iter().flat_map(|(o, s)| {
+                let l = label(o);
+                s.spectrum.iter().flat_map(move |sp| {
+                    let l = l.clone();
+                    sp.frequencies
+                        .iter()
+                        .zip(&sp.amplitudes)
+                        .take_while(|(f, _)| **f <= 2000.0)
+                        .map(move |(f, a)| vec![l.clone(), format!("{f}"), format!("{a:e}")])
+                })
+            }),
+        )?,
+    )?;
+    put(
+        "steady_0.02s",
+        csv_from_rows(
+            &["value", "t", "t_from_end", "lambda"],
+            sims.iter().flat_map(|(o, s)| {
+                let tr = &s.trajectory;
+                let end = tr.time.last().copied().unwrap_or(0.0);
+                let l = label(o);
+                (0..tr.time.len())
+                    .filter(move |&i| tr.time[i] >= end - 0.02 - 1e-12)
+                    .map(move |i| {
+                        vec![
+                            l.clone(),
+                            format!("{}", tr.time[i]),
+                            format!("{:e}", tr.time[i] - end),
+                            format!("{:e}", tr.lambda[i]),
+                        ]
+                    })
+            }),
+        )?,
+    )?;
+    put(
+        "phase",
+        csv_from_rows(
+            &["value", "lambda", "dlambda_dt"],
+            sims.iter().flat_map(|(o, s)| {
+                let tr = &s.trajectory;
+                let every = tr.time.len().div_ceil(10_000).max(1);
+                let l = label(o);
+                (0..tr.time.len()).step_by(every).map(move |i| {
+                    vec![
+                        l.clone(),
+                        format!("{:e}", tr.lambda[i]),
+                        format!("{:e}", tr.dlambda_dt[i]),
+                    ]
+                })
+            }),
+        )?,
+    )?;
+    if full_time {
+        put(
+            "time",
+            csv_from_rows(
+                &["value", "t", "lambda"],
+                sims.iter().flat_map(|(o, s)| {
+                    let tr = &s.trajectory;
+                    let every = tr.time.len().div_ceil(5_000).max(1);
+                    let l = label(o);
+                    (0..tr.time.len()).step_by(every).map(move |i| {
+                        vec![
+                            l.clone(),
+                            format!("{}", tr.time[i]),
+                            format!("{:e}", tr.lambda[i]),
+                        ]
+                    })
+                }),
+            )?,
+        )?;
+        put(
+            "detail_0.2s",
+            csv_from_rows(
+                &["value", "t", "lambda", "dlambda_dt"],
+                sims.iter().flat_map(|(o, s)| {
+                    let tr = &s.trajectory;
+                    let l = label(o);
+                    (0..tr.time.len())
+                        .take_while(move |&i| tr.time[i] <= 0.2 + 1e-12)
+                        .map(move |i| {
+                            vec![
+                                l.clone(),
+                                format!("{}", tr.time[i]),
+                                format!("{:e}", tr.lambda[i]),
+                                format!("{:e}", tr.dlambda_dt[i]),
+                            ]
+                        })
+                }),
+            )?,
+        )?;
+    }
+    Ok(())
+}
+
+/// What one preload mode produced.
+struct ModeResult {
+    records: Vec<CaseRecord>,
+    ranking: Ranking,
+    modulated: Vec<(f64, Ranking)>,
+    seconds: f64,
+}
+
+/// One preload mode: study, ranking, modulator rankings, figure data.
+fn one_mode(
+    dir: &Path,
+    preload: Preload,
+    opts: &RunOptions,
+    settings: &DesignSettings,
+) -> Result<ModeResult> {
+    let study = Study::paper(preload);
+    let t0 = Instant::now();
+    let (plan, outcomes) = execute(&study, opts, &|p| p.modulator.is_none())?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let records = write_study(dir, &study, &plan, &outcomes, false)?;
+    let ranking = design::rank(&design_rows(&records, None), settings)?;
+    write_ranking(dir, &ranking)?;
+    let mut modulated = Vec::new();
+    for &lp in &study.modulator {
+        let r = design::rank(&design_rows(&records, Some(lp)), settings)?;
+        write_ranking(&dir.join(format!("modulator/prestretch={lp}")), &r)?;
+        modulated.push((lp, r));
+    }
+    // Sensitivity of each parameter across the pre-stretch values.
+    let mut rows = Vec::new();
+    for (lp, r) in &modulated {
+        for inf in &r.influence {
+            rows.push(vec![
+                format!("{lp}"),
+                inf.group.clone(),
+                format!("{}", inf.spread),
+                inf.best_label.clone(),
+            ]);
+        }
+    }
+    write_atomic(
+        &dir.join("modulator/influence_by_prestretch.csv"),
+        &csv_from_rows(
+            &["prestretch", "parameter", "spread", "best_value"],
+            rows.into_iter(),
+        )?,
+    )?;
+    let fig = dir.join("figures");
+    std::fs::create_dir_all(&fig)?;
+    let group = |g: &str| -> Vec<&CaseOutcome> {
+        outcomes.iter().filter(|o| o.planned.group == g).collect()
+    };
+    figure_data(&fig, "fig2", &group("fig2"), true)?;
+    for (f, g) in FIGURE_GROUPS {
+        figure_data(&fig, &format!("{f}_{g}"), &group(g), false)?;
+    }
+    let top: Vec<design::Scored> = ranking.global.iter().take(10).cloned().collect();
+    let mut r10 = ranking.clone();
+    r10.global = top;
+    let tmp = fig.join(".fig10h");
+    write_ranking(&tmp, &r10)?;
+    std::fs::rename(
+        tmp.join("ranking.csv"),
+        fig.join("fig10h_ranking_top10.csv"),
+    )?;
+    std::fs::rename(tmp.join("radar.csv"), fig.join("fig10_radar.csv"))?;
+    std::fs::rename(
+        tmp.join("comprehensive.csv"),
+        fig.join("fig11_comprehensive_radar.csv"),
+    )?;
+    std::fs::rename(
+        tmp.join("parameter_influence.csv"),
+        fig.join("fig11_parameter_ranking.csv"),
+    )?;
+    std::fs::remove_dir_all(&tmp)?;
+    Ok(ModeResult {
+        records,
+        ranking,
+        modulated,
+        seconds,
+    })
+}
+
+fn mode_summary(
+    s: &mut String,
+    preload: Preload,
+    records: &[CaseRecord],
+    ranking: &Ranking,
+    modulated: &[(f64, Ranking)],
+    seconds: f64,
+) {
+    let _ = writeln!(s, "## Preload mode `{}`\n", preload.name());
+    let total = records.len();
+    let ok = records.iter().filter(|r| r.status == "ok").count();
+    let settled = records.iter().filter(|r| r.settling_time.is_some()).count();
+    let _ = writeln!(s, "{total} cases ({ok} ok) in {seconds:.1} s; {settled} of them settle within their run (Ts defined).\n");
+    let _ = writeln!(
+        s,
+        "| parameter | paper's best value | ours | agree |\n|---|---|---|---|"
+    );
+    for (g, paper) in PAPER_BEST {
+        let ours = ranking
+            .best_per_group
+            .iter()
+            .find(|b| b.group == g)
+            .map_or("—".to_string(), |b| b.label.clone());
+        let agree = if ours == paper { "yes" } else { "no" };
+        let _ = writeln!(s, "| {g} | {paper} | {ours} | {agree} |");
+    }
+    for b in &ranking.best_per_group {
+        if !PAPER_BEST.iter().any(|(g, _)| *g == b.group) {
+            let _ = writeln!(s, "| {} | (not stated) | {} | — |", b.group, b.label);
+        }
+    }
+    let first = ranking
+        .comprehensive
+        .first()
+        .map_or("—", |c| c.group.as_str());
+    let most = ranking.influence.first().map_or("—", |c| c.group.as_str());
+    let _ = writeln!(
+        s,
+        "\nParameter to fix first: the paper says **prestretch**; our comprehensive radar (Fig. 11) ranks **{first}** first{}, and by influence (spread of score across its values) **{most}** matters most{}.\n",
+        if first == "prestretch" { " (agrees)" } else { " (differs)" },
+        if most == "prestretch" { " (agrees)" } else { " (differs)" }
+    );
+    let _ = writeln!(
+        s,
+        "Top 10 parameter values (Fig. 10h; equal weights):\n\n```\n{}```\n",
+        ranking_table(ranking, 10)
+    );
+    let _ = writeln!(
+        s,
+        "Pre-stretch as a modulator — best value of each parameter at each λp:\n"
+    );
+    let groups: Vec<String> = modulated
+        .first()
+        .map(|(_, r)| r.best_per_group.iter().map(|b| b.group.clone()).collect())
+        .unwrap_or_default();
+    let _ = writeln!(s, "| λp | {} |", groups.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(groups.len()));
+    for (lp, r) in modulated {
+        let cells: Vec<String> = groups
+            .iter()
+            .map(|g| {
+                r.best_per_group
+                    .iter()
+                    .find(|b| &b.group == g)
+                    .map_or("—".into(), |b| b.label.clone())
+            })
+            .collect();
+        let _ = writeln!(s, "| {lp} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(s);
+}
+
+/// Runs everything and writes `out/{dead-load,released}/…` and `out/summary.md`.
+pub fn run(out: &Path, opts: &RunOptions, settings: &DesignSettings) -> Result<()> {
+    let mut summary = String::new();
+    let _ = writeln!(
+        summary,
+        "# deasim reproduce — Wu, Cole & Wongratanaphisan (Actuators 2026, 15, 252)\n\n\
+         The paper's Table A1 study (one parameter at a time around VHB4910, λp = 1.6, L0 = 40 mm, \
+         H0 = 1 mm, V0 = 10 kV, 10 Hz sine), the Fig. 2 pair (λp = 1.0 vs 1.2) and the same space \
+         repeated at λp = 1.2…2.0, in both preload modes, ranked with equal weights \
+         (As, λmax larger is better; Mp, Ts, λmin smaller is better). The paper does not state its \
+         weights, so rankings that depend on them may differ for that reason alone.\n"
+    );
+    let t0 = Instant::now();
+    for preload in [Preload::DeadLoad, Preload::Released] {
+        let dir = out.join(preload.name());
+        let m = one_mode(&dir, preload, opts, settings)?;
+        mode_summary(
+            &mut summary,
+            preload,
+            &m.records,
+            &m.ranking,
+            &m.modulated,
+            m.seconds,
+        );
+    }
+    let _ = writeln!(
+        summary,
+        "## Why the results differ from the paper\n\n\
+         - **Dead load** (the paper's equations): the pre-stretched state is an equilibrium and the \
+           film answers a 10 kV sine with a small forced oscillation at 2f, so amplitude-type \
+           indicators are governed by the field (thinner films, higher voltage) and by the \
+           closeness of 2f to the film's natural frequency, not by large free oscillations.\n\
+         - **Released** (what the paper's figures show): the film is let go from λp⁻² and swings \
+           about its stress-free state with an amplitude set by the pre-stretch; λmax, λmin and As \
+           then depend mainly on λp and the material, barely on the drive.\n\
+         - The model is undamped: most responses never settle, Ts is undefined for them and scores \
+           as worst; the paper reports finite settling times, which an undamped model cannot give \
+           under a consistent definition.\n\
+         - The paper's weights are unknown; we use equal weights (`deasim rank --weights` changes them).\n\n\
+         Total wall time: {:.1} s.\n",
+        t0.elapsed().as_secs_f64()
+    );
+    write_atomic(&out.join("summary.md"), summary.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,368 @@
+//! `deasim study`, `deasim rank` and the shared file formats (cases.csv, study.json,
+//! ranking files).
+
+use crate::output::{case_json, write_atomic};
+use anyhow::{Context, Result};
+use deasim::design::{self, DesignSettings, Ranking, Row, AXES};
+use deasim::study::{self, CaseOutcome, PlannedCase, Study};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// How to run a study.
+pub struct RunOptions {
+    /// Worker threads (0: all cores).
+    pub threads: usize,
+    /// No progress bar.
+    pub quiet: bool,
+}
+
+/// Plans and runs `study`, with a progress bar on stderr when it is a terminal.
+pub fn execute(
+    study: &Study,
+    opts: &RunOptions,
+    keep: &(dyn Fn(&PlannedCase) -> bool + Sync),
+) -> Result<(Vec<PlannedCase>, Vec<CaseOutcome>)> {
+    let plan = study.plan()?;
+    let bar = if opts.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let b =
+            ProgressBar::with_draw_target(Some(plan.len() as u64), ProgressDrawTarget::stderr());
+        b.set_style(
+            ProgressStyle::with_template(
+                "{msg} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        b.set_message(study.name.clone());
+        b
+    };
+    let outcomes = study::run(&plan, opts.threads, keep, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    Ok((plan, outcomes))
+}
+
+/// One row of cases.csv.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct CaseRecord {
+    pub case_id: usize,
+    pub group: String,
+    pub parameter: String,
+    pub value: String,
+    pub modulator_prestretch: Option<f64>,
+    pub material: String,
+    pub prestretch: Option<f64>,
+    pub length_m: Option<f64>,
+    pub thickness_m: Option<f64>,
+    pub voltage_v: Option<f64>,
+    pub frequency_hz: Option<f64>,
+    pub waveform: String,
+    pub preload: String,
+    pub duration_s: Option<f64>,
+    pub solver: String,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    pub steady_amplitude: Option<f64>,
+    pub overshoot_percent: Option<f64>,
+    pub settling_time: Option<f64>,
+    pub lambda_max: Option<f64>,
+    pub lambda_min: Option<f64>,
+    pub dominant_frequency_hz: Option<f64>,
+    pub natural_frequency_hz: Option<f64>,
+    pub prestress_pa: Option<f64>,
+    pub status: String,
+    pub reason: String,
+}
+
+/// The cases.csv row of an outcome.
+pub fn record(o: &CaseOutcome) -> CaseRecord {
+    let p = &o.planned;
+    let case = p.case.as_ref().ok();
+    let sim = o.simulation.as_ref();
+    let ind = sim.and_then(|s| s.indicators.as_ref());
+    CaseRecord {
+        case_id: p.id,
+        group: p.group.clone(),
+        parameter: p.parameter.clone().unwrap_or_default(),
+        value: p.label.clone(),
+        modulator_prestretch: p.modulator,
+        material: case
+            .map(|c| c.material.name().to_string())
+            .unwrap_or_default(),
+        prestretch: case.map(|c| c.prestretch),
+        length_m: case.map(|c| c.geometry.half_length()),
+        thickness_m: case.map(|c| c.geometry.half_thickness()),
+        voltage_v: case.map(|c| c.drive.amplitude()),
+        frequency_hz: case.map(|c| c.drive.frequency()),
+        waveform: case
+            .map(|c| c.drive.waveform().name().to_string())
+            .unwrap_or_default(),
+        preload: case
+            .map(|c| c.preload.name().to_string())
+            .unwrap_or_default(),
+        duration_s: case.map(|c| c.duration),
+        solver: case
+            .map(|c| c.solver.method.name().to_string())
+            .unwrap_or_default(),
+        rtol: case.map(|c| c.solver.rtol),
+        atol: case.map(|c| c.solver.atol),
+        steady_amplitude: ind.map(|i| i.steady_amplitude),
+        overshoot_percent: ind.and_then(|i| i.overshoot_percent),
+        settling_time: ind.and_then(|i| i.settling_time),
+        lambda_max: ind.map(|i| i.lambda_max),
+        lambda_min: ind.map(|i| i.lambda_min),
+        dominant_frequency_hz: sim.and_then(|s| s.dominant).map(|p| p.frequency_hz),
+        natural_frequency_hz: sim.map(|s| s.natural_frequency_hz),
+        prestress_pa: sim.map(|s| s.prestress_pa),
+        status: o.status.clone(),
+        reason: o.reason.clone().unwrap_or_default(),
+    }
+}
+
+/// Serialises records as CSV.
+pub fn records_csv(records: &[CaseRecord]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in records {
+        w.serialize(r)?;
+    }
+    Ok(w.into_inner().map_err(|e| e.into_error())?)
+}
+
+/// Reads cases.csv.
+pub fn read_cases(path: &Path) -> Result<Vec<CaseRecord>> {
+    let mut rdr =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut out = Vec::new();
+    for (i, r) in rdr.deserialize().enumerate() {
+        let rec: CaseRecord = r.map_err(|e| deasim::Error::File {
+            path: path.to_path_buf(),
+            message: format!("row {}: {e}", i + 2),
+        })?;
+        out.push(rec);
+    }
+    Ok(out)
+}
+
+/// study.json: the resolved study, so that any result can be re-run exactly.
+pub fn study_json(study: &Study, plan: &[PlannedCase]) -> serde_json::Value {
+    let raw = |v: &deasim::case::RawValue| match v {
+        deasim::case::RawValue::Number(x) => json!(x),
+        deasim::case::RawValue::Text(s) => json!(s),
+    };
+    json!({
+        "name": study.name,
+        "deasim_version": env!("CARGO_PKG_VERSION"),
+        "kind": study.kind.name(),
+        "baseline": study.baseline.iter().map(|(k, v)| json!([k, raw(v)])).collect::<Vec<_>>(),
+        "vary": study.axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(raw).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+        "modulate_prestretch": study.modulator,
+        "default_rtol": study::STUDY_RTOL,
+        "default_atol": study::STUDY_ATOL,
+        "cases": plan.iter().map(|p| json!({
+            "case_id": p.id,
+            "group": p.group,
+            "value": p.label,
+            "overrides": p.overrides.iter().map(|(k, v)| json!([k, raw(v)])).collect::<Vec<_>>(),
+            "case": p.case.as_ref().map(case_json).unwrap_or_else(|e| json!({"invalid": e})),
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// Writes cases.csv, study.json and (optionally) each case's trajectory and spectrum.
+pub fn write_study(
+    dir: &Path,
+    study: &Study,
+    plan: &[PlannedCase],
+    outcomes: &[CaseOutcome],
+    save_trajectories: bool,
+) -> Result<Vec<CaseRecord>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let records: Vec<CaseRecord> = outcomes.iter().map(record).collect();
+    write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
+    let mut text = serde_json::to_string_pretty(&study_json(study, plan))?;
+    text.push('\n');
+    write_atomic(&dir.join("study.json"), text.as_bytes())?;
+    if save_trajectories {
+        for o in outcomes {
+            if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
+                crate::output::write_simulation(
+                    &dir.join("cases").join(o.planned.id.to_string()),
+                    case,
+                    sim,
+                )?;
+            }
+        }
+    }
+    Ok(records)
+}
+
+/// Design rows from cases.csv records: the OAT parameter rows (of the modulator
+/// repeat at `modulator`, or of the main space when `None`); all rows when the study
+/// has no OAT rows.
+pub fn design_rows(records: &[CaseRecord], modulator: Option<f64>) -> Vec<Row> {
+    let oat: Vec<&CaseRecord> = records
+        .iter()
+        .filter(|r| {
+            !r.parameter.is_empty() && r.group != "fig2" && r.modulator_prestretch == modulator
+        })
+        .collect();
+    let chosen: Vec<&CaseRecord> = if oat.is_empty() && modulator.is_none() {
+        records.iter().collect()
+    } else {
+        oat
+    };
+    chosen
+        .into_iter()
+        .map(|r| Row {
+            id: r.case_id,
+            group: if r.parameter.is_empty() {
+                r.group.clone()
+            } else {
+                r.parameter.clone()
+            },
+            label: r.value.clone(),
+            ok: r.status == "ok",
+            values: [
+                r.steady_amplitude,
+                r.overshoot_percent,
+                r.settling_time,
+                r.lambda_max,
+                r.lambda_min,
+            ],
+        })
+        .collect()
+}
+
+fn scored_csv(rows: &[(usize, &design::Scored)], with_rank: bool) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<String> = Vec::new();
+    if with_rank {
+        header.push("rank".into());
+    }
+    header.extend(["case_id", "group", "value"].map(String::from));
+    header.extend(
+        design::Indicator::ALL
+            .iter()
+            .map(|i| format!("{}_norm", i.name())),
+    );
+    header.extend(["score", "area"].map(String::from));
+    w.write_record(&header)?;
+    for (rank, s) in rows {
+        let mut rec: Vec<String> = Vec::new();
+        if with_rank {
+            rec.push(rank.to_string());
+        }
+        rec.extend([s.id.to_string(), s.group.clone(), s.label.clone()]);
+        rec.extend((0..AXES).map(|j| format!("{}", s.normalized[j])));
+        rec.extend([format!("{}", s.score), format!("{}", s.area)]);
+        w.write_record(&rec)?;
+    }
+    Ok(w.into_inner().map_err(|e| e.into_error())?)
+}
+
+/// Writes ranking.csv, radar.csv, comprehensive.csv and parameter_influence.csv.
+pub fn write_ranking(dir: &Path, ranking: &Ranking) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let numbered = |v: &[design::Scored]| -> Vec<(usize, design::Scored)> {
+        v.iter()
+            .cloned()
+            .enumerate()
+            .map(|(i, s)| (i + 1, s))
+            .collect()
+    };
+    let mut files = Vec::new();
+    let mut put = |name: &str, bytes: Vec<u8>| -> Result<()> {
+        let p = dir.join(name);
+        write_atomic(&p, &bytes)?;
+        files.push(p);
+        Ok(())
+    };
+    let g = numbered(&ranking.global);
+    put(
+        "ranking.csv",
+        scored_csv(&g.iter().map(|(i, s)| (*i, s)).collect::<Vec<_>>(), true)?,
+    )?;
+    let r: Vec<(usize, &design::Scored)> = ranking.per_group.iter().map(|s| (0, s)).collect();
+    put("radar.csv", scored_csv(&r, false)?)?;
+    let c = numbered(&ranking.comprehensive);
+    put(
+        "comprehensive.csv",
+        scored_csv(&c.iter().map(|(i, s)| (*i, s)).collect::<Vec<_>>(), true)?,
+    )?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "rank",
+        "parameter",
+        "spread",
+        "best_value",
+        "comprehensive_score",
+    ])?;
+    for (i, inf) in ranking.influence.iter().enumerate() {
+        w.write_record([
+            (i + 1).to_string(),
+            inf.group.clone(),
+            format!("{}", inf.spread),
+            inf.best_label.clone(),
+            format!("{}", inf.comprehensive_score),
+        ])?;
+    }
+    put(
+        "parameter_influence.csv",
+        w.into_inner().map_err(|e| e.into_error())?,
+    )?;
+    Ok(files)
+}
+
+/// Parses the design options of the CLI.
+pub fn design_settings(weights: Option<&str>, directions: Option<&str>) -> Result<DesignSettings> {
+    let mut s = DesignSettings::default();
+    if let Some(w) = weights {
+        s.set_weights(w)?;
+    }
+    if let Some(d) = directions {
+        s.set_directions(d)?;
+    }
+    Ok(s)
+}
+
+/// A text table of a ranking (top `n`).
+pub fn ranking_table(ranking: &Ranking, n: usize) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "  {:>4}  {:<14} {:<12} {:>7} {:>7}",
+        "rank", "parameter", "value", "score", "area"
+    );
+    for (i, r) in ranking.global.iter().take(n).enumerate() {
+        let _ = writeln!(
+            s,
+            "  {:>4}  {:<14} {:<12} {:>7.4} {:>7.4}",
+            i + 1,
+            r.group,
+            r.label,
+            r.score,
+            r.area
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  parameters by influence (spread of score across their values):"
+    );
+    for (i, inf) in ranking.influence.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  {:>4}  {:<14} spread {:.4}, best value {} (comprehensive score {:.4})",
+            i + 1,
+            inf.group,
+            inf.spread,
+            inf.best_label,
+            inf.comprehensive_score
+        );
+    }
+    s
+}

@@ -1,0 +1,218 @@
+//! End-to-end tests of `deasim study` and `deasim rank`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn deasim(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_deasim"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("deasim-study-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn err(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const STUDY: &str = r#"
+name = "small"
+[baseline]
+duration = "0.2s"
+output_step = "0.2ms"
+[vary]
+mode = "oat"
+voltage = ["1kV", "5kV"]
+length = ["10mm", "40mm"]
+[modulate]
+prestretch = [1.2, 2.0]
+"#;
+
+fn rows(path: &Path) -> Vec<csv::StringRecord> {
+    csv::Reader::from_path(path)
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap())
+        .collect()
+}
+
+#[test]
+fn oat_study_with_modulator_writes_cases_and_study_json() {
+    let dir = scratch("oat");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+    let mut rdr = csv::Reader::from_path(dir.join("r/cases.csv")).unwrap();
+    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
+    for col in [
+        "case_id",
+        "group",
+        "value",
+        "voltage_v",
+        "length_m",
+        "steady_amplitude",
+        "overshoot_percent",
+        "settling_time",
+        "lambda_max",
+        "lambda_min",
+        "dominant_frequency_hz",
+        "status",
+    ] {
+        assert!(header.contains(&col.to_string()), "missing {col}");
+    }
+    let r = rows(&dir.join("r/cases.csv"));
+    assert_eq!(r.len(), 4 + 2 * 4);
+    assert!(r
+        .iter()
+        .all(|row| &row[header.iter().position(|h| h == "status").unwrap()] == "ok"));
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("r/study.json")).unwrap()).unwrap();
+    assert_eq!(study["cases"].as_array().unwrap().len(), 12);
+    assert_eq!(study["kind"], "oat");
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let dir = scratch("threads");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    for (t, out) in [("1", "one"), ("2", "two")] {
+        let o = deasim(
+            &["study", "s.toml", "--out", out, "--threads", t, "--quiet"],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", err(&o));
+    }
+    let a = std::fs::read(dir.join("one/cases.csv")).unwrap();
+    let b = std::fs::read(dir.join("two/cases.csv")).unwrap();
+    assert_eq!(a, b, "cases.csv differs between 1 and 2 threads");
+}
+
+#[test]
+fn factorial_and_list_studies() {
+    let dir = scratch("kinds");
+    std::fs::write(
+        dir.join("f.toml"),
+        "[baseline]\nduration = \"0.1s\"\n[vary]\nmode = \"factorial\"\nvoltage = [\"1kV\", \"3kV\"]\nwaveform = [\"sine\", \"square\", \"dc\"]\n",
+    )
+    .unwrap();
+    let o = deasim(&["study", "f.toml", "--out", "f", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(rows(&dir.join("f/cases.csv")).len(), 6);
+    // A list with an invalid case: recorded, and the study goes on.
+    std::fs::write(
+        dir.join("l.toml"),
+        "[baseline]\nduration = \"0.1s\"\n[vary]\nmode = \"list\"\n[[cases]]\nvoltage = \"2kV\"\n[[cases]]\nthickness = \"-1mm\"\n[[cases]]\nprestretch = 1.2\n",
+    )
+    .unwrap();
+    let o = deasim(&["study", "l.toml", "--out", "l", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+    let r = rows(&dir.join("l/cases.csv"));
+    assert_eq!(r.len(), 3);
+    let text = std::fs::read_to_string(dir.join("l/cases.csv")).unwrap();
+    assert_eq!(text.matches(",ok,").count(), 2, "{text}");
+    assert!(
+        text.contains("invalid") && text.contains("thickness"),
+        "{text}"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("1 not ok"));
+}
+
+#[test]
+fn collapsing_case_is_recorded_with_its_status() {
+    let dir = scratch("collapse");
+    std::fs::write(dir.join("soft.toml"), "model = \"ogden\"\ndensity = 1000\nrelative_permittivity = 4.7\nmu = [2.0e4]\nalpha = [2.0]\n").unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "[baseline]\nmaterial = \"soft.toml\"\nprestretch = 1.0\nwaveform = \"dc\"\nduration = \"0.2s\"\n[vary]\nmode = \"oat\"\nvoltage = [\"1kV\", \"30kV\"]\n",
+    )
+    .unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+    let text = std::fs::read_to_string(dir.join("r/cases.csv")).unwrap();
+    assert!(
+        text.contains(",ok,") && text.contains(",collapsed,"),
+        "{text}"
+    );
+}
+
+#[test]
+fn rank_writes_the_design_files_in_order() {
+    let dir = scratch("rank");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
+        .status
+        .success());
+    let o = deasim(
+        &["rank", "r/cases.csv", "--out", "k", "--weights", "As=2"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", err(&o));
+    for f in [
+        "ranking.csv",
+        "radar.csv",
+        "comprehensive.csv",
+        "parameter_influence.csv",
+    ] {
+        assert!(dir.join("k").join(f).exists(), "missing {f}");
+    }
+    let ranking = rows(&dir.join("k/ranking.csv"));
+    assert_eq!(ranking.len(), 4, "main OAT rows only");
+    let scores: Vec<f64> = ranking.iter().map(|r| r[9].parse().unwrap()).collect();
+    assert!(scores.windows(2).all(|w| w[0] >= w[1]), "{scores:?}");
+    let infl = rows(&dir.join("k/parameter_influence.csv"));
+    assert_eq!(infl.len(), 2);
+    // The modulator repeat at λp = 2.0 is ranked on request.
+    let o = deasim(
+        &["rank", "r/cases.csv", "--out", "m", "--modulator", "2.0"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(rows(&dir.join("m/ranking.csv")).len(), 4);
+    // Bad weights: exit 2, one line.
+    let o = deasim(
+        &[
+            "rank",
+            "r/cases.csv",
+            "--out",
+            "x",
+            "--weights",
+            "As=0,Mp=0,Ts=0,lambda_max=0,lambda_min=0",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("weight"));
+}
+
+#[test]
+fn bad_study_files_exit_2() {
+    let dir = scratch("bad");
+    std::fs::write(
+        dir.join("typo.toml"),
+        "[vary]\nmode = \"oat\"\nvoltag = [\"1kV\"]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("mode.toml"),
+        "[vary]\nmode = \"random\"\nvoltage = [\"1kV\"]\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("empty.toml"), "[vary]\nmode = \"oat\"\n").unwrap();
+    for (f, needle) in [
+        ("typo.toml", "did you mean 'voltage'"),
+        ("mode.toml", "factorial"),
+        ("empty.toml", "no parameter"),
+    ] {
+        let o = deasim(&["study", f, "--out", "r", "--quiet"], &dir);
+        assert_eq!(o.status.code(), Some(2), "{f}: {}", err(&o));
+        assert!(err(&o).contains(needle), "{f}: {}", err(&o));
+        assert!(!dir.join("r").exists());
+    }
+}
