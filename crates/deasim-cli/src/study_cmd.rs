@@ -76,6 +76,7 @@ pub struct CaseRecord {
     pub prestress_pa: Option<f64>,
     pub status: String,
     pub reason: String,
+    pub rhs_evaluations: Option<u64>,
 }
 
 /// The cases.csv row of an outcome.
@@ -120,6 +121,7 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         prestress_pa: sim.map(|s| s.prestress_pa),
         status: o.status.clone(),
         reason: o.reason.clone().unwrap_or_default(),
+        rhs_evaluations: sim.map(|s| s.stats.rhs_evaluations),
     }
 }
 
