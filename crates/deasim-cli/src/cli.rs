@@ -61,6 +61,12 @@ struct StudyArgs {
     /// Also write each case's trajectory.csv, spectrum.csv and indicators.json under cases/ID/.
     #[arg(long)]
     save_trajectories: bool,
+    /// Continue an interrupted study in --out: only the cases missing from its journal run.
+    #[arg(long, conflicts_with = "force")]
+    resume: bool,
+    /// Start over in a non-empty --out.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Debug, Args)]
@@ -225,10 +231,16 @@ pub fn run(cli: Cli) -> Result<()> {
                 threads: args.threads,
                 quiet: args.quiet,
             };
-            let save = args.save_trajectories;
+            let existing = if args.resume {
+                study_cmd::Existing::Resume
+            } else if args.force {
+                study_cmd::Existing::Force
+            } else {
+                study_cmd::Existing::Refuse
+            };
             let started = std::time::Instant::now();
-            let (plan, outcomes) = study_cmd::execute(&study, &opts, &|_| save)?;
-            let records = study_cmd::write_study(&args.out, &study, &plan, &outcomes, save)?;
+            let records =
+                study_cmd::run_study(&study, &args.out, &opts, existing, args.save_trajectories)?;
             let failed = records.iter().filter(|r| r.status != "ok").count();
             println!(
                 "study '{}': {} cases ({} not ok) in {:.2} s → {}",

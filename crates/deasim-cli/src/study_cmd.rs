@@ -26,24 +26,167 @@ pub fn execute(
     keep: &(dyn Fn(&PlannedCase) -> bool + Sync),
 ) -> Result<(Vec<PlannedCase>, Vec<CaseOutcome>)> {
     let plan = study.plan()?;
-    let bar = if opts.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        let b =
-            ProgressBar::with_draw_target(Some(plan.len() as u64), ProgressDrawTarget::stderr());
-        b.set_style(
-            ProgressStyle::with_template(
-                "{msg} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})",
-            )
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
-        b.set_message(study.name.clone());
-        b
-    };
-    let outcomes = study::run(&plan, opts.threads, keep, &|| bar.inc(1))?;
+    let bar = progress_bar(plan.len(), &study.name, opts.quiet);
+    let outcomes = study::run(&plan, opts.threads, keep, &|_| bar.inc(1))?;
     bar.finish_and_clear();
     Ok((plan, outcomes))
+}
+
+fn progress_bar(len: usize, name: &str, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
+    b.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    b.set_message(name.to_string());
+    b
+}
+
+/// The journal of a study: one JSON record per finished case, appended and flushed
+/// to disk as each case completes, so an interrupted study loses nothing it finished.
+pub const JOURNAL: &str = "journal.jsonl";
+
+/// Reads the journal; a torn last line (the process died while writing it) is ignored.
+pub fn read_journal(path: &Path) -> Result<Vec<CaseRecord>> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    let mut out = Vec::new();
+    for line in text.lines() {
+        match serde_json::from_str::<CaseRecord>(line) {
+            Ok(r) => out.push(r),
+            Err(_) => break, // torn write at the end
+        }
+    }
+    Ok(out)
+}
+
+/// How `deasim study` treats an existing output folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Existing {
+    /// Refuse a non-empty folder.
+    Refuse,
+    /// Continue an interrupted study in it.
+    Resume,
+    /// Start over in it.
+    Force,
+}
+
+/// `deasim study`: journaled, resumable run into `dir`.
+pub fn run_study(
+    study: &Study,
+    dir: &Path,
+    opts: &RunOptions,
+    existing: Existing,
+    save_trajectories: bool,
+) -> Result<Vec<CaseRecord>> {
+    let plan = study.plan()?;
+    let json = {
+        let mut t = serde_json::to_string_pretty(&study_json(study, &plan))?;
+        t.push('\n');
+        t
+    };
+    let non_empty = dir.is_dir() && std::fs::read_dir(dir)?.next().is_some();
+    if dir.exists() && !dir.is_dir() {
+        anyhow::bail!(deasim::Error::invalid(
+            "out",
+            &dir.display().to_string(),
+            "exists and is not a folder"
+        ));
+    }
+    let journal_path = dir.join(JOURNAL);
+    let mut done: Vec<CaseRecord> = Vec::new();
+    match existing {
+        Existing::Refuse if non_empty => anyhow::bail!(deasim::Error::invalid(
+            "out",
+            &dir.display().to_string(),
+            "the folder is not empty: use --resume to continue the study there, --force to start over, or another --out"
+        )),
+        Existing::Resume if non_empty => {
+            let old = std::fs::read_to_string(dir.join("study.json")).unwrap_or_default();
+            // The same study (settings, cases, tool version) or nothing.
+            if old != json {
+                anyhow::bail!(deasim::Error::invalid(
+                    "resume",
+                    &dir.display().to_string(),
+                    "its study.json differs from this study (different settings or tool version): use --force to start over"
+                ));
+            }
+            done = read_journal(&journal_path)?;
+            done.retain(|r| r.case_id < plan.len());
+        }
+        Existing::Force if non_empty => {
+            for f in ["cases.csv", "study.json", JOURNAL] {
+                let _ = std::fs::remove_file(dir.join(f));
+            }
+            let _ = std::fs::remove_dir_all(dir.join("cases"));
+        }
+        _ => {}
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    write_atomic(&dir.join("study.json"), json.as_bytes())?;
+    // Rewrite the journal with the records kept, dropping any torn tail.
+    let mut kept = Vec::new();
+    for r in &done {
+        kept.extend(serde_json::to_vec(r)?);
+        kept.push(b'\n');
+    }
+    write_atomic(&journal_path, &kept)?;
+    let finished: std::collections::HashSet<usize> = done.iter().map(|r| r.case_id).collect();
+    let todo: Vec<PlannedCase> = plan
+        .iter()
+        .filter(|p| !finished.contains(&p.id))
+        .cloned()
+        .collect();
+    let journal = std::sync::Mutex::new(
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&journal_path)
+            .with_context(|| format!("cannot open {}", journal_path.display()))?,
+    );
+    let write_error: std::sync::Mutex<Option<anyhow::Error>> = std::sync::Mutex::new(None);
+    let bar = progress_bar(plan.len(), &study.name, opts.quiet);
+    bar.inc(done.len() as u64);
+    let on_done = |o: &CaseOutcome| {
+        use std::io::Write;
+        let mut line = serde_json::to_vec(&record(o)).expect("records serialise");
+        line.push(b'\n');
+        let mut f = journal.lock().expect("journal lock");
+        if let Err(e) = f.write_all(&line).and_then(|_| f.sync_data()) {
+            write_error
+                .lock()
+                .expect("lock")
+                .get_or_insert(anyhow::Error::new(e).context("cannot append to the journal"));
+        }
+        bar.inc(1);
+    };
+    let outcomes = study::run(&todo, opts.threads, &|_| save_trajectories, &on_done)?;
+    bar.finish_and_clear();
+    if let Some(e) = write_error.into_inner().expect("lock") {
+        return Err(e);
+    }
+    if save_trajectories {
+        for o in &outcomes {
+            if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
+                crate::output::write_simulation(
+                    &dir.join("cases").join(o.planned.id.to_string()),
+                    case,
+                    sim,
+                )?;
+            }
+        }
+    }
+    let mut records = done;
+    records.extend(outcomes.iter().map(record));
+    records.sort_by_key(|r| r.case_id);
+    write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
+    Ok(records)
 }
 
 /// One row of cases.csv.

@@ -216,3 +216,88 @@ fn bad_study_files_exit_2() {
         assert!(!dir.join("r").exists());
     }
 }
+
+const LONG: &str = r#"
+name = "resumable"
+[baseline]
+preload = "released"
+duration = "1s"
+[vary]
+mode = "factorial"
+voltage = ["1kV", "2kV", "3kV", "4kV", "5kV", "6kV", "7kV", "8kV"]
+frequency = ["5Hz", "10Hz", "15Hz", "20Hz", "25Hz", "30Hz"]
+"#;
+
+fn journal_lines(path: &Path) -> usize {
+    std::fs::read_to_string(path).map(|t| t.lines().count()).unwrap_or(0)
+}
+
+#[test]
+fn killed_study_resumes_to_a_byte_identical_cases_csv() {
+    let dir = scratch("resume");
+    std::fs::write(dir.join("s.toml"), LONG).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "full", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_deasim"))
+        .args(["study", "s.toml", "--out", "part", "--quiet", "--threads", "1"])
+        .current_dir(&dir)
+        .spawn()
+        .unwrap();
+    let journal = dir.join("part/journal.jsonl");
+    let start = std::time::Instant::now();
+    while journal_lines(&journal) < 5 {
+        assert!(start.elapsed().as_secs() < 60, "the study made no progress");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL: no chance to clean up
+    child.wait().unwrap();
+    let done = journal_lines(&journal);
+    assert!(done < 48, "the study finished before it could be killed ({done} cases)");
+    assert!(!dir.join("part/cases.csv").exists(), "cases.csv is written only at the end");
+
+    // A plain second run into the same folder is refused …
+    let o = deasim(&["study", "s.toml", "--out", "part", "--quiet"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("--resume"), "{}", err(&o));
+    // … and --resume computes only the missing cases.
+    let o = deasim(&["study", "s.toml", "--out", "part", "--quiet", "--resume", "--threads", "2"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(journal_lines(&journal), 48, "each case exactly once");
+    assert_eq!(
+        std::fs::read(dir.join("part/cases.csv")).unwrap(),
+        std::fs::read(dir.join("full/cases.csv")).unwrap(),
+        "resumed cases.csv differs from the uninterrupted one"
+    );
+}
+
+#[test]
+fn torn_journal_line_is_recomputed() {
+    let dir = scratch("torn");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir).status.success());
+    let reference = std::fs::read(dir.join("r/cases.csv")).unwrap();
+    // Simulate a crash: keep 3 records and half of the 4th, drop cases.csv.
+    let journal = std::fs::read_to_string(dir.join("r/journal.jsonl")).unwrap();
+    let lines: Vec<&str> = journal.lines().collect();
+    let torn = format!("{}\n{}", lines[..3].join("\n"), &lines[3][..lines[3].len() / 2]);
+    std::fs::write(dir.join("r/journal.jsonl"), torn).unwrap();
+    std::fs::remove_file(dir.join("r/cases.csv")).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet", "--resume"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(std::fs::read(dir.join("r/cases.csv")).unwrap(), reference);
+}
+
+#[test]
+fn resume_refuses_a_changed_study_and_force_starts_over() {
+    let dir = scratch("changed");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir).status.success());
+    std::fs::write(dir.join("s.toml"), STUDY.replace("5kV", "6kV")).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet", "--resume"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).contains("differs"), "{}", err(&o));
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet", "--force"], &dir);
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(std::fs::read_to_string(dir.join("r/cases.csv")).unwrap().contains("6kV"));
+}

@@ -521,15 +521,16 @@ pub fn run_case(planned: &PlannedCase) -> CaseOutcome {
     }
 }
 
-/// Runs `cases` on `threads` worker threads (0: all cores), calling `progress` after
-/// each case. Trajectories and spectra are kept only for the cases where
+/// Runs `cases` on `threads` worker threads (0: all cores), calling `on_done` with
+/// each outcome as soon as it is known (from the worker thread, in completion
+/// order). Trajectories and spectra are kept only for the cases where
 /// `keep_trajectories` says so, and dropped as soon as the indicators are known
 /// otherwise, to bound memory.
 pub fn run(
     cases: &[PlannedCase],
     threads: usize,
     keep_trajectories: &(dyn Fn(&PlannedCase) -> bool + Sync),
-    progress: &(dyn Fn() + Sync),
+    on_done: &(dyn Fn(&CaseOutcome) + Sync),
 ) -> Result<Vec<CaseOutcome>> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -546,7 +547,7 @@ pub fn run(
                         sim.spectrum = None;
                     }
                 }
-                progress();
+                on_done(&out);
                 out
             })
             .collect()
@@ -650,7 +651,7 @@ mod tests {
         let plan = s.plan().unwrap();
         assert!(plan[0].case.is_err());
         assert!(plan[1].case.is_ok());
-        let out = run(&plan, 1, &|_| false, &|| {}).unwrap();
+        let out = run(&plan, 1, &|_| false, &|_| {}).unwrap();
         assert_eq!(out[0].status, "invalid");
         assert!(out[0].reason.as_ref().unwrap().contains("thickness"));
     }
