@@ -263,7 +263,16 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         natural_frequency_hz: sim.map(|s| s.natural_frequency_hz),
         prestress_pa: sim.map(|s| s.prestress_pa),
         status: o.status.clone(),
-        reason: o.reason.clone().unwrap_or_default(),
+        reason: sim
+            .and_then(|s| {
+                o.planned
+                    .case
+                    .as_ref()
+                    .ok()
+                    .and_then(|c| s.status_detail(c.drive.amplitude()))
+            })
+            .or_else(|| o.reason.clone())
+            .unwrap_or_default(),
         rhs_evaluations: sim.map(|s| s.stats.rhs_evaluations),
     }
 }

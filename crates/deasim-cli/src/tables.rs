@@ -93,7 +93,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         let _ = writeln!(s, "  {k:<26} {v}");
     };
     row(&mut s, "status", sim.status.name().to_string());
-    if let Some(d) = sim.status.describe() {
+    if let Some(d) = sim.status_detail(case.drive.amplitude()) {
         row(&mut s, "", d);
     }
     if let Some(ind) = &sim.indicators {
@@ -132,6 +132,17 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
             "{:.2} Hz (linearised about the rest state at 0 V)",
             sim.natural_frequency_hz
         ),
+    );
+    row(
+        &mut s,
+        "static pull-in voltage",
+        opt(sim.critical_voltage_v, |v| {
+            format!(
+                "{} (one-eighth model; {} across the film)",
+                si(v, "V"),
+                si(2.0 * v, "V")
+            )
+        }),
     );
     row(
         &mut s,

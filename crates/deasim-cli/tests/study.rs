@@ -229,7 +229,9 @@ frequency = ["5Hz", "10Hz", "15Hz", "20Hz", "25Hz", "30Hz"]
 "#;
 
 fn journal_lines(path: &Path) -> usize {
-    std::fs::read_to_string(path).map(|t| t.lines().count()).unwrap_or(0)
+    std::fs::read_to_string(path)
+        .map(|t| t.lines().count())
+        .unwrap_or(0)
 }
 
 #[test]
@@ -240,7 +242,15 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
     assert!(o.status.success(), "{}", err(&o));
 
     let mut child = Command::new(env!("CARGO_BIN_EXE_deasim"))
-        .args(["study", "s.toml", "--out", "part", "--quiet", "--threads", "1"])
+        .args([
+            "study",
+            "s.toml",
+            "--out",
+            "part",
+            "--quiet",
+            "--threads",
+            "1",
+        ])
         .current_dir(&dir)
         .spawn()
         .unwrap();
@@ -253,15 +263,33 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
     child.kill().unwrap(); // SIGKILL: no chance to clean up
     child.wait().unwrap();
     let done = journal_lines(&journal);
-    assert!(done < 48, "the study finished before it could be killed ({done} cases)");
-    assert!(!dir.join("part/cases.csv").exists(), "cases.csv is written only at the end");
+    assert!(
+        done < 48,
+        "the study finished before it could be killed ({done} cases)"
+    );
+    assert!(
+        !dir.join("part/cases.csv").exists(),
+        "cases.csv is written only at the end"
+    );
 
     // A plain second run into the same folder is refused …
     let o = deasim(&["study", "s.toml", "--out", "part", "--quiet"], &dir);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("--resume"), "{}", err(&o));
     // … and --resume computes only the missing cases.
-    let o = deasim(&["study", "s.toml", "--out", "part", "--quiet", "--resume", "--threads", "2"], &dir);
+    let o = deasim(
+        &[
+            "study",
+            "s.toml",
+            "--out",
+            "part",
+            "--quiet",
+            "--resume",
+            "--threads",
+            "2",
+        ],
+        &dir,
+    );
     assert!(o.status.success(), "{}", err(&o));
     assert_eq!(journal_lines(&journal), 48, "each case exactly once");
     assert_eq!(
@@ -275,15 +303,24 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
 fn torn_journal_line_is_recomputed() {
     let dir = scratch("torn");
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
-    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir).status.success());
+    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
+        .status
+        .success());
     let reference = std::fs::read(dir.join("r/cases.csv")).unwrap();
     // Simulate a crash: keep 3 records and half of the 4th, drop cases.csv.
     let journal = std::fs::read_to_string(dir.join("r/journal.jsonl")).unwrap();
     let lines: Vec<&str> = journal.lines().collect();
-    let torn = format!("{}\n{}", lines[..3].join("\n"), &lines[3][..lines[3].len() / 2]);
+    let torn = format!(
+        "{}\n{}",
+        lines[..3].join("\n"),
+        &lines[3][..lines[3].len() / 2]
+    );
     std::fs::write(dir.join("r/journal.jsonl"), torn).unwrap();
     std::fs::remove_file(dir.join("r/cases.csv")).unwrap();
-    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet", "--resume"], &dir);
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--resume"],
+        &dir,
+    );
     assert!(o.status.success(), "{}", err(&o));
     assert_eq!(std::fs::read(dir.join("r/cases.csv")).unwrap(), reference);
 }
@@ -292,12 +329,22 @@ fn torn_journal_line_is_recomputed() {
 fn resume_refuses_a_changed_study_and_force_starts_over() {
     let dir = scratch("changed");
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
-    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir).status.success());
+    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
+        .status
+        .success());
     std::fs::write(dir.join("s.toml"), STUDY.replace("5kV", "6kV")).unwrap();
-    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet", "--resume"], &dir);
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--resume"],
+        &dir,
+    );
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("differs"), "{}", err(&o));
-    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet", "--force"], &dir);
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--force"],
+        &dir,
+    );
     assert!(o.status.success(), "{}", err(&o));
-    assert!(std::fs::read_to_string(dir.join("r/cases.csv")).unwrap().contains("6kV"));
+    assert!(std::fs::read_to_string(dir.join("r/cases.csv"))
+        .unwrap()
+        .contains("6kV"));
 }

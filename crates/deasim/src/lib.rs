@@ -50,6 +50,7 @@ pub mod prestretch;
 pub mod simulate;
 pub mod solver;
 pub mod spectrum;
+pub mod statics;
 pub mod study;
 pub mod units;
 

@@ -261,6 +261,18 @@ impl DeaModel {
         }
     }
 
+    /// The static pull-in point of this design (its preload, from its rest state), if
+    /// the static field–stretch curve has a peak (see [`crate::statics`]).
+    pub fn static_pull_in(&self) -> Option<crate::statics::PullIn> {
+        crate::statics::pull_in(&self.law, self.permittivity, self.q, self.rest_stretch())
+    }
+
+    /// The static pull-in voltage V_c = E_c·H₀ (one-eighth-model convention), V.
+    pub fn critical_voltage(&self) -> Option<f64> {
+        self.static_pull_in()
+            .map(|p| p.field * self.geometry.half_thickness)
+    }
+
     /// Linearised natural frequency about the zero-voltage equilibrium, Hz:
     /// ω² = Bλₑ³/(1 + 2Aλₑ³) · (W″(λₑ) − (3/2) q λₑ^(−5/2)).
     pub fn natural_frequency_hz(&self) -> f64 {

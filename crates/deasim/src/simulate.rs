@@ -207,6 +207,23 @@ impl RunStatus {
     }
 }
 
+impl Simulation {
+    /// The status in words, naming the electromechanical limit when the drive
+    /// exceeds it (`None` for a completed run within the limit).
+    pub fn status_detail(&self, drive_amplitude: f64) -> Option<String> {
+        let limit = self.critical_voltage_v.filter(|_| self.exceeds_critical_voltage).map(|vc| {
+            format!(
+                "electromechanical instability: |V0| = {:.4e} V exceeds the static pull-in voltage Vc = {vc:.4e} V of this design (2Vc across the film)",
+                drive_amplitude.abs()
+            )
+        });
+        match (self.status.describe(), limit) {
+            (Some(s), Some(l)) => Some(format!("{l}; {s}")),
+            (s, l) => s.or(l),
+        }
+    }
+}
+
 /// Everything a run produces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
@@ -226,6 +243,11 @@ pub struct Simulation {
     pub dead_load_pa: f64,
     /// Linearised natural frequency about the zero-voltage rest state, Hz.
     pub natural_frequency_hz: f64,
+    /// Static pull-in voltage of the design (one-eighth model), V; `None` when the
+    /// static curve has no peak (see [`crate::statics`]).
+    pub critical_voltage_v: Option<f64>,
+    /// Whether |V₀| exceeds the static pull-in voltage.
+    pub exceeds_critical_voltage: bool,
     /// Solver work.
     pub stats: SolverStats,
 }
@@ -293,6 +315,7 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
         })
         .transpose()?;
     let dominant = spectrum.as_ref().and_then(Spectrum::dominant);
+    let critical = model.critical_voltage();
     Ok(Simulation {
         trajectory,
         status,
@@ -302,6 +325,8 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
         prestress_pa: model.prestress(),
         dead_load_pa: model.dead_load(),
         natural_frequency_hz: model.natural_frequency_hz(),
+        critical_voltage_v: critical,
+        exceeds_critical_voltage: critical.is_some_and(|vc| case.drive.amplitude().abs() > vc),
         stats: sol.stats,
     })
 }
