@@ -520,3 +520,61 @@ pub fn ranking_table(ranking: &Ranking, n: usize) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn temp(name: &str, bytes: &[u8]) -> PathBuf {
+        let p = std::env::temp_dir().join(format!("deasim-csv-{name}-{}", std::process::id()));
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,prestretch,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,steady_amplitude,overshoot_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations";
+
+    #[test]
+    fn bad_cell_names_file_and_row() {
+        let row_ok = "0,voltage,voltage,1kV,,VHB4910,1.6,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,0.1,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let row_bad = row_ok.replacen("0.1,1.0", "zero-point-one,1.0", 1);
+        let p = temp("bad", format!("{HEADER}\n{row_ok}\n{row_bad}\n").as_bytes());
+        let err = read_cases(&p).unwrap_err().to_string();
+        assert!(
+            err.contains("row 3") && err.contains(p.to_str().unwrap()),
+            "{err}"
+        );
+        let p = temp("good", format!("{HEADER}\n{row_ok}\n").as_bytes());
+        let recs = read_cases(&p).unwrap();
+        assert_eq!(recs[0].settling_time, None);
+        assert_eq!(recs[0].steady_amplitude, Some(0.1));
+    }
+
+    #[test]
+    fn records_round_trip_through_csv() {
+        let row = "7,length,length,5mm,1.2,VHB4910,1.2,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.341787,0.017,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456";
+        let p = temp("rt", format!("{HEADER}\n{row}\n").as_bytes());
+        let recs = read_cases(&p).unwrap();
+        let again = records_csv(&recs).unwrap();
+        assert_eq!(
+            String::from_utf8(again).unwrap(),
+            format!("{HEADER}\n{row}\n")
+        );
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+        #[test]
+        fn csv_reader_never_panics(body in prop::collection::vec(any::<u8>(), 0..400), with_header in any::<bool>()) {
+            let mut bytes = Vec::new();
+            if with_header {
+                bytes.extend_from_slice(HEADER.as_bytes());
+                bytes.push(b'\n');
+            }
+            bytes.extend(body);
+            let p = temp("fuzz", &bytes);
+            let _ = read_cases(&p);
+        }
+    }
+}

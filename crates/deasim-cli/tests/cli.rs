@@ -261,7 +261,10 @@ fn collapse_is_reported_as_an_outcome() {
     let vc = v["critical_voltage_v"].as_f64().unwrap();
     let expected = 0.687 * (2.0e4f64 / (8.854_187_812_8e-12 * 4.7)).sqrt() * 1e-3;
     assert!((vc / expected - 1.0).abs() < 1e-3, "{vc} vs {expected}");
-    assert!(v["status_detail"].as_str().unwrap().contains("electromechanical instability"));
+    assert!(v["status_detail"]
+        .as_str()
+        .unwrap()
+        .contains("electromechanical instability"));
     assert!(v["failure"]["time"].as_f64().unwrap() < 0.2);
     let traj = std::fs::read_to_string(dir.join("r/trajectory.csv")).unwrap();
     assert!(traj.lines().count() < 2001, "outputs stop at the collapse");

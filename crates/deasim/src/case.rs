@@ -294,7 +294,7 @@ impl CaseBuilder {
 }
 
 /// "line L, column C: " of the first occurrence of `key` as a key in `text`.
-fn locate(text: &str, key: &str) -> String {
+pub(crate) fn locate(text: &str, key: &str) -> String {
     for (n, line) in text.lines().enumerate() {
         let trimmed = line.trim_start();
         let bare = trimmed.trim_start_matches(['"', '\'']);

@@ -223,7 +223,8 @@ impl Study {
                 toml::Value::Float(x) => Ok(RawValue::Number(*x)),
                 toml::Value::String(s) => Ok(RawValue::Text(s.clone())),
                 other => Err(err(format!(
-                    "key '{key}': expected a number or a string, found {}",
+                    "{}key '{key}': expected a number or a string, found {}",
+                    crate::case::locate(text, key),
                     other.type_str()
                 ))),
             }
@@ -233,12 +234,13 @@ impl Study {
             if CASE_KEYS.contains(&k.as_str()) {
                 Ok(k)
             } else {
-                Err(err(Error::UnknownKey {
-                    suggestion: suggest(&k, &CASE_KEYS).map(str::to_string),
-                    key: k,
-                    accepted: CASE_KEYS.join(", "),
-                }
-                .to_string()))
+                Err(err(crate::case::locate(text, key)
+                    + &Error::UnknownKey {
+                        suggestion: suggest(&k, &CASE_KEYS).map(str::to_string),
+                        key: k,
+                        accepted: CASE_KEYS.join(", "),
+                    }
+                    .to_string()))
             }
         };
         let flat = |t: &toml::Table| -> Result<Vec<(String, RawValue)>> {
@@ -702,6 +704,10 @@ frequency = [5, 10]
             .unwrap_err()
             .to_string();
         assert!(e.contains("did you mean 'frequency'"), "{e}");
+        assert!(
+            e.contains("demo.toml") && e.contains("line 8, column 1"),
+            "{e}"
+        );
         let bad = text.replace("[vary]", "[varry]");
         assert!(Study::from_toml_str(&bad, Path::new("d.toml"))
             .unwrap_err()

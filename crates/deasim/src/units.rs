@@ -162,7 +162,11 @@ fn numeric_prefix_len(s: &str) -> usize {
     // as non-finite), so that "nan" is not read as a number with unit "an".
     let rest = &s[i..];
     for word in ["infinity", "inf", "nan"] {
-        if rest.len() >= word.len() && rest[..word.len()].eq_ignore_ascii_case(word) {
+        // `get` (not indexing): the text may have a multi-byte character there.
+        if rest
+            .get(..word.len())
+            .is_some_and(|w| w.eq_ignore_ascii_case(word))
+        {
             return i + word.len();
         }
     }
@@ -249,6 +253,17 @@ mod tests {
             );
         }
         assert!(parse_quantity("x", "1.6mm", Dimension::Dimensionless).is_err());
+    }
+
+    #[test]
+    fn multibyte_text_is_an_error_not_a_panic() {
+        // Found by tests/fuzz.rs: ".5µs" once sliced inside the 'µ'.
+        assert_eq!(
+            parse_quantity("t", ".5µs", Dimension::Time).unwrap(),
+            0.5e-6
+        );
+        assert!(parse_quantity("t", "µ", Dimension::Time).is_err());
+        assert!(parse_quantity("t", "nµ", Dimension::Time).is_err());
     }
 
     #[test]

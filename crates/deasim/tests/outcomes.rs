@@ -46,7 +46,10 @@ fn pull_in_collapse_is_reported_by_every_solver() {
             .all(|l| *l > 0.0 && l.is_finite()));
         assert_eq!(sim.status.name(), "collapsed");
         assert!(sim.exceeds_critical_voltage);
-        assert!(sim.status_detail(3e4).unwrap().contains("electromechanical instability"));
+        assert!(sim
+            .status_detail(3e4)
+            .unwrap()
+            .contains("electromechanical instability"));
         assert!(sim.status.describe().unwrap().contains("collapsed"));
     }
 }
