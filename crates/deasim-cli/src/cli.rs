@@ -1,7 +1,7 @@
 //! Argument definitions and dispatch.
 
 use crate::{output, reproduce_cmd, simulate_cmd, study_cmd, tables};
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use deasim::material::{Hyperelastic, Material};
 use deasim::prestretch::{nominal_prestress, prestretch_for_stress};
@@ -202,6 +202,7 @@ impl SimulateArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("given").required(true).args(["prestretch", "stress"])))]
 struct PrestressArgs {
     /// Material: preset name or material TOML file.
     #[arg(long, default_value = "VHB4910")]
@@ -306,12 +307,7 @@ pub fn run(cli: Cli) -> Result<()> {
                     let s = parse_quantity("stress", x, Dimension::Stress)?;
                     (prestretch_for_stress(&material, s)?, s)
                 }
-                (None, None) => bail!(deasim::Error::invalid(
-                    "prestress",
-                    "",
-                    "give --prestretch X (for the stress) or --stress S (for the pre-stretch)"
-                )),
-                (Some(_), Some(_)) => unreachable!("clap rejects both"),
+                _ => unreachable!("clap requires exactly one of --prestretch, --stress"),
             };
             if args.json {
                 let v = serde_json::json!({

@@ -288,8 +288,10 @@ pub fn records_csv(records: &[CaseRecord]) -> Result<Vec<u8>> {
 
 /// Reads cases.csv.
 pub fn read_cases(path: &Path) -> Result<Vec<CaseRecord>> {
-    let mut rdr =
-        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut rdr = csv::Reader::from_path(path).map_err(|e| deasim::Error::File {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     let mut out = Vec::new();
     for (i, r) in rdr.deserialize().enumerate() {
         let rec: CaseRecord = r.map_err(|e| deasim::Error::File {

@@ -162,7 +162,6 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         ),
         (&["simulate", "--config", "missing.toml"], "missing.toml"),
         (&["prestress", "--stress", "-5kPa"], "stress"),
-        (&["prestress"], "--prestretch"),
     ];
     for (args, needle) in cases {
         let mut full = args.to_vec();
@@ -184,6 +183,19 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
             !dir.join("should-not-exist").exists(),
             "{args:?} wrote files"
         );
+    }
+}
+
+#[test]
+fn prestress_needs_exactly_one_of_its_inputs() {
+    let dir = scratch("prestress-usage");
+    for args in [
+        &["prestress"][..],
+        &["prestress", "--prestretch", "1.2", "--stress", "1kPa"],
+    ] {
+        let o = deasim(args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains("--prestretch"), "{}", stderr(&o));
     }
 }
 

@@ -222,7 +222,7 @@ impl CaseBuilder {
             message,
         };
         let table: toml::Table =
-            toml::from_str(text).map_err(|e| file_err(e.to_string().trim_end().to_string()))?;
+            toml::from_str(text).map_err(|e| file_err(toml_error(text, &e)))?;
         let base_dir = path.parent();
         for (key, value) in &table {
             let raw = match value {
@@ -231,7 +231,7 @@ impl CaseBuilder {
                 toml::Value::String(s) => RawValue::Text(s.clone()),
                 other => {
                     return Err(file_err(format!(
-                        "{} key '{key}': expected a number or a string, found {}",
+                        "{}key '{key}': expected a number or a string, found {}",
                         locate(text, key),
                         other.type_str()
                     )))
@@ -290,6 +290,20 @@ impl CaseBuilder {
         };
         case.validate()?;
         Ok(case)
+    }
+}
+
+/// A TOML error on one line: "line L, column C: message".
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> String {
+    let message = e.message().trim().replace('\n', "; ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {col}: {message}")
+        }
+        None => message,
     }
 }
 

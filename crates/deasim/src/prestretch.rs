@@ -74,7 +74,7 @@ pub fn prestretch_for_stress(material: &Material, stress: f64) -> Result<f64> {
             return Err(Error::NoConvergence {
                 what: "pre-stretch for the given stress".into(),
                 detail: format!(
-                    "no pre-stretch up to {MAX_PRESTRETCH} reaches {stress} Pa with material '{}'",
+                    "no pre-stretch up to {MAX_PRESTRETCH} reaches {stress:e} Pa with material '{}'",
                     material.name()
                 ),
             });

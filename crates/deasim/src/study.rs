@@ -216,7 +216,7 @@ impl Study {
             message,
         };
         let table: toml::Table =
-            toml::from_str(text).map_err(|e| err(e.to_string().trim_end().to_string()))?;
+            toml::from_str(text).map_err(|e| err(crate::case::toml_error(text, &e)))?;
         let raw = |key: &str, v: &toml::Value| -> Result<RawValue> {
             match v {
                 toml::Value::Integer(i) => Ok(RawValue::Number(*i as f64)),

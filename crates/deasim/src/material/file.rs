@@ -26,7 +26,7 @@ fn file_error(message: String) -> Error {
 
 pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
     let f: MaterialFile =
-        toml::from_str(text).map_err(|e| file_error(e.to_string().trim_end().to_string()))?;
+        toml::from_str(text).map_err(|e| file_error(crate::case::toml_error(text, &e)))?;
     let name = f.name.unwrap_or_else(|| default_name.to_string());
     let law = match f.model.to_ascii_lowercase().as_str() {
         "ogden" => {

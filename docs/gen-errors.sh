@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Regenerates the message catalogue of docs/errors.md from the real binary:
+#   cargo build --release && bash docs/gen-errors.sh target/release/deasim > /tmp/catalogue.md
+set -u
+D=$(realpath "${1:-target/release/deasim}")
+work=$(mktemp -d)
+cd "$work" || exit 1
+printf 'thicknes = "1mm"\n' > typo-case.toml
+printf 'voltage = [1, 2]\n' > type-case.toml
+printf 'voltage = \n' > syntax-case.toml
+printf 'model = "ogden"\ndensty = 960\nrelative_permittivity = 4.7\nmu = [3e4]\nalpha = [2]\n' > typo-material.toml
+printf 'model = "ogden"\ndensity = 960\nrelative_permittivity = 4.7\nmu = [-3e4]\nalpha = [2]\n' > unstable-material.toml
+printf 'model = "gent"\ndensity = 960\nrelative_permittivity = 4.7\n' > model-material.toml
+printf '[vary]\nmode = "oat"\nvoltag = ["1kV"]\n' > typo-study.toml
+printf '[vary]\nmode = "random"\nvoltage = ["1kV"]\n' > mode-study.toml
+printf '[vary]\nmode = "oat"\n' > empty-study.toml
+printf '[varry]\nvoltage = ["1kV"]\n' > top-study.toml
+printf 'case_id,group\nx,y\n' > bad-cases.csv
+mkdir -p full && touch full/something
+run() {
+    local out code
+    out=$("$D" "$@" 2>&1 >/dev/null); code=$?
+    printf '| `deasim %s` | %s | `%s` |\n' "$*" "$code" "$(printf '%s' "$out" | head -1 | sed 's/|/\\|/g')"
+}
+echo '| command | exit | message |'
+echo '|---|---|---|'
+run simulate --material unobtainium
+run simulate --thickness 0
+run simulate --length -1mm
+run simulate --length 10kV
+run simulate --prestretch 0.9
+run simulate --frequency 0 --waveform sine
+run simulate --waveform sinus
+run simulate --preload held
+run simulate --solver euler
+run simulate --solver rk4 --dt 0
+run simulate --solver rk4 --output-step 1e-6
+run simulate --solver rk4 --output-step 1.5e-5
+run simulate --duration -5s
+run simulate --output-step 10s --duration 5s
+run simulate --rtol 2
+run simulate --max-steps 0.5
+run simulate --spectrum-window blackman
+run simulate --spectrum-start 9s --duration 5s
+run simulate --config typo-case.toml
+run simulate --config type-case.toml
+run simulate --config syntax-case.toml
+run simulate --config missing.toml
+run simulate --material typo-material.toml
+run simulate --material unstable-material.toml
+run simulate --material model-material.toml
+run simulate --out full/something
+run prestress --stress -5kPa
+run prestress --stress 1e300
+run prestress --prestretch 0.5
+run study typo-study.toml
+run study mode-study.toml
+run study empty-study.toml
+run study top-study.toml
+run study paper --preload held
+run study paper --out full
+run rank bad-cases.csv
+run rank missing.csv
+run rank full/something --weights As=0,Mp=0,Ts=0,lambda_max=0,lambda_min=0
+run rank full/something --weights Q=1
+run rank full/something --weights As=-1
+run rank full/something --directions As=up
+rm -rf "$work"
