@@ -24,7 +24,33 @@ fn file_error(message: String) -> Error {
     }
 }
 
+/// The keys of a material file.
+const MATERIAL_KEYS: [&str; 7] = [
+    "name",
+    "model",
+    "density",
+    "relative_permittivity",
+    "vacuum_permittivity",
+    "mu",
+    "alpha",
+];
+
 pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
+    // Unknown keys first, with a suggestion and their position.
+    if let Ok(table) = toml::from_str::<toml::Table>(text) {
+        for key in table.keys() {
+            if !MATERIAL_KEYS.contains(&key.as_str()) {
+                let hint = crate::case::suggest(key, &MATERIAL_KEYS)
+                    .map(|s| format!(" (did you mean '{s}'?)"))
+                    .unwrap_or_default();
+                return Err(file_error(format!(
+                    "{}unknown key '{key}'{hint}; accepted keys: {}",
+                    crate::case::locate(text, key),
+                    MATERIAL_KEYS.join(", ")
+                )));
+            }
+        }
+    }
     let f: MaterialFile =
         toml::from_str(text).map_err(|e| file_error(crate::case::toml_error(text, &e)))?;
     let name = f.name.unwrap_or_else(|| default_name.to_string());
@@ -90,7 +116,8 @@ alpha = [5.3, -3.8]
         let text = VHB.replace("density", "densty");
         let err = parse(&text, "x").unwrap_err().to_string();
         assert!(err.contains("densty"), "{err}");
-        assert!(err.contains("line"), "{err}");
+        assert!(err.contains("did you mean 'density'"), "{err}");
+        assert!(err.contains("line 4, column 1"), "{err}");
     }
 
     #[test]
