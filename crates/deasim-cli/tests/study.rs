@@ -1,26 +1,10 @@
 //! End-to-end tests of `deasim study` and `deasim rank`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn deasim(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_deasim"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("deasim-study-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn err(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::*;
+use std::path::Path;
+use std::process::Command;
 
 const STUDY: &str = r#"
 name = "small"
@@ -48,7 +32,7 @@ fn oat_study_with_modulator_writes_cases_and_study_json() {
     let dir = scratch("oat");
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     let mut rdr = csv::Reader::from_path(dir.join("r/cases.csv")).unwrap();
     let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
     for col in [
@@ -87,7 +71,7 @@ fn results_do_not_depend_on_the_thread_count() {
             &["study", "s.toml", "--out", out, "--threads", t, "--quiet"],
             &dir,
         );
-        assert!(o.status.success(), "{}", err(&o));
+        assert!(o.status.success(), "{}", stderr(&o));
     }
     let a = std::fs::read(dir.join("one/cases.csv")).unwrap();
     let b = std::fs::read(dir.join("two/cases.csv")).unwrap();
@@ -103,7 +87,7 @@ fn factorial_and_list_studies() {
     )
     .unwrap();
     let o = deasim(&["study", "f.toml", "--out", "f", "--quiet"], &dir);
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(rows(&dir.join("f/cases.csv")).len(), 6);
     // A list with an invalid case: recorded, and the study goes on.
     std::fs::write(
@@ -112,7 +96,7 @@ fn factorial_and_list_studies() {
     )
     .unwrap();
     let o = deasim(&["study", "l.toml", "--out", "l", "--quiet"], &dir);
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     let r = rows(&dir.join("l/cases.csv"));
     assert_eq!(r.len(), 3);
     let text = std::fs::read_to_string(dir.join("l/cases.csv")).unwrap();
@@ -134,7 +118,7 @@ fn collapsing_case_is_recorded_with_its_status() {
     )
     .unwrap();
     let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(dir.join("r/cases.csv")).unwrap();
     assert!(
         text.contains(",ok,") && text.contains(",collapsed,"),
@@ -153,7 +137,7 @@ fn rank_writes_the_design_files_in_order() {
         &["rank", "r/cases.csv", "--out", "k", "--weights", "As=2"],
         &dir,
     );
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     for f in [
         "ranking.csv",
         "radar.csv",
@@ -173,7 +157,7 @@ fn rank_writes_the_design_files_in_order() {
         &["rank", "r/cases.csv", "--out", "m", "--modulator", "2.0"],
         &dir,
     );
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(rows(&dir.join("m/ranking.csv")).len(), 4);
     // Bad weights: exit 2, one line.
     let o = deasim(
@@ -187,8 +171,8 @@ fn rank_writes_the_design_files_in_order() {
         ],
         &dir,
     );
-    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
-    assert!(err(&o).contains("weight"));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("weight"));
 }
 
 #[test]
@@ -211,8 +195,8 @@ fn bad_study_files_exit_2() {
         ("empty.toml", "no parameter"),
     ] {
         let o = deasim(&["study", f, "--out", "r", "--quiet"], &dir);
-        assert_eq!(o.status.code(), Some(2), "{f}: {}", err(&o));
-        assert!(err(&o).contains(needle), "{f}: {}", err(&o));
+        assert_eq!(o.status.code(), Some(2), "{f}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{f}: {}", stderr(&o));
         assert!(!dir.join("r").exists());
     }
 }
@@ -239,7 +223,7 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
     let dir = scratch("resume");
     std::fs::write(dir.join("s.toml"), LONG).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "full", "--quiet"], &dir);
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
 
     let mut child = Command::new(env!("CARGO_BIN_EXE_deasim"))
         .args([
@@ -274,8 +258,8 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
 
     // A plain second run into the same folder is refused …
     let o = deasim(&["study", "s.toml", "--out", "part", "--quiet"], &dir);
-    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
-    assert!(err(&o).contains("--resume"), "{}", err(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
     // … and --resume computes only the missing cases.
     let o = deasim(
         &[
@@ -290,7 +274,7 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(journal_lines(&journal), 48, "each case exactly once");
     assert_eq!(
         std::fs::read(dir.join("part/cases.csv")).unwrap(),
@@ -321,7 +305,7 @@ fn torn_journal_line_is_recomputed() {
         &["study", "s.toml", "--out", "r", "--quiet", "--resume"],
         &dir,
     );
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read(dir.join("r/cases.csv")).unwrap(), reference);
 }
 
@@ -337,13 +321,13 @@ fn resume_refuses_a_changed_study_and_force_starts_over() {
         &["study", "s.toml", "--out", "r", "--quiet", "--resume"],
         &dir,
     );
-    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
-    assert!(err(&o).contains("differs"), "{}", err(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("differs"), "{}", stderr(&o));
     let o = deasim(
         &["study", "s.toml", "--out", "r", "--quiet", "--force"],
         &dir,
     );
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     assert!(std::fs::read_to_string(dir.join("r/cases.csv"))
         .unwrap()
         .contains("6kV"));
