@@ -159,6 +159,12 @@ pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
         "dead_load_pa": sim.dead_load_pa,
         "natural_frequency_hz": sim.natural_frequency_hz,
         "spectrum_resolution_hz": sim.spectrum.as_ref().map(|s| s.resolution()),
+        "spectrum_peaks": sim.spectrum.as_ref().map(|s| {
+            s.peaks(8, 1e-3)
+                .iter()
+                .map(|p| json!({ "frequency_hz": p.frequency_hz, "amplitude": p.amplitude }))
+                .collect::<Vec<_>>()
+        }),
         "solver_stats": {
             "rhs_evaluations": sim.stats.rhs_evaluations,
             "accepted_steps": sim.stats.accepted_steps,

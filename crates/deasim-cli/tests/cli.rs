@@ -61,6 +61,13 @@ fn json_flag_prints_indicators() {
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert!(v["lambda_max"].as_f64().unwrap() > 2.0);
+    // The released film's spectrum: fundamental first, then its harmonics.
+    let peaks = v["spectrum_peaks"].as_array().unwrap();
+    let f0 = peaks[0]["frequency_hz"].as_f64().unwrap();
+    assert_eq!(f0, v["dominant_frequency_hz"].as_f64().unwrap());
+    assert!(peaks
+        .iter()
+        .any(|p| (p["frequency_hz"].as_f64().unwrap() / f0 - 2.0).abs() < 0.05));
     assert_eq!(v["case"]["preload"], "released");
 }
 
