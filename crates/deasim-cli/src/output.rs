@@ -1,7 +1,7 @@
 //! Files written by the CLI: CSV and JSON, written atomically.
 
 use anyhow::{bail, Context, Result};
-use deasim::material::{ConstitutiveLaw, Hyperelastic, Material};
+use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
 use deasim::simulate::{Case, RunStatus, Simulation};
 use serde_json::{json, Value};
 use std::fs;
@@ -93,6 +93,22 @@ pub fn material_json(m: &Material) -> Value {
             "mu": o.terms().iter().map(|t| t.mu).collect::<Vec<_>>(),
             "alpha": o.terms().iter().map(|t| t.alpha).collect::<Vec<_>>(),
         }),
+        ConstitutiveLaw::Invariant(i) => match *i {
+            InvariantModel::NeoHookean { shear_modulus } => {
+                json!({"model": "neo-hookean", "shear_modulus": shear_modulus})
+            }
+            InvariantModel::MooneyRivlin { c10, c01 } => {
+                json!({"model": "mooney-rivlin", "c10": c10, "c01": c01})
+            }
+            InvariantModel::Yeoh { c10, c20, c30 } => {
+                json!({"model": "yeoh", "c10": c10, "c20": c20, "c30": c30})
+            }
+            InvariantModel::Gent {
+                shear_modulus,
+                jlim,
+            } => json!({"model": "gent", "shear_modulus": shear_modulus, "jlim": jlim}),
+            _ => json!({ "model": m.law().model_name() }),
+        },
         _ => json!({ "model": m.law().model_name() }),
     };
     json!({

@@ -266,3 +266,46 @@ fn collapse_is_reported_as_an_outcome() {
     let traj = std::fs::read_to_string(dir.join("r/trajectory.csv")).unwrap();
     assert!(traj.lines().count() < 2001, "outputs stop at the collapse");
 }
+
+#[test]
+fn invariant_material_files_and_their_pull_in() {
+    let dir = scratch("gent");
+    let base = "density = 1000\nrelative_permittivity = 4.7\n";
+    std::fs::write(
+        dir.join("nh.toml"),
+        format!("{base}model = \"neo-hookean\"\nshear_modulus = 2.0e4\n"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("gent.toml"),
+        format!("{base}model = \"gent\"\nshear_modulus = 2.0e4\njlim = 5\n"),
+    )
+    .unwrap();
+    let run = |file: &str| -> Value {
+        let o = deasim(
+            &[
+                "simulate",
+                "--material",
+                file,
+                "--prestretch",
+                "1",
+                "--duration",
+                "0.05",
+                "--json",
+                "--out",
+                "o",
+            ],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    // Neo-Hookean pulls in at 0.687·√(μ/ε)·H0; a strongly stiffening Gent film does not.
+    let nh = run("nh.toml");
+    let expected = 0.687 * (2.0e4f64 / (8.854_187_812_8e-12 * 4.7)).sqrt() * 1e-3;
+    assert!((nh["critical_voltage_v"].as_f64().unwrap() / expected - 1.0).abs() < 1e-3);
+    assert_eq!(nh["case"]["material"]["law"]["model"], "neo-hookean");
+    let gent = run("gent.toml");
+    assert!(gent["critical_voltage_v"].is_null(), "{gent}");
+    assert_eq!(gent["case"]["material"]["law"]["jlim"], 5.0);
+}

@@ -92,6 +92,40 @@ pub fn pull_in(
     None
 }
 
+/// The smallest Gent locking parameter J_lim for which a film pre-stretched
+/// equi-biaxially to `prestretch` and held there by its dead load s(λₚ) (computed with
+/// the same J_lim) still has a static pull-in peak; below it strain stiffening removes
+/// the snap-through. Found by bisection on the existence of the peak in
+/// J_lim ∈ [1e-3, 1e4]; `None` if a peak exists (or not) over the whole range.
+pub fn gent_critical_jlim(shear_modulus: f64, permittivity: f64, prestretch: f64) -> Option<f64> {
+    use crate::material::InvariantModel;
+    let rest = 1.0 / (prestretch * prestretch);
+    let has_peak = |jlim: f64| {
+        let law = ConstitutiveLaw::Invariant(InvariantModel::Gent {
+            shear_modulus,
+            jlim,
+        });
+        let q = law.equibiaxial_nominal_stress(prestretch);
+        q.is_finite() && pull_in(&law, permittivity, q, rest).is_some()
+    };
+    let (mut lo, mut hi) = (1e-3, 1e4);
+    if has_peak(lo) || !has_peak(hi) {
+        return None;
+    }
+    for _ in 0..100 {
+        let mid = (lo * hi).sqrt();
+        if has_peak(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi / lo < 1.0 + 1e-10 {
+            break;
+        }
+    }
+    Some(hi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,6 +151,36 @@ mod tests {
         let exact = (0.75 * 4f64.powf(-1.0 / 3.0)).sqrt();
         assert_relative_eq!(p.field / (mu / eps).sqrt(), exact, max_relative = 1e-10);
         assert!((p.field / (mu / eps).sqrt() - 0.687).abs() < 5e-4);
+    }
+
+    #[test]
+    fn gent_stiffening_removes_the_snap_through_below_a_critical_jlim() {
+        use crate::material::InvariantModel;
+        let (mu, eps) = (5e4, 4e-11);
+        let jc = gent_critical_jlim(mu, eps, 1.0).unwrap();
+        let law = |j: f64| {
+            ConstitutiveLaw::Invariant(InvariantModel::Gent {
+                shear_modulus: mu,
+                jlim: j,
+            })
+        };
+        assert!(pull_in(&law(jc * 1.01), eps, 0.0, 1.0).is_some());
+        assert!(pull_in(&law(jc * 0.99), eps, 0.0, 1.0).is_none());
+        // At J_crit the peak and the valley merge: E(λ)² has an inflection with zero
+        // slope, i.e. min over λ of dE²/dλ (thinning direction) is 0.
+        let e2 = |l: f64| field_squared(&law(jc), eps, 0.0, l);
+        let slope = |l: f64| (e2(l * (1.0 + 1e-6)) - e2(l * (1.0 - 1e-6))) / (2e-6 * l);
+        let scale = mu / eps;
+        let min_slope = (1..2000)
+            .map(|i| slope(0.05 + i as f64 * 0.95 / 2000.0))
+            .fold(f64::INFINITY, |a, b| a.min(-b));
+        assert!(min_slope.abs() < 1e-4 * scale, "{min_slope:e} vs {scale:e}");
+        // A large J_lim is neo-Hookean: the classical peak.
+        let p = pull_in(&law(1e6), eps, 0.0, 1.0).unwrap();
+        assert_relative_eq!(p.field / scale.sqrt(), 0.687, epsilon = 1e-3);
+        // Pre-stretch held by its dead load shifts the critical J_lim.
+        let jc_pre = gent_critical_jlim(mu, eps, 1.5).unwrap();
+        assert!((jc_pre / jc - 1.0).abs() > 1e-3, "{jc_pre} vs {jc}");
     }
 
     #[test]

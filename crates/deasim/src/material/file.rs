@@ -1,6 +1,6 @@
 //! Material TOML files.
 
-use super::{ConstitutiveLaw, Material, Ogden, VACUUM_PERMITTIVITY};
+use super::{ConstitutiveLaw, InvariantModel, Material, Ogden, VACUUM_PERMITTIVITY};
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -15,6 +15,12 @@ struct MaterialFile {
     vacuum_permittivity: Option<f64>,
     mu: Option<Vec<f64>>,
     alpha: Option<Vec<f64>>,
+    shear_modulus: Option<f64>,
+    jlim: Option<f64>,
+    c10: Option<f64>,
+    c01: Option<f64>,
+    c20: Option<f64>,
+    c30: Option<f64>,
 }
 
 fn file_error(message: String) -> Error {
@@ -25,7 +31,7 @@ fn file_error(message: String) -> Error {
 }
 
 /// The keys of a material file.
-const MATERIAL_KEYS: [&str; 7] = [
+const MATERIAL_KEYS: [&str; 13] = [
     "name",
     "model",
     "density",
@@ -33,6 +39,12 @@ const MATERIAL_KEYS: [&str; 7] = [
     "vacuum_permittivity",
     "mu",
     "alpha",
+    "shear_modulus",
+    "jlim",
+    "c10",
+    "c01",
+    "c20",
+    "c30",
 ];
 
 pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
@@ -54,21 +66,44 @@ pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
     let f: MaterialFile =
         toml::from_str(text).map_err(|e| file_error(crate::case::toml_error(text, &e)))?;
     let name = f.name.unwrap_or_else(|| default_name.to_string());
-    let law = match f.model.to_ascii_lowercase().as_str() {
+    let need = |v: Option<f64>, key: &str| -> Result<f64> {
+        v.ok_or_else(|| file_error(format!("model \"{}\" needs `{key} = ...`", f.model)))
+    };
+    let model = f.model.to_ascii_lowercase().replace('_', "-");
+    let law = match model.as_str() {
         "ogden" => {
-            let (Some(mu), Some(alpha)) = (f.mu, f.alpha) else {
+            let (Some(mu), Some(alpha)) = (f.mu.as_deref(), f.alpha.as_deref()) else {
                 return Err(file_error(
                     "model \"ogden\" needs both `mu = [...]` (Pa) and `alpha = [...]`".into(),
                 ));
             };
-            ConstitutiveLaw::Ogden(Ogden::new(&mu, &alpha)?)
+            ConstitutiveLaw::Ogden(Ogden::new(mu, alpha)?)
         }
+        "neo-hookean" | "neohookean" => ConstitutiveLaw::Invariant(InvariantModel::NeoHookean {
+            shear_modulus: need(f.shear_modulus, "shear_modulus")?,
+        }),
+        "gent" => ConstitutiveLaw::Invariant(InvariantModel::Gent {
+            shear_modulus: need(f.shear_modulus, "shear_modulus")?,
+            jlim: need(f.jlim, "jlim")?,
+        }),
+        "mooney-rivlin" => ConstitutiveLaw::Invariant(InvariantModel::MooneyRivlin {
+            c10: need(f.c10, "c10")?,
+            c01: need(f.c01, "c01")?,
+        }),
+        "yeoh" => ConstitutiveLaw::Invariant(InvariantModel::Yeoh {
+            c10: need(f.c10, "c10")?,
+            c20: f.c20.unwrap_or(0.0),
+            c30: f.c30.unwrap_or(0.0),
+        }),
         other => {
             return Err(file_error(format!(
-                "unknown model \"{other}\": supported models are \"ogden\""
+                "unknown model \"{other}\": supported models are \"ogden\", \"neo-hookean\", \"mooney-rivlin\", \"yeoh\", \"gent\""
             )))
         }
     };
+    if let ConstitutiveLaw::Invariant(m) = &law {
+        m.validate()?;
+    }
     Material::new(
         &name,
         f.density,
@@ -129,6 +164,32 @@ alpha = [5.3, -3.8]
             .contains("gentish"));
         let text = VHB.replace("alpha = [5.3, -3.8]", "");
         assert!(parse(&text, "x").unwrap_err().to_string().contains("alpha"));
+    }
+
+    #[test]
+    fn invariant_models_from_files() {
+        let base = "density = 1000\nrelative_permittivity = 4.7\n";
+        for (text, mu0) in [
+            ("model = \"neo-hookean\"\nshear_modulus = 5e4\n", 5e4),
+            ("model = \"gent\"\nshear_modulus = 5e4\njlim = 40\n", 5e4),
+            ("model = \"mooney-rivlin\"\nc10 = 2e4\nc01 = 5e3\n", 5e4),
+            ("model = \"yeoh\"\nc10 = 2e4\nc20 = -200\nc30 = 10\n", 4e4),
+        ] {
+            let m = parse(&format!("{base}{text}"), "m").unwrap();
+            approx::assert_relative_eq!(m.shear_modulus(), mu0);
+        }
+        let err = parse(
+            &format!("{base}model = \"gent\"\nshear_modulus = 5e4\n"),
+            "m",
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("jlim"), "{err}");
+        let err = parse(
+            &format!("{base}model = \"gent\"\nshear_modulus = 5e4\njlim = -1\n"),
+            "m",
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("jlim"), "{err}");
     }
 
     #[test]

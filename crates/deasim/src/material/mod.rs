@@ -21,8 +21,10 @@
 //! User materials are read from TOML files, see [`Material::from_toml_str`].
 
 mod file;
+mod invariant;
 mod ogden;
 
+pub use invariant::InvariantModel;
 pub use ogden::{Ogden, OgdenTerm};
 
 use crate::error::{require_positive, Error, Result};
@@ -64,6 +66,8 @@ pub trait Hyperelastic {
 pub enum ConstitutiveLaw {
     /// N-term Ogden.
     Ogden(Ogden),
+    /// Neo-Hookean, Mooney–Rivlin, Yeoh or Gent.
+    Invariant(InvariantModel),
 }
 
 impl ConstitutiveLaw {
@@ -71,6 +75,7 @@ impl ConstitutiveLaw {
     pub fn model_name(&self) -> &'static str {
         match self {
             ConstitutiveLaw::Ogden(_) => "ogden",
+            ConstitutiveLaw::Invariant(m) => m.name(),
         }
     }
 }
@@ -79,6 +84,7 @@ macro_rules! delegate {
     ($self:ident, $m:ident($($arg:expr),*)) => {
         match $self {
             ConstitutiveLaw::Ogden(o) => o.$m($($arg),*),
+            ConstitutiveLaw::Invariant(i) => i.$m($($arg),*),
         }
     };
 }
