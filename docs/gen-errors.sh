@@ -53,6 +53,8 @@ run simulate --out full/something
 run prestress --stress -5kPa
 run prestress --stress 1e300
 run prestress --prestretch 0.5
+run statics --thickness 0
+run statics --material missing.toml
 run study typo-study.toml
 run study mode-study.toml
 run study empty-study.toml

@@ -33,6 +33,8 @@ enum Command {
     },
     /// Pre-stress for a pre-stretch, or the pre-stretch a stress holds.
     Prestress(PrestressArgs),
+    /// Static voltage-stretch curve, pull-in (electromechanical instability) and natural frequency.
+    Statics(StaticsArgs),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
     Study(StudyArgs),
     /// Rank the cases of a study with the radar-chart design method.
@@ -40,6 +42,31 @@ enum Command {
     /// Run the paper's whole study in both preload modes, rank it, and write the data
     /// of Figs. 2-11 with a comparison to the paper's findings.
     Reproduce(ReproduceArgs),
+}
+
+#[derive(Debug, Args)]
+struct StaticsArgs {
+    /// Material: preset name or material TOML file. [default: VHB4910]
+    #[arg(long)]
+    material: Option<String>,
+    /// Equi-biaxial pre-stretch ratio (>= 1). [default: 1.6]
+    #[arg(long, allow_hyphen_values = true)]
+    prestretch: Option<String>,
+    /// Half-thickness H0. [default: 1mm]
+    #[arg(long, allow_hyphen_values = true)]
+    thickness: Option<String>,
+    /// Half-length L0 (enters the natural frequency). [default: 40mm]
+    #[arg(long, allow_hyphen_values = true)]
+    length: Option<String>,
+    /// dead-load or released. [default: dead-load]
+    #[arg(long)]
+    preload: Option<String>,
+    /// Write the whole curve to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    curve: Option<PathBuf>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -222,6 +249,76 @@ struct PrestressArgs {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Statics(args) => {
+            use deasim::case::{CaseBuilder, RawValue};
+            let mut b = CaseBuilder::new();
+            for (k, v) in [
+                ("material", &args.material),
+                ("prestretch", &args.prestretch),
+                ("thickness", &args.thickness),
+                ("length", &args.length),
+                ("preload", &args.preload),
+            ] {
+                if let Some(v) = v {
+                    b.set(k, &RawValue::Text(v.clone()), None)?;
+                }
+            }
+            let case = b.build()?;
+            let model = case.model()?;
+            let curve = model.static_curve(2000);
+            let h0 = case.geometry.half_thickness();
+            let peak = curve.peaks.first();
+            let v = serde_json::json!({
+                "material": case.material.name(),
+                "prestretch": case.prestretch,
+                "preload": case.preload.name(),
+                "thickness_m": h0,
+                "prestress_pa": model.prestress(),
+                "has_instability": peak.is_some(),
+                "critical_nominal_field_v_per_m": peak.map(|p| p.field),
+                "critical_voltage_v": peak.map(|p| p.field * h0),
+                "critical_lambda": peak.map(|p| p.lambda),
+                "critical_in_plane_stretch": peak.map(|p| p.in_plane_stretch()),
+                "valleys": curve.valleys.iter().map(|p| serde_json::json!({"nominal_field_v_per_m": p.field, "voltage_v": p.field * h0, "lambda": p.lambda})).collect::<Vec<_>>(),
+                "natural_frequency_hz": model.natural_frequency_hz(),
+                "rest_lambda": model.rest_stretch(),
+            });
+            if let Some(path) = &args.curve {
+                let mut w = csv::Writer::from_writer(Vec::new());
+                w.write_record([
+                    "lambda",
+                    "in_plane_stretch",
+                    "nominal_field_v_per_m",
+                    "voltage_v",
+                    "stable",
+                ])?;
+                for p in &curve.points {
+                    w.write_record([
+                        format!("{:e}", p.lambda),
+                        format!("{:e}", 1.0 / p.lambda.sqrt()),
+                        format!("{:e}", p.field),
+                        format!("{:e}", p.field * h0),
+                        p.stable.to_string(),
+                    ])?;
+                }
+                output::write_atomic(path, &w.into_inner().map_err(|e| e.into_error())?)?;
+            }
+            if args.json {
+                println!("{}", serde_json::to_string_pretty(&v)?);
+            } else {
+                match peak {
+                    Some(p) => println!(
+                        "{} at λp = {} ({}): pull-in at E = {:.4e} V/m, V0 = {} ({} across the film), λ = {:.4} (in-plane {:.4}); natural frequency at 0 V {:.2} Hz",
+                        case.material.name(), case.prestretch, case.preload, p.field, tables::si(p.field * h0, "V"), tables::si(2.0 * p.field * h0, "V"), p.lambda, p.in_plane_stretch(), model.natural_frequency_hz()
+                    ),
+                    None => println!(
+                        "{} at λp = {} ({}): no static pull-in down to λ = {:.3e} (strain stiffening); natural frequency at 0 V {:.2} Hz",
+                        case.material.name(), case.prestretch, case.preload, 1e-3 * model.rest_stretch(), model.natural_frequency_hz()
+                    ),
+                }
+            }
+            Ok(())
+        }
         Command::Study(args) => {
             let study = if args.study == "paper" {
                 Study::paper(args.preload.parse()?)

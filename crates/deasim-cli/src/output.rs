@@ -174,6 +174,7 @@ pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
         "steady_window_s": ind.map(|i| [i.steady_window.0, i.steady_window.1]),
         "dead_load_pa": sim.dead_load_pa,
         "natural_frequency_hz": sim.natural_frequency_hz,
+        "natural_frequency_at_v0_hz": sim.natural_frequency_at_v0_hz,
         "spectrum_resolution_hz": sim.spectrum.as_ref().map(|s| s.resolution()),
         "spectrum_peaks": sim.spectrum.as_ref().map(|s| {
             s.peaks(8, 1e-3)

@@ -309,3 +309,56 @@ fn invariant_material_files_and_their_pull_in() {
     assert!(gent["critical_voltage_v"].is_null(), "{gent}");
     assert_eq!(gent["case"]["material"]["law"]["jlim"], 5.0);
 }
+
+#[test]
+fn statics_reports_pull_in_and_writes_the_curve() {
+    let dir = scratch("statics");
+    std::fs::write(dir.join("nh.toml"), "density = 1000\nrelative_permittivity = 4.7\nmodel = \"neo-hookean\"\nshear_modulus = 2.0e4\n").unwrap();
+    let o = deasim(
+        &[
+            "statics",
+            "--material",
+            "nh.toml",
+            "--prestretch",
+            "1",
+            "--json",
+            "--curve",
+            "c.csv",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "has_instability",
+        "critical_nominal_field_v_per_m",
+        "critical_voltage_v",
+        "critical_lambda",
+        "critical_in_plane_stretch",
+        "natural_frequency_hz",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["has_instability"], true);
+    assert!((v["critical_in_plane_stretch"].as_f64().unwrap() - 2f64.powf(1.0 / 3.0)).abs() < 1e-6);
+    assert!(
+        (v["critical_voltage_v"].as_f64().unwrap()
+            - v["critical_nominal_field_v_per_m"].as_f64().unwrap() * 1e-3)
+            .abs()
+            < 1e-6
+    );
+    let curve = std::fs::read_to_string(dir.join("c.csv")).unwrap();
+    assert_eq!(
+        curve.lines().next(),
+        Some("lambda,in_plane_stretch,nominal_field_v_per_m,voltage_v,stable")
+    );
+    assert!(curve.contains(",true") && curve.contains(",false"));
+    let o = deasim(&["statics", "--json"], &dir);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(
+        v["has_instability"], false,
+        "VHB4910 stiffens: no static pull-in"
+    );
+    let o = deasim(&["statics", "--thickness", "0"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -273,6 +273,39 @@ impl DeaModel {
             .map(|p| p.field * self.geometry.half_thickness)
     }
 
+    /// The static curve of this design (its preload, from its rest state down to 1e-3
+    /// of it), see [`crate::statics::static_curve`].
+    pub fn static_curve(&self, points: usize) -> crate::statics::StaticCurve {
+        crate::statics::static_curve(
+            &self.law,
+            self.permittivity,
+            self.q,
+            self.rest_stretch(),
+            1e-3,
+            points,
+        )
+    }
+
+    /// Linearised natural frequency, Hz, about the static equilibrium under a constant
+    /// voltage `volts` (one-eighth model), or `None` past pull-in:
+    /// ω² = Bλₑ³/(1 + 2Aλₑ³) · (W″(λₑ) − 3εE²/λₑ⁴ − (3/2) q λₑ^(−5/2)).
+    pub fn natural_frequency_under_bias_hz(&self, volts: f64) -> Option<f64> {
+        let e = volts / self.geometry.half_thickness;
+        let l = crate::statics::equilibrium(
+            &self.law,
+            self.permittivity,
+            self.q,
+            self.rest_stretch(),
+            e,
+        )?;
+        let l3 = l.powi(3);
+        let k = self.law.thickness_stiffness(l)
+            - 3.0 * self.permittivity * e * e / (l3 * l)
+            - 1.5 * self.q * l.powf(-2.5);
+        let omega2 = self.b * l3 / (1.0 + 2.0 * self.a * l3) * k;
+        Some(omega2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+    }
+
     /// Linearised natural frequency about the zero-voltage equilibrium, Hz:
     /// ω² = Bλₑ³/(1 + 2Aλₑ³) · (W″(λₑ) − (3/2) q λₑ^(−5/2)).
     pub fn natural_frequency_hz(&self) -> f64 {
@@ -412,6 +445,60 @@ mod tests {
             let f = k.sqrt() / (2.0 * std::f64::consts::PI);
             assert_relative_eq!(m.natural_frequency_hz(), f, max_relative = 1e-7);
         }
+    }
+
+    #[test]
+    fn bias_lowers_the_frequency_to_zero_at_pull_in() {
+        // A neo-Hookean film pulls in; its stiffness (and frequency) vanish there.
+        let law = ConstitutiveLaw::Ogden(crate::material::Ogden::new(&[2e4], &[2.0]).unwrap());
+        let soft = Material::new("soft", 1000.0, 4.7, 8.85e-12, law).unwrap();
+        let m = DeaModel::new(
+            &soft,
+            Geometry::new(0.04, 0.001).unwrap(),
+            1.0,
+            Preload::DeadLoad,
+            Drive::new(Waveform::Dc, 0.0, 1.0).unwrap(),
+        )
+        .unwrap();
+        let vc = m.critical_voltage().unwrap();
+        let f0 = m.natural_frequency_under_bias_hz(0.0).unwrap();
+        assert_relative_eq!(f0, m.natural_frequency_hz(), max_relative = 1e-12);
+        let mut last = f0;
+        for frac in [0.2, 0.5, 0.8, 0.95, 0.999] {
+            let f = m.natural_frequency_under_bias_hz(frac * vc).unwrap();
+            assert!(f < last, "frequency must drop with bias: {f} at {frac}");
+            last = f;
+        }
+        // Near the fold (saddle-node) the stiffness goes as √(Vc − V), so the frequency
+        // goes as (Vc − V)^(1/4): a tenfold closer approach divides it by 10^(1/4).
+        let near = |frac: f64| m.natural_frequency_under_bias_hz(frac * vc).unwrap();
+        let ratio = near(1.0 - 1e-5) / near(1.0 - 1e-4);
+        assert_relative_eq!(ratio, 10f64.powf(-0.25), max_relative = 0.02);
+        assert!(last < 0.2 * f0, "{last} vs {f0}");
+        assert!(m.natural_frequency_under_bias_hz(1.01 * vc).is_none());
+        // Against the closed-form acceleration: ω² = −∂λ̈/∂λ at the biased equilibrium.
+        let mut biased = m.clone();
+        biased.field_coeff = m.permittivity * (0.5 * vc / 0.001f64).powi(2);
+        let le = crate::statics::equilibrium(
+            &biased.law,
+            biased.permittivity,
+            biased.q,
+            1.0,
+            0.5 * vc / 0.001,
+        )
+        .unwrap();
+        assert!(
+            biased.acceleration_at(le, 0.0, 1.0).abs() < 1e-6 * biased.b * m.law.shear_modulus()
+        );
+        let h = 1e-6 * le;
+        let k = -(biased.acceleration_at(le + h, 0.0, 1.0)
+            - biased.acceleration_at(le - h, 0.0, 1.0))
+            / (2.0 * h);
+        assert_relative_eq!(
+            m.natural_frequency_under_bias_hz(0.5 * vc).unwrap(),
+            k.sqrt() / (2.0 * std::f64::consts::PI),
+            max_relative = 1e-6
+        );
     }
 
     #[test]

@@ -248,6 +248,10 @@ pub struct Simulation {
     pub critical_voltage_v: Option<f64>,
     /// Whether |V₀| exceeds the static pull-in voltage.
     pub exceeds_critical_voltage: bool,
+    /// Linearised natural frequency about the static equilibrium under a constant
+    /// V₀ (the DC bias of a `dc` drive, the peak of a periodic one), Hz; `None` past
+    /// pull-in.
+    pub natural_frequency_at_v0_hz: Option<f64>,
     /// Solver work.
     pub stats: SolverStats,
 }
@@ -326,6 +330,7 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
         dead_load_pa: model.dead_load(),
         natural_frequency_hz: model.natural_frequency_hz(),
         critical_voltage_v: critical,
+        natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(case.drive.amplitude()),
         exceeds_critical_voltage: critical.is_some_and(|vc| case.drive.amplitude().abs() > vc),
         stats: sol.stats,
     })

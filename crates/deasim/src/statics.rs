@@ -92,6 +92,124 @@ pub fn pull_in(
     None
 }
 
+/// One point of the static voltage–stretch curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePoint {
+    /// Thickness stretch λ.
+    pub lambda: f64,
+    /// Nominal field E = V₀/H₀ that holds the film there, V/m.
+    pub field: f64,
+    /// Whether the equilibrium is stable (dE/dλ < 0 when thinning, i.e. the effective
+    /// stiffness is positive).
+    pub stable: bool,
+}
+
+/// The static curve from the rest state down to `rest`·`lowest`, with its peaks
+/// (pull-in) and valleys (where a snapped-through film restabilises).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticCurve {
+    /// Points, from the rest state towards thinner films.
+    pub points: Vec<CurvePoint>,
+    /// Local maxima of E(λ) (pull-in / snap-through points), thickest first.
+    pub peaks: Vec<PullIn>,
+    /// Local minima of E(λ) after a peak.
+    pub valleys: Vec<PullIn>,
+}
+
+/// Samples E(λ) on `n` logarithmically spaced stretches from `rest` down to
+/// `rest`·`lowest` and classifies the branches.
+pub fn static_curve(
+    law: &ConstitutiveLaw,
+    permittivity: f64,
+    dead_load: f64,
+    rest: f64,
+    lowest: f64,
+    n: usize,
+) -> StaticCurve {
+    let ratio = lowest.powf(1.0 / (n.max(2) - 1) as f64);
+    let lambdas: Vec<f64> = (0..n.max(2)).map(|i| rest * ratio.powi(i as i32)).collect();
+    let e2: Vec<f64> = lambdas
+        .iter()
+        .map(|&l| field_squared(law, permittivity, dead_load, l))
+        .collect();
+    let mut points = Vec::with_capacity(lambdas.len());
+    let mut peaks = Vec::new();
+    let mut valleys = Vec::new();
+    for i in 0..lambdas.len() {
+        let prev = if i > 0 { e2[i - 1] } else { e2[i] };
+        let next = if i + 1 < e2.len() { e2[i + 1] } else { e2[i] };
+        // Thinning (index up) must need a rising field for stability.
+        let stable = if i + 1 < e2.len() {
+            next >= e2[i]
+        } else {
+            e2[i] >= prev
+        };
+        points.push(CurvePoint {
+            lambda: lambdas[i],
+            field: e2[i].max(0.0).sqrt(),
+            stable,
+        });
+        if i > 0 && i + 1 < e2.len() {
+            if e2[i] > 0.0 && e2[i] >= prev && e2[i] > next {
+                peaks.push(PullIn {
+                    field: e2[i].sqrt(),
+                    lambda: lambdas[i],
+                });
+            } else if !peaks.is_empty() && e2[i] <= prev && e2[i] < next {
+                valleys.push(PullIn {
+                    field: e2[i].max(0.0).sqrt(),
+                    lambda: lambdas[i],
+                });
+            }
+        }
+    }
+    if let Some(first) = peaks.first_mut() {
+        if let Some(refined) = pull_in(law, permittivity, dead_load, rest) {
+            *first = refined;
+        }
+    }
+    StaticCurve {
+        points,
+        peaks,
+        valleys,
+    }
+}
+
+/// The thickness stretch of the static equilibrium under the nominal field `field`
+/// on the branch connected to the rest state, or `None` past pull-in.
+pub fn equilibrium(
+    law: &ConstitutiveLaw,
+    permittivity: f64,
+    dead_load: f64,
+    rest: f64,
+    field: f64,
+) -> Option<f64> {
+    let target = field * field;
+    if target == 0.0 {
+        return Some(rest);
+    }
+    let e2 = |l: f64| field_squared(law, permittivity, dead_load, l);
+    let limit = pull_in(law, permittivity, dead_load, rest);
+    if limit.is_some_and(|p| target > p.field * p.field) {
+        return None;
+    }
+    let floor = limit.map_or(rest * 1e-3, |p| p.lambda);
+    // E² rises from 0 at `rest` to its peak at `floor`: bisect for E² = target.
+    let (mut hi, mut lo) = (rest, floor);
+    if e2(lo) < target {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if e2(mid) < target {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 /// The smallest Gent locking parameter J_lim for which a film pre-stretched
 /// equi-biaxially to `prestretch` and held there by its dead load s(λₚ) (computed with
 /// the same J_lim) still has a static pull-in peak; below it strain stiffening removes
@@ -181,6 +299,60 @@ mod tests {
         // Pre-stretch held by its dead load shifts the critical J_lim.
         let jc_pre = gent_critical_jlim(mu, eps, 1.5).unwrap();
         assert!((jc_pre / jc - 1.0).abs() > 1e-3, "{jc_pre} vs {jc}");
+    }
+
+    #[test]
+    fn dead_load_prestretch_shifts_the_neo_hookean_peak() {
+        // With q = s(λp) = μ(λp − λp⁻⁵): E² = (μ(λ − λ⁴) − qλ^(3/2))/ε, whose peak solves
+        // μ(1 − 4λ³) = (3/2) q λ^(1/2) (closed-form condition, checked by its residual).
+        let (mu, eps) = (2e4, 4e-11);
+        let law = neo_hookean(mu);
+        let mut last_field = f64::INFINITY;
+        for lp in [1.0f64, 1.2, 1.5, 2.0] {
+            let q = law.equibiaxial_nominal_stress(lp);
+            assert_relative_eq!(
+                q,
+                mu * (lp - lp.powi(-5)),
+                max_relative = 1e-12,
+                epsilon = 1e-9
+            );
+            let p = pull_in(&law, eps, q, 1.0 / (lp * lp)).unwrap();
+            let residual = mu * (1.0 - 4.0 * p.lambda.powi(3)) - 1.5 * q * p.lambda.sqrt();
+            assert!(residual.abs() < 1e-6 * mu, "λp = {lp}: residual {residual}");
+            assert!(
+                p.field < last_field,
+                "the critical field falls with dead-load pre-stretch"
+            );
+            last_field = p.field;
+        }
+    }
+
+    #[test]
+    fn curve_marks_the_unstable_branch_and_equilibria_invert_it() {
+        let law = neo_hookean(2e4);
+        let c = static_curve(&law, 4e-11, 0.0, 1.0, 1e-3, 1000);
+        assert_eq!(c.peaks.len(), 1);
+        let peak = c.peaks[0];
+        assert!(c
+            .points
+            .iter()
+            .filter(|p| p.lambda > peak.lambda * 1.01)
+            .all(|p| p.stable));
+        assert!(c
+            .points
+            .iter()
+            .filter(|p| p.lambda < peak.lambda * 0.99)
+            .all(|p| !p.stable));
+        for frac in [0.1, 0.5, 0.9] {
+            let l = equilibrium(&law, 4e-11, 0.0, 1.0, frac * peak.field).unwrap();
+            assert!(l > peak.lambda);
+            assert_relative_eq!(
+                field_squared(&law, 4e-11, 0.0, l).sqrt(),
+                frac * peak.field,
+                max_relative = 1e-9
+            );
+        }
+        assert!(equilibrium(&law, 4e-11, 0.0, 1.0, 1.01 * peak.field).is_none());
     }
 
     #[test]
