@@ -76,6 +76,9 @@ struct StudyArgs {
     /// Preload mode of the built-in `paper` study.
     #[arg(long, default_value = "dead-load")]
     preload: String,
+    /// Viscous damping ratio added to the built-in `paper` study's baseline.
+    #[arg(long)]
+    damping_ratio: Option<f64>,
     /// Output folder for cases.csv and study.json.
     #[arg(long, default_value = "out/study")]
     out: PathBuf,
@@ -192,6 +195,9 @@ pub struct SimulateArgs {
     /// Step budget of the solver. [default: 1e8]
     #[arg(long, allow_hyphen_values = true)]
     pub max_steps: Option<String>,
+    /// Viscous damping ratio relative to the linearised natural frequency. [default: 0]
+    #[arg(long, allow_hyphen_values = true)]
+    pub damping_ratio: Option<String>,
     /// Output folder for trajectory.csv, indicators.json and spectrum.csv.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -221,6 +227,7 @@ impl SimulateArgs {
             ("spectrum_window", &self.spectrum_window),
             ("spectrum_start", &self.spectrum_start),
             ("max_steps", &self.max_steps),
+            ("damping_ratio", &self.damping_ratio),
         ];
         all.into_iter()
             .filter_map(|(k, v)| v.as_deref().map(|v| (k, v)))
@@ -321,7 +328,13 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Study(args) => {
             let study = if args.study == "paper" {
-                Study::paper(args.preload.parse()?)
+                let mut s = Study::paper(args.preload.parse()?);
+                if let Some(z) = args.damping_ratio {
+                    s.baseline
+                        .push(("damping_ratio".into(), deasim::case::RawValue::Number(z)));
+                    s.name = format!("{} with damping ratio {z}", s.name);
+                }
+                s
             } else {
                 Study::from_toml_file(std::path::Path::new(&args.study))?
             };

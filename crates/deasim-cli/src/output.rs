@@ -141,6 +141,7 @@ pub fn case_json(case: &Case) -> Value {
         "max_steps": case.solver.max_steps,
         "spectrum_window": case.spectrum_window.name(),
         "spectrum_start_s": case.spectrum_start,
+        "damping_ratio": case.damping_ratio,
     })
 }
 

@@ -22,6 +22,7 @@
 //! | `spectrum_window` | rect, hann | — | rect |
 //! | `spectrum_start` | start of the spectrum's range | s | 0 |
 //! | `max_steps` | step budget | — | 1e8 |
+//! | `damping_ratio` | viscous damping ratio ζ (relative to the linearised ωₙ) | — | 0 |
 
 use crate::drive::{Drive, Waveform};
 use crate::error::{Error, Result};
@@ -122,6 +123,7 @@ pub struct CaseBuilder {
     spectrum_window: Option<Window>,
     spectrum_start: Option<f64>,
     max_steps: Option<u64>,
+    damping_ratio: Option<f64>,
 }
 
 impl CaseBuilder {
@@ -192,6 +194,17 @@ impl CaseBuilder {
             "output_step" => self.output_step = Some(number(Dimension::Time)?),
             "spectrum_window" => self.spectrum_window = Some(text()?.parse()?),
             "spectrum_start" => self.spectrum_start = Some(number(Dimension::Time)?),
+            "damping_ratio" => {
+                let z = number(Dimension::Dimensionless)?;
+                if !(z >= 0.0) {
+                    return Err(Error::out_of_range(
+                        "damping_ratio",
+                        z,
+                        "must be a finite number >= 0",
+                    ));
+                }
+                self.damping_ratio = Some(z);
+            }
             "max_steps" => {
                 let x = number(Dimension::Dimensionless)?;
                 if !(x >= 1.0 && x.fract() == 0.0 && x <= 1e15) {
@@ -286,6 +299,7 @@ impl CaseBuilder {
             output_step: self.output_step.unwrap_or(base.output_step),
             spectrum_window: self.spectrum_window.unwrap_or(base.spectrum_window),
             spectrum_start: self.spectrum_start.unwrap_or(base.spectrum_start),
+            damping_ratio: self.damping_ratio.unwrap_or(base.damping_ratio),
             indicator_settings: base.indicator_settings,
         };
         case.validate()?;

@@ -36,6 +36,12 @@
 //!   film is let go at t = 0. This is what the paper's published figures show.
 //!
 //! The total energy H = T + U is conserved when E is constant (tested).
+//!
+//! # Viscous damping (optional)
+//! A linear viscous force −c·M(λ)·λ̇ with c = 2ζωₙ, ζ the damping ratio relative to
+//! the linearised natural frequency ωₙ about the zero-voltage rest state, adds −cλ̇ to
+//! λ̈ and dissipates power P = c·M(λ)·λ̇² ≥ 0, so that under a constant field
+//! T + U + ∫P dt is conserved (tested). ζ = 0 (the paper's undamped model) by default.
 
 use crate::drive::{Drive, Piece};
 use crate::error::{require_positive, Error, Result};
@@ -138,6 +144,7 @@ pub struct DeaModel {
     b: f64,
     q: f64,
     field_coeff: f64,
+    damping_rate: f64,
 }
 
 impl DeaModel {
@@ -170,7 +177,32 @@ impl DeaModel {
                 Preload::Released => 0.0,
             },
             field_coeff: eps * e0 * e0,
+            damping_rate: 0.0,
         })
+    }
+
+    /// The same model with viscous damping of ratio ζ ≥ 0 relative to the linearised
+    /// natural frequency about the rest state (c = 2ζωₙ).
+    pub fn with_damping_ratio(mut self, zeta: f64) -> Result<Self> {
+        if !(zeta.is_finite() && zeta >= 0.0) {
+            return Err(Error::out_of_range(
+                "damping_ratio",
+                zeta,
+                "must be a finite number >= 0",
+            ));
+        }
+        self.damping_rate = 2.0 * zeta * 2.0 * std::f64::consts::PI * self.natural_frequency_hz();
+        Ok(self)
+    }
+
+    /// The damping rate c = 2ζωₙ, 1/s (0 when undamped).
+    pub fn damping_rate(&self) -> f64 {
+        self.damping_rate
+    }
+
+    /// Power dissipated by the viscous damping, c·M(λ)·λ̇², W (one-eighth model).
+    pub fn dissipation_power(&self, lambda: f64, v: f64) -> f64 {
+        2.0 * self.damping_rate * self.kinetic_energy(lambda, v)
     }
 
     /// The drive.
@@ -223,6 +255,7 @@ impl DeaModel {
         let load = self.q * l * l.sqrt();
         let elastic = l2 * self.law.thickness_force_times_stretch(l);
         (inertia - self.b * (elastic + self.field_coeff * w * w + load)) * inv_den
+            - self.damping_rate * v
     }
 
     /// λ̈ at time t.

@@ -42,6 +42,8 @@ pub struct Case {
     pub spectrum_window: Window,
     /// Start of the spectrum's time range, s (default 0: the whole run).
     pub spectrum_start: f64,
+    /// Viscous damping ratio ζ ≥ 0 (default 0: the paper's undamped model).
+    pub damping_ratio: f64,
     /// Indicator definitions.
     pub indicator_settings: IndicatorSettings,
 }
@@ -63,6 +65,7 @@ impl Case {
             output_step: 1e-4,
             spectrum_window: Window::Rectangular,
             spectrum_start: 0.0,
+            damping_ratio: 0.0,
             indicator_settings: IndicatorSettings::default(),
         }
     }
@@ -129,7 +132,8 @@ impl Case {
             self.prestretch,
             self.preload,
             self.drive,
-        )
+        )?
+        .with_damping_ratio(self.damping_ratio)
     }
 }
 

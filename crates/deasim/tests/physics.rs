@@ -295,3 +295,76 @@ fn geometry_enters_through_field_and_inertia() {
     };
     assert_relative_eq!(f(0.02) / f(0.04), 2.0, max_relative = 1e-4);
 }
+
+/// With viscous damping, T + U + (energy dissipated) is conserved under a constant
+/// field, and the dissipated energy never decreases.
+#[test]
+fn damped_energy_balance() {
+    for preload in [Preload::DeadLoad, Preload::Released] {
+        let mut c = Case::paper_baseline();
+        c.drive = Drive::new(Waveform::Dc, 1e4, 10.0).unwrap();
+        c.preload = preload;
+        c.damping_ratio = 0.05;
+        c.duration = 0.1;
+        c.output_step = 1e-6;
+        c.solver = tight();
+        let model = c.model().unwrap();
+        let sim = simulate(&c).unwrap();
+        let tr = &sim.trajectory;
+        let mut dissipated = 0.0;
+        let mut worst: f64 = 0.0;
+        let e0 = model.total_energy(tr.lambda[0], tr.dlambda_dt[0], 1.0);
+        let scale = (0..tr.time.len())
+            .map(|i| model.kinetic_energy(tr.lambda[i], tr.dlambda_dt[i]))
+            .fold(0.0, f64::max);
+        for i in 1..tr.time.len() {
+            let p0 = model.dissipation_power(tr.lambda[i - 1], tr.dlambda_dt[i - 1]);
+            let p1 = model.dissipation_power(tr.lambda[i], tr.dlambda_dt[i]);
+            assert!(p0 >= 0.0 && p1 >= 0.0);
+            dissipated += 0.5 * (p0 + p1) * (tr.time[i] - tr.time[i - 1]); // trapezoid, O(Δt²)
+            let balance = model.total_energy(tr.lambda[i], tr.dlambda_dt[i], 1.0) + dissipated - e0;
+            worst = worst.max(balance.abs());
+        }
+        assert!(dissipated > 0.0);
+        assert!(
+            worst <= 1e-4 * scale,
+            "{preload}: balance off by {worst:e} of {scale:e}"
+        );
+    }
+}
+
+/// A small DC step on a damped film is a linear oscillator's step response:
+/// Mp = exp(−πζ/√(1−ζ²)), and it settles.
+#[test]
+fn damped_small_step_overshoot_matches_linear_theory() {
+    for zeta in [0.05, 0.2] {
+        let sim = run(|c| {
+            c.drive = Drive::new(Waveform::Dc, 300.0, 1.0).unwrap();
+            c.damping_ratio = zeta;
+            c.duration = 1.0;
+            c.output_step = 1e-5;
+        });
+        let ind = sim.indicators.unwrap();
+        let mp = 100.0 * (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
+        assert_relative_eq!(ind.overshoot_percent.unwrap(), mp, max_relative = 0.01);
+        let ts = ind.settling_time.unwrap();
+        let env = -(0.01f64 * (1.0 - zeta * zeta).sqrt()).ln()
+            / (zeta * 2.0 * std::f64::consts::PI * sim.natural_frequency_hz);
+        assert!(ts <= env * 1.05, "ζ = {zeta}: Ts {ts} vs envelope {env}");
+    }
+}
+
+/// The paper's baseline settles once it is damped.
+#[test]
+fn damped_baseline_settles() {
+    let sim = run(|c| c.damping_ratio = 0.05);
+    let ind = sim.indicators.unwrap();
+    assert!(ind.settling_time.is_some(), "{ind:?}");
+    let released = run(|c| {
+        c.damping_ratio = 0.05;
+        c.preload = Preload::Released;
+    })
+    .indicators
+    .unwrap();
+    assert!(released.settling_time.is_some(), "{released:?}");
+}
