@@ -196,7 +196,7 @@ impl CaseBuilder {
             "spectrum_start" => self.spectrum_start = Some(number(Dimension::Time)?),
             "damping_ratio" => {
                 let z = number(Dimension::Dimensionless)?;
-                if !(z >= 0.0) {
+                if z < 0.0 {
                     return Err(Error::out_of_range(
                         "damping_ratio",
                         z,
