@@ -35,6 +35,8 @@ enum Command {
     Prestress(PrestressArgs),
     /// Static voltage-stretch curve, pull-in (electromechanical instability) and natural frequency.
     Statics(StaticsArgs),
+    /// Steady-state amplitude against drive frequency, swept up and down.
+    FrequencyResponse(Box<FrequencyResponseArgs>),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
     Study(StudyArgs),
     /// Rank the cases of a study with the radar-chart design method.
@@ -42,6 +44,26 @@ enum Command {
     /// Run the paper's whole study in both preload modes, rank it, and write the data
     /// of Figs. 2-11 with a comparison to the paper's findings.
     Reproduce(ReproduceArgs),
+}
+
+#[derive(Debug, Args)]
+struct FrequencyResponseArgs {
+    /// Lowest drive frequency.
+    #[arg(long, default_value = "100Hz")]
+    from: String,
+    /// Highest drive frequency.
+    #[arg(long, default_value = "200Hz")]
+    to: String,
+    /// Number of frequencies.
+    #[arg(long, default_value_t = 51)]
+    points: usize,
+    /// Drive periods simulated at each frequency (the last one is measured).
+    #[arg(long, default_value_t = 60.0)]
+    periods: f64,
+    /// The case: every `simulate` flag (the frequency is swept; --out is the folder
+    /// for frequency_response.csv).
+    #[command(flatten)]
+    case: SimulateArgs,
 }
 
 #[derive(Debug, Args)]
@@ -256,6 +278,73 @@ struct PrestressArgs {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::FrequencyResponse(args) => {
+            use deasim::case::{CaseBuilder, RawValue};
+            let mut b = CaseBuilder::new();
+            if let Some(path) = &args.case.config {
+                b.merge_toml_file(path)?;
+            }
+            for (k, v) in args.case.pairs() {
+                b.set(k, &RawValue::Text(v.to_string()), None)?;
+            }
+            let case = b.build()?;
+            let from = parse_quantity("from", &args.from, Dimension::Frequency)?;
+            let to = parse_quantity("to", &args.to, Dimension::Frequency)?;
+            let freqs = deasim::response::linear_frequencies(from, to, args.points)?;
+            output::check_output_dir(&args.case.out)?;
+            let r = deasim::response::frequency_response(&case, &freqs, args.periods)?;
+            let mut w = csv::Writer::from_writer(Vec::new());
+            w.write_record([
+                "drive_frequency_hz",
+                "response_frequency_hz",
+                "up_amplitude",
+                "down_amplitude",
+                "up_center",
+                "down_center",
+            ])?;
+            for (u, d) in r.up.iter().zip(&r.down) {
+                w.write_record([
+                    format!("{}", u.drive_frequency_hz),
+                    format!("{}", 2.0 * u.drive_frequency_hz),
+                    format!("{:e}", u.amplitude),
+                    format!("{:e}", d.amplitude),
+                    format!("{:e}", u.center),
+                    format!("{:e}", d.center),
+                ])?;
+            }
+            std::fs::create_dir_all(&args.case.out)?;
+            let path = args.case.out.join("frequency_response.csv");
+            output::write_atomic(&path, &w.into_inner().map_err(|e| e.into_error())?)?;
+            let peak = |v: &[deasim::response::ResponsePoint]| {
+                v.iter()
+                    .filter(|p| p.ok)
+                    .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+                    .map(|p| (p.drive_frequency_hz, p.amplitude))
+            };
+            let fnat = case.model()?.natural_frequency_hz();
+            let v = serde_json::json!({
+                "natural_frequency_hz": fnat,
+                "expected_peak_drive_frequency_hz": fnat / 2.0,
+                "up_peak": peak(&r.up).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
+                "down_peak": peak(&r.down).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
+                "file": path.display().to_string(),
+            });
+            if args.case.json {
+                println!("{}", serde_json::to_string_pretty(&v)?);
+            } else {
+                println!(
+                    "frequency response ({} points, {}–{} Hz drive = {}–{} Hz response, since V² forces at 2f); linearised fn = {:.2} Hz → expected peak at f = {:.2} Hz",
+                    args.points, from, to, 2.0 * from, 2.0 * to, fnat, fnat / 2.0
+                );
+                for (name, p) in [("up", peak(&r.up)), ("down", peak(&r.down))] {
+                    if let Some((f, a)) = p {
+                        println!("  {name}-sweep peak: As = {a:.6} at f = {f:.2} Hz (response at {:.2} Hz)", 2.0 * f);
+                    }
+                }
+                println!("  wrote {}", path.display());
+            }
+            Ok(())
+        }
         Command::Statics(args) => {
             use deasim::case::{CaseBuilder, RawValue};
             let mut b = CaseBuilder::new();

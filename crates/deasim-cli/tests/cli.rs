@@ -362,3 +362,40 @@ fn statics_reports_pull_in_and_writes_the_curve() {
     let o = deasim(&["statics", "--thickness", "0"], &dir);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn frequency_response_peaks_at_half_the_natural_frequency() {
+    let dir = scratch("fr");
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--damping-ratio",
+            "0.05",
+            "--voltage",
+            "1kV",
+            "--from",
+            "120Hz",
+            "--to",
+            "190Hz",
+            "--points",
+            "36",
+            "--json",
+            "--out",
+            "fr",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let expected = v["expected_peak_drive_frequency_hz"].as_f64().unwrap();
+    let up = v["up_peak"]["drive_frequency_hz"].as_f64().unwrap();
+    assert!((up - expected).abs() <= 2.0, "{up} vs {expected}");
+    let csv = std::fs::read_to_string(dir.join("fr/frequency_response.csv")).unwrap();
+    assert!(csv.starts_with("drive_frequency_hz,response_frequency_hz,up_amplitude,down_amplitude"));
+    assert_eq!(csv.lines().count(), 37);
+    let o = deasim(
+        &["frequency-response", "--from", "200Hz", "--to", "100Hz"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}

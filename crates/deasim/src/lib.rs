@@ -47,6 +47,7 @@ pub mod indicators;
 pub mod material;
 pub mod model;
 pub mod prestretch;
+pub mod response;
 pub mod simulate;
 pub mod solver;
 pub mod spectrum;

@@ -1,0 +1,198 @@
+//! Frequency response: steady-state amplitude against drive frequency, swept up and
+//! down with the state carried over from one frequency to the next, so that the jumps
+//! and hysteresis of a nonlinear resonance show.
+//!
+//! At each drive frequency fₖ the film is driven for `settle_periods` periods from the
+//! final state of the previous frequency (the first from the pre-stretched rest state);
+//! the steady amplitude As = (max λ − min λ)/2 over the last period is recorded.
+//! Because the Maxwell stress goes as V², a sine drive at f forces the film at 2f: the
+//! main resonance of a film with natural frequency fₙ appears at a drive frequency
+//! f ≈ fₙ/2. The output gives both the drive and the response (2f) frequency. Use
+//! damping ([`crate::simulate::Case::damping_ratio`]) so that a steady state exists.
+//!
+//! The two sweeps run in parallel; each is sequential and deterministic, so the result
+//! is identical in bits whatever the thread count.
+
+use crate::drive::Drive;
+use crate::error::{require_positive, Error, Result};
+use crate::simulate::Case;
+use crate::solver::{solve, OutputGrid, Termination};
+
+/// One frequency of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResponsePoint {
+    /// Drive frequency f, Hz.
+    pub drive_frequency_hz: f64,
+    /// Steady amplitude As over the last period (NaN after a failed run).
+    pub amplitude: f64,
+    /// Centre of the steady oscillation.
+    pub center: f64,
+    /// Whether the run at this frequency completed.
+    pub ok: bool,
+}
+
+/// Up- and down-sweep results, in ascending drive frequency.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrequencyResponse {
+    /// Sweep with increasing frequency.
+    pub up: Vec<ResponsePoint>,
+    /// Sweep with decreasing frequency (reported in ascending order).
+    pub down: Vec<ResponsePoint>,
+}
+
+/// `n` frequencies evenly spaced from `from` to `to` (inclusive).
+pub fn linear_frequencies(from: f64, to: f64, n: usize) -> Result<Vec<f64>> {
+    require_positive("from", from)?;
+    require_positive("to", to)?;
+    if to <= from || n < 2 {
+        return Err(Error::invalid(
+            "frequency range",
+            &format!("{from}..{to} with {n} points"),
+            "need from < to and at least 2 points",
+        ));
+    }
+    Ok((0..n)
+        .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
+        .collect())
+}
+
+fn sweep(case: &Case, freqs: &[f64], settle_periods: f64) -> Result<Vec<ResponsePoint>> {
+    let mut state: Option<[f64; 2]> = None;
+    let mut out = Vec::with_capacity(freqs.len());
+    for &f in freqs {
+        let mut c = case.clone();
+        c.drive = Drive::new(case.drive.waveform(), case.drive.amplitude(), f)?;
+        let period = 1.0 / f;
+        let duration = settle_periods * period;
+        // 200 output points per period, for the extremes of the last one.
+        let step = period / 200.0;
+        c.duration = duration;
+        c.output_step = step;
+        let model = c.model()?;
+        let grid = OutputGrid::covering(duration, step)?;
+        let y0 = state.unwrap_or_else(|| model.initial_state());
+        let sol = solve(&model, y0, duration, grid, &c.solver)?;
+        let ok = matches!(sol.termination, Termination::Completed);
+        let n = sol.states.len();
+        let last = sol
+            .times
+            .partition_point(|&t| t < duration - period - 1e-9 * step);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for y in &sol.states[last.min(n.saturating_sub(1))..] {
+            lo = lo.min(y[0]);
+            hi = hi.max(y[0]);
+        }
+        out.push(ResponsePoint {
+            drive_frequency_hz: f,
+            amplitude: if ok { 0.5 * (hi - lo) } else { f64::NAN },
+            center: if ok { 0.5 * (hi + lo) } else { f64::NAN },
+            ok,
+        });
+        // Carry the state over (phase restarts at t = 0 of the next frequency).
+        state = if ok { sol.states.last().copied() } else { None };
+    }
+    Ok(out)
+}
+
+/// Sweeps `case` (its drive's waveform and amplitude; its frequency is replaced) over
+/// `freqs` (ascending) up and down, `settle_periods` drive periods per frequency.
+pub fn frequency_response(
+    case: &Case,
+    freqs: &[f64],
+    settle_periods: f64,
+) -> Result<FrequencyResponse> {
+    case.validate()?;
+    if !(settle_periods.is_finite() && settle_periods >= 2.0) {
+        return Err(Error::out_of_range(
+            "periods",
+            settle_periods,
+            "must be at least 2",
+        ));
+    }
+    if freqs.windows(2).any(|w| w[1] <= w[0]) || freqs.is_empty() {
+        return Err(Error::invalid(
+            "frequencies",
+            "",
+            "need an ascending, non-empty list",
+        ));
+    }
+    let down_freqs: Vec<f64> = freqs.iter().rev().copied().collect();
+    let (up, down) = rayon::join(
+        || sweep(case, freqs, settle_periods),
+        || sweep(case, &down_freqs, settle_periods),
+    );
+    let mut down = down?;
+    down.reverse();
+    Ok(FrequencyResponse { up: up?, down })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::drive::Waveform;
+
+    #[test]
+    fn small_drive_resonates_at_half_the_natural_frequency() {
+        let mut c = Case::paper_baseline();
+        c.drive = Drive::new(Waveform::Sine, 500.0, 10.0).unwrap();
+        c.damping_ratio = 0.05;
+        c.solver.rtol = 1e-9;
+        c.solver.atol = 1e-11;
+        let fn_hz = c.model().unwrap().natural_frequency_hz();
+        let freqs = linear_frequencies(0.35 * fn_hz, 0.65 * fn_hz, 61).unwrap();
+        let r = frequency_response(&c, &freqs, 60.0).unwrap();
+        let peak =
+            r.up.iter()
+                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+                .unwrap();
+        let df = freqs[1] - freqs[0];
+        // Forced at 2f: resonance where 2f = fₙ (a damped oscillator peaks at
+        // fₙ√(1 − 2ζ²), a 0.25 % shift, below the grid spacing).
+        assert!(
+            (2.0 * peak.drive_frequency_hz - fn_hz).abs() <= 2.0 * df,
+            "peak at 2f = {}, fn = {fn_hz}",
+            2.0 * peak.drive_frequency_hz
+        );
+        // Linear regime: up and down sweeps agree.
+        for (u, d) in r.up.iter().zip(&r.down) {
+            assert!(
+                (u.amplitude - d.amplitude).abs() <= 1e-3 * peak.amplitude + 1e-12,
+                "{u:?} vs {d:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn identical_bits_whatever_the_thread_count() {
+        let mut c = Case::paper_baseline();
+        c.damping_ratio = 0.05;
+        let freqs = linear_frequencies(100.0, 200.0, 6).unwrap();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| frequency_response(&c, &freqs, 10.0).unwrap());
+        let two = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap()
+            .install(|| frequency_response(&c, &freqs, 10.0).unwrap());
+        let bits = |r: &FrequencyResponse| -> Vec<u64> {
+            r.up.iter()
+                .chain(&r.down)
+                .map(|p| p.amplitude.to_bits())
+                .collect()
+        };
+        assert_eq!(bits(&one), bits(&two));
+    }
+
+    #[test]
+    fn rejects_bad_ranges() {
+        assert!(linear_frequencies(10.0, 5.0, 10).is_err());
+        assert!(linear_frequencies(0.0, 5.0, 10).is_err());
+        assert!(linear_frequencies(1.0, 5.0, 1).is_err());
+        let c = Case::paper_baseline();
+        assert!(frequency_response(&c, &[2.0, 1.0], 10.0).is_err());
+        assert!(frequency_response(&c, &[1.0, 2.0], 1.0).is_err());
+    }
+}
