@@ -332,3 +332,18 @@ fn resume_refuses_a_changed_study_and_force_starts_over() {
         .unwrap()
         .contains("6kV"));
 }
+
+#[test]
+fn damping_ratio_is_a_study_key() {
+    let dir = scratch("damped-study");
+    std::fs::write(
+        dir.join("s.toml"),
+        "[baseline]\ndamping_ratio = 0.05\nduration = \"0.5s\"\n[vary]\nmode = \"oat\"\nvoltage = [\"1kV\", \"10kV\"]\n",
+    )
+    .unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("r/study.json")).unwrap()).unwrap();
+    assert_eq!(study["cases"][0]["case"]["damping_ratio"], 0.05);
+}

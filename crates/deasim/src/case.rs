@@ -35,7 +35,7 @@ use crate::units::{parse_quantity, Dimension};
 use std::path::{Path, PathBuf};
 
 /// The accepted keys, in documentation order.
-pub const CASE_KEYS: [&str; 17] = [
+pub const CASE_KEYS: [&str; 18] = [
     "material",
     "prestretch",
     "length",
@@ -53,6 +53,7 @@ pub const CASE_KEYS: [&str; 17] = [
     "spectrum_window",
     "spectrum_start",
     "max_steps",
+    "damping_ratio",
 ];
 
 /// A value as written by the user.
