@@ -279,15 +279,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate_cmd::run(&args),
         Command::FrequencyResponse(args) => {
-            use deasim::case::{CaseBuilder, RawValue};
-            let mut b = CaseBuilder::new();
-            if let Some(path) = &args.case.config {
-                b.merge_toml_file(path)?;
-            }
-            for (k, v) in args.case.pairs() {
-                b.set(k, &RawValue::Text(v.to_string()), None)?;
-            }
-            let case = b.build()?;
+            let case = simulate_cmd::build_case(&args.case)?;
             let from = parse_quantity("from", &args.from, Dimension::Frequency)?;
             let to = parse_quantity("to", &args.to, Dimension::Frequency)?;
             let freqs = deasim::response::linear_frequencies(from, to, args.points)?;

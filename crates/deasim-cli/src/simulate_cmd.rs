@@ -4,10 +4,11 @@ use crate::cli::SimulateArgs;
 use crate::{output, tables};
 use anyhow::Result;
 use deasim::case::{CaseBuilder, RawValue};
-use deasim::simulate::simulate;
+use deasim::simulate::{simulate, Case};
 
-/// Builds the case (file, then flags), runs it, writes the files, prints a summary.
-pub fn run(args: &SimulateArgs) -> Result<()> {
+/// The case of a command line: the `--config` file first, then the flags over it.
+/// Everything is validated here, before any file is touched.
+pub fn build_case(args: &SimulateArgs) -> Result<Case> {
     let mut builder = CaseBuilder::new();
     if let Some(path) = &args.config {
         builder.merge_toml_file(path)?;
@@ -16,8 +17,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         // The library's error names the key, the value and the accepted range.
         builder.set(key, &RawValue::Text(value.to_string()), None)?;
     }
-    // Everything is validated here, before any file is touched.
-    let case = builder.build()?;
+    Ok(builder.build()?)
+}
+
+/// Builds the case, runs it, writes the files, prints a summary.
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    let case = build_case(args)?;
     output::check_output_dir(&args.out)?;
     let sim = simulate(&case)?;
     let written = output::write_simulation(&args.out, &case, &sim)?;
