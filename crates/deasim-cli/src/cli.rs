@@ -24,7 +24,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Simulate one actuator: trajectory, indicators and spectrum.
-    Simulate(Box<SimulateArgs>),
+    Simulate(Box<SimulateCommand>),
     /// List the built-in materials.
     Materials {
         /// Print JSON instead of a table.
@@ -44,6 +44,67 @@ enum Command {
     /// Run the paper's whole study in both preload modes, rank it, and write the data
     /// of Figs. 2-11 with a comparison to the paper's findings.
     Reproduce(ReproduceArgs),
+    /// Redraw the figures of a result folder (simulate, study --plot or reproduce)
+    /// from its saved files, without simulating again.
+    Plot(PlotCommand),
+}
+
+/// How figures are drawn.
+#[derive(Debug, Args)]
+pub struct FigureArgs {
+    /// Image format of the figures: svg, png or both.
+    #[arg(long, default_value = "svg")]
+    pub format: String,
+    /// Length of the steady-state detail at the end of a run.
+    #[arg(long, default_value = "20ms", allow_hyphen_values = true)]
+    pub steady_window: String,
+    /// Logarithmic amplitude axis for spectra.
+    #[arg(long)]
+    pub log_spectrum: bool,
+}
+
+impl FigureArgs {
+    /// The plot options, validated.
+    pub fn options(&self) -> Result<crate::figures::PlotOptions> {
+        let steady_window = parse_quantity("steady_window", &self.steady_window, Dimension::Time)?;
+        if steady_window <= 0.0 {
+            anyhow::bail!(deasim::Error::out_of_range(
+                "steady_window",
+                steady_window,
+                "must be > 0 s"
+            ));
+        }
+        Ok(crate::figures::PlotOptions {
+            format: self.format.parse()?,
+            steady_window,
+            log_spectrum: self.log_spectrum,
+        })
+    }
+}
+
+/// `deasim simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateCommand {
+    /// The case.
+    #[command(flatten)]
+    pub case: SimulateArgs,
+    /// Also draw time, transient, steady-state, phase and spectrum figures into --out.
+    #[arg(long)]
+    pub plot: bool,
+    /// Figure options.
+    #[command(flatten)]
+    pub figures: FigureArgs,
+}
+
+#[derive(Debug, Args)]
+struct PlotCommand {
+    /// A result folder: of `simulate`, of `study --plot` or of `reproduce`.
+    dir: PathBuf,
+    /// Also (re)write report/index.html (always done for a reproduce folder).
+    #[arg(long)]
+    report: bool,
+    #[command(flatten)]
+    figures: FigureArgs,
 }
 
 #[derive(Debug, Args)]
@@ -119,6 +180,18 @@ struct StudyArgs {
     /// Start over in a non-empty --out.
     #[arg(long)]
     force: bool,
+    /// Rank the study and draw, per parameter group of at most 10 cases, the paper's
+    /// four-panel set (spectrum, indicators, steady-state detail, phase), the radar
+    /// charts and the comprehensive radar into --out/figures.
+    #[arg(long)]
+    plot: bool,
+    /// Also write --out/report/index.html (implies --plot).
+    #[arg(long)]
+    report: bool,
+    #[command(flatten)]
+    design: DesignArgs,
+    #[command(flatten)]
+    figures: FigureArgs,
 }
 
 #[derive(Debug, Args)]
@@ -158,6 +231,8 @@ struct ReproduceArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    figures: FigureArgs,
 }
 
 /// Flags of `deasim simulate`. Every flag is also a key of `--config` files.
@@ -430,9 +505,30 @@ pub fn run(cli: Cli) -> Result<()> {
             } else {
                 study_cmd::Existing::Refuse
             };
+            // Options are validated before any case runs.
+            let plot_opts = args.figures.options()?;
+            let settings = study_cmd::design_settings(
+                args.design.weights.as_deref(),
+                args.design.directions.as_deref(),
+            )?;
+            let plot_opts = if args.report {
+                crate::figures::PlotOptions {
+                    format: plot_opts.format.with_svg(),
+                    ..plot_opts
+                }
+            } else {
+                plot_opts
+            };
+            let plot = (args.plot || args.report).then_some((&plot_opts, &settings));
             let started = std::time::Instant::now();
-            let records =
-                study_cmd::run_study(&study, &args.out, &opts, existing, args.save_trajectories)?;
+            let records = study_cmd::run_study(
+                &study,
+                &args.out,
+                &opts,
+                existing,
+                args.save_trajectories,
+                plot,
+            )?;
             let failed = records.iter().filter(|r| r.status != "ok").count();
             println!(
                 "study '{}': {} cases ({} not ok) in {:.2} s → {}",
@@ -447,6 +543,21 @@ pub fn run(cli: Cli) -> Result<()> {
                     "  case {} ({} {}): {} — {}",
                     r.case_id, r.group, r.value, r.status, r.reason
                 );
+            }
+            if plot.is_some() {
+                println!("  figures in {}", args.out.join("figures").display());
+            }
+            if args.report {
+                let (path, n) = crate::report::write_report(
+                    &args.out,
+                    &format!("deasim study — {}", study.name),
+                    None,
+                    &[crate::report::ReportStudy {
+                        heading: study.name.clone(),
+                        dir: args.out.clone(),
+                    }],
+                )?;
+                println!("  report ({n} figures): {}", path.display());
             }
             Ok(())
         }
@@ -473,8 +584,52 @@ pub fn run(cli: Cli) -> Result<()> {
                 threads: args.threads,
                 quiet: args.quiet,
             };
-            reproduce_cmd::run(&args.out, &opts, &settings)?;
-            println!("wrote {} (see summary.md)", args.out.display());
+            let mut plot = args.figures.options()?;
+            // The report inlines the SVGs.
+            plot.format = plot.format.with_svg();
+            reproduce_cmd::run(&args.out, &opts, &settings, &plot)?;
+            println!(
+                "wrote {} (see summary.md and report/index.html)",
+                args.out.display()
+            );
+            Ok(())
+        }
+        Command::Plot(args) => {
+            let mut opts = args.figures.options()?;
+            let kind = crate::figures::result_kind(&args.dir)?;
+            if args.report || kind == crate::figures::ResultKind::Reproduce {
+                opts.format = opts.format.with_svg();
+            }
+            let files = crate::figures::plot_dir(&args.dir, &opts)?;
+            println!(
+                "drew {} figure files in {}",
+                files.len(),
+                args.dir.display()
+            );
+            if kind == crate::figures::ResultKind::Reproduce {
+                let (path, n) = reproduce_cmd::write_report(&args.dir)?;
+                println!("report ({n} figures): {}", path.display());
+            } else if args.report {
+                anyhow::ensure!(
+                    kind == crate::figures::ResultKind::Study,
+                    deasim::Error::invalid(
+                        "report",
+                        &args.dir.display().to_string(),
+                        "a report needs a study or reproduce folder"
+                    )
+                );
+                let name = crate::figures::read_index(&args.dir.join("figures"))?.study;
+                let (path, n) = crate::report::write_report(
+                    &args.dir,
+                    &format!("deasim study — {name}"),
+                    None,
+                    &[crate::report::ReportStudy {
+                        heading: name.clone(),
+                        dir: args.dir.clone(),
+                    }],
+                )?;
+                println!("report ({n} figures): {}", path.display());
+            }
             Ok(())
         }
         Command::Materials { json } => {

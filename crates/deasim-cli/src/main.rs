@@ -4,7 +4,10 @@
 //! numerics live in the `deasim` library crate.
 
 mod cli;
+mod figures;
 mod output;
+mod plot;
+mod report;
 mod reproduce_cmd;
 mod simulate_cmd;
 mod study_cmd;

@@ -1,6 +1,7 @@
 //! `deasim reproduce`: the paper's whole study, ranked, with the data of every figure
 //! (Figs. 2–11) in both preload modes, and a comparison with the paper's findings.
 
+use crate::figures::{write_group_data, write_index, FigureIndex, PlotOptions};
 use crate::output::write_atomic;
 use crate::study_cmd::{
     design_rows, execute, ranking_table, write_ranking, write_study, CaseRecord, RunOptions,
@@ -12,6 +13,9 @@ use deasim::study::{CaseOutcome, Study};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
+
+/// The preload modes, as folder names.
+pub const MODES: [&str; 2] = ["dead-load", "released"];
 
 /// Figures 3–9: the paper's parameter group of each.
 pub const FIGURE_GROUPS: [(&str, &str); 7] = [
@@ -42,151 +46,6 @@ fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Re
     Ok(w.into_inner().map_err(|e| e.into_error())?)
 }
 
-fn opt(x: Option<f64>) -> String {
-    x.map(|v| format!("{v:e}")).unwrap_or_default()
-}
-
-/// Long-format figure data of the cases of one group.
-fn figure_data(dir: &Path, prefix: &str, cases: &[&CaseOutcome], full_time: bool) -> Result<()> {
-    let label = |o: &CaseOutcome| o.planned.label.clone();
-    let sims: Vec<(&CaseOutcome, &deasim::simulate::Simulation)> = cases
-        .iter()
-        .filter_map(|o| o.simulation.as_ref().map(|s| (*o, s)))
-        .collect();
-    let put = |name: &str, bytes: Vec<u8>| {
-        write_atomic(&dir.join(format!("{prefix}_{name}.csv")), &bytes)
-    };
-    put(
-        "indicators",
-        csv_from_rows(
-            &[
-                "value",
-                "steady_amplitude",
-                "overshoot_percent",
-                "settling_time",
-                "lambda_max",
-                "lambda_min",
-                "dominant_frequency_hz",
-                "status",
-            ],
-            cases.iter().map(|o| {
-                let ind = o.simulation.as_ref().and_then(|s| s.indicators.as_ref());
-                vec![
-                    label(o),
-                    opt(ind.map(|i| i.steady_amplitude)),
-                    opt(ind.and_then(|i| i.overshoot_percent)),
-                    opt(ind.and_then(|i| i.settling_time)),
-                    opt(ind.map(|i| i.lambda_max)),
-                    opt(ind.map(|i| i.lambda_min)),
-                    opt(o
-                        .simulation
-                        .as_ref()
-                        .and_then(|s| s.dominant)
-                        .map(|p| p.frequency_hz)),
-                    o.status.clone(),
-                ]
-            }),
-        )?,
-    )?;
-    put(
-        "spectrum",
-        csv_from_rows(
-            &["value", "frequency_hz", "amplitude"],
-            sims.iter().flat_map(|(o, s)| {
-                let l = label(o);
-                s.spectrum.iter().flat_map(move |sp| {
-                    let l = l.clone();
-                    sp.frequencies
-                        .iter()
-                        .zip(&sp.amplitudes)
-                        .take_while(|(f, _)| **f <= 2000.0)
-                        .map(move |(f, a)| vec![l.clone(), format!("{f}"), format!("{a:e}")])
-                })
-            }),
-        )?,
-    )?;
-    put(
-        "steady_0.02s",
-        csv_from_rows(
-            &["value", "t", "t_from_end", "lambda"],
-            sims.iter().flat_map(|(o, s)| {
-                let tr = &s.trajectory;
-                let end = tr.time.last().copied().unwrap_or(0.0);
-                let l = label(o);
-                (0..tr.time.len())
-                    .filter(move |&i| tr.time[i] >= end - 0.02 - 1e-12)
-                    .map(move |i| {
-                        vec![
-                            l.clone(),
-                            format!("{}", tr.time[i]),
-                            format!("{:e}", tr.time[i] - end),
-                            format!("{:e}", tr.lambda[i]),
-                        ]
-                    })
-            }),
-        )?,
-    )?;
-    put(
-        "phase",
-        csv_from_rows(
-            &["value", "lambda", "dlambda_dt"],
-            sims.iter().flat_map(|(o, s)| {
-                let tr = &s.trajectory;
-                let every = tr.time.len().div_ceil(10_000).max(1);
-                let l = label(o);
-                (0..tr.time.len()).step_by(every).map(move |i| {
-                    vec![
-                        l.clone(),
-                        format!("{:e}", tr.lambda[i]),
-                        format!("{:e}", tr.dlambda_dt[i]),
-                    ]
-                })
-            }),
-        )?,
-    )?;
-    if full_time {
-        put(
-            "time",
-            csv_from_rows(
-                &["value", "t", "lambda"],
-                sims.iter().flat_map(|(o, s)| {
-                    let tr = &s.trajectory;
-                    let every = tr.time.len().div_ceil(5_000).max(1);
-                    let l = label(o);
-                    (0..tr.time.len()).step_by(every).map(move |i| {
-                        vec![
-                            l.clone(),
-                            format!("{}", tr.time[i]),
-                            format!("{:e}", tr.lambda[i]),
-                        ]
-                    })
-                }),
-            )?,
-        )?;
-        put(
-            "detail_0.2s",
-            csv_from_rows(
-                &["value", "t", "lambda", "dlambda_dt"],
-                sims.iter().flat_map(|(o, s)| {
-                    let tr = &s.trajectory;
-                    let l = label(o);
-                    (0..tr.time.len())
-                        .take_while(move |&i| tr.time[i] <= 0.2 + 1e-12)
-                        .map(move |i| {
-                            vec![
-                                l.clone(),
-                                format!("{}", tr.time[i]),
-                                format!("{:e}", tr.lambda[i]),
-                                format!("{:e}", tr.dlambda_dt[i]),
-                            ]
-                        })
-                }),
-            )?,
-        )?;
-    }
-    Ok(())
-}
-
 /// What one preload mode produced.
 struct ModeResult {
     records: Vec<CaseRecord>,
@@ -201,6 +60,7 @@ fn one_mode(
     preload: Preload,
     opts: &RunOptions,
     settings: &DesignSettings,
+    plot: &PlotOptions,
 ) -> Result<ModeResult> {
     let study = Study::paper(preload);
     let t0 = Instant::now();
@@ -239,10 +99,32 @@ fn one_mode(
     let group = |g: &str| -> Vec<&CaseOutcome> {
         outcomes.iter().filter(|o| o.planned.group == g).collect()
     };
-    figure_data(&fig, "fig2", &group("fig2"), true)?;
+    let mut index = FigureIndex {
+        study: study.name.clone(),
+        paper_numbers: true,
+        groups: Vec::new(),
+        baseline: crate::output::case_json(&study.baseline_case()?),
+    };
+    let window = plot.steady_window;
+    index.groups.push(write_group_data(
+        &fig,
+        "fig2",
+        "prestretch (Fig. 2 pair)",
+        &group("fig2"),
+        true,
+        window,
+    )?);
     for (f, g) in FIGURE_GROUPS {
-        figure_data(&fig, &format!("{f}_{g}"), &group(g), false)?;
+        index.groups.push(write_group_data(
+            &fig,
+            &format!("{f}_{g}"),
+            g,
+            &group(g),
+            false,
+            window,
+        )?);
     }
+    write_index(&fig, &index)?;
     let top: Vec<design::Scored> = ranking.global.iter().take(10).cloned().collect();
     let mut r10 = ranking.clone();
     r10.global = top;
@@ -262,6 +144,7 @@ fn one_mode(
         fig.join("fig11_parameter_ranking.csv"),
     )?;
     std::fs::remove_dir_all(&tmp)?;
+    crate::figures::study_figures(dir, plot)?;
     Ok(ModeResult {
         records,
         ranking,
@@ -343,7 +226,12 @@ fn mode_summary(
 }
 
 /// Runs everything and writes `out/{dead-load,released}/…` and `out/summary.md`.
-pub fn run(out: &Path, opts: &RunOptions, settings: &DesignSettings) -> Result<()> {
+pub fn run(
+    out: &Path,
+    opts: &RunOptions,
+    settings: &DesignSettings,
+    plot: &PlotOptions,
+) -> Result<()> {
     let mut summary = String::new();
     let _ = writeln!(
         summary,
@@ -357,7 +245,7 @@ pub fn run(out: &Path, opts: &RunOptions, settings: &DesignSettings) -> Result<(
     let t0 = Instant::now();
     for preload in [Preload::DeadLoad, Preload::Released] {
         let dir = out.join(preload.name());
-        let m = one_mode(&dir, preload, opts, settings)?;
+        let m = one_mode(&dir, preload, opts, settings, plot)?;
         mode_summary(
             &mut summary,
             preload,
@@ -385,5 +273,24 @@ pub fn run(out: &Path, opts: &RunOptions, settings: &DesignSettings) -> Result<(
         t0.elapsed().as_secs_f64()
     );
     write_atomic(&out.join("summary.md"), summary.as_bytes())?;
+    write_report(out)?;
     Ok(())
+}
+
+/// Writes `out/report/index.html` from a reproduce folder (both modes and summary.md).
+pub fn write_report(out: &Path) -> Result<(std::path::PathBuf, usize)> {
+    let summary = std::fs::read_to_string(out.join("summary.md")).ok();
+    let studies: Vec<crate::report::ReportStudy> = MODES
+        .iter()
+        .map(|m| crate::report::ReportStudy {
+            heading: format!("Preload: {m}"),
+            dir: out.join(m),
+        })
+        .collect();
+    crate::report::write_report(
+        out,
+        "deasim reproduce — Wu, Cole & Wongratanaphisan (Actuators 2026, 15, 252)",
+        summary.as_deref(),
+        &studies,
+    )
 }

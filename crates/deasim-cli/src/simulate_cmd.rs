@@ -1,6 +1,6 @@
 //! `deasim simulate`.
 
-use crate::cli::SimulateArgs;
+use crate::cli::{SimulateArgs, SimulateCommand};
 use crate::{output, tables};
 use anyhow::Result;
 use deasim::case::{CaseBuilder, RawValue};
@@ -21,11 +21,16 @@ pub fn build_case(args: &SimulateArgs) -> Result<Case> {
 }
 
 /// Builds the case, runs it, writes the files, prints a summary.
-pub fn run(args: &SimulateArgs) -> Result<()> {
+pub fn run(cmd: &SimulateCommand) -> Result<()> {
+    let args = &cmd.case;
     let case = build_case(args)?;
+    let plot = cmd.figures.options()?;
     output::check_output_dir(&args.out)?;
     let sim = simulate(&case)?;
-    let written = output::write_simulation(&args.out, &case, &sim)?;
+    let mut written = output::write_simulation(&args.out, &case, &sim)?;
+    if cmd.plot {
+        written.extend(crate::figures::simulation_figures(&args.out, &plot)?);
+    }
     if args.json {
         println!(
             "{}",

@@ -1,6 +1,7 @@
 //! `deasim study`, `deasim rank` and the shared file formats (cases.csv, study.json,
 //! ranking files).
 
+use crate::figures::{write_group_data, write_index, FigureIndex, PlotOptions, MAX_OVERLAY};
 use crate::output::{case_json, write_atomic};
 use anyhow::{Context, Result};
 use deasim::design::{self, DesignSettings, Ranking, Row, AXES};
@@ -85,8 +86,14 @@ pub fn run_study(
     opts: &RunOptions,
     existing: Existing,
     save_trajectories: bool,
+    plot: Option<(&PlotOptions, &DesignSettings)>,
 ) -> Result<Vec<CaseRecord>> {
     let plan = study.plan()?;
+    let group_size = |g: &str| plan.iter().filter(|p| p.group == g).count();
+    let keep = |p: &PlannedCase| {
+        save_trajectories
+            || (plot.is_some() && p.modulator.is_none() && group_size(&p.group) <= MAX_OVERLAY)
+    };
     let json = {
         let mut t = serde_json::to_string_pretty(&study_json(study, &plan))?;
         t.push('\n');
@@ -166,7 +173,7 @@ pub fn run_study(
         }
         bar.inc(1);
     };
-    let outcomes = study::run(&todo, opts.threads, &|_| save_trajectories, &on_done)?;
+    let outcomes = study::run(&todo, opts.threads, &keep, &on_done)?;
     bar.finish_and_clear();
     if let Some(e) = write_error.into_inner().expect("lock") {
         return Err(e);
@@ -186,7 +193,65 @@ pub fn run_study(
     records.extend(outcomes.iter().map(record));
     records.sort_by_key(|r| r.case_id);
     write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
+    if let Some((plot, settings)) = plot {
+        study_plots(dir, study, &outcomes, &records, plot, settings)?;
+    }
     Ok(records)
+}
+
+/// Figure data, ranking files and figures of a study run with `--plot`: one panel
+/// set per group of at most [`MAX_OVERLAY`] cases of the main space (traces only for
+/// the cases simulated in this run), radars and the comprehensive radar.
+pub fn study_plots(
+    dir: &Path,
+    study: &Study,
+    outcomes: &[CaseOutcome],
+    records: &[CaseRecord],
+    plot: &PlotOptions,
+    settings: &DesignSettings,
+) -> Result<Vec<PathBuf>> {
+    let ranking = design::rank(&design_rows(records, None), settings)?;
+    write_ranking(dir, &ranking)?;
+    let fig = dir.join("figures");
+    let mut index = FigureIndex {
+        study: study.name.clone(),
+        paper_numbers: false,
+        groups: Vec::new(),
+        baseline: case_json(&study.baseline_case()?),
+    };
+    let mut groups: Vec<&str> = Vec::new();
+    for o in outcomes.iter().filter(|o| o.planned.modulator.is_none()) {
+        if !groups.contains(&o.planned.group.as_str()) {
+            groups.push(&o.planned.group);
+        }
+    }
+    for g in groups {
+        let cases: Vec<&CaseOutcome> = outcomes.iter().filter(|o| o.planned.group == g).collect();
+        if cases.len() > MAX_OVERLAY {
+            continue;
+        }
+        let prefix: String = g
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        index.groups.push(write_group_data(
+            &fig,
+            &prefix,
+            g,
+            &cases,
+            false,
+            plot.steady_window,
+        )?);
+    }
+    std::fs::create_dir_all(&fig)?;
+    write_index(&fig, &index)?;
+    crate::figures::study_figures(dir, plot)
 }
 
 /// One row of cases.csv.

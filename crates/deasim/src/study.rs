@@ -384,12 +384,16 @@ impl Study {
         b.build().map_err(|e| e.to_string())
     }
 
+    /// The resolved baseline case (study defaults, then the study's baseline settings).
+    pub fn baseline_case(&self) -> Result<Case> {
+        self.builder(&[])
+            .map_err(|e| Error::invalid("baseline", &self.name, &e))
+    }
+
     /// Expands the space into cases. Fails only when the baseline itself is invalid;
     /// an invalid combination becomes a case with an error.
     pub fn plan(&self) -> Result<Vec<PlannedCase>> {
-        if let Err(e) = self.builder(&[]) {
-            return Err(Error::invalid("baseline", &self.name, &e));
-        }
+        self.baseline_case()?;
         let mut out: Vec<PlannedCase> = Vec::new();
         let mut push = |group: String,
                         parameter: Option<String>,

@@ -1,0 +1,933 @@
+//! Which figures each command draws, and the data files they are drawn from.
+//!
+//! Every figure is drawn from files a run wrote (`trajectory.csv`, `spectrum.csv`,
+//! `indicators.json` of `simulate`; `figures/*.csv`, `figures/index.json` and the
+//! ranking files of `study --plot` and `reproduce`), so `deasim plot DIR` redraws
+//! exactly what the run drew, without simulating again.
+
+use crate::output::{case_json, write_atomic};
+use crate::plot::{Bars, Figure, Format, Lines, Mark, Panel, Polygon, Radar, Series, Table};
+use anyhow::{bail, Context, Result};
+use deasim::study::CaseOutcome;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// How figures are drawn.
+#[derive(Debug, Clone, Copy)]
+pub struct PlotOptions {
+    /// Image formats.
+    pub format: Format,
+    /// Length of the steady-state detail window at the end of a run, s.
+    pub steady_window: f64,
+    /// Plot spectra with a logarithmic amplitude axis.
+    pub log_spectrum: bool,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            format: Format::Svg,
+            steady_window: 0.02,
+            log_spectrum: false,
+        }
+    }
+}
+
+/// Length of the early-transient detail, s (the paper's Fig. 2c).
+pub const TRANSIENT_WINDOW: f64 = 0.2;
+
+/// Groups with more cases than this get no overlaid trace figures (unreadable).
+pub const MAX_OVERLAY: usize = 10;
+
+/// The five indicators as (CSV column, axis name with unit).
+const INDICATORS: [(&str, &str); 5] = [
+    ("steady_amplitude", "As"),
+    ("overshoot_percent", "Mp (%)"),
+    ("settling_time", "Ts (s)"),
+    ("lambda_max", "λmax"),
+    ("lambda_min", "λmin"),
+];
+
+/// Radar axis names, in the order of the ranking files' `*_norm` columns.
+const RADAR_AXES: [&str; 5] = ["As", "Mp", "Ts", "λmax", "λmin"];
+
+/// One group of overlaid cases in `figures/index.json`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct GroupEntry {
+    /// File prefix of its data and figures (`fig3_length`, or the group name).
+    pub prefix: String,
+    /// The study group (parameter) it shows.
+    pub group: String,
+    /// Title: the group and the parameters its cases share.
+    pub title: String,
+    /// Whether the full time record and the 0.2 s transient were saved (Fig. 2).
+    pub time: bool,
+}
+
+/// `figures/index.json`: what a study's figure data holds.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+pub struct FigureIndex {
+    /// The study's name.
+    pub study: String,
+    /// Name the figures as the paper's (fig10_radar, fig11_comprehensive).
+    pub paper_numbers: bool,
+    /// The groups.
+    pub groups: Vec<GroupEntry>,
+    /// The resolved baseline case (as in indicators.json), if known.
+    #[serde(default)]
+    pub baseline: Value,
+}
+
+/// Labelled values of a resolved case (from its JSON), in a fixed order.
+pub fn case_facts(case: &Value) -> Vec<(&'static str, String)> {
+    let num = |k: &str| case.get(k).and_then(Value::as_f64);
+    let text = |k: &str| {
+        case.get(k)
+            .and_then(Value::as_str)
+            .unwrap_or("")
+            .to_string()
+    };
+    let si = crate::tables::si;
+    let mut v = vec![(
+        "material",
+        case.pointer("/material/name")
+            .and_then(Value::as_str)
+            .unwrap_or("?")
+            .to_string(),
+    )];
+    if let Some(x) = num("prestretch") {
+        v.push(("prestretch", format!("λp = {x}")));
+    }
+    if let Some(x) = num("length_m") {
+        v.push(("length", format!("L0 = {}", si(x, "m"))));
+    }
+    if let Some(x) = num("thickness_m") {
+        v.push(("thickness", format!("H0 = {}", si(x, "m"))));
+    }
+    if let Some(x) = num("voltage_v") {
+        v.push(("voltage", format!("V0 = {}", si(x, "V"))));
+    }
+    if let Some(x) = num("frequency_hz") {
+        v.push(("frequency", format!("f = {}", si(x, "Hz"))));
+    }
+    v.push(("waveform", text("waveform")));
+    v.push(("preload", text("preload")));
+    if let Some(z) = num("damping_ratio").filter(|z| *z > 0.0) {
+        v.push(("damping_ratio", format!("ζ = {z}")));
+    }
+    v
+}
+
+/// The facts shared by all `cases` (what a figure over them holds fixed).
+fn shared_facts(cases: &[Value]) -> String {
+    let all: Vec<Vec<(&str, String)>> = cases.iter().map(case_facts).collect();
+    let Some(first) = all.first() else {
+        return String::new();
+    };
+    first
+        .iter()
+        .filter(|f| all.iter().all(|c| c.contains(f)))
+        .map(|f| f.1.clone())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    for r in rows {
+        w.write_record(&r)?;
+    }
+    Ok(w.into_inner().map_err(|e| e.into_error())?)
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| format!("{v:e}")).unwrap_or_default()
+}
+
+/// Writes the long-format figure data of one group of cases into `dir`:
+/// `{prefix}_indicators.csv`, `_spectrum.csv`, `_steady.csv` (the last
+/// `steady_window` s), `_phase.csv` and, when `full_time`, `_time.csv` and
+/// `_transient.csv` (the first 0.2 s). Returns the group's index entry.
+pub fn write_group_data(
+    dir: &Path,
+    prefix: &str,
+    group: &str,
+    cases: &[&CaseOutcome],
+    full_time: bool,
+    steady_window: f64,
+) -> Result<GroupEntry> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let label = |o: &CaseOutcome| o.planned.label.clone();
+    let sims: Vec<(&CaseOutcome, &deasim::simulate::Simulation)> = cases
+        .iter()
+        .filter_map(|o| o.simulation.as_ref().map(|s| (*o, s)))
+        .collect();
+    let put = |name: &str, bytes: Vec<u8>| {
+        write_atomic(&dir.join(format!("{prefix}_{name}.csv")), &bytes)
+    };
+    let mut header = vec!["value"];
+    header.extend(INDICATORS.iter().map(|i| i.0));
+    header.extend(["dominant_frequency_hz", "status"]);
+    put(
+        "indicators",
+        csv_from_rows(
+            &header,
+            cases.iter().map(|o| {
+                let ind = o.simulation.as_ref().and_then(|s| s.indicators.as_ref());
+                vec![
+                    label(o),
+                    opt(ind.map(|i| i.steady_amplitude)),
+                    opt(ind.and_then(|i| i.overshoot_percent)),
+                    opt(ind.and_then(|i| i.settling_time)),
+                    opt(ind.map(|i| i.lambda_max)),
+                    opt(ind.map(|i| i.lambda_min)),
+                    opt(o
+                        .simulation
+                        .as_ref()
+                        .and_then(|s| s.dominant)
+                        .map(|p| p.frequency_hz)),
+                    o.status.clone(),
+                ]
+            }),
+        )?,
+    )?;
+    put(
+        "spectrum",
+        csv_from_rows(
+            &["value", "frequency_hz", "amplitude"],
+            sims.iter().flat_map(|(o, s)| {
+                let l = label(o);
+                s.spectrum.iter().flat_map(move |sp| {
+                    let l = l.clone();
+                    sp.frequencies
+                        .iter()
+                        .zip(&sp.amplitudes)
+                        .take_while(|(f, _)| **f <= 2000.0)
+                        .map(move |(f, a)| vec![l.clone(), format!("{f}"), format!("{a:e}")])
+                })
+            }),
+        )?,
+    )?;
+    let window_rows = |from_end: bool, width: f64, with_rate: bool| {
+        sims.iter().flat_map(move |(o, s)| {
+            let tr = &s.trajectory;
+            let end = tr.time.last().copied().unwrap_or(0.0);
+            let l = label(o);
+            (0..tr.time.len())
+                .filter(move |&i| {
+                    if from_end {
+                        tr.time[i] >= end - width - 1e-12
+                    } else {
+                        tr.time[i] <= width + 1e-12
+                    }
+                })
+                .map(move |i| {
+                    let mut r = vec![
+                        l.clone(),
+                        format!("{}", tr.time[i]),
+                        format!("{:e}", tr.time[i] - end),
+                        format!("{:e}", tr.lambda[i]),
+                    ];
+                    if with_rate {
+                        r.push(format!("{:e}", tr.dlambda_dt[i]));
+                    }
+                    r
+                })
+        })
+    };
+    put(
+        "steady",
+        csv_from_rows(
+            &["value", "t", "t_from_end", "lambda"],
+            window_rows(true, steady_window, false),
+        )?,
+    )?;
+    put(
+        "phase",
+        csv_from_rows(
+            &["value", "lambda", "dlambda_dt"],
+            sims.iter().flat_map(|(o, s)| {
+                let tr = &s.trajectory;
+                let every = tr.time.len().div_ceil(10_000).max(1);
+                let l = label(o);
+                (0..tr.time.len()).step_by(every).map(move |i| {
+                    vec![
+                        l.clone(),
+                        format!("{:e}", tr.lambda[i]),
+                        format!("{:e}", tr.dlambda_dt[i]),
+                    ]
+                })
+            }),
+        )?,
+    )?;
+    if full_time {
+        put(
+            "time",
+            csv_from_rows(
+                &["value", "t", "lambda", "voltage"],
+                sims.iter().flat_map(|(o, s)| {
+                    let tr = &s.trajectory;
+                    let l = label(o);
+                    (0..tr.time.len()).map(move |i| {
+                        vec![
+                            l.clone(),
+                            format!("{}", tr.time[i]),
+                            format!("{:e}", tr.lambda[i]),
+                            format!("{:e}", tr.voltage[i]),
+                        ]
+                    })
+                }),
+            )?,
+        )?;
+        put(
+            "transient",
+            csv_from_rows(
+                &["value", "t", "t_from_end", "lambda", "dlambda_dt"],
+                window_rows(false, TRANSIENT_WINDOW, true),
+            )?,
+        )?;
+    }
+    let resolved: Vec<Value> = cases
+        .iter()
+        .filter_map(|o| o.planned.case.as_ref().ok().map(case_json))
+        .collect();
+    let fixed = shared_facts(&resolved);
+    Ok(GroupEntry {
+        prefix: prefix.to_string(),
+        group: group.to_string(),
+        title: if fixed.is_empty() {
+            format!("Effect of {group}")
+        } else {
+            format!("Effect of {group} — {fixed}")
+        },
+        time: full_time,
+    })
+}
+
+/// Writes `figures/index.json`.
+pub fn write_index(figures_dir: &Path, index: &FigureIndex) -> Result<()> {
+    let mut t = serde_json::to_string_pretty(index)?;
+    t.push('\n');
+    write_atomic(&figures_dir.join("index.json"), t.as_bytes())
+}
+
+/// Rows of a long-format CSV grouped by its first column (in order of first
+/// appearance), with the named numeric columns (empty cells → NaN).
+type Long = Vec<(String, Vec<Vec<f64>>)>;
+
+fn read_long(path: &Path, columns: &[&str]) -> Result<Long> {
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let header = r.headers()?.clone();
+    let idx: Vec<usize> = columns
+        .iter()
+        .map(|c| {
+            header.iter().position(|h| h == *c).with_context(|| {
+                format!(
+                    "{}: no column '{c}' (was it written by deasim?)",
+                    path.display()
+                )
+            })
+        })
+        .collect::<Result<_>>()?;
+    let mut out: Long = Vec::new();
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: bad row {}", path.display(), line + 2))?;
+        let label = rec.get(0).unwrap_or("").to_string();
+        let pos = match out.iter().position(|(l, _)| *l == label) {
+            Some(p) => p,
+            None => {
+                out.push((label, vec![Vec::new(); columns.len()]));
+                out.len() - 1
+            }
+        };
+        for (k, &j) in idx.iter().enumerate() {
+            let cell = rec.get(j).unwrap_or("");
+            let v = if cell.is_empty() {
+                f64::NAN
+            } else {
+                cell.parse::<f64>().with_context(|| {
+                    format!(
+                        "{}: row {}, column '{}': '{cell}' is not a number",
+                        path.display(),
+                        line + 2,
+                        columns[k]
+                    )
+                })?
+            };
+            out[pos].1[k].push(v);
+        }
+    }
+    Ok(out)
+}
+
+/// A plain CSV (one header row) as a vector of columns.
+fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>> {
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let header = r.headers()?.clone();
+    let idx: Vec<usize> = columns
+        .iter()
+        .map(|c| {
+            header
+                .iter()
+                .position(|h| h == *c)
+                .with_context(|| format!("{}: no column '{c}'", path.display()))
+        })
+        .collect::<Result<_>>()?;
+    let mut out = vec![Vec::new(); columns.len()];
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: bad row {}", path.display(), line + 2))?;
+        for (k, &j) in idx.iter().enumerate() {
+            let cell = rec.get(j).unwrap_or("");
+            out[k].push(if cell.is_empty() {
+                f64::NAN
+            } else {
+                cell.parse::<f64>().with_context(|| {
+                    format!(
+                        "{}: row {}: '{cell}' is not a number",
+                        path.display(),
+                        line + 2
+                    )
+                })?
+            });
+        }
+    }
+    Ok(out)
+}
+
+fn series(label: &str, color: usize, x: Vec<f64>, y: Vec<f64>) -> Series {
+    Series {
+        label: label.to_string(),
+        color,
+        x,
+        y,
+    }
+}
+
+/// Upper end of a spectrum plot: a few times the highest dominant frequency.
+fn spectrum_top(dominant: impl Iterator<Item = f64>, data_top: f64) -> f64 {
+    let d = dominant.filter(|f| f.is_finite()).fold(0.0, f64::max);
+    if d > 0.0 {
+        (4.0 * d).clamp(50.0, data_top.max(50.0))
+    } else {
+        data_top
+    }
+}
+
+// ---------------------------------------------------------------- one run
+
+/// The figures of one `simulate` run in `dir`: `time`, `transient`, `steady`,
+/// `phase` and `spectrum` (.svg and/or .png).
+pub fn simulation_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
+    let tr = read_columns(
+        &dir.join("trajectory.csv"),
+        &["t", "lambda", "dlambda_dt", "voltage"],
+    )?;
+    let sp = read_columns(&dir.join("spectrum.csv"), &["frequency_hz", "amplitude"])?;
+    let info: Value = {
+        let p = dir.join("indicators.json");
+        let t =
+            std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
+        serde_json::from_str(&t).with_context(|| format!("{} is not JSON", p.display()))?
+    };
+    let facts = info
+        .get("case")
+        .map(|c| {
+            case_facts(c)
+                .into_iter()
+                .map(|f| f.1)
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default();
+    let (t, lambda, rate, volt) = (&tr[0], &tr[1], &tr[2], &tr[3]);
+    let end = t.last().copied().unwrap_or(0.0);
+    let start = t.first().copied().unwrap_or(0.0);
+    let lam = |c: usize| series("λ", c, t.clone(), lambda.clone());
+    let volt_kv: Vec<f64> = volt.iter().map(|v| v / 1e3).collect();
+    let mut files = Vec::new();
+    let time = Lines {
+        caption: format!("Time response over {} s", crate::plot::tick(end - start)),
+        x_label: "t (s)".into(),
+        y_label: "thickness stretch λ".into(),
+        series: vec![lam(0)],
+        secondary: Some((
+            "V0·w(t) (kV)".into(),
+            series("voltage", 7, t.clone(), volt_kv),
+        )),
+        ordered_x: true,
+        ..Default::default()
+    };
+    files.extend(Figure::single(&facts, Panel::Lines(time)).save(&dir.join("time"), opts.format)?);
+    let detail = |caption: String, from: f64, to: f64| Lines {
+        caption,
+        x_label: "t (s)".into(),
+        y_label: "thickness stretch λ".into(),
+        series: vec![lam(0)],
+        x_range: Some((from, to)),
+        ordered_x: true,
+        ..Default::default()
+    };
+    let tw = TRANSIENT_WINDOW.min(end - start);
+    files.extend(
+        Figure::single(
+            &facts,
+            Panel::Lines(detail(
+                format!("Early transient (first {} s)", crate::plot::tick(tw)),
+                start,
+                start + tw,
+            )),
+        )
+        .save(&dir.join("transient"), opts.format)?,
+    );
+    let sw = opts.steady_window.min(end - start);
+    files.extend(
+        Figure::single(
+            &facts,
+            Panel::Lines(detail(
+                format!("Steady-state detail (last {} s)", crate::plot::tick(sw)),
+                end - sw,
+                end,
+            )),
+        )
+        .save(&dir.join("steady"), opts.format)?,
+    );
+    let phase = Lines {
+        caption: "Phase portrait".into(),
+        x_label: "λ".into(),
+        y_label: "dλ/dt (1/s)".into(),
+        series: vec![series("", 0, lambda.clone(), rate.clone())],
+        ..Default::default()
+    };
+    files
+        .extend(Figure::single(&facts, Panel::Lines(phase)).save(&dir.join("phase"), opts.format)?);
+    let peaks: Vec<(f64, f64)> = info
+        .get("spectrum_peaks")
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(|p| {
+                    Some((
+                        p.get("frequency_hz")?.as_f64()?,
+                        p.get("amplitude")?.as_f64()?,
+                    ))
+                })
+                .take(4)
+                .collect()
+        })
+        .unwrap_or_default();
+    let top = spectrum_top(
+        peaks.iter().map(|p| p.0),
+        sp[0].last().copied().unwrap_or(1.0),
+    );
+    let spectrum = Lines {
+        caption: "Amplitude spectrum of λ(t) (steady part)".into(),
+        x_label: "frequency (Hz)".into(),
+        y_label: "amplitude of λ".into(),
+        series: vec![series("", 0, sp[0].clone(), sp[1].clone())],
+        log_y: opts.log_spectrum,
+        marks: peaks
+            .iter()
+            .map(|&(f, a)| Mark {
+                x: f,
+                y: a,
+                text: format!(" {} Hz", crate::plot::tick(f)),
+                color: 3,
+            })
+            .collect(),
+        x_range: Some((0.0, top)),
+        ordered_x: true,
+        ..Default::default()
+    };
+    files.extend(
+        Figure::single(&facts, Panel::Lines(spectrum)).save(&dir.join("spectrum"), opts.format)?,
+    );
+    Ok(files)
+}
+
+// ---------------------------------------------------------------- studies
+
+/// The panels of one group: (a) spectrum, (b) indicators, (c) steady-state detail,
+/// (d) phase portrait; with the full record, the paper's Fig. 2 order instead:
+/// (a) 5 s response, (b) phase, (c) 0.2 s detail, (d) spectrum, (e–f) indicators.
+fn group_panels(fig: &Path, g: &GroupEntry, opts: &PlotOptions) -> Result<Vec<Panel>> {
+    let file = |name: &str| fig.join(format!("{}_{name}.csv", g.prefix));
+    let mut cols = vec!["value"];
+    cols.extend(INDICATORS.iter().map(|i| i.0));
+    cols.push("dominant_frequency_hz");
+    let ind = read_long(&file("indicators"), &cols[1..])?;
+    let colors: BTreeMap<String, usize> = ind
+        .iter()
+        .enumerate()
+        .map(|(i, (l, _))| (l.clone(), i))
+        .collect();
+    let color_of = |l: &str| colors.get(l).copied().unwrap_or(0);
+    let bars = Bars {
+        caption: "Performance indicators".into(),
+        categories: ind.iter().map(|(l, _)| l.clone()).collect(),
+        indicators: INDICATORS
+            .iter()
+            .enumerate()
+            .map(|(k, (_, name))| {
+                (
+                    name.to_string(),
+                    ind.iter()
+                        .map(|(_, c)| c[k].first().copied().filter(|v| v.is_finite()))
+                        .collect(),
+                )
+            })
+            .collect(),
+    };
+    let spec = read_long(&file("spectrum"), &["frequency_hz", "amplitude"])?;
+    let data_top = spec
+        .iter()
+        .filter_map(|(_, c)| c[0].last().copied())
+        .fold(0.0, f64::max);
+    let top = spectrum_top(
+        ind.iter().filter_map(|(_, c)| c[5].first().copied()),
+        data_top,
+    );
+    let spectrum = Lines {
+        caption: "Frequency spectrum".into(),
+        x_label: "frequency (Hz)".into(),
+        y_label: "amplitude of λ".into(),
+        series: spec
+            .iter()
+            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+            .collect(),
+        log_y: opts.log_spectrum,
+        marks: spec
+            .iter()
+            .filter_map(|(l, c)| {
+                let k = (1..c[1].len())
+                    .filter(|&k| c[0][k] <= top)
+                    .max_by(|&a, &b| c[1][a].total_cmp(&c[1][b]))?;
+                Some(Mark {
+                    x: c[0][k],
+                    y: c[1][k],
+                    text: format!(" {} Hz", crate::plot::tick(c[0][k])),
+                    color: color_of(l),
+                })
+            })
+            .collect(),
+        x_range: Some((0.0, top.max(1e-9))),
+        ordered_x: true,
+        ..Default::default()
+    };
+    let steady = read_long(&file("steady"), &["t_from_end", "lambda"])?;
+    let steady = Lines {
+        caption: "Steady-state detail (end of run)".into(),
+        x_label: "t − t_end (s)".into(),
+        y_label: "λ".into(),
+        series: steady
+            .iter()
+            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+            .collect(),
+        ordered_x: true,
+        ..Default::default()
+    };
+    let phase = read_long(&file("phase"), &["lambda", "dlambda_dt"])?;
+    let phase = Lines {
+        caption: "Phase diagram".into(),
+        x_label: "λ".into(),
+        y_label: "dλ/dt (1/s)".into(),
+        series: phase
+            .iter()
+            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+            .collect(),
+        ..Default::default()
+    };
+    if !g.time {
+        return Ok(vec![
+            Panel::Lines(spectrum),
+            Panel::Bars(bars),
+            Panel::Lines(steady),
+            Panel::Lines(phase),
+        ]);
+    }
+    let time = read_long(&file("time"), &["t", "lambda"])?;
+    let time = Lines {
+        caption: "Time-domain response".into(),
+        x_label: "t (s)".into(),
+        y_label: "λ".into(),
+        series: time
+            .iter()
+            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+            .collect(),
+        ordered_x: true,
+        ..Default::default()
+    };
+    let tr = read_long(&file("transient"), &["t", "lambda"])?;
+    let transient = Lines {
+        caption: format!("Detail: first {} s", TRANSIENT_WINDOW),
+        x_label: "t (s)".into(),
+        y_label: "λ".into(),
+        series: tr
+            .iter()
+            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+            .collect(),
+        ordered_x: true,
+        ..Default::default()
+    };
+    Ok(vec![
+        Panel::Lines(time),
+        Panel::Lines(phase),
+        Panel::Lines(transient),
+        Panel::Lines(spectrum),
+        Panel::Bars(bars),
+    ])
+}
+
+/// A ranking CSV (`radar.csv`, `comprehensive.csv`, `ranking.csv`) as rows of
+/// (group, value, normalised indicators, score).
+struct Scored {
+    group: String,
+    value: String,
+    norm: Vec<f64>,
+    score: f64,
+}
+
+fn read_scored(path: &Path) -> Result<Vec<Scored>> {
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let header = r.headers()?.clone();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .with_context(|| format!("{}: no column '{name}'", path.display()))
+    };
+    let (gi, vi, si) = (col("group")?, col("value")?, col("score")?);
+    let ni: Vec<usize> = deasim::design::Indicator::ALL
+        .iter()
+        .map(|i| col(&format!("{}_norm", i.name())))
+        .collect::<Result<_>>()?;
+    let mut out = Vec::new();
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: bad row {}", path.display(), line + 2))?;
+        let num = |j: usize| -> Result<f64> {
+            rec.get(j)
+                .unwrap_or("")
+                .parse::<f64>()
+                .with_context(|| format!("{}: row {}: not a number", path.display(), line + 2))
+        };
+        out.push(Scored {
+            group: rec.get(gi).unwrap_or("").to_string(),
+            value: rec.get(vi).unwrap_or("").to_string(),
+            norm: ni.iter().map(|&j| num(j)).collect::<Result<_>>()?,
+            score: num(si)?,
+        });
+    }
+    Ok(out)
+}
+
+/// Radars per parameter, the ranking table, the comprehensive radar and the
+/// parameter ranking of the study in `dir` (Figs. 10 and 11).
+fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
+    let fig = dir.join("figures");
+    let mut files = Vec::new();
+    let radar_path = dir.join("radar.csv");
+    if !radar_path.exists() {
+        return Ok(files);
+    }
+    let per_group = read_scored(&radar_path)?;
+    let mut groups: Vec<String> = Vec::new();
+    for s in &per_group {
+        if !groups.contains(&s.group) {
+            groups.push(s.group.clone());
+        }
+    }
+    // Colours as in the group's other figures (order of its cases).
+    let mut panels: Vec<Panel> = Vec::new();
+    for (k, g) in groups.iter().enumerate() {
+        let rows: Vec<&Scored> = per_group.iter().filter(|s| &s.group == g).collect();
+        let letter = (b'a' + k as u8) as char;
+        panels.push(Panel::Radar(Radar {
+            caption: format!("({letter}) {g}"),
+            axes: RADAR_AXES.iter().map(|s| s.to_string()).collect(),
+            polygons: rows
+                .iter()
+                .enumerate()
+                .map(|(i, s)| Polygon {
+                    label: format!("{} ({:.2})", s.value, s.score),
+                    color: i,
+                    values: s.norm.clone(),
+                })
+                .collect(),
+        }));
+    }
+    let ranking = read_scored(&dir.join("ranking.csv"))?;
+    let table = Table {
+        caption: format!(
+            "({}) ranking of parameter values (top 10)",
+            (b'a' + groups.len() as u8) as char
+        ),
+        header: ["rank", "parameter", "value", "score"]
+            .iter()
+            .chain(RADAR_AXES.iter())
+            .map(|s| s.to_string())
+            .collect(),
+        rows: ranking
+            .iter()
+            .take(10)
+            .enumerate()
+            .map(|(i, s)| {
+                let mut r = vec![
+                    (i + 1).to_string(),
+                    s.group.clone(),
+                    s.value.clone(),
+                    format!("{:.3}", s.score),
+                ];
+                r.extend(s.norm.iter().map(|v| format!("{v:.2}")));
+                r
+            })
+            .collect(),
+    };
+    panels.push(Panel::Table(table));
+    let name = if index.paper_numbers {
+        "fig10_radar"
+    } else {
+        "radar"
+    };
+    let title = format!("Normalised performance per parameter — {}", index.study);
+    let cols = if panels.len() > 4 { 4 } else { panels.len() };
+    let mut f = Figure::grid(&title, panels, cols);
+    f.panel_size = (620, 470);
+    files.extend(f.save(&fig.join(name), opts.format)?);
+
+    let comp = read_scored(&dir.join("comprehensive.csv"))?;
+    let radar = Radar {
+        caption: "Best value of each parameter".into(),
+        axes: RADAR_AXES.iter().map(|s| s.to_string()).collect(),
+        polygons: comp
+            .iter()
+            .enumerate()
+            .map(|(i, s)| Polygon {
+                label: format!("{} = {}", s.group, s.value),
+                color: i,
+                values: s.norm.clone(),
+            })
+            .collect(),
+    };
+    let influence = read_influence(&dir.join("parameter_influence.csv"))?;
+    let table = Table {
+        caption: "Parameters ranked by influence".into(),
+        header: ["rank", "parameter", "spread", "best value", "score"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        rows: influence,
+    };
+    let name = if index.paper_numbers {
+        "fig11_comprehensive"
+    } else {
+        "comprehensive"
+    };
+    let mut f = Figure::grid(
+        &format!("Comprehensive radar — {}", index.study),
+        vec![Panel::Radar(radar), Panel::Table(table)],
+        2,
+    );
+    f.panel_size = (720, 520);
+    files.extend(f.save(&fig.join(name), opts.format)?);
+    Ok(files)
+}
+
+fn read_influence(path: &Path) -> Result<Vec<Vec<String>>> {
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut rows = Vec::new();
+    for rec in r.records() {
+        let rec = rec?;
+        let cell = |j: usize| rec.get(j).unwrap_or("").to_string();
+        let num = |j: usize| {
+            rec.get(j)
+                .and_then(|c| c.parse::<f64>().ok())
+                .map_or(String::new(), |v| format!("{v:.3}"))
+        };
+        rows.push(vec![cell(0), cell(1), num(2), cell(3), num(4)]);
+    }
+    Ok(rows)
+}
+
+/// The figures of a study folder (`figures/index.json` and the ranking files).
+pub fn study_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
+    let fig = dir.join("figures");
+    let index = read_index(&fig)?;
+    let mut files = Vec::new();
+    for g in &index.groups {
+        let panels = group_panels(&fig, g, opts)?;
+        let f = Figure::grid(&g.title, panels, 2);
+        files.extend(f.save(&fig.join(&g.prefix), opts.format)?);
+    }
+    files.extend(design_figures(dir, &index, opts)?);
+    Ok(files)
+}
+
+/// Reads `figures/index.json`.
+pub fn read_index(fig: &Path) -> Result<FigureIndex> {
+    let p = fig.join("index.json");
+    let t = std::fs::read_to_string(&p).with_context(|| {
+        format!(
+            "cannot read {} (was the study run with --plot?)",
+            p.display()
+        )
+    })?;
+    serde_json::from_str(&t).with_context(|| format!("{}: not a figure index", p.display()))
+}
+
+/// What kind of result folder `dir` is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResultKind {
+    /// A `simulate` output.
+    Simulation,
+    /// A study (or one preload mode of `reproduce`) with figure data.
+    Study,
+    /// A `reproduce` output (both preload modes).
+    Reproduce,
+}
+
+/// Recognises a result folder by its files.
+pub fn result_kind(dir: &Path) -> Result<ResultKind> {
+    if dir.join("trajectory.csv").is_file() {
+        Ok(ResultKind::Simulation)
+    } else if dir.join("figures/index.json").is_file() {
+        Ok(ResultKind::Study)
+    } else if crate::reproduce_cmd::MODES
+        .iter()
+        .all(|m| dir.join(m).join("figures/index.json").is_file())
+    {
+        Ok(ResultKind::Reproduce)
+    } else if !dir.is_dir() {
+        bail!(deasim::Error::invalid(
+            "plot",
+            &dir.display().to_string(),
+            "no such folder"
+        ))
+    } else {
+        bail!(deasim::Error::invalid(
+            "plot",
+            &dir.display().to_string(),
+            "not a deasim result: expected trajectory.csv (simulate), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
+        ))
+    }
+}
+
+/// `deasim plot DIR`: redraws every figure of a result folder.
+pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
+    match result_kind(dir)? {
+        ResultKind::Simulation => simulation_figures(dir, opts),
+        ResultKind::Study => study_figures(dir, opts),
+        ResultKind::Reproduce => {
+            let mut files = Vec::new();
+            for m in crate::reproduce_cmd::MODES {
+                files.extend(study_figures(&dir.join(m), opts)?);
+            }
+            Ok(files)
+        }
+    }
+}

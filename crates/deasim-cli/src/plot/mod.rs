@@ -1,0 +1,291 @@
+//! Figures: line charts (time responses, phase portraits, spectra), indicator bars,
+//! radar charts and tables, drawn with plotters into SVG (always) and PNG (on request).
+//!
+//! A [`Figure`] is a grid of [`Panel`]s drawn on any plotters backend, so the SVG and
+//! the PNG of a figure come from the same drawing code. Text uses the DejaVu Sans font
+//! embedded in the binary: no system font or library is needed.
+
+mod bars;
+mod lines;
+mod radar;
+mod table;
+
+pub use bars::Bars;
+pub use lines::{Lines, Mark, Series};
+pub use radar::{Polygon, Radar};
+pub use table::Table;
+
+use anyhow::{anyhow, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+/// The font family name every text element uses.
+pub const FONT: &str = "sans-serif";
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The embedded font is known to parse (tested); a failure would only lose text.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
+        let _ = plotters::style::register_font(FONT, FontStyle::Bold, FONT_BYTES);
+    });
+}
+
+/// Image formats of the figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// SVG only.
+    Svg,
+    /// PNG only.
+    Png,
+    /// SVG and PNG.
+    Both,
+}
+
+impl Format {
+    /// Whether an SVG is written.
+    pub fn svg(self) -> bool {
+        matches!(self, Format::Svg | Format::Both)
+    }
+    /// This format with SVG added (reports inline the SVGs).
+    pub fn with_svg(self) -> Self {
+        match self {
+            Format::Png => Format::Both,
+            f => f,
+        }
+    }
+    /// Whether a PNG is written.
+    pub fn png(self) -> bool {
+        matches!(self, Format::Png | Format::Both)
+    }
+}
+
+impl FromStr for Format {
+    type Err = deasim::Error;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "svg" => Ok(Format::Svg),
+            "png" => Ok(Format::Png),
+            "both" => Ok(Format::Both),
+            _ => Err(deasim::Error::invalid(
+                "format",
+                s,
+                "expected svg, png or both",
+            )),
+        }
+    }
+}
+
+/// Colour `i` of the palette (Tableau 10), so that a parameter value has the same
+/// colour in every panel of its figure.
+pub fn color(i: usize) -> RGBColor {
+    const P: [(u8, u8, u8); 10] = [
+        (31, 119, 180),
+        (255, 127, 14),
+        (44, 160, 44),
+        (214, 39, 40),
+        (148, 103, 189),
+        (140, 86, 75),
+        (227, 119, 194),
+        (127, 127, 127),
+        (188, 189, 34),
+        (23, 190, 207),
+    ];
+    let (r, g, b) = P[i % P.len()];
+    RGBColor(r, g, b)
+}
+
+/// One panel of a figure.
+#[derive(Debug, Clone)]
+pub enum Panel {
+    /// Curves against a common x axis.
+    Lines(Lines),
+    /// Indicator bars per parameter value.
+    Bars(Bars),
+    /// A radar chart.
+    Radar(Radar),
+    /// A table of text.
+    Table(Table),
+}
+
+impl Panel {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        match self {
+            Panel::Lines(p) => p.draw(area),
+            Panel::Bars(p) => p.draw(area),
+            Panel::Radar(p) => p.draw(area),
+            Panel::Table(p) => p.draw(area),
+        }
+    }
+}
+
+/// A titled grid of panels.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Title over the whole figure (may be empty).
+    pub title: String,
+    /// Panels, filled row by row.
+    pub panels: Vec<Panel>,
+    /// Panels per row.
+    pub columns: usize,
+    /// Size of one panel in pixels.
+    pub panel_size: (u32, u32),
+}
+
+const TITLE_HEIGHT: u32 = 34;
+
+impl Figure {
+    /// A figure of one panel.
+    pub fn single(title: &str, panel: Panel) -> Self {
+        Figure {
+            title: title.to_string(),
+            panels: vec![panel],
+            columns: 1,
+            panel_size: (900, 540),
+        }
+    }
+
+    /// A grid figure.
+    pub fn grid(title: &str, panels: Vec<Panel>, columns: usize) -> Self {
+        Figure {
+            title: title.to_string(),
+            panels,
+            columns: columns.max(1),
+            panel_size: (700, 460),
+        }
+    }
+
+    /// Pixel size of the whole figure.
+    pub fn size(&self) -> (u32, u32) {
+        let cols = self.columns.min(self.panels.len()).max(1) as u32;
+        let rows = self.panels.len().div_ceil(self.columns).max(1) as u32;
+        let title = if self.title.is_empty() {
+            0
+        } else {
+            TITLE_HEIGHT
+        };
+        (self.panel_size.0 * cols, self.panel_size.1 * rows + title)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
+        register_font();
+        root.fill(&WHITE).map_err(err)?;
+        let body = if self.title.is_empty() {
+            root
+        } else {
+            root.titled(&self.title, (FONT, 20).into_font().color(&BLACK))
+                .map_err(err)?
+        };
+        let cols = self.columns.min(self.panels.len()).max(1);
+        let rows = self.panels.len().div_ceil(self.columns).max(1);
+        let areas = body.split_evenly((rows, cols));
+        for (panel, area) in self.panels.iter().zip(&areas) {
+            panel.draw(area)?;
+        }
+        body.present().map_err(err)?;
+        Ok(())
+    }
+
+    /// The figure as an SVG document.
+    pub fn to_svg(&self) -> Result<String> {
+        let mut s = String::new();
+        {
+            let root = SVGBackend::with_string(&mut s, self.size()).into_drawing_area();
+            self.draw(root)?;
+        }
+        Ok(s)
+    }
+
+    /// The figure as a PNG file's bytes.
+    pub fn to_png(&self) -> Result<Vec<u8>> {
+        let (w, h) = self.size();
+        let mut rgb = vec![255u8; w as usize * h as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            self.draw(root)?;
+        }
+        let mut out = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut out, w, h);
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            let mut writer = enc.write_header()?;
+            writer.write_image_data(&rgb)?;
+        }
+        Ok(out)
+    }
+
+    /// Writes `stem.svg` and/or `stem.png` atomically; returns the files written.
+    pub fn save(&self, stem: &Path, format: Format) -> Result<Vec<PathBuf>> {
+        let mut files = Vec::new();
+        if let Some(parent) = stem.parent() {
+            std::fs::create_dir_all(parent)?;
+        }
+        if format.svg() {
+            let p = stem.with_extension("svg");
+            crate::output::write_atomic(&p, self.to_svg()?.as_bytes())?;
+            files.push(p);
+        }
+        if format.png() {
+            let p = stem.with_extension("png");
+            crate::output::write_atomic(&p, &self.to_png()?)?;
+            files.push(p);
+        }
+        Ok(files)
+    }
+}
+
+/// A drawing error as an anyhow error.
+fn err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> anyhow::Error {
+    anyhow!("drawing failed: {e}")
+}
+
+/// A label font of `size` pixels.
+fn font(size: u32) -> FontDesc<'static> {
+    (FONT, size).into_font()
+}
+
+/// Compact number for axis ticks.
+pub fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        format!("{v:.1e}")
+    } else {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_font_parses() {
+        assert!(plotters::style::register_font("test-font", FontStyle::Normal, FONT_BYTES).is_ok());
+    }
+
+    #[test]
+    fn format_parses_and_rejects() {
+        assert_eq!("SVG".parse::<Format>().unwrap(), Format::Svg);
+        assert_eq!("both".parse::<Format>().unwrap(), Format::Both);
+        let e = "jpeg".parse::<Format>().unwrap_err().to_string();
+        assert!(e.contains("svg, png or both"), "{e}");
+    }
+
+    #[test]
+    fn ticks_are_compact() {
+        assert_eq!(tick(0.25), "0.25");
+        assert_eq!(tick(2.0), "2");
+        assert_eq!(tick(1.5e-5), "1.5e-5");
+        assert_eq!(tick(0.0), "0");
+    }
+}

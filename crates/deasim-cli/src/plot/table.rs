@@ -1,0 +1,78 @@
+//! Text tables drawn as figures (the ranking of Fig. 10h and Fig. 11).
+
+use super::{err, font};
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// A table: header and rows of text cells.
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    /// Caption of the panel.
+    pub caption: String,
+    /// Column headers.
+    pub header: Vec<String>,
+    /// Rows of cells.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    pub(super) fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        let body = area
+            .titled(&self.caption, font(17).color(&BLACK))
+            .map_err(err)?;
+        let (w, h) = body.dim_in_pixel();
+        let cols = self.header.len().max(1);
+        // Column widths in proportion to the longest cell of each column.
+        let widths: Vec<usize> = (0..cols)
+            .map(|j| {
+                std::iter::once(&self.header)
+                    .chain(&self.rows)
+                    .filter_map(|r| r.get(j))
+                    .map(|c| c.chars().count())
+                    .max()
+                    .unwrap_or(1)
+                    .max(3)
+            })
+            .collect();
+        let total: usize = widths.iter().sum();
+        let usable = f64::from(w.saturating_sub(24));
+        let mut xs = vec![12i32];
+        for wj in &widths {
+            let last = *xs.last().expect("non-empty");
+            xs.push(last + (usable * *wj as f64 / total as f64) as i32);
+        }
+        let line_h = (f64::from(h) / (self.rows.len() + 2) as f64).clamp(14.0, 28.0) as i32;
+        let text_size = (line_h as f64 * 0.6).clamp(10.0, 15.0) as u32;
+        let mut y = 10;
+        for (j, cell) in self.header.iter().enumerate() {
+            body.draw(&Text::new(
+                cell.clone(),
+                (xs[j], y),
+                font(text_size).style(FontStyle::Bold),
+            ))
+            .map_err(err)?;
+        }
+        y += line_h;
+        body.draw(&PathElement::new(
+            vec![(12, y - 4), (w as i32 - 12, y - 4)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
+        for (i, row) in self.rows.iter().enumerate() {
+            if i % 2 == 1 {
+                body.draw(&Rectangle::new(
+                    [(12, y - 3), (w as i32 - 12, y + line_h - 5)],
+                    RGBColor(244, 244, 244).filled(),
+                ))
+                .map_err(err)?;
+            }
+            for (j, cell) in row.iter().enumerate().take(cols) {
+                body.draw(&Text::new(cell.clone(), (xs[j], y), font(text_size)))
+                    .map_err(err)?;
+            }
+            y += line_h;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,266 @@
+//! Figures and the report, checked as files a user receives: SVG that parses with
+//! the expected series, axes and labels; PNG that decodes to the stated size; a
+//! self-contained HTML page; `deasim plot` redrawing the same bytes.
+
+mod common;
+use common::{deasim, scratch, stderr, stdout};
+use std::path::Path;
+
+/// Palette colours 0..4 as plotters writes them.
+const COLORS: [&str; 4] = ["#1F77B4", "#FF7F0E", "#2CA02C", "#D62728"];
+
+fn svg_text(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Every text node of an SVG, and its curves as (stroke colour, point count).
+fn parse_svg(path: &Path) -> (Vec<String>, Vec<(String, usize)>, usize) {
+    let text = svg_text(path);
+    let doc = roxmltree::Document::parse(&text)
+        .unwrap_or_else(|e| panic!("{} does not parse: {e}", path.display()));
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let texts = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect();
+    let lines = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .map(|n| {
+            (
+                n.attribute("stroke").unwrap_or("").to_uppercase(),
+                n.attribute("points")
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .count(),
+            )
+        })
+        .collect();
+    let polygons = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polygon"))
+        .count();
+    (texts, lines, polygons)
+}
+
+/// Curves (more than the two points of a legend swatch) of colour `c`.
+fn curves_of(lines: &[(String, usize)], c: &str) -> usize {
+    lines.iter().filter(|(s, n)| s == c && *n > 2).count()
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let f = std::fs::File::open(path).unwrap();
+    let mut r = png::Decoder::new(std::io::BufReader::new(f))
+        .read_info()
+        .unwrap_or_else(|e| panic!("{} does not decode: {e}", path.display()));
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    (info.width, info.height)
+}
+
+#[test]
+fn simulate_plot_writes_five_figures_in_both_formats() {
+    let dir = scratch("fig-sim");
+    let o = deasim(
+        &[
+            "simulate",
+            "--duration",
+            "0.5s",
+            "--plot",
+            "--format",
+            "both",
+            "--out",
+            "r",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in ["time", "transient", "steady", "phase", "spectrum"] {
+        let svg = dir.join("r").join(format!("{name}.svg"));
+        let (texts, lines, _) = parse_svg(&svg);
+        // One λ curve in the palette's first colour.
+        assert_eq!(curves_of(&lines, COLORS[0]), 1, "{name}");
+        // The title states the fixed parameters.
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.contains("VHB4910") && t.contains("λp = 1.6")),
+            "{name}: {texts:?}"
+        );
+        assert_eq!(png_size(&svg.with_extension("png")), (900, 574), "{name}");
+    }
+    let (texts, lines, _) = parse_svg(&dir.join("r/time.svg"));
+    for label in ["t (s)", "thickness stretch λ", "V0·w(t) (kV)"] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "time axis {label}: {texts:?}"
+        );
+    }
+    // The voltage trace on the second axis (palette colour 7, drawn translucent).
+    assert!(lines.iter().any(|(c, n)| c == "#7F7F7F" && *n > 2));
+    let (texts, _, _) = parse_svg(&dir.join("r/spectrum.svg"));
+    assert!(texts.iter().any(|t| t == "frequency (Hz)"));
+    // The dominant response of the 10 Hz sine is at 2f = 20 Hz and is labelled.
+    assert!(texts.iter().any(|t| t == "20 Hz"), "{texts:?}");
+    let (texts, _, _) = parse_svg(&dir.join("r/phase.svg"));
+    assert!(texts.iter().any(|t| t == "dλ/dt (1/s)"));
+    let (texts, _, _) = parse_svg(&dir.join("r/steady.svg"));
+    assert!(texts.iter().any(|t| t.contains("last 0.02 s")), "{texts:?}");
+}
+
+#[test]
+fn steady_window_and_log_spectrum_options() {
+    let dir = scratch("fig-options");
+    let o = deasim(
+        &[
+            "simulate",
+            "--duration",
+            "0.5s",
+            "--plot",
+            "--steady-window",
+            "50ms",
+            "--log-spectrum",
+            "--out",
+            "r",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (texts, _, _) = parse_svg(&dir.join("r/steady.svg"));
+    assert!(texts.iter().any(|t| t.contains("last 0.05 s")), "{texts:?}");
+    let (texts, _, _) = parse_svg(&dir.join("r/spectrum.svg"));
+    assert!(texts.iter().any(|t| t.starts_with("1e-")), "{texts:?}");
+    assert!(!dir.join("r/steady.png").exists(), "svg is the default");
+}
+
+#[test]
+fn bad_figure_options_exit_2_before_running() {
+    let dir = scratch("fig-bad");
+    for (args, needle) in [
+        (
+            vec!["simulate", "--plot", "--format", "jpeg"],
+            "svg, png or both",
+        ),
+        (
+            vec!["simulate", "--plot", "--steady-window", "-1s"],
+            "steady_window",
+        ),
+        (vec!["plot", "nowhere"], "no such folder"),
+    ] {
+        let o = deasim(&args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
+    std::fs::create_dir_all(dir.join("empty")).unwrap();
+    let o = deasim(&["plot", "empty"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not a deasim result"), "{}", stderr(&o));
+    assert!(!dir.join("out").exists(), "nothing ran");
+}
+
+const STUDY: &str = r#"
+name = "figure test"
+[baseline]
+duration = "0.4s"
+[vary]
+mode = "oat"
+length = ["20mm", "40mm"]
+waveform = ["sine", "square", "triangle"]
+"#;
+
+#[test]
+fn study_plot_draws_panel_sets_radars_and_a_report_that_plot_redraws() {
+    let dir = scratch("fig-study");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let o = deasim(
+        &[
+            "study", "s.toml", "--out", "r", "--quiet", "--report", "--format", "both",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("report (4 figures)"), "{}", stdout(&o));
+    let fig = dir.join("r/figures");
+    // Four panels per group: spectrum, steady state and phase carry one curve per
+    // value; the bars are rectangles.
+    for (group, values) in [("length", 2), ("waveform", 3)] {
+        let (texts, lines, _) = parse_svg(&fig.join(format!("{group}.svg")));
+        for (i, c) in COLORS.iter().enumerate() {
+            let expected = if i < values { 3 } else { 0 };
+            assert_eq!(curves_of(&lines, c), expected, "{group} colour {i}");
+        }
+        for t in [
+            "Frequency spectrum",
+            "Performance indicators",
+            "Phase diagram",
+            "frequency (Hz)",
+            "dλ/dt (1/s)",
+            "As",
+            "Mp (%)",
+            "λmax",
+        ] {
+            assert!(
+                texts.iter().any(|x| x == t),
+                "{group}: no '{t}' in {texts:?}"
+            );
+        }
+        // The title names what is held fixed, not the varied parameter.
+        let title = texts.iter().find(|t| t.starts_with("Effect of")).unwrap();
+        assert!(title.contains("VHB4910"), "{title}");
+        if group == "length" {
+            assert!(!title.contains("L0 ="), "{title}");
+        }
+        let (w, h) = png_size(&fig.join(format!("{group}.png")));
+        assert_eq!((w, h), (1400, 954));
+    }
+    // One radar polygon per parameter value, the comprehensive radar one per group.
+    let (texts, _, polygons) = parse_svg(&fig.join("radar.svg"));
+    assert_eq!(polygons, 5);
+    for axis in ["As", "Mp", "Ts", "λmax", "λmin"] {
+        assert!(texts.iter().any(|t| t == axis), "radar axis {axis}");
+    }
+    assert!(texts
+        .iter()
+        .any(|t| t.contains("ranking of parameter values")));
+    let (_, _, polygons) = parse_svg(&fig.join("comprehensive.svg"));
+    assert_eq!(polygons, 2);
+
+    // The report: self-contained, every figure inline.
+    let html = std::fs::read_to_string(dir.join("r/report/index.html")).unwrap();
+    assert_eq!(html.matches("<figure class=\"plot\"").count(), 4);
+    assert_eq!(html.matches("<svg").count(), 4);
+    assert!(!html.contains("<script"));
+    assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
+    assert!(html.contains("Resolved baseline parameters") && html.contains("Ranking (top 10)"));
+
+    // `deasim plot` redraws the same bytes without simulating.
+    let before = svg_text(&fig.join("waveform.svg"));
+    std::fs::remove_file(fig.join("waveform.svg")).unwrap();
+    let o = deasim(&["plot", "r"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(svg_text(&fig.join("waveform.svg")), before);
+}
+
+#[test]
+fn groups_too_large_to_overlay_are_ranked_but_not_drawn() {
+    let dir = scratch("fig-large");
+    let values: Vec<String> = (1..=11).map(|i| format!("\"{}kV\"", i)).collect();
+    std::fs::write(
+        dir.join("s.toml"),
+        format!(
+            "[baseline]\nduration = \"0.2s\"\n[vary]\nmode = \"oat\"\nvoltage = [{}]\nwaveform = [\"sine\", \"square\"]\n",
+            values.join(", ")
+        ),
+    )
+    .unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--plot"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("r/figures/waveform.svg").is_file());
+    assert!(!dir.join("r/figures/voltage.svg").exists());
+    let (_, _, polygons) = parse_svg(&dir.join("r/figures/radar.svg"));
+    assert_eq!(polygons, 13, "the radar still shows every value");
+}
