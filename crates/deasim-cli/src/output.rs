@@ -118,6 +118,13 @@ pub fn material_json(m: &Material) -> Value {
         "vacuum_permittivity": m.vacuum_permittivity(),
         "shear_modulus_pa": m.law().shear_modulus(),
         "law": law,
+        "maxwell": m.maxwell().iter().map(|b| {
+            let spring = match *b.spring() {
+                InvariantModel::Gent { shear_modulus, jlim } => json!({"model": "gent", "shear_modulus": shear_modulus, "jlim": jlim}),
+                s => json!({"model": s.name(), "shear_modulus": s.shear_modulus()}),
+            };
+            json!({"spring": spring, "relaxation_time_s": b.relaxation_time(), "viscosity_pa_s": b.viscosity()})
+        }).collect::<Vec<_>>(),
     })
 }
 
@@ -176,6 +183,7 @@ pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
         "dead_load_pa": sim.dead_load_pa,
         "natural_frequency_hz": sim.natural_frequency_hz,
         "natural_frequency_at_v0_hz": sim.natural_frequency_at_v0_hz,
+        "dissipated_energy_j": sim.dissipated_energy_j,
         "spectrum_resolution_hz": sim.spectrum.as_ref().map(|s| s.resolution()),
         "spectrum_peaks": sim.spectrum.as_ref().map(|s| {
             s.peaks(8, 1e-3)

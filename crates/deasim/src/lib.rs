@@ -54,5 +54,6 @@ pub mod spectrum;
 pub mod statics;
 pub mod study;
 pub mod units;
+pub mod viscoelastic;
 
 pub use error::{Error, Result};

@@ -145,6 +145,7 @@ pub struct DeaModel {
     q: f64,
     field_coeff: f64,
     damping_rate: f64,
+    maxwell: Vec<crate::material::MaxwellBranch>,
 }
 
 impl DeaModel {
@@ -178,6 +179,7 @@ impl DeaModel {
             },
             field_coeff: eps * e0 * e0,
             damping_rate: 0.0,
+            maxwell: material.maxwell().to_vec(),
         })
     }
 
@@ -243,9 +245,21 @@ impl DeaModel {
         [thickness_stretch(self.prestretch), 0.0]
     }
 
+    /// The Maxwell branches of the material (empty: elastic; see [`crate::viscoelastic`]).
+    pub fn maxwell(&self) -> &[crate::material::MaxwellBranch] {
+        &self.maxwell
+    }
+
     /// λ̈ from Eq. (19) for a normalised drive value w.
     #[inline(always)]
     pub fn acceleration_at(&self, lambda: f64, v: f64, w: f64) -> f64 {
+        self.acceleration_with(lambda, v, w, 0.0)
+    }
+
+    /// λ̈ with an extra generalised elastic force: `extra` = λ·ΣW_j′ terms of the
+    /// Maxwell springs, in the form λ·dW/dλ (Pa), added to the equilibrium law's.
+    #[inline(always)]
+    pub(crate) fn acceleration_with(&self, lambda: f64, v: f64, w: f64, extra: f64) -> f64 {
         // Written so that the divisions run in parallel with ln/exp of the
         // constitutive law instead of after them: λ³W′ = λ²·(λW′).
         let l = lambda;
@@ -253,7 +267,7 @@ impl DeaModel {
         let inv_den = 1.0 / (1.0 + 2.0 * self.a * l2 * l);
         let inertia = 1.5 * v * v / l;
         let load = self.q * l * l.sqrt();
-        let elastic = l2 * self.law.thickness_force_times_stretch(l);
+        let elastic = l2 * (self.law.thickness_force_times_stretch(l) + extra);
         (inertia - self.b * (elastic + self.field_coeff * w * w + load)) * inv_den
             - self.damping_rate * v
     }

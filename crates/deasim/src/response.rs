@@ -102,6 +102,13 @@ pub fn frequency_response(
     settle_periods: f64,
 ) -> Result<FrequencyResponse> {
     case.validate()?;
+    if !case.material.maxwell().is_empty() {
+        return Err(Error::invalid(
+            "material",
+            case.material.name(),
+            "the frequency response does not carry Maxwell-branch states yet: use an elastic material with damping_ratio",
+        ));
+    }
     if !(settle_periods.is_finite() && settle_periods >= 2.0) {
         return Err(Error::out_of_range(
             "periods",

@@ -18,6 +18,7 @@ use crate::solver::{
     self, FailureKind, Method, OutputGrid, SolverSettings, SolverStats, Termination,
 };
 use crate::spectrum::{amplitude_spectrum, Peak, Spectrum, Window};
+use crate::viscoelastic::Viscoelastic;
 
 /// Everything that defines one run. SI units.
 #[derive(Debug, Clone, PartialEq)]
@@ -258,6 +259,9 @@ pub struct Simulation {
     pub natural_frequency_at_v0_hz: Option<f64>,
     /// Solver work.
     pub stats: SolverStats,
+    /// Energy dissipated by the Maxwell branches and viscous damping over the run, J
+    /// (one-eighth model); `None` for an elastic material.
+    pub dissipated_energy_j: Option<f64>,
 }
 
 /// Runs one case.
@@ -274,27 +278,26 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
     case.validate()?;
     let model = case.model()?;
     let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let sol = solver::solve(
-        &model,
-        model.initial_state(),
-        case.duration,
-        grid,
-        &case.solver,
-    )?;
-    let status = match sol.termination {
-        Termination::Completed => RunStatus::Ok,
-        Termination::Failed(f) => RunStatus::Failed {
-            kind: f.kind,
-            time: f.time,
-            lambda: f.state[0],
-            dlambda_dt: f.state[1],
-        },
+    let run = match model.maxwell().len() {
+        0 => integrate(&model, model.initial_state(), case, grid, false)?,
+        1 => integrate_viscoelastic::<4>(&model, case, grid)?,
+        2 => integrate_viscoelastic::<5>(&model, case, grid)?,
+        3 => integrate_viscoelastic::<6>(&model, case, grid)?,
+        4 => integrate_viscoelastic::<7>(&model, case, grid)?,
+        k => {
+            return Err(Error::out_of_range(
+                "maxwell branches",
+                k as f64,
+                "at most 4",
+            ))
+        }
     };
+    let status = run.status;
     let trajectory = Trajectory {
-        voltage: sol.times.iter().map(|&t| case.drive.voltage(t)).collect(),
-        lambda: sol.states.iter().map(|y| y[0]).collect(),
-        dlambda_dt: sol.states.iter().map(|y| y[1]).collect(),
-        time: sol.times,
+        voltage: run.times.iter().map(|&t| case.drive.voltage(t)).collect(),
+        lambda: run.lambda,
+        dlambda_dt: run.rate,
+        time: run.times,
     };
     let indicators = (trajectory.time.len() >= 3)
         .then(|| {
@@ -336,6 +339,64 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
         critical_voltage_v: critical,
         natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(case.drive.amplitude()),
         exceeds_critical_voltage: critical.is_some_and(|vc| case.drive.amplitude().abs() > vc),
+        dissipated_energy_j: run.dissipated,
+        stats: run.stats,
+    })
+}
+
+/// What [`simulate`] keeps of a solution of any state size.
+struct Run {
+    times: Vec<f64>,
+    lambda: Vec<f64>,
+    rate: Vec<f64>,
+    dissipated: Option<f64>,
+    status: RunStatus,
+    stats: crate::solver::SolverStats,
+}
+
+/// Integrates `system` (state (λ, λ̇, …[, 𝒟])) over the case.
+fn integrate<S: solver::OdeSystem<N>, const N: usize>(
+    system: &S,
+    y0: [f64; N],
+    case: &Case,
+    grid: OutputGrid,
+    last_is_dissipation: bool,
+) -> Result<Run> {
+    let sol = solver::solve(system, y0, case.duration, grid, &case.solver)?;
+    let status = match sol.termination {
+        Termination::Completed => RunStatus::Ok,
+        Termination::Failed(f) => RunStatus::Failed {
+            kind: f.kind,
+            time: f.time,
+            lambda: f.state[0],
+            dlambda_dt: f.state[1],
+        },
+    };
+    Ok(Run {
+        lambda: sol.states.iter().map(|y| y[0]).collect(),
+        rate: sol.states.iter().map(|y| y[1]).collect(),
+        dissipated: if last_is_dissipation {
+            sol.states.last().map(|y| y[N - 1])
+        } else {
+            None
+        },
+        times: sol.times,
+        status,
         stats: sol.stats,
     })
+}
+
+fn integrate_viscoelastic<const N: usize>(
+    model: &DeaModel,
+    case: &Case,
+    grid: OutputGrid,
+) -> Result<Run> {
+    let system = Viscoelastic::<N>::new(model).ok_or_else(|| {
+        Error::invalid(
+            "maxwell branches",
+            &model.maxwell().len().to_string(),
+            "internal: state size does not match the branch count",
+        )
+    })?;
+    integrate(&system, system.initial_state(), case, grid, true)
 }

@@ -1,6 +1,6 @@
 //! Material TOML files.
 
-use super::{ConstitutiveLaw, InvariantModel, Material, Ogden, VACUUM_PERMITTIVITY};
+use super::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch, Ogden, VACUUM_PERMITTIVITY};
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -21,6 +21,51 @@ struct MaterialFile {
     c01: Option<f64>,
     c20: Option<f64>,
     c30: Option<f64>,
+    #[serde(default)]
+    maxwell: Vec<MaxwellFile>,
+}
+
+/// One `[[maxwell]]` table.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaxwellFile {
+    model: String,
+    shear_modulus: f64,
+    jlim: Option<f64>,
+    relaxation_time: Option<f64>,
+    viscosity: Option<f64>,
+}
+
+impl MaxwellFile {
+    fn branch(&self, index: usize) -> Result<MaxwellBranch> {
+        let at = |m: String| file_error(format!("[[maxwell]] number {}: {m}", index + 1));
+        let spring = match self.model.to_ascii_lowercase().replace('_', "-").as_str() {
+            "neo-hookean" | "neohookean" => InvariantModel::NeoHookean {
+                shear_modulus: self.shear_modulus,
+            },
+            "gent" => InvariantModel::Gent {
+                shear_modulus: self.shear_modulus,
+                jlim: self
+                    .jlim
+                    .ok_or_else(|| at("model \"gent\" needs `jlim = ...`".into()))?,
+            },
+            other => {
+                return Err(at(format!(
+                    "unknown spring model \"{other}\": a branch is \"neo-hookean\" or \"gent\""
+                )))
+            }
+        };
+        let tau = match (self.relaxation_time, self.viscosity) {
+            (Some(t), None) => t,
+            (None, Some(eta)) => eta / self.shear_modulus,
+            _ => {
+                return Err(at(
+                    "give exactly one of `relaxation_time` (s) and `viscosity` (Pa·s)".into(),
+                ))
+            }
+        };
+        MaxwellBranch::new(spring, tau).map_err(|e| at(e.to_string()))
+    }
 }
 
 fn file_error(message: String) -> Error {
@@ -31,7 +76,7 @@ fn file_error(message: String) -> Error {
 }
 
 /// The keys of a material file.
-const MATERIAL_KEYS: [&str; 13] = [
+const MATERIAL_KEYS: [&str; 14] = [
     "name",
     "model",
     "density",
@@ -45,6 +90,7 @@ const MATERIAL_KEYS: [&str; 13] = [
     "c01",
     "c20",
     "c30",
+    "maxwell",
 ];
 
 pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
@@ -104,13 +150,20 @@ pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
     if let ConstitutiveLaw::Invariant(m) = &law {
         m.validate()?;
     }
+    let branches = f
+        .maxwell
+        .iter()
+        .enumerate()
+        .map(|(i, b)| b.branch(i))
+        .collect::<Result<Vec<_>>>()?;
     Material::new(
         &name,
         f.density,
         f.relative_permittivity,
         f.vacuum_permittivity.unwrap_or(VACUUM_PERMITTIVITY),
         law,
-    )
+    )?
+    .with_maxwell(branches)
 }
 
 #[cfg(test)]
@@ -190,6 +243,32 @@ alpha = [5.3, -3.8]
         )
         .unwrap_err();
         assert!(err.to_string().contains("jlim"), "{err}");
+    }
+
+    #[test]
+    fn maxwell_branches_from_files() {
+        let base = "model = \"neo-hookean\"\nshear_modulus = 2e4\ndensity = 1000\nrelative_permittivity = 4.7\n";
+        let text = format!(
+            "{base}[[maxwell]]\nmodel = \"neo-hookean\"\nshear_modulus = 4e4\nrelaxation_time = 0.5\n\
+             [[maxwell]]\nmodel = \"gent\"\nshear_modulus = 1e4\njlim = 50\nviscosity = 3e3\n"
+        );
+        let m = parse(&text, "ve").unwrap();
+        assert_eq!(m.maxwell().len(), 2);
+        approx::assert_relative_eq!(m.maxwell()[0].viscosity(), 2e4);
+        approx::assert_relative_eq!(m.maxwell()[1].relaxation_time(), 0.3);
+        for (extra, needle) in [
+            ("model = \"neo-hookean\"\nshear_modulus = 4e4\n", "exactly one of"),
+            ("model = \"neo-hookean\"\nshear_modulus = 4e4\nrelaxation_time = 1\nviscosity = 1\n", "exactly one of"),
+            ("model = \"ogden\"\nshear_modulus = 4e4\nrelaxation_time = 1\n", "neo-hookean"),
+            ("model = \"gent\"\nshear_modulus = 4e4\nrelaxation_time = 1\n", "jlim"),
+            ("model = \"neo-hookean\"\nshear_modulus = 4e4\nrelaxation_time = -1\n", "relaxation_time"),
+            ("model = \"neo-hookean\"\nshear_modulus = 4e4\ntau = 1\n", "tau"),
+        ] {
+            let err = parse(&format!("{base}[[maxwell]]\n{extra}"), "ve")
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains(needle), "{extra}: {err}");
+        }
     }
 
     #[test]

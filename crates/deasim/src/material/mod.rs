@@ -19,6 +19,14 @@
 //! λₚ = 1.6, not the 564.87 kPa the paper's text states; we keep the table.
 //!
 //! User materials are read from TOML files, see [`Material::from_toml_str`].
+//!
+//! # Viscoelasticity (Zhao, Koh & Suo 2011; Foo, Cai, Koh & Suo 2012)
+//! A material may add k ≥ 0 Maxwell branches in parallel with its (equilibrium)
+//! law: branch j is a spring W_j (neo-Hookean or Gent, shear modulus μ_j) in series
+//! with a Newtonian dashpot of viscosity η_j = μ_j τ_j. On the equi-biaxial path the
+//! dashpot's thickness stretch ζ_j is an internal variable; the spring sees the
+//! elastic thickness stretch λ/ζ_j. The branches are carried by [`MaxwellBranch`]
+//! and enter the dynamics in [`crate::model`].
 
 mod file;
 mod invariant;
@@ -118,7 +126,53 @@ impl Hyperelastic for ConstitutiveLaw {
     }
 }
 
-/// A dielectric elastomer: constitutive law, density and permittivity.
+/// A Maxwell branch: a spring (neo-Hookean or Gent) in series with a dashpot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaxwellBranch {
+    spring: InvariantModel,
+    relaxation_time: f64,
+}
+
+impl MaxwellBranch {
+    /// Most branches a material may have (the solver's state is 3 + k numbers).
+    pub const MAX_BRANCHES: usize = 4;
+
+    /// A branch with spring `spring` (neo-Hookean or Gent) and relaxation time
+    /// τ = η/μ > 0 (s).
+    pub fn new(spring: InvariantModel, relaxation_time: f64) -> Result<Self> {
+        spring.validate()?;
+        if !matches!(
+            spring,
+            InvariantModel::NeoHookean { .. } | InvariantModel::Gent { .. }
+        ) {
+            return Err(Error::invalid(
+                "maxwell.model",
+                spring.name(),
+                "a Maxwell branch spring is \"neo-hookean\" or \"gent\"",
+            ));
+        }
+        require_positive("maxwell.relaxation_time", relaxation_time)?;
+        Ok(MaxwellBranch {
+            spring,
+            relaxation_time,
+        })
+    }
+    /// The spring.
+    pub fn spring(&self) -> &InvariantModel {
+        &self.spring
+    }
+    /// τ_j, s.
+    pub fn relaxation_time(&self) -> f64 {
+        self.relaxation_time
+    }
+    /// η_j = μ_j τ_j, Pa·s.
+    pub fn viscosity(&self) -> f64 {
+        self.spring.shear_modulus() * self.relaxation_time
+    }
+}
+
+/// A dielectric elastomer: constitutive law, density and permittivity, and
+/// optionally Maxwell branches (viscoelasticity).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     name: String,
@@ -126,6 +180,7 @@ pub struct Material {
     relative_permittivity: f64,
     vacuum_permittivity: f64,
     law: ConstitutiveLaw,
+    maxwell: Vec<MaxwellBranch>,
 }
 
 /// Names of the built-in presets, in Table A2 order.
@@ -157,7 +212,27 @@ impl Material {
             relative_permittivity,
             vacuum_permittivity,
             law,
+            maxwell: Vec::new(),
         })
+    }
+
+    /// The same material with Maxwell branches in parallel with its law (at most
+    /// [`MaxwellBranch::MAX_BRANCHES`]).
+    pub fn with_maxwell(mut self, branches: Vec<MaxwellBranch>) -> Result<Self> {
+        if branches.len() > MaxwellBranch::MAX_BRANCHES {
+            return Err(Error::out_of_range(
+                "maxwell branches",
+                branches.len() as f64,
+                "at most 4",
+            ));
+        }
+        self.maxwell = branches;
+        Ok(self)
+    }
+
+    /// The Maxwell branches (empty: elastic).
+    pub fn maxwell(&self) -> &[MaxwellBranch] {
+        &self.maxwell
     }
 
     fn preset_ogden(name: &str, rho: f64, er: f64, e0: f64, mu: [f64; 2], alpha: [f64; 2]) -> Self {
