@@ -247,6 +247,10 @@ pub struct SimulateArgs {
     /// Equi-biaxial pre-stretch ratio (>= 1). [default: 1.6]
     #[arg(long, allow_hyphen_values = true)]
     pub prestretch: Option<String>,
+    /// Pre-stretch along y when it differs from --prestretch (then along x): the
+    /// two-degree-of-freedom general biaxial model. [default: equi-biaxial]
+    #[arg(long, allow_hyphen_values = true)]
+    pub prestretch_y: Option<String>,
     /// Half-length L0 of the 2L0 x 2L0 film. [default: 40mm]
     #[arg(long, allow_hyphen_values = true)]
     pub length: Option<String>,
@@ -309,6 +313,7 @@ impl SimulateArgs {
         let all = [
             ("material", &self.material),
             ("prestretch", &self.prestretch),
+            ("prestretch_y", &self.prestretch_y),
             ("length", &self.length),
             ("thickness", &self.thickness),
             ("voltage", &self.voltage),

@@ -63,13 +63,24 @@ pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec
     let tr = &sim.trajectory;
     let mut written = Vec::new();
     let path = dir.join("trajectory.csv");
-    write_atomic(
-        &path,
-        &csv_bytes(
+    let bytes = match &tr.in_plane {
+        None => csv_bytes(
             &["t", "lambda", "dlambda_dt", "voltage"],
             &[&tr.time, &tr.lambda, &tr.dlambda_dt, &tr.voltage],
         )?,
-    )?;
+        Some([l1, l2]) => csv_bytes(
+            &[
+                "t",
+                "lambda",
+                "dlambda_dt",
+                "voltage",
+                "lambda_1",
+                "lambda_2",
+            ],
+            &[&tr.time, &tr.lambda, &tr.dlambda_dt, &tr.voltage, l1, l2],
+        )?,
+    };
+    write_atomic(&path, &bytes)?;
     written.push(path);
     let path = dir.join("spectrum.csv");
     let (f, a) = sim.spectrum.as_ref().map_or((&[][..], &[][..]), |s| {
@@ -149,6 +160,7 @@ pub fn case_json(case: &Case) -> Value {
         "spectrum_window": case.spectrum_window.name(),
         "spectrum_start_s": case.spectrum_start,
         "damping_ratio": case.damping_ratio,
+        "prestretch_y": case.prestretch_y,
     })
 }
 

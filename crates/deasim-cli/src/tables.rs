@@ -72,10 +72,14 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
     let drive = &case.drive;
     let _ = writeln!(
         s,
-        "deasim simulate: {} | λp = {} ({}, s = {:.2} kPa) | L0 = {}, H0 = {} | V0 = {} {} at {} | {} s, {}",
+        "deasim simulate: {} | {} ({}, s{} = {:.2} kPa) | L0 = {}, H0 = {} | V0 = {} {} at {} | {} s, {}",
         case.material.name(),
-        case.prestretch,
+        match case.biaxial_y() {
+            Some(y) => format!("λ0x = {}, λ0y = {y} (general biaxial, 2 DOF)", case.prestretch),
+            None => format!("λp = {}", case.prestretch),
+        },
         case.preload,
+        if case.biaxial_y().is_some() { "x" } else { "" },
         sim.prestress_pa / 1e3,
         si(case.geometry.half_length(), "m"),
         si(case.geometry.half_thickness(), "m"),
@@ -129,10 +133,27 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         &mut s,
         "natural frequency",
         format!(
-            "{:.2} Hz (linearised about the rest state at 0 V)",
-            sim.natural_frequency_hz
+            "{:.2} Hz (linearised about the rest state at 0 V{})",
+            sim.natural_frequency_hz,
+            if case.biaxial_y().is_some() {
+                "; lowest of the two modes"
+            } else if !case.material.maxwell().is_empty() {
+                "; equilibrium spring only"
+            } else {
+                ""
+            }
         ),
     );
+    if let Some(d) = sim.dissipated_energy_j {
+        row(
+            &mut s,
+            "dissipated energy",
+            format!(
+                "{} (Maxwell branches and damping, one-eighth model)",
+                si(d, "J")
+            ),
+        );
+    }
     row(
         &mut s,
         "static pull-in voltage",

@@ -399,3 +399,97 @@ fn frequency_response_peaks_at_half_the_natural_frequency() {
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+#[test]
+fn viscoelastic_material_file_settles_and_reports_dissipation() {
+    let dir = scratch("viscoelastic");
+    let ve = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/vhb-viscoelastic.toml");
+    let o = deasim(
+        &[
+            "simulate",
+            "--material",
+            ve.to_str().unwrap(),
+            "--duration",
+            "1s",
+            "--json",
+            "--out",
+            "r",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["dissipated_energy_j"].as_f64().unwrap() > 0.0);
+    // The undamped paper baseline never settles; with a Maxwell branch it does.
+    assert!(v["settling_time"].as_f64().is_some(), "{v}");
+    let branches = v["case"]["material"]["maxwell"].as_array().unwrap();
+    assert_eq!(branches.len(), 1);
+    assert_eq!(branches[0]["relaxation_time_s"].as_f64(), Some(0.05));
+    // The frequency response refuses what it cannot carry.
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--material",
+            ve.to_str().unwrap(),
+            "--points",
+            "2",
+            "--out",
+            "f",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("Maxwell"), "{}", stderr(&o));
+}
+
+#[test]
+fn general_biaxial_prestretch_from_flags_and_studies() {
+    let dir = scratch("biaxial");
+    let o = deasim(
+        &[
+            "simulate",
+            "--prestretch",
+            "2",
+            "--prestretch-y",
+            "1",
+            "--duration",
+            "0.2s",
+            "--out",
+            "r",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("λ0x = 2, λ0y = 1"), "{}", stdout(&o));
+    let text = std::fs::read_to_string(dir.join("r/trajectory.csv")).unwrap();
+    assert!(text.starts_with("t,lambda,dlambda_dt,voltage,lambda_1,lambda_2\n"));
+    std::fs::write(
+        dir.join("s.toml"),
+        "[baseline]\nprestretch = 1.6\nduration = \"0.2s\"\n[vary]\nmode = \"oat\"\nprestretch_y = [1.0, 1.6]\n",
+    )
+    .unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "st", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cases = std::fs::read_to_string(dir.join("st/cases.csv")).unwrap();
+    assert_eq!(cases.lines().count(), 3, "{cases}");
+    assert!(!cases.contains("invalid"), "{cases}");
+    let o = deasim(
+        &[
+            "simulate",
+            "--prestretch-y",
+            "1.2",
+            "--damping-ratio",
+            "0.1",
+            "--out",
+            "x",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("equi-biaxial pre-stretch only"),
+        "{}",
+        stderr(&o)
+    );
+}

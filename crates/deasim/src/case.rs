@@ -35,7 +35,7 @@ use crate::units::{parse_quantity, Dimension};
 use std::path::{Path, PathBuf};
 
 /// The accepted keys, in documentation order.
-pub const CASE_KEYS: [&str; 18] = [
+pub const CASE_KEYS: [&str; 19] = [
     "material",
     "prestretch",
     "length",
@@ -54,6 +54,7 @@ pub const CASE_KEYS: [&str; 18] = [
     "spectrum_start",
     "max_steps",
     "damping_ratio",
+    "prestretch_y",
 ];
 
 /// A value as written by the user.
@@ -125,6 +126,7 @@ pub struct CaseBuilder {
     spectrum_start: Option<f64>,
     max_steps: Option<u64>,
     damping_ratio: Option<f64>,
+    prestretch_y: Option<f64>,
 }
 
 impl CaseBuilder {
@@ -181,6 +183,7 @@ impl CaseBuilder {
                 self.material = Some(Material::resolve(&resolved)?);
             }
             "prestretch" => self.prestretch = Some(number(Dimension::Dimensionless)?),
+            "prestretch_y" => self.prestretch_y = Some(number(Dimension::Dimensionless)?),
             "length" => self.length = Some(number(Dimension::Length)?),
             "thickness" => self.thickness = Some(number(Dimension::Length)?),
             "voltage" => self.voltage = Some(number(Dimension::Voltage)?),
@@ -301,6 +304,7 @@ impl CaseBuilder {
             spectrum_window: self.spectrum_window.unwrap_or(base.spectrum_window),
             spectrum_start: self.spectrum_start.unwrap_or(base.spectrum_start),
             damping_ratio: self.damping_ratio.unwrap_or(base.damping_ratio),
+            prestretch_y: self.prestretch_y,
             indicator_settings: base.indicator_settings,
         };
         case.validate()?;

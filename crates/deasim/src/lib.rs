@@ -39,6 +39,7 @@
 
 #![warn(missing_docs)]
 
+pub mod biaxial;
 pub mod case;
 pub mod design;
 pub mod drive;

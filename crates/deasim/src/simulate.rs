@@ -8,6 +8,7 @@
 //! numerically is not an error: its [`RunStatus`] says why and when, and all outputs
 //! are those up to that time.
 
+use crate::biaxial::BiaxialModel;
 use crate::drive::{Drive, Waveform};
 use crate::error::{require_positive, Error, Result};
 use crate::indicators::{self, IndicatorSettings, Indicators};
@@ -45,6 +46,9 @@ pub struct Case {
     pub spectrum_start: f64,
     /// Viscous damping ratio ζ ≥ 0 (default 0: the paper's undamped model).
     pub damping_ratio: f64,
+    /// Pre-stretch λ₀ᵧ along y when it differs from `prestretch` (λ₀ₓ): the
+    /// two-degree-of-freedom model of [`crate::biaxial`]. `None`: equi-biaxial.
+    pub prestretch_y: Option<f64>,
     /// Indicator definitions.
     pub indicator_settings: IndicatorSettings,
 }
@@ -67,6 +71,7 @@ impl Case {
             spectrum_window: Window::Rectangular,
             spectrum_start: 0.0,
             damping_ratio: 0.0,
+            prestretch_y: None,
             indicator_settings: IndicatorSettings::default(),
         }
     }
@@ -82,6 +87,19 @@ impl Case {
     /// Checks every parameter and their combinations.
     pub fn validate(&self) -> Result<()> {
         validate_prestretch(self.prestretch)?;
+        if let Some(y) = self.prestretch_y {
+            if !(y.is_finite() && y >= 1.0) {
+                return Err(Error::out_of_range(
+                    "prestretch_y",
+                    y,
+                    "must be a finite number >= 1",
+                ));
+            }
+        }
+        if self.biaxial_y().is_some() {
+            // The two-degree-of-freedom model's own checks (damping, branches).
+            self.biaxial_model()?;
+        }
         require_positive("duration", self.duration)?;
         require_positive("output_step", self.output_step)?;
         self.solver.validate()?;
@@ -125,7 +143,12 @@ impl Case {
         Ok(())
     }
 
-    /// The dynamic model of this case.
+    /// λ₀ᵧ when the pre-stretch is not equi-biaxial (λ₀ᵧ ≠ λ₀ₓ).
+    pub fn biaxial_y(&self) -> Option<f64> {
+        self.prestretch_y.filter(|&y| y != self.prestretch)
+    }
+
+    /// The dynamic model of this case (equi-biaxial; see [`Case::biaxial_model`]).
     pub fn model(&self) -> Result<DeaModel> {
         DeaModel::new(
             &self.material,
@@ -149,6 +172,8 @@ pub struct Trajectory {
     pub dlambda_dt: Vec<f64>,
     /// V(t) = V₀ w(t), V (one-eighth-model convention).
     pub voltage: Vec<f64>,
+    /// In-plane stretches (λ₁, λ₂) of a general biaxial run; `None` when equi-biaxial.
+    pub in_plane: Option<[Vec<f64>; 2]>,
 }
 
 /// How a run ended.
@@ -276,9 +301,12 @@ pub struct Simulation {
 /// ```
 pub fn simulate(case: &Case) -> Result<Simulation> {
     case.validate()?;
+    if let Some(ly) = case.biaxial_y() {
+        return simulate_biaxial(case, ly);
+    }
     let model = case.model()?;
     let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let run = match model.maxwell().len() {
+    let mut run = match model.maxwell().len() {
         0 => integrate(&model, model.initial_state(), case, grid, false)?,
         1 => integrate_viscoelastic::<4>(&model, case, grid)?,
         2 => integrate_viscoelastic::<5>(&model, case, grid)?,
@@ -292,13 +320,25 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
             ))
         }
     };
-    let status = run.status;
     let trajectory = Trajectory {
         voltage: run.times.iter().map(|&t| case.drive.voltage(t)).collect(),
-        lambda: run.lambda,
-        dlambda_dt: run.rate,
-        time: run.times,
+        lambda: std::mem::take(&mut run.lambda),
+        dlambda_dt: std::mem::take(&mut run.rate),
+        time: std::mem::take(&mut run.times),
+        in_plane: None,
     };
+    let derived = Derived {
+        prestress_pa: model.prestress(),
+        dead_load_pa: model.dead_load(),
+        natural_frequency_hz: model.natural_frequency_hz(),
+        critical_voltage_v: model.critical_voltage(),
+        natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(case.drive.amplitude()),
+    };
+    finish(case, trajectory, run, derived)
+}
+
+/// Indicators and spectrum of a sampled response, and the run's report.
+fn finish(case: &Case, trajectory: Trajectory, run: Run, derived: Derived) -> Result<Simulation> {
     let indicators = (trajectory.time.len() >= 3)
         .then(|| {
             indicators::compute(
@@ -326,22 +366,109 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
         })
         .transpose()?;
     let dominant = spectrum.as_ref().and_then(Spectrum::dominant);
-    let critical = model.critical_voltage();
+    let critical = derived.critical_voltage_v;
     Ok(Simulation {
         trajectory,
-        status,
+        status: run.status,
         indicators,
         dominant,
         spectrum,
-        prestress_pa: model.prestress(),
-        dead_load_pa: model.dead_load(),
-        natural_frequency_hz: model.natural_frequency_hz(),
+        prestress_pa: derived.prestress_pa,
+        dead_load_pa: derived.dead_load_pa,
+        natural_frequency_hz: derived.natural_frequency_hz,
         critical_voltage_v: critical,
-        natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(case.drive.amplitude()),
+        natural_frequency_at_v0_hz: derived.natural_frequency_at_v0_hz,
         exceeds_critical_voltage: critical.is_some_and(|vc| case.drive.amplitude().abs() > vc),
         dissipated_energy_j: run.dissipated,
         stats: run.stats,
     })
+}
+
+impl Case {
+    /// The two-degree-of-freedom model of a case with λ₀ᵧ ≠ λ₀ₓ.
+    pub fn biaxial_model(&self) -> Result<BiaxialModel> {
+        let ly = self.prestretch_y.unwrap_or(self.prestretch);
+        if self.damping_ratio != 0.0 {
+            return Err(Error::invalid(
+                "damping_ratio",
+                &self.damping_ratio.to_string(),
+                "viscous damping is supported with equi-biaxial pre-stretch only",
+            ));
+        }
+        BiaxialModel::new(
+            &self.material,
+            self.geometry,
+            (self.prestretch, ly),
+            self.preload,
+            self.drive,
+        )
+    }
+}
+
+/// [`simulate`] for λ₀ᵧ ≠ λ₀ₓ: the same outputs, on the thickness stretch λ₃.
+fn simulate_biaxial(case: &Case, _ly: f64) -> Result<Simulation> {
+    let model = case.biaxial_model()?;
+    let grid = OutputGrid::covering(case.duration, case.output_step)?;
+    let sol = solver::solve(
+        &model,
+        model.initial_state(),
+        case.duration,
+        grid,
+        &case.solver,
+    )?;
+    let status = match sol.termination {
+        Termination::Completed => RunStatus::Ok,
+        Termination::Failed(f) => {
+            let (l, v) = BiaxialModel::thickness(&f.state);
+            RunStatus::Failed {
+                kind: f.kind,
+                time: f.time,
+                lambda: l,
+                dlambda_dt: v,
+            }
+        }
+    };
+    let (lambda, dlambda_dt): (Vec<f64>, Vec<f64>) =
+        sol.states.iter().map(BiaxialModel::thickness).unzip();
+    let trajectory = Trajectory {
+        voltage: sol.times.iter().map(|&t| case.drive.voltage(t)).collect(),
+        lambda,
+        dlambda_dt,
+        in_plane: Some([
+            sol.states.iter().map(|y| y[0]).collect(),
+            sol.states.iter().map(|y| y[1]).collect(),
+        ]),
+        time: sol.times,
+    };
+    let run = Run {
+        times: Vec::new(),
+        lambda: Vec::new(),
+        rate: Vec::new(),
+        dissipated: None,
+        status,
+        stats: sol.stats,
+    };
+    finish(
+        case,
+        trajectory,
+        run,
+        Derived {
+            prestress_pa: model.prestress().0,
+            dead_load_pa: model.dead_loads().0,
+            natural_frequency_hz: model.natural_frequency_hz(),
+            critical_voltage_v: None,
+            natural_frequency_at_v0_hz: None,
+        },
+    )
+}
+
+/// Design quantities reported with a run.
+struct Derived {
+    prestress_pa: f64,
+    dead_load_pa: f64,
+    natural_frequency_hz: f64,
+    critical_voltage_v: Option<f64>,
+    natural_frequency_at_v0_hz: Option<f64>,
 }
 
 /// What [`simulate`] keeps of a solution of any state size.

@@ -214,6 +214,21 @@ impl Hyperelastic for InvariantModel {
         d.w11 * a * a + 2.0 * d.w12 * a * b + d.w22 * b * b + d.w1 * a2 + d.w2 * b2
     }
 
+    fn biaxial_nominal_stresses(&self, l1: f64, l2: f64) -> (f64, f64) {
+        // I₁ = λ₁² + λ₂² + λ₃², I₂ = λ₁⁻² + λ₂⁻² + λ₃⁻², λ₃ = 1/(λ₁λ₂):
+        // ∂I₁/∂λ₁ = 2(λ₁ − λ₃²/λ₁), ∂I₂/∂λ₁ = 2(λ₃⁻²/λ₁ − λ₁⁻³).
+        let l3 = 1.0 / (l1 * l2);
+        let (i1, i2) = (
+            l1 * l1 + l2 * l2 + l3 * l3,
+            1.0 / (l1 * l1) + 1.0 / (l2 * l2) + 1.0 / (l3 * l3),
+        );
+        let d = self.derivs(i1, i2);
+        let s = |a: f64| {
+            d.w1 * 2.0 * (a - l3 * l3 / a) + d.w2 * 2.0 * (1.0 / (l3 * l3 * a) - a.powi(-3))
+        };
+        (s(l1), s(l2))
+    }
+
     fn equibiaxial_nominal_stress(&self, p: f64) -> f64 {
         let d = self.derivs(2.0 * p * p + p.powi(-4), 2.0 / (p * p) + p.powi(4));
         0.5 * (d.w1 * (4.0 * p - 4.0 * p.powi(-5)) + d.w2 * (4.0 * p.powi(3) - 4.0 * p.powi(-3)))
@@ -233,7 +248,7 @@ impl Hyperelastic for InvariantModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::Ogden;
+    use crate::material::{ConstitutiveLaw, Ogden};
     use approx::assert_relative_eq;
 
     fn models() -> Vec<InvariantModel> {
@@ -250,6 +265,33 @@ mod tests {
                 jlim: 40.0,
             },
         ]
+    }
+
+    #[test]
+    fn biaxial_stresses_are_the_partial_derivatives_of_the_energy() {
+        let mut laws: Vec<ConstitutiveLaw> = models()
+            .into_iter()
+            .map(ConstitutiveLaw::Invariant)
+            .collect();
+        laws.push(ConstitutiveLaw::Ogden(
+            Ogden::new(&[3.0e4, -1.5e4], &[5.3, -3.8]).unwrap(),
+        ));
+        for law in &laws {
+            for (l1, l2) in [(1.0, 1.0), (1.6, 1.6), (2.0, 1.0), (1.3, 0.9), (1.1, 1.8)] {
+                let w = |a: f64, b: f64| law.strain_energy(a, b, 1.0 / (a * b));
+                let (s1, s2) = law.biaxial_nominal_stresses(l1, l2);
+                let d1 = fd(|a| w(a, l2), l1);
+                let d2 = fd(|b| w(l1, b), l2);
+                let scale = law.shear_modulus();
+                assert!((s1 - d1).abs() < 1e-5 * scale, "{law:?} s1 {s1} vs {d1}");
+                assert!((s2 - d2).abs() < 1e-5 * scale, "{law:?} s2 {s2} vs {d2}");
+            }
+            // The equi-biaxial case is the pre-stress.
+            let (s1, s2) = law.biaxial_nominal_stresses(1.6, 1.6);
+            let s = law.equibiaxial_nominal_stress(1.6);
+            assert_relative_eq!(s1, s, max_relative = 1e-12);
+            assert_relative_eq!(s2, s, max_relative = 1e-12);
+        }
     }
 
     fn fd(f: impl Fn(f64) -> f64, x: f64) -> f64 {

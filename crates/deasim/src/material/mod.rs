@@ -66,6 +66,9 @@ pub trait Hyperelastic {
     fn equibiaxial_nominal_stress(&self, lp: f64) -> f64;
     /// ds/dλₚ, Pa.
     fn equibiaxial_nominal_stress_slope(&self, lp: f64) -> f64;
+    /// In-plane nominal stresses (s₁, s₂) = (∂W̃/∂λ₁, ∂W̃/∂λ₂) of a general biaxial
+    /// stretch, W̃(λ₁, λ₂) = W(λ₁, λ₂, 1/(λ₁λ₂)) (σ₃ = 0), Pa.
+    fn biaxial_nominal_stresses(&self, l1: f64, l2: f64) -> (f64, f64);
 }
 
 /// The constitutive law of a material (statically dispatched).
@@ -114,6 +117,10 @@ impl Hyperelastic for ConstitutiveLaw {
     #[inline]
     fn thickness_force_times_stretch(&self, lambda: f64) -> f64 {
         delegate!(self, thickness_force_times_stretch(lambda))
+    }
+    #[inline]
+    fn biaxial_nominal_stresses(&self, l1: f64, l2: f64) -> (f64, f64) {
+        delegate!(self, biaxial_nominal_stresses(l1, l2))
     }
     fn thickness_stiffness(&self, lambda: f64) -> f64 {
         delegate!(self, thickness_stiffness(lambda))

@@ -137,6 +137,18 @@ impl Hyperelastic for Ogden {
             * inv2
     }
 
+    fn biaxial_nominal_stresses(&self, l1: f64, l2: f64) -> (f64, f64) {
+        // ∂/∂λ₁ of Σ μ/α (λ₁^α + λ₂^α + (λ₁λ₂)^(−α) − 3) = Σ μ (λ₁^α − λ₃^α)/λ₁.
+        let l3 = 1.0 / (l1 * l2);
+        let (mut a, mut b) = (0.0, 0.0);
+        for t in &self.terms {
+            let p3 = l3.powf(t.alpha);
+            a += t.mu * (l1.powf(t.alpha) - p3);
+            b += t.mu * (l2.powf(t.alpha) - p3);
+        }
+        (a / l1, b / l2)
+    }
+
     fn equibiaxial_nominal_stress(&self, lp: f64) -> f64 {
         self.terms
             .iter()
