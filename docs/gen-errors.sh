@@ -16,7 +16,10 @@ printf '[vary]\nmode = "random"\nvoltage = ["1kV"]\n' > mode-study.toml
 printf '[vary]\nmode = "oat"\n' > empty-study.toml
 printf '[varry]\nvoltage = ["1kV"]\n' > top-study.toml
 printf 'case_id,group\nx,y\n' > bad-cases.csv
-mkdir -p full && touch full/something
+printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "neo-hookean"\nshear_modulus = 4e4\n' > tau-material.toml
+printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "yeoh"\nshear_modulus = 4e4\nrelaxation_time = 1\n' > spring-material.toml
+printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "neo-hookean"\nshear_modulus = 4e4\nrelaxation_time = 1\n' > ve-material.toml
+mkdir -p full && touch full/something && mkdir -p empty
 run() {
     local out code
     out=$("$D" "$@" 2>&1 >/dev/null); code=$?
@@ -49,6 +52,16 @@ run simulate --config missing.toml
 run simulate --material typo-material.toml
 run simulate --material unstable-material.toml
 run simulate --material model-material.toml
+run simulate --material tau-material.toml
+run simulate --material spring-material.toml
+run simulate --prestretch-y 0.5
+run simulate --prestretch-y 1.2 --damping-ratio 0.1
+run simulate --prestretch-y 1.2 --material ve-material.toml
+run frequency-response --material ve-material.toml
+run simulate --plot --format jpeg
+run simulate --plot --steady-window 0s
+run plot missing
+run plot empty
 run simulate --out full/something
 run prestress --stress -5kPa
 run prestress --stress 1e300
