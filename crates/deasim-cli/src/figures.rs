@@ -134,7 +134,8 @@ fn shared_facts(cases: &[Value]) -> String {
         .join(", ")
 }
 
-fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
+/// A CSV file's bytes from a header and rows of cells.
+pub fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header)?;
     for r in rows {
@@ -319,6 +320,20 @@ pub fn write_index(figures_dir: &Path, index: &FigureIndex) -> Result<()> {
 type Long = Vec<(String, Vec<Vec<f64>>)>;
 
 fn read_long(path: &Path, columns: &[&str]) -> Result<Long> {
+    read_numeric(path, columns, true)
+}
+
+/// A plain CSV (one header row) as a vector of columns.
+fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>> {
+    Ok(read_numeric(path, columns, false)?
+        .pop()
+        .map(|(_, c)| c)
+        .unwrap_or_else(|| vec![Vec::new(); columns.len()]))
+}
+
+/// The named numeric columns of a CSV, grouped by its first column when `grouped`
+/// (else all rows in one group).
+fn read_numeric(path: &Path, columns: &[&str], grouped: bool) -> Result<Long> {
     let mut r =
         csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
     let header = r.headers()?.clone();
@@ -336,11 +351,15 @@ fn read_long(path: &Path, columns: &[&str]) -> Result<Long> {
     let mut out: Long = Vec::new();
     for (line, rec) in r.records().enumerate() {
         let rec = rec.with_context(|| format!("{}: bad row {}", path.display(), line + 2))?;
-        let label = rec.get(0).unwrap_or("").to_string();
-        let pos = match out.iter().position(|(l, _)| *l == label) {
+        let label = if grouped {
+            rec.get(0).unwrap_or("")
+        } else {
+            ""
+        };
+        let pos = match out.iter().position(|(l, _)| l == label) {
             Some(p) => p,
             None => {
-                out.push((label, vec![Vec::new(); columns.len()]));
+                out.push((label.to_string(), vec![Vec::new(); columns.len()]));
                 out.len() - 1
             }
         };
@@ -359,41 +378,6 @@ fn read_long(path: &Path, columns: &[&str]) -> Result<Long> {
                 })?
             };
             out[pos].1[k].push(v);
-        }
-    }
-    Ok(out)
-}
-
-/// A plain CSV (one header row) as a vector of columns.
-fn read_columns(path: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>> {
-    let mut r =
-        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let header = r.headers()?.clone();
-    let idx: Vec<usize> = columns
-        .iter()
-        .map(|c| {
-            header
-                .iter()
-                .position(|h| h == *c)
-                .with_context(|| format!("{}: no column '{c}'", path.display()))
-        })
-        .collect::<Result<_>>()?;
-    let mut out = vec![Vec::new(); columns.len()];
-    for (line, rec) in r.records().enumerate() {
-        let rec = rec.with_context(|| format!("{}: bad row {}", path.display(), line + 2))?;
-        for (k, &j) in idx.iter().enumerate() {
-            let cell = rec.get(j).unwrap_or("");
-            out[k].push(if cell.is_empty() {
-                f64::NAN
-            } else {
-                cell.parse::<f64>().with_context(|| {
-                    format!(
-                        "{}: row {}: '{cell}' is not a number",
-                        path.display(),
-                        line + 2
-                    )
-                })?
-            });
         }
     }
     Ok(out)
@@ -618,29 +602,40 @@ fn group_panels(fig: &Path, g: &GroupEntry, opts: &PlotOptions) -> Result<Vec<Pa
         ordered_x: true,
         ..Default::default()
     };
-    let steady = read_long(&file("steady"), &["t_from_end", "lambda"])?;
-    let steady = Lines {
-        caption: "Steady-state detail (end of run)".into(),
-        x_label: "t − t_end (s)".into(),
-        y_label: "λ".into(),
-        series: steady
-            .iter()
-            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
-            .collect(),
-        ordered_x: true,
-        ..Default::default()
+    // One curve per value from the (x, y) columns of a long-format file.
+    let overlay = |name: &str,
+                   columns: [&str; 2],
+                   caption: String,
+                   labels: (&str, &str),
+                   ordered_x: bool|
+     -> Result<Lines> {
+        let data = read_long(&file(name), &columns)?;
+        Ok(Lines {
+            caption,
+            x_label: labels.0.into(),
+            y_label: labels.1.into(),
+            series: data
+                .iter()
+                .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+                .collect(),
+            ordered_x,
+            ..Default::default()
+        })
     };
-    let phase = read_long(&file("phase"), &["lambda", "dlambda_dt"])?;
-    let phase = Lines {
-        caption: "Phase diagram".into(),
-        x_label: "λ".into(),
-        y_label: "dλ/dt (1/s)".into(),
-        series: phase
-            .iter()
-            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
-            .collect(),
-        ..Default::default()
-    };
+    let steady = overlay(
+        "steady",
+        ["t_from_end", "lambda"],
+        "Steady-state detail (end of run)".into(),
+        ("t − t_end (s)", "λ"),
+        true,
+    )?;
+    let phase = overlay(
+        "phase",
+        ["lambda", "dlambda_dt"],
+        "Phase diagram".into(),
+        ("λ", "dλ/dt (1/s)"),
+        false,
+    )?;
     if !g.time {
         return Ok(vec![
             Panel::Lines(spectrum),
@@ -649,30 +644,20 @@ fn group_panels(fig: &Path, g: &GroupEntry, opts: &PlotOptions) -> Result<Vec<Pa
             Panel::Lines(phase),
         ]);
     }
-    let time = read_long(&file("time"), &["t", "lambda"])?;
-    let time = Lines {
-        caption: "Time-domain response".into(),
-        x_label: "t (s)".into(),
-        y_label: "λ".into(),
-        series: time
-            .iter()
-            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
-            .collect(),
-        ordered_x: true,
-        ..Default::default()
-    };
-    let tr = read_long(&file("transient"), &["t", "lambda"])?;
-    let transient = Lines {
-        caption: format!("Detail: first {} s", TRANSIENT_WINDOW),
-        x_label: "t (s)".into(),
-        y_label: "λ".into(),
-        series: tr
-            .iter()
-            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
-            .collect(),
-        ordered_x: true,
-        ..Default::default()
-    };
+    let time = overlay(
+        "time",
+        ["t", "lambda"],
+        "Time-domain response".into(),
+        ("t (s)", "λ"),
+        true,
+    )?;
+    let transient = overlay(
+        "transient",
+        ["t", "lambda"],
+        format!("Detail: first {TRANSIENT_WINDOW} s"),
+        ("t (s)", "λ"),
+        true,
+    )?;
     Ok(vec![
         Panel::Lines(time),
         Panel::Lines(phase),
@@ -928,6 +913,64 @@ pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
                 files.extend(study_figures(&dir.join(m), opts)?);
             }
             Ok(files)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn temp(name: &str, bytes: &[u8]) -> PathBuf {
+        let p = std::env::temp_dir().join(format!("deasim-fig-{}-{name}", std::process::id()));
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+
+    #[test]
+    fn long_files_group_by_value_in_order_of_appearance() {
+        let p = temp("long.csv", b"value,t,lambda\nb,0,1\na,0,2\nb,1,3\na,1,\n");
+        let l = read_long(&p, &["t", "lambda"]).unwrap();
+        assert_eq!(l.len(), 2);
+        assert_eq!(l[0].0, "b");
+        assert_eq!(l[0].1[1], vec![1.0, 3.0]);
+        assert!(l[1].1[1][1].is_nan(), "empty cell");
+        let c = read_columns(&p, &["lambda"]).unwrap();
+        assert_eq!(c[0].len(), 4);
+    }
+
+    #[test]
+    fn bad_cells_and_missing_columns_name_the_file_and_row() {
+        let p = temp("bad.csv", b"value,t,lambda\nb,0,1\nb,x,2\n");
+        let e = format!("{:#}", read_long(&p, &["t", "lambda"]).unwrap_err());
+        assert!(
+            e.contains("row 3") && e.contains("'x' is not a number"),
+            "{e}"
+        );
+        let e = format!("{:#}", read_long(&p, &["frequency_hz"]).unwrap_err());
+        assert!(e.contains("no column 'frequency_hz'"), "{e}");
+    }
+
+    #[test]
+    fn shared_facts_keep_only_what_is_fixed() {
+        let a = serde_json::json!({"material": {"name": "VHB4910"}, "prestretch": 1.6, "length_m": 0.04, "waveform": "sine", "preload": "dead-load"});
+        let mut b = a.clone();
+        b["length_m"] = serde_json::json!(0.01);
+        let t = shared_facts(&[a, b]);
+        assert!(t.contains("VHB4910") && t.contains("λp = 1.6"), "{t}");
+        assert!(!t.contains("L0"), "{t}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        #[test]
+        fn figure_readers_never_panic(body in prop::collection::vec(any::<u8>(), 0..300)) {
+            let p = temp("fuzz.csv", &body);
+            let _ = read_long(&p, &["t", "lambda"]);
+            let _ = read_columns(&p, &["t"]);
+            let _ = read_scored(&p);
+            let _ = read_influence(&p);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! `deasim reproduce`: the paper's whole study, ranked, with the data of every figure
 //! (Figs. 2–11) in both preload modes, and a comparison with the paper's findings.
 
-use crate::figures::{write_group_data, write_index, FigureIndex, PlotOptions};
+use crate::figures::{csv_from_rows, write_group_data, write_index, FigureIndex, PlotOptions};
 use crate::output::write_atomic;
 use crate::study_cmd::{
     design_rows, execute, ranking_table, write_ranking, write_study, CaseRecord, RunOptions,
@@ -36,15 +36,6 @@ const PAPER_BEST: [(&str, &str); 5] = [
     ("material", "VHB4910"),
     ("prestretch", "2"),
 ];
-
-fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header)?;
-    for r in rows {
-        w.write_record(&r)?;
-    }
-    Ok(w.into_inner().map_err(|e| e.into_error())?)
-}
 
 /// What one preload mode produced.
 struct ModeResult {
