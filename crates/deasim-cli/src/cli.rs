@@ -1,6 +1,6 @@
 //! Argument definitions and dispatch.
 
-use crate::{output, reproduce_cmd, simulate_cmd, study_cmd, tables};
+use crate::{output, reproduce_cmd, response_cmd, simulate_cmd, statics_cmd, study_cmd, tables};
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use deasim::material::{Hyperelastic, Material};
@@ -107,49 +107,63 @@ struct PlotCommand {
     figures: FigureArgs,
 }
 
+/// `deasim frequency-response`.
 #[derive(Debug, Args)]
-struct FrequencyResponseArgs {
+pub struct FrequencyResponseArgs {
     /// Lowest drive frequency.
     #[arg(long, default_value = "100Hz")]
-    from: String,
+    pub from: String,
     /// Highest drive frequency.
     #[arg(long, default_value = "200Hz")]
-    to: String,
+    pub to: String,
     /// Number of frequencies.
     #[arg(long, default_value_t = 51)]
-    points: usize,
+    pub points: usize,
     /// Drive periods simulated at each frequency (the last one is measured).
     #[arg(long, default_value_t = 60.0)]
-    periods: f64,
+    pub periods: f64,
+    /// Also draw frequency_response.svg (both sweeps against f, with fn/2 marked).
+    #[arg(long)]
+    pub plot: bool,
+    /// Image format of the figure: svg, png or both.
+    #[arg(long, default_value = "svg")]
+    pub format: String,
     /// The case: every `simulate` flag (the frequency is swept; --out is the folder
-    /// for frequency_response.csv).
+    /// for frequency_response.csv and .json).
     #[command(flatten)]
-    case: SimulateArgs,
+    pub case: SimulateArgs,
 }
 
 #[derive(Debug, Args)]
-struct StaticsArgs {
+/// `deasim statics`.
+pub struct StaticsArgs {
     /// Material: preset name or material TOML file. [default: VHB4910]
     #[arg(long)]
-    material: Option<String>,
+    pub material: Option<String>,
     /// Equi-biaxial pre-stretch ratio (>= 1). [default: 1.6]
     #[arg(long, allow_hyphen_values = true)]
-    prestretch: Option<String>,
+    pub prestretch: Option<String>,
     /// Half-thickness H0. [default: 1mm]
     #[arg(long, allow_hyphen_values = true)]
-    thickness: Option<String>,
+    pub thickness: Option<String>,
     /// Half-length L0 (enters the natural frequency). [default: 40mm]
     #[arg(long, allow_hyphen_values = true)]
-    length: Option<String>,
+    pub length: Option<String>,
     /// dead-load or released. [default: dead-load]
     #[arg(long)]
-    preload: Option<String>,
+    pub preload: Option<String>,
     /// Write the whole curve to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
-    curve: Option<PathBuf>,
+    pub curve: Option<PathBuf>,
+    /// Also draw the curve (needs --curve; written next to it as .svg/.png).
+    #[arg(long, requires = "curve")]
+    pub plot: bool,
+    /// Image format of the figure: svg, png or both.
+    #[arg(long, default_value = "svg")]
+    pub format: String,
     /// Print JSON.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -358,135 +372,8 @@ struct PrestressArgs {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate_cmd::run(&args),
-        Command::FrequencyResponse(args) => {
-            let case = simulate_cmd::build_case(&args.case)?;
-            let from = parse_quantity("from", &args.from, Dimension::Frequency)?;
-            let to = parse_quantity("to", &args.to, Dimension::Frequency)?;
-            let freqs = deasim::response::linear_frequencies(from, to, args.points)?;
-            output::check_output_dir(&args.case.out)?;
-            let r = deasim::response::frequency_response(&case, &freqs, args.periods)?;
-            let mut w = csv::Writer::from_writer(Vec::new());
-            w.write_record([
-                "drive_frequency_hz",
-                "response_frequency_hz",
-                "up_amplitude",
-                "down_amplitude",
-                "up_center",
-                "down_center",
-            ])?;
-            for (u, d) in r.up.iter().zip(&r.down) {
-                w.write_record([
-                    format!("{}", u.drive_frequency_hz),
-                    format!("{}", 2.0 * u.drive_frequency_hz),
-                    format!("{:e}", u.amplitude),
-                    format!("{:e}", d.amplitude),
-                    format!("{:e}", u.center),
-                    format!("{:e}", d.center),
-                ])?;
-            }
-            std::fs::create_dir_all(&args.case.out)?;
-            let path = args.case.out.join("frequency_response.csv");
-            output::write_atomic(&path, &w.into_inner().map_err(|e| e.into_error())?)?;
-            let peak = |v: &[deasim::response::ResponsePoint]| {
-                v.iter()
-                    .filter(|p| p.ok)
-                    .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
-                    .map(|p| (p.drive_frequency_hz, p.amplitude))
-            };
-            let fnat = case.model()?.natural_frequency_hz();
-            let v = serde_json::json!({
-                "natural_frequency_hz": fnat,
-                "expected_peak_drive_frequency_hz": fnat / 2.0,
-                "up_peak": peak(&r.up).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
-                "down_peak": peak(&r.down).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
-                "file": path.display().to_string(),
-            });
-            if args.case.json {
-                println!("{}", serde_json::to_string_pretty(&v)?);
-            } else {
-                println!(
-                    "frequency response ({} points, {}–{} Hz drive = {}–{} Hz response, since V² forces at 2f); linearised fn = {:.2} Hz → expected peak at f = {:.2} Hz",
-                    args.points, from, to, 2.0 * from, 2.0 * to, fnat, fnat / 2.0
-                );
-                for (name, p) in [("up", peak(&r.up)), ("down", peak(&r.down))] {
-                    if let Some((f, a)) = p {
-                        println!("  {name}-sweep peak: As = {a:.6} at f = {f:.2} Hz (response at {:.2} Hz)", 2.0 * f);
-                    }
-                }
-                println!("  wrote {}", path.display());
-            }
-            Ok(())
-        }
-        Command::Statics(args) => {
-            use deasim::case::{CaseBuilder, RawValue};
-            let mut b = CaseBuilder::new();
-            for (k, v) in [
-                ("material", &args.material),
-                ("prestretch", &args.prestretch),
-                ("thickness", &args.thickness),
-                ("length", &args.length),
-                ("preload", &args.preload),
-            ] {
-                if let Some(v) = v {
-                    b.set(k, &RawValue::Text(v.clone()), None)?;
-                }
-            }
-            let case = b.build()?;
-            let model = case.model()?;
-            let curve = model.static_curve(2000);
-            let h0 = case.geometry.half_thickness();
-            let peak = curve.peaks.first();
-            let v = serde_json::json!({
-                "material": case.material.name(),
-                "prestretch": case.prestretch,
-                "preload": case.preload.name(),
-                "thickness_m": h0,
-                "prestress_pa": model.prestress(),
-                "has_instability": peak.is_some(),
-                "critical_nominal_field_v_per_m": peak.map(|p| p.field),
-                "critical_voltage_v": peak.map(|p| p.field * h0),
-                "critical_lambda": peak.map(|p| p.lambda),
-                "critical_in_plane_stretch": peak.map(|p| p.in_plane_stretch()),
-                "valleys": curve.valleys.iter().map(|p| serde_json::json!({"nominal_field_v_per_m": p.field, "voltage_v": p.field * h0, "lambda": p.lambda})).collect::<Vec<_>>(),
-                "natural_frequency_hz": model.natural_frequency_hz(),
-                "rest_lambda": model.rest_stretch(),
-            });
-            if let Some(path) = &args.curve {
-                let mut w = csv::Writer::from_writer(Vec::new());
-                w.write_record([
-                    "lambda",
-                    "in_plane_stretch",
-                    "nominal_field_v_per_m",
-                    "voltage_v",
-                    "stable",
-                ])?;
-                for p in &curve.points {
-                    w.write_record([
-                        format!("{:e}", p.lambda),
-                        format!("{:e}", 1.0 / p.lambda.sqrt()),
-                        format!("{:e}", p.field),
-                        format!("{:e}", p.field * h0),
-                        p.stable.to_string(),
-                    ])?;
-                }
-                output::write_atomic(path, &w.into_inner().map_err(|e| e.into_error())?)?;
-            }
-            if args.json {
-                println!("{}", serde_json::to_string_pretty(&v)?);
-            } else {
-                match peak {
-                    Some(p) => println!(
-                        "{} at λp = {} ({}): pull-in at E = {:.4e} V/m, V0 = {} ({} across the film), λ = {:.4} (in-plane {:.4}); natural frequency at 0 V {:.2} Hz",
-                        case.material.name(), case.prestretch, case.preload, p.field, tables::si(p.field * h0, "V"), tables::si(2.0 * p.field * h0, "V"), p.lambda, p.in_plane_stretch(), model.natural_frequency_hz()
-                    ),
-                    None => println!(
-                        "{} at λp = {} ({}): no static pull-in down to λ = {:.3e} (strain stiffening); natural frequency at 0 V {:.2} Hz",
-                        case.material.name(), case.prestretch, case.preload, 1e-3 * model.rest_stretch(), model.natural_frequency_hz()
-                    ),
-                }
-            }
-            Ok(())
-        }
+        Command::FrequencyResponse(args) => response_cmd::run(&args),
+        Command::Statics(args) => statics_cmd::run(&args),
         Command::Study(args) => {
             let study = if args.study == "paper" {
                 let mut s = Study::paper(args.preload.parse()?);

@@ -865,6 +865,132 @@ pub fn read_index(fig: &Path) -> Result<FigureIndex> {
     serde_json::from_str(&t).with_context(|| format!("{}: not a figure index", p.display()))
 }
 
+/// `frequency_response.svg` (and/or .png) in `dir`, from frequency_response.csv and
+/// .json: both sweeps against the drive frequency f, with fₙ/2 marked (the Maxwell
+/// stress goes as V², so the film is forced at 2f).
+pub fn frequency_response_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
+    let c = read_columns(
+        &dir.join("frequency_response.csv"),
+        &["drive_frequency_hz", "up_amplitude", "down_amplitude"],
+    )?;
+    let info: Value = {
+        let p = dir.join("frequency_response.json");
+        let t =
+            std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
+        serde_json::from_str(&t).with_context(|| format!("{} is not JSON", p.display()))?
+    };
+    let fnat = info
+        .get("natural_frequency_hz")
+        .and_then(Value::as_f64)
+        .unwrap_or(f64::NAN);
+    let finite = c[1].iter().chain(&c[2]).filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(*v), b.max(*v))
+    });
+    let mut series_list = vec![
+        series("up-sweep", 0, c[0].clone(), c[1].clone()),
+        series("down-sweep", 1, c[0].clone(), c[2].clone()),
+    ];
+    if fnat.is_finite() && lo <= hi {
+        series_list.push(series(
+            &format!("fn/2 = {} Hz (linearised)", crate::plot::tick(fnat / 2.0)),
+            7,
+            vec![fnat / 2.0, fnat / 2.0],
+            vec![lo, hi],
+        ));
+    }
+    let x_range = match (c[0].first(), c[0].last()) {
+        (Some(a), Some(b)) if b > a => Some((*a, *b)),
+        _ => None,
+    };
+    let lines = Lines {
+        caption: "Steady amplitude against drive frequency (the film responds at 2f)".into(),
+        x_label: "drive frequency f (Hz); response at 2f".into(),
+        y_label: "steady amplitude As".into(),
+        series: series_list,
+        x_range,
+        ordered_x: true,
+        ..Default::default()
+    };
+    let title = info
+        .get("case")
+        .map(|c| {
+            case_facts(c)
+                .into_iter()
+                .filter(|f| f.0 != "frequency")
+                .map(|f| f.1)
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default();
+    Figure::single(&title, Panel::Lines(lines)).save(&dir.join("frequency_response"), format)
+}
+
+/// The static curve of `deasim statics --curve FILE.csv` as FILE.svg (and/or .png):
+/// thickness stretch against V0, stable and unstable branches told apart, each
+/// change of stability (pull-in, snap-through) marked with its voltage.
+pub fn statics_figure(curve: &Path, title: &str, format: Format) -> Result<Vec<PathBuf>> {
+    let mut r = csv::Reader::from_path(curve)
+        .with_context(|| format!("cannot read {}", curve.display()))?;
+    let mut pts: Vec<(f64, f64, bool)> = Vec::new();
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: bad row {}", curve.display(), line + 2))?;
+        let num = |j: usize| -> Result<f64> {
+            rec.get(j)
+                .unwrap_or("")
+                .parse::<f64>()
+                .with_context(|| format!("{}: row {}: not a number", curve.display(), line + 2))
+        };
+        pts.push((num(3)? / 1e3, num(0)?, rec.get(4) == Some("true")));
+    }
+    // Contiguous runs of one stability, each a curve.
+    let mut curves: Vec<Series> = Vec::new();
+    let mut marks = Vec::new();
+    let (mut seen_stable, mut seen_unstable) = (false, false);
+    let mut start = 0;
+    for i in 1..=pts.len() {
+        if i == pts.len() || pts[i].2 != pts[start].2 {
+            let stable = pts[start].2;
+            let label = match (stable, seen_stable, seen_unstable) {
+                (true, false, _) => "stable",
+                (false, _, false) => "unstable",
+                _ => "",
+            };
+            seen_stable |= stable;
+            seen_unstable |= !stable;
+            // Overlap one point so the branches join.
+            let end = (i + 1).min(pts.len());
+            curves.push(series(
+                label,
+                if stable { 0 } else { 3 },
+                pts[start..end].iter().map(|p| p.0).collect(),
+                pts[start..end].iter().map(|p| p.1).collect(),
+            ));
+            if i < pts.len() {
+                marks.push(Mark {
+                    x: pts[i].0,
+                    y: pts[i].1,
+                    text: format!(" {} kV", crate::plot::tick(pts[i].0)),
+                    color: 3,
+                });
+            }
+            start = i;
+        }
+    }
+    let vmax = pts.iter().map(|p| p.0).fold(0.0, f64::max);
+    let lines = Lines {
+        caption: "Static voltage–stretch curve (inertia dropped)".into(),
+        // Room on the right for the label of the pull-in point.
+        x_range: (vmax > 0.0).then_some((0.0, 1.15 * vmax)),
+        x_label: "V0 (kV, one-eighth model; 2·V0 across the film)".into(),
+        y_label: "thickness stretch λ".into(),
+        series: curves,
+        marks,
+        ..Default::default()
+    };
+    Figure::single(title, Panel::Lines(lines)).save(&curve.with_extension(""), format)
+}
+
 /// What kind of result folder `dir` is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ResultKind {
@@ -874,12 +1000,16 @@ pub enum ResultKind {
     Study,
     /// A `reproduce` output (both preload modes).
     Reproduce,
+    /// A `frequency-response` output.
+    FrequencyResponse,
 }
 
 /// Recognises a result folder by its files.
 pub fn result_kind(dir: &Path) -> Result<ResultKind> {
     if dir.join("trajectory.csv").is_file() {
         Ok(ResultKind::Simulation)
+    } else if dir.join("frequency_response.csv").is_file() {
+        Ok(ResultKind::FrequencyResponse)
     } else if dir.join("figures/index.json").is_file() {
         Ok(ResultKind::Study)
     } else if crate::reproduce_cmd::MODES
@@ -897,7 +1027,7 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         bail!(deasim::Error::invalid(
             "plot",
             &dir.display().to_string(),
-            "not a deasim result: expected trajectory.csv (simulate), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
+            "not a deasim result: expected trajectory.csv (simulate), frequency_response.csv (frequency-response), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
         ))
     }
 }
@@ -907,6 +1037,7 @@ pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
     match result_kind(dir)? {
         ResultKind::Simulation => simulation_figures(dir, opts),
         ResultKind::Study => study_figures(dir, opts),
+        ResultKind::FrequencyResponse => frequency_response_figure(dir, opts.format),
         ResultKind::Reproduce => {
             let mut files = Vec::new();
             for m in crate::reproduce_cmd::MODES {

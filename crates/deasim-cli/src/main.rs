@@ -9,7 +9,9 @@ mod output;
 mod plot;
 mod report;
 mod reproduce_cmd;
+mod response_cmd;
 mod simulate_cmd;
+mod statics_cmd;
 mod study_cmd;
 mod tables;
 

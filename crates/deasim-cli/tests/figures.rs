@@ -264,3 +264,86 @@ fn groups_too_large_to_overlay_are_ranked_but_not_drawn() {
     let (_, _, polygons) = parse_svg(&dir.join("r/figures/radar.svg"));
     assert_eq!(polygons, 13, "the radar still shows every value");
 }
+
+#[test]
+fn frequency_response_and_statics_figures() {
+    let dir = scratch("fig-fr");
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--damping-ratio",
+            "0.05",
+            "--voltage",
+            "2kV",
+            "--from",
+            "140Hz",
+            "--to",
+            "170Hz",
+            "--points",
+            "4",
+            "--periods",
+            "20",
+            "--plot",
+            "--out",
+            "fr",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = dir.join("fr/frequency_response.svg");
+    let (texts, lines, _) = parse_svg(&svg);
+    assert_eq!(curves_of(&lines, COLORS[0]), 1, "up-sweep");
+    assert_eq!(curves_of(&lines, COLORS[1]), 1, "down-sweep");
+    for t in [
+        "up-sweep",
+        "down-sweep",
+        "drive frequency f (Hz); response at 2f",
+    ] {
+        assert!(texts.iter().any(|x| x == t), "no '{t}' in {texts:?}");
+    }
+    assert!(
+        texts.iter().any(|x| x.starts_with("fn/2 = 156.")),
+        "{texts:?}"
+    );
+    // `deasim plot` recognises the folder and redraws the same figure.
+    let before = svg_text(&svg);
+    std::fs::remove_file(&svg).unwrap();
+    let o = deasim(&["plot", "fr"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(svg_text(&svg), before);
+
+    std::fs::write(
+        dir.join("nh.toml"),
+        "model = \"neo-hookean\"\nshear_modulus = 2e4\ndensity = 1000\nrelative_permittivity = 4.7\n",
+    )
+    .unwrap();
+    let o = deasim(
+        &[
+            "statics",
+            "--material",
+            "nh.toml",
+            "--prestretch",
+            "1",
+            "--curve",
+            "c.csv",
+            "--plot",
+            "--format",
+            "both",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (texts, lines, _) = parse_svg(&dir.join("c.svg"));
+    assert!(curves_of(&lines, COLORS[0]) >= 1 && curves_of(&lines, COLORS[3]) >= 1);
+    assert!(texts.iter().any(|t| t == "stable") && texts.iter().any(|t| t == "unstable"));
+    // The pull-in point is labelled with its voltage (15.07 kV for μ = 20 kPa).
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.starts_with("15.0") && t.ends_with("kV")),
+        "{texts:?}"
+    );
+    assert_eq!(png_size(&dir.join("c.png")), (900, 574));
+    let o = deasim(&["statics", "--plot"], &dir);
+    assert_eq!(o.status.code(), Some(2), "--plot needs --curve");
+}

@@ -102,6 +102,13 @@ pub fn frequency_response(
     settle_periods: f64,
 ) -> Result<FrequencyResponse> {
     case.validate()?;
+    if case.biaxial_y().is_some() {
+        return Err(Error::invalid(
+            "prestretch_y",
+            &format!("{:?}", case.prestretch_y),
+            "the frequency response is equi-biaxial only",
+        ));
+    }
     if !case.material.maxwell().is_empty() {
         return Err(Error::invalid(
             "material",

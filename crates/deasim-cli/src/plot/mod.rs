@@ -251,7 +251,8 @@ fn font(size: u32) -> FontDesc<'static> {
 
 /// Compact number for axis ticks.
 pub fn tick(v: f64) -> String {
-    if v == 0.0 {
+    // Key points accumulated in floating point land near, not on, zero (−2.8e-17).
+    if v.abs() < 1e-12 {
         return "0".into();
     }
     let a = v.abs();
@@ -287,5 +288,6 @@ mod tests {
         assert_eq!(tick(2.0), "2");
         assert_eq!(tick(1.5e-5), "1.5e-5");
         assert_eq!(tick(0.0), "0");
+        assert_eq!(tick(-2.8e-17), "0");
     }
 }
