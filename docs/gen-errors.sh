@@ -57,7 +57,6 @@ run simulate --material spring-material.toml
 run simulate --prestretch-y 0.5
 run simulate --prestretch-y 1.2 --damping-ratio 0.1
 run simulate --prestretch-y 1.2 --material ve-material.toml
-run frequency-response --material ve-material.toml
 run simulate --plot --format jpeg
 run simulate --plot --steady-window 0s
 run plot missing

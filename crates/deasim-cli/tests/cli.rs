@@ -426,7 +426,7 @@ fn viscoelastic_material_file_settles_and_reports_dissipation() {
     let branches = v["case"]["material"]["maxwell"].as_array().unwrap();
     assert_eq!(branches.len(), 1);
     assert_eq!(branches[0]["relaxation_time_s"].as_f64(), Some(0.05));
-    // The frequency response refuses what it cannot carry.
+    // The frequency response carries the branch states from one frequency to the next.
     let o = deasim(
         &[
             "frequency-response",
@@ -434,13 +434,15 @@ fn viscoelastic_material_file_settles_and_reports_dissipation() {
             ve.to_str().unwrap(),
             "--points",
             "2",
+            "--periods",
+            "4",
+            "--json",
             "--out",
             "f",
         ],
         &dir,
     );
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("Maxwell"), "{}", stderr(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 #[test]

@@ -10,13 +10,18 @@
 //! f ≈ fₙ/2. The output gives both the drive and the response (2f) frequency. Use
 //! damping ([`crate::simulate::Case::damping_ratio`]) so that a steady state exists.
 //!
+//! Elastic, viscoelastic (the branch states are carried over too) and general
+//! biaxial films (λ is then the thickness stretch λ₃) are all swept the same way.
+//!
 //! The two sweeps run in parallel; each is sequential and deterministic, so the result
 //! is identical in bits whatever the thread count.
 
+use crate::biaxial::BiaxialModel;
 use crate::drive::Drive;
 use crate::error::{require_positive, Error, Result};
 use crate::simulate::Case;
-use crate::solver::{solve, OutputGrid, Termination};
+use crate::solver::{solve, OutputGrid, Solution, Termination};
+use crate::viscoelastic::Viscoelastic;
 
 /// One frequency of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,8 +61,20 @@ pub fn linear_frequencies(from: f64, to: f64, n: usize) -> Result<Vec<f64>> {
         .collect())
 }
 
-fn sweep(case: &Case, freqs: &[f64], settle_periods: f64) -> Result<Vec<ResponsePoint>> {
-    let mut state: Option<[f64; 2]> = None;
+/// Integrates one frequency of a sweep: (case at that frequency, carried state or
+/// `None` for the initial one, duration, grid) → solution.
+type Integrator<const N: usize> =
+    dyn Fn(&Case, Option<[f64; N]>, f64, OutputGrid) -> Result<Solution<N>> + Sync;
+
+/// One sweep over `freqs` for a system of state size N; `thickness` reads λ off a state.
+fn sweep<const N: usize>(
+    case: &Case,
+    freqs: &[f64],
+    settle_periods: f64,
+    integrate: &Integrator<N>,
+    thickness: fn(&[f64; N]) -> f64,
+) -> Result<Vec<ResponsePoint>> {
+    let mut state: Option<[f64; N]> = None;
     let mut out = Vec::with_capacity(freqs.len());
     for &f in freqs {
         let mut c = case.clone();
@@ -68,10 +85,8 @@ fn sweep(case: &Case, freqs: &[f64], settle_periods: f64) -> Result<Vec<Response
         let step = period / 200.0;
         c.duration = duration;
         c.output_step = step;
-        let model = c.model()?;
         let grid = OutputGrid::covering(duration, step)?;
-        let y0 = state.unwrap_or_else(|| model.initial_state());
-        let sol = solve(&model, y0, duration, grid, &c.solver)?;
+        let sol = integrate(&c, state, duration, grid)?;
         let ok = matches!(sol.termination, Termination::Completed);
         let n = sol.states.len();
         let last = sol
@@ -79,8 +94,9 @@ fn sweep(case: &Case, freqs: &[f64], settle_periods: f64) -> Result<Vec<Response
             .partition_point(|&t| t < duration - period - 1e-9 * step);
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for y in &sol.states[last.min(n.saturating_sub(1))..] {
-            lo = lo.min(y[0]);
-            hi = hi.max(y[0]);
+            let l = thickness(y);
+            lo = lo.min(l);
+            hi = hi.max(l);
         }
         out.push(ResponsePoint {
             drive_frequency_hz: f,
@@ -94,6 +110,45 @@ fn sweep(case: &Case, freqs: &[f64], settle_periods: f64) -> Result<Vec<Response
     Ok(out)
 }
 
+/// Both sweeps for a system of state size N.
+fn sweeps<const N: usize>(
+    case: &Case,
+    freqs: &[f64],
+    settle_periods: f64,
+    integrate: &Integrator<N>,
+    thickness: fn(&[f64; N]) -> f64,
+) -> Result<FrequencyResponse> {
+    let down_freqs: Vec<f64> = freqs.iter().rev().copied().collect();
+    let (up, down) = rayon::join(
+        || sweep(case, freqs, settle_periods, integrate, thickness),
+        || sweep(case, &down_freqs, settle_periods, integrate, thickness),
+    );
+    let mut down = down?;
+    down.reverse();
+    Ok(FrequencyResponse { up: up?, down })
+}
+
+/// The viscoelastic sweeps with k = N − 3 Maxwell branches.
+fn viscoelastic_sweeps<const N: usize>(
+    case: &Case,
+    freqs: &[f64],
+    settle_periods: f64,
+) -> Result<FrequencyResponse> {
+    let integrate = |c: &Case, y0: Option<[f64; N]>, end: f64, grid: OutputGrid| {
+        let model = c.model()?;
+        let system = Viscoelastic::<N>::new(&model).ok_or_else(|| {
+            Error::invalid(
+                "maxwell branches",
+                c.material.name(),
+                "internal: state size",
+            )
+        })?;
+        let y0 = y0.unwrap_or_else(|| system.initial_state());
+        solve(&system, y0, end, grid, &c.solver)
+    };
+    sweeps::<N>(case, freqs, settle_periods, &integrate, |y| y[0])
+}
+
 /// Sweeps `case` (its drive's waveform and amplitude; its frequency is replaced) over
 /// `freqs` (ascending) up and down, `settle_periods` drive periods per frequency.
 pub fn frequency_response(
@@ -102,20 +157,6 @@ pub fn frequency_response(
     settle_periods: f64,
 ) -> Result<FrequencyResponse> {
     case.validate()?;
-    if case.biaxial_y().is_some() {
-        return Err(Error::invalid(
-            "prestretch_y",
-            &format!("{:?}", case.prestretch_y),
-            "the frequency response is equi-biaxial only",
-        ));
-    }
-    if !case.material.maxwell().is_empty() {
-        return Err(Error::invalid(
-            "material",
-            case.material.name(),
-            "the frequency response does not carry Maxwell-branch states yet: use an elastic material with damping_ratio",
-        ));
-    }
     if !(settle_periods.is_finite() && settle_periods >= 2.0) {
         return Err(Error::out_of_range(
             "periods",
@@ -130,20 +171,99 @@ pub fn frequency_response(
             "need an ascending, non-empty list",
         ));
     }
-    let down_freqs: Vec<f64> = freqs.iter().rev().copied().collect();
-    let (up, down) = rayon::join(
-        || sweep(case, freqs, settle_periods),
-        || sweep(case, &down_freqs, settle_periods),
-    );
-    let mut down = down?;
-    down.reverse();
-    Ok(FrequencyResponse { up: up?, down })
+    if case.biaxial_y().is_some() {
+        let integrate = |c: &Case, y0: Option<[f64; 4]>, end: f64, grid: OutputGrid| {
+            let model = c.biaxial_model()?;
+            solve(
+                &model,
+                y0.unwrap_or_else(|| model.initial_state()),
+                end,
+                grid,
+                &c.solver,
+            )
+        };
+        return sweeps::<4>(case, freqs, settle_periods, &integrate, |y| {
+            BiaxialModel::thickness(y).0
+        });
+    }
+    match case.material.maxwell().len() {
+        0 => {
+            let integrate = |c: &Case, y0: Option<[f64; 2]>, end: f64, grid: OutputGrid| {
+                let model = c.model()?;
+                solve(
+                    &model,
+                    y0.unwrap_or_else(|| model.initial_state()),
+                    end,
+                    grid,
+                    &c.solver,
+                )
+            };
+            sweeps::<2>(case, freqs, settle_periods, &integrate, |y| y[0])
+        }
+        1 => viscoelastic_sweeps::<4>(case, freqs, settle_periods),
+        2 => viscoelastic_sweeps::<5>(case, freqs, settle_periods),
+        3 => viscoelastic_sweeps::<6>(case, freqs, settle_periods),
+        4 => viscoelastic_sweeps::<7>(case, freqs, settle_periods),
+        k => Err(Error::out_of_range(
+            "maxwell branches",
+            k as f64,
+            "at most 4",
+        )),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::drive::Waveform;
+    use crate::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
+
+    fn nh(mu: f64) -> InvariantModel {
+        InvariantModel::NeoHookean { shear_modulus: mu }
+    }
+
+    #[test]
+    fn a_branch_that_never_relaxes_sweeps_as_the_film_of_all_springs() {
+        // No pre-stretch: ζ(0) = 1 and τ → ∞ make the branch a parallel spring, so
+        // the sweep (branch states carried over) equals the elastic μ_eq + μ_b film's.
+        let law = |mu| ConstitutiveLaw::Invariant(nh(mu));
+        let ve = Material::new("ve", 1000.0, 4.7, 8.854e-12, law(2e4))
+            .unwrap()
+            .with_maxwell(vec![MaxwellBranch::new(nh(3e4), 1e12).unwrap()])
+            .unwrap();
+        let el = Material::new("el", 1000.0, 4.7, 8.854e-12, law(5e4)).unwrap();
+        let run = |m: Material| {
+            let mut c = Case::paper_baseline();
+            c.material = m;
+            c.prestretch = 1.0;
+            c.drive = Drive::new(Waveform::Sine, 2e3, 10.0).unwrap();
+            c.solver.rtol = 1e-11;
+            c.solver.atol = 1e-13;
+            frequency_response(&c, &[40.0, 50.0, 60.0], 6.0).unwrap()
+        };
+        let (a, b) = (run(ve), run(el));
+        for (x, y) in a.up.iter().chain(&a.down).zip(b.up.iter().chain(&b.down)) {
+            assert!(x.ok && y.ok);
+            assert!(x.amplitude > 1e-4);
+            assert!((x.amplitude - y.amplitude).abs() < 1e-9, "{x:?} {y:?}");
+        }
+    }
+
+    #[test]
+    fn uniaxial_prestretch_sweeps_on_the_thickness_stretch() {
+        let mut c = Case::paper_baseline();
+        c.prestretch = 2.0;
+        c.prestretch_y = Some(1.0);
+        c.drive = Drive::new(Waveform::Sine, 5e3, 10.0).unwrap();
+        c.solver.rtol = 1e-9;
+        c.solver.atol = 1e-11;
+        let r = frequency_response(&c, &[50.0, 60.0], 4.0).unwrap();
+        for p in r.up.iter().chain(&r.down) {
+            assert!(p.ok && p.amplitude > 0.0);
+            // Centred near the pre-stretched thickness 1/(2·1) = 0.5.
+            assert!((p.center - 0.5).abs() < 0.05, "{p:?}");
+        }
+    }
 
     #[test]
     fn small_drive_resonates_at_half_the_natural_frequency() {
