@@ -194,7 +194,18 @@ pub fn run_study(
     records.sort_by_key(|r| r.case_id);
     write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
     if let Some((plot, settings)) = plot {
-        study_plots(dir, study, &outcomes, &records, plot, settings)?;
+        // Cases finished by an earlier, interrupted run have no trace in memory: run
+        // the ones the figures need again (the results are deterministic, so they are
+        // the journal's to the bit).
+        let redo: Vec<PlannedCase> = plan
+            .iter()
+            .filter(|p| finished.contains(&p.id) && keep(p))
+            .cloned()
+            .collect();
+        let mut all = outcomes;
+        all.extend(study::run(&redo, opts.threads, &keep, &|_| ())?);
+        all.sort_by_key(|o| o.planned.id);
+        study_plots(dir, study, &all, &records, plot, settings)?;
     }
     Ok(records)
 }
@@ -227,7 +238,8 @@ pub fn study_plots(
     }
     for g in groups {
         let cases: Vec<&CaseOutcome> = outcomes.iter().filter(|o| o.planned.group == g).collect();
-        if cases.len() > MAX_OVERLAY {
+        // The group's size in the study, not in this run (a resumed run holds fewer).
+        if records.iter().filter(|r| r.group == g).count() > MAX_OVERLAY {
             continue;
         }
         let prefix: String = g

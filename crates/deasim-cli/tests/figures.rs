@@ -347,3 +347,37 @@ fn frequency_response_and_statics_figures() {
     let o = deasim(&["statics", "--plot"], &dir);
     assert_eq!(o.status.code(), Some(2), "--plot needs --curve");
 }
+
+#[test]
+fn a_resumed_study_draws_the_same_figures() {
+    let dir = scratch("fig-resume");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "a", "--quiet", "--plot"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Every case is in the journal of "b" already: the resumed run simulates none
+    // for the cases.csv, and must still draw every trace.
+    let o = deasim(&["study", "s.toml", "--out", "b", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = deasim(
+        &[
+            "study", "s.toml", "--out", "b", "--quiet", "--resume", "--plot",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "length.svg",
+        "waveform.svg",
+        "radar.svg",
+        "comprehensive.svg",
+    ] {
+        assert_eq!(
+            svg_text(&dir.join("a/figures").join(f)),
+            svg_text(&dir.join("b/figures").join(f)),
+            "{f}"
+        );
+    }
+}
