@@ -54,6 +54,8 @@ run simulate --material unstable-material.toml
 run simulate --material model-material.toml
 run simulate --material tau-material.toml
 run simulate --material spring-material.toml
+run simulate --damping-ratio 0.1 --damping-coefficient 5
+run simulate --damping-coefficient -5
 run simulate --prestretch-y 0.5
 run simulate --prestretch-y 1.2 --damping-ratio 0.1
 run simulate --prestretch-y 1.2 --material ve-material.toml

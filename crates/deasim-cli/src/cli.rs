@@ -52,9 +52,13 @@ enum Command {
 /// How figures are drawn.
 #[derive(Debug, Args)]
 pub struct FigureArgs {
-    /// Image format of the figures: svg, png or both.
+    /// Image format of the figures: svg, png or both (SVG is always written; png and
+    /// both add a PNG of each figure).
     #[arg(long, default_value = "svg")]
     pub format: String,
+    /// Leave the drive voltage off the time-response figure of `simulate --plot`.
+    #[arg(long)]
+    pub no_voltage_trace: bool,
     /// Length of the steady-state detail at the end of a run.
     #[arg(long, default_value = "20ms", allow_hyphen_values = true)]
     pub steady_window: String,
@@ -75,7 +79,8 @@ impl FigureArgs {
             ));
         }
         Ok(crate::figures::PlotOptions {
-            format: self.format.parse()?,
+            format: self.format.parse::<crate::plot::Format>()?.with_svg(),
+            voltage_trace: !self.no_voltage_trace,
             steady_window,
             log_spectrum: self.log_spectrum,
         })
@@ -125,7 +130,7 @@ pub struct FrequencyResponseArgs {
     /// Also draw frequency_response.svg (both sweeps against f, with fn/2 marked).
     #[arg(long)]
     pub plot: bool,
-    /// Image format of the figure: svg, png or both.
+    /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, default_value = "svg")]
     pub format: String,
     /// The case: every `simulate` flag (the frequency is swept; --out is the folder
@@ -158,7 +163,7 @@ pub struct StaticsArgs {
     /// Also draw the curve (needs --curve; written next to it as .svg/.png).
     #[arg(long, requires = "curve")]
     pub plot: bool,
-    /// Image format of the figure: svg, png or both.
+    /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, default_value = "svg")]
     pub format: String,
     /// Print JSON.
@@ -313,6 +318,10 @@ pub struct SimulateArgs {
     /// Viscous damping ratio relative to the linearised natural frequency. [default: 0]
     #[arg(long, allow_hyphen_values = true)]
     pub damping_ratio: Option<String>,
+    /// Viscous damping coefficient c in 1/s (−c·dλ/dt in the acceleration), instead
+    /// of --damping-ratio. [default: 0]
+    #[arg(long, allow_hyphen_values = true)]
+    pub damping_coefficient: Option<String>,
     /// Output folder for trajectory.csv, indicators.json and spectrum.csv.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -344,6 +353,7 @@ impl SimulateArgs {
             ("spectrum_start", &self.spectrum_start),
             ("max_steps", &self.max_steps),
             ("damping_ratio", &self.damping_ratio),
+            ("damping_coefficient", &self.damping_coefficient),
         ];
         all.into_iter()
             .filter_map(|(k, v)| v.as_deref().map(|v| (k, v)))

@@ -23,6 +23,8 @@ pub struct PlotOptions {
     pub steady_window: f64,
     /// Plot spectra with a logarithmic amplitude axis.
     pub log_spectrum: bool,
+    /// Draw the drive voltage on a second axis of the time response.
+    pub voltage_trace: bool,
 }
 
 impl Default for PlotOptions {
@@ -31,6 +33,7 @@ impl Default for PlotOptions {
             format: Format::Svg,
             steady_window: 0.02,
             log_spectrum: false,
+            voltage_trace: true,
         }
     }
 }
@@ -116,6 +119,9 @@ pub fn case_facts(case: &Value) -> Vec<(&'static str, String)> {
     v.push(("preload", text("preload")));
     if let Some(z) = num("damping_ratio").filter(|z| *z > 0.0) {
         v.push(("damping_ratio", format!("ζ = {z}")));
+    }
+    if let Some(c) = num("damping_coefficient_per_s").filter(|c| *c > 0.0) {
+        v.push(("damping_coefficient", format!("c = {c}/s")));
     }
     v
 }
@@ -439,10 +445,12 @@ pub fn simulation_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>
         x_label: "t (s)".into(),
         y_label: "thickness stretch λ".into(),
         series: vec![lam(0)],
-        secondary: Some((
-            "V0·w(t) (kV)".into(),
-            series("voltage", 7, t.clone(), volt_kv),
-        )),
+        secondary: opts.voltage_trace.then(|| {
+            (
+                "V0·w(t) (kV)".to_string(),
+                series("voltage", 7, t.clone(), volt_kv),
+            )
+        }),
         ordered_x: true,
         ..Default::default()
     };

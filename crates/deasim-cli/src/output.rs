@@ -160,6 +160,7 @@ pub fn case_json(case: &Case) -> Value {
         "spectrum_window": case.spectrum_window.name(),
         "spectrum_start_s": case.spectrum_start,
         "damping_ratio": case.damping_ratio,
+        "damping_coefficient_per_s": case.damping_coefficient,
         "prestretch_y": case.prestretch_y,
     })
 }

@@ -10,7 +10,7 @@ use deasim::units::{parse_quantity, Dimension};
 /// Runs the sweeps and writes frequency_response.csv/.json (and the figure).
 pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     let case = simulate_cmd::build_case(&args.case)?;
-    let format: Format = args.format.parse()?;
+    let format = args.format.parse::<Format>()?.with_svg();
     let from = parse_quantity("from", &args.from, Dimension::Frequency)?;
     let to = parse_quantity("to", &args.to, Dimension::Frequency)?;
     let freqs = deasim::response::linear_frequencies(from, to, args.points)?;

@@ -22,7 +22,7 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
         }
     }
     let case = b.build()?;
-    let format: Format = args.format.parse()?;
+    let format = args.format.parse::<Format>()?.with_svg();
     let model = case.model()?;
     let curve = model.static_curve(2000);
     let h0 = case.geometry.half_thickness();

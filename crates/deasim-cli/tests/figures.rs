@@ -121,17 +121,37 @@ fn steady_window_and_log_spectrum_options() {
             "--steady-window",
             "50ms",
             "--log-spectrum",
+            "--no-voltage-trace",
             "--out",
             "r",
         ],
         &dir,
     );
     assert!(o.status.success(), "{}", stderr(&o));
+    let (texts, lines, _) = parse_svg(&dir.join("r/time.svg"));
+    assert!(!texts.iter().any(|t| t.contains("V0·w(t)")), "{texts:?}");
+    assert!(!lines.iter().any(|(c, _)| c == "#7F7F7F"));
     let (texts, _, _) = parse_svg(&dir.join("r/steady.svg"));
     assert!(texts.iter().any(|t| t.contains("last 0.05 s")), "{texts:?}");
     let (texts, _, _) = parse_svg(&dir.join("r/spectrum.svg"));
     assert!(texts.iter().any(|t| t.starts_with("1e-")), "{texts:?}");
     assert!(!dir.join("r/steady.png").exists(), "svg is the default");
+    // SVG always: --format png adds the PNG.
+    let o = deasim(
+        &[
+            "simulate",
+            "--duration",
+            "0.2s",
+            "--plot",
+            "--format",
+            "png",
+            "--out",
+            "p",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("p/phase.svg").is_file() && dir.join("p/phase.png").is_file());
 }
 
 #[test]

@@ -23,6 +23,8 @@
 //! | `spectrum_start` | start of the spectrum's range | s | 0 |
 //! | `max_steps` | step budget | — | 1e8 |
 //! | `damping_ratio` | viscous damping ratio ζ (relative to the linearised ωₙ) | — | 0 |
+//! | `damping_coefficient` | viscous damping rate c (−cλ̇ in λ̈), instead of ζ | 1/s | 0 |
+//! | `prestretch_y` | pre-stretch along y (≠ `prestretch`: 2-DOF biaxial model) | — | = `prestretch` |
 
 use crate::drive::{Drive, Waveform};
 use crate::error::{Error, Result};
@@ -35,7 +37,7 @@ use crate::units::{parse_quantity, Dimension};
 use std::path::{Path, PathBuf};
 
 /// The accepted keys, in documentation order.
-pub const CASE_KEYS: [&str; 19] = [
+pub const CASE_KEYS: [&str; 20] = [
     "material",
     "prestretch",
     "length",
@@ -55,6 +57,7 @@ pub const CASE_KEYS: [&str; 19] = [
     "max_steps",
     "damping_ratio",
     "prestretch_y",
+    "damping_coefficient",
 ];
 
 /// A value as written by the user.
@@ -127,6 +130,7 @@ pub struct CaseBuilder {
     max_steps: Option<u64>,
     damping_ratio: Option<f64>,
     prestretch_y: Option<f64>,
+    damping_coefficient: Option<f64>,
 }
 
 impl CaseBuilder {
@@ -198,6 +202,18 @@ impl CaseBuilder {
             "output_step" => self.output_step = Some(number(Dimension::Time)?),
             "spectrum_window" => self.spectrum_window = Some(text()?.parse()?),
             "spectrum_start" => self.spectrum_start = Some(number(Dimension::Time)?),
+            "damping_coefficient" => {
+                // A rate in 1/s: plain SI numbers, or a frequency-like suffix (50Hz = 50/s).
+                let c = number(Dimension::Frequency)?;
+                if c < 0.0 {
+                    return Err(Error::out_of_range(
+                        "damping_coefficient",
+                        c,
+                        "must be a finite number >= 0 (1/s)",
+                    ));
+                }
+                self.damping_coefficient = Some(c);
+            }
             "damping_ratio" => {
                 let z = number(Dimension::Dimensionless)?;
                 if z < 0.0 {
@@ -305,6 +321,7 @@ impl CaseBuilder {
             spectrum_start: self.spectrum_start.unwrap_or(base.spectrum_start),
             damping_ratio: self.damping_ratio.unwrap_or(base.damping_ratio),
             prestretch_y: self.prestretch_y,
+            damping_coefficient: self.damping_coefficient.unwrap_or(0.0),
             indicator_settings: base.indicator_settings,
         };
         case.validate()?;

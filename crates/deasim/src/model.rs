@@ -41,7 +41,8 @@
 //! A linear viscous force −c·M(λ)·λ̇ with c = 2ζωₙ, ζ the damping ratio relative to
 //! the linearised natural frequency ωₙ about the zero-voltage rest state, adds −cλ̇ to
 //! λ̈ and dissipates power P = c·M(λ)·λ̇² ≥ 0, so that under a constant field
-//! T + U + ∫P dt is conserved (tested). ζ = 0 (the paper's undamped model) by default.
+//! T + U + ∫P dt is conserved (tested). ζ = 0 (the paper's undamped model) by default;
+//! the rate c may also be set directly ([`DeaModel::with_damping_rate`]).
 
 use crate::drive::{Drive, Piece};
 use crate::error::{require_positive, Error, Result};
@@ -194,6 +195,20 @@ impl DeaModel {
             ));
         }
         self.damping_rate = 2.0 * zeta * 2.0 * std::f64::consts::PI * self.natural_frequency_hz();
+        Ok(self)
+    }
+
+    /// The same model with viscous damping of rate (coefficient) c ≥ 0, 1/s: the force
+    /// −c·M(λ)·λ̇, i.e. −cλ̇ added to λ̈ (c = 2ζωₙ for a damping ratio ζ).
+    pub fn with_damping_rate(mut self, c: f64) -> Result<Self> {
+        if !(c.is_finite() && c >= 0.0) {
+            return Err(Error::out_of_range(
+                "damping_coefficient",
+                c,
+                "must be a finite number >= 0 (1/s)",
+            ));
+        }
+        self.damping_rate = c;
         Ok(self)
     }
 

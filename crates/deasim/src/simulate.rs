@@ -46,6 +46,9 @@ pub struct Case {
     pub spectrum_start: f64,
     /// Viscous damping ratio ζ ≥ 0 (default 0: the paper's undamped model).
     pub damping_ratio: f64,
+    /// Viscous damping coefficient c ≥ 0, 1/s (−cλ̇ in λ̈), instead of a ratio;
+    /// at most one of the two is non-zero.
+    pub damping_coefficient: f64,
     /// Pre-stretch λ₀ᵧ along y when it differs from `prestretch` (λ₀ₓ): the
     /// two-degree-of-freedom model of [`crate::biaxial`]. `None`: equi-biaxial.
     pub prestretch_y: Option<f64>,
@@ -71,6 +74,7 @@ impl Case {
             spectrum_window: Window::Rectangular,
             spectrum_start: 0.0,
             damping_ratio: 0.0,
+            damping_coefficient: 0.0,
             prestretch_y: None,
             indicator_settings: IndicatorSettings::default(),
         }
@@ -87,6 +91,20 @@ impl Case {
     /// Checks every parameter and their combinations.
     pub fn validate(&self) -> Result<()> {
         validate_prestretch(self.prestretch)?;
+        if self.damping_ratio != 0.0 && self.damping_coefficient != 0.0 {
+            return Err(Error::invalid(
+                "damping_coefficient",
+                &self.damping_coefficient.to_string(),
+                "give damping_ratio or damping_coefficient, not both",
+            ));
+        }
+        if !(self.damping_coefficient.is_finite() && self.damping_coefficient >= 0.0) {
+            return Err(Error::out_of_range(
+                "damping_coefficient",
+                self.damping_coefficient,
+                "must be a finite number >= 0 (1/s)",
+            ));
+        }
         if let Some(y) = self.prestretch_y {
             if !(y.is_finite() && y >= 1.0) {
                 return Err(Error::out_of_range(
@@ -150,14 +168,18 @@ impl Case {
 
     /// The dynamic model of this case (equi-biaxial; see [`Case::biaxial_model`]).
     pub fn model(&self) -> Result<DeaModel> {
-        DeaModel::new(
+        let model = DeaModel::new(
             &self.material,
             self.geometry,
             self.prestretch,
             self.preload,
             self.drive,
-        )?
-        .with_damping_ratio(self.damping_ratio)
+        )?;
+        if self.damping_coefficient != 0.0 {
+            model.with_damping_rate(self.damping_coefficient)
+        } else {
+            model.with_damping_ratio(self.damping_ratio)
+        }
     }
 }
 
@@ -388,10 +410,14 @@ impl Case {
     /// The two-degree-of-freedom model of a case with λ₀ᵧ ≠ λ₀ₓ.
     pub fn biaxial_model(&self) -> Result<BiaxialModel> {
         let ly = self.prestretch_y.unwrap_or(self.prestretch);
-        if self.damping_ratio != 0.0 {
+        if self.damping_ratio != 0.0 || self.damping_coefficient != 0.0 {
             return Err(Error::invalid(
-                "damping_ratio",
-                &self.damping_ratio.to_string(),
+                if self.damping_ratio != 0.0 {
+                    "damping_ratio"
+                } else {
+                    "damping_coefficient"
+                },
+                &self.damping_ratio.max(self.damping_coefficient).to_string(),
                 "viscous damping is supported with equi-biaxial pre-stretch only",
             ));
         }

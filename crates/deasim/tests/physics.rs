@@ -368,3 +368,64 @@ fn damped_baseline_settles() {
     .unwrap();
     assert!(released.settling_time.is_some(), "{released:?}");
 }
+
+/// A damping coefficient c makes the small free ring of a DC step decay as e^(−ct/2):
+/// successive maxima of λ − λ∞ one damped period T_d apart shrink by e^(−cT_d/2).
+#[test]
+fn damping_coefficient_sets_the_decay_rate() {
+    let c_rate = 40.0;
+    let sim = run(|c| {
+        c.drive = Drive::new(Waveform::Dc, 300.0, 1.0).unwrap();
+        c.damping_coefficient = c_rate;
+        c.duration = 0.05;
+        c.output_step = 1e-6;
+    });
+    let tr = &sim.trajectory;
+    let end = *tr.lambda.last().unwrap();
+    // λ∞ from the last samples is not reached yet; use the mean of two successive
+    // extremes instead: maxima and minima of λ(t).
+    let peaks: Vec<(f64, f64)> = (1..tr.time.len() - 1)
+        .filter(|&i| tr.lambda[i] > tr.lambda[i - 1] && tr.lambda[i] >= tr.lambda[i + 1])
+        .map(|i| (tr.time[i], tr.lambda[i]))
+        .collect();
+    let troughs: Vec<f64> = (1..tr.time.len() - 1)
+        .filter(|&i| tr.lambda[i] < tr.lambda[i - 1] && tr.lambda[i] <= tr.lambda[i + 1])
+        .map(|i| tr.lambda[i])
+        .collect();
+    assert!(
+        peaks.len() >= 4 && troughs.len() >= 4,
+        "{} peaks",
+        peaks.len()
+    );
+    // Peak-to-trough swings decay by e^(−cT_d/2) per period.
+    let swing = |k: usize| peaks[k].1 - troughs[k];
+    let td = peaks[2].0 - peaks[1].0;
+    let measured = swing(2) / swing(1);
+    let expected = (-c_rate * td / 2.0).exp();
+    assert_relative_eq!(measured, expected, max_relative = 2e-3);
+    assert!(end.is_finite());
+    // Setting c = 2ζωₙ is the same model as the ratio ζ.
+    let zeta = 0.05;
+    let by_ratio = run(|c| {
+        c.damping_ratio = zeta;
+        c.duration = 0.2;
+    });
+    let wn = 2.0 * std::f64::consts::PI * by_ratio.natural_frequency_hz;
+    let by_rate = run(|c| {
+        c.damping_coefficient = 2.0 * zeta * wn;
+        c.duration = 0.2;
+    });
+    let worst = by_ratio
+        .trajectory
+        .lambda
+        .iter()
+        .zip(&by_rate.trajectory.lambda)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-10, "{worst:e}");
+    // Both at once are refused.
+    let mut c = Case::paper_baseline();
+    c.damping_ratio = 0.05;
+    c.damping_coefficient = 10.0;
+    assert!(c.validate().unwrap_err().to_string().contains("not both"));
+}

@@ -35,7 +35,7 @@ fn register_font() {
     });
 }
 
-/// Image formats of the figures.
+/// Image formats of the figures (the CLI always adds SVG: [`Format::with_svg`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     /// SVG only.
