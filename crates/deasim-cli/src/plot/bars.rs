@@ -5,6 +5,7 @@ use super::{color, err, font, tick};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Bars of several indicators over the same categories.
 #[derive(Debug, Clone, Default)]
@@ -70,11 +71,15 @@ impl Bars {
                             .map_err(err)?;
                     }
                     None => {
+                        // Undefined (e.g. Ts of a run that never settles): centred mark.
+                        let style = font(10)
+                            .color(&RGBColor(120, 120, 120))
+                            .pos(Pos::new(HPos::Center, VPos::Bottom));
                         chart
                             .draw_series(std::iter::once(Text::new(
                                 "n/a",
-                                (x - 0.2, lo + 0.05 * (hi - lo)),
-                                font(11).color(&RGBColor(120, 120, 120)),
+                                (x, lo + 0.02 * (hi - lo)),
+                                style,
                             )))
                             .map_err(err)?;
                     }
@@ -86,7 +91,6 @@ impl Bars {
 
     /// One row of colour swatches naming the categories (instead of crowded ticks).
     fn legend<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
-        use plotters::style::text_anchor::{HPos, Pos, VPos};
         let mut x = 16i32;
         for (i, c) in self.categories.iter().enumerate() {
             area.draw(&Rectangle::new([(x, 9), (x + 14, 21)], color(i).filled()))
