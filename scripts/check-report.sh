@@ -8,7 +8,7 @@ shot=${2:-$(dirname "$report")/screenshot.png}
 if ! command -v chromium >/dev/null 2>&1; then
     echo "check-report: installing chromium (Debian package)" >&2
     export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq >/dev/null
+    apt-get update -qq >/dev/null || echo "check-report: apt-get update failed; trying the install anyway" >&2
     apt-get install -y -qq chromium >/dev/null
 fi
 profile=$(mktemp -d)
