@@ -35,7 +35,10 @@
 //! [`material`] (Ogden, presets, files) → [`prestretch`] (s(λₚ) and its inverse) →
 //! [`drive`] (waveforms) → [`model`] (Eq. 19, energies) → [`solver`] (RK4, DOPRI5,
 //! DOP853) → [`indicators`], [`spectrum`] → [`simulate`] (one run) and [`case`]
-//! (the key/value vocabulary of flags and case files).
+//! (the key/value vocabulary of flags and case files). Beyond the paper:
+//! [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF),
+//! [`statics`] (pull-in), [`response`] (frequency sweeps); [`study`] and [`design`]
+//! run parameter studies and rank them with the radar-chart method.
 
 #![warn(missing_docs)]
 
