@@ -235,6 +235,12 @@ struct RankArgs {
     /// Output folder for ranking.csv, radar.csv, comprehensive.csv, parameter_influence.csv.
     #[arg(long, default_value = "out/rank")]
     out: PathBuf,
+    /// Also draw the radar charts (figures/radar.svg, figures/comprehensive.svg).
+    #[arg(long)]
+    plot: bool,
+    /// Image format of the figures: svg, png or both (SVG is always written).
+    #[arg(long, default_value = "svg")]
+    format: String,
 }
 
 #[derive(Debug, Args)]
@@ -468,10 +474,22 @@ pub fn run(cli: Cli) -> Result<()> {
                 args.design.weights.as_deref(),
                 args.design.directions.as_deref(),
             )?;
+            let format = args.format.parse::<crate::plot::Format>()?.with_svg();
             let records = study_cmd::read_cases(&args.cases)?;
             let rows = study_cmd::design_rows(&records, args.modulator);
             let ranking = deasim::design::rank(&rows, &settings)?;
-            let files = study_cmd::write_ranking(&args.out, &ranking)?;
+            let mut files = study_cmd::write_ranking(&args.out, &ranking)?;
+            if args.plot {
+                let opts = crate::figures::PlotOptions {
+                    format,
+                    ..Default::default()
+                };
+                let name = match args.modulator {
+                    Some(lp) => format!("{} at λp = {lp}", args.cases.display()),
+                    None => args.cases.display().to_string(),
+                };
+                files.extend(crate::figures::ranking_figures(&args.out, &name, &opts)?);
+            }
             print!("{}", study_cmd::ranking_table(&ranking, 10));
             let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
             println!("wrote {}", names.join(", "));

@@ -44,6 +44,18 @@ pub const TRANSIENT_WINDOW: f64 = 0.2;
 /// Groups with more cases than this get no overlaid trace figures (unreadable).
 pub const MAX_OVERLAY: usize = 10;
 
+/// Most polygons on one radar: a larger group shows its best-scoring values.
+pub const MAX_RADAR: usize = 12;
+
+/// Panel letter (a), (b), …; past (z) the panel number.
+fn panel_letter(k: usize) -> String {
+    if k < 26 {
+        char::from(b'a' + k as u8).to_string()
+    } else {
+        (k + 1).to_string()
+    }
+}
+
 /// The five indicators as (CSV column, axis name with unit).
 const INDICATORS: [(&str, &str); 5] = [
     ("steady_amplitude", "As"),
@@ -738,17 +750,25 @@ fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result
     let mut panels: Vec<Panel> = Vec::new();
     for (k, g) in groups.iter().enumerate() {
         let rows: Vec<&Scored> = per_group.iter().filter(|s| &s.group == g).collect();
-        let letter = (b'a' + k as u8) as char;
+        // A factorial group can hold thousands of cases: show its best few.
+        let mut shown: Vec<usize> = (0..rows.len()).collect();
+        let mut caption = format!("({}) {g}", panel_letter(k));
+        if rows.len() > MAX_RADAR {
+            shown.sort_by(|&a, &b| rows[b].score.total_cmp(&rows[a].score).then(a.cmp(&b)));
+            shown.truncate(MAX_RADAR);
+            caption = format!("{caption}: best {MAX_RADAR} of {}", rows.len());
+        }
         panels.push(Panel::Radar(Radar {
-            caption: format!("({letter}) {g}"),
+            caption,
             axes: RADAR_AXES.iter().map(|s| s.to_string()).collect(),
-            polygons: rows
+            polygons: shown
                 .iter()
                 .enumerate()
-                .map(|(i, s)| Polygon {
-                    label: format!("{} ({:.2})", s.value, s.score),
-                    color: i,
-                    values: s.norm.clone(),
+                .map(|(pos, &i)| Polygon {
+                    label: format!("{} ({:.2})", rows[i].value, rows[i].score),
+                    // The colours of the group's other figures (its case order).
+                    color: if rows.len() > MAX_RADAR { pos } else { i },
+                    values: rows[i].norm.clone(),
                 })
                 .collect(),
         }));
@@ -757,7 +777,7 @@ fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result
     let table = Table {
         caption: format!(
             "({}) ranking of parameter values (top 10)",
-            (b'a' + groups.len() as u8) as char
+            panel_letter(groups.len())
         ),
         header: ["rank", "parameter", "value", "score"]
             .iter()
@@ -845,6 +865,19 @@ fn read_influence(path: &Path) -> Result<Vec<Vec<String>>> {
         rows.push(vec![cell(0), cell(1), num(2), cell(3), num(4)]);
     }
     Ok(rows)
+}
+
+/// Radars and the comprehensive radar of a ranking folder (`deasim rank --plot`),
+/// with a `figures/index.json` so that `deasim plot` redraws them.
+pub fn ranking_figures(dir: &Path, name: &str, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
+    let index = FigureIndex {
+        study: name.to_string(),
+        ..Default::default()
+    };
+    let fig = dir.join("figures");
+    std::fs::create_dir_all(&fig)?;
+    write_index(&fig, &index)?;
+    design_figures(dir, &index, opts)
 }
 
 /// The figures of a study folder (`figures/index.json` and the ranking files).

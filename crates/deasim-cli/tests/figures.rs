@@ -401,3 +401,36 @@ fn a_resumed_study_draws_the_same_figures() {
         );
     }
 }
+
+#[test]
+fn a_factorial_radar_shows_its_best_values_only() {
+    let dir = scratch("fig-factorial");
+    std::fs::write(
+        dir.join("s.toml"),
+        "[baseline]\nduration = \"0.1s\"\n[vary]\nmode = \"factorial\"\nvoltage = [\"1kV\", \"3kV\", \"5kV\", \"10kV\"]\nwaveform = [\"sine\", \"square\", \"triangle\", \"sawtooth\"]\n",
+    )
+    .unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--report"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (texts, _, polygons) = parse_svg(&dir.join("r/figures/radar.svg"));
+    assert_eq!(polygons, 12);
+    assert!(
+        texts.iter().any(|t| t.ends_with("best 12 of 16")),
+        "{texts:?}"
+    );
+    let html = std::fs::read_to_string(dir.join("r/report/index.html")).unwrap();
+    assert_eq!(
+        html.matches("<figure class=\"plot\"").count(),
+        2,
+        "no overlay of 16 cases"
+    );
+    // `deasim rank --plot` draws the same radar from cases.csv alone.
+    let o = deasim(&["rank", "r/cases.csv", "--out", "k", "--plot"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, _, polygons) = parse_svg(&dir.join("k/figures/radar.svg"));
+    assert_eq!(polygons, 12);
+    assert!(dir.join("k/figures/comprehensive.svg").is_file());
+}
