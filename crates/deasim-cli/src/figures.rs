@@ -891,7 +891,61 @@ pub fn study_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
         files.extend(f.save(&fig.join(&g.prefix), opts.format)?);
     }
     files.extend(design_figures(dir, &index, opts)?);
+    let modulator = dir.join("modulator/influence_by_prestretch.csv");
+    if modulator.is_file() {
+        files.extend(modulator_figure(&modulator, &fig, &index, opts)?);
+    }
     Ok(files)
+}
+
+/// Pre-stretch as a modulator: the influence (spread of score) of each parameter
+/// against λp, from `modulator/influence_by_prestretch.csv`.
+fn modulator_figure(
+    csv_path: &Path,
+    fig: &Path,
+    index: &FigureIndex,
+    opts: &PlotOptions,
+) -> Result<Vec<PathBuf>> {
+    let mut r = csv::Reader::from_path(csv_path)
+        .with_context(|| format!("cannot read {}", csv_path.display()))?;
+    let mut by_param: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: bad row {}", csv_path.display(), line + 2))?;
+        let num = |j: usize| -> Result<f64> {
+            rec.get(j)
+                .unwrap_or("")
+                .parse::<f64>()
+                .with_context(|| format!("{}: row {}: not a number", csv_path.display(), line + 2))
+        };
+        let (lp, spread) = (num(0)?, num(2)?);
+        let name = rec.get(1).unwrap_or("").to_string();
+        match by_param.iter_mut().find(|p| p.0 == name) {
+            Some(p) => {
+                p.1.push(lp);
+                p.2.push(spread);
+            }
+            None => by_param.push((name, vec![lp], vec![spread])),
+        }
+    }
+    let lines = Lines {
+        caption: "Influence of each parameter (spread of its score) at each pre-stretch".into(),
+        x_label: "pre-stretch λp".into(),
+        y_label: "spread of score across the parameter's values".into(),
+        series: by_param
+            .into_iter()
+            .enumerate()
+            .map(|(i, (name, x, y))| series(&name, i, x, y))
+            .collect(),
+        ordered_x: true,
+        ..Default::default()
+    };
+    // Not a figure of the paper (its Section 3.4 states the modulation in words).
+    let name = "modulator_influence";
+    Figure::single(
+        &format!("Pre-stretch as a modulator — {}", index.study),
+        Panel::Lines(lines),
+    )
+    .save(&fig.join(name), opts.format)
 }
 
 /// Reads `figures/index.json`.

@@ -95,6 +95,11 @@ pub fn figure_files(dir: &Path, index: &FigureIndex) -> Vec<(PathBuf, String)> {
         fig.join(format!("{comp}.svg")),
         "Comprehensive radar of the best value of each parameter (Fig. 11)".into(),
     ));
+    let modulator = "modulator_influence";
+    v.push((
+        fig.join(format!("{modulator}.svg")),
+        "Pre-stretch as a modulator: the influence of each parameter at each pre-stretch".into(),
+    ));
     v.retain(|(p, _)| p.is_file());
     v
 }
