@@ -401,6 +401,27 @@ fn read_numeric(path: &Path, columns: &[&str], grouped: bool) -> Result<Long> {
     Ok(out)
 }
 
+/// A JSON file written by a run.
+fn read_json(path: &Path) -> Result<Value> {
+    let t =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    serde_json::from_str(&t).with_context(|| format!("{} is not JSON", path.display()))
+}
+
+/// A title from the resolved case under `info["case"]`, without the `skip` facts.
+fn facts_title(info: &Value, skip: &[&str]) -> String {
+    info.get("case")
+        .map(|c| {
+            case_facts(c)
+                .into_iter()
+                .filter(|f| !skip.contains(&f.0))
+                .map(|f| f.1)
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default()
+}
+
 fn series(label: &str, color: usize, x: Vec<f64>, y: Vec<f64>) -> Series {
     Series {
         label: label.to_string(),
@@ -430,22 +451,8 @@ pub fn simulation_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>
         &["t", "lambda", "dlambda_dt", "voltage"],
     )?;
     let sp = read_columns(&dir.join("spectrum.csv"), &["frequency_hz", "amplitude"])?;
-    let info: Value = {
-        let p = dir.join("indicators.json");
-        let t =
-            std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
-        serde_json::from_str(&t).with_context(|| format!("{} is not JSON", p.display()))?
-    };
-    let facts = info
-        .get("case")
-        .map(|c| {
-            case_facts(c)
-                .into_iter()
-                .map(|f| f.1)
-                .collect::<Vec<_>>()
-                .join(", ")
-        })
-        .unwrap_or_default();
+    let info = read_json(&dir.join("indicators.json"))?;
+    let facts = facts_title(&info, &[]);
     let (t, lambda, rate, volt) = (&tr[0], &tr[1], &tr[2], &tr[3]);
     let end = t.last().copied().unwrap_or(0.0);
     let start = t.first().copied().unwrap_or(0.0);
@@ -968,12 +975,7 @@ pub fn frequency_response_figure(dir: &Path, format: Format) -> Result<Vec<PathB
         &dir.join("frequency_response.csv"),
         &["drive_frequency_hz", "up_amplitude", "down_amplitude"],
     )?;
-    let info: Value = {
-        let p = dir.join("frequency_response.json");
-        let t =
-            std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
-        serde_json::from_str(&t).with_context(|| format!("{} is not JSON", p.display()))?
-    };
+    let info = read_json(&dir.join("frequency_response.json"))?;
     let fnat = info
         .get("natural_frequency_hz")
         .and_then(Value::as_f64)
@@ -1007,17 +1009,7 @@ pub fn frequency_response_figure(dir: &Path, format: Format) -> Result<Vec<PathB
         ordered_x: true,
         ..Default::default()
     };
-    let title = info
-        .get("case")
-        .map(|c| {
-            case_facts(c)
-                .into_iter()
-                .filter(|f| f.0 != "frequency")
-                .map(|f| f.1)
-                .collect::<Vec<_>>()
-                .join(", ")
-        })
-        .unwrap_or_default();
+    let title = facts_title(&info, &["frequency"]);
     Figure::single(&title, Panel::Lines(lines)).save(&dir.join("frequency_response"), format)
 }
 

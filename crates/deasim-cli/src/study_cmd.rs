@@ -89,7 +89,12 @@ pub fn run_study(
     plot: Option<(&PlotOptions, &DesignSettings)>,
 ) -> Result<Vec<CaseRecord>> {
     let plan = study.plan()?;
-    let group_size = |g: &str| plan.iter().filter(|p| p.group == g).count();
+    // Group sizes once: `keep` runs for every case, and a factorial has thousands.
+    let mut sizes: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for p in &plan {
+        *sizes.entry(p.group.as_str()).or_default() += 1;
+    }
+    let group_size = |g: &str| sizes.get(g).copied().unwrap_or(0);
     let keep = |p: &PlannedCase| {
         save_trajectories
             || (plot.is_some() && p.modulator.is_none() && group_size(&p.group) <= MAX_OVERLAY)

@@ -161,10 +161,10 @@ impl BiaxialModel {
             let (fp, fm) = (self.force(p[0], p[1], 0.0), self.force(m[0], m[1], 0.0));
             ((fp.0 - fm.0) / (2.0 * h), (fp.1 - fm.1) / (2.0 * h))
         };
+        // K/(H₀L₀²) = ∂F/∂q, symmetrised (it is a Hessian up to differencing error).
         let (c0, c1) = (d(0), d(1));
-        // K/(H₀L₀²) and M/(H₀L₀²) = (ρL₀²/3)(I + κggᵀ).
-        let k = [[c0.0, c1.0], [c0.1, c1.1]];
-        let k = [[k[0][0], 0.5 * (k[0][1] + k[1][0])], [0.0, k[1][1]]];
+        let (k00, k01, k11) = (c0.0, 0.5 * (c1.0 + c0.1), c1.1);
+        // M/(H₀L₀²) = (ρL₀²/3)(I + κggᵀ).
         let l3 = 1.0 / (rest.0 * rest.1);
         let kappa = self.a * l3 * l3;
         let g = [1.0 / rest.0, 1.0 / rest.1];
@@ -174,7 +174,6 @@ impl BiaxialModel {
             [c * kappa * g[0] * g[1], c * (1.0 + kappa * g[1] * g[1])],
         ];
         // det(K − xM) = 0: (m00 m11 − m01²)x² − (k00 m11 + k11 m00 − 2k01 m01)x + det K = 0.
-        let (k00, k01, k11) = (k[0][0], k[0][1], k[1][1]);
         let qa = m[0][0] * m[1][1] - m[0][1] * m[0][1];
         let qb = -(k00 * m[1][1] + k11 * m[0][0] - 2.0 * k01 * m[0][1]);
         let qc = k00 * k11 - k01 * k01;

@@ -323,13 +323,13 @@ pub struct Simulation {
 /// ```
 pub fn simulate(case: &Case) -> Result<Simulation> {
     case.validate()?;
-    if let Some(ly) = case.biaxial_y() {
-        return simulate_biaxial(case, ly);
+    if case.biaxial_y().is_some() {
+        return simulate_biaxial(case);
     }
     let model = case.model()?;
     let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let mut run = match model.maxwell().len() {
-        0 => integrate(&model, model.initial_state(), case, grid, false)?,
+    let run = match model.maxwell().len() {
+        0 => integrate(&model, model.initial_state(), case, grid, Extra::None)?,
         1 => integrate_viscoelastic::<4>(&model, case, grid)?,
         2 => integrate_viscoelastic::<5>(&model, case, grid)?,
         3 => integrate_viscoelastic::<6>(&model, case, grid)?,
@@ -342,13 +342,6 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
             ))
         }
     };
-    let trajectory = Trajectory {
-        voltage: run.times.iter().map(|&t| case.drive.voltage(t)).collect(),
-        lambda: std::mem::take(&mut run.lambda),
-        dlambda_dt: std::mem::take(&mut run.rate),
-        time: std::mem::take(&mut run.times),
-        in_plane: None,
-    };
     let derived = Derived {
         prestress_pa: model.prestress(),
         dead_load_pa: model.dead_load(),
@@ -356,11 +349,12 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
         critical_voltage_v: model.critical_voltage(),
         natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(case.drive.amplitude()),
     };
-    finish(case, trajectory, run, derived)
+    finish(case, run, derived)
 }
 
 /// Indicators and spectrum of a sampled response, and the run's report.
-fn finish(case: &Case, trajectory: Trajectory, run: Run, derived: Derived) -> Result<Simulation> {
+fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
+    let trajectory = run.trajectory;
     let indicators = (trajectory.time.len() >= 3)
         .then(|| {
             indicators::compute(
@@ -432,60 +426,18 @@ impl Case {
 }
 
 /// [`simulate`] for λ₀ᵧ ≠ λ₀ₓ: the same outputs, on the thickness stretch λ₃.
-fn simulate_biaxial(case: &Case, _ly: f64) -> Result<Simulation> {
+fn simulate_biaxial(case: &Case) -> Result<Simulation> {
     let model = case.biaxial_model()?;
     let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let sol = solver::solve(
-        &model,
-        model.initial_state(),
-        case.duration,
-        grid,
-        &case.solver,
-    )?;
-    let status = match sol.termination {
-        Termination::Completed => RunStatus::Ok,
-        Termination::Failed(f) => {
-            let (l, v) = BiaxialModel::thickness(&f.state);
-            RunStatus::Failed {
-                kind: f.kind,
-                time: f.time,
-                lambda: l,
-                dlambda_dt: v,
-            }
-        }
+    let run = integrate(&model, model.initial_state(), case, grid, Extra::InPlane)?;
+    let derived = Derived {
+        prestress_pa: model.prestress().0,
+        dead_load_pa: model.dead_loads().0,
+        natural_frequency_hz: model.natural_frequency_hz(),
+        critical_voltage_v: None,
+        natural_frequency_at_v0_hz: None,
     };
-    let (lambda, dlambda_dt): (Vec<f64>, Vec<f64>) =
-        sol.states.iter().map(BiaxialModel::thickness).unzip();
-    let trajectory = Trajectory {
-        voltage: sol.times.iter().map(|&t| case.drive.voltage(t)).collect(),
-        lambda,
-        dlambda_dt,
-        in_plane: Some([
-            sol.states.iter().map(|y| y[0]).collect(),
-            sol.states.iter().map(|y| y[1]).collect(),
-        ]),
-        time: sol.times,
-    };
-    let run = Run {
-        times: Vec::new(),
-        lambda: Vec::new(),
-        rate: Vec::new(),
-        dissipated: None,
-        status,
-        stats: sol.stats,
-    };
-    finish(
-        case,
-        trajectory,
-        run,
-        Derived {
-            prestress_pa: model.prestress().0,
-            dead_load_pa: model.dead_loads().0,
-            natural_frequency_hz: model.natural_frequency_hz(),
-            critical_voltage_v: None,
-            natural_frequency_at_v0_hz: None,
-        },
-    )
+    finish(case, run, derived)
 }
 
 /// Design quantities reported with a run.
@@ -499,41 +451,72 @@ struct Derived {
 
 /// What [`simulate`] keeps of a solution of any state size.
 struct Run {
-    times: Vec<f64>,
-    lambda: Vec<f64>,
-    rate: Vec<f64>,
+    trajectory: Trajectory,
     dissipated: Option<f64>,
     status: RunStatus,
     stats: crate::solver::SolverStats,
 }
 
-/// Integrates `system` (state (λ, λ̇, …[, 𝒟])) over the case.
+/// How a state beyond (λ, λ̇) is read.
+#[derive(Clone, Copy, PartialEq)]
+enum Extra {
+    /// y = (λ, λ̇).
+    None,
+    /// y = (λ, λ̇, …, 𝒟): the last component is the dissipated energy.
+    Dissipation,
+    /// y = (λ₁, λ₂, λ̇₁, λ̇₂) of the biaxial model: λ = λ₃ = 1/(λ₁λ₂).
+    InPlane,
+}
+
+impl Extra {
+    /// (λ, λ̇) of a state.
+    fn thickness<const N: usize>(self, y: &[f64; N]) -> (f64, f64) {
+        match self {
+            Extra::InPlane => BiaxialModel::thickness(&[y[0], y[1], y[2], y[3]]),
+            _ => (y[0], y[1]),
+        }
+    }
+}
+
+/// Integrates `system` over the case and samples its response.
 fn integrate<S: solver::OdeSystem<N>, const N: usize>(
     system: &S,
     y0: [f64; N],
     case: &Case,
     grid: OutputGrid,
-    last_is_dissipation: bool,
+    extra: Extra,
 ) -> Result<Run> {
     let sol = solver::solve(system, y0, case.duration, grid, &case.solver)?;
     let status = match sol.termination {
         Termination::Completed => RunStatus::Ok,
-        Termination::Failed(f) => RunStatus::Failed {
-            kind: f.kind,
-            time: f.time,
-            lambda: f.state[0],
-            dlambda_dt: f.state[1],
-        },
+        Termination::Failed(f) => {
+            let (lambda, dlambda_dt) = extra.thickness(&f.state);
+            RunStatus::Failed {
+                kind: f.kind,
+                time: f.time,
+                lambda,
+                dlambda_dt,
+            }
+        }
+    };
+    let (lambda, dlambda_dt) = sol.states.iter().map(|y| extra.thickness(y)).unzip();
+    let trajectory = Trajectory {
+        voltage: sol.times.iter().map(|&t| case.drive.voltage(t)).collect(),
+        lambda,
+        dlambda_dt,
+        in_plane: (extra == Extra::InPlane).then(|| {
+            [
+                sol.states.iter().map(|y| y[0]).collect(),
+                sol.states.iter().map(|y| y[1]).collect(),
+            ]
+        }),
+        time: sol.times,
     };
     Ok(Run {
-        lambda: sol.states.iter().map(|y| y[0]).collect(),
-        rate: sol.states.iter().map(|y| y[1]).collect(),
-        dissipated: if last_is_dissipation {
-            sol.states.last().map(|y| y[N - 1])
-        } else {
-            None
-        },
-        times: sol.times,
+        trajectory,
+        dissipated: (extra == Extra::Dissipation)
+            .then(|| sol.states.last().map(|y| y[N - 1]))
+            .flatten(),
         status,
         stats: sol.stats,
     })
@@ -551,5 +534,11 @@ fn integrate_viscoelastic<const N: usize>(
             "internal: state size does not match the branch count",
         )
     })?;
-    integrate(&system, system.initial_state(), case, grid, true)
+    integrate(
+        &system,
+        system.initial_state(),
+        case,
+        grid,
+        Extra::Dissipation,
+    )
 }

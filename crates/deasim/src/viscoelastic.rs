@@ -34,7 +34,7 @@
 //! response); as t → ∞ under a constant voltage only W_eq remains (both tested).
 
 use crate::drive::Piece;
-use crate::material::Hyperelastic;
+use crate::material::{Hyperelastic, MaxwellBranch};
 use crate::model::{DeaModel, COLLAPSE_LAMBDA, DIVERGENCE_LAMBDA};
 use crate::solver::{FailureKind, OdeSystem};
 
@@ -44,6 +44,8 @@ use crate::solver::{FailureKind, OdeSystem};
 pub struct Viscoelastic<'a, const N: usize> {
     model: &'a DeaModel,
     volume: f64,
+    /// 1/(3η_j) of each branch, precomputed for the right-hand side.
+    inv_3eta: [f64; MaxwellBranch::MAX_BRANCHES],
 }
 
 impl<'a, const N: usize> Viscoelastic<'a, N> {
@@ -51,9 +53,14 @@ impl<'a, const N: usize> Viscoelastic<'a, N> {
     pub fn new(model: &'a DeaModel) -> Option<Self> {
         (N >= 3 && model.maxwell().len() == N - 3).then(|| {
             let g = model.geometry();
+            let mut inv_3eta = [0.0; MaxwellBranch::MAX_BRANCHES];
+            for (x, b) in inv_3eta.iter_mut().zip(model.maxwell()) {
+                *x = 1.0 / (3.0 * b.viscosity());
+            }
             Viscoelastic {
                 model,
                 volume: g.half_thickness() * g.half_length() * g.half_length(),
+                inv_3eta,
             }
         })
     }
@@ -76,7 +83,7 @@ impl<'a, const N: usize> Viscoelastic<'a, N> {
         for (j, b) in self.model.maxwell().iter().enumerate() {
             let zeta = y[2 + j];
             let f = b.spring().thickness_force_times_stretch(y[0] / zeta);
-            let inv_3eta = 1.0 / (3.0 * b.viscosity());
+            let inv_3eta = self.inv_3eta[j];
             force += f;
             power += f * f * inv_3eta;
             rates[2 + j] = zeta * f * inv_3eta;
