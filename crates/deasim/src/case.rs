@@ -278,10 +278,7 @@ impl CaseBuilder {
 
     /// Reads and applies a case TOML file.
     pub fn merge_toml_file(&mut self, path: &Path) -> Result<()> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)?;
         self.merge_toml_str(&text, path)
     }
 

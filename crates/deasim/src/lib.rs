@@ -48,6 +48,7 @@ pub mod design;
 pub mod drive;
 pub mod error;
 pub mod indicators;
+pub mod input;
 pub mod material;
 pub mod model;
 pub mod prestretch;

@@ -364,10 +364,7 @@ impl Study {
 
     /// Reads a study TOML file.
     pub fn from_toml_file(path: &Path) -> Result<Study> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)?;
         Study::from_toml_str(&text, path)
     }
 

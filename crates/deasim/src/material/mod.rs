@@ -322,10 +322,7 @@ impl Material {
 
     /// Reads a material from a TOML file (see [`Material::from_toml_str`]).
     pub fn from_toml_file(path: &Path) -> Result<Material> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::File {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)?;
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

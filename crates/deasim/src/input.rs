@@ -1,0 +1,80 @@
+//! Reading the user's input files, bounded.
+//!
+//! Every text input (case, study and material TOML files, a study's `cases.csv`)
+//! goes through [`read_text`]: it refuses a file larger than a limit *before*
+//! reading it whole, so `--config /dev/zero` or a multi-gigabyte file is a clear
+//! error, not an exhausted machine. Not-found and not-UTF-8 are named as such.
+
+use crate::error::{Error, Result};
+use std::io::Read;
+use std::path::Path;
+
+/// Largest input text file accepted by default: 16 MiB (a 151-case `cases.csv`
+/// is ≈ 60 kB; an 18,000-case factorial ≈ 7 MB).
+pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads a UTF-8 text file of at most `limit` bytes.
+///
+/// Reads at most `limit + 1` bytes, so endless inputs (`/dev/zero`, a FIFO that
+/// never closes early) stop at the limit.
+pub fn read_text(path: &Path, limit: u64) -> Result<String> {
+    let file_err = |message: String| Error::File {
+        path: path.to_path_buf(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| {
+        file_err(match e.kind() {
+            std::io::ErrorKind::NotFound => "file not found".to_string(),
+            std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+            _ => e.to_string(),
+        })
+    })?;
+    if file.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err(file_err("is a folder, not a file".to_string()));
+    }
+    let mut bytes = Vec::new();
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| file_err(e.to_string()))?;
+    if bytes.len() as u64 > limit {
+        return Err(file_err(format!(
+            "larger than the input limit of {} bytes ({} MiB); this is not a deasim input file",
+            limit,
+            limit / (1024 * 1024)
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        file_err(format!(
+            "not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn endless_input_stops_at_the_limit() {
+        let err = read_text(Path::new("/dev/zero"), 1024)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("larger than the input limit"), "{err}");
+    }
+
+    #[test]
+    fn missing_folder_and_binary_are_named() {
+        let err = read_text(Path::new("/no/such/file.toml"), 1024).unwrap_err();
+        assert!(err.to_string().contains("file not found"), "{err}");
+        let err = read_text(Path::new("/"), 1024).unwrap_err();
+        assert!(err.to_string().contains("is a folder"), "{err}");
+        let dir = std::env::temp_dir().join(format!("deasim-input-{}", std::process::id()));
+        std::fs::write(&dir, [0x66, 0xff, 0x00]).unwrap();
+        let err = read_text(&dir, 1024).unwrap_err();
+        assert!(err.to_string().contains("not UTF-8"), "{err}");
+        std::fs::write(&dir, "a = 1\n").unwrap();
+        assert_eq!(read_text(&dir, 1024).unwrap(), "a = 1\n");
+        let _ = std::fs::remove_file(&dir);
+    }
+}
