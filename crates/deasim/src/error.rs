@@ -17,7 +17,7 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[non_exhaustive]
 pub enum Error {
     /// A numeric parameter is outside its admissible range.
-    #[error("{name} = {value} is out of range: {expected}")]
+    #[error("{name} = {} is out of range: {expected}", number(*value))]
     OutOfRange {
         /// Parameter name as the user spells it (`thickness`, `prestretch`, …).
         name: String,
@@ -98,6 +98,16 @@ impl Error {
             value: value.to_string(),
             expected: expected.to_string(),
         }
+    }
+}
+
+/// A number for a message: plain in [1e-4, 1e7), in exponent form outside (so
+/// `1e300` is not printed with three hundred digits), always round-tripping.
+pub fn number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
 

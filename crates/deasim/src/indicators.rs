@@ -3,8 +3,13 @@
 //!
 //! Input: λ(t) and λ̇(t) on a uniform grid from t₀ to t_end, and the drive period T
 //! (`None` for a DC step). Extremes are found to the accuracy of the solver, not of
-//! the grid: between two samples whose λ̇ differ in sign, the cubic Hermite
-//! interpolant built from (λ, λ̇) at both ends is maximised.
+//! the grid: [`compute_exact`] takes them from the solver's own interpolant (every
+//! turning point λ̇ = 0 located inside each step, [`crate::solver::Solution`], and
+//! λ at the window bounds), so λmax, λmin, As and Mp do not depend on the output
+//! step; [`compute`], for samples alone, maximises the cubic Hermite interpolant
+//! built from (λ, λ̇) at both ends of every interval where λ̇ changes sign. Ts is a
+//! time on the output grid in both (the first sample after the last one outside
+//! the band), so it is resolved to one output step.
 //!
 //! **Periodic drives** (period T ≤ run length):
 //! - steady-state window = the last full drive period [t_end − T, t_end];
@@ -12,7 +17,10 @@
 //!   **As** = (max λ − min λ)/2 over it;
 //! - **Mp** = max(0, (A_max − As)/As)·100 %, A_max = max |λ(t) − λc| over the first
 //!   drive period [t₀, t₀ + T] (the transient stage); a response that is periodic from
-//!   the start has Mp = 0;
+//!   the start has Mp = 0. Mp is clamped at 0: a first period whose excursion stays
+//!   inside the steady band (A_max < As, e.g. a dead-loaded film whose forced
+//!   oscillation grows from rest) reads 0 %, and the ranking uses the clamped value;
+//!   [`Indicators::overshoot_signed_percent`] keeps the signed (A_max − As)/As;
 //! - **Ts** = the earliest grid time after which |λ(t) − λ_ss(t)| ≤ 1 %·As, where the
 //!   periodic steady state λ_ss is the steady-state window repeated backwards period
 //!   by period (λ_ss(t) = λ(t + kT) with t + kT in the window). `None` when the
@@ -29,6 +37,7 @@
 //! happens inside the final window.
 
 use crate::error::{Error, Result};
+use crate::solver::Observation;
 
 /// Tunable parts of the indicator definitions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,8 +64,12 @@ pub struct Indicators {
     pub steady_amplitude: f64,
     /// Centre λc of the steady-state oscillation.
     pub steady_center: f64,
-    /// Overshoot Mp, %. `None` when undefined (no steady amplitude, or no step).
+    /// Overshoot Mp, % (clamped at 0). `None` when undefined (no steady amplitude,
+    /// or no step).
     pub overshoot_percent: Option<f64>,
+    /// The overshoot before the clamp at 0, % (negative when the first period's
+    /// excursion is smaller than the steady amplitude).
+    pub overshoot_signed_percent: Option<f64>,
     /// Settling time Ts, s. `None` when the response does not settle within the run.
     pub settling_time: Option<f64>,
     /// Why `settling_time` or `overshoot_percent` is `None`.
@@ -140,8 +153,63 @@ fn sample_at(t0: f64, dt: f64, x: &[f64], v: &[f64], time: f64) -> f64 {
         + (th3 - th2) * m1
 }
 
+/// The exact extremes of a run from its solver ([`crate::solver::Solution`]): every
+/// turning point of λ, and λ at the bounds of the indicator windows
+/// ([`window_marks`]), all from the method's own interpolant.
+#[derive(Debug, Clone, Copy)]
+pub struct Extremes<'a> {
+    /// The turning points of λ (λ̇ = 0), in time order.
+    pub turning_points: &'a [Observation],
+    /// λ at the mark times ([`window_marks`] and t = 0), in time order.
+    pub marks: &'a [Observation],
+    /// The end of the run, s (the duration for a completed run).
+    pub end: f64,
+}
+
+/// The times at which [`compute_exact`] needs λ: the bounds of its windows for a
+/// run of `duration` under a drive of `period` (both branches, any order).
+pub fn window_marks(duration: f64, period: Option<f64>, settings: &IndicatorSettings) -> Vec<f64> {
+    let mut m = vec![
+        0.0,
+        duration,
+        duration * (1.0 - settings.dc_window_fraction),
+    ];
+    if let Some(p) = period {
+        if p <= duration {
+            m.push(p);
+            m.push(duration - p);
+        }
+    }
+    m
+}
+
+impl Extremes<'_> {
+    /// λ at a mark time, if it was recorded.
+    fn at(&self, time: f64) -> Option<f64> {
+        let tol = 1e-12 * time.abs().max(1e-3);
+        let i = self.marks.partition_point(|m| m.time < time - tol);
+        self.marks
+            .get(i)
+            .filter(|m| (m.time - time).abs() <= tol)
+            .map(|m| m.value)
+    }
+
+    /// (min, max) of λ over [a, b]: the turning points inside and λ at both bounds.
+    fn range(&self, a: f64, b: f64) -> Option<(f64, f64)> {
+        let (xa, xb) = (self.at(a)?, self.at(b)?);
+        let mut lo = xa.min(xb);
+        let mut hi = xa.max(xb);
+        let i = self.turning_points.partition_point(|p| p.time < a);
+        for p in self.turning_points[i..].iter().take_while(|p| p.time <= b) {
+            lo = lo.min(p.value);
+            hi = hi.max(p.value);
+        }
+        Some((lo, hi))
+    }
+}
+
 /// Computes the indicators of the response λ(t) (with velocity λ̇) on the uniform
-/// grid `t`, for a drive of period `period` (`None` for DC).
+/// grid `t`, for a drive of period `period` (`None` for DC), from the samples alone.
 pub fn compute(
     t: &[f64],
     lambda: &[f64],
@@ -149,6 +217,45 @@ pub fn compute(
     period: Option<f64>,
     settings: &IndicatorSettings,
 ) -> Result<Indicators> {
+    check_samples(t, lambda, velocity)?;
+    let n = t.len();
+    let index_at = |time: f64| first_index_at(t, time);
+    let range = |a: f64, b: f64| {
+        let i0 = index_at(a);
+        let i1 = if b >= t[n - 1] {
+            n - 1
+        } else {
+            index_at(b).max(i0 + 1).min(n - 1)
+        };
+        extremes(t, lambda, velocity, i0, i1)
+    };
+    evaluate(t, lambda, velocity, period, settings, t[n - 1], &range)
+}
+
+/// [`compute`] with λmax, λmin, As and Mp from the solver's exact extremes (see the
+/// module docs): independent of the output grid. Window bounds the solver did not
+/// record fall back to the samples.
+pub fn compute_exact(
+    t: &[f64],
+    lambda: &[f64],
+    velocity: &[f64],
+    period: Option<f64>,
+    settings: &IndicatorSettings,
+    exact: &Extremes,
+) -> Result<Indicators> {
+    check_samples(t, lambda, velocity)?;
+    let n = t.len();
+    let range = |a: f64, b: f64| {
+        exact.range(a, b).unwrap_or_else(|| {
+            let i0 = first_index_at(t, a);
+            let i1 = first_index_at(t, b).max(i0 + 1).min(n - 1);
+            extremes(t, lambda, velocity, i0, i1)
+        })
+    };
+    evaluate(t, lambda, velocity, period, settings, exact.end, &range)
+}
+
+fn check_samples(t: &[f64], lambda: &[f64], velocity: &[f64]) -> Result<()> {
     let n = t.len();
     if n < 3 || lambda.len() != n || velocity.len() != n {
         return Err(Error::out_of_range(
@@ -157,35 +264,54 @@ pub fn compute(
             "need at least 3 samples of t, λ and dλ/dt, of equal length",
         ));
     }
+    Ok(())
+}
+
+/// First index with t ≥ `time` (the grid is uniform).
+fn first_index_at(t: &[f64], time: f64) -> usize {
+    let n = t.len();
     let dt = t[1] - t[0];
-    let (t0, t_end) = (t[0], t[n - 1]);
+    (((time - t[0]) / dt - 1e-9).ceil().max(0.0) as usize).min(n - 1)
+}
+
+/// The indicators, with (min, max) of λ over a time range from `range` and the run
+/// ending at `t_end`.
+fn evaluate(
+    t: &[f64],
+    lambda: &[f64],
+    velocity: &[f64],
+    period: Option<f64>,
+    settings: &IndicatorSettings,
+    t_end: f64,
+    range: &dyn Fn(f64, f64) -> (f64, f64),
+) -> Result<Indicators> {
+    let n = t.len();
+    let dt = t[1] - t[0];
+    let t0 = t[0];
     let slack = 1e-9 * dt;
-    let index_at = |time: f64| -> usize {
-        // First index with t ≥ time.
-        (((time - t0) / dt - 1e-9).ceil().max(0.0) as usize).min(n - 1)
-    };
-    let (lambda_min, lambda_max) = extremes(t, lambda, velocity, 0, n - 1);
+    let index_at = |time: f64| first_index_at(t, time);
+    let (lambda_min, lambda_max) = range(t0, t_end);
     let band = settings.settling_band;
 
     match period.filter(|&p| p <= t_end - t0 + slack) {
         Some(p) => {
             let w0 = index_at(t_end - p);
-            let (lo, hi) = extremes(t, lambda, velocity, w0, n - 1);
+            let (lo, hi) = range(t_end - p, t_end);
             let center = 0.5 * (lo + hi);
             let amp = 0.5 * (hi - lo);
-            let first_end = index_at(t0 + p).max(1);
-            let (flo, fhi) = extremes(t, lambda, velocity, 0, first_end);
+            let (flo, fhi) = range(t0, t0 + p);
             let a_max = (fhi - center).abs().max((flo - center).abs());
             let tiny = 1e-14 * center.abs().max(1.0);
             let mut note = None;
-            let overshoot = if amp > tiny {
-                Some(((a_max - amp) / amp * 100.0).max(0.0))
+            let signed = if amp > tiny {
+                Some((a_max - amp) / amp * 100.0)
             } else if a_max <= tiny {
                 Some(0.0)
             } else {
                 note = Some("no steady-state oscillation: overshoot undefined".to_string());
                 None
             };
+            let overshoot = signed.map(|m| m.max(0.0));
             // Deviation from the periodic steady state, scanned backwards from the window.
             let per = p / dt;
             let shift = per.round();
@@ -222,29 +348,30 @@ pub fn compute(
                 steady_amplitude: amp,
                 steady_center: center,
                 overshoot_percent: overshoot,
+                overshoot_signed_percent: signed,
                 settling_time: settling,
                 note,
                 lambda_max,
                 lambda_min,
-                steady_window: (t[w0], t_end),
+                steady_window: (t_end - p, t_end),
             })
         }
         None => {
             let w_start = t_end - settings.dc_window_fraction * (t_end - t0);
             let w0 = index_at(w_start);
-            let (lo, hi) = extremes(t, lambda, velocity, w0, n - 1);
+            let (lo, hi) = range(w_start, t_end);
             let center = 0.5 * (lo + hi);
             let amp = 0.5 * (hi - lo);
             let step = center - lambda[0];
             let mut note = None;
-            let (overshoot, settling) = if step.abs() <= 1e-12 * center.abs().max(1.0) {
+            let (signed, settling) = if step.abs() <= 1e-12 * center.abs().max(1.0) {
                 note =
                     Some("no net step response: overshoot and settling time undefined".to_string());
                 (None, None)
             } else {
                 let sign = step.signum();
                 let peak = if sign > 0.0 { lambda_max } else { lambda_min };
-                let mp = ((peak - center) * sign / step.abs() * 100.0).max(0.0);
+                let mp = (peak - center) * sign / step.abs() * 100.0;
                 let tol = band * step.abs();
                 let last = (0..n).rev().find(|&i| (lambda[i] - center).abs() > tol);
                 let ts = last.map_or(t0, |i| t[(i + 1).min(n - 1)]);
@@ -262,12 +389,13 @@ pub fn compute(
             Ok(Indicators {
                 steady_amplitude: amp,
                 steady_center: center,
-                overshoot_percent: overshoot,
+                overshoot_percent: signed.map(|m| m.max(0.0)),
+                overshoot_signed_percent: signed,
                 settling_time: settling,
                 note,
                 lambda_max,
                 lambda_min,
-                steady_window: (t[w0], t_end),
+                steady_window: (w_start, t_end),
             })
         }
     }

@@ -56,6 +56,10 @@ pub struct Case {
     pub indicator_settings: IndicatorSettings,
 }
 
+/// Fewest output samples per drive period: fewer alias the drive in the trajectory
+/// and the spectrum (the response, at 2f, then has fewer than 5 per period).
+pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
+
 impl Case {
     /// The paper's baseline: VHB4910, λₚ = 1.6, L₀ = 40 mm, H₀ = 1 mm, V₀ = 10 kV,
     /// f = 10 Hz, sine, dead load, 5 s; DOP853 (rtol 1e-11, atol 1e-13), output every
@@ -157,8 +161,38 @@ impl Case {
                 "settling band and DC window fraction must be in (0, 1)",
             ));
         }
+        if let Some(p) = self.drive.period() {
+            if p < MIN_SAMPLES_PER_PERIOD * self.output_step * (1.0 - 1e-9) {
+                return Err(Error::out_of_range(
+                    "output_step",
+                    self.output_step,
+                    &format!(
+                        "gives fewer than {MIN_SAMPLES_PER_PERIOD} samples per drive period (1/f = {p:e} s), so trajectory and spectrum would alias the drive: use output_step ≤ {:e} s",
+                        p / (2.0 * MIN_SAMPLES_PER_PERIOD)
+                    ),
+                ));
+            }
+        }
         OutputGrid::covering(self.duration, self.output_step)?;
         Ok(())
+    }
+
+    /// A rough count of the right-hand-side evaluations this case will take, for
+    /// sizing jobs before they run: RK4 4·duration/dt; the adaptive methods about
+    /// 300 per period of the faster of the ring (fₙ) and the response (2f) at the
+    /// default tolerances (measured on the paper's baseline: 475,922 evaluations for
+    /// 5 s at fₙ = 313.8 Hz), times (rtol/1e-11)^(−1/8).
+    pub fn estimated_rhs_evaluations(&self) -> f64 {
+        if self.solver.method == Method::Rk4 {
+            return 4.0 * self.duration / self.solver.dt;
+        }
+        let ring = self
+            .model()
+            .map(|m| m.natural_frequency_hz())
+            .unwrap_or(0.0);
+        let forced = self.drive.period().map_or(0.0, |p| 2.0 / p);
+        let f = ring.max(forced).max(1.0 / self.duration);
+        300.0 * self.duration * f * (self.solver.rtol / 1e-11).powf(-1.0 / 8.0)
     }
 
     /// λ₀ᵧ when the pre-stretch is not equi-biaxial (λ₀ᵧ ≠ λ₀ₓ).
@@ -250,6 +284,9 @@ impl RunStatus {
                         "the step size underflowed (the solution is too stiff or singular here)"
                     }
                     FailureKind::TooManySteps => "the step budget was used up",
+                    FailureKind::Unstable => {
+                        "the fixed-step solver went numerically unstable (its step does not resolve the film's ring; this is not a pull-in)"
+                    }
                 };
                 Some(format!(
                     "{what} after t = {time:.6e} s (last state λ = {lambda:.6e}, dλ/dt = {dlambda_dt:.6e} /s); outputs end there"
@@ -269,7 +306,22 @@ impl Simulation {
                 drive_amplitude.abs()
             )
         });
-        match (self.status.describe(), limit) {
+        let advice = match self.status {
+            RunStatus::Failed {
+                kind: FailureKind::Unstable,
+                ..
+            } if self.natural_frequency_hz > 0.0 => Some(format!(
+                "use dt ≤ 1/(20 fₙ) = {:.3e} s (fₙ = {:.2} Hz, the linearised ring) or an adaptive solver (dop853)",
+                1.0 / (RK4_STEPS_PER_RING * self.natural_frequency_hz),
+                self.natural_frequency_hz
+            )),
+            _ => None,
+        };
+        let described = match (self.status.describe(), advice) {
+            (Some(s), Some(a)) => Some(format!("{s}; {a}")),
+            (s, _) => s,
+        };
+        match (described, limit) {
             (Some(s), Some(l)) => Some(format!("{l}; {s}")),
             (s, l) => s.or(l),
         }
@@ -309,6 +361,36 @@ pub struct Simulation {
     /// Energy dissipated by the Maxwell branches and viscous damping over the run, J
     /// (one-eighth model); `None` for an elastic material.
     pub dissipated_energy_j: Option<f64>,
+    /// What makes a completed run's outputs less than trustworthy, in words (a
+    /// fixed step that does not resolve the ring, an output grid that aliases it).
+    pub warnings: Vec<String>,
+}
+
+/// Fewest output samples per period of the fastest motion (the ring or the
+/// dominant response) before trajectory.csv and the spectrum alias it.
+pub const MIN_SAMPLES_PER_RING: f64 = 4.0;
+
+/// The warnings of a completed run.
+fn run_warnings(case: &Case, natural_frequency_hz: f64, dominant: Option<f64>) -> Vec<String> {
+    let mut w = Vec::new();
+    let fnat = natural_frequency_hz;
+    if case.solver.method == Method::Rk4 && case.solver.dt * fnat * RK4_STEPS_PER_RING > 1.0 {
+        w.push(format!(
+            "the fixed step dt = {} s does not resolve the film's ring (fₙ = {fnat:.2} Hz, dt·fₙ = {:.3}): RK4's numerical damping and phase error distort the response; use dt ≤ 1/(20 fₙ) = {:.3e} s or an adaptive solver",
+            crate::error::number(case.solver.dt),
+            case.solver.dt * fnat,
+            1.0 / (RK4_STEPS_PER_RING * fnat)
+        ));
+    }
+    let fastest = fnat.max(dominant.unwrap_or(0.0));
+    if fastest * case.output_step * MIN_SAMPLES_PER_RING > 1.0 {
+        w.push(format!(
+            "the output grid ({} s) has fewer than {MIN_SAMPLES_PER_RING} samples per period of the film's {fastest:.1} Hz motion: trajectory.csv and the spectrum alias it (the indicators come from the solver and are unaffected); use output_step ≤ {:.3e} s",
+            crate::error::number(case.output_step),
+            1.0 / (2.0 * MIN_SAMPLES_PER_RING * fastest)
+        ));
+    }
+    w
 }
 
 /// Runs one case.
@@ -355,17 +437,34 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
 /// Indicators and spectrum of a sampled response, and the run's report.
 fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
     let trajectory = run.trajectory;
-    let indicators = (trajectory.time.len() >= 3)
+    let status = classify(case, run.status, derived.natural_frequency_hz);
+    // A run that stopped early has no steady state: its numbers would describe a
+    // truncated record, so none are reported (the status says why and when).
+    let indicators = (status.is_ok() && trajectory.time.len() >= 3)
         .then(|| {
-            indicators::compute(
+            indicators::compute_exact(
                 &trajectory.time,
                 &trajectory.lambda,
                 &trajectory.dlambda_dt,
                 case.drive.period(),
                 &case.indicator_settings,
+                &indicators::Extremes {
+                    turning_points: &run.turning_points,
+                    marks: &run.marks,
+                    end: case.duration,
+                },
             )
         })
         .transpose()?;
+    // λ ≤ 0 is a collapsed film, never a result (the solvers reject such steps; this
+    // guards the contract).
+    if let Some(ind) = indicators.as_ref().filter(|i| i.lambda_min <= 0.0) {
+        return Err(Error::invalid(
+            "simulation",
+            &format!("λmin = {}", ind.lambda_min),
+            "internal: a completed run reached λ ≤ 0; please report this case",
+        ));
+    }
     // Half-open range [start, end): N·Δt is then the range's length, so a run of
     // whole drive periods puts the drive harmonics exactly on bins.
     let first = trajectory
@@ -381,11 +480,14 @@ fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
             )
         })
         .transpose()?;
-    let dominant = spectrum.as_ref().and_then(Spectrum::dominant);
+    let dominant = spectrum
+        .as_ref()
+        .filter(|_| status.is_ok())
+        .and_then(Spectrum::dominant);
     let critical = derived.critical_voltage_v;
     Ok(Simulation {
         trajectory,
-        status: run.status,
+        status,
         indicators,
         dominant,
         spectrum,
@@ -397,7 +499,45 @@ fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
         exceeds_critical_voltage: critical.is_some_and(|vc| case.drive.amplitude().abs() > vc),
         dissipated_energy_j: run.dissipated,
         stats: run.stats,
+        warnings: if status.is_ok() {
+            run_warnings(
+                case,
+                derived.natural_frequency_hz,
+                dominant.map(|d| d.frequency_hz),
+            )
+        } else {
+            Vec::new()
+        },
     })
+}
+
+/// Steps per period of the natural frequency below which a fixed-step RK4 run does
+/// not resolve the film's ring: dt ≤ 1/(20 fₙ) keeps RK4's phase error per period
+/// near 1e-5; its stability limit is dt·fₙ ≈ 0.45.
+pub const RK4_STEPS_PER_RING: f64 = 20.0;
+
+/// Names a fixed-step failure for what it is: when RK4's step does not resolve the
+/// ring (dt > 1/(20 fₙ)) and a stage left the domain (λ ≤ 0, λ → ∞, NaN), the run
+/// went numerically unstable — not a pull-in.
+fn classify(case: &Case, status: RunStatus, natural_frequency_hz: f64) -> RunStatus {
+    match status {
+        RunStatus::Failed {
+            kind: FailureKind::Collapsed | FailureKind::Diverged | FailureKind::NonFinite,
+            time,
+            lambda,
+            dlambda_dt,
+        } if case.solver.method == Method::Rk4
+            && case.solver.dt * natural_frequency_hz * RK4_STEPS_PER_RING > 1.0 =>
+        {
+            RunStatus::Failed {
+                kind: FailureKind::Unstable,
+                time,
+                lambda,
+                dlambda_dt,
+            }
+        }
+        s => s,
+    }
 }
 
 impl Case {
@@ -455,6 +595,8 @@ struct Run {
     dissipated: Option<f64>,
     status: RunStatus,
     stats: crate::solver::SolverStats,
+    turning_points: Vec<solver::Observation>,
+    marks: Vec<solver::Observation>,
 }
 
 /// How a state beyond (λ, λ̇) is read.
@@ -486,7 +628,19 @@ fn integrate<S: solver::OdeSystem<N>, const N: usize>(
     grid: OutputGrid,
     extra: Extra,
 ) -> Result<Run> {
-    let sol = solver::solve(system, y0, case.duration, grid, &case.solver)?;
+    if let Some(kind) = system.check(&y0) {
+        return Err(Error::out_of_range(
+            "prestretch",
+            case.prestretch,
+            &format!(
+                "gives an initial state outside the model's domain ({kind}: thickness stretch λ = {:e}); the pre-stretch must leave a film of finite, positive thickness",
+                system.observed(&y0)
+            ),
+        ));
+    }
+    let marks =
+        indicators::window_marks(case.duration, case.drive.period(), &case.indicator_settings);
+    let sol = solver::solve_marked(system, y0, case.duration, grid, &case.solver, &marks)?;
     let status = match sol.termination {
         Termination::Completed => RunStatus::Ok,
         Termination::Failed(f) => {
@@ -519,6 +673,8 @@ fn integrate<S: solver::OdeSystem<N>, const N: usize>(
             .flatten(),
         status,
         stats: sol.stats,
+        turning_points: sol.turning_points,
+        marks: sol.marks,
     })
 }
 

@@ -115,10 +115,14 @@ proptest! {
                 prop_assert!(ind.steady_amplitude.is_finite() && ind.steady_amplitude >= 0.0);
                 prop_assert!(ind.lambda_max.is_finite() && ind.lambda_min.is_finite());
                 prop_assert!(ind.lambda_min <= ind.lambda_max);
+                // λ ≤ 0 is a collapsed film, never an `ok` result.
+                prop_assert!(ind.lambda_min > 0.0, "λmin = {}", ind.lambda_min);
                 prop_assert!(ind.overshoot_percent.is_none_or(f64::is_finite));
                 prop_assert!(ind.settling_time.is_none_or(f64::is_finite));
             }
             RunStatus::Failed { time, .. } => {
+                // A run that stopped early reports no indicators or dominant frequency.
+                prop_assert!(sim.indicators.is_none() && sim.dominant.is_none());
                 prop_assert!(time.is_finite() && (0.0..=c.duration).contains(&time));
                 prop_assert!(tr.time.last().is_none_or(|&t| t <= time + 1e-12));
             }

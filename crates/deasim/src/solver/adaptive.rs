@@ -16,8 +16,8 @@
 //! h / min(1/fac_min, err^(1/k)/0.9). The initial step is Hairer's `hinit`.
 
 use super::{
-    Failure, FailureKind, OdeSystem, OutputGrid, Recorder, Solution, SolverSettings, SolverStats,
-    Termination,
+    locate_turning_points, turning_probes, Failure, FailureKind, Marks, Observation, OdeSystem,
+    OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination,
 };
 
 /// Step-size controller of an embedded pair (see the module docs).
@@ -77,6 +77,9 @@ pub(super) trait EmbeddedPair<const N: usize>: Default {
 
     /// The interpolant at θ = (τ − t)/h ∈ [0, 1].
     fn dense(&self, theta: f64) -> [f64; N];
+
+    /// The time derivative of the interpolant at θ (equal to f at both ends).
+    fn dense_rate(&self, theta: f64) -> [f64; N];
 }
 
 /// Scaled RMS norm of `err` against atol + rtol·max(|y|, |y1|).
@@ -151,17 +154,27 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
     end: f64,
     grid: OutputGrid,
     settings: &SolverSettings,
+    mut marks: Marks,
 ) -> Solution<N> {
     let (rtol, atol) = (settings.rtol, settings.atol);
     let mut stats = SolverStats::default();
     let mut rec = Recorder::new(grid);
-    let fail = |rec: Recorder<N>, stats, kind, time, state| {
-        rec.finish(Termination::Failed(Failure { kind, time, state }), stats)
-    };
+    let mut turning: Vec<Observation> = Vec::new();
+    macro_rules! fail {
+        ($kind:expr, $time:expr, $state:expr) => {{
+            let failure = Failure {
+                kind: $kind,
+                time: $time,
+                state: $state,
+            };
+            return rec.finish(Termination::Failed(failure), stats, turning, marks);
+        }};
+    }
     if let Some(kind) = sys.check(&y0) {
-        return fail(rec, stats, kind, 0.0, y0);
+        fail!(kind, 0.0, y0);
     }
     rec.push(y0);
+    marks.record(0.0, 0.0, 1.0, |_| sys.observed(&y0));
 
     let mut pair = P::default();
     let mut t = 0.0f64;
@@ -185,6 +198,8 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
         };
     }
     let mut f0 = (rhs!())(t, &y);
+    // x and ẋ at the start of the step.
+    let (mut x0, mut v0) = (sys.observed(&y), sys.observed_rate(&y, &f0));
     let h_max = end;
     let mut h = initial_step(rhs!(), t, &y, &f0, P::ORDER, h_max, rtol, atol);
     let mut err_prev: f64 = 1e-4;
@@ -196,7 +211,13 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
     loop {
         if steps >= settings.max_steps {
             stats.rhs_evaluations = evals.get();
-            return fail(rec, stats, FailureKind::TooManySteps, t, y);
+            // A budget spent on ever smaller steps towards the system's singularity
+            // (λ → 0) is that singularity.
+            let kind = match sys.underflow_reason(&y) {
+                FailureKind::StepUnderflow => FailureKind::TooManySteps,
+                near => near,
+            };
+            fail!(kind, t, y);
         }
         let mut h_try = h.min(h_max);
         let reaches_stop = t + 1.01 * h_try >= stop;
@@ -206,7 +227,7 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
         if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
             stats.rhs_evaluations = evals.get();
             let kind = last_bad.unwrap_or_else(|| sys.underflow_reason(&y));
-            return fail(rec, stats, kind, t, y);
+            fail!(kind, t, y);
         }
         steps += 1;
         bad = None;
@@ -220,12 +241,58 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
             continue;
         }
         if err <= 1.0 {
-            last_bad = None;
-            stats.accepted_steps += 1;
             let t_new = if reaches_stop { stop } else { t + h_try };
             let f1 = pair.end_derivative(rhs!(), t_new, &y1);
-            // Outputs in (t, t_new].
+            let (x1, v1) = (sys.observed(&y1), sys.observed_rate(&y1, &f1));
             let mut dense_ready = false;
+            // Turning points of x in (t, t_new], on the interpolant; one that leaves
+            // the domain (λ ≤ 0 between two admissible ends) rejects the step.
+            let (probes, n_probes) = turning_probes(x0, h_try * v0, x1, h_try * v1);
+            if n_probes > 0 {
+                pair.prepare_dense(rhs!(), t, &y, &y1, &f1, h_try);
+                dense_ready = true;
+                let before = turning.len();
+                let outside = locate_turning_points(
+                    sys,
+                    t,
+                    h_try,
+                    &probes[..n_probes],
+                    (v0, v1),
+                    |th| pair.dense(th),
+                    |th| pair.dense_rate(th),
+                    &mut turning,
+                );
+                if let Some(kind) = outside {
+                    turning.truncate(before);
+                    last_bad = Some(kind);
+                    stats.rejected_steps += 1;
+                    rejected_last = true;
+                    h = 0.25 * h_try;
+                    continue;
+                }
+            }
+            if v1 == 0.0 && t_new < end {
+                turning.push(Observation {
+                    time: t_new,
+                    value: x1,
+                });
+            }
+            last_bad = None;
+            stats.accepted_steps += 1;
+            if marks.pending_until(t_new) {
+                if !dense_ready {
+                    pair.prepare_dense(rhs!(), t, &y, &y1, &f1, h_try);
+                    dense_ready = true;
+                }
+                marks.record(t, t_new, h_try, |th| {
+                    if th >= 1.0 {
+                        x1
+                    } else {
+                        sys.observed(&pair.dense(th))
+                    }
+                });
+            }
+            // Outputs in (t, t_new].
             while let Some(tk) = rec.pending() {
                 if tk > t_new + rec.slack() {
                     break;
@@ -265,11 +332,12 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
             t = t_new;
             y = y1;
             f0 = f1;
+            (x0, v0) = (x1, v1);
             h = h_new;
             if reaches_stop {
                 if stop >= end {
                     stats.rhs_evaluations = evals.get();
-                    return rec.finish(Termination::Completed, stats);
+                    return rec.finish(Termination::Completed, stats, turning, marks);
                 }
                 // A breakpoint: restart on the next piece.
                 next_bp = sys.next_breakpoint(stop);
@@ -278,6 +346,7 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
                 if new_piece != piece {
                     piece = new_piece;
                     f0 = (rhs!())(t, &y);
+                    v0 = sys.observed_rate(&y, &f0);
                 }
             }
         } else {

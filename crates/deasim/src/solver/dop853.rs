@@ -405,6 +405,8 @@ pub(super) const D: [[f64; 16]; 4] = [
 pub(super) struct Dop853<const N: usize> {
     k: [[f64; N]; 16],
     r: [[f64; N]; 8],
+    /// Step of the current interpolant.
+    h: f64,
 }
 
 impl<const N: usize> Default for Dop853<N> {
@@ -412,6 +414,7 @@ impl<const N: usize> Default for Dop853<N> {
         Dop853 {
             k: [[0.0; N]; 16],
             r: [[0.0; N]; 8],
+            h: 1.0,
         }
     }
 }
@@ -575,6 +578,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         h: f64,
     ) {
         self.k[12] = *f1;
+        self.h = h;
         let mut ys = [0.0; N];
         for i in 0..N {
             ys[i] = y[i]
@@ -682,6 +686,30 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         for (i, o) in out.iter_mut().enumerate() {
             let conpar = r[4][i] + theta * (r[5][i] + s1 * (r[6][i] + theta * r[7][i]));
             *o = r[0][i] + theta * (r[1][i] + s1 * (r[2][i] + theta * (r[3][i] + s1 * conpar)));
+        }
+        out
+    }
+
+    #[inline]
+    fn dense_rate(&self, theta: f64) -> [f64; N] {
+        // d/dθ of the nested form above, from the inside out, divided by h.
+        let s1 = 1.0 - theta;
+        let r = &self.r;
+        let mut out = [0.0; N];
+        for (i, o) in out.iter_mut().enumerate() {
+            let u = r[6][i] + theta * r[7][i];
+            let du = r[7][i];
+            let v = r[5][i] + s1 * u;
+            let dv = -u + s1 * du;
+            let c = r[4][i] + theta * v;
+            let dc = v + theta * dv;
+            let w3 = r[3][i] + s1 * c;
+            let dw3 = -c + s1 * dc;
+            let w2 = r[2][i] + theta * w3;
+            let dw2 = w3 + theta * dw3;
+            let w1 = r[1][i] + s1 * w2;
+            let dw1 = -w2 + s1 * dw2;
+            *o = (w1 + theta * dw1) / self.h;
         }
         out
     }

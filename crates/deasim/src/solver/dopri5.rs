@@ -62,6 +62,8 @@ const D: [f64; 7] = [
 pub(super) struct Dopri5<const N: usize> {
     k: [[f64; N]; 7],
     r: [[f64; N]; 5],
+    /// Step of the current interpolant.
+    h: f64,
 }
 
 impl<const N: usize> Default for Dopri5<N> {
@@ -69,6 +71,7 @@ impl<const N: usize> Default for Dopri5<N> {
         Dopri5 {
             k: [[0.0; N]; 7],
             r: [[0.0; N]; 5],
+            h: 1.0,
         }
     }
 }
@@ -127,6 +130,7 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
         f1: &[f64; N],
         h: f64,
     ) {
+        self.h = h;
         for i in 0..N {
             let ydiff = y1[i] - y[i];
             let bspl = h * self.k[0][i] - ydiff;
@@ -149,6 +153,23 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
         for (i, o) in out.iter_mut().enumerate() {
             let r = &self.r;
             *o = r[0][i] + theta * (r[1][i] + s1 * (r[2][i] + theta * (r[3][i] + s1 * r[4][i])));
+        }
+        out
+    }
+
+    #[inline]
+    fn dense_rate(&self, theta: f64) -> [f64; N] {
+        let s1 = 1.0 - theta;
+        let r = &self.r;
+        let mut out = [0.0; N];
+        for (i, o) in out.iter_mut().enumerate() {
+            let w3 = r[3][i] + s1 * r[4][i];
+            let dw3 = -r[4][i];
+            let w2 = r[2][i] + theta * w3;
+            let dw2 = w3 + theta * dw3;
+            let w1 = r[1][i] + s1 * w2;
+            let dw1 = -w2 + s1 * dw2;
+            *o = (w1 + theta * dw1) / self.h;
         }
         out
     }

@@ -53,6 +53,26 @@ pub trait OdeSystem<const N: usize> {
     fn underflow_reason(&self, _y: &[f64; N]) -> FailureKind {
         FailureKind::StepUnderflow
     }
+
+    /// The observed scalar x(y) whose turning points (ẋ = 0) the solvers locate in
+    /// every step (for the DEA models: the thickness stretch λ). Default: y₀.
+    fn observed(&self, y: &[f64; N]) -> f64 {
+        y[0]
+    }
+
+    /// ẋ at the state `y` whose derivative is `dy` = y′. Default: y′₀.
+    fn observed_rate(&self, _y: &[f64; N], dy: &[f64; N]) -> f64 {
+        dy[0]
+    }
+}
+
+/// A value of the observed quantity x ([`OdeSystem::observed`]) at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    /// t, s.
+    pub time: f64,
+    /// x(t).
+    pub value: f64,
 }
 
 /// Why a run ended before its final time.
@@ -70,6 +90,10 @@ pub enum FailureKind {
     StepUnderflow,
     /// The step budget ([`SolverSettings::max_steps`]) was used up.
     TooManySteps,
+    /// A fixed-step run became numerically unstable: its step does not resolve the
+    /// fastest motion of the system (set by the caller, which knows the system's
+    /// frequencies; the solver itself reports the domain edge it crossed).
+    Unstable,
 }
 
 impl FailureKind {
@@ -81,6 +105,7 @@ impl FailureKind {
             FailureKind::NonFinite => "non_finite",
             FailureKind::StepUnderflow => "step_underflow",
             FailureKind::TooManySteps => "too_many_steps",
+            FailureKind::Unstable => "unstable",
         }
     }
 }
@@ -159,6 +184,13 @@ impl FromStr for Method {
     }
 }
 
+/// Largest accepted relative tolerance.
+pub const MAX_RTOL: f64 = 1e-2;
+/// Largest accepted absolute tolerance.
+pub const MAX_ATOL: f64 = 1e-3;
+/// Most output points of one run (2·10⁷ ≈ 1.3 GB of trajectory.csv).
+pub const MAX_OUTPUT_POINTS: f64 = 2e7;
+
 /// Solver choice and settings.
 ///
 /// The default is DOP853 with rtol = 1e-11, atol = 1e-13: over 0.5 s it keeps
@@ -200,12 +232,24 @@ impl SolverSettings {
         }
     }
 
-    /// Checks dt > 0 and 0 < rtol < 1, atol > 0.
+    /// Checks dt > 0, 0 < rtol ≤ [`MAX_RTOL`], 0 < atol ≤ [`MAX_ATOL`]: looser
+    /// tolerances do not control the error of a state of order 0.1–2 at all.
     pub fn validate(&self) -> Result<()> {
         require_positive("dt", self.dt)?;
         require_positive("atol", self.atol)?;
-        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
-            return Err(Error::out_of_range("rtol", self.rtol, "must be in (0, 1)"));
+        if self.atol > MAX_ATOL {
+            return Err(Error::out_of_range(
+                "atol",
+                self.atol,
+                &format!("must be in (0, {MAX_ATOL:e}]: a larger absolute tolerance leaves λ (of order 0.1–2) uncontrolled"),
+            ));
+        }
+        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol <= MAX_RTOL) {
+            return Err(Error::out_of_range(
+                "rtol",
+                self.rtol,
+                &format!("must be in (0, {MAX_RTOL:e}]"),
+            ));
         }
         if self.method.is_adaptive() && self.rtol < 10.0 * f64::EPSILON {
             return Err(Error::out_of_range(
@@ -237,11 +281,15 @@ impl OutputGrid {
         require_positive("output_step", step)?;
         require_positive("duration", end)?;
         let n = (end / step + 1e-9).floor();
-        if n > 1e9 {
+        if n + 1.0 > MAX_OUTPUT_POINTS {
             return Err(Error::out_of_range(
                 "output_step",
                 step,
-                "too small for the duration: more than 1e9 output points",
+                &format!(
+                    "gives {:.3e} output points over {end} s, more than the limit {MAX_OUTPUT_POINTS:e} (about 70 bytes each in trajectory.csv): use a larger output_step (≥ {:.3e} s) or a shorter duration",
+                    n + 1.0,
+                    end / (MAX_OUTPUT_POINTS - 1.0)
+                ),
             ));
         }
         Ok(OutputGrid {
@@ -279,6 +327,14 @@ pub struct Solution<const N: usize> {
     pub termination: Termination<N>,
     /// Work counters.
     pub stats: SolverStats,
+    /// Every turning point (ẋ = 0) of the observed quantity x in (0, end of run],
+    /// located on the method's own interpolant (DOP853: 7th order, DOPRI5: 4th,
+    /// RK4: cubic Hermite of each step), in time order. They do not depend on the
+    /// output grid.
+    pub turning_points: Vec<Observation>,
+    /// x at the requested mark times ([`solve_marked`]) reached by the run, in
+    /// time order, from the same interpolant.
+    pub marks: Vec<Observation>,
 }
 
 /// Integrates `system` from y(0) = `y0` to t = `end`, reporting on `grid`.
@@ -291,17 +347,204 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
     grid: OutputGrid,
     settings: &SolverSettings,
 ) -> Result<Solution<N>> {
+    solve_marked(system, y0, end, grid, settings, &[])
+}
+
+/// [`solve`], also recording the observed x at the `marks` (times in [0, end], in
+/// any order) from the method's interpolant, for quantities that must not depend
+/// on the output grid (the bounds of the indicators' windows).
+pub fn solve_marked<S: OdeSystem<N>, const N: usize>(
+    system: &S,
+    y0: [f64; N],
+    end: f64,
+    grid: OutputGrid,
+    settings: &SolverSettings,
+    marks: &[f64],
+) -> Result<Solution<N>> {
     settings.validate()?;
     require_positive("duration", end)?;
+    let mut marks: Vec<f64> = marks
+        .iter()
+        .copied()
+        .filter(|m| m.is_finite() && (0.0..=end).contains(m))
+        .collect();
+    marks.sort_by(f64::total_cmp);
+    marks.dedup();
+    let marks = Marks::new(marks);
     Ok(match settings.method {
-        Method::Rk4 => rk4::integrate(system, y0, end, grid, settings)?,
+        Method::Rk4 => rk4::integrate(system, y0, end, grid, settings, marks)?,
         Method::Dopri5 => {
-            adaptive::integrate::<dopri5::Dopri5<N>, S, N>(system, y0, end, grid, settings)
+            adaptive::integrate::<dopri5::Dopri5<N>, S, N>(system, y0, end, grid, settings, marks)
         }
         Method::Dop853 => {
-            adaptive::integrate::<dop853::Dop853<N>, S, N>(system, y0, end, grid, settings)
+            adaptive::integrate::<dop853::Dop853<N>, S, N>(system, y0, end, grid, settings, marks)
         }
     })
+}
+
+/// The mark times still to be recorded, and the observations made.
+pub(crate) struct Marks {
+    times: Vec<f64>,
+    next: usize,
+    seen: Vec<Observation>,
+}
+
+impl Marks {
+    fn new(times: Vec<f64>) -> Self {
+        Marks {
+            times,
+            next: 0,
+            seen: Vec::new(),
+        }
+    }
+
+    /// Records every mark in [t, t_end] of a step from t of length h with `x(θ)`,
+    /// θ = (τ − t)/h clamped to [0, 1].
+    pub(crate) fn record(&mut self, t: f64, t_end: f64, h: f64, mut x: impl FnMut(f64) -> f64) {
+        while let Some(&tm) = self.times.get(self.next) {
+            if tm > t_end {
+                break;
+            }
+            let theta = ((tm - t) / h).clamp(0.0, 1.0);
+            self.seen.push(Observation {
+                time: tm,
+                value: x(theta),
+            });
+            self.next += 1;
+        }
+    }
+
+    /// Whether a mark falls at or before `t_end` and needs recording.
+    pub(crate) fn pending_until(&self, t_end: f64) -> bool {
+        self.times.get(self.next).is_some_and(|&tm| tm <= t_end)
+    }
+}
+
+/// The probes θ ∈ [0, 1] that bracket the turning points of x in a step, as
+/// predicted by the cubic Hermite p of x through (x₀, m₀ = hẋ₀) and (x₁, m₁ = hẋ₁):
+/// 0, the midpoints between consecutive roots of p′ in (0, 1), and 1. Empty when
+/// p′ has no root inside and ẋ keeps its sign (no turning point in the step).
+pub(crate) fn turning_probes(x0: f64, m0: f64, x1: f64, m1: f64) -> ([f64; 5], usize) {
+    let mut out = [0.0; 5];
+    // p′(θ) = m₀ + 2Bθ + 3Cθ².
+    let b = 3.0 * (x1 - x0) - 2.0 * m0 - m1;
+    let c = 2.0 * (x0 - x1) + m0 + m1;
+    let (qa, qb, qc) = (3.0 * c, 2.0 * b, m0);
+    let mut roots = [f64::NAN; 2];
+    if qa.abs() <= 1e-14 * (qb.abs() + qc.abs()) {
+        if qb != 0.0 {
+            roots[0] = -qc / qb;
+        }
+    } else {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+            roots[0] = q / qa;
+            if q != 0.0 {
+                roots[1] = qc / q;
+            }
+        }
+    }
+    let mut inside: Vec<f64> = roots.into_iter().filter(|r| *r > 0.0 && *r < 1.0).collect();
+    inside.sort_by(f64::total_cmp);
+    let sign_change = m0 * m1 < 0.0;
+    if inside.is_empty() && !sign_change {
+        return (out, 0);
+    }
+    let mut n = 0;
+    out[n] = 0.0;
+    n += 1;
+    let mut prev = 0.0;
+    for r in inside.iter().copied().chain(std::iter::once(1.0)) {
+        out[n] = 0.5 * (prev + r);
+        n += 1;
+        prev = r;
+    }
+    out[n] = 1.0;
+    (out, n + 1)
+}
+
+/// Locates the turning points of x in the step [t, t + h] between the `probes`
+/// (from [`turning_probes`]) on the interpolant (`state(θ)`, `rate(θ)` = dy/dt),
+/// by the Illinois method on ẋ(θ) = 0 in every bracket where ẋ changes sign, and
+/// appends them to `out`. Returns the reason when the interpolant leaves the
+/// system's domain at a turning point (e.g. λ ≤ 0 between two admissible steps).
+pub(crate) fn locate_turning_points<S: OdeSystem<N>, const N: usize>(
+    sys: &S,
+    t: f64,
+    h: f64,
+    probes: &[f64],
+    (v0, v1): (f64, f64),
+    state: impl Fn(f64) -> [f64; N],
+    rate: impl Fn(f64) -> [f64; N],
+    out: &mut Vec<Observation>,
+) -> Option<FailureKind> {
+    let g = |th: f64| sys.observed_rate(&state(th), &rate(th));
+    let last = probes.len() - 1;
+    let mut ga = v0;
+    for k in 0..last {
+        let (a, b) = (probes[k], probes[k + 1]);
+        let gb = if k + 1 == last { v1 } else { g(b) };
+        if ga * gb < 0.0 {
+            let th = illinois(&g, a, b, ga, gb);
+            let y = state(th);
+            if let Some(kind) = sys.check(&y) {
+                return Some(kind);
+            }
+            out.push(Observation {
+                time: t + th * h,
+                value: sys.observed(&y),
+            });
+        } else if gb == 0.0 && k + 1 < last {
+            let y = state(b);
+            if let Some(kind) = sys.check(&y) {
+                return Some(kind);
+            }
+            out.push(Observation {
+                time: t + b * h,
+                value: sys.observed(&y),
+            });
+        }
+        ga = gb;
+    }
+    None
+}
+
+/// A root of g in [a, b] with g(a) = ga, g(b) = gb of opposite signs, by the
+/// Illinois variant of regula falsi (the end kept twice in a row has its value
+/// halved), until the estimate moves by at most 2ε or the bracket is that small.
+fn illinois(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut ga: f64, mut gb: f64) -> f64 {
+    let mut kept = 0i8; // −1: a was kept by the last iteration, +1: b
+    let mut best = if ga.abs() < gb.abs() { a } else { b };
+    let mut previous = f64::NAN;
+    for _ in 0..100 {
+        let mut c = (a * gb - b * ga) / (gb - ga);
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        let gc = g(c);
+        best = c;
+        if gc == 0.0 || (c - previous).abs() <= 2.0 * f64::EPSILON || b - a <= 4.0 * f64::EPSILON {
+            break;
+        }
+        previous = c;
+        if gc * ga < 0.0 {
+            b = c;
+            gb = gc;
+            if kept == -1 {
+                ga *= 0.5;
+            }
+            kept = -1;
+        } else {
+            a = c;
+            ga = gc;
+            if kept == 1 {
+                gb *= 0.5;
+            }
+            kept = 1;
+        }
+    }
+    best
 }
 
 /// Collects outputs and knows the next grid time.
@@ -341,12 +584,20 @@ impl<const N: usize> Recorder<N> {
         self.next += 1;
     }
 
-    pub(crate) fn finish(self, termination: Termination<N>, stats: SolverStats) -> Solution<N> {
+    pub(crate) fn finish(
+        self,
+        termination: Termination<N>,
+        stats: SolverStats,
+        turning_points: Vec<Observation>,
+        marks: Marks,
+    ) -> Solution<N> {
         Solution {
             times: self.times,
             states: self.states,
             termination,
             stats,
+            turning_points,
+            marks: marks.seen,
         }
     }
 }

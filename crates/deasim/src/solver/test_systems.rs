@@ -365,3 +365,102 @@ fn settings_are_validated() {
     }
     assert!(SolverSettings::default().validate().is_ok());
 }
+
+#[test]
+fn turning_points_of_cos_are_located_by_every_method() {
+    // x = cos ωt: turning points at t = kπ/ω with x = (−1)^k, exactly.
+    let sys = Harmonic {
+        omega: 2.0 * std::f64::consts::PI * 3.0,
+    };
+    let end = 2.0;
+    for (method, dt, rtol, tol_x, tol_t) in [
+        (Method::Dop853, 1e-5, 1e-12, 1e-11, 1e-8),
+        (Method::Dopri5, 1e-5, 1e-12, 1e-10, 1e-7),
+        (Method::Rk4, 1e-4, 1e-6, 1e-9, 1e-6),
+    ] {
+        // A coarse output grid: the turning points must not depend on it.
+        let grid = OutputGrid::covering(end, 0.1).unwrap();
+        let sol = solve_marked(
+            &sys,
+            [1.0, 0.0],
+            end,
+            grid,
+            &settings(method, dt, rtol),
+            &[0.05, end],
+        )
+        .unwrap();
+        // k = 1 … 11 inside (0, end); k = 12 falls on the end itself, where a method
+        // may or may not see ẋ change sign.
+        let expected = (end * sys.omega / std::f64::consts::PI - 1e-9).floor() as usize;
+        let n = sol.turning_points.len();
+        assert!(
+            n == expected || n == expected + 1,
+            "{method}: {:?}",
+            sol.turning_points
+        );
+        for (k, p) in sol.turning_points.iter().enumerate() {
+            let k = k + 1;
+            let t = k as f64 * std::f64::consts::PI / sys.omega;
+            let x = if k % 2 == 0 { 1.0 } else { -1.0 };
+            assert!((p.time - t).abs() < tol_t, "{method}: t {} vs {t}", p.time);
+            assert!(
+                (p.value - x).abs() < tol_x,
+                "{method}: x {} vs {x}",
+                p.value
+            );
+        }
+        // Marks: the requested times, from the interpolant.
+        let m: Vec<f64> = sol.marks.iter().map(|m| m.time).collect();
+        assert_eq!(m, vec![0.05, end], "{method}");
+        for mk in &sol.marks {
+            assert!(
+                (mk.value - (sys.omega * mk.time).cos()).abs() < tol_x,
+                "{method}"
+            );
+        }
+    }
+}
+
+#[test]
+fn turning_probes_find_two_roots_with_equal_end_slopes() {
+    // p(θ) = θ³ − 1.5θ² + 0.56θ: p′ = 3θ² − 3θ + 0.56 > 0 at both ends, zero at 0.28
+    // and 0.72 — a wiggle inside one step.
+    let (x0, x1) = (0.0, 1.0 - 1.5 + 0.56);
+    let (m0, m1) = (0.56, 3.0 - 3.0 + 0.56);
+    let (p, n) = turning_probes(x0, m0, x1, m1);
+    assert_eq!(n, 5, "{p:?}");
+    assert!(
+        p[1] < 0.28 && 0.28 < p[2] && p[2] < 0.72 && 0.72 < p[3],
+        "{p:?}"
+    );
+    // Monotone: none.
+    assert_eq!(turning_probes(0.0, 1.0, 1.0, 1.0).1, 0);
+    // A sign change: one root of p′, bracketed by 0, r/2, (r + 1)/2, 1.
+    assert_eq!(turning_probes(0.0, 1.0, 0.0, -1.0).1, 4);
+}
+
+#[test]
+fn dense_rate_is_the_derivative_of_dense_output() {
+    let sys = Harmonic { omega: 7.0 };
+    let y0 = [1.0, 0.3];
+    fn check<P: adaptive::EmbeddedPair<2>>(sys: &Harmonic, y0: [f64; 2]) {
+        let mut pair = P::default();
+        let mut f = |t: f64, y: &[f64; 2]| sys.rhs(t, y, ());
+        let h = 0.05;
+        let f0 = f(0.0, &y0);
+        let (y1, _) = pair.attempt(&mut f, 0.0, &y0, &f0, h, 1e-10, 1e-12);
+        let f1 = pair.end_derivative(&mut f, h, &y1);
+        pair.prepare_dense(&mut f, 0.0, &y0, &y1, &f1, h);
+        for i in 0..2 {
+            assert!((pair.dense_rate(0.0)[i] - f0[i]).abs() < 1e-12);
+            assert!((pair.dense_rate(1.0)[i] - f1[i]).abs() < 1e-12);
+        }
+        for th in [0.1, 0.37, 0.8] {
+            let d = 1e-6;
+            let fd = (pair.dense(th + d)[0] - pair.dense(th - d)[0]) / (2.0 * d * h);
+            assert!((pair.dense_rate(th)[0] - fd).abs() < 1e-6, "{th}");
+        }
+    }
+    check::<dop853::Dop853<2>>(&sys, y0);
+    check::<dopri5::Dopri5<2>>(&sys, y0);
+}
