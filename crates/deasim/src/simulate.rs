@@ -5,8 +5,20 @@
 //! evaluates the indicators and the spectrum of λ − mean over the whole run (like the
 //! paper's figures) or from `spectrum_start` on; the spectrum uses the samples of the
 //! half-open range [start, duration), so its resolution is 1/(duration − start). A run that fails
-//! numerically is not an error: its [`RunStatus`] says why and when, and all outputs
-//! are those up to that time.
+//! numerically is not an error: its [`RunStatus`] says why and when, the trajectory
+//! is the one up to that time, and no indicators or dominant frequency are reported
+//! (they would describe a truncated record). A fixed-step failure whose step does
+//! not resolve the ring (Δt > 1/(20 fₙ)) is [`FailureKind::Unstable`], not a collapse.
+//!
+//! The indicators' extremes (λmax, λmin, and those of the first and last drive
+//! periods behind As and Mp) come from the solver: the turning points λ̇ = 0 it
+//! locates inside every step and λ at the window bounds, on its own interpolant
+//! ([`crate::solver::solve_marked`]), so they do not depend on the output step.
+//! Refused before any work: fewer than [`MIN_SAMPLES_PER_PERIOD`] output samples
+//! per drive period, more than [`crate::solver::MAX_OUTPUT_POINTS`] output points,
+//! a pre-stretch whose initial state is outside the model's domain. Marked
+//! ([`Simulation::warnings`]): an RK4 step above 1/(20 fₙ), an output grid with
+//! fewer than [`MIN_SAMPLES_PER_RING`] samples per period of the film's motion.
 
 use crate::biaxial::BiaxialModel;
 use crate::drive::{Drive, Waveform};
