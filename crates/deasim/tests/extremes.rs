@@ -86,7 +86,11 @@ fn indicators_do_not_depend_on_the_output_step() {
         assert_same(&a, &b, what);
         // Ts is a time of the output grid (the first sample after the last one outside
         // the band): resolved to one output step, not to 1e-9.
-        assert_eq!(a.settling_time.is_some(), b.settling_time.is_some(), "{what}");
+        assert_eq!(
+            a.settling_time.is_some(),
+            b.settling_time.is_some(),
+            "{what}"
+        );
         if let (Some(x), Some(y)) = (a.settling_time, b.settling_time) {
             assert!((x - y).abs() <= 1e-4 + 1e-6, "{what}: Ts {x} vs {y}");
         }
