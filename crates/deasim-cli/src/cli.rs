@@ -96,6 +96,9 @@ pub struct SimulateCommand {
     /// Also draw time, transient, steady-state, phase and spectrum figures into --out.
     #[arg(long)]
     pub plot: bool,
+    /// Replace the results in a non-empty --out (only files deasim wrote).
+    #[arg(long)]
+    pub force: bool,
     /// Figure options.
     #[command(flatten)]
     pub figures: FigureArgs,
@@ -175,12 +178,15 @@ pub struct StaticsArgs {
 struct StudyArgs {
     /// A study TOML file, or `paper` for the built-in Table A1 study.
     study: String,
-    /// Preload mode of the built-in `paper` study.
-    #[arg(long, default_value = "dead-load")]
-    preload: String,
-    /// Viscous damping ratio added to the built-in `paper` study's baseline.
-    #[arg(long)]
-    damping_ratio: Option<f64>,
+    /// Case flags: set on top of the study's `[baseline]` for every case (as they
+    /// override a case file in `simulate`); a flag for a key the study varies is
+    /// refused. `--preload` of the `paper` study chooses its preload mode.
+    #[command(flatten)]
+    case: CaseFlags,
+    /// Largest number of cases a study may plan (a bigger plan is refused before it
+    /// is built).
+    #[arg(long, default_value_t = deasim::study::DEFAULT_MAX_CASES)]
+    max_cases: usize,
     /// Output folder for cases.csv and study.json.
     #[arg(long, default_value = "out/study")]
     out: PathBuf,
@@ -196,7 +202,8 @@ struct StudyArgs {
     /// Continue an interrupted study in --out: only the cases missing from its journal run.
     #[arg(long, conflicts_with = "force")]
     resume: bool,
-    /// Start over in a non-empty --out.
+    /// Start over in a non-empty --out (removes only files deasim wrote; refuses a
+    /// folder holding others).
     #[arg(long)]
     force: bool,
     /// Rank the study and draw, per parameter group of at most 10 cases, the paper's
@@ -235,6 +242,9 @@ struct RankArgs {
     /// Output folder for ranking.csv, radar.csv, comprehensive.csv, parameter_influence.csv.
     #[arg(long, default_value = "out/rank")]
     out: PathBuf,
+    /// Replace the results in a non-empty --out (only files deasim wrote).
+    #[arg(long)]
+    force: bool,
     /// Also draw the radar charts (figures/radar.svg, figures/comprehensive.svg).
     #[arg(long)]
     plot: bool,
@@ -248,6 +258,9 @@ struct ReproduceArgs {
     /// Output folder.
     #[arg(long, default_value = "out/reproduce")]
     out: PathBuf,
+    /// Replace the results in a non-empty --out (only files deasim wrote).
+    #[arg(long)]
+    force: bool,
     #[command(flatten)]
     design: DesignArgs,
     /// Worker threads (0: all cores).
@@ -260,12 +273,10 @@ struct ReproduceArgs {
     figures: FigureArgs,
 }
 
-/// Flags of `deasim simulate`. Every flag is also a key of `--config` files.
+/// The case flags, shared by `simulate`, `frequency-response` and `study`. Every flag
+/// is also a key of case files (`--config`) and of a study's `[baseline]`.
 #[derive(Debug, Args)]
-pub struct SimulateArgs {
-    /// Case file (TOML) with the same keys as these flags; flags override it.
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
+pub struct CaseFlags {
     /// Material: VHB4910, PDMS-SC1, PDMS-SC2 or a material TOML file.
     #[arg(long)]
     pub material: Option<String>,
@@ -328,15 +339,9 @@ pub struct SimulateArgs {
     /// of --damping-ratio. [default: 0]
     #[arg(long, allow_hyphen_values = true)]
     pub damping_coefficient: Option<String>,
-    /// Output folder for trajectory.csv, indicators.json and spectrum.csv.
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
-    /// Print the indicators as JSON on stdout instead of the summary table.
-    #[arg(long)]
-    pub json: bool,
 }
 
-impl SimulateArgs {
+impl CaseFlags {
     /// The (key, value) pairs given on the command line.
     pub fn pairs(&self) -> Vec<(&'static str, &str)> {
         let all = [
@@ -367,6 +372,30 @@ impl SimulateArgs {
     }
 }
 
+/// Flags of `deasim simulate`. Every case flag is also a key of `--config` files.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Case file (TOML) with the same keys as these flags; flags override it.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// The case flags.
+    #[command(flatten)]
+    pub flags: CaseFlags,
+    /// Output folder for trajectory.csv, indicators.json and spectrum.csv.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Print the indicators as JSON on stdout instead of the summary table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl SimulateArgs {
+    /// The (key, value) pairs given on the command line.
+    pub fn pairs(&self) -> Vec<(&'static str, &str)> {
+        self.flags.pairs()
+    }
+}
+
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("given").required(true).args(["prestretch", "stress"])))]
 struct PrestressArgs {
@@ -391,20 +420,22 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::FrequencyResponse(args) => response_cmd::run(&args),
         Command::Statics(args) => statics_cmd::run(&args),
         Command::Study(args) => {
-            let study = if args.study == "paper" {
-                let mut s = Study::paper(args.preload.parse()?);
-                if let Some(z) = args.damping_ratio {
-                    s.baseline
-                        .push(("damping_ratio".into(), deasim::case::RawValue::Number(z)));
-                    s.name = format!("{} with damping ratio {z}", s.name);
-                }
-                s
+            study_cmd::check_threads(args.threads)?;
+            let pairs = args.case.pairs();
+            let mut study = if args.study == "paper" {
+                let preload = match pairs.iter().find(|(k, _)| *k == "preload") {
+                    Some((_, v)) => v.parse()?,
+                    None => deasim::model::Preload::DeadLoad,
+                };
+                Study::paper(preload)
             } else {
                 Study::from_toml_file(std::path::Path::new(&args.study))?
             };
+            study_cmd::apply_case_flags(&mut study, &pairs, args.study == "paper")?;
             let opts = study_cmd::RunOptions {
                 threads: args.threads,
                 quiet: args.quiet,
+                max_cases: args.max_cases,
             };
             let existing = if args.resume {
                 study_cmd::Existing::Resume
@@ -429,7 +460,7 @@ pub fn run(cli: Cli) -> Result<()> {
             };
             let plot = (args.plot || args.report).then_some((&plot_opts, &settings));
             let started = std::time::Instant::now();
-            let records = study_cmd::run_study(
+            let (records, rd) = study_cmd::run_study(
                 &study,
                 &args.out,
                 &opts,
@@ -467,6 +498,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 )?;
                 println!("  report ({n} figures): {}", path.display());
             }
+            rd.finish()?;
             Ok(())
         }
         Command::Rank(args) => {
@@ -476,8 +508,15 @@ pub fn run(cli: Cli) -> Result<()> {
             )?;
             let format = args.format.parse::<crate::plot::Format>()?.with_svg();
             let records = study_cmd::read_cases(&args.cases)?;
+            study_cmd::check_modulator(&records, args.modulator)?;
             let rows = study_cmd::design_rows(&records, args.modulator);
             let ranking = deasim::design::rank(&rows, &settings)?;
+            study_cmd::check_input_outside(&args.cases, &args.out)?;
+            let rd = output::ResultDir::open(
+                &args.out,
+                output::Existing::from_force(args.force),
+                false,
+            )?;
             let mut files = study_cmd::write_ranking(&args.out, &ranking)?;
             if args.plot {
                 let opts = crate::figures::PlotOptions {
@@ -490,12 +529,14 @@ pub fn run(cli: Cli) -> Result<()> {
                 };
                 files.extend(crate::figures::ranking_figures(&args.out, &name, &opts)?);
             }
+            rd.finish()?;
             print!("{}", study_cmd::ranking_table(&ranking, 10));
             let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
             println!("wrote {}", names.join(", "));
             Ok(())
         }
         Command::Reproduce(args) => {
+            study_cmd::check_threads(args.threads)?;
             let settings = study_cmd::design_settings(
                 args.design.weights.as_deref(),
                 args.design.directions.as_deref(),
@@ -503,11 +544,18 @@ pub fn run(cli: Cli) -> Result<()> {
             let opts = study_cmd::RunOptions {
                 threads: args.threads,
                 quiet: args.quiet,
+                max_cases: deasim::study::DEFAULT_MAX_CASES,
             };
             let mut plot = args.figures.options()?;
             // The report inlines the SVGs.
             plot.format = plot.format.with_svg();
+            let rd = output::ResultDir::open(
+                &args.out,
+                output::Existing::from_force(args.force),
+                false,
+            )?;
             reproduce_cmd::run(&args.out, &opts, &settings, &plot)?;
+            rd.finish()?;
             println!(
                 "wrote {} (see summary.md and report/index.html)",
                 args.out.display()
@@ -517,6 +565,16 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plot(args) => {
             let mut opts = args.figures.options()?;
             let kind = crate::figures::result_kind(&args.dir)?;
+            // The folder must be one consistent set (its manifest), and is locked
+            // while its figures are redrawn; its manifest is rewritten at the end.
+            let rd = if kind == crate::figures::ResultKind::FrequencyResponse
+                && !args.dir.join(output::MANIFEST).exists()
+            {
+                // frequency-response does not write a manifest yet.
+                output::ResultDir::lock_only(&args.dir)?
+            } else {
+                output::ResultDir::update(&args.dir)?
+            };
             if args.report || kind == crate::figures::ResultKind::Reproduce {
                 opts.format = opts.format.with_svg();
             }
@@ -550,6 +608,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 )?;
                 println!("report ({n} figures): {}", path.display());
             }
+            rd.finish()?;
             Ok(())
         }
         Command::Materials { json } => {

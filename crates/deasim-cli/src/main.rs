@@ -23,6 +23,11 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
+            if let Some(i) = err.downcast_ref::<output::Interrupted>() {
+                // SIGINT / SIGTERM: what was saved and how to go on, like a shell's 128 + 2.
+                eprintln!("{i}");
+                return ExitCode::from(130);
+            }
             eprintln!("error: {err:#}");
             // Bad input (the library's typed errors) → 2, like clap's usage errors;
             // anything else (I/O) → 1.

@@ -1,6 +1,8 @@
-//! Files written by the CLI: CSV and JSON, written atomically.
+//! Files written by the CLI: CSV and JSON, written atomically (exclusive temporary
+//! file, fsync, rename, fsync of the folder), and result folders written as one
+//! consistent set ([`ResultDir`]: lock, refuse-non-empty / `--force`, manifest).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
 use deasim::simulate::{Case, RunStatus, Simulation};
 use serde_json::{json, Value};
@@ -8,39 +10,461 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Refuses an output path that exists and is not a folder.
+/// Refuses an output path that exists and is not a folder (kept for the commands not
+/// yet on [`ResultDir`], which they should use instead).
 pub fn check_output_dir(dir: &Path) -> Result<()> {
     if dir.exists() && !dir.is_dir() {
-        bail!(deasim::Error::invalid(
-            "out",
-            &dir.display().to_string(),
-            "exists and is not a folder; choose another --out"
+        return Err(out_error(
+            dir,
+            "exists and is not a folder; choose another --out",
         ));
     }
     Ok(())
 }
 
-/// Writes `contents` to `path` through a temporary file in the same folder, fsync,
-/// then rename: readers never see a half-written file.
-pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| -> Result<()> {
-        let mut f =
-            fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+/// How a command treats an output folder that already holds files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Existing {
+    /// Refuse a non-empty folder.
+    Refuse,
+    /// Continue an interrupted study in it (`study --resume`).
+    Resume,
+    /// Replace what deasim wrote there (`--force`).
+    Force,
+}
+
+impl Existing {
+    /// `Force` when `--force` was given, else `Refuse`.
+    pub fn from_force(force: bool) -> Existing {
+        if force {
+            Existing::Force
+        } else {
+            Existing::Refuse
+        }
     }
-    result
+}
+
+/// The lock file of a result folder: holds the pid of the process writing it.
+pub const LOCK: &str = ".deasim.lock";
+/// The manifest of a complete result folder: every file with its size and SHA-256,
+/// written last. A folder without it is incomplete (its writer died or is running).
+pub const MANIFEST: &str = "manifest.json";
+/// Prefix of the temporary files of [`write_atomic`].
+const TMP_PREFIX: &str = ".deasim-tmp-";
+
+/// Names deasim writes at the top of a result folder (files and folders): what
+/// `--force` may remove from a folder that has no manifest (an interrupted run, or one
+/// written by a deasim before manifests).
+const KNOWN: [&str; 23] = [
+    "cases.csv",
+    "study.json",
+    "journal.jsonl",
+    "ranking.csv",
+    "radar.csv",
+    "comprehensive.csv",
+    "parameter_influence.csv",
+    "trajectory.csv",
+    "spectrum.csv",
+    "indicators.json",
+    "summary.md",
+    "frequency_response.csv",
+    "frequency_response.json",
+    "frequency_response.svg",
+    "frequency_response.png",
+    MANIFEST,
+    "cases",
+    "figures",
+    "report",
+    "modulator",
+    "dead-load",
+    "released",
+    LOCK,
+];
+
+/// The interruption of a command by SIGINT or SIGTERM: `main` prints the message
+/// without the `error:` prefix and exits with 130.
+#[derive(Debug)]
+pub struct Interrupted(pub String);
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
+/// A result folder being written: the one mechanism of every command that writes a
+/// folder (`simulate`, `study`, `rank`, `reproduce`, `frequency-response`, `plot`).
+///
+/// - [`ResultDir::open`] refuses an `--out` that is a symbolic link or a file, takes an
+///   advisory exclusive lock on `DIR/.deasim.lock` (a second deasim process is refused
+///   at once, with the pid of the holder), then applies [`Existing`]: a non-empty
+///   folder is refused; `--force` removes what deasim wrote (the files of the old
+///   manifest and deasim's known names) and refuses a folder that holds anything
+///   else, naming it; `--resume` checks the old manifest, if any. The manifest is
+///   removed before anything is written, so an interrupted writer leaves a folder
+///   that is recognisably incomplete.
+/// - [`ResultDir::finish`] writes `manifest.json` (each file, its size and SHA-256),
+///   atomically, last: the folder is then one consistent set, which `plot` and
+///   `--resume` verify.
+pub struct ResultDir {
+    path: PathBuf,
+    _lock: fs::File,
+    had_files: bool,
+}
+
+fn out_error(dir: &Path, expected: &str) -> anyhow::Error {
+    anyhow::Error::new(deasim::Error::invalid(
+        "out",
+        &dir.display().to_string(),
+        expected,
+    ))
+}
+
+/// The names in `dir` other than its lock file.
+fn entries(dir: &Path) -> Result<Vec<String>> {
+    let mut names = Vec::new();
+    for e in fs::read_dir(dir).with_context(|| format!("cannot read folder {}", dir.display()))? {
+        let name = e?.file_name().to_string_lossy().into_owned();
+        if name != LOCK {
+            names.push(name);
+        }
+    }
+    names.sort();
+    Ok(names)
+}
+
+impl ResultDir {
+    /// Opens `dir` for writing (see the type's documentation). `resumable` adds
+    /// `--resume` to the advice given for a non-empty folder.
+    pub fn open(dir: &Path, existing: Existing, resumable: bool) -> Result<ResultDir> {
+        if let Ok(m) = fs::symlink_metadata(dir) {
+            if m.file_type().is_symlink() {
+                return Err(out_error(
+                    dir,
+                    "is a symbolic link: give the folder it points to, or another --out",
+                ));
+            }
+            if !m.is_dir() {
+                return Err(out_error(
+                    dir,
+                    "exists and is not a folder; choose another --out",
+                ));
+            }
+        }
+        fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create output folder {}", dir.display()))?;
+        let lock = lock(dir)?;
+        let names = entries(dir)?;
+        let had_files = !names.is_empty();
+        let rd = ResultDir {
+            path: dir.to_path_buf(),
+            _lock: lock,
+            had_files,
+        };
+        match existing {
+            Existing::Refuse if had_files => {
+                return Err(out_error(
+                    dir,
+                    if resumable {
+                        "the folder is not empty: use --resume to continue the study there, --force to start over, or another --out"
+                    } else {
+                        "the folder is not empty: use --force to replace its results, or another --out"
+                    },
+                ))
+            }
+            Existing::Force if had_files => {
+                let listed = manifest_entries(dir).unwrap_or_default();
+                let known = |n: &str| {
+                    KNOWN.contains(&n)
+                        || n.starts_with(TMP_PREFIX)
+                        || n.contains(".tmp-")
+                        || n.ends_with(".svg")
+                        || n.ends_with(".png")
+                        || listed
+                            .iter()
+                            .any(|(p, _, _)| p.split('/').next() == Some(n))
+                };
+                let unknown: Vec<&String> = names.iter().filter(|n| !known(n)).collect();
+                if !unknown.is_empty() {
+                    let list: Vec<&str> = unknown.iter().map(|s| s.as_str()).collect();
+                    return Err(out_error(
+                        dir,
+                        &format!(
+                            "--force replaces only what deasim wrote, and the folder also holds {}: move them away or choose another --out",
+                            list.join(", ")
+                        ),
+                    ));
+                }
+                // The manifest first: a folder half-cleared is then incomplete.
+                remove_entry(&dir.join(MANIFEST))?;
+                for n in &names {
+                    remove_entry(&dir.join(n))?;
+                }
+            }
+            Existing::Resume if had_files => {
+                if dir.join(MANIFEST).exists() {
+                    verify(dir, None)?;
+                }
+                remove_entry(&dir.join(MANIFEST))?;
+            }
+            _ => remove_entry(&dir.join(MANIFEST))?,
+        }
+        Ok(rd)
+    }
+
+    /// Opens a complete result folder to update it in place (`deasim plot`): locks it,
+    /// checks its manifest (refusing a folder whose files do not match it, naming the
+    /// file), removes the manifest until [`ResultDir::finish`].
+    /// A mode folder of `reproduce` (no manifest of its own) updates its parent.
+    pub fn update(dir: &Path) -> Result<ResultDir> {
+        if !dir.join(MANIFEST).is_file() {
+            if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+                if parent.join(MANIFEST).is_file() {
+                    return ResultDir::update(parent);
+                }
+            }
+        }
+        let lock = lock(dir)?;
+        verify(dir, None)?;
+        remove_entry(&dir.join(MANIFEST))?;
+        Ok(ResultDir {
+            path: dir.to_path_buf(),
+            _lock: lock,
+            had_files: true,
+        })
+    }
+
+    /// Locks a folder without checking it: for the result folders of commands that
+    /// write no manifest yet (`frequency-response` until it uses [`ResultDir::open`]).
+    pub fn lock_only(dir: &Path) -> Result<ResultDir> {
+        Ok(ResultDir {
+            path: dir.to_path_buf(),
+            _lock: lock(dir)?,
+            had_files: true,
+        })
+    }
+
+    /// Whether the folder held files when it was opened (a resumed study).
+    pub fn had_files(&self) -> bool {
+        self.had_files
+    }
+
+    /// Writes the manifest: the folder is complete. Releases the lock.
+    pub fn finish(self) -> Result<PathBuf> {
+        let mut files = Vec::new();
+        collect_files(&self.path, "", &mut files)?;
+        files.sort();
+        let list: Vec<Value> = files
+            .iter()
+            .map(|rel| {
+                let bytes = fs::read(self.path.join(rel))
+                    .with_context(|| format!("cannot read {}", self.path.join(rel).display()))?;
+                Ok(json!({"path": rel, "bytes": bytes.len(), "sha256": sha256_hex(&bytes)}))
+            })
+            .collect::<Result<_>>()?;
+        let mut text = serde_json::to_string_pretty(&json!({
+            "deasim_version": env!("CARGO_PKG_VERSION"),
+            "files": list,
+        }))?;
+        text.push('\n');
+        let path = self.path.join(MANIFEST);
+        write_atomic(&path, text.as_bytes())?;
+        Ok(path)
+    }
+}
+
+/// Takes the exclusive advisory lock of `dir`, or says who holds it.
+fn lock(dir: &Path) -> Result<fs::File> {
+    use fs4::fs_std::FileExt;
+    use std::io::{Read, Seek};
+    use std::os::unix::fs::OpenOptionsExt;
+    let path = dir.join(LOCK);
+    let mut f = fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .custom_flags(libc::O_NOFOLLOW)
+        .open(&path)
+        .with_context(|| format!("cannot write to folder {}", dir.display()))?;
+    if !f
+        .try_lock_exclusive()
+        .with_context(|| format!("cannot lock {}", path.display()))?
+    {
+        let mut pid = String::new();
+        let _ = f.read_to_string(&mut pid);
+        let pid = pid.trim();
+        let who = if pid.is_empty() {
+            "another deasim process".to_string()
+        } else {
+            format!("another deasim process (pid {pid})")
+        };
+        return Err(out_error(
+            dir,
+            &format!(
+                "{who} is writing this folder: wait for it to finish, or choose another --out"
+            ),
+        ));
+    }
+    f.set_len(0)?;
+    f.rewind()?;
+    f.write_all(std::process::id().to_string().as_bytes())?;
+    f.sync_all()?;
+    Ok(f)
+}
+
+/// Removes a file, a symbolic link (not its target) or a folder; absent is fine.
+fn remove_entry(path: &Path) -> Result<()> {
+    let m = match fs::symlink_metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    let r = if m.is_dir() {
+        fs::remove_dir_all(path)
+    } else {
+        fs::remove_file(path)
+    };
+    r.with_context(|| format!("cannot remove {}", path.display()))
+}
+
+/// Every regular file under `dir` (relative paths with `/`), without the lock, the
+/// manifest and temporary files.
+fn collect_files(dir: &Path, prefix: &str, out: &mut Vec<String>) -> Result<()> {
+    for e in fs::read_dir(dir).with_context(|| format!("cannot read folder {}", dir.display()))? {
+        let e = e?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if prefix.is_empty() && (name == LOCK || name == MANIFEST) {
+            continue;
+        }
+        if name.starts_with(TMP_PREFIX) {
+            continue;
+        }
+        let rel = if prefix.is_empty() {
+            name.clone()
+        } else {
+            format!("{prefix}/{name}")
+        };
+        let t = e.file_type()?;
+        if t.is_dir() {
+            collect_files(&e.path(), &rel, out)?;
+        } else if t.is_file() {
+            out.push(rel);
+        }
+    }
+    Ok(())
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// A short, stable fingerprint of some bytes (the first 16 hex digits of SHA-256).
+pub fn fingerprint(bytes: &[u8]) -> String {
+    sha256_hex(bytes)[..16].to_string()
+}
+
+/// The (path, size, sha256) entries of the manifest of `dir`.
+fn manifest_entries(dir: &Path) -> Result<Vec<(String, u64, String)>> {
+    let path = dir.join(MANIFEST);
+    let text = deasim::input::read_text(&path, deasim::input::MAX_INPUT_BYTES)?;
+    let v: Value = serde_json::from_str(&text).map_err(|e| deasim::Error::File {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    let bad = || deasim::Error::File {
+        path: path.clone(),
+        message: "not a deasim manifest (expected a list of files)".into(),
+    };
+    let files = v["files"].as_array().ok_or_else(bad)?;
+    files
+        .iter()
+        .map(|f| {
+            Ok((
+                f["path"].as_str().ok_or_else(bad)?.to_string(),
+                f["bytes"].as_u64().ok_or_else(bad)?,
+                f["sha256"].as_str().ok_or_else(bad)?.to_string(),
+            ))
+        })
+        .collect::<std::result::Result<_, deasim::Error>>()
+        .map_err(Into::into)
+}
+
+/// Checks that the files of a result folder are the ones its manifest lists (sizes
+/// and SHA-256). `under` restricts the check to one sub-folder (`dead-load` of a
+/// reproduce folder). A missing manifest means an incomplete folder: refused.
+/// Drawn files (`.svg`, `.png`, `report/`) may be missing, since `plot` redraws them;
+/// when present they must match too.
+pub fn verify(dir: &Path, under: Option<&str>) -> Result<()> {
+    if !dir.join(MANIFEST).is_file() {
+        return Err(anyhow::Error::new(deasim::Error::invalid(
+            "result folder",
+            &dir.display().to_string(),
+            "has no manifest.json: it is incomplete (its run was interrupted, is still running, or was written by an older deasim); run the command again with --force",
+        )));
+    }
+    for (rel, size, hash) in manifest_entries(dir)? {
+        if let Some(u) = under {
+            if !rel.starts_with(&format!("{u}/")) {
+                continue;
+            }
+        }
+        let path = dir.join(&rel);
+        let mismatch = |what: &str| {
+            anyhow::Error::new(deasim::Error::invalid(
+                "result folder",
+                &dir.display().to_string(),
+                &format!(
+                    "{rel} {what} its manifest.json: the folder mixes files of different runs; run the command again with --force"
+                ),
+            ))
+        };
+        let drawn = rel.ends_with(".svg") || rel.ends_with(".png") || rel.starts_with("report/");
+        let m = match fs::symlink_metadata(&path) {
+            Ok(m) => m,
+            Err(_) if drawn => continue,
+            Err(_) => return Err(mismatch("is missing but listed in")),
+        };
+        if !m.is_file() || m.len() != size {
+            return Err(mismatch("does not match"));
+        }
+        let bytes = fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        if sha256_hex(&bytes) != hash {
+            return Err(mismatch("does not match"));
+        }
+    }
+    Ok(())
+}
+
+/// Writes `contents` to `path` through a new temporary file in the same folder
+/// (created exclusively, so a planted symbolic link is never followed), fsync, rename
+/// over `path` (a symbolic link there is replaced, not followed), fsync of the
+/// folder: readers never see a half-written file.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(TMP_PREFIX)
+        .tempfile_in(dir)
+        .with_context(|| format!("cannot write to folder {}", dir.display()))?;
+    tmp.write_all(contents)
+        .and_then(|_| tmp.as_file().sync_all())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    tmp.persist(path)
+        .map_err(|e| e.error)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    if let Ok(d) = fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
 }
 
 fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
@@ -212,4 +636,65 @@ pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
         "case": case_json(case),
         "deasim_version": env!("CARGO_PKG_VERSION"),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("deasim-out-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_planted_temporary_name_is_not_followed() {
+        let d = scratch("planted");
+        let victim = d.join("victim");
+        fs::write(&victim, "precious").unwrap();
+        let out = d.join("out");
+        fs::create_dir_all(&out).unwrap();
+        // The name the old writer used for its temporary file.
+        let planted = out.join(format!(".x.csv.tmp-{}", std::process::id()));
+        std::os::unix::fs::symlink(&victim, &planted).unwrap();
+        write_atomic(&out.join("x.csv"), b"new").unwrap();
+        assert_eq!(fs::read_to_string(&victim).unwrap(), "precious");
+        assert_eq!(fs::read_to_string(out.join("x.csv")).unwrap(), "new");
+    }
+
+    #[test]
+    fn a_symlink_at_the_final_name_is_replaced() {
+        let d = scratch("final");
+        let victim = d.join("victim");
+        fs::write(&victim, "precious").unwrap();
+        let out = d.join("out");
+        fs::create_dir_all(&out).unwrap();
+        std::os::unix::fs::symlink(&victim, out.join("cases.csv")).unwrap();
+        write_atomic(&out.join("cases.csv"), b"rows").unwrap();
+        assert_eq!(fs::read_to_string(&victim).unwrap(), "precious");
+        let m = fs::symlink_metadata(out.join("cases.csv")).unwrap();
+        assert!(m.is_file());
+    }
+
+    #[test]
+    fn the_manifest_catches_a_changed_file() {
+        let d = scratch("manifest");
+        let rd = ResultDir::open(&d.join("r"), Existing::Refuse, false).unwrap();
+        write_atomic(&d.join("r/cases.csv"), b"a,b\n1,2\n").unwrap();
+        rd.finish().unwrap();
+        verify(&d.join("r"), None).unwrap();
+        fs::write(d.join("r/cases.csv"), b"a,b\n1,3\n").unwrap();
+        let e = verify(&d.join("r"), None).unwrap_err().to_string();
+        assert!(e.contains("cases.csv"), "{e}");
+        // A second writer is refused while the first holds the lock.
+        let first = ResultDir::open(&d.join("s"), Existing::Refuse, false).unwrap();
+        let e = ResultDir::open(&d.join("s"), Existing::Force, false)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
+        drop(first);
+    }
 }

@@ -25,12 +25,13 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let args = &cmd.case;
     let case = build_case(args)?;
     let plot = cmd.figures.options()?;
-    output::check_output_dir(&args.out)?;
+    let rd = output::ResultDir::open(&args.out, output::Existing::from_force(cmd.force), false)?;
     let sim = simulate(&case)?;
     let mut written = output::write_simulation(&args.out, &case, &sim)?;
     if cmd.plot {
         written.extend(crate::figures::simulation_figures(&args.out, &plot)?);
     }
+    rd.finish()?;
     if args.json {
         println!(
             "{}",

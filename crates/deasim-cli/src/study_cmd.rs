@@ -2,7 +2,8 @@
 //! ranking files).
 
 use crate::figures::{write_group_data, write_index, FigureIndex, PlotOptions, MAX_OVERLAY};
-use crate::output::{case_json, write_atomic};
+pub use crate::output::Existing;
+use crate::output::{case_json, write_atomic, Interrupted, ResultDir};
 use anyhow::{Context, Result};
 use deasim::design::{self, DesignSettings, Ranking, Row, AXES};
 use deasim::study::{self, CaseOutcome, PlannedCase, Study};
@@ -11,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How to run a study.
 pub struct RunOptions {
@@ -18,6 +20,159 @@ pub struct RunOptions {
     pub threads: usize,
     /// No progress bar.
     pub quiet: bool,
+    /// Largest number of cases of a plan.
+    pub max_cases: usize,
+}
+
+/// Largest `--threads`: this many times the cores (more only adds memory and
+/// switching; results do not depend on it).
+pub const THREADS_PER_CORE: usize = 4;
+
+/// Refuses a thread count beyond [`THREADS_PER_CORE`] × the cores (at least 8).
+pub fn check_threads(threads: usize) -> Result<()> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let max = (THREADS_PER_CORE * cores).max(8);
+    if threads > max {
+        anyhow::bail!(deasim::Error::out_of_range(
+            "threads",
+            threads as f64,
+            &format!(
+                "0 (all cores) to {max} ({THREADS_PER_CORE} × the {cores} cores of this machine)"
+            )
+        ));
+    }
+    Ok(())
+}
+
+/// Right-hand-side evaluations per simulated second of a case: the most over the
+/// paper study (dead load ≈ 9.2e4, released ≈ 3.1e5, dop853 at the study tolerances;
+/// from the `rhs_evaluations` and `duration_s` columns of its cases.csv).
+const RHS_PER_SIMULATED_SECOND: f64 = 3.1e5;
+/// Seconds of one right-hand-side evaluation on one thread (the paper study: 75e6
+/// evaluations in 2.5 s, 256e6 in 8 s, on 2 threads).
+const SECONDS_PER_RHS: f64 = 6.5e-8;
+/// Studies of more cases than this print an estimate of their cost first.
+pub const ESTIMATE_ABOVE: usize = 1000;
+
+/// The cost estimate of a big plan ("1200 cases, 2.4 s simulated in all …"), or
+/// `None` for a plan of at most [`ESTIMATE_ABOVE`] cases.
+pub fn estimate(plan: &[PlannedCase], threads: usize) -> Option<String> {
+    if plan.len() <= ESTIMATE_ABOVE {
+        return None;
+    }
+    let simulated: f64 = plan
+        .iter()
+        .filter_map(|p| p.case.as_ref().ok())
+        .map(|c| c.duration)
+        .sum();
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    let rhs = simulated * RHS_PER_SIMULATED_SECOND;
+    let minutes = rhs * SECONDS_PER_RHS / threads as f64 / 60.0;
+    Some(format!(
+        "estimate: {} cases, {simulated:.4} s simulated in all (mean {:.4} s) ≈ up to {rhs:.2e} right-hand-side evaluations, about {minutes:.1} min on {threads} threads",
+        plan.len(),
+        simulated / plan.len() as f64,
+    ))
+}
+
+/// The flag set by SIGINT or SIGTERM (installed on first use; a second signal exits
+/// at once with 130).
+pub fn stop_flag() -> &'static AtomicBool {
+    static STOP: AtomicBool = AtomicBool::new(false);
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = ctrlc::set_handler(|| {
+            if STOP.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+    });
+    &STOP
+}
+
+/// Sets the case flags of the command line on top of the study's `[baseline]` for
+/// every case. A flag for a key the study varies (a `[vary]` axis, a `[[cases]]`
+/// key, `[modulate]`'s pre-stretch, an extra group's key) is refused: it would be
+/// either ignored or silently win over the study. `--preload` of the `paper`
+/// study has chosen its mode already.
+pub fn apply_case_flags(study: &mut Study, pairs: &[(&str, &str)], paper: bool) -> Result<()> {
+    use deasim::case::{CaseBuilder, RawValue};
+    let mut set = Vec::new();
+    for &(key, value) in pairs {
+        if paper && key == "preload" {
+            continue;
+        }
+        let varied = study.axes.iter().any(|a| a.key == key)
+            || study.cases.iter().flatten().any(|(k, _)| k == key)
+            || study
+                .extra
+                .iter()
+                .flat_map(|g| g.cases.iter().flatten())
+                .any(|(k, _)| k == key)
+            || (key == "prestretch" && !study.modulator.is_empty());
+        if varied {
+            anyhow::bail!(deasim::Error::invalid(
+                key,
+                value,
+                &format!(
+                    "a flag for a key the study '{}' does not vary ({key} is varied by the study; change its file instead)",
+                    study.name
+                )
+            ));
+        }
+        let raw = RawValue::Text(value.to_string());
+        // The value on its own first: the error names the flag and the value.
+        CaseBuilder::new().set(key, &raw, None)?;
+        study.baseline.push((key.to_string(), raw));
+        set.push(format!("{key}={value}"));
+    }
+    if !set.is_empty() {
+        study.name = format!("{} with {}", study.name, set.join(", "));
+        study.baseline_case()?;
+    }
+    Ok(())
+}
+
+/// Refuses an `--out` folder that holds the input file (`--force` would remove it).
+pub fn check_input_outside(input: &Path, out: &Path) -> Result<()> {
+    let (Ok(input), Ok(out)) = (input.canonicalize(), out.canonicalize()) else {
+        return Ok(());
+    };
+    if input.starts_with(&out) {
+        anyhow::bail!(deasim::Error::invalid(
+            "out",
+            &out.display().to_string(),
+            "holds the input file: choose another --out"
+        ));
+    }
+    Ok(())
+}
+
+/// The command line that continues an interrupted study: this one, with `--resume`
+/// instead of `--force`.
+fn resume_command() -> String {
+    let mut args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| a != "--force")
+        .collect();
+    if !args.iter().any(|a| a == "--resume") {
+        args.push("--resume".into());
+    }
+    let quoted: Vec<String> = args
+        .iter()
+        .map(|a| {
+            if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$\\`".contains(c)) {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            } else {
+                a.clone()
+            }
+        })
+        .collect();
+    format!("deasim {}", quoted.join(" "))
 }
 
 /// Plans and runs `study`, with a progress bar on stderr when it is a terminal.
@@ -26,7 +181,7 @@ pub fn execute(
     opts: &RunOptions,
     keep: &(dyn Fn(&PlannedCase) -> bool + Sync),
 ) -> Result<(Vec<PlannedCase>, Vec<CaseOutcome>)> {
-    let plan = study.plan()?;
+    let plan = study.plan_limited(opts.max_cases)?;
     let bar = progress_bar(plan.len(), &study.name, opts.quiet);
     let outcomes = study::run(&plan, opts.threads, keep, &|_| bar.inc(1))?;
     bar.finish_and_clear();
@@ -51,35 +206,89 @@ fn progress_bar(len: usize, name: &str, quiet: bool) -> ProgressBar {
 /// to disk as each case completes, so an interrupted study loses nothing it finished.
 pub const JOURNAL: &str = "journal.jsonl";
 
-/// Reads the journal; a torn last line (the process died while writing it) is ignored.
-pub fn read_journal(path: &Path) -> Result<Vec<CaseRecord>> {
+/// The result columns of cases.csv: every other column is a parameter of the case.
+const RESULT_COLUMNS: [&str; 11] = [
+    "steady_amplitude",
+    "overshoot_percent",
+    "settling_time",
+    "lambda_max",
+    "lambda_min",
+    "dominant_frequency_hz",
+    "natural_frequency_hz",
+    "prestress_pa",
+    "status",
+    "reason",
+    "rhs_evaluations",
+];
+
+/// Reads the journal of a study and checks each record against the plan: a parsable
+/// record whose id is in the plan, seen once, with the plan's parameters. A torn last
+/// line (the process died while writing it) is dropped; anything else wrong is an
+/// error naming the line.
+pub fn read_journal(path: &Path, plan: &[PlannedCase]) -> Result<Vec<CaseRecord>> {
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
     };
+    let bad = |line: usize, message: String| -> anyhow::Error {
+        anyhow::Error::new(deasim::Error::File {
+            path: path.to_path_buf(),
+            message: format!(
+                "line {line}: {message}; the journal does not belong to this study: use --force to start over"
+            ),
+        })
+    };
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
     let mut out = Vec::new();
-    for line in text.lines() {
-        match serde_json::from_str::<CaseRecord>(line) {
-            Ok(r) => out.push(r),
-            Err(_) => break, // torn write at the end
+    let mut seen = vec![false; plan.len()];
+    for (i, line) in lines.iter().enumerate() {
+        let n = i + 1;
+        let rec = match serde_json::from_str::<CaseRecord>(line.trim_end_matches('\n')) {
+            Ok(r) => r,
+            // A torn write at the end.
+            Err(_) if n == lines.len() => break,
+            Err(e) => return Err(bad(n, format!("not a case record ({e})"))),
+        };
+        let id = rec.case_id;
+        let Some(planned) = plan.get(id) else {
+            return Err(bad(
+                n,
+                format!("case {id} is not in this study of {} cases", plan.len()),
+            ));
+        };
+        if std::mem::replace(&mut seen[id], true) {
+            return Err(bad(n, format!("case {id} appears twice")));
         }
+        let expected = serde_json::to_value(planned_record(planned))?;
+        let got = serde_json::to_value(&rec)?;
+        if let (Some(e), Some(g)) = (expected.as_object(), got.as_object()) {
+            for (k, v) in e {
+                if RESULT_COLUMNS.contains(&k.as_str()) {
+                    continue;
+                }
+                if g.get(k) != Some(v) {
+                    return Err(bad(
+                        n,
+                        format!(
+                            "case {id} was run with {k} = {} but this study has {v}",
+                            g.get(k).unwrap_or(&serde_json::Value::Null)
+                        ),
+                    ));
+                }
+            }
+        }
+        out.push(rec);
     }
     Ok(out)
 }
 
-/// How `deasim study` treats an existing output folder.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Existing {
-    /// Refuse a non-empty folder.
-    Refuse,
-    /// Continue an interrupted study in it.
-    Resume,
-    /// Start over in it.
-    Force,
-}
-
-/// `deasim study`: journaled, resumable run into `dir`.
+/// `deasim study`: journaled, resumable run into `dir`. Everything is validated
+/// (plan size, every case) before the folder is touched; the folder is locked for the
+/// whole run and returned unfinished (the caller may add a report, then
+/// [`ResultDir::finish`]es it). SIGINT or SIGTERM stops scheduling cases: the running
+/// ones finish and are journaled, and the error is an [`Interrupted`] that says how
+/// many cases are saved and how to resume.
 pub fn run_study(
     study: &Study,
     dir: &Path,
@@ -87,8 +296,11 @@ pub fn run_study(
     existing: Existing,
     save_trajectories: bool,
     plot: Option<(&PlotOptions, &DesignSettings)>,
-) -> Result<Vec<CaseRecord>> {
-    let plan = study.plan()?;
+) -> Result<(Vec<CaseRecord>, ResultDir)> {
+    let plan = study.plan_limited(opts.max_cases)?;
+    if let Some(e) = estimate(&plan, opts.threads) {
+        eprintln!("{e}");
+    }
     // Group sizes once: `keep` runs for every case, and a factorial has thousands.
     let mut sizes: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
     for p in &plan {
@@ -104,44 +316,22 @@ pub fn run_study(
         t.push('\n');
         t
     };
-    let non_empty = dir.is_dir() && std::fs::read_dir(dir)?.next().is_some();
-    if dir.exists() && !dir.is_dir() {
-        anyhow::bail!(deasim::Error::invalid(
-            "out",
-            &dir.display().to_string(),
-            "exists and is not a folder"
-        ));
-    }
+    let stop = stop_flag();
+    let rd = ResultDir::open(dir, existing, true)?;
     let journal_path = dir.join(JOURNAL);
     let mut done: Vec<CaseRecord> = Vec::new();
-    match existing {
-        Existing::Refuse if non_empty => anyhow::bail!(deasim::Error::invalid(
-            "out",
-            &dir.display().to_string(),
-            "the folder is not empty: use --resume to continue the study there, --force to start over, or another --out"
-        )),
-        Existing::Resume if non_empty => {
-            let old = std::fs::read_to_string(dir.join("study.json")).unwrap_or_default();
-            // The same study (settings, cases, tool version) or nothing.
-            if old != json {
-                anyhow::bail!(deasim::Error::invalid(
-                    "resume",
-                    &dir.display().to_string(),
-                    "its study.json differs from this study (different settings or tool version): use --force to start over"
-                ));
-            }
-            done = read_journal(&journal_path)?;
-            done.retain(|r| r.case_id < plan.len());
+    if existing == Existing::Resume && rd.had_files() {
+        let old = std::fs::read_to_string(dir.join("study.json")).unwrap_or_default();
+        // The same study (settings, cases, tool version) or nothing.
+        if old != json {
+            anyhow::bail!(deasim::Error::invalid(
+                "resume",
+                &dir.display().to_string(),
+                "its study.json differs from this study (different settings or tool version): use --force to start over"
+            ));
         }
-        Existing::Force if non_empty => {
-            for f in ["cases.csv", "study.json", JOURNAL] {
-                let _ = std::fs::remove_file(dir.join(f));
-            }
-            let _ = std::fs::remove_dir_all(dir.join("cases"));
-        }
-        _ => {}
+        done = read_journal(&journal_path, &plan)?;
     }
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_atomic(&dir.join("study.json"), json.as_bytes())?;
     // Rewrite the journal with the records kept, dropping any torn tail.
     let mut kept = Vec::new();
@@ -163,36 +353,49 @@ pub fn run_study(
             .with_context(|| format!("cannot open {}", journal_path.display()))?,
     );
     let write_error: std::sync::Mutex<Option<anyhow::Error>> = std::sync::Mutex::new(None);
+    let saved = std::sync::atomic::AtomicUsize::new(done.len());
     let bar = progress_bar(plan.len(), &study.name, opts.quiet);
     bar.inc(done.len() as u64);
     let on_done = |o: &CaseOutcome| {
         use std::io::Write;
+        let fail = |e: anyhow::Error| {
+            write_error.lock().expect("lock").get_or_insert(e);
+            // A journal that cannot be written: stop, nothing more would be saved.
+            stop.store(true, Ordering::SeqCst);
+        };
+        // A case's files before its journal line: a journaled case is complete.
+        if save_trajectories {
+            if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
+                let d = dir.join("cases").join(o.planned.id.to_string());
+                if let Err(e) = crate::output::write_simulation(&d, case, sim) {
+                    return fail(e);
+                }
+            }
+        }
         let mut line = serde_json::to_vec(&record(o)).expect("records serialise");
         line.push(b'\n');
         let mut f = journal.lock().expect("journal lock");
-        if let Err(e) = f.write_all(&line).and_then(|_| f.sync_data()) {
-            write_error
-                .lock()
-                .expect("lock")
-                .get_or_insert(anyhow::Error::new(e).context("cannot append to the journal"));
+        match f.write_all(&line).and_then(|_| f.sync_data()) {
+            Ok(()) => {
+                saved.fetch_add(1, Ordering::SeqCst);
+            }
+            Err(e) => fail(anyhow::Error::new(e).context("cannot append to the journal")),
         }
         bar.inc(1);
     };
-    let outcomes = study::run(&todo, opts.threads, &keep, &on_done)?;
+    let outcomes = study::run_until(&todo, opts.threads, &keep, &on_done, stop)?;
     bar.finish_and_clear();
     if let Some(e) = write_error.into_inner().expect("lock") {
         return Err(e);
     }
-    if save_trajectories {
-        for o in &outcomes {
-            if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
-                crate::output::write_simulation(
-                    &dir.join("cases").join(o.planned.id.to_string()),
-                    case,
-                    sim,
-                )?;
-            }
-        }
+    if stop.load(Ordering::SeqCst) {
+        return Err(anyhow::Error::new(Interrupted(format!(
+            "interrupted: {} of {} cases saved in {}; continue with: {}",
+            saved.load(Ordering::SeqCst),
+            plan.len(),
+            dir.display(),
+            resume_command()
+        ))));
     }
     let mut records = done;
     records.extend(outcomes.iter().map(record));
@@ -212,7 +415,7 @@ pub fn run_study(
         all.sort_by_key(|o| o.planned.id);
         study_plots(dir, study, &all, &records, plot, settings)?;
     }
-    Ok(records)
+    Ok((records, rd))
 }
 
 /// Figure data, ranking files and figures of a study run with `--plot`: one panel
@@ -280,7 +483,9 @@ pub struct CaseRecord {
     pub value: String,
     pub modulator_prestretch: Option<f64>,
     pub material: String,
+    pub material_fingerprint: String,
     pub prestretch: Option<f64>,
+    pub prestretch_y: Option<f64>,
     pub length_m: Option<f64>,
     pub thickness_m: Option<f64>,
     pub voltage_v: Option<f64>,
@@ -291,6 +496,13 @@ pub struct CaseRecord {
     pub solver: String,
     pub rtol: Option<f64>,
     pub atol: Option<f64>,
+    pub dt_s: Option<f64>,
+    pub max_steps: Option<u64>,
+    pub output_step_s: Option<f64>,
+    pub spectrum_window: String,
+    pub spectrum_start_s: Option<f64>,
+    pub damping_ratio: Option<f64>,
+    pub damping_coefficient_per_s: Option<f64>,
     pub steady_amplitude: Option<f64>,
     pub overshoot_percent: Option<f64>,
     pub settling_time: Option<f64>,
@@ -302,6 +514,23 @@ pub struct CaseRecord {
     pub status: String,
     pub reason: String,
     pub rhs_evaluations: Option<u64>,
+}
+
+/// The identity of a material's resolved parameters: the first 16 hex digits of the
+/// SHA-256 of its canonical JSON ([`crate::output::material_json`]), so that two
+/// different films of one name are told apart.
+pub fn material_fingerprint(m: &deasim::material::Material) -> String {
+    crate::output::fingerprint(crate::output::material_json(m).to_string().as_bytes())
+}
+
+/// The parameter columns of a planned case (its result columns empty).
+pub fn planned_record(p: &PlannedCase) -> CaseRecord {
+    record(&CaseOutcome {
+        planned: p.clone(),
+        status: String::new(),
+        reason: None,
+        simulation: None,
+    })
 }
 
 /// The cases.csv row of an outcome.
@@ -319,7 +548,11 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         material: case
             .map(|c| c.material.name().to_string())
             .unwrap_or_default(),
+        material_fingerprint: case
+            .map(|c| material_fingerprint(&c.material))
+            .unwrap_or_default(),
         prestretch: case.map(|c| c.prestretch),
+        prestretch_y: case.and_then(|c| c.prestretch_y),
         length_m: case.map(|c| c.geometry.half_length()),
         thickness_m: case.map(|c| c.geometry.half_thickness()),
         voltage_v: case.map(|c| c.drive.amplitude()),
@@ -336,6 +569,15 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
             .unwrap_or_default(),
         rtol: case.map(|c| c.solver.rtol),
         atol: case.map(|c| c.solver.atol),
+        dt_s: case.map(|c| c.solver.dt),
+        max_steps: case.map(|c| c.solver.max_steps),
+        output_step_s: case.map(|c| c.output_step),
+        spectrum_window: case
+            .map(|c| c.spectrum_window.name().to_string())
+            .unwrap_or_default(),
+        spectrum_start_s: case.map(|c| c.spectrum_start),
+        damping_ratio: case.map(|c| c.damping_ratio),
+        damping_coefficient_per_s: case.map(|c| c.damping_coefficient),
         steady_amplitude: ind.map(|i| i.steady_amplitude),
         overshoot_percent: ind.and_then(|i| i.overshoot_percent),
         settling_time: ind.and_then(|i| i.settling_time),
@@ -368,21 +610,90 @@ pub fn records_csv(records: &[CaseRecord]) -> Result<Vec<u8>> {
     Ok(w.into_inner().map_err(|e| e.into_error())?)
 }
 
-/// Reads cases.csv.
+/// The columns of cases.csv, in order.
+pub fn case_columns() -> Vec<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let _ = w.serialize(planned_record(&PlannedCase {
+        id: 0,
+        group: String::new(),
+        parameter: None,
+        label: String::new(),
+        modulator: None,
+        overrides: Vec::new(),
+        case: Err(String::new()),
+    }));
+    let bytes = w.into_inner().unwrap_or_default();
+    let text = String::from_utf8_lossy(&bytes);
+    text.lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(String::from)
+        .collect()
+}
+
+/// Reads cases.csv (at most [`deasim::input::MAX_INPUT_BYTES`]); refuses a file that
+/// lacks any column of the current format, naming the missing columns.
 pub fn read_cases(path: &Path) -> Result<Vec<CaseRecord>> {
-    let mut rdr = csv::Reader::from_path(path).map_err(|e| deasim::Error::File {
+    let text = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES)?;
+    let file_err = |message: String| deasim::Error::File {
         path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+        message,
+    };
+    let mut rdr = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| file_err(e.to_string()))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let missing: Vec<String> = case_columns()
+        .into_iter()
+        .filter(|c| !header.contains(c))
+        .collect();
+    if !missing.is_empty() {
+        return Err(file_err(format!(
+            "not a cases.csv of this deasim: missing column(s) {} (written by an older deasim or edited? run the study again)",
+            missing.join(", ")
+        ))
+        .into());
+    }
     let mut out = Vec::new();
     for (i, r) in rdr.deserialize().enumerate() {
-        let rec: CaseRecord = r.map_err(|e| deasim::Error::File {
-            path: path.to_path_buf(),
-            message: format!("row {}: {e}", i + 2),
-        })?;
+        let rec: CaseRecord = r.map_err(|e| file_err(format!("row {}: {e}", i + 2)))?;
         out.push(rec);
     }
     Ok(out)
+}
+
+/// Refuses `--modulator lp` when no case of the study was run at that pre-stretch,
+/// listing the pre-stretches that exist.
+pub fn check_modulator(records: &[CaseRecord], modulator: Option<f64>) -> Result<()> {
+    let Some(lp) = modulator else {
+        return Ok(());
+    };
+    let mut present: Vec<f64> = Vec::new();
+    for r in records {
+        if let Some(m) = r.modulator_prestretch {
+            if !present.contains(&m) {
+                present.push(m);
+            }
+        }
+    }
+    if present.contains(&lp) {
+        return Ok(());
+    }
+    present.sort_by(f64::total_cmp);
+    let list: Vec<String> = present.iter().map(|m| m.to_string()).collect();
+    anyhow::bail!(deasim::Error::invalid(
+        "modulator",
+        &lp.to_string(),
+        &if list.is_empty() {
+            "this study has no modulator repeat (no [modulate] pre-stretches)".to_string()
+        } else {
+            format!("one of the pre-stretches of the study: {}", list.join(", "))
+        }
+    ))
 }
 
 /// study.json: the resolved study, so that any result can be re-run exactly.
@@ -616,11 +927,11 @@ mod tests {
         p
     }
 
-    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,prestretch,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,steady_amplitude,overshoot_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations";
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,steady_amplitude,overshoot_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations";
 
     #[test]
     fn bad_cell_names_file_and_row() {
-        let row_ok = "0,voltage,voltage,1kV,,VHB4910,1.6,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,0.1,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
         let row_bad = row_ok.replacen("0.1,1.0", "zero-point-one,1.0", 1);
         let p = temp("bad", format!("{HEADER}\n{row_ok}\n{row_bad}\n").as_bytes());
         let err = read_cases(&p).unwrap_err().to_string();
@@ -636,7 +947,7 @@ mod tests {
 
     #[test]
     fn records_round_trip_through_csv() {
-        let row = "7,length,length,5mm,1.2,VHB4910,1.2,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.341787,0.017,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456";
+        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,0.341787,0.017,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456";
         let p = temp("rt", format!("{HEADER}\n{row}\n").as_bytes());
         let recs = read_cases(&p).unwrap();
         let again = records_csv(&recs).unwrap();
@@ -644,6 +955,37 @@ mod tests {
             String::from_utf8(again).unwrap(),
             format!("{HEADER}\n{row}\n")
         );
+    }
+
+    #[test]
+    fn header_is_the_record_format() {
+        assert_eq!(case_columns().join(","), HEADER);
+    }
+
+    #[test]
+    fn journal_floats_round_trip_exactly() {
+        // serde_json without `float_roundtrip` reads this back 1 ULP off.
+        let x: f64 = 1082.6000000000001;
+        let back: f64 = serde_json::from_str(&serde_json::to_string(&x).unwrap()).unwrap();
+        assert_eq!(back.to_bits(), x.to_bits());
+        for bits in [
+            0x4090_EA66_6666_6667u64,
+            0x3F1A_36E2_EB1C_432D,
+            0x4123_8D4C_0000_0001,
+        ] {
+            let x = f64::from_bits(bits);
+            let back: f64 = serde_json::from_str(&serde_json::to_string(&x).unwrap()).unwrap();
+            assert_eq!(back.to_bits(), bits, "{x}");
+        }
+    }
+
+    #[test]
+    fn a_missing_column_is_named() {
+        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let header = HEADER.replace("lambda_min", "lambda_low");
+        let p = temp("renamed", format!("{header}\n{row}\n").as_bytes());
+        let err = read_cases(&p).unwrap_err().to_string();
+        assert!(err.contains("missing column(s) lambda_min"), "{err}");
     }
 
     proptest! {

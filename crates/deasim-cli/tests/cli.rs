@@ -294,6 +294,7 @@ fn invariant_material_files_and_their_pull_in() {
                 "--json",
                 "--out",
                 "o",
+                "--force",
             ],
             &dir,
         );

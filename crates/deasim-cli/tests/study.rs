@@ -301,6 +301,8 @@ fn torn_journal_line_is_recomputed() {
     );
     std::fs::write(dir.join("r/journal.jsonl"), torn).unwrap();
     std::fs::remove_file(dir.join("r/cases.csv")).unwrap();
+    // A crashed run leaves no manifest (it is written last).
+    std::fs::remove_file(dir.join("r/manifest.json")).unwrap();
     let o = deasim(
         &["study", "s.toml", "--out", "r", "--quiet", "--resume"],
         &dir,

@@ -37,6 +37,11 @@ pub const STUDY_RTOL: f64 = 1e-10;
 /// Default absolute tolerance of study cases.
 pub const STUDY_ATOL: f64 = 1e-12;
 
+/// Default largest number of cases of a study plan (`deasim study --max-cases`
+/// raises it): each planned case holds its resolved parameters and a line of
+/// study.json, so a plan is sized before it is built.
+pub const DEFAULT_MAX_CASES: usize = 100_000;
+
 /// The kind of parameter space.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SpaceKind {
@@ -358,8 +363,95 @@ impl Study {
                 "[modulate] repeats an OAT space: use [vary] mode = \"oat\"".into(),
             ));
         }
-        study.plan()?; // reject a bad baseline now
+        // Every value is checked on its own before anything runs, with its place in
+        // the file; a bad baseline is refused now. The plan is not built here (its
+        // size is checked against a limit first, by the caller).
+        study.check_values(text, path)?;
+        study.baseline_case()?;
         Ok(study)
+    }
+
+    /// Checks each value of `[vary]`, `[[cases]]` and `[modulate]` on its own (units,
+    /// names, material files): a malformed value is an error naming the file, the
+    /// line and column, the key and the value, before any case runs.
+    fn check_values(&self, text: &str, path: &Path) -> Result<()> {
+        let vary_at = section_offset(text, "[vary]");
+        let check = |key: &str, v: &RawValue, from: usize| -> Result<()> {
+            CaseBuilder::new()
+                .set(key, v, self.base_dir.as_deref())
+                .map_err(|e| Error::File {
+                    path: path.to_path_buf(),
+                    message: format!("{}{e}", locate_value(text, from, key, v)),
+                })
+        };
+        for axis in &self.axes {
+            for v in &axis.values {
+                check(&axis.key, v, vary_at)?;
+            }
+        }
+        let mut from = 0;
+        for case in &self.cases {
+            from = text[from..]
+                .find("[[cases]]")
+                .map_or(from, |i| from + i + "[[cases]]".len());
+            for (k, v) in case {
+                check(k, v, from)?;
+            }
+        }
+        let modulate_at = section_offset(text, "[modulate]");
+        for &lp in &self.modulator {
+            check("prestretch", &RawValue::Number(lp), modulate_at)?;
+        }
+        Ok(())
+    }
+
+    /// The number of cases of the plan, computed (with checked arithmetic) without
+    /// building it; `None` when it overflows.
+    pub fn case_count(&self) -> Option<usize> {
+        let main = match self.kind {
+            SpaceKind::Oat => {
+                let oat = self
+                    .axes
+                    .iter()
+                    .try_fold(0usize, |n, a| n.checked_add(a.values.len()))?;
+                let repeat = self
+                    .axes
+                    .iter()
+                    .filter(|a| a.key != "prestretch")
+                    .try_fold(0usize, |n, a| n.checked_add(a.values.len()))?;
+                oat.checked_add(repeat.checked_mul(self.modulator.len())?)?
+            }
+            SpaceKind::Factorial => self
+                .axes
+                .iter()
+                .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))?,
+            SpaceKind::List => self.cases.len(),
+        };
+        self.extra
+            .iter()
+            .try_fold(main, |n, g| n.checked_add(g.cases.len()))
+    }
+
+    /// Refuses a plan of more than `max_cases` cases, before it is built.
+    pub fn check_size(&self, max_cases: usize) -> Result<usize> {
+        let n = self.case_count().ok_or_else(|| {
+            Error::invalid(
+                "cases",
+                &format!("more than {}", usize::MAX),
+                &format!("a study of at most {max_cases} cases (--max-cases raises the limit)"),
+            )
+        })?;
+        if n > max_cases {
+            return Err(Error::invalid(
+                "cases",
+                &n.to_string(),
+                &format!(
+                    "a study of at most {max_cases} cases (--max-cases raises the limit); study '{}' plans {n}",
+                    self.name
+                ),
+            ));
+        }
+        Ok(n)
     }
 
     /// Reads a study TOML file.
@@ -387,11 +479,18 @@ impl Study {
             .map_err(|e| Error::invalid("baseline", &self.name, &e))
     }
 
-    /// Expands the space into cases. Fails only when the baseline itself is invalid;
-    /// an invalid combination becomes a case with an error.
+    /// Expands the space into cases, refusing a plan of more than
+    /// [`DEFAULT_MAX_CASES`]. Fails when the baseline itself is invalid; an invalid
+    /// combination becomes a case with an error.
     pub fn plan(&self) -> Result<Vec<PlannedCase>> {
+        self.plan_limited(DEFAULT_MAX_CASES)
+    }
+
+    /// [`Study::plan`] with a given largest number of cases.
+    pub fn plan_limited(&self, max_cases: usize) -> Result<Vec<PlannedCase>> {
+        let count = self.check_size(max_cases)?;
         self.baseline_case()?;
-        let mut out: Vec<PlannedCase> = Vec::new();
+        let mut out: Vec<PlannedCase> = Vec::with_capacity(count);
         let mut push = |group: String,
                         parameter: Option<String>,
                         label: String,
@@ -535,6 +634,20 @@ pub fn run(
     keep_trajectories: &(dyn Fn(&PlannedCase) -> bool + Sync),
     on_done: &(dyn Fn(&CaseOutcome) + Sync),
 ) -> Result<Vec<CaseOutcome>> {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    run_until(cases, threads, keep_trajectories, on_done, &never)
+}
+
+/// [`run`] that starts no new case once `stop` is set (the cases already running
+/// finish and are reported): the outcomes returned are those of the cases that ran,
+/// in case order.
+pub fn run_until(
+    cases: &[PlannedCase],
+    threads: usize,
+    keep_trajectories: &(dyn Fn(&PlannedCase) -> bool + Sync),
+    on_done: &(dyn Fn(&CaseOutcome) + Sync),
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<Vec<CaseOutcome>> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -542,7 +655,10 @@ pub fn run(
     Ok(pool.install(|| {
         cases
             .par_iter()
-            .map(|c| {
+            .filter_map(|c| {
+                if stop.load(std::sync::atomic::Ordering::SeqCst) {
+                    return None;
+                }
                 let mut out = run_case(c);
                 if !keep_trajectories(c) {
                     if let Some(sim) = out.simulation.as_mut() {
@@ -551,10 +667,52 @@ pub fn run(
                     }
                 }
                 on_done(&out);
-                out
+                Some(out)
             })
             .collect()
     }))
+}
+
+/// The byte offset just after `header` (`[vary]`) in `text`, or 0.
+fn section_offset(text: &str, header: &str) -> usize {
+    text.find(header).map_or(0, |i| i + header.len())
+}
+
+/// "line L, column C: " of value `v` of `key`, searched from byte `from` of `text`
+/// (the key's line when the value is not found as written).
+fn locate_value(text: &str, from: usize, key: &str, v: &RawValue) -> String {
+    let from = from.min(text.len());
+    let rest = &text[from..];
+    let key_at = rest
+        .lines()
+        .scan(0usize, |pos, line| {
+            let at = *pos;
+            *pos += line.len() + 1;
+            Some((at, line))
+        })
+        .find(|(_, line)| {
+            let t = line.trim_start().trim_start_matches(['"', '\'']);
+            t.strip_prefix(key).is_some_and(|r| {
+                r.trim_start_matches(['"', '\''])
+                    .trim_start()
+                    .starts_with('=')
+            })
+        })
+        .map(|(at, line)| at + (line.len() - line.trim_start().len()));
+    let Some(key_at) = key_at else {
+        return String::new();
+    };
+    let after = &rest[key_at..];
+    let needles: Vec<String> = match v {
+        RawValue::Text(s) => vec![format!("\"{s}\""), format!("'{s}'")],
+        RawValue::Number(x) => vec![format!("{x}")],
+    };
+    let found = needles.iter().filter_map(|n| after.find(n.as_str())).min();
+    let at = from + key_at + found.unwrap_or(0);
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {col}: ")
 }
 
 #[cfg(test)]
