@@ -38,7 +38,7 @@ enum Command {
     /// Steady-state amplitude against drive frequency, swept up and down.
     FrequencyResponse(Box<FrequencyResponseArgs>),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
-    Study(StudyArgs),
+    Study(Box<StudyArgs>),
     /// Rank the cases of a study with the radar-chart design method.
     Rank(RankArgs),
     /// Run the paper's whole study in both preload modes, rank it, and write the data

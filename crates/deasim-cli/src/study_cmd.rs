@@ -51,6 +51,10 @@ const RHS_PER_SIMULATED_SECOND: f64 = 3.1e5;
 /// Seconds of one right-hand-side evaluation on one thread (the paper study: 75e6
 /// evaluations in 2.5 s, 256e6 in 8 s, on 2 threads).
 const SECONDS_PER_RHS: f64 = 6.5e-8;
+/// Seconds of the fixed work of one case on one thread (set-up, output grid,
+/// spectrum, indicators): 1200 cases of 50 ms simulated took 0.66 s on 2 threads for
+/// 4.5e6 evaluations.
+const SECONDS_PER_CASE: f64 = 1e-3;
 /// Studies of more cases than this print an estimate of their cost first.
 pub const ESTIMATE_ABOVE: usize = 1000;
 
@@ -71,9 +75,16 @@ pub fn estimate(plan: &[PlannedCase], threads: usize) -> Option<String> {
         threads
     };
     let rhs = simulated * RHS_PER_SIMULATED_SECOND;
-    let minutes = rhs * SECONDS_PER_RHS / threads as f64 / 60.0;
+    let seconds = (rhs * SECONDS_PER_RHS + plan.len() as f64 * SECONDS_PER_CASE) / threads as f64;
+    let wall = if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.0} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    };
     Some(format!(
-        "estimate: {} cases, {simulated:.4} s simulated in all (mean {:.4} s) ≈ up to {rhs:.2e} right-hand-side evaluations, about {minutes:.1} min on {threads} threads",
+        "estimate: {} cases, {simulated:.4} s simulated in all (mean {:.4} s) ≈ up to {rhs:.2e} right-hand-side evaluations, at most about {wall} on {threads} threads",
         plan.len(),
         simulated / plan.len() as f64,
     ))

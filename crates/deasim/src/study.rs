@@ -845,6 +845,49 @@ mod tests {
     }
 
     #[test]
+    fn case_count_is_checked_before_the_plan() {
+        let mut s = Study::new("s", SpaceKind::Factorial);
+        let values: Vec<RawValue> = (1..=1000).map(|i| RawValue::Number(i as f64)).collect();
+        for key in ["voltage", "frequency", "length"] {
+            s.axes.push(Axis {
+                key: key.into(),
+                values: values.clone(),
+            });
+        }
+        assert_eq!(s.case_count(), Some(1_000_000_000));
+        let e = s.plan().unwrap_err().to_string();
+        assert!(e.contains("1000000000") && e.contains("--max-cases"), "{e}");
+        // Overflow is an error too, not a wrap-around.
+        for _ in 0..4 {
+            s.axes.push(s.axes[0].clone());
+        }
+        assert_eq!(s.case_count(), None);
+        assert!(s.plan().is_err());
+        let paper = Study::paper(Preload::DeadLoad);
+        assert_eq!(paper.case_count(), Some(paper.plan().unwrap().len()));
+    }
+
+    #[test]
+    fn a_bad_value_is_refused_with_its_place() {
+        let text = "[baseline]\nvoltage = \"5kV\"\n[vary]\nmode = \"oat\"\nvoltage = [\"1kV\", \"5 kv\"]\n";
+        let e = Study::from_toml_str(text, Path::new("v.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("v.toml") && e.contains("line 5, column 19") && e.contains("5 kv"),
+            "{e}"
+        );
+        let text = "[vary]\nmode = \"list\"\n[[cases]]\nwaveform = \"sine\"\n[[cases]]\nwaveform = \"sinus\"\n";
+        let e = Study::from_toml_str(text, Path::new("l.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 6, column 12") && e.contains("sinus"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn study_file_parses_and_reports_typos() {
         let text = r#"
 name = "demo"
