@@ -84,9 +84,10 @@ pub fn estimate(plan: &[PlannedCase], threads: usize) -> Option<String> {
         format!("{:.1} h", seconds / 3600.0)
     };
     Some(format!(
-        "estimate: {} cases, {simulated:.4} s simulated in all (mean {:.4} s) ≈ up to {rhs:.2e} right-hand-side evaluations, at most about {wall} on {threads} threads",
+        "estimate: {} cases, {simulated:.4} s simulated in all (mean {:.4} s) ≈ up to {rhs:.2e} right-hand-side evaluations, at most about {wall} on {threads} thread{}",
         plan.len(),
         simulated / plan.len() as f64,
+        if threads == 1 { "" } else { "s" },
     ))
 }
 
@@ -130,7 +131,7 @@ pub fn apply_case_flags(study: &mut Study, pairs: &[(&str, &str)], paper: bool) 
                 key,
                 value,
                 &format!(
-                    "a flag for a key the study '{}' does not vary ({key} is varied by the study; change its file instead)",
+                    "study '{}' varies {key}: a flag may set only keys the study does not vary (change the study file instead)",
                     study.name
                 )
             ));
@@ -309,9 +310,6 @@ pub fn run_study(
     plot: Option<(&PlotOptions, &DesignSettings)>,
 ) -> Result<(Vec<CaseRecord>, ResultDir)> {
     let plan = study.plan_limited(opts.max_cases)?;
-    if let Some(e) = estimate(&plan, opts.threads) {
-        eprintln!("{e}");
-    }
     // Group sizes once: `keep` runs for every case, and a factorial has thousands.
     let mut sizes: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
     for p in &plan {
@@ -329,6 +327,9 @@ pub fn run_study(
     };
     let stop = stop_flag();
     let rd = ResultDir::open(dir, existing, true)?;
+    if let Some(e) = estimate(&plan, opts.threads) {
+        eprintln!("{e}");
+    }
     let journal_path = dir.join(JOURNAL);
     let mut done: Vec<CaseRecord> = Vec::new();
     if existing == Existing::Resume && rd.had_files() {
