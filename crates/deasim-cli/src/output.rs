@@ -604,6 +604,7 @@ pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
     json!({
         "steady_amplitude": ind.map(|i| i.steady_amplitude),
         "overshoot_percent": ind.and_then(|i| i.overshoot_percent),
+        "overshoot_signed_percent": ind.and_then(|i| i.overshoot_signed_percent),
         "settling_time": ind.and_then(|i| i.settling_time),
         "lambda_max": ind.map(|i| i.lambda_max),
         "lambda_min": ind.map(|i| i.lambda_min),
@@ -615,6 +616,7 @@ pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
         "exceeds_critical_voltage": sim.exceeds_critical_voltage,
         "failure": failure,
         "note": ind.and_then(|i| i.note.clone()),
+        "warnings": sim.warnings,
         "steady_center": ind.map(|i| i.steady_center),
         "steady_window_s": ind.map(|i| [i.steady_window.0, i.steady_window.1]),
         "dead_load_pa": sim.dead_load_pa,

@@ -219,9 +219,10 @@ fn progress_bar(len: usize, name: &str, quiet: bool) -> ProgressBar {
 pub const JOURNAL: &str = "journal.jsonl";
 
 /// The result columns of cases.csv: every other column is a parameter of the case.
-const RESULT_COLUMNS: [&str; 11] = [
+const RESULT_COLUMNS: [&str; 12] = [
     "steady_amplitude",
     "overshoot_percent",
+    "overshoot_signed_percent",
     "settling_time",
     "lambda_max",
     "lambda_min",
@@ -517,6 +518,9 @@ pub struct CaseRecord {
     pub damping_coefficient_per_s: Option<f64>,
     pub steady_amplitude: Option<f64>,
     pub overshoot_percent: Option<f64>,
+    /// Mp before its clamp at 0 (negative: the first period's excursion is smaller
+    /// than the steady amplitude); the ranking uses the clamped `overshoot_percent`.
+    pub overshoot_signed_percent: Option<f64>,
     pub settling_time: Option<f64>,
     pub lambda_max: Option<f64>,
     pub lambda_min: Option<f64>,
@@ -592,6 +596,7 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         damping_coefficient_per_s: case.map(|c| c.damping_coefficient),
         steady_amplitude: ind.map(|i| i.steady_amplitude),
         overshoot_percent: ind.and_then(|i| i.overshoot_percent),
+        overshoot_signed_percent: ind.and_then(|i| i.overshoot_signed_percent),
         settling_time: ind.and_then(|i| i.settling_time),
         lambda_max: ind.map(|i| i.lambda_max),
         lambda_min: ind.map(|i| i.lambda_min),
@@ -608,6 +613,11 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
                     .and_then(|c| s.status_detail(c.drive.amplitude()))
             })
             .or_else(|| o.reason.clone())
+            .or_else(|| {
+                // A completed run's caveats (an unresolved RK4 step, an aliasing grid).
+                sim.filter(|s| !s.warnings.is_empty())
+                    .map(|s| format!("warning: {}", s.warnings.join("; warning: ")))
+            })
             .unwrap_or_default(),
         rhs_evaluations: sim.map(|s| s.stats.rhs_evaluations),
     }
@@ -939,11 +949,11 @@ mod tests {
         p
     }
 
-    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,steady_amplitude,overshoot_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations";
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations";
 
     #[test]
     fn bad_cell_names_file_and_row() {
-        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
         let row_bad = row_ok.replacen("0.1,1.0", "zero-point-one,1.0", 1);
         let p = temp("bad", format!("{HEADER}\n{row_ok}\n{row_bad}\n").as_bytes());
         let err = read_cases(&p).unwrap_err().to_string();
@@ -959,7 +969,7 @@ mod tests {
 
     #[test]
     fn records_round_trip_through_csv() {
-        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,0.341787,0.017,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456";
+        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,0.341787,0.017,-0.5,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456";
         let p = temp("rt", format!("{HEADER}\n{row}\n").as_bytes());
         let recs = read_cases(&p).unwrap();
         let again = records_csv(&recs).unwrap();
@@ -993,7 +1003,7 @@ mod tests {
 
     #[test]
     fn a_missing_column_is_named() {
-        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
         let header = HEADER.replace("lambda_min", "lambda_low");
         let p = temp("renamed", format!("{header}\n{row}\n").as_bytes());
         let err = read_cases(&p).unwrap_err().to_string();
