@@ -152,6 +152,114 @@ fn shared_facts(cases: &[Value]) -> String {
         .join(", ")
 }
 
+/// The symbol of a study parameter in legends ("λp", "L0", …), or its name.
+fn symbol(key: &str) -> &str {
+    match key {
+        "prestretch" => "λp",
+        "prestretch_y" => "λp,y",
+        "length" => "L0",
+        "thickness" => "H0",
+        "voltage" => "V0",
+        "frequency" => "f",
+        "damping_ratio" => "ζ",
+        "damping_coefficient" => "c",
+        other => other,
+    }
+}
+
+/// A value with a unit suffix spaced as in print: "5mm" → "5 mm", "10kV" → "10 kV".
+fn spaced(value: &str) -> String {
+    let n = value
+        .char_indices()
+        .take_while(|(_, c)| c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E'))
+        .map(|(i, c)| i + c.len_utf8())
+        .last()
+        .unwrap_or(0);
+    // "1e" of "1eV" is not a number: back off to the longest numeric prefix.
+    let n = (0..=n)
+        .rev()
+        .find(|&k| k > 0 && value[..k].parse::<f64>().is_ok())
+        .unwrap_or(0);
+    let (num, unit) = value.split_at(n);
+    if n > 0 && unit.starts_with(|c: char| c.is_alphabetic()) {
+        format!("{num} {unit}")
+    } else {
+        value.to_string()
+    }
+}
+
+/// A case's legend label that names its parameter: value "1.2" of group "prestretch"
+/// → "λp = 1.2", "5mm" of "length" → "L0 = 5 mm", a factorial case
+/// "voltage=2kV frequency=5Hz" → "V0 = 2 kV, f = 5 Hz". Other groups keep the value.
+pub fn value_label(group: &str, value: &str) -> String {
+    if value.contains('=') {
+        return value
+            .split_whitespace()
+            .map(|kv| match kv.split_once('=') {
+                Some((k, v)) => format!("{} = {}", symbol(k), spaced(v)),
+                None => kv.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join(", ");
+    }
+    // "prestretch (Fig. 2 pair)" is the pre-stretch too.
+    let key = group.split_whitespace().next().unwrap_or("");
+    let known = symbol(key) != key || matches!(key, "material" | "waveform" | "preload" | "solver");
+    if known {
+        format!("{} = {}", symbol(key), spaced(value))
+    } else {
+        value.to_string()
+    }
+}
+
+/// The parameters a group of "k=v k=v" labels varies, in order ("voltage × frequency").
+fn varied_keys(labels: &[String]) -> Vec<String> {
+    let mut keys: Vec<String> = Vec::new();
+    for l in labels {
+        for kv in l.split_whitespace() {
+            if let Some((k, _)) = kv.split_once('=') {
+                if !keys.iter().any(|x| x == k) {
+                    keys.push(k.to_string());
+                }
+            }
+        }
+    }
+    keys
+}
+
+/// The title of a group figure: what it varies, then what it holds fixed.
+fn group_title(group: &str, labels: &[String], fixed: &str) -> String {
+    let keys = varied_keys(labels);
+    let head = match group {
+        "factorial" if !keys.is_empty() => format!("Factorial over {}", keys.join(" × ")),
+        "list" if !keys.is_empty() => format!("Cases varying {}", keys.join(", ")),
+        g => {
+            let key = g.split_whitespace().next().unwrap_or("");
+            if symbol(key) != key {
+                format!("Effect of {key} {}{}", symbol(key), &g[key.len()..])
+            } else {
+                format!("Effect of {g}")
+            }
+        }
+    };
+    if fixed.is_empty() {
+        head
+    } else {
+        format!("{head} — {fixed}")
+    }
+}
+
+/// The steady-state detail window: the requested length, or two periods of the
+/// slowest response among the cases if that is longer. `periods` are the drive
+/// periods 1/f and the periods 1/f_dom of each case's dominant response.
+pub fn steady_window(requested: f64, periods: impl IntoIterator<Item = f64>) -> f64 {
+    let slowest = periods
+        .into_iter()
+        .filter(|p| p.is_finite() && *p > 0.0)
+        .fold(0.0, f64::max);
+    requested.max(2.0 * slowest)
+}
+
 /// A CSV file's bytes from a header and rows of cells.
 pub fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -184,6 +292,22 @@ pub fn write_group_data(
         .iter()
         .filter_map(|o| o.simulation.as_ref().map(|s| (*o, s)))
         .collect();
+    // Two periods of the slowest response at least (drive and dominant frequency).
+    let steady_window = self::steady_window(
+        steady_window,
+        sims.iter().flat_map(|(o, s)| {
+            let drive = o
+                .planned
+                .case
+                .as_ref()
+                .ok()
+                .map(case_json)
+                .filter(|c| c.get("waveform").and_then(Value::as_str) != Some("dc"))
+                .and_then(|c| c.get("frequency_hz").and_then(Value::as_f64));
+            let dominant = s.dominant.map(|p| p.frequency_hz);
+            [drive, dominant].into_iter().flatten().map(|f| 1.0 / f)
+        }),
+    );
     let put = |name: &str, bytes: Vec<u8>| {
         write_atomic(&dir.join(format!("{prefix}_{name}.csv")), &bytes)
     };
@@ -317,11 +441,11 @@ pub fn write_group_data(
     Ok(GroupEntry {
         prefix: prefix.to_string(),
         group: group.to_string(),
-        title: if fixed.is_empty() {
-            format!("Effect of {group}")
-        } else {
-            format!("Effect of {group} — {fixed}")
-        },
+        title: group_title(
+            group,
+            &cases.iter().map(|o| label(o)).collect::<Vec<_>>(),
+            &fixed,
+        ),
         time: full_time,
     })
 }
@@ -495,7 +619,17 @@ pub fn simulation_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>
         )
         .save(&dir.join("transient"), opts.format)?,
     );
-    let sw = opts.steady_window.min(end - start);
+    let case = info.get("case");
+    let drive = case
+        .filter(|c| c.get("waveform").and_then(Value::as_str) != Some("dc"))
+        .and_then(|c| c.get("frequency_hz"))
+        .and_then(Value::as_f64);
+    let dominant = info.get("dominant_frequency_hz").and_then(Value::as_f64);
+    let sw = steady_window(
+        opts.steady_window,
+        [drive, dominant].into_iter().flatten().map(|f| 1.0 / f),
+    )
+    .min(end - start);
     files.extend(
         Figure::single(
             &facts,
@@ -577,9 +711,12 @@ fn group_panels(fig: &Path, g: &GroupEntry, opts: &PlotOptions) -> Result<Vec<Pa
         .map(|(i, (l, _))| (l.clone(), i))
         .collect();
     let color_of = |l: &str| colors.get(l).copied().unwrap_or(0);
+    // One legend per figure: the indicator panel names every colour (the other
+    // panels would cover their data with the same list).
+    let legend = |l: &str| value_label(&g.group, l);
     let bars = Bars {
         caption: "Performance indicators".into(),
-        categories: ind.iter().map(|(l, _)| l.clone()).collect(),
+        categories: ind.iter().map(|(l, _)| legend(l)).collect(),
         indicators: INDICATORS
             .iter()
             .enumerate()
@@ -608,7 +745,7 @@ fn group_panels(fig: &Path, g: &GroupEntry, opts: &PlotOptions) -> Result<Vec<Pa
         y_label: "amplitude of λ".into(),
         series: spec
             .iter()
-            .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+            .map(|(l, c)| series("", color_of(l), c[0].clone(), c[1].clone()))
             .collect(),
         log_y: opts.log_spectrum,
         marks: spec
@@ -643,19 +780,25 @@ fn group_panels(fig: &Path, g: &GroupEntry, opts: &PlotOptions) -> Result<Vec<Pa
             y_label: labels.1.into(),
             series: data
                 .iter()
-                .map(|(l, c)| series(l, color_of(l), c[0].clone(), c[1].clone()))
+                .map(|(l, c)| series("", color_of(l), c[0].clone(), c[1].clone()))
                 .collect(),
             ordered_x,
             ..Default::default()
         })
     };
-    let steady = overlay(
+    let mut steady = overlay(
         "steady",
         ["t_from_end", "lambda"],
-        "Steady-state detail (end of run)".into(),
+        String::new(),
         ("t − t_end (s)", "λ"),
         true,
     )?;
+    let window = steady
+        .series
+        .iter()
+        .flat_map(|s| s.x.iter())
+        .fold(0.0f64, |w, t| w.max(-t));
+    steady.caption = format!("Steady-state detail (last {} s)", crate::plot::tick(window));
     let phase = overlay(
         "phase",
         ["lambda", "dlambda_dt"],
@@ -772,7 +915,7 @@ fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result
                 .iter()
                 .enumerate()
                 .map(|(pos, &i)| Polygon {
-                    label: format!("{} ({:.2})", rows[i].value, rows[i].score),
+                    label: format!("{} ({:.2})", value_label(g, &rows[i].value), rows[i].score),
                     // The colours of the group's other figures (its case order).
                     color: if rows.len() > MAX_RADAR { pos } else { i },
                     values: rows[i].norm.clone(),
@@ -816,7 +959,7 @@ fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result
     let title = format!("Normalised performance per parameter — {}", index.study);
     let cols = if panels.len() > 4 { 4 } else { panels.len() };
     let mut f = Figure::grid(&title, panels, cols);
-    f.panel_size = (620, 470);
+    f.panel_size = (620, 600);
     files.extend(f.save(&fig.join(name), opts.format)?);
 
     let comp = read_scored(&dir.join("comprehensive.csv"))?;
@@ -827,7 +970,10 @@ fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result
             .iter()
             .enumerate()
             .map(|(i, s)| Polygon {
-                label: format!("{} = {}", s.group, s.value),
+                label: match value_label(&s.group, &s.value) {
+                    l if l == s.value => format!("{} = {}", s.group, s.value),
+                    l => l,
+                },
                 color: i,
                 values: s.norm.clone(),
             })
@@ -852,7 +998,7 @@ fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result
         vec![Panel::Radar(radar), Panel::Table(table)],
         2,
     );
-    f.panel_size = (720, 520);
+    f.panel_size = (720, 600);
     files.extend(f.save(&fig.join(name), opts.format)?);
     Ok(files)
 }
@@ -955,7 +1101,28 @@ fn modulator_figure(
     .save(&fig.join(name), opts.format)
 }
 
-/// Reads `figures/index.json`.
+/// Checks that `value`, read from a file as the name of a file to write or read
+/// next to it, is a plain file name: not empty, no `/`, `\\`, NUL, no `..` and not
+/// absolute (an index.json prefix `/tmp/x` or `../x` would write outside the folder).
+/// Refused as bad input (exit 2), naming `what` and the value.
+pub fn plain_file_name(what: &str, value: &str) -> Result<()> {
+    let bad = value.is_empty()
+        || value.contains(['/', '\\', '\0'])
+        || value.contains("..")
+        || Path::new(value).is_absolute()
+        || value.trim() != value
+        || value.len() > 200;
+    if bad {
+        bail!(deasim::Error::invalid(
+            what,
+            &value.escape_debug().to_string(),
+            "a plain file name (no '/', '\\', '..', NUL, absolute path, surrounding spaces or empty)"
+        ));
+    }
+    Ok(())
+}
+
+/// Reads `figures/index.json`, refusing group prefixes that are not plain file names.
 pub fn read_index(fig: &Path) -> Result<FigureIndex> {
     let p = fig.join("index.json");
     let t = std::fs::read_to_string(&p).with_context(|| {
@@ -964,7 +1131,13 @@ pub fn read_index(fig: &Path) -> Result<FigureIndex> {
             p.display()
         )
     })?;
-    serde_json::from_str(&t).with_context(|| format!("{}: not a figure index", p.display()))
+    let index: FigureIndex =
+        serde_json::from_str(&t).with_context(|| format!("{}: not a figure index", p.display()))?;
+    for g in &index.groups {
+        plain_file_name("prefix", &g.prefix)
+            .with_context(|| format!("{}: a group's prefix", p.display()))?;
+    }
+    Ok(index)
 }
 
 /// `frequency_response.svg` (and/or .png) in `dir`, from frequency_response.csv and

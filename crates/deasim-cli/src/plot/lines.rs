@@ -1,11 +1,12 @@
 //! Line charts: λ(t), dλ/dt against λ, amplitude spectra; an optional second y axis
 //! (the drive voltage) and labelled marks (spectral peaks).
 
-use super::{color, err, font, tick, FONT};
+use super::{color, err, font, pt_size, tick, TICK_PT};
 use anyhow::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Points kept per series when drawing: beyond this a series is reduced to the
 /// first, smallest, largest and last point of each x bucket (its envelope), so that
@@ -116,6 +117,197 @@ fn padded((lo, hi): (f64, f64), margin: f64) -> (f64, f64) {
     }
 }
 
+/// A box in pixels: (left, top, right, bottom).
+pub type PxBox = (f64, f64, f64, f64);
+
+fn overlaps(a: PxBox, b: PxBox) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+fn inside(outer: PxBox, b: PxBox) -> bool {
+    b.0 >= outer.0 && b.1 >= outer.1 && b.2 <= outer.2 && b.3 <= outer.3
+}
+
+/// Whether the segment p–q passes through box `b` (Liang–Barsky clipping).
+pub fn segment_hits(p: (f64, f64), q: (f64, f64), b: PxBox) -> bool {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (pk, qk) in [
+        (-dx, p.0 - b.0),
+        (dx, b.2 - p.0),
+        (-dy, p.1 - b.1),
+        (dy, b.3 - p.1),
+    ] {
+        if pk == 0.0 {
+            if qk < 0.0 {
+                return false;
+            }
+        } else {
+            let r = qk / pk;
+            if pk < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// How many segments of the polylines `curves` (pixels) cross box `b`.
+fn hits(curves: &[Vec<(f64, f64)>], b: PxBox) -> usize {
+    curves
+        .iter()
+        .map(|c| {
+            if c.len() == 1 {
+                usize::from(
+                    overlaps((c[0].0, c[0].1, c[0].0, c[0].1), b) || {
+                        let p = c[0];
+                        p.0 >= b.0 && p.0 <= b.2 && p.1 >= b.1 && p.1 <= b.3
+                    },
+                )
+            } else {
+                c.windows(2).filter(|w| segment_hits(w[0], w[1], b)).count()
+            }
+        })
+        .sum()
+}
+
+/// Where a legend of `size` goes: the first corner or edge middle of the plot `rect`
+/// that no curve crosses, else `None` (then it goes outside the plot area).
+pub fn place_legend(rect: PxBox, size: (f64, f64), curves: &[Vec<(f64, f64)>]) -> Option<PxBox> {
+    let inset = 6.0;
+    let (w, h) = size;
+    if w + 2.0 * inset > rect.2 - rect.0 || h + 2.0 * inset > rect.3 - rect.1 {
+        return None;
+    }
+    let (l, r) = (rect.0 + inset, rect.2 - inset - w);
+    let (t, b) = (rect.1 + inset, rect.3 - inset - h);
+    let cx = (rect.0 + rect.2 - w) / 2.0;
+    [(r, t), (l, t), (r, b), (l, b), (cx, t), (cx, b)]
+        .into_iter()
+        .map(|(x, y)| (x, y, x + w, y + h))
+        .find(|bx| hits(curves, *bx) == 0)
+}
+
+/// A point label to place: anchor pixel, text, its size in pixels.
+#[derive(Debug, Clone)]
+pub struct LabelReq {
+    /// The labelled point, pixels.
+    pub at: (f64, f64),
+    /// The text.
+    pub text: String,
+    /// Width and height of the text, pixels.
+    pub size: (f64, f64),
+}
+
+/// Places point labels without overlaps: labels with the same text at (nearly) the
+/// same x are merged into one at the highest point; each label then takes the first
+/// of right, left, above, below and the four diagonals of its point whose box stays in `bounds` and meets no
+/// placed label nor an `obstacle`; a label with no free place is left out (its point
+/// is still drawn). Returns the top-left corner of each request's label, or `None`.
+pub fn place_labels(
+    reqs: &[LabelReq],
+    bounds: PxBox,
+    obstacles: &[PxBox],
+) -> Vec<Option<(f64, f64)>> {
+    let mut out = vec![None; reqs.len()];
+    // Highest points first, so merged labels sit on the top one.
+    let mut order: Vec<usize> = (0..reqs.len()).collect();
+    order.sort_by(|&a, &b| reqs[a].at.1.total_cmp(&reqs[b].at.1).then(a.cmp(&b)));
+    let mut placed: Vec<PxBox> = Vec::new();
+    let mut merged: Vec<(f64, &str)> = Vec::new();
+    for i in order {
+        let q = &reqs[i];
+        if merged
+            .iter()
+            .any(|(x, t)| *t == q.text && (x - q.at.0).abs() <= 4.0)
+        {
+            continue;
+        }
+        merged.push((q.at.0, q.text.as_str()));
+        let (w, h) = q.size;
+        let (x, y) = q.at;
+        let gap = 6.0;
+        let spots = [
+            (x + gap, y - h / 2.0),
+            (x - gap - w, y - h / 2.0),
+            (x - w / 2.0, y - gap - h),
+            (x - w / 2.0, y + gap),
+            (x + gap, y - gap - h),
+            (x + gap, y + gap),
+            (x - gap - w, y - gap - h),
+            (x - gap - w, y + gap),
+        ];
+        for (sx, sy) in spots {
+            let bx = (sx, sy, sx + w, sy + h);
+            if inside(bounds, bx)
+                && !placed.iter().any(|p| overlaps(*p, bx))
+                && !obstacles.iter().any(|p| overlaps(*p, bx))
+            {
+                placed.push(bx);
+                out[i] = Some((sx, sy));
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The largest tick count n ≤ 8 (at least 2) whose labels — multiples of the 1-2-5
+/// step nearest (hi − lo)/n, as `tick` writes them — each get 1.5 times the width of
+/// the widest within `width` pixels.
+pub fn nice_tick_count(lo: f64, hi: f64, width: f64, text_w: impl Fn(&str) -> f64) -> usize {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return 2;
+    }
+    for n in (2..=8usize).rev() {
+        let raw = span / n as f64;
+        let mag = 10f64.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .map(|m| m * mag)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * mag);
+        let mut v = (lo / step).ceil() * step;
+        let (mut count, mut widest) = (0usize, 0.0f64);
+        while v <= hi + 1e-9 * span && count < 50 {
+            widest = widest.max(text_w(&tick(v)));
+            count += 1;
+            v += step;
+        }
+        if count as f64 * 1.5 * widest <= width {
+            return n;
+        }
+    }
+    2
+}
+
+/// Text sizes of a line chart on a panel `w` pixels wide.
+struct Sizes {
+    tick: u32,
+    desc: u32,
+    caption: u32,
+    legend: u32,
+    mark: u32,
+}
+
+impl Sizes {
+    fn of(w: u32) -> Self {
+        Sizes {
+            tick: pt_size(TICK_PT, w),
+            desc: pt_size(9.0, w),
+            caption: pt_size(9.5, w),
+            legend: pt_size(9.0, w),
+            mark: pt_size(9.0, w),
+        }
+    }
+}
+
 impl Lines {
     fn transform(&self, y: f64) -> f64 {
         if self.log_y {
@@ -129,7 +321,24 @@ impl Lines {
         }
     }
 
+    /// The legend entries: (label, colour, secondary).
+    fn legend_entries(&self) -> Vec<(String, usize, bool)> {
+        let mut v: Vec<(String, usize, bool)> = self
+            .series
+            .iter()
+            .filter(|s| !s.label.is_empty())
+            .map(|s| (s.label.clone(), s.color, false))
+            .collect();
+        if let Some((_, s)) = &self.secondary {
+            if !s.label.is_empty() {
+                v.push((s.label.clone(), s.color, true));
+            }
+        }
+        v
+    }
+
     pub(super) fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        let sz = Sizes::of(area.dim_in_pixel().0);
         let window = self.x_range;
         let curves: Vec<(&Series, Vec<(f64, f64)>)> = self
             .series
@@ -158,10 +367,11 @@ impl Lines {
             .x_range
             .or_else(|| finite_range(curves.iter().flat_map(|(_, p)| p.iter().map(|q| q.0))))
             .unwrap_or((0.0, 1.0));
-        let x_range = if self.x_range.is_some() {
-            x_range
-        } else {
-            padded(x_range, 0.0)
+        // Closed curves (phase portraits) get room on every side, not only above.
+        let x_range = match (self.x_range, self.ordered_x) {
+            (Some(_), _) => x_range,
+            (None, true) => padded(x_range, 0.0),
+            (None, false) => padded(x_range, 0.05),
         };
         let in_x = |x: f64| x >= x_range.0 && x <= x_range.1;
         let y_range = finite_range(
@@ -171,20 +381,118 @@ impl Lines {
         )
         .unwrap_or((0.0, 1.0));
         let y_range = padded(y_range, 0.05);
+        // Room above the highest labelled point for its label.
+        let y_range = if self.marks.is_empty() {
+            y_range
+        } else {
+            (y_range.0, y_range.1 + 0.1 * (y_range.1 - y_range.0))
+        };
         let secondary = self.secondary.as_ref().map(|(label, s)| {
             let pts = decimate(&s.x, &s.y, true);
             let r =
                 finite_range(pts.iter().filter(|q| in_x(q.0)).map(|q| q.1)).unwrap_or((0.0, 1.0));
             (label, s, pts, padded(r, 0.05))
         });
-        let mut builder = ChartBuilder::on(area);
+
+        // Layout, in pixels of the area: the caption, then the chart.
+        let body = area
+            .titled(&self.caption, font(sz.caption).color(&BLACK))
+            .map_err(err)?;
+        let (bw, bh) = body.dim_in_pixel();
+        let margin = 12u32;
+        let x_area = (1.55 * f64::from(sz.tick) / 1.24 + 1.35 * f64::from(sz.desc) / 1.24) as u32;
+        let tick_w = |lo: f64, hi: f64, log: bool| {
+            let n = 8;
+            (0..=n)
+                .map(|k| {
+                    let v = lo + (hi - lo) * f64::from(k) / f64::from(n);
+                    let t = if log {
+                        format!("1e{}", tick(v))
+                    } else {
+                        tick(v)
+                    };
+                    super::text::width(&t, f64::from(sz.tick))
+                })
+                .fold(0.0, f64::max)
+        };
+        let desc_h = 1.6 * f64::from(sz.desc) / 1.24;
+        let y_area = (tick_w(y_range.0, y_range.1, self.log_y) + 10.0 + desc_h) as u32;
+        let right_area = secondary.as_ref().map_or(0, |(_, _, _, r)| {
+            (tick_w(r.0, r.1, false) + 10.0 + desc_h) as u32
+        });
+        let entries = self.legend_entries();
+        let legend_font = f64::from(sz.legend);
+        let row_h = 1.45 * legend_font / 1.24;
+        let legend_size = (
+            entries
+                .iter()
+                .map(|e| super::text::width(&e.0, legend_font))
+                .fold(0.0, f64::max)
+                + 22.0
+                + 6.0
+                + 16.0,
+            row_h * entries.len() as f64 + 10.0,
+        );
+        let rect_for = |right_extra: u32| -> PxBox {
+            (
+                f64::from(margin + y_area),
+                f64::from(margin),
+                f64::from(bw.saturating_sub(margin + right_area + right_extra)),
+                f64::from(bh.saturating_sub(margin + x_area)),
+            )
+        };
+        let to_px = |rect: PxBox, yr: (f64, f64), (x, y): (f64, f64)| {
+            (
+                rect.0 + (x - x_range.0) / (x_range.1 - x_range.0) * (rect.2 - rect.0),
+                rect.3 - (y - yr.0) / (yr.1 - yr.0) * (rect.3 - rect.1),
+            )
+        };
+        let obstacles_px = |rect: PxBox| -> Vec<Vec<(f64, f64)>> {
+            let mut v: Vec<Vec<(f64, f64)>> = curves
+                .iter()
+                .map(|(_, p)| p.iter().map(|q| to_px(rect, y_range, *q)).collect())
+                .collect();
+            if let Some((_, _, pts, r)) = &secondary {
+                v.push(
+                    pts.iter()
+                        .filter(|q| in_x(q.0))
+                        .map(|q| to_px(rect, *r, *q))
+                        .collect(),
+                );
+            }
+            for m in &self.marks {
+                let y = self.transform(m.y);
+                if y.is_finite() && in_x(m.x) {
+                    v.push(vec![to_px(rect, y_range, (m.x, y))]);
+                }
+            }
+            v
+        };
+        let mut legend_box = None;
+        let mut right_extra = 0;
+        if !entries.is_empty() {
+            let rect = rect_for(0);
+            legend_box = place_legend(rect, legend_size, &obstacles_px(rect));
+            if legend_box.is_none() {
+                // No free corner: outside, at the right of the plot area.
+                right_extra = legend_size.0 as u32 + 8;
+                let rect = rect_for(right_extra);
+                let x = f64::from(bw) - legend_size.0 - 4.0;
+                legend_box = Some((x, rect.1, x + legend_size.0, rect.1 + legend_size.1));
+            }
+        }
+        let rect = rect_for(right_extra);
+
+        let mut builder = ChartBuilder::on(&body);
         builder
-            .caption(&self.caption, font(17))
-            .margin(12)
-            .x_label_area_size(44)
-            .y_label_area_size(72);
+            .margin_top(margin)
+            .margin_bottom(margin)
+            .margin_left(margin)
+            .margin_right(margin + right_extra)
+            .x_label_area_size(x_area)
+            .y_label_area_size(y_area);
         if secondary.is_some() {
-            builder.right_y_label_area_size(72);
+            builder.right_y_label_area_size(right_area);
         }
         let chart = builder
             .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
@@ -192,35 +500,124 @@ impl Lines {
         match secondary {
             None => {
                 let mut chart = chart;
-                self.primary(&mut chart, &curves, in_x)?;
-                self.legend(&mut chart)
+                self.primary(&mut chart, &curves, in_x, &sz)?;
             }
             Some((label, s, pts, r)) => {
                 // The secondary coordinate takes the right label area: set it before
                 // the primary mesh, or that mesh would draw its labels there too.
                 let mut chart = chart.set_secondary_coord(x_range.0..x_range.1, r.0..r.1);
-                self.primary(&mut chart, &curves, in_x)?;
+                self.primary(&mut chart, &curves, in_x, &sz)?;
                 chart
                     .configure_secondary_axes()
                     .y_desc(label.as_str())
                     .y_labels(8)
                     .y_label_formatter(&|v| tick(*v))
-                    .label_style(font(13))
-                    .axis_desc_style(font(15))
+                    .label_style(font(sz.tick))
+                    .axis_desc_style(font(sz.desc))
                     .draw()
                     .map_err(err)?;
                 let c = color(s.color).mix(0.6);
-                let drawn = chart
+                chart
                     .draw_secondary_series(LineSeries::new(pts, c.stroke_width(1)))
                     .map_err(err)?;
-                if !s.label.is_empty() {
-                    drawn.label(&s.label).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3))
-                    });
-                }
-                self.legend(&mut chart)
             }
         }
+        // Point labels, clear of each other and of the legend.
+        let reqs: Vec<(usize, LabelReq)> = self
+            .marks
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| {
+                let y = self.transform(m.y);
+                (y.is_finite() && in_x(m.x)).then(|| {
+                    (
+                        i,
+                        LabelReq {
+                            at: to_px(rect, y_range, (m.x, y)),
+                            text: m.text.trim().to_string(),
+                            size: (
+                                super::text::width(m.text.trim(), f64::from(sz.mark)),
+                                f64::from(sz.mark) / 1.24 * 1.15,
+                            ),
+                        },
+                    )
+                })
+            })
+            .collect();
+        let only: Vec<LabelReq> = reqs.iter().map(|r| r.1.clone()).collect();
+        let obstacles: Vec<PxBox> = legend_box.into_iter().collect();
+        let spots = place_labels(&only, rect, &obstacles);
+        for ((i, q), spot) in reqs.iter().zip(spots) {
+            let Some((x, y)) = spot else { continue };
+            let m = &self.marks[*i];
+            // A label merged from several points names them all: neutral colour.
+            let shared = only
+                .iter()
+                .filter(|o| o.text == q.text && (o.at.0 - q.at.0).abs() <= 4.0)
+                .count()
+                > 1;
+            let c = if shared {
+                RGBColor(60, 60, 60)
+            } else {
+                color(m.color)
+            };
+            body.draw(&Text::new(
+                q.text.clone(),
+                (x.round() as i32, y.round() as i32),
+                font(sz.mark).color(&c),
+            ))
+            .map_err(err)?;
+        }
+        if let Some(b) = legend_box {
+            self.draw_legend(&body, b, &entries, legend_font, row_h)?;
+        }
+        Ok(())
+    }
+
+    fn draw_legend<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        b: PxBox,
+        entries: &[(String, usize, bool)],
+        size: f64,
+        row_h: f64,
+    ) -> Result<()> {
+        let (x0, y0) = (b.0.round() as i32, b.1.round() as i32);
+        let (x1, y1) = (b.2.round() as i32, b.3.round() as i32);
+        area.draw(&Rectangle::new(
+            [(x0, y0), (x1, y1)],
+            WHITE.mix(0.9).filled(),
+        ))
+        .map_err(err)?;
+        area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.mix(0.4)))
+            .map_err(err)?;
+        for (k, (label, c, secondary)) in entries.iter().enumerate() {
+            let y = y0 + 5 + (row_h * (k as f64 + 0.5)).round() as i32;
+            let col = color(*c).mix(if *secondary { 0.6 } else { 1.0 });
+            area.draw(&PathElement::new(
+                vec![(x0 + 8, y), (x0 + 30, y)],
+                col.stroke_width(3),
+            ))
+            .map_err(err)?;
+            let style = font(size as u32)
+                .into_text_style(area)
+                .pos(Pos::new(HPos::Left, VPos::Center));
+            area.draw(&Text::new(label.clone(), (x0 + 36, y), style))
+                .map_err(err)?;
+        }
+        Ok(())
+    }
+
+    /// How many x tick labels fit the plot width at the tick size (each label given
+    /// 1.8 times the width of the widest).
+    fn x_ticks<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        sz: &Sizes,
+    ) -> usize {
+        let (lo, hi) = (chart.x_range().start, chart.x_range().end);
+        let w = f64::from(chart.plotting_area().dim_in_pixel().0);
+        nice_tick_count(lo, hi, w, |t| super::text::width(t, f64::from(sz.tick)))
     }
 
     fn primary<'a, DB: DrawingBackend + 'a>(
@@ -228,8 +625,10 @@ impl Lines {
         chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
         curves: &[(&Series, Vec<(f64, f64)>)],
         in_x: impl Fn(f64) -> bool,
+        sz: &Sizes,
     ) -> Result<()> {
         let log = self.log_y;
+        let nx = self.x_ticks(chart, sz);
         let y_fmt = move |v: &f64| {
             if log {
                 format!("1e{}", tick(*v))
@@ -241,28 +640,33 @@ impl Lines {
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
-            .x_labels(8)
-            .y_labels(8)
+            .x_labels(nx)
+            .y_labels(6)
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&y_fmt)
-            .label_style(font(13))
-            .axis_desc_style(font(15))
-            .light_line_style(RGBColor(235, 235, 235))
+            .label_style(font(sz.tick))
+            .axis_desc_style(font(sz.desc))
+            .light_line_style(RGBColor(240, 240, 240))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()
             .map_err(err)?;
-        for (s, pts) in curves {
+        // Largest swing first, so that a small trace is not hidden under a large one.
+        let mut order: Vec<usize> = (0..curves.len()).collect();
+        let span =
+            |p: &[(f64, f64)]| finite_range(p.iter().map(|q| q.1)).map_or(0.0, |(a, b)| b - a);
+        order.sort_by(|&a, &b| {
+            span(&curves[b].1)
+                .total_cmp(&span(&curves[a].1))
+                .then(a.cmp(&b))
+        });
+        for i in order {
+            let (s, pts) = &curves[i];
             let c = color(s.color);
-            // Thick strokes of dense, sharply turning curves grow miter spikes.
+            // Thick strokes of dense, sharply turning curves grow miter spikes in SVG.
             let width = if pts.len() > 600 { 1 } else { 2 };
-            let drawn = chart
+            chart
                 .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(width)))
                 .map_err(err)?;
-            if !s.label.is_empty() {
-                drawn.label(&s.label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3))
-                });
-            }
         }
         for m in &self.marks {
             let y = self.transform(m.y);
@@ -272,35 +676,6 @@ impl Lines {
             let c = color(m.color);
             chart
                 .draw_series(std::iter::once(Circle::new((m.x, y), 4, c.filled())))
-                .map_err(err)?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    m.text.clone(),
-                    (m.x, y),
-                    (FONT, 13).into_font().color(&c),
-                )))
-                .map_err(err)?;
-        }
-        Ok(())
-    }
-
-    fn legend<'a, DB: DrawingBackend + 'a>(
-        &self,
-        chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    ) -> Result<()> {
-        let any = self.series.iter().any(|s| !s.label.is_empty())
-            || self
-                .secondary
-                .as_ref()
-                .is_some_and(|s| !s.1.label.is_empty());
-        if any {
-            chart
-                .configure_series_labels()
-                .label_font(font(13))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
                 .map_err(err)?;
         }
         Ok(())

@@ -9,6 +9,7 @@ mod bars;
 mod lines;
 mod radar;
 mod table;
+pub mod text;
 
 pub use bars::Bars;
 pub use lines::{Lines, Mark, Series};
@@ -177,7 +178,13 @@ impl Figure {
         let body = if self.title.is_empty() {
             root
         } else {
-            root.titled(&self.title, (FONT, 20).into_font().color(&BLACK))
+            // 10 pt on a panel, shrunk to fit the width and the title band.
+            let (w, _) = self.size();
+            let mut size = pt_size(10.0, self.panel_size.0).min(TITLE_HEIGHT - 4);
+            while size > 10 && text::width(&self.title, f64::from(size)) > f64::from(w) - 16.0 {
+                size -= 1;
+            }
+            root.titled(&self.title, (FONT, size).into_font().color(&BLACK))
                 .map_err(err)?
         };
         let cols = self.columns.min(self.panels.len()).max(1);
@@ -194,7 +201,8 @@ impl Figure {
     pub fn to_svg(&self) -> Result<String> {
         let mut s = String::new();
         {
-            let root = SVGBackend::with_string(&mut s, self.size()).into_drawing_area();
+            let root = text::Typeset::vector(SVGBackend::with_string(&mut s, self.size()))
+                .into_drawing_area();
             self.draw(root)?;
         }
         Ok(s)
@@ -205,7 +213,8 @@ impl Figure {
         let (w, h) = self.size();
         let mut rgb = vec![255u8; w as usize * h as usize * 3];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            let root = text::Typeset::raster(BitMapBackend::with_buffer(&mut rgb, (w, h)))
+                .into_drawing_area();
             self.draw(root)?;
         }
         let mut out = Vec::new();
@@ -247,6 +256,19 @@ fn err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> anyhow
 /// A label font of `size` pixels.
 fn font(size: u32) -> FontDesc<'static> {
     (FONT, size).into_font()
+}
+
+/// Width in pixels of one panel printed at a journal's single-column width (85 mm =
+/// 241 pt): the scale of every text size.
+pub const COLUMN_PT: f64 = 241.0;
+
+/// Smallest text (tick labels), in points at a single-column width.
+pub const TICK_PT: f64 = 9.0;
+
+/// The plotters font size of `pt` points on a panel `panel_width` pixels wide printed
+/// at a single-column width (plotters' size s gives an em of s/1.24 px).
+pub fn pt_size(pt: f64, panel_width: u32) -> u32 {
+    (pt * f64::from(panel_width) / COLUMN_PT * 1.24).round() as u32
 }
 
 /// Compact number for axis ticks.

@@ -2,7 +2,7 @@
 //! angles θ_j = π/2 − 2πj/m, a normalised value r ∈ [0, 1] sits at
 //! (cx + R r cos θ_j, cy − R r sin θ_j); rings mark r = 0.2, 0.4, …, 1.
 
-use super::{color, err, font};
+use super::{color, err, font, pt_size};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -41,14 +41,37 @@ pub fn vertex(center: (i32, i32), radius: f64, j: usize, m: usize, r: f64) -> (i
 
 impl Radar {
     pub(super) fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        let pw = area.dim_in_pixel().0;
         let body = area
-            .titled(&self.caption, font(17).color(&BLACK))
+            .titled(&self.caption, font(pt_size(9.5, pw)).color(&BLACK))
             .map_err(err)?;
         let (w, h) = body.dim_in_pixel();
-        let legend_w = 170i32;
-        let plot_w = (w as i32 - legend_w).max(100);
-        let center = (plot_w / 2, h as i32 / 2);
-        let radius = (f64::from(plot_w.min(h as i32)) / 2.0 - 48.0).max(20.0);
+        // The legend goes below the radar, in as many columns as fit the width.
+        let legend_size = pt_size(9.0, pw);
+        let widest = self
+            .polygons
+            .iter()
+            .map(|p| super::text::width(&p.label, f64::from(legend_size)))
+            .fold(0.0, f64::max)
+            + 40.0;
+        let legend_line = (f64::from(legend_size) / 1.24 * 1.4).round() as i32;
+        let legend_cols = ((f64::from(w) - 16.0) / widest).floor().max(1.0) as usize;
+        let legend_rows = self.polygons.len().div_ceil(legend_cols) as i32;
+        let legend_h = legend_rows * legend_line + 8;
+        let plot_w = w as i32;
+        let plot_h = (h as i32 - legend_h).max(100);
+        let axis_size = pt_size(9.5, pw);
+        let axis_em = f64::from(axis_size) / 1.24;
+        let center = (plot_w / 2, plot_h / 2);
+        // Room for the axis names: an em above and below, their width at the sides.
+        let name_w = self
+            .axes
+            .iter()
+            .map(|a| super::text::width(a, f64::from(axis_size)))
+            .fold(0.0, f64::max);
+        let radius = (f64::from(plot_h) / 2.0 - 1.7 * axis_em - 4.0)
+            .min(f64::from(plot_w) / 2.0 - name_w - 0.6 * axis_em - 4.0)
+            .max(20.0);
         let m = self.axes.len().max(3);
         let grey = RGBColor(200, 200, 200);
         for ring in 1..=5 {
@@ -61,7 +84,7 @@ impl Radar {
             body.draw(&Text::new(
                 format!("{r:.1}"),
                 (center.0 + 3, center.1 - (radius * r) as i32),
-                font(10).color(&RGBColor(130, 130, 130)),
+                font(pt_size(7.5, pw)).color(&RGBColor(130, 130, 130)),
             ))
             .map_err(err)?;
         }
@@ -71,15 +94,24 @@ impl Radar {
                 grey.stroke_width(1),
             ))
             .map_err(err)?;
-            let p = vertex(center, radius, j, m, 1.14);
-            let style = font(14)
-                .into_text_style(&body)
-                .pos(Pos::new(HPos::Center, VPos::Center));
+            // Beyond the axis end, anchored on the side facing the centre.
+            let p = vertex(center, radius + 0.5 * axis_em, j, m, 1.0);
+            let h = match p.0 - center.0 {
+                d if d > 4 => HPos::Left,
+                d if d < -4 => HPos::Right,
+                _ => HPos::Center,
+            };
+            let v = match p.1 - center.1 {
+                d if d < -(radius as i32) / 2 => VPos::Bottom,
+                d if d > (radius as i32) / 2 => VPos::Top,
+                _ => VPos::Center,
+            };
+            let style = font(axis_size).into_text_style(&body).pos(Pos::new(h, v));
             body.draw(&Text::new(name.clone(), p, style)).map_err(err)?;
         }
         for poly in &self.polygons {
             let c = color(poly.color);
-            let pts: Vec<(i32, i32)> = (0..m)
+            let mut pts: Vec<(i32, i32)> = (0..m)
                 .map(|j| {
                     let v = poly.values.get(j).copied().unwrap_or(0.0);
                     let v = if v.is_finite() {
@@ -90,31 +122,52 @@ impl Radar {
                     vertex(center, radius, j, m, v)
                 })
                 .collect();
-            body.draw(&plotters::element::Polygon::new(
-                pts.clone(),
-                c.mix(0.12).filled(),
-            ))
-            .map_err(err)?;
+            pts.dedup();
+            // A polygon of (nearly) no area (most values 0) is only its outline.
+            if shoelace(&pts).abs() >= 1.0 {
+                body.draw(&plotters::element::Polygon::new(
+                    pts.clone(),
+                    c.mix(0.12).filled(),
+                ))
+                .map_err(err)?;
+            }
             let mut closed = pts;
             closed.push(closed[0]);
+            closed.dedup();
             body.draw(&PathElement::new(closed, c.stroke_width(2)))
                 .map_err(err)?;
         }
-        // Legend to the right of the radar.
-        let x0 = plot_w + 4;
+        // Legend below the radar, filled row by row.
+        let col_w = (f64::from(w) - 16.0) / legend_cols as f64;
         for (i, poly) in self.polygons.iter().enumerate() {
-            let y = 30 + 22 * i as i32;
+            let x0 = 8 + ((i % legend_cols) as f64 * col_w) as i32;
+            let y = plot_h + legend_line / 2 + legend_line * (i / legend_cols) as i32;
             let c = color(poly.color);
-            body.draw(&Rectangle::new([(x0, y - 6), (x0 + 18, y + 6)], c.filled()))
-                .map_err(err)?;
-            let style = font(13)
+            let s = legend_line / 3;
+            body.draw(&Rectangle::new(
+                [(x0, y - s), (x0 + 2 * s, y + s)],
+                c.filled(),
+            ))
+            .map_err(err)?;
+            let style = font(legend_size)
                 .into_text_style(&body)
                 .pos(Pos::new(HPos::Left, VPos::Center));
-            body.draw(&Text::new(poly.label.clone(), (x0 + 24, y), style))
+            body.draw(&Text::new(poly.label.clone(), (x0 + 2 * s + 8, y), style))
                 .map_err(err)?;
         }
         Ok(())
     }
+}
+
+/// Twice the signed area of a polygon (shoelace formula), pixels².
+pub fn shoelace(pts: &[(i32, i32)]) -> f64 {
+    let n = pts.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            f64::from(a.0) * f64::from(b.1) - f64::from(b.0) * f64::from(a.1)
+        })
+        .sum()
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! Text tables drawn as figures (the ranking of Fig. 10h and Fig. 11).
 
-use super::{err, font};
+use super::{err, font, pt_size};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -18,8 +18,9 @@ pub struct Table {
 
 impl Table {
     pub(super) fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        let pw = area.dim_in_pixel().0;
         let body = area
-            .titled(&self.caption, font(17).color(&BLACK))
+            .titled(&self.caption, font(pt_size(9.5, pw)).color(&BLACK))
             .map_err(err)?;
         let (w, h) = body.dim_in_pixel();
         let cols = self.header.len().max(1);
@@ -42,8 +43,24 @@ impl Table {
             let last = *xs.last().expect("non-empty");
             xs.push(last + (usable * *wj as f64 / total as f64) as i32);
         }
-        let line_h = (f64::from(h) / (self.rows.len() + 2) as f64).clamp(14.0, 28.0) as i32;
-        let text_size = (line_h as f64 * 0.6).clamp(10.0, 15.0) as u32;
+        // 9 pt text, smaller only when the rows or the widest column would not fit.
+        let mut text_size = pt_size(9.0, pw);
+        let fits = |size: u32| {
+            let line = f64::from(size) / 1.24 * 1.5;
+            let rows_fit = line * (self.rows.len() + 1) as f64 + 14.0 <= f64::from(h);
+            let cols_fit = (0..cols).all(|j| {
+                let room = f64::from(xs[j + 1] - xs[j]) - 8.0;
+                std::iter::once(&self.header)
+                    .chain(&self.rows)
+                    .filter_map(|r| r.get(j))
+                    .all(|c| super::text::width(c, f64::from(size)) <= room)
+            });
+            rows_fit && cols_fit
+        };
+        while text_size > 12 && !fits(text_size) {
+            text_size -= 1;
+        }
+        let line_h = (f64::from(text_size) / 1.24 * 1.5).round() as i32;
         let mut y = 10;
         for (j, cell) in self.header.iter().enumerate() {
             body.draw(&Text::new(
