@@ -1353,6 +1353,70 @@ mod tests {
         assert!(!t.contains("L0"), "{t}");
     }
 
+    #[test]
+    fn prefixes_must_be_plain_file_names() {
+        for ok in [
+            "fig3_length",
+            "factorial",
+            "prestretch (Fig. 2 pair)",
+            "a.b",
+        ] {
+            assert!(plain_file_name("prefix", ok).is_ok(), "{ok}");
+        }
+        for bad in [
+            "", "/tmp/x", "../x", "..", "a/b", "a\\b", "x\0y", " x", "C:\\x",
+        ] {
+            let e = plain_file_name("prefix", bad).unwrap_err();
+            assert!(e.downcast_ref::<deasim::Error>().is_some(), "{bad}: exit 2");
+            let m = e.to_string();
+            assert!(
+                m.contains("prefix") && m.contains(&bad.escape_debug().to_string()),
+                "{m}"
+            );
+        }
+    }
+
+    #[test]
+    fn legends_name_the_parameter() {
+        assert_eq!(value_label("prestretch", "1.2"), "λp = 1.2");
+        assert_eq!(value_label("prestretch (Fig. 2 pair)", "1"), "λp = 1");
+        assert_eq!(value_label("length", "5mm"), "L0 = 5 mm");
+        assert_eq!(value_label("thickness", "0.2mm"), "H0 = 0.2 mm");
+        assert_eq!(value_label("voltage", "10kV"), "V0 = 10 kV");
+        assert_eq!(value_label("material", "VHB4910"), "material = VHB4910");
+        assert_eq!(
+            value_label("factorial", "voltage=2kV frequency=5Hz"),
+            "V0 = 2 kV, f = 5 Hz"
+        );
+        assert_eq!(value_label("cases", "case 3"), "case 3");
+    }
+
+    #[test]
+    fn group_titles_say_what_varies() {
+        let labels = vec![
+            "voltage=2kV frequency=5Hz".to_string(),
+            "voltage=5kV frequency=5Hz".into(),
+        ];
+        assert_eq!(
+            group_title("factorial", &labels, "VHB4910"),
+            "Factorial over voltage × frequency — VHB4910"
+        );
+        assert_eq!(
+            group_title("length", &["5mm".into()], ""),
+            "Effect of length L0"
+        );
+        assert!(!group_title("factorial", &labels, "").contains("Effect of factorial"));
+    }
+
+    #[test]
+    fn the_steady_window_holds_two_slowest_periods() {
+        // Fig. 9, dead load: 20 ms asked, 10 Hz drive (100 ms), 20 Hz response.
+        let w = steady_window(0.02, [0.1, 0.05, 0.1, 1.0 / 191.2]);
+        assert!(w >= 2.0 * 0.1, "{w}");
+        assert_eq!(steady_window(0.5, [0.1]), 0.5, "a longer request stands");
+        assert_eq!(steady_window(0.02, [f64::INFINITY, f64::NAN]), 0.02);
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(200))]
         #[test]

@@ -105,8 +105,9 @@ fn simulate_plot_writes_five_figures_in_both_formats() {
     assert!(texts.iter().any(|t| t == "20 Hz"), "{texts:?}");
     let (texts, _, _) = parse_svg(&dir.join("r/phase.svg"));
     assert!(texts.iter().any(|t| t == "dλ/dt (1/s)"));
+    // 20 ms asked, but two periods of the 10 Hz drive are shown (0.2 s).
     let (texts, _, _) = parse_svg(&dir.join("r/steady.svg"));
-    assert!(texts.iter().any(|t| t.contains("last 0.02 s")), "{texts:?}");
+    assert!(texts.iter().any(|t| t.contains("last 0.2 s")), "{texts:?}");
 }
 
 #[test]
@@ -119,7 +120,7 @@ fn steady_window_and_log_spectrum_options() {
             "0.5s",
             "--plot",
             "--steady-window",
-            "50ms",
+            "300ms",
             "--log-spectrum",
             "--no-voltage-trace",
             "--out",
@@ -132,7 +133,7 @@ fn steady_window_and_log_spectrum_options() {
     assert!(!texts.iter().any(|t| t.contains("V0·w(t)")), "{texts:?}");
     assert!(!lines.iter().any(|(c, _)| c == "#7F7F7F"));
     let (texts, _, _) = parse_svg(&dir.join("r/steady.svg"));
-    assert!(texts.iter().any(|t| t.contains("last 0.05 s")), "{texts:?}");
+    assert!(texts.iter().any(|t| t.contains("last 0.3 s")), "{texts:?}");
     let (texts, _, _) = parse_svg(&dir.join("r/spectrum.svg"));
     assert!(texts.iter().any(|t| t.starts_with("1e-")), "{texts:?}");
     assert!(!dir.join("r/steady.png").exists(), "svg is the default");
@@ -433,4 +434,170 @@ fn a_factorial_radar_shows_its_best_values_only() {
     let (_, _, polygons) = parse_svg(&dir.join("k/figures/radar.svg"));
     assert_eq!(polygons, 12);
     assert!(dir.join("k/figures/comprehensive.svg").is_file());
+}
+
+/// Text elements of an SVG with their font size (px).
+fn svg_text_sizes(path: &Path) -> Vec<(String, f64)> {
+    let text = svg_text(path);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| {
+            (
+                n.text().unwrap_or("").trim().to_string(),
+                n.attribute("font-size")
+                    .and_then(|s| s.parse().ok())
+                    .unwrap_or(0.0),
+            )
+        })
+        .collect()
+}
+
+const FACTORIAL: &str = r#"
+name = "small factorial"
+[baseline]
+duration = "0.4s"
+[vary]
+mode = "factorial"
+voltage = ["1kV", "3kV", "5kV"]
+length = ["20mm", "40mm"]
+"#;
+
+#[test]
+fn group_figures_name_parameters_merge_equal_peak_labels_and_cover_two_periods() {
+    let dir = scratch("fig-names");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    std::fs::write(dir.join("f.toml"), FACTORIAL).unwrap();
+    for (toml, out) in [("s.toml", "s"), ("f.toml", "f")] {
+        let o = deasim(&["study", toml, "--out", out, "--quiet", "--plot"], &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    // Legends (the indicator panel's) and radar legends name the parameter.
+    let (texts, _, _) = parse_svg(&dir.join("s/figures/length.svg"));
+    for t in ["L0 = 20 mm", "L0 = 40 mm"] {
+        assert!(texts.iter().any(|x| x == t), "no '{t}' in {texts:?}");
+    }
+    assert!(!texts.iter().any(|x| x == "20mm"), "bare value: {texts:?}");
+    let (texts, _, _) = parse_svg(&dir.join("s/figures/waveform.svg"));
+    assert!(texts.iter().any(|x| x == "waveform = square"), "{texts:?}");
+    let (texts, _, _) = parse_svg(&dir.join("s/figures/radar.svg"));
+    assert!(
+        texts.iter().any(|x| x.starts_with("L0 = 20 mm (")),
+        "{texts:?}"
+    );
+    let (texts, _, _) = parse_svg(&dir.join("s/figures/comprehensive.svg"));
+    assert!(texts.iter().any(|x| x.starts_with("L0 = ")), "{texts:?}");
+
+    // The factorial figure says what it is; its six cases all respond at 20 Hz
+    // (10 Hz sine): one merged "20 Hz" label, not six stacked.
+    let (texts, _, _) = parse_svg(&dir.join("f/figures/factorial.svg"));
+    let title = &texts[0];
+    assert!(
+        title.starts_with("Factorial over voltage × length"),
+        "{title}"
+    );
+    assert!(!texts.iter().any(|t| t.contains("Effect of factorial")));
+    assert!(
+        texts.iter().any(|x| x == "V0 = 1 kV, L0 = 20 mm"),
+        "{texts:?}"
+    );
+    assert_eq!(
+        texts.iter().filter(|t| *t == "20 Hz").count(),
+        1,
+        "{texts:?}"
+    );
+
+    // The steady-state detail covers two periods of the slowest response: the
+    // 10 Hz drive (0.1 s), although 20 ms is the default window.
+    let steady = std::fs::read_to_string(dir.join("f/figures/factorial_steady.csv")).unwrap();
+    let earliest = steady
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').nth(2)?.parse::<f64>().ok())
+        .fold(0.0, f64::min);
+    assert!(earliest <= -0.2 + 1e-9, "window {earliest}");
+    assert!(
+        texts
+            .iter()
+            .any(|t| t == "Steady-state detail (last 0.2 s)"),
+        "{texts:?}"
+    );
+}
+
+#[test]
+fn tick_labels_are_at_least_9_pt_on_a_single_column_panel() {
+    // A panel printed 85 mm (241 pt) wide: a tick label of 9 pt has an em of
+    // 9 · w/241 px, w the panel's width in pixels (700 in a grid, 900 alone).
+    let dir = scratch("fig-ticks");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "s", "--quiet", "--plot"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = deasim(
+        &["simulate", "--duration", "0.3s", "--plot", "--out", "r"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (path, panel_w) in [
+        (dir.join("s/figures/length.svg"), 700.0),
+        (dir.join("r/time.svg"), 900.0),
+        (dir.join("r/spectrum.svg"), 900.0),
+    ] {
+        let min_em = 9.0 * panel_w / 241.0 - 0.5;
+        let ticks: Vec<(String, f64)> = svg_text_sizes(&path)
+            .into_iter()
+            .filter(|(t, _)| t.parse::<f64>().is_ok())
+            .collect();
+        assert!(ticks.len() > 5, "{}: {ticks:?}", path.display());
+        for (t, em) in &ticks {
+            assert!(
+                *em >= min_em,
+                "{}: tick '{t}' at {em} px < {min_em}",
+                path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn plot_refuses_a_prefix_that_is_not_a_plain_file_name() {
+    let dir = scratch("fig-prefix");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--plot"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let index_path = dir.join("r/figures/index.json");
+    let index = std::fs::read_to_string(&index_path).unwrap();
+    let outside = dir.join("outside");
+    let abs = outside.to_str().unwrap().to_string();
+    for (bad, shown) in [
+        (abs.clone(), abs.clone()),
+        ("../escape".to_string(), "../escape".to_string()),
+        ("a/b".to_string(), "a/b".to_string()),
+        ("a\\b".to_string(), "a\\\\b".to_string()),
+        ("..".to_string(), "..".to_string()),
+        ("".to_string(), "''".to_string()),
+        ("x\u{0}y".to_string(), "x\\0y".to_string()),
+    ] {
+        let v: serde_json::Value = serde_json::from_str(&index).unwrap();
+        let mut v = v;
+        v["groups"][0]["prefix"] = serde_json::Value::String(bad.clone());
+        std::fs::write(&index_path, serde_json::to_string(&v).unwrap()).unwrap();
+        for args in [vec!["plot", "r"], vec!["plot", "r", "--report"]] {
+            let o = deasim(&args, &dir);
+            assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+            let e = stderr(&o);
+            assert!(e.contains("prefix"), "{bad:?}: {e}");
+            if !shown.starts_with('\'') {
+                assert!(e.contains(&shown), "{bad:?} not named: {e}");
+            }
+            assert_eq!(e.lines().count(), 1, "{e}");
+        }
+        assert!(!outside.with_extension("svg").exists(), "wrote outside");
+        assert!(!dir.join("r/escape.svg").exists() && !dir.join("escape.svg").exists());
+    }
 }

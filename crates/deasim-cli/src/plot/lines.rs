@@ -257,6 +257,26 @@ pub fn place_labels(
     out
 }
 
+/// Multiples of the 1-2-5 step nearest (hi − lo)/n within [lo, hi].
+pub fn nice_values(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) || n == 0 {
+        return vec![lo];
+    }
+    let raw = span / n as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    (0..50)
+        .map(|k| (first + k) as f64 * step)
+        .take_while(|v| *v <= hi + 1e-9 * span)
+        .collect()
+}
+
 /// The largest tick count n ≤ 8 (at least 2) whose labels — multiples of the 1-2-5
 /// step nearest (hi − lo)/n, as `tick` writes them — each get 1.5 times the width of
 /// the widest within `width` pixels.
@@ -266,21 +286,9 @@ pub fn nice_tick_count(lo: f64, hi: f64, width: f64, text_w: impl Fn(&str) -> f6
         return 2;
     }
     for n in (2..=8usize).rev() {
-        let raw = span / n as f64;
-        let mag = 10f64.powf(raw.log10().floor());
-        let step = [1.0, 2.0, 5.0, 10.0]
-            .into_iter()
-            .map(|m| m * mag)
-            .find(|s| *s >= raw)
-            .unwrap_or(10.0 * mag);
-        let mut v = (lo / step).ceil() * step;
-        let (mut count, mut widest) = (0usize, 0.0f64);
-        while v <= hi + 1e-9 * span && count < 50 {
-            widest = widest.max(text_w(&tick(v)));
-            count += 1;
-            v += step;
-        }
-        if count as f64 * 1.5 * widest <= width {
+        let values = nice_values(lo, hi, n);
+        let widest = values.iter().map(|v| text_w(&tick(*v))).fold(0.0, f64::max);
+        if values.len() as f64 * 1.5 * widest <= width {
             return n;
         }
     }
@@ -401,11 +409,11 @@ impl Lines {
         let (bw, bh) = body.dim_in_pixel();
         let margin = 12u32;
         let x_area = (1.55 * f64::from(sz.tick) / 1.24 + 1.35 * f64::from(sz.desc) / 1.24) as u32;
+        // Widest label among the ticks plotters will draw (about 6 nice values).
         let tick_w = |lo: f64, hi: f64, log: bool| {
-            let n = 8;
-            (0..=n)
-                .map(|k| {
-                    let v = lo + (hi - lo) * f64::from(k) / f64::from(n);
+            nice_values(lo, hi, 6)
+                .into_iter()
+                .map(|v| {
                     let t = if log {
                         format!("1e{}", tick(v))
                     } else {
@@ -433,10 +441,10 @@ impl Lines {
                 + 16.0,
             row_h * entries.len() as f64 + 10.0,
         );
-        let rect_for = |right_extra: u32| -> PxBox {
+        let rect_for = |right_extra: u32, top_extra: u32| -> PxBox {
             (
                 f64::from(margin + y_area),
-                f64::from(margin),
+                f64::from(margin + top_extra),
                 f64::from(bw.saturating_sub(margin + right_area + right_extra)),
                 f64::from(bh.saturating_sub(margin + x_area)),
             )
@@ -469,26 +477,47 @@ impl Lines {
             v
         };
         let mut legend_box = None;
-        let mut right_extra = 0;
+        let mut top_extra = 0;
+        let mut flow: Vec<(f64, f64)> = (0..entries.len())
+            .map(|k| (0.0, row_h * k as f64))
+            .collect();
         if !entries.is_empty() {
-            let rect = rect_for(0);
+            let rect = rect_for(0, 0);
             legend_box = place_legend(rect, legend_size, &obstacles_px(rect));
             if legend_box.is_none() {
-                // No free corner: outside, at the right of the plot area.
-                right_extra = legend_size.0 as u32 + 8;
-                let rect = rect_for(right_extra);
-                let x = f64::from(bw) - legend_size.0 - 4.0;
-                legend_box = Some((x, rect.1, x + legend_size.0, rect.1 + legend_size.1));
+                // No free corner: outside, in rows above the plot area.
+                let room = rect.2 - rect.0;
+                let (mut x, mut y) = (0.0, 0.0);
+                let mut widest_row = 0.0f64;
+                for (k, e) in entries.iter().enumerate() {
+                    let w = 22.0 + 6.0 + super::text::width(&e.0, legend_font) + 18.0;
+                    if x > 0.0 && x + w > room - 16.0 {
+                        x = 0.0;
+                        y += row_h;
+                    }
+                    flow[k] = (x, y);
+                    x += w;
+                    widest_row = widest_row.max(x);
+                }
+                let h = y + row_h + 10.0;
+                top_extra = h as u32 + 6;
+                let left = rect.0 + (room - widest_row - 16.0).max(0.0) / 2.0;
+                legend_box = Some((
+                    left,
+                    f64::from(margin),
+                    left + widest_row + 16.0,
+                    f64::from(margin) + h,
+                ));
             }
         }
-        let rect = rect_for(right_extra);
+        let rect = rect_for(0, top_extra);
 
         let mut builder = ChartBuilder::on(&body);
         builder
-            .margin_top(margin)
+            .margin_top(margin + top_extra)
             .margin_bottom(margin)
             .margin_left(margin)
-            .margin_right(margin + right_extra)
+            .margin_right(margin)
             .x_label_area_size(x_area)
             .y_label_area_size(y_area);
         if secondary.is_some() {
@@ -569,7 +598,7 @@ impl Lines {
             .map_err(err)?;
         }
         if let Some(b) = legend_box {
-            self.draw_legend(&body, b, &entries, legend_font, row_h)?;
+            self.draw_legend(&body, b, &entries, &flow, legend_font, row_h)?;
         }
         Ok(())
     }
@@ -579,6 +608,7 @@ impl Lines {
         area: &DrawingArea<DB, Shift>,
         b: PxBox,
         entries: &[(String, usize, bool)],
+        flow: &[(f64, f64)],
         size: f64,
         row_h: f64,
     ) -> Result<()> {
@@ -591,18 +621,19 @@ impl Lines {
         .map_err(err)?;
         area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.mix(0.4)))
             .map_err(err)?;
-        for (k, (label, c, secondary)) in entries.iter().enumerate() {
-            let y = y0 + 5 + (row_h * (k as f64 + 0.5)).round() as i32;
+        for ((label, c, secondary), (dx, dy)) in entries.iter().zip(flow) {
+            let y = y0 + 5 + (dy + row_h * 0.5).round() as i32;
+            let x = x0 + dx.round() as i32;
             let col = color(*c).mix(if *secondary { 0.6 } else { 1.0 });
             area.draw(&PathElement::new(
-                vec![(x0 + 8, y), (x0 + 30, y)],
+                vec![(x + 8, y), (x + 30, y)],
                 col.stroke_width(3),
             ))
             .map_err(err)?;
             let style = font(size as u32)
                 .into_text_style(area)
                 .pos(Pos::new(HPos::Left, VPos::Center));
-            area.draw(&Text::new(label.clone(), (x0 + 36, y), style))
+            area.draw(&Text::new(label.clone(), (x + 36, y), style))
                 .map_err(err)?;
         }
         Ok(())
@@ -712,6 +743,174 @@ mod tests {
     fn short_series_are_kept_whole() {
         let x = [0.0, 1.0, 2.0];
         assert_eq!(decimate(&x, &x, true).len(), 3);
+    }
+
+    #[test]
+    fn the_legend_goes_where_no_curve_is() {
+        let rect = (0.0, 0.0, 400.0, 300.0);
+        // A curve across the top half: the legend must go to a lower corner.
+        let top: Vec<(f64, f64)> = (0..=400)
+            .map(|i| (f64::from(i), 20.0 + f64::from(i % 50)))
+            .collect();
+        let b = place_legend(rect, (120.0, 60.0), &[top.clone()]).unwrap();
+        assert!(b.1 > 150.0, "{b:?}");
+        assert_eq!(hits(&[top], b), 0);
+        // A sparse curve (two points) crossing the upper right still counts.
+        let diag = vec![(200.0, 0.0), (400.0, 100.0)];
+        let b = place_legend(rect, (120.0, 60.0), &[diag.clone()]).unwrap();
+        assert_eq!(hits(&[diag], b), 0, "{b:?}");
+        // Data everywhere: no place inside.
+        let fill: Vec<(f64, f64)> = (0..=40)
+            .flat_map(|i| [(0.0, f64::from(i) * 7.5), (400.0, f64::from(i) * 7.5)])
+            .collect();
+        assert!(place_legend(rect, (120.0, 60.0), &[fill]).is_none());
+    }
+
+    #[test]
+    fn equal_labels_merge_and_no_two_labels_overlap() {
+        // Nine peaks at 20 Hz (one x) and a few nearby: the factorial spectrum.
+        let mut reqs: Vec<LabelReq> = (0..9)
+            .map(|k| LabelReq {
+                at: (100.0, 40.0 + 25.0 * f64::from(k)),
+                text: "20 Hz".into(),
+                size: (60.0, 16.0),
+            })
+            .collect();
+        for (x, t) in [(104.0, "10 Hz"), (110.0, "30 Hz"), (300.0, "60 Hz")] {
+            reqs.push(LabelReq {
+                at: (x, 45.0),
+                text: t.into(),
+                size: (60.0, 16.0),
+            });
+        }
+        let bounds = (0.0, 0.0, 500.0, 300.0);
+        let legend = (380.0, 0.0, 500.0, 80.0);
+        let spots = place_labels(&reqs, bounds, &[legend]);
+        let twenty = spots[..9].iter().filter(|s| s.is_some()).count();
+        assert_eq!(twenty, 1, "one '20 Hz' label for nine equal peaks");
+        assert!(spots[0].is_some(), "on the highest peak");
+        let boxes: Vec<PxBox> = spots
+            .iter()
+            .zip(&reqs)
+            .filter_map(|(s, q)| s.map(|(x, y)| (x, y, x + q.size.0, y + q.size.1)))
+            .collect();
+        for (i, a) in boxes.iter().enumerate() {
+            assert!(inside(bounds, *a) && !overlaps(*a, legend), "{a:?}");
+            for b in &boxes[i + 1..] {
+                assert!(!overlaps(*a, *b), "{a:?} overlaps {b:?}");
+            }
+        }
+        assert!(spots[11].is_some(), "a lone peak keeps its label");
+    }
+
+    #[test]
+    fn tick_labels_are_spaced_by_their_width() {
+        // 0.38 … 0.391 at 26 px per digit-ish: few labels fit 500 px.
+        let w = |t: &str| 16.0 * t.chars().count() as f64;
+        let n = nice_tick_count(0.386, 0.3912, 500.0, w);
+        assert!(n < 8 && n >= 2, "{n}");
+        assert_eq!(nice_tick_count(0.0, 5.0, 2000.0, w), 8);
+    }
+
+    fn figure_svg(lines: Lines) -> String {
+        super::super::Figure::single("", super::super::Panel::Lines(lines))
+            .to_svg()
+            .unwrap()
+    }
+
+    /// (stroke, points) of each polyline, in drawing order.
+    fn polylines(svg: &str) -> Vec<(String, Vec<(f64, f64)>)> {
+        let doc = roxmltree::Document::parse(svg).unwrap();
+        doc.descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .map(|n| {
+                let pts = n
+                    .attribute("points")
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .filter_map(|p| {
+                        let (x, y) = p.split_once(',')?;
+                        Some((x.parse().ok()?, y.parse().ok()?))
+                    })
+                    .collect();
+                (n.attribute("stroke").unwrap_or("").to_uppercase(), pts)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_small_trace_is_drawn_over_a_large_one() {
+        // Fig. 2: λp = 1.0 (small swing, colour 0) under λp = 1.2 (large, colour 1).
+        let t: Vec<f64> = (0..500).map(|i| f64::from(i) * 1e-3).collect();
+        let small = t.iter().map(|t| 1.0 + 0.01 * (60.0 * t).sin()).collect();
+        let large = t.iter().map(|t| 1.0 + 0.3 * (900.0 * t).sin()).collect();
+        let svg = figure_svg(Lines {
+            series: vec![
+                Series {
+                    label: "λp = 1".into(),
+                    color: 0,
+                    x: t.clone(),
+                    y: small,
+                },
+                Series {
+                    label: "λp = 1.2".into(),
+                    color: 1,
+                    x: t,
+                    y: large,
+                },
+            ],
+            ordered_x: true,
+            ..Default::default()
+        });
+        let order: Vec<String> = polylines(&svg)
+            .into_iter()
+            .filter(|(_, p)| p.len() > 2)
+            .map(|(c, _)| c)
+            .collect();
+        assert_eq!(
+            order,
+            ["#FF7F0E", "#1F77B4"],
+            "the small trace last (on top)"
+        );
+        assert!(svg.contains(">λp = 1\n") || svg.contains("λp = 1"));
+    }
+
+    #[test]
+    fn closed_curves_are_not_cut_at_the_axes() {
+        // A phase ellipse: every point stays inside the grid, off its edges.
+        let th: Vec<f64> = (0..=400)
+            .map(|i| f64::from(i) * std::f64::consts::TAU / 400.0)
+            .collect();
+        let svg = figure_svg(Lines {
+            series: vec![Series {
+                label: String::new(),
+                color: 0,
+                x: th.iter().map(|t| 0.5 + 0.01 * t.cos()).collect(),
+                y: th.iter().map(|t| t.sin()).collect(),
+            }],
+            ..Default::default()
+        });
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        // The plot area: the extent of the mesh lines.
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for n in doc.descendants().filter(|n| n.has_tag_name("line")) {
+            for (a, b) in [("x1", "y1"), ("x2", "y2")] {
+                let x: f64 = n.attribute(a).unwrap().parse().unwrap();
+                let y: f64 = n.attribute(b).unwrap().parse().unwrap();
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+            }
+        }
+        let curve = &polylines(&svg)
+            .into_iter()
+            .find(|(_, p)| p.len() > 100)
+            .unwrap()
+            .1;
+        for &(x, y) in curve {
+            assert!(
+                x > x0 + 3.0 && x < x1 - 3.0 && y > y0 + 3.0 && y < y1 - 3.0,
+                "({x}, {y}) in {x0}..{x1} × {y0}..{y1}"
+            );
+        }
     }
 
     #[test]

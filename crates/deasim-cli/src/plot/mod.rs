@@ -296,6 +296,59 @@ mod tests {
         assert!(plotters::style::register_font("test-font", FontStyle::Normal, FONT_BYTES).is_ok());
     }
 
+    /// Columns of a PNG holding dark ink in rows `rows`.
+    fn ink_extent(png: &[u8], rows: std::ops::Range<usize>) -> (usize, usize) {
+        let mut r = png::Decoder::new(std::io::Cursor::new(png))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; r.output_buffer_size()];
+        let info = r.next_frame(&mut buf).unwrap();
+        let w = info.width as usize;
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for y in rows {
+            for x in 0..w {
+                if buf[3 * (y * w + x)] < 128 {
+                    lo = lo.min(x);
+                    hi = hi.max(x);
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    #[test]
+    fn png_text_is_as_wide_as_svg_text() {
+        // The SVG's title is centred with the width a browser gives it (advances at
+        // em = size/1.24); the PNG's ink must span the same columns, within the
+        // side bearings of the first and last glyph.
+        let title = "Effect of length L0 — VHB4910, λp = 1.6, H0 = 1 mm, V0 = 10 kV";
+        let f = Figure::single(
+            title,
+            Panel::Table(Table {
+                caption: String::new(),
+                header: vec![],
+                rows: vec![],
+            }),
+        );
+        let (w, _) = f.size();
+        let svg = f.to_svg().unwrap();
+        let size: f64 = svg
+            .split("font-size=\"")
+            .nth(1)
+            .and_then(|s| s.split('"').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap();
+        let expected = text::width(title, size * 1.24);
+        let (lo, hi) = ink_extent(&f.to_png().unwrap(), 0..TITLE_HEIGHT as usize);
+        let ink = (hi - lo) as f64;
+        assert!(
+            (ink - expected).abs() < 0.02 * expected + 3.0,
+            "PNG ink {ink} px, SVG {expected} px"
+        );
+        let centre = (lo + hi) as f64 / 2.0;
+        assert!((centre - f64::from(w) / 2.0).abs() < 4.0, "{centre}");
+    }
+
     #[test]
     fn format_parses_and_rejects() {
         assert_eq!("SVG".parse::<Format>().unwrap(), Format::Svg);

@@ -123,14 +123,11 @@ impl Radar {
                 })
                 .collect();
             pts.dedup();
-            // A polygon of (nearly) no area (most values 0) is only its outline.
-            if shoelace(&pts).abs() >= 1.0 {
-                body.draw(&plotters::element::Polygon::new(
-                    pts.clone(),
-                    c.mix(0.12).filled(),
-                ))
-                .map_err(err)?;
-            }
+            body.draw(&plotters::element::Polygon::new(
+                pts.clone(),
+                c.mix(0.12).filled(),
+            ))
+            .map_err(err)?;
             let mut closed = pts;
             closed.push(closed[0]);
             closed.dedup();
@@ -159,20 +156,54 @@ impl Radar {
     }
 }
 
-/// Twice the signed area of a polygon (shoelace formula), pixels².
-pub fn shoelace(pts: &[(i32, i32)]) -> f64 {
-    let n = pts.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (pts[i], pts[(i + 1) % n]);
-            f64::from(a.0) * f64::from(b.1) - f64::from(b.0) * f64::from(a.1)
-        })
-        .sum()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_polygon_of_one_nonzero_value_grows_no_spike_in_png() {
+        // Fig. 11's "L0 = 5 mm": 1 on Mp (upper right), about 0 elsewhere. Its outline
+        // goes centre → Mp → centre; a mitred thick stroke spiked past the centre.
+        let radar = Radar {
+            caption: String::new(),
+            axes: ["As", "Mp", "Ts", "λmax", "λmin"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            polygons: vec![Polygon {
+                label: String::new(),
+                color: 1,
+                values: vec![0.005, 1.0, 0.0, 0.004, 0.0098],
+            }],
+        };
+        let f = super::super::Figure::single("", super::super::Panel::Radar(radar));
+        let (w, h) = f.size();
+        let png = f.to_png().unwrap();
+        let mut r = png::Decoder::new(std::io::Cursor::new(png))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; r.output_buffer_size()];
+        r.next_frame(&mut buf).unwrap();
+        let orange =
+            |i: usize| buf[i] > 200 && buf[i + 1] > 90 && buf[i + 1] < 160 && buf[i + 2] < 80;
+        let mut xs = Vec::new();
+        // Above the legend row (its swatch is orange too).
+        for y in 0..(h as usize * 4 / 5) {
+            for x in 0..w as usize {
+                if orange(3 * (y * w as usize + x)) {
+                    xs.push(x);
+                }
+            }
+        }
+        assert!(!xs.is_empty(), "the outline is drawn");
+        // The centre sits at w/2: nothing of the polygon lies left of it.
+        let min = *xs.iter().min().unwrap();
+        assert!(
+            min + 4 >= w as usize / 2,
+            "orange at x = {min}, centre {}",
+            w / 2
+        );
+    }
 
     #[test]
     fn first_axis_points_up_and_axes_go_clockwise() {

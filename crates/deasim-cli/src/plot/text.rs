@@ -50,8 +50,10 @@ fn x_height() -> f32 {
     *XH.get_or_init(|| {
         let f = face();
         let upem = f.units_per_em().unwrap_or(2048.0);
+        // "x" stands on the baseline: its height is the x-height, whichever way
+        // the outline's y axis points.
         f.outline(f.glyph_id('x'))
-            .map_or(0.55, |o| o.bounds.max.y / upem)
+            .map_or(0.55, |o| (o.bounds.max.y - o.bounds.min.y).abs() / upem)
     })
 }
 
@@ -319,6 +321,19 @@ mod tests {
         let cols = ink_columns(&px);
         let (a, b) = (cols[0], *cols.last().unwrap());
         assert!((a + b).abs() <= 3, "{a}..{b}");
+    }
+
+    #[test]
+    fn centred_text_is_centred_on_the_anchor_vertically() {
+        // SVG's dy = 0.5ex for a centred anchor: the ink of "x" spans the x-height
+        // with its middle on the anchor.
+        assert!((x_height() - 0.545).abs() < 0.02, "{}", x_height());
+        let px = raster_text("xxxx", 124.0, HPos::Left, VPos::Center);
+        let (lo, hi) = px
+            .iter()
+            .filter(|p| p.2 > 0.5)
+            .fold((i32::MAX, i32::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        assert!((lo + hi).abs() <= 3, "{lo}..{hi}");
     }
 
     #[test]
