@@ -527,8 +527,8 @@ fn read_numeric(path: &Path, columns: &[&str], grouped: bool) -> Result<Long> {
 
 /// A JSON file written by a run.
 fn read_json(path: &Path) -> Result<Value> {
-    let t =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let t = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES)
+        .with_context(|| format!("cannot read {}", path.display()))?;
     serde_json::from_str(&t).with_context(|| format!("{} is not JSON", path.display()))
 }
 
@@ -1081,9 +1081,9 @@ fn modulator_figure(
         }
     }
     let lines = Lines {
-        caption: "Influence of each parameter (spread of its score) at each pre-stretch".into(),
+        caption: "Influence of each parameter at each pre-stretch".into(),
         x_label: "pre-stretch λp".into(),
-        y_label: "spread of score across the parameter's values".into(),
+        y_label: "spread of its score".into(),
         series: by_param
             .into_iter()
             .enumerate()
@@ -1125,7 +1125,7 @@ pub fn plain_file_name(what: &str, value: &str) -> Result<()> {
 /// Reads `figures/index.json`, refusing group prefixes that are not plain file names.
 pub fn read_index(fig: &Path) -> Result<FigureIndex> {
     let p = fig.join("index.json");
-    let t = std::fs::read_to_string(&p).with_context(|| {
+    let t = deasim::input::read_text(&p, deasim::input::MAX_INPUT_BYTES).with_context(|| {
         format!(
             "cannot read {} (was the study run with --plot?)",
             p.display()
@@ -1163,7 +1163,7 @@ pub fn frequency_response_figure(dir: &Path, format: Format) -> Result<Vec<PathB
     ];
     if fnat.is_finite() && lo <= hi {
         series_list.push(series(
-            &format!("fn/2 = {} Hz (linearised)", crate::plot::tick(fnat / 2.0)),
+            &format!("fn/2 = {:.1} Hz (linearised)", fnat / 2.0),
             7,
             vec![fnat / 2.0, fnat / 2.0],
             vec![lo, hi],
@@ -1174,7 +1174,7 @@ pub fn frequency_response_figure(dir: &Path, format: Format) -> Result<Vec<PathB
         _ => None,
     };
     let lines = Lines {
-        caption: "Steady amplitude against drive frequency (the film responds at 2f)".into(),
+        caption: "Steady amplitude against drive frequency".into(),
         x_label: "drive frequency f (Hz); response at 2f".into(),
         y_label: "steady amplitude As".into(),
         series: series_list,

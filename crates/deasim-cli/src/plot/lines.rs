@@ -1,7 +1,7 @@
 //! Line charts: λ(t), dλ/dt against λ, amplitude spectra; an optional second y axis
 //! (the drive voltage) and labelled marks (spectral peaks).
 
-use super::{color, err, font, pt_size, tick, TICK_PT};
+use super::{color, err, fit, font, pt_size, tick, TICK_PT};
 use anyhow::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -163,12 +163,8 @@ fn hits(curves: &[Vec<(f64, f64)>], b: PxBox) -> usize {
         .iter()
         .map(|c| {
             if c.len() == 1 {
-                usize::from(
-                    overlaps((c[0].0, c[0].1, c[0].0, c[0].1), b) || {
-                        let p = c[0];
-                        p.0 >= b.0 && p.0 <= b.2 && p.1 >= b.1 && p.1 <= b.3
-                    },
-                )
+                let p = c[0];
+                usize::from(p.0 >= b.0 && p.0 <= b.2 && p.1 >= b.1 && p.1 <= b.3)
             } else {
                 c.windows(2).filter(|w| segment_hits(w[0], w[1], b)).count()
             }
@@ -403,8 +399,13 @@ impl Lines {
         });
 
         // Layout, in pixels of the area: the caption, then the chart.
+        let caption_size = fit(
+            &self.caption,
+            sz.caption,
+            f64::from(area.dim_in_pixel().0) - 8.0,
+        );
         let body = area
-            .titled(&self.caption, font(sz.caption).color(&BLACK))
+            .titled(&self.caption, font(caption_size).color(&BLACK))
             .map_err(err)?;
         let (bw, bh) = body.dim_in_pixel();
         let margin = 12u32;
@@ -445,7 +446,11 @@ impl Lines {
             (
                 f64::from(margin + y_area),
                 f64::from(margin + top_extra),
-                f64::from(bw.saturating_sub(margin + right_area + right_extra)),
+                f64::from(bw.saturating_sub(
+                    margin.max((tick_w(x_range.0, x_range.1, false) / 2.0) as u32 + 2)
+                        + right_area
+                        + right_extra,
+                )),
                 f64::from(bh.saturating_sub(margin + x_area)),
             )
         };
@@ -517,7 +522,8 @@ impl Lines {
             .margin_top(margin + top_extra)
             .margin_bottom(margin)
             .margin_left(margin)
-            .margin_right(margin)
+            // Room for half the last x tick label beyond the plot's right edge.
+            .margin_right(margin.max((tick_w(x_range.0, x_range.1, false) / 2.0) as u32 + 2))
             .x_label_area_size(x_area)
             .y_label_area_size(y_area);
         if secondary.is_some() {
@@ -660,6 +666,9 @@ impl Lines {
     ) -> Result<()> {
         let log = self.log_y;
         let nx = self.x_ticks(chart, sz);
+        let (pw, ph) = chart.plotting_area().dim_in_pixel();
+        let x_desc = fit(&self.x_label, sz.desc, f64::from(pw) + 40.0);
+        let y_desc = fit(&self.y_label, sz.desc, f64::from(ph) + 20.0);
         let y_fmt = move |v: &f64| {
             if log {
                 format!("1e{}", tick(*v))
@@ -676,7 +685,9 @@ impl Lines {
             .x_label_formatter(&|v| tick(*v))
             .y_label_formatter(&y_fmt)
             .label_style(font(sz.tick))
-            .axis_desc_style(font(sz.desc))
+            .x_label_style(font(sz.tick))
+            .y_label_style(font(sz.tick))
+            .axis_desc_style(font(x_desc.min(y_desc)))
             .light_line_style(RGBColor(240, 240, 240))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()
@@ -752,12 +763,12 @@ mod tests {
         let top: Vec<(f64, f64)> = (0..=400)
             .map(|i| (f64::from(i), 20.0 + f64::from(i % 50)))
             .collect();
-        let b = place_legend(rect, (120.0, 60.0), &[top.clone()]).unwrap();
+        let b = place_legend(rect, (120.0, 60.0), std::slice::from_ref(&top)).unwrap();
         assert!(b.1 > 150.0, "{b:?}");
         assert_eq!(hits(&[top], b), 0);
         // A sparse curve (two points) crossing the upper right still counts.
         let diag = vec![(200.0, 0.0), (400.0, 100.0)];
-        let b = place_legend(rect, (120.0, 60.0), &[diag.clone()]).unwrap();
+        let b = place_legend(rect, (120.0, 60.0), std::slice::from_ref(&diag)).unwrap();
         assert_eq!(hits(&[diag], b), 0, "{b:?}");
         // Data everywhere: no place inside.
         let fill: Vec<(f64, f64)> = (0..=40)
@@ -808,7 +819,7 @@ mod tests {
         // 0.38 … 0.391 at 26 px per digit-ish: few labels fit 500 px.
         let w = |t: &str| 16.0 * t.chars().count() as f64;
         let n = nice_tick_count(0.386, 0.3912, 500.0, w);
-        assert!(n < 8 && n >= 2, "{n}");
+        assert!((2..8).contains(&n), "{n}");
         assert_eq!(nice_tick_count(0.0, 5.0, 2000.0, w), 8);
     }
 

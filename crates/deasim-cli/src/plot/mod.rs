@@ -22,8 +22,10 @@ use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-/// The font family name every text element uses.
-pub const FONT: &str = "sans-serif";
+/// The font family every text element uses: the embedded DejaVu Sans, which the PNG
+/// is drawn with and every layout is measured in, so that an SVG viewer with that font
+/// shows the same figure (others fall back to their sans-serif).
+pub const FONT: &str = "DejaVu Sans, sans-serif";
 
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
@@ -256,6 +258,17 @@ fn err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> anyhow
 /// A label font of `size` pixels.
 fn font(size: u32) -> FontDesc<'static> {
     (FONT, size).into_font()
+}
+
+/// `size`, or smaller (down to 70 % of it) until `text` fits `room` pixels: a long
+/// caption or axis label stays whole inside its panel.
+pub fn fit(text: &str, size: u32, room: f64) -> u32 {
+    let floor = (f64::from(size) * 0.7) as u32;
+    let mut s = size;
+    while s > floor && text::width(text, f64::from(s)) > room {
+        s -= 1;
+    }
+    s
 }
 
 /// Width in pixels of one panel printed at a journal's single-column width (85 mm =

@@ -66,7 +66,8 @@ impl Table {
             body.draw(&Text::new(
                 cell.clone(),
                 (xs[j], y),
-                font(text_size).style(FontStyle::Bold),
+                // Not bold: the PNG has the regular face only, and SVG and PNG must match.
+                font(text_size),
             ))
             .map_err(err)?;
         }
