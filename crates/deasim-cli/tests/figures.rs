@@ -601,3 +601,90 @@ fn plot_refuses_a_prefix_that_is_not_a_plain_file_name() {
         assert!(!dir.join("r/escape.svg").exists() && !dir.join("escape.svg").exists());
     }
 }
+
+/// The legend box of an SVG figure (its translucent white background) and every
+/// curve (polyline of more than two points) as pixel points.
+fn legend_and_curves(path: &Path) -> (Option<[f64; 4]>, Vec<Vec<(f64, f64)>>) {
+    let text = svg_text(path);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let num = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
+    let legend = doc
+        .descendants()
+        .find(|n| n.has_tag_name("rect") && n.attribute("opacity") == Some("0.9"))
+        .map(|n| {
+            let (x, y) = (num(&n, "x"), num(&n, "y"));
+            [x, y, x + num(&n, "width"), y + num(&n, "height")]
+        });
+    let curves = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .map(|n| {
+            n.attribute("points")
+                .unwrap_or("")
+                .split_whitespace()
+                .filter_map(|p| {
+                    let (x, y) = p.split_once(',')?;
+                    Some((x.parse().ok()?, y.parse().ok()?))
+                })
+                .collect::<Vec<(f64, f64)>>()
+        })
+        .filter(|c| c.len() > 2)
+        .collect();
+    (legend, curves)
+}
+
+#[test]
+fn legends_do_not_cover_data() {
+    // A free corner, or outside the plot area: no curve segment crosses the box.
+    let dir = scratch("fig-legend");
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--damping-ratio",
+            "0.05",
+            "--voltage",
+            "2kV",
+            "--from",
+            "140Hz",
+            "--to",
+            "170Hz",
+            "--points",
+            "6",
+            "--periods",
+            "20",
+            "--plot",
+            "--out",
+            "fr",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = deasim(
+        &["simulate", "--duration", "0.3s", "--plot", "--out", "s"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for path in [
+        dir.join("fr/frequency_response.svg"),
+        dir.join("s/time.svg"),
+    ] {
+        let (legend, curves) = legend_and_curves(&path);
+        let [x0, y0, x1, y1] = legend.unwrap_or_else(|| panic!("{}: no legend", path.display()));
+        for c in &curves {
+            for w in c.windows(2) {
+                // Sample each segment every half pixel.
+                let (a, b) = (w[0], w[1]);
+                let n = ((b.0 - a.0).hypot(b.1 - a.1) * 2.0).ceil().max(1.0) as usize;
+                for k in 0..=n {
+                    let t = k as f64 / n as f64;
+                    let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+                    assert!(
+                        !(x > x0 && x < x1 && y > y0 && y < y1),
+                        "{}: curve at ({x}, {y}) under the legend {legend:?}",
+                        path.display()
+                    );
+                }
+            }
+        }
+    }
+}
