@@ -604,7 +604,9 @@ fn plot_refuses_a_prefix_that_is_not_a_plain_file_name() {
 
 /// The legend box of an SVG figure (its translucent white background) and every
 /// curve (polyline of more than two points) as pixel points.
-fn legend_and_curves(path: &Path) -> (Option<[f64; 4]>, Vec<Vec<(f64, f64)>>) {
+type Curves = Vec<Vec<(f64, f64)>>;
+
+fn legend_and_curves(path: &Path) -> (Option<[f64; 4]>, Curves) {
     let text = svg_text(path);
     let doc = roxmltree::Document::parse(&text).unwrap();
     let num = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
