@@ -1135,7 +1135,7 @@ pub fn read_index(fig: &Path) -> Result<FigureIndex> {
         serde_json::from_str(&t).with_context(|| format!("{}: not a figure index", p.display()))?;
     for g in &index.groups {
         plain_file_name("prefix", &g.prefix)
-            .with_context(|| format!("{}: a group's prefix", p.display()))?;
+            .with_context(|| format!("{}: group '{}'", p.display(), g.group))?;
     }
     Ok(index)
 }
