@@ -9,6 +9,7 @@ mod bars;
 mod lines;
 mod radar;
 mod table;
+pub mod text;
 
 pub use bars::Bars;
 pub use lines::{Lines, Mark, Series};
@@ -21,8 +22,10 @@ use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-/// The font family name every text element uses.
-pub const FONT: &str = "sans-serif";
+/// The font family every text element uses: the embedded DejaVu Sans, which the PNG
+/// is drawn with and every layout is measured in, so that an SVG viewer with that font
+/// shows the same figure (others fall back to their sans-serif).
+pub const FONT: &str = "DejaVu Sans, sans-serif";
 
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
@@ -177,7 +180,13 @@ impl Figure {
         let body = if self.title.is_empty() {
             root
         } else {
-            root.titled(&self.title, (FONT, 20).into_font().color(&BLACK))
+            // 10 pt on a panel, shrunk to fit the width and the title band.
+            let (w, _) = self.size();
+            let mut size = pt_size(10.0, self.panel_size.0).min(TITLE_HEIGHT - 4);
+            while size > 10 && text::width(&self.title, f64::from(size)) > f64::from(w) - 16.0 {
+                size -= 1;
+            }
+            root.titled(&self.title, (FONT, size).into_font().color(&BLACK))
                 .map_err(err)?
         };
         let cols = self.columns.min(self.panels.len()).max(1);
@@ -194,7 +203,8 @@ impl Figure {
     pub fn to_svg(&self) -> Result<String> {
         let mut s = String::new();
         {
-            let root = SVGBackend::with_string(&mut s, self.size()).into_drawing_area();
+            let root = text::Typeset::vector(SVGBackend::with_string(&mut s, self.size()))
+                .into_drawing_area();
             self.draw(root)?;
         }
         Ok(s)
@@ -205,7 +215,8 @@ impl Figure {
         let (w, h) = self.size();
         let mut rgb = vec![255u8; w as usize * h as usize * 3];
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            let root = text::Typeset::raster(BitMapBackend::with_buffer(&mut rgb, (w, h)))
+                .into_drawing_area();
             self.draw(root)?;
         }
         let mut out = Vec::new();
@@ -249,6 +260,30 @@ fn font(size: u32) -> FontDesc<'static> {
     (FONT, size).into_font()
 }
 
+/// `size`, or smaller (down to 70 % of it) until `text` fits `room` pixels: a long
+/// caption or axis label stays whole inside its panel.
+pub fn fit(text: &str, size: u32, room: f64) -> u32 {
+    let floor = (f64::from(size) * 0.7) as u32;
+    let mut s = size;
+    while s > floor && text::width(text, f64::from(s)) > room {
+        s -= 1;
+    }
+    s
+}
+
+/// Width in pixels of one panel printed at a journal's single-column width (85 mm =
+/// 241 pt): the scale of every text size.
+pub const COLUMN_PT: f64 = 241.0;
+
+/// Smallest text (tick labels), in points at a single-column width.
+pub const TICK_PT: f64 = 9.0;
+
+/// The plotters font size of `pt` points on a panel `panel_width` pixels wide printed
+/// at a single-column width (plotters' size s gives an em of s/1.24 px).
+pub fn pt_size(pt: f64, panel_width: u32) -> u32 {
+    (pt * f64::from(panel_width) / COLUMN_PT * 1.24).round() as u32
+}
+
 /// Compact number for axis ticks.
 pub fn tick(v: f64) -> String {
     // Key points accumulated in floating point land near, not on, zero (−2.8e-17).
@@ -272,6 +307,59 @@ mod tests {
     #[test]
     fn embedded_font_parses() {
         assert!(plotters::style::register_font("test-font", FontStyle::Normal, FONT_BYTES).is_ok());
+    }
+
+    /// Columns of a PNG holding dark ink in rows `rows`.
+    fn ink_extent(png: &[u8], rows: std::ops::Range<usize>) -> (usize, usize) {
+        let mut r = png::Decoder::new(std::io::Cursor::new(png))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; r.output_buffer_size()];
+        let info = r.next_frame(&mut buf).unwrap();
+        let w = info.width as usize;
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for y in rows {
+            for x in 0..w {
+                if buf[3 * (y * w + x)] < 128 {
+                    lo = lo.min(x);
+                    hi = hi.max(x);
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    #[test]
+    fn png_text_is_as_wide_as_svg_text() {
+        // The SVG's title is centred with the width a browser gives it (advances at
+        // em = size/1.24); the PNG's ink must span the same columns, within the
+        // side bearings of the first and last glyph.
+        let title = "Effect of length L0 — VHB4910, λp = 1.6, H0 = 1 mm, V0 = 10 kV";
+        let f = Figure::single(
+            title,
+            Panel::Table(Table {
+                caption: String::new(),
+                header: vec![],
+                rows: vec![],
+            }),
+        );
+        let (w, _) = f.size();
+        let svg = f.to_svg().unwrap();
+        let size: f64 = svg
+            .split("font-size=\"")
+            .nth(1)
+            .and_then(|s| s.split('"').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap();
+        let expected = text::width(title, size * 1.24);
+        let (lo, hi) = ink_extent(&f.to_png().unwrap(), 0..TITLE_HEIGHT as usize);
+        let ink = (hi - lo) as f64;
+        assert!(
+            (ink - expected).abs() < 0.02 * expected + 3.0,
+            "PNG ink {ink} px, SVG {expected} px"
+        );
+        let centre = (lo + hi) as f64 / 2.0;
+        assert!((centre - f64::from(w) / 2.0).abs() < 4.0, "{centre}");
     }
 
     #[test]
