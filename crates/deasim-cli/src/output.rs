@@ -215,8 +215,9 @@ impl ResultDir {
     }
 
     /// Opens a complete result folder to update it in place (`deasim plot`): locks it,
-    /// checks its manifest (refusing a folder whose files do not match it, naming the
-    /// file), removes the manifest until [`ResultDir::finish`].
+    /// checks its data files against the manifest (refusing a folder whose files do not
+    /// match it, naming the file; figures and report are redrawn, so not checked) and
+    /// keeps the manifest until [`ResultDir::finish`] rewrites it.
     /// A mode folder of `reproduce` (no manifest of its own) updates its parent.
     pub fn update(dir: &Path) -> Result<ResultDir> {
         if !dir.join(MANIFEST).is_file() {
@@ -227,8 +228,10 @@ impl ResultDir {
             }
         }
         let lock = lock(dir)?;
-        verify(dir, None)?;
-        remove_entry(&dir.join(MANIFEST))?;
+        // The data must be intact; the drawn files are about to be redrawn. The
+        // manifest stays until `finish` rewrites it: a `plot` refused on its inputs
+        // (or killed while drawing) leaves a folder whose data still verify.
+        verify_files(dir, None, true)?;
         Ok(ResultDir {
             path: dir.to_path_buf(),
             _lock: lock,
@@ -402,6 +405,11 @@ fn manifest_entries(dir: &Path) -> Result<Vec<(String, u64, String)>> {
 /// Drawn files (`.svg`, `.png`, `report/`) may be missing, since `plot` redraws them;
 /// when present they must match too.
 pub fn verify(dir: &Path, under: Option<&str>) -> Result<()> {
+    verify_files(dir, under, false)
+}
+
+/// [`verify`], skipping the drawn files (figures, report) when `skip_drawn`.
+fn verify_files(dir: &Path, under: Option<&str>, skip_drawn: bool) -> Result<()> {
     if !dir.join(MANIFEST).is_file() {
         return Err(anyhow::Error::new(deasim::Error::invalid(
             "result folder",
@@ -426,6 +434,9 @@ pub fn verify(dir: &Path, under: Option<&str>) -> Result<()> {
             ))
         };
         let drawn = rel.ends_with(".svg") || rel.ends_with(".png") || rel.starts_with("report/");
+        if drawn && skip_drawn {
+            continue;
+        }
         let m = match fs::symlink_metadata(&path) {
             Ok(m) => m,
             Err(_) if drawn => continue,

@@ -561,6 +561,26 @@ fn tick_labels_are_at_least_9_pt_on_a_single_column_panel() {
     }
 }
 
+/// Rewrites the manifest entry of `path` (relative to `dir`) for new `bytes`.
+fn reseal(dir: &std::path::Path, path: &str, bytes: &[u8]) {
+    let sum = std::process::Command::new("sha256sum")
+        .arg(dir.join(path))
+        .output()
+        .unwrap();
+    let sum = String::from_utf8(sum.stdout).unwrap();
+    let sum = sum.split_whitespace().next().unwrap().to_string();
+    let mpath = dir.join("manifest.json");
+    let mut m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&mpath).unwrap()).unwrap();
+    for f in m["files"].as_array_mut().unwrap() {
+        if f["path"] == path {
+            f["bytes"] = serde_json::json!(bytes.len());
+            f["sha256"] = serde_json::json!(sum);
+        }
+    }
+    std::fs::write(&mpath, serde_json::to_string_pretty(&m).unwrap()).unwrap();
+}
+
 #[test]
 fn plot_refuses_a_prefix_that_is_not_a_plain_file_name() {
     let dir = scratch("fig-prefix");
@@ -586,7 +606,11 @@ fn plot_refuses_a_prefix_that_is_not_a_plain_file_name() {
         let v: serde_json::Value = serde_json::from_str(&index).unwrap();
         let mut v = v;
         v["groups"][0]["prefix"] = serde_json::Value::String(bad.clone());
-        std::fs::write(&index_path, serde_json::to_string(&v).unwrap()).unwrap();
+        let text = serde_json::to_string(&v).unwrap();
+        std::fs::write(&index_path, &text).unwrap();
+        // Keep the manifest consistent (as a deliberate attacker would), so that it is
+        // the prefix check, not the manifest check, that refuses the folder.
+        reseal(&dir.join("r"), "figures/index.json", text.as_bytes());
         for args in [vec!["plot", "r"], vec!["plot", "r", "--report"]] {
             let o = deasim(&args, &dir);
             assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
