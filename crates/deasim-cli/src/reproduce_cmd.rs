@@ -182,8 +182,7 @@ fn mode_summary(
     let most = ranking.influence.first().map_or("—", |c| c.group.as_str());
     let _ = writeln!(
         s,
-        "\nParameter to fix first: the paper says **prestretch**; our comprehensive radar (Fig. 11) ranks **{first}** first{}, and by influence (spread of score across its values) **{most}** matters most{}.\n",
-        if first == "prestretch" { " (agrees)" } else { " (differs)" },
+        "\nParameter to fix first — the most influential one, whose score spreads most across its values (`parameter_influence.csv`): ours **{most}**, the paper's **prestretch**{}. (The comprehensive radar, Fig. 11, compares the parameters' best values instead; it puts **{first}** first.)\n",
         if most == "prestretch" { " (agrees)" } else { " (differs)" }
     );
     let _ = writeln!(
