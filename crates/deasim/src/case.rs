@@ -131,6 +131,16 @@ pub struct CaseBuilder {
     damping_ratio: Option<f64>,
     prestretch_y: Option<f64>,
     damping_coefficient: Option<f64>,
+    /// Canonical keys that have been set, in order of first setting.
+    given: Vec<String>,
+    /// Canonical keys whose (last) value was a plain number (SI by convention).
+    plain: Vec<String>,
+}
+
+/// Whether `text` is a plain number without a unit (`40`, `1e-3`, ` 2.5 `): such
+/// values are SI, so `--length 40` means 40 m.
+pub fn is_plain_number(text: &str) -> bool {
+    text.trim().parse::<f64>().is_ok()
 }
 
 impl CaseBuilder {
@@ -142,6 +152,48 @@ impl CaseBuilder {
     /// Sets one key. `base_dir` resolves relative material paths (a case file's folder).
     pub fn set(&mut self, key: &str, value: &RawValue, base_dir: Option<&Path>) -> Result<()> {
         let key = canonical_key(key);
+        self.set_value(&key, value, base_dir)?;
+        if !self.given.contains(&key) {
+            self.given.push(key.clone());
+        }
+        let plain = match value {
+            RawValue::Number(_) => true,
+            RawValue::Text(t) => is_plain_number(t),
+        };
+        self.plain.retain(|k| k != &key);
+        if plain {
+            self.plain.push(key);
+        }
+        Ok(())
+    }
+
+    /// Whether `key` (any spelling) has been set, by a file or a flag.
+    pub fn is_set(&self, key: &str) -> bool {
+        self.given.contains(&canonical_key(key))
+    }
+
+    /// Whether `key` was last given as a plain number (no unit).
+    pub fn is_plain(&self, key: &str) -> bool {
+        self.plain.contains(&canonical_key(key))
+    }
+
+    /// The plausibility warnings of `case` (built from this builder): those of
+    /// [`plausibility`], with the unit suggestion kept only for values typed as plain
+    /// numbers (`--length 40` suggests 40mm; `--length 40m` was meant).
+    pub fn plausibility(&self, case: &Case) -> Vec<Warning> {
+        plausibility(case)
+            .into_iter()
+            .map(|mut w| {
+                if !self.is_plain(w.key) {
+                    w.suggestion = None;
+                }
+                w
+            })
+            .collect()
+    }
+
+    fn set_value(&mut self, key: &str, value: &RawValue, base_dir: Option<&Path>) -> Result<()> {
+        let key = key.to_string();
         let number = |dim: Dimension| -> Result<f64> {
             match value {
                 RawValue::Number(x) => {
@@ -321,9 +373,135 @@ impl CaseBuilder {
             damping_coefficient: self.damping_coefficient.unwrap_or(0.0),
             indicator_settings: base.indicator_settings,
         };
+        check_material_prestretch(&case)?;
         case.validate()?;
         Ok(case)
     }
+}
+
+/// Checks the material against the pre-stretch of `case`: both pre-stretch ratios in
+/// [1, [`crate::prestretch::MAX_PRESTRETCH`]], and a Gent law that does not lock before
+/// them ([`Material::check_prestretch`]). Part of building a case; also meant for
+/// [`Case::validate`].
+pub fn check_material_prestretch(case: &Case) -> Result<()> {
+    crate::prestretch::validate_prestretch(case.prestretch)?;
+    if let Some(y) = case.prestretch_y {
+        crate::prestretch::validate_prestretch(y).map_err(|e| match e {
+            Error::OutOfRange {
+                value, expected, ..
+            } => Error::OutOfRange {
+                name: "prestretch_y".into(),
+                value,
+                expected,
+            },
+            other => other,
+        })?;
+    }
+    case.material
+        .check_prestretch(case.prestretch, case.biaxial_y())
+}
+
+/// A value that is accepted but outside the range a dielectric elastomer actuator
+/// plausibly has: most often a plain number meant with a unit (`--length 40` is
+/// 40 m). Data, not text: the CLI prints it, a study summary lists it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// The key (`length`, `thickness`, `voltage`, `frequency`).
+    pub key: &'static str,
+    /// The value, SI.
+    pub value: f64,
+    /// Its SI unit (`m`, `V`, `Hz`).
+    pub unit: &'static str,
+    /// What is plausible, in words (`the plausible range of a DEA film's half-length
+    /// L0 (0.1 mm – 1 m)`).
+    pub message: String,
+    /// The value with the unit the user probably meant (`40mm`), when the number
+    /// was typed without one.
+    pub suggestion: Option<String>,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} = {} {} is outside {}",
+            self.key, self.value, self.unit, self.message
+        )?;
+        if let Some(s) = &self.suggestion {
+            write!(f, ": plain numbers are SI; did you mean {s}?")?;
+        }
+        Ok(())
+    }
+}
+
+/// Plausible half-length L0, m.
+pub const PLAUSIBLE_LENGTH: (f64, f64) = (1e-4, 1.0);
+/// Plausible half-thickness H0, m.
+pub const PLAUSIBLE_THICKNESS: (f64, f64) = (1e-7, 1e-2);
+/// Smallest plausible non-zero voltage amplitude |V0|, V.
+pub const PLAUSIBLE_MIN_VOLTAGE: f64 = 100.0;
+/// Largest plausible drive frequency, Hz.
+pub const PLAUSIBLE_MAX_FREQUENCY: f64 = 1e4;
+
+/// The values of `case` outside the plausible range of a DEA: L0 ∉
+/// [`PLAUSIBLE_LENGTH`], H0 ∉ [`PLAUSIBLE_THICKNESS`], 0 < |V0| <
+/// [`PLAUSIBLE_MIN_VOLTAGE`], f > [`PLAUSIBLE_MAX_FREQUENCY`]. Each warning suggests
+/// the unit that would bring a plain number into range (`40` m → `40mm`); use
+/// [`CaseBuilder::plausibility`] to keep suggestions only for values typed without a
+/// unit. The case is still valid: this is advice, not an error.
+pub fn plausibility(case: &Case) -> Vec<Warning> {
+    let mut out = Vec::new();
+    // The first of `units` (symbol, SI per unit) that brings x into [lo, hi].
+    let suggest = |x: f64, (lo, hi): (f64, f64), units: &[(&str, f64)]| {
+        units
+            .iter()
+            .find(|(_, scale)| (lo..=hi).contains(&(x * scale)))
+            .map(|(u, _)| format!("{x}{u}"))
+    };
+    let l0 = case.geometry.half_length();
+    if !(PLAUSIBLE_LENGTH.0..=PLAUSIBLE_LENGTH.1).contains(&l0) {
+        out.push(Warning {
+            key: "length",
+            value: l0,
+            unit: "m",
+            message: "the plausible range of a DEA film's half-length L0 (0.1 mm – 1 m)".into(),
+            suggestion: suggest(l0, PLAUSIBLE_LENGTH, &[("mm", 1e-3), ("um", 1e-6)]),
+        });
+    }
+    let h0 = case.geometry.half_thickness();
+    if !(PLAUSIBLE_THICKNESS.0..=PLAUSIBLE_THICKNESS.1).contains(&h0) {
+        out.push(Warning {
+            key: "thickness",
+            value: h0,
+            unit: "m",
+            message: "the plausible range of a DEA film's half-thickness H0 (0.1 µm – 10 mm)"
+                .into(),
+            suggestion: suggest(h0, PLAUSIBLE_THICKNESS, &[("mm", 1e-3), ("um", 1e-6)]),
+        });
+    }
+    let v0 = case.drive.amplitude();
+    if v0 != 0.0 && v0.abs() < PLAUSIBLE_MIN_VOLTAGE {
+        out.push(Warning {
+            key: "voltage",
+            value: v0,
+            unit: "V",
+            message: "the plausible range of a DEA drive amplitude (|V0| >= 100 V; DEAs need kilovolts)"
+                .into(),
+            suggestion: suggest(v0.abs(), (PLAUSIBLE_MIN_VOLTAGE, 1e6), &[("kV", 1e3)])
+                .map(|s| if v0 < 0.0 { format!("-{s}") } else { s }),
+        });
+    }
+    let f = case.drive.frequency();
+    if f > PLAUSIBLE_MAX_FREQUENCY {
+        out.push(Warning {
+            key: "frequency",
+            value: f,
+            unit: "Hz",
+            message: "the plausible range of a DEA drive frequency (at most 10 kHz)".into(),
+            suggestion: None,
+        });
+    }
+    out
 }
 
 /// A TOML error on one line: "line L, column C: message".

@@ -13,18 +13,20 @@
 use crate::error::{Error, Result};
 use crate::material::{Hyperelastic, Material};
 
-/// Largest pre-stretch searched by [`prestretch_for_stress`].
-pub const MAX_PRESTRETCH: f64 = 1.0e3;
+/// Largest accepted pre-stretch ratio (and the largest searched by
+/// [`prestretch_for_stress`]): an in-plane stretch of 100 thins a film 10 000-fold,
+/// far beyond the rupture of any elastomer.
+pub const MAX_PRESTRETCH: f64 = 100.0;
 
-/// Checks that a pre-stretch ratio is finite and ≥ 1.
+/// Checks that a pre-stretch ratio is finite and in [1, [`MAX_PRESTRETCH`]].
 pub fn validate_prestretch(lp: f64) -> Result<f64> {
-    if lp.is_finite() && lp >= 1.0 {
+    if lp.is_finite() && (1.0..=MAX_PRESTRETCH).contains(&lp) {
         Ok(lp)
     } else {
         Err(Error::out_of_range(
             "prestretch",
             lp,
-            "the equi-biaxial pre-stretch ratio must be a finite number >= 1",
+            "the pre-stretch ratio must be a number from 1 to 100 (an in-plane stretch of 100 already thins the film 10 000-fold)",
         ))
     }
 }
@@ -41,8 +43,12 @@ pub fn thickness_stretch(lp: f64) -> f64 {
 /// let s = nominal_prestress(&Material::vhb4910(), 1.6).unwrap();
 /// assert!((s / 1e3 - 558.32).abs() < 0.005);
 /// ```
+///
+/// Fails for a pre-stretch outside [1, [`MAX_PRESTRETCH`]] and for a Gent material
+/// that locks before λₚ ([`Material::check_prestretch`]).
 pub fn nominal_prestress(material: &Material, lp: f64) -> Result<f64> {
     validate_prestretch(lp)?;
+    material.check_prestretch(lp, None)?;
     Ok(material.law().equibiaxial_nominal_stress(lp))
 }
 
@@ -64,27 +70,35 @@ pub fn prestretch_for_stress(material: &Material, stress: f64) -> Result<f64> {
     if stress == 0.0 {
         return Ok(1.0);
     }
+    // The answer, checked like any pre-stretch (a Gent root just below locking).
+    let checked = |lp: f64| -> Result<f64> {
+        validate_prestretch(lp)?;
+        material.check_prestretch(lp, None)?;
+        Ok(lp)
+    };
     // Bracket: g(1) = −stress < 0; grow the upper end until g > 0.
     let mut lo = 1.0;
     let mut hi = 1.1;
     while g(hi) <= 0.0 {
         lo = hi;
-        hi *= 2.0;
-        if hi > MAX_PRESTRETCH {
-            return Err(Error::NoConvergence {
-                what: "pre-stretch for the given stress".into(),
-                detail: format!(
-                    "no pre-stretch up to {MAX_PRESTRETCH} reaches {stress:e} Pa with material '{}'",
-                    material.name()
+        hi = (2.0 * hi).min(MAX_PRESTRETCH);
+        if lo >= MAX_PRESTRETCH {
+            return Err(Error::out_of_range(
+                "stress",
+                stress,
+                &format!(
+                    "material '{}' holds at most {:.6e} Pa at the largest pre-stretch {MAX_PRESTRETCH}",
+                    material.name(),
+                    law.equibiaxial_nominal_stress(MAX_PRESTRETCH)
                 ),
-            });
+            ));
         }
     }
     let mut x = 0.5 * (lo + hi);
     for _ in 0..200 {
         let gx = g(x);
         if gx == 0.0 {
-            return Ok(x);
+            return checked(x);
         }
         if gx < 0.0 {
             lo = x;
@@ -100,7 +114,7 @@ pub fn prestretch_for_stress(material: &Material, stress: f64) -> Result<f64> {
             0.5 * (lo + hi)
         };
         if (next - x).abs() <= 4.0 * f64::EPSILON * x || hi - lo <= 4.0 * f64::EPSILON * hi {
-            return Ok(next);
+            return checked(next);
         }
         x = next;
     }
@@ -170,5 +184,39 @@ mod tests {
         assert!(prestretch_for_stress(&m, -1.0).is_err());
         assert!(prestretch_for_stress(&m, f64::INFINITY).is_err());
         assert!(prestretch_for_stress(&m, 1e300).is_err());
+    }
+
+    #[test]
+    fn extreme_prestretch_and_stress_are_refused() {
+        let m = Material::vhb4910();
+        for lp in [1e300, 101.0, f64::INFINITY] {
+            let err = nominal_prestress(&m, lp).unwrap_err();
+            assert!(err.to_string().starts_with("prestretch = "), "{err}");
+        }
+        nominal_prestress(&m, 100.0).unwrap();
+        let err = prestretch_for_stress(&m, 1e300).unwrap_err();
+        assert!(matches!(err, Error::OutOfRange { .. }), "{err}");
+        assert!(err.to_string().starts_with("stress = "), "{err}");
+    }
+
+    #[test]
+    fn gent_locking_before_the_prestretch_is_refused() {
+        use crate::material::{ConstitutiveLaw, InvariantModel};
+        let g = Material::new(
+            "g",
+            1000.0,
+            4.7,
+            8.85e-12,
+            ConstitutiveLaw::Invariant(InvariantModel::Gent {
+                shear_modulus: 2e4,
+                jlim: 0.5,
+            }),
+        )
+        .unwrap();
+        let err = nominal_prestress(&g, 1.6).unwrap_err();
+        assert!(err.to_string().starts_with("jlim = 0.5"), "{err}");
+        // Any stress is held below the locking stretch: the answer is finite.
+        let lp = prestretch_for_stress(&g, 1e9).unwrap();
+        assert!(nominal_prestress(&g, lp).unwrap().is_finite());
     }
 }

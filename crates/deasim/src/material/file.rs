@@ -39,7 +39,14 @@ struct MaxwellFile {
 impl MaxwellFile {
     fn branch(&self, index: usize) -> Result<MaxwellBranch> {
         let at = |m: String| file_error(format!("[[maxwell]] number {}: {m}", index + 1));
-        let spring = match self.model.to_ascii_lowercase().replace('_', "-").as_str() {
+        let model = self.model.to_ascii_lowercase().replace('_', "-");
+        if self.jlim.is_some() && model != "gent" {
+            return Err(at(format!(
+                "spring model \"{}\" does not use `jlim` (only \"gent\" does); remove it",
+                self.model
+            )));
+        }
+        let spring = match model.as_str() {
             "neo-hookean" | "neohookean" => InvariantModel::NeoHookean {
                 shear_modulus: self.shear_modulus,
             },
@@ -116,6 +123,34 @@ pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
         v.ok_or_else(|| file_error(format!("model \"{}\" needs `{key} = ...`", f.model)))
     };
     let model = f.model.to_ascii_lowercase().replace('_', "-");
+    // Every parameter given must be used: a `mu` next to `shear_modulus` would
+    // otherwise be ignored without a word.
+    let uses: &[&str] = match model.as_str() {
+        "ogden" => &["mu", "alpha"],
+        "neo-hookean" | "neohookean" => &["shear_modulus"],
+        "gent" => &["shear_modulus", "jlim"],
+        "mooney-rivlin" => &["c10", "c01"],
+        "yeoh" => &["c10", "c20", "c30"],
+        _ => &["mu", "alpha", "shear_modulus", "jlim", "c10", "c01", "c20", "c30"],
+    };
+    let given = [
+        ("mu", f.mu.is_some()),
+        ("alpha", f.alpha.is_some()),
+        ("shear_modulus", f.shear_modulus.is_some()),
+        ("jlim", f.jlim.is_some()),
+        ("c10", f.c10.is_some()),
+        ("c01", f.c01.is_some()),
+        ("c20", f.c20.is_some()),
+        ("c30", f.c30.is_some()),
+    ];
+    if let Some((key, _)) = given.iter().find(|(k, g)| *g && !uses.contains(k)) {
+        return Err(file_error(format!(
+            "{}model \"{}\" does not use `{key}` (its parameters: {}); remove it or choose the model it belongs to",
+            crate::case::locate(text, key),
+            f.model,
+            uses.join(", ")
+        )));
+    }
     let law = match model.as_str() {
         "ogden" => {
             let (Some(mu), Some(alpha)) = (f.mu.as_deref(), f.alpha.as_deref()) else {
@@ -278,5 +313,42 @@ alpha = [5.3, -3.8]
             parse(&text, "x"),
             Err(Error::UnstableMaterial { .. })
         ));
+    }
+
+    #[test]
+    fn parameters_of_another_model_are_refused() {
+        let base = "density = 1000\nrelative_permittivity = 4.7\n";
+        for (text, key) in [
+            ("model = \"neo-hookean\"\nshear_modulus = 2e4\nmu = [1e4]\nalpha = [2]\n", "mu"),
+            ("model = \"ogden\"\nshear_modulus = 2e4\nmu = [1e4]\nalpha = [2]\n", "shear_modulus"),
+            ("model = \"neo-hookean\"\nshear_modulus = 2e4\njlim = 5\n", "jlim"),
+            ("model = \"mooney-rivlin\"\nc10 = 2e4\nc01 = 1e3\nc20 = 5\n", "c20"),
+        ] {
+            let err = parse(&format!("{base}{text}"), "m").unwrap_err().to_string();
+            assert!(err.contains(&format!("does not use `{key}`")), "{err}");
+        }
+        let text = format!(
+            "{base}model = \"neo-hookean\"\nshear_modulus = 2e4\n[[maxwell]]\nmodel = \"neo-hookean\"\nshear_modulus = 1e4\njlim = 3\nrelaxation_time = 1\n"
+        );
+        assert!(parse(&text, "m").unwrap_err().to_string().contains("jlim"));
+    }
+
+    #[test]
+    fn nonphysical_moduli_are_refused_by_name() {
+        let base = "density = 1000\nrelative_permittivity = 4.7\n";
+        for (text, needle) in [
+            ("model = \"yeoh\"\nc10 = -1e4\n", "c10"),
+            ("model = \"mooney-rivlin\"\nc10 = 1e4\nc01 = -2e4\n", "c10 + c01"),
+            ("model = \"gent\"\nshear_modulus = -2e4\njlim = 5\n", "shear_modulus"),
+            ("model = \"neo-hookean\"\nshear_modulus = 2e4\n[[maxwell]]\nmodel = \"neo-hookean\"\nshear_modulus = -4e4\nrelaxation_time = 0.1\n", "shear_modulus"),
+            ("model = \"ogden\"\nmu = [1e4, -9e3]\nalpha = [2, 2.1]\n", "not stable"),
+            ("model = \"ogden\"\nmu = [1e4]\nalpha = [300]\n", "not stable"),
+        ] {
+            let err = parse(&format!("{base}{text}"), "m").unwrap_err().to_string();
+            assert!(err.contains(needle), "{text}: {err}");
+        }
+        let many = vec!["1e3"; 17].join(", ");
+        let text = format!("{base}model = \"ogden\"\nmu = [{many}]\nalpha = [{}]\n", vec!["2"; 17].join(", "));
+        assert!(parse(&text, "m").unwrap_err().to_string().contains("at most 16"));
     }
 }

@@ -64,7 +64,8 @@ struct Derivs {
 }
 
 impl InvariantModel {
-    /// Checks that every constant is finite (and J_lim > 0).
+    /// Checks that every constant is finite, J_lim > 0 and the small-strain shear
+    /// modulus μ₀ > 0 (stability along the whole path: [`super::check_path_stability`]).
     pub fn validate(&self) -> Result<()> {
         let values: Vec<(&str, f64)> = match *self {
             InvariantModel::NeoHookean { shear_modulus } => vec![("shear_modulus", shear_modulus)],
@@ -90,6 +91,30 @@ impl InvariantModel {
             if !v.is_finite() {
                 return Err(Error::out_of_range(name, v, "must be finite"));
             }
+        }
+        // Stable at small strain: μ₀ > 0 (a negative modulus stores negative energy;
+        // in a Maxwell branch it would dissipate negative energy).
+        let mu0 = self.shear_modulus();
+        if !(mu0 > 0.0) {
+            let (name, expected) = match self {
+                InvariantModel::NeoHookean { .. } | InvariantModel::Gent { .. } => {
+                    ("shear_modulus", "must be > 0 (Pa)".to_string())
+                }
+                InvariantModel::MooneyRivlin { c10, c01 } => (
+                    "c10 + c01",
+                    format!("must be > 0: the small-strain shear modulus is 2(c10 + c01) (c10 = {c10}, c01 = {c01} Pa)"),
+                ),
+                InvariantModel::Yeoh { .. } => (
+                    "c10",
+                    "must be > 0: the small-strain shear modulus is 2·c10".to_string(),
+                ),
+            };
+            let value = match *self {
+                InvariantModel::MooneyRivlin { c10, c01 } => c10 + c01,
+                InvariantModel::Yeoh { c10, .. } => c10,
+                _ => mu0,
+            };
+            return Err(Error::out_of_range(name, value, &expected));
         }
         Ok(())
     }

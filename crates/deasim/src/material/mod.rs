@@ -190,12 +190,91 @@ pub struct Material {
     maxwell: Vec<MaxwellBranch>,
 }
 
+/// Accepted densities, kg/m³ (from aerogels to far beyond the densest metal).
+pub const DENSITY_RANGE: (f64, f64) = (1.0, 1.0e5);
+
+/// Accepted relative permittivities (vacuum to far beyond high-k composites).
+pub const RELATIVE_PERMITTIVITY_RANGE: (f64, f64) = (1.0, 1.0e6);
+
+/// Largest accepted small-strain shear modulus, Pa.
+pub const MAX_SHEAR_MODULUS: f64 = 1.0e10;
+
+/// Range of thickness stretches λ over which [`check_path_stability`] requires a law
+/// to be stable: from an in-plane stretch of about 32 (λ = 1e-3) to an in-plane
+/// compression to 0.71 (λ = 2), wider than any film deasim simulates.
+pub const STABILITY_RANGE: (f64, f64) = (1.0e-3, 2.0);
+
+/// Most terms an Ogden series may have.
+pub const MAX_OGDEN_TERMS: usize = 16;
+
+fn require_in(name: &str, value: f64, (lo, hi): (f64, f64), unit_note: &str) -> Result<()> {
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::out_of_range(
+            name,
+            value,
+            &format!("must be between {lo:e} and {hi:e} {unit_note}"),
+        ))
+    }
+}
+
+/// Checks that a law is stable along the equi-biaxial thickness path: on 400
+/// logarithmically spaced thickness stretches λ ∈ [`STABILITY_RANGE`] (a Gent law: up to
+/// its locking stretch), the stiffness d²W/dλ² must be finite and > 0, and on the
+/// in-plane stretches λₚ = λ^(−1/2) ≥ 1 the pre-stress slope ds/dλₚ too. A law that
+/// fails (an Ogden series whose energy is not convex on the path, a Yeoh law whose
+/// I₁-slope turns negative, a Mooney–Rivlin law with C₀₁ < 0 strong enough) has
+/// negative stiffness somewhere: a pre-stress that falls with stretch, and equations
+/// of motion with no stable rest state.
+pub fn check_path_stability(name: &str, law: &ConstitutiveLaw) -> Result<()> {
+    let (lo, hi) = STABILITY_RANGE;
+    let n = 400;
+    let locked = |l: f64| match law {
+        ConstitutiveLaw::Invariant(InvariantModel::Gent { jlim, .. }) => {
+            2.0 / l + l * l - 3.0 >= jlim * (1.0 - 1e-9)
+        }
+        _ => false,
+    };
+    for i in 0..n {
+        let l = lo * (hi / lo).powf(i as f64 / (n - 1) as f64);
+        if locked(l) {
+            continue;
+        }
+        let k = law.thickness_stiffness(l);
+        let what = if !(k.is_finite() && k > 0.0) {
+            Some(("d²W/dλ²", k))
+        } else if l <= 1.0 {
+            let slope = law.equibiaxial_nominal_stress_slope(1.0 / l.sqrt());
+            (!(slope.is_finite() && slope > 0.0)).then_some(("ds/dλp", slope))
+        } else {
+            None
+        };
+        if let Some((quantity, value)) = what {
+            return Err(Error::invalid(
+                "material",
+                name,
+                &format!(
+                    "its {} law is not stable along the equi-biaxial path: {quantity} = {value:e} Pa at thickness stretch λ = {l:.4} (in-plane stretch {:.4}); deasim needs a finite, positive stiffness for λ from {lo} to {hi}",
+                    law.model_name(),
+                    1.0 / l.sqrt()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Names of the built-in presets, in Table A2 order.
 pub const PRESET_NAMES: [&str; 3] = ["VHB4910", "PDMS-SC1", "PDMS-SC2"];
 
 impl Material {
-    /// Builds a material, checking ρ, εᵣ, ε₀ > 0 and the small-strain stability
-    /// μ₀ = Σ μᵢαᵢ/2 > 0.
+    /// Builds a material, checking that it is physical:
+    ///
+    /// - ρ ∈ [[`DENSITY_RANGE`]] kg/m³, εᵣ ∈ [[`RELATIVE_PERMITTIVITY_RANGE`]],
+    ///   ε₀ within 1 % of [`VACUUM_PERMITTIVITY`] (it is a constant of nature);
+    /// - the small-strain shear modulus μ₀ (Σ μᵢαᵢ/2 for Ogden) in (0, [`MAX_SHEAR_MODULUS`]];
+    /// - the law stable along the equi-biaxial path (see [`check_path_stability`]).
     pub fn new(
         name: &str,
         density: f64,
@@ -204,8 +283,23 @@ impl Material {
         law: ConstitutiveLaw,
     ) -> Result<Self> {
         require_positive("density", density)?;
+        require_in("density", density, DENSITY_RANGE, "kg/m³ (a solid elastomer is about 1000)")?;
         require_positive("relative_permittivity", relative_permittivity)?;
+        require_in(
+            "relative_permittivity",
+            relative_permittivity,
+            RELATIVE_PERMITTIVITY_RANGE,
+            "(no material is less polarisable than vacuum, εr = 1)",
+        )?;
         require_positive("vacuum_permittivity", vacuum_permittivity)?;
+        if (vacuum_permittivity / VACUUM_PERMITTIVITY - 1.0).abs() > 0.01 {
+            return Err(Error::out_of_range(
+                "vacuum_permittivity",
+                vacuum_permittivity,
+                "the vacuum permittivity is a constant of nature, 8.854e-12 F/m (within 1 %); \
+                 give the material's own value as relative_permittivity",
+            ));
+        }
         let mu0 = law.shear_modulus();
         if !(mu0.is_finite() && mu0 > 0.0) {
             return Err(Error::UnstableMaterial {
@@ -213,6 +307,14 @@ impl Material {
                 shear_modulus: mu0,
             });
         }
+        if mu0 > MAX_SHEAR_MODULUS {
+            return Err(Error::out_of_range(
+                "shear_modulus",
+                mu0,
+                "the small-strain shear modulus must be at most 1e10 Pa (elastomers: about 1e3 to 1e7 Pa)",
+            ));
+        }
+        check_path_stability(name, &law)?;
         Ok(Material {
             name: name.to_string(),
             density,
@@ -221,6 +323,50 @@ impl Material {
             law,
             maxwell: Vec::new(),
         })
+    }
+
+    /// Checks that the film can be pre-stretched to (λ₀ₓ, λ₀ᵧ) (`prestretch_y` `None`:
+    /// equi-biaxial): a Gent law must not lock there,
+    /// I₁ − 3 = λ₀ₓ² + λ₀ᵧ² + (λ₀ₓλ₀ᵧ)⁻² − 3 < J_lim, and the pre-stresses must be
+    /// finite. (Maxwell springs start relaxed, so they cannot lock at the pre-stretch.) The pre-stretches themselves are checked by
+    /// [`crate::prestretch::validate_prestretch`].
+    pub fn check_prestretch(&self, prestretch: f64, prestretch_y: Option<f64>) -> Result<()> {
+        let (lx, ly) = (prestretch, prestretch_y.unwrap_or(prestretch));
+        let i1_minus_3 = lx * lx + ly * ly + 1.0 / (lx * ly).powi(2) - 3.0;
+        if let ConstitutiveLaw::Invariant(m @ InvariantModel::Gent { jlim, .. }) = &self.law {
+            if i1_minus_3 >= *jlim {
+                let lock = m.locking_prestretch().map_or(String::new(), |l| {
+                    format!(" (this law locks at an equi-biaxial pre-stretch of {l:.6})")
+                });
+                return Err(Error::out_of_range(
+                    "jlim",
+                    *jlim,
+                    &format!(
+                        "material '{}' is a Gent law that locks before the pre-stretch {lx}{}: the pre-stretch needs jlim > I1 - 3 = {i1_minus_3:.6}{lock}",
+                        self.name,
+                        prestretch_y.map_or(String::new(), |y| format!(" x {y}")),
+                    ),
+                ));
+            }
+        }
+        let (sx, sy) = match prestretch_y {
+            Some(y) => self.law.biaxial_nominal_stresses(lx, y),
+            None => {
+                let s = self.law.equibiaxial_nominal_stress(lx);
+                (s, s)
+            }
+        };
+        if !(sx.is_finite() && sy.is_finite()) {
+            return Err(Error::out_of_range(
+                "prestretch",
+                lx,
+                &format!(
+                    "the pre-stress of material '{}' at this pre-stretch is not a finite number ({sx:e}, {sy:e} Pa)",
+                    self.name
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The same material with Maxwell branches in parallel with its law (at most
@@ -428,5 +574,102 @@ mod tests {
         assert!(Material::new("m", 0.0, 3.0, 8.85e-12, law()).is_err());
         assert!(Material::new("m", 1000.0, -1.0, 8.85e-12, law()).is_err());
         assert!(Material::new("m", 1000.0, 3.0, f64::NAN, law()).is_err());
+    }
+
+    fn nh(mu: f64) -> ConstitutiveLaw {
+        ConstitutiveLaw::Invariant(InvariantModel::NeoHookean { shear_modulus: mu })
+    }
+
+    #[test]
+    fn rejects_implausible_constants_by_name() {
+        for (rho, er, e0, needle) in [
+            (1e300, 4.7, 8.85e-12, "density"),
+            (0.5, 4.7, 8.85e-12, "density"),
+            (1000.0, 0.5, 8.85e-12, "relative_permittivity"),
+            (1000.0, 1e300, 8.85e-12, "relative_permittivity"),
+            (1000.0, 4.7, 1.0, "vacuum_permittivity"),
+            (1000.0, 4.7, 8.0e-12, "vacuum_permittivity"),
+        ] {
+            let err = Material::new("m", rho, er, e0, nh(2e4)).unwrap_err();
+            assert!(err.to_string().starts_with(needle), "{err}");
+        }
+        let err = Material::new("m", 1000.0, 4.7, 8.85e-12, nh(1e12)).unwrap_err();
+        assert!(err.to_string().contains("shear_modulus"), "{err}");
+    }
+
+    #[test]
+    fn rejects_laws_unstable_along_the_path() {
+        // A two-term series with μ₀ = (1e4·2 + (−9e3)·2.1)/2 = 550 Pa > 0 whose energy
+        // is concave once the film is thinned: the −9e3 term grows faster.
+        let law = ConstitutiveLaw::Ogden(Ogden::new(&[1e4, -9e3], &[2.0, 2.1]).unwrap());
+        assert!(law.shear_modulus() > 0.0);
+        let err = Material::new("wobbly", 1000.0, 4.7, 8.85e-12, law).unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("not stable along the equi-biaxial path"), "{msg}");
+        // Yeoh with a strongly negative c20: W₁ = c10 + 2c20(I₁ − 3) turns negative.
+        let yeoh = ConstitutiveLaw::Invariant(InvariantModel::Yeoh {
+            c10: 1e4,
+            c20: -5e3,
+            c30: 0.0,
+        });
+        assert!(Material::new("y", 1000.0, 4.7, 8.85e-12, yeoh).is_err());
+        // Mooney–Rivlin with c10 + c01 > 0 but c01 < 0: the I₂ term (≈ λ⁻²) wins
+        // when the film is thinned.
+        let mr = ConstitutiveLaw::Invariant(InvariantModel::MooneyRivlin {
+            c10: 2e4,
+            c01: -1.5e4,
+        });
+        assert!(Material::new("mr", 1000.0, 4.7, 8.85e-12, mr).is_err());
+        // Every preset and the usual laws pass.
+        for m in Material::presets() {
+            check_path_stability(m.name(), m.law()).unwrap();
+        }
+        for law in [
+            nh(2e4),
+            ConstitutiveLaw::Invariant(InvariantModel::Gent {
+                shear_modulus: 2e4,
+                jlim: 5.0,
+            }),
+            ConstitutiveLaw::Invariant(InvariantModel::Yeoh {
+                c10: 2e4,
+                c20: -200.0,
+                c30: 10.0,
+            }),
+        ] {
+            check_path_stability("ok", &law).unwrap();
+        }
+    }
+
+    #[test]
+    fn negative_maxwell_modulus_is_refused() {
+        let err = MaxwellBranch::new(InvariantModel::NeoHookean { shear_modulus: -4e4 }, 0.1)
+            .unwrap_err();
+        assert!(err.to_string().contains("shear_modulus"), "{err}");
+    }
+
+    #[test]
+    fn gent_must_not_lock_before_the_prestretch() {
+        let gent = |jlim| {
+            Material::new(
+                "g",
+                1000.0,
+                4.7,
+                8.85e-12,
+                ConstitutiveLaw::Invariant(InvariantModel::Gent {
+                    shear_modulus: 2e4,
+                    jlim,
+                }),
+            )
+            .unwrap()
+        };
+        // I₁ − 3 at λp = 1.6: 2·2.56 + 1.6⁻⁴ − 3 = 2.27259...
+        let need = 2.0 * 1.6f64.powi(2) + 1.6f64.powi(-4) - 3.0;
+        let err = gent(0.5).check_prestretch(1.6, None).unwrap_err();
+        assert!(err.to_string().starts_with("jlim = 0.5"), "{err}");
+        assert!(gent(need).check_prestretch(1.6, None).is_err(), "at the locking stretch");
+        gent(need * 1.001).check_prestretch(1.6, None).unwrap();
+        // General biaxial: I₁ − 3 = 4 + 1 + 1/4 − 3 = 2.25.
+        assert!(gent(2.25).check_prestretch(2.0, Some(1.0)).is_err());
+        gent(2.3).check_prestretch(2.0, Some(1.0)).unwrap();
     }
 }

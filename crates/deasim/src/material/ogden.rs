@@ -43,7 +43,8 @@ pub struct Ogden {
 impl Ogden {
     /// Builds an Ogden model from matching lists of moduli μᵢ (Pa) and exponents αᵢ.
     ///
-    /// Fails when the lists are empty or of different lengths, or when a value is not
+    /// Fails when the lists are empty, longer than [`super::MAX_OGDEN_TERMS`] or of
+    /// different lengths, or when a value is not
     /// finite or an exponent is zero. Stability (μ₀ > 0) is checked by
     /// [`crate::material::Material::new`].
     pub fn new(mu: &[f64], alpha: &[f64]) -> Result<Self> {
@@ -52,6 +53,13 @@ impl Ogden {
                 "ogden",
                 &format!("{} mu and {} alpha values", mu.len(), alpha.len()),
                 "mu and alpha must be non-empty lists of the same length",
+            ));
+        }
+        if mu.len() > super::MAX_OGDEN_TERMS {
+            return Err(Error::out_of_range(
+                "ogden terms",
+                mu.len() as f64,
+                &format!("an Ogden series has at most {} terms", super::MAX_OGDEN_TERMS),
             ));
         }
         let mut terms = Vec::with_capacity(mu.len());
