@@ -21,9 +21,17 @@
 //! - **Global ranking** (Fig. 10h): all rows normalised together, ranked by S.
 //! - **Best value per parameter**: the row with the largest group-normalised S.
 //! - **Comprehensive radar** (Fig. 11): the best rows of all parameters normalised
-//!   among themselves and ranked by S, which orders the parameters to fix first.
+//!   among themselves and ranked by S: which parameter's best value performs best
+//!   against the others' best values.
 //! - **Influence**: the spread (max − min) of the globally normalised S across each
-//!   parameter's values: how much choosing that parameter well matters.
+//!   parameter's values: how much choosing that parameter well matters. **The most
+//!   influential parameter is the one to fix first** (`parameter_influence.csv`); the
+//!   comprehensive ranking does not say which parameter matters most, only whose best
+//!   value scores highest.
+//!
+//! Robustness: weights must be finite, ≥ 0 and not all zero ([`DesignSettings::validate`]);
+//! any such weights (up to f64::MAX) and any indicator values (NaN and ±inf count as
+//! missing) give scores in [0, 1], never NaN, so the best case is always ranked first.
 
 use crate::error::{Error, Result};
 use std::fmt;
@@ -144,11 +152,11 @@ impl Default for DesignSettings {
 impl DesignSettings {
     /// Checks the weights.
     pub fn validate(&self) -> Result<()> {
-        if self.weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+        if let Some(j) = self.weights.iter().position(|w| !(w.is_finite() && *w >= 0.0)) {
             return Err(Error::invalid(
                 "weights",
-                &format!("{:?}", self.weights),
-                "weights must be finite and >= 0",
+                &format!("{}={}", Indicator::ALL[j].name(), self.weights[j]),
+                "each weight must be a finite number >= 0",
             ));
         }
         if self.weights.iter().all(|w| *w == 0.0) {
@@ -188,8 +196,11 @@ fn axis(ind: Indicator) -> usize {
         .expect("every indicator is an axis")
 }
 
+/// `NAME=VALUE` pairs; an empty list or an indicator named twice is refused (the
+/// second value would silently replace the first).
 fn parse_pairs(spec: &str) -> Result<Vec<(Indicator, String)>> {
-    spec.split(',')
+    let pairs: Vec<(Indicator, String)> = spec
+        .split(',')
         .filter(|p| !p.trim().is_empty())
         .map(|p| {
             let (k, v) = p.split_once('=').ok_or_else(|| {
@@ -197,7 +208,24 @@ fn parse_pairs(spec: &str) -> Result<Vec<(Indicator, String)>> {
             })?;
             Ok((k.parse()?, v.trim().to_string()))
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    if pairs.is_empty() {
+        return Err(Error::invalid(
+            "design setting",
+            spec,
+            "expected NAME=VALUE pairs separated by commas, e.g. As=2,Mp=1",
+        ));
+    }
+    for (i, (ind, _)) in pairs.iter().enumerate() {
+        if pairs[..i].iter().any(|(other, _)| other == ind) {
+            return Err(Error::invalid(
+                "design setting",
+                spec,
+                &format!("{} is given twice", ind.name()),
+            ));
+        }
+    }
+    Ok(pairs)
 }
 
 /// One design row.
@@ -234,6 +262,10 @@ pub struct Scored {
 }
 
 /// Normalises `rows` among themselves and scores them (in input order).
+///
+/// Non-finite indicator values (NaN, ±inf, e.g. from a hand-edited cases.csv) count
+/// as missing: they score 0 and take no part in min/max. The arithmetic is scaled so
+/// that any finite values, up to ±f64::MAX, normalise into [0, 1] without overflow.
 pub fn normalize(rows: &[&Row], settings: &DesignSettings) -> Vec<Scored> {
     let mut lo = [f64::INFINITY; AXES];
     let mut hi = [f64::NEG_INFINITY; AXES];
@@ -245,6 +277,19 @@ pub fn normalize(rows: &[&Row], settings: &DesignSettings) -> Vec<Scored> {
             }
         }
     }
+    // (x − lo)/(hi − lo); when hi − lo overflows (1e308 − (−1e308)), with everything
+    // halved first.
+    let unit = |x: f64, j: usize| -> f64 {
+        let (mut x, mut l, mut h) = (x, lo[j], hi[j]);
+        if !(h - l).is_finite() {
+            (x, l, h) = (0.5 * x, 0.5 * l, 0.5 * h);
+        }
+        let t = match settings.directions[j] {
+            Direction::Larger => (x - l) / (h - l),
+            Direction::Smaller => (h - x) / (h - l),
+        };
+        t.clamp(0.0, 1.0)
+    };
     rows.iter()
         .map(|r| {
             let mut n = [0.0; AXES];
@@ -253,10 +298,7 @@ pub fn normalize(rows: &[&Row], settings: &DesignSettings) -> Vec<Scored> {
                     n[j] = match r.values[j].filter(|x| x.is_finite()) {
                         None => 0.0,
                         Some(_) if hi[j] <= lo[j] => DEGENERATE_SCORE,
-                        Some(x) => match settings.directions[j] {
-                            Direction::Larger => (x - lo[j]) / (hi[j] - lo[j]),
-                            Direction::Smaller => (hi[j] - x) / (hi[j] - lo[j]),
-                        },
+                        Some(x) => unit(x, j),
                     };
                 }
             }
@@ -272,14 +314,19 @@ pub fn normalize(rows: &[&Row], settings: &DesignSettings) -> Vec<Scored> {
         .collect()
 }
 
-/// S = Σ wⱼ r̂ⱼ / Σ wⱼ.
+/// S = Σ wⱼ r̂ⱼ / Σ wⱼ; when Σ wⱼ overflows, the weights are divided by the largest first, so
+/// that weights up to f64::MAX (`As=1e308,Mp=1e308`) neither overflow nor give NaN.
+/// With r̂ ∈ [0, 1] and valid weights ([`DesignSettings::validate`]) S ∈ [0, 1].
 pub fn weighted_score(n: &[f64; AXES], settings: &DesignSettings) -> f64 {
-    let total: f64 = settings.weights.iter().sum();
-    n.iter()
-        .zip(&settings.weights)
-        .map(|(x, w)| x * w)
-        .sum::<f64>()
-        / total
+    let mut w = settings.weights;
+    let sum: f64 = w.iter().sum();
+    if !(sum.is_finite() && sum > 1e-300) {
+        let largest = w.iter().copied().fold(0.0, f64::max);
+        w = w.map(|x| x / largest);
+    }
+    let total: f64 = w.iter().sum();
+    let s = n.iter().zip(&w).map(|(x, w)| x * w).sum::<f64>() / total;
+    s.clamp(0.0, 1.0)
 }
 
 /// Area of the radar polygon with radii `n` on equally spaced axes, relative to the
@@ -310,9 +357,11 @@ pub struct Ranking {
     pub global: Vec<Scored>,
     /// The best value of each group (group order of first appearance).
     pub best_per_group: Vec<Scored>,
-    /// The best values normalised among themselves, best first.
+    /// The best values normalised among themselves, best first (Fig. 11's radar; not
+    /// the order in which to fix the parameters, see [`Ranking::influence`]).
     pub comprehensive: Vec<Scored>,
-    /// Parameters by influence, largest spread first.
+    /// Parameters by influence, largest spread first: the first is the parameter to
+    /// fix first.
     pub influence: Vec<Influence>,
 }
 
