@@ -9,13 +9,20 @@ use deasim::study::Study;
 use deasim::units::{parse_quantity, Dimension};
 use std::path::PathBuf;
 
-/// Dynamic design of pre-stretched dielectric elastomer actuators.
+/// deasim simulates pre-stretched dielectric elastomer actuators (DEAs): the dynamic
+/// model of Wu, Cole & Wongratanaphisan (Actuators 2026, 15, 252), its performance
+/// indicators, spectra, statics, frequency response and the paper's design study.
 ///
-/// Defaults are the baseline of Wu, Cole & Wongratanaphisan (Actuators 2026, 15,
-/// 252): VHB4910, pre-stretch 1.6, L0 = 40 mm, H0 = 1 mm, V0 = 10 kV, 10 Hz sine.
-/// Values take unit suffixes (40mm, 10kV, 10Hz, 5s, 558kPa); plain numbers are SI.
+/// Defaults are the paper's baseline: VHB4910, pre-stretch 1.6, L0 = 40 mm, H0 = 1 mm,
+/// V0 = 10 kV, 10 Hz sine, pre-stretch held by dead loads. Values take unit suffixes
+/// (40mm, 10kV, 10Hz, 5s, 558kPa); plain numbers are SI (--length 40 is 40 m).
 #[derive(Debug, Parser)]
-#[command(name = "deasim", version, about, long_about = None)]
+#[command(
+    name = "deasim",
+    version,
+    about = "A simulator for pre-stretched dielectric elastomer actuators (DEAs), after Wu, Cole & Wongratanaphisan (Actuators 2026): dynamics, indicators, statics, frequency response and the design study. Defaults: the paper's baseline case (VHB4910, λp = 1.6, L0 = 40 mm, H0 = 1 mm, 10 kV, 10 Hz sine).",
+    long_about = None
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -121,11 +128,11 @@ pub struct FrequencyResponseArgs {
     /// Highest drive frequency.
     #[arg(long, default_value = "200Hz")]
     pub to: String,
-    /// Number of frequencies.
+    /// Number of frequencies (2 to 100000).
     #[arg(long, default_value_t = 51)]
     pub points: usize,
-    /// Drive periods simulated at each frequency (the last one is measured).
-    #[arg(long, default_value_t = 60.0)]
+    /// Drive periods simulated at each frequency, 2 to 10000 (the last one is measured).
+    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
     pub periods: f64,
     /// Also draw frequency_response.svg (both sweeps against f, with fn/2 marked).
     #[arg(long)]
@@ -133,8 +140,10 @@ pub struct FrequencyResponseArgs {
     /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, default_value = "svg")]
     pub format: String,
-    /// The case: every `simulate` flag (the frequency is swept; --out is the folder
-    /// for frequency_response.csv and .json).
+    /// The case: every `simulate` flag except --frequency (swept), --duration (set by
+    /// --periods) and the spectrum flags, which are refused; --solver and --output-step
+    /// are honoured (default step: period/200); --out is the folder for
+    /// frequency_response.csv and .json.
     #[command(flatten)]
     pub case: SimulateArgs,
 }

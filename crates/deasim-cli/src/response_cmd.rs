@@ -3,19 +3,59 @@
 
 use crate::cli::FrequencyResponseArgs;
 use crate::plot::Format;
-use crate::{output, simulate_cmd};
+use crate::{output, tables};
 use anyhow::Result;
 use deasim::units::{parse_quantity, Dimension};
 
+/// Case keys that a sweep cannot honour, with why: refused rather than replaced.
+const REFUSED_KEYS: [(&str, &str); 4] = [
+    (
+        "frequency",
+        "frequency-response sweeps the drive frequency (set --from, --to and --points); remove it",
+    ),
+    (
+        "duration",
+        "frequency-response runs --periods drive periods at each frequency, so the duration follows from them; remove it and set --periods",
+    ),
+    (
+        "spectrum_window",
+        "frequency-response computes no spectrum; remove it",
+    ),
+    (
+        "spectrum_start",
+        "frequency-response computes no spectrum; remove it",
+    ),
+];
+
 /// Runs the sweeps and writes frequency_response.csv/.json (and the figure).
+/// Everything is checked before the first run: nothing is written for bad input.
 pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
-    let case = simulate_cmd::build_case(&args.case)?;
+    let builder = tables::case_builder(&args.case)?;
+    for (key, why) in REFUSED_KEYS {
+        if builder.is_set(key) {
+            let given = args
+                .case
+                .pairs()
+                .into_iter()
+                .find(|(k, _)| *k == key)
+                .map_or_else(
+                    || "(set in the case file)".to_string(),
+                    |(_, v)| v.to_string(),
+                );
+            anyhow::bail!(deasim::Error::invalid(key, &given, why));
+        }
+    }
+    let case = builder.build()?;
     let format = args.format.parse::<Format>()?.with_svg();
     let from = parse_quantity("from", &args.from, Dimension::Frequency)?;
     let to = parse_quantity("to", &args.to, Dimension::Frequency)?;
     let freqs = deasim::response::linear_frequencies(from, to, args.points)?;
+    // The output step is honoured when given (flag or case file), else period/200.
+    let output_step = builder.is_set("output_step").then_some(case.output_step);
+    deasim::response::check_sweep(&case, &freqs, args.periods, output_step)?;
+    tables::print_warnings(&builder.plausibility(&case));
     output::check_output_dir(&args.case.out)?;
-    let r = deasim::response::frequency_response(&case, &freqs, args.periods)?;
+    let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
         "drive_frequency_hz",
@@ -24,6 +64,10 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         "down_amplitude",
         "up_center",
         "down_center",
+        "up_status",
+        "down_status",
+        "up_restarted",
+        "down_restarted",
     ])?;
     for (u, d) in r.up.iter().zip(&r.down) {
         w.write_record([
@@ -33,6 +77,10 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
             format!("{:e}", d.amplitude),
             format!("{:e}", u.center),
             format!("{:e}", d.center),
+            u.status.to_string(),
+            d.status.to_string(),
+            u.restarted.to_string(),
+            d.restarted.to_string(),
         ])?;
     }
     std::fs::create_dir_all(&args.case.out)?;
@@ -44,12 +92,19 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
             .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
             .map(|p| (p.drive_frequency_hz, p.amplitude))
     };
+    let failed = |v: &[deasim::response::ResponsePoint]| -> Vec<deasim::response::ResponsePoint> {
+        v.iter().filter(|p| !p.ok).copied().collect()
+    };
     let fnat = case.model()?.natural_frequency_hz();
     let v = serde_json::json!({
         "natural_frequency_hz": fnat,
         "expected_peak_drive_frequency_hz": fnat / 2.0,
         "up_peak": peak(&r.up).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
         "down_peak": peak(&r.down).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
+        "failed_points": {"up": failed(&r.up).len(), "down": failed(&r.down).len()},
+        "points": freqs.len(),
+        "settle_periods": args.periods,
+        "output_step_s": output_step,
         "file": path.display().to_string(),
         "case": output::case_json(&case),
     });
@@ -71,12 +126,16 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
             "frequency response ({} points, {}–{} Hz drive = {}–{} Hz response, since V² forces at 2f); linearised fn = {:.2} Hz → expected peak at f = {:.2} Hz",
             args.points, from, to, 2.0 * from, 2.0 * to, fnat, fnat / 2.0
         );
-        for (name, p) in [("up", peak(&r.up)), ("down", peak(&r.down))] {
-            if let Some((f, a)) = p {
+        for (name, sweep) in [("up", &r.up), ("down", &r.down)] {
+            if let Some((f, a)) = peak(sweep) {
                 println!(
                     "  {name}-sweep peak: As = {a:.6} at f = {f:.2} Hz (response at {:.2} Hz)",
                     2.0 * f
                 );
+            }
+            let bad = failed(sweep);
+            if !bad.is_empty() {
+                println!("  {}", failure_summary(name, &bad, sweep.len()));
             }
         }
         println!("  wrote {}", path.display());
@@ -85,4 +144,33 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// "up-sweep: 3 of 51 points failed (collapsed at f = 150, 152, 154 Hz); …".
+fn failure_summary(name: &str, bad: &[deasim::response::ResponsePoint], n: usize) -> String {
+    let mut kinds: Vec<&str> = bad.iter().map(|p| p.status).collect();
+    kinds.dedup();
+    kinds.sort_unstable();
+    kinds.dedup();
+    let parts: Vec<String> = kinds
+        .iter()
+        .map(|k| {
+            let fs: Vec<String> = bad
+                .iter()
+                .filter(|p| p.status == *k)
+                .map(|p| format!("{}", p.drive_frequency_hz))
+                .collect();
+            let shown = if fs.len() > 6 {
+                format!("{}, … ({} points)", fs[..6].join(", "), fs.len())
+            } else {
+                fs.join(", ")
+            };
+            format!("{k} at f = {shown} Hz")
+        })
+        .collect();
+    format!(
+        "{name}-sweep: {} of {n} points failed ({}): amplitude NaN, status in the file; the sweep restarts from rest after each",
+        bad.len(),
+        parts.join("; ")
+    )
 }

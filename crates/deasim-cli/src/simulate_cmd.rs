@@ -24,6 +24,7 @@ pub fn build_case(args: &SimulateArgs) -> Result<Case> {
 pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let args = &cmd.case;
     let case = build_case(args)?;
+    tables::print_warnings(&tables::case_warnings(args, &case)?);
     let plot = cmd.figures.options()?;
     output::check_output_dir(&args.out)?;
     let sim = simulate(&case)?;

@@ -27,6 +27,26 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
     let curve = model.static_curve(2000);
     let h0 = case.geometry.half_thickness();
     let peak = curve.peaks.first();
+    // Every number printed is finite, or the design is refused before anything is
+    // written (limits of the library keep this from happening; this is the last guard).
+    let mut printed = vec![
+        ("prestress", model.prestress()),
+        ("natural frequency", model.natural_frequency_hz()),
+    ];
+    if let Some(p) = peak {
+        printed.extend([
+            ("critical field", p.field),
+            ("critical voltage", 2.0 * p.field * h0),
+        ]);
+    }
+    if let Some((what, x)) = printed.iter().find(|(_, x)| !x.is_finite()) {
+        anyhow::bail!(deasim::Error::invalid(
+            "statics",
+            &format!("{what} = {x}"),
+            "this design gives a result that is not a finite number; check the material and geometry"
+        ));
+    }
+    tables::print_warnings(&b.plausibility(&case));
     let v = serde_json::json!({
         "material": case.material.name(),
         "prestretch": case.prestretch,

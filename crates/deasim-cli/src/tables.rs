@@ -1,5 +1,7 @@
 //! Human-readable terminal output.
 
+use crate::cli::SimulateArgs;
+use deasim::case::{CaseBuilder, RawValue, Warning};
 use deasim::material::{ConstitutiveLaw, Material};
 use deasim::simulate::{Case, Simulation};
 use std::fmt::Write;
@@ -27,6 +29,45 @@ pub fn si(value: f64, unit: &str) -> String {
     let text = format!("{x:.4}");
     let text = text.trim_end_matches('0').trim_end_matches('.');
     format!("{text} {prefix}{unit}")
+}
+
+/// The settings of a command line's case as a builder: the `--config` file, then the
+/// flags over it (what `simulate_cmd::build_case` builds), so that a command can ask
+/// which keys were given, and whether as plain numbers.
+pub fn case_builder(args: &SimulateArgs) -> anyhow::Result<CaseBuilder> {
+    let mut builder = CaseBuilder::new();
+    if let Some(path) = &args.config {
+        builder.merge_toml_file(path)?;
+    }
+    for (key, value) in args.pairs() {
+        builder.set(key, &RawValue::Text(value.to_string()), None)?;
+    }
+    Ok(builder)
+}
+
+/// The plausibility warnings of `case`, built from `args` (a unit suggestion only for
+/// values typed as plain numbers).
+pub fn case_warnings(args: &SimulateArgs, case: &Case) -> anyhow::Result<Vec<Warning>> {
+    Ok(case_builder(args)?.plausibility(case))
+}
+
+/// Prints each warning on stderr as `warning: …`.
+pub fn print_warnings(warnings: &[Warning]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// The damping of a case for a header: ` | damping ζ = 0.05` (or `c = 30 1/s`), or
+/// nothing when undamped.
+pub fn damping(case: &Case) -> String {
+    if case.damping_ratio != 0.0 {
+        format!(" | damping ζ = {}", case.damping_ratio)
+    } else if case.damping_coefficient != 0.0 {
+        format!(" | damping c = {} 1/s", case.damping_coefficient)
+    } else {
+        String::new()
+    }
 }
 
 /// The table of `deasim materials`.
@@ -72,7 +113,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
     let drive = &case.drive;
     let _ = writeln!(
         s,
-        "deasim simulate: {} | {} ({}, s{} = {:.2} kPa) | L0 = {}, H0 = {} | V0 = {} {} at {} | {} s, {}",
+        "deasim simulate: {} | {} ({}, s{} = {:.2} kPa) | L0 = {}, H0 = {} | V0 = {} {} at {}{} | {} s, {}",
         case.material.name(),
         match case.biaxial_y() {
             Some(y) => format!("λ0x = {}, λ0y = {y} (general biaxial, 2 DOF)", case.prestretch),
@@ -86,6 +127,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         si(drive.amplitude(), "V"),
         drive.waveform(),
         si(drive.frequency(), "Hz"),
+        damping(case),
         case.duration,
         if case.solver.method.is_adaptive() {
             format!("{} (rtol {:e}, atol {:e})", case.solver.method, case.solver.rtol, case.solver.atol)

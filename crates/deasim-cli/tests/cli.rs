@@ -495,3 +495,422 @@ fn general_biaxial_prestretch_from_flags_and_studies() {
         stderr(&o)
     );
 }
+
+/// Runs `args` in `dir`, expecting bad input: exit 2, one line on stderr naming
+/// `needle`, nothing on stdout and no output folder.
+fn refused(dir: &std::path::Path, args: &[&str], needle: &str) {
+    let o = deasim(args, dir);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+    assert!(
+        err.starts_with("error: ") && err.contains(needle),
+        "{args:?}: {err}"
+    );
+    assert!(stdout(&o).is_empty(), "{args:?}: {}", stdout(&o));
+    assert!(
+        !dir.join("out").exists() && !dir.join("o").exists(),
+        "{args:?} wrote"
+    );
+}
+
+#[test]
+fn non_physical_materials_and_values_are_refused_naming_the_parameter() {
+    let dir = scratch("nonphysical");
+    let base = "density = 1000\nrelative_permittivity = 4.7\n";
+    for (file, text) in [
+        ("gent.toml", "model = \"gent\"\nshear_modulus = 2e4\njlim = 0.5\n"),
+        ("yeoh.toml", "model = \"yeoh\"\nc10 = -1e4\n"),
+        ("mr.toml", "model = \"mooney-rivlin\"\nc10 = 1e4\nc01 = -2e4\n"),
+        ("both.toml", "model = \"neo-hookean\"\nshear_modulus = 2e4\nmu = [1e4]\nalpha = [2]\n"),
+        ("mx.toml", "model = \"neo-hookean\"\nshear_modulus = 2e4\n[[maxwell]]\nmodel = \"neo-hookean\"\nshear_modulus = -4e4\nrelaxation_time = 0.1\n"),
+        ("ogden.toml", "model = \"ogden\"\nmu = [1e4, -9e3]\nalpha = [2, 2.1]\n"),
+    ] {
+        std::fs::write(dir.join(file), format!("{base}{text}")).unwrap();
+    }
+    std::fs::write(
+        dir.join("heavy.toml"),
+        "density = 1e300\nrelative_permittivity = 4.7\nmodel = \"neo-hookean\"\nshear_modulus = 2e4\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("eps.toml"),
+        "density = 1000\nrelative_permittivity = 0.5\nmodel = \"neo-hookean\"\nshear_modulus = 2e4\n",
+    )
+    .unwrap();
+    let m = |f: &'static str| ["--material", f];
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            [
+                &["prestress"][..],
+                &m("gent.toml"),
+                &["--prestretch", "1.6"],
+            ]
+            .concat(),
+            "jlim",
+        ),
+        ([&["simulate"][..], &m("gent.toml")].concat(), "jlim"),
+        (
+            [
+                &["prestress"][..],
+                &m("yeoh.toml"),
+                &["--prestretch", "1.6"],
+            ]
+            .concat(),
+            "c10",
+        ),
+        (
+            [&["prestress"][..], &m("mr.toml"), &["--prestretch", "1.6"]].concat(),
+            "c10 + c01",
+        ),
+        (
+            [
+                &["prestress"][..],
+                &m("both.toml"),
+                &["--prestretch", "1.6"],
+            ]
+            .concat(),
+            "does not use `mu`",
+        ),
+        ([&["simulate"][..], &m("mx.toml")].concat(), "shear_modulus"),
+        (
+            [&["statics"][..], &m("ogden.toml")].concat(),
+            "not stable along the equi-biaxial path",
+        ),
+        ([&["statics"][..], &m("heavy.toml")].concat(), "density"),
+        (
+            [&["statics"][..], &m("eps.toml")].concat(),
+            "relative_permittivity",
+        ),
+        (vec!["prestress", "--prestretch", "1e300"], "prestretch"),
+        (vec!["prestress", "--stress", "1e300"], "stress"),
+        (vec!["prestress", "--stress", "inf"], "stress"),
+        (vec!["statics", "--prestretch", "1e10"], "prestretch"),
+        (vec!["statics", "--thickness", "1e300"], "thickness"),
+        (vec!["statics", "--length", "1e-300"], "length"),
+        (vec!["simulate", "--voltage", "1e300"], "voltage"),
+        (vec!["simulate", "--frequency", "1e300"], "frequency"),
+        (vec!["simulate", "--prestretch-y", "1e300"], "prestretch_y"),
+        (vec!["rank", "cases.csv", "--weights", "As=inf"], "weights"),
+        (
+            vec!["rank", "cases.csv", "--weights", "As=1,As=2"],
+            "given twice",
+        ),
+    ];
+    for (args, needle) in cases {
+        refused(&dir, &args, needle);
+    }
+}
+
+#[test]
+fn a_missing_material_file_is_not_found_and_a_typo_gets_a_suggestion() {
+    let dir = scratch("missing-material");
+    refused(
+        &dir,
+        &["simulate", "--material", "films/nh.toml"],
+        "file not found",
+    );
+    refused(
+        &dir,
+        &["statics", "--material", "nh.toml"],
+        "file not found",
+    );
+    refused(
+        &dir,
+        &["simulate", "--material", "VHB4901"],
+        "did you mean 'VHB4910'?",
+    );
+}
+
+#[test]
+fn endless_config_and_material_files_are_refused_quickly() {
+    let dir = scratch("dev-zero");
+    for args in [
+        &["simulate", "--config", "/dev/zero"][..],
+        &["simulate", "--material", "/dev/zero"],
+        &["frequency-response", "--config", "/dev/zero"],
+        &["statics", "--material", "/dev/zero"],
+    ] {
+        let started = std::time::Instant::now();
+        refused(&dir, args, "/dev/zero");
+        assert!(
+            started.elapsed().as_secs_f64() < 10.0,
+            "{args:?} took {:?}",
+            started.elapsed()
+        );
+    }
+}
+
+#[test]
+fn frequency_response_refuses_what_it_cannot_honour_and_sizes_first() {
+    let dir = scratch("fr-refuse");
+    std::fs::write(dir.join("case.toml"), "duration = \"1s\"\n").unwrap();
+    let fr = |extra: &[&'static str]| [&["frequency-response", "--out", "o"][..], extra].concat();
+    for (args, needle) in [
+        (fr(&["--frequency", "5Hz"]), "sweeps the drive frequency"),
+        (fr(&["--duration", "1s"]), "--periods"),
+        (fr(&["--config", "case.toml"]), "duration"),
+        (fr(&["--spectrum-window", "hann"]), "no spectrum"),
+        (fr(&["--points", "1000000000"]), "points"),
+        (fr(&["--points", "1e9"]), "1e9"),
+        (fr(&["--points", "1"]), "points"),
+        (fr(&["--periods", "NaN"]), "periods"),
+        (fr(&["--periods", "0"]), "periods"),
+        (fr(&["--periods", "1e12"]), "periods"),
+        (fr(&["--periods", "-inf"]), "periods"),
+        (fr(&["--output-step", "1ms"]), "output_step"),
+        (fr(&["--from", "0Hz"]), "from"),
+        (fr(&["--to", "nan"]), "to"),
+    ] {
+        let o = deasim(&args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+        assert!(!dir.join("o").exists(), "{args:?} wrote");
+    }
+}
+
+#[test]
+fn frequency_response_marks_failed_points_and_honours_the_solver() {
+    let dir = scratch("fr-status");
+    std::fs::write(
+        dir.join("soft.toml"),
+        "model = \"neo-hookean\"\nshear_modulus = 2e4\ndensity = 1000\nrelative_permittivity = 4.7\n",
+    )
+    .unwrap();
+    // A soft film without pre-stretch under 30 kV DC pulls in at every frequency.
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--material",
+            "soft.toml",
+            "--prestretch",
+            "1",
+            "--waveform",
+            "dc",
+            "--voltage",
+            "30kV",
+            "--from",
+            "50Hz",
+            "--to",
+            "60Hz",
+            "--points",
+            "3",
+            "--periods",
+            "4",
+            "--out",
+            "f",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("up-sweep: 3 of 3 points failed (collapsed at f = 50, 55, 60 Hz)"),
+        "{out}"
+    );
+    let csv = std::fs::read_to_string(dir.join("f/frequency_response.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for (i, line) in lines.enumerate() {
+        let row: Vec<&str> = line.split(',').collect();
+        assert_eq!(row[col("up_status")], "collapsed", "{line}");
+        assert_eq!(row[col("down_status")], "collapsed", "{line}");
+        assert_eq!(
+            row[col("up_restarted")],
+            if i > 0 { "true" } else { "false" }
+        );
+        assert_eq!(row[col("up_amplitude")], "NaN");
+    }
+    // rk4 and an output step are honoured (and recorded).
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--solver",
+            "rk4",
+            "--output-step",
+            "2e-5",
+            "--from",
+            "130Hz",
+            "--to",
+            "140Hz",
+            "--points",
+            "2",
+            "--periods",
+            "4",
+            "--json",
+            "--out",
+            "r",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["case"]["solver"], "rk4", "{}", v["case"]);
+    assert_eq!(v["output_step_s"].as_f64(), Some(2e-5));
+    assert_eq!(v["failed_points"]["up"], 0);
+}
+
+#[test]
+fn implausible_plain_numbers_are_warned_about_with_the_unit_meant() {
+    let dir = scratch("plausible");
+    let o = deasim(
+        &[
+            "simulate",
+            "--length",
+            "40",
+            "--voltage",
+            "10",
+            "--duration",
+            "0.01",
+            "--out",
+            "a",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("warning: length = 40 m is outside the plausible range of a DEA film's half-length L0 (0.1 mm – 1 m): plain numbers are SI; did you mean 40mm?"), "{err}");
+    assert!(
+        err.contains("warning: voltage = 10 V") && err.contains("did you mean 10kV?"),
+        "{err}"
+    );
+    // Typed with a unit: still warned, but no suggestion.
+    let o = deasim(&["statics", "--length", "40m"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning: length = 40 m") && !err.contains("did you mean"),
+        "{err}"
+    );
+    let o = deasim(&["statics", "--thickness", "1"], &dir);
+    assert!(stderr(&o).contains("did you mean 1mm?"), "{}", stderr(&o));
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--thickness",
+            "1",
+            "--points",
+            "2",
+            "--periods",
+            "2",
+            "--out",
+            "f",
+        ],
+        &dir,
+    );
+    assert!(stderr(&o).contains("did you mean 1mm?"), "{}", stderr(&o));
+    // The baseline draws no warning.
+    let o = deasim(&["statics"], &dir);
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+}
+
+#[test]
+fn simulate_header_shows_damping() {
+    let dir = scratch("header-damping");
+    let o = deasim(
+        &[
+            "simulate",
+            "--damping-ratio",
+            "0.05",
+            "--duration",
+            "0.01",
+            "--out",
+            "a",
+        ],
+        &dir,
+    );
+    assert!(
+        stdout(&o)
+            .lines()
+            .next()
+            .unwrap()
+            .contains("| damping ζ = 0.05 |"),
+        "{}",
+        stdout(&o)
+    );
+    let o = deasim(
+        &[
+            "simulate",
+            "--damping-coefficient",
+            "30",
+            "--duration",
+            "0.01",
+            "--out",
+            "b",
+        ],
+        &dir,
+    );
+    assert!(
+        stdout(&o)
+            .lines()
+            .next()
+            .unwrap()
+            .contains("| damping c = 30 1/s |"),
+        "{}",
+        stdout(&o)
+    );
+    let o = deasim(&["simulate", "--duration", "0.01", "--out", "c"], &dir);
+    assert!(
+        !stdout(&o).lines().next().unwrap().contains("damping"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn the_readme_statics_example_material_ships_and_gives_its_numbers() {
+    let dir = scratch("nh-example");
+    let nh = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/nh.toml");
+    let o = deasim(
+        &[
+            "statics",
+            "--material",
+            nh.to_str().unwrap(),
+            "--prestretch",
+            "1",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Independent references. Neo-Hookean, no pre-stretch: E² = (μ/ε)(λ − λ⁴), peak at
+    // λ = 4^(−1/3), E_c = √((μ/ε)·(3/4)·4^(−1/3)); V0 = E_c·H0 with H0 = 1 mm.
+    let (mu, eps, h0, l0, rho) = (
+        2.0e4f64,
+        8.854_187_812_8e-12 * 4.7,
+        1e-3f64,
+        0.04f64,
+        1000.0,
+    );
+    let vc = (mu / eps * 0.75 * 4f64.powf(-1.0 / 3.0)).sqrt() * h0;
+    // Linearised about λ = 1: ω² = (6/(ρL0²))·3μ/(1 + 2H0²/L0²).
+    let f = (18.0 * mu / (rho * l0 * l0 * (1.0 + 2.0 * h0 * h0 / (l0 * l0)))).sqrt()
+        / (2.0 * std::f64::consts::PI);
+    let out = stdout(&o);
+    assert!(
+        out.contains(&format!("V0 = {:.4} kV", vc / 1e3)),
+        "{out} vs {vc}"
+    );
+    assert!(
+        out.contains(&format!("natural frequency at 0 V {f:.2} Hz")),
+        "{out} vs {f}"
+    );
+    assert!(
+        out.contains("V0 = 15.0688 kV") && out.contains("75.45 Hz"),
+        "{out}"
+    );
+}
+
+#[test]
+fn help_says_what_deasim_is() {
+    let o = deasim(&["--help"], &scratch("help"));
+    let out = stdout(&o);
+    assert!(
+        out.contains("simulator for pre-stretched dielectric elastomer actuators"),
+        "{out}"
+    );
+    assert!(
+        out.contains("Wu, Cole & Wongratanaphisan") && out.contains("VHB4910"),
+        "{out}"
+    );
+}

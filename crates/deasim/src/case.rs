@@ -84,7 +84,7 @@ pub fn canonical_key(key: &str) -> String {
 }
 
 /// Levenshtein distance, for "did you mean".
-fn edit_distance(a: &str, b: &str) -> usize {
+pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {
@@ -379,10 +379,20 @@ impl CaseBuilder {
     }
 }
 
-/// Checks the material against the pre-stretch of `case`: both pre-stretch ratios in
-/// [1, [`crate::prestretch::MAX_PRESTRETCH`]], and a Gent law that does not lock before
-/// them ([`Material::check_prestretch`]). Part of building a case; also meant for
-/// [`Case::validate`].
+/// Hard limits on the size of a film, m: from a nanometre to a kilometre (beyond them
+/// the numbers only overflow; the plausible range is much narrower, see
+/// [`plausibility`]).
+pub const LENGTH_LIMITS: (f64, f64) = (1e-9, 1e3);
+/// Hard limit on |V0|, V.
+pub const MAX_VOLTAGE: f64 = 1e9;
+/// Hard limit on the drive frequency, Hz.
+pub const MAX_FREQUENCY: f64 = 1e9;
+
+/// Checks what [`Case::validate`] does not: both pre-stretch ratios in
+/// [1, [`crate::prestretch::MAX_PRESTRETCH`]], a Gent law that does not lock before
+/// them ([`Material::check_prestretch`]), L0 and H0 within [`LENGTH_LIMITS`],
+/// |V0| ≤ [`MAX_VOLTAGE`] and f ≤ [`MAX_FREQUENCY`]. Part of [`CaseBuilder::build`];
+/// meant to be called from [`Case::validate`] too.
 pub fn check_material_prestretch(case: &Case) -> Result<()> {
     crate::prestretch::validate_prestretch(case.prestretch)?;
     if let Some(y) = case.prestretch_y {
@@ -396,6 +406,35 @@ pub fn check_material_prestretch(case: &Case) -> Result<()> {
             },
             other => other,
         })?;
+    }
+    let (lo, hi) = LENGTH_LIMITS;
+    for (name, x) in [
+        ("length", case.geometry.half_length()),
+        ("thickness", case.geometry.half_thickness()),
+    ] {
+        if !(lo..=hi).contains(&x) {
+            return Err(Error::out_of_range(
+                name,
+                x,
+                "must be between 1e-9 m and 1e3 m (plain numbers are metres: 40mm, 1um)",
+            ));
+        }
+    }
+    let v0 = case.drive.amplitude();
+    if v0.abs() > MAX_VOLTAGE {
+        return Err(Error::out_of_range(
+            "voltage",
+            v0,
+            "|V0| must be at most 1e9 V (1 GV)",
+        ));
+    }
+    let f = case.drive.frequency();
+    if case.drive.waveform().is_periodic() && f > MAX_FREQUENCY {
+        return Err(Error::out_of_range(
+            "frequency",
+            f,
+            "must be at most 1e9 Hz (1 GHz)",
+        ));
     }
     case.material
         .check_prestretch(case.prestretch, case.biaxial_y())
@@ -485,10 +524,16 @@ pub fn plausibility(case: &Case) -> Vec<Warning> {
             key: "voltage",
             value: v0,
             unit: "V",
-            message: "the plausible range of a DEA drive amplitude (|V0| >= 100 V; DEAs need kilovolts)"
-                .into(),
-            suggestion: suggest(v0.abs(), (PLAUSIBLE_MIN_VOLTAGE, 1e6), &[("kV", 1e3)])
-                .map(|s| if v0 < 0.0 { format!("-{s}") } else { s }),
+            message:
+                "the plausible range of a DEA drive amplitude (|V0| >= 100 V; DEAs need kilovolts)"
+                    .into(),
+            suggestion: suggest(v0.abs(), (PLAUSIBLE_MIN_VOLTAGE, 1e6), &[("kV", 1e3)]).map(|s| {
+                if v0 < 0.0 {
+                    format!("-{s}")
+                } else {
+                    s
+                }
+            }),
         });
     }
     let f = case.drive.frequency();

@@ -152,7 +152,11 @@ impl Default for DesignSettings {
 impl DesignSettings {
     /// Checks the weights.
     pub fn validate(&self) -> Result<()> {
-        if let Some(j) = self.weights.iter().position(|w| !(w.is_finite() && *w >= 0.0)) {
+        if let Some(j) = self
+            .weights
+            .iter()
+            .position(|w| !(w.is_finite() && *w >= 0.0))
+        {
             return Err(Error::invalid(
                 "weights",
                 &format!("{}={}", Indicator::ALL[j].name(), self.weights[j]),

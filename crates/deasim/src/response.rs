@@ -13,6 +13,13 @@
 //! Elastic, viscoelastic (the branch states are carried over too) and general
 //! biaxial films (λ is then the thickness stretch λ₃) are all swept the same way.
 //!
+//! Each frequency's run is sampled every `period/200` (or the case's output step when
+//! one is given; with RK4 a whole multiple of Δt), at least 20 samples per period. A
+//! point whose run fails (collapse, …) is marked with its status, and the next point
+//! of that sweep starts again from the rest state (marked `restarted`). Everything is
+//! checked and sized before any run: at most [`MAX_POINTS`] frequencies, 2 to
+//! [`MAX_PERIODS`] periods, at most [`MAX_SAMPLES_PER_POINT`] samples per run.
+//!
 //! The two sweeps run in parallel; each is sequential and deterministic, so the result
 //! is identical in bits whatever the thread count.
 
@@ -23,6 +30,17 @@ use crate::simulate::Case;
 use crate::solver::{solve, OutputGrid, Solution, Termination};
 use crate::viscoelastic::Viscoelastic;
 
+/// Most frequencies a sweep may have.
+pub const MAX_POINTS: usize = 100_000;
+/// Most drive periods per frequency.
+pub const MAX_PERIODS: f64 = 10_000.0;
+/// Most output samples of one frequency's run (periods × samples per period).
+pub const MAX_SAMPLES_PER_POINT: f64 = 1.0e7;
+/// Default samples per drive period.
+pub const SAMPLES_PER_PERIOD: f64 = 200.0;
+/// Fewest samples per drive period that still measure an amplitude.
+pub const MIN_SAMPLES_PER_PERIOD: f64 = 20.0;
+
 /// One frequency of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResponsePoint {
@@ -30,10 +48,18 @@ pub struct ResponsePoint {
     pub drive_frequency_hz: f64,
     /// Steady amplitude As over the last period (NaN after a failed run).
     pub amplitude: f64,
-    /// Centre of the steady oscillation.
+    /// Centre of the steady oscillation (NaN after a failed run).
     pub center: f64,
     /// Whether the run at this frequency completed.
     pub ok: bool,
+    /// `ok`, or why the run failed (`collapsed`, `diverged`, `non_finite`,
+    /// `step_underflow`, `too_many_steps`).
+    pub status: &'static str,
+    /// When the run failed, the time (s, from the start of this frequency) it stopped.
+    pub failure_time: Option<f64>,
+    /// Whether this run started from the rest state because the previous one failed
+    /// (the sweep's history is lost there).
+    pub restarted: bool,
 }
 
 /// Up- and down-sweep results, in ascending drive frequency.
@@ -46,9 +72,18 @@ pub struct FrequencyResponse {
 }
 
 /// `n` frequencies evenly spaced from `from` to `to` (inclusive).
+///
+/// Fails (before allocating) for more than [`MAX_POINTS`] points.
 pub fn linear_frequencies(from: f64, to: f64, n: usize) -> Result<Vec<f64>> {
     require_positive("from", from)?;
     require_positive("to", to)?;
+    if n > MAX_POINTS {
+        return Err(Error::out_of_range(
+            "points",
+            n as f64,
+            &format!("a sweep has at most {MAX_POINTS} frequencies"),
+        ));
+    }
     if to <= from || n < 2 {
         return Err(Error::invalid(
             "frequency range",
@@ -71,23 +106,28 @@ fn sweep<const N: usize>(
     case: &Case,
     freqs: &[f64],
     settle_periods: f64,
+    output_step: Option<f64>,
     integrate: &Integrator<N>,
     thickness: fn(&[f64; N]) -> f64,
 ) -> Result<Vec<ResponsePoint>> {
     let mut state: Option<[f64; N]> = None;
+    let mut restarted = false;
     let mut out = Vec::with_capacity(freqs.len());
     for &f in freqs {
         let mut c = case.clone();
         c.drive = Drive::new(case.drive.waveform(), case.drive.amplitude(), f)?;
         let period = 1.0 / f;
         let duration = settle_periods * period;
-        // 200 output points per period, for the extremes of the last one.
-        let step = period / 200.0;
+        let step = sample_step(case, f, output_step)?;
         c.duration = duration;
         c.output_step = step;
         let grid = OutputGrid::covering(duration, step)?;
         let sol = integrate(&c, state, duration, grid)?;
         let ok = matches!(sol.termination, Termination::Completed);
+        let (status, failure_time) = match &sol.termination {
+            Termination::Completed => ("ok", None),
+            Termination::Failed(e) => (e.kind.name(), Some(e.time)),
+        };
         let n = sol.states.len();
         let last = sol
             .times
@@ -103,11 +143,46 @@ fn sweep<const N: usize>(
             amplitude: if ok { 0.5 * (hi - lo) } else { f64::NAN },
             center: if ok { 0.5 * (hi + lo) } else { f64::NAN },
             ok,
+            status,
+            failure_time,
+            restarted,
         });
-        // Carry the state over (phase restarts at t = 0 of the next frequency).
+        // Carry the state over (phase restarts at t = 0 of the next frequency); after
+        // a failure, start again from rest.
+        restarted = !ok;
         state = if ok { sol.states.last().copied() } else { None };
     }
     Ok(out)
+}
+
+/// The output step of the run at drive frequency `f`: `output_step` when given, else
+/// period/[`SAMPLES_PER_PERIOD`] (with RK4: the nearest whole multiple of Δt, at least
+/// Δt). Fails when it gives fewer than [`MIN_SAMPLES_PER_PERIOD`] samples per period.
+pub fn sample_step(case: &Case, f: f64, output_step: Option<f64>) -> Result<f64> {
+    let period = 1.0 / f;
+    let dt = case.solver.dt;
+    let rk4 = !case.solver.method.is_adaptive();
+    let step = match output_step {
+        Some(h) => require_positive("output_step", h)?,
+        None if rk4 => dt * (period / SAMPLES_PER_PERIOD / dt).round().max(1.0),
+        None => period / SAMPLES_PER_PERIOD,
+    };
+    if step > period / MIN_SAMPLES_PER_PERIOD {
+        let (name, value) = if output_step.is_none() && rk4 {
+            ("dt", dt)
+        } else {
+            ("output_step", step)
+        };
+        return Err(Error::out_of_range(
+            name,
+            value,
+            &format!(
+                "too coarse to measure the steady amplitude at drive frequency {f} Hz: the run needs at least {MIN_SAMPLES_PER_PERIOD} samples per period, a step of at most {:e} s",
+                period / MIN_SAMPLES_PER_PERIOD
+            ),
+        ));
+    }
+    Ok(step)
 }
 
 /// Both sweeps for a system of state size N.
@@ -115,13 +190,32 @@ fn sweeps<const N: usize>(
     case: &Case,
     freqs: &[f64],
     settle_periods: f64,
+    output_step: Option<f64>,
     integrate: &Integrator<N>,
     thickness: fn(&[f64; N]) -> f64,
 ) -> Result<FrequencyResponse> {
     let down_freqs: Vec<f64> = freqs.iter().rev().copied().collect();
     let (up, down) = rayon::join(
-        || sweep(case, freqs, settle_periods, integrate, thickness),
-        || sweep(case, &down_freqs, settle_periods, integrate, thickness),
+        || {
+            sweep(
+                case,
+                freqs,
+                settle_periods,
+                output_step,
+                integrate,
+                thickness,
+            )
+        },
+        || {
+            sweep(
+                case,
+                &down_freqs,
+                settle_periods,
+                output_step,
+                integrate,
+                thickness,
+            )
+        },
     );
     let mut down = down?;
     down.reverse();
@@ -133,6 +227,7 @@ fn viscoelastic_sweeps<const N: usize>(
     case: &Case,
     freqs: &[f64],
     settle_periods: f64,
+    output_step: Option<f64>,
 ) -> Result<FrequencyResponse> {
     let integrate = |c: &Case, y0: Option<[f64; N]>, end: f64, grid: OutputGrid| {
         let model = c.model()?;
@@ -146,31 +241,83 @@ fn viscoelastic_sweeps<const N: usize>(
         let y0 = y0.unwrap_or_else(|| system.initial_state());
         solve(&system, y0, end, grid, &c.solver)
     };
-    sweeps::<N>(case, freqs, settle_periods, &integrate, |y| y[0])
+    sweeps::<N>(case, freqs, settle_periods, output_step, &integrate, |y| {
+        y[0]
+    })
 }
 
 /// Sweeps `case` (its drive's waveform and amplitude; its frequency is replaced) over
-/// `freqs` (ascending) up and down, `settle_periods` drive periods per frequency.
+/// `freqs` (ascending) up and down, `settle_periods` drive periods per frequency,
+/// sampled every period/200 ([`frequency_response_sampled`] to choose the step).
 pub fn frequency_response(
     case: &Case,
     freqs: &[f64],
     settle_periods: f64,
 ) -> Result<FrequencyResponse> {
+    frequency_response_sampled(case, freqs, settle_periods, None)
+}
+
+/// Checks a sweep before it runs (see [`frequency_response_sampled`]): the case, 2 to
+/// [`MAX_PERIODS`] periods, 1 to [`MAX_POINTS`] ascending positive frequencies, the
+/// sampling of the highest frequency ([`sample_step`]) and at most
+/// [`MAX_SAMPLES_PER_POINT`] samples at the lowest.
+pub fn check_sweep(
+    case: &Case,
+    freqs: &[f64],
+    settle_periods: f64,
+    output_step: Option<f64>,
+) -> Result<()> {
     case.validate()?;
-    if !(settle_periods.is_finite() && settle_periods >= 2.0) {
+    crate::case::check_material_prestretch(case)?;
+    if !(settle_periods.is_finite() && (2.0..=MAX_PERIODS).contains(&settle_periods)) {
         return Err(Error::out_of_range(
             "periods",
             settle_periods,
-            "must be at least 2",
+            &format!("the drive periods per frequency must be a number from 2 to {MAX_PERIODS}"),
         ));
     }
-    if freqs.windows(2).any(|w| w[1] <= w[0]) || freqs.is_empty() {
+    if freqs.is_empty() || freqs.len() > MAX_POINTS {
+        return Err(Error::out_of_range(
+            "points",
+            freqs.len() as f64,
+            &format!("a sweep has 1 to {MAX_POINTS} frequencies"),
+        ));
+    }
+    if freqs.windows(2).any(|w| !(w[1] > w[0])) || !freqs.iter().all(|f| f.is_finite() && *f > 0.0)
+    {
         return Err(Error::invalid(
             "frequencies",
             "",
-            "need an ascending, non-empty list",
+            "need an ascending list of finite frequencies > 0",
         ));
     }
+    let (lo, hi) = (freqs[0], freqs[freqs.len() - 1]);
+    sample_step(case, hi, output_step)?;
+    let step = sample_step(case, lo, output_step)?;
+    let samples = settle_periods / lo / step;
+    if samples > MAX_SAMPLES_PER_POINT {
+        return Err(Error::out_of_range(
+            "periods",
+            settle_periods,
+            &format!(
+                "{settle_periods} periods at {lo} Hz sampled every {step:e} s are {samples:.3e} samples per run; at most {MAX_SAMPLES_PER_POINT:e} (fewer periods, or a coarser output step)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// [`frequency_response`] with the output step of each run: `None` for period/200
+/// (with RK4 a whole multiple of Δt), `Some(h)` for h (with RK4 a whole multiple of
+/// Δt; at least 20 samples per period). Everything is checked by [`check_sweep`]
+/// before the first run.
+pub fn frequency_response_sampled(
+    case: &Case,
+    freqs: &[f64],
+    settle_periods: f64,
+    output_step: Option<f64>,
+) -> Result<FrequencyResponse> {
+    check_sweep(case, freqs, settle_periods, output_step)?;
     if case.biaxial_y().is_some() {
         let integrate = |c: &Case, y0: Option<[f64; 4]>, end: f64, grid: OutputGrid| {
             let model = c.biaxial_model()?;
@@ -182,7 +329,7 @@ pub fn frequency_response(
                 &c.solver,
             )
         };
-        return sweeps::<4>(case, freqs, settle_periods, &integrate, |y| {
+        return sweeps::<4>(case, freqs, settle_periods, output_step, &integrate, |y| {
             BiaxialModel::thickness(y).0
         });
     }
@@ -198,12 +345,14 @@ pub fn frequency_response(
                     &c.solver,
                 )
             };
-            sweeps::<2>(case, freqs, settle_periods, &integrate, |y| y[0])
+            sweeps::<2>(case, freqs, settle_periods, output_step, &integrate, |y| {
+                y[0]
+            })
         }
-        1 => viscoelastic_sweeps::<4>(case, freqs, settle_periods),
-        2 => viscoelastic_sweeps::<5>(case, freqs, settle_periods),
-        3 => viscoelastic_sweeps::<6>(case, freqs, settle_periods),
-        4 => viscoelastic_sweeps::<7>(case, freqs, settle_periods),
+        1 => viscoelastic_sweeps::<4>(case, freqs, settle_periods, output_step),
+        2 => viscoelastic_sweeps::<5>(case, freqs, settle_periods, output_step),
+        3 => viscoelastic_sweeps::<6>(case, freqs, settle_periods, output_step),
+        4 => viscoelastic_sweeps::<7>(case, freqs, settle_periods, output_step),
         k => Err(Error::out_of_range(
             "maxwell branches",
             k as f64,
@@ -328,5 +477,81 @@ mod tests {
         let c = Case::paper_baseline();
         assert!(frequency_response(&c, &[2.0, 1.0], 10.0).is_err());
         assert!(frequency_response(&c, &[1.0, 2.0], 1.0).is_err());
+    }
+
+    #[test]
+    fn failed_points_carry_their_status_and_the_next_restarts_from_rest() {
+        // A soft neo-Hookean film without pre-stretch pulls in under 30 kV at any f.
+        let law = ConstitutiveLaw::Invariant(nh(2e4));
+        let mut c = Case::paper_baseline();
+        c.material = Material::new("soft", 1000.0, 4.7, 8.854e-12, law).unwrap();
+        c.prestretch = 1.0;
+        c.drive = Drive::new(Waveform::Dc, 3e4, 10.0).unwrap();
+        let r = frequency_response(&c, &[50.0, 60.0, 70.0], 4.0).unwrap();
+        for (i, p) in r.up.iter().enumerate() {
+            assert!(!p.ok && p.status == "collapsed", "{p:?}");
+            assert!(p.amplitude.is_nan() && p.failure_time.unwrap() > 0.0);
+            assert_eq!(p.restarted, i > 0, "{p:?}");
+        }
+        // Down-sweep, reported ascending: its first run is the highest frequency.
+        assert!(!r.down[2].restarted && r.down[0].restarted);
+    }
+
+    #[test]
+    fn rk4_and_an_output_step_are_honoured() {
+        let mut c = Case::paper_baseline();
+        c.damping_ratio = 0.05;
+        c.drive = Drive::new(Waveform::Sine, 2e3, 10.0).unwrap();
+        let freqs = [150.0, 157.0];
+        let reference = frequency_response(&c, &freqs, 30.0).unwrap();
+        let mut rk = c.clone();
+        rk.solver.method = crate::solver::Method::Rk4;
+        // 157 Hz: period/200 = 3.18e-5 s, not a multiple of dt = 1e-5: rounded to 3e-5.
+        approx::assert_relative_eq!(
+            sample_step(&rk, 157.0, None).unwrap(),
+            3e-5,
+            max_relative = 1e-12
+        );
+        let r = frequency_response(&rk, &freqs, 30.0).unwrap();
+        let fine = frequency_response_sampled(&c, &freqs, 30.0, Some(2e-5)).unwrap();
+        for ((a, b), d) in reference.up.iter().zip(&r.up).zip(&fine.up) {
+            assert!(a.ok && b.ok && d.ok);
+            assert!(
+                (a.amplitude - b.amplitude).abs() < 1e-3 * a.amplitude,
+                "{a:?} {b:?}"
+            );
+            assert!(
+                (a.amplitude - d.amplitude).abs() < 1e-3 * a.amplitude,
+                "{a:?} {d:?}"
+            );
+        }
+        // Too coarse to see a period: refused, naming the step.
+        let err = frequency_response_sampled(&c, &freqs, 30.0, Some(1e-3)).unwrap_err();
+        assert!(err.to_string().starts_with("output_step = "), "{err}");
+        let mut coarse = rk.clone();
+        coarse.solver.dt = 1e-3;
+        coarse.output_step = 1e-3;
+        let err = frequency_response(&coarse, &freqs, 30.0).unwrap_err();
+        assert!(err.to_string().starts_with("dt = "), "{err}");
+    }
+
+    #[test]
+    fn sweeps_are_sized_before_they_run() {
+        let c = Case::paper_baseline();
+        let err = linear_frequencies(1.0, 2.0, 1_000_000_000).unwrap_err();
+        assert!(err.to_string().starts_with("points = "), "{err}");
+        linear_frequencies(1.0, 2.0, MAX_POINTS).unwrap();
+        for periods in [f64::NAN, 0.0, 1.5, 1e12, f64::INFINITY, -3.0] {
+            let err = frequency_response(&c, &[100.0, 200.0], periods).unwrap_err();
+            assert!(
+                err.to_string().starts_with("periods = "),
+                "{periods}: {err}"
+            );
+        }
+        // 10 000 periods at 0.01 Hz, sampled every 1e-4 s: 1e10 samples per run.
+        let err = frequency_response_sampled(&c, &[0.01, 0.02], 1e4, Some(1e-4)).unwrap_err();
+        assert!(err.to_string().contains("samples per run"), "{err}");
+        assert!(frequency_response(&c, &[], 10.0).is_err());
+        assert!(frequency_response(&c, &[1.0, f64::NAN], 10.0).is_err());
     }
 }

@@ -33,7 +33,11 @@ fn huge_weights_rank_the_best_case_first() {
         assert!(in_unit(x.score) && in_unit(x.area), "{x:?}");
     }
     // By hand: weights (1e308, 1e308, 1, 1, 1) → S of row 0 = (1e308 + 1e308 + 0 + 1 + 1)/(2e308 + 3) ≈ 1.
-    assert!((r.global[0].score - 1.0).abs() < 1e-12, "{}", r.global[0].score);
+    assert!(
+        (r.global[0].score - 1.0).abs() < 1e-12,
+        "{}",
+        r.global[0].score
+    );
 }
 
 #[test]
@@ -63,9 +67,39 @@ fn bad_weight_specs_are_refused() {
 #[test]
 fn non_finite_and_extreme_indicator_values_score_in_range() {
     let rows = [
-        row(0, "g", [Some(f64::NAN), Some(1.0), Some(0.1), Some(1e308), Some(-1e308)]),
-        row(1, "g", [Some(f64::INFINITY), Some(2.0), Some(0.2), Some(-1e308), Some(1e308)]),
-        row(2, "g", [Some(1.0), Some(f64::NEG_INFINITY), None, Some(0.0), Some(0.0)]),
+        row(
+            0,
+            "g",
+            [
+                Some(f64::NAN),
+                Some(1.0),
+                Some(0.1),
+                Some(1e308),
+                Some(-1e308),
+            ],
+        ),
+        row(
+            1,
+            "g",
+            [
+                Some(f64::INFINITY),
+                Some(2.0),
+                Some(0.2),
+                Some(-1e308),
+                Some(1e308),
+            ],
+        ),
+        row(
+            2,
+            "g",
+            [
+                Some(1.0),
+                Some(f64::NEG_INFINITY),
+                None,
+                Some(0.0),
+                Some(0.0),
+            ],
+        ),
     ];
     let r = rank(&rows, &DesignSettings::default()).unwrap();
     for x in r.global.iter().chain(&r.per_group) {

@@ -131,7 +131,16 @@ pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
         "gent" => &["shear_modulus", "jlim"],
         "mooney-rivlin" => &["c10", "c01"],
         "yeoh" => &["c10", "c20", "c30"],
-        _ => &["mu", "alpha", "shear_modulus", "jlim", "c10", "c01", "c20", "c30"],
+        _ => &[
+            "mu",
+            "alpha",
+            "shear_modulus",
+            "jlim",
+            "c10",
+            "c01",
+            "c20",
+            "c30",
+        ],
     };
     let given = [
         ("mu", f.mu.is_some()),
@@ -319,12 +328,26 @@ alpha = [5.3, -3.8]
     fn parameters_of_another_model_are_refused() {
         let base = "density = 1000\nrelative_permittivity = 4.7\n";
         for (text, key) in [
-            ("model = \"neo-hookean\"\nshear_modulus = 2e4\nmu = [1e4]\nalpha = [2]\n", "mu"),
-            ("model = \"ogden\"\nshear_modulus = 2e4\nmu = [1e4]\nalpha = [2]\n", "shear_modulus"),
-            ("model = \"neo-hookean\"\nshear_modulus = 2e4\njlim = 5\n", "jlim"),
-            ("model = \"mooney-rivlin\"\nc10 = 2e4\nc01 = 1e3\nc20 = 5\n", "c20"),
+            (
+                "model = \"neo-hookean\"\nshear_modulus = 2e4\nmu = [1e4]\nalpha = [2]\n",
+                "mu",
+            ),
+            (
+                "model = \"ogden\"\nshear_modulus = 2e4\nmu = [1e4]\nalpha = [2]\n",
+                "shear_modulus",
+            ),
+            (
+                "model = \"neo-hookean\"\nshear_modulus = 2e4\njlim = 5\n",
+                "jlim",
+            ),
+            (
+                "model = \"mooney-rivlin\"\nc10 = 2e4\nc01 = 1e3\nc20 = 5\n",
+                "c20",
+            ),
         ] {
-            let err = parse(&format!("{base}{text}"), "m").unwrap_err().to_string();
+            let err = parse(&format!("{base}{text}"), "m")
+                .unwrap_err()
+                .to_string();
             assert!(err.contains(&format!("does not use `{key}`")), "{err}");
         }
         let text = format!(
@@ -348,7 +371,13 @@ alpha = [5.3, -3.8]
             assert!(err.contains(needle), "{text}: {err}");
         }
         let many = vec!["1e3"; 17].join(", ");
-        let text = format!("{base}model = \"ogden\"\nmu = [{many}]\nalpha = [{}]\n", vec!["2"; 17].join(", "));
-        assert!(parse(&text, "m").unwrap_err().to_string().contains("at most 16"));
+        let text = format!(
+            "{base}model = \"ogden\"\nmu = [{many}]\nalpha = [{}]\n",
+            vec!["2"; 17].join(", ")
+        );
+        assert!(parse(&text, "m")
+            .unwrap_err()
+            .to_string()
+            .contains("at most 16"));
     }
 }

@@ -283,7 +283,12 @@ impl Material {
         law: ConstitutiveLaw,
     ) -> Result<Self> {
         require_positive("density", density)?;
-        require_in("density", density, DENSITY_RANGE, "kg/m³ (a solid elastomer is about 1000)")?;
+        require_in(
+            "density",
+            density,
+            DENSITY_RANGE,
+            "kg/m³ (a solid elastomer is about 1000)",
+        )?;
         require_positive("relative_permittivity", relative_permittivity)?;
         require_in(
             "relative_permittivity",
@@ -452,17 +457,37 @@ impl Material {
     }
 
     /// Resolves a preset name or, failing that, a path to a material TOML file.
+    ///
+    /// A spec that looks like a path (it contains `/` or `\\`, or ends in `.toml`) is
+    /// read as a file, so a missing one says "not found"; any other existing file is
+    /// read too; an unknown bare name lists the presets, with the closest one.
     pub fn resolve(spec: &str) -> Result<Material> {
         if let Some(m) = Self::preset(spec) {
             return Ok(m);
         }
         let path = Path::new(spec);
-        if path.is_file() {
+        let looks_like_path = spec.contains('/')
+            || spec.contains('\\')
+            || spec.to_ascii_lowercase().ends_with(".toml");
+        if looks_like_path || path.exists() {
             return Self::from_toml_file(path);
         }
+        let key = |s: &str| -> String {
+            s.chars()
+                .filter(|c| c.is_ascii_alphanumeric())
+                .collect::<String>()
+                .to_ascii_uppercase()
+        };
+        let closest = PRESET_NAMES
+            .iter()
+            .map(|p| (crate::case::edit_distance(&key(spec), &key(p)), *p))
+            .filter(|(d, _)| *d <= 2)
+            .min_by_key(|(d, _)| *d)
+            .map(|(_, p)| format!(" (did you mean '{p}'?)"))
+            .unwrap_or_default();
         Err(Error::UnknownMaterial {
             name: spec.to_string(),
-            presets: PRESET_NAMES.join(", "),
+            presets: format!("{}{closest}", PRESET_NAMES.join(", ")),
         })
     }
 
@@ -549,6 +574,19 @@ mod tests {
         }
         let err = Material::resolve("VHB9999").unwrap_err();
         assert!(err.to_string().contains("VHB4910, PDMS-SC1, PDMS-SC2"));
+        let err = Material::resolve("VHB4901").unwrap_err().to_string();
+        assert!(err.contains("did you mean 'VHB4910'"), "{err}");
+        let err = Material::resolve("unobtainium").unwrap_err().to_string();
+        assert!(!err.contains("did you mean"), "{err}");
+    }
+
+    #[test]
+    fn a_missing_material_file_is_not_found_not_unknown() {
+        for spec in ["no/such/film.toml", "film.toml", "./film"] {
+            let err = Material::resolve(spec).unwrap_err();
+            assert!(matches!(err, Error::File { .. }), "{spec}: {err}");
+            assert!(!err.to_string().contains("unknown material"), "{err}");
+        }
     }
 
     #[test]
@@ -605,7 +643,10 @@ mod tests {
         assert!(law.shear_modulus() > 0.0);
         let err = Material::new("wobbly", 1000.0, 4.7, 8.85e-12, law).unwrap_err();
         let msg = err.to_string();
-        assert!(msg.contains("not stable along the equi-biaxial path"), "{msg}");
+        assert!(
+            msg.contains("not stable along the equi-biaxial path"),
+            "{msg}"
+        );
         // Yeoh with a strongly negative c20: W₁ = c10 + 2c20(I₁ − 3) turns negative.
         let yeoh = ConstitutiveLaw::Invariant(InvariantModel::Yeoh {
             c10: 1e4,
@@ -642,8 +683,13 @@ mod tests {
 
     #[test]
     fn negative_maxwell_modulus_is_refused() {
-        let err = MaxwellBranch::new(InvariantModel::NeoHookean { shear_modulus: -4e4 }, 0.1)
-            .unwrap_err();
+        let err = MaxwellBranch::new(
+            InvariantModel::NeoHookean {
+                shear_modulus: -4e4,
+            },
+            0.1,
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("shear_modulus"), "{err}");
     }
 
@@ -666,7 +712,10 @@ mod tests {
         let need = 2.0 * 1.6f64.powi(2) + 1.6f64.powi(-4) - 3.0;
         let err = gent(0.5).check_prestretch(1.6, None).unwrap_err();
         assert!(err.to_string().starts_with("jlim = 0.5"), "{err}");
-        assert!(gent(need).check_prestretch(1.6, None).is_err(), "at the locking stretch");
+        assert!(
+            gent(need).check_prestretch(1.6, None).is_err(),
+            "at the locking stretch"
+        );
         gent(need * 1.001).check_prestretch(1.6, None).unwrap();
         // General biaxial: I₁ − 3 = 4 + 1 + 1/4 − 3 = 2.25.
         assert!(gent(2.25).check_prestretch(2.0, Some(1.0)).is_err());

@@ -59,7 +59,10 @@ impl Ogden {
             return Err(Error::out_of_range(
                 "ogden terms",
                 mu.len() as f64,
-                &format!("an Ogden series has at most {} terms", super::MAX_OGDEN_TERMS),
+                &format!(
+                    "an Ogden series has at most {} terms",
+                    super::MAX_OGDEN_TERMS
+                ),
             ));
         }
         let mut terms = Vec::with_capacity(mu.len());
