@@ -123,10 +123,10 @@ struct PlotCommand {
 #[derive(Debug, Args)]
 pub struct FrequencyResponseArgs {
     /// Lowest drive frequency.
-    #[arg(long, default_value = "100Hz")]
+    #[arg(long, default_value = "100Hz", allow_hyphen_values = true)]
     pub from: String,
     /// Highest drive frequency.
-    #[arg(long, default_value = "200Hz")]
+    #[arg(long, default_value = "200Hz", allow_hyphen_values = true)]
     pub to: String,
     /// Number of frequencies (2 to 100000).
     #[arg(long, default_value_t = 51)]
@@ -580,7 +580,8 @@ pub fn run(cli: Cli) -> Result<()> {
                 }
                 (None, Some(x)) => {
                     let s = parse_quantity("stress", x, Dimension::Stress)?;
-                    (prestretch_for_stress(&material, s)?, s)
+                    // −0 is 0 (printed as 0.00, not −0.00).
+                    (prestretch_for_stress(&material, s)?, s + 0.0)
                 }
                 _ => unreachable!("clap requires exactly one of --prestretch, --stress"),
             };

@@ -53,7 +53,17 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     // The output step is honoured when given (flag or case file), else period/200.
     let output_step = builder.is_set("output_step").then_some(case.output_step);
     deasim::response::check_sweep(&case, &freqs, args.periods, output_step)?;
-    tables::print_warnings(&builder.plausibility(&case));
+    let mut warnings = builder.plausibility(&case);
+    if to > deasim::case::PLAUSIBLE_MAX_FREQUENCY {
+        warnings.push(deasim::case::Warning {
+            key: "to",
+            value: to,
+            unit: "Hz",
+            message: "the plausible range of a DEA drive frequency (at most 10 kHz)".into(),
+            suggestion: None,
+        });
+    }
+    tables::print_warnings(&warnings);
     output::check_output_dir(&args.case.out)?;
     let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
     let mut w = csv::Writer::from_writer(Vec::new());

@@ -9,6 +9,8 @@ use std::path::PathBuf;
 
 /// Formats a quantity with an SI prefix: 0.04 m → "40 mm".
 pub fn si(value: f64, unit: &str) -> String {
+    // −0 prints as 0.
+    let value = value + 0.0;
     let a = value.abs();
     let (scale, prefix) = if a == 0.0 {
         (1.0, "")
@@ -62,9 +64,15 @@ pub fn print_warnings(warnings: &[Warning]) {
 /// nothing when undamped.
 pub fn damping(case: &Case) -> String {
     if case.damping_ratio != 0.0 {
-        format!(" | damping ζ = {}", case.damping_ratio)
+        format!(
+            " | damping ζ = {}",
+            deasim::case::compact(case.damping_ratio)
+        )
     } else if case.damping_coefficient != 0.0 {
-        format!(" | damping c = {} 1/s", case.damping_coefficient)
+        format!(
+            " | damping c = {} 1/s",
+            deasim::case::compact(case.damping_coefficient)
+        )
     } else {
         String::new()
     }

@@ -373,7 +373,7 @@ impl CaseBuilder {
             damping_coefficient: self.damping_coefficient.unwrap_or(0.0),
             indicator_settings: base.indicator_settings,
         };
-        check_material_prestretch(&case)?;
+        check_limits(&case)?;
         case.validate()?;
         Ok(case)
     }
@@ -387,13 +387,20 @@ pub const LENGTH_LIMITS: (f64, f64) = (1e-9, 1e3);
 pub const MAX_VOLTAGE: f64 = 1e9;
 /// Hard limit on the drive frequency, Hz.
 pub const MAX_FREQUENCY: f64 = 1e9;
+/// Hard limit on the damping ratio ζ.
+pub const MAX_DAMPING_RATIO: f64 = 100.0;
+/// Hard limit on the damping coefficient c, 1/s.
+pub const MAX_DAMPING_COEFFICIENT: f64 = 1e9;
+/// Hard limit on the absolute tolerance of the adaptive solvers.
+pub const MAX_ATOL: f64 = 1e-3;
 
 /// Checks what [`Case::validate`] does not: both pre-stretch ratios in
 /// [1, [`crate::prestretch::MAX_PRESTRETCH`]], a Gent law that does not lock before
 /// them ([`Material::check_prestretch`]), L0 and H0 within [`LENGTH_LIMITS`],
-/// |V0| ≤ [`MAX_VOLTAGE`] and f ≤ [`MAX_FREQUENCY`]. Part of [`CaseBuilder::build`];
+/// |V0| ≤ [`MAX_VOLTAGE`], f ≤ [`MAX_FREQUENCY`], ζ ≤ [`MAX_DAMPING_RATIO`],
+/// c ≤ [`MAX_DAMPING_COEFFICIENT`] and, for the adaptive solvers, atol ≤ [`MAX_ATOL`]. Part of [`CaseBuilder::build`];
 /// meant to be called from [`Case::validate`] too.
-pub fn check_material_prestretch(case: &Case) -> Result<()> {
+pub fn check_limits(case: &Case) -> Result<()> {
     crate::prestretch::validate_prestretch(case.prestretch)?;
     if let Some(y) = case.prestretch_y {
         crate::prestretch::validate_prestretch(y).map_err(|e| match e {
@@ -426,6 +433,27 @@ pub fn check_material_prestretch(case: &Case) -> Result<()> {
             "voltage",
             v0,
             "|V0| must be at most 1e9 V (1 GV)",
+        ));
+    }
+    if case.damping_ratio > MAX_DAMPING_RATIO {
+        return Err(Error::out_of_range(
+            "damping_ratio",
+            case.damping_ratio,
+            "must be at most 100 (ζ = 1 is already critically damped)",
+        ));
+    }
+    if case.damping_coefficient > MAX_DAMPING_COEFFICIENT {
+        return Err(Error::out_of_range(
+            "damping_coefficient",
+            case.damping_coefficient,
+            "must be at most 1e9 1/s",
+        ));
+    }
+    if case.solver.method.is_adaptive() && case.solver.atol > MAX_ATOL {
+        return Err(Error::out_of_range(
+            "atol",
+            case.solver.atol,
+            "must be at most 1e-3: the stretches are of order 1, so a larger absolute tolerance controls nothing",
         ));
     }
     let f = case.drive.frequency();
@@ -464,12 +492,27 @@ impl std::fmt::Display for Warning {
         write!(
             f,
             "{} = {} {} is outside {}",
-            self.key, self.value, self.unit, self.message
+            self.key,
+            compact(self.value),
+            self.unit,
+            self.message
         )?;
         if let Some(s) = &self.suggestion {
             write!(f, ": plain numbers are SI; did you mean {s}?")?;
         }
         Ok(())
+    }
+}
+
+/// A number as a person writes it: `40`, `0.5`, `1e-300` (not 300 zeros).
+pub fn compact(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if (1e-4..1e15).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
 
@@ -495,7 +538,7 @@ pub fn plausibility(case: &Case) -> Vec<Warning> {
         units
             .iter()
             .find(|(_, scale)| (lo..=hi).contains(&(x * scale)))
-            .map(|(u, _)| format!("{x}{u}"))
+            .map(|(u, _)| format!("{}{u}", compact(x)))
     };
     let l0 = case.geometry.half_length();
     if !(PLAUSIBLE_LENGTH.0..=PLAUSIBLE_LENGTH.1).contains(&l0) {
@@ -711,5 +754,103 @@ spectrum_window = "hann"
         assert_eq!(c.spectrum_window, Window::Hann);
         assert_relative_eq!(c.drive.frequency(), 20.0);
         assert_relative_eq!(c.geometry.half_thickness(), 5e-4);
+    }
+
+    #[test]
+    fn plausibility_warns_with_the_unit_a_plain_number_meant() {
+        let mut b = CaseBuilder::new();
+        b.set("length", &RawValue::Number(40.0), None).unwrap();
+        b.set("voltage", &text("10"), None).unwrap();
+        b.set("thickness", &text("1m"), None).unwrap();
+        b.set("frequency", &text("20kHz"), None).unwrap();
+        let case = b.build().unwrap();
+        let w = b.plausibility(&case);
+        let keys: Vec<&str> = w.iter().map(|w| w.key).collect();
+        assert_eq!(keys, ["length", "thickness", "voltage", "frequency"]);
+        assert_eq!(w[0].suggestion.as_deref(), Some("40mm"));
+        assert_eq!(
+            w[0].to_string(),
+            "length = 40 m is outside the plausible range of a DEA film's half-length L0 (0.1 mm – 1 m): plain numbers are SI; did you mean 40mm?"
+        );
+        // Typed with a unit: no suggestion.
+        assert_eq!(w[1].suggestion, None);
+        assert_eq!(w[2].suggestion.as_deref(), Some("10kV"));
+        assert_eq!(w[3].suggestion, None);
+        // The free function suggests as if every value were plain.
+        assert_eq!(plausibility(&case)[1].suggestion.as_deref(), Some("1mm"));
+        assert!(plausibility(&Case::paper_baseline()).is_empty());
+        // Zero volts (a free ring) is not implausible; −10 V is.
+        let mut b = CaseBuilder::new();
+        b.set("voltage", &RawValue::Number(0.0), None).unwrap();
+        assert!(b.plausibility(&b.build().unwrap()).is_empty());
+        b.set("voltage", &RawValue::Number(-10.0), None).unwrap();
+        let w = b.plausibility(&b.build().unwrap());
+        assert_eq!(w[0].suggestion.as_deref(), Some("-10kV"));
+    }
+
+    #[test]
+    fn builder_records_given_and_plain_keys() {
+        let mut b = CaseBuilder::new();
+        b.merge_toml_str(
+            "output-step = 2e-4\nduration = \"1s\"\n",
+            Path::new("c.toml"),
+        )
+        .unwrap();
+        b.set("duration", &text("2"), None).unwrap();
+        assert!(b.is_set("output_step") && b.is_plain("output-step"));
+        assert!(b.is_set("duration") && b.is_plain("duration"));
+        assert!(!b.is_set("frequency"));
+        b.set("duration", &text("2s"), None).unwrap();
+        assert!(!b.is_plain("duration"));
+        // A value that fails is not recorded.
+        assert!(b.set("frequency", &text("fast"), None).is_err());
+        assert!(!b.is_set("frequency"));
+    }
+
+    #[test]
+    fn extreme_values_are_refused_where_the_case_is_built() {
+        for (key, value) in [
+            ("length", "1e300"),
+            ("length", "1e-300"),
+            ("thickness", "1e300"),
+            ("voltage", "1e300"),
+            ("voltage", "-1e300"),
+            ("frequency", "1e300"),
+            ("prestretch", "1e300"),
+            ("prestretch_y", "1e300"),
+        ] {
+            let mut b = CaseBuilder::new();
+            b.set(key, &text(value), None).unwrap();
+            let err = b.build().unwrap_err();
+            assert!(
+                err.to_string().starts_with(&format!("{key} = ")),
+                "{key}: {err}"
+            );
+        }
+        // A DC drive has no frequency to bound.
+        let mut b = CaseBuilder::new();
+        b.set("waveform", &text("dc"), None).unwrap();
+        b.set("frequency", &text("1e300"), None).unwrap();
+        b.build().unwrap();
+    }
+
+    #[test]
+    fn damping_and_tolerance_limits() {
+        for (key, value) in [
+            ("damping_ratio", "1e300"),
+            ("damping_coefficient", "1e300"),
+            ("atol", "1e300"),
+        ] {
+            let mut b = CaseBuilder::new();
+            b.set(key, &text(value), None).unwrap();
+            let err = b.build().unwrap_err();
+            assert!(
+                err.to_string().starts_with(&format!("{key} = ")),
+                "{key}: {err}"
+            );
+        }
+        assert_eq!(compact(1e-300), "1e-300");
+        assert_eq!(compact(40.0), "40");
+        assert_eq!(compact(-0.0), "0");
     }
 }

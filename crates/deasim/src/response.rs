@@ -30,6 +30,8 @@ use crate::simulate::Case;
 use crate::solver::{solve, OutputGrid, Solution, Termination};
 use crate::viscoelastic::Viscoelastic;
 
+/// Lowest drive frequency of a sweep, Hz.
+pub const MIN_SWEEP_FREQUENCY: f64 = 1e-6;
 /// Most frequencies a sweep may have.
 pub const MAX_POINTS: usize = 100_000;
 /// Most drive periods per frequency.
@@ -75,8 +77,15 @@ pub struct FrequencyResponse {
 ///
 /// Fails (before allocating) for more than [`MAX_POINTS`] points.
 pub fn linear_frequencies(from: f64, to: f64, n: usize) -> Result<Vec<f64>> {
-    require_positive("from", from)?;
-    require_positive("to", to)?;
+    for (name, f) in [("from", from), ("to", to)] {
+        if !(f.is_finite() && (MIN_SWEEP_FREQUENCY..=crate::case::MAX_FREQUENCY).contains(&f)) {
+            return Err(Error::out_of_range(
+                name,
+                f,
+                "a sweep's drive frequency must be between 1e-6 Hz and 1e9 Hz",
+            ));
+        }
+    }
     if n > MAX_POINTS {
         return Err(Error::out_of_range(
             "points",
@@ -268,7 +277,7 @@ pub fn check_sweep(
     output_step: Option<f64>,
 ) -> Result<()> {
     case.validate()?;
-    crate::case::check_material_prestretch(case)?;
+    crate::case::check_limits(case)?;
     if !(settle_periods.is_finite() && (2.0..=MAX_PERIODS).contains(&settle_periods)) {
         return Err(Error::out_of_range(
             "periods",
@@ -283,12 +292,17 @@ pub fn check_sweep(
             &format!("a sweep has 1 to {MAX_POINTS} frequencies"),
         ));
     }
-    if freqs.windows(2).any(|w| !(w[1] > w[0])) || !freqs.iter().all(|f| f.is_finite() && *f > 0.0)
+    if freqs
+        .windows(2)
+        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        || !freqs
+            .iter()
+            .all(|f| (MIN_SWEEP_FREQUENCY..=crate::case::MAX_FREQUENCY).contains(f))
     {
         return Err(Error::invalid(
             "frequencies",
             "",
-            "need an ascending list of finite frequencies > 0",
+            "need an ascending list of frequencies from 1e-6 Hz to 1e9 Hz",
         ));
     }
     let (lo, hi) = (freqs[0], freqs[freqs.len() - 1]);

@@ -95,7 +95,7 @@ impl InvariantModel {
         // Stable at small strain: μ₀ > 0 (a negative modulus stores negative energy;
         // in a Maxwell branch it would dissipate negative energy).
         let mu0 = self.shear_modulus();
-        if !(mu0 > 0.0) {
+        if mu0.is_nan() || mu0 <= 0.0 {
             let (name, expected) = match self {
                 InvariantModel::NeoHookean { .. } | InvariantModel::Gent { .. } => {
                     ("shear_modulus", "must be > 0 (Pa)".to_string())
