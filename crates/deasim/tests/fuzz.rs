@@ -129,4 +129,49 @@ proptest! {
             let _ = b.build();
         }
     }
+
+    /// Whatever material and design is accepted, the numbers `prestress` and `statics`
+    /// print are finite: a non-physical material is refused where it is built, a
+    /// material/pre-stretch combination where the case is built.
+    #[test]
+    fn accepted_materials_and_designs_give_finite_statics(
+        model in 0usize..5,
+        a in prop_oneof![Just(-1e300), -1e6f64..1e6, Just(1e-300), Just(1e300), Just(0.0)],
+        b in prop_oneof![Just(-1e300), -1e3f64..1e3, Just(0.5), Just(1e300), Just(f64::MIN_POSITIVE)],
+        c in prop_oneof![-1e3f64..1e3, Just(0.0)],
+        rho in prop_oneof![Just(1e300), 0.5f64..1e4, Just(-0.0)],
+        lp in prop_oneof![Just(1.0), 1.0f64..5.0, Just(100.0), Just(1e300)],
+        l0 in prop_oneof![Just(1e-300), 1e-4f64..1.0, Just(1e300)],
+        h0 in prop_oneof![Just(1e-300), 1e-6f64..1e-2, Just(1e300)],
+    ) {
+        let law = match model {
+            0 => format!("model = \"ogden\"\nmu = [{a:?}, {c:?}]\nalpha = [{b:?}, -2.0]\n"),
+            1 => format!("model = \"neo-hookean\"\nshear_modulus = {a:?}\n"),
+            2 => format!("model = \"gent\"\nshear_modulus = {a:?}\njlim = {b:?}\n"),
+            3 => format!("model = \"yeoh\"\nc10 = {a:?}\nc20 = {b:?}\nc30 = {c:?}\n"),
+            _ => format!("model = \"mooney-rivlin\"\nc10 = {a:?}\nc01 = {b:?}\n"),
+        };
+        let text = format!("density = {rho:?}\nrelative_permittivity = 4.7\n{law}");
+        let Ok(m) = Material::from_toml_str(&text, "fuzz") else { return Ok(()); };
+        if let Ok(s) = deasim::prestretch::nominal_prestress(&m, lp) {
+            prop_assert!(s.is_finite(), "{text} at {lp}: {s}");
+            let back = deasim::prestretch::prestretch_for_stress(&m, s.max(0.0));
+            if let Ok(x) = back { prop_assert!(x.is_finite()); }
+        }
+        let mut bld = CaseBuilder::new();
+        bld.set("prestretch", &RawValue::Number(lp), None).unwrap();
+        bld.set("length", &RawValue::Number(l0), None).unwrap();
+        bld.set("thickness", &RawValue::Number(h0), None).unwrap();
+        let mut case = match bld.build() { Ok(c) => c, Err(_) => return Ok(()) };
+        case.material = m;
+        if deasim::case::check_limits(&case).is_err() { return Ok(()); }
+        let Ok(model) = case.model() else { return Ok(()); };
+        prop_assert!(model.prestress().is_finite(), "{text}");
+        prop_assert!(model.natural_frequency_hz().is_finite(), "{text}");
+        let curve = model.static_curve(200);
+        for p in curve.peaks.iter().chain(&curve.valleys) {
+            prop_assert!(p.field.is_finite() && p.lambda.is_finite(), "{text}: {p:?}");
+            prop_assert!((p.field * h0).is_finite());
+        }
+    }
 }

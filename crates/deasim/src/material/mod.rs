@@ -141,6 +141,10 @@ pub struct MaxwellBranch {
 }
 
 impl MaxwellBranch {
+    /// Shortest accepted relaxation time, s (a faster branch only makes the equations
+    /// stiff).
+    pub const MIN_RELAXATION_TIME: f64 = 1e-9;
+
     /// Most branches a material may have (the solver's state is 3 + k numbers).
     pub const MAX_BRANCHES: usize = 4;
 
@@ -159,6 +163,13 @@ impl MaxwellBranch {
             ));
         }
         require_positive("maxwell.relaxation_time", relaxation_time)?;
+        if relaxation_time < Self::MIN_RELAXATION_TIME {
+            return Err(Error::out_of_range(
+                "maxwell.relaxation_time",
+                relaxation_time,
+                "must be at least 1e-9 s (a faster branch is relaxed at once: leave it out)",
+            ));
+        }
         Ok(MaxwellBranch {
             spring,
             relaxation_time,
@@ -195,6 +206,9 @@ pub const DENSITY_RANGE: (f64, f64) = (1.0, 1.0e5);
 
 /// Accepted relative permittivities (vacuum to far beyond high-k composites).
 pub const RELATIVE_PERMITTIVITY_RANGE: (f64, f64) = (1.0, 1.0e6);
+
+/// Smallest accepted small-strain shear modulus, Pa.
+pub const MIN_SHEAR_MODULUS: f64 = 1.0;
 
 /// Largest accepted small-strain shear modulus, Pa.
 pub const MAX_SHEAR_MODULUS: f64 = 1.0e10;
@@ -273,7 +287,9 @@ impl Material {
     ///
     /// - ρ ∈ [[`DENSITY_RANGE`]] kg/m³, εᵣ ∈ [[`RELATIVE_PERMITTIVITY_RANGE`]],
     ///   ε₀ within 1 % of [`VACUUM_PERMITTIVITY`] (it is a constant of nature);
-    /// - the small-strain shear modulus μ₀ (Σ μᵢαᵢ/2 for Ogden) in (0, [`MAX_SHEAR_MODULUS`]];
+    /// - a name of 1 to 100 characters on one line;
+    /// - the small-strain shear modulus μ₀ (Σ μᵢαᵢ/2 for Ogden) in
+    ///   [[`MIN_SHEAR_MODULUS`], [`MAX_SHEAR_MODULUS`]] (μ₀ ≤ 0: [`Error::UnstableMaterial`]);
     /// - the law stable along the equi-biaxial path (see [`check_path_stability`]).
     pub fn new(
         name: &str,
@@ -282,6 +298,16 @@ impl Material {
         vacuum_permittivity: f64,
         law: ConstitutiveLaw,
     ) -> Result<Self> {
+        if name.trim().is_empty()
+            || name.chars().count() > 100
+            || name.chars().any(char::is_control)
+        {
+            return Err(Error::invalid(
+                "name",
+                &name.escape_debug().to_string(),
+                "a material name is 1 to 100 characters on one line",
+            ));
+        }
         require_positive("density", density)?;
         require_in(
             "density",
@@ -312,11 +338,11 @@ impl Material {
                 shear_modulus: mu0,
             });
         }
-        if mu0 > MAX_SHEAR_MODULUS {
+        if !(MIN_SHEAR_MODULUS..=MAX_SHEAR_MODULUS).contains(&mu0) {
             return Err(Error::out_of_range(
                 "shear_modulus",
                 mu0,
-                "the small-strain shear modulus must be at most 1e10 Pa (elastomers: about 1e3 to 1e7 Pa)",
+                "the small-strain shear modulus must be between 1 Pa and 1e10 Pa (elastomers: about 1e3 to 1e7 Pa)",
             ));
         }
         check_path_stability(name, &law)?;
@@ -720,5 +746,18 @@ mod tests {
         // General biaxial: I₁ − 3 = 4 + 1 + 1/4 − 3 = 2.25.
         assert!(gent(2.25).check_prestretch(2.0, Some(1.0)).is_err());
         gent(2.3).check_prestretch(2.0, Some(1.0)).unwrap();
+    }
+
+    #[test]
+    fn names_moduli_and_relaxation_times_are_bounded() {
+        for name in ["", "  ", "a\nb", &"x".repeat(101)] {
+            let err = Material::new(name, 1000.0, 4.7, 8.85e-12, nh(2e4)).unwrap_err();
+            assert!(err.to_string().starts_with("name"), "{err}");
+        }
+        let err = Material::new("m", 1000.0, 4.7, 8.85e-12, nh(1e-300)).unwrap_err();
+        assert!(err.to_string().starts_with("shear_modulus"), "{err}");
+        let spring = InvariantModel::NeoHookean { shear_modulus: 1e4 };
+        assert!(MaxwellBranch::new(spring, 1e-300).is_err());
+        MaxwellBranch::new(spring, 1e12).unwrap();
     }
 }
