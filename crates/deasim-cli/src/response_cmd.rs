@@ -116,7 +116,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         "settle_periods": args.periods,
         "output_step_s": output_step,
         "file": path.display().to_string(),
-        "case": output::case_json(&case),
+        "case": sweep_case_json(&case, output_step),
     });
     let mut text = serde_json::to_string_pretty(&v)?;
     text.push('\n');
@@ -183,4 +183,17 @@ fn failure_summary(name: &str, bad: &[deasim::response::ResponsePoint], n: usize
         bad.len(),
         parts.join("; ")
     )
+}
+
+/// The case as JSON, with what a sweep replaces marked: the frequency is swept and
+/// the duration follows from --periods (null), the output step is the one used (null:
+/// period/200).
+fn sweep_case_json(case: &deasim::simulate::Case, output_step: Option<f64>) -> serde_json::Value {
+    let mut v = output::case_json(case);
+    if let Some(obj) = v.as_object_mut() {
+        obj.insert("frequency_hz".into(), serde_json::Value::Null);
+        obj.insert("duration_s".into(), serde_json::Value::Null);
+        obj.insert("output_step_s".into(), serde_json::json!(output_step));
+    }
+    v
 }

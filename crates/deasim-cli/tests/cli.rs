@@ -748,6 +748,8 @@ fn frequency_response_marks_failed_points_and_honours_the_solver() {
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["case"]["solver"], "rk4", "{}", v["case"]);
     assert_eq!(v["output_step_s"].as_f64(), Some(2e-5));
+    assert_eq!(v["case"]["output_step_s"].as_f64(), Some(2e-5));
+    assert!(v["case"]["frequency_hz"].is_null() && v["case"]["duration_s"].is_null());
     assert_eq!(v["failed_points"]["up"], 0);
 }
 
