@@ -148,6 +148,9 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
                 println!("  {}", failure_summary(name, &bad, sweep.len()));
             }
         }
+        if failed(&r.up).is_empty() && failed(&r.down).is_empty() {
+            println!("  all {} points completed in both sweeps", freqs.len());
+        }
         println!("  wrote {}", path.display());
         for f in &figures {
             println!("  wrote {}", f.display());

@@ -751,6 +751,23 @@ fn frequency_response_marks_failed_points_and_honours_the_solver() {
     assert_eq!(v["case"]["output_step_s"].as_f64(), Some(2e-5));
     assert!(v["case"]["frequency_hz"].is_null() && v["case"]["duration_s"].is_null());
     assert_eq!(v["failed_points"]["up"], 0);
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--points",
+            "2",
+            "--periods",
+            "4",
+            "--out",
+            "t",
+        ],
+        &dir,
+    );
+    assert!(
+        stdout(&o).contains("all 2 points completed in both sweeps"),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]
