@@ -651,6 +651,7 @@ fn frequency_response_refuses_what_it_cannot_honour_and_sizes_first() {
         (fr(&["--duration", "1s"]), "--periods"),
         (fr(&["--config", "case.toml"]), "duration"),
         (fr(&["--spectrum-window", "hann"]), "no spectrum"),
+        (fr(&["--waveform", "dc"]), "periodic drive"),
         (fr(&["--points", "1000000000"]), "points"),
         (fr(&["--points", "1e9"]), "1e9"),
         (fr(&["--points", "1"]), "points"),
@@ -677,7 +678,7 @@ fn frequency_response_marks_failed_points_and_honours_the_solver() {
         "model = \"neo-hookean\"\nshear_modulus = 2e4\ndensity = 1000\nrelative_permittivity = 4.7\n",
     )
     .unwrap();
-    // A soft film without pre-stretch under 30 kV DC pulls in at every frequency.
+    // A soft film without pre-stretch under a 30 kV sine pulls in at every frequency.
     let o = deasim(
         &[
             "frequency-response",
@@ -685,8 +686,6 @@ fn frequency_response_marks_failed_points_and_honours_the_solver() {
             "soft.toml",
             "--prestretch",
             "1",
-            "--waveform",
-            "dc",
             "--voltage",
             "30kV",
             "--from",

@@ -227,8 +227,13 @@ impl CaseBuilder {
                     Some(dir)
                         if Material::preset(spec).is_none() && Path::new(spec).is_relative() =>
                     {
+                        // Relative to the case file's folder; else (older files) to the
+                        // working folder; a path found in neither is reported as the
+                        // case file's neighbour.
                         let joined: PathBuf = dir.join(spec);
-                        if joined.is_file() {
+                        if joined.is_file()
+                            || (crate::material::looks_like_path(spec) && !Path::new(spec).exists())
+                        {
                             joined.to_string_lossy().into_owned()
                         } else {
                             spec.to_string()
@@ -852,5 +857,26 @@ spectrum_window = "hann"
         assert_eq!(compact(1e-300), "1e-300");
         assert_eq!(compact(40.0), "40");
         assert_eq!(compact(-0.0), "0");
+    }
+
+    #[test]
+    fn a_missing_material_of_a_case_file_is_named_next_to_it() {
+        let dir = std::env::temp_dir().join(format!("deasim-case-mat-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let err = CaseBuilder::new()
+            .merge_toml_str("material = \"films/nh.toml\"\n", &dir.join("case.toml"))
+            .unwrap_err()
+            .to_string();
+        let want = dir.join("films/nh.toml");
+        assert!(
+            err.contains(&format!("{}: file not found", want.display())),
+            "{err}"
+        );
+        // A bare unknown name is still an unknown material, with the presets.
+        let err = CaseBuilder::new()
+            .merge_toml_str("material = \"unobtainium\"\n", &dir.join("case.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("unknown material 'unobtainium'"), "{err}");
     }
 }

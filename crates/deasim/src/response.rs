@@ -278,6 +278,13 @@ pub fn check_sweep(
 ) -> Result<()> {
     case.validate()?;
     crate::case::check_limits(case)?;
+    if !case.drive.waveform().is_periodic() {
+        return Err(Error::invalid(
+            "waveform",
+            &case.drive.waveform().to_string(),
+            "a frequency response needs a periodic drive (sine, square, triangle or sawtooth): a DC drive has no frequency to sweep",
+        ));
+    }
     if !(settle_periods.is_finite() && (2.0..=MAX_PERIODS).contains(&settle_periods)) {
         return Err(Error::out_of_range(
             "periods",
@@ -495,12 +502,12 @@ mod tests {
 
     #[test]
     fn failed_points_carry_their_status_and_the_next_restarts_from_rest() {
-        // A soft neo-Hookean film without pre-stretch pulls in under 30 kV at any f.
+        // A soft neo-Hookean film without pre-stretch pulls in under a 30 kV sine.
         let law = ConstitutiveLaw::Invariant(nh(2e4));
         let mut c = Case::paper_baseline();
         c.material = Material::new("soft", 1000.0, 4.7, 8.854e-12, law).unwrap();
         c.prestretch = 1.0;
-        c.drive = Drive::new(Waveform::Dc, 3e4, 10.0).unwrap();
+        c.drive = Drive::new(Waveform::Sine, 3e4, 10.0).unwrap();
         let r = frequency_response(&c, &[50.0, 60.0, 70.0], 4.0).unwrap();
         for (i, p) in r.up.iter().enumerate() {
             assert!(!p.ok && p.status == "collapsed", "{p:?}");
@@ -567,5 +574,9 @@ mod tests {
         assert!(err.to_string().contains("samples per run"), "{err}");
         assert!(frequency_response(&c, &[], 10.0).is_err());
         assert!(frequency_response(&c, &[1.0, f64::NAN], 10.0).is_err());
+        let mut dc = c.clone();
+        dc.drive = Drive::new(Waveform::Dc, 1e3, 0.0).unwrap();
+        let err = frequency_response(&dc, &[1.0, 2.0], 10.0).unwrap_err();
+        assert!(err.to_string().starts_with("waveform"), "{err}");
     }
 }

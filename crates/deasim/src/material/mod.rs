@@ -279,6 +279,12 @@ pub fn check_path_stability(name: &str, law: &ConstitutiveLaw) -> Result<()> {
     Ok(())
 }
 
+/// Whether a material spec is meant as a file: it contains `/` or `\\`, or ends in
+/// `.toml` (a missing one is "file not found", not an unknown preset).
+pub fn looks_like_path(spec: &str) -> bool {
+    spec.contains('/') || spec.contains('\\') || spec.to_ascii_lowercase().ends_with(".toml")
+}
+
 /// Names of the built-in presets, in Table A2 order.
 pub const PRESET_NAMES: [&str; 3] = ["VHB4910", "PDMS-SC1", "PDMS-SC2"];
 
@@ -492,10 +498,7 @@ impl Material {
             return Ok(m);
         }
         let path = Path::new(spec);
-        let looks_like_path = spec.contains('/')
-            || spec.contains('\\')
-            || spec.to_ascii_lowercase().ends_with(".toml");
-        if looks_like_path || path.exists() {
+        if looks_like_path(spec) || path.exists() {
             return Self::from_toml_file(path);
         }
         let key = |s: &str| -> String {
