@@ -38,6 +38,9 @@ pub const MAX_POINTS: usize = 100_000;
 pub const MAX_PERIODS: f64 = 10_000.0;
 /// Most output samples of one frequency's run (periods × samples per period).
 pub const MAX_SAMPLES_PER_POINT: f64 = 1.0e7;
+/// Most periods of the film's linearised natural frequency one sweep direction may
+/// simulate (the default sweep: about 6 300; 1e7 is a few minutes of work).
+pub const MAX_NATURAL_PERIODS: f64 = 1.0e7;
 /// Default samples per drive period.
 pub const SAMPLES_PER_PERIOD: f64 = 200.0;
 /// Fewest samples per drive period that still measure an amplitude.
@@ -269,7 +272,8 @@ pub fn frequency_response(
 /// Checks a sweep before it runs (see [`frequency_response_sampled`]): the case, 2 to
 /// [`MAX_PERIODS`] periods, 1 to [`MAX_POINTS`] ascending positive frequencies, the
 /// sampling of the highest frequency ([`sample_step`]) and at most
-/// [`MAX_SAMPLES_PER_POINT`] samples at the lowest.
+/// [`MAX_SAMPLES_PER_POINT`] samples at the lowest, and at most
+/// [`MAX_NATURAL_PERIODS`] natural periods of the film simulated per direction.
 pub fn check_sweep(
     case: &Case,
     freqs: &[f64],
@@ -322,6 +326,20 @@ pub fn check_sweep(
             settle_periods,
             &format!(
                 "{settle_periods} periods at {lo} Hz sampled every {step:e} s are {samples:.3e} samples per run; at most {MAX_SAMPLES_PER_POINT:e} (fewer periods, or a coarser output step)"
+            ),
+        ));
+    }
+    // The work of a sweep grows with the simulated time in units of the film's own
+    // period (an adaptive solver resolves the free ring): bounded too.
+    let simulated: f64 = freqs.iter().map(|f| settle_periods / f).sum();
+    let fnat = case.model()?.natural_frequency_hz();
+    let rings = simulated * fnat;
+    if rings > MAX_NATURAL_PERIODS {
+        return Err(Error::out_of_range(
+            "periods",
+            settle_periods,
+            &format!(
+                "this sweep would simulate {simulated:.4e} s per direction, {rings:.3e} periods of the film's natural frequency {fnat:.2} Hz; at most {MAX_NATURAL_PERIODS:e} (fewer periods or points, or higher frequencies)"
             ),
         ));
     }
@@ -572,6 +590,9 @@ mod tests {
         // 10 000 periods at 0.01 Hz, sampled every 1e-4 s: 1e10 samples per run.
         let err = frequency_response_sampled(&c, &[0.01, 0.02], 1e4, Some(1e-4)).unwrap_err();
         assert!(err.to_string().contains("samples per run"), "{err}");
+        // 1e4 periods at 1–2 mHz: about 7e6 s, 2e9 periods of the 314 Hz film.
+        let err = frequency_response(&c, &[0.001, 0.002], 1e4).unwrap_err();
+        assert!(err.to_string().contains("natural frequency"), "{err}");
         assert!(frequency_response(&c, &[], 10.0).is_err());
         assert!(frequency_response(&c, &[1.0, f64::NAN], 10.0).is_err());
         let mut dc = c.clone();
