@@ -84,7 +84,7 @@ pub fn canonical_key(key: &str) -> String {
 }
 
 /// Levenshtein distance, for "did you mean".
-fn edit_distance(a: &str, b: &str) -> usize {
+pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {
@@ -131,6 +131,16 @@ pub struct CaseBuilder {
     damping_ratio: Option<f64>,
     prestretch_y: Option<f64>,
     damping_coefficient: Option<f64>,
+    /// Canonical keys that have been set, in order of first setting.
+    given: Vec<String>,
+    /// Canonical keys whose (last) value was a plain number (SI by convention).
+    plain: Vec<String>,
+}
+
+/// Whether `text` is a plain number without a unit (`40`, `1e-3`, ` 2.5 `): such
+/// values are SI, so `--length 40` means 40 m.
+pub fn is_plain_number(text: &str) -> bool {
+    text.trim().parse::<f64>().is_ok()
 }
 
 impl CaseBuilder {
@@ -142,6 +152,48 @@ impl CaseBuilder {
     /// Sets one key. `base_dir` resolves relative material paths (a case file's folder).
     pub fn set(&mut self, key: &str, value: &RawValue, base_dir: Option<&Path>) -> Result<()> {
         let key = canonical_key(key);
+        self.set_value(&key, value, base_dir)?;
+        if !self.given.contains(&key) {
+            self.given.push(key.clone());
+        }
+        let plain = match value {
+            RawValue::Number(_) => true,
+            RawValue::Text(t) => is_plain_number(t),
+        };
+        self.plain.retain(|k| k != &key);
+        if plain {
+            self.plain.push(key);
+        }
+        Ok(())
+    }
+
+    /// Whether `key` (any spelling) has been set, by a file or a flag.
+    pub fn is_set(&self, key: &str) -> bool {
+        self.given.contains(&canonical_key(key))
+    }
+
+    /// Whether `key` was last given as a plain number (no unit).
+    pub fn is_plain(&self, key: &str) -> bool {
+        self.plain.contains(&canonical_key(key))
+    }
+
+    /// The plausibility warnings of `case` (built from this builder): those of
+    /// [`plausibility`], with the unit suggestion kept only for values typed as plain
+    /// numbers (`--length 40` suggests 40mm; `--length 40m` was meant).
+    pub fn plausibility(&self, case: &Case) -> Vec<Warning> {
+        plausibility(case)
+            .into_iter()
+            .map(|mut w| {
+                if !self.is_plain(w.key) {
+                    w.suggestion = None;
+                }
+                w
+            })
+            .collect()
+    }
+
+    fn set_value(&mut self, key: &str, value: &RawValue, base_dir: Option<&Path>) -> Result<()> {
+        let key = key.to_string();
         let number = |dim: Dimension| -> Result<f64> {
             match value {
                 RawValue::Number(x) => {
@@ -175,8 +227,13 @@ impl CaseBuilder {
                     Some(dir)
                         if Material::preset(spec).is_none() && Path::new(spec).is_relative() =>
                     {
+                        // Relative to the case file's folder; else (older files) to the
+                        // working folder; a path found in neither is reported as the
+                        // case file's neighbour.
                         let joined: PathBuf = dir.join(spec);
-                        if joined.is_file() {
+                        if joined.is_file()
+                            || (crate::material::looks_like_path(spec) && !Path::new(spec).exists())
+                        {
                             joined.to_string_lossy().into_owned()
                         } else {
                             spec.to_string()
@@ -321,9 +378,223 @@ impl CaseBuilder {
             damping_coefficient: self.damping_coefficient.unwrap_or(0.0),
             indicator_settings: base.indicator_settings,
         };
+        check_limits(&case)?;
         case.validate()?;
         Ok(case)
     }
+}
+
+/// Hard limits on the size of a film, m: from a nanometre to a kilometre (beyond them
+/// the numbers only overflow; the plausible range is much narrower, see
+/// [`plausibility`]).
+pub const LENGTH_LIMITS: (f64, f64) = (1e-9, 1e3);
+/// Hard limit on |V0|, V.
+pub const MAX_VOLTAGE: f64 = 1e9;
+/// Hard limit on the drive frequency, Hz.
+pub const MAX_FREQUENCY: f64 = 1e9;
+/// Hard limit on the damping ratio ζ.
+pub const MAX_DAMPING_RATIO: f64 = 100.0;
+/// Hard limit on the damping coefficient c, 1/s.
+pub const MAX_DAMPING_COEFFICIENT: f64 = 1e9;
+/// Hard limit on the absolute tolerance of the adaptive solvers.
+pub const MAX_ATOL: f64 = 1e-3;
+
+/// Checks what [`Case::validate`] does not: both pre-stretch ratios in
+/// [1, [`crate::prestretch::MAX_PRESTRETCH`]], a Gent law that does not lock before
+/// them ([`Material::check_prestretch`]), L0 and H0 within [`LENGTH_LIMITS`],
+/// |V0| ≤ [`MAX_VOLTAGE`], f ≤ [`MAX_FREQUENCY`], ζ ≤ [`MAX_DAMPING_RATIO`],
+/// c ≤ [`MAX_DAMPING_COEFFICIENT`] and, for the adaptive solvers, atol ≤ [`MAX_ATOL`]. Part of [`CaseBuilder::build`];
+/// meant to be called from [`Case::validate`] too.
+pub fn check_limits(case: &Case) -> Result<()> {
+    crate::prestretch::validate_prestretch(case.prestretch)?;
+    if let Some(y) = case.prestretch_y {
+        crate::prestretch::validate_prestretch(y).map_err(|e| match e {
+            Error::OutOfRange {
+                value, expected, ..
+            } => Error::OutOfRange {
+                name: "prestretch_y".into(),
+                value,
+                expected,
+            },
+            other => other,
+        })?;
+    }
+    let (lo, hi) = LENGTH_LIMITS;
+    for (name, x) in [
+        ("length", case.geometry.half_length()),
+        ("thickness", case.geometry.half_thickness()),
+    ] {
+        if !(lo..=hi).contains(&x) {
+            return Err(Error::out_of_range(
+                name,
+                x,
+                "must be between 1e-9 m and 1e3 m (plain numbers are metres: 40mm, 1um)",
+            ));
+        }
+    }
+    let v0 = case.drive.amplitude();
+    if v0.abs() > MAX_VOLTAGE {
+        return Err(Error::out_of_range(
+            "voltage",
+            v0,
+            "|V0| must be at most 1e9 V (1 GV)",
+        ));
+    }
+    if case.damping_ratio > MAX_DAMPING_RATIO {
+        return Err(Error::out_of_range(
+            "damping_ratio",
+            case.damping_ratio,
+            "must be at most 100 (ζ = 1 is already critically damped)",
+        ));
+    }
+    if case.damping_coefficient > MAX_DAMPING_COEFFICIENT {
+        return Err(Error::out_of_range(
+            "damping_coefficient",
+            case.damping_coefficient,
+            "must be at most 1e9 1/s",
+        ));
+    }
+    if case.solver.method.is_adaptive() && case.solver.atol > MAX_ATOL {
+        return Err(Error::out_of_range(
+            "atol",
+            case.solver.atol,
+            "must be at most 1e-3: the stretches are of order 1, so a larger absolute tolerance controls nothing",
+        ));
+    }
+    let f = case.drive.frequency();
+    if case.drive.waveform().is_periodic() && f > MAX_FREQUENCY {
+        return Err(Error::out_of_range(
+            "frequency",
+            f,
+            "must be at most 1e9 Hz (1 GHz)",
+        ));
+    }
+    case.material
+        .check_prestretch(case.prestretch, case.biaxial_y())
+}
+
+/// A value that is accepted but outside the range a dielectric elastomer actuator
+/// plausibly has: most often a plain number meant with a unit (`--length 40` is
+/// 40 m). Data, not text: the CLI prints it, a study summary lists it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// The key (`length`, `thickness`, `voltage`, `frequency`).
+    pub key: &'static str,
+    /// The value, SI.
+    pub value: f64,
+    /// Its SI unit (`m`, `V`, `Hz`).
+    pub unit: &'static str,
+    /// What is plausible, in words (`the plausible range of a DEA film's half-length
+    /// L0 (0.1 mm – 1 m)`).
+    pub message: String,
+    /// The value with the unit the user probably meant (`40mm`), when the number
+    /// was typed without one.
+    pub suggestion: Option<String>,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} = {} {} is outside {}",
+            self.key,
+            compact(self.value),
+            self.unit,
+            self.message
+        )?;
+        if let Some(s) = &self.suggestion {
+            write!(f, ": plain numbers are SI; did you mean {s}?")?;
+        }
+        Ok(())
+    }
+}
+
+/// A number as a person writes it: `40`, `0.5`, `1e-300` (not 300 zeros).
+pub fn compact(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if (1e-4..1e15).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// Plausible half-length L0, m.
+pub const PLAUSIBLE_LENGTH: (f64, f64) = (1e-4, 1.0);
+/// Plausible half-thickness H0, m.
+pub const PLAUSIBLE_THICKNESS: (f64, f64) = (1e-7, 1e-2);
+/// Smallest plausible non-zero voltage amplitude |V0|, V.
+pub const PLAUSIBLE_MIN_VOLTAGE: f64 = 100.0;
+/// Largest plausible drive frequency, Hz.
+pub const PLAUSIBLE_MAX_FREQUENCY: f64 = 1e4;
+
+/// The values of `case` outside the plausible range of a DEA: L0 ∉
+/// [`PLAUSIBLE_LENGTH`], H0 ∉ [`PLAUSIBLE_THICKNESS`], 0 < |V0| <
+/// [`PLAUSIBLE_MIN_VOLTAGE`], f > [`PLAUSIBLE_MAX_FREQUENCY`]. Each warning suggests
+/// the unit that would bring a plain number into range (`40` m → `40mm`); use
+/// [`CaseBuilder::plausibility`] to keep suggestions only for values typed without a
+/// unit. The case is still valid: this is advice, not an error.
+pub fn plausibility(case: &Case) -> Vec<Warning> {
+    let mut out = Vec::new();
+    // The first of `units` (symbol, SI per unit) that brings x into [lo, hi].
+    let suggest = |x: f64, (lo, hi): (f64, f64), units: &[(&str, f64)]| {
+        units
+            .iter()
+            .find(|(_, scale)| (lo..=hi).contains(&(x * scale)))
+            .map(|(u, _)| format!("{}{u}", compact(x)))
+    };
+    let l0 = case.geometry.half_length();
+    if !(PLAUSIBLE_LENGTH.0..=PLAUSIBLE_LENGTH.1).contains(&l0) {
+        out.push(Warning {
+            key: "length",
+            value: l0,
+            unit: "m",
+            message: "the plausible range of a DEA film's half-length L0 (0.1 mm – 1 m)".into(),
+            suggestion: suggest(l0, PLAUSIBLE_LENGTH, &[("mm", 1e-3), ("um", 1e-6)]),
+        });
+    }
+    let h0 = case.geometry.half_thickness();
+    if !(PLAUSIBLE_THICKNESS.0..=PLAUSIBLE_THICKNESS.1).contains(&h0) {
+        out.push(Warning {
+            key: "thickness",
+            value: h0,
+            unit: "m",
+            message: "the plausible range of a DEA film's half-thickness H0 (0.1 µm – 10 mm)"
+                .into(),
+            suggestion: suggest(h0, PLAUSIBLE_THICKNESS, &[("mm", 1e-3), ("um", 1e-6)]),
+        });
+    }
+    let v0 = case.drive.amplitude();
+    if v0 != 0.0 && v0.abs() < PLAUSIBLE_MIN_VOLTAGE {
+        out.push(Warning {
+            key: "voltage",
+            value: v0,
+            unit: "V",
+            message:
+                "the plausible range of a DEA drive amplitude (|V0| >= 100 V; DEAs need kilovolts)"
+                    .into(),
+            suggestion: suggest(v0.abs(), (PLAUSIBLE_MIN_VOLTAGE, 1e6), &[("kV", 1e3)]).map(|s| {
+                if v0 < 0.0 {
+                    format!("-{s}")
+                } else {
+                    s
+                }
+            }),
+        });
+    }
+    let f = case.drive.frequency();
+    if f > PLAUSIBLE_MAX_FREQUENCY {
+        out.push(Warning {
+            key: "frequency",
+            value: f,
+            unit: "Hz",
+            message: "the plausible range of a DEA drive frequency (at most 10 kHz)".into(),
+            suggestion: None,
+        });
+    }
+    out
 }
 
 /// A TOML error on one line: "line L, column C: message".
@@ -488,5 +759,124 @@ spectrum_window = "hann"
         assert_eq!(c.spectrum_window, Window::Hann);
         assert_relative_eq!(c.drive.frequency(), 20.0);
         assert_relative_eq!(c.geometry.half_thickness(), 5e-4);
+    }
+
+    #[test]
+    fn plausibility_warns_with_the_unit_a_plain_number_meant() {
+        let mut b = CaseBuilder::new();
+        b.set("length", &RawValue::Number(40.0), None).unwrap();
+        b.set("voltage", &text("10"), None).unwrap();
+        b.set("thickness", &text("1m"), None).unwrap();
+        b.set("frequency", &text("20kHz"), None).unwrap();
+        let case = b.build().unwrap();
+        let w = b.plausibility(&case);
+        let keys: Vec<&str> = w.iter().map(|w| w.key).collect();
+        assert_eq!(keys, ["length", "thickness", "voltage", "frequency"]);
+        assert_eq!(w[0].suggestion.as_deref(), Some("40mm"));
+        assert_eq!(
+            w[0].to_string(),
+            "length = 40 m is outside the plausible range of a DEA film's half-length L0 (0.1 mm – 1 m): plain numbers are SI; did you mean 40mm?"
+        );
+        // Typed with a unit: no suggestion.
+        assert_eq!(w[1].suggestion, None);
+        assert_eq!(w[2].suggestion.as_deref(), Some("10kV"));
+        assert_eq!(w[3].suggestion, None);
+        // The free function suggests as if every value were plain.
+        assert_eq!(plausibility(&case)[1].suggestion.as_deref(), Some("1mm"));
+        assert!(plausibility(&Case::paper_baseline()).is_empty());
+        // Zero volts (a free ring) is not implausible; −10 V is.
+        let mut b = CaseBuilder::new();
+        b.set("voltage", &RawValue::Number(0.0), None).unwrap();
+        assert!(b.plausibility(&b.build().unwrap()).is_empty());
+        b.set("voltage", &RawValue::Number(-10.0), None).unwrap();
+        let w = b.plausibility(&b.build().unwrap());
+        assert_eq!(w[0].suggestion.as_deref(), Some("-10kV"));
+    }
+
+    #[test]
+    fn builder_records_given_and_plain_keys() {
+        let mut b = CaseBuilder::new();
+        b.merge_toml_str(
+            "output-step = 2e-4\nduration = \"1s\"\n",
+            Path::new("c.toml"),
+        )
+        .unwrap();
+        b.set("duration", &text("2"), None).unwrap();
+        assert!(b.is_set("output_step") && b.is_plain("output-step"));
+        assert!(b.is_set("duration") && b.is_plain("duration"));
+        assert!(!b.is_set("frequency"));
+        b.set("duration", &text("2s"), None).unwrap();
+        assert!(!b.is_plain("duration"));
+        // A value that fails is not recorded.
+        assert!(b.set("frequency", &text("fast"), None).is_err());
+        assert!(!b.is_set("frequency"));
+    }
+
+    #[test]
+    fn extreme_values_are_refused_where_the_case_is_built() {
+        for (key, value) in [
+            ("length", "1e300"),
+            ("length", "1e-300"),
+            ("thickness", "1e300"),
+            ("voltage", "1e300"),
+            ("voltage", "-1e300"),
+            ("frequency", "1e300"),
+            ("prestretch", "1e300"),
+            ("prestretch_y", "1e300"),
+        ] {
+            let mut b = CaseBuilder::new();
+            b.set(key, &text(value), None).unwrap();
+            let err = b.build().unwrap_err();
+            assert!(
+                err.to_string().starts_with(&format!("{key} = ")),
+                "{key}: {err}"
+            );
+        }
+        // A DC drive has no frequency to bound.
+        let mut b = CaseBuilder::new();
+        b.set("waveform", &text("dc"), None).unwrap();
+        b.set("frequency", &text("1e300"), None).unwrap();
+        b.build().unwrap();
+    }
+
+    #[test]
+    fn damping_and_tolerance_limits() {
+        for (key, value) in [
+            ("damping_ratio", "1e300"),
+            ("damping_coefficient", "1e300"),
+            ("atol", "1e300"),
+        ] {
+            let mut b = CaseBuilder::new();
+            b.set(key, &text(value), None).unwrap();
+            let err = b.build().unwrap_err();
+            assert!(
+                err.to_string().starts_with(&format!("{key} = ")),
+                "{key}: {err}"
+            );
+        }
+        assert_eq!(compact(1e-300), "1e-300");
+        assert_eq!(compact(40.0), "40");
+        assert_eq!(compact(-0.0), "0");
+    }
+
+    #[test]
+    fn a_missing_material_of_a_case_file_is_named_next_to_it() {
+        let dir = std::env::temp_dir().join(format!("deasim-case-mat-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let err = CaseBuilder::new()
+            .merge_toml_str("material = \"films/nh.toml\"\n", &dir.join("case.toml"))
+            .unwrap_err()
+            .to_string();
+        let want = dir.join("films/nh.toml");
+        assert!(
+            err.contains(&format!("{}: file not found", want.display())),
+            "{err}"
+        );
+        // A bare unknown name is still an unknown material, with the presets.
+        let err = CaseBuilder::new()
+            .merge_toml_str("material = \"unobtainium\"\n", &dir.join("case.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("unknown material 'unobtainium'"), "{err}");
     }
 }
