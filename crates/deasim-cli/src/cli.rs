@@ -143,6 +143,9 @@ pub struct FrequencyResponseArgs {
     /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, default_value = "svg")]
     pub format: String,
+    /// Replace the results in a non-empty --out.
+    #[arg(long)]
+    pub force: bool,
     /// The case: every `simulate` flag except --frequency (swept), --duration (set by
     /// --periods) and the spectrum flags, which are refused; --solver and --output-step
     /// are honoured (default step: period/200); --out is the folder for
@@ -576,14 +579,7 @@ pub fn run(cli: Cli) -> Result<()> {
             let kind = crate::figures::result_kind(&args.dir)?;
             // The folder must be one consistent set (its manifest), and is locked
             // while its figures are redrawn; its manifest is rewritten at the end.
-            let rd = if kind == crate::figures::ResultKind::FrequencyResponse
-                && !args.dir.join(output::MANIFEST).exists()
-            {
-                // frequency-response does not write a manifest yet.
-                output::ResultDir::lock_only(&args.dir)?
-            } else {
-                output::ResultDir::update(&args.dir)?
-            };
+            let rd = output::ResultDir::update(&args.dir)?;
             if args.report || kind == crate::figures::ResultKind::Reproduce {
                 opts.format = opts.format.with_svg();
             }

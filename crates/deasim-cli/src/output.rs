@@ -10,18 +10,6 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Refuses an output path that exists and is not a folder (kept for the commands not
-/// yet on [`ResultDir`], which they should use instead).
-pub fn check_output_dir(dir: &Path) -> Result<()> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(out_error(
-            dir,
-            "exists and is not a folder; choose another --out",
-        ));
-    }
-    Ok(())
-}
-
 /// How a command treats an output folder that already holds files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Existing {
@@ -235,16 +223,6 @@ impl ResultDir {
         Ok(ResultDir {
             path: dir.to_path_buf(),
             _lock: lock,
-            had_files: true,
-        })
-    }
-
-    /// Locks a folder without checking it: for the result folders of commands that
-    /// write no manifest yet (`frequency-response` until it uses [`ResultDir::open`]).
-    pub fn lock_only(dir: &Path) -> Result<ResultDir> {
-        Ok(ResultDir {
-            path: dir.to_path_buf(),
-            _lock: lock(dir)?,
             had_files: true,
         })
     }

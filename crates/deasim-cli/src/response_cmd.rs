@@ -64,7 +64,11 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         });
     }
     tables::print_warnings(&warnings);
-    output::check_output_dir(&args.case.out)?;
+    let rd = output::ResultDir::open(
+        &args.case.out,
+        output::Existing::from_force(args.force),
+        false,
+    )?;
     let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
@@ -93,7 +97,6 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
             d.restarted.to_string(),
         ])?;
     }
-    std::fs::create_dir_all(&args.case.out)?;
     let path = args.case.out.join("frequency_response.csv");
     output::write_atomic(&path, &w.into_inner().map_err(|e| e.into_error())?)?;
     let peak = |v: &[deasim::response::ResponsePoint]| {
@@ -129,6 +132,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     } else {
         Vec::new()
     };
+    rd.finish()?;
     if args.case.json {
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {

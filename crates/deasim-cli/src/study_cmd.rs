@@ -331,6 +331,9 @@ pub fn run_study(
     if let Some(e) = estimate(&plan, opts.threads) {
         eprintln!("{e}");
     }
+    for w in plausibility_warnings(study, &plan) {
+        eprintln!("warning: {w}");
+    }
     let journal_path = dir.join(JOURNAL);
     let mut done: Vec<CaseRecord> = Vec::new();
     if existing == Existing::Resume && rd.had_files() {
@@ -485,6 +488,48 @@ pub fn study_plots(
     std::fs::create_dir_all(&fig)?;
     write_index(&fig, &index)?;
     crate::figures::study_figures(dir, plot)
+}
+
+/// The plausibility warnings of a study's cases ([`deasim::case::plausibility`]),
+/// each once with the cases it concerns; the unit suggestion only for a value the
+/// study gives as a plain number.
+pub fn plausibility_warnings(study: &Study, plan: &[PlannedCase]) -> Vec<String> {
+    use deasim::case::{canonical_key, RawValue};
+    let mut seen: Vec<(String, Vec<usize>)> = Vec::new();
+    for p in plan {
+        let Ok(case) = &p.case else { continue };
+        for mut w in deasim::case::plausibility(case) {
+            let plain = p
+                .overrides
+                .iter()
+                .chain(&study.baseline)
+                .find(|(k, _)| canonical_key(k) == w.key)
+                .is_some_and(|(_, v)| matches!(v, RawValue::Number(_)));
+            if !plain {
+                w.suggestion = None;
+            }
+            let text = w.to_string();
+            match seen.iter_mut().find(|(t, _)| *t == text) {
+                Some((_, ids)) => ids.push(p.id),
+                None => seen.push((text, vec![p.id])),
+            }
+        }
+    }
+    seen.into_iter()
+        .map(|(text, ids)| {
+            let shown: Vec<String> = ids.iter().take(8).map(|i| i.to_string()).collect();
+            let more = if ids.len() > 8 {
+                format!(" and {} more", ids.len() - 8)
+            } else {
+                String::new()
+            };
+            format!(
+                "{text} (case{} {}{more})",
+                if ids.len() == 1 { "" } else { "s" },
+                shown.join(", ")
+            )
+        })
+        .collect()
 }
 
 /// One row of cases.csv.

@@ -172,6 +172,9 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
             row(&mut s, "note", note.clone());
         }
     }
+    for w in &sim.warnings {
+        row(&mut s, "warning", w.clone());
+    }
     row(
         &mut s,
         "dominant frequency",

@@ -396,15 +396,12 @@ pub const MAX_FREQUENCY: f64 = 1e9;
 pub const MAX_DAMPING_RATIO: f64 = 100.0;
 /// Hard limit on the damping coefficient c, 1/s.
 pub const MAX_DAMPING_COEFFICIENT: f64 = 1e9;
-/// Hard limit on the absolute tolerance of the adaptive solvers.
-pub const MAX_ATOL: f64 = 1e-3;
-
 /// Checks what [`Case::validate`] does not: both pre-stretch ratios in
 /// [1, [`crate::prestretch::MAX_PRESTRETCH`]], a Gent law that does not lock before
 /// them ([`Material::check_prestretch`]), L0 and H0 within [`LENGTH_LIMITS`],
 /// |V0| ≤ [`MAX_VOLTAGE`], f ≤ [`MAX_FREQUENCY`], ζ ≤ [`MAX_DAMPING_RATIO`],
-/// c ≤ [`MAX_DAMPING_COEFFICIENT`] and, for the adaptive solvers, atol ≤ [`MAX_ATOL`]. Part of [`CaseBuilder::build`];
-/// meant to be called from [`Case::validate`] too.
+/// c ≤ [`MAX_DAMPING_COEFFICIENT`] (the tolerances: [`crate::solver::SolverSettings::validate`]).
+/// Part of [`Case::validate`], so of [`CaseBuilder::build`] and every run.
 pub fn check_limits(case: &Case) -> Result<()> {
     crate::prestretch::validate_prestretch(case.prestretch)?;
     if let Some(y) = case.prestretch_y {
@@ -454,13 +451,7 @@ pub fn check_limits(case: &Case) -> Result<()> {
             "must be at most 1e9 1/s",
         ));
     }
-    if case.solver.method.is_adaptive() && case.solver.atol > MAX_ATOL {
-        return Err(Error::out_of_range(
-            "atol",
-            case.solver.atol,
-            "must be at most 1e-3: the stretches are of order 1, so a larger absolute tolerance controls nothing",
-        ));
-    }
+    // atol and rtol: SolverSettings::validate (one definition of each limit).
     let f = case.drive.frequency();
     if case.drive.waveform().is_periodic() && f > MAX_FREQUENCY {
         return Err(Error::out_of_range(

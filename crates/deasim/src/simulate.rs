@@ -106,6 +106,7 @@ impl Case {
 
     /// Checks every parameter and their combinations.
     pub fn validate(&self) -> Result<()> {
+        crate::case::check_limits(self)?;
         validate_prestretch(self.prestretch)?;
         if self.damping_ratio != 0.0 && self.damping_coefficient != 0.0 {
             return Err(Error::invalid(
@@ -172,6 +173,21 @@ impl Case {
                 s.settling_band,
                 "settling band and DC window fraction must be in (0, 1)",
             ));
+        }
+        if self.solver.method == Method::Rk4 {
+            let steps = (self.duration / self.solver.dt).ceil();
+            if steps > self.solver.max_steps as f64 {
+                return Err(Error::out_of_range(
+                    "dt",
+                    self.solver.dt,
+                    &format!(
+                        "gives {} RK4 steps over {} s, more than max_steps = {}: use a larger dt or raise max_steps",
+                        crate::error::number(steps),
+                        crate::error::number(self.duration),
+                        self.solver.max_steps
+                    ),
+                ));
+            }
         }
         if let Some(p) = self.drive.period() {
             if p < MIN_SAMPLES_PER_PERIOD * self.output_step * (1.0 - 1e-9) {
