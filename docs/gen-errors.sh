@@ -19,7 +19,16 @@ printf 'case_id,group\nx,y\n' > bad-cases.csv
 printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "neo-hookean"\nshear_modulus = 4e4\n' > tau-material.toml
 printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "yeoh"\nshear_modulus = 4e4\nrelaxation_time = 1\n' > spring-material.toml
 printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "neo-hookean"\nshear_modulus = 4e4\nrelaxation_time = 1\n' > ve-material.toml
+printf 'model = "gent"\nshear_modulus = 2e4\njlim = 0.5\ndensity = 960\nrelative_permittivity = 4.7\n' > gent-material.toml
+printf 'model = "ogden"\nshear_modulus = 2e4\nmu = [3e4]\nalpha = [2]\ndensity = 960\nrelative_permittivity = 4.7\n' > mixed-material.toml
+printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "neo-hookean"\nshear_modulus = -4e4\nrelaxation_time = 1\n' > negative-branch.toml
+printf 'model = "yeoh"\nc10 = 1e4\nc20 = -5e4\nc30 = 0\ndensity = 960\nrelative_permittivity = 4.7\n' > yeoh-material.toml
+printf 'name = "s"\n[vary]\nmode = "oat"\nvoltage = ["1kV", "5 kv"]\n' > badvalue-study.toml
+printf 'name = "s"\n[vary]\nmode = "oat"\nvoltage = ["1kV", "3kV"]\n' > voltage-study.toml
+printf 'name = "huge"\n[vary]\nmode = "factorial"\nvoltage = [1e3,2e3,3e3,4e3,5e3,6e3,7e3,8e3,9e3,1e4]\nfrequency = [1,2,3,4,5,6,7,8,9,10]\nlength = [0.01,0.02,0.03,0.04,0.05,0.06,0.07,0.08,0.09,0.1]\nthickness = [1e-4,2e-4,3e-4,4e-4,5e-4,6e-4,7e-4,8e-4,9e-4,1e-3]\nprestretch = [1.1,1.2,1.3,1.4,1.5,1.6,1.7,1.8,1.9,2.0]\nduration = [1,2,3,4,5,6,7,8,9,10]\n' > huge-study.toml
+printf 'case_id,group,value\n0,voltage,1kV\n' > renamed-cases.csv
 mkdir -p full && touch full/something && mkdir -p empty
+ln -s empty link
 run() {
     local out code
     out=$("$D" "$@" 2>&1 >/dev/null); code=$?
@@ -59,6 +68,21 @@ run simulate --damping-coefficient -5
 run simulate --prestretch-y 0.5
 run simulate --prestretch-y 1.2 --damping-ratio 0.1
 run simulate --prestretch-y 1.2 --material ve-material.toml
+run simulate --atol 1e300
+run simulate --rtol 0.5
+run simulate --frequency 1MHz
+run simulate --duration 50000s
+run simulate --prestretch 1e300
+run simulate --solver rk4 --dt 1e-300
+run simulate --length 1e300
+run simulate --material gent-material.toml
+run simulate --material mixed-material.toml
+run simulate --material negative-branch.toml
+run simulate --material yeoh-material.toml
+run simulate --material missing/film.toml
+run simulate --material VHB4911
+run simulate --config /dev/zero
+run simulate --out link
 run simulate --plot --format jpeg
 run simulate --plot --steady-window 0s
 run plot missing
@@ -75,10 +99,22 @@ run study empty-study.toml
 run study top-study.toml
 run study paper --preload held
 run study paper --out full
+run study badvalue-study.toml
+run study voltage-study.toml --voltage 3kV
+run study huge-study.toml
+run study paper --threads 100000
+run frequency-response --frequency 5Hz
+run frequency-response --duration 1s
+run frequency-response --points 1000000000
+run frequency-response --periods 1
+run frequency-response --waveform dc
 run rank bad-cases.csv
+run rank renamed-cases.csv
+run rank /dev/zero
 run rank missing.csv
 run rank full/something --weights As=0,Mp=0,Ts=0,lambda_max=0,lambda_min=0
 run rank full/something --weights Q=1
 run rank full/something --weights As=-1
+run rank full/something --weights Mp=inf
 run rank full/something --directions As=up
 rm -rf "$work"

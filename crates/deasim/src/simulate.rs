@@ -181,8 +181,7 @@ impl Case {
                     "dt",
                     self.solver.dt,
                     &format!(
-                        "gives {} RK4 steps over {} s, more than max_steps = {}: use a larger dt or raise max_steps",
-                        crate::error::number(steps),
+                        "gives {steps:.3e} RK4 steps over {} s, more than max_steps = {}: use a larger dt or raise max_steps",
                         crate::error::number(self.duration),
                         self.solver.max_steps
                     ),
