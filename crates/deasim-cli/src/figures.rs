@@ -250,8 +250,19 @@ fn group_title(group: &str, labels: &[String], fixed: &str) -> String {
 }
 
 /// The steady-state detail window: the requested length, or two periods of the
-/// slowest response among the cases if that is longer. `periods` are the drive
-/// periods 1/f and the periods 1/f_dom of each case's dominant response.
+/// slowest response among the cases if that is longer. `periods` are the periods
+/// 1/f_dom of each case's dominant response (see [`response_period`]): what the
+/// reader sees — a released film rings at hundreds of Hz under a 10 Hz drive, and two
+/// drive periods of that ring would be a solid band.
+/// The period of a case's dominant response, 1/f_dom, or the drive period when the
+/// spectrum has no dominant peak (`None` for DC without one).
+pub fn response_period(dominant_hz: Option<f64>, drive_hz: Option<f64>) -> Option<f64> {
+    dominant_hz
+        .filter(|f| *f > 0.0)
+        .or(drive_hz.filter(|f| *f > 0.0))
+        .map(|f| 1.0 / f)
+}
+
 pub fn steady_window(requested: f64, periods: impl IntoIterator<Item = f64>) -> f64 {
     let slowest = periods
         .into_iter()
@@ -292,10 +303,10 @@ pub fn write_group_data(
         .iter()
         .filter_map(|o| o.simulation.as_ref().map(|s| (*o, s)))
         .collect();
-    // Two periods of the slowest response at least (drive and dominant frequency).
+    // Two periods of the slowest dominant response at least.
     let steady_window = self::steady_window(
         steady_window,
-        sims.iter().flat_map(|(o, s)| {
+        sims.iter().filter_map(|(o, s)| {
             let drive = o
                 .planned
                 .case
@@ -304,8 +315,7 @@ pub fn write_group_data(
                 .map(case_json)
                 .filter(|c| c.get("waveform").and_then(Value::as_str) != Some("dc"))
                 .and_then(|c| c.get("frequency_hz").and_then(Value::as_f64));
-            let dominant = s.dominant.map(|p| p.frequency_hz);
-            [drive, dominant].into_iter().flatten().map(|f| 1.0 / f)
+            response_period(s.dominant.map(|p| p.frequency_hz), drive)
         }),
     );
     let put = |name: &str, bytes: Vec<u8>| {
@@ -625,11 +635,7 @@ pub fn simulation_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>
         .and_then(|c| c.get("frequency_hz"))
         .and_then(Value::as_f64);
     let dominant = info.get("dominant_frequency_hz").and_then(Value::as_f64);
-    let sw = steady_window(
-        opts.steady_window,
-        [drive, dominant].into_iter().flatten().map(|f| 1.0 / f),
-    )
-    .min(end - start);
+    let sw = steady_window(opts.steady_window, response_period(dominant, drive)).min(end - start);
     files.extend(
         Figure::single(
             &facts,
@@ -1410,9 +1416,15 @@ mod tests {
 
     #[test]
     fn the_steady_window_holds_two_slowest_periods() {
-        // Fig. 9, dead load: 20 ms asked, 10 Hz drive (100 ms), 20 Hz response.
-        let w = steady_window(0.02, [0.1, 0.05, 0.1, 1.0 / 191.2]);
-        assert!(w >= 2.0 * 0.1, "{w}");
+        // Fig. 9, dead load: 20 ms asked, 10 Hz drive, responses at 20 Hz (50 ms).
+        let periods = [Some(20.0), Some(20.0), None].map(|d| response_period(d, Some(10.0)));
+        let w = steady_window(0.02, periods.into_iter().flatten());
+        assert_eq!(w, 2.0 * 0.1, "{w}: no dominant peak → the drive period");
+        let w = steady_window(0.02, [0.05, 0.05]);
+        assert_eq!(w, 0.1);
+        // A released film ringing at 274 Hz under a 10 Hz drive keeps the 20 ms asked.
+        let w = steady_window(0.02, response_period(Some(274.2), Some(10.0)));
+        assert_eq!(w, 0.02);
         assert_eq!(steady_window(0.5, [0.1]), 0.5, "a longer request stands");
         assert_eq!(steady_window(0.02, [f64::INFINITY, f64::NAN]), 0.02);
     }

@@ -105,9 +105,9 @@ fn simulate_plot_writes_five_figures_in_both_formats() {
     assert!(texts.iter().any(|t| t == "20 Hz"), "{texts:?}");
     let (texts, _, _) = parse_svg(&dir.join("r/phase.svg"));
     assert!(texts.iter().any(|t| t == "dλ/dt (1/s)"));
-    // 20 ms asked, but two periods of the 10 Hz drive are shown (0.2 s).
+    // 20 ms asked, but two periods of the 20 Hz response are shown (0.1 s).
     let (texts, _, _) = parse_svg(&dir.join("r/steady.svg"));
-    assert!(texts.iter().any(|t| t.contains("last 0.2 s")), "{texts:?}");
+    assert!(texts.iter().any(|t| t.contains("last 0.1 s")), "{texts:?}");
 }
 
 #[test]
@@ -508,18 +508,18 @@ fn group_figures_name_parameters_merge_equal_peak_labels_and_cover_two_periods()
     );
 
     // The steady-state detail covers two periods of the slowest response: the
-    // 10 Hz drive (0.1 s), although 20 ms is the default window.
+    // 20 Hz response to the 10 Hz drive (50 ms), although 20 ms is the default window.
     let steady = std::fs::read_to_string(dir.join("f/figures/factorial_steady.csv")).unwrap();
     let earliest = steady
         .lines()
         .skip(1)
         .filter_map(|l| l.split(',').nth(2)?.parse::<f64>().ok())
         .fold(0.0, f64::min);
-    assert!(earliest <= -0.2 + 1e-9, "window {earliest}");
+    assert!(earliest <= -0.1 + 1e-9, "window {earliest}");
     assert!(
         texts
             .iter()
-            .any(|t| t == "Steady-state detail (last 0.2 s)"),
+            .any(|t| t == "Steady-state detail (last 0.1 s)"),
         "{texts:?}"
     );
 }
