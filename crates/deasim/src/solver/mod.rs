@@ -445,17 +445,27 @@ pub(crate) fn turning_probes(x0: f64, m0: f64, x1: f64, m1: f64) -> ([f64; 5], u
             }
         }
     }
-    let mut inside: Vec<f64> = roots.into_iter().filter(|r| *r > 0.0 && *r < 1.0).collect();
-    inside.sort_by(f64::total_cmp);
+    // The roots inside (0, 1), ascending, without allocating (this runs every step).
+    let mut inside = [f64::NAN; 2];
+    let mut count = 0;
+    for r in roots {
+        if r > 0.0 && r < 1.0 {
+            inside[count] = r;
+            count += 1;
+        }
+    }
+    if count == 2 && inside[1] < inside[0] {
+        inside.swap(0, 1);
+    }
     let sign_change = m0 * m1 < 0.0;
-    if inside.is_empty() && !sign_change {
+    if count == 0 && !sign_change {
         return (out, 0);
     }
     let mut n = 0;
     out[n] = 0.0;
     n += 1;
     let mut prev = 0.0;
-    for r in inside.iter().copied().chain(std::iter::once(1.0)) {
+    for r in inside[..count].iter().copied().chain(std::iter::once(1.0)) {
         out[n] = 0.5 * (prev + r);
         n += 1;
         prev = r;
