@@ -201,27 +201,10 @@ fn bad_study_files_exit_2() {
     }
 }
 
-const LONG: &str = r#"
-name = "resumable"
-[baseline]
-preload = "released"
-duration = "1s"
-[vary]
-mode = "factorial"
-voltage = ["1kV", "2kV", "3kV", "4kV", "5kV", "6kV", "7kV", "8kV"]
-frequency = ["5Hz", "10Hz", "15Hz", "20Hz", "25Hz", "30Hz"]
-"#;
-
-fn journal_lines(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .map(|t| t.lines().count())
-        .unwrap_or(0)
-}
-
 #[test]
 fn killed_study_resumes_to_a_byte_identical_cases_csv() {
     let dir = scratch("resume");
-    std::fs::write(dir.join("s.toml"), LONG).unwrap();
+    std::fs::write(dir.join("s.toml"), SLOW_STUDY).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "full", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
 

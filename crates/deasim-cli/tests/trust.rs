@@ -22,24 +22,6 @@ length = ["10mm", "40mm"]
 prestretch = [1.2, 2.0]
 "#;
 
-/// 48 cases of about 40 ms each on one thread: long enough to be killed mid-way.
-const SLOW: &str = r#"
-name = "slow"
-[baseline]
-preload = "released"
-duration = "1s"
-[vary]
-mode = "factorial"
-voltage = ["1kV", "2kV", "3kV", "4kV", "5kV", "6kV", "7kV", "8kV"]
-frequency = ["5Hz", "10Hz", "15Hz", "20Hz", "25Hz", "30Hz"]
-"#;
-
-fn journal_lines(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .map(|t| t.lines().count())
-        .unwrap_or(0)
-}
-
 fn spawn(args: &[&str], cwd: &Path) -> Child {
     Command::new(env!("CARGO_BIN_EXE_deasim"))
         .args(args)
@@ -274,7 +256,7 @@ fn paper_study_killed_in_both_modes_resumes_byte_identical() {
 #[test]
 fn study_killed_at_many_points_resumes_byte_identical() {
     let dir = scratch("trust-kills");
-    std::fs::write(dir.join("s.toml"), SLOW).unwrap();
+    std::fs::write(dir.join("s.toml"), SLOW_STUDY).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "full", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let reference = std::fs::read(dir.join("full/cases.csv")).unwrap();
@@ -313,7 +295,7 @@ fn study_killed_at_many_points_resumes_byte_identical() {
 #[test]
 fn a_second_writer_is_refused_at_once() {
     let dir = scratch("trust-lock");
-    std::fs::write(dir.join("s.toml"), SLOW).unwrap();
+    std::fs::write(dir.join("s.toml"), SLOW_STUDY).unwrap();
     let mut first = spawn(
         &["study", "s.toml", "--out", "r", "--quiet", "--threads", "1"],
         &dir,
@@ -627,7 +609,7 @@ fn a_bad_vary_value_is_refused_with_its_place() {
 #[test]
 fn interrupted_study_says_how_to_resume() {
     let dir = scratch("trust-sigint");
-    std::fs::write(dir.join("s.toml"), SLOW).unwrap();
+    std::fs::write(dir.join("s.toml"), SLOW_STUDY).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "full", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     for sig in ["-INT", "-TERM"] {

@@ -30,3 +30,23 @@ pub fn stdout(o: &Output) -> String {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// A 48-case study of about 40 ms a case on one thread: long enough to be killed
+/// mid-way (the resume and interruption tests).
+pub const SLOW_STUDY: &str = r#"
+name = "slow"
+[baseline]
+preload = "released"
+duration = "1s"
+[vary]
+mode = "factorial"
+voltage = ["1kV", "2kV", "3kV", "4kV", "5kV", "6kV", "7kV", "8kV"]
+frequency = ["5Hz", "10Hz", "15Hz", "20Hz", "25Hz", "30Hz"]
+"#;
+
+/// The number of lines of a journal (0 when it does not exist).
+pub fn journal_lines(path: &Path) -> usize {
+    std::fs::read_to_string(path)
+        .map(|t| t.lines().count())
+        .unwrap_or(0)
+}
