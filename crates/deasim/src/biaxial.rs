@@ -224,6 +224,18 @@ impl OdeSystem<4> for BiaxialModel {
         }
     }
 
+    /// The thickness stretch λ₃ = 1/(λ₁λ₂): the indicators' quantity.
+    #[inline]
+    fn observed(&self, y: &[f64; 4]) -> f64 {
+        1.0 / (y[0] * y[1])
+    }
+
+    /// λ̇₃ = −λ₃ (λ̇₁/λ₁ + λ̇₂/λ₂), from the state's velocities (y′₀ = y₂, y′₁ = y₃).
+    #[inline]
+    fn observed_rate(&self, y: &[f64; 4], dy: &[f64; 4]) -> f64 {
+        -(dy[0] / y[0] + dy[1] / y[1]) / (y[0] * y[1])
+    }
+
     fn underflow_reason(&self, y: &[f64; 4]) -> FailureKind {
         if 1.0 / (y[0] * y[1]) < COLLAPSE_LAMBDA {
             FailureKind::Collapsed

@@ -759,6 +759,9 @@ spectrum_window = "hann"
         b.set("voltage", &text("10"), None).unwrap();
         b.set("thickness", &text("1m"), None).unwrap();
         b.set("frequency", &text("20kHz"), None).unwrap();
+        // A 20 kHz drive needs an output grid that resolves it (10 samples a period).
+        b.set("output_step", &text("1us"), None).unwrap();
+        b.set("duration", &text("10ms"), None).unwrap();
         let case = b.build().unwrap();
         let w = b.plausibility(&case);
         let keys: Vec<&str> = w.iter().map(|w| w.key).collect();

@@ -98,6 +98,31 @@ fn indicators_do_not_depend_on_the_output_step() {
 }
 
 #[test]
+fn extremes_bound_the_samples_of_the_trajectory() {
+    // λmax/λmin are of the trajectory's λ (λ₃ for a general biaxial film, not λ₁), and
+    // lie outside its samples by no more than the samples miss.
+    for (what, mut c) in cases() {
+        c.duration = 0.2;
+        let sim = simulate(&c).unwrap();
+        let ind = sim.indicators.clone().unwrap();
+        let l = &sim.trajectory.lambda;
+        let hi = l.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let lo = l.iter().copied().fold(f64::INFINITY, f64::min);
+        let span = hi - lo;
+        assert!(
+            ind.lambda_max >= hi - 1e-12 && ind.lambda_max <= hi + 0.05 * span + 1e-9,
+            "{what}: λmax {} vs samples {hi}",
+            ind.lambda_max
+        );
+        assert!(
+            ind.lambda_min <= lo + 1e-12 && ind.lambda_min >= lo - 0.05 * span - 1e-9,
+            "{what}: λmin {} vs samples {lo}",
+            ind.lambda_min
+        );
+    }
+}
+
+#[test]
 fn samples_alone_would_not_do() {
     // The test above is sensitive: the cubic through the 1e-4 s samples (the method
     // before the solver located extremes) misses λmax of the L0 = 5 mm film by > 1e-4.
