@@ -393,12 +393,21 @@ pub struct SimulateArgs {
     /// The case flags.
     #[command(flatten)]
     pub flags: CaseFlags,
-    /// Output folder for trajectory.csv, indicators.json and spectrum.csv.
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
+    /// Output folder [default: out/simulate for simulate, out/frequency-response for
+    /// frequency-response].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Print the indicators as JSON on stdout instead of the summary table.
     #[arg(long)]
     pub json: bool,
+}
+
+impl SimulateArgs {
+    /// `--out`, or the command's default folder (each command has its own under
+    /// `out/`, so that none is inside another's result folder).
+    pub fn out_dir(&self, default: &str) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| PathBuf::from(default))
+    }
 }
 
 impl SimulateArgs {
@@ -480,6 +489,22 @@ pub fn run(cli: Cli) -> Result<()> {
                 args.save_trajectories,
                 plot,
             )?;
+            // The folder is complete (report and manifest) before anything is printed, so
+            // a closed standard output cannot leave it unfinished.
+            let report = if args.report {
+                Some(crate::report::write_report(
+                    &args.out,
+                    &format!("deasim study — {}", study.name),
+                    None,
+                    &[crate::report::ReportStudy {
+                        heading: study.name.clone(),
+                        dir: args.out.clone(),
+                    }],
+                )?)
+            } else {
+                None
+            };
+            rd.finish()?;
             let failed = records.iter().filter(|r| r.status != "ok").count();
             println!(
                 "study '{}': {} cases ({} not ok) in {:.2} s → {}",
@@ -498,19 +523,9 @@ pub fn run(cli: Cli) -> Result<()> {
             if plot.is_some() {
                 println!("  figures in {}", args.out.join("figures").display());
             }
-            if args.report {
-                let (path, n) = crate::report::write_report(
-                    &args.out,
-                    &format!("deasim study — {}", study.name),
-                    None,
-                    &[crate::report::ReportStudy {
-                        heading: study.name.clone(),
-                        dir: args.out.clone(),
-                    }],
-                )?;
+            if let Some((path, n)) = report {
                 println!("  report ({n} figures): {}", path.display());
             }
-            rd.finish()?;
             Ok(())
         }
         Command::Rank(args) => {

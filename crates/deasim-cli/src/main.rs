@@ -18,7 +18,28 @@ mod tables;
 use clap::Parser;
 use std::process::ExitCode;
 
+/// A failed write to standard output (a closed pipe, a full disk) ends the run with
+/// one `error:` line and exit 1, like any other I/O error, instead of the standard
+/// library's panic; every other panic keeps the default report.
+fn report_stdout_failures() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let msg = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if let Some(why) = msg.strip_prefix("failed printing to stdout: ") {
+            eprintln!("error: cannot write to standard output: {why}");
+            std::process::exit(1);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    report_stdout_failures();
     let args = cli::Cli::parse();
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,

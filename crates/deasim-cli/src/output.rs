@@ -143,6 +143,9 @@ impl ResultDir {
         }
         fs::create_dir_all(dir)
             .with_context(|| format!("cannot create output folder {}", dir.display()))?;
+        // deasim's mark on a folder: its lock file (left in place) or a manifest. Without
+        // either, no file there is known to be deasim's, whatever its name.
+        let marked = dir.join(LOCK).exists() || dir.join(MANIFEST).exists();
         let lock = lock(dir)?;
         let names = entries(dir)?;
         let had_files = !names.is_empty();
@@ -165,11 +168,12 @@ impl ResultDir {
             Existing::Force if had_files => {
                 let listed = manifest_entries(dir).unwrap_or_default();
                 let known = |n: &str| {
-                    KNOWN.contains(&n)
-                        || n.starts_with(TMP_PREFIX)
-                        || n.contains(".tmp-")
-                        || n.ends_with(".svg")
-                        || n.ends_with(".png")
+                    (marked
+                        && (KNOWN.contains(&n)
+                            || n.starts_with(TMP_PREFIX)
+                            || n.contains(".tmp-")
+                            || n.ends_with(".svg")
+                            || n.ends_with(".png")))
                         || listed
                             .iter()
                             .any(|(p, _, _)| p.split('/').next() == Some(n))
@@ -440,8 +444,11 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
+    use std::os::unix::fs::PermissionsExt;
     let mut tmp = tempfile::Builder::new()
         .prefix(TMP_PREFIX)
+        // As any file a tool writes (the umask applies): tempfile's default is 0600.
+        .permissions(fs::Permissions::from_mode(0o644))
         .tempfile_in(dir)
         .with_context(|| format!("cannot write to folder {}", dir.display()))?;
     tmp.write_all(contents)

@@ -64,11 +64,8 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         });
     }
     tables::print_warnings(&warnings);
-    let rd = output::ResultDir::open(
-        &args.case.out,
-        output::Existing::from_force(args.force),
-        false,
-    )?;
+    let out = args.case.out_dir("out/frequency-response");
+    let rd = output::ResultDir::open(&out, output::Existing::from_force(args.force), false)?;
     let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
@@ -97,7 +94,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
             d.restarted.to_string(),
         ])?;
     }
-    let path = args.case.out.join("frequency_response.csv");
+    let path = out.join("frequency_response.csv");
     output::write_atomic(&path, &w.into_inner().map_err(|e| e.into_error())?)?;
     let peak = |v: &[deasim::response::ResponsePoint]| {
         v.iter()
@@ -123,12 +120,9 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     });
     let mut text = serde_json::to_string_pretty(&v)?;
     text.push('\n');
-    output::write_atomic(
-        &args.case.out.join("frequency_response.json"),
-        text.as_bytes(),
-    )?;
+    output::write_atomic(&out.join("frequency_response.json"), text.as_bytes())?;
     let figures = if args.plot {
-        crate::figures::frequency_response_figure(&args.case.out, format)?
+        crate::figures::frequency_response_figure(&out, format)?
     } else {
         Vec::new()
     };

@@ -26,11 +26,12 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let case = build_case(args)?;
     tables::print_warnings(&tables::case_warnings(args, &case)?);
     let plot = cmd.figures.options()?;
-    let rd = output::ResultDir::open(&args.out, output::Existing::from_force(cmd.force), false)?;
+    let out = args.out_dir("out/simulate");
+    let rd = output::ResultDir::open(&out, output::Existing::from_force(cmd.force), false)?;
     let sim = simulate(&case)?;
-    let mut written = output::write_simulation(&args.out, &case, &sim)?;
+    let mut written = output::write_simulation(&out, &case, &sim)?;
     if cmd.plot {
-        written.extend(crate::figures::simulation_figures(&args.out, &plot)?);
+        written.extend(crate::figures::simulation_figures(&out, &plot)?);
     }
     rd.finish()?;
     if args.json {

@@ -63,6 +63,16 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
         "rest_lambda": model.rest_stretch(),
     });
     if let Some(path) = &args.curve {
+        // Replace a regular file only: never a device, FIFO or folder given by mistake.
+        if let Ok(m) = std::fs::symlink_metadata(path) {
+            if !m.is_file() {
+                anyhow::bail!(deasim::Error::invalid(
+                    "curve",
+                    &path.display().to_string(),
+                    "exists and is not a regular file: give a new file name or a CSV file to replace",
+                ));
+            }
+        }
         let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record([
             "lambda",

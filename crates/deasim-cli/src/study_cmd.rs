@@ -725,12 +725,71 @@ pub fn read_cases(path: &Path) -> Result<Vec<CaseRecord>> {
         ))
         .into());
     }
-    let mut out = Vec::new();
+    let mut out: Vec<CaseRecord> = Vec::new();
+    let mut ids = std::collections::HashSet::new();
     for (i, r) in rdr.deserialize().enumerate() {
-        let rec: CaseRecord = r.map_err(|e| file_err(format!("row {}: {e}", i + 2)))?;
+        let row = i + 2;
+        let rec: CaseRecord = r.map_err(|e| file_err(format!("row {row}: {e}")))?;
+        check_record(&rec).map_err(|why| file_err(format!("row {row}: {why}")))?;
+        if !ids.insert(rec.case_id) {
+            return Err(file_err(format!("row {row}: case {} appears twice", rec.case_id)).into());
+        }
         out.push(rec);
     }
     Ok(out)
+}
+
+/// The statuses a cases.csv row may carry.
+const STATUSES: [&str; 8] = [
+    "ok",
+    "collapsed",
+    "diverged",
+    "non_finite",
+    "step_underflow",
+    "too_many_steps",
+    "unstable",
+    "invalid",
+];
+
+/// What a run can have written in a cases.csv row: a known status, finite
+/// indicators in their ranges (As, Mp, Ts ≥ 0, 0 < λmin ≤ λmax), and an `ok` row
+/// with As, λmax and λmin. Anything else was edited, and is not ranked.
+fn check_record(r: &CaseRecord) -> std::result::Result<(), String> {
+    if !STATUSES.contains(&r.status.as_str()) {
+        return Err(format!(
+            "status '{}' is not one deasim writes ({})",
+            r.status,
+            STATUSES.join(", ")
+        ));
+    }
+    let cells = [
+        ("steady_amplitude", r.steady_amplitude, 0.0),
+        ("overshoot_percent", r.overshoot_percent, 0.0),
+        ("settling_time", r.settling_time, 0.0),
+        ("lambda_max", r.lambda_max, f64::MIN_POSITIVE),
+        ("lambda_min", r.lambda_min, f64::MIN_POSITIVE),
+    ];
+    for (name, v, lo) in cells {
+        if let Some(x) = v {
+            if !(x.is_finite() && x >= lo) {
+                return Err(format!(
+                    "{name} = {x} is not a value a run writes (finite, {})",
+                    if lo > 0.0 { "> 0" } else { ">= 0" }
+                ));
+            }
+        }
+    }
+    if let (Some(lo), Some(hi)) = (r.lambda_min, r.lambda_max) {
+        if lo > hi {
+            return Err(format!("lambda_min = {lo} exceeds lambda_max = {hi}"));
+        }
+    }
+    if r.status == "ok"
+        && (r.steady_amplitude.is_none() || r.lambda_max.is_none() || r.lambda_min.is_none())
+    {
+        return Err("an ok case without steady_amplitude, lambda_max or lambda_min".to_string());
+    }
+    Ok(())
 }
 
 /// Refuses `--modulator lp` when no case of the study was run at that pre-stretch,

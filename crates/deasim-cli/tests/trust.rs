@@ -675,3 +675,130 @@ fn rank_names_missing_columns_and_modulators() {
     assert!(stderr(&o).contains("settling_time"), "{}", stderr(&o));
     assert!(!dir.join("k2").exists());
 }
+
+#[test]
+fn rank_refuses_cells_no_run_writes() {
+    let dir = scratch("trust-rank-cells");
+    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
+        .status
+        .success());
+    let text = std::fs::read_to_string(dir.join("r/cases.csv")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let edit = |name: &str, value: &str| {
+        let mut l = lines.clone();
+        let mut cells: Vec<String> = l[1].split(',').map(String::from).collect();
+        cells[col(name)] = value.to_string();
+        l[1] = cells.join(",");
+        l.join("\n") + "\n"
+    };
+    for (name, value, why) in [
+        ("steady_amplitude", "NaN", "steady_amplitude"),
+        ("steady_amplitude", "inf", "steady_amplitude"),
+        ("steady_amplitude", "-5", "steady_amplitude"),
+        ("lambda_min", "0", "lambda_min"),
+        ("settling_time", "-1", "settling_time"),
+        ("status", "bogus", "status 'bogus'"),
+        ("status", "", "status ''"),
+    ] {
+        std::fs::write(dir.join("t.csv"), edit(name, value)).unwrap();
+        let o = deasim(&["rank", "t.csv", "--out", "k"], &dir);
+        assert_eq!(o.status.code(), Some(2), "{name}={value}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("row 2") && e.contains(why),
+            "{name}={value}: {e}"
+        );
+        assert!(!dir.join("k").exists());
+    }
+    // A duplicated row.
+    lines.push(lines[1].clone());
+    std::fs::write(dir.join("t.csv"), lines.join("\n") + "\n").unwrap();
+    let o = deasim(&["rank", "t.csv", "--out", "k"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("appears twice"), "{}", stderr(&o));
+}
+
+#[test]
+fn force_keeps_files_deasim_did_not_write_whatever_their_name() {
+    // A folder deasim never wrote (no lock file, no manifest): a file named like one of
+    // deasim's is the user's, and --force refuses rather than delete it.
+    let dir = scratch("trust-force-names");
+    std::fs::create_dir_all(dir.join("z")).unwrap();
+    std::fs::write(dir.join("z/trajectory.csv"), "precious\n").unwrap();
+    let o = deasim(
+        &["simulate", "--duration", "0.05s", "--out", "z", "--force"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("trajectory.csv"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("z/trajectory.csv")).unwrap(),
+        "precious\n"
+    );
+    // A folder deasim did write is replaced.
+    assert!(
+        deasim(&["simulate", "--duration", "0.05s", "--out", "w"], &dir)
+            .status
+            .success()
+    );
+    let o = deasim(
+        &["simulate", "--duration", "0.05s", "--out", "w", "--force"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn devices_and_fifos_are_neither_read_nor_replaced() {
+    let dir = scratch("trust-devices");
+    let fifo = dir.join("f");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let started = Instant::now();
+    for args in [
+        vec!["simulate", "--config", "f", "--out", "o"],
+        vec!["study", "f", "--out", "o"],
+        vec!["rank", "f", "--out", "o"],
+    ] {
+        let o = deasim(&args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("not a regular file"), "{}", stderr(&o));
+    }
+    assert!(
+        started.elapsed() < Duration::from_secs(20),
+        "a FIFO blocked"
+    );
+    // statics --curve onto a FIFO (or a device) is refused, and it stays a FIFO.
+    let o = deasim(&["statics", "--prestretch", "1", "--curve", "f"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+}
+
+#[test]
+fn a_closed_standard_output_is_an_error_not_a_panic() {
+    let dir = scratch("trust-stdout");
+    let o = Command::new(env!("CARGO_BIN_EXE_deasim"))
+        .args(["simulate", "--duration", "0.05s", "--out", "o"])
+        .current_dir(&dir)
+        .stdout(std::fs::File::create("/dev/full").unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.starts_with("error: cannot write to standard output") && !e.contains("panicked"),
+        "{e}"
+    );
+    // The folder was completed before the summary was printed.
+    assert!(dir.join("o/manifest.json").is_file());
+}

@@ -1,9 +1,10 @@
 //! Reading the user's input files, bounded.
 //!
 //! Every text input (case, study and material TOML files, a study's `cases.csv`)
-//! goes through [`read_text`]: it refuses a file larger than a limit *before*
-//! reading it whole, so `--config /dev/zero` or a multi-gigabyte file is a clear
-//! error, not an exhausted machine. Not-found and not-UTF-8 are named as such.
+//! goes through [`read_text`]: it refuses what is not a regular file (a device such
+//! as `/dev/zero`, a FIFO that would block) and a file larger than a limit *before*
+//! reading it whole, so no input exhausts the machine or hangs. Not-found and
+//! not-UTF-8 are named as such.
 
 use crate::error::{Error, Result};
 use std::io::Read;
@@ -22,6 +23,18 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String> {
         path: path.to_path_buf(),
         message,
     };
+    // stat first: opening a FIFO would block until a writer comes, and a device is
+    // no input file (/dev/zero never ends).
+    if let Ok(m) = std::fs::metadata(path) {
+        if m.is_dir() {
+            return Err(file_err("is a folder, not a file".to_string()));
+        }
+        if !m.is_file() {
+            return Err(file_err(
+                "not a regular file (a device, FIFO or socket); give a file".to_string(),
+            ));
+        }
+    }
     let file = std::fs::File::open(path).map_err(|e| {
         file_err(match e.kind() {
             std::io::ErrorKind::NotFound => "file not found".to_string(),
