@@ -69,11 +69,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn endless_input_stops_at_the_limit() {
+    fn devices_fifos_and_large_files_are_refused() {
         let err = read_text(Path::new("/dev/zero"), 1024)
             .unwrap_err()
             .to_string();
+        assert!(err.contains("not a regular file"), "{err}");
+        // A FIFO is refused without opening it (opening would wait for a writer).
+        let fifo = std::env::temp_dir().join(format!("deasim-fifo-{}", std::process::id()));
+        let _ = std::fs::remove_file(&fifo);
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let err = read_text(&fifo, 1024).unwrap_err().to_string();
+            assert!(err.contains("not a regular file"), "{err}");
+            let _ = std::fs::remove_file(&fifo);
+        }
+        // A regular file over the limit.
+        let big = std::env::temp_dir().join(format!("deasim-big-{}", std::process::id()));
+        std::fs::write(&big, vec![b'a'; 2048]).unwrap();
+        let err = read_text(&big, 1024).unwrap_err().to_string();
         assert!(err.contains("larger than the input limit"), "{err}");
+        let _ = std::fs::remove_file(&big);
     }
 
     #[test]

@@ -371,11 +371,22 @@ impl DeaModel {
     /// Linearised natural frequency about the zero-voltage equilibrium, Hz:
     /// ω² = Bλₑ³/(1 + 2Aλₑ³) · (W″(λₑ) − (3/2) q λₑ^(−5/2)).
     pub fn natural_frequency_hz(&self) -> f64 {
-        let l = self.rest_stretch();
+        self.local_frequency_hz(self.rest_stretch())
+    }
+
+    /// The frequency of small oscillations the stiffness at a thickness stretch λ
+    /// sets (the formula of [`DeaModel::natural_frequency_hz`] at any λ, equilibrium or
+    /// not), Hz: how fast the film moves when it passes through λ. A strain-stiffening
+    /// film swinging to small λ rings far faster there than about its rest state.
+    pub fn local_frequency_hz(&self, l: f64) -> f64 {
         let l3 = l.powi(3);
         let k = self.law.thickness_stiffness(l) - 1.5 * self.q * l.powf(-2.5);
         let omega2 = self.b * l3 / (1.0 + 2.0 * self.a * l3) * k;
-        omega2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+        if omega2.is_finite() {
+            omega2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+        } else {
+            0.0
+        }
     }
 }
 

@@ -200,7 +200,18 @@ impl Case {
                 ));
             }
         }
-        OutputGrid::covering(self.duration, self.output_step)?;
+        let grid = OutputGrid::covering(self.duration, self.output_step)?;
+        if grid.len < 3 {
+            return Err(Error::out_of_range(
+                "duration",
+                self.duration,
+                &format!(
+                    "gives {} output samples at output_step = {} s; the indicators need at least 3",
+                    grid.len,
+                    crate::error::number(self.output_step)
+                ),
+            ));
+        }
         Ok(())
     }
 
@@ -398,15 +409,30 @@ pub struct Simulation {
 pub const MIN_SAMPLES_PER_RING: f64 = 4.0;
 
 /// The warnings of a completed run.
-fn run_warnings(case: &Case, natural_frequency_hz: f64, dominant: Option<f64>) -> Vec<String> {
+fn run_warnings(
+    case: &Case,
+    natural_frequency_hz: f64,
+    ring_frequency_hz: f64,
+    dominant: Option<f64>,
+) -> Vec<String> {
     let mut w = Vec::new();
     let fnat = natural_frequency_hz;
-    if case.solver.method == Method::Rk4 && case.solver.dt * fnat * RK4_STEPS_PER_RING > 1.0 {
+    // The fastest of the local ring (the stiffest state passed through) and the
+    // dominant response.
+    let ring = ring_frequency_hz.max(dominant.unwrap_or(0.0));
+    if case.solver.method == Method::Rk4 && case.solver.dt * ring * RK4_STEPS_PER_RING > 1.0 {
         w.push(format!(
-            "the fixed step dt = {} s does not resolve the film's ring (fₙ = {fnat:.2} Hz, dt·fₙ = {:.3}): RK4's numerical damping and phase error distort the response; use dt ≤ 1/(20 fₙ) = {:.3e} s or an adaptive solver",
+            "the fixed step dt = {} s does not resolve the film's ring (up to {ring:.1} Hz where the film is stiffest, dt·f = {:.3}): RK4's numerical damping and phase error distort the response; use dt ≤ 1/(20 f) = {:.3e} s or an adaptive solver",
             crate::error::number(case.solver.dt),
-            case.solver.dt * fnat,
-            1.0 / (RK4_STEPS_PER_RING * fnat)
+            case.solver.dt * ring,
+            1.0 / (RK4_STEPS_PER_RING * ring)
+        ));
+    }
+    if let Some(p) = case.drive.period().filter(|p| *p > case.duration) {
+        w.push(format!(
+            "the run ({} s) is shorter than one drive period ({} s): the indicators are those of a step response (DC definitions), not of a periodic steady state",
+            crate::error::number(case.duration),
+            crate::error::number(p)
         ));
     }
     let fastest = fnat.max(dominant.unwrap_or(0.0));
@@ -451,7 +477,18 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
             ))
         }
     };
+    // What a fixed step must resolve: the stiffest state the film passes through.
+    let ring_frequency_hz = if case.solver.method == Method::Rk4 {
+        run.trajectory
+            .lambda
+            .iter()
+            .map(|&l| model.local_frequency_hz(l))
+            .fold(model.natural_frequency_hz(), f64::max)
+    } else {
+        model.natural_frequency_hz()
+    };
     let derived = Derived {
+        ring_frequency_hz,
         prestress_pa: model.prestress(),
         dead_load_pa: model.dead_load(),
         natural_frequency_hz: model.natural_frequency_hz(),
@@ -464,6 +501,8 @@ pub fn simulate(case: &Case) -> Result<Simulation> {
 /// Indicators and spectrum of a sampled response, and the run's report.
 fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
     let trajectory = run.trajectory;
+    // A failure is classified by the ring about the rest state: near a genuine
+    // pull-in the elastic stiffness at λ → 0 is large, but the film is collapsing.
     let status = classify(case, run.status, derived.natural_frequency_hz);
     // A run that stopped early has no steady state: its numbers would describe a
     // truncated record, so none are reported (the status says why and when).
@@ -530,6 +569,7 @@ fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
             run_warnings(
                 case,
                 derived.natural_frequency_hz,
+                derived.ring_frequency_hz,
                 dominant.map(|d| d.frequency_hz),
             )
         } else {
@@ -598,6 +638,7 @@ fn simulate_biaxial(case: &Case) -> Result<Simulation> {
     let grid = OutputGrid::covering(case.duration, case.output_step)?;
     let run = integrate(&model, model.initial_state(), case, grid, Extra::InPlane)?;
     let derived = Derived {
+        ring_frequency_hz: model.natural_frequency_hz(),
         prestress_pa: model.prestress().0,
         dead_load_pa: model.dead_loads().0,
         natural_frequency_hz: model.natural_frequency_hz(),
@@ -609,6 +650,9 @@ fn simulate_biaxial(case: &Case) -> Result<Simulation> {
 
 /// Design quantities reported with a run.
 struct Derived {
+    /// The fastest local ring over the run (RK4 runs; else fₙ), Hz: what a fixed step
+    /// must resolve.
+    ring_frequency_hz: f64,
     prestress_pa: f64,
     dead_load_pa: f64,
     natural_frequency_hz: f64,

@@ -271,6 +271,46 @@ fn an_inaccurate_fixed_step_is_marked() {
 }
 
 #[test]
+fn the_stiffest_state_sets_the_step_rk4_needs() {
+    // Released VHB4910 at λp = 1.6 rings at 274 Hz but swings through λ ≈ 0.39, where
+    // it is stiff enough to ring at ≈ 1 kHz: RK4 at dt = 5e-5 s (1/(20 fₙ) about the
+    // rest state would allow 2.8e-4 s) is 3 % off in As, and marked.
+    let mut c = Case::paper_baseline();
+    c.preload = Preload::Released;
+    let reference = indicators(&c).steady_amplitude;
+    c.solver = SolverSettings {
+        method: Method::Rk4,
+        dt: 5e-5,
+        ..SolverSettings::default()
+    };
+    c.output_step = 2e-4;
+    let sim = simulate(&c).unwrap();
+    let off = (sim.indicators.unwrap().steady_amplitude - reference).abs() / reference;
+    assert!(off > 0.01, "the test needs an inaccurate step: {off}");
+    assert!(
+        sim.warnings
+            .iter()
+            .any(|w| w.contains("where the film is stiffest")),
+        "{:?}",
+        sim.warnings
+    );
+}
+
+#[test]
+fn a_run_shorter_than_a_drive_period_is_marked() {
+    let mut c = Case::paper_baseline();
+    c.duration = 0.05; // the 10 Hz drive's period is 0.1 s
+    let sim = simulate(&c).unwrap();
+    assert!(
+        sim.warnings
+            .iter()
+            .any(|w| w.contains("shorter than one drive period")),
+        "{:?}",
+        sim.warnings
+    );
+}
+
+#[test]
 fn an_output_grid_that_aliases_the_ring_is_marked() {
     let mut c = Case::paper_baseline();
     c.output_step = 2e-3; // 500 Hz sampling, ring at 314 Hz
@@ -307,6 +347,8 @@ fn hostile_settings_are_refused_before_any_work() {
     refuse(&|c| c.duration = 5e4, "output_step");
     // A pre-stretch that leaves no thickness is bad input, not a pull-in at t = 0.
     refuse(&|c| c.prestretch = 1e300, "prestretch");
+    // Fewer than three output samples: nothing to measure.
+    refuse(&|c| c.duration = 1e-4, "duration");
     let mut c = Case::paper_baseline();
     c.drive = Drive::new(Waveform::Sine, 10e3, 1e6).unwrap();
     let err = simulate(&c).unwrap_err().to_string();
