@@ -51,8 +51,8 @@ enum Command {
     /// Run the paper's whole study in both preload modes, rank it, and write the data
     /// of Figs. 2-11 with a comparison to the paper's findings.
     Reproduce(ReproduceArgs),
-    /// Redraw the figures of a result folder (simulate, study --plot or reproduce)
-    /// from its saved files, without simulating again.
+    /// Redraw the figures of a result folder (simulate, study --plot, rank --plot,
+    /// frequency-response or reproduce) from its saved files, without simulating again.
     Plot(PlotCommand),
 }
 

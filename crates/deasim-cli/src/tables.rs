@@ -124,7 +124,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         "deasim simulate: {} | {} ({}, s{} = {:.2} kPa) | L0 = {}, H0 = {} | V0 = {} {} at {}{} | {} s, {}",
         case.material.name(),
         match case.biaxial_y() {
-            Some(y) => format!("λ0x = {}, λ0y = {y} (general biaxial, 2 DOF)", case.prestretch),
+            Some(y) => format!("λ0x = {}, λ0y = {y}, general biaxial (2 DOF)", case.prestretch),
             None => format!("λp = {}", case.prestretch),
         },
         case.preload,

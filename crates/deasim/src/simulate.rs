@@ -194,8 +194,17 @@ impl Case {
                     "output_step",
                     self.output_step,
                     &format!(
-                        "gives fewer than {MIN_SAMPLES_PER_PERIOD} samples per drive period (1/f = {p:e} s), so trajectory and spectrum would alias the drive: use output_step ≤ {:e} s",
-                        p / (2.0 * MIN_SAMPLES_PER_PERIOD)
+                        "gives fewer than {MIN_SAMPLES_PER_PERIOD} samples per drive period (1/f = {p:e} s), so trajectory and spectrum would alias the drive: use output_step ≤ {:e} s{}",
+                        p / (2.0 * MIN_SAMPLES_PER_PERIOD),
+                        {
+                            // The finer grid must also fit the output-point limit.
+                            let longest = crate::solver::MAX_OUTPUT_POINTS * p / (2.0 * MIN_SAMPLES_PER_PERIOD);
+                            if self.duration > longest {
+                                format!(" with a duration ≤ {longest:.3e} s (at most {:e} output points)", crate::solver::MAX_OUTPUT_POINTS)
+                            } else {
+                                String::new()
+                            }
+                        }
                     ),
                 ));
             }
