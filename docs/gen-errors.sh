@@ -29,6 +29,7 @@ printf 'name = "huge"\n[vary]\nmode = "factorial"\nvoltage = [1e3,2e3,3e3,4e3,5e
 printf 'case_id,group,value\n0,voltage,1kV\n' > renamed-cases.csv
 mkdir -p full && touch full/something && mkdir -p empty
 ln -s empty link
+mkfifo fifo
 run() {
     local out code
     out=$("$D" "$@" 2>&1 >/dev/null); code=$?
@@ -83,6 +84,9 @@ run simulate --material missing/film.toml
 run simulate --material VHB4911
 run simulate --config /dev/zero
 run simulate --out link
+run simulate --config fifo
+run statics --prestretch 1 --curve fifo
+run simulate --duration 1e-4
 run simulate --plot --format jpeg
 run simulate --plot --steady-window 0s
 run plot missing
