@@ -336,7 +336,15 @@ fn journal_records_are_checked_against_the_plan() {
     let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let journal = std::fs::read_to_string(dir.join("r/journal.jsonl")).unwrap();
-    let lines: Vec<&str> = journal.lines().collect();
+    // Cases finish in any order on two threads: put case 0's record first.
+    let mut lines: Vec<&str> = journal.lines().collect();
+    let first = lines
+        .iter()
+        .position(|l| l.starts_with("{\"case_id\":0,"))
+        .unwrap();
+    let case0 = lines.remove(first);
+    lines.insert(0, case0);
+    let journal = format!("{}\n", lines.join("\n"));
     // As a killed run leaves it: no manifest, no cases.csv (a complete folder whose
     // journal was edited is refused by its manifest already).
     std::fs::remove_file(dir.join("r/manifest.json")).unwrap();
