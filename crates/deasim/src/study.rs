@@ -400,7 +400,14 @@ impl Study {
         }
         let modulate_at = section_offset(text, "[modulate]");
         for &lp in &self.modulator {
-            check("prestretch", &RawValue::Number(lp), modulate_at)?;
+            let v = RawValue::Number(lp);
+            check("prestretch", &v, modulate_at)?;
+            // A modulator pre-stretch is a whole repeat of the space: out of range, it
+            // is refused here rather than run as a repeat of invalid cases.
+            crate::prestretch::validate_prestretch(lp).map_err(|e| Error::File {
+                path: path.to_path_buf(),
+                message: format!("{}{e}", locate_value(text, modulate_at, "prestretch", &v)),
+            })?;
         }
         Ok(())
     }
@@ -777,6 +784,18 @@ mod tests {
                 (3e3, "square"),
                 (3e3, "dc")
             ]
+        );
+    }
+
+    #[test]
+    fn a_modulator_prestretch_out_of_range_is_refused_up_front() {
+        let text = "name = \"m\"\n[vary]\nmode = \"oat\"\nvoltage = [\"1kV\"]\n[modulate]\nprestretch = [1.2, 0.5]\n";
+        let err = Study::from_toml_str(text, Path::new("m.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("m.toml") && err.contains("prestretch = 0.5"),
+            "{err}"
         );
     }
 
