@@ -66,12 +66,12 @@ pub fn damping(case: &Case) -> String {
     if case.damping_ratio != 0.0 {
         format!(
             " | damping ζ = {}",
-            deasim::case::compact(case.damping_ratio)
+            deasim::error::number(case.damping_ratio)
         )
     } else if case.damping_coefficient != 0.0 {
         format!(
             " | damping c = {} 1/s",
-            deasim::case::compact(case.damping_coefficient)
+            deasim::error::number(case.damping_coefficient)
         )
     } else {
         String::new()

@@ -6,19 +6,6 @@ use common::*;
 use std::path::Path;
 use std::process::Command;
 
-const STUDY: &str = r#"
-name = "small"
-[baseline]
-duration = "0.2s"
-output_step = "0.2ms"
-[vary]
-mode = "oat"
-voltage = ["1kV", "5kV"]
-length = ["10mm", "40mm"]
-[modulate]
-prestretch = [1.2, 2.0]
-"#;
-
 fn rows(path: &Path) -> Vec<csv::StringRecord> {
     csv::Reader::from_path(path)
         .unwrap()
@@ -30,7 +17,7 @@ fn rows(path: &Path) -> Vec<csv::StringRecord> {
 #[test]
 fn oat_study_with_modulator_writes_cases_and_study_json() {
     let dir = scratch("oat");
-    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let mut rdr = csv::Reader::from_path(dir.join("r/cases.csv")).unwrap();
@@ -65,7 +52,7 @@ fn oat_study_with_modulator_writes_cases_and_study_json() {
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let dir = scratch("threads");
-    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     for (t, out) in [("1", "one"), ("2", "two")] {
         let o = deasim(
             &["study", "s.toml", "--out", out, "--threads", t, "--quiet"],
@@ -129,7 +116,7 @@ fn collapsing_case_is_recorded_with_its_status() {
 #[test]
 fn rank_writes_the_design_files_in_order() {
     let dir = scratch("rank");
-    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
         .status
         .success());
@@ -269,7 +256,7 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
 #[test]
 fn torn_journal_line_is_recomputed() {
     let dir = scratch("torn");
-    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
         .status
         .success());
@@ -297,11 +284,11 @@ fn torn_journal_line_is_recomputed() {
 #[test]
 fn resume_refuses_a_changed_study_and_force_starts_over() {
     let dir = scratch("changed");
-    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
         .status
         .success());
-    std::fs::write(dir.join("s.toml"), STUDY.replace("5kV", "6kV")).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY.replace("5kV", "6kV")).unwrap();
     let o = deasim(
         &["study", "s.toml", "--out", "r", "--quiet", "--resume"],
         &dir,

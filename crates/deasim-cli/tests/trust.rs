@@ -8,20 +8,6 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A study of 12 short cases (a few ms each).
-const SMALL: &str = r#"
-name = "small"
-[baseline]
-duration = "0.2s"
-output_step = "0.2ms"
-[vary]
-mode = "oat"
-voltage = ["1kV", "5kV"]
-length = ["10mm", "40mm"]
-[modulate]
-prestretch = [1.2, 2.0]
-"#;
-
 fn spawn(args: &[&str], cwd: &Path) -> Child {
     Command::new(env!("CARGO_BIN_EXE_deasim"))
         .args(args)
@@ -85,7 +71,7 @@ fn column(path: &Path, name: &str) -> Vec<String> {
 #[test]
 fn study_case_flags_override_the_baseline() {
     let dir = scratch("trust-flags");
-    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "plain", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = deasim(
@@ -332,7 +318,7 @@ fn a_second_writer_is_refused_at_once() {
 #[test]
 fn journal_records_are_checked_against_the_plan() {
     let dir = scratch("trust-journal");
-    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let journal = std::fs::read_to_string(dir.join("r/journal.jsonl")).unwrap();
@@ -410,7 +396,7 @@ fn journal_records_are_checked_against_the_plan() {
 #[test]
 fn force_removes_what_it_replaces_and_only_that() {
     let dir = scratch("trust-force");
-    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     let o = deasim(
         &["study", "s.toml", "--out", "r", "--quiet", "--plot"],
         &dir,
@@ -448,7 +434,7 @@ fn simulate_and_rank_refuse_a_non_empty_folder_without_force() {
     forced.push("--force");
     let o = deasim(&forced, &dir);
     assert!(o.status.success(), "{}", stderr(&o));
-    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
         .status
         .success());
@@ -552,7 +538,7 @@ fn runaway_plans_threads_and_inputs_are_refused() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("200000"), "{}", stderr(&o));
     // Threads.
-    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     let o = deasim(
         &[
             "study",
@@ -658,7 +644,7 @@ fn interrupted_study_says_how_to_resume() {
 #[test]
 fn rank_names_missing_columns_and_modulators() {
     let dir = scratch("trust-rank");
-    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
         .status
         .success());
@@ -687,7 +673,7 @@ fn rank_names_missing_columns_and_modulators() {
 #[test]
 fn rank_refuses_cells_no_run_writes() {
     let dir = scratch("trust-rank-cells");
-    std::fs::write(dir.join("s.toml"), SMALL).unwrap();
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
     assert!(deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir)
         .status
         .success());

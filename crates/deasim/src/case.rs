@@ -489,7 +489,7 @@ impl std::fmt::Display for Warning {
             f,
             "{} = {} {} is outside {}",
             self.key,
-            compact(self.value),
+            crate::error::number(self.value),
             self.unit,
             self.message
         )?;
@@ -497,18 +497,6 @@ impl std::fmt::Display for Warning {
             write!(f, ": plain numbers are SI; did you mean {s}?")?;
         }
         Ok(())
-    }
-}
-
-/// A number as a person writes it: `40`, `0.5`, `1e-300` (not 300 zeros).
-pub fn compact(x: f64) -> String {
-    let a = x.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if (1e-4..1e15).contains(&a) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
     }
 }
 
@@ -534,7 +522,7 @@ pub fn plausibility(case: &Case) -> Vec<Warning> {
         units
             .iter()
             .find(|(_, scale)| (lo..=hi).contains(&(x * scale)))
-            .map(|(u, _)| format!("{}{u}", compact(x)))
+            .map(|(u, _)| format!("{}{u}", crate::error::number(x)))
     };
     let l0 = case.geometry.half_length();
     if !(PLAUSIBLE_LENGTH.0..=PLAUSIBLE_LENGTH.1).contains(&l0) {
@@ -848,9 +836,6 @@ spectrum_window = "hann"
                 "{key}: {err}"
             );
         }
-        assert_eq!(compact(1e-300), "1e-300");
-        assert_eq!(compact(40.0), "40");
-        assert_eq!(compact(-0.0), "0");
     }
 
     #[test]

@@ -101,10 +101,13 @@ impl Error {
     }
 }
 
-/// A number for a message: plain in [1e-4, 1e7), in exponent form outside (so
-/// `1e300` is not printed with three hundred digits), always round-tripping.
+/// A number as a person writes it, for messages: plain in [1e-4, 1e7), in exponent
+/// form outside (so `1e300` is not printed with three hundred digits), `0` for ±0,
+/// always round-tripping.
 pub fn number(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&x.abs()) {
+    if x == 0.0 {
+        "0".into()
+    } else if !x.is_finite() || (1e-4..1e7).contains(&x.abs()) {
         format!("{x}")
     } else {
         format!("{x:e}")
@@ -130,5 +133,19 @@ pub(crate) fn require_finite(name: &str, value: f64) -> Result<f64> {
         Ok(value)
     } else {
         Err(Error::out_of_range(name, value, "must be a finite number"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    #[test]
+    fn numbers_read_as_written() {
+        assert_eq!(number(1e-300), "1e-300");
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(40.0), "40");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(0.0001), "0.0001");
     }
 }

@@ -224,24 +224,6 @@ impl Case {
         Ok(())
     }
 
-    /// A rough count of the right-hand-side evaluations this case will take, for
-    /// sizing jobs before they run: RK4 4·duration/dt; the adaptive methods about
-    /// 300 per period of the faster of the ring (fₙ) and the response (2f) at the
-    /// default tolerances (measured on the paper's baseline: 475,922 evaluations for
-    /// 5 s at fₙ = 313.8 Hz), times (rtol/1e-11)^(−1/8).
-    pub fn estimated_rhs_evaluations(&self) -> f64 {
-        if self.solver.method == Method::Rk4 {
-            return 4.0 * self.duration / self.solver.dt;
-        }
-        let ring = self
-            .model()
-            .map(|m| m.natural_frequency_hz())
-            .unwrap_or(0.0);
-        let forced = self.drive.period().map_or(0.0, |p| 2.0 / p);
-        let f = ring.max(forced).max(1.0 / self.duration);
-        300.0 * self.duration * f * (self.solver.rtol / 1e-11).powf(-1.0 / 8.0)
-    }
-
     /// λ₀ᵧ when the pre-stretch is not equi-biaxial (λ₀ᵧ ≠ λ₀ₓ).
     pub fn biaxial_y(&self) -> Option<f64> {
         self.prestretch_y.filter(|&y| y != self.prestretch)

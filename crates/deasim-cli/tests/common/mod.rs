@@ -50,3 +50,17 @@ pub fn journal_lines(path: &Path) -> usize {
         .map(|t| t.lines().count())
         .unwrap_or(0)
 }
+
+/// A study of 12 short cases (a few ms each): an OAT space and its modulator repeat.
+pub const SMALL_STUDY: &str = r#"
+name = "small"
+[baseline]
+duration = "0.2s"
+output_step = "0.2ms"
+[vary]
+mode = "oat"
+voltage = ["1kV", "5kV"]
+length = ["10mm", "40mm"]
+[modulate]
+prestretch = [1.2, 2.0]
+"#;
