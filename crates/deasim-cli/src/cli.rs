@@ -1,6 +1,6 @@
 //! Argument definitions and dispatch.
 
-use crate::{output, reproduce_cmd, response_cmd, simulate_cmd, statics_cmd, study_cmd, tables};
+use crate::{reproduce_cmd, response_cmd, simulate_cmd, statics_cmd, study_cmd, tables};
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use deasim::material::{Hyperelastic, Material};
@@ -76,7 +76,7 @@ pub struct FigureArgs {
 
 impl FigureArgs {
     /// The plot options, validated.
-    pub fn options(&self) -> Result<crate::figures::PlotOptions> {
+    pub fn options(&self) -> Result<deasim_plot::figures::PlotOptions> {
         let steady_window = parse_quantity("steady_window", &self.steady_window, Dimension::Time)?;
         if steady_window <= 0.0 {
             anyhow::bail!(deasim::Error::out_of_range(
@@ -85,8 +85,8 @@ impl FigureArgs {
                 "must be > 0 s"
             ));
         }
-        Ok(crate::figures::PlotOptions {
-            format: self.format.parse::<crate::plot::Format>()?.with_svg(),
+        Ok(deasim_plot::figures::PlotOptions {
+            format: self.format.parse::<deasim_plot::plot::Format>()?.with_svg(),
             voltage_trace: !self.no_voltage_trace,
             steady_window,
             log_spectrum: self.log_spectrum,
@@ -472,7 +472,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 args.design.directions.as_deref(),
             )?;
             let plot_opts = if args.report {
-                crate::figures::PlotOptions {
+                deasim_plot::figures::PlotOptions {
                     format: plot_opts.format.with_svg(),
                     ..plot_opts
                 }
@@ -492,11 +492,11 @@ pub fn run(cli: Cli) -> Result<()> {
             // The folder is complete (report and manifest) before anything is printed, so
             // a closed standard output cannot leave it unfinished.
             let report = if args.report {
-                Some(crate::report::write_report(
+                Some(deasim_plot::report::write_report(
                     &args.out,
                     &format!("deasim study — {}", study.name),
                     None,
-                    &[crate::report::ReportStudy {
+                    &[deasim_plot::report::ReportStudy {
                         heading: study.name.clone(),
                         dir: args.out.clone(),
                     }],
@@ -533,20 +533,20 @@ pub fn run(cli: Cli) -> Result<()> {
                 args.design.weights.as_deref(),
                 args.design.directions.as_deref(),
             )?;
-            let format = args.format.parse::<crate::plot::Format>()?.with_svg();
+            let format = args.format.parse::<deasim_plot::plot::Format>()?.with_svg();
             let records = study_cmd::read_cases(&args.cases)?;
             study_cmd::check_modulator(&records, args.modulator)?;
             let rows = study_cmd::design_rows(&records, args.modulator);
             let ranking = deasim::design::rank(&rows, &settings)?;
             study_cmd::check_input_outside(&args.cases, &args.out)?;
-            let rd = output::ResultDir::open(
+            let rd = deasim_study::folder::ResultDir::open(
                 &args.out,
-                output::Existing::from_force(args.force),
+                deasim_study::folder::Existing::from_force(args.force),
                 false,
             )?;
             let mut files = study_cmd::write_ranking(&args.out, &ranking)?;
             if args.plot {
-                let opts = crate::figures::PlotOptions {
+                let opts = deasim_plot::figures::PlotOptions {
                     format,
                     ..Default::default()
                 };
@@ -554,7 +554,9 @@ pub fn run(cli: Cli) -> Result<()> {
                     Some(lp) => format!("{} at λp = {lp}", args.cases.display()),
                     None => args.cases.display().to_string(),
                 };
-                files.extend(crate::figures::ranking_figures(&args.out, &name, &opts)?);
+                files.extend(deasim_plot::figures::ranking_figures(
+                    &args.out, &name, &opts,
+                )?);
             }
             rd.finish()?;
             print!("{}", study_cmd::ranking_table(&ranking, 10));
@@ -576,9 +578,9 @@ pub fn run(cli: Cli) -> Result<()> {
             let mut plot = args.figures.options()?;
             // The report inlines the SVGs.
             plot.format = plot.format.with_svg();
-            let rd = output::ResultDir::open(
+            let rd = deasim_study::folder::ResultDir::open(
                 &args.out,
-                output::Existing::from_force(args.force),
+                deasim_study::folder::Existing::from_force(args.force),
                 false,
             )?;
             reproduce_cmd::run(&args.out, &opts, &settings, &plot)?;
@@ -591,37 +593,37 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Plot(args) => {
             let mut opts = args.figures.options()?;
-            let kind = crate::figures::result_kind(&args.dir)?;
+            let kind = deasim_plot::figures::result_kind(&args.dir)?;
             // The folder must be one consistent set (its manifest), and is locked
             // while its figures are redrawn; its manifest is rewritten at the end.
-            let rd = output::ResultDir::update(&args.dir)?;
-            if args.report || kind == crate::figures::ResultKind::Reproduce {
+            let rd = deasim_study::folder::ResultDir::update(&args.dir)?;
+            if args.report || kind == deasim_plot::figures::ResultKind::Reproduce {
                 opts.format = opts.format.with_svg();
             }
-            let files = crate::figures::plot_dir(&args.dir, &opts)?;
+            let files = deasim_plot::figures::plot_dir(&args.dir, &opts)?;
             println!(
                 "drew {} figure files in {}",
                 files.len(),
                 args.dir.display()
             );
-            if kind == crate::figures::ResultKind::Reproduce {
+            if kind == deasim_plot::figures::ResultKind::Reproduce {
                 let (path, n) = reproduce_cmd::write_report(&args.dir)?;
                 println!("report ({n} figures): {}", path.display());
             } else if args.report {
                 anyhow::ensure!(
-                    kind == crate::figures::ResultKind::Study,
+                    kind == deasim_plot::figures::ResultKind::Study,
                     deasim::Error::invalid(
                         "report",
                         &args.dir.display().to_string(),
                         "a report needs a study or reproduce folder"
                     )
                 );
-                let name = crate::figures::read_index(&args.dir.join("figures"))?.study;
-                let (path, n) = crate::report::write_report(
+                let name = deasim_study::figure_data::read_index(&args.dir.join("figures"))?.study;
+                let (path, n) = deasim_plot::report::write_report(
                     &args.dir,
                     &format!("deasim study — {name}"),
                     None,
-                    &[crate::report::ReportStudy {
+                    &[deasim_plot::report::ReportStudy {
                         heading: name.clone(),
                         dir: args.dir.clone(),
                     }],
@@ -634,7 +636,10 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Materials { json } => {
             let presets = Material::presets();
             if json {
-                let list: Vec<_> = presets.iter().map(output::material_json).collect();
+                let list: Vec<_> = presets
+                    .iter()
+                    .map(deasim_study::records::material_json)
+                    .collect();
                 println!("{}", serde_json::to_string_pretty(&list)?);
             } else {
                 print!("{}", tables::materials(&presets));

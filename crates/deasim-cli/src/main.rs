@@ -4,10 +4,6 @@
 //! numerics live in the `deasim` library crate.
 
 mod cli;
-mod figures;
-mod output;
-mod plot;
-mod report;
 mod reproduce_cmd;
 mod response_cmd;
 mod simulate_cmd;
@@ -44,7 +40,7 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            if let Some(i) = err.downcast_ref::<output::Interrupted>() {
+            if let Some(i) = err.downcast_ref::<deasim_study::folder::Interrupted>() {
                 // SIGINT / SIGTERM: what was saved and how to go on, like a shell's 128 + 2.
                 eprintln!("{i}");
                 return ExitCode::from(130);

@@ -1,8 +1,6 @@
 //! `deasim reproduce`: the paper's whole study, ranked, with the data of every figure
 //! (Figs. 2–11) in both preload modes, and a comparison with the paper's findings.
 
-use crate::figures::{csv_from_rows, write_group_data, write_index, FigureIndex, PlotOptions};
-use crate::output::write_atomic;
 use crate::study_cmd::{
     design_rows, execute, ranking_table, write_ranking, write_study, CaseRecord, RunOptions,
 };
@@ -10,12 +8,15 @@ use anyhow::Result;
 use deasim::design::{self, DesignSettings, Ranking};
 use deasim::model::Preload;
 use deasim::study::{CaseOutcome, Study};
+use deasim_plot::figures::PlotOptions;
+use deasim_study::figure_data::{csv_from_rows, write_group_data, write_index, FigureIndex};
+use deasim_study::folder::write_atomic;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
 /// The preload modes, as folder names.
-pub const MODES: [&str; 2] = ["dead-load", "released"];
+pub use deasim_study::folder::REPRODUCE_MODES as MODES;
 
 /// Figures 3–9: the paper's parameter group of each.
 pub const FIGURE_GROUPS: [(&str, &str); 7] = [
@@ -94,7 +95,7 @@ fn one_mode(
         study: study.name.clone(),
         paper_numbers: true,
         groups: Vec::new(),
-        baseline: crate::output::case_json(&study.baseline_case()?),
+        baseline: deasim_study::records::case_json(&study.baseline_case()?),
     };
     let window = plot.steady_window;
     index.groups.push(write_group_data(
@@ -135,7 +136,7 @@ fn one_mode(
         fig.join("fig11_parameter_ranking.csv"),
     )?;
     std::fs::remove_dir_all(&tmp)?;
-    crate::figures::study_figures(dir, plot)?;
+    deasim_plot::figures::study_figures(dir, plot)?;
     Ok(ModeResult {
         records,
         ranking,
@@ -270,14 +271,14 @@ pub fn run(
 /// Writes `out/report/index.html` from a reproduce folder (both modes and summary.md).
 pub fn write_report(out: &Path) -> Result<(std::path::PathBuf, usize)> {
     let summary = std::fs::read_to_string(out.join("summary.md")).ok();
-    let studies: Vec<crate::report::ReportStudy> = MODES
+    let studies: Vec<deasim_plot::report::ReportStudy> = MODES
         .iter()
-        .map(|m| crate::report::ReportStudy {
+        .map(|m| deasim_plot::report::ReportStudy {
             heading: format!("Preload: {m}"),
             dir: out.join(m),
         })
         .collect();
-    crate::report::write_report(
+    deasim_plot::report::write_report(
         out,
         "deasim reproduce — Wu, Cole & Wongratanaphisan (Actuators 2026, 15, 252)",
         summary.as_deref(),

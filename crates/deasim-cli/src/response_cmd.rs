@@ -2,10 +2,10 @@
 //! and down (the library's [`deasim::response`]), its files and its figure.
 
 use crate::cli::FrequencyResponseArgs;
-use crate::plot::Format;
-use crate::{output, tables};
+use crate::tables;
 use anyhow::Result;
 use deasim::units::{parse_quantity, Dimension};
+use deasim_plot::plot::Format;
 
 /// Case keys that a sweep cannot honour, with why: refused rather than replaced.
 const REFUSED_KEYS: [(&str, &str); 4] = [
@@ -65,7 +65,11 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     }
     tables::print_warnings(&warnings);
     let out = args.case.out_dir("out/frequency-response");
-    let rd = output::ResultDir::open(&out, output::Existing::from_force(args.force), false)?;
+    let rd = deasim_study::folder::ResultDir::open(
+        &out,
+        deasim_study::folder::Existing::from_force(args.force),
+        false,
+    )?;
     let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
@@ -95,7 +99,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         ])?;
     }
     let path = out.join("frequency_response.csv");
-    output::write_atomic(&path, &w.into_inner().map_err(|e| e.into_error())?)?;
+    deasim_study::folder::write_atomic(&path, &w.into_inner().map_err(|e| e.into_error())?)?;
     let peak = |v: &[deasim::response::ResponsePoint]| {
         v.iter()
             .filter(|p| p.ok)
@@ -120,9 +124,9 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     });
     let mut text = serde_json::to_string_pretty(&v)?;
     text.push('\n');
-    output::write_atomic(&out.join("frequency_response.json"), text.as_bytes())?;
+    deasim_study::folder::write_atomic(&out.join("frequency_response.json"), text.as_bytes())?;
     let figures = if args.plot {
-        crate::figures::frequency_response_figure(&out, format)?
+        deasim_plot::figures::frequency_response_figure(&out, format)?
     } else {
         Vec::new()
     };
@@ -190,7 +194,7 @@ fn failure_summary(name: &str, bad: &[deasim::response::ResponsePoint], n: usize
 /// the duration follows from --periods (null), the output step is the one used (null:
 /// period/200).
 fn sweep_case_json(case: &deasim::simulate::Case, output_step: Option<f64>) -> serde_json::Value {
-    let mut v = output::case_json(case);
+    let mut v = deasim_study::records::case_json(case);
     if let Some(obj) = v.as_object_mut() {
         obj.insert("frequency_hz".into(), serde_json::Value::Null);
         obj.insert("duration_s".into(), serde_json::Value::Null);

@@ -1,7 +1,7 @@
 //! `deasim simulate`.
 
 use crate::cli::{SimulateArgs, SimulateCommand};
-use crate::{output, tables};
+use crate::tables;
 use anyhow::Result;
 use deasim::case::{CaseBuilder, RawValue};
 use deasim::simulate::{simulate, Case};
@@ -27,17 +27,21 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
     tables::print_warnings(&tables::case_warnings(args, &case)?);
     let plot = cmd.figures.options()?;
     let out = args.out_dir("out/simulate");
-    let rd = output::ResultDir::open(&out, output::Existing::from_force(cmd.force), false)?;
+    let rd = deasim_study::folder::ResultDir::open(
+        &out,
+        deasim_study::folder::Existing::from_force(cmd.force),
+        false,
+    )?;
     let sim = simulate(&case)?;
-    let mut written = output::write_simulation(&out, &case, &sim)?;
+    let mut written = deasim_study::records::write_simulation(&out, &case, &sim)?;
     if cmd.plot {
-        written.extend(crate::figures::simulation_figures(&out, &plot)?);
+        written.extend(deasim_plot::figures::simulation_figures(&out, &plot)?);
     }
     rd.finish()?;
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&output::indicators_json(&case, &sim))?
+            serde_json::to_string_pretty(&deasim_study::records::indicators_json(&case, &sim))?
         );
     } else {
         print!("{}", tables::summary(&case, &sim, &written));

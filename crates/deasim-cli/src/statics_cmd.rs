@@ -2,9 +2,9 @@
 //! (the library's [`deasim::statics`]), its files and its figure.
 
 use crate::cli::StaticsArgs;
-use crate::plot::Format;
-use crate::{output, tables};
+use crate::tables;
 use anyhow::Result;
+use deasim_plot::plot::Format;
 
 /// Computes and prints the statics of a design; writes the curve (and its figure).
 pub fn run(args: &StaticsArgs) -> Result<()> {
@@ -90,9 +90,9 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
                 p.stable.to_string(),
             ])?;
         }
-        output::write_atomic(path, &w.into_inner().map_err(|e| e.into_error())?)?;
+        deasim_study::folder::write_atomic(path, &w.into_inner().map_err(|e| e.into_error())?)?;
         if args.plot {
-            crate::figures::statics_figure(
+            deasim_plot::figures::statics_figure(
                 path,
                 &format!(
                     "{} at λp = {} ({})",

@@ -1,12 +1,14 @@
 //! `deasim study`, `deasim rank` and the shared file formats (cases.csv, study.json,
 //! ranking files).
 
-use crate::figures::{write_group_data, write_index, FigureIndex, PlotOptions, MAX_OVERLAY};
-pub use crate::output::Existing;
-use crate::output::{case_json, write_atomic, Interrupted, ResultDir};
 use anyhow::{Context, Result};
 use deasim::design::{self, DesignSettings, Ranking, Row, AXES};
 use deasim::study::{self, CaseOutcome, PlannedCase, Study};
+use deasim_plot::figures::PlotOptions;
+use deasim_study::figure_data::{write_group_data, write_index, FigureIndex, MAX_OVERLAY};
+pub use deasim_study::folder::Existing;
+use deasim_study::folder::{write_atomic, Interrupted, ResultDir};
+use deasim_study::records::case_json;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -383,7 +385,7 @@ pub fn run_study(
         if save_trajectories {
             if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
                 let d = dir.join("cases").join(o.planned.id.to_string());
-                if let Err(e) = crate::output::write_simulation(&d, case, sim) {
+                if let Err(e) = deasim_study::records::write_simulation(&d, case, sim) {
                     return fail(e);
                 }
             }
@@ -487,7 +489,7 @@ pub fn study_plots(
     }
     std::fs::create_dir_all(&fig)?;
     write_index(&fig, &index)?;
-    crate::figures::study_figures(dir, plot)
+    deasim_plot::figures::study_figures(dir, plot)
 }
 
 /// The plausibility warnings of a study's cases ([`deasim::case::plausibility`]),
@@ -578,10 +580,14 @@ pub struct CaseRecord {
 }
 
 /// The identity of a material's resolved parameters: the first 16 hex digits of the
-/// SHA-256 of its canonical JSON ([`crate::output::material_json`]), so that two
+/// SHA-256 of its canonical JSON ([`deasim_study::records::material_json`]), so that two
 /// different films of one name are told apart.
 pub fn material_fingerprint(m: &deasim::material::Material) -> String {
-    crate::output::fingerprint(crate::output::material_json(m).to_string().as_bytes())
+    deasim_study::folder::fingerprint(
+        deasim_study::records::material_json(m)
+            .to_string()
+            .as_bytes(),
+    )
 }
 
 /// The parameter columns of a planned case (its result columns empty).
@@ -864,7 +870,7 @@ pub fn write_study(
     if save_trajectories {
         for o in outcomes {
             if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
-                crate::output::write_simulation(
+                deasim_study::records::write_simulation(
                     &dir.join("cases").join(o.planned.id.to_string()),
                     case,
                     sim,

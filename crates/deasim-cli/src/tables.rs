@@ -7,31 +7,7 @@ use deasim::simulate::{Case, Simulation};
 use std::fmt::Write;
 use std::path::PathBuf;
 
-/// Formats a quantity with an SI prefix: 0.04 m → "40 mm".
-pub fn si(value: f64, unit: &str) -> String {
-    // −0 prints as 0.
-    let value = value + 0.0;
-    let a = value.abs();
-    let (scale, prefix) = if a == 0.0 {
-        (1.0, "")
-    } else if a >= 1e6 {
-        (1e-6, "M")
-    } else if a >= 1e3 {
-        (1e-3, "k")
-    } else if a >= 1.0 {
-        (1.0, "")
-    } else if a >= 1e-3 {
-        (1e3, "m")
-    } else if a >= 1e-6 {
-        (1e6, "µ")
-    } else {
-        (1e9, "n")
-    };
-    let x = value * scale;
-    let text = format!("{x:.4}");
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    format!("{text} {prefix}{unit}")
-}
+pub use deasim::units::format_si as si;
 
 /// The settings of a command line's case as a builder: the `--config` file, then the
 /// flags over it (what `simulate_cmd::build_case` builds), so that a command can ask

@@ -194,6 +194,34 @@ fn numeric_prefix_len(s: &str) -> usize {
     i
 }
 
+/// Formats an SI value with an SI prefix for people: `format_si(0.04, "m")` → "40 mm"
+/// (four decimals at most, trailing zeros dropped; −0 prints as 0). The inverse, up
+/// to rounding, of [`parse_quantity`] on the unspaced text.
+pub fn format_si(value: f64, unit: &str) -> String {
+    // −0 prints as 0.
+    let value = value + 0.0;
+    let a = value.abs();
+    let (scale, prefix) = if a == 0.0 {
+        (1.0, "")
+    } else if a >= 1e6 {
+        (1e-6, "M")
+    } else if a >= 1e3 {
+        (1e-3, "k")
+    } else if a >= 1.0 {
+        (1.0, "")
+    } else if a >= 1e-3 {
+        (1e3, "m")
+    } else if a >= 1e-6 {
+        (1e6, "µ")
+    } else {
+        (1e9, "n")
+    };
+    let x = value * scale;
+    let text = format!("{x:.4}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    format!("{text} {prefix}{unit}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

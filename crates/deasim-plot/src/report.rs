@@ -3,9 +3,9 @@
 //! resolved parameters, a comparison between the studies (dead load vs released)
 //! and a Markdown summary (the paper comparison of `reproduce`).
 
-use crate::figures::{case_facts, read_index, FigureIndex};
-use crate::output::write_atomic;
 use anyhow::{Context, Result};
+use deasim_study::figure_data::{case_facts, read_index, FigureIndex};
+use deasim_study::folder::write_atomic;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

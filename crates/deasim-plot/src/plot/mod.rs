@@ -238,12 +238,12 @@ impl Figure {
         }
         if format.svg() {
             let p = stem.with_extension("svg");
-            crate::output::write_atomic(&p, self.to_svg()?.as_bytes())?;
+            deasim_study::folder::write_atomic(&p, self.to_svg()?.as_bytes())?;
             files.push(p);
         }
         if format.png() {
             let p = stem.with_extension("png");
-            crate::output::write_atomic(&p, &self.to_png()?)?;
+            deasim_study::folder::write_atomic(&p, &self.to_png()?)?;
             files.push(p);
         }
         Ok(files)

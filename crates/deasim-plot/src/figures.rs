@@ -5,11 +5,13 @@
 //! ranking files of `study --plot` and `reproduce`), so `deasim plot DIR` redraws
 //! exactly what the run drew, without simulating again.
 
-use crate::output::{case_json, write_atomic};
 use crate::plot::{Bars, Figure, Format, Lines, Mark, Panel, Polygon, Radar, Series, Table};
 use anyhow::{bail, Context, Result};
-use deasim::study::CaseOutcome;
-use serde::{Deserialize, Serialize};
+use deasim_study::figure_data::{
+    case_facts, read_index, response_period, steady_window, value_label, write_index, FigureIndex,
+    GroupEntry, INDICATORS, TRANSIENT_WINDOW,
+};
+use deasim_study::folder::REPRODUCE_MODES;
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -38,12 +40,6 @@ impl Default for PlotOptions {
     }
 }
 
-/// Length of the early-transient detail, s (the paper's Fig. 2c).
-pub const TRANSIENT_WINDOW: f64 = 0.2;
-
-/// Groups with more cases than this get no overlaid trace figures (unreadable).
-pub const MAX_OVERLAY: usize = 10;
-
 /// Most polygons on one radar: a larger group shows its best-scoring values.
 pub const MAX_RADAR: usize = 12;
 
@@ -56,416 +52,8 @@ fn panel_letter(k: usize) -> String {
     }
 }
 
-/// The five indicators as (CSV column, axis name with unit).
-const INDICATORS: [(&str, &str); 5] = [
-    ("steady_amplitude", "As"),
-    ("overshoot_percent", "Mp (%)"),
-    ("settling_time", "Ts (s)"),
-    ("lambda_max", "λmax"),
-    ("lambda_min", "λmin"),
-];
-
 /// Radar axis names, in the order of the ranking files' `*_norm` columns.
 const RADAR_AXES: [&str; 5] = ["As", "Mp", "Ts", "λmax", "λmin"];
-
-/// One group of overlaid cases in `figures/index.json`.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct GroupEntry {
-    /// File prefix of its data and figures (`fig3_length`, or the group name).
-    pub prefix: String,
-    /// The study group (parameter) it shows.
-    pub group: String,
-    /// Title: the group and the parameters its cases share.
-    pub title: String,
-    /// Whether the full time record and the 0.2 s transient were saved (Fig. 2).
-    pub time: bool,
-}
-
-/// `figures/index.json`: what a study's figure data holds.
-#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
-pub struct FigureIndex {
-    /// The study's name.
-    pub study: String,
-    /// Name the figures as the paper's (fig10_radar, fig11_comprehensive).
-    pub paper_numbers: bool,
-    /// The groups.
-    pub groups: Vec<GroupEntry>,
-    /// The resolved baseline case (as in indicators.json), if known.
-    #[serde(default)]
-    pub baseline: Value,
-}
-
-/// Labelled values of a resolved case (from its JSON), in a fixed order.
-pub fn case_facts(case: &Value) -> Vec<(&'static str, String)> {
-    let num = |k: &str| case.get(k).and_then(Value::as_f64);
-    let text = |k: &str| {
-        case.get(k)
-            .and_then(Value::as_str)
-            .unwrap_or("")
-            .to_string()
-    };
-    let si = crate::tables::si;
-    let mut v = vec![(
-        "material",
-        case.pointer("/material/name")
-            .and_then(Value::as_str)
-            .unwrap_or("?")
-            .to_string(),
-    )];
-    if let Some(x) = num("prestretch") {
-        v.push(("prestretch", format!("λp = {x}")));
-    }
-    if let Some(x) = num("length_m") {
-        v.push(("length", format!("L0 = {}", si(x, "m"))));
-    }
-    if let Some(x) = num("thickness_m") {
-        v.push(("thickness", format!("H0 = {}", si(x, "m"))));
-    }
-    if let Some(x) = num("voltage_v") {
-        v.push(("voltage", format!("V0 = {}", si(x, "V"))));
-    }
-    if let Some(x) = num("frequency_hz") {
-        v.push(("frequency", format!("f = {}", si(x, "Hz"))));
-    }
-    v.push(("waveform", text("waveform")));
-    v.push(("preload", text("preload")));
-    if let Some(z) = num("damping_ratio").filter(|z| *z > 0.0) {
-        v.push(("damping_ratio", format!("ζ = {z}")));
-    }
-    if let Some(c) = num("damping_coefficient_per_s").filter(|c| *c > 0.0) {
-        v.push(("damping_coefficient", format!("c = {c}/s")));
-    }
-    v
-}
-
-/// The facts shared by all `cases` (what a figure over them holds fixed).
-fn shared_facts(cases: &[Value]) -> String {
-    let all: Vec<Vec<(&str, String)>> = cases.iter().map(case_facts).collect();
-    let Some(first) = all.first() else {
-        return String::new();
-    };
-    first
-        .iter()
-        .filter(|f| all.iter().all(|c| c.contains(f)))
-        .map(|f| f.1.clone())
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// The symbol of a study parameter in legends ("λp", "L0", …), or its name.
-fn symbol(key: &str) -> &str {
-    match key {
-        "prestretch" => "λp",
-        "prestretch_y" => "λp,y",
-        "length" => "L0",
-        "thickness" => "H0",
-        "voltage" => "V0",
-        "frequency" => "f",
-        "damping_ratio" => "ζ",
-        "damping_coefficient" => "c",
-        other => other,
-    }
-}
-
-/// A value with a unit suffix spaced as in print: "5mm" → "5 mm", "10kV" → "10 kV".
-fn spaced(value: &str) -> String {
-    let n = value
-        .char_indices()
-        .take_while(|(_, c)| c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E'))
-        .map(|(i, c)| i + c.len_utf8())
-        .last()
-        .unwrap_or(0);
-    // "1e" of "1eV" is not a number: back off to the longest numeric prefix.
-    let n = (0..=n)
-        .rev()
-        .find(|&k| k > 0 && value[..k].parse::<f64>().is_ok())
-        .unwrap_or(0);
-    let (num, unit) = value.split_at(n);
-    if n > 0 && unit.starts_with(|c: char| c.is_alphabetic()) {
-        format!("{num} {unit}")
-    } else {
-        value.to_string()
-    }
-}
-
-/// A case's legend label that names its parameter: value "1.2" of group "prestretch"
-/// → "λp = 1.2", "5mm" of "length" → "L0 = 5 mm", a factorial case
-/// "voltage=2kV frequency=5Hz" → "V0 = 2 kV, f = 5 Hz". Other groups keep the value.
-pub fn value_label(group: &str, value: &str) -> String {
-    if value.contains('=') {
-        return value
-            .split_whitespace()
-            .map(|kv| match kv.split_once('=') {
-                Some((k, v)) => format!("{} = {}", symbol(k), spaced(v)),
-                None => kv.to_string(),
-            })
-            .collect::<Vec<_>>()
-            .join(", ");
-    }
-    // "prestretch (Fig. 2 pair)" is the pre-stretch too.
-    let key = group.split_whitespace().next().unwrap_or("");
-    let known = symbol(key) != key || matches!(key, "material" | "waveform" | "preload" | "solver");
-    if known {
-        format!("{} = {}", symbol(key), spaced(value))
-    } else {
-        value.to_string()
-    }
-}
-
-/// The parameters a group of "k=v k=v" labels varies, in order ("voltage × frequency").
-fn varied_keys(labels: &[String]) -> Vec<String> {
-    let mut keys: Vec<String> = Vec::new();
-    for l in labels {
-        for kv in l.split_whitespace() {
-            if let Some((k, _)) = kv.split_once('=') {
-                if !keys.iter().any(|x| x == k) {
-                    keys.push(k.to_string());
-                }
-            }
-        }
-    }
-    keys
-}
-
-/// The title of a group figure: what it varies, then what it holds fixed.
-fn group_title(group: &str, labels: &[String], fixed: &str) -> String {
-    let keys = varied_keys(labels);
-    let head = match group {
-        "factorial" if !keys.is_empty() => format!("Factorial over {}", keys.join(" × ")),
-        "list" if !keys.is_empty() => format!("Cases varying {}", keys.join(", ")),
-        g => {
-            let key = g.split_whitespace().next().unwrap_or("");
-            if symbol(key) != key {
-                format!("Effect of {key} {}{}", symbol(key), &g[key.len()..])
-            } else {
-                format!("Effect of {g}")
-            }
-        }
-    };
-    if fixed.is_empty() {
-        head
-    } else {
-        format!("{head} — {fixed}")
-    }
-}
-
-/// The steady-state detail window: the requested length, or two periods of the
-/// slowest response among the cases if that is longer. `periods` are the periods
-/// 1/f_dom of each case's dominant response (see [`response_period`]): what the
-/// reader sees — a released film rings at hundreds of Hz under a 10 Hz drive, and two
-/// drive periods of that ring would be a solid band.
-/// The period of a case's dominant response, 1/f_dom, or the drive period when the
-/// spectrum has no dominant peak (`None` for DC without one).
-pub fn response_period(dominant_hz: Option<f64>, drive_hz: Option<f64>) -> Option<f64> {
-    dominant_hz
-        .filter(|f| *f > 0.0)
-        .or(drive_hz.filter(|f| *f > 0.0))
-        .map(|f| 1.0 / f)
-}
-
-pub fn steady_window(requested: f64, periods: impl IntoIterator<Item = f64>) -> f64 {
-    let slowest = periods
-        .into_iter()
-        .filter(|p| p.is_finite() && *p > 0.0)
-        .fold(0.0, f64::max);
-    requested.max(2.0 * slowest)
-}
-
-/// A CSV file's bytes from a header and rows of cells.
-pub fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header)?;
-    for r in rows {
-        w.write_record(&r)?;
-    }
-    Ok(w.into_inner().map_err(|e| e.into_error())?)
-}
-
-fn opt(x: Option<f64>) -> String {
-    x.map(|v| format!("{v:e}")).unwrap_or_default()
-}
-
-/// Writes the long-format figure data of one group of cases into `dir`:
-/// `{prefix}_indicators.csv`, `_spectrum.csv`, `_steady.csv` (the last
-/// `steady_window` s), `_phase.csv` and, when `full_time`, `_time.csv` and
-/// `_transient.csv` (the first 0.2 s). Returns the group's index entry.
-pub fn write_group_data(
-    dir: &Path,
-    prefix: &str,
-    group: &str,
-    cases: &[&CaseOutcome],
-    full_time: bool,
-    steady_window: f64,
-) -> Result<GroupEntry> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let label = |o: &CaseOutcome| o.planned.label.clone();
-    let sims: Vec<(&CaseOutcome, &deasim::simulate::Simulation)> = cases
-        .iter()
-        .filter_map(|o| o.simulation.as_ref().map(|s| (*o, s)))
-        .collect();
-    // Two periods of the slowest dominant response at least.
-    let steady_window = self::steady_window(
-        steady_window,
-        sims.iter().filter_map(|(o, s)| {
-            let drive = o
-                .planned
-                .case
-                .as_ref()
-                .ok()
-                .map(case_json)
-                .filter(|c| c.get("waveform").and_then(Value::as_str) != Some("dc"))
-                .and_then(|c| c.get("frequency_hz").and_then(Value::as_f64));
-            response_period(s.dominant.map(|p| p.frequency_hz), drive)
-        }),
-    );
-    let put = |name: &str, bytes: Vec<u8>| {
-        write_atomic(&dir.join(format!("{prefix}_{name}.csv")), &bytes)
-    };
-    let mut header = vec!["value"];
-    header.extend(INDICATORS.iter().map(|i| i.0));
-    header.extend(["dominant_frequency_hz", "status"]);
-    put(
-        "indicators",
-        csv_from_rows(
-            &header,
-            cases.iter().map(|o| {
-                let ind = o.simulation.as_ref().and_then(|s| s.indicators.as_ref());
-                vec![
-                    label(o),
-                    opt(ind.map(|i| i.steady_amplitude)),
-                    opt(ind.and_then(|i| i.overshoot_percent)),
-                    opt(ind.and_then(|i| i.settling_time)),
-                    opt(ind.map(|i| i.lambda_max)),
-                    opt(ind.map(|i| i.lambda_min)),
-                    opt(o
-                        .simulation
-                        .as_ref()
-                        .and_then(|s| s.dominant)
-                        .map(|p| p.frequency_hz)),
-                    o.status.clone(),
-                ]
-            }),
-        )?,
-    )?;
-    put(
-        "spectrum",
-        csv_from_rows(
-            &["value", "frequency_hz", "amplitude"],
-            sims.iter().flat_map(|(o, s)| {
-                let l = label(o);
-                s.spectrum.iter().flat_map(move |sp| {
-                    let l = l.clone();
-                    sp.frequencies
-                        .iter()
-                        .zip(&sp.amplitudes)
-                        .take_while(|(f, _)| **f <= 2000.0)
-                        .map(move |(f, a)| vec![l.clone(), format!("{f}"), format!("{a:e}")])
-                })
-            }),
-        )?,
-    )?;
-    let window_rows = |from_end: bool, width: f64, with_rate: bool| {
-        sims.iter().flat_map(move |(o, s)| {
-            let tr = &s.trajectory;
-            let end = tr.time.last().copied().unwrap_or(0.0);
-            let l = label(o);
-            (0..tr.time.len())
-                .filter(move |&i| {
-                    if from_end {
-                        tr.time[i] >= end - width - 1e-12
-                    } else {
-                        tr.time[i] <= width + 1e-12
-                    }
-                })
-                .map(move |i| {
-                    let mut r = vec![
-                        l.clone(),
-                        format!("{}", tr.time[i]),
-                        format!("{:e}", tr.time[i] - end),
-                        format!("{:e}", tr.lambda[i]),
-                    ];
-                    if with_rate {
-                        r.push(format!("{:e}", tr.dlambda_dt[i]));
-                    }
-                    r
-                })
-        })
-    };
-    put(
-        "steady",
-        csv_from_rows(
-            &["value", "t", "t_from_end", "lambda"],
-            window_rows(true, steady_window, false),
-        )?,
-    )?;
-    put(
-        "phase",
-        csv_from_rows(
-            &["value", "lambda", "dlambda_dt"],
-            sims.iter().flat_map(|(o, s)| {
-                let tr = &s.trajectory;
-                let every = tr.time.len().div_ceil(10_000).max(1);
-                let l = label(o);
-                (0..tr.time.len()).step_by(every).map(move |i| {
-                    vec![
-                        l.clone(),
-                        format!("{:e}", tr.lambda[i]),
-                        format!("{:e}", tr.dlambda_dt[i]),
-                    ]
-                })
-            }),
-        )?,
-    )?;
-    if full_time {
-        put(
-            "time",
-            csv_from_rows(
-                &["value", "t", "lambda", "voltage"],
-                sims.iter().flat_map(|(o, s)| {
-                    let tr = &s.trajectory;
-                    let l = label(o);
-                    (0..tr.time.len()).map(move |i| {
-                        vec![
-                            l.clone(),
-                            format!("{}", tr.time[i]),
-                            format!("{:e}", tr.lambda[i]),
-                            format!("{:e}", tr.voltage[i]),
-                        ]
-                    })
-                }),
-            )?,
-        )?;
-        put(
-            "transient",
-            csv_from_rows(
-                &["value", "t", "t_from_end", "lambda", "dlambda_dt"],
-                window_rows(false, TRANSIENT_WINDOW, true),
-            )?,
-        )?;
-    }
-    let resolved: Vec<Value> = cases
-        .iter()
-        .filter_map(|o| o.planned.case.as_ref().ok().map(case_json))
-        .collect();
-    let fixed = shared_facts(&resolved);
-    Ok(GroupEntry {
-        prefix: prefix.to_string(),
-        group: group.to_string(),
-        title: group_title(
-            group,
-            &cases.iter().map(|o| label(o)).collect::<Vec<_>>(),
-            &fixed,
-        ),
-        time: full_time,
-    })
-}
-
-/// Writes `figures/index.json`.
-pub fn write_index(figures_dir: &Path, index: &FigureIndex) -> Result<()> {
-    let mut t = serde_json::to_string_pretty(index)?;
-    t.push('\n');
-    write_atomic(&figures_dir.join("index.json"), t.as_bytes())
-}
 
 /// Rows of a long-format CSV grouped by its first column (in order of first
 /// appearance), with the named numeric columns (empty cells → NaN).
@@ -1107,45 +695,6 @@ fn modulator_figure(
     .save(&fig.join(name), opts.format)
 }
 
-/// Checks that `value`, read from a file as the name of a file to write or read
-/// next to it, is a plain file name: not empty, no `/`, `\\`, NUL, no `..` and not
-/// absolute (an index.json prefix `/tmp/x` or `../x` would write outside the folder).
-/// Refused as bad input (exit 2), naming `what` and the value.
-pub fn plain_file_name(what: &str, value: &str) -> Result<()> {
-    let bad = value.is_empty()
-        || value.contains(['/', '\\', '\0'])
-        || value.contains("..")
-        || Path::new(value).is_absolute()
-        || value.trim() != value
-        || value.len() > 200;
-    if bad {
-        bail!(deasim::Error::invalid(
-            what,
-            &value.escape_debug().to_string(),
-            "a plain file name (no '/', '\\', '..', NUL, absolute path, surrounding spaces or empty)"
-        ));
-    }
-    Ok(())
-}
-
-/// Reads `figures/index.json`, refusing group prefixes that are not plain file names.
-pub fn read_index(fig: &Path) -> Result<FigureIndex> {
-    let p = fig.join("index.json");
-    let t = deasim::input::read_text(&p, deasim::input::MAX_INPUT_BYTES).with_context(|| {
-        format!(
-            "cannot read {} (was the study run with --plot?)",
-            p.display()
-        )
-    })?;
-    let index: FigureIndex =
-        serde_json::from_str(&t).with_context(|| format!("{}: not a figure index", p.display()))?;
-    for g in &index.groups {
-        plain_file_name("prefix", &g.prefix)
-            .with_context(|| format!("{}: group '{}'", p.display(), g.group))?;
-    }
-    Ok(index)
-}
-
 /// `frequency_response.svg` (and/or .png) in `dir`, from frequency_response.csv and
 /// .json: both sweeps against the drive frequency f, with fₙ/2 marked (the Maxwell
 /// stress goes as V², so the film is forced at 2f).
@@ -1278,7 +827,7 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         Ok(ResultKind::FrequencyResponse)
     } else if dir.join("figures/index.json").is_file() {
         Ok(ResultKind::Study)
-    } else if crate::reproduce_cmd::MODES
+    } else if REPRODUCE_MODES
         .iter()
         .all(|m| dir.join(m).join("figures/index.json").is_file())
     {
@@ -1306,7 +855,7 @@ pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
         ResultKind::FrequencyResponse => frequency_response_figure(dir, opts.format),
         ResultKind::Reproduce => {
             let mut files = Vec::new();
-            for m in crate::reproduce_cmd::MODES {
+            for m in REPRODUCE_MODES {
                 files.extend(study_figures(&dir.join(m), opts)?);
             }
             Ok(files)
@@ -1347,86 +896,6 @@ mod tests {
         );
         let e = format!("{:#}", read_long(&p, &["frequency_hz"]).unwrap_err());
         assert!(e.contains("no column 'frequency_hz'"), "{e}");
-    }
-
-    #[test]
-    fn shared_facts_keep_only_what_is_fixed() {
-        let a = serde_json::json!({"material": {"name": "VHB4910"}, "prestretch": 1.6, "length_m": 0.04, "waveform": "sine", "preload": "dead-load"});
-        let mut b = a.clone();
-        b["length_m"] = serde_json::json!(0.01);
-        let t = shared_facts(&[a, b]);
-        assert!(t.contains("VHB4910") && t.contains("λp = 1.6"), "{t}");
-        assert!(!t.contains("L0"), "{t}");
-    }
-
-    #[test]
-    fn prefixes_must_be_plain_file_names() {
-        for ok in [
-            "fig3_length",
-            "factorial",
-            "prestretch (Fig. 2 pair)",
-            "a.b",
-        ] {
-            assert!(plain_file_name("prefix", ok).is_ok(), "{ok}");
-        }
-        for bad in [
-            "", "/tmp/x", "../x", "..", "a/b", "a\\b", "x\0y", " x", "C:\\x",
-        ] {
-            let e = plain_file_name("prefix", bad).unwrap_err();
-            assert!(e.downcast_ref::<deasim::Error>().is_some(), "{bad}: exit 2");
-            let m = e.to_string();
-            assert!(
-                m.contains("prefix") && m.contains(&bad.escape_debug().to_string()),
-                "{m}"
-            );
-        }
-    }
-
-    #[test]
-    fn legends_name_the_parameter() {
-        assert_eq!(value_label("prestretch", "1.2"), "λp = 1.2");
-        assert_eq!(value_label("prestretch (Fig. 2 pair)", "1"), "λp = 1");
-        assert_eq!(value_label("length", "5mm"), "L0 = 5 mm");
-        assert_eq!(value_label("thickness", "0.2mm"), "H0 = 0.2 mm");
-        assert_eq!(value_label("voltage", "10kV"), "V0 = 10 kV");
-        assert_eq!(value_label("material", "VHB4910"), "material = VHB4910");
-        assert_eq!(
-            value_label("factorial", "voltage=2kV frequency=5Hz"),
-            "V0 = 2 kV, f = 5 Hz"
-        );
-        assert_eq!(value_label("cases", "case 3"), "case 3");
-    }
-
-    #[test]
-    fn group_titles_say_what_varies() {
-        let labels = vec![
-            "voltage=2kV frequency=5Hz".to_string(),
-            "voltage=5kV frequency=5Hz".into(),
-        ];
-        assert_eq!(
-            group_title("factorial", &labels, "VHB4910"),
-            "Factorial over voltage × frequency — VHB4910"
-        );
-        assert_eq!(
-            group_title("length", &["5mm".into()], ""),
-            "Effect of length L0"
-        );
-        assert!(!group_title("factorial", &labels, "").contains("Effect of factorial"));
-    }
-
-    #[test]
-    fn the_steady_window_holds_two_slowest_periods() {
-        // Fig. 9, dead load: 20 ms asked, 10 Hz drive, responses at 20 Hz (50 ms).
-        let periods = [Some(20.0), Some(20.0), None].map(|d| response_period(d, Some(10.0)));
-        let w = steady_window(0.02, periods.into_iter().flatten());
-        assert_eq!(w, 2.0 * 0.1, "{w}: no dominant peak → the drive period");
-        let w = steady_window(0.02, [0.05, 0.05]);
-        assert_eq!(w, 0.1);
-        // A released film ringing at 274 Hz under a 10 Hz drive keeps the 20 ms asked.
-        let w = steady_window(0.02, response_period(Some(274.2), Some(10.0)));
-        assert_eq!(w, 0.02);
-        assert_eq!(steady_window(0.5, [0.1]), 0.5, "a longer request stands");
-        assert_eq!(steady_window(0.02, [f64::INFINITY, f64::NAN]), 0.02);
     }
 
     proptest! {

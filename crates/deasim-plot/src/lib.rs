@@ -1,0 +1,15 @@
+//! # deasim-plot — figures and the HTML report, drawn from result folders
+//!
+//! Everything here reads what a run wrote (`deasim-study`'s folders and figure
+//! data) and draws it, so a figure can be redrawn from the folder alone:
+//! - [`plot`]: the primitives (line panels, bars, radars, tables; SVG and PNG with
+//!   the embedded DejaVu Sans, text sized for a journal column);
+//! - [`figures`]: the figures of a simulation, a study, a ranking, a frequency
+//!   response, a static curve (the paper's Figs. 2–11);
+//! - [`report`]: the self-contained HTML report of `reproduce`.
+
+#![warn(missing_docs)]
+
+pub mod figures;
+pub mod plot;
+pub mod report;
