@@ -40,7 +40,10 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            if let Some(i) = err.downcast_ref::<deasim_study::folder::Interrupted>() {
+            if let Some(i) = err
+                .downcast_ref::<deasim_study::Error>()
+                .filter(|e| e.is_interrupted())
+            {
                 // SIGINT / SIGTERM: what was saved and how to go on, like a shell's 128 + 2.
                 eprintln!("{i}");
                 return ExitCode::from(130);
@@ -48,10 +51,11 @@ fn main() -> ExitCode {
             eprintln!("error: {err:#}");
             // Bad input (the library's typed errors) → 2, like clap's usage errors;
             // anything else (I/O) → 1.
-            if err
-                .chain()
-                .any(|e| e.downcast_ref::<deasim::Error>().is_some())
-            {
+            if err.chain().any(|e| {
+                e.downcast_ref::<deasim::Error>().is_some()
+                    || e.downcast_ref::<deasim_study::Error>()
+                        .is_some_and(deasim_study::Error::is_bad_input)
+            }) {
                 ExitCode::from(2)
             } else {
                 ExitCode::from(1)

@@ -7,7 +7,7 @@ use deasim::study::{self, CaseOutcome, PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
 use deasim_study::figure_data::{write_group_data, write_index, FigureIndex, MAX_OVERLAY};
 pub use deasim_study::folder::Existing;
-use deasim_study::folder::{write_atomic, Interrupted, ResultDir};
+use deasim_study::folder::{write_atomic, ResultDir};
 use deasim_study::records::case_json;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -302,7 +302,7 @@ pub fn read_journal(path: &Path, plan: &[PlannedCase]) -> Result<Vec<CaseRecord>
 /// (plan size, every case) before the folder is touched; the folder is locked for the
 /// whole run and returned unfinished (the caller may add a report, then
 /// [`ResultDir::finish`]es it). SIGINT or SIGTERM stops scheduling cases: the running
-/// ones finish and are journaled, and the error is an [`Interrupted`] that says how
+/// ones finish and are journaled, and the error is a [`deasim_study::Error::Interrupted`] that says how
 /// many cases are saved and how to resume.
 pub fn run_study(
     study: &Study,
@@ -386,7 +386,7 @@ pub fn run_study(
             if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
                 let d = dir.join("cases").join(o.planned.id.to_string());
                 if let Err(e) = deasim_study::records::write_simulation(&d, case, sim) {
-                    return fail(e);
+                    return fail(e.into());
                 }
             }
         }
@@ -407,13 +407,15 @@ pub fn run_study(
         return Err(e);
     }
     if stop.load(Ordering::SeqCst) {
-        return Err(anyhow::Error::new(Interrupted(format!(
-            "interrupted: {} of {} cases saved in {}; continue with: {}",
-            saved.load(Ordering::SeqCst),
-            plan.len(),
-            dir.display(),
-            resume_command()
-        ))));
+        return Err(anyhow::Error::new(deasim_study::Error::Interrupted(
+            format!(
+                "interrupted: {} of {} cases saved in {}; continue with: {}",
+                saved.load(Ordering::SeqCst),
+                plan.len(),
+                dir.display(),
+                resume_command()
+            ),
+        )));
     }
     let mut records = done;
     records.extend(outcomes.iter().map(record));

@@ -6,9 +6,9 @@
 //!
 //! Titles and legends name parameters by the paper's symbols (λp, L0, H0, V0, f, ζ).
 
+use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
 use crate::records::case_json;
-use anyhow::{bail, Context, Result};
 use deasim::study::CaseOutcome;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -234,11 +234,13 @@ pub fn steady_window(requested: f64, periods: impl IntoIterator<Item = f64>) -> 
 /// A CSV file's bytes from a header and rows of cells.
 pub fn csv_from_rows(header: &[&str], rows: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header)?;
+    let bad = |e| Error::encode("a CSV file", e);
+    w.write_record(header).map_err(bad)?;
     for r in rows {
-        w.write_record(&r)?;
+        w.write_record(&r).map_err(bad)?;
     }
-    Ok(w.into_inner().map_err(|e| e.into_error())?)
+    w.into_inner()
+        .map_err(|e| Error::encode("a CSV file", e.into_error()))
 }
 
 fn opt(x: Option<f64>) -> String {
@@ -256,7 +258,7 @@ pub fn write_group_data(
     full_time: bool,
     steady_window: f64,
 ) -> Result<GroupEntry> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(io("cannot create", dir))?;
     let label = |o: &CaseOutcome| o.planned.label.clone();
     let sims: Vec<(&CaseOutcome, &deasim::simulate::Simulation)> = cases
         .iter()
@@ -421,7 +423,8 @@ pub fn write_group_data(
 
 /// Writes `figures/index.json`.
 pub fn write_index(figures_dir: &Path, index: &FigureIndex) -> Result<()> {
-    let mut t = serde_json::to_string_pretty(index)?;
+    let mut t =
+        serde_json::to_string_pretty(index).map_err(|e| Error::encode("figures/index.json", e))?;
     t.push('\n');
     write_atomic(&figures_dir.join("index.json"), t.as_bytes())
 }
@@ -437,11 +440,11 @@ pub fn plain_file_name(what: &str, value: &str) -> Result<()> {
         || value.trim() != value
         || value.len() > 200;
     if bad {
-        bail!(deasim::Error::invalid(
+        return Err(Error::Input(deasim::Error::invalid(
             what,
             &value.escape_debug().to_string(),
             "a plain file name (no '/', '\\', '..', NUL, absolute path, surrounding spaces or empty)"
-        ));
+        )));
     }
     Ok(())
 }
@@ -449,17 +452,17 @@ pub fn plain_file_name(what: &str, value: &str) -> Result<()> {
 /// Reads `figures/index.json`, refusing group prefixes that are not plain file names.
 pub fn read_index(fig: &Path) -> Result<FigureIndex> {
     let p = fig.join("index.json");
-    let t = deasim::input::read_text(&p, deasim::input::MAX_INPUT_BYTES).with_context(|| {
-        format!(
+    let t = deasim::input::read_text(&p, deasim::input::MAX_INPUT_BYTES).map_err(|e| {
+        Error::from(e).context(format!(
             "cannot read {} (was the study run with --plot?)",
             p.display()
-        )
+        ))
     })?;
     let index: FigureIndex =
-        serde_json::from_str(&t).with_context(|| format!("{}: not a figure index", p.display()))?;
+        serde_json::from_str(&t).map_err(|e| Error::malformed(&p, "not a figure index", e))?;
     for g in &index.groups {
         plain_file_name("prefix", &g.prefix)
-            .with_context(|| format!("{}: group '{}'", p.display(), g.group))?;
+            .map_err(|e| e.context(format!("{}: group '{}'", p.display(), g.group)))?;
     }
     Ok(index)
 }
@@ -492,7 +495,7 @@ mod tests {
             "", "/tmp/x", "../x", "..", "a/b", "a\\b", "x\0y", " x", "C:\\x",
         ] {
             let e = plain_file_name("prefix", bad).unwrap_err();
-            assert!(e.downcast_ref::<deasim::Error>().is_some(), "{bad}: exit 2");
+            assert!(e.is_bad_input(), "{bad}: exit 2");
             let m = e.to_string();
             assert!(
                 m.contains("prefix") && m.contains(&bad.escape_debug().to_string()),

@@ -3,7 +3,7 @@
 //! atomically ([`write_atomic`]: exclusive temporary file, fsync, rename, fsync of the
 //! folder).
 
-use anyhow::{Context, Result};
+use crate::error::{io, Error, Result};
 use serde_json::{json, Value};
 use std::fs;
 use std::io::Write;
@@ -71,19 +71,6 @@ const KNOWN: [&str; 23] = [
     LOCK,
 ];
 
-/// The interruption of a command by SIGINT or SIGTERM: `main` prints the message
-/// without the `error:` prefix and exits with 130.
-#[derive(Debug)]
-pub struct Interrupted(pub String);
-
-impl std::fmt::Display for Interrupted {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for Interrupted {}
-
 /// A result folder being written: the one mechanism of every command that writes a
 /// folder (`simulate`, `study`, `rank`, `reproduce`, `frequency-response`, `plot`).
 ///
@@ -104,8 +91,8 @@ pub struct ResultDir {
     had_files: bool,
 }
 
-fn out_error(dir: &Path, expected: &str) -> anyhow::Error {
-    anyhow::Error::new(deasim::Error::invalid(
+fn out_error(dir: &Path, expected: &str) -> Error {
+    Error::Input(deasim::Error::invalid(
         "out",
         &dir.display().to_string(),
         expected,
@@ -115,8 +102,12 @@ fn out_error(dir: &Path, expected: &str) -> anyhow::Error {
 /// The names in `dir` other than its lock file.
 fn entries(dir: &Path) -> Result<Vec<String>> {
     let mut names = Vec::new();
-    for e in fs::read_dir(dir).with_context(|| format!("cannot read folder {}", dir.display()))? {
-        let name = e?.file_name().to_string_lossy().into_owned();
+    for e in fs::read_dir(dir).map_err(io("cannot read folder", dir))? {
+        let name = e
+            .map_err(io("cannot read folder", dir))?
+            .file_name()
+            .to_string_lossy()
+            .into_owned();
         if name != LOCK {
             names.push(name);
         }
@@ -143,8 +134,7 @@ impl ResultDir {
                 ));
             }
         }
-        fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create output folder {}", dir.display()))?;
+        fs::create_dir_all(dir).map_err(io("cannot create output folder", dir))?;
         // deasim's mark on a folder: its lock file (left in place) or a manifest. Without
         // either, no file there is known to be deasim's, whatever its name.
         let marked = dir.join(LOCK).exists() || dir.join(MANIFEST).exists();
@@ -247,14 +237,15 @@ impl ResultDir {
             .iter()
             .map(|rel| {
                 let bytes = fs::read(self.path.join(rel))
-                    .with_context(|| format!("cannot read {}", self.path.join(rel).display()))?;
+                    .map_err(io("cannot read", &self.path.join(rel)))?;
                 Ok(json!({"path": rel, "bytes": bytes.len(), "sha256": sha256_hex(&bytes)}))
             })
             .collect::<Result<_>>()?;
         let mut text = serde_json::to_string_pretty(&json!({
             "deasim_version": env!("CARGO_PKG_VERSION"),
             "files": list,
-        }))?;
+        }))
+        .map_err(|e| Error::encode("manifest.json", e))?;
         text.push('\n');
         let path = self.path.join(MANIFEST);
         write_atomic(&path, text.as_bytes())?;
@@ -275,11 +266,8 @@ fn lock(dir: &Path) -> Result<fs::File> {
         .truncate(false)
         .custom_flags(libc::O_NOFOLLOW)
         .open(&path)
-        .with_context(|| format!("cannot write to folder {}", dir.display()))?;
-    if !f
-        .try_lock_exclusive()
-        .with_context(|| format!("cannot lock {}", path.display()))?
-    {
+        .map_err(io("cannot write to folder", dir))?;
+    if !f.try_lock_exclusive().map_err(io("cannot lock", &path))? {
         let mut pid = String::new();
         let _ = f.read_to_string(&mut pid);
         let pid = pid.trim();
@@ -295,10 +283,11 @@ fn lock(dir: &Path) -> Result<fs::File> {
             ),
         ));
     }
-    f.set_len(0)?;
-    f.rewind()?;
-    f.write_all(std::process::id().to_string().as_bytes())?;
-    f.sync_all()?;
+    f.set_len(0).map_err(io("cannot write", &path))?;
+    f.rewind().map_err(io("cannot write", &path))?;
+    f.write_all(std::process::id().to_string().as_bytes())
+        .map_err(io("cannot write", &path))?;
+    f.sync_all().map_err(io("cannot write", &path))?;
     Ok(f)
 }
 
@@ -307,21 +296,21 @@ fn remove_entry(path: &Path) -> Result<()> {
     let m = match fs::symlink_metadata(path) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+        Err(e) => return Err(e).map_err(io("cannot read", path)),
     };
     let r = if m.is_dir() {
         fs::remove_dir_all(path)
     } else {
         fs::remove_file(path)
     };
-    r.with_context(|| format!("cannot remove {}", path.display()))
+    r.map_err(io("cannot remove", path))
 }
 
 /// Every regular file under `dir` (relative paths with `/`), without the lock, the
 /// manifest and temporary files.
 fn collect_files(dir: &Path, prefix: &str, out: &mut Vec<String>) -> Result<()> {
-    for e in fs::read_dir(dir).with_context(|| format!("cannot read folder {}", dir.display()))? {
-        let e = e?;
+    for e in fs::read_dir(dir).map_err(io("cannot read folder", dir))? {
+        let e = e.map_err(io("cannot read folder", dir))?;
         let name = e.file_name().to_string_lossy().into_owned();
         if prefix.is_empty() && (name == LOCK || name == MANIFEST) {
             continue;
@@ -334,7 +323,7 @@ fn collect_files(dir: &Path, prefix: &str, out: &mut Vec<String>) -> Result<()> 
         } else {
             format!("{prefix}/{name}")
         };
-        let t = e.file_type()?;
+        let t = e.file_type().map_err(io("cannot read folder", dir))?;
         if t.is_dir() {
             collect_files(&e.path(), &rel, out)?;
         } else if t.is_file() {
@@ -395,7 +384,7 @@ pub fn verify(dir: &Path, under: Option<&str>) -> Result<()> {
 /// [`verify`], skipping the drawn files (figures, report) when `skip_drawn`.
 fn verify_files(dir: &Path, under: Option<&str>, skip_drawn: bool) -> Result<()> {
     if !dir.join(MANIFEST).is_file() {
-        return Err(anyhow::Error::new(deasim::Error::invalid(
+        return Err(Error::Input(deasim::Error::invalid(
             "result folder",
             &dir.display().to_string(),
             "has no manifest.json: it is incomplete (its run was interrupted, is still running, or was written by an older deasim); run the command again with --force",
@@ -409,7 +398,7 @@ fn verify_files(dir: &Path, under: Option<&str>, skip_drawn: bool) -> Result<()>
         }
         let path = dir.join(&rel);
         let mismatch = |what: &str| {
-            anyhow::Error::new(deasim::Error::invalid(
+            Error::Input(deasim::Error::invalid(
                 "result folder",
                 &dir.display().to_string(),
                 &format!(
@@ -429,7 +418,7 @@ fn verify_files(dir: &Path, under: Option<&str>, skip_drawn: bool) -> Result<()>
         if !m.is_file() || m.len() != size {
             return Err(mismatch("does not match"));
         }
-        let bytes = fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes = fs::read(&path).map_err(io("cannot read", &path))?;
         if sha256_hex(&bytes) != hash {
             return Err(mismatch("does not match"));
         }
@@ -452,13 +441,13 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
         // As any file a tool writes (the umask applies): tempfile's default is 0600.
         .permissions(fs::Permissions::from_mode(0o644))
         .tempfile_in(dir)
-        .with_context(|| format!("cannot write to folder {}", dir.display()))?;
+        .map_err(io("cannot write to folder", dir))?;
     tmp.write_all(contents)
         .and_then(|_| tmp.as_file().sync_all())
-        .with_context(|| format!("cannot write {}", path.display()))?;
+        .map_err(io("cannot write", path))?;
     tmp.persist(path)
         .map_err(|e| e.error)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+        .map_err(io("cannot write", path))?;
     if let Ok(d) = fs::File::open(dir) {
         let _ = d.sync_all();
     }

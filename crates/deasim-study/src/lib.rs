@@ -11,6 +11,9 @@
 
 #![warn(missing_docs)]
 
+pub use error::{Error, Result};
+
+pub mod error;
 pub mod figure_data;
 pub mod folder;
 pub mod records;

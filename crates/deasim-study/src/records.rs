@@ -4,8 +4,8 @@
 //! run's status, the linearised fₙ, and the resolved case in SI units, so that a run
 //! can be repeated exactly).
 
+use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
-use anyhow::{Context, Result};
 use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
 use deasim::simulate::{Case, RunStatus, Simulation};
 use serde_json::{json, Value};
@@ -14,21 +14,22 @@ use std::path::{Path, PathBuf};
 
 fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header)?;
+    let bad = |e| Error::encode("a CSV file", e);
+    w.write_record(header).map_err(bad)?;
     let rows = columns.first().map_or(0, |c| c.len());
     let mut record = Vec::with_capacity(columns.len());
     for i in 0..rows {
         record.clear();
         record.extend(columns.iter().map(|c| format!("{:e}", c[i])));
-        w.write_record(&record)?;
+        w.write_record(&record).map_err(bad)?;
     }
-    Ok(w.into_inner().map_err(|e| e.into_error())?)
+    w.into_inner()
+        .map_err(|e| Error::encode("a CSV file", e.into_error()))
 }
 
 /// Writes trajectory.csv, spectrum.csv and indicators.json into `dir`.
 pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec<PathBuf>> {
-    fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create output folder {}", dir.display()))?;
+    fs::create_dir_all(dir).map_err(io("cannot create output folder", dir))?;
     let tr = &sim.trajectory;
     let mut written = Vec::new();
     let path = dir.join("trajectory.csv");
@@ -58,7 +59,8 @@ pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec
     write_atomic(&path, &csv_bytes(&["frequency_hz", "amplitude"], &[f, a])?)?;
     written.push(path);
     let path = dir.join("indicators.json");
-    let mut text = serde_json::to_string_pretty(&indicators_json(case, sim))?;
+    let mut text = serde_json::to_string_pretty(&indicators_json(case, sim))
+        .map_err(|e| Error::encode("indicators.json", e))?;
     text.push('\n');
     write_atomic(&path, text.as_bytes())?;
     written.push(path);
