@@ -8,7 +8,8 @@ use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
 use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
 use deasim::simulate::{Case, RunStatus, Simulation};
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -67,122 +68,469 @@ pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec
     Ok(written)
 }
 
-/// A material as JSON.
-pub fn material_json(m: &Material) -> Value {
-    let law = match m.law() {
-        ConstitutiveLaw::Ogden(o) => json!({
-            "model": "ogden",
-            "mu": o.terms().iter().map(|t| t.mu).collect::<Vec<_>>(),
-            "alpha": o.terms().iter().map(|t| t.alpha).collect::<Vec<_>>(),
-        }),
-        ConstitutiveLaw::Invariant(i) => match *i {
-            InvariantModel::NeoHookean { shear_modulus } => {
-                json!({"model": "neo-hookean", "shear_modulus": shear_modulus})
-            }
-            InvariantModel::MooneyRivlin { c10, c01 } => {
-                json!({"model": "mooney-rivlin", "c10": c10, "c01": c01})
-            }
-            InvariantModel::Yeoh { c10, c20, c30 } => {
-                json!({"model": "yeoh", "c10": c10, "c20": c20, "c30": c30})
-            }
-            InvariantModel::Gent {
-                shear_modulus,
-                jlim,
-            } => json!({"model": "gent", "shear_modulus": shear_modulus, "jlim": jlim}),
-            _ => json!({ "model": m.law().model_name() }),
-        },
-        _ => json!({ "model": m.law().model_name() }),
-    };
-    json!({
-        "name": m.name(),
-        "density": m.density(),
-        "relative_permittivity": m.relative_permittivity(),
-        "vacuum_permittivity": m.vacuum_permittivity(),
-        "shear_modulus_pa": m.law().shear_modulus(),
-        "law": law,
-        "maxwell": m.maxwell().iter().map(|b| {
-            let spring = match *b.spring() {
-                InvariantModel::Gent { shear_modulus, jlim } => json!({"model": "gent", "shear_modulus": shear_modulus, "jlim": jlim}),
-                s => json!({"model": s.name(), "shear_modulus": s.shear_modulus()}),
-            };
-            json!({"spring": spring, "relaxation_time_s": b.relaxation_time(), "viscosity_pa_s": b.viscosity()})
-        }).collect::<Vec<_>>(),
-    })
+/// A material's constitutive law in `indicators.json` (`"model"` names it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model")]
+#[non_exhaustive]
+pub enum LawRecord {
+    /// Ogden: W = Σ (μᵢ/αᵢ)(λ₁^αᵢ + λ₂^αᵢ + λ₃^αᵢ − 3), Pa.
+    #[serde(rename = "ogden")]
+    Ogden {
+        /// μᵢ, Pa.
+        mu: Vec<f64>,
+        /// αᵢ.
+        alpha: Vec<f64>,
+    },
+    /// Neo-Hookean: W = (μ/2)(I₁ − 3).
+    #[serde(rename = "neo-hookean")]
+    NeoHookean {
+        /// μ, Pa.
+        shear_modulus: f64,
+    },
+    /// Mooney–Rivlin: W = C₁₀(I₁ − 3) + C₀₁(I₂ − 3).
+    #[serde(rename = "mooney-rivlin")]
+    MooneyRivlin {
+        /// C₁₀, Pa.
+        c10: f64,
+        /// C₀₁, Pa.
+        c01: f64,
+    },
+    /// Yeoh: W = Σ Cᵢ₀(I₁ − 3)ⁱ.
+    #[serde(rename = "yeoh")]
+    Yeoh {
+        /// C₁₀, Pa.
+        c10: f64,
+        /// C₂₀, Pa.
+        c20: f64,
+        /// C₃₀, Pa.
+        c30: f64,
+    },
+    /// Gent: W = −(μ Jlim/2) ln(1 − (I₁ − 3)/Jlim).
+    #[serde(rename = "gent")]
+    Gent {
+        /// μ, Pa.
+        shear_modulus: f64,
+        /// Jlim.
+        jlim: f64,
+    },
+    /// A law this version does not describe parameter by parameter: its name only.
+    #[serde(untagged)]
+    Other {
+        /// The law's name.
+        model: String,
+    },
 }
 
-/// The resolved case as JSON (SI units), so a run can be repeated exactly.
-pub fn case_json(case: &Case) -> Value {
-    json!({
-        "material": material_json(&case.material),
-        "prestretch": case.prestretch,
-        "length_m": case.geometry.half_length(),
-        "thickness_m": case.geometry.half_thickness(),
-        "voltage_v": case.drive.amplitude(),
-        "frequency_hz": case.drive.frequency(),
-        "waveform": case.drive.waveform().name(),
-        "preload": case.preload.name(),
-        "duration_s": case.duration,
-        "output_step_s": case.output_step,
-        "solver": case.solver.method.name(),
-        "dt_s": case.solver.dt,
-        "rtol": case.solver.rtol,
-        "atol": case.solver.atol,
-        "max_steps": case.solver.max_steps,
-        "spectrum_window": case.spectrum_window.name(),
-        "spectrum_start_s": case.spectrum_start,
-        "damping_ratio": case.damping_ratio,
-        "damping_coefficient_per_s": case.damping_coefficient,
-        "prestretch_y": case.prestretch_y,
-    })
+impl LawRecord {
+    fn of(m: &Material) -> LawRecord {
+        match m.law() {
+            ConstitutiveLaw::Ogden(o) => LawRecord::Ogden {
+                mu: o.terms().iter().map(|t| t.mu).collect(),
+                alpha: o.terms().iter().map(|t| t.alpha).collect(),
+            },
+            ConstitutiveLaw::Invariant(i) => match *i {
+                InvariantModel::NeoHookean { shear_modulus } => {
+                    LawRecord::NeoHookean { shear_modulus }
+                }
+                InvariantModel::MooneyRivlin { c10, c01 } => LawRecord::MooneyRivlin { c10, c01 },
+                InvariantModel::Yeoh { c10, c20, c30 } => LawRecord::Yeoh { c10, c20, c30 },
+                InvariantModel::Gent {
+                    shear_modulus,
+                    jlim,
+                } => LawRecord::Gent {
+                    shear_modulus,
+                    jlim,
+                },
+                _ => LawRecord::Other {
+                    model: m.law().model_name().to_string(),
+                },
+            },
+            _ => LawRecord::Other {
+                model: m.law().model_name().to_string(),
+            },
+        }
+    }
 }
 
-/// indicators.json.
-pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
-    let ind = sim.indicators.as_ref();
-    let failure = match sim.status {
-        RunStatus::Ok => Value::Null,
-        RunStatus::Failed {
-            time,
-            lambda,
-            dlambda_dt,
-            ..
-        } => json!({ "time": time, "lambda": lambda, "dlambda_dt": dlambda_dt }),
-    };
-    json!({
-        "steady_amplitude": ind.map(|i| i.steady_amplitude),
-        "overshoot_percent": ind.and_then(|i| i.overshoot_percent),
-        "overshoot_signed_percent": ind.and_then(|i| i.overshoot_signed_percent),
-        "settling_time": ind.and_then(|i| i.settling_time),
-        "lambda_max": ind.map(|i| i.lambda_max),
-        "lambda_min": ind.map(|i| i.lambda_min),
-        "dominant_frequency_hz": sim.dominant.map(|p| p.frequency_hz),
-        "prestress_pa": sim.prestress_pa,
-        "status": sim.status.name(),
-        "status_detail": sim.status_detail(case.drive.amplitude()),
-        "critical_voltage_v": sim.critical_voltage_v,
-        "exceeds_critical_voltage": sim.exceeds_critical_voltage,
-        "failure": failure,
-        "note": ind.and_then(|i| i.note.clone()),
-        "warnings": sim.warnings,
-        "steady_center": ind.map(|i| i.steady_center),
-        "steady_window_s": ind.map(|i| [i.steady_window.0, i.steady_window.1]),
-        "dead_load_pa": sim.dead_load_pa,
-        "natural_frequency_hz": sim.natural_frequency_hz,
-        "natural_frequency_at_v0_hz": sim.natural_frequency_at_v0_hz,
-        "dissipated_energy_j": sim.dissipated_energy_j,
-        "spectrum_resolution_hz": sim.spectrum.as_ref().map(|s| s.resolution()),
-        "spectrum_peaks": sim.spectrum.as_ref().map(|s| {
-            s.peaks(8, 1e-3)
+/// The spring of a Maxwell branch: its law's name and small-strain shear modulus
+/// (and Jlim for a Gent spring).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpringRecord {
+    /// The spring's law (`neo-hookean`, `gent`, …).
+    pub model: String,
+    /// μ, Pa.
+    pub shear_modulus: f64,
+    /// Jlim of a Gent spring.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jlim: Option<f64>,
+}
+
+/// A Maxwell branch: a spring in series with a dashpot of relaxation time τ = η/μ.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BranchRecord {
+    /// The spring.
+    pub spring: SpringRecord,
+    /// τ, s.
+    pub relaxation_time_s: f64,
+    /// η, Pa·s.
+    pub viscosity_pa_s: f64,
+}
+
+/// A resolved material (SI units), as written in `indicators.json` and study files.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MaterialRecord {
+    /// Name (preset or file).
+    pub name: String,
+    /// ρ, kg/m³.
+    pub density: f64,
+    /// εᵣ.
+    pub relative_permittivity: f64,
+    /// ε₀, F/m.
+    pub vacuum_permittivity: f64,
+    /// Small-strain shear modulus μ, Pa.
+    pub shear_modulus_pa: f64,
+    /// The hyperelastic law of the equilibrium spring.
+    pub law: LawRecord,
+    /// The Maxwell branches (empty: elastic).
+    pub maxwell: Vec<BranchRecord>,
+}
+
+impl From<&Material> for MaterialRecord {
+    fn from(m: &Material) -> MaterialRecord {
+        MaterialRecord {
+            name: m.name().to_string(),
+            density: m.density(),
+            relative_permittivity: m.relative_permittivity(),
+            vacuum_permittivity: m.vacuum_permittivity(),
+            shear_modulus_pa: m.law().shear_modulus(),
+            law: LawRecord::of(m),
+            maxwell: m
+                .maxwell()
                 .iter()
-                .map(|p| json!({ "frequency_hz": p.frequency_hz, "amplitude": p.amplitude }))
-                .collect::<Vec<_>>()
-        }),
-        "solver_stats": {
-            "rhs_evaluations": sim.stats.rhs_evaluations,
-            "accepted_steps": sim.stats.accepted_steps,
-            "rejected_steps": sim.stats.rejected_steps,
-        },
-        "case": case_json(case),
-        "deasim_version": env!("CARGO_PKG_VERSION"),
-    })
+                .map(|b| BranchRecord {
+                    spring: match *b.spring() {
+                        InvariantModel::Gent {
+                            shear_modulus,
+                            jlim,
+                        } => SpringRecord {
+                            model: "gent".into(),
+                            shear_modulus,
+                            jlim: Some(jlim),
+                        },
+                        s => SpringRecord {
+                            model: s.name().into(),
+                            shear_modulus: s.shear_modulus(),
+                            jlim: None,
+                        },
+                    },
+                    relaxation_time_s: b.relaxation_time(),
+                    viscosity_pa_s: b.viscosity(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A resolved case (SI units; the keys of `deasim simulate` with their unit in the
+/// name), so that a run can be repeated exactly.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseJson {
+    /// The material.
+    pub material: MaterialRecord,
+    /// λₚ (along x for the 2-DOF model).
+    pub prestretch: f64,
+    /// L₀, m.
+    pub length_m: f64,
+    /// H₀, m.
+    pub thickness_m: f64,
+    /// V₀ (one-eighth model), V.
+    pub voltage_v: f64,
+    /// f, Hz.
+    pub frequency_hz: f64,
+    /// `sine`, `square`, `triangle`, `sawtooth`, `dc`.
+    pub waveform: String,
+    /// `dead-load` or `released`.
+    pub preload: String,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Output grid spacing, s.
+    pub output_step_s: f64,
+    /// `rk4`, `dopri5`, `dop853`.
+    pub solver: String,
+    /// RK4 step, s.
+    pub dt_s: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Step budget.
+    pub max_steps: u64,
+    /// `rect` or `hann`.
+    pub spectrum_window: String,
+    /// Start of the spectrum's range, s.
+    pub spectrum_start_s: f64,
+    /// ζ.
+    pub damping_ratio: f64,
+    /// c, 1/s.
+    pub damping_coefficient_per_s: f64,
+    /// λₚ along y (the 2-DOF biaxial model), if different.
+    pub prestretch_y: Option<f64>,
+}
+
+impl From<&Case> for CaseJson {
+    fn from(case: &Case) -> CaseJson {
+        CaseJson {
+            material: MaterialRecord::from(&case.material),
+            prestretch: case.prestretch,
+            length_m: case.geometry.half_length(),
+            thickness_m: case.geometry.half_thickness(),
+            voltage_v: case.drive.amplitude(),
+            frequency_hz: case.drive.frequency(),
+            waveform: case.drive.waveform().name().into(),
+            preload: case.preload.name().into(),
+            duration_s: case.duration,
+            output_step_s: case.output_step,
+            solver: case.solver.method.name().into(),
+            dt_s: case.solver.dt,
+            rtol: case.solver.rtol,
+            atol: case.solver.atol,
+            max_steps: case.solver.max_steps,
+            spectrum_window: case.spectrum_window.name().into(),
+            spectrum_start_s: case.spectrum_start,
+            damping_ratio: case.damping_ratio,
+            damping_coefficient_per_s: case.damping_coefficient,
+            prestretch_y: case.prestretch_y,
+        }
+    }
+}
+
+/// Where a failed run left the domain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailureRecord {
+    /// t, s.
+    pub time: f64,
+    /// λ there.
+    pub lambda: f64,
+    /// λ̇ there, 1/s.
+    pub dlambda_dt: f64,
+}
+
+/// A spectral peak.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PeakRecord {
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Single-sided amplitude of λ − mean.
+    pub amplitude: f64,
+}
+
+/// The work of the solver.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverStatsRecord {
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+    /// Accepted steps.
+    pub accepted_steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+}
+
+/// `indicators.json`: the five indicators (As, Mp, Ts, λmax, λmin; `None` for a
+/// failed run), the run's status and its linearised quantities, and the case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IndicatorsJson {
+    /// As: half the peak-to-peak λ over the steady window.
+    pub steady_amplitude: Option<f64>,
+    /// Mp, % (clamped at 0; `None` when undefined).
+    pub overshoot_percent: Option<f64>,
+    /// Mp before its clamp at 0.
+    pub overshoot_signed_percent: Option<f64>,
+    /// Ts, s (`None`: does not settle within the run).
+    pub settling_time: Option<f64>,
+    /// λmax over the run.
+    pub lambda_max: Option<f64>,
+    /// λmin over the run.
+    pub lambda_min: Option<f64>,
+    /// Dominant frequency of the spectrum, Hz.
+    pub dominant_frequency_hz: Option<f64>,
+    /// Nominal pre-stress s(λₚ), Pa.
+    pub prestress_pa: f64,
+    /// `ok`, `pull-in`, `collapsed`, `unstable`, ….
+    pub status: String,
+    /// The status in words, for a failed run.
+    pub status_detail: Option<String>,
+    /// Static pull-in voltage, V.
+    pub critical_voltage_v: Option<f64>,
+    /// Whether |V₀| exceeds it.
+    pub exceeds_critical_voltage: bool,
+    /// Where a failed run left the domain.
+    pub failure: Option<FailureRecord>,
+    /// A note on the indicators (e.g. Mp undefined).
+    pub note: Option<String>,
+    /// Caveats of a completed run.
+    pub warnings: Vec<String>,
+    /// Centre of the steady oscillation.
+    pub steady_center: Option<f64>,
+    /// The steady window [t₀, t₁], s.
+    pub steady_window_s: Option<[f64; 2]>,
+    /// Dead load P, Pa.
+    pub dead_load_pa: f64,
+    /// Linearised fₙ at rest, Hz.
+    pub natural_frequency_hz: f64,
+    /// Linearised fₙ at the static state under V₀, Hz.
+    pub natural_frequency_at_v0_hz: Option<f64>,
+    /// Energy dissipated by damping and dashpots, J.
+    pub dissipated_energy_j: Option<f64>,
+    /// Bin width of the spectrum, Hz.
+    pub spectrum_resolution_hz: Option<f64>,
+    /// Up to 8 largest peaks above 1e-3 of the largest.
+    pub spectrum_peaks: Option<Vec<PeakRecord>>,
+    /// The solver's work.
+    pub solver_stats: SolverStatsRecord,
+    /// The resolved case.
+    pub case: CaseJson,
+    /// The version of deasim that wrote the file.
+    pub deasim_version: String,
+}
+
+impl IndicatorsJson {
+    /// The record of a simulation of `case`.
+    pub fn new(case: &Case, sim: &Simulation) -> IndicatorsJson {
+        let ind = sim.indicators.as_ref();
+        IndicatorsJson {
+            steady_amplitude: ind.map(|i| i.steady_amplitude),
+            overshoot_percent: ind.and_then(|i| i.overshoot_percent),
+            overshoot_signed_percent: ind.and_then(|i| i.overshoot_signed_percent),
+            settling_time: ind.and_then(|i| i.settling_time),
+            lambda_max: ind.map(|i| i.lambda_max),
+            lambda_min: ind.map(|i| i.lambda_min),
+            dominant_frequency_hz: sim.dominant.map(|p| p.frequency_hz),
+            prestress_pa: sim.prestress_pa,
+            status: sim.status.name().into(),
+            status_detail: sim.status_detail(case.drive.amplitude()),
+            critical_voltage_v: sim.critical_voltage_v,
+            exceeds_critical_voltage: sim.exceeds_critical_voltage,
+            failure: match sim.status {
+                RunStatus::Ok => None,
+                RunStatus::Failed {
+                    time,
+                    lambda,
+                    dlambda_dt,
+                    ..
+                } => Some(FailureRecord {
+                    time,
+                    lambda,
+                    dlambda_dt,
+                }),
+            },
+            note: ind.and_then(|i| i.note.clone()),
+            warnings: sim.warnings.clone(),
+            steady_center: ind.map(|i| i.steady_center),
+            steady_window_s: ind.map(|i| [i.steady_window.0, i.steady_window.1]),
+            dead_load_pa: sim.dead_load_pa,
+            natural_frequency_hz: sim.natural_frequency_hz,
+            natural_frequency_at_v0_hz: sim.natural_frequency_at_v0_hz,
+            dissipated_energy_j: sim.dissipated_energy_j,
+            spectrum_resolution_hz: sim.spectrum.as_ref().map(|s| s.resolution()),
+            spectrum_peaks: sim.spectrum.as_ref().map(|s| {
+                s.peaks(8, 1e-3)
+                    .iter()
+                    .map(|p| PeakRecord {
+                        frequency_hz: p.frequency_hz,
+                        amplitude: p.amplitude,
+                    })
+                    .collect()
+            }),
+            solver_stats: SolverStatsRecord {
+                rhs_evaluations: sim.stats.rhs_evaluations,
+                accepted_steps: sim.stats.accepted_steps,
+                rejected_steps: sim.stats.rejected_steps,
+            },
+            case: CaseJson::from(case),
+            deasim_version: env!("CARGO_PKG_VERSION").into(),
+        }
+    }
+}
+
+fn value(record: impl Serialize) -> Value {
+    serde_json::to_value(record).expect("records of finite and non-finite numbers serialise")
+}
+
+/// A material as JSON ([`MaterialRecord`]).
+pub fn material_json(m: &Material) -> Value {
+    value(MaterialRecord::from(m))
+}
+
+/// The resolved case as JSON ([`CaseJson`]), so a run can be repeated exactly.
+pub fn case_json(case: &Case) -> Value {
+    value(CaseJson::from(case))
+}
+
+/// indicators.json ([`IndicatorsJson`]).
+pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
+    value(IndicatorsJson::new(case, sim))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn material(toml: &str) -> String {
+        let m = Material::from_toml_str(toml, "m").unwrap();
+        material_json(&m).to_string()
+    }
+
+    /// The JSON of every law, written out by hand: the keys, their order and the
+    /// numbers (the records' field order is the file format).
+    #[test]
+    fn every_law_writes_its_documented_keys_in_order() {
+        let head = r#"density = 1000.0
+relative_permittivity = 4.7
+vacuum_permittivity = 8.85e-12
+"#;
+        let cases = [
+            (
+                "model = \"neo-hookean\"\nshear_modulus = 2.0e4\n",
+                r#""shear_modulus_pa":20000.0,"law":{"model":"neo-hookean","shear_modulus":20000.0},"maxwell":[]"#,
+            ),
+            (
+                "model = \"mooney-rivlin\"\nc10 = 1.0e4\nc01 = 2.0e3\n",
+                r#""shear_modulus_pa":24000.0,"law":{"model":"mooney-rivlin","c10":10000.0,"c01":2000.0},"maxwell":[]"#,
+            ),
+            (
+                "model = \"yeoh\"\nc10 = 1.0e4\nc20 = -10.0\nc30 = 1.0\n",
+                r#""shear_modulus_pa":20000.0,"law":{"model":"yeoh","c10":10000.0,"c20":-10.0,"c30":1.0},"maxwell":[]"#,
+            ),
+            (
+                "model = \"gent\"\nshear_modulus = 2.0e4\njlim = 100.0\n",
+                r#""shear_modulus_pa":20000.0,"law":{"model":"gent","shear_modulus":20000.0,"jlim":100.0},"maxwell":[]"#,
+            ),
+            (
+                "model = \"ogden\"\nmu = [3.0e4, -1.5e4]\nalpha = [2.0, -2.0]\n[[maxwell]]\nmodel = \"gent\"\nshear_modulus = 4.0e4\njlim = 50.0\nrelaxation_time = 0.5\n",
+                r#""shear_modulus_pa":45000.0,"law":{"model":"ogden","mu":[30000.0,-15000.0],"alpha":[2.0,-2.0]},"maxwell":[{"spring":{"model":"gent","shear_modulus":40000.0,"jlim":50.0},"relaxation_time_s":0.5,"viscosity_pa_s":20000.0}]"#,
+            ),
+        ];
+        for (law, tail) in cases {
+            let got = material(&format!("{head}{law}"));
+            let want = format!(
+                r#"{{"name":"m","density":1000.0,"relative_permittivity":4.7,"vacuum_permittivity":8.85e-12,{tail}}}"#
+            );
+            assert_eq!(got, want, "{law}");
+        }
+    }
+
+    #[test]
+    fn records_read_back_as_written() {
+        let case = Case::paper_baseline();
+        let text = serde_json::to_string(&CaseJson::from(&case)).unwrap();
+        let back: CaseJson = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, CaseJson::from(&case));
+        let law = LawRecord::Other {
+            model: "future".into(),
+        };
+        assert_eq!(
+            serde_json::to_string(&law).unwrap(),
+            r#"{"model":"future"}"#
+        );
+    }
 }
