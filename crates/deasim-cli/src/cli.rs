@@ -61,8 +61,8 @@ enum Command {
 pub struct FigureArgs {
     /// Image format of the figures: svg, png or both (SVG is always written; png and
     /// both add a PNG of each figure).
-    #[arg(long, default_value = "svg")]
-    pub format: String,
+    #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
+    pub format: deasim_plot::plot::Format,
     /// Leave the drive voltage off the time-response figure of `simulate --plot`.
     #[arg(long)]
     pub no_voltage_trace: bool,
@@ -86,7 +86,7 @@ impl FigureArgs {
             ));
         }
         Ok(deasim_plot::figures::PlotOptions {
-            format: self.format.parse::<deasim_plot::plot::Format>()?.with_svg(),
+            format: self.format.with_svg(),
             voltage_trace: !self.no_voltage_trace,
             steady_window,
             log_spectrum: self.log_spectrum,
@@ -141,8 +141,8 @@ pub struct FrequencyResponseArgs {
     #[arg(long)]
     pub plot: bool,
     /// Image format of the figure: svg, png or both (SVG is always written).
-    #[arg(long, default_value = "svg")]
-    pub format: String,
+    #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
+    pub format: deasim_plot::plot::Format,
     /// Replace the results in a non-empty --out.
     #[arg(long)]
     pub force: bool,
@@ -179,8 +179,8 @@ pub struct StaticsArgs {
     #[arg(long, requires = "curve")]
     pub plot: bool,
     /// Image format of the figure: svg, png or both (SVG is always written).
-    #[arg(long, default_value = "svg")]
-    pub format: String,
+    #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
+    pub format: deasim_plot::plot::Format,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -261,8 +261,8 @@ struct RankArgs {
     #[arg(long)]
     plot: bool,
     /// Image format of the figures: svg, png or both (SVG is always written).
-    #[arg(long, default_value = "svg")]
-    format: String,
+    #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
+    format: deasim_plot::plot::Format,
 }
 
 #[derive(Debug, Args)]
@@ -533,7 +533,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 args.design.weights.as_deref(),
                 args.design.directions.as_deref(),
             )?;
-            let format = args.format.parse::<deasim_plot::plot::Format>()?.with_svg();
+            let format = args.format.with_svg();
             let records = study_cmd::read_cases(&args.cases)?;
             study_cmd::check_modulator(&records, args.modulator)?;
             let rows = study_cmd::design_rows(&records, args.modulator);

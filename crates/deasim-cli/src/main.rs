@@ -55,6 +55,8 @@ fn main() -> ExitCode {
                 e.downcast_ref::<deasim::Error>().is_some()
                     || e.downcast_ref::<deasim_study::Error>()
                         .is_some_and(deasim_study::Error::is_bad_input)
+                    || e.downcast_ref::<deasim_plot::Error>()
+                        .is_some_and(deasim_plot::Error::is_bad_input)
             }) {
                 ExitCode::from(2)
             } else {

@@ -278,10 +278,10 @@ pub fn write_report(out: &Path) -> Result<(std::path::PathBuf, usize)> {
             dir: out.join(m),
         })
         .collect();
-    deasim_plot::report::write_report(
+    Ok(deasim_plot::report::write_report(
         out,
         "deasim reproduce — Wu, Cole & Wongratanaphisan (Actuators 2026, 15, 252)",
         summary.as_deref(),
         &studies,
-    )
+    )?)
 }

@@ -5,7 +5,6 @@ use crate::cli::FrequencyResponseArgs;
 use crate::tables;
 use anyhow::Result;
 use deasim::units::{parse_quantity, Dimension};
-use deasim_plot::plot::Format;
 
 /// Case keys that a sweep cannot honour, with why: refused rather than replaced.
 const REFUSED_KEYS: [(&str, &str); 4] = [
@@ -46,7 +45,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         }
     }
     let case = builder.build()?;
-    let format = args.format.parse::<Format>()?.with_svg();
+    let format = args.format.with_svg();
     let from = parse_quantity("from", &args.from, Dimension::Frequency)?;
     let to = parse_quantity("to", &args.to, Dimension::Frequency)?;
     let freqs = deasim::response::linear_frequencies(from, to, args.points)?;

@@ -4,7 +4,6 @@
 use crate::cli::StaticsArgs;
 use crate::tables;
 use anyhow::Result;
-use deasim_plot::plot::Format;
 
 /// Computes and prints the statics of a design; writes the curve (and its figure).
 pub fn run(args: &StaticsArgs) -> Result<()> {
@@ -22,7 +21,7 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
         }
     }
     let case = b.build()?;
-    let format = args.format.parse::<Format>()?.with_svg();
+    let format = args.format.with_svg();
     let model = case.model()?;
     let curve = model.static_curve(2000);
     let h0 = case.geometry.half_thickness();

@@ -491,7 +491,7 @@ pub fn study_plots(
     }
     std::fs::create_dir_all(&fig)?;
     write_index(&fig, &index)?;
-    deasim_plot::figures::study_figures(dir, plot)
+    Ok(deasim_plot::figures::study_figures(dir, plot)?)
 }
 
 /// The plausibility warnings of a study's cases ([`deasim::case::plausibility`]),

@@ -159,9 +159,10 @@ fn steady_window_and_log_spectrum_options() {
 fn bad_figure_options_exit_2_before_running() {
     let dir = scratch("fig-bad");
     for (args, needle) in [
+        // clap's own message for a value outside the `ValueEnum`.
         (
             vec!["simulate", "--plot", "--format", "jpeg"],
-            "svg, png or both",
+            "[possible values: svg, png, both]",
         ),
         (
             vec!["simulate", "--plot", "--steady-window", "-1s"],

@@ -2,12 +2,23 @@
 //! network fetches) with every figure of one or more studies, their ranking tables,
 //! resolved parameters, a comparison between the studies (dead load vs released)
 //! and a Markdown summary (the paper comparison of `reproduce`).
+//!
+//! It is drawn from each study folder's `figures/index.json` (the study's name and
+//! resolved baseline), `ranking.csv`, `parameter_influence.csv` and the figures'
+//! SVG files, and from the summary's Markdown.
+//!
+//! The page is a [`maud`] template: every text spliced into it (study names, labels,
+//! CSV cells, captions) is escaped (`&`, `<`, `>`, `"`), so a hostile study name
+//! cannot inject markup; only the figures' SVG, the CSS and the HTML that
+//! `pulldown-cmark` renders from the summary are spliced as they are.
 
-use anyhow::{Context, Result};
+use crate::error::{io, Error};
+use crate::figures::read::read_influence;
+use crate::Result;
 use deasim_study::figure_data::{case_facts, read_index, FigureIndex};
 use deasim_study::folder::write_atomic;
+use maud::{html, Markup, PreEscaped, DOCTYPE};
 use serde_json::Value;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// One study shown in a report.
@@ -19,59 +30,11 @@ pub struct ReportStudy {
     pub dir: PathBuf,
 }
 
-/// Escapes text for HTML.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
 const STYLE: &str = "body{font-family:sans-serif;max-width:1500px;margin:auto;padding:1em 2em;color:#222}\
 h1{border-bottom:2px solid #1f77b4}h2{margin-top:2em;border-bottom:1px solid #ccc}\
 table{border-collapse:collapse;margin:0.6em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}\
 th{background:#f0f4f8}figure.plot{margin:1em 0}figure.plot svg{max-width:100%;height:auto;border:1px solid #eee}\
 figcaption{font-size:0.9em;color:#555}nav a{margin-right:1em}pre{background:#f6f6f6;padding:0.6em;overflow-x:auto}";
-
-/// An SVG file as an inline element (its XML declaration dropped).
-fn inline_svg(path: &Path) -> Result<String> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let start = text
-        .find("<svg")
-        .with_context(|| format!("{} is not an SVG", path.display()))?;
-    Ok(text[start..].to_string())
-}
-
-fn csv_table(path: &Path, max_rows: usize, out: &mut String) -> Result<()> {
-    let mut r =
-        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
-    out.push_str("<table><tr>");
-    for h in r.headers()? {
-        let _ = write!(out, "<th>{}</th>", escape(h));
-    }
-    out.push_str("</tr>\n");
-    for rec in r.records().take(max_rows) {
-        out.push_str("<tr>");
-        for c in rec?.iter() {
-            let cell = match c.parse::<f64>() {
-                Ok(v) if c.contains('.') || c.contains('e') => format!("{v:.4}"),
-                _ => c.to_string(),
-            };
-            let _ = write!(out, "<td>{}</td>", escape(&cell));
-        }
-        out.push_str("</tr>\n");
-    }
-    out.push_str("</table>\n");
-    Ok(())
-}
 
 /// The figures of a study folder in reading order: each group's panel set, then
 /// the radars and the comprehensive radar.
@@ -104,21 +67,59 @@ pub fn figure_files(dir: &Path, index: &FigureIndex) -> Vec<(PathBuf, String)> {
     v
 }
 
-fn parameters_table(baseline: &Value, out: &mut String) {
-    out.push_str("<table><tr><th>parameter</th><th>value</th></tr>\n");
-    let mut row = |k: &str, v: String| {
-        let _ = writeln!(
-            out,
-            "<tr><td>{}</td><td>{}</td></tr>",
-            escape(k),
-            escape(&v)
-        );
+/// An SVG file as an inline element (its XML declaration dropped).
+fn inline_svg(path: &Path) -> Result<PreEscaped<String>> {
+    let text = std::fs::read_to_string(path).map_err(io("cannot read", path))?;
+    let start = text.find("<svg").ok_or_else(|| Error::NotSvg {
+        path: path.to_path_buf(),
+    })?;
+    Ok(PreEscaped(text[start..].to_string()))
+}
+
+/// The header and the first `max_rows` rows of a CSV file as a table; decimals
+/// shown with 4 digits.
+fn csv_table(path: &Path, max_rows: usize) -> Result<Markup> {
+    let csv_err = |source| Error::Csv {
+        path: path.to_path_buf(),
+        source,
     };
-    for (k, v) in case_facts(baseline) {
-        row(k, v);
+    let mut r = csv::Reader::from_path(path).map_err(csv_err)?;
+    let header = r.headers().map_err(csv_err)?.clone();
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    for (k, rec) in r.records().take(max_rows).enumerate() {
+        let rec = rec.map_err(|source| Error::BadRow {
+            path: path.to_path_buf(),
+            row: k as u64 + 2,
+            source,
+        })?;
+        rows.push(
+            rec.iter()
+                .map(|c| match c.parse::<f64>() {
+                    Ok(v) if c.contains('.') || c.contains('e') => format!("{v:.4}"),
+                    _ => c.to_string(),
+                })
+                .collect(),
+        );
     }
+    Ok(html! {
+        table {
+            tr { @for h in &header { th { (h) } } } "\n"
+            @for row in &rows {
+                tr { @for c in row { td { (c) } } } "\n"
+            }
+        } "\n"
+    })
+}
+
+/// The resolved baseline of a study: its case facts, the resolved material and the
+/// run settings.
+fn parameters_table(baseline: &Value) -> Markup {
+    let mut rows: Vec<(String, String)> = case_facts(baseline)
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
     if let Some(m) = baseline.get("material") {
-        row("material (resolved)", m.to_string());
+        rows.push(("material (resolved)".into(), m.to_string()));
     }
     for k in [
         "duration_s",
@@ -130,62 +131,167 @@ fn parameters_table(baseline: &Value, out: &mut String) {
         "spectrum_start_s",
     ] {
         if let Some(v) = baseline.get(k) {
-            row(k, v.to_string().trim_matches('"').to_string());
+            rows.push((k.into(), v.to_string().trim_matches('"').to_string()));
         }
     }
-    out.push_str("</table>\n");
+    html! {
+        table {
+            tr { th { "parameter" } th { "value" } } "\n"
+            @for (k, v) in &rows {
+                tr { td { (k) } td { (v) } } "\n"
+            }
+        } "\n"
+    }
 }
 
 /// Best value and influence rank of each parameter, per study, side by side.
-fn comparison(studies: &[ReportStudy], out: &mut String) -> Result<()> {
+fn comparison(studies: &[ReportStudy]) -> Result<Markup> {
+    // Per study: (parameter, influence rank, best value).
     let mut columns: Vec<Vec<(String, String, String)>> = Vec::new();
     for s in studies {
         let p = s.dir.join("parameter_influence.csv");
         let mut rows = Vec::new();
         if p.is_file() {
-            let mut r = csv::Reader::from_path(&p)?;
-            for rec in r.records() {
-                let rec = rec?;
-                rows.push((
-                    rec.get(1).unwrap_or("").to_string(),
-                    rec.get(0).unwrap_or("").to_string(),
-                    rec.get(3).unwrap_or("").to_string(),
-                ));
+            for i in read_influence(&p)? {
+                rows.push((i.parameter, i.rank, i.best_value));
             }
         }
         columns.push(rows);
     }
-    let mut params: Vec<String> = Vec::new();
+    let mut params: Vec<&String> = Vec::new();
     for c in &columns {
         for (p, _, _) in c {
-            if !params.contains(p) {
-                params.push(p.clone());
+            if !params.contains(&p) {
+                params.push(p);
             }
         }
     }
-    out.push_str("<table><tr><th>parameter</th>");
-    for s in studies {
-        let _ = write!(
-            out,
-            "<th>{0}: best value</th><th>{0}: influence rank</th>",
-            escape(&s.heading)
-        );
-    }
-    out.push_str("</tr>\n");
-    for p in &params {
-        let _ = write!(out, "<tr><td>{}</td>", escape(p));
-        for c in &columns {
-            match c.iter().find(|r| &r.0 == p) {
-                Some((_, rank, best)) => {
-                    let _ = write!(out, "<td>{}</td><td>{}</td>", escape(best), escape(rank));
+    Ok(html! {
+        table {
+            tr {
+                th { "parameter" }
+                @for s in studies {
+                    th { (s.heading) ": best value" } th { (s.heading) ": influence rank" }
                 }
-                None => out.push_str("<td>—</td><td>—</td>"),
+            } "\n"
+            @for p in &params {
+                tr {
+                    td { (p) }
+                    @for c in &columns {
+                        @match c.iter().find(|r| &&r.0 == p) {
+                            Some((_, rank, best)) => { td { (best) } td { (rank) } }
+                            None => { td { "—" } td { "—" } }
+                        }
+                    }
+                } "\n"
             }
-        }
-        out.push_str("</tr>\n");
+        } "\n"
+    })
+}
+
+/// One study's section: its name, resolved baseline, ranking tables and figures.
+/// Returns the section and its number of figures.
+fn study_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
+    let index = read_index(&s.dir.join("figures"))?;
+    let rank = s.dir.join("ranking.csv");
+    let ranking = rank.is_file().then(|| csv_table(&rank, 10)).transpose()?;
+    let inf = s.dir.join("parameter_influence.csv");
+    let influence = inf.is_file().then(|| csv_table(&inf, 100)).transpose()?;
+    let mut figures = Vec::new();
+    for (path, caption) in figure_files(&s.dir, &index) {
+        let id = format!(
+            "s{i}-{}",
+            path.file_stem()
+                .and_then(|x| x.to_str())
+                .unwrap_or("figure")
+        );
+        figures.push((id, inline_svg(&path)?, caption));
     }
-    out.push_str("</table>\n");
-    Ok(())
+    let markup = html! {
+        section id={ "study" (i) } {
+            h2 { (s.heading) } "\n"
+            p { (index.study) } "\n"
+            @if !index.baseline.is_null() {
+                h3 { "Resolved baseline parameters" } "\n"
+                (parameters_table(&index.baseline))
+            }
+            @if let Some(t) = ranking {
+                h3 { "Ranking (top 10)" } "\n"
+                (t)
+            }
+            @if let Some(t) = influence {
+                h3 { "Parameters by influence" } "\n"
+                (t)
+            }
+            h3 { "Figures" } "\n"
+            @for (id, svg, caption) in &figures {
+                figure.plot id=(id) { (svg) figcaption { (caption) } } "\n"
+            }
+        } "\n"
+    };
+    Ok((markup, figures.len()))
+}
+
+/// The summary's Markdown as HTML, its own top heading (which repeats the page
+/// title) demoted to `<h3>`.
+fn summary_html(md: &str) -> PreEscaped<String> {
+    let parser = pulldown_cmark::Parser::new_ext(md, pulldown_cmark::Options::ENABLE_TABLES);
+    let mut html = String::new();
+    pulldown_cmark::html::push_html(&mut html, parser);
+    PreEscaped(
+        html.replacen("<h1>", "<h3>", 1)
+            .replacen("</h1>", "</h3>", 1),
+    )
+}
+
+/// The whole page.
+fn page(
+    title: &str,
+    summary_markdown: Option<&str>,
+    studies: &[ReportStudy],
+) -> Result<(Markup, usize)> {
+    let comparison = (studies.len() > 1)
+        .then(|| comparison(studies))
+        .transpose()?;
+    let mut sections = Vec::new();
+    let mut figures = 0;
+    for (i, s) in studies.iter().enumerate() {
+        let (section, n) = study_section(i, s)?;
+        sections.push(section);
+        figures += n;
+    }
+    let markup = html! {
+        (DOCTYPE) "\n"
+        html lang="en" {
+            head { meta charset="utf-8"; title { (title) } style { (PreEscaped(STYLE)) } } "\n"
+            body {
+                "\n"
+                h1 { (title) } "\n"
+                p {
+                    "Generated by deasim " (env!("CARGO_PKG_VERSION"))
+                    " — every figure below is inline SVG, drawn from the data files next to this report."
+                } "\n"
+                nav {
+                    @if summary_markdown.is_some() { a href="#summary" { "Summary" } }
+                    @if comparison.is_some() { a href="#comparison" { "Comparison" } }
+                    @for (i, s) in studies.iter().enumerate() {
+                        a href={ "#study" (i) } { (s.heading) }
+                    }
+                } "\n"
+                @if let Some(md) = summary_markdown {
+                    section id="summary" {
+                        h2 { "Summary and comparison with the paper" } "\n"
+                        (summary_html(md))
+                    } "\n"
+                }
+                @if let Some(c) = comparison {
+                    section id="comparison" { h2 { "Comparison" } "\n" (c) } "\n"
+                }
+                @for s in &sections { (s) }
+            }
+        } "\n"
+    };
+    Ok((markup, figures))
 }
 
 /// Writes `out/report/index.html`; returns its path and the number of figures.
@@ -195,90 +301,11 @@ pub fn write_report(
     summary_markdown: Option<&str>,
     studies: &[ReportStudy],
 ) -> Result<(PathBuf, usize)> {
-    let mut body = String::new();
-    let mut figures = 0;
-    let _ = writeln!(body, "<h1>{}</h1>", escape(title));
-    let _ = writeln!(
-        body,
-        "<p>Generated by deasim {} — every figure below is inline SVG, drawn from the data files next to this report.</p>",
-        env!("CARGO_PKG_VERSION")
-    );
-    body.push_str("<nav>");
-    if summary_markdown.is_some() {
-        body.push_str("<a href=\"#summary\">Summary</a>");
-    }
-    if studies.len() > 1 {
-        body.push_str("<a href=\"#comparison\">Comparison</a>");
-    }
-    for (i, s) in studies.iter().enumerate() {
-        let _ = write!(body, "<a href=\"#study{i}\">{}</a>", escape(&s.heading));
-    }
-    body.push_str("</nav>\n");
-    if let Some(md) = summary_markdown {
-        body.push_str("<section id=\"summary\"><h2>Summary and comparison with the paper</h2>\n");
-        let parser = pulldown_cmark::Parser::new_ext(md, pulldown_cmark::Options::ENABLE_TABLES);
-        let mut html = String::new();
-        pulldown_cmark::html::push_html(&mut html, parser);
-        // The summary's own top heading repeats the page title.
-        body.push_str(
-            &html
-                .replacen("<h1>", "<h3>", 1)
-                .replacen("</h1>", "</h3>", 1),
-        );
-        body.push_str("</section>\n");
-    }
-    if studies.len() > 1 {
-        body.push_str("<section id=\"comparison\"><h2>Comparison</h2>\n");
-        comparison(studies, &mut body)?;
-        body.push_str("</section>\n");
-    }
-    for (i, s) in studies.iter().enumerate() {
-        let index = read_index(&s.dir.join("figures"))?;
-        let _ = writeln!(
-            body,
-            "<section id=\"study{i}\"><h2>{}</h2>\n<p>{}</p>",
-            escape(&s.heading),
-            escape(&index.study)
-        );
-        if !index.baseline.is_null() {
-            body.push_str("<h3>Resolved baseline parameters</h3>\n");
-            parameters_table(&index.baseline, &mut body);
-        }
-        let rank = s.dir.join("ranking.csv");
-        if rank.is_file() {
-            body.push_str("<h3>Ranking (top 10)</h3>\n");
-            csv_table(&rank, 10, &mut body)?;
-        }
-        let inf = s.dir.join("parameter_influence.csv");
-        if inf.is_file() {
-            body.push_str("<h3>Parameters by influence</h3>\n");
-            csv_table(&inf, 100, &mut body)?;
-        }
-        body.push_str("<h3>Figures</h3>\n");
-        for (path, caption) in figure_files(&s.dir, &index) {
-            let id = format!(
-                "s{i}-{}",
-                path.file_stem()
-                    .and_then(|x| x.to_str())
-                    .unwrap_or("figure")
-            );
-            let _ = writeln!(
-                body,
-                "<figure class=\"plot\" id=\"{id}\">{}<figcaption>{}</figcaption></figure>",
-                inline_svg(&path)?,
-                escape(caption.as_str())
-            );
-            figures += 1;
-        }
-        body.push_str("</section>\n");
-    }
-    let page = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{STYLE}</style></head>\n<body>\n{body}</body></html>\n",
-        escape(title)
-    );
-    let path = out.join("report").join("index.html");
-    std::fs::create_dir_all(path.parent().expect("has a parent"))?;
-    write_atomic(&path, page.as_bytes())?;
+    let (page, figures) = page(title, summary_markdown, studies)?;
+    let dir = out.join("report");
+    std::fs::create_dir_all(&dir).map_err(io("cannot create", &dir))?;
+    let path = dir.join("index.html");
+    write_atomic(&path, page.into_string().as_bytes())?;
     Ok((path, figures))
 }
 
@@ -287,7 +314,44 @@ mod tests {
     use super::*;
 
     #[test]
-    fn escapes_markup() {
-        assert_eq!(escape("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+    fn hostile_text_is_escaped() {
+        let hostile = "<script>alert('x')</script> & \"quoted\"";
+        let dir = std::env::temp_dir().join(format!("deasim-report-{}", std::process::id()));
+        let fig = dir.join("figures");
+        std::fs::create_dir_all(&fig).unwrap();
+        let index = FigureIndex {
+            study: hostile.to_string(),
+            ..Default::default()
+        };
+        deasim_study::figure_data::write_index(&fig, &index).unwrap();
+        std::fs::write(
+            dir.join("parameter_influence.csv"),
+            format!(
+                "rank,parameter,spread,best_value,comprehensive_score\n1,\"{}\",0.5,\"{}\",1\n",
+                hostile.replace('"', "\"\""),
+                hostile.replace('"', "\"\"")
+            ),
+        )
+        .unwrap();
+        let study = |heading: &str| ReportStudy {
+            heading: heading.to_string(),
+            dir: dir.clone(),
+        };
+        let (path, n) = write_report(
+            &dir,
+            hostile,
+            Some("# Title\n\nplain *markdown*\n"),
+            &[study(hostile), study("b")],
+        )
+        .unwrap();
+        assert_eq!(n, 0);
+        let html = std::fs::read_to_string(path).unwrap();
+        assert!(!html.contains("<script"), "{html}");
+        assert!(!html.contains("\"quoted\""), "{html}");
+        let escaped = "&lt;script&gt;alert('x')&lt;/script&gt; &amp; &quot;quoted&quot;";
+        // Title, h1, nav, study heading, study name, table cells and comparison.
+        assert!(html.matches(escaped).count() >= 8, "{html}");
+        assert!(html.contains("<title>&lt;script&gt;"), "{html}");
+        assert!(html.contains("<h3>Title</h3>") && html.contains("<em>markdown</em>"));
     }
 }

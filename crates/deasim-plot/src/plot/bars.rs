@@ -2,7 +2,7 @@
 //! per parameter value, coloured as that value's curves.
 
 use super::{color, err, font, pt_size, tick, TICK_PT};
-use anyhow::Result;
+use crate::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

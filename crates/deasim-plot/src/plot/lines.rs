@@ -2,7 +2,7 @@
 //! (the drive voltage) and labelled marks (spectral peaks).
 
 use super::{color, err, fit, font, pt_size, tick, TICK_PT};
-use anyhow::Result;
+use crate::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -16,7 +16,8 @@ pub use lines::{Lines, Mark, Series};
 pub use radar::{Polygon, Radar};
 pub use table::Table;
 
-use anyhow::{anyhow, Result};
+use crate::error::io;
+use crate::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -39,7 +40,11 @@ fn register_font() {
 }
 
 /// Image formats of the figures (the CLI always adds SVG: [`Format::with_svg`]).
+///
+/// Parsed from `svg`, `png` or `both` (any case) by [`FromStr`], or, with the `clap`
+/// feature, taken by a `clap` argument as a `ValueEnum`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Format {
     /// SVG only.
     Svg,
@@ -234,7 +239,7 @@ impl Figure {
     pub fn save(&self, stem: &Path, format: Format) -> Result<Vec<PathBuf>> {
         let mut files = Vec::new();
         if let Some(parent) = stem.parent() {
-            std::fs::create_dir_all(parent)?;
+            std::fs::create_dir_all(parent).map_err(io("cannot create", parent))?;
         }
         if format.svg() {
             let p = stem.with_extension("svg");
@@ -250,9 +255,9 @@ impl Figure {
     }
 }
 
-/// A drawing error as an anyhow error.
-fn err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> anyhow::Error {
-    anyhow!("drawing failed: {e}")
+/// A drawing error as this crate's error.
+fn err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> crate::Error {
+    crate::Error::Draw(e.to_string())
 }
 
 /// A label font of `size` pixels.

@@ -3,7 +3,7 @@
 //! (cx + R r cos θ_j, cy − R r sin θ_j); rings mark r = 0.2, 0.4, …, 1.
 
 use super::{color, err, font, pt_size};
-use anyhow::Result;
+use crate::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

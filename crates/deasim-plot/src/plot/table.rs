@@ -1,7 +1,7 @@
 //! Text tables drawn as figures (the ranking of Fig. 10h and Fig. 11).
 
 use super::{err, font, pt_size};
-use anyhow::Result;
+use crate::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

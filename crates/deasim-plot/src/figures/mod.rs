@@ -1,0 +1,147 @@
+//! Which figures each command draws, and the data files they are drawn from.
+//!
+//! Every figure is drawn from files a run wrote, so `deasim plot DIR` redraws
+//! exactly what the run drew, without simulating again; one module per kind of
+//! result:
+//! - [`simulation`]: the five figures of one `simulate` run (`trajectory.csv`,
+//!   `spectrum.csv`, `indicators.json`);
+//! - [`study`]: a study's panel set per parameter group (`figures/index.json`,
+//!   `figures/PREFIX_*.csv`), its radars and comprehensive radar (the ranking files,
+//!   `parameter_influence.csv`) and the pre-stretch modulator
+//!   (`modulator/influence_by_prestretch.csv`): the paper's Figs. 2–11;
+//! - [`response`]: the frequency response (`frequency_response.csv` and `.json`);
+//! - [`statics`]: the static voltage–stretch curve of `deasim statics --curve`;
+//! - `read` (private): the CSV and JSON readers they share.
+//!
+//! This module holds what they share: the [`PlotOptions`], the kinds of result
+//! folder ([`ResultKind`], [`result_kind`]) and [`plot_dir`], which redraws any of
+//! them.
+
+pub(crate) mod read;
+pub mod response;
+pub mod simulation;
+pub mod statics;
+pub mod study;
+
+pub use response::frequency_response_figure;
+pub use simulation::simulation_figures;
+pub use statics::statics_figure;
+pub use study::{ranking_figures, study_figures, MAX_RADAR};
+
+use crate::plot::{Format, Series};
+use crate::Result;
+use deasim_study::figure_data::case_facts;
+use deasim_study::folder::REPRODUCE_MODES;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// How figures are drawn.
+#[derive(Debug, Clone, Copy)]
+pub struct PlotOptions {
+    /// Image formats.
+    pub format: Format,
+    /// Length of the steady-state detail window at the end of a run, s.
+    pub steady_window: f64,
+    /// Plot spectra with a logarithmic amplitude axis.
+    pub log_spectrum: bool,
+    /// Draw the drive voltage on a second axis of the time response.
+    pub voltage_trace: bool,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            format: Format::Svg,
+            steady_window: 0.02,
+            log_spectrum: false,
+            voltage_trace: true,
+        }
+    }
+}
+
+/// A title from the resolved case under `info["case"]`, without the `skip` facts.
+fn facts_title(info: &Value, skip: &[&str]) -> String {
+    info.get("case")
+        .map(|c| {
+            case_facts(c)
+                .into_iter()
+                .filter(|f| !skip.contains(&f.0))
+                .map(|f| f.1)
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default()
+}
+
+fn series(label: &str, color: usize, x: Vec<f64>, y: Vec<f64>) -> Series {
+    Series {
+        label: label.to_string(),
+        color,
+        x,
+        y,
+    }
+}
+
+/// Upper end of a spectrum plot: a few times the highest dominant frequency.
+fn spectrum_top(dominant: impl Iterator<Item = f64>, data_top: f64) -> f64 {
+    let d = dominant.filter(|f| f.is_finite()).fold(0.0, f64::max);
+    if d > 0.0 {
+        (4.0 * d).clamp(50.0, data_top.max(50.0))
+    } else {
+        data_top
+    }
+}
+
+/// What kind of result folder `dir` is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResultKind {
+    /// A `simulate` output.
+    Simulation,
+    /// A study (or one preload mode of `reproduce`) with figure data.
+    Study,
+    /// A `reproduce` output (both preload modes).
+    Reproduce,
+    /// A `frequency-response` output.
+    FrequencyResponse,
+}
+
+/// Recognises a result folder by its files.
+pub fn result_kind(dir: &Path) -> Result<ResultKind> {
+    if dir.join("trajectory.csv").is_file() {
+        Ok(ResultKind::Simulation)
+    } else if dir.join("frequency_response.csv").is_file() {
+        Ok(ResultKind::FrequencyResponse)
+    } else if dir.join("figures/index.json").is_file() {
+        Ok(ResultKind::Study)
+    } else if REPRODUCE_MODES
+        .iter()
+        .all(|m| dir.join(m).join("figures/index.json").is_file())
+    {
+        Ok(ResultKind::Reproduce)
+    } else if !dir.is_dir() {
+        Err(deasim::Error::invalid("plot", &dir.display().to_string(), "no such folder").into())
+    } else {
+        Err(deasim::Error::invalid(
+            "plot",
+            &dir.display().to_string(),
+            "not a deasim result: expected trajectory.csv (simulate), frequency_response.csv (frequency-response), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
+        )
+        .into())
+    }
+}
+
+/// `deasim plot DIR`: redraws every figure of a result folder.
+pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
+    match result_kind(dir)? {
+        ResultKind::Simulation => simulation_figures(dir, opts),
+        ResultKind::Study => study_figures(dir, opts),
+        ResultKind::FrequencyResponse => frequency_response_figure(dir, opts.format),
+        ResultKind::Reproduce => {
+            let mut files = Vec::new();
+            for m in REPRODUCE_MODES {
+                files.extend(study_figures(&dir.join(m), opts)?);
+            }
+            Ok(files)
+        }
+    }
+}
