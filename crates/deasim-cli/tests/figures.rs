@@ -715,3 +715,84 @@ fn legends_do_not_cover_data() {
         }
     }
 }
+
+#[test]
+fn format_is_a_typed_flag_of_any_case() {
+    let dir = scratch("fig-format-case");
+    let o = deasim(
+        &["statics", "--curve", "c.csv", "--plot", "--format", "PNG"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("c.svg").is_file() && dir.join("c.png").is_file());
+    for cmd in [
+        vec!["statics", "--curve", "d.csv", "--plot", "--format", "gif"],
+        vec!["rank", "cases.csv", "--plot", "--format", "gif"],
+        vec!["frequency-response", "--plot", "--format", "gif"],
+    ] {
+        let o = deasim(&cmd, &dir);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}");
+        assert!(
+            stderr(&o).contains("[possible values: svg, png, both]"),
+            "{cmd:?}: {}",
+            stderr(&o)
+        );
+    }
+    assert!(!dir.join("d.csv").exists(), "refused before running");
+}
+
+#[test]
+fn a_damaged_figure_file_names_its_row_and_column() {
+    let dir = scratch("fig-damaged");
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--plot"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("r/figures/index.json")).unwrap())
+            .unwrap();
+    let prefix = index["groups"][0]["prefix"].as_str().unwrap().to_string();
+    let rel = format!("figures/{prefix}_phase.csv");
+    let text = std::fs::read_to_string(dir.join("r").join(&rel)).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = header.iter().position(|h| *h == "lambda").unwrap();
+    let mut cells: Vec<String> = lines[2].split(',').map(str::to_string).collect();
+    cells[col] = "oops".into();
+    lines[2] = cells.join(",");
+    let damaged = format!("{}\n", lines.join("\n"));
+    std::fs::write(dir.join("r").join(&rel), &damaged).unwrap();
+    reseal(&dir.join("r"), &rel, damaged.as_bytes());
+    let o = deasim(&["plot", "r"], &dir);
+    let e = stderr(&o);
+    // A file deasim wrote that no longer parses is a damaged folder, not a usage
+    // error: exit 1, with the file, row, column and cell named.
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains(&format!(
+            "{prefix}_phase.csv: row 3, column 'lambda': 'oops' is not a number"
+        )),
+        "{e}"
+    );
+    assert_eq!(e.lines().count(), 1, "{e}");
+}
+
+#[test]
+fn hostile_study_names_are_escaped_in_the_report() {
+    let dir = scratch("fig-hostile");
+    let hostile = "<script>alert('x')</script> & \\\"q\\\"";
+    std::fs::write(dir.join("s.toml"), STUDY.replace("figure test", hostile)).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--report"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(dir.join("r/report/index.html")).unwrap();
+    assert!(!html.contains("<script"), "{html}");
+    assert!(
+        html.contains("&lt;script&gt;alert('x')&lt;/script&gt; &amp; &quot;q&quot;"),
+        "not escaped"
+    );
+}
