@@ -250,7 +250,7 @@ fn page(
     summary_markdown: Option<&str>,
     studies: &[ReportStudy],
 ) -> Result<(Markup, usize)> {
-    let comparison = (studies.len() > 1)
+    let compared = (studies.len() > 1)
         .then(|| comparison(studies))
         .transpose()?;
     let mut sections = Vec::new();
@@ -273,7 +273,7 @@ fn page(
                 } "\n"
                 nav {
                     @if summary_markdown.is_some() { a href="#summary" { "Summary" } }
-                    @if comparison.is_some() { a href="#comparison" { "Comparison" } }
+                    @if compared.is_some() { a href="#comparison" { "Comparison" } }
                     @for (i, s) in studies.iter().enumerate() {
                         a href={ "#study" (i) } { (s.heading) }
                     }
@@ -284,7 +284,7 @@ fn page(
                         (summary_html(md))
                     } "\n"
                 }
-                @if let Some(c) = comparison {
+                @if let Some(c) = compared {
                     section id="comparison" { h2 { "Comparison" } "\n" (c) } "\n"
                 }
                 @for s in &sections { (s) }
