@@ -5,7 +5,6 @@ use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use deasim::material::{Hyperelastic, Material};
 use deasim::prestretch::{nominal_prestress, prestretch_for_stress};
-use deasim::study::Study;
 use deasim::units::{parse_quantity, Dimension};
 use std::path::PathBuf;
 
@@ -51,6 +50,9 @@ enum Command {
     /// Run the paper's whole study in both preload modes, rank it, and write the data
     /// of Figs. 2-11 with a comparison to the paper's findings.
     Reproduce(ReproduceArgs),
+    /// Merge the shard folders of one study (`study --shard K/N`) into the folder the
+    /// whole study writes, byte for byte.
+    Merge(Box<MergeArgs>),
     /// Redraw the figures of a result folder (simulate, study --plot, rank --plot,
     /// frequency-response or reproduce) from its saved files, without simulating again.
     Plot(PlotCommand),
@@ -218,6 +220,15 @@ struct StudyArgs {
     /// folder holding others).
     #[arg(long)]
     force: bool,
+    /// Run only shard K of N of the planned cases (round-robin by case id: the cases
+    /// with id mod N = K - 1), for a cluster; `deasim merge` puts the shards back
+    /// together. Figures are drawn at merge time (`merge --plot`).
+    #[arg(long, value_name = "K/N", conflicts_with_all = ["plot", "report", "shard_from_env"])]
+    shard: Option<String>,
+    /// --shard from a Slurm array task: K = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1,
+    /// N = SLURM_ARRAY_TASK_COUNT (so `--array=1-N` and `--array=0-(N-1)` both work).
+    #[arg(long, conflicts_with_all = ["plot", "report"])]
+    shard_from_env: bool,
     /// Rank the study and draw, per parameter group of at most 10 cases, the paper's
     /// four-panel set (spectrum, indicators, steady-state detail, phase), the radar
     /// charts and the comprehensive radar into --out/figures.
@@ -273,6 +284,10 @@ struct ReproduceArgs {
     /// Replace the results in a non-empty --out (only files deasim wrote).
     #[arg(long)]
     force: bool,
+    /// Continue an interrupted reproduce in --out: only the cases missing from its
+    /// journals run.
+    #[arg(long, conflicts_with = "force")]
+    resume: bool,
     #[command(flatten)]
     design: DesignArgs,
     /// Worker threads (0: all cores).
@@ -281,6 +296,32 @@ struct ReproduceArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    figures: FigureArgs,
+}
+
+#[derive(Debug, Args)]
+struct MergeArgs {
+    /// Output folder of the merged study.
+    out: PathBuf,
+    /// The --out folders of the shards (all N of them, in any order).
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// Replace the results in a non-empty OUT (only files deasim wrote).
+    #[arg(long)]
+    force: bool,
+    /// Also rank the study and draw its figures, as `study --plot` does (the cases the
+    /// figures need are simulated again: results are deterministic).
+    #[arg(long)]
+    plot: bool,
+    /// Worker threads of --plot (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    #[command(flatten)]
+    design: DesignArgs,
     #[command(flatten)]
     figures: FigureArgs,
 }
@@ -443,27 +484,44 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Study(args) => {
             study_cmd::check_threads(args.threads)?;
             let pairs = args.case.pairs();
-            let mut study = if args.study == "paper" {
-                let preload = match pairs.iter().find(|(k, _)| *k == "preload") {
-                    Some((_, v)) => v.parse()?,
-                    None => deasim::model::Preload::DeadLoad,
-                };
-                Study::paper(preload)
-            } else {
-                Study::from_toml_file(std::path::Path::new(&args.study))?
-            };
-            study_cmd::apply_case_flags(&mut study, &pairs, args.study == "paper")?;
+            let study = study_cmd::load_study(&args.study, &pairs)?;
             let opts = study_cmd::RunOptions {
                 threads: args.threads,
                 quiet: args.quiet,
                 max_cases: args.max_cases,
             };
-            let existing = if args.resume {
-                study_cmd::Existing::Resume
-            } else if args.force {
-                study_cmd::Existing::Force
+            let if_exists = deasim_study::folder::IfExists::from_flags(args.resume, args.force);
+            let shard = if args.shard_from_env {
+                let var = |n: &str| std::env::var(n).ok();
+                Some(deasim_study::shard::Shard::from_slurm(
+                    var("SLURM_ARRAY_TASK_ID").as_deref(),
+                    var("SLURM_ARRAY_TASK_COUNT").as_deref(),
+                    var("SLURM_ARRAY_TASK_MIN").as_deref(),
+                )?)
             } else {
-                study_cmd::Existing::Refuse
+                args.shard
+                    .as_deref()
+                    .map(str::parse::<deasim_study::shard::Shard>)
+                    .transpose()?
+            };
+            let shard = match shard {
+                Some(shard) => Some(deasim_study::run::ShardSpec {
+                    shard,
+                    source: deasim_study::shard::StudySource {
+                        study: if args.study == "paper" {
+                            args.study.clone()
+                        } else {
+                            std::path::Path::new(&args.study)
+                                .canonicalize()
+                                .map_or(args.study.clone(), |p| p.display().to_string())
+                        },
+                        case_flags: pairs
+                            .iter()
+                            .map(|(k, v)| (k.to_string(), v.to_string()))
+                            .collect(),
+                    },
+                }),
+                None => None,
             };
             // Options are validated before any case runs.
             let plot_opts = args.figures.options()?;
@@ -481,13 +539,14 @@ pub fn run(cli: Cli) -> Result<()> {
             };
             let plot = (args.plot || args.report).then_some((&plot_opts, &settings));
             let started = std::time::Instant::now();
-            let (records, rd) = study_cmd::run_study(
+            let (records, rd) = study_cmd::run_study_command(
                 &study,
                 &args.out,
                 &opts,
-                existing,
+                if_exists,
                 args.save_trajectories,
                 plot,
+                shard.as_ref(),
             )?;
             // The folder is complete (report and manifest) before anything is printed, so
             // a closed standard output cannot leave it unfinished.
@@ -507,8 +566,12 @@ pub fn run(cli: Cli) -> Result<()> {
             rd.finish()?;
             let failed = records.iter().filter(|r| r.status != "ok").count();
             println!(
-                "study '{}': {} cases ({} not ok) in {:.2} s → {}",
+                "study '{}'{}: {} cases ({} not ok) in {:.2} s → {}",
                 study.name,
+                shard
+                    .as_ref()
+                    .map(|s| format!(", shard {}", s.shard))
+                    .unwrap_or_default(),
                 records.len(),
                 failed,
                 started.elapsed().as_secs_f64(),
@@ -534,17 +597,17 @@ pub fn run(cli: Cli) -> Result<()> {
                 args.design.directions.as_deref(),
             )?;
             let format = args.format.parse::<deasim_plot::plot::Format>()?.with_svg();
-            let records = study_cmd::read_cases(&args.cases)?;
-            study_cmd::check_modulator(&records, args.modulator)?;
-            let rows = study_cmd::design_rows(&records, args.modulator);
+            let records = deasim_study::cases::read_cases(&args.cases)?;
+            deasim_study::cases::check_modulator(&records, args.modulator)?;
+            let rows = deasim_study::cases::design_rows(&records, args.modulator);
             let ranking = deasim::design::rank(&rows, &settings)?;
             study_cmd::check_input_outside(&args.cases, &args.out)?;
             let rd = deasim_study::folder::ResultDir::open(
                 &args.out,
-                deasim_study::folder::Existing::from_force(args.force),
+                deasim_study::folder::IfExists::from_force(args.force),
                 false,
             )?;
-            let mut files = study_cmd::write_ranking(&args.out, &ranking)?;
+            let mut files = deasim_study::ranking_files::write_ranking(&args.out, &ranking)?;
             if args.plot {
                 let opts = deasim_plot::figures::PlotOptions {
                     format,
@@ -580,15 +643,50 @@ pub fn run(cli: Cli) -> Result<()> {
             plot.format = plot.format.with_svg();
             let rd = deasim_study::folder::ResultDir::open(
                 &args.out,
-                deasim_study::folder::Existing::from_force(args.force),
-                false,
+                deasim_study::folder::IfExists::from_flags(args.resume, args.force),
+                true,
             )?;
-            reproduce_cmd::run(&args.out, &opts, &settings, &plot)?;
+            reproduce_cmd::run(&args.out, &opts, &settings, &plot, args.resume)?;
             rd.finish()?;
             println!(
                 "wrote {} (see summary.md and report/index.html)",
                 args.out.display()
             );
+            Ok(())
+        }
+        Command::Merge(args) => {
+            study_cmd::check_threads(args.threads)?;
+            let plot_opts = args.figures.options()?;
+            let settings = study_cmd::design_settings(
+                args.design.weights.as_deref(),
+                args.design.directions.as_deref(),
+            )?;
+            let opts = study_cmd::RunOptions {
+                threads: args.threads,
+                quiet: args.quiet,
+                max_cases: deasim::study::DEFAULT_MAX_CASES,
+            };
+            let plot = args.plot.then_some((&plot_opts, &settings));
+            let (set, rd) = study_cmd::merge_command(
+                &args.out,
+                &args.shards,
+                deasim_study::folder::IfExists::from_force(args.force),
+                &opts,
+                plot,
+            )?;
+            rd.finish()?;
+            let failed = set.records.iter().filter(|r| r.status != "ok").count();
+            println!(
+                "merged {} shards of study '{}': {} cases ({} not ok) → {}",
+                set.shards.len(),
+                set.study_name(),
+                set.records.len(),
+                failed,
+                args.out.join("cases.csv").display()
+            );
+            if plot.is_some() {
+                println!("  figures in {}", args.out.join("figures").display());
+            }
             Ok(())
         }
         Command::Plot(args) => {

@@ -1,16 +1,22 @@
 //! `deasim reproduce`: the paper's whole study, ranked, with the data of every figure
 //! (Figs. 2–11) in both preload modes, and a comparison with the paper's findings.
+//!
+//! Each mode's folder is a journaled study folder run by the same engine as `deasim
+//! study` ([`deasim_study::run::run_study`]), so an interrupted reproduce continues
+//! with `--resume`.
 
-use crate::study_cmd::{
-    design_rows, execute, ranking_table, write_ranking, write_study, CaseRecord, RunOptions,
-};
-use anyhow::Result;
+use crate::study_cmd::{interrupted, on_bar, progress_bar, ranking_table, stop_flag, RunOptions};
+use anyhow::{Context, Result};
 use deasim::design::{self, DesignSettings, Ranking};
 use deasim::model::Preload;
-use deasim::study::{CaseOutcome, Study};
+use deasim::study::{CaseOutcome, PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
-use deasim_study::figure_data::{csv_from_rows, write_group_data, write_index, FigureIndex};
+use deasim_study::cases::{design_rows, CaseRecord};
+use deasim_study::figure_data::{write_group_data, write_index, FigureIndex};
 use deasim_study::folder::write_atomic;
+use deasim_study::ranking_files::write_ranking;
+use deasim_study::run::{run_study, RunSettings, Start};
+use deasim_study::study_file::STUDY_FILE;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -46,19 +52,67 @@ struct ModeResult {
     seconds: f64,
 }
 
-/// One preload mode: study, ranking, modulator rankings, figure data.
+/// A row of `modulator/influence_by_prestretch.csv`: how much each parameter
+/// matters at each pre-stretch of the modulator repeat.
+#[derive(serde::Serialize)]
+struct InfluenceAtPrestretch<'a> {
+    /// The modulator's pre-stretch λp.
+    #[serde(serialize_with = "display")]
+    prestretch: f64,
+    /// The parameter.
+    parameter: &'a str,
+    /// The spread of the score across its values.
+    #[serde(serialize_with = "display")]
+    spread: f64,
+    /// Its best value.
+    best_value: &'a str,
+}
+
+fn display<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.collect_str(x)
+}
+
+/// One preload mode: study (journaled in `dir`, continued when `resume`), ranking,
+/// modulator rankings, figure data.
 fn one_mode(
     dir: &Path,
     preload: Preload,
     opts: &RunOptions,
     settings: &DesignSettings,
     plot: &PlotOptions,
+    resume: bool,
 ) -> Result<ModeResult> {
     let study = Study::paper(preload);
     let t0 = Instant::now();
-    let (plan, outcomes) = execute(&study, opts, &|p| p.modulator.is_none())?;
+    let plan = study.plan_limited(opts.max_cases)?;
+    // Every case of the main space is drawn (Figs. 2–9).
+    let keep = |p: &PlannedCase| p.modulator.is_none();
+    let bar = progress_bar(plan.len(), &study.name, opts.quiet);
+    let progress = on_bar(&bar);
+    let run = run_study(
+        &study,
+        &plan,
+        dir,
+        // A mode folder that has its study.json has a journal to continue.
+        if resume && dir.join(STUDY_FILE).exists() {
+            Start::Resume
+        } else {
+            Start::Fresh
+        },
+        None,
+        &RunSettings {
+            threads: opts.threads,
+            save_trajectories: false,
+            keep_trajectories: &keep,
+            stop: stop_flag(),
+            progress: &progress,
+        },
+    );
+    bar.finish_and_clear();
+    let run = run.map_err(interrupted)?;
+    let records = run.records.clone();
+    let outcomes = run.kept_outcomes(opts.threads, &keep)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let records = write_study(dir, &study, &plan, &outcomes, false)?;
     let ranking = design::rank(&design_rows(&records, None), settings)?;
     write_ranking(dir, &ranking)?;
     let mut modulated = Vec::new();
@@ -68,26 +122,27 @@ fn one_mode(
         modulated.push((lp, r));
     }
     // Sensitivity of each parameter across the pre-stretch values.
-    let mut rows = Vec::new();
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    // The header by name: written even for no rows.
+    w.write_record(["prestretch", "parameter", "spread", "best_value"])?;
     for (lp, r) in &modulated {
         for inf in &r.influence {
-            rows.push(vec![
-                format!("{lp}"),
-                inf.group.clone(),
-                format!("{}", inf.spread),
-                inf.best_label.clone(),
-            ]);
+            w.serialize(InfluenceAtPrestretch {
+                prestretch: *lp,
+                parameter: &inf.group,
+                spread: inf.spread,
+                best_value: &inf.best_label,
+            })?;
         }
     }
     write_atomic(
         &dir.join("modulator/influence_by_prestretch.csv"),
-        &csv_from_rows(
-            &["prestretch", "parameter", "spread", "best_value"],
-            rows.into_iter(),
-        )?,
+        &w.into_inner().map_err(|e| e.into_error())?,
     )?;
     let fig = dir.join("figures");
-    std::fs::create_dir_all(&fig)?;
+    std::fs::create_dir_all(&fig).with_context(|| format!("cannot create {}", fig.display()))?;
     let group = |g: &str| -> Vec<&CaseOutcome> {
         outcomes.iter().filter(|o| o.planned.group == g).collect()
     };
@@ -216,12 +271,14 @@ fn mode_summary(
     let _ = writeln!(s);
 }
 
-/// Runs everything and writes `out/{dead-load,released}/…` and `out/summary.md`.
+/// Runs everything and writes `out/{dead-load,released}/…` and `out/summary.md`;
+/// `resume` continues the journals of an interrupted run.
 pub fn run(
     out: &Path,
     opts: &RunOptions,
     settings: &DesignSettings,
     plot: &PlotOptions,
+    resume: bool,
 ) -> Result<()> {
     let mut summary = String::new();
     let _ = writeln!(
@@ -236,7 +293,7 @@ pub fn run(
     let t0 = Instant::now();
     for preload in [Preload::DeadLoad, Preload::Released] {
         let dir = out.join(preload.name());
-        let m = one_mode(&dir, preload, opts, settings, plot)?;
+        let m = one_mode(&dir, preload, opts, settings, plot, resume)?;
         mode_summary(
             &mut summary,
             preload,

@@ -67,7 +67,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     let out = args.case.out_dir("out/frequency-response");
     let rd = deasim_study::folder::ResultDir::open(
         &out,
-        deasim_study::folder::Existing::from_force(args.force),
+        deasim_study::folder::IfExists::from_force(args.force),
         false,
     )?;
     let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;

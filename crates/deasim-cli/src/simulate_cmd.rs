@@ -29,7 +29,7 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let out = args.out_dir("out/simulate");
     let rd = deasim_study::folder::ResultDir::open(
         &out,
-        deasim_study::folder::Existing::from_force(cmd.force),
+        deasim_study::folder::IfExists::from_force(cmd.force),
         false,
     )?;
     let sim = simulate(&case)?;

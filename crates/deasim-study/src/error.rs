@@ -55,6 +55,24 @@ pub enum Error {
     /// how to go on (the CLI prints it without `error:` and exits 130).
     #[error("{0}")]
     Interrupted(String),
+    /// A study run stopped by its stop request ([`crate::run::RunSettings::stop`])
+    /// before every case ran: what is saved, and where. A front end adds how to go on
+    /// (the CLI: its command line with `--resume`) and reports an
+    /// [`Error::Interrupted`].
+    #[error("interrupted: {saved} of {cases} cases saved in {}", dir.display())]
+    Stopped {
+        /// Cases in the journal.
+        saved: usize,
+        /// Cases of the run (the study's, or its shard's).
+        cases: usize,
+        /// The study folder.
+        dir: PathBuf,
+    },
+    /// Shards that do not make one study, or a shard that cannot be run or merged as
+    /// asked: shards of different studies, a missing or repeated `K`, an incomplete
+    /// shard, a bad `K/N`, Slurm's variables absent. Bad input (exit 2).
+    #[error("{0}")]
+    Shards(String),
     /// Another error with the context it happened in (`figures/index.json: group 'x'`).
     #[error("{context}")]
     Context {
@@ -111,15 +129,15 @@ impl Error {
     /// Whether the cause is bad input ([`Error::Input`], possibly under context).
     pub fn is_bad_input(&self) -> bool {
         match self {
-            Error::Input(_) => true,
+            Error::Input(_) | Error::Shards(_) => true,
             Error::Context { source, .. } => source.is_bad_input(),
             _ => false,
         }
     }
 
-    /// Whether this is an interruption ([`Error::Interrupted`]).
+    /// Whether this is an interruption ([`Error::Interrupted`] or [`Error::Stopped`]).
     pub fn is_interrupted(&self) -> bool {
-        matches!(self, Error::Interrupted(_))
+        matches!(self, Error::Interrupted(_) | Error::Stopped { .. })
     }
 }
 

@@ -4,29 +4,37 @@
 //! folder).
 
 use crate::error::{io, Error, Result};
-use serde_json::{json, Value};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// How a command treats an output folder that already holds files.
+/// What to do when the output folder already holds files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Existing {
+pub enum IfExists {
     /// Refuse a non-empty folder.
     Refuse,
-    /// Continue an interrupted study in it (`study --resume`).
+    /// Continue an interrupted study in it (`--resume`).
     Resume,
     /// Replace what deasim wrote there (`--force`).
-    Force,
+    Replace,
 }
 
-impl Existing {
-    /// `Force` when `--force` was given, else `Refuse`.
-    pub fn from_force(force: bool) -> Existing {
+impl IfExists {
+    /// `Replace` when `--force` was given, else `Refuse`.
+    pub fn from_force(force: bool) -> IfExists {
         if force {
-            Existing::Force
+            IfExists::Replace
         } else {
-            Existing::Refuse
+            IfExists::Refuse
+        }
+    }
+
+    /// `Resume` for `--resume`, else [`IfExists::from_force`].
+    pub fn from_flags(resume: bool, force: bool) -> IfExists {
+        if resume {
+            IfExists::Resume
+        } else {
+            IfExists::from_force(force)
         }
     }
 }
@@ -45,8 +53,9 @@ const TMP_PREFIX: &str = ".deasim-tmp-";
 /// Names deasim writes at the top of a result folder (files and folders): what
 /// `--force` may remove from a folder that has no manifest (an interrupted run, or one
 /// written by a deasim before manifests).
-const KNOWN: [&str; 23] = [
+const KNOWN: [&str; 24] = [
     "cases.csv",
+    "shard.json",
     "study.json",
     "journal.jsonl",
     "ranking.csv",
@@ -76,7 +85,7 @@ const KNOWN: [&str; 23] = [
 ///
 /// - [`ResultDir::open`] refuses an `--out` that is a symbolic link or a file, takes an
 ///   advisory exclusive lock on `DIR/.deasim.lock` (a second deasim process is refused
-///   at once, with the pid of the holder), then applies [`Existing`]: a non-empty
+///   at once, with the pid of the holder), then applies [`IfExists`]: a non-empty
 ///   folder is refused; `--force` removes what deasim wrote (the files of the old
 ///   manifest and deasim's known names) and refuses a folder that holds anything
 ///   else, naming it; `--resume` checks the old manifest, if any. The manifest is
@@ -119,7 +128,7 @@ fn entries(dir: &Path) -> Result<Vec<String>> {
 impl ResultDir {
     /// Opens `dir` for writing (see the type's documentation). `resumable` adds
     /// `--resume` to the advice given for a non-empty folder.
-    pub fn open(dir: &Path, existing: Existing, resumable: bool) -> Result<ResultDir> {
+    pub fn open(dir: &Path, existing: IfExists, resumable: bool) -> Result<ResultDir> {
         if let Ok(m) = fs::symlink_metadata(dir) {
             if m.file_type().is_symlink() {
                 return Err(out_error(
@@ -147,7 +156,7 @@ impl ResultDir {
             had_files,
         };
         match existing {
-            Existing::Refuse if had_files => {
+            IfExists::Refuse if had_files => {
                 return Err(out_error(
                     dir,
                     if resumable {
@@ -157,7 +166,7 @@ impl ResultDir {
                     },
                 ))
             }
-            Existing::Force if had_files => {
+            IfExists::Replace if had_files => {
                 let listed = manifest_entries(dir).unwrap_or_default();
                 let known = |n: &str| {
                     (marked
@@ -187,7 +196,7 @@ impl ResultDir {
                     remove_entry(&dir.join(n))?;
                 }
             }
-            Existing::Resume if had_files => {
+            IfExists::Resume if had_files => {
                 if dir.join(MANIFEST).exists() {
                     verify(dir, None)?;
                 }
@@ -233,24 +242,49 @@ impl ResultDir {
         let mut files = Vec::new();
         collect_files(&self.path, "", &mut files)?;
         files.sort();
-        let list: Vec<Value> = files
-            .iter()
+        let list: Vec<ManifestEntry> = files
+            .into_iter()
             .map(|rel| {
-                let bytes = fs::read(self.path.join(rel))
-                    .map_err(io("cannot read", &self.path.join(rel)))?;
-                Ok(json!({"path": rel, "bytes": bytes.len(), "sha256": sha256_hex(&bytes)}))
+                let bytes = fs::read(self.path.join(&rel))
+                    .map_err(io("cannot read", &self.path.join(&rel)))?;
+                Ok(ManifestEntry {
+                    bytes: bytes.len() as u64,
+                    sha256: sha256_hex(&bytes),
+                    path: rel,
+                })
             })
             .collect::<Result<_>>()?;
-        let mut text = serde_json::to_string_pretty(&json!({
-            "deasim_version": env!("CARGO_PKG_VERSION"),
-            "files": list,
-        }))
+        let mut text = serde_json::to_string_pretty(&Manifest {
+            deasim_version: env!("CARGO_PKG_VERSION").to_string(),
+            files: list,
+        })
         .map_err(|e| Error::encode("manifest.json", e))?;
         text.push('\n');
         let path = self.path.join(MANIFEST);
         write_atomic(&path, text.as_bytes())?;
         Ok(path)
     }
+}
+
+/// `manifest.json`: every file of a complete result folder.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Manifest {
+    /// The deasim that wrote the folder.
+    #[serde(default)]
+    pub deasim_version: String,
+    /// Every file (not the lock, the manifest or temporary files), by path.
+    pub files: Vec<ManifestEntry>,
+}
+
+/// One file of a [`Manifest`].
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct ManifestEntry {
+    /// Its path in the folder, with `/`.
+    pub path: String,
+    /// Its size in bytes.
+    pub bytes: u64,
+    /// The SHA-256 of its bytes, in lowercase hex.
+    pub sha256: String,
 }
 
 /// Takes the exclusive advisory lock of `dir`, or says who holds it.
@@ -333,7 +367,8 @@ fn collect_files(dir: &Path, prefix: &str, out: &mut Vec<String>) -> Result<()> 
     Ok(())
 }
 
-fn sha256_hex(bytes: &[u8]) -> String {
+/// The SHA-256 of some bytes, in lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
     sha2::Sha256::digest(bytes)
         .iter()
@@ -350,26 +385,18 @@ pub fn fingerprint(bytes: &[u8]) -> String {
 fn manifest_entries(dir: &Path) -> Result<Vec<(String, u64, String)>> {
     let path = dir.join(MANIFEST);
     let text = deasim::input::read_text(&path, deasim::input::MAX_INPUT_BYTES)?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| deasim::Error::File {
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| deasim::Error::File {
         path: path.clone(),
         message: e.to_string(),
     })?;
-    let bad = || deasim::Error::File {
+    let m: Manifest = serde_json::from_value(v).map_err(|_| deasim::Error::File {
         path: path.clone(),
         message: "not a deasim manifest (expected a list of files)".into(),
-    };
-    let files = v["files"].as_array().ok_or_else(bad)?;
-    files
-        .iter()
-        .map(|f| {
-            Ok((
-                f["path"].as_str().ok_or_else(bad)?.to_string(),
-                f["bytes"].as_u64().ok_or_else(bad)?,
-                f["sha256"].as_str().ok_or_else(bad)?.to_string(),
-            ))
-        })
-        .collect::<std::result::Result<_, deasim::Error>>()
-        .map_err(Into::into)
+    })?;
+    Ok(m.files
+        .into_iter()
+        .map(|f| (f.path, f.bytes, f.sha256))
+        .collect())
 }
 
 /// Checks that the files of a result folder are the ones its manifest lists (sizes
@@ -497,7 +524,7 @@ mod tests {
     #[test]
     fn the_manifest_catches_a_changed_file() {
         let d = scratch("manifest");
-        let rd = ResultDir::open(&d.join("r"), Existing::Refuse, false).unwrap();
+        let rd = ResultDir::open(&d.join("r"), IfExists::Refuse, false).unwrap();
         write_atomic(&d.join("r/cases.csv"), b"a,b\n1,2\n").unwrap();
         rd.finish().unwrap();
         verify(&d.join("r"), None).unwrap();
@@ -505,8 +532,8 @@ mod tests {
         let e = verify(&d.join("r"), None).unwrap_err().to_string();
         assert!(e.contains("cases.csv"), "{e}");
         // A second writer is refused while the first holds the lock.
-        let first = ResultDir::open(&d.join("s"), Existing::Refuse, false).unwrap();
-        let e = ResultDir::open(&d.join("s"), Existing::Force, false)
+        let first = ResultDir::open(&d.join("s"), IfExists::Refuse, false).unwrap();
+        let e = ResultDir::open(&d.join("s"), IfExists::Replace, false)
             .err()
             .unwrap()
             .to_string();

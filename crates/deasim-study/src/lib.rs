@@ -1,7 +1,21 @@
-//! # deasim-study — result folders and the study engine's file formats
+//! # deasim-study — the study engine and its result folders
 //!
-//! What every front end of deasim (the CLI, Python, a cluster runner) needs to write
-//! and read results the same way, byte for byte:
+//! What every front end of deasim (the CLI, Python, a cluster runner) needs to run a
+//! study and to write and read its results the same way, byte for byte. The library
+//! never prints and never exits: progress is a callback ([`run::Progress`]), a stop
+//! request is an `AtomicBool` passed in, warnings are returned as text, errors are
+//! typed ([`Error`]).
+//!
+//! - [`run`]: [`run::run_study`], one journaled, resumable, stoppable run of a study
+//!   (or of one shard of it) into its folder;
+//! - [`journal`]: the journal as a small trait ([`journal::Journal`]) and its JSONL
+//!   file ([`journal::JsonlJournal`]);
+//! - [`cases`]: `cases.csv` ([`cases::CaseRecord`], one documented field a column);
+//! - [`study_file`]: `study.json`, the resolved study and its identity;
+//! - [`ranking_files`]: the ranking CSVs of the radar-chart design method;
+//! - [`warnings`]: the cost estimate of a big plan and the plausibility warnings;
+//! - [`shard`] and [`merge`]: a study split for a cluster, and put back together
+//!   byte-identical to the unsharded run;
 //! - [`folder`]: a result folder as one consistent set (lock, `--force`/`--resume`,
 //!   manifest with SHA-256, atomic writes);
 //! - [`records`]: the files of one simulation (`trajectory.csv`, `spectrum.csv`,
@@ -13,7 +27,15 @@
 
 pub use error::{Error, Result};
 
+pub mod cases;
 pub mod error;
 pub mod figure_data;
 pub mod folder;
+pub mod journal;
+pub mod merge;
+pub mod ranking_files;
 pub mod records;
+pub mod run;
+pub mod shard;
+pub mod study_file;
+pub mod warnings;

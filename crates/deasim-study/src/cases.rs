@@ -1,0 +1,496 @@
+//! `cases.csv`: one row per planned case of a study — the case's resolved parameters
+//! (SI units) and its results (the five indicators As, Mp, Ts, λmax, λmin of the
+//! paper, the dominant and natural frequencies, the pre-stress, the run's status).
+//!
+//! [`CaseRecord`] is the row; its field order is the column order, and the same
+//! record, as JSON, is a line of the study's journal ([`crate::journal`]). Floats are
+//! written in their shortest round-tripping form, so a row read back is the record to
+//! the bit. An empty cell is a value that does not apply (no settling within the run:
+//! `settling_time`; an invalid case: every result column).
+
+use crate::error::{Error, Result};
+use deasim::design::Row;
+use deasim::study::{CaseOutcome, PlannedCase};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One row of `cases.csv` (and one line of `journal.jsonl`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct CaseRecord {
+    /// The case's number in the study's plan, from 0 (the order of `study.json`).
+    pub case_id: usize,
+    /// The plan group: the varied key of a one-at-a-time space (`voltage`), `factorial`,
+    /// `list`, an extra group's name (`fig2`), or the group of a modulator repeat.
+    pub group: String,
+    /// The parameter this case varies in a one-at-a-time space (empty otherwise).
+    pub parameter: String,
+    /// The varied value as the study wrote it (`5kV`), or the case's label.
+    pub value: String,
+    /// The pre-stretch λp of the `[modulate]` repeat this case belongs to (empty: the
+    /// main space).
+    pub modulator_prestretch: Option<f64>,
+    /// The material's name (`VHB4910`, or a material file's name).
+    pub material: String,
+    /// The first 16 hex digits of the SHA-256 of the material's canonical JSON
+    /// ([`material_fingerprint`]): two films of one name are told apart.
+    pub material_fingerprint: String,
+    /// The pre-stretch λp (along x for a biaxial case).
+    pub prestretch: Option<f64>,
+    /// The pre-stretch along y of the two-degree-of-freedom model (empty: equi-biaxial).
+    pub prestretch_y: Option<f64>,
+    /// The film's length L₀, m (the paper's half-model dimension).
+    pub length_m: Option<f64>,
+    /// The film's thickness H₀, m (the paper's half-model dimension).
+    pub thickness_m: Option<f64>,
+    /// The drive's amplitude V₀, V.
+    pub voltage_v: Option<f64>,
+    /// The drive's frequency f, Hz.
+    pub frequency_hz: Option<f64>,
+    /// The drive's waveform (`sine`, `square`, …).
+    pub waveform: String,
+    /// The preload mode (`dead-load` or `released`).
+    pub preload: String,
+    /// The simulated time, s.
+    pub duration_s: Option<f64>,
+    /// The integrator (`dop853`, `rk4`, …).
+    pub solver: String,
+    /// The integrator's relative tolerance.
+    pub rtol: Option<f64>,
+    /// The integrator's absolute tolerance.
+    pub atol: Option<f64>,
+    /// The integrator's (initial or fixed) step, s.
+    pub dt_s: Option<f64>,
+    /// The integrator's step limit.
+    pub max_steps: Option<u64>,
+    /// The interval of the output grid, s.
+    pub output_step_s: Option<f64>,
+    /// The window of the spectrum (`rect`, `hann`).
+    pub spectrum_window: String,
+    /// The start of the spectrum's time range, s.
+    pub spectrum_start_s: Option<f64>,
+    /// The viscous damping ratio ζ.
+    pub damping_ratio: Option<f64>,
+    /// The viscous damping coefficient c, 1/s.
+    pub damping_coefficient_per_s: Option<f64>,
+    /// The steady amplitude As (half the peak-to-peak of λ in the steady window).
+    pub steady_amplitude: Option<f64>,
+    /// The overshoot Mp, %, clamped at 0 (the ranking's indicator).
+    pub overshoot_percent: Option<f64>,
+    /// Mp before its clamp at 0 (negative: the first period's excursion is smaller
+    /// than the steady amplitude); the ranking uses the clamped `overshoot_percent`.
+    pub overshoot_signed_percent: Option<f64>,
+    /// The settling time Ts, s (empty: the response does not settle within the run).
+    pub settling_time: Option<f64>,
+    /// The largest stretch λmax of the run.
+    pub lambda_max: Option<f64>,
+    /// The smallest stretch λmin of the run.
+    pub lambda_min: Option<f64>,
+    /// The frequency of the spectrum's highest peak, Hz.
+    pub dominant_frequency_hz: Option<f64>,
+    /// The linearised natural frequency fₙ about the pre-stretched state, Hz.
+    pub natural_frequency_hz: Option<f64>,
+    /// The pre-stress of the pre-stretched film, Pa.
+    pub prestress_pa: Option<f64>,
+    /// The run's status: one of [`STATUSES`].
+    pub status: String,
+    /// Why a run is not `ok`, or the caveats of a completed one (`warning: …`).
+    pub reason: String,
+    /// The right-hand-side evaluations of the integrator (its cost).
+    pub rhs_evaluations: Option<u64>,
+}
+
+/// The result columns of `cases.csv`: every other column is a parameter of the case
+/// (what a journal record must share with the plan).
+pub const RESULT_COLUMNS: [&str; 12] = [
+    "steady_amplitude",
+    "overshoot_percent",
+    "overshoot_signed_percent",
+    "settling_time",
+    "lambda_max",
+    "lambda_min",
+    "dominant_frequency_hz",
+    "natural_frequency_hz",
+    "prestress_pa",
+    "status",
+    "reason",
+    "rhs_evaluations",
+];
+
+/// The statuses a `cases.csv` row may carry.
+pub const STATUSES: [&str; 8] = [
+    "ok",
+    "collapsed",
+    "diverged",
+    "non_finite",
+    "step_underflow",
+    "too_many_steps",
+    "unstable",
+    "invalid",
+];
+
+/// The identity of a material's resolved parameters: the first 16 hex digits of the
+/// SHA-256 of its canonical JSON ([`crate::records::material_json`]), so that two
+/// different films of one name are told apart.
+pub fn material_fingerprint(m: &deasim::material::Material) -> String {
+    crate::folder::fingerprint(crate::records::material_json(m).to_string().as_bytes())
+}
+
+/// The parameter columns of a planned case (its result columns empty).
+pub fn planned_record(p: &PlannedCase) -> CaseRecord {
+    record(&CaseOutcome {
+        planned: p.clone(),
+        status: String::new(),
+        reason: None,
+        simulation: None,
+    })
+}
+
+/// The `cases.csv` row of an outcome.
+pub fn record(o: &CaseOutcome) -> CaseRecord {
+    let p = &o.planned;
+    let case = p.case.as_ref().ok();
+    let sim = o.simulation.as_ref();
+    let ind = sim.and_then(|s| s.indicators.as_ref());
+    CaseRecord {
+        case_id: p.id,
+        group: p.group.clone(),
+        parameter: p.parameter.clone().unwrap_or_default(),
+        value: p.label.clone(),
+        modulator_prestretch: p.modulator,
+        material: case
+            .map(|c| c.material.name().to_string())
+            .unwrap_or_default(),
+        material_fingerprint: case
+            .map(|c| material_fingerprint(&c.material))
+            .unwrap_or_default(),
+        prestretch: case.map(|c| c.prestretch),
+        prestretch_y: case.and_then(|c| c.prestretch_y),
+        length_m: case.map(|c| c.geometry.half_length()),
+        thickness_m: case.map(|c| c.geometry.half_thickness()),
+        voltage_v: case.map(|c| c.drive.amplitude()),
+        frequency_hz: case.map(|c| c.drive.frequency()),
+        waveform: case
+            .map(|c| c.drive.waveform().name().to_string())
+            .unwrap_or_default(),
+        preload: case
+            .map(|c| c.preload.name().to_string())
+            .unwrap_or_default(),
+        duration_s: case.map(|c| c.duration),
+        solver: case
+            .map(|c| c.solver.method.name().to_string())
+            .unwrap_or_default(),
+        rtol: case.map(|c| c.solver.rtol),
+        atol: case.map(|c| c.solver.atol),
+        dt_s: case.map(|c| c.solver.dt),
+        max_steps: case.map(|c| c.solver.max_steps),
+        output_step_s: case.map(|c| c.output_step),
+        spectrum_window: case
+            .map(|c| c.spectrum_window.name().to_string())
+            .unwrap_or_default(),
+        spectrum_start_s: case.map(|c| c.spectrum_start),
+        damping_ratio: case.map(|c| c.damping_ratio),
+        damping_coefficient_per_s: case.map(|c| c.damping_coefficient),
+        steady_amplitude: ind.map(|i| i.steady_amplitude),
+        overshoot_percent: ind.and_then(|i| i.overshoot_percent),
+        overshoot_signed_percent: ind.and_then(|i| i.overshoot_signed_percent),
+        settling_time: ind.and_then(|i| i.settling_time),
+        lambda_max: ind.map(|i| i.lambda_max),
+        lambda_min: ind.map(|i| i.lambda_min),
+        dominant_frequency_hz: sim.and_then(|s| s.dominant).map(|p| p.frequency_hz),
+        natural_frequency_hz: sim.map(|s| s.natural_frequency_hz),
+        prestress_pa: sim.map(|s| s.prestress_pa),
+        status: o.status.clone(),
+        reason: sim
+            .and_then(|s| {
+                o.planned
+                    .case
+                    .as_ref()
+                    .ok()
+                    .and_then(|c| s.status_detail(c.drive.amplitude()))
+            })
+            .or_else(|| o.reason.clone())
+            .or_else(|| {
+                // A completed run's caveats (an unresolved RK4 step, an aliasing grid).
+                sim.filter(|s| !s.warnings.is_empty())
+                    .map(|s| format!("warning: {}", s.warnings.join("; warning: ")))
+            })
+            .unwrap_or_default(),
+        rhs_evaluations: sim.map(|s| s.stats.rhs_evaluations),
+    }
+}
+
+/// `cases.csv` of `records` (header and one row each; nothing for no records).
+pub fn records_csv(records: &[CaseRecord]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in records {
+        w.serialize(r).map_err(|e| Error::encode("cases.csv", e))?;
+    }
+    w.into_inner()
+        .map_err(|e| Error::encode("cases.csv", e.into_error()))
+}
+
+/// The columns of `cases.csv`, in order.
+pub fn case_columns() -> Vec<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let _ = w.serialize(planned_record(&PlannedCase {
+        id: 0,
+        group: String::new(),
+        parameter: None,
+        label: String::new(),
+        modulator: None,
+        overrides: Vec::new(),
+        case: Err(String::new()),
+    }));
+    let bytes = w.into_inner().unwrap_or_default();
+    let text = String::from_utf8_lossy(&bytes);
+    text.lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(String::from)
+        .collect()
+}
+
+/// Reads `cases.csv` (at most [`deasim::input::MAX_INPUT_BYTES`]); refuses a file that
+/// lacks any column of the current format, naming the missing columns, and a row no
+/// run writes ([`check_record`]), naming the row.
+pub fn read_cases(path: &Path) -> Result<Vec<CaseRecord>> {
+    let text = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES)?;
+    let file_err = |message: String| {
+        Error::Input(deasim::Error::File {
+            path: path.to_path_buf(),
+            message,
+        })
+    };
+    let mut rdr = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| file_err(e.to_string()))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let missing: Vec<String> = case_columns()
+        .into_iter()
+        .filter(|c| !header.contains(c))
+        .collect();
+    if !missing.is_empty() {
+        return Err(file_err(format!(
+            "not a cases.csv of this deasim: missing column(s) {} (written by an older deasim or edited? run the study again)",
+            missing.join(", ")
+        )));
+    }
+    let mut out: Vec<CaseRecord> = Vec::new();
+    let mut ids = std::collections::HashSet::new();
+    for (i, r) in rdr.deserialize().enumerate() {
+        let row = i + 2;
+        let rec: CaseRecord = r.map_err(|e| file_err(format!("row {row}: {e}")))?;
+        check_record(&rec).map_err(|why| file_err(format!("row {row}: {why}")))?;
+        if !ids.insert(rec.case_id) {
+            return Err(file_err(format!(
+                "row {row}: case {} appears twice",
+                rec.case_id
+            )));
+        }
+        out.push(rec);
+    }
+    Ok(out)
+}
+
+/// What a run can have written in a `cases.csv` row: a known status, finite
+/// indicators in their ranges (As, Mp, Ts ≥ 0, 0 < λmin ≤ λmax), and an `ok` row
+/// with As, λmax and λmin. Anything else was edited, and is not ranked; the error
+/// says why in words.
+pub fn check_record(r: &CaseRecord) -> std::result::Result<(), String> {
+    if !STATUSES.contains(&r.status.as_str()) {
+        return Err(format!(
+            "status '{}' is not one deasim writes ({})",
+            r.status,
+            STATUSES.join(", ")
+        ));
+    }
+    let cells = [
+        ("steady_amplitude", r.steady_amplitude, 0.0),
+        ("overshoot_percent", r.overshoot_percent, 0.0),
+        ("settling_time", r.settling_time, 0.0),
+        ("lambda_max", r.lambda_max, f64::MIN_POSITIVE),
+        ("lambda_min", r.lambda_min, f64::MIN_POSITIVE),
+    ];
+    for (name, v, lo) in cells {
+        if let Some(x) = v {
+            if !(x.is_finite() && x >= lo) {
+                return Err(format!(
+                    "{name} = {x} is not a value a run writes (finite, {})",
+                    if lo > 0.0 { "> 0" } else { ">= 0" }
+                ));
+            }
+        }
+    }
+    if let (Some(lo), Some(hi)) = (r.lambda_min, r.lambda_max) {
+        if lo > hi {
+            return Err(format!("lambda_min = {lo} exceeds lambda_max = {hi}"));
+        }
+    }
+    if r.status == "ok"
+        && (r.steady_amplitude.is_none() || r.lambda_max.is_none() || r.lambda_min.is_none())
+    {
+        return Err("an ok case without steady_amplitude, lambda_max or lambda_min".to_string());
+    }
+    Ok(())
+}
+
+/// Design rows ([`deasim::design::Row`]) from `cases.csv` records: the one-at-a-time
+/// parameter rows (of the modulator repeat at `modulator`, or of the main space when
+/// `None`); all rows when the study has no such rows.
+pub fn design_rows(records: &[CaseRecord], modulator: Option<f64>) -> Vec<Row> {
+    let oat: Vec<&CaseRecord> = records
+        .iter()
+        .filter(|r| {
+            !r.parameter.is_empty() && r.group != "fig2" && r.modulator_prestretch == modulator
+        })
+        .collect();
+    let chosen: Vec<&CaseRecord> = if oat.is_empty() && modulator.is_none() {
+        records.iter().collect()
+    } else {
+        oat
+    };
+    chosen
+        .into_iter()
+        .map(|r| Row {
+            id: r.case_id,
+            group: if r.parameter.is_empty() {
+                r.group.clone()
+            } else {
+                r.parameter.clone()
+            },
+            label: r.value.clone(),
+            ok: r.status == "ok",
+            values: [
+                r.steady_amplitude,
+                r.overshoot_percent,
+                r.settling_time,
+                r.lambda_max,
+                r.lambda_min,
+            ],
+        })
+        .collect()
+}
+
+/// Refuses a modulator pre-stretch `lp` when no case of the study was run at it,
+/// listing the pre-stretches that exist.
+pub fn check_modulator(records: &[CaseRecord], modulator: Option<f64>) -> Result<()> {
+    let Some(lp) = modulator else {
+        return Ok(());
+    };
+    let mut present: Vec<f64> = Vec::new();
+    for r in records {
+        if let Some(m) = r.modulator_prestretch {
+            if !present.contains(&m) {
+                present.push(m);
+            }
+        }
+    }
+    if present.contains(&lp) {
+        return Ok(());
+    }
+    present.sort_by(f64::total_cmp);
+    let list: Vec<String> = present.iter().map(|m| m.to_string()).collect();
+    Err(Error::Input(deasim::Error::invalid(
+        "modulator",
+        &lp.to_string(),
+        &if list.is_empty() {
+            "this study has no modulator repeat (no [modulate] pre-stretches)".to_string()
+        } else {
+            format!("one of the pre-stretches of the study: {}", list.join(", "))
+        },
+    )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use std::path::PathBuf;
+
+    fn temp(name: &str, bytes: &[u8]) -> PathBuf {
+        let p = std::env::temp_dir().join(format!("deasim-csv-{name}-{}", std::process::id()));
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations";
+
+    #[test]
+    fn bad_cell_names_file_and_row() {
+        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let row_bad = row_ok.replacen("0.1,1.0", "zero-point-one,1.0", 1);
+        let p = temp("bad", format!("{HEADER}\n{row_ok}\n{row_bad}\n").as_bytes());
+        let err = read_cases(&p).unwrap_err().to_string();
+        assert!(
+            err.contains("row 3") && err.contains(p.to_str().unwrap()),
+            "{err}"
+        );
+        let p = temp("good", format!("{HEADER}\n{row_ok}\n").as_bytes());
+        let recs = read_cases(&p).unwrap();
+        assert_eq!(recs[0].settling_time, None);
+        assert_eq!(recs[0].steady_amplitude, Some(0.1));
+    }
+
+    #[test]
+    fn records_round_trip_through_csv() {
+        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,0.341787,0.017,-0.5,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456";
+        let p = temp("rt", format!("{HEADER}\n{row}\n").as_bytes());
+        let recs = read_cases(&p).unwrap();
+        let again = records_csv(&recs).unwrap();
+        assert_eq!(
+            String::from_utf8(again).unwrap(),
+            format!("{HEADER}\n{row}\n")
+        );
+    }
+
+    #[test]
+    fn header_is_the_record_format() {
+        assert_eq!(case_columns().join(","), HEADER);
+    }
+
+    #[test]
+    fn journal_floats_round_trip_exactly() {
+        // serde_json without `float_roundtrip` reads this back 1 ULP off.
+        let x: f64 = 1082.6000000000001;
+        let back: f64 = serde_json::from_str(&serde_json::to_string(&x).unwrap()).unwrap();
+        assert_eq!(back.to_bits(), x.to_bits());
+        for bits in [
+            0x4090_EA66_6666_6667u64,
+            0x3F1A_36E2_EB1C_432D,
+            0x4123_8D4C_0000_0001,
+        ] {
+            let x = f64::from_bits(bits);
+            let back: f64 = serde_json::from_str(&serde_json::to_string(&x).unwrap()).unwrap();
+            assert_eq!(back.to_bits(), bits, "{x}");
+        }
+    }
+
+    #[test]
+    fn a_missing_column_is_named() {
+        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let header = HEADER.replace("lambda_min", "lambda_low");
+        let p = temp("renamed", format!("{header}\n{row}\n").as_bytes());
+        let err = read_cases(&p).unwrap_err().to_string();
+        assert!(err.contains("missing column(s) lambda_min"), "{err}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+        #[test]
+        fn csv_reader_never_panics(body in prop::collection::vec(any::<u8>(), 0..400), with_header in any::<bool>()) {
+            let mut bytes = Vec::new();
+            if with_header {
+                bytes.extend_from_slice(HEADER.as_bytes());
+                bytes.push(b'\n');
+            }
+            bytes.extend(body);
+            let p = temp("fuzz", &bytes);
+            let _ = read_cases(&p);
+        }
+    }
+}

@@ -1,0 +1,281 @@
+//! Running a study into its folder: journaled, resumable, stoppable, optionally one
+//! shard of it. [`run_study`] is the one engine behind `deasim study`, `deasim
+//! reproduce` and every shard of a cluster run.
+//!
+//! The folder after a complete run: `study.json` (the resolved study), `journal.jsonl`
+//! (a record per case, in completion order), `cases.csv` (the records by id),
+//! `cases/ID/` (with [`RunSettings::save_trajectories`]) and, for a shard,
+//! `shard.json`. The caller holds the folder's lock ([`crate::folder::ResultDir`]) and
+//! writes its manifest when everything else is there.
+//!
+//! Order of the writes, so that an interruption at any point loses nothing finished:
+//! `study.json` first; then each case's files (`cases/ID/`) before its journal line,
+//! so a journaled case is complete; `cases.csv` and `shard.json` when every case is
+//! journaled. Results are deterministic: a case run again (resumed, or re-run for a
+//! figure) is the journal's to the bit, whatever the thread count.
+
+use crate::cases::{record, records_csv, CaseRecord};
+use crate::error::{Error, Result};
+use crate::folder::write_atomic;
+use crate::journal::{Journal, JsonlJournal};
+use crate::shard::{Shard, ShardFile, StudySource, RESULT_FORMAT, SHARD_FILE};
+use crate::study_file::{study_json, STUDY_FILE};
+use deasim::study::{self, CaseOutcome, PlannedCase, Study};
+use std::collections::HashSet;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// What a run reports as it goes (to draw a progress bar, or log).
+#[derive(Debug, Clone, Copy)]
+pub enum Progress<'a> {
+    /// The run starts: `cases` in all, `saved` of them already in the journal.
+    Started {
+        /// Cases of the run (the study's, or its shard's).
+        cases: usize,
+        /// Cases already journaled (resumed).
+        saved: usize,
+    },
+    /// A case finished and is journaled (called from a worker thread).
+    CaseDone(&'a CaseRecord),
+}
+
+/// How to run a study.
+pub struct RunSettings<'a> {
+    /// Worker threads (0: all cores). Results do not depend on it.
+    pub threads: usize,
+    /// Write each case's `trajectory.csv`, `spectrum.csv` and `indicators.json`
+    /// under `cases/ID/`.
+    pub save_trajectories: bool,
+    /// The cases whose trajectories and spectra are kept in memory and returned in
+    /// [`StudyRun::outcomes`] (the ones figures need); the others are dropped as soon
+    /// as their indicators are known, to bound memory.
+    pub keep_trajectories: &'a (dyn Fn(&PlannedCase) -> bool + Sync),
+    /// The stop request (a signal handler sets it): no new case starts once it is set;
+    /// the running ones finish and are journaled, and the run ends with
+    /// [`Error::Stopped`].
+    pub stop: &'a AtomicBool,
+    /// Called with the run's [`Progress`].
+    pub progress: &'a (dyn Fn(Progress) + Sync),
+}
+
+/// One shard of a study, and where the study came from (for `shard.json`).
+pub struct ShardSpec {
+    /// The shard.
+    pub shard: Shard,
+    /// The study's source.
+    pub source: StudySource,
+}
+
+/// How to treat the journal found in the folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// A new run: the folder is empty (or was emptied by `--force`).
+    Fresh,
+    /// Continue the journal there; the folder's `study.json` must be this study's,
+    /// byte for byte.
+    Resume,
+}
+
+/// What a run produced.
+pub struct StudyRun {
+    /// The cases of the run (the whole plan, or the shard's), by id.
+    pub cases: Vec<PlannedCase>,
+    /// The records of every case of the run, by id (what `cases.csv` holds).
+    pub records: Vec<CaseRecord>,
+    /// The outcomes of the cases simulated by this call, by id; trajectories only for
+    /// the kept ones ([`RunSettings::keep_trajectories`]).
+    pub outcomes: Vec<CaseOutcome>,
+    /// The ids of the cases taken from the journal of an earlier run.
+    pub resumed: Vec<usize>,
+}
+
+impl StudyRun {
+    /// The outcomes of every case `keep` selects, by id: this call's, and those of
+    /// the journaled cases simulated again (they have no trace in memory; the results
+    /// are deterministic, so they are the journal's to the bit).
+    pub fn kept_outcomes(
+        self,
+        threads: usize,
+        keep: &(dyn Fn(&PlannedCase) -> bool + Sync),
+    ) -> Result<Vec<CaseOutcome>> {
+        let resumed: HashSet<usize> = self.resumed.into_iter().collect();
+        let redo: Vec<PlannedCase> = self
+            .cases
+            .iter()
+            .filter(|p| resumed.contains(&p.id) && keep(p))
+            .cloned()
+            .collect();
+        let mut all = self.outcomes;
+        all.extend(study::run(&redo, threads, keep, &|_| ())?);
+        all.sort_by_key(|o| o.planned.id);
+        Ok(all)
+    }
+}
+
+/// Runs `study`, planned as `plan` (all its cases; a shard's are chosen from it),
+/// into the folder `dir`, journaled in `dir/journal.jsonl`. See the module
+/// documentation for what it writes. Errors: [`Error::Input`] for a resumed folder of
+/// another study (or another shard), [`Error::Stopped`] when the stop request ends the
+/// run early, I/O errors naming their file.
+pub fn run_study(
+    study: &Study,
+    plan: &[PlannedCase],
+    dir: &Path,
+    start: Start,
+    shard: Option<&ShardSpec>,
+    settings: &RunSettings,
+) -> Result<StudyRun> {
+    let json = study_json(study, plan)?;
+    std::fs::create_dir_all(dir).map_err(crate::error::io("cannot create output folder", dir))?;
+    let mut journal = JsonlJournal::in_folder(dir);
+    let mut done: Vec<CaseRecord> = Vec::new();
+    if start == Start::Resume {
+        let old = std::fs::read(dir.join(STUDY_FILE)).unwrap_or_default();
+        // The same study (settings, cases, tool version) or nothing.
+        if old != json {
+            return Err(Error::Input(deasim::Error::invalid(
+                "resume",
+                &dir.display().to_string(),
+                "its study.json differs from this study (different settings or tool version): use --force to start over",
+            )));
+        }
+        done = journal.read(plan)?;
+        if let Some(s) = shard {
+            if let Some(r) = done.iter().find(|r| !s.shard.contains(r.case_id)) {
+                return Err(Error::Input(deasim::Error::File {
+                    path: journal.path().to_path_buf(),
+                    message: format!(
+                        "case {} is not in shard {}; the journal does not belong to this shard: use --force to start over",
+                        r.case_id, s.shard
+                    ),
+                }));
+            }
+        }
+    }
+    // A shard's description is written last, when the shard is complete.
+    let shard_file = dir.join(SHARD_FILE);
+    if shard_file.exists() {
+        std::fs::remove_file(&shard_file)
+            .map_err(crate::error::io("cannot remove", &shard_file))?;
+    }
+    write_atomic(&dir.join(STUDY_FILE), &json)?;
+    // The records kept, without a torn tail.
+    journal.restart(&done)?;
+    let cases: Vec<PlannedCase> = match shard {
+        Some(s) => s.shard.select(plan),
+        None => plan.to_vec(),
+    };
+    let run = run_with_journal(
+        &cases,
+        done,
+        &mut journal,
+        settings.save_trajectories.then_some(dir),
+        settings,
+    );
+    let (records, outcomes, resumed) = match run {
+        Ok(r) => r,
+        Err(Error::Stopped { saved, cases, .. }) => {
+            return Err(Error::Stopped {
+                saved,
+                cases,
+                dir: dir.to_path_buf(),
+            })
+        }
+        Err(e) => return Err(e),
+    };
+    write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
+    if let Some(s) = shard {
+        let file = ShardFile {
+            result_format: RESULT_FORMAT,
+            plan_sha256: crate::folder::sha256_hex(&json),
+            k: s.shard.k(),
+            n: s.shard.n(),
+            cases: plan.len(),
+            case_ids: s.shard.case_ids(plan.len()),
+            source: s.source.clone(),
+        };
+        write_atomic(&shard_file, &file.to_bytes()?)?;
+    }
+    Ok(StudyRun {
+        cases,
+        records,
+        outcomes,
+        resumed,
+    })
+}
+
+/// The records of every case of `cases` (by id), the outcomes simulated now, and the
+/// ids taken from `done`.
+type Ran = (Vec<CaseRecord>, Vec<CaseOutcome>, Vec<usize>);
+
+/// Runs the cases of `cases` not in `done`, appending each record to `journal` as it
+/// completes (after its files under `files_dir/cases/ID/`, when given).
+pub fn run_with_journal(
+    cases: &[PlannedCase],
+    done: Vec<CaseRecord>,
+    journal: &mut dyn Journal,
+    files_dir: Option<&Path>,
+    settings: &RunSettings,
+) -> Result<Ran> {
+    let finished: HashSet<usize> = done.iter().map(|r| r.case_id).collect();
+    let todo: Vec<PlannedCase> = cases
+        .iter()
+        .filter(|p| !finished.contains(&p.id))
+        .cloned()
+        .collect();
+    let stop = settings.stop;
+    let journal = Mutex::new(journal);
+    let write_error: Mutex<Option<Error>> = Mutex::new(None);
+    let saved = AtomicUsize::new(done.len());
+    (settings.progress)(Progress::Started {
+        cases: cases.len(),
+        saved: done.len(),
+    });
+    let on_done = |o: &CaseOutcome| {
+        let fail = |e: Error| {
+            write_error.lock().expect("lock").get_or_insert(e);
+            // A journal that cannot be written: stop, nothing more would be saved.
+            stop.store(true, Ordering::SeqCst);
+        };
+        // A case's files before its journal line: a journaled case is complete.
+        if let Some(dir) = files_dir {
+            if let (Some(sim), Ok(case)) = (&o.simulation, &o.planned.case) {
+                let d = dir.join("cases").join(o.planned.id.to_string());
+                if let Err(e) = crate::records::write_simulation(&d, case, sim) {
+                    return fail(e);
+                }
+            }
+        }
+        let rec = record(o);
+        match journal.lock().expect("journal lock").append(&rec) {
+            Ok(()) => {
+                saved.fetch_add(1, Ordering::SeqCst);
+            }
+            Err(e) => return fail(e),
+        }
+        (settings.progress)(Progress::CaseDone(&rec));
+    };
+    let outcomes = study::run_until(
+        &todo,
+        settings.threads,
+        settings.keep_trajectories,
+        &on_done,
+        stop,
+    )?;
+    if let Some(e) = write_error.into_inner().expect("lock") {
+        return Err(e);
+    }
+    if stop.load(Ordering::SeqCst) {
+        return Err(Error::Stopped {
+            saved: saved.load(Ordering::SeqCst),
+            cases: cases.len(),
+            dir: Default::default(),
+        });
+    }
+    let resumed: Vec<usize> = done.iter().map(|r| r.case_id).collect();
+    let mut records = done;
+    records.extend(outcomes.iter().map(record));
+    records.sort_by_key(|r| r.case_id);
+    Ok((records, outcomes, resumed))
+}

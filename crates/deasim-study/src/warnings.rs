@@ -1,0 +1,95 @@
+//! What a front end should tell the user before a study runs: a cost [`estimate`] of
+//! a big plan, and the [`plausibility_warnings`] of its cases (a value that is
+//! probably in the wrong unit). The library returns the texts; the front end prints
+//! them (the CLI on standard error, `warning: ` before each warning).
+
+use deasim::study::{PlannedCase, Study};
+
+/// Right-hand-side evaluations per simulated second of a case: the most over the
+/// paper study (dead load ≈ 9.2e4, released ≈ 3.1e5, dop853 at the study tolerances;
+/// from the `rhs_evaluations` and `duration_s` columns of its cases.csv).
+const RHS_PER_SIMULATED_SECOND: f64 = 3.1e5;
+/// Seconds of one right-hand-side evaluation on one thread (the paper study: 75e6
+/// evaluations in 2.5 s, 256e6 in 8 s, on 2 threads).
+const SECONDS_PER_RHS: f64 = 6.5e-8;
+/// Seconds of the fixed work of one case on one thread (set-up, output grid,
+/// spectrum, indicators): 1200 cases of 50 ms simulated took 0.66 s on 2 threads for
+/// 4.5e6 evaluations.
+const SECONDS_PER_CASE: f64 = 1e-3;
+/// Studies of more cases than this print an estimate of their cost first.
+pub const ESTIMATE_ABOVE: usize = 1000;
+
+/// The cost estimate of a big plan ("1200 cases, 2.4 s simulated in all …"), or
+/// `None` for a plan of at most [`ESTIMATE_ABOVE`] cases.
+pub fn estimate(plan: &[PlannedCase], threads: usize) -> Option<String> {
+    if plan.len() <= ESTIMATE_ABOVE {
+        return None;
+    }
+    let simulated: f64 = plan
+        .iter()
+        .filter_map(|p| p.case.as_ref().ok())
+        .map(|c| c.duration)
+        .sum();
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    let rhs = simulated * RHS_PER_SIMULATED_SECOND;
+    let seconds = (rhs * SECONDS_PER_RHS + plan.len() as f64 * SECONDS_PER_CASE) / threads as f64;
+    let wall = if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.0} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    };
+    Some(format!(
+        "estimate: {} cases, {simulated:.4} s simulated in all (mean {:.4} s) ≈ up to {rhs:.2e} right-hand-side evaluations, at most about {wall} on {threads} thread{}",
+        plan.len(),
+        simulated / plan.len() as f64,
+        if threads == 1 { "" } else { "s" },
+    ))
+}
+
+/// The plausibility warnings of a study's cases ([`deasim::case::plausibility`]),
+/// each once with the cases it concerns; the unit suggestion only for a value the
+/// study gives as a plain number.
+pub fn plausibility_warnings(study: &Study, plan: &[PlannedCase]) -> Vec<String> {
+    use deasim::case::{canonical_key, RawValue};
+    let mut seen: Vec<(String, Vec<usize>)> = Vec::new();
+    for p in plan {
+        let Ok(case) = &p.case else { continue };
+        for mut w in deasim::case::plausibility(case) {
+            let plain = p
+                .overrides
+                .iter()
+                .chain(&study.baseline)
+                .find(|(k, _)| canonical_key(k) == w.key)
+                .is_some_and(|(_, v)| matches!(v, RawValue::Number(_)));
+            if !plain {
+                w.suggestion = None;
+            }
+            let text = w.to_string();
+            match seen.iter_mut().find(|(t, _)| *t == text) {
+                Some((_, ids)) => ids.push(p.id),
+                None => seen.push((text, vec![p.id])),
+            }
+        }
+    }
+    seen.into_iter()
+        .map(|(text, ids)| {
+            let shown: Vec<String> = ids.iter().take(8).map(|i| i.to_string()).collect();
+            let more = if ids.len() > 8 {
+                format!(" and {} more", ids.len() - 8)
+            } else {
+                String::new()
+            };
+            format!(
+                "{text} (case{} {}{more})",
+                if ids.len() == 1 { "" } else { "s" },
+                shown.join(", ")
+            )
+        })
+        .collect()
+}
