@@ -796,3 +796,42 @@ fn a_closed_standard_output_is_an_error_not_a_panic() {
     // The folder was completed before the summary was printed.
     assert!(dir.join("o/manifest.json").is_file());
 }
+
+/// `reproduce` runs through the study engine: SIGINT stops it with the command that
+/// continues it, `kill -9` loses no finished case, and `--resume` ends with the golden
+/// folder (every file of an uninterrupted reproduce, byte for byte).
+#[test]
+fn reproduce_interrupted_then_killed_resumes_to_the_golden_folder() {
+    let dir = scratch("trust-reproduce");
+    let args = ["reproduce", "--out", "r", "--quiet", "--threads", "2"];
+    // SIGINT in the first mode: 130 and the resume command.
+    let mut child = spawn(&args, &dir);
+    wait_for_journal(&dir.join("r/dead-load"), 5, &mut child);
+    signal(&child, "-INT");
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("cases saved in r/dead-load")
+            && e.contains("continue with: deasim reproduce --out r --quiet --threads 2 --resume"),
+        "{e}"
+    );
+    // Resumed, then killed in the second mode.
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    let mut child = spawn(&resumed, &dir);
+    wait_for_journal(&dir.join("r/released"), 5, &mut child);
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    // Without --resume the folder is refused, and the advice names --resume.
+    let o = deasim(&args, &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
+    let o = deasim(&resumed, &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let want = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/reproduce.sha256"),
+    )
+    .unwrap();
+    assert_eq!(digest(&dir.join("r")), want);
+}
