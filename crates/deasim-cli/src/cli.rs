@@ -504,25 +504,23 @@ pub fn run(cli: Cli) -> Result<()> {
                     .map(str::parse::<deasim_study::shard::Shard>)
                     .transpose()?
             };
-            let shard = match shard {
-                Some(shard) => Some(deasim_study::run::ShardSpec {
-                    shard,
-                    source: deasim_study::shard::StudySource {
-                        study: if args.study == "paper" {
-                            args.study.clone()
-                        } else {
-                            std::path::Path::new(&args.study)
-                                .canonicalize()
-                                .map_or(args.study.clone(), |p| p.display().to_string())
-                        },
-                        case_flags: pairs
-                            .iter()
-                            .map(|(k, v)| (k.to_string(), v.to_string()))
-                            .collect(),
+            let shard = shard.map(|shard| deasim_study::run::ShardSpec {
+                shard,
+                source: deasim_study::shard::StudySource {
+                    study: if args.study == "paper" {
+                        args.study.clone()
+                    } else {
+                        std::path::Path::new(&args.study)
+                            .canonicalize()
+                            .map_or(args.study.clone(), |p| p.display().to_string())
                     },
-                }),
-                None => None,
-            };
+                    case_flags: pairs
+                        .iter()
+                        .map(|(k, v)| (k.to_string(), v.to_string()))
+                        .collect(),
+                },
+            });
+
             // Options are validated before any case runs.
             let plot_opts = args.figures.options()?;
             let settings = study_cmd::design_settings(
