@@ -497,6 +497,7 @@ pub fn run(cli: Cli) -> Result<()> {
                     var("SLURM_ARRAY_TASK_ID").as_deref(),
                     var("SLURM_ARRAY_TASK_COUNT").as_deref(),
                     var("SLURM_ARRAY_TASK_MIN").as_deref(),
+                    var("SLURM_ARRAY_TASK_MAX").as_deref(),
                 )?)
             } else {
                 args.shard

@@ -79,13 +79,19 @@ impl Shard {
     }
 
     /// The shard of a Slurm array task, from the values of `SLURM_ARRAY_TASK_ID`,
-    /// `SLURM_ARRAY_TASK_COUNT` and `SLURM_ARRAY_TASK_MIN` (`None`: unset).
+    /// `SLURM_ARRAY_TASK_COUNT` and `SLURM_ARRAY_TASK_MIN` (`None`: unset), checked
+    /// against `SLURM_ARRAY_TASK_MAX` when it is set.
     ///
     /// K = ID − MIN + 1 and N = COUNT, so an array numbered from 1
     /// (`sbatch --array=1-N`) and one numbered from 0 (`--array=0-(N-1)`) give the
     /// same shards; any contiguous range (`--array=5-12`) works. An array with a step
     /// (`--array=1-9:2`) or a gap is refused (its tasks are not shards 1..N).
-    pub fn from_slurm(id: Option<&str>, count: Option<&str>, min: Option<&str>) -> Result<Shard> {
+    pub fn from_slurm(
+        id: Option<&str>,
+        count: Option<&str>,
+        min: Option<&str>,
+        max: Option<&str>,
+    ) -> Result<Shard> {
         let vars = [
             ("SLURM_ARRAY_TASK_ID", id),
             ("SLURM_ARRAY_TASK_COUNT", count),
@@ -112,7 +118,10 @@ impl Shard {
             })?;
         }
         let [id, count, min] = parsed;
-        if id < min || id - min >= count {
+        let stepped = max
+            .and_then(|m| m.trim().parse::<usize>().ok())
+            .is_some_and(|max| max < min || max - min + 1 != count);
+        if stepped || id < min || id - min >= count {
             return Err(refused(format!(
                 "--shard-from-env: task {id} of an array of {count} tasks from {min} is not one of {min}..={}: use a contiguous array without a step (--array=1-N)",
                 min + count.saturating_sub(1)
@@ -210,23 +219,30 @@ mod tests {
     fn slurm_arrays_from_0_and_from_1_give_the_same_shards() {
         for n in [1usize, 3, 7] {
             for k in 1..=n {
-                let one = Shard::from_slurm(Some(&k.to_string()), Some(&n.to_string()), Some("1"))
-                    .unwrap();
-                let zero =
-                    Shard::from_slurm(Some(&(k - 1).to_string()), Some(&n.to_string()), Some("0"))
+                let one =
+                    Shard::from_slurm(Some(&k.to_string()), Some(&n.to_string()), Some("1"), None)
                         .unwrap();
+                let zero = Shard::from_slurm(
+                    Some(&(k - 1).to_string()),
+                    Some(&n.to_string()),
+                    Some("0"),
+                    None,
+                )
+                .unwrap();
                 assert_eq!(one, Shard::new(k, n).unwrap());
                 assert_eq!(zero, one);
             }
         }
-        let e = Shard::from_slurm(None, Some("3"), None)
+        let e = Shard::from_slurm(None, Some("3"), None, None)
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN"),
             "{e}"
         );
-        assert!(Shard::from_slurm(Some("9"), Some("5"), Some("1")).is_err());
+        assert!(Shard::from_slurm(Some("9"), Some("5"), Some("1"), None).is_err());
+        // --array=1-9:2: five tasks 1, 3, …, 9 are not shards 1..5.
+        assert!(Shard::from_slurm(Some("3"), Some("5"), Some("1"), Some("9")).is_err());
     }
 
     #[test]

@@ -1,0 +1,53 @@
+#!/bin/bash
+# The 18,000-case Table A1 factorial (examples/table_a1_factorial.toml) as a Slurm
+# array of 16 shards, then one merge job that starts when every shard succeeded.
+#
+# Submit from the repository root (a folder every node sees):
+#   bash examples/slurm/table_a1_factorial.sbatch
+# This script submits itself twice: the array (each task runs one shard) and the
+# merge, with --dependency=afterok on the array's job id.
+#
+# Shards: task K of the array runs the cases with id mod 16 = K - 1 into
+# out/factorial-shards/K (deasim reads SLURM_ARRAY_TASK_ID, _COUNT and _MIN, so
+# --array=1-16 and --array=0-15 both work). Every task runs with --resume, which
+# starts an empty folder afresh and continues an interrupted one: a task killed by its
+# time limit or a preemption loses no finished case, and `sbatch --array=K
+# examples/slurm/table_a1_factorial.sbatch shard` runs the rest of shard K. The merge
+# refuses an incomplete shard, naming it.
+#
+# Results do not depend on the sharding: out/factorial is byte-identical to
+# `deasim study examples/table_a1_factorial.toml --out out/factorial --threads 1`.
+
+#SBATCH --job-name=deasim-a1
+#SBATCH --cpus-per-task=4
+#SBATCH --mem-per-cpu=1G
+#SBATCH --time=02:00:00
+#SBATCH --output=out/slurm-%x-%A_%a.log
+
+set -euo pipefail
+STUDY=examples/table_a1_factorial.toml
+SHARDS=16
+DIR=out/factorial-shards
+DEASIM=${DEASIM:-deasim}
+
+case "${1:-submit}" in
+submit)
+    mkdir -p out "$DIR"
+    jobid=$(sbatch --parsable --array=1-"$SHARDS" "$0" shard)
+    sbatch --dependency=afterok:"$jobid" --job-name=deasim-a1-merge \
+        --cpus-per-task=4 "$0" merge
+    echo "submitted array $jobid and its merge"
+    ;;
+shard)
+    # --resume: a requeued or re-submitted task continues its journal.
+    "$DEASIM" study "$STUDY" --shard-from-env --out "$DIR/$SLURM_ARRAY_TASK_ID" \
+        --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --resume
+    ;;
+merge)
+    "$DEASIM" merge out/factorial "$DIR"/* --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet
+    ;;
+*)
+    echo "usage: $0 [submit|shard|merge]" >&2
+    exit 2
+    ;;
+esac
