@@ -24,9 +24,9 @@
 //! is identical in bits whatever the thread count.
 
 use crate::biaxial::BiaxialModel;
+use crate::case::Case;
 use crate::drive::Drive;
 use crate::error::{require_positive, Error, Result};
-use crate::simulate::Case;
 use crate::solver::{solve, OutputGrid, Solution, Termination};
 use crate::viscoelastic::Viscoelastic;
 

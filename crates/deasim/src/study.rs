@@ -20,10 +20,12 @@
 //! invalid, or whose run fails, is recorded with its status and reason; the study goes
 //! on.
 
-use crate::case::{canonical_key, suggest, CaseBuilder, RawValue, CASE_KEYS};
+use crate::case::Case;
+use crate::case::{canonical_key, CaseBuilder, RawValue, CASE_KEYS};
 use crate::error::{Error, Result};
+use crate::input::suggest;
 use crate::model::Preload;
-use crate::simulate::{simulate, Case, Simulation};
+use crate::simulate::{simulate, Simulation};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -221,7 +223,7 @@ impl Study {
             message,
         };
         let table: toml::Table =
-            toml::from_str(text).map_err(|e| err(crate::case::toml_error(text, &e)))?;
+            toml::from_str(text).map_err(|e| err(crate::input::toml_error(text, &e)))?;
         let raw = |key: &str, v: &toml::Value| -> Result<RawValue> {
             match v {
                 toml::Value::Integer(i) => Ok(RawValue::Number(*i as f64)),
@@ -229,7 +231,7 @@ impl Study {
                 toml::Value::String(s) => Ok(RawValue::Text(s.clone())),
                 other => Err(err(format!(
                     "{}key '{key}': expected a number or a string, found {}",
-                    crate::case::locate(text, key),
+                    crate::input::locate(text, key),
                     other.type_str()
                 ))),
             }
@@ -239,7 +241,7 @@ impl Study {
             if CASE_KEYS.contains(&k.as_str()) {
                 Ok(k)
             } else {
-                Err(err(crate::case::locate(text, key)
+                Err(err(crate::input::locate(text, key)
                     + &Error::UnknownKey {
                         suggestion: suggest(&k, &CASE_KEYS).map(str::to_string),
                         key: k,

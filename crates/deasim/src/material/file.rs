@@ -105,19 +105,19 @@ pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
     if let Ok(table) = toml::from_str::<toml::Table>(text) {
         for key in table.keys() {
             if !MATERIAL_KEYS.contains(&key.as_str()) {
-                let hint = crate::case::suggest(key, &MATERIAL_KEYS)
+                let hint = crate::input::suggest(key, &MATERIAL_KEYS)
                     .map(|s| format!(" (did you mean '{s}'?)"))
                     .unwrap_or_default();
                 return Err(file_error(format!(
                     "{}unknown key '{key}'{hint}; accepted keys: {}",
-                    crate::case::locate(text, key),
+                    crate::input::locate(text, key),
                     MATERIAL_KEYS.join(", ")
                 )));
             }
         }
     }
     let f: MaterialFile =
-        toml::from_str(text).map_err(|e| file_error(crate::case::toml_error(text, &e)))?;
+        toml::from_str(text).map_err(|e| file_error(crate::input::toml_error(text, &e)))?;
     let name = f.name.unwrap_or_else(|| default_name.to_string());
     let need = |v: Option<f64>, key: &str| -> Result<f64> {
         v.ok_or_else(|| file_error(format!("model \"{}\" needs `{key} = ...`", f.model)))
@@ -155,7 +155,7 @@ pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
     if let Some((key, _)) = given.iter().find(|(k, g)| *g && !uses.contains(k)) {
         return Err(file_error(format!(
             "{}model \"{}\" does not use `{key}` (its parameters: {}); remove it or choose the model it belongs to",
-            crate::case::locate(text, key),
+            crate::input::locate(text, key),
             f.model,
             uses.join(", ")
         )));

@@ -1,36 +1,12 @@
-//! Case files and flag values: one key/value vocabulary for the CLI, case TOML files
-//! and (later) study files.
-//!
-//! Keys are the `deasim simulate` flag names; `_` and `-` are interchangeable
-//! (`output_step` = `output-step`). Values are plain SI numbers or unit strings:
-//!
-//! | key | meaning | unit | default |
-//! |---|---|---|---|
-//! | `material` | preset name or material TOML path | — | VHB4910 |
-//! | `prestretch` | λₚ ≥ 1 | — | 1.6 |
-//! | `length` | half-length L₀ | m | 40mm |
-//! | `thickness` | half-thickness H₀ | m | 1mm |
-//! | `voltage` | amplitude V₀ (one-eighth model; 2V₀ across 2H₀) | V | 10kV |
-//! | `frequency` | drive frequency f | Hz | 10Hz |
-//! | `waveform` | sine, square, triangle, sawtooth, dc | — | sine |
-//! | `preload` | dead-load, released | — | dead-load |
-//! | `duration` | simulated time | s | max(5 s, 3/f) |
-//! | `solver` | rk4, dopri5, dop853 | — | dop853 |
-//! | `dt` | RK4 step | s | 1e-5 |
-//! | `rtol`, `atol` | adaptive tolerances | — | 1e-10, 1e-12 |
-//! | `output_step` | output grid spacing | s | 1e-4 |
-//! | `spectrum_window` | rect, hann | — | rect |
-//! | `spectrum_start` | start of the spectrum's range | s | 0 |
-//! | `max_steps` | step budget | — | 1e8 |
-//! | `damping_ratio` | viscous damping ratio ζ (relative to the linearised ωₙ) | — | 0 |
-//! | `damping_coefficient` | viscous damping rate c (−cλ̇ in λ̈), instead of ζ | 1/s | 0 |
-//! | `prestretch_y` | pre-stretch along y (≠ `prestretch`: 2-DOF biaxial model) | — | = `prestretch` |
+//! The [`CaseBuilder`]: key/value settings from case files and flags, checked one
+//! by one and built into a [`Case`].
 
+use super::{check_limits, Case};
 use crate::drive::{Drive, Waveform};
 use crate::error::{Error, Result};
+use crate::input::suggest;
 use crate::material::Material;
 use crate::model::{Geometry, Preload};
-use crate::simulate::Case;
 use crate::solver::Method;
 use crate::spectrum::Window;
 use crate::units::{parse_quantity, Dimension};
@@ -81,31 +57,6 @@ impl RawValue {
 /// Canonical spelling of a key (`output-step` → `output_step`).
 pub fn canonical_key(key: &str) -> String {
     key.trim().replace('-', "_").to_ascii_lowercase()
-}
-
-/// Levenshtein distance, for "did you mean".
-pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
-/// The closest of `candidates` to `key`, if it is close enough to be a typo.
-pub fn suggest<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
-    candidates
-        .iter()
-        .map(|c| (edit_distance(key, c), *c))
-        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
 }
 
 /// Collects key/value settings (from a file, then flags) and builds a [`Case`].
@@ -178,10 +129,10 @@ impl CaseBuilder {
     }
 
     /// The plausibility warnings of `case` (built from this builder): those of
-    /// [`plausibility`], with the unit suggestion kept only for values typed as plain
+    /// [`super::plausibility`], with the unit suggestion kept only for values typed as plain
     /// numbers (`--length 40` suggests 40mm; `--length 40m` was meant).
-    pub fn plausibility(&self, case: &Case) -> Vec<Warning> {
-        plausibility(case)
+    pub fn plausibility(&self, case: &Case) -> Vec<super::Warning> {
+        super::plausibility(case)
             .into_iter()
             .map(|mut w| {
                 if !self.is_plain(w.key) {
@@ -312,7 +263,7 @@ impl CaseBuilder {
             message,
         };
         let table: toml::Table =
-            toml::from_str(text).map_err(|e| file_err(toml_error(text, &e)))?;
+            toml::from_str(text).map_err(|e| file_err(crate::input::toml_error(text, &e)))?;
         let base_dir = path.parent();
         for (key, value) in &table {
             let raw = match value {
@@ -322,13 +273,13 @@ impl CaseBuilder {
                 other => {
                     return Err(file_err(format!(
                         "{}key '{key}': expected a number or a string, found {}",
-                        locate(text, key),
+                        crate::input::locate(text, key),
                         other.type_str()
                     )))
                 }
             };
             self.set(key, &raw, base_dir)
-                .map_err(|e| file_err(format!("{}{e}", locate(text, key))))?;
+                .map_err(|e| file_err(format!("{}{e}", crate::input::locate(text, key))))?;
         }
         Ok(())
     }
@@ -384,231 +335,10 @@ impl CaseBuilder {
     }
 }
 
-/// Hard limits on the size of a film, m: from a nanometre to a kilometre (beyond them
-/// the numbers only overflow; the plausible range is much narrower, see
-/// [`plausibility`]).
-pub const LENGTH_LIMITS: (f64, f64) = (1e-9, 1e3);
-/// Hard limit on |V0|, V.
-pub const MAX_VOLTAGE: f64 = 1e9;
-/// Hard limit on the drive frequency, Hz.
-pub const MAX_FREQUENCY: f64 = 1e9;
-/// Hard limit on the damping ratio ζ.
-pub const MAX_DAMPING_RATIO: f64 = 100.0;
-/// Hard limit on the damping coefficient c, 1/s.
-pub const MAX_DAMPING_COEFFICIENT: f64 = 1e9;
-/// Checks what [`Case::validate`] does not: both pre-stretch ratios in
-/// [1, [`crate::prestretch::MAX_PRESTRETCH`]], a Gent law that does not lock before
-/// them ([`Material::check_prestretch`]), L0 and H0 within [`LENGTH_LIMITS`],
-/// |V0| ≤ [`MAX_VOLTAGE`], f ≤ [`MAX_FREQUENCY`], ζ ≤ [`MAX_DAMPING_RATIO`],
-/// c ≤ [`MAX_DAMPING_COEFFICIENT`] (the tolerances: [`crate::solver::SolverSettings::validate`]).
-/// Part of [`Case::validate`], so of [`CaseBuilder::build`] and every run.
-pub fn check_limits(case: &Case) -> Result<()> {
-    crate::prestretch::validate_prestretch(case.prestretch)?;
-    if let Some(y) = case.prestretch_y {
-        crate::prestretch::validate_prestretch(y).map_err(|e| match e {
-            Error::OutOfRange {
-                value, expected, ..
-            } => Error::OutOfRange {
-                name: "prestretch_y".into(),
-                value,
-                expected,
-            },
-            other => other,
-        })?;
-    }
-    let (lo, hi) = LENGTH_LIMITS;
-    for (name, x) in [
-        ("length", case.geometry.half_length()),
-        ("thickness", case.geometry.half_thickness()),
-    ] {
-        if !(lo..=hi).contains(&x) {
-            return Err(Error::out_of_range(
-                name,
-                x,
-                "must be between 1e-9 m and 1e3 m (plain numbers are metres: 40mm, 1um)",
-            ));
-        }
-    }
-    let v0 = case.drive.amplitude();
-    if v0.abs() > MAX_VOLTAGE {
-        return Err(Error::out_of_range(
-            "voltage",
-            v0,
-            "|V0| must be at most 1e9 V (1 GV)",
-        ));
-    }
-    if case.damping_ratio > MAX_DAMPING_RATIO {
-        return Err(Error::out_of_range(
-            "damping_ratio",
-            case.damping_ratio,
-            "must be at most 100 (ζ = 1 is already critically damped)",
-        ));
-    }
-    if case.damping_coefficient > MAX_DAMPING_COEFFICIENT {
-        return Err(Error::out_of_range(
-            "damping_coefficient",
-            case.damping_coefficient,
-            "must be at most 1e9 1/s",
-        ));
-    }
-    // atol and rtol: SolverSettings::validate (one definition of each limit).
-    let f = case.drive.frequency();
-    if case.drive.waveform().is_periodic() && f > MAX_FREQUENCY {
-        return Err(Error::out_of_range(
-            "frequency",
-            f,
-            "must be at most 1e9 Hz (1 GHz)",
-        ));
-    }
-    case.material
-        .check_prestretch(case.prestretch, case.biaxial_y())
-}
-
-/// A value that is accepted but outside the range a dielectric elastomer actuator
-/// plausibly has: most often a plain number meant with a unit (`--length 40` is
-/// 40 m). Data, not text: the CLI prints it, a study summary lists it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Warning {
-    /// The key (`length`, `thickness`, `voltage`, `frequency`).
-    pub key: &'static str,
-    /// The value, SI.
-    pub value: f64,
-    /// Its SI unit (`m`, `V`, `Hz`).
-    pub unit: &'static str,
-    /// What is plausible, in words (`the plausible range of a DEA film's half-length
-    /// L0 (0.1 mm – 1 m)`).
-    pub message: String,
-    /// The value with the unit the user probably meant (`40mm`), when the number
-    /// was typed without one.
-    pub suggestion: Option<String>,
-}
-
-impl std::fmt::Display for Warning {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} = {} {} is outside {}",
-            self.key,
-            crate::error::number(self.value),
-            self.unit,
-            self.message
-        )?;
-        if let Some(s) = &self.suggestion {
-            write!(f, ": plain numbers are SI; did you mean {s}?")?;
-        }
-        Ok(())
-    }
-}
-
-/// Plausible half-length L0, m.
-pub const PLAUSIBLE_LENGTH: (f64, f64) = (1e-4, 1.0);
-/// Plausible half-thickness H0, m.
-pub const PLAUSIBLE_THICKNESS: (f64, f64) = (1e-7, 1e-2);
-/// Smallest plausible non-zero voltage amplitude |V0|, V.
-pub const PLAUSIBLE_MIN_VOLTAGE: f64 = 100.0;
-/// Largest plausible drive frequency, Hz.
-pub const PLAUSIBLE_MAX_FREQUENCY: f64 = 1e4;
-
-/// The values of `case` outside the plausible range of a DEA: L0 ∉
-/// [`PLAUSIBLE_LENGTH`], H0 ∉ [`PLAUSIBLE_THICKNESS`], 0 < |V0| <
-/// [`PLAUSIBLE_MIN_VOLTAGE`], f > [`PLAUSIBLE_MAX_FREQUENCY`]. Each warning suggests
-/// the unit that would bring a plain number into range (`40` m → `40mm`); use
-/// [`CaseBuilder::plausibility`] to keep suggestions only for values typed without a
-/// unit. The case is still valid: this is advice, not an error.
-pub fn plausibility(case: &Case) -> Vec<Warning> {
-    let mut out = Vec::new();
-    // The first of `units` (symbol, SI per unit) that brings x into [lo, hi].
-    let suggest = |x: f64, (lo, hi): (f64, f64), units: &[(&str, f64)]| {
-        units
-            .iter()
-            .find(|(_, scale)| (lo..=hi).contains(&(x * scale)))
-            .map(|(u, _)| format!("{}{u}", crate::error::number(x)))
-    };
-    let l0 = case.geometry.half_length();
-    if !(PLAUSIBLE_LENGTH.0..=PLAUSIBLE_LENGTH.1).contains(&l0) {
-        out.push(Warning {
-            key: "length",
-            value: l0,
-            unit: "m",
-            message: "the plausible range of a DEA film's half-length L0 (0.1 mm – 1 m)".into(),
-            suggestion: suggest(l0, PLAUSIBLE_LENGTH, &[("mm", 1e-3), ("um", 1e-6)]),
-        });
-    }
-    let h0 = case.geometry.half_thickness();
-    if !(PLAUSIBLE_THICKNESS.0..=PLAUSIBLE_THICKNESS.1).contains(&h0) {
-        out.push(Warning {
-            key: "thickness",
-            value: h0,
-            unit: "m",
-            message: "the plausible range of a DEA film's half-thickness H0 (0.1 µm – 10 mm)"
-                .into(),
-            suggestion: suggest(h0, PLAUSIBLE_THICKNESS, &[("mm", 1e-3), ("um", 1e-6)]),
-        });
-    }
-    let v0 = case.drive.amplitude();
-    if v0 != 0.0 && v0.abs() < PLAUSIBLE_MIN_VOLTAGE {
-        out.push(Warning {
-            key: "voltage",
-            value: v0,
-            unit: "V",
-            message:
-                "the plausible range of a DEA drive amplitude (|V0| >= 100 V; DEAs need kilovolts)"
-                    .into(),
-            suggestion: suggest(v0.abs(), (PLAUSIBLE_MIN_VOLTAGE, 1e6), &[("kV", 1e3)]).map(|s| {
-                if v0 < 0.0 {
-                    format!("-{s}")
-                } else {
-                    s
-                }
-            }),
-        });
-    }
-    let f = case.drive.frequency();
-    if f > PLAUSIBLE_MAX_FREQUENCY {
-        out.push(Warning {
-            key: "frequency",
-            value: f,
-            unit: "Hz",
-            message: "the plausible range of a DEA drive frequency (at most 10 kHz)".into(),
-            suggestion: None,
-        });
-    }
-    out
-}
-
-/// A TOML error on one line: "line L, column C: message".
-pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> String {
-    let message = e.message().trim().replace('\n', "; ");
-    match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            format!("line {line}, column {col}: {message}")
-        }
-        None => message,
-    }
-}
-
-/// "line L, column C: " of the first occurrence of `key` as a key in `text`.
-pub(crate) fn locate(text: &str, key: &str) -> String {
-    for (n, line) in text.lines().enumerate() {
-        let trimmed = line.trim_start();
-        let bare = trimmed.trim_start_matches(['"', '\'']);
-        if let Some(rest) = bare.strip_prefix(key) {
-            let rest = rest.trim_start_matches(['"', '\'']).trim_start();
-            if rest.starts_with('=') {
-                let col = line.len() - trimmed.len() + 1;
-                return format!("line {}, column {col}: ", n + 1);
-            }
-        }
-    }
-    String::new()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::plausibility;
     use approx::assert_relative_eq;
 
     fn text(s: &str) -> RawValue {

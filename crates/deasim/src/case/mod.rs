@@ -1,0 +1,470 @@
+//! Case files and flag values: one key/value vocabulary for the CLI, case TOML files
+//! and (later) study files.
+//!
+//! Keys are the `deasim simulate` flag names; `_` and `-` are interchangeable
+//! (`output_step` = `output-step`). Values are plain SI numbers or unit strings:
+//!
+//! | key | meaning | unit | default |
+//! |---|---|---|---|
+//! | `material` | preset name or material TOML path | — | VHB4910 |
+//! | `prestretch` | λₚ ≥ 1 | — | 1.6 |
+//! | `length` | half-length L₀ | m | 40mm |
+//! | `thickness` | half-thickness H₀ | m | 1mm |
+//! | `voltage` | amplitude V₀ (one-eighth model; 2V₀ across 2H₀) | V | 10kV |
+//! | `frequency` | drive frequency f | Hz | 10Hz |
+//! | `waveform` | sine, square, triangle, sawtooth, dc | — | sine |
+//! | `preload` | dead-load, released | — | dead-load |
+//! | `duration` | simulated time | s | max(5 s, 3/f) |
+//! | `solver` | rk4, dopri5, dop853 | — | dop853 |
+//! | `dt` | RK4 step | s | 1e-5 |
+//! | `rtol`, `atol` | adaptive tolerances | — | 1e-10, 1e-12 |
+//! | `output_step` | output grid spacing | s | 1e-4 |
+//! | `spectrum_window` | rect, hann | — | rect |
+//! | `spectrum_start` | start of the spectrum's range | s | 0 |
+//! | `max_steps` | step budget | — | 1e8 |
+//! | `damping_ratio` | viscous damping ratio ζ (relative to the linearised ωₙ) | — | 0 |
+//! | `damping_coefficient` | viscous damping rate c (−cλ̇ in λ̈), instead of ζ | 1/s | 0 |
+//! | `prestretch_y` | pre-stretch along y (≠ `prestretch`: 2-DOF biaxial model) | — | = `prestretch` |
+mod builder;
+
+pub use builder::{canonical_key, is_plain_number, CaseBuilder, RawValue, CASE_KEYS};
+
+use crate::biaxial::BiaxialModel;
+use crate::drive::{Drive, Waveform};
+use crate::error::{require_positive, Error, Result};
+use crate::indicators::IndicatorSettings;
+use crate::material::Material;
+use crate::model::{DeaModel, Geometry, Preload};
+use crate::prestretch::validate_prestretch;
+use crate::solver::{Method, OutputGrid, SolverSettings};
+use crate::spectrum::Window;
+
+/// Everything that defines one run. SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// The elastomer.
+    pub material: Material,
+    /// Equi-biaxial pre-stretch λₚ ≥ 1.
+    pub prestretch: f64,
+    /// Half-length L₀ and half-thickness H₀.
+    pub geometry: Geometry,
+    /// Waveform, amplitude V₀ (one-eighth-model voltage) and frequency.
+    pub drive: Drive,
+    /// How the pre-stretch is held.
+    pub preload: Preload,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Solver and tolerances.
+    pub solver: SolverSettings,
+    /// Output grid spacing, s.
+    pub output_step: f64,
+    /// Window of the spectrum.
+    pub spectrum_window: Window,
+    /// Start of the spectrum's time range, s (default 0: the whole run).
+    pub spectrum_start: f64,
+    /// Viscous damping ratio ζ ≥ 0 (default 0: the paper's undamped model).
+    pub damping_ratio: f64,
+    /// Viscous damping coefficient c ≥ 0, 1/s (−cλ̇ in λ̈), instead of a ratio;
+    /// at most one of the two is non-zero.
+    pub damping_coefficient: f64,
+    /// Pre-stretch λ₀ᵧ along y when it differs from `prestretch` (λ₀ₓ): the
+    /// two-degree-of-freedom model of [`crate::biaxial`]. `None`: equi-biaxial.
+    pub prestretch_y: Option<f64>,
+    /// Indicator definitions.
+    pub indicator_settings: IndicatorSettings,
+}
+
+/// Fewest output samples per drive period: fewer alias the drive in the trajectory
+/// and the spectrum (the response, at 2f, then has fewer than 5 per period).
+pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
+
+impl Case {
+    /// The paper's baseline: VHB4910, λₚ = 1.6, L₀ = 40 mm, H₀ = 1 mm, V₀ = 10 kV,
+    /// f = 10 Hz, sine, dead load, 5 s; DOP853 (rtol 1e-11, atol 1e-13), output every
+    /// 0.1 ms.
+    pub fn paper_baseline() -> Case {
+        let drive = Drive::new(Waveform::Sine, 10.0e3, 10.0).expect("baseline drive is valid");
+        Case {
+            material: Material::vhb4910(),
+            prestretch: 1.6,
+            geometry: Geometry::new(0.04, 0.001).expect("baseline geometry is valid"),
+            drive,
+            preload: Preload::DeadLoad,
+            duration: Case::default_duration(&drive),
+            solver: SolverSettings::default(),
+            output_step: 1e-4,
+            spectrum_window: Window::Rectangular,
+            spectrum_start: 0.0,
+            damping_ratio: 0.0,
+            damping_coefficient: 0.0,
+            prestretch_y: None,
+            indicator_settings: IndicatorSettings::default(),
+        }
+    }
+
+    /// Default duration max(5 s, 3/f): at least three drive periods.
+    pub fn default_duration(drive: &Drive) -> f64 {
+        match drive.period() {
+            Some(p) => (3.0 * p).max(5.0),
+            None => 5.0,
+        }
+    }
+
+    /// Checks every parameter and their combinations.
+    pub fn validate(&self) -> Result<()> {
+        check_limits(self)?;
+        validate_prestretch(self.prestretch)?;
+        if self.damping_ratio != 0.0 && self.damping_coefficient != 0.0 {
+            return Err(Error::invalid(
+                "damping_coefficient",
+                &self.damping_coefficient.to_string(),
+                "give damping_ratio or damping_coefficient, not both",
+            ));
+        }
+        if !(self.damping_coefficient.is_finite() && self.damping_coefficient >= 0.0) {
+            return Err(Error::out_of_range(
+                "damping_coefficient",
+                self.damping_coefficient,
+                "must be a finite number >= 0 (1/s)",
+            ));
+        }
+        if let Some(y) = self.prestretch_y {
+            if !(y.is_finite() && y >= 1.0) {
+                return Err(Error::out_of_range(
+                    "prestretch_y",
+                    y,
+                    "must be a finite number >= 1",
+                ));
+            }
+        }
+        if self.biaxial_y().is_some() {
+            // The two-degree-of-freedom model's own checks (damping, branches).
+            self.biaxial_model()?;
+        }
+        require_positive("duration", self.duration)?;
+        require_positive("output_step", self.output_step)?;
+        self.solver.validate()?;
+        if self.output_step > self.duration {
+            return Err(Error::out_of_range(
+                "output_step",
+                self.output_step,
+                &format!("must not exceed the duration {} s", self.duration),
+            ));
+        }
+        if self.solver.method == Method::Rk4 && self.output_step < self.solver.dt * (1.0 - 1e-9) {
+            return Err(Error::out_of_range(
+                "output_step",
+                self.output_step,
+                &format!(
+                    "must be at least dt = {} s (and a whole multiple of it) with solver rk4",
+                    self.solver.dt
+                ),
+            ));
+        }
+        if !(self.spectrum_start.is_finite()
+            && self.spectrum_start >= 0.0
+            && self.spectrum_start < self.duration)
+        {
+            return Err(Error::out_of_range(
+                "spectrum_start",
+                self.spectrum_start,
+                &format!("must be in [0, duration = {} s)", self.duration),
+            ));
+        }
+        let s = &self.indicator_settings;
+        let in_unit = |x: f64| x > 0.0 && x < 1.0;
+        if !(in_unit(s.settling_band) && in_unit(s.dc_window_fraction)) {
+            return Err(Error::out_of_range(
+                "indicator settings",
+                s.settling_band,
+                "settling band and DC window fraction must be in (0, 1)",
+            ));
+        }
+        if self.solver.method == Method::Rk4 {
+            let steps = (self.duration / self.solver.dt).ceil();
+            if steps > self.solver.max_steps as f64 {
+                return Err(Error::out_of_range(
+                    "dt",
+                    self.solver.dt,
+                    &format!(
+                        "gives {steps:.3e} RK4 steps over {} s, more than max_steps = {}: use a larger dt or raise max_steps",
+                        crate::error::number(self.duration),
+                        self.solver.max_steps
+                    ),
+                ));
+            }
+        }
+        if let Some(p) = self.drive.period() {
+            if p < MIN_SAMPLES_PER_PERIOD * self.output_step * (1.0 - 1e-9) {
+                return Err(Error::out_of_range(
+                    "output_step",
+                    self.output_step,
+                    &format!(
+                        "gives fewer than {MIN_SAMPLES_PER_PERIOD} samples per drive period (1/f = {p:e} s), so trajectory and spectrum would alias the drive: use output_step ≤ {:e} s{}",
+                        p / (2.0 * MIN_SAMPLES_PER_PERIOD),
+                        {
+                            // The finer grid must also fit the output-point limit.
+                            let longest = crate::solver::MAX_OUTPUT_POINTS * p / (2.0 * MIN_SAMPLES_PER_PERIOD);
+                            if self.duration > longest {
+                                format!(" with a duration ≤ {longest:.3e} s (at most {:e} output points)", crate::solver::MAX_OUTPUT_POINTS)
+                            } else {
+                                String::new()
+                            }
+                        }
+                    ),
+                ));
+            }
+        }
+        let grid = OutputGrid::covering(self.duration, self.output_step)?;
+        if grid.len < 3 {
+            return Err(Error::out_of_range(
+                "duration",
+                self.duration,
+                &format!(
+                    "gives {} output samples at output_step = {} s; the indicators need at least 3",
+                    grid.len,
+                    crate::error::number(self.output_step)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// λ₀ᵧ when the pre-stretch is not equi-biaxial (λ₀ᵧ ≠ λ₀ₓ).
+    pub fn biaxial_y(&self) -> Option<f64> {
+        self.prestretch_y.filter(|&y| y != self.prestretch)
+    }
+
+    /// The dynamic model of this case (equi-biaxial; see [`Case::biaxial_model`]).
+    pub fn model(&self) -> Result<DeaModel> {
+        let model = DeaModel::new(
+            &self.material,
+            self.geometry,
+            self.prestretch,
+            self.preload,
+            self.drive,
+        )?;
+        if self.damping_coefficient != 0.0 {
+            model.with_damping_rate(self.damping_coefficient)
+        } else {
+            model.with_damping_ratio(self.damping_ratio)
+        }
+    }
+}
+
+impl Case {
+    /// The two-degree-of-freedom model of a case with λ₀ᵧ ≠ λ₀ₓ.
+    pub fn biaxial_model(&self) -> Result<BiaxialModel> {
+        let ly = self.prestretch_y.unwrap_or(self.prestretch);
+        if self.damping_ratio != 0.0 || self.damping_coefficient != 0.0 {
+            return Err(Error::invalid(
+                if self.damping_ratio != 0.0 {
+                    "damping_ratio"
+                } else {
+                    "damping_coefficient"
+                },
+                &self.damping_ratio.max(self.damping_coefficient).to_string(),
+                "viscous damping is supported with equi-biaxial pre-stretch only",
+            ));
+        }
+        BiaxialModel::new(
+            &self.material,
+            self.geometry,
+            (self.prestretch, ly),
+            self.preload,
+            self.drive,
+        )
+    }
+}
+
+/// Hard limits on the size of a film, m: from a nanometre to a kilometre (beyond them
+/// the numbers only overflow; the plausible range is much narrower, see
+/// [`plausibility`]).
+pub const LENGTH_LIMITS: (f64, f64) = (1e-9, 1e3);
+/// Hard limit on |V0|, V.
+pub const MAX_VOLTAGE: f64 = 1e9;
+/// Hard limit on the drive frequency, Hz.
+pub const MAX_FREQUENCY: f64 = 1e9;
+/// Hard limit on the damping ratio ζ.
+pub const MAX_DAMPING_RATIO: f64 = 100.0;
+/// Hard limit on the damping coefficient c, 1/s.
+pub const MAX_DAMPING_COEFFICIENT: f64 = 1e9;
+/// Checks what [`Case::validate`] does not: both pre-stretch ratios in
+/// [1, [`crate::prestretch::MAX_PRESTRETCH`]], a Gent law that does not lock before
+/// them ([`Material::check_prestretch`]), L0 and H0 within [`LENGTH_LIMITS`],
+/// |V0| ≤ [`MAX_VOLTAGE`], f ≤ [`MAX_FREQUENCY`], ζ ≤ [`MAX_DAMPING_RATIO`],
+/// c ≤ [`MAX_DAMPING_COEFFICIENT`] (the tolerances: [`crate::solver::SolverSettings::validate`]).
+/// Part of [`Case::validate`], so of [`CaseBuilder::build`] and every run.
+pub fn check_limits(case: &Case) -> Result<()> {
+    crate::prestretch::validate_prestretch(case.prestretch)?;
+    if let Some(y) = case.prestretch_y {
+        crate::prestretch::validate_prestretch(y).map_err(|e| match e {
+            Error::OutOfRange {
+                value, expected, ..
+            } => Error::OutOfRange {
+                name: "prestretch_y".into(),
+                value,
+                expected,
+            },
+            other => other,
+        })?;
+    }
+    let (lo, hi) = LENGTH_LIMITS;
+    for (name, x) in [
+        ("length", case.geometry.half_length()),
+        ("thickness", case.geometry.half_thickness()),
+    ] {
+        if !(lo..=hi).contains(&x) {
+            return Err(Error::out_of_range(
+                name,
+                x,
+                "must be between 1e-9 m and 1e3 m (plain numbers are metres: 40mm, 1um)",
+            ));
+        }
+    }
+    let v0 = case.drive.amplitude();
+    if v0.abs() > MAX_VOLTAGE {
+        return Err(Error::out_of_range(
+            "voltage",
+            v0,
+            "|V0| must be at most 1e9 V (1 GV)",
+        ));
+    }
+    if case.damping_ratio > MAX_DAMPING_RATIO {
+        return Err(Error::out_of_range(
+            "damping_ratio",
+            case.damping_ratio,
+            "must be at most 100 (ζ = 1 is already critically damped)",
+        ));
+    }
+    if case.damping_coefficient > MAX_DAMPING_COEFFICIENT {
+        return Err(Error::out_of_range(
+            "damping_coefficient",
+            case.damping_coefficient,
+            "must be at most 1e9 1/s",
+        ));
+    }
+    // atol and rtol: SolverSettings::validate (one definition of each limit).
+    let f = case.drive.frequency();
+    if case.drive.waveform().is_periodic() && f > MAX_FREQUENCY {
+        return Err(Error::out_of_range(
+            "frequency",
+            f,
+            "must be at most 1e9 Hz (1 GHz)",
+        ));
+    }
+    case.material
+        .check_prestretch(case.prestretch, case.biaxial_y())
+}
+
+/// A value that is accepted but outside the range a dielectric elastomer actuator
+/// plausibly has: most often a plain number meant with a unit (`--length 40` is
+/// 40 m). Data, not text: the CLI prints it, a study summary lists it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// The key (`length`, `thickness`, `voltage`, `frequency`).
+    pub key: &'static str,
+    /// The value, SI.
+    pub value: f64,
+    /// Its SI unit (`m`, `V`, `Hz`).
+    pub unit: &'static str,
+    /// What is plausible, in words (`the plausible range of a DEA film's half-length
+    /// L0 (0.1 mm – 1 m)`).
+    pub message: String,
+    /// The value with the unit the user probably meant (`40mm`), when the number
+    /// was typed without one.
+    pub suggestion: Option<String>,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} = {} {} is outside {}",
+            self.key,
+            crate::error::number(self.value),
+            self.unit,
+            self.message
+        )?;
+        if let Some(s) = &self.suggestion {
+            write!(f, ": plain numbers are SI; did you mean {s}?")?;
+        }
+        Ok(())
+    }
+}
+
+/// Plausible half-length L0, m.
+pub const PLAUSIBLE_LENGTH: (f64, f64) = (1e-4, 1.0);
+/// Plausible half-thickness H0, m.
+pub const PLAUSIBLE_THICKNESS: (f64, f64) = (1e-7, 1e-2);
+/// Smallest plausible non-zero voltage amplitude |V0|, V.
+pub const PLAUSIBLE_MIN_VOLTAGE: f64 = 100.0;
+/// Largest plausible drive frequency, Hz.
+pub const PLAUSIBLE_MAX_FREQUENCY: f64 = 1e4;
+
+/// The values of `case` outside the plausible range of a DEA: L0 ∉
+/// [`PLAUSIBLE_LENGTH`], H0 ∉ [`PLAUSIBLE_THICKNESS`], 0 < |V0| <
+/// [`PLAUSIBLE_MIN_VOLTAGE`], f > [`PLAUSIBLE_MAX_FREQUENCY`]. Each warning suggests
+/// the unit that would bring a plain number into range (`40` m → `40mm`); use
+/// [`CaseBuilder::plausibility`] to keep suggestions only for values typed without a
+/// unit. The case is still valid: this is advice, not an error.
+pub fn plausibility(case: &Case) -> Vec<Warning> {
+    let mut out = Vec::new();
+    // The first of `units` (symbol, SI per unit) that brings x into [lo, hi].
+    let suggest = |x: f64, (lo, hi): (f64, f64), units: &[(&str, f64)]| {
+        units
+            .iter()
+            .find(|(_, scale)| (lo..=hi).contains(&(x * scale)))
+            .map(|(u, _)| format!("{}{u}", crate::error::number(x)))
+    };
+    let l0 = case.geometry.half_length();
+    if !(PLAUSIBLE_LENGTH.0..=PLAUSIBLE_LENGTH.1).contains(&l0) {
+        out.push(Warning {
+            key: "length",
+            value: l0,
+            unit: "m",
+            message: "the plausible range of a DEA film's half-length L0 (0.1 mm – 1 m)".into(),
+            suggestion: suggest(l0, PLAUSIBLE_LENGTH, &[("mm", 1e-3), ("um", 1e-6)]),
+        });
+    }
+    let h0 = case.geometry.half_thickness();
+    if !(PLAUSIBLE_THICKNESS.0..=PLAUSIBLE_THICKNESS.1).contains(&h0) {
+        out.push(Warning {
+            key: "thickness",
+            value: h0,
+            unit: "m",
+            message: "the plausible range of a DEA film's half-thickness H0 (0.1 µm – 10 mm)"
+                .into(),
+            suggestion: suggest(h0, PLAUSIBLE_THICKNESS, &[("mm", 1e-3), ("um", 1e-6)]),
+        });
+    }
+    let v0 = case.drive.amplitude();
+    if v0 != 0.0 && v0.abs() < PLAUSIBLE_MIN_VOLTAGE {
+        out.push(Warning {
+            key: "voltage",
+            value: v0,
+            unit: "V",
+            message:
+                "the plausible range of a DEA drive amplitude (|V0| >= 100 V; DEAs need kilovolts)"
+                    .into(),
+            suggestion: suggest(v0.abs(), (PLAUSIBLE_MIN_VOLTAGE, 1e6), &[("kV", 1e3)]).map(|s| {
+                if v0 < 0.0 {
+                    format!("-{s}")
+                } else {
+                    s
+                }
+            }),
+        });
+    }
+    let f = case.drive.frequency();
+    if f > PLAUSIBLE_MAX_FREQUENCY {
+        out.push(Warning {
+            key: "frequency",
+            value: f,
+            unit: "Hz",
+            message: "the plausible range of a DEA drive frequency (at most 10 kHz)".into(),
+            suggestion: None,
+        });
+    }
+    out
+}
