@@ -64,59 +64,63 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String> {
     })
 }
 
-/// Levenshtein distance, for "did you mean".
-pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
-/// The closest of `candidates` to `key`, if it is close enough to be a typo.
+/// The closest of `candidates` to `key`, if it is close enough to be a typo: the
+/// smallest Levenshtein distance (`strsim::levenshtein`, in characters), at most
+/// max(2, ⌊len/3⌋) of the candidate's length; the first candidate wins a tie.
 pub fn suggest<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
     candidates
         .iter()
-        .map(|c| (edit_distance(key, c), *c))
+        .map(|c| (strsim::levenshtein(key, c), *c))
         .filter(|(d, c)| *d <= 2.max(c.len() / 3))
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
 
-/// A TOML error on one line: "line L, column C: message".
+/// "line L, column C" (both from 1, the column in characters) of byte `offset` in
+/// `text`.
+fn position(text: &str, offset: usize) -> String {
+    let before = text.get(..offset.min(text.len())).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {col}")
+}
+
+/// A TOML error on one line: "line L, column C: message" (the position of the
+/// error's span, as toml reports it).
 pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> String {
     let message = e.message().trim().replace('\n', "; ");
     match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            format!("line {line}, column {col}: {message}")
-        }
+        Some(span) => format!("{}: {message}", position(text, span.start)),
         None => message,
     }
 }
 
-/// "line L, column C: " of the first occurrence of `key` as a key in `text`.
+/// "line L, column C: " of the first appearance of `key` as a key of `text` (in
+/// document order, in any table), from the spans of toml's own parse; empty when
+/// the text does not parse or has no such key.
 pub(crate) fn locate(text: &str, key: &str) -> String {
-    for (n, line) in text.lines().enumerate() {
-        let trimmed = line.trim_start();
-        let bare = trimmed.trim_start_matches(['"', '\'']);
-        if let Some(rest) = bare.strip_prefix(key) {
-            let rest = rest.trim_start_matches(['"', '\'']).trim_start();
-            if rest.starts_with('=') {
-                let col = line.len() - trimmed.len() + 1;
-                return format!("line {}, column {col}: ", n + 1);
+    /// The span of the first key named `key`, depth first in document order.
+    fn find(table: &toml::de::DeTable<'_>, key: &str) -> Option<std::ops::Range<usize>> {
+        table.iter().find_map(|(k, v)| {
+            if k.get_ref().as_ref() == key {
+                Some(k.span())
+            } else {
+                find_value(v.get_ref(), key)
             }
+        })
+    }
+    fn find_value(value: &toml::de::DeValue<'_>, key: &str) -> Option<std::ops::Range<usize>> {
+        match value {
+            toml::de::DeValue::Table(t) => find(t, key),
+            toml::de::DeValue::Array(a) => a.iter().find_map(|v| find_value(v.get_ref(), key)),
+            _ => None,
         }
     }
-    String::new()
+    toml::de::DeTable::parse(text)
+        .ok()
+        .and_then(|t| find(t.get_ref(), key))
+        .map(|span| format!("{}: ", position(text, span.start)))
+        .unwrap_or_default()
 }
 
 #[cfg(test)]
@@ -159,5 +163,26 @@ mod tests {
         std::fs::write(&dir, "a = 1\n").unwrap();
         assert_eq!(read_text(&dir, 1024).unwrap(), "a = 1\n");
         let _ = std::fs::remove_file(&dir);
+    }
+
+    #[test]
+    fn keys_are_located_by_their_span() {
+        let text = "a = 1\n  \"b\" = 2\n[t]\nc = 3\ns = \"c = 4\"\n";
+        assert_eq!(locate(text, "a"), "line 1, column 1: ");
+        assert_eq!(locate(text, "b"), "line 2, column 3: ");
+        assert_eq!(locate(text, "c"), "line 4, column 1: ");
+        assert_eq!(locate(text, "zz"), "");
+        assert_eq!(locate("a = ", "a"), "");
+        let e = toml::from_str::<toml::Table>("x = 1\ny = ").unwrap_err();
+        assert!(toml_error("x = 1\ny = ", &e).starts_with("line 2, column "));
+    }
+
+    #[test]
+    fn suggestions_need_a_close_candidate() {
+        let keys = ["thickness", "length", "dt"];
+        assert_eq!(suggest("thicknes", &keys), Some("thickness"));
+        assert_eq!(suggest("lenght", &keys), Some("length"));
+        assert_eq!(suggest("d", &keys), Some("dt"));
+        assert_eq!(suggest("frequency", &keys), None);
     }
 }

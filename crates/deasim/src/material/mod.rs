@@ -509,7 +509,7 @@ impl Material {
         };
         let closest = PRESET_NAMES
             .iter()
-            .map(|p| (crate::input::edit_distance(&key(spec), &key(p)), *p))
+            .map(|p| (strsim::levenshtein(&key(spec), &key(p)), *p))
             .filter(|(d, _)| *d <= 2)
             .min_by_key(|(d, _)| *d)
             .map(|(_, p)| format!(" (did you mean '{p}'?)"))
