@@ -285,102 +285,57 @@ struct ReproduceArgs {
     figures: FigureArgs,
 }
 
-/// The case flags, shared by `simulate`, `frequency-response` and `study`. Every flag
-/// is also a key of case files (`--config`) and of a study's `[baseline]`.
-#[derive(Debug, Args)]
+/// The case flags, shared by `simulate`, `frequency-response` and `study`: one
+/// `--<flag>` per key of [`deasim::case::KEYS`] (its help and default from there).
+/// Every flag is also a key of case files (`--config`) and of a study's `[baseline]`.
+#[derive(Debug, Clone, Default)]
 pub struct CaseFlags {
-    /// Material: VHB4910, PDMS-SC1, PDMS-SC2 or a material TOML file.
-    #[arg(long)]
-    pub material: Option<String>,
-    /// Equi-biaxial pre-stretch ratio (>= 1). [default: 1.6]
-    #[arg(long, allow_hyphen_values = true)]
-    pub prestretch: Option<String>,
-    /// Pre-stretch along y when it differs from --prestretch (then along x): the
-    /// two-degree-of-freedom general biaxial model. [default: equi-biaxial]
-    #[arg(long, allow_hyphen_values = true)]
-    pub prestretch_y: Option<String>,
-    /// Half-length L0 of the 2L0 x 2L0 film. [default: 40mm]
-    #[arg(long, allow_hyphen_values = true)]
-    pub length: Option<String>,
-    /// Half-thickness H0 of the film (2H0 thick). [default: 1mm]
-    #[arg(long, allow_hyphen_values = true)]
-    pub thickness: Option<String>,
-    /// Voltage amplitude V0 of the one-eighth model (2V0 across the film). [default: 10kV]
-    #[arg(long, allow_hyphen_values = true)]
-    pub voltage: Option<String>,
-    /// Drive frequency. [default: 10Hz]
-    #[arg(long, allow_hyphen_values = true)]
-    pub frequency: Option<String>,
-    /// sine, square, triangle, sawtooth or dc. [default: sine]
-    #[arg(long)]
-    pub waveform: Option<String>,
-    /// dead-load (pre-stretch held by constant forces) or released. [default: dead-load]
-    #[arg(long)]
-    pub preload: Option<String>,
-    /// Simulated time. [default: max(5s, 3/f)]
-    #[arg(long, allow_hyphen_values = true)]
-    pub duration: Option<String>,
-    /// rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). [default: dop853]
-    #[arg(long)]
-    pub solver: Option<String>,
-    /// Step of rk4. [default: 1e-5]
-    #[arg(long, allow_hyphen_values = true)]
-    pub dt: Option<String>,
-    /// Relative tolerance of the adaptive solvers. [default: 1e-11]
-    #[arg(long, allow_hyphen_values = true)]
-    pub rtol: Option<String>,
-    /// Absolute tolerance of the adaptive solvers. [default: 1e-13]
-    #[arg(long, allow_hyphen_values = true)]
-    pub atol: Option<String>,
-    /// Spacing of the output grid. [default: 1e-4]
-    #[arg(long, allow_hyphen_values = true)]
-    pub output_step: Option<String>,
-    /// Spectrum window: rect or hann. [default: rect]
-    #[arg(long)]
-    pub spectrum_window: Option<String>,
-    /// Start of the time range the spectrum uses. [default: 0]
-    #[arg(long, allow_hyphen_values = true)]
-    pub spectrum_start: Option<String>,
-    /// Step budget of the solver. [default: 1e8]
-    #[arg(long, allow_hyphen_values = true)]
-    pub max_steps: Option<String>,
-    /// Viscous damping ratio relative to the linearised natural frequency. [default: 0]
-    #[arg(long, allow_hyphen_values = true)]
-    pub damping_ratio: Option<String>,
-    /// Viscous damping coefficient c in 1/s (−c·dλ/dt in the acceleration), instead
-    /// of --damping-ratio. [default: 0]
-    #[arg(long, allow_hyphen_values = true)]
-    pub damping_coefficient: Option<String>,
+    /// The flags given, as (key, value), in table order.
+    given: Vec<(&'static str, String)>,
 }
 
 impl CaseFlags {
     /// The (key, value) pairs given on the command line.
     pub fn pairs(&self) -> Vec<(&'static str, &str)> {
-        let all = [
-            ("material", &self.material),
-            ("prestretch", &self.prestretch),
-            ("prestretch_y", &self.prestretch_y),
-            ("length", &self.length),
-            ("thickness", &self.thickness),
-            ("voltage", &self.voltage),
-            ("frequency", &self.frequency),
-            ("waveform", &self.waveform),
-            ("preload", &self.preload),
-            ("duration", &self.duration),
-            ("solver", &self.solver),
-            ("dt", &self.dt),
-            ("rtol", &self.rtol),
-            ("atol", &self.atol),
-            ("output_step", &self.output_step),
-            ("spectrum_window", &self.spectrum_window),
-            ("spectrum_start", &self.spectrum_start),
-            ("max_steps", &self.max_steps),
-            ("damping_ratio", &self.damping_ratio),
-            ("damping_coefficient", &self.damping_coefficient),
-        ];
-        all.into_iter()
-            .filter_map(|(k, v)| v.as_deref().map(|v| (k, v)))
-            .collect()
+        self.given.iter().map(|(k, v)| (*k, v.as_str())).collect()
+    }
+}
+
+impl clap::FromArgMatches for CaseFlags {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let mut flags = CaseFlags::default();
+        flags.update_from_arg_matches(matches)?;
+        Ok(flags)
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        for key in deasim::case::KEYS {
+            if let Some(v) = matches.get_one::<String>(key.name) {
+                self.given.retain(|(k, _)| *k != key.name);
+                self.given.push((key.name, v.clone()));
+            }
+        }
+        let order = |k: &str| deasim::case::KEYS.iter().position(|d| d.name == k);
+        self.given.sort_by_key(|(k, _)| order(k));
+        Ok(())
+    }
+}
+
+impl Args for CaseFlags {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        deasim::case::KEYS.iter().fold(cmd, |cmd, key| {
+            cmd.arg(
+                clap::Arg::new(key.name)
+                    .long(key.flag)
+                    .value_name(key.name.to_ascii_uppercase())
+                    .help(key.help())
+                    .allow_hyphen_values(key.kind.is_numeric()),
+            )
+        })
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
     }
 }
 
@@ -674,5 +629,51 @@ pub fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// `simulate`, `frequency-response` and `study` have one flag per key of the
+    /// table, with its help, and hand back exactly the pairs given.
+    #[test]
+    fn case_flags_are_the_key_table() {
+        let cli = Cli::command();
+        for sub in ["simulate", "frequency-response", "study"] {
+            let cmd = cli.find_subcommand(sub).unwrap();
+            for key in deasim::case::KEYS {
+                let arg = cmd
+                    .get_arguments()
+                    .find(|a| a.get_long() == Some(key.flag))
+                    .unwrap_or_else(|| panic!("{sub}: no --{}", key.flag));
+                assert_eq!(arg.get_id().as_str(), key.name);
+                assert_eq!(arg.get_help().unwrap().to_string(), key.help());
+            }
+        }
+        let cli = Cli::try_parse_from([
+            "deasim",
+            "simulate",
+            "--voltage",
+            "-3kV",
+            "--output-step",
+            "1e-4",
+            "--material",
+            "PDMS-SC1",
+        ])
+        .unwrap();
+        let Command::Simulate(args) = cli.command else {
+            panic!("not simulate")
+        };
+        assert_eq!(
+            args.case.pairs(),
+            [
+                ("material", "PDMS-SC1"),
+                ("voltage", "-3kV"),
+                ("output_step", "1e-4")
+            ]
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! The [`CaseBuilder`]: key/value settings from case files and flags, checked one
 //! by one and built into a [`Case`].
 
+use super::keys::{self, Kind, KEYS};
 use super::{check_limits, Case};
 use crate::drive::{Drive, Waveform};
 use crate::error::{Error, Result};
@@ -12,29 +13,16 @@ use crate::spectrum::Window;
 use crate::units::{parse_quantity, Dimension};
 use std::path::{Path, PathBuf};
 
-/// The accepted keys, in documentation order.
-pub const CASE_KEYS: [&str; 20] = [
-    "material",
-    "prestretch",
-    "length",
-    "thickness",
-    "voltage",
-    "frequency",
-    "waveform",
-    "preload",
-    "duration",
-    "solver",
-    "dt",
-    "rtol",
-    "atol",
-    "output_step",
-    "spectrum_window",
-    "spectrum_start",
-    "max_steps",
-    "damping_ratio",
-    "prestretch_y",
-    "damping_coefficient",
-];
+/// The accepted keys, in the order of [`super::keys::KEYS`].
+pub const CASE_KEYS: [&str; KEYS.len()] = {
+    let mut names = [""; KEYS.len()];
+    let mut i = 0;
+    while i < KEYS.len() {
+        names[i] = KEYS[i].name;
+        i += 1;
+    }
+    names
+};
 
 /// A value as written by the user.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,29 +47,23 @@ pub fn canonical_key(key: &str) -> String {
     key.trim().replace('-', "_").to_ascii_lowercase()
 }
 
+/// A value that has been set, parsed by its key's [`Kind`].
+#[derive(Debug, Clone, PartialEq)]
+enum Setting {
+    Material(Material),
+    Number(f64),
+    Count(u64),
+    Waveform(Waveform),
+    Preload(Preload),
+    Solver(Method),
+    Window(Window),
+}
+
 /// Collects key/value settings (from a file, then flags) and builds a [`Case`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CaseBuilder {
-    material: Option<Material>,
-    prestretch: Option<f64>,
-    length: Option<f64>,
-    thickness: Option<f64>,
-    voltage: Option<f64>,
-    frequency: Option<f64>,
-    waveform: Option<Waveform>,
-    preload: Option<Preload>,
-    duration: Option<f64>,
-    solver: Option<Method>,
-    dt: Option<f64>,
-    rtol: Option<f64>,
-    atol: Option<f64>,
-    output_step: Option<f64>,
-    spectrum_window: Option<Window>,
-    spectrum_start: Option<f64>,
-    max_steps: Option<u64>,
-    damping_ratio: Option<f64>,
-    prestretch_y: Option<f64>,
-    damping_coefficient: Option<f64>,
+    /// The value of each key of [`KEYS`] (same positions), `None` until set.
+    values: [Option<Setting>; KEYS.len()],
     /// Canonical keys that have been set, in order of first setting.
     given: Vec<String>,
     /// Canonical keys whose (last) value was a plain number (SI by convention).
@@ -144,7 +126,14 @@ impl CaseBuilder {
     }
 
     fn set_value(&mut self, key: &str, value: &RawValue, base_dir: Option<&Path>) -> Result<()> {
-        let key = key.to_string();
+        let Some(at) = keys::index(key) else {
+            return Err(Error::UnknownKey {
+                suggestion: suggest(key, &CASE_KEYS).map(str::to_string),
+                key: key.to_string(),
+                accepted: CASE_KEYS.join(", "),
+            });
+        };
+        let def = &KEYS[at];
         let number = |dim: Dimension| -> Result<f64> {
             match value {
                 RawValue::Number(x) => {
@@ -152,107 +141,70 @@ impl CaseBuilder {
                         Ok(*x)
                     } else {
                         Err(Error::invalid(
-                            &key,
+                            key,
                             &value.describe(),
                             "must be a finite number",
                         ))
                     }
                 }
-                RawValue::Text(s) => parse_quantity(&key, s, dim),
+                RawValue::Text(s) => parse_quantity(key, s, dim),
             }
         };
         let text = || -> Result<&str> {
             match value {
                 RawValue::Text(s) => Ok(s.as_str()),
                 RawValue::Number(x) => Err(Error::invalid(
-                    &key,
+                    key,
                     &x.to_string(),
                     "expected a name in quotes",
                 )),
             }
         };
-        match key.as_str() {
-            "material" => {
-                let spec = text()?;
-                let resolved = match base_dir {
-                    Some(dir)
-                        if Material::preset(spec).is_none() && Path::new(spec).is_relative() =>
-                    {
-                        // Relative to the case file's folder; else (older files) to the
-                        // working folder; a path found in neither is reported as the
-                        // case file's neighbour.
-                        let joined: PathBuf = dir.join(spec);
-                        if joined.is_file()
-                            || (crate::material::looks_like_path(spec) && !Path::new(spec).exists())
-                        {
-                            joined.to_string_lossy().into_owned()
-                        } else {
-                            spec.to_string()
-                        }
-                    }
-                    _ => spec.to_string(),
-                };
-                self.material = Some(Material::resolve(&resolved)?);
-            }
-            "prestretch" => self.prestretch = Some(number(Dimension::Dimensionless)?),
-            "prestretch_y" => self.prestretch_y = Some(number(Dimension::Dimensionless)?),
-            "length" => self.length = Some(number(Dimension::Length)?),
-            "thickness" => self.thickness = Some(number(Dimension::Length)?),
-            "voltage" => self.voltage = Some(number(Dimension::Voltage)?),
-            "frequency" => self.frequency = Some(number(Dimension::Frequency)?),
-            "waveform" => self.waveform = Some(text()?.parse()?),
-            "preload" => self.preload = Some(text()?.parse()?),
-            "duration" => self.duration = Some(number(Dimension::Time)?),
-            "solver" => self.solver = Some(text()?.parse()?),
-            "dt" => self.dt = Some(number(Dimension::Time)?),
-            "rtol" => self.rtol = Some(number(Dimension::Dimensionless)?),
-            "atol" => self.atol = Some(number(Dimension::Dimensionless)?),
-            "output_step" => self.output_step = Some(number(Dimension::Time)?),
-            "spectrum_window" => self.spectrum_window = Some(text()?.parse()?),
-            "spectrum_start" => self.spectrum_start = Some(number(Dimension::Time)?),
-            "damping_coefficient" => {
-                // A rate in 1/s: plain SI numbers, or a frequency-like suffix (50Hz = 50/s).
-                let c = number(Dimension::Frequency)?;
-                if c < 0.0 {
-                    return Err(Error::out_of_range(
-                        "damping_coefficient",
-                        c,
-                        "must be a finite number >= 0 (1/s)",
-                    ));
+        let setting = match def.kind {
+            Kind::Material => Setting::Material(resolve_material(text()?, base_dir)?),
+            Kind::Quantity(dim) => Setting::Number(number(dim)?),
+            Kind::NonNegative(dim) => {
+                let x = number(dim)?;
+                if x < 0.0 {
+                    let expected = if def.unit == "—" {
+                        "must be a finite number >= 0".to_string()
+                    } else {
+                        format!("must be a finite number >= 0 ({})", def.unit)
+                    };
+                    return Err(Error::out_of_range(key, x, &expected));
                 }
-                self.damping_coefficient = Some(c);
+                Setting::Number(x)
             }
-            "damping_ratio" => {
-                let z = number(Dimension::Dimensionless)?;
-                if z < 0.0 {
-                    return Err(Error::out_of_range(
-                        "damping_ratio",
-                        z,
-                        "must be a finite number >= 0",
-                    ));
-                }
-                self.damping_ratio = Some(z);
-            }
-            "max_steps" => {
+            Kind::Count => {
                 let x = number(Dimension::Dimensionless)?;
                 if !(x >= 1.0 && x.fract() == 0.0 && x <= 1e15) {
-                    return Err(Error::out_of_range(
-                        "max_steps",
-                        x,
-                        "must be a whole number >= 1",
-                    ));
+                    return Err(Error::out_of_range(key, x, "must be a whole number >= 1"));
                 }
-                self.max_steps = Some(x as u64);
+                Setting::Count(x as u64)
             }
-            _ => {
-                return Err(Error::UnknownKey {
-                    suggestion: suggest(&key, &CASE_KEYS).map(str::to_string),
-                    key,
-                    accepted: CASE_KEYS.join(", "),
-                })
-            }
-        }
+            Kind::Name => match key {
+                "waveform" => Setting::Waveform(text()?.parse()?),
+                "preload" => Setting::Preload(text()?.parse()?),
+                "solver" => Setting::Solver(text()?.parse()?),
+                "spectrum_window" => Setting::Window(text()?.parse()?),
+                other => unreachable!("key '{other}' of kind Name has no parser"),
+            },
+        };
+        self.values[at] = Some(setting);
         Ok(())
+    }
+
+    /// The value set for `key`, if any.
+    fn get(&self, key: &str) -> Option<&Setting> {
+        self.values[keys::index(key).expect("a key of the table")].as_ref()
+    }
+
+    /// The number set for `key` (a Quantity or NonNegative key), if any.
+    fn number(&self, key: &str) -> Option<f64> {
+        match self.get(key) {
+            Some(Setting::Number(x)) => Some(*x),
+            _ => None,
+        }
     }
 
     /// Applies every key of a case TOML text (a flat table). Errors name the file,
@@ -293,46 +245,81 @@ impl CaseBuilder {
     /// Builds and validates the case, filling unset keys from the paper's baseline.
     pub fn build(&self) -> Result<Case> {
         let base = Case::paper_baseline();
-        let waveform = self.waveform.unwrap_or(base.drive.waveform());
+        let waveform = match self.get("waveform") {
+            Some(Setting::Waveform(w)) => *w,
+            _ => base.drive.waveform(),
+        };
         let drive = Drive::new(
             waveform,
-            self.voltage.unwrap_or(base.drive.amplitude()),
-            self.frequency.unwrap_or(base.drive.frequency()),
+            self.number("voltage").unwrap_or(base.drive.amplitude()),
+            self.number("frequency").unwrap_or(base.drive.frequency()),
         )?;
         let geometry = Geometry::new(
-            self.length.unwrap_or(base.geometry.half_length()),
-            self.thickness.unwrap_or(base.geometry.half_thickness()),
+            self.number("length").unwrap_or(base.geometry.half_length()),
+            self.number("thickness")
+                .unwrap_or(base.geometry.half_thickness()),
         )?;
         let mut solver = base.solver;
-        if let Some(m) = self.solver {
-            solver.method = m;
+        if let Some(Setting::Solver(m)) = self.get("solver") {
+            solver.method = *m;
         }
-        solver.dt = self.dt.unwrap_or(solver.dt);
-        solver.rtol = self.rtol.unwrap_or(solver.rtol);
-        solver.atol = self.atol.unwrap_or(solver.atol);
-        solver.max_steps = self.max_steps.unwrap_or(solver.max_steps);
+        solver.dt = self.number("dt").unwrap_or(solver.dt);
+        solver.rtol = self.number("rtol").unwrap_or(solver.rtol);
+        solver.atol = self.number("atol").unwrap_or(solver.atol);
+        if let Some(Setting::Count(n)) = self.get("max_steps") {
+            solver.max_steps = *n;
+        }
         let case = Case {
-            material: self.material.clone().unwrap_or(base.material),
-            prestretch: self.prestretch.unwrap_or(base.prestretch),
+            material: match self.get("material") {
+                Some(Setting::Material(m)) => m.clone(),
+                _ => base.material,
+            },
+            prestretch: self.number("prestretch").unwrap_or(base.prestretch),
             geometry,
             drive,
-            preload: self.preload.unwrap_or(base.preload),
+            preload: match self.get("preload") {
+                Some(Setting::Preload(p)) => *p,
+                _ => base.preload,
+            },
             duration: self
-                .duration
+                .number("duration")
                 .unwrap_or_else(|| Case::default_duration(&drive)),
             solver,
-            output_step: self.output_step.unwrap_or(base.output_step),
-            spectrum_window: self.spectrum_window.unwrap_or(base.spectrum_window),
-            spectrum_start: self.spectrum_start.unwrap_or(base.spectrum_start),
-            damping_ratio: self.damping_ratio.unwrap_or(base.damping_ratio),
-            prestretch_y: self.prestretch_y,
-            damping_coefficient: self.damping_coefficient.unwrap_or(0.0),
+            output_step: self.number("output_step").unwrap_or(base.output_step),
+            spectrum_window: match self.get("spectrum_window") {
+                Some(Setting::Window(w)) => *w,
+                _ => base.spectrum_window,
+            },
+            spectrum_start: self.number("spectrum_start").unwrap_or(base.spectrum_start),
+            damping_ratio: self.number("damping_ratio").unwrap_or(base.damping_ratio),
+            prestretch_y: self.number("prestretch_y"),
+            damping_coefficient: self.number("damping_coefficient").unwrap_or(0.0),
             indicator_settings: base.indicator_settings,
         };
         check_limits(&case)?;
         case.validate()?;
         Ok(case)
     }
+}
+
+/// The material of `spec`: a preset, or a file relative to a case file's folder
+/// `base_dir` (else, for older files, to the working folder; a path found in
+/// neither is reported as the case file's neighbour).
+fn resolve_material(spec: &str, base_dir: Option<&Path>) -> Result<Material> {
+    let resolved = match base_dir {
+        Some(dir) if Material::preset(spec).is_none() && Path::new(spec).is_relative() => {
+            let joined: PathBuf = dir.join(spec);
+            if joined.is_file()
+                || (crate::material::looks_like_path(spec) && !Path::new(spec).exists())
+            {
+                joined.to_string_lossy().into_owned()
+            } else {
+                spec.to_string()
+            }
+        }
+        _ => spec.to_string(),
+    };
+    Material::resolve(&resolved)
 }
 
 #[cfg(test)]

@@ -6,28 +6,32 @@
 //!
 //! | key | meaning | unit | default |
 //! |---|---|---|---|
-//! | `material` | preset name or material TOML path | — | VHB4910 |
-//! | `prestretch` | λₚ ≥ 1 | — | 1.6 |
-//! | `length` | half-length L₀ | m | 40mm |
-//! | `thickness` | half-thickness H₀ | m | 1mm |
-//! | `voltage` | amplitude V₀ (one-eighth model; 2V₀ across 2H₀) | V | 10kV |
-//! | `frequency` | drive frequency f | Hz | 10Hz |
-//! | `waveform` | sine, square, triangle, sawtooth, dc | — | sine |
-//! | `preload` | dead-load, released | — | dead-load |
-//! | `duration` | simulated time | s | max(5 s, 3/f) |
-//! | `solver` | rk4, dopri5, dop853 | — | dop853 |
-//! | `dt` | RK4 step | s | 1e-5 |
-//! | `rtol`, `atol` | adaptive tolerances | — | 1e-10, 1e-12 |
-//! | `output_step` | output grid spacing | s | 1e-4 |
-//! | `spectrum_window` | rect, hann | — | rect |
-//! | `spectrum_start` | start of the spectrum's range | s | 0 |
-//! | `max_steps` | step budget | — | 1e8 |
-//! | `damping_ratio` | viscous damping ratio ζ (relative to the linearised ωₙ) | — | 0 |
-//! | `damping_coefficient` | viscous damping rate c (−cλ̇ in λ̈), instead of ζ | 1/s | 0 |
-//! | `prestretch_y` | pre-stretch along y (≠ `prestretch`: 2-DOF biaxial model) | — | = `prestretch` |
+//! | `material` | Material: VHB4910, PDMS-SC1, PDMS-SC2 or a material TOML file. | — | VHB4910 |
+//! | `prestretch` | Equi-biaxial pre-stretch ratio λp (>= 1). | — | 1.6 |
+//! | `prestretch_y` | Pre-stretch along y when it differs from --prestretch (then along x): the two-degree-of-freedom general biaxial model. | — | equi-biaxial |
+//! | `length` | Half-length L0 of the 2L0 x 2L0 film. | m | 40mm |
+//! | `thickness` | Half-thickness H0 of the film (2H0 thick). | m | 1mm |
+//! | `voltage` | Voltage amplitude V0 of the one-eighth model (2V0 across the film). | V | 10kV |
+//! | `frequency` | Drive frequency. | Hz | 10Hz |
+//! | `waveform` | sine, square, triangle, sawtooth or dc. | — | sine |
+//! | `preload` | dead-load (pre-stretch held by constant forces) or released. | — | dead-load |
+//! | `duration` | Simulated time. | s | max(5s, 3/f) |
+//! | `solver` | rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). | — | dop853 |
+//! | `dt` | Step of rk4. | s | 1e-5 |
+//! | `rtol` | Relative tolerance of the adaptive solvers. | — | 1e-11 |
+//! | `atol` | Absolute tolerance of the adaptive solvers. | — | 1e-13 |
+//! | `output_step` | Spacing of the output grid. | s | 1e-4 |
+//! | `spectrum_window` | Spectrum window: rect or hann. | — | rect |
+//! | `spectrum_start` | Start of the time range the spectrum uses. | s | 0 |
+//! | `max_steps` | Step budget of the solver. | — | 1e8 |
+//! | `damping_ratio` | Viscous damping ratio relative to the linearised natural frequency. | — | 0 |
+//! | `damping_coefficient` | Viscous damping coefficient c in 1/s (−c·dλ/dt in the acceleration), instead of --damping-ratio. | 1/s | 0 |
+
 mod builder;
+pub mod keys;
 
 pub use builder::{canonical_key, is_plain_number, CaseBuilder, RawValue, CASE_KEYS};
+pub use keys::{KeyDef, KeyValue, KEYS};
 
 use crate::biaxial::BiaxialModel;
 use crate::drive::{Drive, Waveform};
@@ -228,6 +232,49 @@ impl Case {
             ));
         }
         Ok(())
+    }
+
+    /// The value of case key `key` ([`KEYS`]; any spelling, see [`canonical_key`]),
+    /// SI; `None` for a key that is not in the table.
+    pub fn value(&self, key: &str) -> Option<KeyValue> {
+        let number = KeyValue::Number;
+        let name = |s: &str| KeyValue::Name(s.to_string());
+        Some(match canonical_key(key).as_str() {
+            "material" => name(self.material.name()),
+            "prestretch" => number(self.prestretch),
+            "prestretch_y" => self.prestretch_y.map_or(KeyValue::Unset, number),
+            "length" => number(self.geometry.half_length()),
+            "thickness" => number(self.geometry.half_thickness()),
+            "voltage" => number(self.drive.amplitude()),
+            "frequency" => number(self.drive.frequency()),
+            "waveform" => name(self.drive.waveform().name()),
+            "preload" => name(self.preload.name()),
+            "duration" => number(self.duration),
+            "solver" => name(self.solver.method.name()),
+            "dt" => number(self.solver.dt),
+            "rtol" => number(self.solver.rtol),
+            "atol" => number(self.solver.atol),
+            "output_step" => number(self.output_step),
+            "spectrum_window" => name(self.spectrum_window.name()),
+            "spectrum_start" => number(self.spectrum_start),
+            "max_steps" => KeyValue::Count(self.solver.max_steps),
+            "damping_ratio" => number(self.damping_ratio),
+            "damping_coefficient" => number(self.damping_coefficient),
+            _ => return None,
+        })
+    }
+
+    /// Every key of [`KEYS`] with its value in this case, in table order.
+    pub fn key_values(&self) -> Vec<(&'static KeyDef, KeyValue)> {
+        KEYS.iter()
+            .map(|k| {
+                (
+                    k,
+                    self.value(k.name)
+                        .expect("every key of the table has a value"),
+                )
+            })
+            .collect()
     }
 
     /// λ₀ᵧ when the pre-stretch is not equi-biaxial (λ₀ᵧ ≠ λ₀ₓ).
@@ -467,4 +514,61 @@ pub fn plausibility(case: &Case) -> Vec<Warning> {
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// The table in this module's documentation is the one the key table writes.
+    #[test]
+    fn the_documented_table_is_the_key_table() {
+        let documented: String = include_str!("mod.rs")
+            .lines()
+            .take_while(|l| l.starts_with("//!"))
+            .filter_map(|l| l.strip_prefix("//! "))
+            .filter(|l| l.starts_with('|'))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert_eq!(documented, keys::markdown_table());
+    }
+
+    /// Each key set to its documented default builds the baseline's value.
+    #[test]
+    fn every_key_round_trips_from_its_documented_default() {
+        let base = Case::paper_baseline();
+        for k in KEYS {
+            let written = match k.name {
+                // Defaults in words: the values they stand for at the baseline.
+                "duration" => "5s",
+                "prestretch_y" => {
+                    assert_eq!(base.value(k.name), Some(KeyValue::Unset));
+                    "1.6"
+                }
+                _ => k.default,
+            };
+            let mut b = CaseBuilder::new();
+            b.set(k.flag, &RawValue::Text(written.to_string()), None)
+                .unwrap_or_else(|e| panic!("{}: {e}", k.name));
+            let case = b.build().unwrap();
+            let (got, want) = (case.value(k.name).unwrap(), base.value(k.name).unwrap());
+            match (got, want) {
+                (KeyValue::Number(g), KeyValue::Number(w)) => {
+                    assert_relative_eq!(g, w, max_relative = 1e-15)
+                }
+                (KeyValue::Number(g), KeyValue::Unset) => {
+                    assert_eq!(k.name, "prestretch_y");
+                    assert_relative_eq!(g, base.prestretch);
+                }
+                (g, w) => assert_eq!(g, w, "{}", k.name),
+            }
+        }
+        assert_eq!(base.key_values().len(), KEYS.len());
+        assert_eq!(base.value("no_such_key"), None);
+        assert_eq!(
+            base.value("output-step"),
+            Some(KeyValue::Number(base.output_step))
+        );
+    }
 }

@@ -1,0 +1,326 @@
+//! The case keys: one table ([`KEYS`]) from which the flags of the CLI, the keys of
+//! case and study files, the accepted-key lists of error messages, the names of a
+//! case's values in `indicators.json` and `cases.csv`, and the documentation table
+//! ([`markdown_table`]) all come, so none of them can drift from the others.
+//!
+//! Values are SI; a key's [`KeyDef::unit`] is the SI unit of its number, and unit
+//! strings (`40mm`) are accepted at the edges ([`crate::units`]).
+
+use crate::units::Dimension;
+
+/// How a key's value is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Kind {
+    /// A preset name or a material TOML path.
+    Material,
+    /// A finite number of this dimension (plain SI, or with a unit).
+    Quantity(Dimension),
+    /// A finite number ≥ 0 of this dimension.
+    NonNegative(Dimension),
+    /// A whole number ≥ 1 (written as a number: `1e8` is accepted).
+    Count,
+    /// One of the names in [`KeyDef::meaning`] (waveform, preload, solver, window).
+    Name,
+}
+
+impl Kind {
+    /// Whether the value is a number (a flag then accepts a leading `-`).
+    pub fn is_numeric(self) -> bool {
+        matches!(self, Kind::Quantity(_) | Kind::NonNegative(_) | Kind::Count)
+    }
+}
+
+/// One case key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KeyDef {
+    /// The key in files and in code (`output_step`).
+    pub name: &'static str,
+    /// The command-line flag without `--` (`output-step`).
+    pub flag: &'static str,
+    /// How its value is read.
+    pub kind: Kind,
+    /// The SI unit of its value (`m`, `1/s`), `—` for a pure number or a name.
+    pub unit: &'static str,
+    /// What it sets, in words (the flag's help text, without the default).
+    pub meaning: &'static str,
+    /// Its default, as a user would write it (`40mm`) or in words (`max(5s, 3/f)`).
+    pub default: &'static str,
+    /// Its name in the `case` object of `indicators.json` (`length_m`).
+    pub json_name: &'static str,
+    /// Its column in a study's `cases.csv` (`length_m`; the material has a
+    /// `material_fingerprint` column next to it).
+    pub csv_column: &'static str,
+}
+
+impl KeyDef {
+    /// The help text of its flag: the meaning and `[default: …]`.
+    pub fn help(&self) -> String {
+        format!("{} [default: {}]", self.meaning, self.default)
+    }
+}
+
+/// Shorthand for the table below.
+const fn key(
+    name: &'static str,
+    flag: &'static str,
+    kind: Kind,
+    unit: &'static str,
+    meaning: &'static str,
+    default: &'static str,
+    json_name: &'static str,
+) -> KeyDef {
+    KeyDef {
+        name,
+        flag,
+        kind,
+        unit,
+        meaning,
+        default,
+        json_name,
+        csv_column: json_name,
+    }
+}
+
+/// Every case key, in the order of `deasim simulate --help`.
+pub const KEYS: &[KeyDef] = &[
+    key(
+        "material",
+        "material",
+        Kind::Material,
+        "—",
+        "Material: VHB4910, PDMS-SC1, PDMS-SC2 or a material TOML file.",
+        "VHB4910",
+        "material",
+    ),
+    key(
+        "prestretch",
+        "prestretch",
+        Kind::Quantity(Dimension::Dimensionless),
+        "—",
+        "Equi-biaxial pre-stretch ratio λp (>= 1).",
+        "1.6",
+        "prestretch",
+    ),
+    key(
+        "prestretch_y",
+        "prestretch-y",
+        Kind::Quantity(Dimension::Dimensionless),
+        "—",
+        "Pre-stretch along y when it differs from --prestretch (then along x): the two-degree-of-freedom general biaxial model.",
+        "equi-biaxial",
+        "prestretch_y",
+    ),
+    key(
+        "length",
+        "length",
+        Kind::Quantity(Dimension::Length),
+        "m",
+        "Half-length L0 of the 2L0 x 2L0 film.",
+        "40mm",
+        "length_m",
+    ),
+    key(
+        "thickness",
+        "thickness",
+        Kind::Quantity(Dimension::Length),
+        "m",
+        "Half-thickness H0 of the film (2H0 thick).",
+        "1mm",
+        "thickness_m",
+    ),
+    key(
+        "voltage",
+        "voltage",
+        Kind::Quantity(Dimension::Voltage),
+        "V",
+        "Voltage amplitude V0 of the one-eighth model (2V0 across the film).",
+        "10kV",
+        "voltage_v",
+    ),
+    key(
+        "frequency",
+        "frequency",
+        Kind::Quantity(Dimension::Frequency),
+        "Hz",
+        "Drive frequency.",
+        "10Hz",
+        "frequency_hz",
+    ),
+    key(
+        "waveform",
+        "waveform",
+        Kind::Name,
+        "—",
+        "sine, square, triangle, sawtooth or dc.",
+        "sine",
+        "waveform",
+    ),
+    key(
+        "preload",
+        "preload",
+        Kind::Name,
+        "—",
+        "dead-load (pre-stretch held by constant forces) or released.",
+        "dead-load",
+        "preload",
+    ),
+    key(
+        "duration",
+        "duration",
+        Kind::Quantity(Dimension::Time),
+        "s",
+        "Simulated time.",
+        "max(5s, 3/f)",
+        "duration_s",
+    ),
+    key(
+        "solver",
+        "solver",
+        Kind::Name,
+        "—",
+        "rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive).",
+        "dop853",
+        "solver",
+    ),
+    key(
+        "dt",
+        "dt",
+        Kind::Quantity(Dimension::Time),
+        "s",
+        "Step of rk4.",
+        "1e-5",
+        "dt_s",
+    ),
+    key(
+        "rtol",
+        "rtol",
+        Kind::Quantity(Dimension::Dimensionless),
+        "—",
+        "Relative tolerance of the adaptive solvers.",
+        "1e-11",
+        "rtol",
+    ),
+    key(
+        "atol",
+        "atol",
+        Kind::Quantity(Dimension::Dimensionless),
+        "—",
+        "Absolute tolerance of the adaptive solvers.",
+        "1e-13",
+        "atol",
+    ),
+    key(
+        "output_step",
+        "output-step",
+        Kind::Quantity(Dimension::Time),
+        "s",
+        "Spacing of the output grid.",
+        "1e-4",
+        "output_step_s",
+    ),
+    key(
+        "spectrum_window",
+        "spectrum-window",
+        Kind::Name,
+        "—",
+        "Spectrum window: rect or hann.",
+        "rect",
+        "spectrum_window",
+    ),
+    key(
+        "spectrum_start",
+        "spectrum-start",
+        Kind::Quantity(Dimension::Time),
+        "s",
+        "Start of the time range the spectrum uses.",
+        "0",
+        "spectrum_start_s",
+    ),
+    key(
+        "max_steps",
+        "max-steps",
+        Kind::Count,
+        "—",
+        "Step budget of the solver.",
+        "1e8",
+        "max_steps",
+    ),
+    key(
+        "damping_ratio",
+        "damping-ratio",
+        Kind::NonNegative(Dimension::Dimensionless),
+        "—",
+        "Viscous damping ratio relative to the linearised natural frequency.",
+        "0",
+        "damping_ratio",
+    ),
+    key(
+        "damping_coefficient",
+        "damping-coefficient",
+        // A rate in 1/s: plain SI numbers, or a frequency-like suffix (50Hz = 50/s).
+        Kind::NonNegative(Dimension::Frequency),
+        "1/s",
+        "Viscous damping coefficient c in 1/s (−c·dλ/dt in the acceleration), instead of --damping-ratio.",
+        "0",
+        "damping_coefficient_per_s",
+    ),
+];
+
+/// The key named `name` (canonical spelling, see [`super::canonical_key`]).
+pub fn find(name: &str) -> Option<&'static KeyDef> {
+    KEYS.iter().find(|k| k.name == name)
+}
+
+/// The position of `name` in [`KEYS`].
+pub(crate) fn index(name: &str) -> Option<usize> {
+    KEYS.iter().position(|k| k.name == name)
+}
+
+/// The key names, in table order (for "accepted keys" and "did you mean").
+pub fn names() -> impl Iterator<Item = &'static str> {
+    KEYS.iter().map(|k| k.name)
+}
+
+/// The documentation table of the keys (Markdown): key, meaning, unit, default.
+pub fn markdown_table() -> String {
+    let mut out = String::from("| key | meaning | unit | default |\n|---|---|---|---|\n");
+    for k in KEYS {
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} |\n",
+            k.name, k.meaning, k.unit, k.default
+        ));
+    }
+    out
+}
+
+/// The value of one key in a resolved [`super::Case`] ([`super::Case::value`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum KeyValue {
+    /// A number, SI (in the key's [`KeyDef::unit`]).
+    Number(f64),
+    /// A whole number (`max_steps`).
+    Count(u64),
+    /// A name: the material's, or a waveform, preload, solver or window name.
+    Name(String),
+    /// Not set and without a value of its own (`prestretch_y` of an equi-biaxial case).
+    Unset,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_flags_are_the_same_words() {
+        for k in KEYS {
+            assert_eq!(k.flag.replace('-', "_"), k.name);
+            assert_eq!(super::super::canonical_key(k.flag), k.name);
+            assert!(k.meaning.ends_with('.'), "{}", k.name);
+        }
+        let mut names: Vec<&str> = names().collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), KEYS.len());
+    }
+}
