@@ -46,6 +46,7 @@ pub mod biaxial;
 pub mod case;
 pub mod design;
 pub mod drive;
+pub mod dynamics;
 pub mod error;
 pub mod indicators;
 pub mod input;

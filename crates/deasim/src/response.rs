@@ -23,12 +23,11 @@
 //! The two sweeps run in parallel; each is sequential and deterministic, so the result
 //! is identical in bits whatever the thread count.
 
-use crate::biaxial::BiaxialModel;
 use crate::case::Case;
 use crate::drive::Drive;
+use crate::dynamics::{self, DynamicModel, ModelVisitor};
 use crate::error::{require_positive, Error, Result};
-use crate::solver::{solve, OutputGrid, Solution, Termination};
-use crate::viscoelastic::Viscoelastic;
+use crate::solver::{solve, OutputGrid, Termination};
 
 /// Lowest drive frequency of a sweep, Hz.
 pub const MIN_SWEEP_FREQUENCY: f64 = 1e-6;
@@ -108,19 +107,13 @@ pub fn linear_frequencies(from: f64, to: f64, n: usize) -> Result<Vec<f64>> {
         .collect())
 }
 
-/// Integrates one frequency of a sweep: (case at that frequency, carried state or
-/// `None` for the initial one, duration, grid) → solution.
-type Integrator<const N: usize> =
-    dyn Fn(&Case, Option<[f64; N]>, f64, OutputGrid) -> Result<Solution<N>> + Sync;
-
-/// One sweep over `freqs` for a system of state size N; `thickness` reads λ off a state.
-fn sweep<const N: usize>(
+/// One sweep over `freqs` with the model type M (rebuilt at each frequency; its
+/// state carried over).
+fn sweep<M: DynamicModel<N>, const N: usize>(
     case: &Case,
     freqs: &[f64],
     settle_periods: f64,
     output_step: Option<f64>,
-    integrate: &Integrator<N>,
-    thickness: fn(&[f64; N]) -> f64,
 ) -> Result<Vec<ResponsePoint>> {
     let mut state: Option<[f64; N]> = None;
     let mut restarted = false;
@@ -134,7 +127,9 @@ fn sweep<const N: usize>(
         c.duration = duration;
         c.output_step = step;
         let grid = OutputGrid::covering(duration, step)?;
-        let sol = integrate(&c, state, duration, grid)?;
+        let model = M::from_case(&c)?;
+        let y0 = state.unwrap_or_else(|| model.initial_state());
+        let sol = solve(&model, y0, duration, grid, &c.solver)?;
         let ok = matches!(sol.termination, Termination::Completed);
         let (status, failure_time) = match &sol.termination {
             Termination::Completed => ("ok", None),
@@ -146,7 +141,7 @@ fn sweep<const N: usize>(
             .partition_point(|&t| t < duration - period - 1e-9 * step);
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for y in &sol.states[last.min(n.saturating_sub(1))..] {
-            let l = thickness(y);
+            let l = model.thickness_stretch(y).0;
             lo = lo.min(l);
             hi = hi.max(l);
         }
@@ -197,65 +192,35 @@ pub fn sample_step(case: &Case, f: f64, output_step: Option<f64>) -> Result<f64>
     Ok(step)
 }
 
-/// Both sweeps for a system of state size N.
-fn sweeps<const N: usize>(
-    case: &Case,
-    freqs: &[f64],
+/// Both sweeps, in parallel, for the model of a case.
+struct Sweeps<'a> {
+    freqs: &'a [f64],
     settle_periods: f64,
     output_step: Option<f64>,
-    integrate: &Integrator<N>,
-    thickness: fn(&[f64; N]) -> f64,
-) -> Result<FrequencyResponse> {
-    let down_freqs: Vec<f64> = freqs.iter().rev().copied().collect();
-    let (up, down) = rayon::join(
-        || {
-            sweep(
-                case,
-                freqs,
-                settle_periods,
-                output_step,
-                integrate,
-                thickness,
-            )
-        },
-        || {
-            sweep(
-                case,
-                &down_freqs,
-                settle_periods,
-                output_step,
-                integrate,
-                thickness,
-            )
-        },
-    );
-    let mut down = down?;
-    down.reverse();
-    Ok(FrequencyResponse { up: up?, down })
 }
 
-/// The viscoelastic sweeps with k = N − 3 Maxwell branches.
-fn viscoelastic_sweeps<const N: usize>(
-    case: &Case,
-    freqs: &[f64],
-    settle_periods: f64,
-    output_step: Option<f64>,
-) -> Result<FrequencyResponse> {
-    let integrate = |c: &Case, y0: Option<[f64; N]>, end: f64, grid: OutputGrid| {
-        let model = c.model()?;
-        let system = Viscoelastic::<N>::new(&model).ok_or_else(|| {
-            Error::invalid(
-                "maxwell branches",
-                c.material.name(),
-                "internal: state size",
-            )
-        })?;
-        let y0 = y0.unwrap_or_else(|| system.initial_state());
-        solve(&system, y0, end, grid, &c.solver)
-    };
-    sweeps::<N>(case, freqs, settle_periods, output_step, &integrate, |y| {
-        y[0]
-    })
+impl ModelVisitor for Sweeps<'_> {
+    type Output = FrequencyResponse;
+
+    fn visit<M: DynamicModel<N>, const N: usize>(
+        self,
+        case: &Case,
+        _model: M,
+    ) -> Result<FrequencyResponse> {
+        let Sweeps {
+            freqs,
+            settle_periods,
+            output_step,
+        } = self;
+        let down_freqs: Vec<f64> = freqs.iter().rev().copied().collect();
+        let (up, down) = rayon::join(
+            || sweep::<M, N>(case, freqs, settle_periods, output_step),
+            || sweep::<M, N>(case, &down_freqs, settle_periods, output_step),
+        );
+        let mut down = down?;
+        down.reverse();
+        Ok(FrequencyResponse { up: up?, down })
+    }
 }
 
 /// Sweeps `case` (its drive's waveform and amplitude; its frequency is replaced) over
@@ -357,47 +322,14 @@ pub fn frequency_response_sampled(
     output_step: Option<f64>,
 ) -> Result<FrequencyResponse> {
     check_sweep(case, freqs, settle_periods, output_step)?;
-    if case.biaxial_y().is_some() {
-        let integrate = |c: &Case, y0: Option<[f64; 4]>, end: f64, grid: OutputGrid| {
-            let model = c.biaxial_model()?;
-            solve(
-                &model,
-                y0.unwrap_or_else(|| model.initial_state()),
-                end,
-                grid,
-                &c.solver,
-            )
-        };
-        return sweeps::<4>(case, freqs, settle_periods, output_step, &integrate, |y| {
-            BiaxialModel::thickness(y).0
-        });
-    }
-    match case.material.maxwell().len() {
-        0 => {
-            let integrate = |c: &Case, y0: Option<[f64; 2]>, end: f64, grid: OutputGrid| {
-                let model = c.model()?;
-                solve(
-                    &model,
-                    y0.unwrap_or_else(|| model.initial_state()),
-                    end,
-                    grid,
-                    &c.solver,
-                )
-            };
-            sweeps::<2>(case, freqs, settle_periods, output_step, &integrate, |y| {
-                y[0]
-            })
-        }
-        1 => viscoelastic_sweeps::<4>(case, freqs, settle_periods, output_step),
-        2 => viscoelastic_sweeps::<5>(case, freqs, settle_periods, output_step),
-        3 => viscoelastic_sweeps::<6>(case, freqs, settle_periods, output_step),
-        4 => viscoelastic_sweeps::<7>(case, freqs, settle_periods, output_step),
-        k => Err(Error::out_of_range(
-            "maxwell branches",
-            k as f64,
-            "at most 4",
-        )),
-    }
+    dynamics::dispatch(
+        case,
+        Sweeps {
+            freqs,
+            settle_periods,
+            output_step,
+        },
+    )
 }
 
 #[cfg(test)]

@@ -20,15 +20,13 @@
 //! ([`Simulation::warnings`]): an RK4 step above 1/(20 fₙ), an output grid with
 //! fewer than [`MIN_SAMPLES_PER_RING`] samples per period of the film's motion.
 
-use crate::biaxial::BiaxialModel;
 /// A run's input, defined in [`crate::case`] (re-exported: `simulate(&Case)`).
 pub use crate::case::{Case, MIN_SAMPLES_PER_PERIOD};
+use crate::dynamics::{self, DesignQuantities, DynamicModel, ModelVisitor};
 use crate::error::{Error, Result};
 use crate::indicators::{self, Indicators};
-use crate::model::DeaModel;
 use crate::solver::{self, FailureKind, Method, OutputGrid, SolverStats, Termination};
 use crate::spectrum::{amplitude_spectrum, Peak, Spectrum};
-use crate::viscoelastic::Viscoelastic;
 
 /// The sampled response.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -233,52 +231,50 @@ fn run_warnings(
 /// ```
 pub fn simulate(case: &Case) -> Result<Simulation> {
     case.validate()?;
-    if case.biaxial_y().is_some() {
-        return simulate_biaxial(case);
-    }
-    let model = case.model()?;
-    let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let run = match model.maxwell().len() {
-        0 => integrate(&model, model.initial_state(), case, grid, Extra::None)?,
-        1 => integrate_viscoelastic::<4>(&model, case, grid)?,
-        2 => integrate_viscoelastic::<5>(&model, case, grid)?,
-        3 => integrate_viscoelastic::<6>(&model, case, grid)?,
-        4 => integrate_viscoelastic::<7>(&model, case, grid)?,
-        k => {
-            return Err(Error::out_of_range(
-                "maxwell branches",
-                k as f64,
-                "at most 4",
-            ))
-        }
-    };
-    // What a fixed step must resolve: the stiffest state the film passes through.
-    let ring_frequency_hz = if case.solver.method == Method::Rk4 {
-        run.trajectory
-            .lambda
-            .iter()
-            .map(|&l| model.local_frequency_hz(l))
-            .fold(model.natural_frequency_hz(), f64::max)
-    } else {
-        model.natural_frequency_hz()
-    };
-    let derived = Derived {
-        ring_frequency_hz,
-        prestress_pa: model.prestress(),
-        dead_load_pa: model.dead_load(),
-        natural_frequency_hz: model.natural_frequency_hz(),
-        critical_voltage_v: model.critical_voltage(),
-        natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(case.drive.amplitude()),
-    };
-    finish(case, run, derived)
+    dynamics::dispatch(case, Simulator)
 }
 
-/// Indicators and spectrum of a sampled response, and the run's report.
-fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
+/// [`simulate`] for the model of a case, whatever its type and state size.
+struct Simulator;
+
+impl ModelVisitor for Simulator {
+    type Output = Simulation;
+
+    fn visit<M: DynamicModel<N>, const N: usize>(
+        self,
+        case: &Case,
+        model: M,
+    ) -> Result<Simulation> {
+        let grid = OutputGrid::covering(case.duration, case.output_step)?;
+        let run = integrate(&model, case, grid)?;
+        let design = model.design_quantities(case.drive.amplitude());
+        // What a fixed step must resolve: the stiffest state the film passes through.
+        let ring_frequency_hz = if case.solver.method == Method::Rk4 {
+            run.trajectory
+                .lambda
+                .iter()
+                .map(|&l| model.local_frequency_hz(l))
+                .fold(design.natural_frequency_hz, f64::max)
+        } else {
+            design.natural_frequency_hz
+        };
+        finish(case, run, design, ring_frequency_hz)
+    }
+}
+
+/// Indicators and spectrum of a sampled response, and the run's report;
+/// `ring_frequency_hz` is the fastest local ring over the run (RK4 runs; else fₙ),
+/// what a fixed step must resolve.
+fn finish(
+    case: &Case,
+    run: SampledRun,
+    design: DesignQuantities,
+    ring_frequency_hz: f64,
+) -> Result<Simulation> {
     let trajectory = run.trajectory;
     // A failure is classified by the ring about the rest state: near a genuine
     // pull-in the elastic stiffness at λ → 0 is large, but the film is collapsing.
-    let status = classify(case, run.status, derived.natural_frequency_hz);
+    let status = classify(case, run.status, design.natural_frequency_hz);
     // A run that stopped early has no steady state: its numbers would describe a
     // truncated record, so none are reported (the status says why and when).
     let indicators = (status.is_ok() && trajectory.time.len() >= 3)
@@ -325,26 +321,26 @@ fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
         .as_ref()
         .filter(|_| status.is_ok())
         .and_then(Spectrum::dominant);
-    let critical = derived.critical_voltage_v;
+    let critical = design.critical_voltage_v;
     Ok(Simulation {
         trajectory,
         status,
         indicators,
         dominant,
         spectrum,
-        prestress_pa: derived.prestress_pa,
-        dead_load_pa: derived.dead_load_pa,
-        natural_frequency_hz: derived.natural_frequency_hz,
+        prestress_pa: design.prestress_pa,
+        dead_load_pa: design.dead_load_pa,
+        natural_frequency_hz: design.natural_frequency_hz,
         critical_voltage_v: critical,
-        natural_frequency_at_v0_hz: derived.natural_frequency_at_v0_hz,
+        natural_frequency_at_v0_hz: design.natural_frequency_at_v0_hz,
         exceeds_critical_voltage: critical.is_some_and(|vc| case.drive.amplitude().abs() > vc),
         dissipated_energy_j: run.dissipated,
         stats: run.stats,
         warnings: if status.is_ok() {
             run_warnings(
                 case,
-                derived.natural_frequency_hz,
-                derived.ring_frequency_hz,
+                design.natural_frequency_hz,
+                ring_frequency_hz,
                 dominant.map(|d| d.frequency_hz),
             )
         } else {
@@ -382,90 +378,41 @@ fn classify(case: &Case, status: RunStatus, natural_frequency_hz: f64) -> RunSta
     }
 }
 
-/// [`simulate`] for λ₀ᵧ ≠ λ₀ₓ: the same outputs, on the thickness stretch λ₃.
-fn simulate_biaxial(case: &Case) -> Result<Simulation> {
-    let model = case.biaxial_model()?;
-    let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let run = integrate(&model, model.initial_state(), case, grid, Extra::InPlane)?;
-    let derived = Derived {
-        ring_frequency_hz: model.natural_frequency_hz(),
-        prestress_pa: model.prestress().0,
-        dead_load_pa: model.dead_loads().0,
-        natural_frequency_hz: model.natural_frequency_hz(),
-        critical_voltage_v: None,
-        natural_frequency_at_v0_hz: None,
-    };
-    finish(case, run, derived)
-}
-
-/// Design quantities reported with a run.
-struct Derived {
-    /// The fastest local ring over the run (RK4 runs; else fₙ), Hz: what a fixed step
-    /// must resolve.
-    ring_frequency_hz: f64,
-    prestress_pa: f64,
-    dead_load_pa: f64,
-    natural_frequency_hz: f64,
-    critical_voltage_v: Option<f64>,
-    natural_frequency_at_v0_hz: Option<f64>,
-}
-
 /// What [`simulate`] keeps of a solution of any state size.
-struct Run {
+struct SampledRun {
     trajectory: Trajectory,
     dissipated: Option<f64>,
     status: RunStatus,
-    stats: crate::solver::SolverStats,
+    stats: SolverStats,
     turning_points: Vec<solver::Observation>,
     marks: Vec<solver::Observation>,
 }
 
-/// How a state beyond (λ, λ̇) is read.
-#[derive(Clone, Copy, PartialEq)]
-enum Extra {
-    /// y = (λ, λ̇).
-    None,
-    /// y = (λ, λ̇, …, 𝒟): the last component is the dissipated energy.
-    Dissipation,
-    /// y = (λ₁, λ₂, λ̇₁, λ̇₂) of the biaxial model: λ = λ₃ = 1/(λ₁λ₂).
-    InPlane,
-}
-
-impl Extra {
-    /// (λ, λ̇) of a state.
-    fn thickness<const N: usize>(self, y: &[f64; N]) -> (f64, f64) {
-        match self {
-            Extra::InPlane => BiaxialModel::thickness(&[y[0], y[1], y[2], y[3]]),
-            _ => (y[0], y[1]),
-        }
-    }
-}
-
-/// Integrates `system` over the case and samples its response.
-fn integrate<S: solver::OdeSystem<N>, const N: usize>(
-    system: &S,
-    y0: [f64; N],
+/// Integrates `model` over the case from its initial state and samples its
+/// response (λ and λ̇ read by [`DynamicModel::thickness_stretch`]).
+fn integrate<M: DynamicModel<N>, const N: usize>(
+    model: &M,
     case: &Case,
     grid: OutputGrid,
-    extra: Extra,
-) -> Result<Run> {
-    if let Some(kind) = system.check(&y0) {
+) -> Result<SampledRun> {
+    let y0 = model.initial_state();
+    if let Some(kind) = model.check(&y0) {
         return Err(Error::out_of_range(
             "prestretch",
             case.prestretch,
             &format!(
                 "gives an initial state outside the model's domain ({kind}: thickness stretch λ = {:e}); the pre-stretch must leave a film of finite, positive thickness",
-                system.observed(&y0)
+                model.observed(&y0)
             ),
         ));
     }
     let marks =
         indicators::window_marks(case.duration, case.drive.period(), &case.indicator_settings);
-    let sol = solver::solve_marked(system, y0, case.duration, grid, &case.solver, &marks)?;
+    let sol = solver::solve_marked(model, y0, case.duration, grid, &case.solver, &marks)?;
     let status = match sol.termination {
         Termination::Completed => RunStatus::Ok,
         Termination::Failed(f) => {
-            let (lambda, dlambda_dt) = extra.thickness(&f.state);
+            let (lambda, dlambda_dt) = model.thickness_stretch(&f.state);
             RunStatus::Failed {
                 kind: f.kind,
                 time: f.time,
@@ -474,48 +421,31 @@ fn integrate<S: solver::OdeSystem<N>, const N: usize>(
             }
         }
     };
-    let (lambda, dlambda_dt) = sol.states.iter().map(|y| extra.thickness(y)).unzip();
+    let (lambda, dlambda_dt) = sol
+        .states
+        .iter()
+        .map(|y| model.thickness_stretch(y))
+        .unzip();
     let trajectory = Trajectory {
         voltage: sol.times.iter().map(|&t| case.drive.voltage(t)).collect(),
         lambda,
         dlambda_dt,
-        in_plane: (extra == Extra::InPlane).then(|| {
-            [
-                sol.states.iter().map(|y| y[0]).collect(),
-                sol.states.iter().map(|y| y[1]).collect(),
-            ]
+        in_plane: M::GENERAL_BIAXIAL.then(|| {
+            let (l1, l2) = sol
+                .states
+                .iter()
+                .map(|y| model.in_plane_stretches(y))
+                .unzip();
+            [l1, l2]
         }),
         time: sol.times,
     };
-    Ok(Run {
+    Ok(SampledRun {
         trajectory,
-        dissipated: (extra == Extra::Dissipation)
-            .then(|| sol.states.last().map(|y| y[N - 1]))
-            .flatten(),
+        dissipated: sol.states.last().and_then(|y| model.dissipated_energy(y)),
         status,
         stats: sol.stats,
         turning_points: sol.turning_points,
         marks: sol.marks,
     })
-}
-
-fn integrate_viscoelastic<const N: usize>(
-    model: &DeaModel,
-    case: &Case,
-    grid: OutputGrid,
-) -> Result<Run> {
-    let system = Viscoelastic::<N>::new(model).ok_or_else(|| {
-        Error::invalid(
-            "maxwell branches",
-            &model.maxwell().len().to_string(),
-            "internal: state size does not match the branch count",
-        )
-    })?;
-    integrate(
-        &system,
-        system.initial_state(),
-        case,
-        grid,
-        Extra::Dissipation,
-    )
 }

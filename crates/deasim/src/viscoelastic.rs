@@ -40,17 +40,18 @@ use crate::solver::{FailureKind, OdeSystem};
 
 /// The viscoelastic system of a model with k = N − 3 Maxwell branches: state
 /// (λ, λ̇, ζ₁…ζ_k, 𝒟).
-#[derive(Debug, Clone, Copy)]
-pub struct Viscoelastic<'a, const N: usize> {
-    model: &'a DeaModel,
+#[derive(Debug, Clone)]
+pub struct Viscoelastic<const N: usize> {
+    model: DeaModel,
     volume: f64,
     /// 1/(3η_j) of each branch, precomputed for the right-hand side.
     inv_3eta: [f64; MaxwellBranch::MAX_BRANCHES],
 }
 
-impl<'a, const N: usize> Viscoelastic<'a, N> {
-    /// Wraps `model`; `None` unless it has exactly N − 3 Maxwell branches.
-    pub fn new(model: &'a DeaModel) -> Option<Self> {
+impl<const N: usize> Viscoelastic<N> {
+    /// The viscoelastic system of (a copy of) `model`; `None` unless it has exactly
+    /// N − 3 Maxwell branches.
+    pub fn new(model: &DeaModel) -> Option<Self> {
         (N >= 3 && model.maxwell().len() == N - 3).then(|| {
             let g = model.geometry();
             let mut inv_3eta = [0.0; MaxwellBranch::MAX_BRANCHES];
@@ -58,7 +59,7 @@ impl<'a, const N: usize> Viscoelastic<'a, N> {
                 *x = 1.0 / (3.0 * b.viscosity());
             }
             Viscoelastic {
-                model,
+                model: model.clone(),
                 volume: g.half_thickness() * g.half_length() * g.half_length(),
                 inv_3eta,
             }
@@ -103,6 +104,12 @@ impl<'a, const N: usize> Viscoelastic<'a, N> {
         self.model.total_energy(y[0], y[1], w) + self.volume * springs
     }
 
+    /// The equi-biaxial model whose equilibrium spring, drive and damping this
+    /// system extends.
+    pub fn model(&self) -> &DeaModel {
+        &self.model
+    }
+
     /// Power dissipated at state y (branches and viscous damping), W.
     pub fn dissipation_power(&self, y: &[f64; N]) -> f64 {
         let mut rates = [0.0; N];
@@ -111,7 +118,7 @@ impl<'a, const N: usize> Viscoelastic<'a, N> {
     }
 }
 
-impl<const N: usize> OdeSystem<N> for Viscoelastic<'_, N> {
+impl<const N: usize> OdeSystem<N> for Viscoelastic<N> {
     type Piece = Piece;
 
     #[inline]

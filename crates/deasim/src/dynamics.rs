@@ -1,0 +1,256 @@
+//! The dynamic models behind one trait, and the one place that picks the model of a
+//! case and its state size.
+//!
+//! Three models integrate a film in time, each an [`OdeSystem`] of its own state
+//! size N:
+//!
+//! | model | state y | N | λ (thickness stretch) | λ₁, λ₂ (in-plane) |
+//! |---|---|---|---|---|
+//! | [`DeaModel`] (Eq. 19, Ogden or invariant law) | (λ, λ̇) | 2 | y₀ | λ^(−1/2), λ^(−1/2) |
+//! | [`Viscoelastic`] (k Maxwell branches) | (λ, λ̇, ζ₁…ζ_k, 𝒟) | k + 3 | y₀ | λ^(−1/2), λ^(−1/2) |
+//! | [`BiaxialModel`] (λ₀ₓ ≠ λ₀ᵧ, 2 DOF) | (λ₁, λ₂, λ̇₁, λ̇₂) | 4 | 1/(y₀y₁) | y₀, y₁ |
+//!
+//! [`DynamicModel`] gives them one vocabulary: the initial state y(0), the thickness
+//! stretch λ = λ₃ and its rate from a state (for the biaxial model λ̇₃ = −λ₃(λ̇₁/λ₁ +
+//! λ̇₂/λ₂)), the in-plane stretches, the energies T and T + U of the one-eighth model
+//! at a normalised drive value w = V(t)/V₀ (J), the energy 𝒟 dissipated so far, and
+//! the design quantities reported with a run ([`DesignQuantities`]).
+//!
+//! [`dispatch`] builds the model of a [`Case`] — biaxial when λ₀ᵧ ≠ λ₀ₓ, else
+//! elastic or viscoelastic by the material's branch count (at most
+//! [`MaxwellBranch::MAX_BRANCHES`]) — and hands it to a [`ModelVisitor`], whose
+//! `visit` is generic over the model and `[f64; N]`: the solvers' loops stay
+//! monomorphised, with fixed-size states and no allocation per step.
+
+use crate::biaxial::BiaxialModel;
+use crate::case::Case;
+use crate::error::{Error, Result};
+use crate::material::MaxwellBranch;
+use crate::model::DeaModel;
+use crate::solver::OdeSystem;
+use crate::viscoelastic::Viscoelastic;
+
+/// What a run reports about the design beside its response (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DesignQuantities {
+    /// Nominal pre-stress s(λₚ) (along x for the biaxial model), Pa.
+    pub prestress_pa: f64,
+    /// Dead load q holding the pre-stretch (along x), Pa; 0 when released.
+    pub dead_load_pa: f64,
+    /// Linearised natural frequency about the zero-voltage rest state, Hz.
+    pub natural_frequency_hz: f64,
+    /// Static pull-in voltage V_c (one-eighth model), V; `None` without a peak of
+    /// the static curve, or not computed (biaxial model).
+    pub critical_voltage_v: Option<f64>,
+    /// Linearised natural frequency under a constant V₀, Hz; `None` past pull-in or
+    /// not computed (biaxial model).
+    pub natural_frequency_at_v0_hz: Option<f64>,
+}
+
+/// A dynamic model of the film with a state of N components.
+///
+/// Energies are those of the one-eighth model, J, at a normalised drive value
+/// w = V(t)/V₀ ([`crate::drive::Drive::shape`]).
+pub trait DynamicModel<const N: usize>: OdeSystem<N> + Sized {
+    /// Whether the in-plane stretches are degrees of freedom of their own (the
+    /// biaxial model): a trajectory then records them.
+    const GENERAL_BIAXIAL: bool;
+
+    /// The model of `case` (its drive, geometry, preload and damping).
+    fn from_case(case: &Case) -> Result<Self>;
+
+    /// y(0): the pre-stretched rest state (nothing dissipated yet).
+    fn initial_state(&self) -> [f64; N];
+
+    /// The thickness stretch λ = λ₃ and its rate λ̇, 1/s.
+    fn thickness_stretch(&self, y: &[f64; N]) -> (f64, f64);
+
+    /// The in-plane stretches (λ₁, λ₂); λ₁ = λ₂ = λ^(−1/2) on the equi-biaxial path.
+    fn in_plane_stretches(&self, y: &[f64; N]) -> (f64, f64);
+
+    /// Kinetic energy T, J.
+    fn kinetic_energy(&self, y: &[f64; N]) -> f64;
+
+    /// T + U at the drive value w, J (U: strain, branch springs, electrical free
+    /// energy at constant voltage, dead loads).
+    fn total_energy(&self, y: &[f64; N], w: f64) -> f64;
+
+    /// Energy dissipated since t = 0 (Maxwell branches and viscous damping), J, when
+    /// the state carries it (𝒟 of the viscoelastic model); `None` otherwise.
+    fn dissipated_energy(&self, y: &[f64; N]) -> Option<f64>;
+
+    /// The frequency of small oscillations the stiffness at λ sets, Hz (what a
+    /// fixed step must resolve when the film passes through λ).
+    fn local_frequency_hz(&self, lambda: f64) -> f64;
+
+    /// The design quantities of the model under a drive amplitude V₀ = `voltage`.
+    fn design_quantities(&self, voltage: f64) -> DesignQuantities;
+}
+
+/// Equi-biaxial design quantities, from the 1-DOF model.
+fn equibiaxial_design(model: &DeaModel, voltage: f64) -> DesignQuantities {
+    DesignQuantities {
+        prestress_pa: model.prestress(),
+        dead_load_pa: model.dead_load(),
+        natural_frequency_hz: model.natural_frequency_hz(),
+        critical_voltage_v: model.critical_voltage(),
+        natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(voltage),
+    }
+}
+
+impl DynamicModel<2> for DeaModel {
+    const GENERAL_BIAXIAL: bool = false;
+
+    fn from_case(case: &Case) -> Result<Self> {
+        case.model()
+    }
+    fn initial_state(&self) -> [f64; 2] {
+        DeaModel::initial_state(self)
+    }
+    #[inline]
+    fn thickness_stretch(&self, y: &[f64; 2]) -> (f64, f64) {
+        (y[0], y[1])
+    }
+    fn in_plane_stretches(&self, y: &[f64; 2]) -> (f64, f64) {
+        let l = 1.0 / y[0].sqrt();
+        (l, l)
+    }
+    fn kinetic_energy(&self, y: &[f64; 2]) -> f64 {
+        DeaModel::kinetic_energy(self, y[0], y[1])
+    }
+    fn total_energy(&self, y: &[f64; 2], w: f64) -> f64 {
+        DeaModel::total_energy(self, y[0], y[1], w)
+    }
+    fn dissipated_energy(&self, _y: &[f64; 2]) -> Option<f64> {
+        None
+    }
+    fn local_frequency_hz(&self, lambda: f64) -> f64 {
+        DeaModel::local_frequency_hz(self, lambda)
+    }
+    fn design_quantities(&self, voltage: f64) -> DesignQuantities {
+        equibiaxial_design(self, voltage)
+    }
+}
+
+impl<const N: usize> DynamicModel<N> for Viscoelastic<N> {
+    const GENERAL_BIAXIAL: bool = false;
+
+    fn from_case(case: &Case) -> Result<Self> {
+        with_branches(&case.model()?)
+    }
+    fn initial_state(&self) -> [f64; N] {
+        Viscoelastic::initial_state(self)
+    }
+    #[inline]
+    fn thickness_stretch(&self, y: &[f64; N]) -> (f64, f64) {
+        (y[0], y[1])
+    }
+    fn in_plane_stretches(&self, y: &[f64; N]) -> (f64, f64) {
+        let l = 1.0 / y[0].sqrt();
+        (l, l)
+    }
+    fn kinetic_energy(&self, y: &[f64; N]) -> f64 {
+        self.model().kinetic_energy(y[0], y[1])
+    }
+    fn total_energy(&self, y: &[f64; N], w: f64) -> f64 {
+        Viscoelastic::total_energy(self, y, w)
+    }
+    fn dissipated_energy(&self, y: &[f64; N]) -> Option<f64> {
+        Some(y[N - 1])
+    }
+    fn local_frequency_hz(&self, lambda: f64) -> f64 {
+        self.model().local_frequency_hz(lambda)
+    }
+    fn design_quantities(&self, voltage: f64) -> DesignQuantities {
+        equibiaxial_design(self.model(), voltage)
+    }
+}
+
+impl DynamicModel<4> for BiaxialModel {
+    const GENERAL_BIAXIAL: bool = true;
+
+    fn from_case(case: &Case) -> Result<Self> {
+        case.biaxial_model()
+    }
+    fn initial_state(&self) -> [f64; 4] {
+        BiaxialModel::initial_state(self)
+    }
+    #[inline]
+    fn thickness_stretch(&self, y: &[f64; 4]) -> (f64, f64) {
+        BiaxialModel::thickness(y)
+    }
+    fn in_plane_stretches(&self, y: &[f64; 4]) -> (f64, f64) {
+        (y[0], y[1])
+    }
+    fn kinetic_energy(&self, y: &[f64; 4]) -> f64 {
+        BiaxialModel::kinetic_energy(self, y)
+    }
+    fn total_energy(&self, y: &[f64; 4], w: f64) -> f64 {
+        BiaxialModel::total_energy(self, y, w)
+    }
+    fn dissipated_energy(&self, _y: &[f64; 4]) -> Option<f64> {
+        None
+    }
+    /// The ring about the rest state: the 2-DOF model has no closed-form local
+    /// stiffness.
+    fn local_frequency_hz(&self, _lambda: f64) -> f64 {
+        self.natural_frequency_hz()
+    }
+    fn design_quantities(&self, _voltage: f64) -> DesignQuantities {
+        DesignQuantities {
+            prestress_pa: self.prestress().0,
+            dead_load_pa: self.dead_loads().0,
+            natural_frequency_hz: self.natural_frequency_hz(),
+            critical_voltage_v: None,
+            natural_frequency_at_v0_hz: None,
+        }
+    }
+}
+
+/// The viscoelastic system of `model`, whose branch count must be N − 3.
+fn with_branches<const N: usize>(model: &DeaModel) -> Result<Viscoelastic<N>> {
+    Viscoelastic::new(model).ok_or_else(|| {
+        Error::invalid(
+            "maxwell branches",
+            &model.maxwell().len().to_string(),
+            "internal: state size does not match the branch count",
+        )
+    })
+}
+
+/// Work to do with the model of a case, whatever its type and state size.
+pub trait ModelVisitor {
+    /// What the work produces.
+    type Output;
+
+    /// Does the work with `model`, the model of `case` ([`DynamicModel::from_case`]
+    /// rebuilds one for a variant of the case, e.g. at another drive frequency).
+    fn visit<M: DynamicModel<N>, const N: usize>(
+        self,
+        case: &Case,
+        model: M,
+    ) -> Result<Self::Output>;
+}
+
+/// Builds the model of `case` and runs `visitor` on it: [`BiaxialModel`] (N = 4)
+/// when λ₀ᵧ ≠ λ₀ₓ, else [`DeaModel`] (N = 2) for an elastic material or
+/// [`Viscoelastic`] with N = k + 3 for k = 1…[`MaxwellBranch::MAX_BRANCHES`]
+/// branches.
+pub fn dispatch<V: ModelVisitor>(case: &Case, visitor: V) -> Result<V::Output> {
+    if case.biaxial_y().is_some() {
+        return visitor.visit(case, BiaxialModel::from_case(case)?);
+    }
+    let model = case.model()?;
+    match model.maxwell().len() {
+        0 => visitor.visit(case, model),
+        1 => visitor.visit(case, with_branches::<4>(&model)?),
+        2 => visitor.visit(case, with_branches::<5>(&model)?),
+        3 => visitor.visit(case, with_branches::<6>(&model)?),
+        4 => visitor.visit(case, with_branches::<7>(&model)?),
+        k => Err(Error::out_of_range(
+            "maxwell branches",
+            k as f64,
+            &format!("at most {}", MaxwellBranch::MAX_BRANCHES),
+        )),
+    }
+}
