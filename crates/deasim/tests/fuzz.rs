@@ -66,7 +66,12 @@ fn toml_like() -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 512,
+        // Seeded: the same inputs on every run and machine (STYLE.md).
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x00de_a51f),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn unit_parser_never_panics(s in "\\PC{0,24}", d in 0usize..6) {
@@ -82,7 +87,11 @@ proptest! {
 
     #[test]
     fn case_file_reader_never_panics(s in "\\PC{0,200}") {
-        let _ = CaseBuilder::new().merge_toml_str(&s, Path::new("fuzz.toml")).and_then(|_| CaseBuilder::new().build());
+        // What the reader accepts reaches build(), which must not panic either.
+        let mut b = CaseBuilder::new();
+        if b.merge_toml_str(&s, Path::new("fuzz.toml")).is_ok() {
+            let _ = b.build();
+        }
     }
 
     #[test]

@@ -82,7 +82,12 @@ fn the_three_solvers_agree_on_when_the_film_collapses() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 32,
+        // Seeded: the same inputs on every run and machine (STYLE.md).
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x00de_a520),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn every_run_ends_ok_and_finite_or_with_a_status(

@@ -631,5 +631,5 @@ pub(crate) fn combine<const N: usize, const S: usize>(
     out
 }
 
-#[cfg(test)]
-pub(crate) mod test_systems;
+#[cfg(any(test, feature = "test-utils"))]
+pub mod test_systems;
