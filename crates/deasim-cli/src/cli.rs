@@ -492,7 +492,7 @@ pub fn run(cli: Cli) -> Result<()> {
             let records = study_cmd::read_cases(&args.cases)?;
             study_cmd::check_modulator(&records, args.modulator)?;
             let rows = study_cmd::design_rows(&records, args.modulator);
-            let ranking = deasim::design::rank(&rows, &settings)?;
+            let ranking = deasim::ranking::rank(&rows, &settings)?;
             study_cmd::check_input_outside(&args.cases, &args.out)?;
             let rd = output::ResultDir::open(
                 &args.out,

@@ -32,19 +32,30 @@
 //! ```
 //!
 //! ## Modules
-//! [`material`] (Ogden, presets, files) → [`prestretch`] (s(λₚ) and its inverse) →
-//! [`drive`] (waveforms) → [`model`] (Eq. 19, energies) → [`solver`] (RK4, DOPRI5,
-//! DOP853) → [`indicators`], [`spectrum`] → [`simulate`] (one run) and [`case`]
-//! (the key/value vocabulary of flags and case files). Beyond the paper:
-//! [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF),
-//! [`statics`] (pull-in), [`response`] (frequency sweeps); [`study`] and [`design`]
-//! run parameter studies and rank them with the radar-chart method.
+//! In layers, each using only those before it (tested by `tests/architecture.rs`):
+//! - [`error`] (typed errors); [`units`] (unit strings), [`input`] (bounded reading
+//!   of input files, "did you mean", TOML positions), [`drive`] (waveforms),
+//!   [`solver`] (RK4, DOPRI5, DOP853, turning points), [`spectrum`], [`ranking`]
+//!   (the radar-chart ranking of a study's designs);
+//! - [`material`] (Ogden and invariant laws, Maxwell branches, presets, files),
+//!   [`indicators`] (As, Mp, Ts, λmax, λmin);
+//! - [`prestretch`] (s(λₚ) and its inverse), [`statics`] (static curve, pull-in);
+//! - [`model`] (Eq. 19, energies: the equi-biaxial 1-DOF model);
+//! - [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF);
+//! - [`case`] (a run's input, its key table, builder and limits);
+//! - [`dynamics`] (one trait over the three dynamic models, one dispatcher);
+//! - [`simulate`] (one run), [`response`] (frequency sweeps);
+//! - [`study`] (parameter studies).
+//!
+//! ## Features
+//! - `test-utils`: the solver test systems with known solutions
+//!   (`solver::test_systems`: harmonic, square-forced, falling, blow-up), for
+//!   integration tests and benches (the crate's own tests enable it).
 
 #![warn(missing_docs)]
 
 pub mod biaxial;
 pub mod case;
-pub mod design;
 pub mod drive;
 pub mod dynamics;
 pub mod error;
@@ -53,6 +64,7 @@ pub mod input;
 pub mod material;
 pub mod model;
 pub mod prestretch;
+pub mod ranking;
 pub mod response;
 pub mod simulate;
 pub mod solver;
@@ -63,3 +75,7 @@ pub mod units;
 pub mod viscoelastic;
 
 pub use error::{Error, Result};
+
+/// The former name of [`ranking`], kept until the binary's call sites move.
+#[doc(hidden)]
+pub use ranking as design;

@@ -1,7 +1,8 @@
 //! One simulation: a [`Case`] in, trajectory, indicators and spectrum out.
 //!
-//! [`simulate`] builds the [`DeaModel`], integrates it from the pre-stretched
-//! state (λₚ^(−2), 0) over [0, duration] on the output grid tₖ = k·Δt_out, and
+//! [`simulate`] builds the dynamic model of the case ([`crate::dynamics::dispatch`]:
+//! [`crate::model::DeaModel`], its viscoelastic or its biaxial variant), integrates
+//! it from the pre-stretched state (λₚ^(−2), 0) over [0, duration] on the output grid tₖ = k·Δt_out, and
 //! evaluates the indicators and the spectrum of λ − mean over the whole run (like the
 //! paper's figures) or from `spectrum_start` on; the spectrum uses the samples of the
 //! half-open range [start, duration), so its resolution is 1/(duration − start). A run that fails

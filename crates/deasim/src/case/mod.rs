@@ -1,8 +1,10 @@
-//! Case files and flag values: one key/value vocabulary for the CLI, case TOML files
-//! and (later) study files.
+//! A run's input: the [`Case`] (SI), its checks ([`Case::validate`],
+//! [`check_limits`], [`plausibility`]), and the one key/value vocabulary of the CLI's
+//! flags, case TOML files and study files ([`keys`], [`CaseBuilder`]).
 //!
 //! Keys are the `deasim simulate` flag names; `_` and `-` are interchangeable
-//! (`output_step` = `output-step`). Values are plain SI numbers or unit strings:
+//! (`output_step` = `output-step`). Values are plain SI numbers or unit strings
+//! (this table is [`keys::markdown_table`], tested equal):
 //!
 //! | key | meaning | unit | default |
 //! |---|---|---|---|

@@ -1,7 +1,8 @@
 //! Dielectric elastomer materials: a hyperelastic law, density ρ and permittivity ε.
 //!
 //! A [`Material`] couples an incompressible strain-energy function (the
-//! [`Hyperelastic`] trait; today the N-term [`Ogden`] model) with the density ρ
+//! [`Hyperelastic`] trait: the N-term [`Ogden`] model, or an [`InvariantModel`] —
+//! neo-Hookean, Gent, Mooney–Rivlin, Yeoh — see [`ConstitutiveLaw`]) with the density ρ
 //! (kg/m³) and the permittivity ε = ε₀·εᵣ (F/m). Each material carries its own ε₀,
 //! because Table A2 of the paper uses 8.85e-12 F/m for VHB4910 and PDMS-SC1 but
 //! 8.854e-12 F/m for PDMS-SC2.
@@ -26,7 +27,7 @@
 //! with a Newtonian dashpot of viscosity η_j = μ_j τ_j. On the equi-biaxial path the
 //! dashpot's thickness stretch ζ_j is an internal variable; the spring sees the
 //! elastic thickness stretch λ/ζ_j. The branches are carried by [`MaxwellBranch`]
-//! and enter the dynamics in [`crate::model`].
+//! and enter the dynamics in [`crate::viscoelastic`].
 
 mod file;
 mod invariant;

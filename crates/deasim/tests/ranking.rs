@@ -1,7 +1,7 @@
 //! The design method under hostile weights and indicator values: scores are always
 //! finite and in [0, 1], and the best case is ranked first.
 
-use deasim::design::{rank, DesignSettings, Row, AXES};
+use deasim::ranking::{rank, DesignSettings, Row, AXES};
 use proptest::prelude::*;
 
 fn row(id: usize, group: &str, values: [Option<f64>; AXES]) -> Row {
@@ -161,7 +161,12 @@ fn weight() -> impl Strategy<Value = f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        // Seeded: the same inputs on every run and machine (STYLE.md).
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x00de_a521),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn scores_are_finite_in_range_and_the_dominant_case_is_first(

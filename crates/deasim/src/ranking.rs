@@ -1,4 +1,5 @@
-//! The radar-chart design method (the paper's Section 3.3–3.4, Figs. 10–11).
+//! Ranking a study's designs with the radar-chart method (the paper's Section
+//! 3.3–3.4, Figs. 10–11).
 //!
 //! Each design row (one parameter value, i.e. one case of an OAT study) carries the
 //! five indicators x = (As, Mp, Ts, λmax, λmin). Each indicator j is normalised to
