@@ -676,4 +676,23 @@ mod tests {
             ]
         );
     }
+
+    /// The key table's JSON and CSV names are those the binary writes (the golden
+    /// files of tests/golden.rs): every key is in `indicators.json`'s `case` object
+    /// and in `cases.csv`'s header.
+    #[test]
+    fn key_table_names_are_the_written_names() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("released_indicators.json")).unwrap(),
+        )
+        .unwrap();
+        let case = json["case"].as_object().unwrap();
+        let csv = std::fs::read_to_string(dir.join("small_cases.csv")).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        for key in deasim::case::KEYS {
+            assert!(case.contains_key(key.json_name), "{}", key.json_name);
+            assert!(header.contains(&key.csv_column), "{}", key.csv_column);
+        }
+    }
 }

@@ -254,3 +254,97 @@ pub fn dispatch<V: ModelVisitor>(case: &Case, visitor: V) -> Result<V::Output> {
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::drive::{Drive, Waveform};
+    use crate::material::{ConstitutiveLaw, InvariantModel, Material};
+    use crate::solver::{solve, OutputGrid, SolverSettings, Termination};
+    use approx::assert_relative_eq;
+
+    /// The state size and kind of the model dispatched, and the energy balance
+    /// T + U + 𝒟 along its run under a constant voltage (undamped: conserved).
+    struct Balance;
+
+    impl ModelVisitor for Balance {
+        type Output = (usize, bool, f64);
+
+        fn visit<M: DynamicModel<N>, const N: usize>(
+            self,
+            case: &Case,
+            model: M,
+        ) -> Result<(usize, bool, f64)> {
+            let grid = OutputGrid::covering(case.duration, case.output_step)?;
+            let s = SolverSettings {
+                rtol: 1e-12,
+                atol: 1e-14,
+                ..SolverSettings::default()
+            };
+            let sol = solve(&model, model.initial_state(), case.duration, grid, &s)?;
+            assert_eq!(sol.termination, Termination::Completed);
+            let energy = |y: &[f64; N]| {
+                model.total_energy(y, 1.0) + model.dissipated_energy(y).unwrap_or(0.0)
+            };
+            let e0 = energy(&sol.states[0]);
+            let drift = sol
+                .states
+                .iter()
+                .map(|y| (energy(y) - e0).abs() / e0.abs())
+                .fold(0.0, f64::max);
+            // λ read through the trait is the observed quantity of the solver.
+            for y in &sol.states {
+                assert_eq!(model.thickness_stretch(y).0, model.observed(y));
+                let (l1, l2) = model.in_plane_stretches(y);
+                assert_relative_eq!(
+                    l1 * l2 * model.thickness_stretch(y).0,
+                    1.0,
+                    max_relative = 1e-12
+                );
+            }
+            Ok((N, M::GENERAL_BIAXIAL, drift))
+        }
+    }
+
+    fn dc_case() -> Case {
+        let mut c = Case::paper_baseline();
+        c.drive = Drive::new(Waveform::Dc, 3e3, 10.0).unwrap();
+        c.duration = 0.05;
+        c
+    }
+
+    #[test]
+    fn dispatch_picks_the_model_and_every_model_keeps_its_energy() {
+        let (n, general, drift) = dispatch(&dc_case(), Balance).unwrap();
+        assert_eq!((n, general), (2, false));
+        assert!(drift < 1e-8, "elastic drift {drift}");
+
+        let mut c = dc_case();
+        c.prestretch_y = Some(1.4);
+        let (n, general, drift) = dispatch(&c, Balance).unwrap();
+        assert_eq!((n, general), (4, true));
+        assert!(drift < 1e-8, "biaxial drift {drift}");
+
+        let nh = |mu| InvariantModel::NeoHookean { shear_modulus: mu };
+        for k in 1..=MaxwellBranch::MAX_BRANCHES {
+            let mut c = dc_case();
+            c.material = Material::new(
+                "ve",
+                1000.0,
+                4.7,
+                8.85e-12,
+                ConstitutiveLaw::Invariant(nh(2e4)),
+            )
+            .unwrap()
+            .with_maxwell(
+                (0..k)
+                    .map(|j| MaxwellBranch::new(nh(1e4), 0.01 * (j + 1) as f64).unwrap())
+                    .collect(),
+            )
+            .unwrap();
+            let (n, general, drift) = dispatch(&c, Balance).unwrap();
+            assert_eq!((n, general), (k + 3, false));
+            assert!(drift < 1e-7, "{k} branches: drift {drift}");
+        }
+    }
+}
