@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p deasim --example overshoot_clamp`
 
-use deasim::design::{rank, DesignSettings, Row};
+use deasim::ranking::{rank, DesignSettings, Row};
 use deasim::model::Preload;
 use deasim::study::{self, Study};
 fn main() {
