@@ -4,8 +4,8 @@
 //!
 //! `cargo run --release -p deasim --example overshoot_clamp`
 
-use deasim::ranking::{rank, DesignSettings, Row};
 use deasim::model::Preload;
+use deasim::ranking::{rank, DesignSettings, Row};
 use deasim::study::{self, Study};
 fn main() {
     for preload in [Preload::DeadLoad, Preload::Released] {

@@ -123,6 +123,60 @@ pub(crate) fn locate(text: &str, key: &str) -> String {
         .unwrap_or_default()
 }
 
+/// "line L, column C: " of a value in a TOML text, from toml's own spans: the first
+/// value of `key` in the table at `table` (keys from the root, with the index of an
+/// array-of-tables entry: `[("cases", Some(1))]` is the second `[[cases]]`) for which
+/// `is_value` holds — an element when the value is an array — else the key itself;
+/// empty when the text does not parse or has no such key. A key written with `-`
+/// matches `key` written with `_`.
+pub(crate) fn locate_value(
+    text: &str,
+    table: &[(&str, Option<usize>)],
+    key: &str,
+    is_value: &dyn Fn(&toml::de::DeValue<'_>) -> bool,
+) -> String {
+    use toml::de::{DeTable, DeValue};
+    fn child<'t, 'i>(t: &'t DeTable<'i>, name: &str) -> Option<&'t DeValue<'i>> {
+        t.iter()
+            .find(|(k, _)| k.get_ref().as_ref() == name)
+            .map(|(_, v)| v.get_ref())
+    }
+    let Ok(root) = DeTable::parse(text) else {
+        return String::new();
+    };
+    let mut at: &DeTable<'_> = root.get_ref();
+    for (name, index) in table {
+        let next = match (child(at, name), index) {
+            (Some(DeValue::Table(t)), None) => Some(t),
+            (Some(DeValue::Array(a)), Some(i)) => match a.get(*i).map(|v| v.get_ref()) {
+                Some(DeValue::Table(t)) => Some(t),
+                _ => None,
+            },
+            _ => None,
+        };
+        let Some(next) = next else {
+            return String::new();
+        };
+        at = next;
+    }
+    let Some((k, v)) = at
+        .iter()
+        .find(|(k, _)| k.get_ref().replace('-', "_") == key)
+    else {
+        return String::new();
+    };
+    let span = match v.get_ref() {
+        DeValue::Array(items) => items
+            .iter()
+            .find(|x| is_value(x.get_ref()))
+            .map(|x| x.span()),
+        value if is_value(value) => Some(v.span()),
+        _ => None,
+    }
+    .unwrap_or_else(|| k.span());
+    format!("{}: ", position(text, span.start))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -184,5 +238,32 @@ mod tests {
         assert_eq!(suggest("lenght", &keys), Some("length"));
         assert_eq!(suggest("d", &keys), Some("dt"));
         assert_eq!(suggest("frequency", &keys), None);
+    }
+
+    #[test]
+    fn values_are_located_in_their_table() {
+        let text = "v = 1\n[vary]\nvoltage = [\"1kV\", \"5 kv\"]\noutput-step = 2\n[[cases]]\nw = \"a\"\n[[cases]]\nw = \"b\"\n";
+        let is = |want: &'static str| move |d: &toml::de::DeValue<'_>| matches!(d, toml::de::DeValue::String(s) if s.as_ref() == want);
+        let vary = [("vary", None)];
+        assert_eq!(
+            locate_value(text, &vary, "voltage", &is("5 kv")),
+            "line 3, column 19: "
+        );
+        // Not found as written: the key.
+        assert_eq!(
+            locate_value(text, &vary, "voltage", &is("9kV")),
+            "line 3, column 1: "
+        );
+        assert_eq!(
+            locate_value(text, &vary, "output_step", &|_| true),
+            "line 4, column 15: "
+        );
+        assert_eq!(
+            locate_value(text, &[("cases", Some(1))], "w", &is("b")),
+            "line 8, column 5: "
+        );
+        assert_eq!(locate_value(text, &[("cases", Some(2))], "w", &is("b")), "");
+        assert_eq!(locate_value(text, &vary, "v", &|_| true), "");
+        assert_eq!(locate_value("[vary", &vary, "v", &|_| true), "");
     }
 }

@@ -377,38 +377,36 @@ impl Study {
     /// names, material files): a malformed value is an error naming the file, the
     /// line and column, the key and the value, before any case runs.
     fn check_values(&self, text: &str, path: &Path) -> Result<()> {
-        let vary_at = section_offset(text, "[vary]");
-        let check = |key: &str, v: &RawValue, from: usize| -> Result<()> {
+        let place = |table: &[(&str, Option<usize>)], key: &str, v: &RawValue| {
+            crate::input::locate_value(text, table, key, &|d| written_as(d, v))
+        };
+        let check = |table: &[(&str, Option<usize>)], key: &str, v: &RawValue| -> Result<()> {
             CaseBuilder::new()
                 .set(key, v, self.base_dir.as_deref())
                 .map_err(|e| Error::File {
                     path: path.to_path_buf(),
-                    message: format!("{}{e}", locate_value(text, from, key, v)),
+                    message: format!("{}{e}", place(table, key, v)),
                 })
         };
         for axis in &self.axes {
             for v in &axis.values {
-                check(&axis.key, v, vary_at)?;
+                check(&[("vary", None)], &axis.key, v)?;
             }
         }
-        let mut from = 0;
-        for case in &self.cases {
-            from = text[from..]
-                .find("[[cases]]")
-                .map_or(from, |i| from + i + "[[cases]]".len());
+        for (i, case) in self.cases.iter().enumerate() {
             for (k, v) in case {
-                check(k, v, from)?;
+                check(&[("cases", Some(i))], k, v)?;
             }
         }
-        let modulate_at = section_offset(text, "[modulate]");
+        let modulate = [("modulate", None)];
         for &lp in &self.modulator {
             let v = RawValue::Number(lp);
-            check("prestretch", &v, modulate_at)?;
+            check(&modulate, "prestretch", &v)?;
             // A modulator pre-stretch is a whole repeat of the space: out of range, it
             // is refused here rather than run as a repeat of invalid cases.
             crate::prestretch::validate_prestretch(lp).map_err(|e| Error::File {
                 path: path.to_path_buf(),
-                message: format!("{}{e}", locate_value(text, modulate_at, "prestretch", &v)),
+                message: format!("{}{e}", place(&modulate, "prestretch", &v)),
             })?;
         }
         Ok(())
@@ -682,46 +680,23 @@ pub fn run_until(
     }))
 }
 
-/// The byte offset just after `header` (`[vary]`) in `text`, or 0.
-fn section_offset(text: &str, header: &str) -> usize {
-    text.find(header).map_or(0, |i| i + header.len())
-}
-
-/// "line L, column C: " of value `v` of `key`, searched from byte `from` of `text`
-/// (the key's line when the value is not found as written).
-fn locate_value(text: &str, from: usize, key: &str, v: &RawValue) -> String {
-    let from = from.min(text.len());
-    let rest = &text[from..];
-    let key_at = rest
-        .lines()
-        .scan(0usize, |pos, line| {
-            let at = *pos;
-            *pos += line.len() + 1;
-            Some((at, line))
-        })
-        .find(|(_, line)| {
-            let t = line.trim_start().trim_start_matches(['"', '\'']);
-            t.strip_prefix(key).is_some_and(|r| {
-                r.trim_start_matches(['"', '\''])
-                    .trim_start()
-                    .starts_with('=')
-            })
-        })
-        .map(|(at, line)| at + (line.len() - line.trim_start().len()));
-    let Some(key_at) = key_at else {
-        return String::new();
-    };
-    let after = &rest[key_at..];
-    let needles: Vec<String> = match v {
-        RawValue::Text(s) => vec![format!("\"{s}\""), format!("'{s}'")],
-        RawValue::Number(x) => vec![format!("{x}")],
-    };
-    let found = needles.iter().filter_map(|n| after.find(n.as_str())).min();
-    let at = from + key_at + found.unwrap_or(0);
-    let before = &text[..at];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    format!("line {line}, column {col}: ")
+/// Whether the TOML value `d` is the value `v` as read (a string of the same text, a
+/// number of the same value).
+fn written_as(d: &toml::de::DeValue<'_>, v: &RawValue) -> bool {
+    use toml::de::DeValue;
+    match (d, v) {
+        (DeValue::String(t), RawValue::Text(s)) => t.as_ref() == s,
+        (DeValue::Float(f), RawValue::Number(x)) => {
+            f.as_str().replace('_', "").parse::<f64>().ok() == Some(*x)
+        }
+        (DeValue::Integer(i), RawValue::Number(x)) => {
+            i64::from_str_radix(&i.as_str().replace('_', ""), i.radix())
+                .ok()
+                .map(|i| i as f64)
+                == Some(*x)
+        }
+        _ => false,
+    }
 }
 
 #[cfg(test)]
