@@ -863,7 +863,7 @@ fn read_scored(path: &Path) -> Result<Vec<Scored>> {
             .with_context(|| format!("{}: no column '{name}'", path.display()))
     };
     let (gi, vi, si) = (col("group")?, col("value")?, col("score")?);
-    let ni: Vec<usize> = deasim::design::Indicator::ALL
+    let ni: Vec<usize> = deasim::ranking::Indicator::ALL
         .iter()
         .map(|i| col(&format!("{}_norm", i.name())))
         .collect::<Result<_>>()?;

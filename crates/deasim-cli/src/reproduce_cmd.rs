@@ -7,8 +7,8 @@ use crate::study_cmd::{
     design_rows, execute, ranking_table, write_ranking, write_study, CaseRecord, RunOptions,
 };
 use anyhow::Result;
-use deasim::design::{self, DesignSettings, Ranking};
 use deasim::model::Preload;
+use deasim::ranking::{self, DesignSettings, Ranking};
 use deasim::study::{CaseOutcome, Study};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -58,11 +58,11 @@ fn one_mode(
     let (plan, outcomes) = execute(&study, opts, &|p| p.modulator.is_none())?;
     let seconds = t0.elapsed().as_secs_f64();
     let records = write_study(dir, &study, &plan, &outcomes, false)?;
-    let ranking = design::rank(&design_rows(&records, None), settings)?;
+    let ranking = ranking::rank(&design_rows(&records, None), settings)?;
     write_ranking(dir, &ranking)?;
     let mut modulated = Vec::new();
     for &lp in &study.modulator {
-        let r = design::rank(&design_rows(&records, Some(lp)), settings)?;
+        let r = ranking::rank(&design_rows(&records, Some(lp)), settings)?;
         write_ranking(&dir.join(format!("modulator/prestretch={lp}")), &r)?;
         modulated.push((lp, r));
     }
@@ -116,7 +116,7 @@ fn one_mode(
         )?);
     }
     write_index(&fig, &index)?;
-    let top: Vec<design::Scored> = ranking.global.iter().take(10).cloned().collect();
+    let top: Vec<ranking::Scored> = ranking.global.iter().take(10).cloned().collect();
     let mut r10 = ranking.clone();
     r10.global = top;
     let tmp = fig.join(".fig10h");

@@ -5,7 +5,7 @@ use crate::figures::{write_group_data, write_index, FigureIndex, PlotOptions, MA
 pub use crate::output::Existing;
 use crate::output::{case_json, write_atomic, Interrupted, ResultDir};
 use anyhow::{Context, Result};
-use deasim::design::{self, DesignSettings, Ranking, Row, AXES};
+use deasim::ranking::{self, DesignSettings, Ranking, Row, AXES};
 use deasim::study::{self, CaseOutcome, PlannedCase, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -445,7 +445,7 @@ pub fn study_plots(
     plot: &PlotOptions,
     settings: &DesignSettings,
 ) -> Result<Vec<PathBuf>> {
-    let ranking = design::rank(&design_rows(records, None), settings)?;
+    let ranking = ranking::rank(&design_rows(records, None), settings)?;
     write_ranking(dir, &ranking)?;
     let fig = dir.join("figures");
     let mut index = FigureIndex {
@@ -912,7 +912,7 @@ pub fn design_rows(records: &[CaseRecord], modulator: Option<f64>) -> Vec<Row> {
         .collect()
 }
 
-fn scored_csv(rows: &[(usize, &design::Scored)], with_rank: bool) -> Result<Vec<u8>> {
+fn scored_csv(rows: &[(usize, &ranking::Scored)], with_rank: bool) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = Vec::new();
     if with_rank {
@@ -920,7 +920,7 @@ fn scored_csv(rows: &[(usize, &design::Scored)], with_rank: bool) -> Result<Vec<
     }
     header.extend(["case_id", "group", "value"].map(String::from));
     header.extend(
-        design::Indicator::ALL
+        ranking::Indicator::ALL
             .iter()
             .map(|i| format!("{}_norm", i.name())),
     );
@@ -942,7 +942,7 @@ fn scored_csv(rows: &[(usize, &design::Scored)], with_rank: bool) -> Result<Vec<
 /// Writes ranking.csv, radar.csv, comprehensive.csv and parameter_influence.csv.
 pub fn write_ranking(dir: &Path, ranking: &Ranking) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let numbered = |v: &[design::Scored]| -> Vec<(usize, design::Scored)> {
+    let numbered = |v: &[ranking::Scored]| -> Vec<(usize, ranking::Scored)> {
         v.iter()
             .cloned()
             .enumerate()
@@ -961,7 +961,7 @@ pub fn write_ranking(dir: &Path, ranking: &Ranking) -> Result<Vec<PathBuf>> {
         "ranking.csv",
         scored_csv(&g.iter().map(|(i, s)| (*i, s)).collect::<Vec<_>>(), true)?,
     )?;
-    let r: Vec<(usize, &design::Scored)> = ranking.per_group.iter().map(|s| (0, s)).collect();
+    let r: Vec<(usize, &ranking::Scored)> = ranking.per_group.iter().map(|s| (0, s)).collect();
     put("radar.csv", scored_csv(&r, false)?)?;
     let c = numbered(&ranking.comprehensive);
     put(

@@ -75,7 +75,3 @@ pub mod units;
 pub mod viscoelastic;
 
 pub use error::{Error, Result};
-
-/// The former name of [`ranking`], kept until the binary's call sites move.
-#[doc(hidden)]
-pub use ranking as design;
