@@ -7,8 +7,8 @@
 
 use crate::study_cmd::{interrupted, on_bar, progress_bar, ranking_table, stop_flag, RunOptions};
 use anyhow::{Context, Result};
-use deasim::design::{self, DesignSettings, Ranking};
 use deasim::model::Preload;
+use deasim::ranking::{self, DesignSettings, Ranking};
 use deasim::study::{CaseOutcome, PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
 use deasim_study::cases::{design_rows, CaseRecord};
@@ -113,11 +113,11 @@ fn one_mode(
     let records = run.records.clone();
     let outcomes = run.kept_outcomes(opts.threads, &keep)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let ranking = design::rank(&design_rows(&records, None), settings)?;
+    let ranking = ranking::rank(&design_rows(&records, None), settings)?;
     write_ranking(dir, &ranking)?;
     let mut modulated = Vec::new();
     for &lp in &study.modulator {
-        let r = design::rank(&design_rows(&records, Some(lp)), settings)?;
+        let r = ranking::rank(&design_rows(&records, Some(lp)), settings)?;
         write_ranking(&dir.join(format!("modulator/prestretch={lp}")), &r)?;
         modulated.push((lp, r));
     }
@@ -172,7 +172,7 @@ fn one_mode(
         )?);
     }
     write_index(&fig, &index)?;
-    let top: Vec<design::Scored> = ranking.global.iter().take(10).cloned().collect();
+    let top: Vec<ranking::Scored> = ranking.global.iter().take(10).cloned().collect();
     let mut r10 = ranking.clone();
     r10.global = top;
     let tmp = fig.join(".fig10h");

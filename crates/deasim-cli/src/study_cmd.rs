@@ -3,7 +3,7 @@
 //! resume command) of the engine in [`deasim_study::run`].
 
 use anyhow::{Context, Result};
-use deasim::design::{self, DesignSettings, Ranking};
+use deasim::ranking::{self, DesignSettings, Ranking};
 use deasim::study::{PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
 use deasim_study::cases::{design_rows, CaseRecord};
@@ -279,7 +279,7 @@ pub fn study_plots(
     plot: &PlotOptions,
     settings: &DesignSettings,
 ) -> Result<Vec<PathBuf>> {
-    let ranking = design::rank(&design_rows(records, None), settings)?;
+    let ranking = ranking::rank(&design_rows(records, None), settings)?;
     write_ranking(dir, &ranking)?;
     let fig = dir.join("figures");
     let mut index = FigureIndex {

@@ -9,7 +9,7 @@
 //! `settling_time`; an invalid case: every result column).
 
 use crate::error::{Error, Result};
-use deasim::design::Row;
+use deasim::ranking::Row;
 use deasim::study::{CaseOutcome, PlannedCase};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -338,7 +338,7 @@ pub fn check_record(r: &CaseRecord) -> std::result::Result<(), String> {
     Ok(())
 }
 
-/// Design rows ([`deasim::design::Row`]) from `cases.csv` records: the one-at-a-time
+/// Design rows ([`deasim::ranking::Row`]) from `cases.csv` records: the one-at-a-time
 /// parameter rows (of the modulator repeat at `modulator`, or of the main space when
 /// `None`); all rows when the study has no such rows.
 pub fn design_rows(records: &[CaseRecord], modulator: Option<f64>) -> Vec<Row> {

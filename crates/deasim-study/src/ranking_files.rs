@@ -1,4 +1,4 @@
-//! The ranking files of the radar-chart design method ([`deasim::design`]):
+//! The ranking files of the radar-chart design method ([`deasim::ranking`]):
 //! `ranking.csv` (every parameter value by its score S, with the normalised
 //! indicators and the radar area A), `radar.csv` (the same per group, unranked),
 //! `comprehensive.csv` (each parameter's best value, ranked) and
@@ -9,7 +9,7 @@
 
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
-use deasim::design::{Ranking, Scored};
+use deasim::ranking::{Ranking, Scored};
 use serde::{Serialize, Serializer};
 use std::path::{Path, PathBuf};
 
@@ -18,7 +18,7 @@ fn display<S: Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error>
 }
 
 /// A row of `ranking.csv` and `comprehensive.csv`. The `*_norm` columns are the
-/// indicators normalised to [0, 1] in [`deasim::design::Indicator::ALL`] order.
+/// indicators normalised to [0, 1] in [`deasim::ranking::Indicator::ALL`] order.
 #[derive(Serialize)]
 struct RankedRow<'a> {
     rank: usize,
@@ -206,7 +206,7 @@ pub fn write_ranking(dir: &Path, ranking: &Ranking) -> Result<Vec<PathBuf>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use deasim::design::Indicator;
+    use deasim::ranking::Indicator;
 
     #[test]
     fn the_norm_columns_follow_the_indicators() {

@@ -64,6 +64,119 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String> {
     })
 }
 
+/// The closest of `candidates` to `key`, if it is close enough to be a typo: the
+/// smallest Levenshtein distance (`strsim::levenshtein`, in characters), at most
+/// max(2, ⌊len/3⌋) of the candidate's length; the first candidate wins a tie.
+pub fn suggest<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    candidates
+        .iter()
+        .map(|c| (strsim::levenshtein(key, c), *c))
+        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// "line L, column C" (both from 1, the column in characters) of byte `offset` in
+/// `text`.
+fn position(text: &str, offset: usize) -> String {
+    let before = text.get(..offset.min(text.len())).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {col}")
+}
+
+/// A TOML error on one line: "line L, column C: message" (the position of the
+/// error's span, as toml reports it).
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> String {
+    let message = e.message().trim().replace('\n', "; ");
+    match e.span() {
+        Some(span) => format!("{}: {message}", position(text, span.start)),
+        None => message,
+    }
+}
+
+/// "line L, column C: " of the first appearance of `key` as a key of `text` (in
+/// document order, in any table), from the spans of toml's own parse; empty when
+/// the text does not parse or has no such key.
+pub(crate) fn locate(text: &str, key: &str) -> String {
+    /// The span of the first key named `key`, depth first in document order.
+    fn find(table: &toml::de::DeTable<'_>, key: &str) -> Option<std::ops::Range<usize>> {
+        table.iter().find_map(|(k, v)| {
+            if k.get_ref().as_ref() == key {
+                Some(k.span())
+            } else {
+                find_value(v.get_ref(), key)
+            }
+        })
+    }
+    fn find_value(value: &toml::de::DeValue<'_>, key: &str) -> Option<std::ops::Range<usize>> {
+        match value {
+            toml::de::DeValue::Table(t) => find(t, key),
+            toml::de::DeValue::Array(a) => a.iter().find_map(|v| find_value(v.get_ref(), key)),
+            _ => None,
+        }
+    }
+    toml::de::DeTable::parse(text)
+        .ok()
+        .and_then(|t| find(t.get_ref(), key))
+        .map(|span| format!("{}: ", position(text, span.start)))
+        .unwrap_or_default()
+}
+
+/// "line L, column C: " of a value in a TOML text, from toml's own spans: the first
+/// value of `key` in the table at `table` (keys from the root, with the index of an
+/// array-of-tables entry: `[("cases", Some(1))]` is the second `[[cases]]`) for which
+/// `is_value` holds — an element when the value is an array — else the key itself;
+/// empty when the text does not parse or has no such key. A key written with `-`
+/// matches `key` written with `_`.
+pub(crate) fn locate_value(
+    text: &str,
+    table: &[(&str, Option<usize>)],
+    key: &str,
+    is_value: &dyn Fn(&toml::de::DeValue<'_>) -> bool,
+) -> String {
+    use toml::de::{DeTable, DeValue};
+    fn child<'t, 'i>(t: &'t DeTable<'i>, name: &str) -> Option<&'t DeValue<'i>> {
+        t.iter()
+            .find(|(k, _)| k.get_ref().as_ref() == name)
+            .map(|(_, v)| v.get_ref())
+    }
+    let Ok(root) = DeTable::parse(text) else {
+        return String::new();
+    };
+    let mut at: &DeTable<'_> = root.get_ref();
+    for (name, index) in table {
+        let next = match (child(at, name), index) {
+            (Some(DeValue::Table(t)), None) => Some(t),
+            (Some(DeValue::Array(a)), Some(i)) => match a.get(*i).map(|v| v.get_ref()) {
+                Some(DeValue::Table(t)) => Some(t),
+                _ => None,
+            },
+            _ => None,
+        };
+        let Some(next) = next else {
+            return String::new();
+        };
+        at = next;
+    }
+    let Some((k, v)) = at
+        .iter()
+        .find(|(k, _)| k.get_ref().replace('-', "_") == key)
+    else {
+        return String::new();
+    };
+    let span = match v.get_ref() {
+        DeValue::Array(items) => items
+            .iter()
+            .find(|x| is_value(x.get_ref()))
+            .map(|x| x.span()),
+        value if is_value(value) => Some(v.span()),
+        _ => None,
+    }
+    .unwrap_or_else(|| k.span());
+    format!("{}: ", position(text, span.start))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -104,5 +217,53 @@ mod tests {
         std::fs::write(&dir, "a = 1\n").unwrap();
         assert_eq!(read_text(&dir, 1024).unwrap(), "a = 1\n");
         let _ = std::fs::remove_file(&dir);
+    }
+
+    #[test]
+    fn keys_are_located_by_their_span() {
+        let text = "a = 1\n  \"b\" = 2\n[t]\nc = 3\ns = \"c = 4\"\n";
+        assert_eq!(locate(text, "a"), "line 1, column 1: ");
+        assert_eq!(locate(text, "b"), "line 2, column 3: ");
+        assert_eq!(locate(text, "c"), "line 4, column 1: ");
+        assert_eq!(locate(text, "zz"), "");
+        assert_eq!(locate("a = ", "a"), "");
+        let e = toml::from_str::<toml::Table>("x = 1\ny = ").unwrap_err();
+        assert!(toml_error("x = 1\ny = ", &e).starts_with("line 2, column "));
+    }
+
+    #[test]
+    fn suggestions_need_a_close_candidate() {
+        let keys = ["thickness", "length", "dt"];
+        assert_eq!(suggest("thicknes", &keys), Some("thickness"));
+        assert_eq!(suggest("lenght", &keys), Some("length"));
+        assert_eq!(suggest("d", &keys), Some("dt"));
+        assert_eq!(suggest("frequency", &keys), None);
+    }
+
+    #[test]
+    fn values_are_located_in_their_table() {
+        let text = "v = 1\n[vary]\nvoltage = [\"1kV\", \"5 kv\"]\noutput-step = 2\n[[cases]]\nw = \"a\"\n[[cases]]\nw = \"b\"\n";
+        let is = |want: &'static str| move |d: &toml::de::DeValue<'_>| matches!(d, toml::de::DeValue::String(s) if s.as_ref() == want);
+        let vary = [("vary", None)];
+        assert_eq!(
+            locate_value(text, &vary, "voltage", &is("5 kv")),
+            "line 3, column 19: "
+        );
+        // Not found as written: the key.
+        assert_eq!(
+            locate_value(text, &vary, "voltage", &is("9kV")),
+            "line 3, column 1: "
+        );
+        assert_eq!(
+            locate_value(text, &vary, "output_step", &|_| true),
+            "line 4, column 15: "
+        );
+        assert_eq!(
+            locate_value(text, &[("cases", Some(1))], "w", &is("b")),
+            "line 8, column 5: "
+        );
+        assert_eq!(locate_value(text, &[("cases", Some(2))], "w", &is("b")), "");
+        assert_eq!(locate_value(text, &vary, "v", &|_| true), "");
+        assert_eq!(locate_value("[vary", &vary, "v", &|_| true), "");
     }
 }

@@ -1,7 +1,8 @@
 //! One simulation: a [`Case`] in, trajectory, indicators and spectrum out.
 //!
-//! [`simulate`] builds the [`DeaModel`], integrates it from the pre-stretched
-//! state (λₚ^(−2), 0) over [0, duration] on the output grid tₖ = k·Δt_out, and
+//! [`simulate`] builds the dynamic model of the case ([`crate::dynamics::dispatch`]:
+//! [`crate::model::DeaModel`], its viscoelastic or its biaxial variant), integrates
+//! it from the pre-stretched state (λₚ^(−2), 0) over [0, duration] on the output grid tₖ = k·Δt_out, and
 //! evaluates the indicators and the spectrum of λ − mean over the whole run (like the
 //! paper's figures) or from `spectrum_start` on; the spectrum uses the samples of the
 //! half-open range [start, duration), so its resolution is 1/(duration − start). A run that fails
@@ -20,231 +21,13 @@
 //! ([`Simulation::warnings`]): an RK4 step above 1/(20 fₙ), an output grid with
 //! fewer than [`MIN_SAMPLES_PER_RING`] samples per period of the film's motion.
 
-use crate::biaxial::BiaxialModel;
-use crate::drive::{Drive, Waveform};
-use crate::error::{require_positive, Error, Result};
-use crate::indicators::{self, IndicatorSettings, Indicators};
-use crate::material::Material;
-use crate::model::{DeaModel, Geometry, Preload};
-use crate::prestretch::validate_prestretch;
-use crate::solver::{
-    self, FailureKind, Method, OutputGrid, SolverSettings, SolverStats, Termination,
-};
-use crate::spectrum::{amplitude_spectrum, Peak, Spectrum, Window};
-use crate::viscoelastic::Viscoelastic;
-
-/// Everything that defines one run. SI units.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Case {
-    /// The elastomer.
-    pub material: Material,
-    /// Equi-biaxial pre-stretch λₚ ≥ 1.
-    pub prestretch: f64,
-    /// Half-length L₀ and half-thickness H₀.
-    pub geometry: Geometry,
-    /// Waveform, amplitude V₀ (one-eighth-model voltage) and frequency.
-    pub drive: Drive,
-    /// How the pre-stretch is held.
-    pub preload: Preload,
-    /// Simulated time, s.
-    pub duration: f64,
-    /// Solver and tolerances.
-    pub solver: SolverSettings,
-    /// Output grid spacing, s.
-    pub output_step: f64,
-    /// Window of the spectrum.
-    pub spectrum_window: Window,
-    /// Start of the spectrum's time range, s (default 0: the whole run).
-    pub spectrum_start: f64,
-    /// Viscous damping ratio ζ ≥ 0 (default 0: the paper's undamped model).
-    pub damping_ratio: f64,
-    /// Viscous damping coefficient c ≥ 0, 1/s (−cλ̇ in λ̈), instead of a ratio;
-    /// at most one of the two is non-zero.
-    pub damping_coefficient: f64,
-    /// Pre-stretch λ₀ᵧ along y when it differs from `prestretch` (λ₀ₓ): the
-    /// two-degree-of-freedom model of [`crate::biaxial`]. `None`: equi-biaxial.
-    pub prestretch_y: Option<f64>,
-    /// Indicator definitions.
-    pub indicator_settings: IndicatorSettings,
-}
-
-/// Fewest output samples per drive period: fewer alias the drive in the trajectory
-/// and the spectrum (the response, at 2f, then has fewer than 5 per period).
-pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
-
-impl Case {
-    /// The paper's baseline: VHB4910, λₚ = 1.6, L₀ = 40 mm, H₀ = 1 mm, V₀ = 10 kV,
-    /// f = 10 Hz, sine, dead load, 5 s; DOP853 (rtol 1e-11, atol 1e-13), output every
-    /// 0.1 ms.
-    pub fn paper_baseline() -> Case {
-        let drive = Drive::new(Waveform::Sine, 10.0e3, 10.0).expect("baseline drive is valid");
-        Case {
-            material: Material::vhb4910(),
-            prestretch: 1.6,
-            geometry: Geometry::new(0.04, 0.001).expect("baseline geometry is valid"),
-            drive,
-            preload: Preload::DeadLoad,
-            duration: Case::default_duration(&drive),
-            solver: SolverSettings::default(),
-            output_step: 1e-4,
-            spectrum_window: Window::Rectangular,
-            spectrum_start: 0.0,
-            damping_ratio: 0.0,
-            damping_coefficient: 0.0,
-            prestretch_y: None,
-            indicator_settings: IndicatorSettings::default(),
-        }
-    }
-
-    /// Default duration max(5 s, 3/f): at least three drive periods.
-    pub fn default_duration(drive: &Drive) -> f64 {
-        match drive.period() {
-            Some(p) => (3.0 * p).max(5.0),
-            None => 5.0,
-        }
-    }
-
-    /// Checks every parameter and their combinations.
-    pub fn validate(&self) -> Result<()> {
-        crate::case::check_limits(self)?;
-        validate_prestretch(self.prestretch)?;
-        if self.damping_ratio != 0.0 && self.damping_coefficient != 0.0 {
-            return Err(Error::invalid(
-                "damping_coefficient",
-                &self.damping_coefficient.to_string(),
-                "give damping_ratio or damping_coefficient, not both",
-            ));
-        }
-        if !(self.damping_coefficient.is_finite() && self.damping_coefficient >= 0.0) {
-            return Err(Error::out_of_range(
-                "damping_coefficient",
-                self.damping_coefficient,
-                "must be a finite number >= 0 (1/s)",
-            ));
-        }
-        if let Some(y) = self.prestretch_y {
-            if !(y.is_finite() && y >= 1.0) {
-                return Err(Error::out_of_range(
-                    "prestretch_y",
-                    y,
-                    "must be a finite number >= 1",
-                ));
-            }
-        }
-        if self.biaxial_y().is_some() {
-            // The two-degree-of-freedom model's own checks (damping, branches).
-            self.biaxial_model()?;
-        }
-        require_positive("duration", self.duration)?;
-        require_positive("output_step", self.output_step)?;
-        self.solver.validate()?;
-        if self.output_step > self.duration {
-            return Err(Error::out_of_range(
-                "output_step",
-                self.output_step,
-                &format!("must not exceed the duration {} s", self.duration),
-            ));
-        }
-        if self.solver.method == Method::Rk4 && self.output_step < self.solver.dt * (1.0 - 1e-9) {
-            return Err(Error::out_of_range(
-                "output_step",
-                self.output_step,
-                &format!(
-                    "must be at least dt = {} s (and a whole multiple of it) with solver rk4",
-                    self.solver.dt
-                ),
-            ));
-        }
-        if !(self.spectrum_start.is_finite()
-            && self.spectrum_start >= 0.0
-            && self.spectrum_start < self.duration)
-        {
-            return Err(Error::out_of_range(
-                "spectrum_start",
-                self.spectrum_start,
-                &format!("must be in [0, duration = {} s)", self.duration),
-            ));
-        }
-        let s = &self.indicator_settings;
-        let in_unit = |x: f64| x > 0.0 && x < 1.0;
-        if !(in_unit(s.settling_band) && in_unit(s.dc_window_fraction)) {
-            return Err(Error::out_of_range(
-                "indicator settings",
-                s.settling_band,
-                "settling band and DC window fraction must be in (0, 1)",
-            ));
-        }
-        if self.solver.method == Method::Rk4 {
-            let steps = (self.duration / self.solver.dt).ceil();
-            if steps > self.solver.max_steps as f64 {
-                return Err(Error::out_of_range(
-                    "dt",
-                    self.solver.dt,
-                    &format!(
-                        "gives {steps:.3e} RK4 steps over {} s, more than max_steps = {}: use a larger dt or raise max_steps",
-                        crate::error::number(self.duration),
-                        self.solver.max_steps
-                    ),
-                ));
-            }
-        }
-        if let Some(p) = self.drive.period() {
-            if p < MIN_SAMPLES_PER_PERIOD * self.output_step * (1.0 - 1e-9) {
-                return Err(Error::out_of_range(
-                    "output_step",
-                    self.output_step,
-                    &format!(
-                        "gives fewer than {MIN_SAMPLES_PER_PERIOD} samples per drive period (1/f = {p:e} s), so trajectory and spectrum would alias the drive: use output_step ≤ {:e} s{}",
-                        p / (2.0 * MIN_SAMPLES_PER_PERIOD),
-                        {
-                            // The finer grid must also fit the output-point limit.
-                            let longest = crate::solver::MAX_OUTPUT_POINTS * p / (2.0 * MIN_SAMPLES_PER_PERIOD);
-                            if self.duration > longest {
-                                format!(" with a duration ≤ {longest:.3e} s (at most {:e} output points)", crate::solver::MAX_OUTPUT_POINTS)
-                            } else {
-                                String::new()
-                            }
-                        }
-                    ),
-                ));
-            }
-        }
-        let grid = OutputGrid::covering(self.duration, self.output_step)?;
-        if grid.len < 3 {
-            return Err(Error::out_of_range(
-                "duration",
-                self.duration,
-                &format!(
-                    "gives {} output samples at output_step = {} s; the indicators need at least 3",
-                    grid.len,
-                    crate::error::number(self.output_step)
-                ),
-            ));
-        }
-        Ok(())
-    }
-
-    /// λ₀ᵧ when the pre-stretch is not equi-biaxial (λ₀ᵧ ≠ λ₀ₓ).
-    pub fn biaxial_y(&self) -> Option<f64> {
-        self.prestretch_y.filter(|&y| y != self.prestretch)
-    }
-
-    /// The dynamic model of this case (equi-biaxial; see [`Case::biaxial_model`]).
-    pub fn model(&self) -> Result<DeaModel> {
-        let model = DeaModel::new(
-            &self.material,
-            self.geometry,
-            self.prestretch,
-            self.preload,
-            self.drive,
-        )?;
-        if self.damping_coefficient != 0.0 {
-            model.with_damping_rate(self.damping_coefficient)
-        } else {
-            model.with_damping_ratio(self.damping_ratio)
-        }
-    }
-}
+/// A run's input, defined in [`crate::case`] (re-exported: `simulate(&Case)`).
+pub use crate::case::{Case, MIN_SAMPLES_PER_PERIOD};
+use crate::dynamics::{self, DesignQuantities, DynamicModel, ModelVisitor};
+use crate::error::{Error, Result};
+use crate::indicators::{self, Indicators};
+use crate::solver::{self, FailureKind, Method, OutputGrid, SolverStats, Termination};
+use crate::spectrum::{amplitude_spectrum, Peak, Spectrum};
 
 /// The sampled response.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -449,52 +232,50 @@ fn run_warnings(
 /// ```
 pub fn simulate(case: &Case) -> Result<Simulation> {
     case.validate()?;
-    if case.biaxial_y().is_some() {
-        return simulate_biaxial(case);
-    }
-    let model = case.model()?;
-    let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let run = match model.maxwell().len() {
-        0 => integrate(&model, model.initial_state(), case, grid, Extra::None)?,
-        1 => integrate_viscoelastic::<4>(&model, case, grid)?,
-        2 => integrate_viscoelastic::<5>(&model, case, grid)?,
-        3 => integrate_viscoelastic::<6>(&model, case, grid)?,
-        4 => integrate_viscoelastic::<7>(&model, case, grid)?,
-        k => {
-            return Err(Error::out_of_range(
-                "maxwell branches",
-                k as f64,
-                "at most 4",
-            ))
-        }
-    };
-    // What a fixed step must resolve: the stiffest state the film passes through.
-    let ring_frequency_hz = if case.solver.method == Method::Rk4 {
-        run.trajectory
-            .lambda
-            .iter()
-            .map(|&l| model.local_frequency_hz(l))
-            .fold(model.natural_frequency_hz(), f64::max)
-    } else {
-        model.natural_frequency_hz()
-    };
-    let derived = Derived {
-        ring_frequency_hz,
-        prestress_pa: model.prestress(),
-        dead_load_pa: model.dead_load(),
-        natural_frequency_hz: model.natural_frequency_hz(),
-        critical_voltage_v: model.critical_voltage(),
-        natural_frequency_at_v0_hz: model.natural_frequency_under_bias_hz(case.drive.amplitude()),
-    };
-    finish(case, run, derived)
+    dynamics::dispatch(case, Simulator)
 }
 
-/// Indicators and spectrum of a sampled response, and the run's report.
-fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
+/// [`simulate`] for the model of a case, whatever its type and state size.
+struct Simulator;
+
+impl ModelVisitor for Simulator {
+    type Output = Simulation;
+
+    fn visit<M: DynamicModel<N>, const N: usize>(
+        self,
+        case: &Case,
+        model: M,
+    ) -> Result<Simulation> {
+        let grid = OutputGrid::covering(case.duration, case.output_step)?;
+        let run = integrate(&model, case, grid)?;
+        let design = model.design_quantities(case.drive.amplitude());
+        // What a fixed step must resolve: the stiffest state the film passes through.
+        let ring_frequency_hz = if case.solver.method == Method::Rk4 {
+            run.trajectory
+                .lambda
+                .iter()
+                .map(|&l| model.local_frequency_hz(l))
+                .fold(design.natural_frequency_hz, f64::max)
+        } else {
+            design.natural_frequency_hz
+        };
+        finish(case, run, design, ring_frequency_hz)
+    }
+}
+
+/// Indicators and spectrum of a sampled response, and the run's report;
+/// `ring_frequency_hz` is the fastest local ring over the run (RK4 runs; else fₙ),
+/// what a fixed step must resolve.
+fn finish(
+    case: &Case,
+    run: SampledRun,
+    design: DesignQuantities,
+    ring_frequency_hz: f64,
+) -> Result<Simulation> {
     let trajectory = run.trajectory;
     // A failure is classified by the ring about the rest state: near a genuine
     // pull-in the elastic stiffness at λ → 0 is large, but the film is collapsing.
-    let status = classify(case, run.status, derived.natural_frequency_hz);
+    let status = classify(case, run.status, design.natural_frequency_hz);
     // A run that stopped early has no steady state: its numbers would describe a
     // truncated record, so none are reported (the status says why and when).
     let indicators = (status.is_ok() && trajectory.time.len() >= 3)
@@ -541,26 +322,26 @@ fn finish(case: &Case, run: Run, derived: Derived) -> Result<Simulation> {
         .as_ref()
         .filter(|_| status.is_ok())
         .and_then(Spectrum::dominant);
-    let critical = derived.critical_voltage_v;
+    let critical = design.critical_voltage_v;
     Ok(Simulation {
         trajectory,
         status,
         indicators,
         dominant,
         spectrum,
-        prestress_pa: derived.prestress_pa,
-        dead_load_pa: derived.dead_load_pa,
-        natural_frequency_hz: derived.natural_frequency_hz,
+        prestress_pa: design.prestress_pa,
+        dead_load_pa: design.dead_load_pa,
+        natural_frequency_hz: design.natural_frequency_hz,
         critical_voltage_v: critical,
-        natural_frequency_at_v0_hz: derived.natural_frequency_at_v0_hz,
+        natural_frequency_at_v0_hz: design.natural_frequency_at_v0_hz,
         exceeds_critical_voltage: critical.is_some_and(|vc| case.drive.amplitude().abs() > vc),
         dissipated_energy_j: run.dissipated,
         stats: run.stats,
         warnings: if status.is_ok() {
             run_warnings(
                 case,
-                derived.natural_frequency_hz,
-                derived.ring_frequency_hz,
+                design.natural_frequency_hz,
+                ring_frequency_hz,
                 dominant.map(|d| d.frequency_hz),
             )
         } else {
@@ -598,115 +379,41 @@ fn classify(case: &Case, status: RunStatus, natural_frequency_hz: f64) -> RunSta
     }
 }
 
-impl Case {
-    /// The two-degree-of-freedom model of a case with λ₀ᵧ ≠ λ₀ₓ.
-    pub fn biaxial_model(&self) -> Result<BiaxialModel> {
-        let ly = self.prestretch_y.unwrap_or(self.prestretch);
-        if self.damping_ratio != 0.0 || self.damping_coefficient != 0.0 {
-            return Err(Error::invalid(
-                if self.damping_ratio != 0.0 {
-                    "damping_ratio"
-                } else {
-                    "damping_coefficient"
-                },
-                &self.damping_ratio.max(self.damping_coefficient).to_string(),
-                "viscous damping is supported with equi-biaxial pre-stretch only",
-            ));
-        }
-        BiaxialModel::new(
-            &self.material,
-            self.geometry,
-            (self.prestretch, ly),
-            self.preload,
-            self.drive,
-        )
-    }
-}
-
-/// [`simulate`] for λ₀ᵧ ≠ λ₀ₓ: the same outputs, on the thickness stretch λ₃.
-fn simulate_biaxial(case: &Case) -> Result<Simulation> {
-    let model = case.biaxial_model()?;
-    let grid = OutputGrid::covering(case.duration, case.output_step)?;
-    let run = integrate(&model, model.initial_state(), case, grid, Extra::InPlane)?;
-    let derived = Derived {
-        ring_frequency_hz: model.natural_frequency_hz(),
-        prestress_pa: model.prestress().0,
-        dead_load_pa: model.dead_loads().0,
-        natural_frequency_hz: model.natural_frequency_hz(),
-        critical_voltage_v: None,
-        natural_frequency_at_v0_hz: None,
-    };
-    finish(case, run, derived)
-}
-
-/// Design quantities reported with a run.
-struct Derived {
-    /// The fastest local ring over the run (RK4 runs; else fₙ), Hz: what a fixed step
-    /// must resolve.
-    ring_frequency_hz: f64,
-    prestress_pa: f64,
-    dead_load_pa: f64,
-    natural_frequency_hz: f64,
-    critical_voltage_v: Option<f64>,
-    natural_frequency_at_v0_hz: Option<f64>,
-}
-
 /// What [`simulate`] keeps of a solution of any state size.
-struct Run {
+struct SampledRun {
     trajectory: Trajectory,
     dissipated: Option<f64>,
     status: RunStatus,
-    stats: crate::solver::SolverStats,
+    stats: SolverStats,
     turning_points: Vec<solver::Observation>,
     marks: Vec<solver::Observation>,
 }
 
-/// How a state beyond (λ, λ̇) is read.
-#[derive(Clone, Copy, PartialEq)]
-enum Extra {
-    /// y = (λ, λ̇).
-    None,
-    /// y = (λ, λ̇, …, 𝒟): the last component is the dissipated energy.
-    Dissipation,
-    /// y = (λ₁, λ₂, λ̇₁, λ̇₂) of the biaxial model: λ = λ₃ = 1/(λ₁λ₂).
-    InPlane,
-}
-
-impl Extra {
-    /// (λ, λ̇) of a state.
-    fn thickness<const N: usize>(self, y: &[f64; N]) -> (f64, f64) {
-        match self {
-            Extra::InPlane => BiaxialModel::thickness(&[y[0], y[1], y[2], y[3]]),
-            _ => (y[0], y[1]),
-        }
-    }
-}
-
-/// Integrates `system` over the case and samples its response.
-fn integrate<S: solver::OdeSystem<N>, const N: usize>(
-    system: &S,
-    y0: [f64; N],
+/// Integrates `model` over the case from its initial state and samples its
+/// response (λ and λ̇ read by [`DynamicModel::thickness_stretch`]).
+fn integrate<M: DynamicModel<N>, const N: usize>(
+    model: &M,
     case: &Case,
     grid: OutputGrid,
-    extra: Extra,
-) -> Result<Run> {
-    if let Some(kind) = system.check(&y0) {
+) -> Result<SampledRun> {
+    let y0 = model.initial_state();
+    if let Some(kind) = model.check(&y0) {
         return Err(Error::out_of_range(
             "prestretch",
             case.prestretch,
             &format!(
                 "gives an initial state outside the model's domain ({kind}: thickness stretch λ = {:e}); the pre-stretch must leave a film of finite, positive thickness",
-                system.observed(&y0)
+                model.observed(&y0)
             ),
         ));
     }
     let marks =
         indicators::window_marks(case.duration, case.drive.period(), &case.indicator_settings);
-    let sol = solver::solve_marked(system, y0, case.duration, grid, &case.solver, &marks)?;
+    let sol = solver::solve_marked(model, y0, case.duration, grid, &case.solver, &marks)?;
     let status = match sol.termination {
         Termination::Completed => RunStatus::Ok,
         Termination::Failed(f) => {
-            let (lambda, dlambda_dt) = extra.thickness(&f.state);
+            let (lambda, dlambda_dt) = model.thickness_stretch(&f.state);
             RunStatus::Failed {
                 kind: f.kind,
                 time: f.time,
@@ -715,48 +422,31 @@ fn integrate<S: solver::OdeSystem<N>, const N: usize>(
             }
         }
     };
-    let (lambda, dlambda_dt) = sol.states.iter().map(|y| extra.thickness(y)).unzip();
+    let (lambda, dlambda_dt) = sol
+        .states
+        .iter()
+        .map(|y| model.thickness_stretch(y))
+        .unzip();
     let trajectory = Trajectory {
         voltage: sol.times.iter().map(|&t| case.drive.voltage(t)).collect(),
         lambda,
         dlambda_dt,
-        in_plane: (extra == Extra::InPlane).then(|| {
-            [
-                sol.states.iter().map(|y| y[0]).collect(),
-                sol.states.iter().map(|y| y[1]).collect(),
-            ]
+        in_plane: M::GENERAL_BIAXIAL.then(|| {
+            let (l1, l2) = sol
+                .states
+                .iter()
+                .map(|y| model.in_plane_stretches(y))
+                .unzip();
+            [l1, l2]
         }),
         time: sol.times,
     };
-    Ok(Run {
+    Ok(SampledRun {
         trajectory,
-        dissipated: (extra == Extra::Dissipation)
-            .then(|| sol.states.last().map(|y| y[N - 1]))
-            .flatten(),
+        dissipated: sol.states.last().and_then(|y| model.dissipated_energy(y)),
         status,
         stats: sol.stats,
         turning_points: sol.turning_points,
         marks: sol.marks,
     })
-}
-
-fn integrate_viscoelastic<const N: usize>(
-    model: &DeaModel,
-    case: &Case,
-    grid: OutputGrid,
-) -> Result<Run> {
-    let system = Viscoelastic::<N>::new(model).ok_or_else(|| {
-        Error::invalid(
-            "maxwell branches",
-            &model.maxwell().len().to_string(),
-            "internal: state size does not match the branch count",
-        )
-    })?;
-    integrate(
-        &system,
-        system.initial_state(),
-        case,
-        grid,
-        Extra::Dissipation,
-    )
 }

@@ -186,7 +186,7 @@ struct ScoredRow {
 }
 
 /// The columns of [`ScoredRow`], the normalised indicators in the order of
-/// `deasim::design::Indicator::ALL` (a test holds them to it).
+/// `deasim::ranking::Indicator::ALL` (a test holds them to it).
 const SCORED_COLUMNS: [&str; 8] = [
     "group",
     "value",
@@ -360,7 +360,7 @@ mod tests {
 
     #[test]
     fn scored_columns_follow_the_indicator_order() {
-        let names: Vec<String> = deasim::design::Indicator::ALL
+        let names: Vec<String> = deasim::ranking::Indicator::ALL
             .iter()
             .map(|i| format!("{}_norm", i.name()))
             .collect();
