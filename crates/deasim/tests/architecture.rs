@@ -1,4 +1,5 @@
-//! The library's modules form a layered order: no import circles.
+//! The modules of every crate of the workspace form a layered order: no import
+//! circles (the science library, the study engine, the figures and the binary).
 //!
 //! Every file under `src/` is parsed (with `syn`); its `crate::<module>` references —
 //! in `use` items, in paths in code, and in the tokens of macro calls (`format!(…,
@@ -145,9 +146,10 @@ impl<'ast> Visit<'ast> for Refs {
     }
 }
 
-/// The module graph of the library: top-level module → the modules it uses.
-fn module_graph() -> BTreeMap<String, BTreeSet<String>> {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+/// The module graph of the crate whose sources are in `src`: top-level module → the
+/// modules it uses.
+fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let src = src.to_path_buf();
     let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for file in rust_files(&src) {
         let rel = file.strip_prefix(&src).unwrap();
@@ -158,7 +160,7 @@ fn module_graph() -> BTreeMap<String, BTreeSet<String>> {
             .as_os_str()
             .to_string_lossy();
         let node = first.trim_end_matches(".rs").to_string();
-        if node == "lib" {
+        if node == "lib" || node == "main" {
             continue;
         }
         let text = std::fs::read_to_string(&file).unwrap();
@@ -167,7 +169,13 @@ fn module_graph() -> BTreeMap<String, BTreeSet<String>> {
         let mut refs = Refs::default();
         refs.visit_file(&ast);
         let deps = graph.entry(node.clone()).or_default();
-        deps.extend(refs.modules.into_iter().filter(|m| *m != node));
+        // `crate::Error` and the like name an item the crate root re-exports (from
+        // a module whose own edges are counted), not a module.
+        deps.extend(
+            refs.modules
+                .into_iter()
+                .filter(|m| *m != node && !m.starts_with(char::is_uppercase)),
+        );
     }
     graph
 }
@@ -239,17 +247,28 @@ fn layers(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
     out
 }
 
+/// The `src` folders of the workspace's crates: this library, the study engine, the
+/// figures and the binary. (Between crates, cargo itself refuses a circle.)
+const CRATES: [&str; 4] = ["deasim", "deasim-study", "deasim-plot", "deasim-cli"];
+
 #[test]
 fn modules_form_no_import_circle() {
-    let graph = module_graph();
+    let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    for name in CRATES {
+        println!("{name}:");
+        check_acyclic(&module_graph(&crates.join(name).join("src")));
+    }
+}
+
+fn check_acyclic(graph: &BTreeMap<String, BTreeSet<String>>) {
     // Every edge points at a module of the crate (a typo'd path would not compile,
     // but a name the test misreads would hide an edge).
-    for (node, deps) in &graph {
+    for (node, deps) in graph {
         for d in deps {
             assert!(graph.contains_key(d), "{node} → {d}: not a module");
         }
     }
-    if let Some(cycle) = find_cycle(&graph) {
+    if let Some(cycle) = find_cycle(graph) {
         let why: Vec<String> = cycle
             .windows(2)
             .map(|w| format!("{} uses crate::{}", w[0], w[1]))
@@ -260,8 +279,8 @@ fn modules_form_no_import_circle() {
             why.join("; ")
         );
     }
-    for (k, layer) in layers(&graph).iter().enumerate() {
-        println!("layer {k}: {}", layer.join(", "));
+    for (k, layer) in layers(graph).iter().enumerate() {
+        println!("  layer {k}: {}", layer.join(", "));
     }
 }
 
