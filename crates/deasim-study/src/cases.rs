@@ -479,7 +479,12 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig {
+            cases: 256,
+            // Seeded: the same inputs on every run and machine (STYLE.md).
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x00ca_5e5c),
+            ..ProptestConfig::default()
+        })]
 
         #[test]
         fn csv_reader_never_panics(body in prop::collection::vec(any::<u8>(), 0..400), with_header in any::<bool>()) {
