@@ -3,13 +3,10 @@
 //! Thin by design: argument parsing, files and terminal output. All physics and
 //! numerics live in the `deasim` library crate.
 
+mod args;
 mod cli;
-mod reproduce_cmd;
-mod response_cmd;
-mod simulate_cmd;
-mod statics_cmd;
-mod study_cmd;
-mod tables;
+mod commands;
+mod terminal;
 
 use clap::Parser;
 use std::process::ExitCode;

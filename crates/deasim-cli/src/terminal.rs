@@ -1,32 +1,24 @@
-//! Human-readable terminal output.
+//! Human-readable terminal output: warnings, the tables and summaries of the
+//! commands, and the progress bar and SIGINT/SIGTERM glue of the study commands.
 
-use crate::cli::SimulateArgs;
-use deasim::case::{CaseBuilder, RawValue, Warning};
+use crate::args::SimulateArgs;
+use deasim::case::Warning;
 use deasim::material::{ConstitutiveLaw, Material};
+use deasim::ranking::Ranking;
 use deasim::simulate::{Case, Simulation};
+use deasim_study::run::Progress;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fmt::Write;
+use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use deasim::units::format_si as si;
-
-/// The settings of a command line's case as a builder: the `--config` file, then the
-/// flags over it (what `simulate_cmd::build_case` builds), so that a command can ask
-/// which keys were given, and whether as plain numbers.
-pub fn case_builder(args: &SimulateArgs) -> anyhow::Result<CaseBuilder> {
-    let mut builder = CaseBuilder::new();
-    if let Some(path) = &args.config {
-        builder.merge_toml_file(path)?;
-    }
-    for (key, value) in args.pairs() {
-        builder.set(key, &RawValue::Text(value.to_string()), None)?;
-    }
-    Ok(builder)
-}
 
 /// The plausibility warnings of `case`, built from `args` (a unit suggestion only for
 /// values typed as plain numbers).
 pub fn case_warnings(args: &SimulateArgs, case: &Case) -> anyhow::Result<Vec<Warning>> {
-    Ok(case_builder(args)?.plausibility(case))
+    Ok(args.case_builder()?.plausibility(case))
 }
 
 /// Prints each warning on stderr as `warning: …`.
@@ -204,5 +196,114 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
     );
     let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     row(&mut s, "wrote", files.join(", "));
+    s
+}
+
+/// The flag set by SIGINT or SIGTERM (installed on first use; a second signal exits
+/// at once with 130).
+pub fn stop_flag() -> &'static AtomicBool {
+    static STOP: AtomicBool = AtomicBool::new(false);
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = ctrlc::set_handler(|| {
+            if STOP.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+    });
+    &STOP
+}
+
+/// The command line that continues an interrupted study: this one, with `--resume`
+/// instead of `--force`.
+fn resume_command() -> String {
+    let mut args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| a != "--force")
+        .collect();
+    if !args.iter().any(|a| a == "--resume") {
+        args.push("--resume".into());
+    }
+    let quoted: Vec<String> = args
+        .iter()
+        .map(|a| {
+            if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$\\`".contains(c)) {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            } else {
+                a.clone()
+            }
+        })
+        .collect();
+    format!("deasim {}", quoted.join(" "))
+}
+
+/// A progress bar of `len` cases on stderr when it is a terminal (hidden otherwise).
+pub fn progress_bar(len: usize, name: &str, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
+    b.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    b.set_message(name.to_string());
+    b
+}
+
+/// An engine error as the CLI reports it: a stopped run becomes the interruption
+/// message with the command that continues it.
+pub fn interrupted(e: deasim_study::Error) -> anyhow::Error {
+    match e {
+        e @ deasim_study::Error::Stopped { .. } => anyhow::Error::new(
+            deasim_study::Error::Interrupted(format!("{e}; continue with: {}", resume_command())),
+        ),
+        e => e.into(),
+    }
+}
+
+/// The engine's progress on a progress bar.
+pub fn on_bar(bar: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
+    move |p| match p {
+        Progress::Started { saved, .. } => bar.inc(saved as u64),
+        Progress::CaseDone(_) => bar.inc(1),
+    }
+}
+
+/// A text table of a ranking (top `n`).
+pub fn ranking_table(ranking: &Ranking, n: usize) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "  {:>4}  {:<14} {:<12} {:>7} {:>7}",
+        "rank", "parameter", "value", "score", "area"
+    );
+    for (i, r) in ranking.global.iter().take(n).enumerate() {
+        let _ = writeln!(
+            s,
+            "  {:>4}  {:<14} {:<12} {:>7.4} {:>7.4}",
+            i + 1,
+            r.group,
+            r.label,
+            r.score,
+            r.area
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  parameters by influence (spread of score across their values):"
+    );
+    for (i, inf) in ranking.influence.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  {:>4}  {:<14} spread {:.4}, best value {} (comprehensive score {:.4})",
+            i + 1,
+            inf.group,
+            inf.spread,
+            inf.best_label,
+            inf.comprehensive_score
+        );
+    }
     s
 }

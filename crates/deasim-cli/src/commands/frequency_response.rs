@@ -1,10 +1,44 @@
-//! `deasim frequency-response`: steady amplitude against drive frequency, swept up
-//! and down (the library's [`deasim::response`]), its files and its figure.
+//! `deasim frequency-response`: sweeps the drive frequency up and down and measures
+//! the steady amplitude at each (the library's [`deasim::response`]), with its files
+//! and its figure.
 
-use crate::cli::FrequencyResponseArgs;
-use crate::tables;
+use crate::args::SimulateArgs;
+use crate::terminal;
 use anyhow::Result;
+use clap::Args;
 use deasim::units::{parse_quantity, Dimension};
+
+/// `deasim frequency-response`.
+#[derive(Debug, Args)]
+pub struct FrequencyResponseArgs {
+    /// Lowest drive frequency.
+    #[arg(long, default_value = "100Hz", allow_hyphen_values = true)]
+    pub from: String,
+    /// Highest drive frequency.
+    #[arg(long, default_value = "200Hz", allow_hyphen_values = true)]
+    pub to: String,
+    /// Number of frequencies (2 to 100000).
+    #[arg(long, default_value_t = 51)]
+    pub points: usize,
+    /// Drive periods simulated at each frequency, 2 to 10000 (the last one is measured).
+    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
+    pub periods: f64,
+    /// Also draw frequency_response.svg (both sweeps against f, with fn/2 marked).
+    #[arg(long)]
+    pub plot: bool,
+    /// Image format of the figure: svg, png or both (SVG is always written).
+    #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
+    pub format: deasim_plot::plot::Format,
+    /// Replace the results in a non-empty --out.
+    #[arg(long)]
+    pub force: bool,
+    /// The case: every `simulate` flag except --frequency (swept), --duration (set by
+    /// --periods) and the spectrum flags, which are refused; --solver and --output-step
+    /// are honoured (default step: period/200); --out is the folder for
+    /// frequency_response.csv and .json.
+    #[command(flatten)]
+    pub case: SimulateArgs,
+}
 
 /// Case keys that a sweep cannot honour, with why: refused rather than replaced.
 const REFUSED_KEYS: [(&str, &str); 4] = [
@@ -29,7 +63,7 @@ const REFUSED_KEYS: [(&str, &str); 4] = [
 /// Runs the sweeps and writes frequency_response.csv/.json (and the figure).
 /// Everything is checked before the first run: nothing is written for bad input.
 pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
-    let builder = tables::case_builder(&args.case)?;
+    let builder = args.case.case_builder()?;
     for (key, why) in REFUSED_KEYS {
         if builder.is_set(key) {
             let given = args
@@ -62,7 +96,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
             suggestion: None,
         });
     }
-    tables::print_warnings(&warnings);
+    terminal::print_warnings(&warnings);
     let out = args.case.out_dir("out/frequency-response");
     let rd = deasim_study::folder::ResultDir::open(
         &out,

@@ -1,9 +1,13 @@
-//! `deasim study`, `deasim merge` and the study glue shared with `deasim reproduce`:
-//! the terminal side (progress bar, SIGINT/SIGTERM, printed estimate and warnings, the
-//! resume command) of the engine in [`deasim_study::run`].
+//! `deasim study`: runs a parameter study (a study TOML file, or `paper`), whole or
+//! one shard, with its figures and report; and the study glue shared with `deasim
+//! merge` and `deasim reproduce`: the terminal side (printed estimate and warnings,
+//! progress bar) of the engine in [`deasim_study::run`].
 
+use crate::args::{CaseFlags, DesignArgs, FigureArgs};
+use crate::terminal::{interrupted, on_bar, progress_bar, stop_flag};
 use anyhow::{Context, Result};
-use deasim::ranking::{self, DesignSettings, Ranking};
+use clap::Args;
+use deasim::ranking::{self, DesignSettings};
 use deasim::study::{PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
 use deasim_study::cases::{design_rows, CaseRecord};
@@ -11,12 +15,173 @@ use deasim_study::figure_data::{write_group_data, write_index, FigureIndex, MAX_
 use deasim_study::folder::{IfExists, ResultDir};
 use deasim_study::ranking_files::write_ranking;
 use deasim_study::records::case_json;
-use deasim_study::run::{run_study, Progress, RunSettings, ShardSpec, Start};
+use deasim_study::run::{run_study, RunSettings, ShardSpec, Start};
 use deasim_study::warnings::{estimate, plausibility_warnings};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+
+/// `deasim study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// A study TOML file, or `paper` for the built-in Table A1 study.
+    study: String,
+    /// Case flags: set on top of the study's `[baseline]` for every case (as they
+    /// override a case file in `simulate`); a flag for a key the study varies is
+    /// refused. `--preload` of the `paper` study chooses its preload mode.
+    #[command(flatten)]
+    case: CaseFlags,
+    /// Largest number of cases a study may plan (a bigger plan is refused before it
+    /// is built).
+    #[arg(long, default_value_t = deasim::study::DEFAULT_MAX_CASES)]
+    max_cases: usize,
+    /// Output folder for cases.csv and study.json.
+    #[arg(long, default_value = "out/study")]
+    out: PathBuf,
+    /// Worker threads (0: all cores). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Also write each case's trajectory.csv, spectrum.csv and indicators.json under cases/ID/.
+    #[arg(long)]
+    save_trajectories: bool,
+    /// Continue an interrupted study in --out: only the cases missing from its journal run.
+    #[arg(long, conflicts_with = "force")]
+    resume: bool,
+    /// Start over in a non-empty --out (removes only files deasim wrote; refuses a
+    /// folder holding others).
+    #[arg(long)]
+    force: bool,
+    /// Run only shard K of N of the planned cases (round-robin by case id: the cases
+    /// with id mod N = K - 1), for a cluster; `deasim merge` puts the shards back
+    /// together. Figures are drawn at merge time (`merge --plot`).
+    #[arg(long, value_name = "K/N", conflicts_with_all = ["plot", "report", "shard_from_env"])]
+    shard: Option<String>,
+    /// --shard from a Slurm array task: K = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1,
+    /// N = SLURM_ARRAY_TASK_COUNT (so `--array=1-N` and `--array=0-(N-1)` both work).
+    #[arg(long, conflicts_with_all = ["plot", "report"])]
+    shard_from_env: bool,
+    /// Rank the study and draw, per parameter group of at most 10 cases, the paper's
+    /// four-panel set (spectrum, indicators, steady-state detail, phase), the radar
+    /// charts and the comprehensive radar into --out/figures.
+    #[arg(long)]
+    plot: bool,
+    /// Also write --out/report/index.html (implies --plot).
+    #[arg(long)]
+    report: bool,
+    #[command(flatten)]
+    design: DesignArgs,
+    #[command(flatten)]
+    figures: FigureArgs,
+}
+
+/// Runs the study (or its shard), writes its folder, prints what it did.
+pub fn run(args: &StudyArgs) -> Result<()> {
+    check_threads(args.threads)?;
+    let pairs = args.case.pairs();
+    let study = load_study(&args.study, &pairs)?;
+    let opts = RunOptions {
+        threads: args.threads,
+        quiet: args.quiet,
+        max_cases: args.max_cases,
+    };
+    let if_exists = deasim_study::folder::IfExists::from_flags(args.resume, args.force);
+    let shard = if args.shard_from_env {
+        let var = |n: &str| std::env::var(n).ok();
+        Some(deasim_study::shard::Shard::from_slurm(
+            var("SLURM_ARRAY_TASK_ID").as_deref(),
+            var("SLURM_ARRAY_TASK_COUNT").as_deref(),
+            var("SLURM_ARRAY_TASK_MIN").as_deref(),
+            var("SLURM_ARRAY_TASK_MAX").as_deref(),
+        )?)
+    } else {
+        args.shard
+            .as_deref()
+            .map(str::parse::<deasim_study::shard::Shard>)
+            .transpose()?
+    };
+    let shard = shard.map(|shard| deasim_study::run::ShardSpec {
+        shard,
+        source: deasim_study::shard::StudySource {
+            study: if args.study == "paper" {
+                args.study.clone()
+            } else {
+                std::path::Path::new(&args.study)
+                    .canonicalize()
+                    .map_or(args.study.clone(), |p| p.display().to_string())
+            },
+            case_flags: pairs
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect(),
+        },
+    });
+
+    // Options are validated before any case runs.
+    let plot_opts = args.figures.options()?;
+    let settings = args.design.settings()?;
+    let plot_opts = if args.report {
+        deasim_plot::figures::PlotOptions {
+            format: plot_opts.format.with_svg(),
+            ..plot_opts
+        }
+    } else {
+        plot_opts
+    };
+    let plot = (args.plot || args.report).then_some((&plot_opts, &settings));
+    let started = std::time::Instant::now();
+    let (records, rd) = run_study_command(
+        &study,
+        &args.out,
+        &opts,
+        if_exists,
+        args.save_trajectories,
+        plot,
+        shard.as_ref(),
+    )?;
+    // The folder is complete (report and manifest) before anything is printed, so
+    // a closed standard output cannot leave it unfinished.
+    let report = if args.report {
+        Some(deasim_plot::report::write_report(
+            &args.out,
+            &format!("deasim study — {}", study.name),
+            None,
+            &[deasim_plot::report::ReportStudy {
+                heading: study.name.clone(),
+                dir: args.out.clone(),
+            }],
+        )?)
+    } else {
+        None
+    };
+    rd.finish()?;
+    let failed = records.iter().filter(|r| r.status != "ok").count();
+    println!(
+        "study '{}'{}: {} cases ({} not ok) in {:.2} s → {}",
+        study.name,
+        shard
+            .as_ref()
+            .map(|s| format!(", shard {}", s.shard))
+            .unwrap_or_default(),
+        records.len(),
+        failed,
+        started.elapsed().as_secs_f64(),
+        args.out.join("cases.csv").display()
+    );
+    for r in records.iter().filter(|r| r.status != "ok") {
+        println!(
+            "  case {} ({} {}): {} — {}",
+            r.case_id, r.group, r.value, r.status, r.reason
+        );
+    }
+    if plot.is_some() {
+        println!("  figures in {}", args.out.join("figures").display());
+    }
+    if let Some((path, n)) = report {
+        println!("  report ({n} figures): {}", path.display());
+    }
+    Ok(())
+}
 
 /// How to run a study.
 pub struct RunOptions {
@@ -46,21 +211,6 @@ pub fn check_threads(threads: usize) -> Result<()> {
         ));
     }
     Ok(())
-}
-
-/// The flag set by SIGINT or SIGTERM (installed on first use; a second signal exits
-/// at once with 130).
-pub fn stop_flag() -> &'static AtomicBool {
-    static STOP: AtomicBool = AtomicBool::new(false);
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let _ = ctrlc::set_handler(|| {
-            if STOP.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-        });
-    });
-    &STOP
 }
 
 /// Sets the case flags of the command line on top of the study's `[baseline]` for
@@ -106,59 +256,6 @@ pub fn apply_case_flags(study: &mut Study, pairs: &[(&str, &str)], paper: bool) 
     Ok(())
 }
 
-/// Refuses an `--out` folder that holds the input file (`--force` would remove it).
-pub fn check_input_outside(input: &Path, out: &Path) -> Result<()> {
-    let (Ok(input), Ok(out)) = (input.canonicalize(), out.canonicalize()) else {
-        return Ok(());
-    };
-    if input.starts_with(&out) {
-        anyhow::bail!(deasim::Error::invalid(
-            "out",
-            &out.display().to_string(),
-            "holds the input file: choose another --out"
-        ));
-    }
-    Ok(())
-}
-
-/// The command line that continues an interrupted study: this one, with `--resume`
-/// instead of `--force`.
-fn resume_command() -> String {
-    let mut args: Vec<String> = std::env::args()
-        .skip(1)
-        .filter(|a| a != "--force")
-        .collect();
-    if !args.iter().any(|a| a == "--resume") {
-        args.push("--resume".into());
-    }
-    let quoted: Vec<String> = args
-        .iter()
-        .map(|a| {
-            if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$\\`".contains(c)) {
-                format!("'{}'", a.replace('\'', "'\\''"))
-            } else {
-                a.clone()
-            }
-        })
-        .collect();
-    format!("deasim {}", quoted.join(" "))
-}
-
-/// A progress bar of `len` cases on stderr when it is a terminal (hidden otherwise).
-pub fn progress_bar(len: usize, name: &str, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let b = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
-    b.set_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    b.set_message(name.to_string());
-    b
-}
-
 /// The study named on the command line: `paper` (its preload mode from `--preload`)
 /// or a study file, with the case flags `pairs` set on top of its baseline.
 pub fn load_study(arg: &str, pairs: &[(&str, &str)]) -> Result<Study> {
@@ -173,25 +270,6 @@ pub fn load_study(arg: &str, pairs: &[(&str, &str)]) -> Result<Study> {
     };
     apply_case_flags(&mut study, pairs, arg == "paper")?;
     Ok(study)
-}
-
-/// An engine error as the CLI reports it: a stopped run becomes the interruption
-/// message with the command that continues it.
-pub fn interrupted(e: deasim_study::Error) -> anyhow::Error {
-    match e {
-        e @ deasim_study::Error::Stopped { .. } => anyhow::Error::new(
-            deasim_study::Error::Interrupted(format!("{e}; continue with: {}", resume_command())),
-        ),
-        e => e.into(),
-    }
-}
-
-/// The engine's progress on a progress bar.
-pub fn on_bar(bar: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
-    move |p| match p {
-        Progress::Started { saved, .. } => bar.inc(saved as u64),
-        Progress::CaseDone(_) => bar.inc(1),
-    }
 }
 
 /// `deasim study`: plans `study`, opens `dir` (lock, `if_exists`), prints the
@@ -323,140 +401,4 @@ pub fn study_plots(
     std::fs::create_dir_all(&fig).with_context(|| format!("cannot create {}", fig.display()))?;
     write_index(&fig, &index)?;
     Ok(deasim_plot::figures::study_figures(dir, plot)?)
-}
-
-/// Parses the design options of the CLI.
-pub fn design_settings(weights: Option<&str>, directions: Option<&str>) -> Result<DesignSettings> {
-    let mut s = DesignSettings::default();
-    if let Some(w) = weights {
-        s.set_weights(w)?;
-    }
-    if let Some(d) = directions {
-        s.set_directions(d)?;
-    }
-    Ok(s)
-}
-
-/// A text table of a ranking (top `n`).
-pub fn ranking_table(ranking: &Ranking, n: usize) -> String {
-    use std::fmt::Write;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "  {:>4}  {:<14} {:<12} {:>7} {:>7}",
-        "rank", "parameter", "value", "score", "area"
-    );
-    for (i, r) in ranking.global.iter().take(n).enumerate() {
-        let _ = writeln!(
-            s,
-            "  {:>4}  {:<14} {:<12} {:>7.4} {:>7.4}",
-            i + 1,
-            r.group,
-            r.label,
-            r.score,
-            r.area
-        );
-    }
-    let _ = writeln!(
-        s,
-        "  parameters by influence (spread of score across their values):"
-    );
-    for (i, inf) in ranking.influence.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "  {:>4}  {:<14} spread {:.4}, best value {} (comprehensive score {:.4})",
-            i + 1,
-            inf.group,
-            inf.spread,
-            inf.best_label,
-            inf.comprehensive_score
-        );
-    }
-    s
-}
-
-/// Refuses an output folder that is one of the shard folders, or inside one, or
-/// holds one (`--force` would remove it).
-fn check_out_apart(out: &Path, shards: &[PathBuf]) -> Result<()> {
-    // The nearest existing ancestor, resolved, and the rest (a new folder).
-    let mut rest = Vec::new();
-    let mut at = out;
-    let o = loop {
-        if let Ok(c) = at.canonicalize() {
-            break rest.iter().rev().fold(c, |p: PathBuf, n| p.join(n));
-        }
-        match (at.parent(), at.file_name()) {
-            (Some(parent), Some(name)) => {
-                rest.push(name.to_os_string());
-                at = if parent.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    parent
-                };
-            }
-            _ => return Ok(()),
-        }
-    };
-    for d in shards {
-        let Ok(d) = d.canonicalize() else { continue };
-        if o.starts_with(&d) || d.starts_with(&o) {
-            anyhow::bail!(deasim::Error::invalid(
-                "out",
-                &out.display().to_string(),
-                &format!(
-                    "is or holds the shard folder {}: choose another output folder",
-                    d.display()
-                )
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// `deasim merge`: checks the shard folders ([`deasim_study::merge::check_shards`]),
-/// writes the merged study into `out` and, with `plot`, re-runs the cases the figures
-/// need (planned again from the shards' source, which must give the same
-/// `study.json`) and draws them. The folder is returned unfinished.
-pub fn merge_command(
-    out: &Path,
-    shards: &[PathBuf],
-    if_exists: IfExists,
-    opts: &RunOptions,
-    plot: Option<(&PlotOptions, &DesignSettings)>,
-) -> Result<(deasim_study::merge::ShardSet, ResultDir)> {
-    let set = deasim_study::merge::check_shards(shards)?;
-    check_out_apart(out, shards)?;
-    let rd = ResultDir::open(out, if_exists, false)?;
-    deasim_study::merge::write_merged(out, &set)?;
-    if let Some((plot, settings)) = plot {
-        let first = &set.shards[0];
-        let pairs: Vec<(&str, &str)> = first
-            .source
-            .case_flags
-            .iter()
-            .map(|(k, v)| (k.as_str(), v.as_str()))
-            .collect();
-        let study = load_study(&first.source.study, &pairs)?;
-        let plan = study.plan_limited(first.cases.max(opts.max_cases))?;
-        if deasim_study::study_file::study_json(&study, &plan)? != set.study_json {
-            anyhow::bail!(deasim_study::Error::Shards(format!(
-                "--plot re-runs the cases of the figures from the shards' study {}, but it no longer plans the study.json of the shards (was the file changed?): restore it, or merge without --plot",
-                first.source.study
-            )));
-        }
-        let keep = figure_cases(&plan, false, true);
-        let redo: Vec<PlannedCase> = plan.iter().filter(|p| keep(p)).cloned().collect();
-        let stop = stop_flag();
-        let bar = progress_bar(redo.len(), &study.name, opts.quiet);
-        let outcomes = deasim::study::run_until(&redo, opts.threads, &keep, &|_| bar.inc(1), stop)?;
-        bar.finish_and_clear();
-        if stop.load(Ordering::SeqCst) {
-            anyhow::bail!(deasim_study::Error::Interrupted(format!(
-                "interrupted: the merged cases are in {} but not its figures; merge again",
-                out.display()
-            )));
-        }
-        study_plots(out, &study, &outcomes, &set.records, plot, settings)?;
-    }
-    Ok((set, rd))
 }

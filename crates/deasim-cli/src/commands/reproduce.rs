@@ -1,12 +1,15 @@
-//! `deasim reproduce`: the paper's whole study, ranked, with the data of every figure
+//! `deasim reproduce`: runs the paper's whole study, ranked, with the data of every figure
 //! (Figs. 2–11) in both preload modes, and a comparison with the paper's findings.
 //!
 //! Each mode's folder is a journaled study folder run by the same engine as `deasim
 //! study` ([`deasim_study::run::run_study`]), so an interrupted reproduce continues
 //! with `--resume`.
 
-use crate::study_cmd::{interrupted, on_bar, progress_bar, ranking_table, stop_flag, RunOptions};
+use crate::args::{DesignArgs, FigureArgs};
+use crate::commands::study::{check_threads, RunOptions};
+use crate::terminal::{interrupted, on_bar, progress_bar, ranking_table, stop_flag};
 use anyhow::{Context, Result};
+use clap::Args;
 use deasim::model::Preload;
 use deasim::ranking::{self, DesignSettings, Ranking};
 use deasim::study::{CaseOutcome, PlannedCase, Study};
@@ -18,8 +21,59 @@ use deasim_study::ranking_files::write_ranking;
 use deasim_study::run::{run_study, RunSettings, Start};
 use deasim_study::study_file::STUDY_FILE;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// `deasim reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output folder.
+    #[arg(long, default_value = "out/reproduce")]
+    out: PathBuf,
+    /// Replace the results in a non-empty --out (only files deasim wrote).
+    #[arg(long)]
+    force: bool,
+    /// Continue an interrupted reproduce in --out: only the cases missing from its
+    /// journals run.
+    #[arg(long, conflicts_with = "force")]
+    resume: bool,
+    #[command(flatten)]
+    design: DesignArgs,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    #[command(flatten)]
+    figures: FigureArgs,
+}
+
+/// Runs both modes into --out, prints where.
+pub fn run(args: &ReproduceArgs) -> Result<()> {
+    check_threads(args.threads)?;
+    let settings = args.design.settings()?;
+    let opts = RunOptions {
+        threads: args.threads,
+        quiet: args.quiet,
+        max_cases: deasim::study::DEFAULT_MAX_CASES,
+    };
+    let mut plot = args.figures.options()?;
+    // The report inlines the SVGs.
+    plot.format = plot.format.with_svg();
+    let rd = deasim_study::folder::ResultDir::open(
+        &args.out,
+        deasim_study::folder::IfExists::from_flags(args.resume, args.force),
+        true,
+    )?;
+    run_modes(&args.out, &opts, &settings, &plot, args.resume)?;
+    rd.finish()?;
+    println!(
+        "wrote {} (see summary.md and report/index.html)",
+        args.out.display()
+    );
+    Ok(())
+}
 
 /// The preload modes, as folder names.
 pub use deasim_study::folder::REPRODUCE_MODES as MODES;
@@ -273,7 +327,7 @@ fn mode_summary(
 
 /// Runs everything and writes `out/{dead-load,released}/…` and `out/summary.md`;
 /// `resume` continues the journals of an interrupted run.
-pub fn run(
+fn run_modes(
     out: &Path,
     opts: &RunOptions,
     settings: &DesignSettings,

@@ -1,10 +1,29 @@
-//! `deasim simulate`.
+//! `deasim simulate`: simulates one actuator and writes its trajectory, indicators and
+//! spectrum (and figures), with a summary on the terminal.
 
-use crate::cli::{SimulateArgs, SimulateCommand};
-use crate::tables;
+use crate::args::{FigureArgs, SimulateArgs};
+use crate::terminal;
 use anyhow::Result;
+use clap::Args;
 use deasim::case::{CaseBuilder, RawValue};
 use deasim::simulate::{simulate, Case};
+
+/// `deasim simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateCommand {
+    /// The case.
+    #[command(flatten)]
+    pub case: SimulateArgs,
+    /// Also draw time, transient, steady-state, phase and spectrum figures into --out.
+    #[arg(long)]
+    pub plot: bool,
+    /// Replace the results in a non-empty --out (only files deasim wrote).
+    #[arg(long)]
+    pub force: bool,
+    /// Figure options.
+    #[command(flatten)]
+    pub figures: FigureArgs,
+}
 
 /// The case of a command line: the `--config` file first, then the flags over it.
 /// Everything is validated here, before any file is touched.
@@ -24,7 +43,7 @@ pub fn build_case(args: &SimulateArgs) -> Result<Case> {
 pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let args = &cmd.case;
     let case = build_case(args)?;
-    tables::print_warnings(&tables::case_warnings(args, &case)?);
+    terminal::print_warnings(&terminal::case_warnings(args, &case)?);
     let plot = cmd.figures.options()?;
     let out = args.out_dir("out/simulate");
     let rd = deasim_study::folder::ResultDir::open(
@@ -44,7 +63,7 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
             serde_json::to_string_pretty(&deasim_study::records::indicators_json(&case, &sim))?
         );
     } else {
-        print!("{}", tables::summary(&case, &sim, &written));
+        print!("{}", terminal::summary(&case, &sim, &written));
     }
     Ok(())
 }

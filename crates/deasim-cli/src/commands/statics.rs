@@ -1,9 +1,42 @@
-//! `deasim statics`: the static voltage–stretch curve, pull-in and natural frequency
-//! (the library's [`deasim::statics`]), its files and its figure.
+//! `deasim statics`: computes the static voltage–stretch curve, pull-in and natural
+//! frequency (the library's [`deasim::statics`]), with its files and its figure.
 
-use crate::cli::StaticsArgs;
-use crate::tables;
+use crate::terminal;
 use anyhow::Result;
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+/// `deasim statics`.
+pub struct StaticsArgs {
+    /// Material: preset name or material TOML file. [default: VHB4910]
+    #[arg(long)]
+    pub material: Option<String>,
+    /// Equi-biaxial pre-stretch ratio (>= 1). [default: 1.6]
+    #[arg(long, allow_hyphen_values = true)]
+    pub prestretch: Option<String>,
+    /// Half-thickness H0. [default: 1mm]
+    #[arg(long, allow_hyphen_values = true)]
+    pub thickness: Option<String>,
+    /// Half-length L0 (enters the natural frequency). [default: 40mm]
+    #[arg(long, allow_hyphen_values = true)]
+    pub length: Option<String>,
+    /// dead-load or released. [default: dead-load]
+    #[arg(long)]
+    pub preload: Option<String>,
+    /// Write the whole curve to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub curve: Option<PathBuf>,
+    /// Also draw the curve (needs --curve; written next to it as .svg/.png).
+    #[arg(long, requires = "curve")]
+    pub plot: bool,
+    /// Image format of the figure: svg, png or both (SVG is always written).
+    #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
+    pub format: deasim_plot::plot::Format,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Computes and prints the statics of a design; writes the curve (and its figure).
 pub fn run(args: &StaticsArgs) -> Result<()> {
@@ -45,7 +78,7 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
             "this design gives a result that is not a finite number; check the material and geometry"
         ));
     }
-    tables::print_warnings(&b.plausibility(&case));
+    terminal::print_warnings(&b.plausibility(&case));
     let v = serde_json::json!({
         "material": case.material.name(),
         "prestretch": case.prestretch,
@@ -109,7 +142,7 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
         match peak {
             Some(p) => println!(
                 "{} at λp = {} ({}): pull-in at E = {:.4e} V/m, V0 = {} ({} across the film), λ = {:.4} (in-plane {:.4}); natural frequency at 0 V {:.2} Hz",
-                case.material.name(), case.prestretch, case.preload, p.field, tables::si(p.field * h0, "V"), tables::si(2.0 * p.field * h0, "V"), p.lambda, p.in_plane_stretch(), model.natural_frequency_hz()
+                case.material.name(), case.prestretch, case.preload, p.field, terminal::si(p.field * h0, "V"), terminal::si(2.0 * p.field * h0, "V"), p.lambda, p.in_plane_stretch(), model.natural_frequency_hz()
             ),
             None => println!(
                 "{} at λp = {} ({}): no static pull-in down to λ = {:.3e} (strain stiffening); natural frequency at 0 V {:.2} Hz",

@@ -1,0 +1,12 @@
+//! One module per command of `deasim`: its arguments and its `run`.
+
+pub mod frequency_response;
+pub mod materials;
+pub mod merge;
+pub mod plot;
+pub mod prestress;
+pub mod rank;
+pub mod reproduce;
+pub mod simulate;
+pub mod statics;
+pub mod study;
