@@ -161,7 +161,7 @@ impl SimulateArgs {
 
 impl SimulateArgs {
     /// The settings of a command line's case as a builder: the `--config` file, then
-    /// the flags over it (what `commands::simulate::build_case` builds), so that a
+    /// the flags over it (what `simulate` builds), so that a
     /// command can ask which keys were given, and whether as plain numbers.
     pub fn case_builder(&self) -> Result<CaseBuilder> {
         let mut builder = CaseBuilder::new();

@@ -1,7 +1,6 @@
 //! Human-readable terminal output: warnings, the tables and summaries of the
 //! commands, and the progress bar and SIGINT/SIGTERM glue of the study commands.
 
-use crate::args::SimulateArgs;
 use deasim::case::Warning;
 use deasim::material::{ConstitutiveLaw, Material};
 use deasim::ranking::Ranking;
@@ -14,12 +13,6 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use deasim::units::format_si as si;
-
-/// The plausibility warnings of `case`, built from `args` (a unit suggestion only for
-/// values typed as plain numbers).
-pub fn case_warnings(args: &SimulateArgs, case: &Case) -> anyhow::Result<Vec<Warning>> {
-    Ok(args.case_builder()?.plausibility(case))
-}
 
 /// Prints each warning on stderr as `warning: …`.
 pub fn print_warnings(warnings: &[Warning]) {

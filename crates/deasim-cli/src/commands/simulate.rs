@@ -5,8 +5,7 @@ use crate::args::{FigureArgs, SimulateArgs};
 use crate::terminal;
 use anyhow::Result;
 use clap::Args;
-use deasim::case::{CaseBuilder, RawValue};
-use deasim::simulate::{simulate, Case};
+use deasim::simulate::simulate;
 
 /// `deasim simulate`.
 #[derive(Debug, Args)]
@@ -25,25 +24,14 @@ pub struct SimulateCommand {
     pub figures: FigureArgs,
 }
 
-/// The case of a command line: the `--config` file first, then the flags over it.
-/// Everything is validated here, before any file is touched.
-pub fn build_case(args: &SimulateArgs) -> Result<Case> {
-    let mut builder = CaseBuilder::new();
-    if let Some(path) = &args.config {
-        builder.merge_toml_file(path)?;
-    }
-    for (key, value) in args.pairs() {
-        // The library's error names the key, the value and the accepted range.
-        builder.set(key, &RawValue::Text(value.to_string()), None)?;
-    }
-    Ok(builder.build()?)
-}
-
 /// Builds the case, runs it, writes the files, prints a summary.
 pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let args = &cmd.case;
-    let case = build_case(args)?;
-    terminal::print_warnings(&terminal::case_warnings(args, &case)?);
+    // One builder for the case and its warnings: the `--config` file is read once.
+    // Everything is validated here, before any file is touched.
+    let builder = args.case_builder()?;
+    let case = builder.build()?;
+    terminal::print_warnings(&builder.plausibility(&case));
     let plot = cmd.figures.options()?;
     let out = args.out_dir("out/simulate");
     let rd = deasim_study::folder::ResultDir::open(

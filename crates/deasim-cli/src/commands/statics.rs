@@ -68,7 +68,7 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
     if let Some(p) = peak {
         printed.extend([
             ("critical field", p.field),
-            ("critical voltage", 2.0 * p.field * h0),
+            ("critical voltage", p.field * h0),
         ]);
     }
     if let Some((what, x)) = printed.iter().find(|(_, x)| !x.is_finite()) {
