@@ -33,7 +33,7 @@ mkfifo fifo
 run() {
     local out code
     out=$("$D" "$@" 2>&1 >/dev/null); code=$?
-    printf '| `deasim %s` | %s | `%s` |\n' "$*" "$code" "$(printf '%s' "$out" | head -1 | sed 's/|/\\|/g')"
+    printf '| `deasim %s` | %s | `` %s `` |\n' "$*" "$code" "$(printf '%s' "$out" | head -1 | sed 's/|/\\|/g')"
 }
 echo '| command | exit | message |'
 echo '|---|---|---|'
@@ -121,4 +121,14 @@ run rank full/something --weights Q=1
 run rank full/something --weights As=-1
 run rank full/something --weights Mp=inf
 run rank full/something --directions As=up
+"$D" study voltage-study.toml --shard 1/2 --out shard1 --quiet >/dev/null 2>&1
+"$D" study voltage-study.toml --shard 1/3 --out other1 --quiet >/dev/null 2>&1
+run study voltage-study.toml --shard 4/3 --out s4
+run study voltage-study.toml --shard 0/3 --out s0
+run study voltage-study.toml --shard-from-env --out senv
+run study voltage-study.toml --shard 1/2 --plot --out sp
+run merge merged shard1
+run merge merged shard1 other1
+run merge merged shard1 shard1
+run merge merged empty
 rm -rf "$work"
