@@ -6,10 +6,13 @@
 //!
 //! Titles and legends name parameters by the paper's symbols (λp, L0, H0, V0, f, ζ).
 
+use crate::cases::{design_rows, CaseRecord};
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
+use crate::ranking_files::write_ranking;
 use crate::records::case_json;
-use deasim::study::CaseOutcome;
+use deasim::ranking::DesignSettings;
+use deasim::study::{CaseOutcome, PlannedCase, Study};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::path::Path;
@@ -464,6 +467,87 @@ pub fn read_index(fig: &Path) -> Result<FigureIndex> {
         plain_file_name("prefix", &g.prefix)
             .map_err(|e| e.context(format!("{}: group '{}'", p.display(), g.group)))?;
     }
+    Ok(index)
+}
+
+/// The cases whose trajectories a study keeps in memory: all with
+/// `save_trajectories`; with `plot`, those of the main space in groups of at most
+/// [`MAX_OVERLAY`] cases (the ones drawn).
+pub fn figure_cases(
+    plan: &[PlannedCase],
+    save_trajectories: bool,
+    plot: bool,
+) -> impl Fn(&PlannedCase) -> bool + Sync {
+    // Group sizes once: `keep` runs for every case, and a factorial has thousands.
+    let mut sizes: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for p in plan {
+        *sizes.entry(p.group.clone()).or_default() += 1;
+    }
+    move |p: &PlannedCase| {
+        save_trajectories
+            || (plot
+                && p.modulator.is_none()
+                && sizes.get(&p.group).copied().unwrap_or(0) <= MAX_OVERLAY)
+    }
+}
+
+/// What a study run with `--plot` writes besides its cases, before anything is drawn:
+/// the ranking files ([`crate::ranking_files::write_ranking`]) and the figure data of
+/// every group of at most [`MAX_OVERLAY`] cases of the main space (traces of the cases
+/// in `outcomes`, which must hold those groups' kept cases, see [`figure_cases`]), and
+/// `figures/index.json`. The figures are then drawn from the folder alone
+/// (`deasim_plot::figures::study_figures`). Returns the index.
+pub fn write_study_figure_data(
+    dir: &Path,
+    study: &Study,
+    outcomes: &[CaseOutcome],
+    records: &[CaseRecord],
+    settings: &DesignSettings,
+    steady_window: f64,
+) -> Result<FigureIndex> {
+    let ranking = deasim::ranking::rank(&design_rows(records, None), settings)?;
+    write_ranking(dir, &ranking)?;
+    let fig = dir.join("figures");
+    let mut index = FigureIndex {
+        study: study.name.clone(),
+        paper_numbers: false,
+        groups: Vec::new(),
+        baseline: case_json(&study.baseline_case()?),
+    };
+    let mut groups: Vec<&str> = Vec::new();
+    for o in outcomes.iter().filter(|o| o.planned.modulator.is_none()) {
+        if !groups.contains(&o.planned.group.as_str()) {
+            groups.push(&o.planned.group);
+        }
+    }
+    for g in groups {
+        let cases: Vec<&deasim::study::CaseOutcome> =
+            outcomes.iter().filter(|o| o.planned.group == g).collect();
+        // The group's size in the study, not in this run (a resumed run holds fewer).
+        if records.iter().filter(|r| r.group == g).count() > MAX_OVERLAY {
+            continue;
+        }
+        let prefix: String = g
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        index.groups.push(write_group_data(
+            &fig,
+            &prefix,
+            g,
+            &cases,
+            false,
+            steady_window,
+        )?);
+    }
+    std::fs::create_dir_all(&fig).map_err(io("cannot create", &fig))?;
+    write_index(&fig, &index)?;
     Ok(index)
 }
 

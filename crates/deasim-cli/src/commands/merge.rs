@@ -3,13 +3,14 @@
 //! draws its figures.
 
 use crate::args::{DesignArgs, FigureArgs};
-use crate::commands::study::{check_threads, figure_cases, load_study, study_plots, RunOptions};
+use crate::commands::study::{check_threads, load_study, study_plots, RunOptions};
 use crate::terminal::{progress_bar, stop_flag};
 use anyhow::Result;
 use clap::Args;
 use deasim::ranking::DesignSettings;
 use deasim::study::PlannedCase;
 use deasim_plot::figures::PlotOptions;
+use deasim_study::figure_data::figure_cases;
 use deasim_study::folder::{IfExists, ResultDir};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;

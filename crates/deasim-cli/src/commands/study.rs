@@ -5,16 +5,14 @@
 
 use crate::args::{CaseFlags, DesignArgs, FigureArgs};
 use crate::terminal::{interrupted, on_bar, progress_bar, stop_flag};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
-use deasim::ranking::{self, DesignSettings};
+use deasim::ranking::DesignSettings;
 use deasim::study::{PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
-use deasim_study::cases::{design_rows, CaseRecord};
-use deasim_study::figure_data::{write_group_data, write_index, FigureIndex, MAX_OVERLAY};
+use deasim_study::cases::CaseRecord;
+use deasim_study::figure_data::{figure_cases, write_study_figure_data};
 use deasim_study::folder::{IfExists, ResultDir};
-use deasim_study::ranking_files::write_ranking;
-use deasim_study::records::case_json;
 use deasim_study::run::{run_study, RunSettings, ShardSpec, Start};
 use deasim_study::warnings::{estimate, plausibility_warnings};
 use std::path::{Path, PathBuf};
@@ -325,30 +323,8 @@ pub fn run_study_command(
     Ok((records, rd))
 }
 
-/// The cases whose trajectories a study keeps in memory: all with
-/// `save_trajectories`; with `plot`, those of the main space in groups of at most
-/// [`MAX_OVERLAY`] cases (the ones drawn).
-pub fn figure_cases(
-    plan: &[PlannedCase],
-    save_trajectories: bool,
-    plot: bool,
-) -> impl Fn(&PlannedCase) -> bool + Sync {
-    // Group sizes once: `keep` runs for every case, and a factorial has thousands.
-    let mut sizes: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-    for p in plan {
-        *sizes.entry(p.group.clone()).or_default() += 1;
-    }
-    move |p: &PlannedCase| {
-        save_trajectories
-            || (plot
-                && p.modulator.is_none()
-                && sizes.get(&p.group).copied().unwrap_or(0) <= MAX_OVERLAY)
-    }
-}
-
-/// Figure data, ranking files and figures of a study run with `--plot`: one panel
-/// set per group of at most [`MAX_OVERLAY`] cases of the main space (traces only for
-/// the cases simulated in this run), radars and the comprehensive radar.
+/// Ranking files, figure data ([`deasim_study::figure_data::write_study_figure_data`])
+/// and figures of a study run with `--plot`.
 pub fn study_plots(
     dir: &Path,
     study: &Study,
@@ -357,48 +333,6 @@ pub fn study_plots(
     plot: &PlotOptions,
     settings: &DesignSettings,
 ) -> Result<Vec<PathBuf>> {
-    let ranking = ranking::rank(&design_rows(records, None), settings)?;
-    write_ranking(dir, &ranking)?;
-    let fig = dir.join("figures");
-    let mut index = FigureIndex {
-        study: study.name.clone(),
-        paper_numbers: false,
-        groups: Vec::new(),
-        baseline: case_json(&study.baseline_case()?),
-    };
-    let mut groups: Vec<&str> = Vec::new();
-    for o in outcomes.iter().filter(|o| o.planned.modulator.is_none()) {
-        if !groups.contains(&o.planned.group.as_str()) {
-            groups.push(&o.planned.group);
-        }
-    }
-    for g in groups {
-        let cases: Vec<&deasim::study::CaseOutcome> =
-            outcomes.iter().filter(|o| o.planned.group == g).collect();
-        // The group's size in the study, not in this run (a resumed run holds fewer).
-        if records.iter().filter(|r| r.group == g).count() > MAX_OVERLAY {
-            continue;
-        }
-        let prefix: String = g
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '-' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect();
-        index.groups.push(write_group_data(
-            &fig,
-            &prefix,
-            g,
-            &cases,
-            false,
-            plot.steady_window,
-        )?);
-    }
-    std::fs::create_dir_all(&fig).with_context(|| format!("cannot create {}", fig.display()))?;
-    write_index(&fig, &index)?;
+    write_study_figure_data(dir, study, outcomes, records, settings, plot.steady_window)?;
     Ok(deasim_plot::figures::study_figures(dir, plot)?)
 }
