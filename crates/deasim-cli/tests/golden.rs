@@ -60,66 +60,6 @@ fn a_released_simulation_writes_the_golden_indicators() {
     check(&dir.join("s/spectrum.csv"), "released_spectrum.csv");
 }
 
-/// Masks the wall times a summary states (`in 8.1 s;`, `Total wall time: 12.0 s.`),
-/// the only bytes of a result folder that differ between two runs.
-fn mask_times(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(i) = rest.find(|c: char| c.is_ascii_digit()) {
-        let (head, tail) = rest.split_at(i);
-        let n = tail
-            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
-            .unwrap_or(tail.len());
-        let timed = (head.ends_with(") in ") && tail[n..].starts_with(" s;"))
-            || (head.ends_with("Total wall time: ") && tail[n..].starts_with(" s."));
-        out.push_str(head);
-        out.push_str(if timed { "T" } else { &tail[..n] });
-        rest = &tail[n..];
-    }
-    out.push_str(rest);
-    out
-}
-
-/// `sha256  path` of every file under `root`, sorted by path. Left out: the
-/// manifest (derived from the others), the folder lock and the journal (written in completion order,
-/// which depends on the threads; its records reach `cases.csv`, which is compared).
-fn digest(root: &Path) -> String {
-    use sha2::{Digest, Sha256};
-    fn walk(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else {
-                out.push(p);
-            }
-        }
-    }
-    let mut files = Vec::new();
-    walk(root, &mut files);
-    let mut lines: Vec<String> = files
-        .iter()
-        .filter_map(|p| {
-            let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
-            let name = p.file_name().unwrap().to_string_lossy();
-            if name == "manifest.json" || name == "journal.jsonl" || name.starts_with('.') {
-                return None;
-            }
-            let mut bytes = std::fs::read(p).unwrap();
-            if rel.ends_with("summary.md") || rel.ends_with(".html") {
-                bytes = mask_times(&String::from_utf8(bytes).unwrap()).into_bytes();
-            }
-            let hex: String = Sha256::digest(&bytes)
-                .iter()
-                .map(|b| format!("{b:02x}"))
-                .collect();
-            Some(format!("{hex}  {rel}"))
-        })
-        .collect();
-    lines.sort_by(|a, b| a[66..].cmp(&b[66..]));
-    lines.join("\n") + "\n"
-}
-
 fn check_digest(root: &Path, golden: &str) {
     let got = digest(root);
     let want = Path::new(env!("CARGO_MANIFEST_DIR"))
