@@ -23,6 +23,44 @@
 //! - [`figure_data`]: the long-format data under `figures/` that the figures are
 //!   drawn from.
 
+//!
+//! ## Example: a study into a result folder, as the CLI runs it
+//! ```
+//! use deasim::study::Study;
+//! use deasim_study::folder::{IfExists, ResultDir};
+//! use deasim_study::run::{run_study, RunSettings, Start};
+//! use std::sync::atomic::AtomicBool;
+//!
+//! let study = Study::from_toml_str(
+//!     "name = \"doc\"\n[baseline]\nduration = \"0.05s\"\n[vary]\nmode = \"oat\"\nvoltage = [\"1kV\", \"5kV\"]\n",
+//!     std::path::Path::new("doc.toml"),
+//! )?;
+//! let plan = study.plan()?;
+//! let dir = std::env::temp_dir().join(format!("deasim-study-doc-{}", std::process::id()));
+//! // Locks the folder; refuses one with foreign files; `Resume` would continue a journal.
+//! let folder = ResultDir::open(&dir, IfExists::Replace, true)?;
+//! let stop = AtomicBool::new(false); // a signal handler may set it: the run then ends
+//! let run = run_study(
+//!     &study,
+//!     &plan,
+//!     &dir,
+//!     Start::Fresh,
+//!     None, // or Some(&ShardSpec { .. }): one shard of the study
+//!     &RunSettings {
+//!         threads: 0,
+//!         save_trajectories: false,
+//!         keep_trajectories: &|_| false,
+//!         stop: &stop,
+//!         progress: &|_| {},
+//!     },
+//! )?;
+//! folder.finish()?; // manifest.json, last: the folder is complete
+//! assert_eq!(run.records.len(), 2);
+//! assert!(dir.join("cases.csv").is_file() && dir.join("journal.jsonl").is_file());
+//! # std::fs::remove_dir_all(&dir)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
 #![warn(missing_docs)]
 
 pub use error::{Error, Result};
