@@ -114,3 +114,27 @@ fn the_paper_study_and_the_default_simulation_write_the_golden_folders() {
     assert!(o.status.success(), "{}", stderr(&o));
     check_digest(&dir.join("s"), "simulate.sha256");
 }
+
+/// A frequency sweep's files (`frequency_response.csv`, `.json`, the figure), byte
+/// for byte.
+#[test]
+fn a_frequency_sweep_writes_the_golden_folder() {
+    let dir = scratch("golden-sweep");
+    let o = deasim(
+        &[
+            "frequency-response",
+            "--points",
+            "5",
+            "--periods",
+            "20",
+            "--preload",
+            "released",
+            "--plot",
+            "--out",
+            "f",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    check_digest(&dir.join("f"), "frequency_response.sha256");
+}

@@ -7,6 +7,7 @@
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
 use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
+use deasim::response::{FrequencyResponse, ResponsePoint};
 use deasim::simulate::{Case, RunStatus, Simulation};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -469,6 +470,165 @@ pub fn case_json(case: &Case) -> Value {
 /// indicators.json ([`IndicatorsJson`]).
 pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
     value(IndicatorsJson::new(case, sim))
+}
+
+fn display<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.collect_str(x)
+}
+
+fn exponent<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.collect_str(&format_args!("{x:e}"))
+}
+
+/// One row of `frequency_response.csv`: the up- and down-sweep at one drive frequency f
+/// (the Maxwell stress goes as V², so the film responds at 2f).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrequencyResponseRow {
+    /// f, Hz.
+    #[serde(serialize_with = "display")]
+    pub drive_frequency_hz: f64,
+    /// 2f, Hz.
+    #[serde(serialize_with = "display")]
+    pub response_frequency_hz: f64,
+    /// As of the up-sweep (NaN after a failed run).
+    #[serde(serialize_with = "exponent")]
+    pub up_amplitude: f64,
+    /// As of the down-sweep.
+    #[serde(serialize_with = "exponent")]
+    pub down_amplitude: f64,
+    /// Centre of the up-sweep's steady oscillation.
+    #[serde(serialize_with = "exponent")]
+    pub up_center: f64,
+    /// Centre of the down-sweep's.
+    #[serde(serialize_with = "exponent")]
+    pub down_center: f64,
+    /// `ok` or why the up-sweep's run failed.
+    pub up_status: &'static str,
+    /// `ok` or why the down-sweep's run failed.
+    pub down_status: &'static str,
+    /// Whether the up-sweep restarted from rest here (the previous run failed).
+    pub up_restarted: bool,
+    /// Whether the down-sweep did.
+    pub down_restarted: bool,
+}
+
+/// The largest steady amplitude of one sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPeak {
+    /// f, Hz.
+    pub drive_frequency_hz: f64,
+    /// 2f, Hz.
+    pub response_frequency_hz: f64,
+    /// As.
+    pub amplitude: f64,
+}
+
+/// Failed points of each sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedPoints {
+    /// Of the up-sweep.
+    pub up: usize,
+    /// Of the down-sweep.
+    pub down: usize,
+}
+
+/// `frequency_response.json`: the sweeps' peaks beside the linearised fₙ (expected
+/// at f = fₙ/2), the sweep's settings and the case (its frequency and duration null:
+/// the sweep sets them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrequencyResponseJson {
+    /// Linearised fₙ at rest, Hz.
+    pub natural_frequency_hz: f64,
+    /// fₙ/2, Hz.
+    pub expected_peak_drive_frequency_hz: f64,
+    /// The up-sweep's peak (`None`: every point failed).
+    pub up_peak: Option<SweepPeak>,
+    /// The down-sweep's peak.
+    pub down_peak: Option<SweepPeak>,
+    /// Failed points.
+    pub failed_points: FailedPoints,
+    /// Drive frequencies.
+    pub points: usize,
+    /// Drive periods simulated at each frequency (the last one is measured).
+    pub settle_periods: f64,
+    /// The output step, s (`None`: 1/200 of each period).
+    pub output_step_s: Option<f64>,
+    /// The CSV file.
+    pub file: String,
+    /// The case, with what the sweep replaces null.
+    pub case: Value,
+}
+
+/// Writes `frequency_response.csv` and `frequency_response.json` of the sweeps `r` of
+/// `case` over the drive frequencies `freqs` into `dir`; returns the CSV's path and the JSON record.
+pub fn write_frequency_response(
+    dir: &Path,
+    case: &Case,
+    freqs: &[f64],
+    r: &FrequencyResponse,
+    settle_periods: f64,
+    output_step: Option<f64>,
+) -> Result<(PathBuf, FrequencyResponseJson)> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let bad = |e| Error::encode("frequency_response.csv", e);
+    for (u, d) in r.up.iter().zip(&r.down) {
+        w.serialize(FrequencyResponseRow {
+            drive_frequency_hz: u.drive_frequency_hz,
+            response_frequency_hz: 2.0 * u.drive_frequency_hz,
+            up_amplitude: u.amplitude,
+            down_amplitude: d.amplitude,
+            up_center: u.center,
+            down_center: d.center,
+            up_status: u.status,
+            down_status: d.status,
+            up_restarted: u.restarted,
+            down_restarted: d.restarted,
+        })
+        .map_err(bad)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::encode("frequency_response.csv", e.into_error()))?;
+    let path = dir.join("frequency_response.csv");
+    write_atomic(&path, &bytes)?;
+    let peak = |v: &[ResponsePoint]| {
+        v.iter()
+            .filter(|p| p.ok)
+            .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+            .map(|p| SweepPeak {
+                drive_frequency_hz: p.drive_frequency_hz,
+                response_frequency_hz: 2.0 * p.drive_frequency_hz,
+                amplitude: p.amplitude,
+            })
+    };
+    let failed = |v: &[ResponsePoint]| v.iter().filter(|p| !p.ok).count();
+    let fnat = case.model()?.natural_frequency_hz();
+    let mut sweep_case = case_json(case);
+    if let Some(obj) = sweep_case.as_object_mut() {
+        obj.insert("frequency_hz".into(), Value::Null);
+        obj.insert("duration_s".into(), Value::Null);
+        obj.insert("output_step_s".into(), value(output_step));
+    }
+    let record = FrequencyResponseJson {
+        natural_frequency_hz: fnat,
+        expected_peak_drive_frequency_hz: fnat / 2.0,
+        up_peak: peak(&r.up),
+        down_peak: peak(&r.down),
+        failed_points: FailedPoints {
+            up: failed(&r.up),
+            down: failed(&r.down),
+        },
+        points: freqs.len(),
+        settle_periods,
+        output_step_s: output_step,
+        file: path.display().to_string(),
+        case: sweep_case,
+    };
+    let mut text = serde_json::to_string_pretty(&record)
+        .map_err(|e| Error::encode("frequency_response.json", e))?;
+    text.push('\n');
+    write_atomic(&dir.join("frequency_response.json"), text.as_bytes())?;
+    Ok((path, record))
 }
 
 #[cfg(test)]

@@ -104,35 +104,15 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         false,
     )?;
     let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "drive_frequency_hz",
-        "response_frequency_hz",
-        "up_amplitude",
-        "down_amplitude",
-        "up_center",
-        "down_center",
-        "up_status",
-        "down_status",
-        "up_restarted",
-        "down_restarted",
-    ])?;
-    for (u, d) in r.up.iter().zip(&r.down) {
-        w.write_record([
-            format!("{}", u.drive_frequency_hz),
-            format!("{}", 2.0 * u.drive_frequency_hz),
-            format!("{:e}", u.amplitude),
-            format!("{:e}", d.amplitude),
-            format!("{:e}", u.center),
-            format!("{:e}", d.center),
-            u.status.to_string(),
-            d.status.to_string(),
-            u.restarted.to_string(),
-            d.restarted.to_string(),
-        ])?;
-    }
-    let path = out.join("frequency_response.csv");
-    deasim_study::folder::write_atomic(&path, &w.into_inner().map_err(|e| e.into_error())?)?;
+    let (path, v) = deasim_study::records::write_frequency_response(
+        &out,
+        &case,
+        &freqs,
+        &r,
+        args.periods,
+        output_step,
+    )?;
+    let fnat = v.natural_frequency_hz;
     let peak = |v: &[deasim::response::ResponsePoint]| {
         v.iter()
             .filter(|p| p.ok)
@@ -142,22 +122,6 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     let failed = |v: &[deasim::response::ResponsePoint]| -> Vec<deasim::response::ResponsePoint> {
         v.iter().filter(|p| !p.ok).copied().collect()
     };
-    let fnat = case.model()?.natural_frequency_hz();
-    let v = serde_json::json!({
-        "natural_frequency_hz": fnat,
-        "expected_peak_drive_frequency_hz": fnat / 2.0,
-        "up_peak": peak(&r.up).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
-        "down_peak": peak(&r.down).map(|(f, a)| serde_json::json!({"drive_frequency_hz": f, "response_frequency_hz": 2.0 * f, "amplitude": a})),
-        "failed_points": {"up": failed(&r.up).len(), "down": failed(&r.down).len()},
-        "points": freqs.len(),
-        "settle_periods": args.periods,
-        "output_step_s": output_step,
-        "file": path.display().to_string(),
-        "case": sweep_case_json(&case, output_step),
-    });
-    let mut text = serde_json::to_string_pretty(&v)?;
-    text.push('\n');
-    deasim_study::folder::write_atomic(&out.join("frequency_response.json"), text.as_bytes())?;
     let figures = if args.plot {
         deasim_plot::figures::frequency_response_figure(&out, format)?
     } else {
@@ -221,17 +185,4 @@ fn failure_summary(name: &str, bad: &[deasim::response::ResponsePoint], n: usize
         bad.len(),
         parts.join("; ")
     )
-}
-
-/// The case as JSON, with what a sweep replaces marked: the frequency is swept and
-/// the duration follows from --periods (null), the output step is the one used (null:
-/// period/200).
-fn sweep_case_json(case: &deasim::simulate::Case, output_step: Option<f64>) -> serde_json::Value {
-    let mut v = deasim_study::records::case_json(case);
-    if let Some(obj) = v.as_object_mut() {
-        obj.insert("frequency_hz".into(), serde_json::Value::Null);
-        obj.insert("duration_s".into(), serde_json::Value::Null);
-        obj.insert("output_step_s".into(), serde_json::json!(output_step));
-    }
-    v
 }
