@@ -367,3 +367,45 @@ fn merge_refuses_shards_that_are_not_one_whole_study() {
     // The complete set merges.
     ok(&deasim(&["merge", "m", "a3", "a1", "a2", "--quiet"], &dir));
 }
+
+/// A folder holds one split from its first case on: resuming it as the whole study,
+/// as another shard (a one-task Slurm array is shard 1/1), or a whole-study folder as
+/// a shard is refused, naming both; the same split resumes.
+#[test]
+fn a_folder_resumes_only_as_the_split_it_holds() {
+    let dir = scratch("shards-split");
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    let study = |extra: &[&str], out: &str| {
+        let mut args = vec!["study", "s.toml", "--out", out, "--quiet"];
+        args.extend_from_slice(extra);
+        deasim(&args, &dir)
+    };
+    ok(&study(&["--shard", "2/3"], "a"));
+    refused(
+        &study(&["--resume"], "a"),
+        "it holds shard 2/3 and this run is the whole study",
+    );
+    let one_task = Command::new(env!("CARGO_BIN_EXE_deasim"))
+        .args([
+            "study",
+            "s.toml",
+            "--shard-from-env",
+            "--out",
+            "a",
+            "--resume",
+            "--quiet",
+        ])
+        .env("SLURM_ARRAY_TASK_ID", "5")
+        .env("SLURM_ARRAY_TASK_COUNT", "1")
+        .env("SLURM_ARRAY_TASK_MIN", "5")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    refused(&one_task, "it holds shard 2/3 and this run is shard 1/1");
+    ok(&study(&["--shard", "2/3", "--resume"], "a"));
+    ok(&study(&[], "w"));
+    refused(
+        &study(&["--shard", "1/3", "--resume"], "w"),
+        "not in shard 1/3",
+    );
+}

@@ -10,8 +10,9 @@
 //!
 //! Order of the writes, so that an interruption at any point loses nothing finished:
 //! `study.json` first; then each case's files (`cases/ID/`) before its journal line,
-//! so a journaled case is complete; `cases.csv` and `shard.json` when every case is
-//! journaled. Results are deterministic: a case run again (resumed, or re-run for a
+//! so a journaled case is complete; `cases.csv` when every case is
+//! journaled (a shard's `shard.json` is written first, with `study.json`: it names
+//! the split the folder holds). Results are deterministic: a case run again (resumed, or re-run for a
 //! figure) is the journal's to the bit, whatever the thread count.
 
 use crate::cases::{record, records_csv, CaseRecord};
@@ -153,11 +154,26 @@ pub fn run_study(
             }
         }
     }
-    // A shard's description is written last, when the shard is complete.
     let shard_file = dir.join(SHARD_FILE);
-    if shard_file.exists() {
-        std::fs::remove_file(&shard_file)
-            .map_err(crate::error::io("cannot remove", &shard_file))?;
+    let this_shard = shard.map(|s| ShardFile {
+        result_format: RESULT_FORMAT,
+        plan_sha256: crate::folder::sha256_hex(&json),
+        k: s.shard.k(),
+        n: s.shard.n(),
+        cases: plan.len(),
+        case_ids: s.shard.case_ids(plan.len()),
+        source: s.source.clone(),
+    });
+    if start == Start::Resume {
+        check_same_split(dir, &shard_file, this_shard.as_ref(), !done.is_empty())?;
+    }
+    // The folder says from the start which shard it holds (so that a resume as
+    // another split is refused); it is complete only with its manifest.
+    match &this_shard {
+        Some(file) => write_atomic(&shard_file, &file.to_bytes()?)?,
+        None if shard_file.exists() => std::fs::remove_file(&shard_file)
+            .map_err(crate::error::io("cannot remove", &shard_file))?,
+        None => {}
     }
     write_atomic(&dir.join(STUDY_FILE), &json)?;
     // The records kept, without a torn tail.
@@ -185,24 +201,45 @@ pub fn run_study(
         Err(e) => return Err(e),
     };
     write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
-    if let Some(s) = shard {
-        let file = ShardFile {
-            result_format: RESULT_FORMAT,
-            plan_sha256: crate::folder::sha256_hex(&json),
-            k: s.shard.k(),
-            n: s.shard.n(),
-            cases: plan.len(),
-            case_ids: s.shard.case_ids(plan.len()),
-            source: s.source.clone(),
-        };
-        write_atomic(&shard_file, &file.to_bytes()?)?;
-    }
     Ok(StudyRun {
         cases,
         records,
         outcomes,
         resumed,
     })
+}
+
+/// Refuses to resume, as `this` split (`None`: the whole study), a folder whose journal
+/// holds cases of another split: a shard folder resumed as the whole study or as
+/// another shard, or a whole-study folder resumed as a shard (its journal's cases
+/// would silently become the new split's). A folder with nothing journaled yet is
+/// anybody's.
+fn check_same_split(
+    dir: &Path,
+    shard_file: &Path,
+    this: Option<&ShardFile>,
+    journaled: bool,
+) -> Result<()> {
+    let old: Option<ShardFile> = std::fs::read(shard_file)
+        .ok()
+        .and_then(|b| serde_json::from_slice(&b).ok());
+    let key = |f: &ShardFile| (f.k, f.n, f.plan_sha256.clone());
+    if !journaled || old.as_ref().map(key) == this.map(key) {
+        return Ok(());
+    }
+    let name = |f: Option<&ShardFile>| match f {
+        Some(f) => format!("shard {}/{}", f.k, f.n),
+        None => "the whole study".to_string(),
+    };
+    Err(Error::Input(deasim::Error::invalid(
+        "resume",
+        &dir.display().to_string(),
+        &format!(
+            "it holds {} and this run is {}: resume it with the same split, or use --force to start over",
+            name(old.as_ref()),
+            name(this)
+        ),
+    )))
 }
 
 /// The records of every case of `cases` (by id), the outcomes simulated now, and the
