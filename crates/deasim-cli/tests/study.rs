@@ -319,3 +319,61 @@ fn damping_ratio_is_a_study_key() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("r/study.json")).unwrap()).unwrap();
     assert_eq!(study["cases"][0]["case"]["damping_ratio"], 0.05);
 }
+
+/// A refused `--resume` changes nothing: the complete folder keeps its manifest (a
+/// shard stays mergeable), and `reproduce --resume` refuses a study's folder before
+/// writing into it.
+#[test]
+fn a_refused_resume_leaves_the_folder_as_it_was() {
+    let dir = scratch("refused-resume");
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = digest(&dir.join("r"));
+    let manifest = std::fs::read(dir.join("r/manifest.json")).unwrap();
+    let o = deasim(
+        &[
+            "study",
+            "s.toml",
+            "--out",
+            "r",
+            "--resume",
+            "--damping-ratio",
+            "0.05",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("its study.json differs"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read(dir.join("r/manifest.json")).unwrap(),
+        manifest
+    );
+    assert_eq!(digest(&dir.join("r")), before);
+    let o = deasim(&["reproduce", "--out", "r", "--resume", "--quiet"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "it is not a reproduce folder (it holds cases.csv, journal.jsonl, study.json)"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read(dir.join("r/manifest.json")).unwrap(),
+        manifest
+    );
+    assert_eq!(digest(&dir.join("r")), before);
+    assert!(!dir.join("r/dead-load").exists());
+    // The right command still resumes (nothing to do) and completes the folder.
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--resume", "--quiet"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(digest(&dir.join("r")), before);
+}

@@ -197,10 +197,12 @@ impl ResultDir {
                 }
             }
             IfExists::Resume if had_files => {
+                // Verified, and kept until the resume's own checks pass
+                // ([`ResultDir::begin_writing`]): a refused resume leaves a complete
+                // folder complete.
                 if dir.join(MANIFEST).exists() {
                     verify(dir, None)?;
                 }
-                remove_entry(&dir.join(MANIFEST))?;
             }
             _ => remove_entry(&dir.join(MANIFEST))?,
         }
@@ -230,6 +232,14 @@ impl ResultDir {
             _lock: lock,
             had_files: true,
         })
+    }
+
+    /// Marks the folder incomplete before its first write: removes the manifest. Opening
+    /// it does so at once, except to resume, where the caller first checks that the
+    /// folder holds its study ([`crate::run::check_resume`]; [`crate::run::run_study`]
+    /// calls this itself for its folder).
+    pub fn begin_writing(&self) -> Result<()> {
+        mark_incomplete(&self.path)
     }
 
     /// Whether the folder held files when it was opened (a resumed study).
@@ -323,6 +333,11 @@ fn lock(dir: &Path) -> Result<fs::File> {
         .map_err(io("cannot write", &path))?;
     f.sync_all().map_err(io("cannot write", &path))?;
     Ok(f)
+}
+
+/// Removes the manifest of `dir`, if any: the folder is being written.
+pub(crate) fn mark_incomplete(dir: &Path) -> Result<()> {
+    remove_entry(&dir.join(MANIFEST))
 }
 
 /// Removes a file, a symbolic link (not its target) or a folder; absent is fine.

@@ -128,45 +128,16 @@ pub fn run_study(
     settings: &RunSettings,
 ) -> Result<StudyRun> {
     let json = study_json(study, plan)?;
-    std::fs::create_dir_all(dir).map_err(crate::error::io("cannot create output folder", dir))?;
     let mut journal = JsonlJournal::in_folder(dir);
-    let mut done: Vec<CaseRecord> = Vec::new();
-    if start == Start::Resume {
-        let old = std::fs::read(dir.join(STUDY_FILE)).unwrap_or_default();
-        // The same study (settings, cases, tool version) or nothing.
-        if old != json {
-            return Err(Error::Input(deasim::Error::invalid(
-                "resume",
-                &dir.display().to_string(),
-                "its study.json differs from this study (different settings or tool version): use --force to start over",
-            )));
-        }
-        done = journal.read(plan)?;
-        if let Some(s) = shard {
-            if let Some(r) = done.iter().find(|r| !s.shard.contains(r.case_id)) {
-                return Err(Error::Input(deasim::Error::File {
-                    path: journal.path().to_path_buf(),
-                    message: format!(
-                        "case {} is not in shard {}; the journal does not belong to this shard: use --force to start over",
-                        r.case_id, s.shard
-                    ),
-                }));
-            }
-        }
-    }
+    let this_shard = shard_file(shard, plan, &json);
+    let done = match start {
+        Start::Resume => resumed_records(dir, plan, &json, this_shard.as_ref(), &mut journal)?,
+        Start::Fresh => Vec::new(),
+    };
+    // Checked: from here on the folder is being written.
+    std::fs::create_dir_all(dir).map_err(crate::error::io("cannot create output folder", dir))?;
+    crate::folder::mark_incomplete(dir)?;
     let shard_file = dir.join(SHARD_FILE);
-    let this_shard = shard.map(|s| ShardFile {
-        result_format: RESULT_FORMAT,
-        plan_sha256: crate::folder::sha256_hex(&json),
-        k: s.shard.k(),
-        n: s.shard.n(),
-        cases: plan.len(),
-        case_ids: s.shard.case_ids(plan.len()),
-        source: s.source.clone(),
-    });
-    if start == Start::Resume {
-        check_same_split(dir, &shard_file, this_shard.as_ref(), !done.is_empty())?;
-    }
     // The folder says from the start which shard it holds (so that a resume as
     // another split is refused); it is complete only with its manifest.
     match &this_shard {
@@ -207,6 +178,76 @@ pub fn run_study(
         outcomes,
         resumed,
     })
+}
+
+/// The `shard.json` of `shard` of the study planned as `plan` with `study.json` bytes
+/// `json`.
+fn shard_file(shard: Option<&ShardSpec>, plan: &[PlannedCase], json: &[u8]) -> Option<ShardFile> {
+    shard.map(|s| ShardFile {
+        result_format: RESULT_FORMAT,
+        plan_sha256: crate::folder::sha256_hex(json),
+        k: s.shard.k(),
+        n: s.shard.n(),
+        cases: plan.len(),
+        case_ids: s.shard.case_ids(plan.len()),
+        source: s.source.clone(),
+    })
+}
+
+/// Checks, reading only, that `dir` can be resumed as `study` planned as `plan` (or as
+/// its `shard`): the same `study.json` (settings, cases, tool version), a journal of
+/// this plan, and the same split. [`run_study`] makes these checks itself; a front
+/// end that writes more than the study's folder (`reproduce`: two studies and a
+/// report) calls this for each first, so that a refused resume changes nothing.
+pub fn check_resume(
+    study: &Study,
+    plan: &[PlannedCase],
+    dir: &Path,
+    shard: Option<&ShardSpec>,
+) -> Result<()> {
+    let json = study_json(study, plan)?;
+    let mut journal = JsonlJournal::in_folder(dir);
+    resumed_records(
+        dir,
+        plan,
+        &json,
+        shard_file(shard, plan, &json).as_ref(),
+        &mut journal,
+    )
+    .map(|_| ())
+}
+
+/// The journaled records of a folder to resume, checked (see [`check_resume`]).
+fn resumed_records(
+    dir: &Path,
+    plan: &[PlannedCase],
+    json: &[u8],
+    this_shard: Option<&ShardFile>,
+    journal: &mut JsonlJournal,
+) -> Result<Vec<CaseRecord>> {
+    let old = std::fs::read(dir.join(STUDY_FILE)).unwrap_or_default();
+    // The same study (settings, cases, tool version) or nothing.
+    if old != json {
+        return Err(Error::Input(deasim::Error::invalid(
+            "resume",
+            &dir.display().to_string(),
+            "its study.json differs from this study (different settings or tool version): use --force to start over",
+        )));
+    }
+    let done = journal.read(plan)?;
+    if let Some(s) = this_shard {
+        if let Some(r) = done.iter().find(|r| !s.case_ids.contains(&r.case_id)) {
+            return Err(Error::Input(deasim::Error::File {
+                path: journal.path().to_path_buf(),
+                message: format!(
+                    "case {} is not in shard {}/{}; the journal does not belong to this shard: use --force to start over",
+                    r.case_id, s.k, s.n
+                ),
+            }));
+        }
+    }
+    check_same_split(dir, &dir.join(SHARD_FILE), this_shard, !done.is_empty())?;
+    Ok(done)
 }
 
 /// Refuses to resume, as `this` split (`None`: the whole study), a folder whose journal

@@ -66,12 +66,59 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         deasim_study::folder::IfExists::from_flags(args.resume, args.force),
         true,
     )?;
+    if args.resume && rd.had_files() {
+        check_resumable(&args.out, &opts)?;
+    }
+    rd.begin_writing()?;
     run_modes(&args.out, &opts, &settings, &plot, args.resume)?;
     rd.finish()?;
     println!(
         "wrote {} (see summary.md and report/index.html)",
         args.out.display()
     );
+    Ok(())
+}
+
+/// What `reproduce` writes at the top of its folder (beside the lock).
+const REPRODUCE_FILES: [&str; 5] = [
+    "dead-load",
+    "released",
+    "report",
+    "summary.md",
+    "manifest.json",
+];
+
+/// Refuses, before anything is written, to resume a folder that is not a reproduce
+/// folder (a study's result, say) or whose mode folders hold other studies.
+fn check_resumable(out: &Path, opts: &RunOptions) -> Result<()> {
+    let mut other: Vec<String> = Vec::new();
+    for e in
+        std::fs::read_dir(out).with_context(|| format!("cannot read folder {}", out.display()))?
+    {
+        let name = e?.file_name().to_string_lossy().into_owned();
+        if !REPRODUCE_FILES.contains(&name.as_str()) && !name.starts_with('.') {
+            other.push(name);
+        }
+    }
+    if !other.is_empty() {
+        other.sort();
+        anyhow::bail!(deasim::Error::invalid(
+            "resume",
+            &out.display().to_string(),
+            &format!(
+                "it is not a reproduce folder (it holds {}): use another --out, or --force to replace what deasim wrote there",
+                other.join(", ")
+            )
+        ));
+    }
+    for preload in [Preload::DeadLoad, Preload::Released] {
+        let dir = out.join(preload.name());
+        if dir.join(STUDY_FILE).exists() {
+            let study = Study::paper(preload);
+            let plan = study.plan_limited(opts.max_cases)?;
+            deasim_study::run::check_resume(&study, &plan, &dir, None)?;
+        }
+    }
     Ok(())
 }
 
