@@ -11,11 +11,12 @@
 # out/factorial-shards/K (deasim reads SLURM_ARRAY_TASK_ID, _COUNT and _MIN, so
 # --array=1-16 and --array=0-15 both work). Every task runs with --resume, which
 # starts an empty folder afresh and continues an interrupted one: a task killed by its
-# time limit or a preemption loses no finished case. To finish after such a loss,
-# submit the whole array again (`sbatch --array=1-16
-# examples/slurm/table_a1_factorial.sbatch shard`): complete shards end at once, the
-# others run their missing cases. (Not `--array=K` alone: K and N come from the array,
-# and a one-task array is shard 1/1.) The merge refuses an incomplete shard, naming it.
+# time limit or a preemption loses no finished case. After such a failure the merge
+# job can never start (afterok): `scancel` it and run this script again; complete
+# shards end at once, the others run their missing cases, and a new merge follows.
+# (Not `sbatch --array=K` alone: K and N come from the array, and a one-task array is
+# shard 1/1, which deasim refuses to resume shard K's folder as.) The merge refuses an
+# incomplete shard, naming it.
 #
 # Results do not depend on the sharding: out/factorial is byte-identical to
 # `deasim study examples/table_a1_factorial.toml --out out/factorial --threads 1`.

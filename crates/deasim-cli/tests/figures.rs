@@ -3,7 +3,7 @@
 //! self-contained HTML page; `deasim plot` redrawing the same bytes.
 
 mod common;
-use common::{deasim, scratch, stderr, stdout};
+use common::{deasim, scratch, stderr, stdout, SMALL_STUDY};
 use std::path::Path;
 
 /// Palette colours 0..4 as plotters writes them.
@@ -794,5 +794,20 @@ fn hostile_study_names_are_escaped_in_the_report() {
     assert!(
         html.contains("&lt;script&gt;alert('x')&lt;/script&gt; &amp; &quot;q&quot;"),
         "not escaped"
+    );
+}
+
+#[test]
+fn plot_of_a_study_without_figure_data_says_to_run_it_with_plot() {
+    let dir = scratch("plot-no-figures");
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = deasim(&["plot", "r"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("a study run without --plot has no figure data"),
+        "{}",
+        stderr(&o)
     );
 }

@@ -121,9 +121,15 @@ impl Shard {
         let stepped = max
             .and_then(|m| m.trim().parse::<usize>().ok())
             .is_some_and(|max| max < min || max - min + 1 != count);
-        if stepped || id < min || id - min >= count {
+        if stepped {
             return Err(refused(format!(
-                "--shard-from-env: task {id} of an array of {count} tasks from {min} is not one of {min}..={}: use a contiguous array without a step (--array=1-N)",
+                "--shard-from-env: the array has a step or gaps (SLURM_ARRAY_TASK_MIN = {min}, SLURM_ARRAY_TASK_MAX = {}, {count} tasks): use a contiguous array without a step (--array=1-N)",
+                max.unwrap_or_default().trim()
+            )));
+        }
+        if id < min || id - min >= count {
+            return Err(refused(format!(
+                "--shard-from-env: task {id} is outside the array's tasks {min} to {} (SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT = {count}): use a contiguous array without a step (--array=1-N)",
                 min + count.saturating_sub(1)
             )));
         }
@@ -240,7 +246,20 @@ mod tests {
             e.contains("SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN"),
             "{e}"
         );
-        assert!(Shard::from_slurm(Some("9"), Some("5"), Some("1"), None).is_err());
+        let outside = Shard::from_slurm(Some("9"), Some("5"), Some("1"), None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            outside.contains("task 9 is outside the array's tasks 1 to 5"),
+            "{outside}"
+        );
+        let stepped = Shard::from_slurm(Some("3"), Some("5"), Some("1"), Some("9"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            stepped.contains("the array has a step or gaps"),
+            "{stepped}"
+        );
         // --array=1-9:2: five tasks 1, 3, …, 9 are not shards 1..5.
         assert!(Shard::from_slurm(Some("3"), Some("5"), Some("1"), Some("9")).is_err());
     }

@@ -118,6 +118,13 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         .all(|m| dir.join(m).join("figures/index.json").is_file())
     {
         Ok(ResultKind::Reproduce)
+    } else if dir.join("cases.csv").is_file() && dir.join("study.json").is_file() {
+        Err(deasim::Error::invalid(
+            "plot",
+            &dir.display().to_string(),
+            "a study run without --plot has no figure data: run the study again with --plot (or `deasim rank DIR/cases.csv --plot --out …` for the radars; `deasim merge … --plot` for shards)",
+        )
+        .into())
     } else if !dir.is_dir() {
         Err(deasim::Error::invalid("plot", &dir.display().to_string(), "no such folder").into())
     } else {

@@ -46,9 +46,9 @@ fn register_font() {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Format {
-    /// SVG only.
+    /// SVG.
     Svg,
-    /// PNG only.
+    /// PNG (the CLI writes the SVG too).
     Png,
     /// SVG and PNG.
     Both,
