@@ -333,12 +333,17 @@ fn evaluate(
             }
             let ts = last_violation.map_or(t0, |i| t[i + 1]);
             let settling = if ts > t_end - 2.0 * p + slack {
-                note.get_or_insert_with(|| {
-                    format!(
+                note.get_or_insert_with(|| match last_violation {
+                    Some(_) => format!(
                         "does not settle within the run: still outside ±{}% of As of the periodic steady state at t = {:.6} s (within the last two periods)",
                         band * 100.0,
                         ts - dt
-                    )
+                    ),
+                    // Nothing before the last period to compare with it.
+                    None => format!(
+                        "settling not judged: the run holds {:.2} drive periods, Ts needs more than two",
+                        (t_end - t0) / p
+                    ),
                 });
                 None
             } else {
@@ -504,6 +509,21 @@ mod tests {
         let ind = compute(&t, &x, &v, Some(1.0 / f), &IndicatorSettings::default()).unwrap();
         assert!(ind.overshoot_percent.unwrap() < 1e-6);
         assert_eq!(ind.settling_time, Some(0.0));
+    }
+
+    #[test]
+    fn a_run_of_one_period_says_settling_is_not_judged() {
+        // A perfectly periodic signal over one period: nothing earlier to compare with.
+        let (f, dt) = (10.0, 1e-4);
+        let t = grid(0.1, dt);
+        let (x, v): (Vec<f64>, Vec<f64>) = t.iter().map(|&t| forced(t, f, 1.0, 0.0)).unzip();
+        let ind = compute(&t, &x, &v, Some(1.0 / f), &IndicatorSettings::default()).unwrap();
+        assert_eq!(ind.settling_time, None);
+        let note = ind.note.unwrap();
+        assert!(
+            note.contains("settling not judged: the run holds 1.00 drive periods"),
+            "{note}"
+        );
     }
 
     #[test]
