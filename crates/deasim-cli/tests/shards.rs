@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 /// Every file under `root` (relative paths), without the lock.
@@ -161,16 +161,6 @@ fn saved_trajectories_merge_too() {
     run(&["--out", "b", "--shard", "2/2"]);
     ok(&deasim(&["merge", "merged", "b", "a", "--quiet"], &dir));
     assert_same_folder(&dir.join("whole"), &dir.join("merged"));
-}
-
-fn spawn(args: &[&str], cwd: &Path) -> std::process::Child {
-    Command::new(env!("CARGO_BIN_EXE_deasim"))
-        .args(args)
-        .current_dir(cwd)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
 }
 
 #[test]

@@ -13,6 +13,17 @@ pub fn deasim(args: &[&str], cwd: &Path) -> Output {
         .expect("the binary runs")
 }
 
+/// Starts the `deasim` binary in `cwd` with its output captured (to signal or kill it).
+pub fn spawn(args: &[&str], cwd: &Path) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_deasim"))
+        .args(args)
+        .current_dir(cwd)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary starts")
+}
+
 /// A fresh, empty folder for one test.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("deasim-test-{name}-{}", std::process::id()));
