@@ -47,7 +47,9 @@ shard)
         --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --resume
     ;;
 merge)
-    "$DEASIM" merge out/factorial "$DIR"/* --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet
+    # --force: a merge job that was itself cut short (time limit, preemption) is run
+    # again over its incomplete folder (only files deasim wrote are replaced).
+    "$DEASIM" merge out/factorial "$DIR"/* --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --force
     ;;
 *)
     echo "usage: $0 [submit|shard|merge]" >&2

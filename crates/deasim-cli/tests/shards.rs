@@ -393,9 +393,20 @@ fn a_folder_resumes_only_as_the_split_it_holds() {
         .unwrap();
     refused(&one_task, "it holds shard 2/3 and this run is shard 1/1");
     ok(&study(&["--shard", "2/3", "--resume"], "a"));
+    // Another shard: both named, before the journal's cases are looked at.
+    refused(
+        &study(&["--shard", "1/3", "--resume"], "a"),
+        "it holds shard 2/3 and this run is shard 1/3",
+    );
+    // A shard with no case of its own (N above the number of cases) is still its split.
+    ok(&study(&["--shard", "30/30"], "e"));
+    refused(
+        &study(&["--shard", "29/30", "--resume"], "e"),
+        "it holds shard 30/30 and this run is shard 29/30",
+    );
     ok(&study(&[], "w"));
     refused(
         &study(&["--shard", "1/3", "--resume"], "w"),
-        "not in shard 1/3",
+        "it holds the whole study and this run is shard 1/3",
     );
 }

@@ -235,6 +235,7 @@ fn resumed_records(
         )));
     }
     let done = journal.read(plan)?;
+    check_same_split(dir, &dir.join(SHARD_FILE), this_shard, !done.is_empty())?;
     if let Some(s) = this_shard {
         if let Some(r) = done.iter().find(|r| !s.case_ids.contains(&r.case_id)) {
             return Err(Error::Input(deasim::Error::File {
@@ -246,15 +247,14 @@ fn resumed_records(
             }));
         }
     }
-    check_same_split(dir, &dir.join(SHARD_FILE), this_shard, !done.is_empty())?;
     Ok(done)
 }
 
-/// Refuses to resume, as `this` split (`None`: the whole study), a folder whose journal
-/// holds cases of another split: a shard folder resumed as the whole study or as
-/// another shard, or a whole-study folder resumed as a shard (its journal's cases
-/// would silently become the new split's). A folder with nothing journaled yet is
-/// anybody's.
+/// Refuses to resume, as `this` split (`None`: the whole study), a folder of another
+/// split: a shard folder (it has its `shard.json` from the start, journaled cases or
+/// not) resumed as the whole study or as another shard, or a whole-study folder with
+/// journaled cases resumed as a shard (its cases would silently become the new
+/// split's).
 fn check_same_split(
     dir: &Path,
     shard_file: &Path,
@@ -265,7 +265,7 @@ fn check_same_split(
         .ok()
         .and_then(|b| serde_json::from_slice(&b).ok());
     let key = |f: &ShardFile| (f.k, f.n, f.plan_sha256.clone());
-    if !journaled || old.as_ref().map(key) == this.map(key) {
+    if old.as_ref().map(key) == this.map(key) || (old.is_none() && !journaled) {
         return Ok(());
     }
     let name = |f: Option<&ShardFile>| match f {

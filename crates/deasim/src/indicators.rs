@@ -341,7 +341,7 @@ fn evaluate(
                     ),
                     // Nothing before the last period to compare with it.
                     None => format!(
-                        "settling not judged: the run holds {:.2} drive periods, Ts needs more than two",
+                        "settling not judged: the run holds {:.2} drive periods, Ts needs at least two",
                         (t_end - t0) / p
                     ),
                 });
@@ -521,7 +521,9 @@ mod tests {
         assert_eq!(ind.settling_time, None);
         let note = ind.note.unwrap();
         assert!(
-            note.contains("settling not judged: the run holds 1.00 drive periods"),
+            note.contains(
+                "settling not judged: the run holds 1.00 drive periods, Ts needs at least two"
+            ),
             "{note}"
         );
     }

@@ -122,7 +122,7 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         Err(deasim::Error::invalid(
             "plot",
             &dir.display().to_string(),
-            "a study run without --plot has no figure data: run the study again with --plot (or `deasim rank DIR/cases.csv --plot --out …` for the radars; `deasim merge … --plot` for shards)",
+            "a study run without --plot has no figure data: add them with the same study command and --resume --plot (the cases the figures draw are simulated again), or `deasim merge … --plot` for shards",
         )
         .into())
     } else if !dir.is_dir() {
