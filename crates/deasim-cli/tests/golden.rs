@@ -138,3 +138,31 @@ fn a_frequency_sweep_writes_the_golden_folder() {
     assert!(o.status.success(), "{}", stderr(&o));
     check_digest(&dir.join("f"), "frequency_response.sha256");
 }
+
+/// `statics --json` and its curve file, and `prestress --json`, byte for byte.
+#[test]
+fn statics_and_prestress_print_the_golden_records() {
+    let dir = scratch("golden-statics");
+    let nh = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/nh.toml");
+    let o = deasim(
+        &[
+            "statics",
+            "--material",
+            nh.to_str().unwrap(),
+            "--prestretch",
+            "1",
+            "--json",
+            "--curve",
+            "c.csv",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(dir.join("statics.json"), &o.stdout).unwrap();
+    check(&dir.join("statics.json"), "statics_nh.json");
+    check(&dir.join("c.csv"), "statics_nh_curve.csv");
+    let o = deasim(&["prestress", "--prestretch", "1.6", "--json"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(dir.join("prestress.json"), &o.stdout).unwrap();
+    check(&dir.join("prestress.json"), "prestress_vhb.json");
+}

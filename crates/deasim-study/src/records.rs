@@ -7,8 +7,10 @@
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
 use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
+use deasim::model::DeaModel;
 use deasim::response::{FrequencyResponse, ResponsePoint};
 use deasim::simulate::{Case, RunStatus, Simulation};
+use deasim::statics::StaticCurve;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fs;
@@ -629,6 +631,132 @@ pub fn write_frequency_response(
     text.push('\n');
     write_atomic(&dir.join("frequency_response.json"), text.as_bytes())?;
     Ok((path, record))
+}
+
+/// A valley of the static curve (where a snapped-through film restabilises).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValleyRecord {
+    /// Nominal field E = V₀/H₀ there, V/m.
+    pub nominal_field_v_per_m: f64,
+    /// V₀ = E·H₀ there, V.
+    pub voltage_v: f64,
+    /// λ there.
+    pub lambda: f64,
+}
+
+/// What `deasim statics --json` prints: the static pull-in (electromechanical
+/// instability) of a design, the first peak of E(λ), with V_c = E_c·H₀, and the
+/// linearised fₙ about its rest state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StaticsJson {
+    /// The material's name.
+    pub material: String,
+    /// λₚ.
+    pub prestretch: f64,
+    /// `dead-load` or `released`.
+    pub preload: String,
+    /// H₀, m.
+    pub thickness_m: f64,
+    /// s(λₚ), Pa.
+    pub prestress_pa: f64,
+    /// Whether E(λ) has a peak (a pull-in) on the curve.
+    pub has_instability: bool,
+    /// E_c, V/m.
+    pub critical_nominal_field_v_per_m: Option<f64>,
+    /// V_c = E_c·H₀ (one-eighth model; 2V_c across the film), V.
+    pub critical_voltage_v: Option<f64>,
+    /// λ_c.
+    pub critical_lambda: Option<f64>,
+    /// λ_c^(−1/2).
+    pub critical_in_plane_stretch: Option<f64>,
+    /// The valleys after a peak.
+    pub valleys: Vec<ValleyRecord>,
+    /// Linearised fₙ at rest, Hz.
+    pub natural_frequency_hz: f64,
+    /// λ at rest (no voltage).
+    pub rest_lambda: f64,
+}
+
+impl StaticsJson {
+    /// The record of `case`, whose model is `model` and static curve `curve`.
+    pub fn new(case: &Case, model: &DeaModel, curve: &StaticCurve) -> StaticsJson {
+        let h0 = case.geometry.half_thickness();
+        let peak = curve.peaks.first();
+        StaticsJson {
+            material: case.material.name().into(),
+            prestretch: case.prestretch,
+            preload: case.preload.name().into(),
+            thickness_m: h0,
+            prestress_pa: model.prestress(),
+            has_instability: peak.is_some(),
+            critical_nominal_field_v_per_m: peak.map(|p| p.field),
+            critical_voltage_v: peak.map(|p| p.field * h0),
+            critical_lambda: peak.map(|p| p.lambda),
+            critical_in_plane_stretch: peak.map(|p| p.in_plane_stretch()),
+            valleys: curve
+                .valleys
+                .iter()
+                .map(|p| ValleyRecord {
+                    nominal_field_v_per_m: p.field,
+                    voltage_v: p.field * h0,
+                    lambda: p.lambda,
+                })
+                .collect(),
+            natural_frequency_hz: model.natural_frequency_hz(),
+            rest_lambda: model.rest_stretch(),
+        }
+    }
+}
+
+/// One row of the static curve file (`deasim statics --curve FILE.csv`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StaticCurveRow {
+    /// λ.
+    #[serde(serialize_with = "exponent")]
+    pub lambda: f64,
+    /// λ^(−1/2).
+    #[serde(serialize_with = "exponent")]
+    pub in_plane_stretch: f64,
+    /// E(λ), V/m.
+    #[serde(serialize_with = "exponent")]
+    pub nominal_field_v_per_m: f64,
+    /// V₀ = E·H₀, V.
+    #[serde(serialize_with = "exponent")]
+    pub voltage_v: f64,
+    /// Whether the equilibrium is stable (dE/dλ of the right sign).
+    pub stable: bool,
+}
+
+/// The bytes of the static curve file of `curve` for half-thickness `h0`.
+pub fn static_curve_csv(curve: &StaticCurve, h0: f64) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let bad = |e| Error::encode("the static curve", e);
+    for p in &curve.points {
+        w.serialize(StaticCurveRow {
+            lambda: p.lambda,
+            in_plane_stretch: 1.0 / p.lambda.sqrt(),
+            nominal_field_v_per_m: p.field,
+            voltage_v: p.field * h0,
+            stable: p.stable,
+        })
+        .map_err(bad)?;
+    }
+    w.into_inner()
+        .map_err(|e| Error::encode("the static curve", e.into_error()))
+}
+
+/// What `deasim prestress --json` prints: the dead-load pre-stress s(λₚ) of the
+/// equi-biaxial pre-stretch and the thickness stretch λₚ⁻² it leaves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PrestressJson {
+    /// The material's name.
+    pub material: String,
+    /// λₚ.
+    pub prestretch: f64,
+    /// s(λₚ), Pa.
+    pub prestress_pa: f64,
+    /// λₚ⁻².
+    pub thickness_stretch: f64,
 }
 
 #[cfg(test)]

@@ -41,12 +41,12 @@ pub fn run(args: &PrestressArgs) -> Result<()> {
         _ => unreachable!("clap requires exactly one of --prestretch, --stress"),
     };
     if args.json {
-        let v = serde_json::json!({
-            "material": material.name(),
-            "prestretch": lp,
-            "prestress_pa": s,
-            "thickness_stretch": 1.0 / (lp * lp),
-        });
+        let v = deasim_study::records::PrestressJson {
+            material: material.name().into(),
+            prestretch: lp,
+            prestress_pa: s,
+            thickness_stretch: 1.0 / (lp * lp),
+        };
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         println!(

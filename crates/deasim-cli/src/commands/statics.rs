@@ -79,21 +79,7 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
         ));
     }
     terminal::print_warnings(&b.plausibility(&case));
-    let v = serde_json::json!({
-        "material": case.material.name(),
-        "prestretch": case.prestretch,
-        "preload": case.preload.name(),
-        "thickness_m": h0,
-        "prestress_pa": model.prestress(),
-        "has_instability": peak.is_some(),
-        "critical_nominal_field_v_per_m": peak.map(|p| p.field),
-        "critical_voltage_v": peak.map(|p| p.field * h0),
-        "critical_lambda": peak.map(|p| p.lambda),
-        "critical_in_plane_stretch": peak.map(|p| p.in_plane_stretch()),
-        "valleys": curve.valleys.iter().map(|p| serde_json::json!({"nominal_field_v_per_m": p.field, "voltage_v": p.field * h0, "lambda": p.lambda})).collect::<Vec<_>>(),
-        "natural_frequency_hz": model.natural_frequency_hz(),
-        "rest_lambda": model.rest_stretch(),
-    });
+    let v = deasim_study::records::StaticsJson::new(&case, &model, &curve);
     if let Some(path) = &args.curve {
         // Replace a regular file only: never a device, FIFO or folder given by mistake.
         if let Ok(m) = std::fs::symlink_metadata(path) {
@@ -105,24 +91,8 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
                 ));
             }
         }
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record([
-            "lambda",
-            "in_plane_stretch",
-            "nominal_field_v_per_m",
-            "voltage_v",
-            "stable",
-        ])?;
-        for p in &curve.points {
-            w.write_record([
-                format!("{:e}", p.lambda),
-                format!("{:e}", 1.0 / p.lambda.sqrt()),
-                format!("{:e}", p.field),
-                format!("{:e}", p.field * h0),
-                p.stable.to_string(),
-            ])?;
-        }
-        deasim_study::folder::write_atomic(path, &w.into_inner().map_err(|e| e.into_error())?)?;
+        let bytes = deasim_study::records::static_curve_csv(&curve, h0)?;
+        deasim_study::folder::write_atomic(path, &bytes)?;
         if args.plot {
             deasim_plot::figures::statics_figure(
                 path,
