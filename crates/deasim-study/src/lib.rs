@@ -21,7 +21,8 @@
 //! - [`records`]: the files of one simulation (`trajectory.csv`, `spectrum.csv`,
 //!   `indicators.json`) and the JSON of a resolved case and material;
 //! - [`figure_data`]: the long-format data under `figures/` that the figures are
-//!   drawn from.
+//!   drawn from;
+//! - [`cells`]: how numbers are written in CSV cells.
 
 //!
 //! ## Example: a study into a result folder, as the CLI runs it
@@ -66,6 +67,7 @@
 pub use error::{Error, Result};
 
 pub mod cases;
+pub mod cells;
 pub mod error;
 pub mod figure_data;
 pub mod folder;

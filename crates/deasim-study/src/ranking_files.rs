@@ -7,15 +7,12 @@
 //! Numbers are written as Rust's `Display` writes them (`1`, `0.25`): the shortest
 //! text that reads back to the same `f64`.
 
+use crate::cells::display;
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
 use deasim::ranking::{Ranking, Scored};
-use serde::{Serialize, Serializer};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
-
-fn display<S: Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    s.collect_str(x)
-}
 
 /// A row of `ranking.csv` and `comprehensive.csv`. The `*_norm` columns are the
 /// indicators normalised to [0, 1] in [`deasim::ranking::Indicator::ALL`] order.

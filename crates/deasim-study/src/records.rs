@@ -4,6 +4,7 @@
 //! run's status, the linearised fₙ, and the resolved case in SI units, so that a run
 //! can be repeated exactly).
 
+use crate::cells::{display, exponent};
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
 use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
@@ -472,14 +473,6 @@ pub fn case_json(case: &Case) -> Value {
 /// indicators.json ([`IndicatorsJson`]).
 pub fn indicators_json(case: &Case, sim: &Simulation) -> Value {
     value(IndicatorsJson::new(case, sim))
-}
-
-fn display<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    s.collect_str(x)
-}
-
-fn exponent<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    s.collect_str(&format_args!("{x:e}"))
 }
 
 /// One row of `frequency_response.csv`: the up- and down-sweep at one drive frequency f

@@ -137,13 +137,13 @@ pub fn run_study(
     // Checked: from here on the folder is being written.
     std::fs::create_dir_all(dir).map_err(crate::error::io("cannot create output folder", dir))?;
     crate::folder::mark_incomplete(dir)?;
-    let shard_file = dir.join(SHARD_FILE);
+    let shard_path = dir.join(SHARD_FILE);
     // The folder says from the start which shard it holds (so that a resume as
     // another split is refused); it is complete only with its manifest.
     match &this_shard {
-        Some(file) => write_atomic(&shard_file, &file.to_bytes()?)?,
-        None if shard_file.exists() => std::fs::remove_file(&shard_file)
-            .map_err(crate::error::io("cannot remove", &shard_file))?,
+        Some(file) => write_atomic(&shard_path, &file.to_bytes()?)?,
+        None if shard_path.exists() => std::fs::remove_file(&shard_path)
+            .map_err(crate::error::io("cannot remove", &shard_path))?,
         None => {}
     }
     write_atomic(&dir.join(STUDY_FILE), &json)?;

@@ -15,6 +15,7 @@ use deasim::ranking::{self, DesignSettings, Ranking};
 use deasim::study::{CaseOutcome, PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
 use deasim_study::cases::{design_rows, CaseRecord};
+use deasim_study::cells::display;
 use deasim_study::figure_data::{write_group_data, write_index, FigureIndex};
 use deasim_study::folder::write_atomic;
 use deasim_study::ranking_files::write_ranking;
@@ -167,10 +168,6 @@ struct InfluenceAtPrestretch<'a> {
     spread: f64,
     /// Its best value.
     best_value: &'a str,
-}
-
-fn display<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    s.collect_str(x)
 }
 
 /// One preload mode: study (journaled in `dir`, continued when `resume`), ranking,
