@@ -14,6 +14,7 @@
 //! - [`study_file`]: `study.json`, the resolved study and its identity;
 //! - [`ranking_files`]: the ranking CSVs of the radar-chart design method;
 //! - [`warnings`]: the cost estimate of a big plan and the plausibility warnings;
+//! - [`source`]: the `paper` study or a study file, with case settings on top;
 //! - [`shard`] and [`merge`]: a study split for a cluster, and put back together
 //!   byte-identical to the unsharded run;
 //! - [`folder`]: a result folder as one consistent set (lock, `--force`/`--resume`,
@@ -77,5 +78,6 @@ pub mod ranking_files;
 pub mod records;
 pub mod run;
 pub mod shard;
+pub mod source;
 pub mod study_file;
 pub mod warnings;

@@ -14,28 +14,40 @@ use deasim::ranking::{Ranking, Scored};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-/// A row of `ranking.csv` and `comprehensive.csv`. The `*_norm` columns are the
-/// indicators normalised to [0, 1] in [`deasim::ranking::Indicator::ALL`] order.
-#[derive(Serialize)]
-struct RankedRow<'a> {
-    rank: usize,
-    case_id: usize,
-    group: &'a str,
-    value: &'a str,
+/// A row of `ranking.csv` and `comprehensive.csv` (its serde names are the columns).
+/// The `*_norm` columns are the indicators normalised to [0, 1] in
+/// [`deasim::ranking::Indicator::ALL`] order.
+#[derive(Debug, Serialize)]
+pub struct RankedRow<'a> {
+    /// 1 for the best.
+    pub rank: usize,
+    /// The case's id in the study.
+    pub case_id: usize,
+    /// Its parameter group.
+    pub group: &'a str,
+    /// Its value of the group's parameter, as written.
+    pub value: &'a str,
+    /// As, normalised.
+    #[serde(rename = "As_norm", serialize_with = "display")]
+    pub as_norm: f64,
+    /// Mp, normalised.
+    #[serde(rename = "Mp_norm", serialize_with = "display")]
+    pub mp_norm: f64,
+    /// Ts, normalised.
+    #[serde(rename = "Ts_norm", serialize_with = "display")]
+    pub ts_norm: f64,
+    /// λmax, normalised.
     #[serde(serialize_with = "display")]
-    as_norm: f64,
+    pub lambda_max_norm: f64,
+    /// λmin, normalised.
     #[serde(serialize_with = "display")]
-    mp_norm: f64,
+    pub lambda_min_norm: f64,
+    /// The weighted score S.
     #[serde(serialize_with = "display")]
-    ts_norm: f64,
+    pub score: f64,
+    /// The radar's area A.
     #[serde(serialize_with = "display")]
-    lambda_max_norm: f64,
-    #[serde(serialize_with = "display")]
-    lambda_min_norm: f64,
-    #[serde(serialize_with = "display")]
-    score: f64,
-    #[serde(serialize_with = "display")]
-    area: f64,
+    pub area: f64,
 }
 
 /// A row of `radar.csv`.
@@ -78,16 +90,21 @@ impl<'a> From<&'a Scored> for ScoredRow<'a> {
     }
 }
 
-/// A row of `parameter_influence.csv`.
-#[derive(Serialize)]
-struct InfluenceRow<'a> {
-    rank: usize,
-    parameter: &'a str,
+/// A row of `parameter_influence.csv` (its serde names are the columns).
+#[derive(Debug, Serialize)]
+pub struct InfluenceRow<'a> {
+    /// 1 for the parameter to fix first.
+    pub rank: usize,
+    /// The parameter (group).
+    pub parameter: &'a str,
+    /// The spread of the score S across its values.
     #[serde(serialize_with = "display")]
-    spread: f64,
-    best_value: &'a str,
+    pub spread: f64,
+    /// Its best value, as written.
+    pub best_value: &'a str,
+    /// The best value's score among the best values.
     #[serde(serialize_with = "display")]
-    comprehensive_score: f64,
+    pub comprehensive_score: f64,
 }
 
 /// The CSV bytes of `rows` (a header from the first row's fields).
@@ -117,8 +134,10 @@ const SCORED_HEADER: [&str; 10] = [
     "area",
 ];
 
-fn ranked_csv(what: &'static str, scored: &[Scored]) -> Result<Vec<u8>> {
-    let rows: Vec<RankedRow> = scored
+/// The rows of `scored` ranked 1, 2, … in its order (`ranking.csv` of
+/// [`Ranking::global`], `comprehensive.csv` of [`Ranking::comprehensive`]).
+pub fn ranked_rows(scored: &[Scored]) -> Vec<RankedRow<'_>> {
+    scored
         .iter()
         .enumerate()
         .map(|(i, s)| {
@@ -137,10 +156,29 @@ fn ranked_csv(what: &'static str, scored: &[Scored]) -> Result<Vec<u8>> {
                 area: r.area,
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The rows of `parameter_influence.csv`: the parameters of `ranking` by influence.
+pub fn influence_rows(ranking: &Ranking) -> Vec<InfluenceRow<'_>> {
+    ranking
+        .influence
+        .iter()
+        .enumerate()
+        .map(|(i, inf)| InfluenceRow {
+            rank: i + 1,
+            parameter: &inf.group,
+            spread: inf.spread,
+            best_value: &inf.best_label,
+            comprehensive_score: inf.comprehensive_score,
+        })
+        .collect()
+}
+
+fn ranked_csv(what: &'static str, scored: &[Scored]) -> Result<Vec<u8>> {
     let mut header = vec!["rank"];
     header.extend(SCORED_HEADER);
-    csv_of(what, &header, &rows)
+    csv_of(what, &header, &ranked_rows(scored))
 }
 
 /// The bytes of `ranking.csv`: `scored` ranked 1, 2, … in its order.
@@ -171,18 +209,7 @@ pub fn write_ranking(dir: &Path, ranking: &Ranking) -> Result<Vec<PathBuf>> {
         "comprehensive.csv",
         ranked_csv("comprehensive.csv", &ranking.comprehensive)?,
     )?;
-    let influence: Vec<InfluenceRow> = ranking
-        .influence
-        .iter()
-        .enumerate()
-        .map(|(i, inf)| InfluenceRow {
-            rank: i + 1,
-            parameter: &inf.group,
-            spread: inf.spread,
-            best_value: &inf.best_label,
-            comprehensive_score: inf.comprehensive_score,
-        })
-        .collect();
+    let influence = influence_rows(ranking);
     put(
         "parameter_influence.csv",
         csv_of(

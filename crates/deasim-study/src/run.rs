@@ -118,7 +118,8 @@ impl StudyRun {
 /// into the folder `dir`, journaled in `dir/journal.jsonl`. See the module
 /// documentation for what it writes. Errors: [`Error::Input`] for a resumed folder of
 /// another study (or another shard), [`Error::Stopped`] when the stop request ends the
-/// run early, I/O errors naming their file.
+/// run early, I/O errors naming their file. The same as [`begin_run`] then
+/// [`BegunRun::run`].
 pub fn run_study(
     study: &Study,
     plan: &[PlannedCase],
@@ -127,6 +128,31 @@ pub fn run_study(
     shard: Option<&ShardSpec>,
     settings: &RunSettings,
 ) -> Result<StudyRun> {
+    begin_run(study, plan, dir, start, shard)?.run(settings)
+}
+
+/// A study run begun in its folder ([`begin_run`]): checked, `study.json` (and a
+/// shard's `shard.json`) written, the journal started over with the records kept
+/// from an earlier run. Cases simulated elsewhere (a Dask worker, another machine)
+/// are added with [`BegunRun::append`]; [`BegunRun::run`] simulates the rest here
+/// and writes `cases.csv`.
+pub struct BegunRun {
+    dir: std::path::PathBuf,
+    plan: Vec<PlannedCase>,
+    cases: Vec<PlannedCase>,
+    done: Vec<CaseRecord>,
+    journal: JsonlJournal,
+}
+
+/// Begins a run of `study` (planned as `plan`, or its `shard`) in `dir`: the checks
+/// and first writes of [`run_study`], before any case runs.
+pub fn begin_run(
+    study: &Study,
+    plan: &[PlannedCase],
+    dir: &Path,
+    start: Start,
+    shard: Option<&ShardSpec>,
+) -> Result<BegunRun> {
     let json = study_json(study, plan)?;
     let mut journal = JsonlJournal::in_folder(dir);
     let this_shard = shard_file(shard, plan, &json);
@@ -153,31 +179,86 @@ pub fn run_study(
         Some(s) => s.shard.select(plan),
         None => plan.to_vec(),
     };
-    let run = run_with_journal(
-        &cases,
-        done,
-        &mut journal,
-        settings.save_trajectories.then_some(dir),
-        settings,
-    );
-    let (records, outcomes, resumed) = match run {
-        Ok(r) => r,
-        Err(Error::Stopped { saved, cases, .. }) => {
-            return Err(Error::Stopped {
-                saved,
-                cases,
-                dir: dir.to_path_buf(),
-            })
-        }
-        Err(e) => return Err(e),
-    };
-    write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
-    Ok(StudyRun {
+    Ok(BegunRun {
+        dir: dir.to_path_buf(),
+        plan: plan.to_vec(),
         cases,
-        records,
-        outcomes,
-        resumed,
+        done,
+        journal,
     })
+}
+
+impl BegunRun {
+    /// The ids of the run's cases not journaled yet, ascending.
+    pub fn todo(&self) -> Vec<usize> {
+        let done: HashSet<usize> = self.done.iter().map(|r| r.case_id).collect();
+        self.cases
+            .iter()
+            .map(|p| p.id)
+            .filter(|id| !done.contains(id))
+            .collect()
+    }
+
+    /// The run's cases (the whole plan, or the shard's), by id.
+    pub fn cases(&self) -> &[PlannedCase] {
+        &self.cases
+    }
+
+    /// Journals `records` of cases simulated elsewhere. Each must be one of
+    /// [`BegunRun::todo`], with the plan's parameters (what a resumed journal is
+    /// checked against); a record that is not is refused before anything of this
+    /// call is written.
+    pub fn append(&mut self, records: &[CaseRecord]) -> Result<()> {
+        let mut seen = vec![false; self.plan.len()];
+        for r in &self.done {
+            seen[r.case_id] = true;
+        }
+        let in_run: HashSet<usize> = self.cases.iter().map(|p| p.id).collect();
+        for r in records {
+            let refuse = |why: String| {
+                Error::Input(deasim::Error::File {
+                    path: self.journal.path().to_path_buf(),
+                    message: format!("a record from elsewhere is refused: {why}"),
+                })
+            };
+            if !in_run.contains(&r.case_id) && r.case_id < self.plan.len() {
+                return Err(refuse(format!("case {} is not in this run", r.case_id)));
+            }
+            crate::journal::check_against_plan(r, &self.plan, &mut seen).map_err(refuse)?;
+        }
+        for r in records {
+            self.journal.append(r)?;
+            self.done.push(r.clone());
+        }
+        Ok(())
+    }
+
+    /// Simulates the cases not journaled yet (none, when every one was appended),
+    /// appending each to the journal as it completes, and writes `cases.csv`.
+    pub fn run(mut self, settings: &RunSettings) -> Result<StudyRun> {
+        let run = run_with_journal(
+            &self.cases,
+            std::mem::take(&mut self.done),
+            &mut self.journal,
+            settings.save_trajectories.then_some(self.dir.as_path()),
+            settings,
+        );
+        let dir = self.dir;
+        let (records, outcomes, resumed) = match run {
+            Ok(r) => r,
+            Err(Error::Stopped { saved, cases, .. }) => {
+                return Err(Error::Stopped { saved, cases, dir })
+            }
+            Err(e) => return Err(e),
+        };
+        write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
+        Ok(StudyRun {
+            cases: self.cases,
+            records,
+            outcomes,
+            resumed,
+        })
+    }
 }
 
 /// The `shard.json` of `shard` of the study planned as `plan` with `study.json` bytes

@@ -191,83 +191,16 @@ pub struct RunOptions {
     pub max_cases: usize,
 }
 
-/// Largest `--threads`: this many times the cores (more only adds memory and
-/// switching; results do not depend on it).
-pub const THREADS_PER_CORE: usize = 4;
-
-/// Refuses a thread count beyond [`THREADS_PER_CORE`] × the cores (at least 8).
+/// Refuses a `--threads` beyond four per core ([`deasim_study::source::check_threads`]).
 pub fn check_threads(threads: usize) -> Result<()> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let max = (THREADS_PER_CORE * cores).max(8);
-    if threads > max {
-        anyhow::bail!(deasim::Error::out_of_range(
-            "threads",
-            threads as f64,
-            &format!(
-                "0 (all cores) to {max} ({THREADS_PER_CORE} × the {cores} cores of this machine)"
-            )
-        ));
-    }
-    Ok(())
+    Ok(deasim_study::source::check_threads(threads)?)
 }
 
-/// Sets the case flags of the command line on top of the study's `[baseline]` for
-/// every case. A flag for a key the study varies (a `[vary]` axis, a `[[cases]]`
-/// key, `[modulate]`'s pre-stretch, an extra group's key) is refused: it would be
-/// either ignored or silently win over the study. `--preload` of the `paper`
-/// study has chosen its mode already.
-pub fn apply_case_flags(study: &mut Study, pairs: &[(&str, &str)], paper: bool) -> Result<()> {
-    use deasim::case::{CaseBuilder, RawValue};
-    let mut set = Vec::new();
-    for &(key, value) in pairs {
-        if paper && key == "preload" {
-            continue;
-        }
-        let varied = study.axes.iter().any(|a| a.key == key)
-            || study.cases.iter().flatten().any(|(k, _)| k == key)
-            || study
-                .extra
-                .iter()
-                .flat_map(|g| g.cases.iter().flatten())
-                .any(|(k, _)| k == key)
-            || (key == "prestretch" && !study.modulator.is_empty());
-        if varied {
-            anyhow::bail!(deasim::Error::invalid(
-                key,
-                value,
-                &format!(
-                    "study '{}' varies {key}: a flag may set only keys the study does not vary (change the study file instead)",
-                    study.name
-                )
-            ));
-        }
-        let raw = RawValue::Text(value.to_string());
-        // The value on its own first: the error names the flag and the value.
-        CaseBuilder::new().set(key, &raw, None)?;
-        study.baseline.push((key.to_string(), raw));
-        set.push(format!("{key}={value}"));
-    }
-    if !set.is_empty() {
-        study.name = format!("{} with {}", study.name, set.join(", "));
-        study.baseline_case()?;
-    }
-    Ok(())
-}
-
-/// The study named on the command line: `paper` (its preload mode from `--preload`)
-/// or a study file, with the case flags `pairs` set on top of its baseline.
+/// The study named on the command line ([`deasim_study::source::load_study`]): `paper`
+/// (its preload mode from `--preload`) or a study file, with the case flags `pairs` set
+/// on top of its baseline; a flag for a key the study varies is refused.
 pub fn load_study(arg: &str, pairs: &[(&str, &str)]) -> Result<Study> {
-    let mut study = if arg == "paper" {
-        let preload = match pairs.iter().find(|(k, _)| *k == "preload") {
-            Some((_, v)) => v.parse()?,
-            None => deasim::model::Preload::DeadLoad,
-        };
-        Study::paper(preload)
-    } else {
-        Study::from_toml_file(Path::new(arg))?
-    };
-    apply_case_flags(&mut study, pairs, arg == "paper")?;
-    Ok(study)
+    Ok(deasim_study::source::load_study(arg, pairs)?)
 }
 
 /// `deasim study`: plans `study`, opens `dir` (lock, `if_exists`), prints the

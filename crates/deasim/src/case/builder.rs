@@ -100,6 +100,19 @@ impl CaseBuilder {
         Ok(())
     }
 
+    /// Sets the material to `material` itself (a front end's own material, such as a
+    /// Python dict of a material file's keys, resolved by
+    /// [`Material::from_toml_str`]), as `set("material", …)` does for a name or path.
+    pub fn set_material(&mut self, material: Material) {
+        let key = "material".to_string();
+        self.values[keys::index(&key).expect("material is a key")] =
+            Some(Setting::Material(material));
+        if !self.given.contains(&key) {
+            self.given.push(key.clone());
+        }
+        self.plain.retain(|k| k != &key);
+    }
+
     /// Whether `key` (any spelling) has been set, by a file or a flag.
     pub fn is_set(&self, key: &str) -> bool {
         self.given.contains(&canonical_key(key))
