@@ -1,0 +1,367 @@
+"""deasim: dynamic design of pre-stretched dielectric elastomer actuators (DEAs).
+
+The deasim engine (Rust) for Python: the lumped dynamic model of an equi-biaxially
+pre-stretched dielectric elastomer film of Wu, Cole & Wongratanaphisan (Actuators
+2026, 15, 252), with its solvers, performance indicators, spectra, statics and
+parameter studies, exactly as the ``deasim`` command line computes them: the same
+inputs give the same bits. Nothing is re-implemented in Python; every computation
+runs with the GIL released.
+
+Conventions: SI units (a plain number is SI; a string may carry a unit, ``"40mm"``,
+``"10kV"``); λ (``lam``) is the thickness stretch; ``length`` and ``thickness`` are
+the paper's half-dimensions L0 and H0; ``voltage`` V0 is the one-eighth-model voltage
+(the field is V0/H0). ``case_keys()`` lists every key a case accepts.
+
+>>> import deasim
+>>> r = deasim.simulate(duration=0.05)            # the paper's baseline, 50 ms
+>>> r.status
+'ok'
+>>> round(deasim.prestress("VHB4910", 1.6))
+558323
+"""
+
+from __future__ import annotations
+
+import os
+import warnings as _warnings
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+from ._core import DeasimError, __version__
+
+__all__ = [
+    "DeasimError",
+    "DeasimWarning",
+    "Simulation",
+    "Study",
+    "__version__",
+    "case_keys",
+    "material",
+    "materials",
+    "prestress",
+    "prestretch_for_stress",
+    "read_study",
+    "run_study",
+    "simulate",
+    "simulate_many",
+    "statics",
+]
+
+Value = Union[float, int, str]
+Material = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+Progress = Callable[[int, int], Any]
+
+
+class DeasimWarning(UserWarning):
+    """A plausibility warning: a value far outside the ranges of the paper (a length
+    typed as 40 meaning metres, a voltage beyond breakdown), or a study's cost
+    estimate. The run goes ahead; ``deasim`` prints the same lines as ``warning:``."""
+
+
+def _plain(value: Any) -> Any:
+    """Paths as text; numpy scalars as Python numbers; the rest unchanged."""
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _settings(settings: Mapping[str, Any]) -> Dict[str, Any]:
+    return {k: _plain(v) for k, v in settings.items()}
+
+
+def _warn(messages: Iterable[str], stacklevel: int = 3) -> None:
+    for m in messages:
+        _warnings.warn(m, DeasimWarning, stacklevel=stacklevel)
+
+
+class Simulation:
+    """One run's results (what ``deasim simulate`` writes).
+
+    Attributes:
+        t, lam, dlam_dt, voltage: read-only float64 arrays, trajectory.csv's columns
+            (s, λ, 1/s, V) on the output grid, up to a failure if the run failed.
+        lam1, lam2: the in-plane stretches of a biaxial run (``prestretch_y`` set),
+            else None.
+        spectrum: (frequency_hz, amplitude), the single-sided amplitude spectrum of
+            λ − mean (spectrum.csv's columns).
+        indicators: the dict of indicators.json (As ``steady_amplitude``, Mp
+            ``overshoot_percent``, Ts ``settling_time``, ``lambda_max``,
+            ``lambda_min``, ``natural_frequency_hz``, ``status``, the resolved
+            ``case``, ...).
+        status: ``"ok"``, or how the run failed (``"collapsed"``, ``"diverged"``, ...).
+        reason: the status in words (None for a run within every limit).
+        warnings: caveats of a completed run (an unresolved fixed step, an output
+            grid that aliases the motion).
+    """
+
+    __slots__ = (
+        "_core",
+        "t",
+        "lam",
+        "dlam_dt",
+        "voltage",
+        "lam1",
+        "lam2",
+        "spectrum",
+        "indicators",
+        "status",
+        "reason",
+        "warnings",
+    )
+
+    def __init__(self, core: "_core.Simulation") -> None:
+        self._core = core
+        arrays = core.arrays()
+        for a in arrays.values():
+            a.flags.writeable = False
+        self.t: np.ndarray = arrays["t"]
+        self.lam: np.ndarray = arrays["lam"]
+        self.dlam_dt: np.ndarray = arrays["dlam_dt"]
+        self.voltage: np.ndarray = arrays["voltage"]
+        self.lam1: Optional[np.ndarray] = arrays.get("lam1")
+        self.lam2: Optional[np.ndarray] = arrays.get("lam2")
+        self.spectrum: Tuple[np.ndarray, np.ndarray] = (arrays["frequency_hz"], arrays["amplitude"])
+        self.indicators: Dict[str, Any] = core.indicators()
+        self.status: str = core.status
+        self.reason: Optional[str] = core.reason
+        self.warnings: List[str] = core.warnings
+
+    @property
+    def case(self) -> Dict[str, Any]:
+        """The resolved case (SI units), as in indicators.json."""
+        return self.indicators["case"]
+
+    def save(self, out: Union[str, "os.PathLike[str]"], force: bool = False) -> List[str]:
+        """Writes trajectory.csv, spectrum.csv, indicators.json and manifest.json into
+        the folder ``out``, the same bytes as ``deasim simulate --out OUT``; ``force``
+        replaces an earlier run's files there. Returns the paths written."""
+        return self._core.save(os.fspath(out), force)
+
+    def __repr__(self) -> str:
+        ind = self.indicators
+        amp = ind.get("steady_amplitude")
+        text = f"As={amp:.6g}" if amp is not None else "As=None"
+        return f"<deasim.Simulation {self.status} {text} lambda_max={ind.get('lambda_max')} ({len(self.t)} samples)>"
+
+
+def simulate(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Any) -> Simulation:
+    """Simulates one actuator, like ``deasim simulate``.
+
+    Every keyword is a case key (``case_keys()``): a number in SI units or a string
+    with a unit (``length="40mm"``, ``voltage="10kV"``, ``frequency=10``,
+    ``preload="released"``, ``waveform="square"``, ``solver="rk4"``...). ``material``
+    is a preset name (``materials()``), a path to a material TOML file, or a dict of
+    that file's keys. ``config`` is a case TOML file the keywords override. Keys not
+    set take the paper's baseline (VHB4910, λp = 1.6, L0 = 40 mm, H0 = 1 mm, 10 kV,
+    10 Hz sine, dead load). Bad input raises :class:`DeasimError`.
+    """
+    core = _core.simulate(_settings(settings), None if config is None else os.fspath(config))
+    _warn(core.case_warnings())
+    return Simulation(core)
+
+
+def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = None) -> List[Simulation]:
+    """Simulates many cases (each a dict of case keys, as ``simulate``'s keywords) in
+    parallel on ``threads`` threads (None: all cores). The results are in the order
+    of ``cases`` and bit for bit those of ``simulate`` one by one. Every case is
+    checked before any runs; an error names the case's position."""
+    cores = _core.simulate_many([_settings(c) for c in cases], threads)
+    for c in cores:
+        _warn(c.case_warnings())
+    return [Simulation(c) for c in cores]
+
+
+def prestress(material: Material, prestretch: Value) -> float:
+    """The nominal pre-stress s(λp) of ``material`` held at the equi-biaxial
+    pre-stretch ``prestretch``, Pa (``deasim prestress``)."""
+    return _core.prestress(_plain(material), _plain(prestretch))
+
+
+def prestretch_for_stress(material: Material, stress: Value) -> float:
+    """The pre-stretch λp at which ``material`` carries the nominal pre-stress
+    ``stress`` (Pa, or a string such as ``"558.32kPa"``)."""
+    return _core.prestretch_for_stress(_plain(material), _plain(stress))
+
+
+def statics(curve: bool = False, curve_points: int = 2000, **settings: Any) -> Dict[str, Any]:
+    """The static voltage–stretch curve's pull-in and the natural frequency of a design
+    (``deasim statics --json``): keywords as ``simulate``'s (``material``,
+    ``prestretch``, ``thickness``, ``length``, ``preload``). With ``curve=True`` the
+    dict also holds ``"curve"``: numpy arrays ``lam``, ``field_v_per_m``,
+    ``voltage_v`` and ``stable`` (the equilibria from rest towards thinner films)."""
+    record, arrays = _core.statics(_settings(settings), curve_points)
+    if curve:
+        record["curve"] = arrays
+    return record
+
+
+def materials() -> List[Dict[str, Any]]:
+    """The built-in materials (``deasim materials --json``)."""
+    return _core.materials()
+
+
+def material(spec: Material) -> Dict[str, Any]:
+    """A material (preset name, material TOML file, or dict of its keys) resolved and
+    checked, as the dicts of ``materials()``."""
+    return _core.material(_plain(spec))
+
+
+def case_keys() -> List[Dict[str, str]]:
+    """Every case key: ``name``, SI ``unit``, ``default`` and ``meaning``."""
+    return _core.case_keys()
+
+
+class Study:
+    """A study's results: ``cases`` (the rows of cases.csv as dicts) and the
+    radar-chart ranking of the paper's design method."""
+
+    def __init__(self, core: "_core.StudyResult") -> None:
+        self._core = core
+        self._cases: Optional[List[Dict[str, Any]]] = None
+
+    @property
+    def name(self) -> str:
+        """The study's name (with the settings laid on its baseline)."""
+        return self._core.name
+
+    @property
+    def folder(self) -> Optional[str]:
+        """The result folder, when the study was run into one (``out=``)."""
+        f = self._core.folder
+        return None if f is None else os.fspath(f)
+
+    @property
+    def cases(self) -> List[Dict[str, Any]]:
+        """The rows of cases.csv, by case id: column → value (SI; None for an empty
+        cell: no settling within the run, or an invalid case's results)."""
+        if self._cases is None:
+            self._cases = self._core.cases()
+        return self._cases
+
+    def __len__(self) -> int:
+        return len(self._core)
+
+    def cases_csv(self) -> bytes:
+        """The bytes of cases.csv."""
+        return self._core.cases_csv()
+
+    def to_pandas(self) -> "Any":
+        """The cases as a pandas DataFrame (columns in cases.csv's order); needs pandas."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Study.to_pandas() needs pandas: pip install pandas") from e
+        return pd.DataFrame(self.cases, columns=list(self.cases[0]) if self.cases else None)
+
+    def ranking(
+        self,
+        weights: Optional[Mapping[str, Value]] = None,
+        directions: Optional[Mapping[str, str]] = None,
+        modulator: Optional[float] = None,
+        out: Union[None, str, "os.PathLike[str]"] = None,
+        force: bool = False,
+    ) -> Dict[str, List[Dict[str, Any]]]:
+        """The full ranking of ``deasim rank``: ``ranking`` (ranking.csv's rows),
+        ``comprehensive`` and ``parameter_influence``; with ``out`` it also writes the
+        four ranking files there. See :meth:`rank` for the arguments."""
+        return self._core.rank(
+            None if weights is None else dict(weights),
+            None if directions is None else dict(directions),
+            modulator,
+            None if out is None else os.fspath(out),
+            force,
+        )
+
+    def rank(
+        self,
+        weights: Optional[Mapping[str, Value]] = None,
+        directions: Optional[Mapping[str, str]] = None,
+        modulator: Optional[float] = None,
+    ) -> List[Dict[str, Any]]:
+        """The ranking rows of ``deasim rank`` (ranking.csv), best first.
+
+        ``weights`` maps indicators (``As``, ``Mp``, ``Ts``, ``lambda_max``,
+        ``lambda_min``) to weights ≥ 0 (default 1 each); ``directions`` maps them to
+        ``"max"`` or ``"min"`` (default: As and λmax larger-is-better, the others
+        smaller); ``modulator`` ranks the ``[modulate]`` repeat at that pre-stretch.
+        """
+        return self.ranking(weights, directions, modulator)["ranking"]
+
+    def __repr__(self) -> str:
+        where = f" in {self.folder}" if self.folder else ""
+        return f"<deasim.Study {self.name!r}: {len(self)} cases{where}>"
+
+
+def run_study(
+    study: Union[str, "os.PathLike[str]", Mapping[str, Any]],
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    threads: Optional[int] = None,
+    client: Any = None,
+    resume: bool = False,
+    force: bool = False,
+    save_trajectories: bool = False,
+    max_cases: Optional[int] = None,
+    chunk_size: Optional[int] = None,
+    progress: Optional[Progress] = None,
+    **settings: Any,
+) -> Study:
+    """Runs a parameter study, like ``deasim study``.
+
+    ``study`` is ``"paper"`` (the paper's Table A1 study; ``preload="released"``
+    chooses its other mode), a path to a study TOML file, or a dict of that file's
+    keys. Keywords beyond the named ones are case keys set on top of the study's
+    baseline (a key the study varies is refused).
+
+    ``out``: a result folder, written exactly as ``deasim study --out`` writes it
+    (journaled as cases finish: ``resume=True`` continues an interrupted run;
+    ``force=True`` replaces an earlier run's files). Without ``out`` nothing is
+    written. ``threads``: worker threads (None: all cores; with ``client``: threads
+    per Dask task, default 1). ``client``: a ``dask.distributed.Client``: chunks of
+    ``chunk_size`` cases run on its workers (each with deasim installed) and the
+    result is bit for bit the local one. ``progress(done, total)`` is called as cases
+    finish. Ctrl-C stops the run (``KeyboardInterrupt``; with ``out`` the finished
+    cases are kept for ``resume=True``).
+    """
+    if resume and out is None:
+        raise DeasimError("resume=True needs out=: the folder of the run to continue")
+    if save_trajectories and out is None:
+        raise DeasimError("save_trajectories=True needs out=: the folder to write cases/ID/ into")
+    if save_trajectories and client is not None:
+        raise DeasimError("save_trajectories=True runs locally only: leave out client=")
+    source = _plain(study)
+    planned = _core.PlannedStudy.new(
+        dict(source) if isinstance(source, Mapping) else source,
+        _settings(settings),
+        _core.DEFAULT_MAX_CASES if max_cases is None else max_cases,
+    )
+    _warn(planned.warnings())
+    folder = None if out is None else os.fspath(out)
+    if client is not None:
+        from ._dask import run_on_client
+
+        core = run_on_client(
+            planned,
+            client,
+            out=folder,
+            resume=resume,
+            force=force,
+            threads=1 if threads is None else threads,
+            chunk_size=chunk_size,
+            progress=progress,
+        )
+    elif folder is None:
+        core = planned.run(0 if threads is None else threads, progress)
+    else:
+        opened = planned.open_folder(folder, resume, force)
+        core = opened.run(0 if threads is None else threads, save_trajectories, progress)
+    return Study(core)
+
+
+def read_study(folder: Union[str, "os.PathLike[str]"]) -> Study:
+    """The results of a study folder written before (``deasim study`` or
+    ``run_study(out=...)``), from its cases.csv."""
+    return Study(_core.read_study(os.fspath(folder)))

@@ -1,0 +1,192 @@
+//! Python values in, library values out, and the library's records back as Python
+//! objects.
+//!
+//! - A case setting is a key of the case key table (`deasim.case_keys()`; `-` and `_`
+//!   alike) and a value: an `int` or `float` (SI units, as a plain number in a case
+//!   file) or a `str` (a unit string `"40mm"`, a name `"sine"`, a material preset or
+//!   path). A `bool`, `None` or anything else is refused, naming the key.
+//! - A material or study given as a dict is the TOML file it stands for: the dict is
+//!   written as TOML and read by the same reader as a file, so its errors are a file's
+//!   errors (unknown keys with "did you mean", ranges, positions in the generated TOML).
+//! - Results are the library's serde records as JSON text, read by Python's `json`
+//!   (floats in their shortest round-tripping form, so nothing is rounded on the way).
+
+use crate::errors::{self, invalid};
+use deasim::case::{CaseBuilder, RawValue};
+use deasim::material::Material;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use serde_json::Value;
+
+/// A case setting's value: a number (SI) or text.
+pub fn raw_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<RawValue> {
+    if value.is_instance_of::<PyBool>() {
+        return Err(invalid(
+            key,
+            &value.to_string(),
+            "expected a number (SI units) or a string such as \"40mm\", not a bool",
+        ));
+    }
+    if value.is_instance_of::<PyInt>() || value.is_instance_of::<PyFloat>() {
+        return Ok(RawValue::Number(value.extract::<f64>()?));
+    }
+    if let Ok(s) = value.cast::<PyString>() {
+        return Ok(RawValue::Text(s.extract::<String>()?));
+    }
+    // numpy scalars and other numbers.
+    if let Ok(x) = value.extract::<f64>() {
+        return Ok(RawValue::Number(x));
+    }
+    let type_name = value
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into());
+    Err(invalid(
+        key,
+        &value.repr().map(|r| r.to_string()).unwrap_or_default(),
+        &format!("expected a number (SI units) or a string such as \"40mm\", found {type_name}"),
+    ))
+}
+
+/// A Python value (dict, list, str, int, float, bool) as JSON, for a dict that stands
+/// for a TOML file. `what` names the dict in errors.
+pub fn to_json(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
+    if value.is_none() {
+        return Err(invalid(
+            what,
+            "None",
+            "a TOML file has no null: leave the key out",
+        ));
+    }
+    if let Ok(b) = value.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if value.is_instance_of::<PyInt>() {
+        if let Ok(i) = value.extract::<i64>() {
+            return Ok(Value::from(i));
+        }
+    }
+    if value.is_instance_of::<PyInt>() || value.is_instance_of::<PyFloat>() {
+        let x: f64 = value.extract()?;
+        return serde_json::Number::from_f64(x)
+            .map(Value::Number)
+            .ok_or_else(|| invalid(what, &x.to_string(), "must be a finite number"));
+    }
+    if let Ok(s) = value.cast::<PyString>() {
+        return Ok(Value::String(s.extract::<String>()?));
+    }
+    if let Ok(d) = value.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in d.iter() {
+            let key = k
+                .cast::<PyString>()
+                .map_err(|_| invalid(what, &k.to_string(), "keys must be strings"))?
+                .extract::<String>()?;
+            let inner = format!("{what}.{key}");
+            map.insert(key, to_json(&v, &inner)?);
+        }
+        return Ok(Value::Object(map));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = value.try_iter()?.collect::<PyResult<_>>()?;
+        return items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| to_json(v, &format!("{what}[{i}]")))
+            .collect::<PyResult<Vec<Value>>>()
+            .map(Value::Array);
+    }
+    if let Ok(x) = value.extract::<f64>() {
+        return serde_json::Number::from_f64(x)
+            .map(Value::Number)
+            .ok_or_else(|| invalid(what, &x.to_string(), "must be a finite number"));
+    }
+    Err(invalid(
+        what,
+        &value.repr().map(|r| r.to_string()).unwrap_or_default(),
+        "expected a dict, list, str, int, float or bool",
+    ))
+}
+
+/// JSON (from [`to_json`]) as TOML text: the file a dict stands for.
+pub fn toml_text(value: &Value, what: &str) -> PyResult<String> {
+    fn convert(v: &Value) -> Option<toml::Value> {
+        Some(match v {
+            Value::Null => return None,
+            Value::Bool(b) => toml::Value::Boolean(*b),
+            Value::Number(n) => match n.as_i64() {
+                Some(i) => toml::Value::Integer(i),
+                None => toml::Value::Float(n.as_f64()?),
+            },
+            Value::String(s) => toml::Value::String(s.clone()),
+            Value::Array(a) => toml::Value::Array(a.iter().map(convert).collect::<Option<_>>()?),
+            Value::Object(o) => toml::Value::Table(
+                o.iter()
+                    .map(|(k, v)| Some((k.clone(), convert(v)?)))
+                    .collect::<Option<_>>()?,
+            ),
+        })
+    }
+    let Some(toml::Value::Table(table)) = convert(value) else {
+        return Err(invalid(what, &value.to_string(), "expected a dict"));
+    };
+    toml::to_string(&table).map_err(|e| {
+        invalid(
+            what,
+            &value.to_string(),
+            &format!("cannot be written as TOML ({e})"),
+        )
+    })
+}
+
+/// A material: a preset name or file path (`str`), or a dict of a material file's keys.
+pub fn material(value: &Bound<'_, PyAny>) -> PyResult<Material> {
+    if let Ok(s) = value.cast::<PyString>() {
+        return Material::resolve(&s.extract::<String>()?).map_err(errors::input);
+    }
+    if value.is_instance_of::<PyDict>() {
+        let text = toml_text(&to_json(value, "material")?, "material")?;
+        return Material::from_toml_str(&text, "material dict").map_err(errors::input);
+    }
+    Err(invalid(
+        "material",
+        &value.repr().map(|r| r.to_string()).unwrap_or_default(),
+        "expected a preset name, a path to a material TOML file, or a dict of its keys",
+    ))
+}
+
+/// The case of `settings` (a dict: key → value, in order), on top of the case file
+/// `config` when given (as `simulate --config FILE --key value`).
+pub fn case_builder(settings: &Bound<'_, PyDict>, config: Option<&str>) -> PyResult<CaseBuilder> {
+    let mut b = CaseBuilder::new();
+    if let Some(path) = config {
+        b.merge_toml_file(std::path::Path::new(path))
+            .map_err(errors::input)?;
+    }
+    for (k, v) in settings.iter() {
+        let key = k
+            .cast::<PyString>()
+            .map_err(|_| invalid("case", &k.to_string(), "keys must be strings"))?
+            .extract::<String>()?;
+        if deasim::case::canonical_key(&key) == "material" && !v.is_instance_of::<PyString>() {
+            b.set_material(material(&v)?);
+            continue;
+        }
+        b.set(&key, &raw_value(&key, &v)?, None)
+            .map_err(errors::input)?;
+    }
+    Ok(b)
+}
+
+/// A serde record as a Python object (dicts, lists, floats, ints, str, None), through
+/// its JSON text.
+pub fn to_python<'py>(
+    py: Python<'py>,
+    record: &impl serde::Serialize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(record).map_err(|e| {
+        pyo3::exceptions::PyRuntimeError::new_err(format!("cannot encode a record: {e}"))
+    })?;
+    py.import("json")?.call_method1("loads", (text,))
+}

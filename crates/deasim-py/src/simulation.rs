@@ -1,0 +1,292 @@
+//! One run and many: `simulate`, `simulate_many`, and the static quantities
+//! (`statics`, `prestress`, `prestretch_for_stress`, `materials`, `case_keys`).
+//!
+//! A run is the library's [`deasim::simulate::simulate`] of the case built from the
+//! settings (the paper's baseline where a key is not set), the model
+//! M(λ)λ̈ + ½M′(λ)λ̇² + ∂U/∂λ − ε(V₀w(t)/H₀)²… of Eq. 19 integrated by the case's
+//! solver; its outputs are those of `deasim simulate`: the trajectory (t, λ, dλ/dt,
+//! V), the amplitude spectrum of λ − mean, and `indicators.json` (As, Mp, Ts, λmax,
+//! λmin, fₙ, the status).
+
+use crate::convert::{self, to_python};
+use crate::errors;
+use deasim::case::Case;
+use deasim_study::records::{material_json, IndicatorsJson, StaticsJson};
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::sync::atomic::AtomicBool;
+
+/// A completed (or failed) run: its case and everything `simulate` returns.
+#[pyclass(frozen, module = "deasim._core")]
+pub struct Simulation {
+    case: Case,
+    sim: deasim::simulate::Simulation,
+}
+
+#[pymethods]
+impl Simulation {
+    /// The trajectory and spectrum as new numpy float64 arrays: `t`, `lam`,
+    /// `dlam_dt`, `voltage` (trajectory.csv's columns), `lam1`, `lam2` (the in-plane
+    /// stretches of a biaxial run, else absent), `frequency_hz`, `amplitude`
+    /// (spectrum.csv's).
+    fn arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let tr = &self.sim.trajectory;
+        d.set_item("t", tr.time.clone().into_pyarray(py))?;
+        d.set_item("lam", tr.lambda.clone().into_pyarray(py))?;
+        d.set_item("dlam_dt", tr.dlambda_dt.clone().into_pyarray(py))?;
+        d.set_item("voltage", tr.voltage.clone().into_pyarray(py))?;
+        if let Some([l1, l2]) = &tr.in_plane {
+            d.set_item("lam1", l1.clone().into_pyarray(py))?;
+            d.set_item("lam2", l2.clone().into_pyarray(py))?;
+        }
+        let (f, a) = self.sim.spectrum.as_ref().map_or((vec![], vec![]), |s| {
+            (s.frequencies.clone(), s.amplitudes.clone())
+        });
+        d.set_item("frequency_hz", f.into_pyarray(py))?;
+        d.set_item("amplitude", a.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// `indicators.json` as a dict.
+    fn indicators<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &IndicatorsJson::new(&self.case, &self.sim))
+    }
+
+    /// `ok`, or how the run failed (`collapsed`, `diverged`, `unstable`, …).
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.sim.status.name()
+    }
+
+    /// The status in words (a failure, the static pull-in limit exceeded), or None.
+    #[getter]
+    fn reason(&self) -> Option<String> {
+        self.sim.status_detail(self.case.drive.amplitude())
+    }
+
+    /// Caveats of a completed run (an unresolved fixed step, an aliasing grid).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.sim.warnings.clone()
+    }
+
+    /// The plausibility warnings of the case (a value far outside the paper's
+    /// ranges), as `deasim simulate` prints them.
+    fn case_warnings(&self) -> Vec<String> {
+        deasim::case::plausibility(&self.case)
+            .iter()
+            .map(ToString::to_string)
+            .collect()
+    }
+
+    /// Writes trajectory.csv, spectrum.csv, indicators.json and manifest.json into
+    /// `out`, as `deasim simulate --out OUT` does (the same bytes); `force` replaces
+    /// the results of an earlier run there. Returns the paths written.
+    #[pyo3(signature = (out, force = false))]
+    fn save(&self, py: Python<'_>, out: std::path::PathBuf, force: bool) -> PyResult<Vec<String>> {
+        py.detach(|| {
+            let rd = deasim_study::folder::ResultDir::open(
+                &out,
+                deasim_study::folder::IfExists::from_force(force),
+                false,
+            )?;
+            let mut written = deasim_study::records::write_simulation(&out, &self.case, &self.sim)?;
+            written.push(rd.finish()?);
+            Ok::<_, deasim_study::Error>(written)
+        })
+        .map_err(errors::study)
+        .map(|w| w.iter().map(|p| p.display().to_string()).collect())
+    }
+}
+
+/// Runs one case: `settings` maps case keys to values (see `case_keys()`), on top of
+/// the case file `config`.
+#[pyfunction]
+#[pyo3(signature = (settings, config = None))]
+pub fn simulate(
+    py: Python<'_>,
+    settings: &Bound<'_, PyDict>,
+    config: Option<std::path::PathBuf>,
+) -> PyResult<Simulation> {
+    let case = build(settings, config.as_deref())?;
+    let sim = py
+        .detach(|| deasim::simulate::simulate(&case))
+        .map_err(errors::input)?;
+    Ok(Simulation { case, sim })
+}
+
+fn build(settings: &Bound<'_, PyDict>, config: Option<&std::path::Path>) -> PyResult<Case> {
+    let config = config.map(|p| p.to_string_lossy().into_owned());
+    convert::case_builder(settings, config.as_deref())?
+        .build()
+        .map_err(errors::input)
+}
+
+/// Runs many cases in parallel on `threads` threads (None or 0: all cores); the
+/// results are in the order of `cases`, each the same bits as `simulate` alone.
+/// Every case is built (and checked) before any runs; an error names the case's
+/// position. Ctrl-C stops starting new cases and raises `KeyboardInterrupt`.
+#[pyfunction]
+#[pyo3(signature = (cases, threads = None))]
+pub fn simulate_many(
+    py: Python<'_>,
+    cases: &Bound<'_, PyList>,
+    threads: Option<usize>,
+) -> PyResult<Vec<Simulation>> {
+    let threads = threads.unwrap_or(0);
+    deasim_study::source::check_threads(threads).map_err(errors::study)?;
+    let built: Vec<Case> = cases
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let d = c.cast::<PyDict>().map_err(|_| {
+                errors::invalid(
+                    "cases",
+                    &format!("item {i}"),
+                    "each case must be a dict of case keys",
+                )
+            })?;
+            build(d, None)
+                .map_err(|e| errors::DeasimError::new_err(format!("case {i}: {}", e.value(py))))
+        })
+        .collect::<PyResult<_>>()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    let stop = AtomicBool::new(false);
+    let (runs, interrupted) = crate::interrupt::run(
+        py,
+        &stop,
+        || {
+            use rayon::prelude::*;
+            pool.install(|| {
+                built
+                    .par_iter()
+                    .map(|case| {
+                        if stop.load(std::sync::atomic::Ordering::SeqCst) {
+                            return None;
+                        }
+                        Some(deasim::simulate::simulate(case))
+                    })
+                    .collect::<Vec<_>>()
+            })
+        },
+        |_| Ok(()),
+    );
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    built
+        .into_iter()
+        .zip(runs)
+        .enumerate()
+        .map(|(i, (case, run))| {
+            let sim = run.expect("no stop without an interrupt").map_err(|e| {
+                errors::DeasimError::new_err(format!("case {i}: {}", errors::message(&e)))
+            })?;
+            Ok(Simulation { case, sim })
+        })
+        .collect()
+}
+
+/// `deasim statics --json` of the design `settings` (material, prestretch,
+/// thickness, length, preload and any other case key), as a dict.
+#[pyfunction]
+#[pyo3(signature = (settings, curve_points = 2000))]
+pub fn statics<'py>(
+    py: Python<'py>,
+    settings: &Bound<'py, PyDict>,
+    curve_points: usize,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
+    let case = build(settings, None)?;
+    let model = case.model().map_err(errors::input)?;
+    let n = curve_points.clamp(10, 1_000_000);
+    let curve = py.detach(|| model.static_curve(n));
+    let json = to_python(py, &StaticsJson::new(&case, &model, &curve))?;
+    let h0 = case.geometry.half_thickness();
+    let d = PyDict::new(py);
+    let col = |f: &dyn Fn(&deasim::statics::CurvePoint) -> f64| -> Vec<f64> {
+        curve.points.iter().map(f).collect()
+    };
+    d.set_item("lam", col(&|p| p.lambda).into_pyarray(py))?;
+    d.set_item("field_v_per_m", col(&|p| p.field).into_pyarray(py))?;
+    d.set_item("voltage_v", col(&|p| p.field * h0).into_pyarray(py))?;
+    let stable: Vec<bool> = curve.points.iter().map(|p| p.stable).collect();
+    d.set_item("stable", stable.into_pyarray(py))?;
+    Ok((json, d))
+}
+
+/// The nominal pre-stress s(λₚ) of `material` at pre-stretch `prestretch`, Pa.
+#[pyfunction]
+pub fn prestress(material: &Bound<'_, PyAny>, prestretch: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let m = convert::material(material)?;
+    let lp = number(
+        "prestretch",
+        prestretch,
+        deasim::units::Dimension::Dimensionless,
+    )?;
+    deasim::prestretch::nominal_prestress(&m, lp).map_err(errors::input)
+}
+
+/// The pre-stretch λₚ at which `material` carries the nominal pre-stress `stress`
+/// (Pa, or a unit string such as `"558.32kPa"`).
+#[pyfunction]
+pub fn prestretch_for_stress(
+    material: &Bound<'_, PyAny>,
+    stress: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
+    let m = convert::material(material)?;
+    let s = number("stress", stress, deasim::units::Dimension::Stress)?;
+    deasim::prestretch::prestretch_for_stress(&m, s).map_err(errors::input)
+}
+
+fn number(key: &str, value: &Bound<'_, PyAny>, dim: deasim::units::Dimension) -> PyResult<f64> {
+    match convert::raw_value(key, value)? {
+        deasim::case::RawValue::Number(x) if x.is_finite() => Ok(x),
+        deasim::case::RawValue::Number(x) => Err(errors::invalid(
+            key,
+            &x.to_string(),
+            "must be a finite number",
+        )),
+        deasim::case::RawValue::Text(t) => {
+            deasim::units::parse_quantity(key, &t, dim).map_err(errors::input)
+        }
+    }
+}
+
+/// The built-in materials (`deasim materials --json`), as a list of dicts.
+#[pyfunction]
+pub fn materials(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    let list: Vec<_> = deasim::material::Material::presets()
+        .iter()
+        .map(material_json)
+        .collect();
+    to_python(py, &list)
+}
+
+/// One material (a preset name, a material file, or a dict of its keys) resolved, as
+/// the dict `materials()` lists.
+#[pyfunction]
+pub fn material<'py>(py: Python<'py>, material: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    to_python(py, &material_json(&convert::material(material)?))
+}
+
+/// The case keys: name, unit, default and meaning of each (the README's table).
+#[pyfunction]
+pub fn case_keys(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    let rows: Vec<serde_json::Value> = deasim::case::KEYS
+        .iter()
+        .map(|k| {
+            serde_json::json!({
+                "name": k.name,
+                "unit": k.unit,
+                "default": k.default,
+                "meaning": k.meaning,
+            })
+        })
+        .collect();
+    to_python(py, &rows)
+}

@@ -1,0 +1,224 @@
+"""simulate, simulate_many and the static quantities: the CLI's numbers, in numpy."""
+
+import json
+import math
+import os
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import deasim
+
+
+def test_arrays_are_float64_read_only_and_aligned():
+    r = deasim.simulate(duration=0.05, output_step=1e-4)
+    for a in (r.t, r.lam, r.dlam_dt, r.voltage, *r.spectrum):
+        assert a.dtype == np.float64 and not a.flags.writeable
+    assert len(r.t) == len(r.lam) == len(r.dlam_dt) == len(r.voltage) == 501
+    assert r.lam1 is None and r.lam2 is None
+    assert r.t[0] == 0.0 and math.isclose(r.t[-1], 0.05)
+    assert r.lam[0] == 1 / 1.6**2
+    f, amp = r.spectrum
+    assert len(f) == len(amp) and f[0] == 0.0
+    with pytest.raises(ValueError):
+        r.lam[0] = 1.0
+
+
+def test_indicators_equal_the_cli_json(cli_json, tmp_path):
+    args = dict(prestretch=1.2, preload="released", duration=0.3, output_step=2e-4)
+    r = deasim.simulate(**args)
+    flags = [x for k, v in args.items() for x in (f"--{k.replace('_', '-')}", v)]
+    expected = cli_json("simulate", *flags, "--out", tmp_path)
+    # The version and the case are part of the record; everything is equal, bit for bit.
+    assert r.indicators == expected
+
+
+def test_save_writes_the_cli_files_byte_for_byte(cli, tmp_path):
+    r = deasim.simulate(voltage="5kV", duration=0.2)
+    r.save(tmp_path / "py")
+    cli("simulate", "--voltage", "5kV", "--duration", "0.2", "--out", tmp_path / "cli")
+    for name in ("trajectory.csv", "spectrum.csv", "indicators.json", "manifest.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    with pytest.raises(deasim.DeasimError, match="force"):
+        r.save(tmp_path / "py")
+    r.save(tmp_path / "py", force=True)
+
+
+SOFT = {"model": "ogden", "density": 1000, "relative_permittivity": 4.7, "mu": [2.0e4], "alpha": [2.0]}
+
+
+def test_status_of_a_failed_run():
+    # A soft single-term film (no strain stiffening) under a high DC voltage pulls in.
+    r = deasim.simulate(material=SOFT, prestretch=1, waveform="dc", voltage="30kV", duration=0.2)
+    assert r.status == "collapsed"
+    assert r.reason and "after t =" in r.reason and "pull-in" in r.reason
+    assert r.indicators["status"] == r.status
+    assert r.t[-1] < 0.2
+
+
+def test_biaxial_runs_have_in_plane_stretches():
+    r = deasim.simulate(prestretch=1.6, prestretch_y=1.2, duration=0.02)
+    assert r.lam1 is not None and r.lam2 is not None and len(r.lam1) == len(r.t)
+    assert r.lam1[0] == pytest.approx(1.6) and r.lam2[0] == pytest.approx(1.2)
+
+
+def test_material_as_name_file_or_dict_is_the_same_film(tmp_path):
+    spec = deasim.material("VHB4910")
+    toml = """name = "my-vhb"
+model = "ogden"
+density = 960.0
+relative_permittivity = 4.7
+vacuum_permittivity = 8.85e-12
+mu = [3.0e4, -1.5e4]
+alpha = [5.3, -3.8]
+"""
+    path = tmp_path / "my-vhb.toml"
+    path.write_text(toml)
+    as_dict = {
+        "name": "my-vhb",
+        "model": "ogden",
+        "density": 960.0,
+        "relative_permittivity": 4.7,
+        "vacuum_permittivity": 8.85e-12,
+        "mu": [3.0e4, -1.5e4],
+        "alpha": [5.3, -3.8],
+    }
+    runs = [deasim.simulate(material=m, duration=0.05) for m in ("VHB4910", path, as_dict)]
+    for r in runs[1:]:
+        np.testing.assert_array_equal(r.lam, runs[0].lam)
+    assert runs[1].case["material"]["name"] == "my-vhb" == runs[2].case["material"]["name"]
+    assert spec["name"] == "VHB4910"
+
+
+def test_simulate_many_is_bitwise_simulate_one_by_one():
+    cases = [dict(voltage=v, frequency=f, duration=0.1) for v in ("2kV", "6kV", "10kV") for f in (5, 20)]
+    one_by_one = [deasim.simulate(**c) for c in cases]
+    for threads in (1, 2, None):
+        many = deasim.simulate_many(cases, threads=threads)
+        assert len(many) == len(cases)
+        for a, b in zip(many, one_by_one):
+            np.testing.assert_array_equal(a.lam, b.lam)
+            np.testing.assert_array_equal(a.dlam_dt, b.dlam_dt)
+            assert a.indicators == b.indicators
+
+
+def test_simulate_many_names_the_bad_case():
+    with pytest.raises(deasim.DeasimError, match=r"^case 1: voltage"):
+        deasim.simulate_many([dict(voltage="1kV"), dict(voltage="1kX")])
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
+def test_two_threads_take_about_the_time_of_one():
+    """simulate releases the GIL: two Python threads on two cores take about the time of
+    one (a generous 1.4x bound; the best of three tries, the machine may be busy)."""
+    case = dict(duration=1.0, rtol=1e-12, atol=1e-14)
+
+    def one():
+        t = time.perf_counter()
+        deasim.simulate(**case)
+        return time.perf_counter() - t
+
+    def two():
+        threads = [threading.Thread(target=deasim.simulate, kwargs=case) for _ in range(2)]
+        t = time.perf_counter()
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+        return time.perf_counter() - t
+
+    ratios = []
+    for _ in range(3):
+        single = min(one(), one())
+        ratios.append(two() / single)
+        if ratios[-1] <= 1.4:
+            break
+    assert min(ratios) <= 1.4, f"two threads took {ratios} x the time of one"
+
+
+def test_prestress_and_its_inverse(cli_json):
+    s = deasim.prestress("VHB4910", 1.6)
+    assert s == cli_json("prestress", "--material", "VHB4910", "--prestretch", "1.6")["prestress_pa"]
+    assert deasim.prestretch_for_stress("VHB4910", s) == pytest.approx(1.6, rel=1e-12)
+    assert deasim.prestretch_for_stress("VHB4910", "558.32kPa") == deasim.prestretch_for_stress("VHB4910", 558.32e3)
+
+
+def test_statics_equals_the_cli_json(cli_json):
+    got = deasim.statics(material="PDMS-SC2", prestretch=1.2, thickness="0.5mm", curve=True)
+    curve = got.pop("curve")
+    assert got == cli_json("statics", "--material", "PDMS-SC2", "--prestretch", "1.2", "--thickness", "0.5mm")
+    assert curve["lam"][0] == pytest.approx(got["rest_lambda"])
+    assert curve["stable"].dtype == np.bool_
+    assert len(curve["lam"]) == len(curve["voltage_v"]) == 2000
+
+
+def test_materials_equal_the_cli_json(cli_json):
+    assert deasim.materials() == cli_json("materials")
+
+
+def test_case_keys_list_every_key():
+    names = [k["name"] for k in deasim.case_keys()]
+    assert {"material", "prestretch", "length", "thickness", "voltage", "frequency", "duration"} <= set(names)
+    assert all(k["unit"] and k["meaning"] for k in deasim.case_keys())
+
+
+@pytest.mark.parametrize(
+    "settings, flags",
+    [
+        (dict(voltage="10kX"), ["--voltage", "10kX"]),
+        (dict(prestretch=-1), ["--prestretch", "-1"]),
+        (dict(material="VHB4911"), ["--material", "VHB4911"]),
+        (dict(waveform="sinus"), ["--waveform", "sinus"]),
+        (dict(thickness="0mm"), ["--thickness", "0mm"]),
+    ],
+)
+def test_bad_input_raises_the_cli_message(cli, settings, flags, tmp_path):
+    with pytest.raises(deasim.DeasimError) as e:
+        deasim.simulate(**settings)
+    code, _, err = cli("simulate", *flags, "--out", tmp_path, check=False)
+    assert code == 2
+    assert err.strip() == f"error: {e.value}"
+    assert isinstance(e.value, ValueError)
+
+
+@pytest.mark.parametrize(
+    "settings, match",
+    [
+        (dict(lenght="40mm"), "did you mean 'length'"),
+        (dict(voltage=True), "not a bool"),
+        (dict(voltage=None), "found NoneType"),
+        (dict(voltage=[1, 2]), "found list"),
+        (dict(voltage=float("nan")), "finite"),
+        (dict(voltage=1e300), "voltage"),
+        (dict(material={"name": "x"}), "missing field `model`"),
+    ],
+)
+def test_bad_python_values_are_refused_by_name(settings, match):
+    with pytest.raises(deasim.DeasimError, match=match):
+        deasim.simulate(duration=0.01, **settings)
+
+
+def test_numpy_scalars_and_paths_are_accepted(tmp_path):
+    a = deasim.simulate(voltage=np.float64(5e3), frequency=np.int64(10), duration=0.05)
+    b = deasim.simulate(voltage=5e3, frequency=10, duration=0.05)
+    np.testing.assert_array_equal(a.lam, b.lam)
+
+
+def test_config_file_then_keywords(tmp_path):
+    cfg = tmp_path / "case.toml"
+    cfg.write_text('voltage = "5kV"\nduration = "0.05s"\n')
+    r = deasim.simulate(config=cfg, frequency=20)
+    assert r.case["voltage_v"] == 5000.0 and r.case["frequency_hz"] == 20.0
+
+
+def test_plausibility_warnings_are_python_warnings():
+    with pytest.warns(deasim.DeasimWarning, match="length"):
+        deasim.simulate(length=40, duration=0.01)
+
+
+def test_the_module_docstring_examples_run():
+    import doctest
+
+    assert doctest.testmod(deasim).failed == 0

@@ -1,0 +1,147 @@
+"""run_study: the CLI's study engine, in memory or into the CLI's result folder."""
+
+import csv
+import io
+import json
+
+import pytest
+
+import deasim
+
+SMALL = {
+    "name": "small",
+    "baseline": {"duration": "0.2s"},
+    "vary": {"mode": "oat", "voltage": ["2kV", "6kV", "10kV"], "frequency": ["5Hz", "20Hz"]},
+}
+SMALL_TOML = """name = "small"
+[baseline]
+duration = "0.2s"
+[vary]
+mode = "oat"
+voltage = ["2kV", "6kV", "10kV"]
+frequency = ["5Hz", "20Hz"]
+"""
+
+
+def journal_set(folder):
+    return sorted((folder / "journal.jsonl").read_text().splitlines())
+
+
+def test_in_memory_equals_the_cli_cases_csv(cli, tmp_path):
+    st = deasim.run_study("paper", duration="0.2s")
+    cli("study", "paper", "--duration", "0.2s", "--quiet", "--out", tmp_path / "cli")
+    assert st.cases_csv() == (tmp_path / "cli" / "cases.csv").read_bytes()
+    assert len(st) == len(st.cases) == 151
+    assert st.name == "paper (dead-load) with duration=0.2s"
+
+
+def test_out_writes_the_cli_folder(cli, tmp_path):
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL_TOML)
+    st = deasim.run_study(path, out=tmp_path / "py", threads=2)
+    cli("study", path, "--quiet", "--out", tmp_path / "cli")
+    for name in ("study.json", "cases.csv"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    # The journal is in completion order; its lines are the same.
+    assert journal_set(tmp_path / "py") == journal_set(tmp_path / "cli")
+    assert st.folder == str(tmp_path / "py")
+    assert (tmp_path / "py" / "manifest.json").is_file()
+    # The CLI reads the Python folder as its own.
+    cli("rank", tmp_path / "py" / "cases.csv", "--out", tmp_path / "rank")
+
+
+def test_a_dict_is_the_study_file_it_stands_for(tmp_path):
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL_TOML)
+    assert deasim.run_study(SMALL).cases_csv() == deasim.run_study(path).cases_csv()
+
+
+def test_settings_on_top_of_the_baseline_and_a_varied_key_refused():
+    st = deasim.run_study(SMALL, material="PDMS-SC2")
+    assert {c["material"] for c in st.cases} == {"PDMS-SC2"}
+    assert st.name == "small with material=PDMS-SC2"
+    with pytest.raises(deasim.DeasimError, match="varies voltage"):
+        deasim.run_study(SMALL, voltage="5kV")
+
+
+def test_rank_equals_the_cli_ranking(cli, tmp_path):
+    st = deasim.run_study(SMALL, out=tmp_path / "py")
+    rows = st.rank(weights={"As": 2}, directions={"Mp": "max"})
+    cli("rank", tmp_path / "py" / "cases.csv", "--weights", "As=2", "--directions", "Mp=max", "--out", tmp_path / "r")
+    with open(tmp_path / "r" / "ranking.csv", newline="") as f:
+        expected = list(csv.DictReader(f))
+    assert len(rows) == len(expected)
+    for got, want in zip(rows, expected):
+        assert list(got) == list(want)
+        for k, v in want.items():
+            assert str(got[k]) == v if isinstance(got[k], str) else got[k] == (int(v) if k in ("rank", "case_id") else float(v))
+    full = st.ranking(weights={"As": 2}, directions={"Mp": "max"}, out=tmp_path / "py-rank")
+    assert full["ranking"] == rows
+    for name in ("ranking.csv", "radar.csv", "comprehensive.csv", "parameter_influence.csv"):
+        assert (tmp_path / "py-rank" / name).read_bytes() == (tmp_path / "r" / name).read_bytes(), name
+    with pytest.raises(deasim.DeasimError, match="weight"):
+        st.rank(weights={"As": -1})
+
+
+def test_to_pandas_has_the_cases_csv_columns():
+    pd = pytest.importorskip("pandas")
+    st = deasim.run_study(SMALL)
+    df = st.to_pandas()
+    header = st.cases_csv().decode().splitlines()[0].split(",")
+    assert list(df.columns) == header
+    assert len(df) == 5
+    back = pd.read_csv(io.BytesIO(st.cases_csv()))
+    assert (back["steady_amplitude"] == df["steady_amplitude"]).all()
+
+
+def test_interrupted_then_resumed_is_the_uninterrupted_run(tmp_path):
+    whole = deasim.run_study("paper", duration="0.1s")
+
+    def stop_after_some(done, total):
+        if done >= 20:
+            raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        deasim.run_study("paper", duration="0.1s", out=tmp_path / "r", threads=2, progress=stop_after_some)
+    saved = len((tmp_path / "r" / "journal.jsonl").read_text().splitlines())
+    assert 20 <= saved < 151
+    assert not (tmp_path / "r" / "manifest.json").exists()
+    with pytest.raises(deasim.DeasimError, match="resume"):
+        deasim.run_study("paper", duration="0.1s", out=tmp_path / "r")
+    seen = []
+    st = deasim.run_study("paper", duration="0.1s", out=tmp_path / "r", resume=True, progress=lambda d, t: seen.append(d))
+    assert st.cases_csv() == whole.cases_csv() == (tmp_path / "r" / "cases.csv").read_bytes()
+    assert seen and seen[0] >= saved and seen[-1] == 151
+
+
+def test_resume_of_another_study_is_refused(tmp_path):
+    deasim.run_study(SMALL, out=tmp_path / "r")
+    with pytest.raises(deasim.DeasimError, match="study.json differs"):
+        deasim.run_study(SMALL, out=tmp_path / "r", resume=True, material="PDMS-SC2")
+
+
+def test_read_study_reads_a_folder(tmp_path):
+    st = deasim.run_study(SMALL, out=tmp_path / "r")
+    again = deasim.read_study(tmp_path / "r")
+    assert again.cases == st.cases and again.name == "small"
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: deasim.run_study("no-such-file.toml"), "no-such-file.toml"),
+        (lambda: deasim.run_study({"name": "x", "vary": {"mode": "oat", "voltag": ["1kV"]}}), "voltag"),
+        (lambda: deasim.run_study(SMALL, resume=True), "needs out="),
+        (lambda: deasim.run_study(SMALL, threads=10_000), "threads"),
+        (lambda: deasim.run_study(SMALL, max_cases=2), "2"),
+        (lambda: deasim.run_study(42), "expected \"paper\""),
+    ],
+)
+def test_bad_studies_raise_deasim_error(call, match):
+    with pytest.raises(deasim.DeasimError, match=match):
+        call()
+
+
+def test_the_example_study_file_runs(examples):
+    st = deasim.run_study(examples / "voltage_frequency.toml", duration="0.1s")
+    assert len(st) > 0 and all(c["status"] == "ok" for c in st.cases)
