@@ -116,7 +116,12 @@ impl PlannedStudy {
                 let text = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES)
                     .map_err(errors::input)?;
                 spec.toml = Some(text);
-                spec.path = Some(s.to_string());
+                // Absolute, so that a worker in another folder resolves the study's
+                // material paths as the client does.
+                spec.path = Some(
+                    path.canonicalize()
+                        .map_or_else(|_| s.to_string(), |p| p.display().to_string()),
+                );
             }
         } else if source.is_instance_of::<PyDict>() {
             spec.toml = Some(convert::toml_text(

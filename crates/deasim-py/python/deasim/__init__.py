@@ -145,7 +145,9 @@ class Simulation:
         ind = self.indicators
         amp = ind.get("steady_amplitude")
         text = f"As={amp:.6g}" if amp is not None else "As=None"
-        return f"<deasim.Simulation {self.status} {text} lambda_max={ind.get('lambda_max')} ({len(self.t)} samples)>"
+        lmax = ind.get("lambda_max")
+        text += f" lambda_max={lmax:.6g}" if lmax is not None else " lambda_max=None"
+        return f"<deasim.Simulation {self.status} {text} ({len(self.t)} samples)>"
 
 
 def simulate(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Any) -> Simulation:
