@@ -113,7 +113,7 @@ def test_simulate_many_names_the_bad_case():
 def test_two_threads_take_about_the_time_of_one():
     """simulate releases the GIL: two Python threads on two cores take about the time of
     one (a generous 1.4x bound; the best of three tries, the machine may be busy)."""
-    case = dict(duration=1.0, rtol=1e-12, atol=1e-14)
+    case = dict(duration=20.0, rtol=1e-12, atol=1e-14, output_step=1e-3)  # about 0.13 s
 
     def one():
         t = time.perf_counter()
