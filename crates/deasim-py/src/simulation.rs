@@ -203,8 +203,14 @@ pub fn statics<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
     let case = build(settings, None)?;
     let model = case.model().map_err(errors::input)?;
-    let n = curve_points.clamp(10, 1_000_000);
-    let curve = py.detach(|| model.static_curve(n));
+    if !(10..=1_000_000).contains(&curve_points) {
+        return Err(errors::input(deasim::Error::out_of_range(
+            "curve_points",
+            curve_points as f64,
+            "must be 10 to 1000000",
+        )));
+    }
+    let curve = py.detach(|| model.static_curve(curve_points));
     let json = to_python(py, &StaticsJson::new(&case, &model, &curve))?;
     let h0 = case.geometry.half_thickness();
     let d = PyDict::new(py);

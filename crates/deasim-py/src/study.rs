@@ -15,7 +15,7 @@ use deasim_study::cases::{self, CaseRecord};
 use deasim_study::folder::{sha256_hex, IfExists, ResultDir};
 use deasim_study::run::{begin_run, BegunRun, Progress, RunSettings, Start};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList, PyString};
+use pyo3::types::{PyBytes, PyDict, PyString};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -288,7 +288,10 @@ impl PlannedStudy {
                     &stop,
                 )
             },
-            |py| report(py, progress.as_ref(), done.load(Ordering::SeqCst), total),
+            {
+                let (mut last, done, progress) = (None, &done, progress.as_ref());
+                move |py| report(py, progress, &mut last, done.load(Ordering::SeqCst), total)
+            },
         );
         if let Some(e) = interrupted {
             return Err(e);
@@ -342,9 +345,17 @@ impl PlannedStudy {
     }
 }
 
-/// Calls `progress(done, total)` when given.
-fn report(py: Python<'_>, progress: Option<&Py<PyAny>>, done: usize, total: usize) -> PyResult<()> {
-    if let Some(p) = progress {
+/// Calls `progress(done, total)` when given and `done` has changed since the last
+/// call (`last`).
+fn report(
+    py: Python<'_>,
+    progress: Option<&Py<PyAny>>,
+    last: &mut Option<usize>,
+    done: usize,
+    total: usize,
+) -> PyResult<()> {
+    if let Some(p) = progress.filter(|_| *last != Some(done)) {
+        *last = Some(done);
         p.call1(py, (done, total))?;
     }
     Ok(())
@@ -456,13 +467,17 @@ impl StudyFolder {
                 rd.finish()?;
                 Ok::<_, deasim_study::Error>(run)
             },
-            |py| {
-                report(
-                    py,
-                    progress.as_ref(),
-                    done.load(Ordering::SeqCst),
-                    total.load(Ordering::SeqCst),
-                )
+            {
+                let (mut last, done, total, progress) = (None, &done, &total, progress.as_ref());
+                move |py| {
+                    report(
+                        py,
+                        progress,
+                        &mut last,
+                        done.load(Ordering::SeqCst),
+                        total.load(Ordering::SeqCst),
+                    )
+                }
             },
         );
         match (run, interrupted) {
@@ -625,7 +640,6 @@ pub fn read_study(py: Python<'_>, folder: PathBuf) -> PyResult<StudyResult> {
         .and_then(|b| serde_json::from_slice::<deasim_study::study_file::StudyFile>(&b).ok())
         .map(|f| f.name)
         .unwrap_or_else(|| folder.display().to_string());
-    let _ = PyList::empty(py);
     Ok(StudyResult {
         name,
         records,

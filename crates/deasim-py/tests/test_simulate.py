@@ -130,12 +130,35 @@ def test_two_threads_take_about_the_time_of_one():
         return time.perf_counter() - t
 
     ratios = []
-    for _ in range(3):
+    for _ in range(5):
         single = min(one(), one())
         ratios.append(two() / single)
         if ratios[-1] <= 1.4:
             break
     assert min(ratios) <= 1.4, f"two threads took {ratios} x the time of one"
+
+
+def test_python_runs_while_simulate_computes():
+    """The GIL is released during simulate: a pure-Python loop on the main thread keeps
+    running while another thread simulates (with the GIL held it would stop dead for the
+    whole run). Independent of the machine's load: both rates are measured together."""
+    case = dict(duration=20.0, rtol=1e-12, atol=1e-14, output_step=1e-3)
+    t = time.perf_counter()
+    alone = 0
+    while time.perf_counter() - t < 0.1:
+        alone += 1
+    rate = alone / 0.1
+    finished = threading.Event()
+    worker = threading.Thread(target=lambda: (deasim.simulate(**case), finished.set()))
+    ticks = 0
+    worker.start()
+    t = time.perf_counter()
+    while not finished.is_set():
+        ticks += 1
+    elapsed = time.perf_counter() - t
+    worker.join()
+    assert elapsed > 0.02
+    assert ticks > 0.2 * rate * elapsed, (ticks, rate, elapsed)
 
 
 def test_prestress_and_its_inverse(cli_json):
@@ -222,3 +245,8 @@ def test_the_module_docstring_examples_run():
     import doctest
 
     assert doctest.testmod(deasim).failed == 0
+
+
+def test_statics_refuses_a_curve_it_cannot_draw():
+    with pytest.raises(deasim.DeasimError, match="curve_points"):
+        deasim.statics(curve_points=3)

@@ -133,7 +133,7 @@ def test_read_study_reads_a_folder(tmp_path):
         (lambda: deasim.run_study({"name": "x", "vary": {"mode": "oat", "voltag": ["1kV"]}}), "voltag"),
         (lambda: deasim.run_study(SMALL, resume=True), "needs out="),
         (lambda: deasim.run_study(SMALL, threads=10_000), "threads"),
-        (lambda: deasim.run_study(SMALL, max_cases=2), "2"),
+        (lambda: deasim.run_study(SMALL, max_cases=2), "at most 2 cases"),
         (lambda: deasim.run_study(42), "expected \"paper\""),
     ],
 )
