@@ -56,10 +56,10 @@ def figure(preload, duration):
     small, large = (runs[lp] for lp in order[::-1])
     if small.indicators["steady_amplitude"] < 0.05 * large.indicators["steady_amplitude"]:
         # The small swing is a dot beside the large one: zoom on it, inside the large orbit.
-        ins = b.inset_axes([0.47, 0.6, 0.3, 0.24])
+        ins = b.inset_axes([0.5, 0.63, 0.28, 0.21])
         ins.plot(small.lam, small.dlam_dt, color=COLORS[order[1]], lw=0.7)
         ins.tick_params(labelsize=7)
-        ins.set_title(f"zoom, λp = {order[1]:.1f}", fontsize=7, pad=2)
+        b.set_title(f"(b) phase portrait (inset: λp = {order[1]:.1f} enlarged)")
 
     names = [("lambda_max", "λmax"), ("lambda_min", "λmin"), ("steady_amplitude", "As")]
     width = 0.38
