@@ -248,8 +248,15 @@ fn layers(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
 }
 
 /// The `src` folders of the workspace's crates: this library, the study engine, the
-/// figures and the binary. (Between crates, cargo itself refuses a circle.)
-const CRATES: [&str; 4] = ["deasim", "deasim-study", "deasim-plot", "deasim-cli"];
+/// figures, the binary and the Python module. (Between crates, cargo itself refuses a
+/// circle.)
+const CRATES: [&str; 5] = [
+    "deasim",
+    "deasim-study",
+    "deasim-plot",
+    "deasim-cli",
+    "deasim-py",
+];
 
 #[test]
 fn modules_form_no_import_circle() {
