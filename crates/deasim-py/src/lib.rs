@@ -27,6 +27,7 @@ use pyo3::prelude::*;
 mod convert;
 mod errors;
 mod interrupt;
+mod response;
 mod simulation;
 mod study;
 
@@ -51,5 +52,6 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::material, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::case_keys, m)?)?;
     m.add_function(wrap_pyfunction!(study::read_study, m)?)?;
+    m.add_function(wrap_pyfunction!(response::frequency_response, m)?)?;
     Ok(())
 }

@@ -249,7 +249,8 @@ pub fn prestretch_for_stress(
     deasim::prestretch::prestretch_for_stress(&m, s).map_err(errors::input)
 }
 
-fn number(key: &str, value: &Bound<'_, PyAny>, dim: deasim::units::Dimension) -> PyResult<f64> {
+/// A number (SI) or a unit string of dimension `dim`, as a setting of `key`.
+pub fn number(key: &str, value: &Bound<'_, PyAny>, dim: deasim::units::Dimension) -> PyResult<f64> {
     match convert::raw_value(key, value)? {
         deasim::case::RawValue::Number(x) if x.is_finite() => Ok(x),
         deasim::case::RawValue::Number(x) => Err(errors::invalid(

@@ -533,6 +533,38 @@ impl StudyResult {
         self.records.len()
     }
 
+    /// The records as JSON text (a journal's lines), for pickling
+    /// ([`StudyResult::restore`]).
+    fn records_json(&self) -> PyResult<Vec<String>> {
+        self.records
+            .iter()
+            .map(|r| {
+                serde_json::to_string(r)
+                    .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+            })
+            .collect()
+    }
+
+    /// A result again from its name, [`StudyResult::records_json`] and folder.
+    #[staticmethod]
+    #[pyo3(signature = (name, records, folder = None))]
+    fn restore(
+        name: String,
+        records: Vec<String>,
+        folder: Option<PathBuf>,
+    ) -> PyResult<StudyResult> {
+        let mut records: Vec<CaseRecord> = records
+            .iter()
+            .map(|t| parse_record(t))
+            .collect::<PyResult<_>>()?;
+        records.sort_by_key(|r| r.case_id);
+        Ok(StudyResult {
+            name,
+            records,
+            folder,
+        })
+    }
+
     /// The rows of `cases.csv` as dicts (column → value; None for an empty cell).
     fn cases<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.records)

@@ -77,3 +77,13 @@ def test_records_from_elsewhere_are_checked(tmp_path):
     assert folder.todo() == list(range(2, 8))
     with pytest.raises(deasim.DeasimError, match="twice"):
         folder.append(planned.run_cases([1]))
+
+
+def test_results_of_users_own_dask_tasks_come_back(client):
+    """A Simulation returned by a user's own Dask task is pickled back to the client."""
+    futures = client.map(lambda v: deasim.simulate(voltage=v, duration=0.05), ["2kV", "4kV"])
+    remote = client.gather(futures)
+    local = [deasim.simulate(voltage=v, duration=0.05) for v in ("2kV", "4kV")]
+    for a, b in zip(remote, local):
+        assert a.indicators == b.indicators
+        assert (a.lam == b.lam).all()

@@ -1,5 +1,7 @@
 """simulate, simulate_many and the static quantities: the CLI's numbers, in numpy."""
 
+import csv
+import io
 import json
 import math
 import os
@@ -250,3 +252,38 @@ def test_the_module_docstring_examples_run():
 def test_statics_refuses_a_curve_it_cannot_draw():
     with pytest.raises(deasim.DeasimError, match="curve_points"):
         deasim.statics(curve_points=3)
+
+
+def test_frequency_response_equals_the_cli_files(cli, tmp_path):
+    fr = deasim.frequency_response(start="140Hz", stop="160Hz", points=5, periods=20, out=tmp_path / "py")
+    cli("frequency-response", "--from", "140Hz", "--to", "160Hz", "--points", "5", "--periods", "20", "--out", tmp_path / "cli")
+    a, b = (tmp_path / "py" / "frequency_response.csv"), (tmp_path / "cli" / "frequency_response.csv")
+    assert a.read_bytes() == b.read_bytes()
+    got = json.loads((tmp_path / "py" / "frequency_response.json").read_text())
+    want = json.loads((tmp_path / "cli" / "frequency_response.json").read_text())
+    assert got.pop("file") != want.pop("file") and got == want
+    rows = list(csv.DictReader(io.StringIO(b.read_text())))
+    assert [float(r["up_amplitude"]) for r in rows] == list(fr["up_amplitude"])
+    assert fr["up_status"] == [r["up_status"] for r in rows]
+    in_memory = deasim.frequency_response(start="140Hz", stop="160Hz", points=5, periods=20)
+    assert "file" not in in_memory and in_memory["up_peak"] == fr["up_peak"]
+    with pytest.raises(deasim.DeasimError, match="sweeps the drive frequency"):
+        deasim.frequency_response(frequency="10Hz")
+    with pytest.raises(deasim.DeasimError, match="periodic drive"):
+        deasim.frequency_response(waveform="dc")
+
+
+def test_results_pickle_and_a_pickled_result_saves_the_same_bytes(tmp_path):
+    import pickle
+
+    r = deasim.simulate(voltage="5kV", duration=0.1)
+    copy = pickle.loads(pickle.dumps(r))
+    np.testing.assert_array_equal(copy.lam, r.lam)
+    assert copy.indicators == r.indicators and copy.status == r.status and not copy.lam.flags.writeable
+    r.save(tmp_path / "a")
+    copy.save(tmp_path / "b")
+    for name in ("trajectory.csv", "spectrum.csv", "indicators.json"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+    st = deasim.run_study({"name": "p", "vary": {"mode": "oat", "voltage": ["1kV", "2kV"]}}, duration=0.05)
+    st2 = pickle.loads(pickle.dumps(st))
+    assert st2.cases == st.cases and st2.cases_csv() == st.cases_csv() and st2.name == st.name

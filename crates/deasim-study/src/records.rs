@@ -554,16 +554,8 @@ pub struct FrequencyResponseJson {
     pub case: Value,
 }
 
-/// Writes `frequency_response.csv` and `frequency_response.json` of the sweeps `r` of
-/// `case` over the drive frequencies `freqs` into `dir`; returns the CSV's path and the JSON record.
-pub fn write_frequency_response(
-    dir: &Path,
-    case: &Case,
-    freqs: &[f64],
-    r: &FrequencyResponse,
-    settle_periods: f64,
-    output_step: Option<f64>,
-) -> Result<(PathBuf, FrequencyResponseJson)> {
+/// The bytes of `frequency_response.csv` of the sweeps `r`.
+pub fn frequency_response_csv(r: &FrequencyResponse) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let bad = |e| Error::encode("frequency_response.csv", e);
     for (u, d) in r.up.iter().zip(&r.down) {
@@ -581,11 +573,20 @@ pub fn write_frequency_response(
         })
         .map_err(bad)?;
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| Error::encode("frequency_response.csv", e.into_error()))?;
-    let path = dir.join("frequency_response.csv");
-    write_atomic(&path, &bytes)?;
+    w.into_inner()
+        .map_err(|e| Error::encode("frequency_response.csv", e.into_error()))
+}
+
+/// The `frequency_response.json` record of the sweeps `r` of `case` over `freqs`,
+/// naming the CSV file `file`.
+pub fn frequency_response_record(
+    case: &Case,
+    freqs: &[f64],
+    r: &FrequencyResponse,
+    settle_periods: f64,
+    output_step: Option<f64>,
+    file: &Path,
+) -> Result<FrequencyResponseJson> {
     let peak = |v: &[ResponsePoint]| {
         v.iter()
             .filter(|p| p.ok)
@@ -604,7 +605,7 @@ pub fn write_frequency_response(
         obj.insert("duration_s".into(), Value::Null);
         obj.insert("output_step_s".into(), value(output_step));
     }
-    let record = FrequencyResponseJson {
+    Ok(FrequencyResponseJson {
         natural_frequency_hz: fnat,
         expected_peak_drive_frequency_hz: fnat / 2.0,
         up_peak: peak(&r.up),
@@ -616,9 +617,24 @@ pub fn write_frequency_response(
         points: freqs.len(),
         settle_periods,
         output_step_s: output_step,
-        file: path.display().to_string(),
+        file: file.display().to_string(),
         case: sweep_case,
-    };
+    })
+}
+
+/// Writes `frequency_response.csv` and `frequency_response.json` of the sweeps `r` of
+/// `case` over the drive frequencies `freqs` into `dir`; returns the CSV's path and the JSON record.
+pub fn write_frequency_response(
+    dir: &Path,
+    case: &Case,
+    freqs: &[f64],
+    r: &FrequencyResponse,
+    settle_periods: f64,
+    output_step: Option<f64>,
+) -> Result<(PathBuf, FrequencyResponseJson)> {
+    let path = dir.join("frequency_response.csv");
+    write_atomic(&path, &frequency_response_csv(r)?)?;
+    let record = frequency_response_record(case, freqs, r, settle_periods, output_step, &path)?;
     let mut text = serde_json::to_string_pretty(&record)
         .map_err(|e| Error::encode("frequency_response.json", e))?;
     text.push('\n');

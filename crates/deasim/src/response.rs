@@ -42,6 +42,13 @@ pub const MAX_SAMPLES_PER_POINT: f64 = 1.0e7;
 pub const MAX_NATURAL_PERIODS: f64 = 1.0e7;
 /// Default samples per drive period.
 pub const SAMPLES_PER_PERIOD: f64 = 200.0;
+/// The case keys a frequency sweep sets itself, so that a case may not set them: the
+/// drive frequency (the sweep's), the duration (its periods at each frequency), and
+/// the spectrum's window and start (it computes no spectrum). Each front end refuses
+/// them in its own words.
+pub const SWEEP_OWNED_KEYS: [&str; 4] =
+    ["frequency", "duration", "spectrum_window", "spectrum_start"];
+
 /// Fewest samples per drive period that still measure an amplitude.
 pub const MIN_SAMPLES_PER_PERIOD: f64 = 20.0;
 

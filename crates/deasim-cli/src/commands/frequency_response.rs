@@ -41,30 +41,21 @@ pub struct FrequencyResponseArgs {
 }
 
 /// Case keys that a sweep cannot honour, with why: refused rather than replaced.
-const REFUSED_KEYS: [(&str, &str); 4] = [
-    (
-        "frequency",
-        "frequency-response sweeps the drive frequency (set --from, --to and --points); remove it",
-    ),
-    (
-        "duration",
-        "frequency-response runs --periods drive periods at each frequency, so the duration follows from them; remove it and set --periods",
-    ),
-    (
-        "spectrum_window",
-        "frequency-response computes no spectrum; remove it",
-    ),
-    (
-        "spectrum_start",
-        "frequency-response computes no spectrum; remove it",
-    ),
-];
+/// Why each key of [`deasim::response::SWEEP_OWNED_KEYS`] is refused, in the flags' words.
+fn refused_because(key: &str) -> &'static str {
+    match key {
+        "frequency" => "frequency-response sweeps the drive frequency (set --from, --to and --points); remove it",
+        "duration" => "frequency-response runs --periods drive periods at each frequency, so the duration follows from them; remove it and set --periods",
+        _ => "frequency-response computes no spectrum; remove it",
+    }
+}
 
 /// Runs the sweeps and writes frequency_response.csv/.json (and the figure).
 /// Everything is checked before the first run: nothing is written for bad input.
 pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     let builder = args.case.case_builder()?;
-    for (key, why) in REFUSED_KEYS {
+    for key in deasim::response::SWEEP_OWNED_KEYS {
+        let why = refused_because(key);
         if builder.is_set(key) {
             let given = args
                 .case

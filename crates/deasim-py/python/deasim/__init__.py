@@ -34,6 +34,7 @@ from ._core import DeasimError, __version__
 __all__ = [
     "DeasimError",
     "DeasimWarning",
+    "frequency_response",
     "Simulation",
     "Study",
     "__version__",
@@ -100,6 +101,7 @@ class Simulation:
 
     __slots__ = (
         "_core",
+        "_inputs",
         "t",
         "lam",
         "dlam_dt",
@@ -113,8 +115,11 @@ class Simulation:
         "warnings",
     )
 
-    def __init__(self, core: "_core.Simulation") -> None:
-        self._core = core
+    def __init__(self, core: "_core.Simulation", inputs: Tuple[Dict[str, Any], Optional[str]]) -> None:
+        self._core: Optional["_core.Simulation"] = core
+        # The settings and case file it was run from: a pickled copy runs them again
+        # to save() (the same bits: runs are deterministic).
+        self._inputs = inputs
         arrays = core.arrays()
         for a in arrays.values():
             a.flags.writeable = False
@@ -138,8 +143,28 @@ class Simulation:
     def save(self, out: Union[str, "os.PathLike[str]"], force: bool = False) -> List[str]:
         """Writes trajectory.csv, spectrum.csv, indicators.json and manifest.json into
         the folder ``out``, the same bytes as ``deasim simulate --out OUT``; ``force``
-        replaces an earlier run's files there. Returns the paths written."""
+        replaces an earlier run's files there. Returns the paths written. (A copy
+        that was pickled, e.g. returned by a Dask task, runs its case again first.)"""
+        if self._core is None:
+            core = _core.simulate(*self._inputs)
+            if core.indicators() != self.indicators:
+                raise DeasimError(
+                    "this unpickled result cannot be saved: its case runs differently here "
+                    "(another deasim version, or a material file that differs)"
+                )
+            self._core = core
         return self._core.save(os.fspath(out), force)
+
+    def __getstate__(self) -> Dict[str, Any]:
+        return {k: getattr(self, k) for k in self.__slots__ if k != "_core"}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self._core = None
+        for k, v in state.items():
+            setattr(self, k, v)
+        for a in (self.t, self.lam, self.dlam_dt, self.voltage, self.lam1, self.lam2, *self.spectrum):
+            if a is not None:
+                a.flags.writeable = False
 
     def __repr__(self) -> str:
         ind = self.indicators
@@ -161,9 +186,10 @@ def simulate(config: Union[None, str, "os.PathLike[str]"] = None, **settings: An
     set take the paper's baseline (VHB4910, λp = 1.6, L0 = 40 mm, H0 = 1 mm, 10 kV,
     10 Hz sine, dead load). Bad input raises :class:`DeasimError`.
     """
-    core = _core.simulate(_settings(settings), None if config is None else os.fspath(config))
+    inputs = (_settings(settings), None if config is None else os.fspath(config))
+    core = _core.simulate(*inputs)
     _warn(core.case_warnings())
-    return Simulation(core)
+    return Simulation(core, inputs)
 
 
 def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = None) -> List[Simulation]:
@@ -171,10 +197,11 @@ def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = N
     parallel on ``threads`` threads (None: all cores). The results are in the order
     of ``cases`` and bit for bit those of ``simulate`` one by one. Every case is
     checked before any runs; an error names the case's position."""
-    cores = _core.simulate_many([_settings(c) for c in cases], threads)
+    inputs = [_settings(c) for c in cases]
+    cores = _core.simulate_many(inputs, threads)
     for c in cores:
         _warn(c.case_warnings())
-    return [Simulation(c) for c in cores]
+    return [Simulation(c, (i, None)) for c, i in zip(cores, inputs)]
 
 
 def prestress(material: Material, prestretch: Value) -> float:
@@ -199,6 +226,35 @@ def statics(curve: bool = False, curve_points: int = 2000, **settings: Any) -> D
     if curve:
         record["curve"] = arrays
     return record
+
+
+def frequency_response(
+    start: Value = "100Hz",
+    stop: Value = "200Hz",
+    points: int = 51,
+    periods: float = 60.0,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    force: bool = False,
+    **settings: Any,
+) -> Dict[str, Any]:
+    """Sweeps the drive frequency up and down (``deasim frequency-response``): at each
+    of ``points`` drive frequencies from ``start`` to ``stop`` the film runs
+    ``periods`` drive periods from where the previous one left it, and As of the last
+    period is measured. The film responds at 2f (the Maxwell stress goes as V²), so the
+    linearised peak is at f = fₙ/2. Keywords are case keys (not ``frequency`` or
+    ``duration``: the sweep sets them).
+
+    Returns frequency_response.json's record (``natural_frequency_hz``,
+    ``expected_peak_drive_frequency_hz``, ``up_peak``, ``down_peak``,
+    ``failed_points``, ``case``, ...) with frequency_response.csv's columns as numpy
+    arrays (``drive_frequency_hz``, ``up_amplitude``, ``down_amplitude``,
+    ``up_center``, ``down_center``, ``up_restarted``, ``down_restarted``) and lists
+    (``up_status``, ``down_status``); with ``out`` it also writes both files there.
+    """
+    return _core.frequency_response(
+        _settings(settings), _plain(start), _plain(stop), points, periods,
+        None if out is None else os.fspath(out), force,
+    )
 
 
 def materials() -> List[Dict[str, Any]]:
@@ -292,6 +348,13 @@ class Study:
         smaller); ``modulator`` ranks the ``[modulate]`` repeat at that pre-stretch.
         """
         return self.ranking(weights, directions, modulator)["ranking"]
+
+    def __getstate__(self) -> Dict[str, Any]:
+        return {"name": self.name, "records": self._core.records_json(), "folder": self._core.folder}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self._core = _core.StudyResult.restore(state["name"], state["records"], state["folder"])
+        self._cases = None
 
     def __repr__(self) -> str:
         where = f" in {self.folder}" if self.folder else ""
