@@ -89,6 +89,7 @@ impl PlannedStudy {
     #[staticmethod]
     #[pyo3(signature = (source, settings, max_cases = study::DEFAULT_MAX_CASES))]
     fn new(
+        py: Python<'_>,
         source: &Bound<'_, PyAny>,
         settings: &Bound<'_, PyDict>,
         max_cases: usize,
@@ -135,12 +136,12 @@ impl PlannedStudy {
                 "expected \"paper\", a path to a study TOML file, or a dict of its keys",
             ));
         }
-        plan(spec)
+        py.detach(|| plan(spec))
     }
 
     /// The study planned again from [`PlannedStudy::spec`] (on a Dask worker).
     #[staticmethod]
-    fn from_spec(spec: &str) -> PyResult<PlannedStudy> {
+    fn from_spec(py: Python<'_>, spec: &str) -> PyResult<PlannedStudy> {
         let spec: Spec = serde_json::from_str(spec).map_err(|e| {
             invalid(
                 "study spec",
@@ -148,7 +149,7 @@ impl PlannedStudy {
                 &format!("not a deasim study spec ({e})"),
             )
         })?;
-        plan(spec)
+        py.detach(|| plan(spec))
     }
 
     /// The text that plans this study again ([`PlannedStudy::from_spec`]).
