@@ -114,7 +114,8 @@ def test_simulate_many_names_the_bad_case():
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
 def test_two_threads_take_about_the_time_of_one():
     """simulate releases the GIL: two Python threads on two cores take about the time of
-    one (a generous 1.4x bound; the best of three tries, the machine may be busy)."""
+    one (a generous 1.4x bound; the best of five tries, each made only when two Rust
+    threads do run in parallel: the machine may be busy)."""
     case = dict(duration=20.0, rtol=1e-12, atol=1e-14, output_step=1e-3)  # about 0.13 s
 
     def one():
@@ -131,12 +132,23 @@ def test_two_threads_take_about_the_time_of_one():
             th.join()
         return time.perf_counter() - t
 
+    def rust_two():
+        t = time.perf_counter()
+        deasim.simulate_many([case, case], threads=2)
+        return time.perf_counter() - t
+
     ratios = []
     for _ in range(5):
         single = min(one(), one())
+        # What two cores give right now, without Python in the way: Rust's own two
+        # threads. A busy machine (another build) has no second core to give.
+        if min(rust_two(), rust_two()) / single > 1.4:
+            continue
         ratios.append(two() / single)
         if ratios[-1] <= 1.4:
             break
+    if not ratios:
+        pytest.skip("no free second core: two Rust threads take more than 1.4x one run")
     assert min(ratios) <= 1.4, f"two threads took {ratios} x the time of one"
 
 
