@@ -88,6 +88,15 @@ pub fn to_json(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
         }
         return Ok(Value::Object(map));
     }
+    // numpy arrays (and anything else with tolist(): a numpy scalar, an array of any
+    // shape) as the Python values they hold.
+    if !value.is_instance_of::<PyList>() && value.hasattr("tolist").unwrap_or(false) {
+        if let Ok(plain) = value.call_method0("tolist") {
+            if !plain.hasattr("tolist").unwrap_or(false) {
+                return to_json(&plain, what);
+            }
+        }
+    }
     if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
         let items: Vec<Bound<'_, PyAny>> = value.try_iter()?.collect::<PyResult<_>>()?;
         return items
@@ -140,6 +149,40 @@ pub fn toml_text(value: &Value, what: &str) -> PyResult<String> {
     })
 }
 
+/// The message of an error in the TOML text written for a dict named `what`: the
+/// dict's name for the file's, and no line and column (they are the generated
+/// text's, which the user never saw; the message names the key).
+pub fn dict_error(e: deasim::Error, file: &str, what: &str) -> PyErr {
+    let text = crate::errors::message(&e).replace(file, what);
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find("line ") {
+        out.push_str(&rest[..i]);
+        let tail = &rest[i + 5..];
+        let digits = |t: &str| t.find(|c: char| !c.is_ascii_digit()).unwrap_or(t.len());
+        let n = digits(tail);
+        let after = &tail[n..];
+        match after.strip_prefix(", column ") {
+            Some(c) if n > 0 => {
+                let m = digits(c);
+                match c[m..].strip_prefix(": ") {
+                    Some(next) if m > 0 => rest = next,
+                    _ => {
+                        out.push_str("line ");
+                        rest = tail;
+                    }
+                }
+            }
+            _ => {
+                out.push_str("line ");
+                rest = tail;
+            }
+        }
+    }
+    out.push_str(rest);
+    crate::errors::DeasimError::new_err(crate::errors::python_words(&out))
+}
+
 /// A material: a preset name or file path (`str`), or a dict of a material file's keys.
 pub fn material(value: &Bound<'_, PyAny>) -> PyResult<Material> {
     if let Ok(s) = value.cast::<PyString>() {
@@ -147,7 +190,8 @@ pub fn material(value: &Bound<'_, PyAny>) -> PyResult<Material> {
     }
     if value.is_instance_of::<PyDict>() {
         let text = toml_text(&to_json(value, "material")?, "material")?;
-        return Material::from_toml_str(&text, "material dict").map_err(errors::input);
+        return Material::from_toml_str(&text, "material dict")
+            .map_err(|e| dict_error(e, "<material>", "material dict"));
     }
     Err(invalid(
         "material",

@@ -29,14 +29,44 @@ pub fn message(e: &(dyn std::error::Error + 'static)) -> String {
     text
 }
 
+/// The engine's advice in the CLI's words, and the same advice in Python's: its
+/// flags become the keywords of `run_study` and `save` (in this order: the longer
+/// phrases first).
+const PYTHON_WORDS: [(&str, &str); 8] = [
+    (
+        "run the command again with --force",
+        "run it again with force=True",
+    ),
+    (
+        "a flag may set only keys the study does not vary (change the study file instead)",
+        "a keyword may set only keys the study does not vary (change the study instead)",
+    ),
+    (
+        "(--max-cases raises the limit)",
+        "(max_cases= raises the limit)",
+    ),
+    ("--force replaces only", "force=True replaces only"),
+    ("--resume", "resume=True"),
+    ("--force", "force=True"),
+    ("another --out", "another out="),
+    ("choose another --out", "choose another out="),
+];
+
+/// `text` with the CLI's flags in its advice replaced by Python's keywords.
+pub fn python_words(text: &str) -> String {
+    PYTHON_WORDS
+        .iter()
+        .fold(text.to_string(), |t, (cli, py)| t.replace(cli, py))
+}
+
 /// A [`deasim::Error`] (always bad input) as `DeasimError`.
 pub fn input(e: deasim::Error) -> PyErr {
-    DeasimError::new_err(message(&e))
+    DeasimError::new_err(python_words(&message(&e)))
 }
 
 /// A [`deasim_study::Error`] as the Python exception of its kind.
 pub fn study(e: deasim_study::Error) -> PyErr {
-    let text = message(&e);
+    let text = python_words(&message(&e));
     if e.is_bad_input() {
         DeasimError::new_err(text)
     } else if e.is_interrupted() || matches!(e, deasim_study::Error::Stopped { .. }) {

@@ -59,7 +59,13 @@ fn plan(spec: Spec) -> PyResult<PlannedStudy> {
     } else {
         let text = spec.toml.as_deref().unwrap_or_default();
         let path = PathBuf::from(spec.path.as_deref().unwrap_or(DICT_PATH));
-        let mut s = Study::from_toml_str(text, &path).map_err(errors::input)?;
+        let mut s = Study::from_toml_str(text, &path).map_err(|e| {
+            if spec.path.is_none() {
+                convert::dict_error(e, DICT_PATH, "study dict")
+            } else {
+                errors::input(e)
+            }
+        })?;
         deasim_study::source::apply_case_settings(&mut s, &pairs, false).map_err(errors::study)?;
         s
     };
@@ -125,10 +131,13 @@ impl PlannedStudy {
                 );
             }
         } else if source.is_instance_of::<PyDict>() {
-            spec.toml = Some(convert::toml_text(
-                &convert::to_json(source, "study")?,
-                "study",
-            )?);
+            let mut json = convert::to_json(source, "study")?;
+            // A study dict without a name is "study" (a file's is its file name).
+            if let Some(obj) = json.as_object_mut() {
+                obj.entry("name")
+                    .or_insert_with(|| serde_json::Value::String("study".into()));
+            }
+            spec.toml = Some(convert::toml_text(&json, "study")?);
         } else {
             return Err(invalid(
                 "study",

@@ -87,3 +87,17 @@ def test_results_of_users_own_dask_tasks_come_back(client):
     for a, b in zip(remote, local):
         assert a.indicators == b.indicators
         assert (a.lam == b.lam).all()
+
+
+def test_an_interrupted_dask_run_says_what_it_kept_and_resumes(client, tmp_path):
+    local = deasim.run_study(STUDY)
+
+    def interrupt(done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt, match=r"cases saved in .*resume=True"):
+        deasim.run_study(STUDY, out=tmp_path / "r", client=client, chunk_size=1, progress=interrupt)
+    st = deasim.run_study(STUDY, out=tmp_path / "r", client=client, resume=True)
+    assert st.cases_csv() == local.cases_csv()
+    with pytest.raises(KeyboardInterrupt, match="nothing is kept without out="):
+        deasim.run_study(STUDY, client=client, progress=interrupt)

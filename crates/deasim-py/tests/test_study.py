@@ -145,3 +145,39 @@ def test_bad_studies_raise_deasim_error(call, match):
 def test_the_example_study_file_runs(examples):
     st = deasim.run_study(examples / "voltage_frequency.toml", duration="0.1s")
     assert len(st) > 0 and all(c["status"] == "ok" for c in st.cases)
+
+
+def test_python_users_read_python_advice(tmp_path):
+    deasim.run_study(SMALL, out=tmp_path / "r")
+    with pytest.raises(deasim.DeasimError) as e:
+        deasim.run_study(SMALL, out=tmp_path / "r")
+    assert "resume=True" in str(e.value) and "force=True" in str(e.value) and "--" not in str(e.value)
+    with pytest.raises(deasim.DeasimError, match=r"max_cases= raises the limit"):
+        deasim.run_study("paper", max_cases=1)
+    with pytest.raises(deasim.DeasimError, match="a keyword may set only keys the study does not vary"):
+        deasim.run_study(SMALL, voltage="3kV")
+
+
+def test_dict_errors_name_the_dict_and_the_key_not_a_line():
+    with pytest.raises(deasim.DeasimError) as e:
+        deasim.run_study({"baseline": {"durration": "1s"}, "vary": {"mode": "oat", "voltage": ["1kV"]}})
+    assert str(e.value).startswith("study dict: unknown key 'durration' (did you mean 'duration'?)")
+    assert "line" not in str(e.value)
+    with pytest.raises(deasim.DeasimError, match=r"^material dict: "):
+        deasim.simulate(material={"model": "ogden", "density": "960", "relative_permittivity": 4.7, "mu": [1e4], "alpha": [2]})
+
+
+def test_a_dict_study_without_a_name_is_study_and_numpy_arrays_are_lists():
+    np = pytest.importorskip("numpy")
+    st = deasim.run_study({"vary": {"mode": "oat", "voltage": np.linspace(1e3, 5e3, 3)}}, duration=0.05)
+    plain = deasim.run_study({"vary": {"mode": "oat", "voltage": [1000.0, 3000.0, 5000.0]}}, duration=0.05)
+    assert st.name == "study with duration=0.05"
+    assert st.cases_csv() == plain.cases_csv()
+
+
+@pytest.mark.parametrize("threads", [-1, "2", 1.5, True])
+def test_bad_thread_counts_are_deasim_errors(threads):
+    with pytest.raises(deasim.DeasimError, match="threads"):
+        deasim.run_study(SMALL, threads=threads)
+    with pytest.raises(deasim.DeasimError, match="threads"):
+        deasim.simulate_many([{"duration": 0.01}], threads=threads)

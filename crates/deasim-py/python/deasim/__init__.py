@@ -74,6 +74,17 @@ def _settings(settings: Mapping[str, Any]) -> Dict[str, Any]:
     return {k: _plain(v) for k, v in settings.items()}
 
 
+def _threads(threads: Any, default: int = 0) -> int:
+    """A thread count: None for ``default`` (0: all cores), else a whole number >= 0."""
+    if threads is None:
+        return default
+    if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)) or threads < 0:
+        raise DeasimError(
+            f"threads: cannot use {threads!r}: expected a whole number >= 0 (0 or None: all cores)"
+        )
+    return int(threads)
+
+
 def _warn(messages: Iterable[str], stacklevel: int = 3) -> None:
     for m in messages:
         _warnings.warn(m, DeasimWarning, stacklevel=stacklevel)
@@ -197,8 +208,12 @@ def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = N
     parallel on ``threads`` threads (None: all cores). The results are in the order
     of ``cases`` and bit for bit those of ``simulate`` one by one. Every case is
     checked before any runs; an error names the case's position."""
-    inputs = [_settings(c) for c in cases]
-    cores = _core.simulate_many(inputs, threads)
+    inputs = []
+    for i, c in enumerate(cases):
+        if not isinstance(c, Mapping):
+            raise DeasimError(f"case {i}: cannot use {c!r}: each case must be a dict of case keys")
+        inputs.append(_settings(c))
+    cores = _core.simulate_many(inputs, _threads(threads))
     for c in cores:
         _warn(c.case_warnings())
     return [Simulation(c, (i, None)) for c, i in zip(cores, inputs)]
@@ -295,7 +310,8 @@ class Study:
     @property
     def cases(self) -> List[Dict[str, Any]]:
         """The rows of cases.csv, by case id: column → value (SI; None for an empty
-        cell: no settling within the run, or an invalid case's results)."""
+        number cell: no settling within the run, an invalid case's results; "" for an
+        empty text cell, such as the ``reason`` of a case without caveats)."""
         if self._cases is None:
             self._cases = self._core.cases()
         return self._cases
@@ -397,6 +413,7 @@ def run_study(
         raise DeasimError("save_trajectories=True needs out=: the folder to write cases/ID/ into")
     if save_trajectories and client is not None:
         raise DeasimError("save_trajectories=True runs locally only: leave out client=")
+    _threads(threads)
     source = _plain(study)
     planned = _core.PlannedStudy.new(
         dict(source) if isinstance(source, Mapping) else source,
@@ -414,15 +431,15 @@ def run_study(
             out=folder,
             resume=resume,
             force=force,
-            threads=1 if threads is None else threads,
+            threads=_threads(threads, default=1),
             chunk_size=chunk_size,
             progress=progress,
         )
     elif folder is None:
-        core = planned.run(0 if threads is None else threads, progress)
+        core = planned.run(_threads(threads), progress)
     else:
         opened = planned.open_folder(folder, resume, force)
-        core = opened.run(0 if threads is None else threads, save_trajectories, progress)
+        core = opened.run(_threads(threads), save_trajectories, progress)
     return Study(core)
 
 

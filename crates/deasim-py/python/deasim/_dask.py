@@ -86,6 +86,17 @@ def run_on_client(
             done += len(lines)
             if progress is not None:
                 progress(done, total)
+    except KeyboardInterrupt:
+        client.cancel(futures)
+        if folder is not None:
+            raise KeyboardInterrupt(
+                f"interrupted: {done} of {total} cases saved in {out}; "
+                f"run_study(..., out={out!r}, resume=True) continues"
+            ) from None
+        raise KeyboardInterrupt(
+            f"interrupted after {done} of {total} cases; nothing is kept without out=: "
+            "give out= to keep finished cases and resume"
+        ) from None
     except BaseException:
         client.cancel(futures)
         raise
