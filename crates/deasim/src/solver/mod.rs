@@ -286,8 +286,9 @@ impl OutputGrid {
                 "output_step",
                 step,
                 &format!(
-                    "gives {:.3e} output points over {end} s, more than the limit {MAX_OUTPUT_POINTS:e} (about 70 bytes each in trajectory.csv): use a larger output_step (≥ {:.3e} s) or a shorter duration",
+                    "gives {:.3e} output points over {} s, more than the limit {MAX_OUTPUT_POINTS:e} (about 70 bytes each in trajectory.csv): use a larger output_step (≥ {:.3e} s) or a shorter duration",
                     n + 1.0,
+                    crate::error::number(end),
                     end / (MAX_OUTPUT_POINTS - 1.0)
                 ),
             ));

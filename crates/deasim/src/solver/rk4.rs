@@ -146,7 +146,10 @@ pub(super) fn integrate<S: OdeSystem<N>, const N: usize>(
         return Err(Error::out_of_range(
             "dt",
             dt,
-            &format!("must not exceed the duration {end} s"),
+            &format!(
+                "must not exceed the duration {} s",
+                crate::error::number(end)
+            ),
         ));
     }
     let ratio = grid.step / dt;
