@@ -39,7 +39,8 @@
 //!   (the radar-chart ranking of a study's designs);
 //! - [`material`] (Ogden and invariant laws, Maxwell branches, presets, files),
 //!   [`indicators`] (As, Mp, Ts, λmax, λmin);
-//! - [`prestretch`] (s(λₚ) and its inverse), [`statics`] (static curve, pull-in);
+//! - [`prestretch`] (s(λₚ) and its inverse), [`statics`] (static curve, pull-in),
+//!   [`fitting`] (a law fitted to measured stress–stretch curves);
 //! - [`model`] (Eq. 19, energies: the equi-biaxial 1-DOF model);
 //! - [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF);
 //! - [`case`] (a run's input, its key table, builder and limits);
@@ -59,6 +60,7 @@ pub mod case;
 pub mod drive;
 pub mod dynamics;
 pub mod error;
+pub mod fitting;
 pub mod indicators;
 pub mod input;
 pub mod material;
