@@ -2,7 +2,7 @@
 //! module under [`crate::commands`].
 
 use crate::commands::{
-    frequency_response, materials, merge, plot, prestress, rank, reproduce, simulate, statics,
+    fit, frequency_response, materials, merge, plot, prestress, rank, reproduce, simulate, statics,
     study,
 };
 use anyhow::Result;
@@ -37,6 +37,8 @@ enum Command {
     Prestress(prestress::PrestressArgs),
     /// Static voltage-stretch curve, pull-in (electromechanical instability) and natural frequency.
     Statics(statics::StaticsArgs),
+    /// Fit a hyperelastic law to measured stress-stretch curves and write its material file.
+    Fit(Box<fit::FitArgs>),
     /// Steady-state amplitude against drive frequency, swept up and down.
     FrequencyResponse(Box<frequency_response::FrequencyResponseArgs>),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
@@ -67,6 +69,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plot(args) => plot::run(&args),
         Command::Materials(args) => materials::run(&args),
         Command::Prestress(args) => prestress::run(&args),
+        Command::Fit(args) => fit::run(&args),
     }
 }
 

@@ -26,6 +26,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod fitting;
 mod interrupt;
 mod response;
 mod simulation;
@@ -53,5 +54,6 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::case_keys, m)?)?;
     m.add_function(wrap_pyfunction!(study::read_study, m)?)?;
     m.add_function(wrap_pyfunction!(response::frequency_response, m)?)?;
+    m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
     Ok(())
 }

@@ -23,6 +23,7 @@
 //!   `indicators.json`) and the JSON of a resolved case and material;
 //! - [`figure_data`]: the long-format data under `figures/` that the figures are
 //!   drawn from;
+//! - [`fit_files`]: the files of a material fit (`deasim fit`);
 //! - [`cells`]: how numbers are written in CSV cells.
 
 //!
@@ -71,6 +72,7 @@ pub mod cases;
 pub mod cells;
 pub mod error;
 pub mod figure_data;
+pub mod fit_files;
 pub mod folder;
 pub mod journal;
 pub mod merge;

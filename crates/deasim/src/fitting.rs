@@ -525,8 +525,8 @@ fn residuals(
             .filter(|s| settings.error == ErrorMeasure::Absolute || **s != 0.0)
             .count()
             .max(1);
-        let w = (settings.weights[Mode::ALL.iter().position(|m| *m == c.mode)?] / used as f64)
-            .sqrt();
+        let w =
+            (settings.weights[Mode::ALL.iter().position(|m| *m == c.mode)?] / used as f64).sqrt();
         for (l, s) in c.stretch.iter().zip(&c.stress) {
             let model = c.mode.nominal_stress(&law, *l);
             let x = match settings.error {

@@ -63,7 +63,10 @@ fn every_law_fits_treloar_at_least_as_well_as_the_reference() {
     for (model, bar) in bars {
         let f = fit(&curves, &FitSettings::new(model)).unwrap();
         let e = overall(&f.law, &curves);
-        println!("{model}: overall relative RMS {e:.4} (reference {bar}), μ0 = {:.1} kPa", f.shear_modulus / 1e3);
+        println!(
+            "{model}: overall relative RMS {e:.4} (reference {bar}), μ0 = {:.1} kPa",
+            f.shear_modulus / 1e3
+        );
         assert!(e <= bar + 1e-4, "{model}: {e} > {bar}");
         if model == ModelSpec::Ogden(3) {
             // Better than Ogden's own 1972 fit (0.0792).

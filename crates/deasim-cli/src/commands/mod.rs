@@ -1,5 +1,6 @@
 //! One module per command of `deasim`: its arguments and its `run`.
 
+pub mod fit;
 pub mod frequency_response;
 pub mod materials;
 pub mod merge;

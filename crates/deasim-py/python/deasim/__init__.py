@@ -34,6 +34,7 @@ from ._core import DeasimError, __version__
 __all__ = [
     "DeasimError",
     "DeasimWarning",
+    "fit",
     "frequency_response",
     "Simulation",
     "Study",
@@ -268,6 +269,70 @@ def frequency_response(
     """
     return _core.frequency_response(
         _settings(settings), _plain(start), _plain(stop), points, periods,
+        None if out is None else os.fspath(out), force,
+    )
+
+
+Curve = Union[str, "os.PathLike[str]", Tuple[Sequence[float], Sequence[float]], Any]
+
+
+def fit(
+    uniaxial: Optional[Curve] = None,
+    equibiaxial: Optional[Curve] = None,
+    pure_shear: Optional[Curve] = None,
+    model: str = "ogden:2",
+    error: str = "relative",
+    weights: Optional[Mapping[str, float]] = None,
+    density: Optional[float] = None,
+    relative_permittivity: Optional[float] = None,
+    vacuum_permittivity: Optional[float] = None,
+    name: Optional[str] = None,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    force: bool = False,
+) -> Dict[str, Any]:
+    """Fits a hyperelastic law to measured curves, like ``deasim fit``.
+
+    Each curve is a CSV file (header ``stretch,nominal_stress_pa``, or ``_kpa``,
+    ``_mpa``), a pair ``(stretch, nominal_stress_pa)`` of sequences or arrays, or a
+    two-column array. ``model``: ``neo-hookean``, ``mooney-rivlin``, ``yeoh``,
+    ``gent`` or ``ogden:N`` (N = 1…4). ``error``: ``relative`` or ``absolute``.
+    ``weights``: per mode (``{"equibiaxial": 2}``; each mode counts as its weight,
+    whatever its number of points). With ``density`` and ``relative_permittivity``
+    the result holds the material: ``material_file`` is a dict that
+    ``simulate(material=...)`` takes; ``out`` (NAME.toml) writes the material file and
+    NAME.fit.json, NAME.fit.csv, NAME.fit_curve.csv beside it.
+
+    Returns the record of NAME.fit.json (``parameters`` with standard errors and 95 %
+    intervals, ``modes`` with R² and RMS, ``shear_modulus_pa``, ``stability``,
+    ``warnings``, ...) with ``model_stress`` (per mode, at the data's stretches).
+    """
+    files, arrays = [], []
+    for mode, curve in (("uniaxial", uniaxial), ("equibiaxial", equibiaxial), ("pure-shear", pure_shear)):
+        if curve is None:
+            continue
+        if isinstance(curve, (str, os.PathLike)):
+            files.append((mode, os.fspath(curve)))
+            continue
+        a = np.asarray(curve, dtype=float)
+        if a.ndim == 2 and a.shape[0] == 2:
+            stretch, stress = a[0], a[1]
+        elif a.ndim == 2 and a.shape[1] == 2:
+            stretch, stress = a[:, 0], a[:, 1]
+        else:
+            raise DeasimError(
+                f"{mode}: cannot use an array of shape {a.shape}: expected (stretch, nominal_stress_pa) "
+                "as two sequences or a two-column array"
+            )
+        arrays.append((mode, stretch.tolist(), stress.tolist()))
+    w = [1.0, 1.0, 1.0]
+    for k, v in (weights or {}).items():
+        keys = ["uniaxial", "equibiaxial", "pure-shear"]
+        key = k.replace("_", "-")
+        if key not in keys:
+            raise DeasimError(f"weights: cannot use {k!r}: a mode is uniaxial, equibiaxial or pure-shear")
+        w[keys.index(key)] = float(v)
+    return _core.fit(
+        files, arrays, model, error, w, density, relative_permittivity, vacuum_permittivity, name,
         None if out is None else os.fspath(out), force,
     )
 

@@ -92,3 +92,16 @@ def frequency_response(
     out: Optional[_Path] = None,
     force: bool = False,
 ) -> Dict[str, Any]: ...
+def fit(
+    files: List[Tuple[str, _Path]],
+    arrays: List[Tuple[str, List[float], List[float]]],
+    model: str,
+    error: str,
+    weights: List[float],
+    density: Optional[float] = None,
+    relative_permittivity: Optional[float] = None,
+    vacuum_permittivity: Optional[float] = None,
+    name: Optional[str] = None,
+    out: Optional[_Path] = None,
+    force: bool = False,
+) -> Dict[str, Any]: ...

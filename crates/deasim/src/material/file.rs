@@ -82,6 +82,96 @@ fn file_error(message: String) -> Error {
     }
 }
 
+/// The TOML text of `m` (see [`Material::to_toml_string`]).
+pub(super) fn write(m: &Material, header: &str) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    for line in header.lines() {
+        let _ = writeln!(out, "# {line}");
+    }
+    let q = |s: &str| toml::Value::String(s.to_string()).to_string();
+    // `{:?}` of an f64 is its shortest round-tripping form, always with a point or an
+    // exponent (a TOML float).
+    let f = |x: f64| format!("{x:?}");
+    let list = |v: &[f64]| {
+        format!(
+            "[{}]",
+            v.iter().map(|x| f(*x)).collect::<Vec<_>>().join(", ")
+        )
+    };
+    let _ = writeln!(out, "name = {}", q(m.name()));
+    let _ = writeln!(out, "model = {}", q(m.law().model_name()));
+    let _ = writeln!(out, "density = {}", f(m.density()));
+    let _ = writeln!(
+        out,
+        "relative_permittivity = {}",
+        f(m.relative_permittivity())
+    );
+    let _ = writeln!(out, "vacuum_permittivity = {}", f(m.vacuum_permittivity()));
+    match m.law() {
+        ConstitutiveLaw::Ogden(o) => {
+            let mu: Vec<f64> = o.terms().iter().map(|t| t.mu).collect();
+            let alpha: Vec<f64> = o.terms().iter().map(|t| t.alpha).collect();
+            let _ = writeln!(out, "mu = {}", list(&mu));
+            let _ = writeln!(out, "alpha = {}", list(&alpha));
+        }
+        ConstitutiveLaw::Invariant(i) => match *i {
+            InvariantModel::NeoHookean { shear_modulus } => {
+                let _ = writeln!(out, "shear_modulus = {}", f(shear_modulus));
+            }
+            InvariantModel::MooneyRivlin { c10, c01 } => {
+                let _ = writeln!(out, "c10 = {}\nc01 = {}", f(c10), f(c01));
+            }
+            InvariantModel::Yeoh { c10, c20, c30 } => {
+                let _ = writeln!(out, "c10 = {}\nc20 = {}\nc30 = {}", f(c10), f(c20), f(c30));
+            }
+            InvariantModel::Gent {
+                shear_modulus,
+                jlim,
+            } => {
+                let _ = writeln!(
+                    out,
+                    "shear_modulus = {}\njlim = {}",
+                    f(shear_modulus),
+                    f(jlim)
+                );
+            }
+        },
+    }
+    for b in m.maxwell() {
+        let _ = writeln!(out, "\n[[maxwell]]");
+        match *b.spring() {
+            InvariantModel::Gent {
+                shear_modulus,
+                jlim,
+            } => {
+                let _ = writeln!(
+                    out,
+                    "model = \"gent\"\nshear_modulus = {}\njlim = {}",
+                    f(shear_modulus),
+                    f(jlim)
+                );
+            }
+            InvariantModel::NeoHookean { shear_modulus } => {
+                let _ = writeln!(
+                    out,
+                    "model = \"neo-hookean\"\nshear_modulus = {}",
+                    f(shear_modulus)
+                );
+            }
+            other => {
+                let _ = writeln!(
+                    out,
+                    "# a {} spring cannot be a Maxwell branch",
+                    other.name()
+                );
+            }
+        }
+        let _ = writeln!(out, "relaxation_time = {}", f(b.relaxation_time()));
+    }
+    out
+}
+
 /// The keys of a material file.
 const MATERIAL_KEYS: [&str; 14] = [
     "name",
@@ -214,6 +304,60 @@ pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
 mod tests {
     use super::*;
     use crate::material::Hyperelastic;
+
+    /// A material written as TOML reads back to itself, bit for bit, for every law
+    /// and with Maxwell branches; the header is comments.
+    #[test]
+    fn written_files_read_back_to_the_same_material() {
+        let laws = [
+            ConstitutiveLaw::Ogden(
+                Ogden::new(&[30000.000000001, -1.5e4, 3.3], &[5.3, -3.8, 0.1]).unwrap(),
+            ),
+            ConstitutiveLaw::Invariant(InvariantModel::NeoHookean {
+                shear_modulus: 1.0 / 3.0 * 1e5,
+            }),
+            ConstitutiveLaw::Invariant(InvariantModel::MooneyRivlin {
+                c10: 1.8e5,
+                c01: 1.5e4,
+            }),
+            ConstitutiveLaw::Invariant(InvariantModel::Yeoh {
+                c10: 1.8e5,
+                c20: -1.5e3,
+                c30: 40.0,
+            }),
+            ConstitutiveLaw::Invariant(InvariantModel::Gent {
+                shear_modulus: 3e5,
+                jlim: 60.0,
+            }),
+        ];
+        for law in laws {
+            let m = Material::new("a \"quoted\" name", 960.5, 4.7, 8.85e-12, law).unwrap();
+            let text = m.to_toml_string("fitted by deasim fit\nsecond line");
+            assert!(
+                text.starts_with("# fitted by deasim fit\n# second line\n"),
+                "{text}"
+            );
+            assert_eq!(Material::from_toml_str(&text, "x").unwrap(), m, "{text}");
+        }
+        let ve = Material::vhb4910()
+            .with_maxwell(vec![
+                MaxwellBranch::new(
+                    InvariantModel::Gent {
+                        shear_modulus: 2e4,
+                        jlim: 90.0,
+                    },
+                    0.7,
+                )
+                .unwrap(),
+                MaxwellBranch::new(InvariantModel::NeoHookean { shear_modulus: 1e4 }, 0.01)
+                    .unwrap(),
+            ])
+            .unwrap();
+        assert_eq!(
+            Material::from_toml_str(&ve.to_toml_string(""), "x").unwrap(),
+            ve
+        );
+    }
 
     const VHB: &str = r#"
 name = "my-film"

@@ -557,6 +557,13 @@ impl Material {
         file::parse(text, default_name)
     }
 
+    /// The material file of this material: TOML that [`Material::from_toml_str`] reads
+    /// back to the same material, to the bit (numbers in their shortest round-tripping
+    /// form), with `header` as comment lines on top.
+    pub fn to_toml_string(&self, header: &str) -> String {
+        file::write(self, header)
+    }
+
     /// Material name.
     pub fn name(&self) -> &str {
         &self.name
