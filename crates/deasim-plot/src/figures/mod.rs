@@ -79,6 +79,7 @@ fn series(label: &str, color: usize, x: Vec<f64>, y: Vec<f64>) -> Series {
         color,
         x,
         y,
+        style: crate::plot::Style::Solid,
     }
 }
 

@@ -1,5 +1,6 @@
-//! Line charts: λ(t), dλ/dt against λ, amplitude spectra; an optional second y axis
-//! (the drive voltage) and labelled marks (spectral peaks).
+//! Line charts: λ(t), dλ/dt against λ, amplitude spectra, measured points against a
+//! fitted curve; an optional second y axis (the drive voltage) and labelled marks
+//! (spectral peaks).
 
 use super::{color, err, fit, font, pt_size, tick, TICK_PT};
 use crate::Result;
@@ -13,6 +14,18 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// a 5 s record of a 300 Hz ring still shows every extreme.
 const MAX_POINTS: usize = 4000;
 
+/// How a [`Series`] is drawn.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Style {
+    /// A solid line through the points.
+    #[default]
+    Solid,
+    /// A dashed line through the points (a prediction where nothing was measured).
+    Dashed,
+    /// A filled circle at each point, unjoined (measured data), drawn over every line.
+    Markers,
+}
+
 /// One curve.
 #[derive(Debug, Clone)]
 pub struct Series {
@@ -24,6 +37,8 @@ pub struct Series {
     pub x: Vec<f64>,
     /// Ordinates.
     pub y: Vec<f64>,
+    /// Line, dashed line or markers.
+    pub style: Style,
 }
 
 /// A labelled point (e.g. a spectral peak).
@@ -291,6 +306,12 @@ pub fn nice_tick_count(lo: f64, hi: f64, width: f64, text_w: impl Fn(&str) -> f6
     2
 }
 
+/// A legend entry: label, palette index, whether on the secondary axis, style.
+type Entry = (String, usize, bool, Style);
+
+/// Radius in pixels of a [`Style::Markers`] point.
+const MARKER_RADIUS: i32 = 4;
+
 /// Text sizes of a line chart on a panel `w` pixels wide.
 struct Sizes {
     tick: u32,
@@ -325,17 +346,17 @@ impl Lines {
         }
     }
 
-    /// The legend entries: (label, colour, secondary).
-    fn legend_entries(&self) -> Vec<(String, usize, bool)> {
-        let mut v: Vec<(String, usize, bool)> = self
+    /// The legend entries: (label, colour, secondary, style).
+    fn legend_entries(&self) -> Vec<Entry> {
+        let mut v: Vec<Entry> = self
             .series
             .iter()
             .filter(|s| !s.label.is_empty())
-            .map(|s| (s.label.clone(), s.color, false))
+            .map(|s| (s.label.clone(), s.color, false, s.style))
             .collect();
         if let Some((_, s)) = &self.secondary {
             if !s.label.is_empty() {
-                v.push((s.label.clone(), s.color, true));
+                v.push((s.label.clone(), s.color, true, s.style));
             }
         }
         v
@@ -461,10 +482,25 @@ impl Lines {
             )
         };
         let obstacles_px = |rect: PxBox| -> Vec<Vec<(f64, f64)>> {
-            let mut v: Vec<Vec<(f64, f64)>> = curves
-                .iter()
-                .map(|(_, p)| p.iter().map(|q| to_px(rect, y_range, *q)).collect())
-                .collect();
+            let mut v: Vec<Vec<(f64, f64)>> = Vec::new();
+            for (s, p) in &curves {
+                let px = p.iter().map(|q| to_px(rect, y_range, *q));
+                if s.style == Style::Markers {
+                    // Each marker is its outline, so that nothing covers any of it.
+                    let r = f64::from(MARKER_RADIUS) + 1.0;
+                    v.extend(px.map(|(x, y)| {
+                        vec![
+                            (x - r, y - r),
+                            (x + r, y - r),
+                            (x + r, y + r),
+                            (x - r, y + r),
+                            (x - r, y - r),
+                        ]
+                    }));
+                } else {
+                    v.push(px.collect());
+                }
+            }
             if let Some((_, _, pts, r)) = &secondary {
                 v.push(
                     pts.iter()
@@ -613,7 +649,7 @@ impl Lines {
         &self,
         area: &DrawingArea<DB, Shift>,
         b: PxBox,
-        entries: &[(String, usize, bool)],
+        entries: &[Entry],
         flow: &[(f64, f64)],
         size: f64,
         row_h: f64,
@@ -627,15 +663,30 @@ impl Lines {
         .map_err(err)?;
         area.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.mix(0.4)))
             .map_err(err)?;
-        for ((label, c, secondary), (dx, dy)) in entries.iter().zip(flow) {
+        for ((label, c, secondary, style), (dx, dy)) in entries.iter().zip(flow) {
             let y = y0 + 5 + (dy + row_h * 0.5).round() as i32;
             let x = x0 + dx.round() as i32;
             let col = color(*c).mix(if *secondary { 0.6 } else { 1.0 });
-            area.draw(&PathElement::new(
-                vec![(x + 8, y), (x + 30, y)],
-                col.stroke_width(3),
-            ))
-            .map_err(err)?;
+            match style {
+                Style::Solid => area
+                    .draw(&PathElement::new(
+                        vec![(x + 8, y), (x + 30, y)],
+                        col.stroke_width(3),
+                    ))
+                    .map_err(err)?,
+                Style::Dashed => {
+                    for (a, b) in [(6, 15), (21, 30)] {
+                        area.draw(&PathElement::new(
+                            vec![(x + a, y), (x + b, y)],
+                            col.stroke_width(3),
+                        ))
+                        .map_err(err)?;
+                    }
+                }
+                Style::Markers => area
+                    .draw(&Circle::new((x + 19, y), MARKER_RADIUS, col.filled()))
+                    .map_err(err)?,
+            }
             let style = font(size as u32)
                 .into_text_style(area)
                 .pos(Pos::new(HPos::Left, VPos::Center));
@@ -692,13 +743,16 @@ impl Lines {
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()
             .map_err(err)?;
-        // Largest swing first, so that a small trace is not hidden under a large one.
+        // Largest swing first, so that a small trace is not hidden under a large one;
+        // markers (measured points) after every line, so that no line covers them.
         let mut order: Vec<usize> = (0..curves.len()).collect();
         let span =
             |p: &[(f64, f64)]| finite_range(p.iter().map(|q| q.1)).map_or(0.0, |(a, b)| b - a);
+        let markers = |i: usize| curves[i].0.style == Style::Markers;
         order.sort_by(|&a, &b| {
-            span(&curves[b].1)
-                .total_cmp(&span(&curves[a].1))
+            markers(a)
+                .cmp(&markers(b))
+                .then(span(&curves[b].1).total_cmp(&span(&curves[a].1)))
                 .then(a.cmp(&b))
         });
         for i in order {
@@ -706,9 +760,25 @@ impl Lines {
             let c = color(s.color);
             // Thick strokes of dense, sharply turning curves grow miter spikes in SVG.
             let width = if pts.len() > 600 { 1 } else { 2 };
-            chart
-                .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(width)))
-                .map_err(err)?;
+            match s.style {
+                Style::Solid => chart
+                    .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(width)))
+                    .map_err(err)?,
+                Style::Dashed => chart
+                    .draw_series(DashedLineSeries::new(
+                        pts.iter().copied(),
+                        12,
+                        8,
+                        c.stroke_width(width),
+                    ))
+                    .map_err(err)?,
+                Style::Markers => chart
+                    .draw_series(
+                        pts.iter()
+                            .map(|p| Circle::new(*p, MARKER_RADIUS, c.filled())),
+                    )
+                    .map_err(err)?,
+            };
         }
         for m in &self.marks {
             let y = self.transform(m.y);
@@ -862,12 +932,14 @@ mod tests {
                     color: 0,
                     x: t.clone(),
                     y: small,
+                    style: Style::Solid,
                 },
                 Series {
                     label: "λp = 1.2".into(),
                     color: 1,
                     x: t,
                     y: large,
+                    style: Style::Solid,
                 },
             ],
             ordered_x: true,
@@ -898,6 +970,7 @@ mod tests {
                 color: 0,
                 x: th.iter().map(|t| 0.5 + 0.01 * t.cos()).collect(),
                 y: th.iter().map(|t| t.sin()).collect(),
+                style: Style::Solid,
             }],
             ..Default::default()
         });

@@ -12,7 +12,7 @@ mod table;
 pub mod text;
 
 pub use bars::Bars;
-pub use lines::{Lines, Mark, Series};
+pub use lines::{Lines, Mark, Series, Style};
 pub use radar::{Polygon, Radar};
 pub use table::Table;
 
