@@ -11,18 +11,22 @@
 //!   (`modulator/influence_by_prestretch.csv`): the paper's Figs. 2–11;
 //! - [`response`]: the frequency response (`frequency_response.csv` and `.json`);
 //! - [`statics`]: the static voltage–stretch curve of `deasim statics --curve`;
+//! - [`fit`]: a hyperelastic law fitted by `deasim fit` against its data
+//!   (`NAME.fit.csv`, `NAME.fit_curve.csv`);
 //! - `read` (private): the CSV and JSON readers they share.
 //!
 //! This module holds what they share: the [`PlotOptions`], the kinds of result
 //! folder ([`ResultKind`], [`result_kind`]) and [`plot_dir`], which redraws any of
 //! them.
 
+pub mod fit;
 pub(crate) mod read;
 pub mod response;
 pub mod simulation;
 pub mod statics;
 pub mod study;
 
+pub use fit::fit_figure;
 pub use response::frequency_response_figure;
 pub use simulation::simulation_figures;
 pub use statics::statics_figure;

@@ -6,8 +6,9 @@
 //!   is NaN;
 //! - typed rows (`serde`) for the files whose columns are fixed: the ranking files
 //!   (`ranking.csv`, `radar.csv`, `comprehensive.csv`), `parameter_influence.csv`,
-//!   `modulator/influence_by_prestretch.csv`, `frequency_response.csv` and the static
-//!   curve of `deasim statics --curve`;
+//!   `modulator/influence_by_prestretch.csv`, `frequency_response.csv`, the static
+//!   curve of `deasim statics --curve` and the two files of `deasim fit`
+//!   (`NAME.fit.csv`, `NAME.fit_curve.csv`);
 //! - the JSON files of a run (`indicators.json`, `frequency_response.json`), through
 //!   the science library's size-checked text reader.
 //!
@@ -317,6 +318,82 @@ pub(super) fn read_response(path: &Path) -> Result<[Vec<f64>; 3]> {
     ])
 }
 
+/// The loading modes of `deasim fit`, in the order its figure shows them, as its
+/// files spell them.
+pub(super) const FIT_MODES: [&str; 3] = ["uniaxial", "equibiaxial", "pure-shear"];
+
+/// `mode` of row `k` (0-based) of `path` if it is one of [`FIT_MODES`], else an
+/// error naming the file and the row.
+fn fit_mode(path: &Path, k: usize, mode: &str) -> Result<()> {
+    if FIT_MODES.contains(&mode) {
+        Ok(())
+    } else {
+        Err(deasim::Error::invalid(
+            &format!("{}: row {}, column 'mode'", path.display(), row_number(k)),
+            mode,
+            "expected uniaxial, equibiaxial or pure-shear",
+        )
+        .into())
+    }
+}
+
+/// A row of `NAME.fit.csv` of `deasim fit`: one measured point and the fitted law
+/// there.
+#[derive(Debug, Deserialize)]
+pub(super) struct FitPoint {
+    /// The loading mode (one of [`FIT_MODES`]).
+    pub mode: String,
+    /// The stretch λ.
+    pub stretch: f64,
+    /// The measured nominal stress, Pa.
+    pub data_pa: f64,
+    /// The fitted law's nominal stress, Pa.
+    pub model_pa: f64,
+    /// model/data − 1; empty (`None`) where the measured stress is 0.
+    pub relative_residual: Option<f64>,
+}
+
+/// `NAME.fit.csv` of `deasim fit`; a mode other than [`FIT_MODES`] is refused.
+pub(super) fn read_fit_points(path: &Path) -> Result<Vec<FitPoint>> {
+    let rows: Vec<FitPoint> = read_rows(
+        path,
+        &[
+            "mode",
+            "stretch",
+            "data_pa",
+            "model_pa",
+            "relative_residual",
+        ],
+    )?;
+    for (k, r) in rows.iter().enumerate() {
+        fit_mode(path, k, &r.mode)?;
+    }
+    Ok(rows)
+}
+
+/// A row of `NAME.fit_curve.csv` of `deasim fit`: the fitted law at one stretch of
+/// one mode, measured or not.
+#[derive(Debug, Deserialize)]
+pub(super) struct FitCurvePoint {
+    /// The loading mode (one of [`FIT_MODES`]).
+    pub mode: String,
+    /// The stretch λ.
+    pub stretch: f64,
+    /// The fitted law's nominal stress, Pa.
+    pub model_pa: f64,
+    /// Whether the law was fitted to data of this mode (`true`/`false`).
+    pub has_data: bool,
+}
+
+/// `NAME.fit_curve.csv` of `deasim fit`; a mode other than [`FIT_MODES`] is refused.
+pub(super) fn read_fit_curve(path: &Path) -> Result<Vec<FitCurvePoint>> {
+    let rows: Vec<FitCurvePoint> = read_rows(path, &["mode", "stretch", "model_pa", "has_data"])?;
+    for (k, r) in rows.iter().enumerate() {
+        fit_mode(path, k, &r.mode)?;
+    }
+    Ok(rows)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -423,6 +500,27 @@ mod tests {
         assert!(down[0].is_nan());
     }
 
+    #[test]
+    fn fit_files_read_empty_residuals_and_refuse_unknown_modes() {
+        let p = temp(
+            "t.fit.csv",
+            b"mode,stretch,data_pa,model_pa,relative_residual\n\
+              uniaxial,1,0,0,\nuniaxial,2,100,110,0.1\n",
+        );
+        let r = read_fit_points(&p).unwrap();
+        assert_eq!(r[0].relative_residual, None);
+        assert_eq!((r[1].stretch, r[1].relative_residual), (2.0, Some(0.1)));
+        let p = temp(
+            "t.fit_curve.csv",
+            b"mode,stretch,model_pa,has_data\npure-shear,1,0,true\nbiaxial,1,0,false\n",
+        );
+        let e = read_fit_curve(&p).unwrap_err();
+        assert!(e.is_bad_input());
+        let e = e.to_string();
+        assert!(e.contains("row 3") && e.contains("'biaxial'"), "{e}");
+        assert!(e.contains("t.fit_curve.csv"), "{e}");
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig {
             cases: 200,
@@ -439,6 +537,8 @@ mod tests {
             let _ = read_modulator(&p);
             let _ = read_static_curve(&p);
             let _ = read_response(&p);
+            let _ = read_fit_points(&p);
+            let _ = read_fit_curve(&p);
         }
     }
 }
