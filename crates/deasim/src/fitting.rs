@@ -767,6 +767,8 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
     let lm = LevenbergMarquardt::new().with_patience(400);
     let mut best: Option<(f64, Vec<f64>)> = None;
     let mut admissible = 0;
+    // Why the first inadmissible optimum was refused, for the error.
+    let mut rejected: Option<String> = None;
     for (p0, transform) in &all_starts {
         let problem = Problem {
             curves,
@@ -780,7 +782,15 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
         let Ok(law) = settings.model.law(&p) else {
             continue;
         };
-        if !(law.shear_modulus() > 0.0) || !stable_over_data(&law, curves) {
+        let mu0 = law.shear_modulus();
+        let why = if mu0.is_nan() || mu0 <= 0.0 {
+            Some(format!("μ0 = {} Pa", crate::error::number(mu0)))
+        } else {
+            unstable_point(&law, curves)
+                .map(|(m, l)| format!("dP/dλ ≤ 0 at λ = {l:.4} in {}", m.name()))
+        };
+        if let Some(why) = why {
+            rejected.get_or_insert(why);
             continue;
         }
         let Some(r) = residuals(curves, settings, reference, &p) else {
@@ -798,8 +808,9 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
             "fit",
             &settings.model.to_string(),
             &format!(
-                "no start of {} reached a stable law with a positive shear modulus over the data; try another model",
-                all_starts.len()
+                "no start of {} reached a stable law with a positive shear modulus over the data{}; try another model",
+                all_starts.len(),
+                rejected.map(|w| format!(" (the first optimum found has {w})")).unwrap_or_default()
             ),
         ));
     };
@@ -848,14 +859,15 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
     })
 }
 
-/// Whether dP/dλ > 0 at every data point of every curve (and between them).
-fn stable_over_data(law: &ConstitutiveLaw, curves: &[Curve]) -> bool {
-    curves.iter().all(|c| {
+/// The first (mode, stretch) of the data's ranges (201 points each) where dP/dλ > 0
+/// fails; `None` when the law is stable over all the data.
+fn unstable_point(law: &ConstitutiveLaw, curves: &[Curve]) -> Option<(Mode, f64)> {
+    curves.iter().find_map(|c| {
         let (lo, hi) = c.range();
-        (0..=200).all(|k| {
-            let l = lo * (hi / lo).powf(k as f64 / 200.0);
-            c.mode.tangent(law, l) > 0.0
-        })
+        (0..=200)
+            .map(|k| lo * (hi / lo).powf(k as f64 / 200.0))
+            .find(|l| !(c.mode.tangent(law, *l) > 0.0))
+            .map(|l| (c.mode, l))
     })
 }
 
