@@ -92,8 +92,9 @@ fn a_fit_of_the_presets_curves_simulates_as_the_preset() {
         let (x, y) = (a[k].as_f64().unwrap(), b[k].as_f64().unwrap());
         assert!((x - y).abs() <= 1e-6 * y.abs(), "{k}: {x} vs {y}");
     }
-    // statics and prestress take the file too.
+    // statics, prestress and materials take the file too.
     for args in [
+        vec!["materials", "vhb-fit.toml", "VHB4910"],
         vec!["statics", "--material", "vhb-fit.toml", "--json"],
         vec![
             "prestress",
@@ -134,14 +135,7 @@ fn the_json_record_holds_parameters_intervals_and_modes() {
     let dir = scratch("fit-json");
     preset_curve(&dir, Mode::Uniaxial, "ut.csv");
     let o = deasim(
-        &[
-            "fit",
-            "--uniaxial",
-            "ut.csv",
-            "--model",
-            "yeoh",
-            "--json",
-        ],
+        &["fit", "--uniaxial", "ut.csv", "--model", "yeoh", "--json"],
         &dir,
     );
     assert!(o.status.success(), "{}", stderr(&o));
