@@ -108,17 +108,8 @@ pub fn fit<'py>(
     let record = FitJson::new(&f, weights, material.as_ref()).map_err(errors::study)?;
     let mut written = Vec::new();
     if let (Some(o), Some(m)) = (&out, &material) {
-        let header = format!(
-            "{name}: {model} fitted by deasim.fit {} to {}",
-            env!("CARGO_PKG_VERSION"),
-            curves
-                .iter()
-                .map(|c| c.mode.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
         written = py
-            .detach(|| deasim_study::fit_files::write_fit(o, &f, &curves, &record, m, &header))
+            .detach(|| deasim_study::fit_files::write_fit(o, &f, &curves, &record, m, "deasim.fit"))
             .map_err(errors::study)?;
     }
     let d = to_python(py, &record)?.cast_into::<PyDict>()?;

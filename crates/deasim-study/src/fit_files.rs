@@ -273,18 +273,31 @@ pub fn check_fit_paths(out: &std::path::Path, force: bool) -> Result<()> {
 }
 
 /// Writes the files of `fit` of `curves` as `out` (see [`fit_paths`]): the material
-/// file of `material` (with `header` as its comment), its record, points and curve.
-/// Returns their paths.
+/// file of `material` (its comment names the fit, the data's modes and `tool`, the
+/// front end that fitted it), its record, points and curve. Returns their paths.
 pub fn write_fit(
     out: &std::path::Path,
     fit: &Fit,
     curves: &[Curve],
     record: &FitJson,
     material: &Material,
-    header: &str,
+    tool: &str,
 ) -> Result<Vec<std::path::PathBuf>> {
     let paths = fit_paths(out);
-    crate::folder::write_atomic(&paths[0], material.to_toml_string(header).as_bytes())?;
+    let modes: Vec<&str> = curves.iter().map(|c| c.mode.name()).collect();
+    let header = format!(
+        "{}: {} fitted by {tool} {} to {} ({} error); see {}",
+        material.name(),
+        fit.model,
+        env!("CARGO_PKG_VERSION"),
+        modes.join(", "),
+        record.error_measure,
+        paths[1]
+            .file_name()
+            .map(|s| s.to_string_lossy())
+            .unwrap_or_default()
+    );
+    crate::folder::write_atomic(&paths[0], material.to_toml_string(&header).as_bytes())?;
     let mut json =
         serde_json::to_string_pretty(record).map_err(|e| Error::encode("a fit's record", e))?;
     json.push('\n');

@@ -866,7 +866,7 @@ fn unstable_point(law: &ConstitutiveLaw, curves: &[Curve]) -> Option<(Mode, f64)
         let (lo, hi) = c.range();
         (0..=200)
             .map(|k| lo * (hi / lo).powf(k as f64 / 200.0))
-            .find(|l| !(c.mode.tangent(law, *l) > 0.0))
+            .find(|l| c.mode.tangent(law, *l).is_nan() || c.mode.tangent(law, *l) <= 0.0)
             .map(|l| (c.mode, l))
     })
 }

@@ -166,22 +166,13 @@ pub fn run(args: &FitArgs) -> Result<()> {
     let mut written = Vec::new();
     if let (Some(out), Some(m)) = (&args.out, &material) {
         let paths = deasim_study::fit_files::fit_paths(out);
-        let header = format!(
-            "{name}: {model} fitted by deasim fit {} to {} ({} error); see {}",
-            env!("CARGO_PKG_VERSION"),
-            curves
-                .iter()
-                .map(|c| c.mode.name())
-                .collect::<Vec<_>>()
-                .join(", "),
-            args.error,
-            paths[1]
-                .file_name()
-                .map(|s| s.to_string_lossy())
-                .unwrap_or_default()
-        );
         written.extend(deasim_study::fit_files::write_fit(
-            out, &f, &curves, &record, m, &header,
+            out,
+            &f,
+            &curves,
+            &record,
+            m,
+            "deasim fit",
         )?);
         if args.plot {
             written.extend(deasim_plot::figures::fit_figure(
