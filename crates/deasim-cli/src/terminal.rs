@@ -53,9 +53,31 @@ pub fn materials(presets: &[Material]) -> String {
                 let terms: Vec<String> = o
                     .terms()
                     .iter()
-                    .map(|t| format!("μ={:.4e} Pa, α={}", t.mu, t.alpha))
+                    .map(|t| format!("μ={:.4e} Pa, α={}", t.mu, deasim::error::number(t.alpha)))
                     .collect();
                 format!("Ogden: {}", terms.join("; "))
+            }
+            ConstitutiveLaw::Invariant(i) => {
+                use deasim::material::InvariantModel::*;
+                let p = |x: f64| format!("{x:.4e} Pa");
+                match *i {
+                    NeoHookean { shear_modulus } => format!("neo-Hookean: μ={}", p(shear_modulus)),
+                    MooneyRivlin { c10, c01 } => {
+                        format!("Mooney–Rivlin: C10={}, C01={}", p(c10), p(c01))
+                    }
+                    Yeoh { c10, c20, c30 } => {
+                        format!("Yeoh: C10={}, C20={}, C30={}", p(c10), p(c20), p(c30))
+                    }
+                    Gent {
+                        shear_modulus,
+                        jlim,
+                    } => format!(
+                        "Gent: μ={}, Jlim={}",
+                        p(shear_modulus),
+                        deasim::error::number(jlim)
+                    ),
+                    _ => i.name().to_string(),
+                }
             }
             other => other.model_name().to_string(),
         };

@@ -182,6 +182,32 @@ fn bad_data_and_missing_constants_are_refused_naming_the_problem() {
             "a mode is uniaxial",
         ),
         (vec!["fit", "--uniaxial", "missing.csv"], "missing.csv"),
+        (
+            vec!["fit", "--uniaxial", "ut.csv", "--weights", "uniaxial=0"],
+            "weight > 0",
+        ),
+        (
+            vec![
+                "fit",
+                "--uniaxial",
+                "ut.csv",
+                "--weights",
+                "uniaxial=1,uniaxial=2",
+            ],
+            "weighted once",
+        ),
+        (
+            vec!["fit", "--uniaxial", "ut.csv", "--weights", "pure-shear=2"],
+            "no data of this mode",
+        ),
+        (
+            vec!["fit", "--uniaxial", "ut.csv", "--plot"],
+            "give --out NAME.toml",
+        ),
+        (
+            vec!["fit", "--uniaxial", "ut.csv", "--density", "960"],
+            "--relative-permittivity too",
+        ),
         // Mooney–Rivlin cannot follow the Ogden film's stiffening without losing stability.
         (
             vec!["fit", "--uniaxial", "ut.csv", "--model", "mooney-rivlin"],

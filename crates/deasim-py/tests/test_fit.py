@@ -23,11 +23,12 @@ def test_arrays_and_files_give_the_cli_record(cli, tmp_path):
     )
     for r in (by_file, by_array):
         r.pop("written")
+    a, b = by_file.pop("model_stress"), by_array.pop("model_stress")
+    assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
     assert by_file == by_array
     _, out, _ = cli("fit", "--uniaxial", files["uniaxial"], "--equibiaxial", files["equibiaxial"], "--pure-shear", files["pure_shear"], "--model", "ogden:3", "--json")
     cli_record = json.loads(out)
-    mine = {k: v for k, v in by_file.items() if k not in ("model_stress",)}
-    assert mine == cli_record
+    assert by_file == cli_record
     assert by_file["shear_modulus_pa"] == pytest.approx(410.0e3, rel=1e-3)
 
 
@@ -58,3 +59,13 @@ def test_the_fitted_material_simulates_from_its_dict_and_its_file(tmp_path):
 def test_bad_fits_raise_deasim_error(kwargs, match):
     with pytest.raises(deasim.DeasimError, match=match):
         deasim.fit(**kwargs)
+
+
+def test_fit_warnings_are_deasim_warnings():
+    with pytest.warns(deasim.DeasimWarning) as caught:
+        r = deasim.fit(uniaxial=TRELOAR / "uniaxial.csv", model="yeoh")
+    said = [str(w.message) for w in caught]
+    assert any("no equibiaxial data" in m for m in said) and any("one-mode fit" in m for m in said)
+    assert isinstance(r["model_stress"]["uniaxial"], np.ndarray)
+    with pytest.raises(deasim.DeasimError, match="one length"):
+        deasim.fit(uniaxial=([1.1, 1.2], [1e3]))

@@ -7,8 +7,8 @@
 //! - `NAME.fit.csv` ([`FitPointRow`]): every data point beside the model's stress
 //!   there and the relative residual P_model/P − 1;
 //! - `NAME.fit_curve.csv` ([`FitCurveRow`]): the fitted law's nominal stress in all
-//!   three modes (also those without data: its prediction there), 200 points each
-//!   from λ = 1 to 1.1 × the largest stretch of the data.
+//!   three modes (also those without data: its prediction there), up to 200 points
+//!   each ([`fit_curve_csv`]).
 //!
 //! The figure (`deasim_plot::figures::fit_figure`) is drawn from the two CSV files.
 
@@ -58,6 +58,11 @@ pub struct StabilityRecord {
     pub stable_from: f64,
     /// … up to this (≤ 10).
     pub stable_to: f64,
+    /// Whether the range ends below at the law's lock (a Gent film), not a loss of
+    /// stability.
+    pub locks_below: bool,
+    /// Whether it ends above at the lock.
+    pub locks_above: bool,
 }
 
 /// `NAME.fit.json`.
@@ -134,6 +139,8 @@ impl FitJson {
                     mode: s.mode.name().into(),
                     stable_from: s.stable_from,
                     stable_to: s.stable_to,
+                    locks_below: s.locks_below,
+                    locks_above: s.locks_above,
                 })
                 .collect(),
             objective: fit.objective,
@@ -213,23 +220,33 @@ pub fn fit_points_csv(fit: &Fit, curves: &[Curve]) -> Result<Vec<u8>> {
 /// Points per mode of `NAME.fit_curve.csv`.
 pub const CURVE_POINTS: usize = 200;
 
-/// The bytes of `NAME.fit_curve.csv`.
+/// The bytes of `NAME.fit_curve.csv`: per mode from λ = 1 to 1.1 × its largest data
+/// stretch (a mode without data: 1.1 × the largest of all), ending early where the
+/// law's stress passes 5 × the largest measured stress (a Gent film near its lock), so
+/// that the figure's axes stay those of the data.
 pub fn fit_curve_csv(fit: &Fit, curves: &[Curve]) -> Result<Vec<u8>> {
-    let top = 1.1 * curves.iter().map(|c| c.range().1).fold(1.0_f64, f64::max);
+    let top_all = curves.iter().map(|c| c.range().1).fold(1.0_f64, f64::max);
+    let cap = 5.0
+        * curves
+            .iter()
+            .flat_map(|c| c.stress.iter().map(|s| s.abs()))
+            .fold(0.0, f64::max);
     let mut rows = Vec::new();
     for mode in Mode::ALL {
-        let has_data = curves.iter().any(|c| c.mode == mode);
+        let data = curves.iter().find(|c| c.mode == mode);
+        let top = 1.1 * data.map_or(top_all, |c| c.range().1.max(1.0));
         for k in 0..CURVE_POINTS {
             let l = 1.0 + (top - 1.0) * k as f64 / (CURVE_POINTS - 1) as f64;
             let p = mode.nominal_stress(&fit.law, l);
-            if p.is_finite() {
-                rows.push(FitCurveRow {
-                    mode: mode.name().into(),
-                    stretch: l,
-                    model_pa: p,
-                    has_data,
-                });
+            if !(p.is_finite() && p.abs() <= cap) {
+                break;
             }
+            rows.push(FitCurveRow {
+                mode: mode.name().into(),
+                stretch: l,
+                model_pa: p,
+                has_data: data.is_some(),
+            });
         }
     }
     csv_of("a fit's curve", &rows)

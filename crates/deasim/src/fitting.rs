@@ -252,7 +252,13 @@ impl std::str::FromStr for ModelSpec {
             "yeoh" => ModelSpec::Yeoh,
             "gent" => ModelSpec::Gent,
             _ => match t.strip_prefix("ogden") {
-                Some("") => ModelSpec::Ogden(2),
+                Some("") => {
+                    return Err(Error::invalid(
+                        "model",
+                        s,
+                        "give Ogden's number of terms: ogden:1 … ogden:4",
+                    ))
+                }
                 Some(n) => match n.strip_prefix(':').and_then(|n| n.parse().ok()) {
                     Some(n @ 1..=4) => ModelSpec::Ogden(n),
                     _ => {
@@ -355,7 +361,11 @@ impl std::str::FromStr for ErrorMeasure {
         match s.trim().to_ascii_lowercase().as_str() {
             "relative" => Ok(ErrorMeasure::Relative),
             "absolute" => Ok(ErrorMeasure::Absolute),
-            _ => Err(Error::invalid("error", s, "expected relative or absolute")),
+            _ => Err(Error::invalid(
+                "error measure",
+                s,
+                "expected relative or absolute",
+            )),
         }
     }
 }
@@ -423,6 +433,11 @@ pub struct Stability {
     pub stable_from: f64,
     /// The largest stretch of [1, 10] up to which it holds.
     pub stable_to: f64,
+    /// Whether the range ends below at the law's lock (a Gent film's stress grows
+    /// without bound there: not a loss of stability) rather than where dP/dλ ≤ 0.
+    pub locks_below: bool,
+    /// Whether it ends above at the lock.
+    pub locks_above: bool,
 }
 
 /// A fitted law and how good it is.
@@ -527,6 +542,10 @@ fn residuals(
             .max(1);
         let w =
             (settings.weights[Mode::ALL.iter().position(|m| *m == c.mode)?] / used as f64).sqrt();
+        if w == 0.0 {
+            // A mode of weight 0 is left out (and its points do not count as data).
+            continue;
+        }
         for (l, s) in c.stretch.iter().zip(&c.stress) {
             let model = c.mode.nominal_stress(&law, *l);
             let x = match settings.error {
@@ -736,9 +755,29 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
             "must be a finite number >= 0",
         ));
     }
+    for (m, w) in Mode::ALL.iter().zip(settings.weights) {
+        if w != 1.0 && !curves.iter().any(|c| c.mode == *m) {
+            return Err(Error::invalid(
+                "weights",
+                &format!("{}={w}", m.name()),
+                "there are no data of this mode to weigh",
+            ));
+        }
+    }
+    if curves
+        .iter()
+        .all(|c| weight(&settings.weights, c.mode) == 0.0)
+    {
+        return Err(Error::invalid(
+            "weights",
+            "all 0",
+            "at least one mode with data needs a weight > 0",
+        ));
+    }
     let p_count = settings.model.parameter_count();
     let used: usize = curves
         .iter()
+        .filter(|c| weight(&settings.weights, c.mode) > 0.0)
         .map(|c| {
             c.stress
                 .iter()
@@ -747,11 +786,16 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
         })
         .sum();
     if used <= p_count {
+        let modes: Vec<&str> = curves.iter().map(|c| c.mode.name()).collect();
         return Err(Error::invalid(
             "data",
-            &format!("{used} points"),
             &format!(
-                "{} has {p_count} parameters: fitting them with their uncertainties needs more points than parameters",
+                "{used} point{} ({})",
+                if used == 1 { "" } else { "s" },
+                modes.join(", ")
+            ),
+            &format!(
+                "{} has {p_count} parameters: fitting them with their uncertainties needs more points than parameters (points of weight 0, and with a relative error those at zero stress, do not count)",
                 settings.model
             ),
         ));
@@ -822,7 +866,7 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
     let covariance = jacobian(curves, settings, reference, &p)
         .and_then(|j| (j.transpose() * &j).try_inverse())
         .map(|inv| inv * s2);
-    let parameters = settings
+    let parameters: Vec<Parameter> = settings
         .model
         .parameter_names()
         .into_iter()
@@ -843,7 +887,13 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
         .collect();
     let modes = curves.iter().map(|c| mode_fit(&law, c)).collect();
     let stability: Vec<Stability> = Mode::ALL.iter().map(|m| stability(&law, *m)).collect();
-    let warnings = warnings(settings.model, curves, &stability);
+    let warnings = warnings(
+        settings.model,
+        curves,
+        &settings.weights,
+        &stability,
+        &parameters,
+    );
     Ok(Fit {
         model: settings.model,
         error: settings.error,
@@ -906,37 +956,64 @@ fn mode_fit(law: &ConstitutiveLaw, c: &Curve) -> ModeFit {
     }
 }
 
-/// The stretches around 1 (on a grid of [0.2, 10]) down and up to which dP/dλ > 0.
+/// The stretches around 1 (on a grid of [0.2, 10]) down and up to which dP/dλ > 0,
+/// and whether each end is the law's lock (the stress no longer finite, or beyond
+/// 1e6 × μ₀ where a Gent law approaches it) rather than a loss of stability.
 fn stability(law: &ConstitutiveLaw, mode: Mode) -> Stability {
     let grid =
         |from: f64, to: f64| (1..=400).map(move |k| from * (to / from).powf(k as f64 / 400.0));
-    let last = |it: &mut dyn Iterator<Item = f64>, start: f64| {
-        let mut ok = start;
+    let cap = 1e6 * law.shear_modulus().abs().max(1.0);
+    let last = |it: &mut dyn Iterator<Item = f64>| {
+        let mut ok = 1.0;
         for l in it {
-            if mode.tangent(law, l) > 0.0 && mode.nominal_stress(law, l).is_finite() {
-                ok = l;
-            } else {
-                break;
+            let p = mode.nominal_stress(law, l);
+            if !(p.is_finite() && p.abs() < cap) {
+                return (ok, true);
             }
+            let t = mode.tangent(law, l);
+            if t.is_nan() || t <= 0.0 {
+                return (ok, false);
+            }
+            ok = l;
         }
-        ok
+        (ok, false)
     };
+    let (stable_from, locks_below) = last(&mut grid(1.0, 0.2));
+    let (stable_to, locks_above) = last(&mut grid(1.0, 10.0));
     Stability {
         mode,
-        stable_from: last(&mut grid(1.0, 0.2), 1.0),
-        stable_to: last(&mut grid(1.0, 10.0), 1.0),
+        stable_from,
+        stable_to,
+        locks_below,
+        locks_above,
     }
 }
 
-fn warnings(model: ModelSpec, curves: &[Curve], stability: &[Stability]) -> Vec<String> {
+fn warnings(
+    model: ModelSpec,
+    curves: &[Curve],
+    weights: &[f64; 3],
+    stability: &[Stability],
+    parameters: &[Parameter],
+) -> Vec<String> {
     let mut w = Vec::new();
-    let has = |m: Mode| curves.iter().any(|c| c.mode == m);
-    if model.parameter_count() > 1 && curves.len() == 1 {
+    let weighted: Vec<&Curve> = curves
+        .iter()
+        .filter(|c| weight(weights, c.mode) > 0.0)
+        .collect();
+    let has = |m: Mode| weighted.iter().any(|c| c.mode == m);
+    if model.parameter_count() > 1 && weighted.len() == 1 {
+        let known = match (model, weighted[0].mode) {
+            (ModelSpec::Ogden(_), Mode::Uniaxial) => {
+                " (a uniaxial-only Ogden fit is known to mispredict the equibiaxial response)"
+            }
+            _ => "",
+        };
         w.push(format!(
-            "{} has {} parameters and the data are one mode ({}): a one-mode fit need not predict the others (a uniaxial-only Ogden fit is known to mispredict the equibiaxial response); add another mode",
+            "{} has {} parameters and the data are one mode ({}): a one-mode fit need not predict the others{known}; add another mode",
             model,
             model.parameter_count(),
-            curves[0].mode.name()
+            weighted[0].mode.name()
         ));
     }
     if !has(Mode::Equibiaxial) {
@@ -944,10 +1021,34 @@ fn warnings(model: ModelSpec, curves: &[Curve], stability: &[Stability]) -> Vec<
             "no equibiaxial data: the dynamics move the film along the equibiaxial path (its pre-stress s(λp) is the equibiaxial stress), where this law is extrapolated".into(),
         );
     }
+    for c in curves {
+        if let Some(k) = c.stretch.iter().position(|l| *l == 1.0) {
+            if c.stress[k] != 0.0 {
+                w.push(format!(
+                    "{}: a stress of {} Pa at λ = 1, where an unloaded film carries none (a preload or an offset of the load cell? subtract it): no law can follow it",
+                    c.mode.name(),
+                    crate::error::number(c.stress[k])
+                ));
+            }
+        }
+    }
+    let unidentified: Vec<String> = parameters
+        .iter()
+        .filter(|p| p.standard_error.is_nan() || p.standard_error.abs() > p.value.abs())
+        .map(|p| p.name.clone())
+        .collect();
+    if !unidentified.is_empty() {
+        w.push(format!(
+            "the data do not determine {} (standard error not finite or larger than the value): the law has more parameters than the data support; try fewer terms or a simpler law",
+            unidentified.join(", ")
+        ));
+    }
     for s in stability {
-        if s.stable_from > 0.2 * 1.0001 || s.stable_to < 10.0 / 1.0001 {
+        let lost_below = s.stable_from > 0.2 * 1.0001 && !s.locks_below;
+        let lost_above = s.stable_to < 10.0 / 1.0001 && !s.locks_above;
+        if lost_below || lost_above {
             w.push(format!(
-                "{}: Drucker stability (dP/dλ > 0) holds only for λ in [{:.3}, {:.3}] of [0.2, 10]",
+                "{}: Drucker stability (dP/dλ > 0) is lost outside λ in [{:.3}, {:.3}] (checked on [0.2, 10])",
                 s.mode.name(),
                 s.stable_from,
                 s.stable_to
@@ -955,6 +1056,11 @@ fn warnings(model: ModelSpec, curves: &[Curve], stability: &[Stability]) -> Vec<
         }
     }
     w
+}
+
+/// The weight of `mode` in `weights` (in [`Mode::ALL`] order).
+fn weight(weights: &[f64; 3], mode: Mode) -> f64 {
+    weights[Mode::ALL.iter().position(|m| *m == mode).expect("a mode")]
 }
 
 #[cfg(test)]
@@ -1155,5 +1261,92 @@ mod tests {
             f.warnings
         );
         assert!(f.warnings.iter().any(|w| w.contains("no equibiaxial data")));
+    }
+
+    #[test]
+    fn weights_must_weigh_data_and_zero_weights_drop_a_mode() {
+        let law = ModelSpec::NeoHookean.law(&[4e5]).unwrap();
+        let ut = synthetic(&law, Mode::Uniaxial, 1.05, 3.0, 10);
+        let et = synthetic(&law, Mode::Equibiaxial, 1.05, 3.0, 10);
+        let mut s = FitSettings::new(ModelSpec::NeoHookean);
+        s.weights = [0.0, 0.0, 1.0];
+        let e = fit(&[ut.clone(), et.clone()], &s).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("at least one mode with data needs a weight > 0"),
+            "{e}"
+        );
+        s.weights = [1.0, 1.0, 2.0];
+        let e = fit(&[ut.clone(), et.clone()], &s).unwrap_err();
+        assert!(e.to_string().contains("no data of this mode"), "{e}");
+        // Equibiaxial at weight 0: as if absent (and said so).
+        s.weights = [1.0, 0.0, 1.0];
+        let f = fit(&[ut, et], &s).unwrap();
+        assert_eq!(f.degrees_of_freedom, 10 - 1);
+        assert!(f.warnings.iter().any(|w| w.contains("no equibiaxial data")));
+    }
+
+    #[test]
+    fn too_many_terms_are_said_to_be_undetermined() {
+        let law = ModelSpec::Ogden(1).law(&[3e5, 2.0]).unwrap();
+        let curves: Vec<Curve> = Mode::ALL
+            .iter()
+            .map(|m| synthetic(&law, *m, 1.05, 3.0, 12))
+            .collect();
+        let f = fit(&curves, &FitSettings::new(ModelSpec::Ogden(3))).unwrap();
+        assert!(
+            f.warnings
+                .iter()
+                .any(|w| w.contains("the data do not determine")),
+            "{:?}",
+            f.warnings
+        );
+        let f = fit(&curves, &FitSettings::new(ModelSpec::Ogden(1))).unwrap();
+        assert!(
+            !f.warnings.iter().any(|w| w.contains("do not determine")),
+            "{:?}",
+            f.warnings
+        );
+    }
+
+    #[test]
+    fn a_gent_lock_is_not_a_loss_of_stability() {
+        let law = ModelSpec::Gent.law(&[5e4, 30.0]).unwrap();
+        let curves: Vec<Curve> = Mode::ALL
+            .iter()
+            .map(|m| synthetic(&law, *m, 1.05, 2.5, 15))
+            .collect();
+        let f = fit(&curves, &FitSettings::new(ModelSpec::Gent)).unwrap();
+        assert!(
+            !f.warnings.iter().any(|w| w.contains("Drucker")),
+            "{:?}",
+            f.warnings
+        );
+        // I₁ − 3 = J_lim = 30 is reached in equibiaxial tension at 2λ² + λ⁻⁴ = 33, λ ≈ 4.06.
+        let et = &f.stability[1];
+        assert!(
+            et.locks_above && (et.stable_to - 4.06).abs() < 0.05,
+            "{et:?}"
+        );
+    }
+
+    #[test]
+    fn a_stress_at_lambda_one_is_warned_about() {
+        let law = ModelSpec::NeoHookean.law(&[4e5]).unwrap();
+        let c = synthetic(&law, Mode::Uniaxial, 1.0, 3.0, 10);
+        let mut stress = c.stress.clone();
+        stress[0] = 500.0;
+        let c = Curve::new(Mode::Uniaxial, c.stretch, stress).unwrap();
+        let f = fit(&[c], &FitSettings::new(ModelSpec::NeoHookean)).unwrap();
+        assert!(
+            f.warnings.iter().any(|w| w.contains("at λ = 1")),
+            "{:?}",
+            f.warnings
+        );
+        assert!("ogden"
+            .parse::<ModelSpec>()
+            .unwrap_err()
+            .to_string()
+            .contains("number of terms"));
     }
 }

@@ -49,8 +49,8 @@ pub struct FitArgs {
     /// Replace the files of an earlier fit.
     #[arg(long)]
     force: bool,
-    /// Also draw NAME.fit.svg: data and model per mode, with the relative residuals.
-    #[arg(long, requires = "out")]
+    /// Also draw NAME.fit.svg (with --out): data and model per mode, with the relative residuals.
+    #[arg(long)]
     plot: bool,
     /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
@@ -63,6 +63,7 @@ pub struct FitArgs {
 /// The mode weights of `--weights`.
 fn weights(spec: Option<&str>) -> Result<[f64; 3]> {
     let mut w = [1.0; 3];
+    let mut seen = [false; 3];
     for part in spec
         .unwrap_or_default()
         .split(',')
@@ -85,6 +86,14 @@ fn weights(spec: Option<&str>) -> Result<[f64; 3]> {
                 "a mode is uniaxial, equibiaxial or pure-shear"
             ));
         };
+        if seen[i] {
+            bail!(deasim::Error::invalid(
+                "weights",
+                part,
+                "each mode is weighted once"
+            ));
+        }
+        seen[i] = true;
         w[i] = v
             .trim()
             .parse()
@@ -123,12 +132,24 @@ pub fn run(args: &FitArgs) -> Result<()> {
     let electrical = match (args.density, args.relative_permittivity) {
         (Some(d), Some(e)) => Some((d, e)),
         (None, None) => None,
-        _ => bail!(deasim::Error::invalid(
-            "material",
-            "incomplete",
-            "a material file needs both --density and --relative-permittivity"
+        (Some(d), None) => bail!(deasim::Error::invalid(
+            "density",
+            &d.to_string(),
+            "a material needs --relative-permittivity too"
+        )),
+        (None, Some(e)) => bail!(deasim::Error::invalid(
+            "relative_permittivity",
+            &e.to_string(),
+            "a material needs --density too"
         )),
     };
+    if args.plot && args.out.is_none() {
+        bail!(deasim::Error::invalid(
+            "plot",
+            "without --out",
+            "the figure NAME.fit.svg is drawn beside the material file: give --out NAME.toml"
+        ));
+    }
     if args.out.is_some() && electrical.is_none() {
         bail!(deasim::Error::invalid(
             "out",
@@ -183,22 +204,26 @@ pub fn run(args: &FitArgs) -> Result<()> {
             )?);
         }
     }
+    for w in &f.warnings {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&record)?);
     } else {
-        print!("{}", summary(&f, &curves, &written));
+        print!("{}", summary(&f, &curves, &mode_weights, &written));
     }
     Ok(())
 }
 
 /// The printed summary of a fit.
-fn summary(f: &Fit, curves: &[Curve], written: &[PathBuf]) -> String {
+fn summary(f: &Fit, curves: &[Curve], weights: &[f64; 3], written: &[PathBuf]) -> String {
     let mut s = String::new();
     let data: Vec<String> = curves
         .iter()
         .map(|c| {
+            let w = weights[Mode::ALL.iter().position(|m| *m == c.mode).unwrap_or(0)];
             format!(
-                "{} ({} points, λ {}–{})",
+                "{} ({} points, λ {}–{}, weight {w})",
                 c.mode.name(),
                 c.stretch.len(),
                 c.range().0,
@@ -208,7 +233,7 @@ fn summary(f: &Fit, curves: &[Curve], written: &[PathBuf]) -> String {
         .collect();
     let _ = writeln!(
         s,
-        "deasim fit: {} to {}; {} error, each mode weighted as its weight",
+        "deasim fit: {} to {}; {} error",
         f.model,
         data.join(", "),
         match f.error {
@@ -263,11 +288,14 @@ fn summary(f: &Fit, curves: &[Curve], written: &[PathBuf]) -> String {
         .stability
         .iter()
         .map(|st| {
+            let end = |lock: bool| if lock { " (lock)" } else { "" };
             format!(
-                "{} λ ∈ [{:.3}, {:.3}]",
+                "{} λ ∈ [{:.3}{}, {:.3}{}]",
                 st.mode.name(),
                 st.stable_from,
-                st.stable_to
+                end(st.locks_below),
+                st.stable_to,
+                end(st.locks_above)
             )
         })
         .collect();
@@ -281,9 +309,6 @@ fn summary(f: &Fit, curves: &[Curve], written: &[PathBuf]) -> String {
         "  starts: {} of {} reached a stable law",
         f.starts.1, f.starts.0
     );
-    for w in &f.warnings {
-        let _ = writeln!(s, "  warning: {w}");
-    }
     if !written.is_empty() {
         let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
         let _ = writeln!(s, "  wrote {}", names.join(", "));

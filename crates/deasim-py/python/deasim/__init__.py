@@ -304,7 +304,9 @@ def fit(
 
     Returns the record of NAME.fit.json (``parameters`` with standard errors and 95 %
     intervals, ``modes`` with R² and RMS, ``shear_modulus_pa``, ``stability``,
-    ``warnings``, ...) with ``model_stress`` (per mode, at the data's stretches).
+    ``warnings``, ...) with ``model_stress`` (per mode, numpy arrays at the data's
+    stretches). Its warnings (one mode only, no equibiaxial data, parameters the data
+    do not determine, ...) are also issued as :class:`DeasimWarning`.
     """
     files, arrays = [], []
     for mode, curve in (("uniaxial", uniaxial), ("equibiaxial", equibiaxial), ("pure-shear", pure_shear)):
@@ -313,7 +315,13 @@ def fit(
         if isinstance(curve, (str, os.PathLike)):
             files.append((mode, os.fspath(curve)))
             continue
-        a = np.asarray(curve, dtype=float)
+        try:
+            a = np.asarray(curve, dtype=float)
+        except (TypeError, ValueError) as e:
+            raise DeasimError(
+                f"{mode}: cannot use this curve: expected (stretch, nominal_stress_pa) as two "
+                f"sequences of numbers of one length, or a two-column array ({e})"
+            ) from None
         if a.ndim == 2 and a.shape[0] == 2:
             stretch, stress = a[0], a[1]
         elif a.ndim == 2 and a.shape[1] == 2:
@@ -331,10 +339,13 @@ def fit(
         if key not in keys:
             raise DeasimError(f"weights: cannot use {k!r}: a mode is uniaxial, equibiaxial or pure-shear")
         w[keys.index(key)] = float(v)
-    return _core.fit(
+    record = _core.fit(
         files, arrays, model, error, w, density, relative_permittivity, vacuum_permittivity, name,
         None if out is None else os.fspath(out), force,
     )
+    record["model_stress"] = {k: np.asarray(v) for k, v in record["model_stress"].items()}
+    _warn(record["warnings"])
+    return record
 
 
 def materials() -> List[Dict[str, Any]]:
