@@ -1349,4 +1349,46 @@ mod tests {
             .to_string()
             .contains("number of terms"));
     }
+
+    /// Every law with 1 % noise: each parameter within three of its standard errors
+    /// of the truth (the 95 % intervals of the Mooney–Rivlin case above are checked
+    /// exactly; over many laws and parameters some 95 % intervals miss by chance).
+    #[test]
+    fn noisy_data_of_every_law_recover_its_parameters() {
+        let mut state = 987654321u64;
+        let mut noise = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02 * 3f64.sqrt()
+        };
+        let cases: Vec<(ModelSpec, Vec<f64>)> = vec![
+            (ModelSpec::NeoHookean, vec![4e5]),
+            (ModelSpec::MooneyRivlin, vec![1.8e5, 1.5e4]),
+            (ModelSpec::Yeoh, vec![1.8e5, -1.5e3, 40.0]),
+            (ModelSpec::Gent, vec![3e5, 60.0]),
+            (ModelSpec::Ogden(2), vec![3.0e4, 5.3, -1.5e4, -3.8]),
+        ];
+        for (model, truth) in cases {
+            let law = model.law(&truth).unwrap();
+            let curves: Vec<Curve> = Mode::ALL
+                .iter()
+                .map(|m| {
+                    let c = synthetic(&law, *m, 1.05, 3.0, 30);
+                    let stress = c.stress.iter().map(|s| s * (1.0 + noise())).collect();
+                    Curve::new(*m, c.stretch, stress).unwrap()
+                })
+                .collect();
+            let f = fit(&curves, &FitSettings::new(model)).unwrap();
+            for (p, t) in f.parameters.iter().zip(&truth) {
+                assert!(
+                    (p.value - t).abs() <= 3.0 * p.standard_error,
+                    "{model}: {} = {} ± {} misses {t}",
+                    p.name,
+                    p.value,
+                    p.standard_error
+                );
+            }
+        }
+    }
 }
