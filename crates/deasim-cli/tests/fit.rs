@@ -201,6 +201,10 @@ fn bad_data_and_missing_constants_are_refused_naming_the_problem() {
             "no data of this mode",
         ),
         (
+            vec!["fit", "--uniaxial", "ut.csv", "--weights", "equibiaxial=1"],
+            "no data of this mode",
+        ),
+        (
             vec!["fit", "--uniaxial", "ut.csv", "--plot"],
             "give --out NAME.toml",
         ),

@@ -32,7 +32,7 @@ pub fn message(e: &(dyn std::error::Error + 'static)) -> String {
 /// The engine's advice in the CLI's words, and the same advice in Python's: its
 /// flags become the keywords of `run_study` and `save` (in this order: the longer
 /// phrases first).
-const PYTHON_WORDS: [(&str, &str); 8] = [
+const PYTHON_WORDS: [(&str, &str); 7] = [
     (
         "run the command again with --force",
         "run it again with force=True",
@@ -49,7 +49,6 @@ const PYTHON_WORDS: [(&str, &str); 8] = [
     ("--resume", "resume=True"),
     ("--force", "force=True"),
     ("another --out", "another out="),
-    ("choose another --out", "choose another out="),
 ];
 
 /// `text` with the CLI's flags in its advice replaced by Python's keywords.

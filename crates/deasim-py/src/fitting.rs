@@ -14,22 +14,14 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 fn mode(name: &str) -> PyResult<Mode> {
-    Mode::ALL
-        .into_iter()
-        .find(|m| m.name() == name.replace('_', "-"))
-        .ok_or_else(|| {
-            errors::invalid(
-                "mode",
-                name,
-                "a mode is uniaxial, equibiaxial or pure-shear",
-            )
-        })
+    name.parse().map_err(errors::input)
 }
 
 /// Fits `model` to the curves: `files` (mode, CSV path) and `arrays` (mode,
 /// stretches, nominal stresses in Pa). With `density` and `relative_permittivity` the
 /// record holds the material, and `out` (NAME.toml) writes the files of `deasim fit
 /// --out` (the material file, NAME.fit.json, NAME.fit.csv, NAME.fit_curve.csv).
+/// `weights`: (mode, weight) pairs, 1 for a mode not named.
 #[pyfunction]
 #[pyo3(signature = (files, arrays, model, error, weights, density=None, relative_permittivity=None, vacuum_permittivity=None, name=None, out=None, force=false))]
 #[allow(clippy::too_many_arguments)]
@@ -39,7 +31,7 @@ pub fn fit<'py>(
     arrays: Vec<(String, Vec<f64>, Vec<f64>)>,
     model: &str,
     error: &str,
-    weights: [f64; 3],
+    weights: Vec<(String, f64)>,
     density: Option<f64>,
     relative_permittivity: Option<f64>,
     vacuum_permittivity: Option<f64>,
@@ -57,14 +49,26 @@ pub fn fit<'py>(
         curves.push(Curve::new(mode(&m)?, stretch, stress).map_err(errors::input)?);
     }
     curves.sort_by_key(|c| c.mode);
+    let pairs = weights
+        .iter()
+        .map(|(m, w)| Ok((mode(m)?, *w)))
+        .collect::<PyResult<Vec<_>>>()?;
+    let weights = deasim::fitting::mode_weights(&pairs, &curves).map_err(errors::input)?;
     let electrical = match (density, relative_permittivity) {
         (Some(d), Some(e)) => Some((d, e)),
         (None, None) => None,
-        _ => {
+        (Some(d), None) => {
             return Err(errors::invalid(
-                "material",
-                "incomplete",
-                "a material needs both density and relative_permittivity",
+                "density",
+                &d.to_string(),
+                "a material needs relative_permittivity too",
+            ))
+        }
+        (None, Some(e)) => {
+            return Err(errors::invalid(
+                "relative_permittivity",
+                &e.to_string(),
+                "a material needs density too",
             ))
         }
     };
@@ -105,7 +109,7 @@ pub fn fit<'py>(
         })
         .transpose()
         .map_err(errors::input)?;
-    let record = FitJson::new(&f, weights, material.as_ref()).map_err(errors::study)?;
+    let record = FitJson::new(&f, weights, material.as_ref());
     let mut written = Vec::new();
     if let (Some(o), Some(m)) = (&out, &material) {
         written = py

@@ -221,21 +221,9 @@ impl PlannedStudy {
                 })
             })
             .collect::<PyResult<_>>()?;
-        let stop = AtomicBool::new(false);
-        let (outcomes, interrupted) = crate::interrupt::run(
-            py,
-            &stop,
-            || study::run_until(&selected, threads, &|_| false, &|_| (), &stop),
-            |_| Ok(()),
-        );
-        if let Some(e) = interrupted {
-            return Err(e);
-        }
-        let outcomes = outcomes.map_err(errors::input)?;
-        let by_id: std::collections::HashMap<usize, CaseRecord> = outcomes
-            .iter()
-            .map(|o| (o.planned.id, cases::record(o)))
-            .collect();
+        let records = simulate_records(py, &selected, threads, None)?;
+        let by_id: std::collections::HashMap<usize, CaseRecord> =
+            records.into_iter().map(|r| (r.case_id, r)).collect();
         ids.iter()
             .map(|i| {
                 serde_json::to_string(&by_id[i])
@@ -281,36 +269,7 @@ impl PlannedStudy {
         progress: Option<Py<PyAny>>,
     ) -> PyResult<StudyResult> {
         deasim_study::source::check_threads(threads).map_err(errors::study)?;
-        let stop = AtomicBool::new(false);
-        let done = AtomicUsize::new(0);
-        let total = self.plan.len();
-        let (outcomes, interrupted) = crate::interrupt::run(
-            py,
-            &stop,
-            || {
-                study::run_until(
-                    &self.plan,
-                    threads,
-                    &|_| false,
-                    &|_| {
-                        done.fetch_add(1, Ordering::SeqCst);
-                    },
-                    &stop,
-                )
-            },
-            {
-                let (mut last, done, progress) = (None, &done, progress.as_ref());
-                move |py| report(py, progress, &mut last, done.load(Ordering::SeqCst), total)
-            },
-        );
-        if let Some(e) = interrupted {
-            return Err(e);
-        }
-        let records = outcomes
-            .map_err(errors::input)?
-            .iter()
-            .map(cases::record)
-            .collect();
+        let records = simulate_records(py, &self.plan, threads, progress.as_ref())?;
         Ok(StudyResult {
             name: self.study.name.clone(),
             records,
@@ -353,6 +312,46 @@ impl PlannedStudy {
             state: Mutex::new(Some((begun, rd))),
         })
     }
+}
+
+/// The records of `cases`, simulated here on `threads` threads with the GIL released;
+/// `progress(done, total)` as they finish; Ctrl-C stops starting new ones and raises.
+fn simulate_records(
+    py: Python<'_>,
+    cases: &[PlannedCase],
+    threads: usize,
+    progress: Option<&Py<PyAny>>,
+) -> PyResult<Vec<CaseRecord>> {
+    let stop = AtomicBool::new(false);
+    let done = AtomicUsize::new(0);
+    let total = cases.len();
+    let (outcomes, interrupted) = crate::interrupt::run(
+        py,
+        &stop,
+        || {
+            study::run_until(
+                cases,
+                threads,
+                &|_| false,
+                &|_| {
+                    done.fetch_add(1, Ordering::SeqCst);
+                },
+                &stop,
+            )
+        },
+        {
+            let (mut last, done) = (None, &done);
+            move |py| report(py, progress, &mut last, done.load(Ordering::SeqCst), total)
+        },
+    );
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    Ok(outcomes
+        .map_err(errors::input)?
+        .iter()
+        .map(cases::record)
+        .collect())
 }
 
 /// Calls `progress(done, total)` when given and `done` has changed since the last

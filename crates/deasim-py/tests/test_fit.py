@@ -53,6 +53,10 @@ def test_the_fitted_material_simulates_from_its_dict_and_its_file(tmp_path):
         (dict(uniaxial=TRELOAR / "uniaxial.csv", model="ogden:9"), "1 to 4 terms"),
         (dict(uniaxial=TRELOAR / "uniaxial.csv", weights={"biaxial": 1}), "a mode is"),
         (dict(uniaxial=TRELOAR / "uniaxial.csv", weights={"uniaxial": -1}), "weight"),
+        (dict(uniaxial=TRELOAR / "uniaxial.csv", weights={"equibiaxial": 1}), "no data of this mode"),
+        (dict(uniaxial=TRELOAR / "uniaxial.csv", weights={"uniaxial": 1, "Uniaxial": 2}), "weighted once"),
+        (dict(uniaxial=TRELOAR / "uniaxial.csv", weights={"uniaxial": True}), "a weight is"),
+        (dict(uniaxial=TRELOAR / "uniaxial.csv", density=1000), "relative_permittivity too"),
         (dict(uniaxial=TRELOAR / "uniaxial.csv", out="x.toml"), "density"),
     ],
 )

@@ -14,7 +14,7 @@
 
 use crate::cells::display;
 use crate::error::{Error, Result};
-use crate::records::{material_json, MaterialRecord};
+use crate::records::MaterialRecord;
 use deasim::fitting::{Curve, Fit, Mode};
 use deasim::material::Material;
 use serde::{Deserialize, Serialize};
@@ -100,9 +100,9 @@ pub struct FitJson {
 
 impl FitJson {
     /// The record of `fit` (with `weights`, and the material made of it, if any).
-    pub fn new(fit: &Fit, weights: [f64; 3], material: Option<&Material>) -> Result<FitJson> {
+    pub fn new(fit: &Fit, weights: [f64; 3], material: Option<&Material>) -> FitJson {
         let finite = |x: f64| x.is_finite().then_some(x);
-        Ok(FitJson {
+        FitJson {
             model: fit.model.to_string(),
             error_measure: match fit.error {
                 deasim::fitting::ErrorMeasure::Relative => "relative".into(),
@@ -148,12 +148,9 @@ impl FitJson {
             starts: fit.starts.0,
             admissible_starts: fit.starts.1,
             warnings: fit.warnings.clone(),
-            material: material
-                .map(|m| serde_json::from_value(material_json(m)))
-                .transpose()
-                .map_err(|e| Error::encode("a material record", e))?,
+            material: material.map(MaterialRecord::from),
             deasim_version: env!("CARGO_PKG_VERSION").into(),
-        })
+        }
     }
 }
 

@@ -199,11 +199,6 @@ impl BegunRun {
             .collect()
     }
 
-    /// The run's cases (the whole plan, or the shard's), by id.
-    pub fn cases(&self) -> &[PlannedCase] {
-        &self.cases
-    }
-
     /// Journals `records` of cases simulated elsewhere. Each must be one of
     /// [`BegunRun::todo`], with the plan's parameters (what a resumed journal is
     /// checked against); a record that is not is refused before anything of this

@@ -87,6 +87,54 @@ impl Mode {
     }
 }
 
+impl std::str::FromStr for Mode {
+    type Err = Error;
+    /// `uniaxial`, `equibiaxial`, `pure-shear` (or `pure_shear`).
+    fn from_str(s: &str) -> Result<Mode> {
+        let t = s.trim().to_ascii_lowercase().replace('_', "-");
+        Mode::ALL
+            .into_iter()
+            .find(|m| m.name() == t)
+            .ok_or_else(|| {
+                Error::invalid("mode", s, "a mode is uniaxial, equibiaxial or pure-shear")
+            })
+    }
+}
+
+/// The weights of the modes (in [`Mode::ALL`] order) from (mode, weight) pairs, 1
+/// where a mode is not named. Refused: a mode without data among `curves`, a mode
+/// named twice, a weight that is not a finite number ≥ 0.
+pub fn mode_weights(pairs: &[(Mode, f64)], curves: &[Curve]) -> Result<[f64; 3]> {
+    let mut w = [1.0; 3];
+    let mut seen = [false; 3];
+    for &(mode, x) in pairs {
+        if !curves.iter().any(|c| c.mode == mode) {
+            return Err(Error::invalid(
+                "weights",
+                &format!("{}={x}", mode.name()),
+                "there are no data of this mode to weigh",
+            ));
+        }
+        let i = Mode::ALL.iter().position(|m| *m == mode).expect("a mode");
+        if std::mem::replace(&mut seen[i], true) {
+            return Err(Error::invalid(
+                "weights",
+                mode.name(),
+                "each mode is weighted once",
+            ));
+        }
+        if !(x.is_finite() && x >= 0.0) {
+            return Err(Error::out_of_range(
+                "weight",
+                x,
+                "must be a finite number >= 0",
+            ));
+        }
+        w[i] = x;
+    }
+    Ok(w)
+}
+
 /// The measured curve of one mode: stretches and nominal stresses (Pa).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
@@ -221,10 +269,27 @@ impl Curve {
         Curve::from_csv_str(mode, &text, path)
     }
 
+    /// The points that count in a fit with `error` ([`counts`]).
+    pub fn counted(&self, error: ErrorMeasure) -> usize {
+        self.stretch
+            .iter()
+            .zip(&self.stress)
+            .filter(|(l, s)| counts(error, **l, **s))
+            .count()
+    }
+
     /// The smallest and largest stretch.
     pub fn range(&self) -> (f64, f64) {
         (self.stretch[0], self.stretch[self.stretch.len() - 1])
     }
+}
+
+/// Whether the point (λ, P) counts in a fit with `error`: always with absolute errors;
+/// with relative errors not at P = 0 (no relative error) nor at λ = 1 (the unloaded
+/// state: every law gives P = 0 there, so its relative error is −100 % whatever the
+/// parameters; a stress measured there is warned about).
+pub fn counts(error: ErrorMeasure, stretch: f64, stress: f64) -> bool {
+    error == ErrorMeasure::Absolute || (stress != 0.0 && stretch != 1.0)
 }
 
 /// A constitutive law to fit, with its number of terms.
@@ -534,12 +599,7 @@ fn residuals(
     let mut r = Vec::new();
     for c in curves {
         // Each mode weighs as its weight, whatever its number of points.
-        let used = c
-            .stress
-            .iter()
-            .filter(|s| settings.error == ErrorMeasure::Absolute || **s != 0.0)
-            .count()
-            .max(1);
+        let used = c.counted(settings.error).max(1);
         let w =
             (settings.weights[Mode::ALL.iter().position(|m| *m == c.mode)?] / used as f64).sqrt();
         if w == 0.0 {
@@ -547,9 +607,11 @@ fn residuals(
             continue;
         }
         for (l, s) in c.stretch.iter().zip(&c.stress) {
+            if !counts(settings.error, *l, *s) {
+                continue;
+            }
             let model = c.mode.nominal_stress(&law, *l);
             let x = match settings.error {
-                ErrorMeasure::Relative if *s == 0.0 => continue,
                 ErrorMeasure::Relative => (model - s) / s.abs(),
                 ErrorMeasure::Absolute => (model - s) / reference,
             };
@@ -778,12 +840,7 @@ pub fn fit(curves: &[Curve], settings: &FitSettings) -> Result<Fit> {
     let used: usize = curves
         .iter()
         .filter(|c| weight(&settings.weights, c.mode) > 0.0)
-        .map(|c| {
-            c.stress
-                .iter()
-                .filter(|s| settings.error == ErrorMeasure::Absolute || **s != 0.0)
-                .count()
-        })
+        .map(|c| c.counted(settings.error))
         .sum();
     if used <= p_count {
         let modes: Vec<&str> = curves.iter().map(|c| c.mode.name()).collect();
@@ -957,17 +1014,16 @@ fn mode_fit(law: &ConstitutiveLaw, c: &Curve) -> ModeFit {
 }
 
 /// The stretches around 1 (on a grid of [0.2, 10]) down and up to which dP/dλ > 0,
-/// and whether each end is the law's lock (the stress no longer finite, or beyond
-/// 1e6 × μ₀ where a Gent law approaches it) rather than a loss of stability.
+/// and whether each end is the law's lock (a Gent law's stress is not finite beyond
+/// it) rather than a loss of stability.
 fn stability(law: &ConstitutiveLaw, mode: Mode) -> Stability {
     let grid =
         |from: f64, to: f64| (1..=400).map(move |k| from * (to / from).powf(k as f64 / 400.0));
-    let cap = 1e6 * law.shear_modulus().abs().max(1.0);
     let last = |it: &mut dyn Iterator<Item = f64>| {
         let mut ok = 1.0;
         for l in it {
             let p = mode.nominal_stress(law, l);
-            if !(p.is_finite() && p.abs() < cap) {
+            if !p.is_finite() {
                 return (ok, true);
             }
             let t = mode.tangent(law, l);
@@ -1022,10 +1078,11 @@ fn warnings(
         );
     }
     for c in curves {
+        let largest = c.stress.iter().fold(0.0_f64, |m, s| m.max(s.abs()));
         if let Some(k) = c.stretch.iter().position(|l| *l == 1.0) {
-            if c.stress[k] != 0.0 {
+            if c.stress[k].abs() > 1e-3 * largest {
                 w.push(format!(
-                    "{}: a stress of {} Pa at λ = 1, where an unloaded film carries none (a preload or an offset of the load cell? subtract it): no law can follow it",
+                    "{}: a stress of {} Pa at λ = 1, where an unloaded film carries none (a preload or an offset of the load cell? subtract it): no law can follow it (a relative fit leaves the point out)",
                     c.mode.name(),
                     crate::error::number(c.stress[k])
                 ));
@@ -1037,6 +1094,21 @@ fn warnings(
         .filter(|p| p.standard_error.is_nan() || p.standard_error.abs() > p.value.abs())
         .map(|p| p.name.clone())
         .collect();
+    // Moduli far beyond the film's μ₀: terms that cancel one another (a runaway
+    // Ogden term), however narrow their intervals.
+    let mu0 = parameters_mu0(model, parameters);
+    let runaway: Vec<String> = parameters
+        .iter()
+        .filter(|p| is_modulus(&p.name) && p.value.abs() > 1e3 * mu0)
+        .map(|p| format!("{} = {:.3e} Pa", p.name, p.value))
+        .collect();
+    if !runaway.is_empty() {
+        w.push(format!(
+            "{} exceed 1000 × μ0 = {:.3e} Pa: terms that cancel one another, not a property of the film; try fewer terms or a simpler law",
+            runaway.join(", "),
+            1e3 * mu0
+        ));
+    }
     if !unidentified.is_empty() {
         w.push(format!(
             "the data do not determine {} (standard error not finite or larger than the value): the law has more parameters than the data support; try fewer terms or a simpler law",
@@ -1058,6 +1130,19 @@ fn warnings(
     w
 }
 
+/// Whether a parameter named `name` is a modulus (Pa): μ, μᵢ, C₁₀, ….
+fn is_modulus(name: &str) -> bool {
+    name.starts_with("mu_") || name == "shear_modulus" || name.starts_with('c')
+}
+
+/// The small-strain shear modulus of the law of `parameters`.
+fn parameters_mu0(model: ModelSpec, parameters: &[Parameter]) -> f64 {
+    let p: Vec<f64> = parameters.iter().map(|p| p.value).collect();
+    model
+        .law(&p)
+        .map_or(f64::INFINITY, |l| l.shear_modulus().abs())
+}
+
 /// The weight of `mode` in `weights` (in [`Mode::ALL`] order).
 fn weight(weights: &[f64; 3], mode: Mode) -> f64 {
     weights[Mode::ALL.iter().position(|m| *m == mode).expect("a mode")]
@@ -1077,6 +1162,18 @@ mod tests {
             .map(|l| mode.nominal_stress(law, *l))
             .collect();
         Curve::new(mode, stretch, stress).unwrap()
+    }
+
+    /// Deterministic relative noise of standard deviation 1 %: a fixed pseudo-random
+    /// (linear congruential) sequence, uniform on ±√3 %.
+    fn noise(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02 * 3f64.sqrt()
+        }
     }
 
     /// The mode stresses are ∂W̃/∂λ₁ of the one energy W: finite differences of W.
@@ -1145,14 +1242,7 @@ mod tests {
 
     #[test]
     fn noisy_data_cover_the_truth_within_the_confidence_intervals() {
-        // Deterministic noise: a fixed pseudo-random sequence, 1 % relative.
-        let mut state = 12345u64;
-        let mut noise = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02 * 3f64.sqrt()
-        };
+        let mut noise = noise(12345);
         let truth = [1.8e5, 1.5e4];
         let law = ModelSpec::MooneyRivlin.law(&truth).unwrap();
         let curves: Vec<Curve> = Mode::ALL
@@ -1335,7 +1425,7 @@ mod tests {
         let law = ModelSpec::NeoHookean.law(&[4e5]).unwrap();
         let c = synthetic(&law, Mode::Uniaxial, 1.0, 3.0, 10);
         let mut stress = c.stress.clone();
-        stress[0] = 500.0;
+        stress[0] = 5e3; // 0.4 % of the largest stress: above the 0.1 % the warning ignores
         let c = Curve::new(Mode::Uniaxial, c.stretch, stress).unwrap();
         let f = fit(&[c], &FitSettings::new(ModelSpec::NeoHookean)).unwrap();
         assert!(
@@ -1355,13 +1445,7 @@ mod tests {
     /// exactly; over many laws and parameters some 95 % intervals miss by chance).
     #[test]
     fn noisy_data_of_every_law_recover_its_parameters() {
-        let mut state = 987654321u64;
-        let mut noise = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02 * 3f64.sqrt()
-        };
+        let mut noise = noise(987654321);
         let cases: Vec<(ModelSpec, Vec<f64>)> = vec![
             (ModelSpec::NeoHookean, vec![4e5]),
             (ModelSpec::MooneyRivlin, vec![1.8e5, 1.5e4]),
@@ -1390,5 +1474,41 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn weights_name_modes_with_data_once() {
+        let law = ModelSpec::NeoHookean.law(&[4e5]).unwrap();
+        let ut = [synthetic(&law, Mode::Uniaxial, 1.05, 3.0, 10)];
+        let e = mode_weights(&[(Mode::Equibiaxial, 1.0)], &ut).unwrap_err();
+        assert!(e.to_string().contains("no data of this mode"), "{e}");
+        let e = mode_weights(&[(Mode::Uniaxial, 1.0), (Mode::Uniaxial, 2.0)], &ut).unwrap_err();
+        assert!(e.to_string().contains("weighted once"), "{e}");
+        assert_eq!(
+            mode_weights(&[(Mode::Uniaxial, 2.0)], &ut).unwrap(),
+            [2.0, 1.0, 1.0]
+        );
+        assert_eq!("pure_shear".parse::<Mode>().unwrap(), Mode::PureShear);
+    }
+
+    #[test]
+    fn a_modulus_a_thousand_times_the_films_is_warned_about() {
+        let p = |name: &str, value: f64| Parameter {
+            name: name.into(),
+            value,
+            standard_error: 0.0,
+            ci95: [value, value],
+        };
+        let params = [
+            p("mu_1", 2e5),
+            p("alpha_1", 2.0),
+            p("mu_2", -1.1e17),
+            p("alpha_2", -1e-12),
+        ];
+        let w = warnings(ModelSpec::Ogden(2), &[], &[1.0; 3], &[], &params);
+        assert!(
+            w.iter().any(|w| w.contains("mu_2 = -1.100e17 Pa exceed")),
+            "{w:?}"
+        );
     }
 }

@@ -61,9 +61,8 @@ pub struct FitArgs {
 }
 
 /// The mode weights of `--weights`.
-fn weights(spec: Option<&str>) -> Result<[f64; 3]> {
-    let mut w = [1.0; 3];
-    let mut seen = [false; 3];
+fn weights(spec: Option<&str>, curves: &[Curve]) -> Result<[f64; 3]> {
+    let mut pairs = Vec::new();
     for part in spec
         .unwrap_or_default()
         .split(',')
@@ -76,41 +75,18 @@ fn weights(spec: Option<&str>) -> Result<[f64; 3]> {
                 "expected MODE=WEIGHT, e.g. equibiaxial=2"
             ));
         };
-        let Some(i) = Mode::ALL
-            .iter()
-            .position(|m| m.name() == k.trim().replace('_', "-"))
-        else {
-            bail!(deasim::Error::invalid(
-                "weights",
-                k,
-                "a mode is uniaxial, equibiaxial or pure-shear"
-            ));
-        };
-        if seen[i] {
-            bail!(deasim::Error::invalid(
-                "weights",
-                part,
-                "each mode is weighted once"
-            ));
-        }
-        seen[i] = true;
-        w[i] = v
-            .trim()
-            .parse()
-            .ok()
-            .filter(|x: &f64| x.is_finite() && *x >= 0.0)
-            .ok_or_else(|| {
-                deasim::Error::invalid("weights", v, "a weight is a finite number >= 0")
-            })?;
+        let w = v.trim().parse().map_err(|_| {
+            deasim::Error::invalid("weights", v, "a weight is a finite number >= 0")
+        })?;
+        pairs.push((k.parse::<Mode>()?, w));
     }
-    Ok(w)
+    Ok(deasim::fitting::mode_weights(&pairs, curves)?)
 }
 
 /// Fits, writes, prints.
 pub fn run(args: &FitArgs) -> Result<()> {
     let model: ModelSpec = args.model.parse()?;
     let error: ErrorMeasure = args.error.parse()?;
-    let mode_weights = weights(args.weights.as_deref())?;
     let mut curves = Vec::new();
     for (mode, path) in [
         (Mode::Uniaxial, &args.uniaxial),
@@ -128,6 +104,7 @@ pub fn run(args: &FitArgs) -> Result<()> {
             "give at least one of --uniaxial, --equibiaxial, --pure-shear (CSV: stretch,nominal_stress_pa)"
         ));
     }
+    let mode_weights = weights(args.weights.as_deref(), &curves)?;
     // The material's other constants are checked before the fit runs.
     let electrical = match (args.density, args.relative_permittivity) {
         (Some(d), Some(e)) => Some((d, e)),
@@ -183,7 +160,7 @@ pub fn run(args: &FitArgs) -> Result<()> {
             )
         })
         .transpose()?;
-    let record = FitJson::new(&f, mode_weights, material.as_ref())?;
+    let record = FitJson::new(&f, mode_weights, material.as_ref());
     let mut written = Vec::new();
     if let (Some(out), Some(m)) = (&args.out, &material) {
         let paths = deasim_study::fit_files::fit_paths(out);

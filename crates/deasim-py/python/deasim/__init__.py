@@ -332,13 +332,11 @@ def fit(
                 "as two sequences or a two-column array"
             )
         arrays.append((mode, stretch.tolist(), stress.tolist()))
-    w = [1.0, 1.0, 1.0]
+    w = []
     for k, v in (weights or {}).items():
-        keys = ["uniaxial", "equibiaxial", "pure-shear"]
-        key = k.replace("_", "-")
-        if key not in keys:
-            raise DeasimError(f"weights: cannot use {k!r}: a mode is uniaxial, equibiaxial or pure-shear")
-        w[keys.index(key)] = float(v)
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise DeasimError(f"weights: cannot use {k}={v!r}: a weight is a finite number >= 0")
+        w.append((str(k), float(v)))
     record = _core.fit(
         files, arrays, model, error, w, density, relative_permittivity, vacuum_permittivity, name,
         None if out is None else os.fspath(out), force,

@@ -97,7 +97,7 @@ def fit(
     arrays: List[Tuple[str, List[float], List[float]]],
     model: str,
     error: str,
-    weights: List[float],
+    weights: List[Tuple[str, float]],
     density: Optional[float] = None,
     relative_permittivity: Optional[float] = None,
     vacuum_permittivity: Optional[float] = None,
