@@ -42,8 +42,9 @@ def test_out_writes_the_cli_folder(cli, tmp_path):
     cli("study", path, "--quiet", "--out", tmp_path / "cli")
     for name in ("study.json", "cases.csv"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
-    # The journal is in completion order; its lines are the same.
+    # A complete journal is rewritten in case order: the same bytes.
     assert journal_set(tmp_path / "py") == journal_set(tmp_path / "cli")
+    assert (tmp_path / "py" / "journal.jsonl").read_bytes() == (tmp_path / "cli" / "journal.jsonl").read_bytes()
     assert st.folder == str(tmp_path / "py")
     assert (tmp_path / "py" / "manifest.json").is_file()
     # The CLI reads the Python folder as its own.

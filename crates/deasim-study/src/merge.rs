@@ -1,7 +1,7 @@
 //! Merging the shards of a study ([`crate::shard`]) into the folder the whole study
 //! writes: `study.json`, `cases.csv` and `cases/ID/` byte-identical to an unsharded
-//! run, `journal.jsonl` with the same records in case order (an unsharded run writes
-//! them in completion order, which is case order on one thread).
+//! run, `journal.jsonl` with the same records in case order (as an unsharded run
+//! rewrites its journal once complete).
 //!
 //! [`check_shards`] reads and checks the shard folders without writing anything:
 //! - each is complete: it has its `manifest.json` (an incomplete shard is named, with

@@ -3,7 +3,8 @@
 //! reproduce` and every shard of a cluster run.
 //!
 //! The folder after a complete run: `study.json` (the resolved study), `journal.jsonl`
-//! (a record per case, in completion order), `cases.csv` (the records by id),
+//! (a record per case, appended in completion order and rewritten in case order
+//! once every case is in), `cases.csv` (the records by id),
 //! `cases/ID/` (with [`RunSettings::save_trajectories`]) and, for a shard,
 //! `shard.json`. The caller holds the folder's lock ([`crate::folder::ResultDir`]) and
 //! writes its manifest when everything else is there.
@@ -246,6 +247,10 @@ impl BegunRun {
             }
             Err(e) => return Err(e),
         };
+        // Complete: the journal again, in case order (atomically: a kill leaves the
+        // old or the new one, both whole), so that a finished folder is the same
+        // bytes whatever the thread count, pairing or resume points.
+        self.journal.restart(&records)?;
         write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
         Ok(StudyRun {
             cases: self.cases,

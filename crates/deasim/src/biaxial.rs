@@ -197,7 +197,16 @@ impl OdeSystem<4> for BiaxialModel {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64; 4], piece: Piece) -> [f64; 4] {
-        let w = self.drive.shape_on(t, piece);
+        self.rhs_forced(t, y, piece, self.forcing(t, piece))
+    }
+
+    #[inline(always)]
+    fn forcing(&self, t: f64, piece: Piece) -> f64 {
+        self.drive.shape_on(t, piece)
+    }
+
+    #[inline]
+    fn rhs_forced(&self, _t: f64, y: &[f64; 4], _piece: Piece, w: f64) -> [f64; 4] {
         let (l1, l2, v1, v2) = (y[0], y[1], y[2], y[3]);
         let l3 = 1.0 / (l1 * l2);
         let kappa = self.a * l3 * l3;

@@ -404,7 +404,16 @@ impl OdeSystem<2> for DeaModel {
 
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 2], piece: Piece) -> [f64; 2] {
-        let w = self.drive.shape_on(t, piece);
+        self.rhs_forced(t, y, piece, self.forcing(t, piece))
+    }
+
+    #[inline(always)]
+    fn forcing(&self, t: f64, piece: Piece) -> f64 {
+        self.drive.shape_on(t, piece)
+    }
+
+    #[inline(always)]
+    fn rhs_forced(&self, _t: f64, y: &[f64; 2], _piece: Piece, w: f64) -> [f64; 2] {
         [y[1], self.acceleration_at(y[0], y[1], w)]
     }
 

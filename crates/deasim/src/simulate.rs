@@ -246,21 +246,73 @@ impl ModelVisitor for Simulator {
         case: &Case,
         model: M,
     ) -> Result<Simulation> {
-        let grid = OutputGrid::covering(case.duration, case.output_step)?;
-        let run = integrate(&model, case, grid)?;
-        let design = model.design_quantities(case.drive.amplitude());
-        // What a fixed step must resolve: the stiffest state the film passes through.
-        let ring_frequency_hz = if case.solver.method == Method::Rk4 {
-            run.trajectory
-                .lambda
-                .iter()
-                .map(|&l| model.local_frequency_hz(l))
-                .fold(design.natural_frequency_hz, f64::max)
-        } else {
-            design.natural_frequency_hz
-        };
-        finish(case, run, design, ring_frequency_hz)
+        let start = Start::new(&model, case)?;
+        let sol = solver::solve_marked(
+            &model,
+            start.y0,
+            case.duration,
+            start.grid,
+            &case.solver,
+            &start.marks,
+        )?;
+        conclude(&model, case, sampled(&model, case, sol))
     }
+}
+
+/// Runs two cases, as [`simulate`] does each, but faster when both are elastic
+/// equi-biaxial films solved by DOP853 (the studies' common case): their
+/// integrations then advance in lockstep on one thread
+/// ([`solver::solve_marked_pair`]), which overlaps the two chains of dependent
+/// evaluations. The results are bit for bit those of two [`simulate`] calls.
+pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
+    let plain = |c: &Case| {
+        c.solver.method == Method::Dop853
+            && c.biaxial_y().is_none()
+            && c.material.maxwell().is_empty()
+    };
+    let prepare = |c: &Case| -> Result<(crate::model::DeaModel, Start<2>)> {
+        c.validate()?;
+        let model = c.model()?;
+        let start = Start::new(&model, c)?;
+        Ok((model, start))
+    };
+    if !(plain(a) && plain(b)) {
+        return [simulate(a), simulate(b)];
+    }
+    match (prepare(a), prepare(b)) {
+        (Ok((ma, sa)), Ok((mb, sb))) => {
+            let [ra, rb] = solver::solve_marked_pair(
+                (&ma, sa.y0, a.duration, sa.grid, &a.solver, &sa.marks),
+                (&mb, sb.y0, b.duration, sb.grid, &b.solver, &sb.marks),
+            );
+            [
+                ra.and_then(|sol| conclude(&ma, a, sampled(&ma, a, sol))),
+                rb.and_then(|sol| conclude(&mb, b, sampled(&mb, b, sol))),
+            ]
+        }
+        // The same errors as alone.
+        _ => [simulate(a), simulate(b)],
+    }
+}
+
+/// The outputs of a run of `model` over `case` from its solution.
+fn conclude<M: DynamicModel<N>, const N: usize>(
+    model: &M,
+    case: &Case,
+    run: SampledRun,
+) -> Result<Simulation> {
+    let design = model.design_quantities(case.drive.amplitude());
+    // What a fixed step must resolve: the stiffest state the film passes through.
+    let ring_frequency_hz = if case.solver.method == Method::Rk4 {
+        run.trajectory
+            .lambda
+            .iter()
+            .map(|&l| model.local_frequency_hz(l))
+            .fold(design.natural_frequency_hz, f64::max)
+    } else {
+        design.natural_frequency_hz
+    };
+    finish(case, run, design, ring_frequency_hz)
 }
 
 /// Indicators and spectrum of a sampled response, and the run's report;
@@ -389,27 +441,42 @@ struct SampledRun {
     marks: Vec<solver::Observation>,
 }
 
-/// Integrates `model` over the case from its initial state and samples its
-/// response (λ and λ̇ read by [`DynamicModel::thickness_stretch`]).
-fn integrate<M: DynamicModel<N>, const N: usize>(
+/// What a run of a model over a case starts from: the output grid, the initial
+/// state and the times at which the indicators read λ from the interpolant.
+struct Start<const N: usize> {
+    grid: OutputGrid,
+    y0: [f64; N],
+    marks: Vec<f64>,
+}
+
+impl<const N: usize> Start<N> {
+    /// Checks that the initial state is inside the model's domain.
+    fn new<M: DynamicModel<N>>(model: &M, case: &Case) -> Result<Self> {
+        let grid = OutputGrid::covering(case.duration, case.output_step)?;
+        let y0 = model.initial_state();
+        if let Some(kind) = model.check(&y0) {
+            return Err(Error::out_of_range(
+                "prestretch",
+                case.prestretch,
+                &format!(
+                    "gives an initial state outside the model's domain ({kind}: thickness stretch λ = {:e}); the pre-stretch must leave a film of finite, positive thickness",
+                    model.observed(&y0)
+                ),
+            ));
+        }
+        let marks =
+            indicators::window_marks(case.duration, case.drive.period(), &case.indicator_settings);
+        Ok(Start { grid, y0, marks })
+    }
+}
+
+/// Samples the response of a solution (λ and λ̇ read by
+/// [`DynamicModel::thickness_stretch`]).
+fn sampled<M: DynamicModel<N>, const N: usize>(
     model: &M,
     case: &Case,
-    grid: OutputGrid,
-) -> Result<SampledRun> {
-    let y0 = model.initial_state();
-    if let Some(kind) = model.check(&y0) {
-        return Err(Error::out_of_range(
-            "prestretch",
-            case.prestretch,
-            &format!(
-                "gives an initial state outside the model's domain ({kind}: thickness stretch λ = {:e}); the pre-stretch must leave a film of finite, positive thickness",
-                model.observed(&y0)
-            ),
-        ));
-    }
-    let marks =
-        indicators::window_marks(case.duration, case.drive.period(), &case.indicator_settings);
-    let sol = solver::solve_marked(model, y0, case.duration, grid, &case.solver, &marks)?;
+    sol: solver::Solution<N>,
+) -> SampledRun {
     let status = match sol.termination {
         Termination::Completed => RunStatus::Ok,
         Termination::Failed(f) => {
@@ -441,12 +508,12 @@ fn integrate<M: DynamicModel<N>, const N: usize>(
         }),
         time: sol.times,
     };
-    Ok(SampledRun {
+    SampledRun {
         trajectory,
         dissipated: sol.states.last().and_then(|y| model.dissipated_energy(y)),
         status,
         stats: sol.stats,
         turning_points: sol.turning_points,
         marks: sol.marks,
-    })
+    }
 }

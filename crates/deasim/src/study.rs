@@ -613,19 +613,56 @@ pub fn run_case(planned: &PlannedCase) -> CaseOutcome {
             reason: Some(e.clone()),
             simulation: None,
         },
-        Ok(case) => match simulate(case) {
-            Ok(sim) => CaseOutcome {
-                planned: planned.clone(),
-                status: sim.status.name().to_string(),
-                reason: sim.status.describe(),
-                simulation: Some(sim),
-            },
-            Err(e) => CaseOutcome {
-                planned: planned.clone(),
-                status: "invalid".into(),
-                reason: Some(e.to_string()),
-                simulation: None,
-            },
+        Ok(case) => outcome(planned, simulate(case)),
+    }
+}
+
+/// A guess of a case's integration cost, to pair cases of similar cost: the number
+/// of periods of its ring (linearised natural frequency) or drive over the run.
+fn estimated_cost(planned: &PlannedCase) -> f64 {
+    let Ok(case) = &planned.case else {
+        return 0.0;
+    };
+    let ring = case
+        .model()
+        .map(|m| m.natural_frequency_hz())
+        .unwrap_or(0.0);
+    let drive = case.drive.frequency();
+    let c = case.duration * ring.max(drive);
+    if c.is_finite() {
+        c
+    } else {
+        0.0
+    }
+}
+
+/// Runs two planned cases, as [`run_case`] does each (bit for bit), with their
+/// integrations in lockstep on one thread where both allow it
+/// ([`crate::simulate::simulate_pair`]).
+pub fn run_case_pair(a: &PlannedCase, b: &PlannedCase) -> [CaseOutcome; 2] {
+    match (&a.case, &b.case) {
+        (Ok(ca), Ok(cb)) => {
+            let [ra, rb] = crate::simulate::simulate_pair(ca, cb);
+            [outcome(a, ra), outcome(b, rb)]
+        }
+        _ => [run_case(a), run_case(b)],
+    }
+}
+
+/// The outcome of a planned case from its simulation.
+fn outcome(planned: &PlannedCase, result: Result<crate::simulate::Simulation>) -> CaseOutcome {
+    match result {
+        Ok(sim) => CaseOutcome {
+            planned: planned.clone(),
+            status: sim.status.name().to_string(),
+            reason: sim.status.describe(),
+            simulation: Some(sim),
+        },
+        Err(e) => CaseOutcome {
+            planned: planned.clone(),
+            status: "invalid".into(),
+            reason: Some(e.to_string()),
+            simulation: None,
         },
     }
 }
@@ -659,25 +696,42 @@ pub fn run_until(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::invalid("threads", &threads.to_string(), &e.to_string()))?;
-    Ok(pool.install(|| {
-        cases
-            .par_iter()
-            .filter_map(|c| {
+    // Each worker runs the cases two at a time, in lockstep (run_case_pair), paired
+    // by their estimated cost so that both lanes stay busy, the costliest first so
+    // that the last ones to finish are short. Each case's bits are its own: the
+    // order and the pairing change only when results arrive.
+    let cost: Vec<f64> = cases.iter().map(estimated_cost).collect();
+    let mut order: Vec<usize> = (0..cases.len()).collect();
+    order.sort_by(|&i, &j| cost[j].total_cmp(&cost[i]).then(i.cmp(&j)));
+    let mut outcomes: Vec<(usize, CaseOutcome)> = pool.install(|| {
+        order
+            .par_chunks(2)
+            .flat_map_iter(|pair| {
                 if stop.load(std::sync::atomic::Ordering::SeqCst) {
-                    return None;
+                    return Vec::new();
                 }
-                let mut out = run_case(c);
-                if !keep_trajectories(c) {
-                    if let Some(sim) = out.simulation.as_mut() {
-                        sim.trajectory = Default::default();
-                        sim.spectrum = None;
-                    }
-                }
-                on_done(&out);
-                Some(out)
+                let outs = match *pair {
+                    [a, b] => run_case_pair(&cases[a], &cases[b]).to_vec(),
+                    _ => pair.iter().map(|&i| run_case(&cases[i])).collect(),
+                };
+                outs.into_iter()
+                    .zip(pair)
+                    .map(|(mut out, &i)| {
+                        if !keep_trajectories(&cases[i]) {
+                            if let Some(sim) = out.simulation.as_mut() {
+                                sim.trajectory = Default::default();
+                                sim.spectrum = None;
+                            }
+                        }
+                        on_done(&out);
+                        (i, out)
+                    })
+                    .collect()
             })
             .collect()
-    }))
+    });
+    outcomes.sort_by_key(|(i, _)| *i);
+    Ok(outcomes.into_iter().map(|(_, o)| o).collect())
 }
 
 /// Whether the TOML value `d` is the value `v` as read (a string of the same text, a

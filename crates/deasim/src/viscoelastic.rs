@@ -132,7 +132,16 @@ impl<const N: usize> OdeSystem<N> for Viscoelastic<N> {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64; N], piece: Piece) -> [f64; N] {
-        let w = self.model.drive().shape_on(t, piece);
+        self.rhs_forced(t, y, piece, self.forcing(t, piece))
+    }
+
+    #[inline(always)]
+    fn forcing(&self, t: f64, piece: Piece) -> f64 {
+        self.model.drive().shape_on(t, piece)
+    }
+
+    #[inline]
+    fn rhs_forced(&self, _t: f64, y: &[f64; N], _piece: Piece, w: f64) -> [f64; N] {
         let mut dy = [0.0; N];
         let (force, power) = self.branches(y, &mut dy);
         dy[0] = y[1];

@@ -70,3 +70,16 @@ fn leaving_the_domain_is_an_outcome_near_the_exact_time() {
         }
     }
 }
+
+#[test]
+fn nystrom_methods_are_refused_for_the_dea_models_with_the_reason() {
+    for name in ["dprkn6", "DPRKN8", "dprkn12"] {
+        let e = name.parse::<Method>().unwrap_err().to_string();
+        assert!(e.contains("depends on λ̇") && e.contains("dop853"), "{e}");
+    }
+    assert!("euler"
+        .parse::<Method>()
+        .unwrap_err()
+        .to_string()
+        .contains("rk4, dopri5, dop853"));
+}

@@ -127,6 +127,13 @@ impl Hyperelastic for Ogden {
         // λW′(λ) = Σ μᵢ (λ^αᵢ − λ^(−αᵢ/2)) = Σ μᵢ (sᵢ² − 1/sᵢ), sᵢ = λ^(αᵢ/2):
         // one ln, then one exp and one division per term.
         let half_ln = 0.5 * lambda.ln();
+        // Straight-line code for the common two-term law (the same operations in the
+        // same order as the loop below, so the same bits).
+        if let [a, b] = self.terms.as_slice() {
+            let sa = (a.alpha * half_ln).exp();
+            let sb = (b.alpha * half_ln).exp();
+            return 0.0 + a.mu * (sa * sa - 1.0 / sa) + b.mu * (sb * sb - 1.0 / sb);
+        }
         let mut sum = 0.0;
         for t in &self.terms {
             let s = (t.alpha * half_ln).exp();

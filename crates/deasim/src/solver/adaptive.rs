@@ -43,31 +43,28 @@ pub(super) trait EmbeddedPair<const N: usize>: Default {
     /// Largest allowed h_new/h.
     const FAC_MAX: f64;
 
-    /// A trial step from (t, y) with f(t, y) = `f0`; returns y₁ and the scaled error
-    /// norm. `f` evaluates the right-hand side on the current piece.
-    fn attempt(
-        &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
-        t: f64,
-        y: &[f64; N],
-        f0: &[f64; N],
-        h: f64,
-        rtol: f64,
-        atol: f64,
-    ) -> ([f64; N], f64);
+    /// Trial steps of K independent lanes (each from (t, y) with f(t, y) = `f0`),
+    /// computed stage by stage across the lanes so that their evaluations overlap;
+    /// returns each lane's y₁ and scaled error norm, bit for bit what the lane would
+    /// get alone (K = 1). `fs` evaluate the right-hand sides on the current pieces.
+    fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
+        pairs: &mut [&mut Self; K],
+        fs: &mut [&mut Rhs<'_, S, N>; K],
+        trials: &[Trial<'_, N>; K],
+    ) -> [([f64; N], f64); K];
 
     /// f(t + h, y₁) after an accepted step (free for FSAL pairs).
-    fn end_derivative(
+    fn end_derivative<S: OdeSystem<N>>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        f: &mut Rhs<'_, S, N>,
         t_end: f64,
         y1: &[f64; N],
     ) -> [f64; N];
 
     /// Builds the interpolant of the accepted step [t, t + h] (may evaluate f).
-    fn prepare_dense(
+    fn prepare_dense<S: OdeSystem<N>>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        f: &mut Rhs<'_, S, N>,
         t: f64,
         y: &[f64; N],
         y1: &[f64; N],
@@ -80,6 +77,69 @@ pub(super) trait EmbeddedPair<const N: usize>: Default {
 
     /// The time derivative of the interpolant at θ (equal to f at both ends).
     fn dense_rate(&self, theta: f64) -> [f64; N];
+}
+
+/// One lane's trial step: from (t, y) with f(t, y) = `f0`, of length h, under rtol/atol.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Trial<'a, const N: usize> {
+    /// t.
+    pub t: f64,
+    /// y(t).
+    pub y: &'a [f64; N],
+    /// f(t, y).
+    pub f0: &'a [f64; N],
+    /// The step.
+    pub h: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+/// The right-hand side as the pairs see it: f on the current piece of the system,
+/// counting evaluations and noting the first stage state outside the domain (whose
+/// derivative is returned as NaN, which rejects the step).
+pub(super) struct Rhs<'a, S: OdeSystem<N>, const N: usize> {
+    sys: &'a S,
+    piece: S::Piece,
+    evaluations: u64,
+    bad: Option<FailureKind>,
+}
+
+impl<'a, S: OdeSystem<N>, const N: usize> Rhs<'a, S, N> {
+    /// f of `sys` on `piece`, no evaluations yet.
+    pub(super) fn new(sys: &'a S, piece: S::Piece) -> Self {
+        Rhs {
+            sys,
+            piece,
+            evaluations: 0,
+            bad: None,
+        }
+    }
+
+    /// [`OdeSystem::forcing`] at t on the current piece.
+    #[inline(always)]
+    pub(super) fn forcing(&self, t: f64) -> f64 {
+        self.sys.forcing(t, self.piece)
+    }
+
+    /// f(t, y) with the forcing `w` at t already computed.
+    #[inline(always)]
+    pub(super) fn eval_forced(&mut self, t: f64, y: &[f64; N], w: f64) -> [f64; N] {
+        self.evaluations += 1;
+        if let Some(kind) = self.sys.check(y) {
+            self.bad.get_or_insert(kind);
+            return [f64::NAN; N];
+        }
+        self.sys.rhs_forced(t, y, self.piece, w)
+    }
+
+    /// f(t, y).
+    #[inline(always)]
+    pub(super) fn eval(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
+        let w = self.forcing(t);
+        self.eval_forced(t, y, w)
+    }
 }
 
 /// Scaled RMS norm of `err` against atol + rtol·max(|y|, |y1|).
@@ -100,8 +160,8 @@ pub(super) fn error_norm<const N: usize>(
 }
 
 /// Hairer's initial step guess.
-fn initial_step<const N: usize>(
-    f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+fn initial_step<S: OdeSystem<N>, const N: usize>(
+    f: &mut Rhs<'_, S, N>,
     t: f64,
     y: &[f64; N],
     f0: &[f64; N],
@@ -127,7 +187,7 @@ fn initial_step<const N: usize>(
     for i in 0..N {
         y1[i] = y[i] + h * f0[i];
     }
-    let f1 = f(t + h, &y1);
+    let f1 = f.eval(t + h, &y1);
     let mut der2 = 0.0;
     for i in 0..N {
         let sk = atol + rtol * y[i].abs();
@@ -148,211 +208,379 @@ fn initial_step<const N: usize>(
     }
 }
 
+/// The trial step that [`Lane::prepare`] chose for a lane (a macro, not a method,
+/// so that the lane's pair and right-hand side stay borrowable mutably beside it).
+macro_rules! trial {
+    ($lane:expr) => {
+        Trial {
+            t: $lane.t,
+            y: &$lane.y,
+            f0: &$lane.f0,
+            h: $lane.h_try,
+            rtol: $lane.rtol,
+            atol: $lane.atol,
+        }
+    };
+}
+
+/// One integration in progress: the driver's whole state between trial steps, so
+/// that several independent runs can advance in lockstep on one thread
+/// ([`integrate_pair`]) with exactly the arithmetic of a run alone ([`integrate`]).
+pub(super) struct Lane<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> {
+    pair: P,
+    f: Rhs<'a, S, N>,
+    end: f64,
+    rtol: f64,
+    atol: f64,
+    max_steps: u64,
+    stats: SolverStats,
+    rec: Recorder<N>,
+    turning: Vec<Observation>,
+    marks: Marks,
+    t: f64,
+    y: [f64; N],
+    f0: [f64; N],
+    // x and ẋ at the start of the step.
+    x0: f64,
+    v0: f64,
+    stop: f64,
+    h: f64,
+    h_try: f64,
+    reaches_stop: bool,
+    err_prev: f64,
+    h_prev: f64,
+    rejected_last: bool,
+    last_bad: Option<FailureKind>,
+    steps: u64,
+    /// The solution once the run has ended.
+    done: Option<Solution<N>>,
+}
+
+impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> {
+    /// A run from y(0) = `y0` (already finished when `y0` is outside the domain).
+    pub(super) fn new(
+        sys: &'a S,
+        y0: [f64; N],
+        end: f64,
+        grid: OutputGrid,
+        settings: &SolverSettings,
+        mut marks: Marks,
+    ) -> Self {
+        let (rtol, atol) = (settings.rtol, settings.atol);
+        let mut rec = Recorder::new(grid);
+        let initial = sys.check(&y0);
+        if initial.is_none() {
+            rec.push(y0);
+            marks.record(0.0, 0.0, 1.0, |_| sys.observed(&y0));
+        }
+        let t = 0.0f64;
+        let stop = sys.next_breakpoint(t).min(end);
+        let mut f = Rhs::new(sys, sys.piece(0.5 * (t + stop)));
+        let mut lane = Lane {
+            pair: P::default(),
+            end,
+            rtol,
+            atol,
+            max_steps: settings.max_steps,
+            stats: SolverStats::default(),
+            rec,
+            turning: Vec::new(),
+            marks,
+            t,
+            y: y0,
+            f0: [0.0; N],
+            x0: 0.0,
+            v0: 0.0,
+            stop,
+            h: 0.0,
+            h_try: 0.0,
+            reaches_stop: false,
+            err_prev: 1e-4,
+            h_prev: 0.0,
+            rejected_last: false,
+            last_bad: None,
+            steps: 0,
+            done: None,
+            f: Rhs::new(sys, f.piece),
+        };
+        if let Some(kind) = initial {
+            lane.fail(kind);
+            return lane;
+        }
+        let f0 = f.eval(t, &y0);
+        lane.f0 = f0;
+        (lane.x0, lane.v0) = (sys.observed(&y0), sys.observed_rate(&y0, &f0));
+        lane.h = initial_step(&mut f, t, &y0, &f0, P::ORDER, end, rtol, atol);
+        lane.f = f;
+        lane
+    }
+
+    /// Ends the run with `kind` at the current time and state.
+    fn fail(&mut self, kind: FailureKind) {
+        self.stats.rhs_evaluations = self.f.evaluations;
+        let failure = Failure {
+            kind,
+            time: self.t,
+            state: self.y,
+        };
+        let rec = std::mem::replace(
+            &mut self.rec,
+            Recorder::new(OutputGrid { step: 1.0, len: 0 }),
+        );
+        let marks = std::mem::replace(&mut self.marks, Marks::new(Vec::new()));
+        self.done = Some(rec.finish(
+            Termination::Failed(failure),
+            self.stats,
+            std::mem::take(&mut self.turning),
+            marks,
+        ));
+    }
+
+    /// Chooses the next trial step; `false` when the run has ended instead.
+    #[inline]
+    pub(super) fn prepare(&mut self) -> bool {
+        if self.done.is_some() {
+            return false;
+        }
+        if self.steps >= self.max_steps {
+            // A budget spent on ever smaller steps towards the system's singularity
+            // (λ → 0) is that singularity.
+            let kind = match self.f.sys.underflow_reason(&self.y) {
+                FailureKind::StepUnderflow => FailureKind::TooManySteps,
+                near => near,
+            };
+            self.fail(kind);
+            return false;
+        }
+        let (t, stop, end) = (self.t, self.stop, self.end);
+        let mut h_try = self.h.min(end);
+        let reaches_stop = t + 1.01 * h_try >= stop;
+        if reaches_stop {
+            h_try = stop - t;
+        }
+        if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
+            let kind = self
+                .last_bad
+                .unwrap_or_else(|| self.f.sys.underflow_reason(&self.y));
+            self.fail(kind);
+            return false;
+        }
+        self.steps += 1;
+        self.f.bad = None;
+        self.h_try = h_try;
+        self.reaches_stop = reaches_stop;
+        true
+    }
+
+    /// The trial step chosen by [`Lane::prepare`], alone.
+    #[inline]
+    pub(super) fn attempt(&mut self) -> ([f64; N], f64) {
+        let trial = [trial!(self)];
+        let [out] = P::attempt_lanes::<S, 1>(&mut [&mut self.pair], &mut [&mut self.f], &trial);
+        out
+    }
+
+    /// Accepts or rejects the trial step (y₁, err); `false` when the run has ended.
+    pub(super) fn conclude(&mut self, y1: [f64; N], err: f64) -> bool {
+        let sys = self.f.sys;
+        let (t, h_try, reaches_stop, stop, end) =
+            (self.t, self.h_try, self.reaches_stop, self.stop, self.end);
+        let inadmissible = self.f.bad.or_else(|| sys.check(&y1));
+        if inadmissible.is_some() || !err.is_finite() {
+            self.last_bad = inadmissible.or(Some(FailureKind::NonFinite));
+            self.stats.rejected_steps += 1;
+            self.rejected_last = true;
+            self.h = 0.25 * h_try;
+            return true;
+        }
+        if err > 1.0 {
+            self.stats.rejected_steps += 1;
+            self.rejected_last = true;
+            self.h = h_try / (1.0 / P::FAC_MIN).min(err.powf(1.0 / P::ORDER) / 0.9);
+            return true;
+        }
+        let y = self.y;
+        let t_new = if reaches_stop { stop } else { t + h_try };
+        let f1 = self.pair.end_derivative(&mut self.f, t_new, &y1);
+        let (x1, v1) = (sys.observed(&y1), sys.observed_rate(&y1, &f1));
+        let mut dense_ready = false;
+        // Turning points of x in (t, t_new], on the interpolant; one that leaves
+        // the domain (λ ≤ 0 between two admissible ends) rejects the step.
+        let (probes, n_probes) = turning_probes(self.x0, h_try * self.v0, x1, h_try * v1);
+        if n_probes > 0 {
+            self.pair.prepare_dense(&mut self.f, t, &y, &y1, &f1, h_try);
+            dense_ready = true;
+            let before = self.turning.len();
+            let pair = &self.pair;
+            let outside = locate_turning_points(
+                sys,
+                t,
+                h_try,
+                &probes[..n_probes],
+                (self.v0, v1),
+                |th| pair.dense(th),
+                |th| pair.dense_rate(th),
+                &mut self.turning,
+            );
+            if let Some(kind) = outside {
+                self.turning.truncate(before);
+                self.last_bad = Some(kind);
+                self.stats.rejected_steps += 1;
+                self.rejected_last = true;
+                self.h = 0.25 * h_try;
+                return true;
+            }
+        }
+        if v1 == 0.0 && t_new < end {
+            self.turning.push(Observation {
+                time: t_new,
+                value: x1,
+            });
+        }
+        self.last_bad = None;
+        self.stats.accepted_steps += 1;
+        if self.marks.pending_until(t_new) {
+            if !dense_ready {
+                self.pair.prepare_dense(&mut self.f, t, &y, &y1, &f1, h_try);
+                dense_ready = true;
+            }
+            let pair = &self.pair;
+            self.marks.record(t, t_new, h_try, |th| {
+                if th >= 1.0 {
+                    x1
+                } else {
+                    sys.observed(&pair.dense(th))
+                }
+            });
+        }
+        // Outputs in (t, t_new].
+        while let Some(tk) = self.rec.pending() {
+            if tk > t_new + self.rec.slack() {
+                break;
+            }
+            if tk >= t_new - self.rec.slack() {
+                self.rec.push(y1);
+            } else {
+                if !dense_ready {
+                    self.pair.prepare_dense(&mut self.f, t, &y, &y1, &f1, h_try);
+                    dense_ready = true;
+                }
+                self.rec.push(self.pair.dense((tk - t) / h_try));
+            }
+        }
+        // Controller.
+        let mut h_new = match P::CONTROLLER {
+            Controller::HairerPi { beta } => {
+                let e = 1.0 / P::ORDER - 0.75 * beta;
+                let fac = (err.powf(e) / self.err_prev.powf(beta) / 0.9)
+                    .clamp(1.0 / P::FAC_MAX, 1.0 / P::FAC_MIN);
+                h_try / fac
+            }
+            Controller::H211b => {
+                // (1/err)^(1/bk)·(1/err_prev)^(1/bk)·(h/h_prev)^(−1/4), one powf.
+                let ratio = if self.h_prev > 0.0 {
+                    h_try / self.h_prev
+                } else {
+                    1.0
+                };
+                let r = 0.9 * (1.0 / (err.max(1e-10) * self.err_prev)).powf(1.0 / (4.0 * P::ORDER))
+                    / ratio.sqrt().sqrt();
+                h_try * r.clamp(P::FAC_MIN, P::FAC_MAX)
+            }
+        };
+        self.h_prev = h_try;
+        if self.rejected_last {
+            h_new = h_new.min(h_try);
+        }
+        self.err_prev = err.max(1e-4);
+        self.rejected_last = false;
+        self.t = t_new;
+        self.y = y1;
+        self.f0 = f1;
+        (self.x0, self.v0) = (x1, v1);
+        self.h = h_new;
+        if reaches_stop {
+            if stop >= end {
+                self.stats.rhs_evaluations = self.f.evaluations;
+                let rec = std::mem::replace(
+                    &mut self.rec,
+                    Recorder::new(OutputGrid { step: 1.0, len: 0 }),
+                );
+                let marks = std::mem::replace(&mut self.marks, Marks::new(Vec::new()));
+                self.done = Some(rec.finish(
+                    Termination::Completed,
+                    self.stats,
+                    std::mem::take(&mut self.turning),
+                    marks,
+                ));
+                return false;
+            }
+            // A breakpoint: restart on the next piece.
+            self.stop = sys.next_breakpoint(stop).min(end);
+            let new_piece = sys.piece(0.5 * (self.t + self.stop));
+            if new_piece != self.f.piece {
+                self.f.piece = new_piece;
+                self.f0 = self.f.eval(self.t, &self.y);
+                self.v0 = sys.observed_rate(&self.y, &self.f0);
+            }
+        }
+        true
+    }
+
+    /// The solution (once [`Lane::prepare`] or [`Lane::conclude`] returned `false`).
+    pub(super) fn into_solution(self) -> Solution<N> {
+        self.done
+            .expect("a lane is read only after its run has ended")
+    }
+}
+
 pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
     sys: &S,
     y0: [f64; N],
     end: f64,
     grid: OutputGrid,
     settings: &SolverSettings,
-    mut marks: Marks,
+    marks: Marks,
 ) -> Solution<N> {
-    let (rtol, atol) = (settings.rtol, settings.atol);
-    let mut stats = SolverStats::default();
-    let mut rec = Recorder::new(grid);
-    let mut turning: Vec<Observation> = Vec::new();
-    macro_rules! fail {
-        ($kind:expr, $time:expr, $state:expr) => {{
-            let failure = Failure {
-                kind: $kind,
-                time: $time,
-                state: $state,
-            };
-            return rec.finish(Termination::Failed(failure), stats, turning, marks);
-        }};
+    let mut lane = Lane::<P, S, N>::new(sys, y0, end, grid, settings, marks);
+    while lane.prepare() {
+        let (y1, err) = lane.attempt();
+        if !lane.conclude(y1, err) {
+            break;
+        }
     }
-    if let Some(kind) = sys.check(&y0) {
-        fail!(kind, 0.0, y0);
-    }
-    rec.push(y0);
-    marks.record(0.0, 0.0, 1.0, |_| sys.observed(&y0));
+    lane.into_solution()
+}
 
-    let mut pair = P::default();
-    let mut t = 0.0f64;
-    let mut y = y0;
-    let mut next_bp = sys.next_breakpoint(t);
-    let mut stop = next_bp.min(end);
-    let mut piece = sys.piece(0.5 * (t + stop));
-    // First stage that left the domain during the current trial step.
-    let mut bad: Option<FailureKind> = None;
-    let evals = std::cell::Cell::new(0u64);
-    macro_rules! rhs {
-        () => {
-            &mut |tt: f64, yy: &[f64; N]| -> [f64; N] {
-                evals.set(evals.get() + 1);
-                if let Some(kind) = sys.check(yy) {
-                    bad.get_or_insert(kind);
-                    return [f64::NAN; N];
-                }
-                sys.rhs(tt, yy, piece)
-            }
-        };
+/// Two independent runs on one thread, their trial steps interleaved stage by stage
+/// ([`EmbeddedPair::attempt_lanes`]) so that the processor overlaps the two chains of
+/// dependent evaluations; each run's arithmetic is exactly that of [`integrate`].
+pub(super) fn integrate_pair<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
+    a: (&S, [f64; N], f64, OutputGrid, &SolverSettings, Marks),
+    b: (&S, [f64; N], f64, OutputGrid, &SolverSettings, Marks),
+) -> [Solution<N>; 2] {
+    let mut la = Lane::<P, S, N>::new(a.0, a.1, a.2, a.3, a.4, a.5);
+    let mut lb = Lane::<P, S, N>::new(b.0, b.1, b.2, b.3, b.4, b.5);
+    let (mut live_a, mut live_b) = (la.prepare(), lb.prepare());
+    while live_a && live_b {
+        let trials = [trial!(la), trial!(lb)];
+        let [(y1a, ea), (y1b, eb)] = P::attempt_lanes::<S, 2>(
+            &mut [&mut la.pair, &mut lb.pair],
+            &mut [&mut la.f, &mut lb.f],
+            &trials,
+        );
+        live_a = la.conclude(y1a, ea) && la.prepare();
+        live_b = lb.conclude(y1b, eb) && lb.prepare();
     }
-    let mut f0 = (rhs!())(t, &y);
-    // x and ẋ at the start of the step.
-    let (mut x0, mut v0) = (sys.observed(&y), sys.observed_rate(&y, &f0));
-    let h_max = end;
-    let mut h = initial_step(rhs!(), t, &y, &f0, P::ORDER, h_max, rtol, atol);
-    let mut err_prev: f64 = 1e-4;
-    let mut h_prev: f64 = 0.0;
-    let mut rejected_last = false;
-    let mut last_bad: Option<FailureKind> = None;
-    let mut steps: u64 = 0;
-
-    loop {
-        if steps >= settings.max_steps {
-            stats.rhs_evaluations = evals.get();
-            // A budget spent on ever smaller steps towards the system's singularity
-            // (λ → 0) is that singularity.
-            let kind = match sys.underflow_reason(&y) {
-                FailureKind::StepUnderflow => FailureKind::TooManySteps,
-                near => near,
-            };
-            fail!(kind, t, y);
-        }
-        let mut h_try = h.min(h_max);
-        let reaches_stop = t + 1.01 * h_try >= stop;
-        if reaches_stop {
-            h_try = stop - t;
-        }
-        if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
-            stats.rhs_evaluations = evals.get();
-            let kind = last_bad.unwrap_or_else(|| sys.underflow_reason(&y));
-            fail!(kind, t, y);
-        }
-        steps += 1;
-        bad = None;
-        let (y1, err) = pair.attempt(rhs!(), t, &y, &f0, h_try, rtol, atol);
-        let inadmissible = bad.or_else(|| sys.check(&y1));
-        if inadmissible.is_some() || !err.is_finite() {
-            last_bad = inadmissible.or(Some(FailureKind::NonFinite));
-            stats.rejected_steps += 1;
-            rejected_last = true;
-            h = 0.25 * h_try;
-            continue;
-        }
-        if err <= 1.0 {
-            let t_new = if reaches_stop { stop } else { t + h_try };
-            let f1 = pair.end_derivative(rhs!(), t_new, &y1);
-            let (x1, v1) = (sys.observed(&y1), sys.observed_rate(&y1, &f1));
-            let mut dense_ready = false;
-            // Turning points of x in (t, t_new], on the interpolant; one that leaves
-            // the domain (λ ≤ 0 between two admissible ends) rejects the step.
-            let (probes, n_probes) = turning_probes(x0, h_try * v0, x1, h_try * v1);
-            if n_probes > 0 {
-                pair.prepare_dense(rhs!(), t, &y, &y1, &f1, h_try);
-                dense_ready = true;
-                let before = turning.len();
-                let outside = locate_turning_points(
-                    sys,
-                    t,
-                    h_try,
-                    &probes[..n_probes],
-                    (v0, v1),
-                    |th| pair.dense(th),
-                    |th| pair.dense_rate(th),
-                    &mut turning,
-                );
-                if let Some(kind) = outside {
-                    turning.truncate(before);
-                    last_bad = Some(kind);
-                    stats.rejected_steps += 1;
-                    rejected_last = true;
-                    h = 0.25 * h_try;
-                    continue;
-                }
-            }
-            if v1 == 0.0 && t_new < end {
-                turning.push(Observation {
-                    time: t_new,
-                    value: x1,
-                });
-            }
-            last_bad = None;
-            stats.accepted_steps += 1;
-            if marks.pending_until(t_new) {
-                if !dense_ready {
-                    pair.prepare_dense(rhs!(), t, &y, &y1, &f1, h_try);
-                    dense_ready = true;
-                }
-                marks.record(t, t_new, h_try, |th| {
-                    if th >= 1.0 {
-                        x1
-                    } else {
-                        sys.observed(&pair.dense(th))
-                    }
-                });
-            }
-            // Outputs in (t, t_new].
-            while let Some(tk) = rec.pending() {
-                if tk > t_new + rec.slack() {
+    for (lane, live) in [(&mut la, live_a), (&mut lb, live_b)] {
+        if live {
+            loop {
+                let (y1, err) = lane.attempt();
+                if !(lane.conclude(y1, err) && lane.prepare()) {
                     break;
                 }
-                if tk >= t_new - rec.slack() {
-                    rec.push(y1);
-                } else {
-                    if !dense_ready {
-                        pair.prepare_dense(rhs!(), t, &y, &y1, &f1, h_try);
-                        dense_ready = true;
-                    }
-                    rec.push(pair.dense((tk - t) / h_try));
-                }
             }
-            // Controller.
-            let mut h_new = match P::CONTROLLER {
-                Controller::HairerPi { beta } => {
-                    let e = 1.0 / P::ORDER - 0.75 * beta;
-                    let fac = (err.powf(e) / err_prev.powf(beta) / 0.9)
-                        .clamp(1.0 / P::FAC_MAX, 1.0 / P::FAC_MIN);
-                    h_try / fac
-                }
-                Controller::H211b => {
-                    // (1/err)^(1/bk)·(1/err_prev)^(1/bk)·(h/h_prev)^(−1/4), one powf.
-                    let ratio = if h_prev > 0.0 { h_try / h_prev } else { 1.0 };
-                    let r = 0.9 * (1.0 / (err.max(1e-10) * err_prev)).powf(1.0 / (4.0 * P::ORDER))
-                        / ratio.sqrt().sqrt();
-                    h_try * r.clamp(P::FAC_MIN, P::FAC_MAX)
-                }
-            };
-            h_prev = h_try;
-            if rejected_last {
-                h_new = h_new.min(h_try);
-            }
-            err_prev = err.max(1e-4);
-            rejected_last = false;
-            t = t_new;
-            y = y1;
-            f0 = f1;
-            (x0, v0) = (x1, v1);
-            h = h_new;
-            if reaches_stop {
-                if stop >= end {
-                    stats.rhs_evaluations = evals.get();
-                    return rec.finish(Termination::Completed, stats, turning, marks);
-                }
-                // A breakpoint: restart on the next piece.
-                next_bp = sys.next_breakpoint(stop);
-                stop = next_bp.min(end);
-                let new_piece = sys.piece(0.5 * (t + stop));
-                if new_piece != piece {
-                    piece = new_piece;
-                    f0 = (rhs!())(t, &y);
-                    v0 = sys.observed_rate(&y, &f0);
-                }
-            }
-        } else {
-            stats.rejected_steps += 1;
-            rejected_last = true;
-            h = h_try / (1.0 / P::FAC_MIN).min(err.powf(1.0 / P::ORDER) / 0.9);
         }
     }
+    [la.into_solution(), lb.into_solution()]
 }

@@ -12,7 +12,8 @@
 
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
-use super::adaptive::{Controller, EmbeddedPair};
+use super::adaptive::{Controller, EmbeddedPair, Rhs, Trial};
+use super::OdeSystem;
 
 /// Stage matrix a[i][j], stages 1..=16 as rows 0..16 (row 12 is the FSAL stage
 /// f(t + h, y₁); rows 13..16 are the extra stages of the 7th-order dense output).
@@ -426,151 +427,220 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
     const FAC_MAX: f64 = 6.0;
 
     #[inline]
-    fn attempt(
-        &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
-        t: f64,
-        y: &[f64; N],
-        f0: &[f64; N],
-        h: f64,
-        rtol: f64,
-        atol: f64,
-    ) -> ([f64; N], f64) {
-        self.k[0] = *f0;
-        let mut ys = [0.0; N];
-        for i in 0..N {
-            ys[i] = y[i] + h * (A[1][0] * self.k[0][i]);
+    fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
+        pairs: &mut [&mut Self; K],
+        fs: &mut [&mut Rhs<'_, S, N>; K],
+        trials: &[Trial<'_, N>; K],
+    ) -> [([f64; N], f64); K] {
+        // The forcing of stages 1..=11 first: it does not depend on the stages.
+        let w: [[f64; 12]; K] = std::array::from_fn(|c| {
+            let (t, h) = (trials[c].t, trials[c].h);
+            std::array::from_fn(|s| {
+                if s == 0 {
+                    0.0
+                } else {
+                    fs[c].forcing(t + C[s] * h)
+                }
+            })
+        });
+        for c in 0..K {
+            pairs[c].k[0] = *trials[c].f0;
         }
-        self.k[1] = f(t + C[1] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i] + h * (A[2][0] * self.k[0][i] + A[2][1] * self.k[1][i]);
+        // Stage by stage, lane after lane: the lanes' evaluations are independent.
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i] + h * (A[1][0] * me.k[0][i]);
+            }
+            me.k[1] = fs[c].eval_forced(t + C[1] * h, &ys, w[c][1]);
         }
-        self.k[2] = f(t + C[2] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i] + h * (A[3][0] * self.k[0][i] + A[3][2] * self.k[2][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i] + h * (A[2][0] * me.k[0][i] + A[2][1] * me.k[1][i]);
+            }
+            me.k[2] = fs[c].eval_forced(t + C[2] * h, &ys, w[c][2]);
         }
-        self.k[3] = f(t + C[3] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[4][0] * self.k[0][i] + A[4][2] * self.k[2][i] + A[4][3] * self.k[3][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i] + h * (A[3][0] * me.k[0][i] + A[3][2] * me.k[2][i]);
+            }
+            me.k[3] = fs[c].eval_forced(t + C[3] * h, &ys, w[c][3]);
         }
-        self.k[4] = f(t + C[4] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[5][0] * self.k[0][i] + A[5][3] * self.k[3][i] + A[5][4] * self.k[4][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] =
+                    y[i] + h * (A[4][0] * me.k[0][i] + A[4][2] * me.k[2][i] + A[4][3] * me.k[3][i]);
+            }
+            me.k[4] = fs[c].eval_forced(t + C[4] * h, &ys, w[c][4]);
         }
-        self.k[5] = f(t + C[5] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[6][0] * self.k[0][i]
-                    + A[6][3] * self.k[3][i]
-                    + A[6][4] * self.k[4][i]
-                    + A[6][5] * self.k[5][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] =
+                    y[i] + h * (A[5][0] * me.k[0][i] + A[5][3] * me.k[3][i] + A[5][4] * me.k[4][i]);
+            }
+            me.k[5] = fs[c].eval_forced(t + C[5] * h, &ys, w[c][5]);
         }
-        self.k[6] = f(t + C[6] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[7][0] * self.k[0][i]
-                    + A[7][3] * self.k[3][i]
-                    + A[7][4] * self.k[4][i]
-                    + A[7][5] * self.k[5][i]
-                    + A[7][6] * self.k[6][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i]
+                    + h * (A[6][0] * me.k[0][i]
+                        + A[6][3] * me.k[3][i]
+                        + A[6][4] * me.k[4][i]
+                        + A[6][5] * me.k[5][i]);
+            }
+            me.k[6] = fs[c].eval_forced(t + C[6] * h, &ys, w[c][6]);
         }
-        self.k[7] = f(t + C[7] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[8][0] * self.k[0][i]
-                    + A[8][3] * self.k[3][i]
-                    + A[8][4] * self.k[4][i]
-                    + A[8][5] * self.k[5][i]
-                    + A[8][6] * self.k[6][i]
-                    + A[8][7] * self.k[7][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i]
+                    + h * (A[7][0] * me.k[0][i]
+                        + A[7][3] * me.k[3][i]
+                        + A[7][4] * me.k[4][i]
+                        + A[7][5] * me.k[5][i]
+                        + A[7][6] * me.k[6][i]);
+            }
+            me.k[7] = fs[c].eval_forced(t + C[7] * h, &ys, w[c][7]);
         }
-        self.k[8] = f(t + C[8] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[9][0] * self.k[0][i]
-                    + A[9][3] * self.k[3][i]
-                    + A[9][4] * self.k[4][i]
-                    + A[9][5] * self.k[5][i]
-                    + A[9][6] * self.k[6][i]
-                    + A[9][7] * self.k[7][i]
-                    + A[9][8] * self.k[8][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i]
+                    + h * (A[8][0] * me.k[0][i]
+                        + A[8][3] * me.k[3][i]
+                        + A[8][4] * me.k[4][i]
+                        + A[8][5] * me.k[5][i]
+                        + A[8][6] * me.k[6][i]
+                        + A[8][7] * me.k[7][i]);
+            }
+            me.k[8] = fs[c].eval_forced(t + C[8] * h, &ys, w[c][8]);
         }
-        self.k[9] = f(t + C[9] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[10][0] * self.k[0][i]
-                    + A[10][3] * self.k[3][i]
-                    + A[10][4] * self.k[4][i]
-                    + A[10][5] * self.k[5][i]
-                    + A[10][6] * self.k[6][i]
-                    + A[10][7] * self.k[7][i]
-                    + A[10][8] * self.k[8][i]
-                    + A[10][9] * self.k[9][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i]
+                    + h * (A[9][0] * me.k[0][i]
+                        + A[9][3] * me.k[3][i]
+                        + A[9][4] * me.k[4][i]
+                        + A[9][5] * me.k[5][i]
+                        + A[9][6] * me.k[6][i]
+                        + A[9][7] * me.k[7][i]
+                        + A[9][8] * me.k[8][i]);
+            }
+            me.k[9] = fs[c].eval_forced(t + C[9] * h, &ys, w[c][9]);
         }
-        self.k[10] = f(t + C[10] * h, &ys);
-        for i in 0..N {
-            ys[i] = y[i]
-                + h * (A[11][0] * self.k[0][i]
-                    + A[11][3] * self.k[3][i]
-                    + A[11][4] * self.k[4][i]
-                    + A[11][5] * self.k[5][i]
-                    + A[11][6] * self.k[6][i]
-                    + A[11][7] * self.k[7][i]
-                    + A[11][8] * self.k[8][i]
-                    + A[11][9] * self.k[9][i]
-                    + A[11][10] * self.k[10][i]);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i]
+                    + h * (A[10][0] * me.k[0][i]
+                        + A[10][3] * me.k[3][i]
+                        + A[10][4] * me.k[4][i]
+                        + A[10][5] * me.k[5][i]
+                        + A[10][6] * me.k[6][i]
+                        + A[10][7] * me.k[7][i]
+                        + A[10][8] * me.k[8][i]
+                        + A[10][9] * me.k[9][i]);
+            }
+            me.k[10] = fs[c].eval_forced(t + C[10] * h, &ys, w[c][10]);
         }
-        self.k[11] = f(t + C[11] * h, &ys);
-        let mut y1 = [0.0; N];
-        let mut err5 = 0.0;
-        let mut err3 = 0.0;
-        for i in 0..N {
-            let bk = B[0] * self.k[0][i]
-                + B[5] * self.k[5][i]
-                + B[6] * self.k[6][i]
-                + B[7] * self.k[7][i]
-                + B[8] * self.k[8][i]
-                + B[9] * self.k[9][i]
-                + B[10] * self.k[10][i]
-                + B[11] * self.k[11][i];
-            y1[i] = y[i] + h * bk;
-            let e5 = E5[0] * self.k[0][i]
-                + E5[5] * self.k[5][i]
-                + E5[6] * self.k[6][i]
-                + E5[7] * self.k[7][i]
-                + E5[8] * self.k[8][i]
-                + E5[9] * self.k[9][i]
-                + E5[10] * self.k[10][i]
-                + E5[11] * self.k[11][i];
-            let e3 = bk - BHH[0] * self.k[0][i] - BHH[1] * self.k[8][i] - BHH[2] * self.k[11][i];
-            let sk = atol + rtol * y[i].abs().max(y1[i].abs());
-            err5 += (e5 / sk) * (e5 / sk);
-            err3 += (e3 / sk) * (e3 / sk);
+        for c in 0..K {
+            let me = &mut *pairs[c];
+            let Trial { t, y, h, .. } = trials[c];
+            let mut ys = [0.0; N];
+            for i in 0..N {
+                ys[i] = y[i]
+                    + h * (A[11][0] * me.k[0][i]
+                        + A[11][3] * me.k[3][i]
+                        + A[11][4] * me.k[4][i]
+                        + A[11][5] * me.k[5][i]
+                        + A[11][6] * me.k[6][i]
+                        + A[11][7] * me.k[7][i]
+                        + A[11][8] * me.k[8][i]
+                        + A[11][9] * me.k[9][i]
+                        + A[11][10] * me.k[10][i]);
+            }
+            me.k[11] = fs[c].eval_forced(t + C[11] * h, &ys, w[c][11]);
         }
-        let mut deno = err5 + 0.01 * err3;
-        if deno <= 0.0 {
-            deno = 1.0;
-        }
-        let err = h.abs() * err5 * (1.0 / (deno * N as f64)).sqrt();
-        (y1, err)
+        std::array::from_fn(|c| {
+            let me = &*pairs[c];
+            let Trial {
+                y, h, rtol, atol, ..
+            } = trials[c];
+            let mut y1 = [0.0; N];
+            let mut err5 = 0.0;
+            let mut err3 = 0.0;
+            for i in 0..N {
+                let bk = B[0] * me.k[0][i]
+                    + B[5] * me.k[5][i]
+                    + B[6] * me.k[6][i]
+                    + B[7] * me.k[7][i]
+                    + B[8] * me.k[8][i]
+                    + B[9] * me.k[9][i]
+                    + B[10] * me.k[10][i]
+                    + B[11] * me.k[11][i];
+                y1[i] = y[i] + h * bk;
+                let e5 = E5[0] * me.k[0][i]
+                    + E5[5] * me.k[5][i]
+                    + E5[6] * me.k[6][i]
+                    + E5[7] * me.k[7][i]
+                    + E5[8] * me.k[8][i]
+                    + E5[9] * me.k[9][i]
+                    + E5[10] * me.k[10][i]
+                    + E5[11] * me.k[11][i];
+                let e3 = bk - BHH[0] * me.k[0][i] - BHH[1] * me.k[8][i] - BHH[2] * me.k[11][i];
+                let sk = atol + rtol * y[i].abs().max(y1[i].abs());
+                err5 += (e5 / sk) * (e5 / sk);
+                err3 += (e3 / sk) * (e3 / sk);
+            }
+            let mut deno = err5 + 0.01 * err3;
+            if deno <= 0.0 {
+                deno = 1.0;
+            }
+            let err = h.abs() * err5 * (1.0 / (deno * N as f64)).sqrt();
+            (y1, err)
+        })
     }
 
     #[inline]
-    fn end_derivative(
+    fn end_derivative<S: OdeSystem<N>>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        f: &mut Rhs<'_, S, N>,
         t_end: f64,
         y1: &[f64; N],
     ) -> [f64; N] {
-        self.k[12] = f(t_end, y1);
+        self.k[12] = f.eval(t_end, y1);
         self.k[12]
     }
 
-    fn prepare_dense(
+    fn prepare_dense<S: OdeSystem<N>>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        f: &mut Rhs<'_, S, N>,
         t: f64,
         y: &[f64; N],
         y1: &[f64; N],
@@ -591,7 +661,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                     + A[13][11] * self.k[11][i]
                     + A[13][12] * self.k[12][i]);
         }
-        self.k[13] = f(t + C[13] * h, &ys);
+        self.k[13] = f.eval(t + C[13] * h, &ys);
         for i in 0..N {
             ys[i] = y[i]
                 + h * (A[14][0] * self.k[0][i]
@@ -603,7 +673,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                     + A[14][12] * self.k[12][i]
                     + A[14][13] * self.k[13][i]);
         }
-        self.k[14] = f(t + C[14] * h, &ys);
+        self.k[14] = f.eval(t + C[14] * h, &ys);
         for i in 0..N {
             ys[i] = y[i]
                 + h * (A[15][0] * self.k[0][i]
@@ -615,7 +685,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                     + A[15][13] * self.k[13][i]
                     + A[15][14] * self.k[14][i]);
         }
-        self.k[15] = f(t + C[15] * h, &ys);
+        self.k[15] = f.eval(t + C[15] * h, &ys);
         for i in 0..N {
             let ydiff = y1[i] - y[i];
             let bspl = h * self.k[0][i] - ydiff;

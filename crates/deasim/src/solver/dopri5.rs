@@ -5,8 +5,9 @@
 //! err = h Σ eᵢkᵢ. The dense output is
 //! y(t + θh) = r₁ + θ(r₂ + (1−θ)(r₃ + θ(r₄ + (1−θ) r₅))).
 
-use super::adaptive::{error_norm, Controller, EmbeddedPair};
+use super::adaptive::{error_norm, Controller, EmbeddedPair, Rhs, Trial};
 use super::combine;
+use super::OdeSystem;
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [
@@ -76,16 +77,12 @@ impl<const N: usize> Default for Dopri5<N> {
     }
 }
 
-impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
-    const ORDER: f64 = 5.0;
-    const CONTROLLER: Controller = Controller::HairerPi { beta: 0.04 };
-    const FAC_MIN: f64 = 0.2;
-    const FAC_MAX: f64 = 10.0;
-
+impl<const N: usize> Dopri5<N> {
     #[inline]
-    fn attempt(
+    /// One trial step from (t, y) with f(t, y) = `f0`: y₁ and the scaled error norm.
+    fn attempt<S: OdeSystem<N>>(
         &mut self,
-        f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        f: &mut Rhs<'_, S, N>,
         t: f64,
         y: &[f64; N],
         f0: &[f64; N],
@@ -94,12 +91,18 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
         atol: f64,
     ) -> ([f64; N], f64) {
         self.k[0] = *f0;
+        // The forcing of the six new stages first: it does not depend on the stages.
+        let w: [f64; 7] = std::array::from_fn(|s| match s {
+            0 => 0.0,
+            6 => f.forcing(t + h),
+            _ => f.forcing(t + C[s] * h),
+        });
         for s in 1..6 {
             let ys = combine(y, h, &A[s][..s], &self.k);
-            self.k[s] = f(t + C[s] * h, &ys);
+            self.k[s] = f.eval_forced(t + C[s] * h, &ys, w[s]);
         }
         let y1 = combine(y, h, &A[6], &self.k);
-        self.k[6] = f(t + h, &y1);
+        self.k[6] = f.eval_forced(t + h, &y1, w[6]);
         let mut err = [0.0; N];
         for i in 0..N {
             let mut e = 0.0;
@@ -110,20 +113,47 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
         }
         (y1, error_norm(&err, y, &y1, rtol, atol))
     }
+}
+
+impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
+    const ORDER: f64 = 5.0;
+    const CONTROLLER: Controller = Controller::HairerPi { beta: 0.04 };
+    const FAC_MIN: f64 = 0.2;
+    const FAC_MAX: f64 = 10.0;
 
     #[inline]
-    fn end_derivative(
+    fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
+        pairs: &mut [&mut Self; K],
+        fs: &mut [&mut Rhs<'_, S, N>; K],
+        trials: &[Trial<'_, N>; K],
+    ) -> [([f64; N], f64); K] {
+        // One lane after the other: DOPRI5 is not the study path.
+        std::array::from_fn(|c| {
+            let Trial {
+                t,
+                y,
+                f0,
+                h,
+                rtol,
+                atol,
+            } = trials[c];
+            pairs[c].attempt(fs[c], t, y, f0, h, rtol, atol)
+        })
+    }
+
+    #[inline]
+    fn end_derivative<S: OdeSystem<N>>(
         &mut self,
-        _f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        _f: &mut Rhs<'_, S, N>,
         _t: f64,
         _y1: &[f64; N],
     ) -> [f64; N] {
         self.k[6]
     }
 
-    fn prepare_dense(
+    fn prepare_dense<S: OdeSystem<N>>(
         &mut self,
-        _f: &mut impl FnMut(f64, &[f64; N]) -> [f64; N],
+        _f: &mut Rhs<'_, S, N>,
         _t: f64,
         y: &[f64; N],
         y1: &[f64; N],

@@ -18,6 +18,13 @@
 //! times smaller; if the step size then underflows, the run ends with the reason that
 //! caused the rejections. Everything is sequential and allocation-free per step, so
 //! equal inputs give bit-identical outputs.
+//!
+//! Each evaluation of a DEA right-hand side waits on the one before (a ln, then exps,
+//! then a division), so one run leaves most of the processor idle.
+//! [`solve_marked_pair`] advances two independent DOP853 runs in lockstep, stage by
+//! stage, and the processor overlaps their chains: about 1.4× the throughput on one
+//! thread, with each run's arithmetic — and so its bits — exactly those of the run
+//! alone. The studies run their cases this way ([`crate::study::run`]).
 
 // Index loops over stages and state components mirror the method tableaux.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
@@ -44,6 +51,22 @@ pub trait OdeSystem<const N: usize> {
 
     /// f(t, y), using the smooth formula of `piece`.
     fn rhs(&self, t: f64, y: &[f64; N], piece: Self::Piece) -> [f64; N];
+
+    /// The part of f that depends on t alone (for the DEA models: the normalised
+    /// drive w(t)), on `piece`. The adaptive solvers compute it for all stages of a
+    /// step before the first stage, so that it runs alongside the chain of dependent
+    /// stage evaluations instead of lengthening each of them. Default: 0 (unused).
+    #[inline(always)]
+    fn forcing(&self, _t: f64, _piece: Self::Piece) -> f64 {
+        0.0
+    }
+
+    /// f(t, y) given `w` = [`OdeSystem::forcing`]`(t, piece)`; must equal
+    /// [`OdeSystem::rhs`] bit for bit. Default: `rhs` (ignoring `w`).
+    #[inline(always)]
+    fn rhs_forced(&self, t: f64, y: &[f64; N], piece: Self::Piece, _w: f64) -> [f64; N] {
+        self.rhs(t, y, piece)
+    }
 
     /// `Some(reason)` when `y` is outside the domain where the system is defined.
     fn check(&self, y: &[f64; N]) -> Option<FailureKind>;
@@ -177,6 +200,13 @@ impl FromStr for Method {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
         let lower = s.trim().to_ascii_lowercase();
+        if lower.starts_with("dprkn") {
+            return Err(Error::invalid(
+                "solver",
+                s,
+                "the DPRKN (Runge–Kutta–Nyström) methods integrate q″ = f(t, q) only, and every deasim model's acceleration depends on λ̇ (Eq. (19)'s (3/2)λ̇²/(λ(1 + 2Aλ³)) term of the stretch-dependent mass; damping and viscoelasticity add more), so they would give wrong answers here; use dop853 (the library offers them for special systems as deasim::solver::nystrom)",
+            ));
+        }
         Method::ALL
             .into_iter()
             .find(|m| m.name() == lower)
@@ -364,14 +394,7 @@ pub fn solve_marked<S: OdeSystem<N>, const N: usize>(
 ) -> Result<Solution<N>> {
     settings.validate()?;
     require_positive("duration", end)?;
-    let mut marks: Vec<f64> = marks
-        .iter()
-        .copied()
-        .filter(|m| m.is_finite() && (0.0..=end).contains(m))
-        .collect();
-    marks.sort_by(f64::total_cmp);
-    marks.dedup();
-    let marks = Marks::new(marks);
+    let marks = Marks::new(sorted_marks(marks, end));
     Ok(match settings.method {
         Method::Rk4 => rk4::integrate(system, y0, end, grid, settings, marks)?,
         Method::Dopri5 => {
@@ -381,6 +404,49 @@ pub fn solve_marked<S: OdeSystem<N>, const N: usize>(
             adaptive::integrate::<dop853::Dop853<N>, S, N>(system, y0, end, grid, settings, marks)
         }
     })
+}
+
+/// [`solve_marked`] for two independent runs of one system type on one thread: with
+/// [`Method::Dop853`] in both, their trial steps advance in lockstep, stage by stage,
+/// so that the processor overlaps the two chains of dependent evaluations (each
+/// evaluation waits on the previous one's ln and exp; two independent chains fill
+/// the pipeline). Each run's arithmetic is exactly that of [`solve_marked`]: the
+/// results are bit for bit the same as two separate calls, only sooner.
+pub fn solve_marked_pair<S: OdeSystem<N>, const N: usize>(
+    a: (&S, [f64; N], f64, OutputGrid, &SolverSettings, &[f64]),
+    b: (&S, [f64; N], f64, OutputGrid, &SolverSettings, &[f64]),
+) -> [Result<Solution<N>>; 2] {
+    let both_dop853 = a.4.method == Method::Dop853 && b.4.method == Method::Dop853;
+    let prepare = |p: &(&S, [f64; N], f64, OutputGrid, &SolverSettings, &[f64])| -> Result<Marks> {
+        p.4.validate()?;
+        require_positive("duration", p.2)?;
+        Ok(Marks::new(sorted_marks(p.5, p.2)))
+    };
+    match (both_dop853, prepare(&a), prepare(&b)) {
+        (true, Ok(ma), Ok(mb)) => {
+            let [sa, sb] = adaptive::integrate_pair::<dop853::Dop853<N>, S, N>(
+                (a.0, a.1, a.2, a.3, a.4, ma),
+                (b.0, b.1, b.2, b.3, b.4, mb),
+            );
+            [Ok(sa), Ok(sb)]
+        }
+        _ => [
+            solve_marked(a.0, a.1, a.2, a.3, a.4, a.5),
+            solve_marked(b.0, b.1, b.2, b.3, b.4, b.5),
+        ],
+    }
+}
+
+/// The mark times in [0, end], sorted, without repeats.
+fn sorted_marks(marks: &[f64], end: f64) -> Vec<f64> {
+    let mut marks: Vec<f64> = marks
+        .iter()
+        .copied()
+        .filter(|m| m.is_finite() && (0.0..=end).contains(m))
+        .collect();
+    marks.sort_by(f64::total_cmp);
+    marks.dedup();
+    marks
 }
 
 /// The mark times still to be recorded, and the observations made.

@@ -504,10 +504,19 @@ mod tests {
         let y0 = [1.0, 0.3];
         fn check<P: adaptive::EmbeddedPair<2>>(sys: &Harmonic, y0: [f64; 2]) {
             let mut pair = P::default();
-            let mut f = |t: f64, y: &[f64; 2]| sys.rhs(t, y, ());
+            let mut f = adaptive::Rhs::new(sys, ());
             let h = 0.05;
-            let f0 = f(0.0, &y0);
-            let (y1, _) = pair.attempt(&mut f, 0.0, &y0, &f0, h, 1e-10, 1e-12);
+            let f0 = f.eval(0.0, &y0);
+            let trial = [adaptive::Trial {
+                t: 0.0,
+                y: &y0,
+                f0: &f0,
+                h,
+                rtol: 1e-10,
+                atol: 1e-12,
+            }];
+            let [(y1, _)] =
+                P::attempt_lanes::<Harmonic, 1>(&mut [&mut pair], &mut [&mut f], &trial);
             let f1 = pair.end_derivative(&mut f, h, &y1);
             pair.prepare_dense(&mut f, 0.0, &y0, &y1, &f1, h);
             for i in 0..2 {

@@ -1,0 +1,193 @@
+//! Sweep benchmarks (issue 13), each reported as a ratio to the C reference loop
+//! measured in the same run, since machines are noisy.
+//!
+//! `cargo bench -p deasim --bench sweep`. The reference is `benches/c/rk4.c`: the
+//! paper's baseline run by classical RK4 at Δt = 1e-5 s (2,000,000 evaluations of
+//! Eq. (19), one log and one exp per Ogden term), built here with `$CC` (default `cc`)
+//! at -O3. The benchmarks:
+//!
+//! - `c_rk4_baseline`: that loop;
+//! - `released_case`: one costly case of the released paper study (L₀ = 5 mm,
+//!   λₚ = 2, 10 kV, 10 Hz, 5 s, DOP853 at the studies' tolerances);
+//! - `released_case_pair`: the same case and its λₚ = 1.9 neighbour in lockstep on
+//!   one thread (`simulate_pair`);
+//! - `paper_released_study`: the 151 cases of `deasim study paper --preload released`;
+//! - `table_a1_corners`: the 2⁷ = 128 corners of Table A1 (dead load).
+//!
+//! Studies run on all cores through [`deasim::study::run`], as the CLI runs them.
+//! After the measurements a table lists each one's mean time, its ratio to the C
+//! loop and its right-hand-side evaluations.
+
+use criterion::Criterion;
+use deasim::model::{Geometry, Preload};
+use deasim::simulate::{simulate, simulate_pair, Case};
+use deasim::study::{self, PlannedCase, Study};
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
+
+/// The corners of Table A1 (the study file of issue 13).
+const CORNERS: &str = r#"
+name = "Table A1 corners"
+[baseline]
+preload = "dead-load"
+[vary]
+mode = "factorial"
+length = ["5mm", "40mm"]
+thickness = ["0.2mm", "1.0mm"]
+voltage = ["1kV", "10kV"]
+waveform = ["sine", "square"]
+frequency = ["0.2Hz", "30Hz"]
+material = ["VHB4910", "PDMS-SC2"]
+prestretch = [1.2, 2.0]
+"#;
+
+/// Builds the C reference loop into the target directory; `None` (with a note) when
+/// no C compiler is found.
+fn c_reference() -> Option<PathBuf> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/c/rk4.c");
+    let out_dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+    let bin = out_dir.join("rk4-reference");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = Command::new(&cc)
+        .args(["-O3", "-o"])
+        .arg(&bin)
+        .arg(&src)
+        .arg("-lm")
+        .status();
+    match built {
+        Ok(s) if s.success() => Some(bin),
+        other => {
+            eprintln!(
+                "no C reference: `{cc} -O3 {}` failed ({other:?})",
+                src.display()
+            );
+            None
+        }
+    }
+}
+
+/// Runs the C loop `repeats` times; the total of its own timings.
+fn run_c(bin: &Path, repeats: u64) -> Duration {
+    let out = Command::new(bin)
+        .arg(repeats.to_string())
+        .output()
+        .expect("the C reference runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let total: f64 = text
+        .split_whitespace()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .expect("the C reference prints its times");
+    Duration::from_secs_f64(total)
+}
+
+fn released_case(prestretch: f64) -> Case {
+    let mut case = Case::paper_baseline();
+    case.preload = Preload::Released;
+    case.prestretch = prestretch;
+    case.geometry = Geometry::new(0.005, 0.001).expect("valid geometry");
+    case.solver.rtol = study::STUDY_RTOL;
+    case.solver.atol = study::STUDY_ATOL;
+    case
+}
+
+fn plan(study: &Study) -> Vec<PlannedCase> {
+    study.plan().expect("the study plans")
+}
+
+fn run_study(cases: &[PlannedCase]) -> Vec<study::CaseOutcome> {
+    study::run(cases, 0, &|_| false, &|_| ()).expect("the study runs")
+}
+
+fn evaluations(outcomes: &[study::CaseOutcome]) -> u64 {
+    outcomes
+        .iter()
+        .filter_map(|o| o.simulation.as_ref())
+        .map(|s| s.stats.rhs_evaluations)
+        .sum()
+}
+
+fn main() {
+    let mut c = Criterion::default()
+        .configure_from_args()
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    let reference = c_reference();
+    let released = plan(&Study::paper(Preload::Released));
+    let corners =
+        plan(&Study::from_toml_str(CORNERS, Path::new("corners.toml")).expect("the corners parse"));
+    let (one, two) = (released_case(2.0), released_case(1.9));
+    let mut evals: Vec<(&str, u64)> = vec![("c_rk4_baseline", 2_000_000)];
+    let one_evals = simulate(&one).expect("runs").stats.rhs_evaluations;
+    let two_evals = simulate(&two).expect("runs").stats.rhs_evaluations;
+    evals.push(("released_case", one_evals));
+    evals.push(("released_case_pair", one_evals + two_evals));
+
+    let mut g = c.benchmark_group("sweep");
+    if let Some(bin) = &reference {
+        g.bench_function("c_rk4_baseline", |b| b.iter_custom(|n| run_c(bin, n)));
+    }
+    g.bench_function("released_case", |b| {
+        b.iter(|| simulate(black_box(&one)).expect("runs"))
+    });
+    g.bench_function("released_case_pair", |b| {
+        b.iter(|| simulate_pair(black_box(&one), black_box(&two)))
+    });
+    let mut study_evals = Vec::new();
+    g.bench_function("paper_released_study", |b| {
+        b.iter(|| study_evals.push(evaluations(&run_study(black_box(&released)))))
+    });
+    evals.push(("paper_released_study", study_evals[0]));
+    study_evals.clear();
+    g.bench_function("table_a1_corners", |b| {
+        b.iter(|| study_evals.push(evaluations(&run_study(black_box(&corners)))))
+    });
+    evals.push(("table_a1_corners", study_evals[0]));
+    g.finish();
+    c.final_summary();
+    report(&evals, reference.is_some());
+}
+
+/// Criterion's mean of a benchmark of the group `sweep`, s.
+fn mean_seconds(id: &str) -> Option<f64> {
+    let dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+    let text =
+        std::fs::read_to_string(dir.join(format!("criterion/sweep/{id}/new/estimates.json")))
+            .ok()?;
+    // {"mean":{"confidence_interval":{...},"point_estimate":<ns>,...
+    let mean = text.split("\"mean\"").nth(1)?;
+    let value = mean.split("\"point_estimate\":").nth(1)?;
+    let end = value.find([',', '}'])?;
+    value[..end].trim().parse::<f64>().ok().map(|ns| ns * 1e-9)
+}
+
+fn report(evals: &[(&str, u64)], with_reference: bool) {
+    let c = if with_reference {
+        mean_seconds("c_rk4_baseline")
+    } else {
+        None
+    };
+    println!(
+        "\n{:<22} {:>12} {:>14} {:>16} {:>10}",
+        "benchmark", "mean (s)", "evaluations", "ns/evaluation", "× C loop"
+    );
+    for (id, n) in evals {
+        let Some(t) = mean_seconds(id) else { continue };
+        let ratio = c.map_or("—".to_string(), |c| format!("{:.1}", t / c));
+        println!(
+            "{id:<22} {t:>12.4} {n:>14} {:>16.1} {ratio:>10}",
+            t * 1e9 / *n as f64
+        );
+    }
+    println!(
+        "(studies run on {} threads; ns/evaluation is wall time per evaluation)",
+        rayon::current_num_threads()
+    );
+}

@@ -1,0 +1,129 @@
+//! Two runs in lockstep on one thread (`solve_marked_pair`, `simulate_pair`, and the
+//! study engine that uses them) give bit for bit what each run gives alone: the
+//! interleaving may only change when results arrive, never what they are.
+
+use deasim::case::{CaseBuilder, RawValue};
+use deasim::material::{ConstitutiveLaw, Material, Ogden};
+use deasim::simulate::{simulate, simulate_pair, Case};
+use deasim::solver::test_systems::SquareForced;
+use deasim::solver::{solve_marked, solve_marked_pair, Method, OutputGrid, SolverSettings};
+
+fn case(pairs: &[(&str, &str)]) -> Case {
+    let mut b = CaseBuilder::new();
+    for (k, v) in pairs {
+        b.set(k, &RawValue::Text(v.to_string()), None).unwrap();
+    }
+    b.build().unwrap()
+}
+
+/// Everything a simulation reports, compared exactly (f64 bits through `==` on the
+/// whole structure; NaN never appears in a completed run's outputs).
+fn assert_same(a: &deasim::simulate::Simulation, b: &deasim::simulate::Simulation) {
+    assert_eq!(a, b);
+    assert_eq!(a.stats, b.stats);
+}
+
+#[test]
+fn paired_solutions_are_those_of_each_run_alone() {
+    let dop = SolverSettings {
+        method: Method::Dop853,
+        rtol: 1e-9,
+        atol: 1e-11,
+        ..SolverSettings::default()
+    };
+    // Different lengths, marks and grids; a square drive steps onto its jumps.
+    let a = SquareForced {
+        omega: 2.0 * std::f64::consts::PI * 3.0,
+        force: 1.0,
+        freq: 1.7,
+    };
+    let b = SquareForced {
+        omega: 2.0 * std::f64::consts::PI * 11.0,
+        force: -0.4,
+        freq: 0.3,
+    };
+    let (ga, gb) = (
+        OutputGrid::covering(2.0, 0.01).unwrap(),
+        OutputGrid::covering(0.7, 0.003).unwrap(),
+    );
+    let (ma, mb) = ([0.5, 1.25, 2.0], [0.1]);
+    let [pa, pb] = solve_marked_pair(
+        (&a, a.initial_state(), 2.0, ga, &dop, &ma),
+        (&b, b.initial_state(), 0.7, gb, &dop, &mb),
+    );
+    let alone_a = solve_marked(&a, a.initial_state(), 2.0, ga, &dop, &ma).unwrap();
+    let alone_b = solve_marked(&b, b.initial_state(), 0.7, gb, &dop, &mb).unwrap();
+    assert_eq!(pa.unwrap(), alone_a);
+    assert_eq!(pb.unwrap(), alone_b);
+    // Other methods and bad settings take the separate path, with its errors.
+    let rk4 = SolverSettings::paper_rk4();
+    let [pa, pb] = solve_marked_pair(
+        (&a, a.initial_state(), 2.0, ga, &rk4, &ma),
+        (&b, b.initial_state(), 0.7, gb, &dop, &mb),
+    );
+    assert_eq!(
+        pa.unwrap(),
+        solve_marked(&a, a.initial_state(), 2.0, ga, &rk4, &ma).unwrap()
+    );
+    assert_eq!(pb.unwrap(), alone_b);
+    let bad = SolverSettings {
+        rtol: f64::NAN,
+        ..dop
+    };
+    let [pa, pb] = solve_marked_pair(
+        (&a, a.initial_state(), 2.0, ga, &bad, &ma),
+        (&b, b.initial_state(), 0.7, gb, &dop, &mb),
+    );
+    assert_eq!(
+        pa.unwrap_err().to_string(),
+        solve_marked(&a, a.initial_state(), 2.0, ga, &bad, &ma)
+            .unwrap_err()
+            .to_string()
+    );
+    assert_eq!(pb.unwrap(), alone_b);
+}
+
+#[test]
+fn paired_simulations_are_those_of_each_case_alone() {
+    let released = case(&[
+        ("preload", "released"),
+        ("prestretch", "2"),
+        ("length", "10mm"),
+        ("duration", "0.3s"),
+    ]);
+    let square = case(&[
+        ("waveform", "square"),
+        ("frequency", "7Hz"),
+        ("voltage", "6kV"),
+        ("duration", "0.4s"),
+    ]);
+    // Past pull-in: a neo-Hookean film collapses, one lane ends long before the other.
+    let mut collapsing = case(&[
+        ("voltage", "30kV"),
+        ("waveform", "dc"),
+        ("prestretch", "1"),
+        ("duration", "0.2s"),
+    ]);
+    let law = ConstitutiveLaw::Ogden(Ogden::new(&[2.0e4], &[2.0]).unwrap());
+    collapsing.material = Material::new("soft", 1000.0, 4.7, 8.85e-12, law).unwrap();
+    let damped = case(&[("damping_ratio", "0.05"), ("duration", "0.2s")]);
+    let rk4 = case(&[("solver", "rk4"), ("duration", "0.05s")]);
+    let all = [&released, &square, &collapsing, &damped, &rk4];
+    for a in all {
+        for b in all {
+            let [pa, pb] = simulate_pair(a, b);
+            assert_same(&pa.unwrap(), &simulate(a).unwrap());
+            assert_same(&pb.unwrap(), &simulate(b).unwrap());
+        }
+    }
+    assert!(!simulate(&collapsing).unwrap().status.is_ok());
+    // An invalid case keeps its own error; its partner runs as alone.
+    let mut invalid = released.clone();
+    invalid.output_step = -1.0;
+    let [pa, pb] = simulate_pair(&invalid, &square);
+    assert_eq!(
+        pa.unwrap_err().to_string(),
+        simulate(&invalid).unwrap_err().to_string()
+    );
+    assert_same(&pb.unwrap(), &simulate(&square).unwrap());
+}
