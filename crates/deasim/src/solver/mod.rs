@@ -18,6 +18,10 @@
 //! times smaller; if the step size then underflows, the run ends with the reason that
 //! caused the rejections. Everything is sequential and allocation-free per step, so
 //! equal inputs give bit-identical outputs.
+//!
+//! [`nystrom`] adds Runge–Kutta–Nyström pairs (DPRKN6, DPRKN8, DPRKN12) for special
+//! second-order systems q″ = f(t, q) whose acceleration does not depend on the velocity
+//! — a library capability, not for the DEA models (their accelerations all do).
 
 // Index loops over stages and state components mirror the method tableaux.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
@@ -25,6 +29,7 @@
 mod adaptive;
 mod dop853;
 mod dopri5;
+pub mod nystrom;
 mod rk4;
 
 use crate::error::{require_positive, Error, Result};

@@ -1,0 +1,863 @@
+//! Runge–Kutta–Nyström solvers for special second-order systems q″ = f(t, q).
+//!
+//! The acceleration may depend on time and position but **not on the velocity**. For
+//! such systems an s-stage RKN pair advances (q₀, q₀′) at t₀ by a step h with
+//!
+//! - kᵢ = f(t₀ + cᵢh, q₀ + cᵢh q₀′ + h² Σⱼ aᵢⱼ kⱼ), i = 1…s (explicit: j < i),
+//! - q₁ = q₀ + h q₀′ + h² Σᵢ bᵢ kᵢ,
+//! - q₁′ = q₀′ + h Σᵢ b′ᵢ kᵢ,
+//!
+//! and a second, embedded set of weights (b̂, b̂′) of lower order gives the error
+//! estimate eq = h² Σ (bᵢ − b̂ᵢ) kᵢ, ev = h Σ (b′ᵢ − b̂′ᵢ) kᵢ. Three pairs of Dormand,
+//! El-Mikkawy and Prince are implemented ([`NystromMethod`]):
+//!
+//! | method | orders | stages | evaluations a step | dense output |
+//! | --- | --- | --- | --- | --- |
+//! | DPRKN6 = RKN6(4)6FD (Comput. Math. Appl. 13 (1987) 937) | 6 (4) | 6, FSAL | 5 | its own: q order 6, q′ order 5 |
+//! | DPRKN8 = RKN8(6)9FM (IMA J. Numer. Anal. 7 (1987) 423; corr. 11 (1991) 297) | 8 (6) | 9, FSAL | 8 | quintic Hermite |
+//! | DPRKN12 = RKN12(10)17M (same paper) | 12 (10) | 17 | 17 | quintic Hermite |
+//!
+//! The coefficients are generated (`tableaux.rs`) from exact rationals that a script
+//! checks against every order condition (`crates/deasim/tests/data/nystrom/`): DPRKN6
+//! and DPRKN8 satisfy them exactly, DPRKN12's published rationals to within 2·10⁻⁵³.
+//!
+//! **Step-size control.** A step is accepted when the scaled RMS norm over the 2N
+//! components of (eq, ev), each divided by atol + rtol·max(|y₀|, |y₁|) (y = q or q′),
+//! is at most 1 — the norm of the first-order solvers. The next step is
+//! h·clamp(0.9·err^(−1/(p̂+1)), 0.2, 5) with p̂ the embedded order; after a rejection the
+//! step may not grow. A stage outside the system's domain
+//! ([`SecondOrderSystem::check`], or NaN) rejects the step and retries it four times
+//! smaller; a step size that underflows ends the run with that reason. The initial
+//! step is Hairer's guess for the equivalent first-order system. A fixed-step mode
+//! ([`NystromSettings::fixed_step`]) takes ⌈end/Δt⌉ equal steps.
+//!
+//! **Dense output** onto the [`OutputGrid`] ([`DenseOutput`]): DPRKN6 uses its continuous
+//! extension q(t₀ + θh) = q₀ + θh (q₀′ + θh Σ bᵢ(θ) kᵢ) (local error O(h⁷)) and its
+//! derivative (O(h⁶)). DPRKN8 and DPRKN12 have no published extension: by default each
+//! output time inside a step gets a fresh step of the method from the step's start
+//! (full order, s − 1 evaluations a point); the free alternative, the quintic Hermite
+//! interpolant of (q, q′, q″) at both ends of the step, is only O(h⁶) in q and O(h⁵) in
+//! q′ locally — at DPRKN12's large steps (h ≈ 0.7 for the unit oscillator at rtol
+//! 1e-10) its error is ~1e-4 where the steps' ends are good to 1e-13.
+//!
+//! **Not for the DEA models.** An RKN method applied to an acceleration that depends on
+//! q′ is simply wrong (the stages never see the velocity). Every DEA model of this
+//! crate has such a term: Eq. (19)'s (3/2)λ̇²/(λ(1 + 2Aλ³)) from the stretch-dependent
+//! mass, and damping and viscoelasticity add more. These solvers are a library
+//! capability for special systems (celestial mechanics, undamped oscillators,
+//! wave equations after discretisation in space), not a replacement for
+//! [`crate::solver::solve`].
+//!
+//! Everything is sequential and allocation-free per step (outputs aside); the library
+//! never prints.
+
+#[rustfmt::skip]
+mod tableaux;
+
+use super::{Failure, FailureKind, OutputGrid, SolverStats, Termination, MAX_RTOL};
+use crate::error::{require_positive, Error, Result};
+use std::fmt;
+use std::str::FromStr;
+
+/// A special second-order system q″ = f(t, q) with a fixed-size position.
+pub trait SecondOrderSystem<const N: usize> {
+    /// The acceleration f(t, q) (it may not depend on the velocity).
+    fn acceleration(&self, t: f64, q: &[f64; N]) -> [f64; N];
+
+    /// `Some(reason)` when the position `q` is outside the domain where the system is
+    /// defined. Default: every finite position is admissible (non-finite stage values
+    /// are caught by the solver itself).
+    fn check(&self, _q: &[f64; N]) -> Option<FailureKind> {
+        None
+    }
+}
+
+/// The Runge–Kutta–Nyström pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NystromMethod {
+    /// Dormand & Prince RKN6(4)6FD, FSAL, with its 6th-order continuous extension.
+    Dprkn6,
+    /// Dormand, El-Mikkawy & Prince RKN8(6)9FM, FSAL.
+    Dprkn8,
+    /// Dormand, El-Mikkawy & Prince RKN12(10)17M.
+    Dprkn12,
+}
+
+impl NystromMethod {
+    /// All methods.
+    pub const ALL: [NystromMethod; 3] = [
+        NystromMethod::Dprkn6,
+        NystromMethod::Dprkn8,
+        NystromMethod::Dprkn12,
+    ];
+
+    /// The name used in files and on command lines (`dprkn6`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            NystromMethod::Dprkn6 => "dprkn6",
+            NystromMethod::Dprkn8 => "dprkn8",
+            NystromMethod::Dprkn12 => "dprkn12",
+        }
+    }
+
+    /// The order of the propagated solution (q and q′).
+    pub fn order(self) -> u32 {
+        match self {
+            NystromMethod::Dprkn6 => tableaux::DPRKN6.order,
+            NystromMethod::Dprkn8 => tableaux::DPRKN8.order,
+            NystromMethod::Dprkn12 => tableaux::DPRKN12.order,
+        }
+    }
+
+    /// The order of the embedded solution behind the error estimate.
+    pub fn embedded_order(self) -> u32 {
+        match self {
+            NystromMethod::Dprkn6 => tableaux::DPRKN6.embedded_order,
+            NystromMethod::Dprkn8 => tableaux::DPRKN8.embedded_order,
+            NystromMethod::Dprkn12 => tableaux::DPRKN12.embedded_order,
+        }
+    }
+
+    /// Acceleration evaluations per accepted step (FSAL pairs reuse their last stage).
+    pub fn evaluations_per_step(self) -> u32 {
+        match self {
+            NystromMethod::Dprkn6 => 5,
+            NystromMethod::Dprkn8 => 8,
+            NystromMethod::Dprkn12 => 17,
+        }
+    }
+}
+
+impl fmt::Display for NystromMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for NystromMethod {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        let lower = s.trim().to_ascii_lowercase();
+        NystromMethod::ALL
+            .into_iter()
+            .find(|m| m.name() == lower)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "nystrom method",
+                    s,
+                    "expected one of dprkn6, dprkn8, dprkn12",
+                )
+            })
+    }
+}
+
+/// Method and settings of [`solve_second_order`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NystromSettings {
+    /// The pair.
+    pub method: NystromMethod,
+    /// Relative tolerance (adaptive mode).
+    pub rtol: f64,
+    /// Absolute tolerance (adaptive mode), in the units of q and of q′ alike.
+    pub atol: f64,
+    /// Largest number of steps (accepted and rejected) before giving up.
+    pub max_steps: u64,
+    /// `Some(Δt)`: no error control, ⌈end/Δt⌉ equal steps of end/⌈end/Δt⌉ ≤ Δt
+    /// (rtol and atol are then ignored). `None`: adaptive steps.
+    pub fixed_step: Option<f64>,
+    /// How output times inside a step are filled in.
+    pub dense: DenseOutput,
+}
+
+/// How [`solve_second_order`] fills in output times that fall inside a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum DenseOutput {
+    /// DPRKN6: its continuous extension; DPRKN8 and DPRKN12: [`DenseOutput::Restep`].
+    #[default]
+    Auto,
+    /// The step's interpolant, free of evaluations: DPRKN6's continuous extension
+    /// (local error O(h⁷) in q, O(h⁶) in q′), for DPRKN8 and DPRKN12 the quintic
+    /// Hermite interpolant of (q, q′, q″) at both ends (O(h⁶) and O(h⁵): far below the
+    /// methods' own accuracy at their large steps — for plots, not for measurements).
+    Interpolant,
+    /// A fresh step of the method from the step's start to each output time: the
+    /// method's full order, at s − 1 evaluations per output point inside a step.
+    Restep,
+}
+
+impl Default for NystromSettings {
+    /// DPRKN12, adaptive, rtol = 1e-11, atol = 1e-13 (the first-order solvers' default
+    /// tolerances), [`DenseOutput::Auto`].
+    fn default() -> Self {
+        NystromSettings {
+            method: NystromMethod::Dprkn12,
+            rtol: 1e-11,
+            atol: 1e-13,
+            max_steps: 100_000_000,
+            fixed_step: None,
+            dense: DenseOutput::Auto,
+        }
+    }
+}
+
+impl NystromSettings {
+    /// Adaptive stepping with `method` at the given tolerances.
+    pub fn adaptive(method: NystromMethod, rtol: f64, atol: f64) -> Self {
+        NystromSettings {
+            method,
+            rtol,
+            atol,
+            ..Default::default()
+        }
+    }
+
+    /// Fixed steps of at most `dt` with `method`.
+    pub fn fixed(method: NystromMethod, dt: f64) -> Self {
+        NystromSettings {
+            method,
+            fixed_step: Some(dt),
+            ..Default::default()
+        }
+    }
+
+    /// Checks 10ε ≤ rtol ≤ [`MAX_RTOL`], atol finite and > 0 (adaptive mode), Δt finite
+    /// and > 0 (fixed mode), and max_steps ≥ 1.
+    pub fn validate(&self) -> Result<()> {
+        match self.fixed_step {
+            Some(dt) => {
+                require_positive("fixed_step", dt)?;
+            }
+            None => {
+                require_positive("atol", self.atol)?;
+                if !(self.rtol.is_finite()
+                    && self.rtol >= 10.0 * f64::EPSILON
+                    && self.rtol <= MAX_RTOL)
+                {
+                    return Err(Error::out_of_range(
+                        "rtol",
+                        self.rtol,
+                        &format!("must be in [2.2e-15, {MAX_RTOL:e}] (at least ten times machine epsilon)"),
+                    ));
+                }
+            }
+        }
+        if self.max_steps == 0 {
+            return Err(Error::out_of_range("max_steps", 0.0, "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Time, position and velocity together.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseState<const N: usize> {
+    /// t.
+    pub time: f64,
+    /// q(t).
+    pub position: [f64; N],
+    /// q′(t).
+    pub velocity: [f64; N],
+}
+
+/// The result of [`solve_second_order`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SecondOrderSolution<const N: usize> {
+    /// Output times (a prefix of the grid when the run failed).
+    pub times: Vec<f64>,
+    /// q at `times`.
+    pub positions: Vec<[f64; N]>,
+    /// q′ at `times`.
+    pub velocities: Vec<[f64; N]>,
+    /// How the run ended; a [`Failure`]'s `state` is the last admissible *position*
+    /// (its velocity is in [`SecondOrderSolution::last`]).
+    pub termination: Termination<N>,
+    /// The state where the run ended: at the final time (a step end, so at the method's
+    /// full accuracy), or the last admissible state of a failed run.
+    pub last: PhaseState<N>,
+    /// Work counters (`rhs_evaluations` counts acceleration evaluations).
+    pub stats: SolverStats,
+}
+
+/// Integrates q″ = f(t, q) from q(0) = `q0`, q′(0) = `v0` to t = `end`, reporting q and
+/// q′ on `grid` (see the module docs for the method and its limits).
+///
+/// Errors (typed, before any step): invalid settings, `end` not finite and > 0, a
+/// non-finite initial state, or a grid reaching beyond `end`. A run that starts and
+/// then leaves the system's domain or exhausts its step budget is not an error: it
+/// ends with [`Termination::Failed`].
+pub fn solve_second_order<S: SecondOrderSystem<N>, const N: usize>(
+    system: &S,
+    q0: [f64; N],
+    v0: [f64; N],
+    end: f64,
+    grid: OutputGrid,
+    settings: &NystromSettings,
+) -> Result<SecondOrderSolution<N>> {
+    settings.validate()?;
+    require_positive("duration", end)?;
+    require_positive("output_step", grid.step)?;
+    if grid.len == 0 {
+        return Err(Error::out_of_range(
+            "output points",
+            0.0,
+            "must be at least 1",
+        ));
+    }
+    let last_output = grid.time(grid.len - 1);
+    if last_output > end + 1e-9 * grid.step {
+        return Err(Error::out_of_range(
+            "output grid",
+            last_output,
+            &format!(
+                "must end at or before the final time {}",
+                crate::error::number(end)
+            ),
+        ));
+    }
+    for (name, x) in [("initial position", &q0), ("initial velocity", &v0)] {
+        if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
+            return Err(Error::out_of_range(name, *bad, "must be finite"));
+        }
+    }
+    let run = Run {
+        sys: system,
+        end,
+        grid,
+        settings,
+    };
+    Ok(match settings.method {
+        NystromMethod::Dprkn6 => run.integrate(
+            &tableaux::DPRKN6,
+            Some((&tableaux::DPRKN6_DENSE_B, &tableaux::DPRKN6_DENSE_BP)),
+            q0,
+            v0,
+        ),
+        NystromMethod::Dprkn8 => run.integrate(&tableaux::DPRKN8, None, q0, v0),
+        NystromMethod::Dprkn12 => run.integrate(&tableaux::DPRKN12, None, q0, v0),
+    })
+}
+
+/// An explicit RKN pair with s stages (generated in `tableaux.rs`).
+struct Tableau<const S: usize> {
+    order: u32,
+    embedded_order: u32,
+    /// The last stage is f(t₀ + h, q₁) (so it is the next step's first).
+    fsal: bool,
+    c: [f64; S],
+    a: [[f64; S]; S],
+    b: [f64; S],
+    bp: [f64; S],
+    /// b − b̂ (computed exactly, then rounded).
+    e: [f64; S],
+    /// b′ − b̂′.
+    ep: [f64; S],
+}
+
+/// A continuous extension: the θ⁰…θ⁴ coefficients of bᵢ(θ) and b′ᵢ(θ), one row a stage.
+type Dense = (&'static [[f64; 5]], &'static [[f64; 5]]);
+
+/// An accepted step of length h and what its interpolant needs.
+struct Step<const N: usize, const S: usize> {
+    h: f64,
+    q0: [f64; N],
+    v0: [f64; N],
+    a0: [f64; N],
+    q1: [f64; N],
+    v1: [f64; N],
+    a1: [f64; N],
+}
+
+impl<const N: usize, const S: usize> Step<N, S> {
+    /// (q, q′) at θ ∈ [0, 1].
+    fn dense(&self, theta: f64, k: &[[f64; N]; S], ext: Option<Dense>) -> ([f64; N], [f64; N]) {
+        let h = self.h;
+        let mut q = [0.0; N];
+        let mut v = [0.0; N];
+        match ext {
+            Some((bq, bv)) => {
+                let poly = |c: &[f64; 5]| {
+                    (((c[4] * theta + c[3]) * theta + c[2]) * theta + c[1]) * theta + c[0]
+                };
+                let th = theta * h;
+                for d in 0..N {
+                    let (mut sq, mut sv) = (0.0, 0.0);
+                    for i in 0..S {
+                        sq += poly(&bq[i]) * k[i][d];
+                        sv += poly(&bv[i]) * k[i][d];
+                    }
+                    q[d] = self.q0[d] + th * (self.v0[d] + th * sq);
+                    v[d] = self.v0[d] + th * sv;
+                }
+            }
+            None => {
+                // Quintic Hermite basis on [0, 1] for (q₀, hq₀′, h²q₀″, q₁, hq₁′, h²q₁″).
+                let t = theta;
+                let (t2, t3) = (t * t, t * t * t);
+                let (t4, t5) = (t3 * t, t3 * t2);
+                let w = [
+                    1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5,
+                    t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5,
+                    0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5),
+                    10.0 * t3 - 15.0 * t4 + 6.0 * t5,
+                    -4.0 * t3 + 7.0 * t4 - 3.0 * t5,
+                    0.5 * (t3 - 2.0 * t4 + t5),
+                ];
+                // d/dθ of the basis.
+                let dw = [
+                    -30.0 * t2 + 60.0 * t3 - 30.0 * t4,
+                    1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4,
+                    0.5 * (2.0 * t - 9.0 * t2 + 12.0 * t3 - 5.0 * t4),
+                    30.0 * t2 - 60.0 * t3 + 30.0 * t4,
+                    -12.0 * t2 + 28.0 * t3 - 15.0 * t4,
+                    0.5 * (3.0 * t2 - 8.0 * t3 + 5.0 * t4),
+                ];
+                let hh = h * h;
+                for d in 0..N {
+                    let data = [
+                        self.q0[d],
+                        h * self.v0[d],
+                        hh * self.a0[d],
+                        self.q1[d],
+                        h * self.v1[d],
+                        hh * self.a1[d],
+                    ];
+                    let (mut sq, mut sv) = (0.0, 0.0);
+                    for j in 0..6 {
+                        sq += w[j] * data[j];
+                        sv += dw[j] * data[j];
+                    }
+                    q[d] = sq;
+                    v[d] = sv / h;
+                }
+            }
+        }
+        (q, v)
+    }
+}
+
+struct Run<'a, Sys, const N: usize> {
+    sys: &'a Sys,
+    end: f64,
+    grid: OutputGrid,
+    settings: &'a NystromSettings,
+}
+
+/// Outputs collected so far.
+struct Outputs<const N: usize> {
+    next: usize,
+    times: Vec<f64>,
+    positions: Vec<[f64; N]>,
+    velocities: Vec<[f64; N]>,
+}
+
+impl<const N: usize> Outputs<N> {
+    fn push(&mut self, t: f64, q: [f64; N], v: [f64; N]) {
+        self.times.push(t);
+        self.positions.push(q);
+        self.velocities.push(v);
+        self.next += 1;
+    }
+}
+
+fn finite<const N: usize>(x: &[f64; N]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
+    /// f(t, q), or the reason the position is inadmissible.
+    fn accel(
+        &self,
+        t: f64,
+        q: &[f64; N],
+        evals: &mut u64,
+    ) -> std::result::Result<[f64; N], FailureKind> {
+        if !finite(q) {
+            return Err(FailureKind::NonFinite);
+        }
+        if let Some(kind) = self.sys.check(q) {
+            return Err(kind);
+        }
+        *evals += 1;
+        let a = self.sys.acceleration(t, q);
+        if finite(&a) {
+            Ok(a)
+        } else {
+            Err(FailureKind::NonFinite)
+        }
+    }
+
+    /// One trial step: the stages into `k` (k[0] = a0 given), q₁, q₁′, and the scaled
+    /// error norm (NaN in fixed mode), or the reason a stage was inadmissible.
+    #[allow(clippy::type_complexity)]
+    fn attempt<const S: usize>(
+        &self,
+        tab: &Tableau<S>,
+        t: f64,
+        h: f64,
+        q: &[f64; N],
+        v: &[f64; N],
+        k: &mut [[f64; N]; S],
+        evals: &mut u64,
+    ) -> std::result::Result<([f64; N], [f64; N], f64), FailureKind> {
+        let hh = h * h;
+        for i in 1..S {
+            let mut y = [0.0; N];
+            for d in 0..N {
+                let mut s = 0.0;
+                for j in 0..i {
+                    s += tab.a[i][j] * k[j][d];
+                }
+                y[d] = q[d] + tab.c[i] * h * v[d] + hh * s;
+            }
+            k[i] = self.accel(t + tab.c[i] * h, &y, evals)?;
+        }
+        let mut q1 = [0.0; N];
+        let mut v1 = [0.0; N];
+        let (mut eq, mut ev) = ([0.0; N], [0.0; N]);
+        for d in 0..N {
+            let (mut sb, mut sbp, mut se, mut sep) = (0.0, 0.0, 0.0, 0.0);
+            for i in 0..S {
+                sb += tab.b[i] * k[i][d];
+                sbp += tab.bp[i] * k[i][d];
+                se += tab.e[i] * k[i][d];
+                sep += tab.ep[i] * k[i][d];
+            }
+            q1[d] = q[d] + h * v[d] + hh * sb;
+            v1[d] = v[d] + h * sbp;
+            eq[d] = hh * se;
+            ev[d] = h * sep;
+        }
+        if !(finite(&q1) && finite(&v1)) {
+            return Err(FailureKind::NonFinite);
+        }
+        if let Some(kind) = self.sys.check(&q1) {
+            return Err(kind);
+        }
+        let err = if self.settings.fixed_step.is_some() {
+            f64::NAN
+        } else {
+            let (rtol, atol) = (self.settings.rtol, self.settings.atol);
+            let mut sum = 0.0;
+            for d in 0..N {
+                let sq = atol + rtol * q[d].abs().max(q1[d].abs());
+                let sv = atol + rtol * v[d].abs().max(v1[d].abs());
+                sum += (eq[d] / sq).powi(2) + (ev[d] / sv).powi(2);
+            }
+            (sum / (2 * N) as f64).sqrt()
+        };
+        Ok((q1, v1, err))
+    }
+
+    /// Hairer's initial step for the first-order system y = (q, q′), y′ = (q′, f).
+    fn initial_step(
+        &self,
+        order: u32,
+        q: &[f64; N],
+        v: &[f64; N],
+        a: &[f64; N],
+        evals: &mut u64,
+    ) -> f64 {
+        let (rtol, atol) = (self.settings.rtol, self.settings.atol);
+        let (mut dny, mut dnf) = (0.0, 0.0);
+        for d in 0..N {
+            let (sq, sv) = (atol + rtol * q[d].abs(), atol + rtol * v[d].abs());
+            dny += (q[d] / sq).powi(2) + (v[d] / sv).powi(2);
+            dnf += (v[d] / sq).powi(2) + (a[d] / sv).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(self.end);
+        let mut q1 = *q;
+        for d in 0..N {
+            q1[d] = q[d] + h * v[d];
+        }
+        let Ok(a1) = self.accel(h, &q1, evals) else {
+            return (1e-6f64).min(self.end);
+        };
+        // y′(h) − y′(0) for the Euler step: (h·a, a₁ − a).
+        let mut der2 = 0.0;
+        for d in 0..N {
+            let (sq, sv) = (atol + rtol * q[d].abs(), atol + rtol * v[d].abs());
+            der2 += (h * a[d] / sq).powi(2) + ((a1[d] - a[d]) / sv).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / (order as f64 + 1.0))
+        };
+        let h = (100.0 * h).min(h1).min(self.end);
+        if h.is_finite() && h > 0.0 {
+            h
+        } else {
+            1e-6f64.min(self.end)
+        }
+    }
+
+    fn integrate<const S: usize>(
+        &self,
+        tab: &Tableau<S>,
+        ext: Option<Dense>,
+        q0: [f64; N],
+        v0: [f64; N],
+    ) -> SecondOrderSolution<N> {
+        let end = self.end;
+        let slack = 1e-9 * self.grid.step;
+        let mut out = Outputs {
+            next: 0,
+            times: Vec::with_capacity(self.grid.len),
+            positions: Vec::with_capacity(self.grid.len),
+            velocities: Vec::with_capacity(self.grid.len),
+        };
+        let mut stats = SolverStats::default();
+        let mut evals = 0u64;
+        let (mut t, mut q, mut v) = (0.0f64, q0, v0);
+        macro_rules! finish {
+            ($termination:expr) => {{
+                stats.rhs_evaluations = evals;
+                return SecondOrderSolution {
+                    times: out.times,
+                    positions: out.positions,
+                    velocities: out.velocities,
+                    termination: $termination,
+                    last: PhaseState {
+                        time: t,
+                        position: q,
+                        velocity: v,
+                    },
+                    stats,
+                };
+            }};
+        }
+        macro_rules! fail {
+            ($kind:expr) => {{
+                let failure = Failure {
+                    kind: $kind,
+                    time: t,
+                    state: q,
+                };
+                finish!(Termination::Failed(failure))
+            }};
+        }
+        let mut a = match self.accel(0.0, &q, &mut evals) {
+            Ok(a) => a,
+            Err(kind) => fail!(kind),
+        };
+        out.push(0.0, q, v);
+
+        let fixed = self.settings.fixed_step.map(|dt| {
+            let n = (end / dt - 1e-9).ceil().max(1.0);
+            (n as u64, end / n)
+        });
+        let p_hat = tab.embedded_order as f64;
+        let restep = match self.settings.dense {
+            DenseOutput::Auto => ext.is_none(),
+            DenseOutput::Interpolant => false,
+            DenseOutput::Restep => true,
+        };
+        let mut h = match fixed {
+            Some((_, h)) => h,
+            None => self.initial_step(tab.order, &q, &v, &a, &mut evals),
+        };
+        let mut k = [[0.0; N]; S];
+        let mut steps: u64 = 0;
+        let mut accepted: u64 = 0;
+        let mut rejected_last = false;
+        let mut last_bad: Option<FailureKind> = None;
+        loop {
+            if steps >= self.settings.max_steps {
+                fail!(FailureKind::TooManySteps);
+            }
+            let (h_try, t_new, last_step) = match fixed {
+                Some((n, hf)) => {
+                    let last = accepted + 1 == n;
+                    (
+                        hf,
+                        if last {
+                            end
+                        } else {
+                            (accepted + 1) as f64 * hf
+                        },
+                        last,
+                    )
+                }
+                None => {
+                    let mut h_try = h;
+                    let last = t + 1.01 * h_try >= end;
+                    if last {
+                        h_try = end - t;
+                    }
+                    if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
+                        fail!(last_bad.unwrap_or(FailureKind::StepUnderflow));
+                    }
+                    (h_try, if last { end } else { t + h_try }, last)
+                }
+            };
+            // The stage times use t + cᵢh; the step's end is t_new exactly.
+            let h_try = if fixed.is_some() { t_new - t } else { h_try };
+            steps += 1;
+            k[0] = a;
+            let (q1, v1, err) = match self.attempt(tab, t, h_try, &q, &v, &mut k, &mut evals) {
+                Ok(r) => r,
+                Err(kind) => {
+                    if fixed.is_some() {
+                        fail!(kind);
+                    }
+                    last_bad = Some(kind);
+                    stats.rejected_steps += 1;
+                    rejected_last = true;
+                    h = 0.25 * h_try;
+                    continue;
+                }
+            };
+            if fixed.is_none() && !(err <= 1.0) {
+                stats.rejected_steps += 1;
+                rejected_last = true;
+                let fac = (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, 1.0);
+                h = h_try * if fac.is_finite() { fac } else { 0.2 };
+                continue;
+            }
+            // f at the step's end: the FSAL stage, or one evaluation (the next step's k₁).
+            let a1 = if tab.fsal {
+                k[S - 1]
+            } else {
+                match self.accel(t_new, &q1, &mut evals) {
+                    Ok(a1) => a1,
+                    Err(kind) => {
+                        if fixed.is_some() {
+                            fail!(kind);
+                        }
+                        last_bad = Some(kind);
+                        stats.rejected_steps += 1;
+                        rejected_last = true;
+                        h = 0.25 * h_try;
+                        continue;
+                    }
+                }
+            };
+            stats.accepted_steps += 1;
+            accepted += 1;
+            last_bad = None;
+            let step: Step<N, S> = Step {
+                h: h_try,
+                q0: q,
+                v0: v,
+                a0: a,
+                q1,
+                v1,
+                a1,
+            };
+            while out.next < self.grid.len {
+                let tk = self.grid.time(out.next);
+                if tk > t_new + slack {
+                    break;
+                }
+                if tk >= t_new - slack {
+                    out.push(tk, q1, v1);
+                } else {
+                    let theta = ((tk - t) / h_try).clamp(0.0, 1.0);
+                    let interpolated = || step.dense(theta, &k, ext);
+                    let (qk, vk) = if restep {
+                        let mut ks = [[0.0; N]; S];
+                        ks[0] = step.a0;
+                        match self.attempt(tab, t, tk - t, &step.q0, &step.v0, &mut ks, &mut evals)
+                        {
+                            Ok((qk, vk, _)) => (qk, vk),
+                            Err(_) => interpolated(),
+                        }
+                    } else {
+                        interpolated()
+                    };
+                    out.push(tk, qk, vk);
+                }
+            }
+            if fixed.is_none() {
+                let grow = if rejected_last { 1.0 } else { 5.0 };
+                let fac = if err > 0.0 {
+                    (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, grow)
+                } else {
+                    grow
+                };
+                h = h_try * fac;
+            }
+            rejected_last = false;
+            t = t_new;
+            q = q1;
+            v = v1;
+            a = a1;
+            if last_step {
+                finish!(Termination::Completed);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Harmonic;
+    impl SecondOrderSystem<1> for Harmonic {
+        fn acceleration(&self, _t: f64, q: &[f64; 1]) -> [f64; 1] {
+            [-q[0]]
+        }
+    }
+
+    #[test]
+    fn the_tables_are_consistent() {
+        fn rows<const S: usize>(t: &Tableau<S>) {
+            for i in 0..S {
+                let sum: f64 = t.a[i].iter().sum();
+                assert!((sum - 0.5 * t.c[i] * t.c[i]).abs() < 1e-14, "row {i}");
+                for j in i..S {
+                    assert_eq!(t.a[i][j], 0.0);
+                }
+            }
+            assert!((t.bp.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+            assert!((t.b.iter().sum::<f64>() - 0.5).abs() < 1e-14);
+            if t.fsal {
+                assert_eq!(t.a[S - 1], t.b);
+                assert_eq!(t.c[S - 1], 1.0);
+            }
+        }
+        rows(&tableaux::DPRKN6);
+        rows(&tableaux::DPRKN8);
+        rows(&tableaux::DPRKN12);
+    }
+
+    #[test]
+    fn names_parse_back() {
+        for m in NystromMethod::ALL {
+            assert_eq!(m.name().parse::<NystromMethod>().unwrap(), m);
+            assert_eq!(m.to_string(), m.name());
+        }
+        assert!(" DPRKN8 ".parse::<NystromMethod>().is_ok());
+        assert!("dop853".parse::<NystromMethod>().is_err());
+    }
+
+    #[test]
+    fn one_period_of_the_oscillator() {
+        let end = 2.0 * std::f64::consts::PI;
+        let grid = OutputGrid::covering(end, end / 8.0).unwrap();
+        for m in NystromMethod::ALL {
+            let s = NystromSettings::adaptive(m, 1e-10, 1e-12);
+            let sol = solve_second_order(&Harmonic, [1.0], [0.0], end, grid, &s).unwrap();
+            assert_eq!(sol.termination, Termination::Completed);
+            assert_eq!(sol.times.len(), 9);
+            for (t, (q, v)) in sol
+                .times
+                .iter()
+                .zip(sol.positions.iter().zip(&sol.velocities))
+            {
+                assert!((q[0] - t.cos()).abs() < 1e-9, "{m} q at {t}");
+                assert!((v[0] + t.sin()).abs() < 1e-9, "{m} v at {t}");
+            }
+            assert!((sol.last.position[0] - 1.0).abs() < 1e-9, "{m}");
+            assert_eq!(sol.last.time, end);
+        }
+    }
+}
