@@ -205,3 +205,237 @@ fn fixed_steps_converge_at_the_methods_orders_on_the_oscillator_and_on_kepler() 
         }
     }
 }
+
+// --- adaptive: tolerance proportionality, agreement with DOP853, energy -----------------
+
+#[test]
+fn the_adaptive_error_falls_with_the_tolerance_and_matches_kepler_and_dop853() {
+    let (e, orbits) = (0.5, 50.0);
+    let end = orbits * 2.0 * PI;
+    let (ref_err, _) = dop853_kepler(e, end, 1e-13, 1e-15);
+    eprintln!("DOP853 rtol 1e-13 over {orbits} orbits: error {ref_err:.2e} against Kepler's equation");
+    assert!(ref_err < 1e-8, "the DOP853 reference itself: {ref_err}");
+    for method in NystromMethod::ALL {
+        let mut errs = Vec::new();
+        for tol in [1e-6, 1e-8, 1e-10, 1e-12] {
+            let sol = kepler_run(e, end, &NystromSettings::adaptive(method, tol, tol));
+            let err = kepler_error(e, &sol);
+            eprintln!("{method} tol {tol:.0e}: error {err:.2e}, {:?}", sol.stats);
+            errs.push(err);
+        }
+        // Each hundredfold tighter tolerance gains at least a factor 10 (proportionality
+        // would give 100; the global error of an orbit grows with its phase error).
+        for w in errs.windows(2) {
+            assert!(w[1] < 0.1 * w[0], "{method}: {errs:?}");
+        }
+        // At 1e-12 the orbit agrees with Kepler's equation as well as the DOP853 reference
+        // does, within a factor 100.
+        assert!(errs[3] < 1e-7 && errs[3] < 100.0 * ref_err.max(1e-11), "{method}: {errs:?}");
+    }
+}
+
+#[test]
+fn kepler_energy_drift_over_1000_orbits_is_bounded_and_shrinks_with_the_tolerance() {
+    let e = 0.5;
+    let k = Kepler { e };
+    let (q0, v0) = k.initial();
+    let e0 = Kepler::energy(&q0, &v0);
+    let end = 1000.0 * 2.0 * PI;
+    let grid = OutputGrid::covering(end, 2.0 * PI).unwrap();
+    for method in [NystromMethod::Dprkn8, NystromMethod::Dprkn12] {
+        let mut drifts = Vec::new();
+        for tol in [1e-8, 1e-11] {
+            let s = NystromSettings::adaptive(method, tol, tol);
+            let sol = solve_second_order(&k, q0, v0, end, grid, &s).unwrap();
+            assert_eq!(sol.termination, Termination::Completed);
+            let drift = sol
+                .positions
+                .iter()
+                .zip(&sol.velocities)
+                .map(|(q, v)| (Kepler::energy(q, v) - e0).abs())
+                .fold(0.0, f64::max);
+            eprintln!("{method} tol {tol:.0e}: largest |ΔE| over 1000 orbits {drift:.2e} ({} evaluations)", sol.stats.rhs_evaluations);
+            drifts.push(drift);
+        }
+        // Bounded by the tolerance times the number of steps (a loose, robust bound) …
+        assert!(drifts[0] < 1e-3 && drifts[1] < 1e-6, "{method}: {drifts:?}");
+        // … and a thousandfold tighter tolerance drifts at least 30 times less.
+        assert!(drifts[1] < drifts[0] / 30.0, "{method}: {drifts:?}");
+    }
+}
+
+// --- work at equal error against DOP853 ---------------------------------------------------
+
+/// (error, evaluations) over a sweep of tolerances.
+fn sweep(run: impl Fn(f64) -> (f64, u64)) -> Vec<(f64, u64)> {
+    [1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14].iter().map(|&t| run(t)).collect()
+}
+
+/// The fewest evaluations of a sweep point with an error ≤ `target`.
+fn cost_at(points: &[(f64, u64)], target: f64) -> Option<u64> {
+    points.iter().filter(|p| p.0 <= target).map(|p| p.1).min()
+}
+
+#[test]
+fn dprkn12_needs_fewer_evaluations_than_dop853_at_equal_error_on_kepler() {
+    let e = 0.5;
+    for orbits in [100.0, 1000.0] {
+        let end = orbits * 2.0 * PI;
+        let dop = sweep(|tol| dop853_kepler(e, end, tol, tol));
+        let mut rkn = Vec::new();
+        for method in NystromMethod::ALL {
+            rkn.push(sweep(|tol| {
+                let sol = kepler_run(e, end, &NystromSettings::adaptive(method, tol, tol));
+                (kepler_error(e, &sol), sol.stats.rhs_evaluations)
+            }));
+        }
+        eprintln!("Kepler e = {e}, {orbits} orbits, error of the final state against Kepler's equation:");
+        let names = std::iter::once("dop853").chain(NystromMethod::ALL.iter().map(|m| m.name()));
+        for (name, pts) in names.zip(std::iter::once(&dop).chain(&rkn)) {
+            let row: Vec<String> = pts.iter().map(|(err, n)| format!("{err:.1e}/{n}")).collect();
+            eprintln!("  {name:8} error/evaluations at rtol = atol = 1e-7..1e-14: {}", row.join(" "));
+            let costs: Vec<String> = [1e-4, 1e-5, 1e-6, 1e-8, 1e-9]
+                .iter()
+                .map(|&t| format!("<= {t:.0e}: {:?}", cost_at(pts, t)))
+                .collect();
+            eprintln!("    fewest evaluations for error {}", costs.join(", "));
+        }
+        // DPRKN12 reaches the best error DOP853 reaches in the sweep with fewer
+        // evaluations than DOP853 spent on it.
+        let best = dop.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let dop_cost = cost_at(&dop, best).unwrap();
+        let rkn12_cost = cost_at(&rkn[2], best).expect("DPRKN12 reaches DOP853's best error");
+        assert!(rkn12_cost < dop_cost, "{orbits} orbits: DPRKN12 {rkn12_cost} vs DOP853 {dop_cost} at {best:e}");
+    }
+}
+
+// --- dense output ----------------------------------------------------------------------------
+
+/// Largest error on a grid of 37 points per period (none on a step end) over two
+/// periods of the oscillator, with fixed steps of 2π/n.
+fn dense_error(method: NystromMethod, dense: DenseOutput, n: u32) -> (f64, f64) {
+    let osc = Oscillator { omega: 1.0 };
+    let end = 4.0 * PI;
+    let grid = OutputGrid::covering(end, 2.0 * PI / 37.0).unwrap();
+    let s = NystromSettings {
+        dense,
+        ..NystromSettings::fixed(method, 2.0 * PI / n as f64)
+    };
+    let sol = solve_second_order(&osc, [1.0], [0.0], end, grid, &s).unwrap();
+    let (mut eq, mut ev): (f64, f64) = (0.0, 0.0);
+    for (t, (q, v)) in sol.times.iter().zip(sol.positions.iter().zip(&sol.velocities)) {
+        let (qe, ve) = osc.exact(*t);
+        eq = eq.max((q[0] - qe).abs());
+        ev = ev.max((v[0] - ve).abs());
+    }
+    (eq, ev)
+}
+
+#[test]
+fn dense_output_has_its_documented_order() {
+    // (method, interpolant, step counts, expected order of q, of q′). DPRKN6's extension:
+    // local O(h⁷)/O(h⁶) on top of the global O(h⁶); the quintic Hermite: O(h⁶)/O(h⁵)
+    // dominating DPRKN8's O(h⁸); re-stepping: the method's own order.
+    let cases: [(NystromMethod, DenseOutput, &[u32], f64, f64); 3] = [
+        (NystromMethod::Dprkn6, DenseOutput::Interpolant, &[10, 14, 20, 28], 6.0, 6.0),
+        (NystromMethod::Dprkn8, DenseOutput::Interpolant, &[10, 14, 20, 28], 6.0, 5.0),
+        (NystromMethod::Dprkn8, DenseOutput::Restep, &[8, 10, 12, 14], 8.0, 8.0),
+    ];
+    for (method, dense, ns, pq, pv) in cases {
+        let (mut pts_q, mut pts_v) = (Vec::new(), Vec::new());
+        for &n in ns {
+            let (eq, ev) = dense_error(method, dense, n);
+            let h = 2.0 * PI / n as f64;
+            pts_q.push((h, eq));
+            pts_v.push((h, ev));
+        }
+        let (sq, sv) = (slope(&pts_q), slope(&pts_v));
+        eprintln!("{method} {dense:?}: dense-output order {sq:.2} (q, errors {:.1e}..{:.1e}), {sv:.2} (q′)",
+            pts_q[0].1, pts_q.last().unwrap().1);
+        assert!((sq - pq).abs() <= 0.4 && (sv - pv).abs() <= 0.4, "{method} {dense:?}: {sq} {sv}");
+    }
+}
+
+// --- bad inputs and failures ---------------------------------------------------------------
+
+/// q″ = 1 from rest: q = t²/2, leaving the domain q ≤ 1 at t = √2.
+struct Falling;
+
+impl SecondOrderSystem<1> for Falling {
+    fn acceleration(&self, _t: f64, _q: &[f64; 1]) -> [f64; 1] {
+        [1.0]
+    }
+    fn check(&self, q: &[f64; 1]) -> Option<FailureKind> {
+        (q[0] > 1.0).then_some(FailureKind::Diverged)
+    }
+}
+
+/// q″ = 2q³ from q = 1, q′ = 1: q = 1/(1 − t), infinite at t = 1.
+struct BlowUp;
+
+impl SecondOrderSystem<1> for BlowUp {
+    fn acceleration(&self, _t: f64, q: &[f64; 1]) -> [f64; 1] {
+        [2.0 * q[0] * q[0] * q[0]]
+    }
+}
+
+#[test]
+fn bad_inputs_are_typed_errors() {
+    let osc = Oscillator { omega: 1.0 };
+    let grid = grid_to(1.0);
+    let run = |s: NystromSettings, end: f64, q0: f64| solve_second_order(&osc, [q0], [0.0], end, grid, &s);
+    let ok = NystromSettings::default();
+    let out_of_range = |r: Result<SecondOrderSolution<1>, Error>, name: &str| match r {
+        Err(Error::OutOfRange { name: n, .. }) => assert_eq!(n, name),
+        other => panic!("expected an out-of-range {name}, got {other:?}"),
+    };
+    out_of_range(run(NystromSettings { rtol: f64::NAN, ..ok }, 1.0, 1.0), "rtol");
+    out_of_range(run(NystromSettings { rtol: -1e-8, ..ok }, 1.0, 1.0), "rtol");
+    out_of_range(run(NystromSettings { rtol: 1e-17, ..ok }, 1.0, 1.0), "rtol");
+    out_of_range(run(NystromSettings { atol: -1e-8, ..ok }, 1.0, 1.0), "atol");
+    out_of_range(run(NystromSettings { atol: f64::NAN, ..ok }, 1.0, 1.0), "atol");
+    out_of_range(run(NystromSettings { max_steps: 0, ..ok }, 1.0, 1.0), "max_steps");
+    out_of_range(run(NystromSettings::fixed(NystromMethod::Dprkn8, -0.1), 1.0, 1.0), "fixed_step");
+    out_of_range(run(NystromSettings::fixed(NystromMethod::Dprkn8, f64::NAN), 1.0, 1.0), "fixed_step");
+    out_of_range(run(ok, 0.0, 1.0), "duration");
+    out_of_range(run(ok, -1.0, 1.0), "duration");
+    out_of_range(run(ok, f64::NAN, 1.0), "duration");
+    out_of_range(run(ok, 0.5, 1.0), "output grid"); // the grid reaches t = 1 > end
+    out_of_range(run(ok, 1.0, f64::NAN), "initial position");
+    assert!(matches!("rk4".parse::<NystromMethod>(), Err(Error::InvalidValue { .. })));
+}
+
+#[test]
+fn leaving_the_domain_or_blowing_up_ends_the_run_without_panicking() {
+    let exit = 2f64.sqrt();
+    for method in NystromMethod::ALL {
+        // Adaptive: rejections shrink the step onto the exit time.
+        let grid = OutputGrid::covering(3.0, 0.1).unwrap();
+        let s = NystromSettings::adaptive(method, 1e-10, 1e-12);
+        let sol = solve_second_order(&Falling, [0.0], [0.0], 3.0, grid, &s).unwrap();
+        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
+        assert_eq!(f.kind, FailureKind::Diverged, "{method}");
+        assert!(f.time <= exit && f.time > exit - 1e-6, "{method}: stopped at {}", f.time);
+        assert!(sol.times.last().unwrap() <= &exit);
+        // Fixed steps: the step that leaves the domain ends the run.
+        let s = NystromSettings::fixed(method, 0.25);
+        let sol = solve_second_order(&Falling, [0.0], [0.0], 3.0, grid, &s).unwrap();
+        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
+        assert_eq!(f.kind, FailureKind::Diverged);
+        assert!(f.time <= exit && f.time > exit - 0.26);
+        // A solution that becomes infinite at t = 1.
+        let grid = OutputGrid::covering(2.0, 0.5).unwrap();
+        let s = NystromSettings::adaptive(method, 1e-8, 1e-8);
+        let sol = solve_second_order(&BlowUp, [1.0], [1.0], 2.0, grid, &s).unwrap();
+        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
+        assert!(matches!(f.kind, FailureKind::NonFinite | FailureKind::StepUnderflow | FailureKind::TooManySteps), "{method}: {:?}", f.kind);
+        // (An adaptive step may straddle the pole at |q| ~ 1e12 before the run ends.)
+        assert!((f.time - 1.0).abs() < 1e-2, "{method}: {}", f.time);
+        // The step budget.
+        let s = NystromSettings { max_steps: 3, ..NystromSettings::adaptive(method, 1e-12, 1e-12) };
+        let sol = solve_second_order(&Kepler { e: 0.5 }, [0.5, 0.0], [0.0, 3f64.sqrt()], 100.0, grid_to(100.0), &s).unwrap();
+        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
+        assert_eq!(f.kind, FailureKind::TooManySteps);
+        assert_eq!(sol.stats.accepted_steps + sol.stats.rejected_steps, 3);
+    }
+}
