@@ -9,9 +9,12 @@
 
 use deasim::error::Error;
 use deasim::solver::nystrom::{
-    solve_second_order, DenseOutput, NystromMethod, NystromSettings, SecondOrderSolution, SecondOrderSystem,
+    solve_second_order, DenseOutput, NystromMethod, NystromSettings, SecondOrderSolution,
+    SecondOrderSystem,
 };
-use deasim::solver::{solve, FailureKind, Method, OdeSystem, OutputGrid, SolverSettings, Termination};
+use deasim::solver::{
+    solve, FailureKind, Method, OdeSystem, OutputGrid, SolverSettings, Termination,
+};
 use std::f64::consts::PI;
 
 // --- problems with closed-form solutions ------------------------------------------------
@@ -112,7 +115,9 @@ fn kepler_error(e: f64, sol: &SecondOrderSolution<2>) -> f64 {
     let (q, v) = Kepler { e }.exact(sol.last.time);
     let mut err: f64 = 0.0;
     for d in 0..2 {
-        err = err.max((sol.last.position[d] - q[d]).abs()).max((sol.last.velocity[d] - v[d]).abs());
+        err = err
+            .max((sol.last.position[d] - q[d]).abs())
+            .max((sol.last.velocity[d] - v[d]).abs());
     }
     err
 }
@@ -137,7 +142,14 @@ fn dop853_kepler(e: f64, end: f64, rtol: f64, atol: f64) -> (f64, u64) {
         atol,
         ..SolverSettings::default()
     };
-    let sol = solve(&k, [q0[0], q0[1], v0[0], v0[1]], end, grid_to(end), &settings).unwrap();
+    let sol = solve(
+        &k,
+        [q0[0], q0[1], v0[0], v0[1]],
+        end,
+        grid_to(end),
+        &settings,
+    )
+    .unwrap();
     assert_eq!(sol.termination, Termination::Completed);
     let y = sol.states.last().unwrap();
     let (q, v) = k.exact(end);
@@ -182,7 +194,9 @@ fn fixed_steps_converge_at_the_methods_orders_on_the_oscillator_and_on_kepler() 
             let sol = solve_second_order(&osc, [1.0], [0.0], end, grid_to(end), &s).unwrap();
             assert_eq!(sol.stats.accepted_steps, n as u64);
             let (q, v) = osc.exact(end);
-            let err = (sol.last.position[0] - q).abs().max((sol.last.velocity[0] - v).abs());
+            let err = (sol.last.position[0] - q)
+                .abs()
+                .max((sol.last.velocity[0] - v).abs());
             pts.push((dt, err));
         }
         let so = slope(&pts);
@@ -213,7 +227,9 @@ fn the_adaptive_error_falls_with_the_tolerance_and_matches_kepler_and_dop853() {
     let (e, orbits) = (0.5, 50.0);
     let end = orbits * 2.0 * PI;
     let (ref_err, _) = dop853_kepler(e, end, 1e-13, 1e-15);
-    eprintln!("DOP853 rtol 1e-13 over {orbits} orbits: error {ref_err:.2e} against Kepler's equation");
+    eprintln!(
+        "DOP853 rtol 1e-13 over {orbits} orbits: error {ref_err:.2e} against Kepler's equation"
+    );
     assert!(ref_err < 1e-8, "the DOP853 reference itself: {ref_err}");
     for method in NystromMethod::ALL {
         let mut errs = Vec::new();
@@ -230,7 +246,10 @@ fn the_adaptive_error_falls_with_the_tolerance_and_matches_kepler_and_dop853() {
         }
         // At 1e-12 the orbit agrees with Kepler's equation as well as the DOP853 reference
         // does, within a factor 100.
-        assert!(errs[3] < 1e-7 && errs[3] < 100.0 * ref_err.max(1e-11), "{method}: {errs:?}");
+        assert!(
+            errs[3] < 1e-7 && errs[3] < 100.0 * ref_err.max(1e-11),
+            "{method}: {errs:?}"
+        );
     }
 }
 
@@ -268,7 +287,10 @@ fn kepler_energy_drift_over_1000_orbits_is_bounded_and_shrinks_with_the_toleranc
 
 /// (error, evaluations) over a sweep of tolerances.
 fn sweep(run: impl Fn(f64) -> (f64, u64)) -> Vec<(f64, u64)> {
-    [1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14].iter().map(|&t| run(t)).collect()
+    [1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14]
+        .iter()
+        .map(|&t| run(t))
+        .collect()
 }
 
 /// The fewest evaluations of a sweep point with an error ≤ `target`.
@@ -289,11 +311,19 @@ fn dprkn12_needs_fewer_evaluations_than_dop853_at_equal_error_on_kepler() {
                 (kepler_error(e, &sol), sol.stats.rhs_evaluations)
             }));
         }
-        eprintln!("Kepler e = {e}, {orbits} orbits, error of the final state against Kepler's equation:");
+        eprintln!(
+            "Kepler e = {e}, {orbits} orbits, error of the final state against Kepler's equation:"
+        );
         let names = std::iter::once("dop853").chain(NystromMethod::ALL.iter().map(|m| m.name()));
         for (name, pts) in names.zip(std::iter::once(&dop).chain(&rkn)) {
-            let row: Vec<String> = pts.iter().map(|(err, n)| format!("{err:.1e}/{n}")).collect();
-            eprintln!("  {name:8} error/evaluations at rtol = atol = 1e-7..1e-14: {}", row.join(" "));
+            let row: Vec<String> = pts
+                .iter()
+                .map(|(err, n)| format!("{err:.1e}/{n}"))
+                .collect();
+            eprintln!(
+                "  {name:8} error/evaluations at rtol = atol = 1e-7..1e-14: {}",
+                row.join(" ")
+            );
             let costs: Vec<String> = [1e-4, 1e-5, 1e-6, 1e-8, 1e-9]
                 .iter()
                 .map(|&t| format!("<= {t:.0e}: {:?}", cost_at(pts, t)))
@@ -305,7 +335,10 @@ fn dprkn12_needs_fewer_evaluations_than_dop853_at_equal_error_on_kepler() {
         let best = dop.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         let dop_cost = cost_at(&dop, best).unwrap();
         let rkn12_cost = cost_at(&rkn[2], best).expect("DPRKN12 reaches DOP853's best error");
-        assert!(rkn12_cost < dop_cost, "{orbits} orbits: DPRKN12 {rkn12_cost} vs DOP853 {dop_cost} at {best:e}");
+        assert!(
+            rkn12_cost < dop_cost,
+            "{orbits} orbits: DPRKN12 {rkn12_cost} vs DOP853 {dop_cost} at {best:e}"
+        );
     }
 }
 
@@ -323,7 +356,11 @@ fn dense_error(method: NystromMethod, dense: DenseOutput, n: u32) -> (f64, f64) 
     };
     let sol = solve_second_order(&osc, [1.0], [0.0], end, grid, &s).unwrap();
     let (mut eq, mut ev): (f64, f64) = (0.0, 0.0);
-    for (t, (q, v)) in sol.times.iter().zip(sol.positions.iter().zip(&sol.velocities)) {
+    for (t, (q, v)) in sol
+        .times
+        .iter()
+        .zip(sol.positions.iter().zip(&sol.velocities))
+    {
         let (qe, ve) = osc.exact(*t);
         eq = eq.max((q[0] - qe).abs());
         ev = ev.max((v[0] - ve).abs());
@@ -337,9 +374,27 @@ fn dense_output_has_its_documented_order() {
     // local O(h⁷)/O(h⁶) on top of the global O(h⁶); the quintic Hermite: O(h⁶)/O(h⁵)
     // dominating DPRKN8's O(h⁸); re-stepping: the method's own order.
     let cases: [(NystromMethod, DenseOutput, &[u32], f64, f64); 3] = [
-        (NystromMethod::Dprkn6, DenseOutput::Interpolant, &[10, 14, 20, 28], 6.0, 6.0),
-        (NystromMethod::Dprkn8, DenseOutput::Interpolant, &[10, 14, 20, 28], 6.0, 5.0),
-        (NystromMethod::Dprkn8, DenseOutput::Restep, &[8, 10, 12, 14], 8.0, 8.0),
+        (
+            NystromMethod::Dprkn6,
+            DenseOutput::Interpolant,
+            &[10, 14, 20, 28],
+            6.0,
+            6.0,
+        ),
+        (
+            NystromMethod::Dprkn8,
+            DenseOutput::Interpolant,
+            &[10, 14, 20, 28],
+            6.0,
+            5.0,
+        ),
+        (
+            NystromMethod::Dprkn8,
+            DenseOutput::Restep,
+            &[8, 10, 12, 14],
+            8.0,
+            8.0,
+        ),
     ];
     for (method, dense, ns, pq, pv) in cases {
         let (mut pts_q, mut pts_v) = (Vec::new(), Vec::new());
@@ -352,7 +407,10 @@ fn dense_output_has_its_documented_order() {
         let (sq, sv) = (slope(&pts_q), slope(&pts_v));
         eprintln!("{method} {dense:?}: dense-output order {sq:.2} (q, errors {:.1e}..{:.1e}), {sv:.2} (q′)",
             pts_q[0].1, pts_q.last().unwrap().1);
-        assert!((sq - pq).abs() <= 0.4 && (sv - pv).abs() <= 0.4, "{method} {dense:?}: {sq} {sv}");
+        assert!(
+            (sq - pq).abs() <= 0.4 && (sv - pv).abs() <= 0.4,
+            "{method} {dense:?}: {sq} {sv}"
+        );
     }
 }
 
@@ -383,26 +441,68 @@ impl SecondOrderSystem<1> for BlowUp {
 fn bad_inputs_are_typed_errors() {
     let osc = Oscillator { omega: 1.0 };
     let grid = grid_to(1.0);
-    let run = |s: NystromSettings, end: f64, q0: f64| solve_second_order(&osc, [q0], [0.0], end, grid, &s);
+    let run = |s: NystromSettings, end: f64, q0: f64| {
+        solve_second_order(&osc, [q0], [0.0], end, grid, &s)
+    };
     let ok = NystromSettings::default();
     let out_of_range = |r: Result<SecondOrderSolution<1>, Error>, name: &str| match r {
         Err(Error::OutOfRange { name: n, .. }) => assert_eq!(n, name),
         other => panic!("expected an out-of-range {name}, got {other:?}"),
     };
-    out_of_range(run(NystromSettings { rtol: f64::NAN, ..ok }, 1.0, 1.0), "rtol");
+    out_of_range(
+        run(
+            NystromSettings {
+                rtol: f64::NAN,
+                ..ok
+            },
+            1.0,
+            1.0,
+        ),
+        "rtol",
+    );
     out_of_range(run(NystromSettings { rtol: -1e-8, ..ok }, 1.0, 1.0), "rtol");
     out_of_range(run(NystromSettings { rtol: 1e-17, ..ok }, 1.0, 1.0), "rtol");
     out_of_range(run(NystromSettings { atol: -1e-8, ..ok }, 1.0, 1.0), "atol");
-    out_of_range(run(NystromSettings { atol: f64::NAN, ..ok }, 1.0, 1.0), "atol");
-    out_of_range(run(NystromSettings { max_steps: 0, ..ok }, 1.0, 1.0), "max_steps");
-    out_of_range(run(NystromSettings::fixed(NystromMethod::Dprkn8, -0.1), 1.0, 1.0), "fixed_step");
-    out_of_range(run(NystromSettings::fixed(NystromMethod::Dprkn8, f64::NAN), 1.0, 1.0), "fixed_step");
+    out_of_range(
+        run(
+            NystromSettings {
+                atol: f64::NAN,
+                ..ok
+            },
+            1.0,
+            1.0,
+        ),
+        "atol",
+    );
+    out_of_range(
+        run(NystromSettings { max_steps: 0, ..ok }, 1.0, 1.0),
+        "max_steps",
+    );
+    out_of_range(
+        run(
+            NystromSettings::fixed(NystromMethod::Dprkn8, -0.1),
+            1.0,
+            1.0,
+        ),
+        "fixed_step",
+    );
+    out_of_range(
+        run(
+            NystromSettings::fixed(NystromMethod::Dprkn8, f64::NAN),
+            1.0,
+            1.0,
+        ),
+        "fixed_step",
+    );
     out_of_range(run(ok, 0.0, 1.0), "duration");
     out_of_range(run(ok, -1.0, 1.0), "duration");
     out_of_range(run(ok, f64::NAN, 1.0), "duration");
     out_of_range(run(ok, 0.5, 1.0), "output grid"); // the grid reaches t = 1 > end
     out_of_range(run(ok, 1.0, f64::NAN), "initial position");
-    assert!(matches!("rk4".parse::<NystromMethod>(), Err(Error::InvalidValue { .. })));
+    assert!(matches!(
+        "rk4".parse::<NystromMethod>(),
+        Err(Error::InvalidValue { .. })
+    ));
 }
 
 #[test]
@@ -413,28 +513,58 @@ fn leaving_the_domain_or_blowing_up_ends_the_run_without_panicking() {
         let grid = OutputGrid::covering(3.0, 0.1).unwrap();
         let s = NystromSettings::adaptive(method, 1e-10, 1e-12);
         let sol = solve_second_order(&Falling, [0.0], [0.0], 3.0, grid, &s).unwrap();
-        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
+        let Termination::Failed(f) = sol.termination else {
+            panic!("{method}: completed")
+        };
         assert_eq!(f.kind, FailureKind::Diverged, "{method}");
-        assert!(f.time <= exit && f.time > exit - 1e-6, "{method}: stopped at {}", f.time);
+        assert!(
+            f.time <= exit && f.time > exit - 1e-6,
+            "{method}: stopped at {}",
+            f.time
+        );
         assert!(sol.times.last().unwrap() <= &exit);
         // Fixed steps: the step that leaves the domain ends the run.
         let s = NystromSettings::fixed(method, 0.25);
         let sol = solve_second_order(&Falling, [0.0], [0.0], 3.0, grid, &s).unwrap();
-        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
+        let Termination::Failed(f) = sol.termination else {
+            panic!("{method}: completed")
+        };
         assert_eq!(f.kind, FailureKind::Diverged);
         assert!(f.time <= exit && f.time > exit - 0.26);
         // A solution that becomes infinite at t = 1.
         let grid = OutputGrid::covering(2.0, 0.5).unwrap();
         let s = NystromSettings::adaptive(method, 1e-8, 1e-8);
         let sol = solve_second_order(&BlowUp, [1.0], [1.0], 2.0, grid, &s).unwrap();
-        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
-        assert!(matches!(f.kind, FailureKind::NonFinite | FailureKind::StepUnderflow | FailureKind::TooManySteps), "{method}: {:?}", f.kind);
+        let Termination::Failed(f) = sol.termination else {
+            panic!("{method}: completed")
+        };
+        assert!(
+            matches!(
+                f.kind,
+                FailureKind::NonFinite | FailureKind::StepUnderflow | FailureKind::TooManySteps
+            ),
+            "{method}: {:?}",
+            f.kind
+        );
         // (An adaptive step may straddle the pole at |q| ~ 1e12 before the run ends.)
         assert!((f.time - 1.0).abs() < 1e-2, "{method}: {}", f.time);
         // The step budget.
-        let s = NystromSettings { max_steps: 3, ..NystromSettings::adaptive(method, 1e-12, 1e-12) };
-        let sol = solve_second_order(&Kepler { e: 0.5 }, [0.5, 0.0], [0.0, 3f64.sqrt()], 100.0, grid_to(100.0), &s).unwrap();
-        let Termination::Failed(f) = sol.termination else { panic!("{method}: completed") };
+        let s = NystromSettings {
+            max_steps: 3,
+            ..NystromSettings::adaptive(method, 1e-12, 1e-12)
+        };
+        let sol = solve_second_order(
+            &Kepler { e: 0.5 },
+            [0.5, 0.0],
+            [0.0, 3f64.sqrt()],
+            100.0,
+            grid_to(100.0),
+            &s,
+        )
+        .unwrap();
+        let Termination::Failed(f) = sol.termination else {
+            panic!("{method}: completed")
+        };
         assert_eq!(f.kind, FailureKind::TooManySteps);
         assert_eq!(sol.stats.accepted_steps + sol.stats.rejected_steps, 3);
     }

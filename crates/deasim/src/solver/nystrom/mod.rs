@@ -714,7 +714,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     continue;
                 }
             };
-            if fixed.is_none() && !(err <= 1.0) {
+            if fixed.is_none() && (err > 1.0 || err.is_nan()) {
                 stats.rejected_steps += 1;
                 rejected_last = true;
                 let fac = (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, 1.0);
