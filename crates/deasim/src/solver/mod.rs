@@ -25,6 +25,10 @@
 //! stage, and the processor overlaps their chains: about 1.4× the throughput on one
 //! thread, with each run's arithmetic — and so its bits — exactly those of the run
 //! alone. The studies run their cases this way ([`crate::study::run`]).
+//!
+//! [`nystrom`] adds Runge–Kutta–Nyström pairs (DPRKN6, DPRKN8, DPRKN12) for special
+//! second-order systems q″ = f(t, q) whose acceleration does not depend on the velocity
+//! — a library capability, not for the DEA models (their accelerations all do).
 
 // Index loops over stages and state components mirror the method tableaux.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
@@ -32,6 +36,7 @@
 mod adaptive;
 mod dop853;
 mod dopri5;
+pub mod nystrom;
 mod rk4;
 
 use crate::error::{require_positive, Error, Result};
