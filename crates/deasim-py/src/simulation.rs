@@ -161,18 +161,18 @@ pub fn simulate_many(
         py,
         &stop,
         || {
-            use rayon::prelude::*;
+            // Two cases at a time in lockstep on each thread (simulate_each: the
+            // same bits as one at a time, sooner), in the order given.
+            let refs: Vec<&deasim::simulate::Case> = built.iter().collect();
+            let order: Vec<usize> = (0..refs.len()).collect();
+            let out: std::sync::Mutex<Vec<Option<deasim::Result<deasim::simulate::Simulation>>>> =
+                std::sync::Mutex::new((0..refs.len()).map(|_| None).collect());
             pool.install(|| {
-                built
-                    .par_iter()
-                    .map(|case| {
-                        if stop.load(std::sync::atomic::Ordering::SeqCst) {
-                            return None;
-                        }
-                        Some(deasim::simulate::simulate(case))
-                    })
-                    .collect::<Vec<_>>()
-            })
+                deasim::simulate::simulate_each(&refs, &order, &stop, &|i, r| {
+                    out.lock().expect("no worker panicked")[i] = Some(r);
+                })
+            });
+            out.into_inner().expect("no worker panicked")
         },
         |_| Ok(()),
     );

@@ -265,18 +265,13 @@ impl ModelVisitor for Simulator {
 /// ([`solver::solve_marked_pair`]), which overlaps the two chains of dependent
 /// evaluations. The results are bit for bit those of two [`simulate`] calls.
 pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
-    let plain = |c: &Case| {
-        c.solver.method == Method::Dop853
-            && c.biaxial_y().is_none()
-            && c.material.maxwell().is_empty()
-    };
     let prepare = |c: &Case| -> Result<(crate::model::DeaModel, Start<2>)> {
         c.validate()?;
         let model = c.model()?;
         let start = Start::new(&model, c)?;
         Ok((model, start))
     };
-    if !(plain(a) && plain(b)) {
+    if !(lockstep_able(a) && lockstep_able(b)) {
         return [simulate(a), simulate(b)];
     }
     match (prepare(a), prepare(b)) {
@@ -293,6 +288,76 @@ pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
         // The same errors as alone.
         _ => [simulate(a), simulate(b)],
     }
+}
+
+/// Whether a case's integrations can run in lockstep with others: an elastic
+/// equi-biaxial film solved by DOP853 (the studies' common case).
+fn lockstep_able(c: &Case) -> bool {
+    c.solver.method == Method::Dop853 && c.biaxial_y().is_none() && c.material.maxwell().is_empty()
+}
+
+/// Runs `cases[i]` for every i of `order` (in that order: costliest first finishes
+/// soonest) on all threads of the current rayon pool, two at a time in lockstep on
+/// each thread ([`solver::solve_marked_pair`]'s interleaving; a lane takes the next
+/// case as soon as its own ends), and calls `done(i, result)` from the worker thread
+/// as each case ends. Each result is bit for bit that of [`simulate`]`(cases[i])`.
+/// Once `stop` is set no new case starts; the running ones finish and are reported.
+pub fn simulate_each(
+    cases: &[&Case],
+    order: &[usize],
+    stop: &std::sync::atomic::AtomicBool,
+    done: &(dyn Fn(usize, Result<Simulation>) + Sync),
+) {
+    use rayon::prelude::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    // Models and starts up front (cheap), so that the lanes can borrow them.
+    let prepared: Vec<Option<(crate::model::DeaModel, Start<2>)>> = cases
+        .par_iter()
+        .map(|c| {
+            lockstep_able(c)
+                .then(|| -> Result<_> {
+                    c.validate()?;
+                    let model = c.model()?;
+                    let start = Start::new(&model, c)?;
+                    Ok((model, start))
+                })
+                .and_then(Result::ok)
+        })
+        .collect();
+    let cursor = AtomicUsize::new(0);
+    rayon::broadcast(|_| {
+        solver::solve_stream(
+            || loop {
+                if stop.load(Ordering::SeqCst) {
+                    return None;
+                }
+                let i = *order.get(cursor.fetch_add(1, Ordering::SeqCst))?;
+                match &prepared[i] {
+                    Some((model, start)) => {
+                        let c = cases[i];
+                        return Some((
+                            i,
+                            model,
+                            start.y0,
+                            c.duration,
+                            start.grid,
+                            &c.solver,
+                            &start.marks[..],
+                        ));
+                    }
+                    // Another model or method, or an error: alone, as simulate does it.
+                    None => done(i, simulate(cases[i])),
+                }
+            },
+            |i, sol| {
+                let (model, _) = prepared[i].as_ref().expect("a lane runs a prepared case");
+                done(
+                    i,
+                    sol.and_then(|s| conclude(model, cases[i], sampled(model, cases[i], s))),
+                );
+            },
+        );
+    });
 }
 
 /// The outputs of a run of `model` over `case` from its solution.

@@ -26,7 +26,6 @@ use crate::error::{Error, Result};
 use crate::input::suggest;
 use crate::model::Preload;
 use crate::simulate::{simulate, Simulation};
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Default relative tolerance of study cases (a study's `[baseline]` may override it).
@@ -636,19 +635,6 @@ fn estimated_cost(planned: &PlannedCase) -> f64 {
     }
 }
 
-/// Runs two planned cases, as [`run_case`] does each (bit for bit), with their
-/// integrations in lockstep on one thread where both allow it
-/// ([`crate::simulate::simulate_pair`]).
-pub fn run_case_pair(a: &PlannedCase, b: &PlannedCase) -> [CaseOutcome; 2] {
-    match (&a.case, &b.case) {
-        (Ok(ca), Ok(cb)) => {
-            let [ra, rb] = crate::simulate::simulate_pair(ca, cb);
-            [outcome(a, ra), outcome(b, rb)]
-        }
-        _ => [run_case(a), run_case(b)],
-    }
-}
-
 /// The outcome of a planned case from its simulation.
 fn outcome(planned: &PlannedCase, result: Result<crate::simulate::Simulation>) -> CaseOutcome {
     match result {
@@ -696,42 +682,48 @@ pub fn run_until(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::invalid("threads", &threads.to_string(), &e.to_string()))?;
-    // Each worker runs the cases two at a time, in lockstep (run_case_pair), paired
-    // by their estimated cost so that both lanes stay busy, the costliest first so
-    // that the last ones to finish are short. Each case's bits are its own: the
-    // order and the pairing change only when results arrive.
-    let cost: Vec<f64> = cases.iter().map(estimated_cost).collect();
-    let mut order: Vec<usize> = (0..cases.len()).collect();
+    // Each worker runs the cases two at a time, in lockstep (simulate_each), the
+    // costliest first so that the last ones to finish are short. Each case's bits are
+    // its own: the order changes only when results arrive.
+    let results: std::sync::Mutex<Vec<Option<CaseOutcome>>> =
+        std::sync::Mutex::new(vec![None; cases.len()]);
+    let finish = |i: usize, mut out: CaseOutcome| {
+        if !keep_trajectories(&cases[i]) {
+            if let Some(sim) = out.simulation.as_mut() {
+                sim.trajectory = Default::default();
+                sim.spectrum = None;
+            }
+        }
+        on_done(&out);
+        results.lock().expect("no worker panicked")[i] = Some(out);
+    };
+    let valid: Vec<usize> = (0..cases.len())
+        .filter(|&i| cases[i].case.is_ok())
+        .collect();
+    for i in (0..cases.len()).filter(|&i| cases[i].case.is_err()) {
+        if !stop.load(std::sync::atomic::Ordering::SeqCst) {
+            finish(i, run_case(&cases[i]));
+        }
+    }
+    let refs: Vec<&Case> = valid
+        .iter()
+        .filter_map(|&i| cases[i].case.as_ref().ok())
+        .collect();
+    let cost: Vec<f64> = valid.iter().map(|&i| estimated_cost(&cases[i])).collect();
+    let mut order: Vec<usize> = (0..valid.len()).collect();
     order.sort_by(|&i, &j| cost[j].total_cmp(&cost[i]).then(i.cmp(&j)));
-    let mut outcomes: Vec<(usize, CaseOutcome)> = pool.install(|| {
-        order
-            .par_chunks(2)
-            .flat_map_iter(|pair| {
-                if stop.load(std::sync::atomic::Ordering::SeqCst) {
-                    return Vec::new();
-                }
-                let outs = match *pair {
-                    [a, b] => run_case_pair(&cases[a], &cases[b]).to_vec(),
-                    _ => pair.iter().map(|&i| run_case(&cases[i])).collect(),
-                };
-                outs.into_iter()
-                    .zip(pair)
-                    .map(|(mut out, &i)| {
-                        if !keep_trajectories(&cases[i]) {
-                            if let Some(sim) = out.simulation.as_mut() {
-                                sim.trajectory = Default::default();
-                                sim.spectrum = None;
-                            }
-                        }
-                        on_done(&out);
-                        (i, out)
-                    })
-                    .collect()
-            })
-            .collect()
+    pool.install(|| {
+        crate::simulate::simulate_each(&refs, &order, stop, &|k, result| {
+            let i = valid[k];
+            finish(i, outcome(&cases[i], result));
+        })
     });
-    outcomes.sort_by_key(|(i, _)| *i);
-    Ok(outcomes.into_iter().map(|(_, o)| o).collect())
+    Ok(results
+        .into_inner()
+        .expect("no worker panicked")
+        .into_iter()
+        .flatten()
+        .collect())
 }
 
 /// Whether the TOML value `d` is the value `v` as read (a string of the same text, a

@@ -225,7 +225,7 @@ macro_rules! trial {
 
 /// One integration in progress: the driver's whole state between trial steps, so
 /// that several independent runs can advance in lockstep on one thread
-/// ([`integrate_pair`]) with exactly the arithmetic of a run alone ([`integrate`]).
+/// ([`integrate_stream`]) with exactly the arithmetic of a run alone ([`integrate`]).
 pub(super) struct Lane<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> {
     pair: P,
     f: Rhs<'a, S, N>,
@@ -552,35 +552,76 @@ pub(super) fn integrate<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
     lane.into_solution()
 }
 
-/// Two independent runs on one thread, their trial steps interleaved stage by stage
-/// ([`EmbeddedPair::attempt_lanes`]) so that the processor overlaps the two chains of
-/// dependent evaluations; each run's arithmetic is exactly that of [`integrate`].
-pub(super) fn integrate_pair<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize>(
-    a: (&S, [f64; N], f64, OutputGrid, &SolverSettings, Marks),
-    b: (&S, [f64; N], f64, OutputGrid, &SolverSettings, Marks),
-) -> [Solution<N>; 2] {
-    let mut la = Lane::<P, S, N>::new(a.0, a.1, a.2, a.3, a.4, a.5);
-    let mut lb = Lane::<P, S, N>::new(b.0, b.1, b.2, b.3, b.4, b.5);
-    let (mut live_a, mut live_b) = (la.prepare(), lb.prepare());
-    while live_a && live_b {
-        let trials = [trial!(la), trial!(lb)];
-        let [(y1a, ea), (y1b, eb)] = P::attempt_lanes::<S, 2>(
-            &mut [&mut la.pair, &mut lb.pair],
-            &mut [&mut la.f, &mut lb.f],
-            &trials,
-        );
-        live_a = la.conclude(y1a, ea) && la.prepare();
-        live_b = lb.conclude(y1b, eb) && lb.prepare();
-    }
-    for (lane, live) in [(&mut la, live_a), (&mut lb, live_b)] {
-        if live {
-            loop {
-                let (y1, err) = lane.attempt();
-                if !(lane.conclude(y1, err) && lane.prepare()) {
+/// One run handed to [`integrate_stream`]: a tag for the caller, the system, y(0),
+/// the final time, the output grid, the settings and the mark times.
+pub(super) type Problem<'a, S, T, const N: usize> = (
+    T,
+    &'a S,
+    [f64; N],
+    f64,
+    OutputGrid,
+    &'a SolverSettings,
+    Marks,
+);
+
+/// Runs the problems that `next` hands out, two at a time on this thread: their trial
+/// steps interleave stage by stage ([`EmbeddedPair::attempt_lanes`]), so that the
+/// processor overlaps the two chains of dependent evaluations, and a lane whose run
+/// ends takes the next problem at once. Each run's arithmetic is exactly that of
+/// [`integrate`]; `done` receives each solution with its tag as the run ends.
+pub(super) fn integrate_stream<'a, P, S, T, const N: usize>(
+    mut next: impl FnMut() -> Option<Problem<'a, S, T, N>>,
+    mut done: impl FnMut(T, Solution<N>),
+) where
+    P: EmbeddedPair<N>,
+    S: OdeSystem<N> + 'a,
+{
+    let mut slots: [Option<(T, Lane<'a, P, S, N>)>; 2] = [None, None];
+    loop {
+        for slot in slots.iter_mut() {
+            while slot.is_none() {
+                let Some((tag, sys, y0, end, grid, settings, marks)) = next() else {
                     break;
+                };
+                let mut lane = Lane::<P, S, N>::new(sys, y0, end, grid, settings, marks);
+                if lane.prepare() {
+                    *slot = Some((tag, lane));
+                } else {
+                    done(tag, lane.into_solution());
+                }
+            }
+        }
+        let live = match &mut slots {
+            [Some((_, a)), Some((_, b))] => {
+                let trials = [trial!(a), trial!(b)];
+                let [(ya, ea), (yb, eb)] = P::attempt_lanes::<S, 2>(
+                    &mut [&mut a.pair, &mut b.pair],
+                    &mut [&mut a.f, &mut b.f],
+                    &trials,
+                );
+                [
+                    a.conclude(ya, ea) && a.prepare(),
+                    b.conclude(yb, eb) && b.prepare(),
+                ]
+            }
+            // Nothing left to start: the last run goes on alone.
+            [Some((_, lane)), None] | [None, Some((_, lane))] => {
+                loop {
+                    let (y1, err) = lane.attempt();
+                    if !(lane.conclude(y1, err) && lane.prepare()) {
+                        break;
+                    }
+                }
+                [false, false]
+            }
+            [None, None] => return,
+        };
+        for (slot, live) in slots.iter_mut().zip(live) {
+            if !live {
+                if let Some((tag, lane)) = slot.take() {
+                    done(tag, lane.into_solution());
                 }
             }
         }
     }
-    [la.into_solution(), lb.into_solution()]
 }

@@ -429,17 +429,69 @@ pub fn solve_marked_pair<S: OdeSystem<N>, const N: usize>(
     };
     match (both_dop853, prepare(&a), prepare(&b)) {
         (true, Ok(ma), Ok(mb)) => {
-            let [sa, sb] = adaptive::integrate_pair::<dop853::Dop853<N>, S, N>(
-                (a.0, a.1, a.2, a.3, a.4, ma),
-                (b.0, b.1, b.2, b.3, b.4, mb),
+            let mut problems = [
+                Some((0usize, a.0, a.1, a.2, a.3, a.4, ma)),
+                Some((1, b.0, b.1, b.2, b.3, b.4, mb)),
+            ]
+            .into_iter()
+            .flatten();
+            let mut out = [None, None];
+            adaptive::integrate_stream::<dop853::Dop853<N>, S, usize, N>(
+                || problems.next(),
+                |k, sol| out[k] = Some(sol),
             );
-            [Ok(sa), Ok(sb)]
+            out.map(|s| Ok(s.expect("both runs end")))
         }
         _ => [
             solve_marked(a.0, a.1, a.2, a.3, a.4, a.5),
             solve_marked(b.0, b.1, b.2, b.3, b.4, b.5),
         ],
     }
+}
+
+/// A run for [`solve_stream`]: the arguments of [`solve_marked`] with a caller's tag.
+pub(crate) type StreamProblem<'a, S, T, const N: usize> = (
+    T,
+    &'a S,
+    [f64; N],
+    f64,
+    OutputGrid,
+    &'a SolverSettings,
+    &'a [f64],
+);
+
+/// [`solve_marked`] for every run `next` hands out, two at a time in lockstep on this
+/// thread with DOP853 (a lane takes the next run as soon as its own ends); runs with
+/// another method run alone. `done` receives each result with its tag.
+pub(crate) fn solve_stream<'a, S: OdeSystem<N> + 'a, T, const N: usize>(
+    mut next: impl FnMut() -> Option<StreamProblem<'a, S, T, N>>,
+    done: impl Fn(T, Result<Solution<N>>),
+) {
+    adaptive::integrate_stream::<dop853::Dop853<N>, S, T, N>(
+        || loop {
+            let (tag, sys, y0, end, grid, settings, marks) = next()?;
+            let checked = if settings.method == Method::Dop853 {
+                settings
+                    .validate()
+                    .and_then(|_| require_positive("duration", end))
+            } else {
+                Err(Error::invalid(
+                    "solver",
+                    settings.method.name(),
+                    "not dop853",
+                ))
+            };
+            match checked {
+                Ok(_) => {
+                    let marks = Marks::new(sorted_marks(marks, end));
+                    return Some((tag, sys, y0, end, grid, settings, marks));
+                }
+                // Alone, with solve_marked's own result (its error, or another method).
+                Err(_) => done(tag, solve_marked(sys, y0, end, grid, settings, marks)),
+            }
+        },
+        |tag, sol| done(tag, Ok(sol)),
+    );
 }
 
 /// The mark times in [0, end], sorted, without repeats.
