@@ -161,7 +161,7 @@ pub fn simulate_many(
         py,
         &stop,
         || {
-            // Two cases at a time in lockstep on each thread (simulate_each: the
+            // Four cases at a time in lockstep on each thread (simulate_each: the
             // same bits as one at a time, sooner), in the order given.
             let refs: Vec<&deasim::simulate::Case> = built.iter().collect();
             let order: Vec<usize> = (0..refs.len()).collect();

@@ -73,15 +73,14 @@ fn a_stopped_run_resumes_to_the_same_records() {
     assert_eq!(done.load(Ordering::SeqCst), plan.len());
     assert_eq!(full.records.len(), plan.len());
 
-    // Stopped after two cases: the error says what is saved and where.
+    // Stopped at the first finished case: no case starts after it, the ones running
+    // (up to four lanes on the one thread) finish; the error says what is saved and
+    // where.
     let part = scratch("part");
     let stop = AtomicBool::new(false);
-    let seen = AtomicUsize::new(0);
-    let stop_after_two = |p: Progress| {
+    let stop_at_first = |p: Progress| {
         if let Progress::CaseDone(_) = p {
-            if seen.fetch_add(1, Ordering::SeqCst) + 1 == 2 {
-                stop.store(true, Ordering::SeqCst);
-            }
+            stop.store(true, Ordering::SeqCst);
         }
     };
     let e = run_study(
@@ -90,16 +89,22 @@ fn a_stopped_run_resumes_to_the_same_records() {
         &part,
         Start::Fresh,
         None,
-        &settings(&stop, &stop_after_two, &|_| false),
+        &settings(&stop, &stop_at_first, &|_| false),
     )
     .err()
     .unwrap();
-    assert!(
-        matches!(&e, Error::Stopped { saved: 2, cases: 5, dir } if dir == &part),
-        "{e}"
-    );
+    let Error::Stopped {
+        saved,
+        cases: 5,
+        dir,
+    } = &e
+    else {
+        panic!("{e}")
+    };
+    let saved = *saved;
+    assert!((1..5).contains(&saved) && dir == &part, "{e}");
     assert!(e.is_interrupted());
-    // Resumed: the two journaled cases are not run again, the records are the same.
+    // Resumed: the journaled cases are not run again, the records are the same.
     let started = AtomicUsize::new(usize::MAX);
     let on_start = |p: Progress| {
         if let Progress::Started { saved, .. } = p {
@@ -115,8 +120,8 @@ fn a_stopped_run_resumes_to_the_same_records() {
         &settings(&never, &on_start, &|_| false),
     )
     .unwrap();
-    assert_eq!(started.load(Ordering::SeqCst), 2);
-    assert_eq!(resumed.resumed.len(), 2);
+    assert_eq!(started.load(Ordering::SeqCst), saved);
+    assert_eq!(resumed.resumed.len(), saved);
     assert_eq!(resumed.records, full.records);
     assert_eq!(
         std::fs::read(part.join("cases.csv")).unwrap(),

@@ -297,7 +297,7 @@ fn lockstep_able(c: &Case) -> bool {
 }
 
 /// Runs `cases[i]` for every i of `order` (in that order: costliest first finishes
-/// soonest) on all threads of the current rayon pool, two at a time in lockstep on
+/// soonest) on all threads of the current rayon pool, four at a time in lockstep on
 /// each thread ([`solver::solve_marked_pair`]'s interleaving; a lane takes the next
 /// case as soon as its own ends), and calls `done(i, result)` from the worker thread
 /// as each case ends. Each result is bit for bit that of [`simulate`]`(cases[i])`.

@@ -668,9 +668,9 @@ pub fn run(
     run_until(cases, threads, keep_trajectories, on_done, &never)
 }
 
-/// [`run`] that starts no new case once `stop` is set (the cases already running
-/// finish and are reported): the outcomes returned are those of the cases that ran,
-/// in case order.
+/// [`run`] that starts no new case once `stop` is set (the cases already running —
+/// up to four per thread, see [`crate::simulate::simulate_each`] — finish and are
+/// reported): the outcomes returned are those of the cases that ran, in case order.
 pub fn run_until(
     cases: &[PlannedCase],
     threads: usize,
@@ -682,7 +682,7 @@ pub fn run_until(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::invalid("threads", &threads.to_string(), &e.to_string()))?;
-    // Each worker runs the cases two at a time, in lockstep (simulate_each), the
+    // Each worker runs the cases four at a time, in lockstep (simulate_each), the
     // costliest first so that the last ones to finish are short. Each case's bits are
     // its own: the order changes only when results arrive.
     let results: std::sync::Mutex<Vec<Option<CaseOutcome>>> =

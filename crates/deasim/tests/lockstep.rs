@@ -127,3 +127,68 @@ fn paired_simulations_are_those_of_each_case_alone() {
     );
     assert_same(&pb.unwrap(), &simulate(&square).unwrap());
 }
+
+#[test]
+fn cases_run_four_at_a_time_give_what_each_gives_alone() {
+    use deasim::simulate::simulate_each;
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Mutex;
+    // Lanes end at different times and take the next case; other models and
+    // methods, and a case that fails to start, run alone in between.
+    let mut cases = Vec::new();
+    for (i, p) in ["1.0", "1.2", "1.5", "2.0", "1.1"].iter().enumerate() {
+        cases.push(case(&[
+            ("preload", if i % 2 == 0 { "released" } else { "dead-load" }),
+            ("prestretch", p),
+            ("length", "20mm"),
+            ("duration", if i % 3 == 0 { "0.1s" } else { "0.25s" }),
+        ]));
+    }
+    cases.push(case(&[("solver", "rk4"), ("duration", "0.05s")]));
+    cases.push(case(&[("prestretch_y", "1.3"), ("duration", "0.05s")]));
+    let mut viscous = cases[1].clone();
+    viscous.duration = 0.05;
+    let nh = |mu: f64| deasim::material::InvariantModel::NeoHookean { shear_modulus: mu };
+    viscous.material = Material::new(
+        "v",
+        1000.0,
+        4.7,
+        8.85e-12,
+        ConstitutiveLaw::Invariant(nh(5e4)),
+    )
+    .unwrap()
+    .with_maxwell(vec![
+        deasim::material::MaxwellBranch::new(nh(2e4), 0.01).unwrap()
+    ])
+    .unwrap();
+    cases.push(viscous);
+    let mut bad = cases[0].clone();
+    bad.output_step = 0.0;
+    cases.push(bad);
+    let refs: Vec<&Case> = cases.iter().collect();
+    let order: Vec<usize> = (0..cases.len()).rev().collect();
+    let got: Mutex<Vec<Option<String>>> = Mutex::new(vec![None; cases.len()]);
+    let never = AtomicBool::new(false);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        simulate_each(&refs, &order, &never, &|i, r| {
+            got.lock().unwrap()[i] = Some(format!("{r:?}"));
+        })
+    });
+    for (i, c) in cases.iter().enumerate() {
+        let alone = format!("{:?}", simulate(c));
+        assert_eq!(
+            got.lock().unwrap()[i].as_deref(),
+            Some(alone.as_str()),
+            "case {i}"
+        );
+    }
+    // Stopped before it starts: nothing runs.
+    let stop = AtomicBool::new(true);
+    let ran = Mutex::new(0);
+    simulate_each(&refs, &order, &stop, &|_, _| *ran.lock().unwrap() += 1);
+    assert_eq!(*ran.lock().unwrap(), 0);
+}

@@ -48,9 +48,8 @@ pub(super) trait EmbeddedPair<const N: usize>: Default {
     /// returns each lane's y₁ and scaled error norm, bit for bit what the lane would
     /// get alone (K = 1). `fs` evaluate the right-hand sides on the current pieces.
     fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
-        pairs: &mut [&mut Self; K],
-        fs: &mut [&mut Rhs<'_, S, N>; K],
-        trials: &[Trial<'_, N>; K],
+        lanes: &mut [(&mut Self, &mut Rhs<'_, S, N>); K],
+        trials: &[Trial<N>; K],
     ) -> [([f64; N], f64); K];
 
     /// f(t + h, y₁) after an accepted step (free for FSAL pairs).
@@ -81,13 +80,13 @@ pub(super) trait EmbeddedPair<const N: usize>: Default {
 
 /// One lane's trial step: from (t, y) with f(t, y) = `f0`, of length h, under rtol/atol.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Trial<'a, const N: usize> {
+pub(super) struct Trial<const N: usize> {
     /// t.
     pub t: f64,
     /// y(t).
-    pub y: &'a [f64; N],
+    pub y: [f64; N],
     /// f(t, y).
-    pub f0: &'a [f64; N],
+    pub f0: [f64; N],
     /// The step.
     pub h: f64,
     /// Relative tolerance.
@@ -214,8 +213,8 @@ macro_rules! trial {
     ($lane:expr) => {
         Trial {
             t: $lane.t,
-            y: &$lane.y,
-            f0: &$lane.f0,
+            y: $lane.y,
+            f0: $lane.f0,
             h: $lane.h_try,
             rtol: $lane.rtol,
             atol: $lane.atol,
@@ -376,7 +375,7 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
     #[inline]
     pub(super) fn attempt(&mut self) -> ([f64; N], f64) {
         let trial = [trial!(self)];
-        let [out] = P::attempt_lanes::<S, 1>(&mut [&mut self.pair], &mut [&mut self.f], &trial);
+        let [out] = P::attempt_lanes::<S, 1>(&mut [(&mut self.pair, &mut self.f)], &trial);
         out
     }
 
@@ -564,10 +563,33 @@ pub(super) type Problem<'a, S, T, const N: usize> = (
     Marks,
 );
 
-/// Runs the problems that `next` hands out, two at a time on this thread: their trial
-/// steps interleave stage by stage ([`EmbeddedPair::attempt_lanes`]), so that the
-/// processor overlaps the two chains of dependent evaluations, and a lane whose run
-/// ends takes the next problem at once. Each run's arithmetic is exactly that of
+/// How many runs [`integrate_stream`] keeps going on one thread (its step code has
+/// arms for up to four).
+pub(super) const LANES: usize = 4;
+// Four chains fill the pipeline: on the studies of the README, two lanes run 1.3× and
+// four 1.45× faster than one; eight are no faster than four.
+
+/// Trial steps of K active lanes at once (stage by stage across them), each then
+/// accepted or rejected; `false` for each lane whose run ended.
+fn step_lanes<P: EmbeddedPair<N>, S: OdeSystem<N>, T, const N: usize, const K: usize>(
+    mut lanes: [&mut (T, Lane<'_, P, S, N>); K],
+) -> [bool; K] {
+    let trials: [Trial<N>; K] = std::array::from_fn(|c| trial!(lanes[c].1));
+    let results = {
+        let mut views = lanes.each_mut().map(|l| (&mut l.1.pair, &mut l.1.f));
+        P::attempt_lanes::<S, K>(&mut views, &trials)
+    };
+    std::array::from_fn(|c| {
+        let lane = &mut lanes[c].1;
+        let (y1, err) = results[c];
+        lane.conclude(y1, err) && lane.prepare()
+    })
+}
+
+/// Runs the problems that `next` hands out, [`LANES`] at a time on this thread: their
+/// trial steps interleave stage by stage ([`EmbeddedPair::attempt_lanes`]), so that the
+/// processor overlaps the chains of dependent evaluations, and a lane whose run ends
+/// takes the next problem at once. Each run's arithmetic is exactly that of
 /// [`integrate`]; `done` receives each solution with its tag as the run ends.
 pub(super) fn integrate_stream<'a, P, S, T, const N: usize>(
     mut next: impl FnMut() -> Option<Problem<'a, S, T, N>>,
@@ -576,7 +598,7 @@ pub(super) fn integrate_stream<'a, P, S, T, const N: usize>(
     P: EmbeddedPair<N>,
     S: OdeSystem<N> + 'a,
 {
-    let mut slots: [Option<(T, Lane<'a, P, S, N>)>; 2] = [None, None];
+    let mut slots: [Option<(T, Lane<'a, P, S, N>)>; LANES] = std::array::from_fn(|_| None);
     loop {
         for slot in slots.iter_mut() {
             while slot.is_none() {
@@ -591,31 +613,39 @@ pub(super) fn integrate_stream<'a, P, S, T, const N: usize>(
                 }
             }
         }
-        let live = match &mut slots {
-            [Some((_, a)), Some((_, b))] => {
-                let trials = [trial!(a), trial!(b)];
-                let [(ya, ea), (yb, eb)] = P::attempt_lanes::<S, 2>(
-                    &mut [&mut a.pair, &mut b.pair],
-                    &mut [&mut a.f, &mut b.f],
-                    &trials,
-                );
-                [
-                    a.conclude(ya, ea) && a.prepare(),
-                    b.conclude(yb, eb) && b.prepare(),
-                ]
-            }
-            // Nothing left to start: the last run goes on alone.
-            [Some((_, lane)), None] | [None, Some((_, lane))] => {
-                loop {
-                    let (y1, err) = lane.attempt();
-                    if !(lane.conclude(y1, err) && lane.prepare()) {
-                        break;
-                    }
+        let mut live = [true; LANES];
+        {
+            let mut refs = slots.each_mut().map(|s| s.as_mut());
+            let mut index = [0usize; LANES];
+            let mut count = 0;
+            for (i, r) in refs.iter().enumerate() {
+                if r.is_some() {
+                    index[count] = i;
+                    count += 1;
                 }
-                [false, false]
             }
-            [None, None] => return,
-        };
+            macro_rules! take {
+                ($($k:literal),*) => {
+                    [$(refs[index[$k]].take().expect("an active lane")),*]
+                };
+            }
+            // Fewer than LANES active: nothing is left to start (the tail).
+            fn widen<const K: usize>(x: [bool; K]) -> [bool; LANES] {
+                let mut out = [true; LANES];
+                out[..K].copy_from_slice(&x);
+                out
+            }
+            let stepped = match count {
+                0 => return,
+                1 => widen(step_lanes(take!(0))),
+                2 => widen(step_lanes(take!(0, 1))),
+                3 => widen(step_lanes(take!(0, 1, 2))),
+                _ => widen(step_lanes(take!(0, 1, 2, 3))),
+            };
+            for k in 0..count {
+                live[index[k]] = stepped[k];
+            }
+        }
         for (slot, live) in slots.iter_mut().zip(live) {
             if !live {
                 if let Some((tag, lane)) = slot.take() {

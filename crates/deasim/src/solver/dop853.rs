@@ -428,9 +428,8 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
 
     #[inline]
     fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
-        pairs: &mut [&mut Self; K],
-        fs: &mut [&mut Rhs<'_, S, N>; K],
-        trials: &[Trial<'_, N>; K],
+        lanes: &mut [(&mut Self, &mut Rhs<'_, S, N>); K],
+        trials: &[Trial<N>; K],
     ) -> [([f64; N], f64); K] {
         // The forcing of stages 1..=11 first: it does not depend on the stages.
         let w: [[f64; 12]; K] = std::array::from_fn(|c| {
@@ -439,63 +438,63 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                 if s == 0 {
                     0.0
                 } else {
-                    fs[c].forcing(t + C[s] * h)
+                    lanes[c].1.forcing(t + C[s] * h)
                 }
             })
         });
         for c in 0..K {
-            pairs[c].k[0] = *trials[c].f0;
+            lanes[c].0.k[0] = trials[c].f0;
         }
         // Stage by stage, lane after lane: the lanes' evaluations are independent.
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
                 ys[i] = y[i] + h * (A[1][0] * me.k[0][i]);
             }
-            me.k[1] = fs[c].eval_forced(t + C[1] * h, &ys, w[c][1]);
+            me.k[1] = lanes[c].1.eval_forced(t + C[1] * h, &ys, w[c][1]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
                 ys[i] = y[i] + h * (A[2][0] * me.k[0][i] + A[2][1] * me.k[1][i]);
             }
-            me.k[2] = fs[c].eval_forced(t + C[2] * h, &ys, w[c][2]);
+            me.k[2] = lanes[c].1.eval_forced(t + C[2] * h, &ys, w[c][2]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
                 ys[i] = y[i] + h * (A[3][0] * me.k[0][i] + A[3][2] * me.k[2][i]);
             }
-            me.k[3] = fs[c].eval_forced(t + C[3] * h, &ys, w[c][3]);
+            me.k[3] = lanes[c].1.eval_forced(t + C[3] * h, &ys, w[c][3]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
                 ys[i] =
                     y[i] + h * (A[4][0] * me.k[0][i] + A[4][2] * me.k[2][i] + A[4][3] * me.k[3][i]);
             }
-            me.k[4] = fs[c].eval_forced(t + C[4] * h, &ys, w[c][4]);
+            me.k[4] = lanes[c].1.eval_forced(t + C[4] * h, &ys, w[c][4]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
                 ys[i] =
                     y[i] + h * (A[5][0] * me.k[0][i] + A[5][3] * me.k[3][i] + A[5][4] * me.k[4][i]);
             }
-            me.k[5] = fs[c].eval_forced(t + C[5] * h, &ys, w[c][5]);
+            me.k[5] = lanes[c].1.eval_forced(t + C[5] * h, &ys, w[c][5]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
@@ -505,10 +504,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                         + A[6][4] * me.k[4][i]
                         + A[6][5] * me.k[5][i]);
             }
-            me.k[6] = fs[c].eval_forced(t + C[6] * h, &ys, w[c][6]);
+            me.k[6] = lanes[c].1.eval_forced(t + C[6] * h, &ys, w[c][6]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
@@ -519,10 +518,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                         + A[7][5] * me.k[5][i]
                         + A[7][6] * me.k[6][i]);
             }
-            me.k[7] = fs[c].eval_forced(t + C[7] * h, &ys, w[c][7]);
+            me.k[7] = lanes[c].1.eval_forced(t + C[7] * h, &ys, w[c][7]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
@@ -534,10 +533,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                         + A[8][6] * me.k[6][i]
                         + A[8][7] * me.k[7][i]);
             }
-            me.k[8] = fs[c].eval_forced(t + C[8] * h, &ys, w[c][8]);
+            me.k[8] = lanes[c].1.eval_forced(t + C[8] * h, &ys, w[c][8]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
@@ -550,10 +549,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                         + A[9][7] * me.k[7][i]
                         + A[9][8] * me.k[8][i]);
             }
-            me.k[9] = fs[c].eval_forced(t + C[9] * h, &ys, w[c][9]);
+            me.k[9] = lanes[c].1.eval_forced(t + C[9] * h, &ys, w[c][9]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
@@ -567,10 +566,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                         + A[10][8] * me.k[8][i]
                         + A[10][9] * me.k[9][i]);
             }
-            me.k[10] = fs[c].eval_forced(t + C[10] * h, &ys, w[c][10]);
+            me.k[10] = lanes[c].1.eval_forced(t + C[10] * h, &ys, w[c][10]);
         }
         for c in 0..K {
-            let me = &mut *pairs[c];
+            let me = &mut *lanes[c].0;
             let Trial { t, y, h, .. } = trials[c];
             let mut ys = [0.0; N];
             for i in 0..N {
@@ -585,10 +584,10 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                         + A[11][9] * me.k[9][i]
                         + A[11][10] * me.k[10][i]);
             }
-            me.k[11] = fs[c].eval_forced(t + C[11] * h, &ys, w[c][11]);
+            me.k[11] = lanes[c].1.eval_forced(t + C[11] * h, &ys, w[c][11]);
         }
         std::array::from_fn(|c| {
-            let me = &*pairs[c];
+            let me = &*lanes[c].0;
             let Trial {
                 y, h, rtol, atol, ..
             } = trials[c];

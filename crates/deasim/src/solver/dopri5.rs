@@ -123,9 +123,8 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
 
     #[inline]
     fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
-        pairs: &mut [&mut Self; K],
-        fs: &mut [&mut Rhs<'_, S, N>; K],
-        trials: &[Trial<'_, N>; K],
+        lanes: &mut [(&mut Self, &mut Rhs<'_, S, N>); K],
+        trials: &[Trial<N>; K],
     ) -> [([f64; N], f64); K] {
         // One lane after the other: DOPRI5 is not the study path.
         std::array::from_fn(|c| {
@@ -137,7 +136,8 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
                 rtol,
                 atol,
             } = trials[c];
-            pairs[c].attempt(fs[c], t, y, f0, h, rtol, atol)
+            let (pair, f) = &mut lanes[c];
+            pair.attempt(f, t, &y, &f0, h, rtol, atol)
         })
     }
 

@@ -22,9 +22,11 @@
 //! Each evaluation of a DEA right-hand side waits on the one before (a ln, then exps,
 //! then a division), so one run leaves most of the processor idle.
 //! [`solve_marked_pair`] advances two independent DOP853 runs in lockstep, stage by
-//! stage, and the processor overlaps their chains: about 1.4× the throughput on one
-//! thread, with each run's arithmetic — and so its bits — exactly those of the run
-//! alone. The studies run their cases this way ([`crate::study::run`]).
+//! stage, and the processor overlaps their chains, with each run's arithmetic — and so
+//! its bits — exactly those of the run alone. The studies keep four runs going per
+//! thread this way, a lane taking the next case as soon as its own ends
+//! ([`crate::simulate::simulate_each`]): 1.45× the throughput of one at a time on the
+//! README's studies.
 //!
 //! [`nystrom`] adds Runge–Kutta–Nyström pairs (DPRKN6, DPRKN8, DPRKN12) for special
 //! second-order systems q″ = f(t, q) whose acceleration does not depend on the velocity
@@ -460,7 +462,7 @@ pub(crate) type StreamProblem<'a, S, T, const N: usize> = (
     &'a [f64],
 );
 
-/// [`solve_marked`] for every run `next` hands out, two at a time in lockstep on this
+/// [`solve_marked`] for every run `next` hands out, four at a time in lockstep on this
 /// thread with DOP853 (a lane takes the next run as soon as its own ends); runs with
 /// another method run alone. `done` receives each result with its tag.
 pub(crate) fn solve_stream<'a, S: OdeSystem<N> + 'a, T, const N: usize>(

@@ -509,14 +509,13 @@ mod tests {
             let f0 = f.eval(0.0, &y0);
             let trial = [adaptive::Trial {
                 t: 0.0,
-                y: &y0,
-                f0: &f0,
+                y: y0,
+                f0,
                 h,
                 rtol: 1e-10,
                 atol: 1e-12,
             }];
-            let [(y1, _)] =
-                P::attempt_lanes::<Harmonic, 1>(&mut [&mut pair], &mut [&mut f], &trial);
+            let [(y1, _)] = P::attempt_lanes::<Harmonic, 1>(&mut [(&mut pair, &mut f)], &trial);
             let f1 = pair.end_derivative(&mut f, h, &y1);
             pair.prepare_dense(&mut f, 0.0, &y0, &y1, &f1, h);
             for i in 0..2 {
