@@ -31,9 +31,11 @@ use std::path::{Path, PathBuf};
 /// Default relative tolerance of study cases (a study's `[baseline]` may override it).
 ///
 /// Over the whole paper study, in both preload modes, rtol = 1e-10 keeps every
-/// indicator within 0.1 % of a run at rtol = 1e-12 (worst: As 6e-5 relative, λmax
-/// 3e-6, Mp 0.003 percentage points, dominant frequency and Ts identical) at about
-/// 75 % of the cost of the single-run default 1e-11.
+/// indicator within 0.1 % of a run at rtol = 1e-12 (worst, released: As 2.2e-7
+/// relative, Mp 3.4e-5 percentage points; dominant frequency and Ts identical) at about
+/// 75 % of the cost of the single-run default 1e-11; 1e-9 would save another 1.29× but
+/// leaves Mp within 9.3e-4 percentage points of a 1e-3 budget (tested on a subset:
+/// `tests/tolerance.rs`).
 pub const STUDY_RTOL: f64 = 1e-10;
 /// Default absolute tolerance of study cases.
 pub const STUDY_ATOL: f64 = 1e-12;

@@ -179,7 +179,7 @@ pub const KEYS: &[KeyDef] = &[
         "solver",
         Kind::Name,
         "—",
-        "rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive).",
+        "rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). The Runge–Kutta–Nyström pairs (dprkn6/8/12) are refused: Eq. (19)'s acceleration depends on λ̇ (README: Performance).",
         "dop853",
         "solver",
     ),

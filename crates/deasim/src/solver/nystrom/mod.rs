@@ -701,18 +701,23 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             let h_try = if fixed.is_some() { t_new - t } else { h_try };
             steps += 1;
             k[0] = a;
-            let (q1, v1, err) = match self.attempt(tab, t, h_try, &q, &v, &mut k, &mut evals) {
-                Ok(r) => r,
-                Err(kind) => {
+            // A stage outside the domain: a fixed step fails, an adaptive one retries
+            // four times smaller.
+            macro_rules! outside {
+                ($kind:expr) => {{
                     if fixed.is_some() {
-                        fail!(kind);
+                        fail!($kind);
                     }
-                    last_bad = Some(kind);
+                    last_bad = Some($kind);
                     stats.rejected_steps += 1;
                     rejected_last = true;
                     h = 0.25 * h_try;
                     continue;
-                }
+                }};
+            }
+            let (q1, v1, err) = match self.attempt(tab, t, h_try, &q, &v, &mut k, &mut evals) {
+                Ok(r) => r,
+                Err(kind) => outside!(kind),
             };
             if fixed.is_none() && (err > 1.0 || err.is_nan()) {
                 stats.rejected_steps += 1;
@@ -727,16 +732,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             } else {
                 match self.accel(t_new, &q1, &mut evals) {
                     Ok(a1) => a1,
-                    Err(kind) => {
-                        if fixed.is_some() {
-                            fail!(kind);
-                        }
-                        last_bad = Some(kind);
-                        stats.rejected_steps += 1;
-                        rejected_last = true;
-                        h = 0.25 * h_try;
-                        continue;
-                    }
+                    Err(kind) => outside!(kind),
                 }
             };
             stats.accepted_steps += 1;
