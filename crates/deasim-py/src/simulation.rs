@@ -171,7 +171,8 @@ pub fn simulate_many(
                 deasim::simulate::simulate_each(&refs, &order, &stop, &|i, r| {
                     out.lock().expect("no worker panicked")[i] = Some(r);
                 })
-            });
+            })
+            .expect("the order is every case once");
             out.into_inner().expect("no worker panicked")
         },
         |_| Ok(()),

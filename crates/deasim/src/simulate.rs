@@ -298,18 +298,45 @@ fn lockstep_able(c: &Case) -> bool {
 
 /// Runs `cases[i]` for every i of `order` (in that order: costliest first finishes
 /// soonest) on all threads of the current rayon pool, four at a time in lockstep on
-/// each thread ([`solver::solve_marked_pair`]'s interleaving; a lane takes the next
-/// case as soon as its own ends), and calls `done(i, result)` from the worker thread
+/// each thread (their trial steps interleaved stage by stage, as in
+/// [`solver::solve_marked_pair`] for two; a lane takes the next case as soon as its
+/// own ends), and calls `done(i, result)` from the worker thread
 /// as each case ends. Each result is bit for bit that of [`simulate`]`(cases[i])`.
-/// Once `stop` is set no new case starts; the running ones finish and are reported.
+/// Once `stop` is set no new case starts; the running ones finish and are reported,
+/// and `done` is never called for the cases that did not start. `order` may leave
+/// cases out; any order gives the same results (the study engine puts the costliest
+/// first, by ring periods × duration, so that the last to finish are short).
+///
+/// An index of `order` outside `cases`, or one given twice, is refused before any
+/// work ([`Error::InvalidValue`]).
 pub fn simulate_each(
     cases: &[&Case],
     order: &[usize],
     stop: &std::sync::atomic::AtomicBool,
     done: &(dyn Fn(usize, Result<Simulation>) + Sync),
-) {
+) -> Result<()> {
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
+    let mut seen = vec![false; cases.len()];
+    for &i in order {
+        match seen.get_mut(i) {
+            Some(s) if !*s => *s = true,
+            Some(_) => {
+                return Err(Error::invalid(
+                    "order",
+                    &i.to_string(),
+                    "names this case twice",
+                ))
+            }
+            None => {
+                return Err(Error::invalid(
+                    "order",
+                    &i.to_string(),
+                    &format!("is not a case index (there are {} cases)", cases.len()),
+                ))
+            }
+        }
+    }
     // Models and starts up front (cheap), so that the lanes can borrow them.
     let prepared: Vec<Option<(crate::model::DeaModel, Start<2>)>> = cases
         .par_iter()
@@ -358,6 +385,7 @@ pub fn simulate_each(
             },
         );
     });
+    Ok(())
 }
 
 /// The outputs of a run of `model` over `case` from its solution.

@@ -707,19 +707,38 @@ pub fn run_until(
             finish(i, run_case(&cases[i]));
         }
     }
-    let refs: Vec<&Case> = valid
+    // Identical cases run once (results are deterministic): the paper's plan repeats
+    // its baseline in every group and its whole modulator pass at λp = 1.6, 30 % of
+    // its work. A case is identified by its full resolved parameters.
+    let mut first: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    let mut unique: Vec<usize> = Vec::new();
+    let mut twins: Vec<Vec<usize>> = Vec::new();
+    for &i in &valid {
+        let key = format!("{:?}", cases[i].case.as_ref().ok());
+        match first.get(&key) {
+            Some(&u) => twins[u].push(i),
+            None => {
+                first.insert(key, unique.len());
+                unique.push(i);
+                twins.push(Vec::new());
+            }
+        }
+    }
+    let refs: Vec<&Case> = unique
         .iter()
         .filter_map(|&i| cases[i].case.as_ref().ok())
         .collect();
-    let cost: Vec<f64> = valid.iter().map(|&i| estimated_cost(&cases[i])).collect();
-    let mut order: Vec<usize> = (0..valid.len()).collect();
+    let cost: Vec<f64> = unique.iter().map(|&i| estimated_cost(&cases[i])).collect();
+    let mut order: Vec<usize> = (0..unique.len()).collect();
     order.sort_by(|&i, &j| cost[j].total_cmp(&cost[i]).then(i.cmp(&j)));
     pool.install(|| {
-        crate::simulate::simulate_each(&refs, &order, stop, &|k, result| {
-            let i = valid[k];
-            finish(i, outcome(&cases[i], result));
+        crate::simulate::simulate_each(&refs, &order, stop, &|u, result| {
+            for &i in &twins[u] {
+                finish(i, outcome(&cases[i], result.clone()));
+            }
+            finish(unique[u], outcome(&cases[unique[u]], result));
         })
-    });
+    })?;
     Ok(results
         .into_inner()
         .expect("no worker panicked")

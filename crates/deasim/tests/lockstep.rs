@@ -177,7 +177,8 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
         simulate_each(&refs, &order, &never, &|i, r| {
             got.lock().unwrap()[i] = Some(format!("{r:?}"));
         })
-    });
+    })
+    .unwrap();
     for (i, c) in cases.iter().enumerate() {
         let alone = format!("{:?}", simulate(c));
         assert_eq!(
@@ -189,6 +190,12 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
     // Stopped before it starts: nothing runs.
     let stop = AtomicBool::new(true);
     let ran = Mutex::new(0);
-    simulate_each(&refs, &order, &stop, &|_, _| *ran.lock().unwrap() += 1);
+    simulate_each(&refs, &order, &stop, &|_, _| *ran.lock().unwrap() += 1).unwrap();
+    assert_eq!(*ran.lock().unwrap(), 0);
+    // An order naming no case, or one case twice, is refused before any work.
+    for bad in [vec![0, cases.len()], vec![1, 2, 1]] {
+        let e = simulate_each(&refs, &bad, &never, &|_, _| *ran.lock().unwrap() += 1);
+        assert!(e.unwrap_err().to_string().contains("order"));
+    }
     assert_eq!(*ran.lock().unwrap(), 0);
 }

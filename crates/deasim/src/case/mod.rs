@@ -18,7 +18,7 @@
 //! | `waveform` | sine, square, triangle, sawtooth or dc. | — | sine |
 //! | `preload` | dead-load (pre-stretch held by constant forces) or released. | — | dead-load |
 //! | `duration` | Simulated time. | s | max(5s, 3/f) |
-//! | `solver` | rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). | — | dop853 |
+//! | `solver` | rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). The Runge–Kutta–Nyström pairs (dprkn6/8/12) are refused: Eq. (19)'s acceleration depends on λ̇ (README: Performance). | — | dop853 |
 //! | `dt` | Step of rk4. | s | 1e-5 |
 //! | `rtol` | Relative tolerance of the adaptive solvers. | — | 1e-11 |
 //! | `atol` | Absolute tolerance of the adaptive solvers. | — | 1e-13 |
