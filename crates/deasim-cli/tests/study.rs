@@ -245,6 +245,12 @@ fn killed_study_resumes_to_a_byte_identical_cases_csv() {
         &dir,
     );
     assert!(o.status.success(), "{}", stderr(&o));
+    // It says how much came from the journal.
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("taken from the journal") && out.contains("run now"),
+        "{out}"
+    );
     assert_eq!(journal_lines(&journal), 48, "each case exactly once");
     assert_eq!(
         std::fs::read(dir.join("part/cases.csv")).unwrap(),

@@ -128,7 +128,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     };
     let plot = (args.plot || args.report).then_some((&plot_opts, &settings));
     let started = std::time::Instant::now();
-    let (records, rd) = run_study_command(
+    let (records, rd, resumed) = run_study_command(
         &study,
         &args.out,
         &opts,
@@ -155,7 +155,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     rd.finish()?;
     let failed = records.iter().filter(|r| r.status != "ok").count();
     println!(
-        "study '{}'{}: {} cases ({} not ok) in {:.2} s → {}",
+        "study '{}'{}: {} cases ({} not ok{}) in {:.2} s → {}",
         study.name,
         shard
             .as_ref()
@@ -163,6 +163,14 @@ pub fn run(args: &StudyArgs) -> Result<()> {
             .unwrap_or_default(),
         records.len(),
         failed,
+        if resumed > 0 {
+            format!(
+                "; {resumed} taken from the journal, {} run now",
+                records.len() - resumed
+            )
+        } else {
+            String::new()
+        },
         started.elapsed().as_secs_f64(),
         args.out.join("cases.csv").display()
     );
@@ -207,7 +215,8 @@ pub fn load_study(arg: &str, pairs: &[(&str, &str)]) -> Result<Study> {
 /// estimate of a big plan and the plausibility warnings, runs the study (or its
 /// `shard`) with a progress bar and SIGINT/SIGTERM as the stop request, and with
 /// `plot` writes the ranking, figure data and figures. The folder is returned
-/// unfinished (the caller may add a report, then [`ResultDir::finish`]es it).
+/// unfinished (the caller may add a report, then [`ResultDir::finish`]es it), with
+/// the number of cases taken from the journal of an earlier run.
 pub fn run_study_command(
     study: &Study,
     dir: &Path,
@@ -216,7 +225,7 @@ pub fn run_study_command(
     save_trajectories: bool,
     plot: Option<(&PlotOptions, &DesignSettings)>,
     shard: Option<&ShardSpec>,
-) -> Result<(Vec<CaseRecord>, ResultDir)> {
+) -> Result<(Vec<CaseRecord>, ResultDir, usize)> {
     let plan = study.plan_limited(opts.max_cases)?;
     let keep = figure_cases(&plan, save_trajectories, plot.is_some());
     let stop = stop_flag();
@@ -249,11 +258,12 @@ pub fn run_study_command(
     bar.finish_and_clear();
     let run = run.map_err(interrupted)?;
     let records = run.records.clone();
+    let resumed = run.resumed.len();
     if let Some((plot, settings)) = plot {
         let all = run.kept_outcomes(opts.threads, &keep)?;
         study_plots(dir, study, &all, &records, plot, settings)?;
     }
-    Ok((records, rd))
+    Ok((records, rd, resumed))
 }
 
 /// Ranking files, figure data ([`deasim_study::figure_data::write_study_figure_data`])
