@@ -445,147 +445,106 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         for c in 0..K {
             lanes[c].0.k[0] = trials[c].f0;
         }
+        // Stage s of every lane: ys = y + h·Σⱼ a_sj kⱼ (the sum as written, in the
+        // tableau's order), then k_s = f(t + c_s h, ys) with the forcing above.
+        macro_rules! stage {
+            ($me:ident, $i:ident, $s:literal, $sum:expr) => {
+                for c in 0..K {
+                    let $me = &mut *lanes[c].0;
+                    let Trial { t, y, h, .. } = trials[c];
+                    let mut ys = [0.0; N];
+                    for $i in 0..N {
+                        ys[$i] = y[$i] + h * ($sum);
+                    }
+                    $me.k[$s] = lanes[c].1.eval_forced(t + C[$s] * h, &ys, w[c][$s]);
+                }
+            };
+        }
         // Stage by stage, lane after lane: the lanes' evaluations are independent.
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i] + h * (A[1][0] * me.k[0][i]);
-            }
-            me.k[1] = lanes[c].1.eval_forced(t + C[1] * h, &ys, w[c][1]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i] + h * (A[2][0] * me.k[0][i] + A[2][1] * me.k[1][i]);
-            }
-            me.k[2] = lanes[c].1.eval_forced(t + C[2] * h, &ys, w[c][2]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i] + h * (A[3][0] * me.k[0][i] + A[3][2] * me.k[2][i]);
-            }
-            me.k[3] = lanes[c].1.eval_forced(t + C[3] * h, &ys, w[c][3]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] =
-                    y[i] + h * (A[4][0] * me.k[0][i] + A[4][2] * me.k[2][i] + A[4][3] * me.k[3][i]);
-            }
-            me.k[4] = lanes[c].1.eval_forced(t + C[4] * h, &ys, w[c][4]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] =
-                    y[i] + h * (A[5][0] * me.k[0][i] + A[5][3] * me.k[3][i] + A[5][4] * me.k[4][i]);
-            }
-            me.k[5] = lanes[c].1.eval_forced(t + C[5] * h, &ys, w[c][5]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i]
-                    + h * (A[6][0] * me.k[0][i]
-                        + A[6][3] * me.k[3][i]
-                        + A[6][4] * me.k[4][i]
-                        + A[6][5] * me.k[5][i]);
-            }
-            me.k[6] = lanes[c].1.eval_forced(t + C[6] * h, &ys, w[c][6]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i]
-                    + h * (A[7][0] * me.k[0][i]
-                        + A[7][3] * me.k[3][i]
-                        + A[7][4] * me.k[4][i]
-                        + A[7][5] * me.k[5][i]
-                        + A[7][6] * me.k[6][i]);
-            }
-            me.k[7] = lanes[c].1.eval_forced(t + C[7] * h, &ys, w[c][7]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i]
-                    + h * (A[8][0] * me.k[0][i]
-                        + A[8][3] * me.k[3][i]
-                        + A[8][4] * me.k[4][i]
-                        + A[8][5] * me.k[5][i]
-                        + A[8][6] * me.k[6][i]
-                        + A[8][7] * me.k[7][i]);
-            }
-            me.k[8] = lanes[c].1.eval_forced(t + C[8] * h, &ys, w[c][8]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i]
-                    + h * (A[9][0] * me.k[0][i]
-                        + A[9][3] * me.k[3][i]
-                        + A[9][4] * me.k[4][i]
-                        + A[9][5] * me.k[5][i]
-                        + A[9][6] * me.k[6][i]
-                        + A[9][7] * me.k[7][i]
-                        + A[9][8] * me.k[8][i]);
-            }
-            me.k[9] = lanes[c].1.eval_forced(t + C[9] * h, &ys, w[c][9]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i]
-                    + h * (A[10][0] * me.k[0][i]
-                        + A[10][3] * me.k[3][i]
-                        + A[10][4] * me.k[4][i]
-                        + A[10][5] * me.k[5][i]
-                        + A[10][6] * me.k[6][i]
-                        + A[10][7] * me.k[7][i]
-                        + A[10][8] * me.k[8][i]
-                        + A[10][9] * me.k[9][i]);
-            }
-            me.k[10] = lanes[c].1.eval_forced(t + C[10] * h, &ys, w[c][10]);
-        }
-        for c in 0..K {
-            let me = &mut *lanes[c].0;
-            let Trial { t, y, h, .. } = trials[c];
-            let mut ys = [0.0; N];
-            for i in 0..N {
-                ys[i] = y[i]
-                    + h * (A[11][0] * me.k[0][i]
-                        + A[11][3] * me.k[3][i]
-                        + A[11][4] * me.k[4][i]
-                        + A[11][5] * me.k[5][i]
-                        + A[11][6] * me.k[6][i]
-                        + A[11][7] * me.k[7][i]
-                        + A[11][8] * me.k[8][i]
-                        + A[11][9] * me.k[9][i]
-                        + A[11][10] * me.k[10][i]);
-            }
-            me.k[11] = lanes[c].1.eval_forced(t + C[11] * h, &ys, w[c][11]);
-        }
+        stage!(me, i, 1, A[1][0] * me.k[0][i]);
+        stage!(me, i, 2, A[2][0] * me.k[0][i] + A[2][1] * me.k[1][i]);
+        stage!(me, i, 3, A[3][0] * me.k[0][i] + A[3][2] * me.k[2][i]);
+        stage!(
+            me,
+            i,
+            4,
+            A[4][0] * me.k[0][i] + A[4][2] * me.k[2][i] + A[4][3] * me.k[3][i]
+        );
+        stage!(
+            me,
+            i,
+            5,
+            A[5][0] * me.k[0][i] + A[5][3] * me.k[3][i] + A[5][4] * me.k[4][i]
+        );
+        stage!(
+            me,
+            i,
+            6,
+            A[6][0] * me.k[0][i]
+                + A[6][3] * me.k[3][i]
+                + A[6][4] * me.k[4][i]
+                + A[6][5] * me.k[5][i]
+        );
+        stage!(
+            me,
+            i,
+            7,
+            A[7][0] * me.k[0][i]
+                + A[7][3] * me.k[3][i]
+                + A[7][4] * me.k[4][i]
+                + A[7][5] * me.k[5][i]
+                + A[7][6] * me.k[6][i]
+        );
+        stage!(
+            me,
+            i,
+            8,
+            A[8][0] * me.k[0][i]
+                + A[8][3] * me.k[3][i]
+                + A[8][4] * me.k[4][i]
+                + A[8][5] * me.k[5][i]
+                + A[8][6] * me.k[6][i]
+                + A[8][7] * me.k[7][i]
+        );
+        stage!(
+            me,
+            i,
+            9,
+            A[9][0] * me.k[0][i]
+                + A[9][3] * me.k[3][i]
+                + A[9][4] * me.k[4][i]
+                + A[9][5] * me.k[5][i]
+                + A[9][6] * me.k[6][i]
+                + A[9][7] * me.k[7][i]
+                + A[9][8] * me.k[8][i]
+        );
+        stage!(
+            me,
+            i,
+            10,
+            A[10][0] * me.k[0][i]
+                + A[10][3] * me.k[3][i]
+                + A[10][4] * me.k[4][i]
+                + A[10][5] * me.k[5][i]
+                + A[10][6] * me.k[6][i]
+                + A[10][7] * me.k[7][i]
+                + A[10][8] * me.k[8][i]
+                + A[10][9] * me.k[9][i]
+        );
+        stage!(
+            me,
+            i,
+            11,
+            A[11][0] * me.k[0][i]
+                + A[11][3] * me.k[3][i]
+                + A[11][4] * me.k[4][i]
+                + A[11][5] * me.k[5][i]
+                + A[11][6] * me.k[6][i]
+                + A[11][7] * me.k[7][i]
+                + A[11][8] * me.k[8][i]
+                + A[11][9] * me.k[9][i]
+                + A[11][10] * me.k[10][i]
+        );
         std::array::from_fn(|c| {
             let me = &*lanes[c].0;
             let Trial {
