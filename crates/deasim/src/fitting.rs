@@ -1205,16 +1205,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn exact_data_give_back_the_parameters_and_r2_of_one() {
-        let cases: Vec<(ModelSpec, Vec<f64>)> = vec![
+    /// One law of every model with plausible parameters.
+    fn every_law() -> Vec<(ModelSpec, Vec<f64>)> {
+        vec![
             (ModelSpec::NeoHookean, vec![4e5]),
             (ModelSpec::MooneyRivlin, vec![1.8e5, 1.5e4]),
             (ModelSpec::Yeoh, vec![1.8e5, -1.5e3, 40.0]),
             (ModelSpec::Gent, vec![3e5, 60.0]),
             (ModelSpec::Ogden(2), vec![3.0e4, 5.3, -1.5e4, -3.8]),
-        ];
-        for (model, truth) in cases {
+        ]
+    }
+
+    #[test]
+    fn exact_data_give_back_the_parameters_and_r2_of_one() {
+        for (model, truth) in every_law() {
             let law = model.law(&truth).unwrap();
             let curves: Vec<Curve> = Mode::ALL
                 .iter()
@@ -1446,14 +1450,7 @@ mod tests {
     #[test]
     fn noisy_data_of_every_law_recover_its_parameters() {
         let mut noise = noise(987654321);
-        let cases: Vec<(ModelSpec, Vec<f64>)> = vec![
-            (ModelSpec::NeoHookean, vec![4e5]),
-            (ModelSpec::MooneyRivlin, vec![1.8e5, 1.5e4]),
-            (ModelSpec::Yeoh, vec![1.8e5, -1.5e3, 40.0]),
-            (ModelSpec::Gent, vec![3e5, 60.0]),
-            (ModelSpec::Ogden(2), vec![3.0e4, 5.3, -1.5e4, -3.8]),
-        ];
-        for (model, truth) in cases {
+        for (model, truth) in every_law() {
             let law = model.law(&truth).unwrap();
             let curves: Vec<Curve> = Mode::ALL
                 .iter()

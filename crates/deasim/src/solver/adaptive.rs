@@ -275,6 +275,15 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
         let t = 0.0f64;
         let stop = sys.next_breakpoint(t).min(end);
         let mut f = Rhs::new(sys, sys.piece(0.5 * (t + stop)));
+        // A start outside the domain ends the run before any evaluation.
+        let (f0, h) = match initial {
+            Some(_) => ([0.0; N], 0.0),
+            None => {
+                let f0 = f.eval(t, &y0);
+                let h = initial_step(&mut f, t, &y0, &f0, P::ORDER, end, rtol, atol);
+                (f0, h)
+            }
+        };
         let mut lane = Lane {
             pair: P::default(),
             end,
@@ -287,11 +296,11 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
             marks,
             t,
             y: y0,
-            f0: [0.0; N],
-            x0: 0.0,
-            v0: 0.0,
+            f0,
+            x0: sys.observed(&y0),
+            v0: sys.observed_rate(&y0, &f0),
             stop,
-            h: 0.0,
+            h,
             h_try: 0.0,
             reaches_stop: false,
             err_prev: 1e-4,
@@ -300,35 +309,34 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
             last_bad: None,
             steps: 0,
             done: None,
-            f: Rhs::new(sys, f.piece),
+            f,
         };
         if let Some(kind) = initial {
             lane.fail(kind);
-            return lane;
         }
-        let f0 = f.eval(t, &y0);
-        lane.f0 = f0;
-        (lane.x0, lane.v0) = (sys.observed(&y0), sys.observed_rate(&y0, &f0));
-        lane.h = initial_step(&mut f, t, &y0, &f0, P::ORDER, end, rtol, atol);
-        lane.f = f;
         lane
     }
 
     /// Ends the run with `kind` at the current time and state.
     fn fail(&mut self, kind: FailureKind) {
-        self.stats.rhs_evaluations = self.f.evaluations;
         let failure = Failure {
             kind,
             time: self.t,
             state: self.y,
         };
+        self.end(Termination::Failed(failure));
+    }
+
+    /// Ends the run: its solution, with the outputs and observations made so far.
+    fn end(&mut self, termination: Termination<N>) {
+        self.stats.rhs_evaluations = self.f.evaluations;
         let rec = std::mem::replace(
             &mut self.rec,
             Recorder::new(OutputGrid { step: 1.0, len: 0 }),
         );
         let marks = std::mem::replace(&mut self.marks, Marks::new(Vec::new()));
         self.done = Some(rec.finish(
-            Termination::Failed(failure),
+            termination,
             self.stats,
             std::mem::take(&mut self.turning),
             marks,
@@ -500,18 +508,7 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
         self.h = h_new;
         if reaches_stop {
             if stop >= end {
-                self.stats.rhs_evaluations = self.f.evaluations;
-                let rec = std::mem::replace(
-                    &mut self.rec,
-                    Recorder::new(OutputGrid { step: 1.0, len: 0 }),
-                );
-                let marks = std::mem::replace(&mut self.marks, Marks::new(Vec::new()));
-                self.done = Some(rec.finish(
-                    Termination::Completed,
-                    self.stats,
-                    std::mem::take(&mut self.turning),
-                    marks,
-                ));
+                self.end(Termination::Completed);
                 return false;
             }
             // A breakpoint: restart on the next piece.
