@@ -72,6 +72,8 @@ pub struct CaseRecord {
     pub damping_ratio: Option<f64>,
     /// The viscous damping coefficient c, 1/s.
     pub damping_coefficient_per_s: Option<f64>,
+    /// The regime analysis mode (`estimate`, `precise`, `off`).
+    pub lyapunov: String,
     /// The steady amplitude As (half the peak-to-peak of λ in the steady window).
     pub steady_amplitude: Option<f64>,
     /// The overshoot Mp, %, clamped at 0 (the ranking's indicator).
@@ -97,11 +99,26 @@ pub struct CaseRecord {
     pub reason: String,
     /// The right-hand-side evaluations of the integrator (its cost).
     pub rhs_evaluations: Option<u64>,
+    /// The dynamic regime ([`deasim::regime::Regime::name`]: `periodic`,
+    /// `quasi_periodic`, `chaotic`, …; empty: not analysed).
+    pub regime: String,
+    /// k of a periodic regime's k-cycle of drive periods.
+    pub regime_period_multiple: Option<usize>,
+    /// The largest Lyapunov exponent λ₁, 1/s.
+    pub largest_lyapunov_exponent_per_s: Option<f64>,
+    /// The half-width of λ₁'s 95 % confidence interval, 1/s.
+    pub lyapunov_half_width_per_s: Option<f64>,
+    /// The smallest As of a period over the attractor (the measurement window).
+    pub attractor_amplitude_min: Option<f64>,
+    /// The mean As of a period over the attractor.
+    pub attractor_amplitude_mean: Option<f64>,
+    /// The largest As of a period over the attractor.
+    pub attractor_amplitude_max: Option<f64>,
 }
 
 /// The result columns of `cases.csv`: every other column is a parameter of the case
 /// (what a journal record must share with the plan).
-pub const RESULT_COLUMNS: [&str; 12] = [
+pub const RESULT_COLUMNS: [&str; 19] = [
     "steady_amplitude",
     "overshoot_percent",
     "overshoot_signed_percent",
@@ -114,6 +131,13 @@ pub const RESULT_COLUMNS: [&str; 12] = [
     "status",
     "reason",
     "rhs_evaluations",
+    "regime",
+    "regime_period_multiple",
+    "largest_lyapunov_exponent_per_s",
+    "lyapunov_half_width_per_s",
+    "attractor_amplitude_min",
+    "attractor_amplitude_mean",
+    "attractor_amplitude_max",
 ];
 
 /// The statuses a `cases.csv` row may carry.
@@ -151,6 +175,9 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
     let case = p.case.as_ref().ok();
     let sim = o.simulation.as_ref();
     let ind = sim.and_then(|s| s.indicators.as_ref());
+    let regime = sim.and_then(|s| s.regime.as_ref());
+    let lyapunov = regime.and_then(|r| r.lyapunov);
+    let attractor = regime.and_then(|r| r.attractor);
     CaseRecord {
         case_id: p.id,
         group: p.group.clone(),
@@ -190,6 +217,9 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         spectrum_start_s: case.map(|c| c.spectrum_start),
         damping_ratio: case.map(|c| c.damping_ratio),
         damping_coefficient_per_s: case.map(|c| c.damping_coefficient),
+        lyapunov: case
+            .map(|c| c.lyapunov.name().to_string())
+            .unwrap_or_default(),
         steady_amplitude: ind.map(|i| i.steady_amplitude),
         overshoot_percent: ind.and_then(|i| i.overshoot_percent),
         overshoot_signed_percent: ind.and_then(|i| i.overshoot_signed_percent),
@@ -216,6 +246,15 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
             })
             .unwrap_or_default(),
         rhs_evaluations: sim.map(|s| s.stats.rhs_evaluations),
+        regime: regime
+            .map(|r| r.regime.name().to_string())
+            .unwrap_or_default(),
+        regime_period_multiple: regime.and_then(|r| r.regime.multiple()),
+        largest_lyapunov_exponent_per_s: lyapunov.map(|l| l.exponent),
+        lyapunov_half_width_per_s: lyapunov.map(|l| l.half_width),
+        attractor_amplitude_min: attractor.map(|a| a.steady_amplitude.min),
+        attractor_amplitude_mean: attractor.map(|a| a.steady_amplitude.mean),
+        attractor_amplitude_max: attractor.map(|a| a.steady_amplitude.max),
     }
 }
 
@@ -340,7 +379,10 @@ pub fn check_record(r: &CaseRecord) -> std::result::Result<(), String> {
 
 /// Design rows ([`deasim::ranking::Row`]) from `cases.csv` records: the one-at-a-time
 /// parameter rows (of the modulator repeat at `modulator`, or of the main space when
-/// `None`); all rows when the study has no such rows.
+/// `None`); all rows when the study has no such rows. A chaotic case's row is not
+/// `ok` (it scores 0 on every axis, as a failed run does): its indicators are one
+/// draw from its attractor, which the solver tolerance picks, and an actuator whose
+/// stroke is chaotic does not deliver a repeatable one.
 pub fn design_rows(records: &[CaseRecord], modulator: Option<f64>) -> Vec<Row> {
     let oat: Vec<&CaseRecord> = records
         .iter()
@@ -363,7 +405,8 @@ pub fn design_rows(records: &[CaseRecord], modulator: Option<f64>) -> Vec<Row> {
                 r.parameter.clone()
             },
             label: r.value.clone(),
-            ok: r.status == "ok",
+            // A chaotic response has no repeatable stroke: ranked like a failed run.
+            ok: r.status == "ok" && r.regime != "chaotic",
             values: [
                 r.steady_amplitude,
                 r.overshoot_percent,
@@ -417,11 +460,11 @@ mod tests {
         p
     }
 
-    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations";
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,lyapunov,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations,regime,regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,attractor_amplitude_min,attractor_amplitude_mean,attractor_amplitude_max";
 
     #[test]
     fn bad_cell_names_file_and_row() {
-        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11";
         let row_bad = row_ok.replacen("0.1,1.0", "zero-point-one,1.0", 1);
         let p = temp("bad", format!("{HEADER}\n{row_ok}\n{row_bad}\n").as_bytes());
         let err = read_cases(&p).unwrap_err().to_string();
@@ -437,7 +480,7 @@ mod tests {
 
     #[test]
     fn records_round_trip_through_csv() {
-        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,0.341787,0.017,-0.5,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456";
+        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,precise,0.341787,0.017,-0.5,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456,periodic,2,-3.5,0.25,0.341,0.3415,0.342";
         let p = temp("rt", format!("{HEADER}\n{row}\n").as_bytes());
         let recs = read_cases(&p).unwrap();
         let again = records_csv(&recs).unwrap();
@@ -471,7 +514,7 @@ mod tests {
 
     #[test]
     fn a_missing_column_is_named() {
-        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100";
+        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11";
         let header = HEADER.replace("lambda_min", "lambda_low");
         let p = temp("renamed", format!("{header}\n{row}\n").as_bytes());
         let err = read_cases(&p).unwrap_err().to_string();

@@ -279,6 +279,8 @@ pub struct CaseJson {
     pub damping_coefficient_per_s: f64,
     /// λₚ along y (the 2-DOF biaxial model), if different.
     pub prestretch_y: Option<f64>,
+    /// The regime analysis mode (`estimate`, `precise`, `off`).
+    pub lyapunov: String,
 }
 
 impl From<&Case> for CaseJson {
@@ -304,6 +306,93 @@ impl From<&Case> for CaseJson {
             damping_ratio: case.damping_ratio,
             damping_coefficient_per_s: case.damping_coefficient,
             prestretch_y: case.prestretch_y,
+            lyapunov: case.lyapunov.name().into(),
+        }
+    }
+}
+
+/// Minimum, mean and maximum over the attractor's periods.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpreadRecord {
+    /// Smallest.
+    pub min: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl From<deasim::regime::Spread> for SpreadRecord {
+    fn from(s: deasim::regime::Spread) -> Self {
+        SpreadRecord {
+            min: s.min,
+            mean: s.mean,
+            max: s.max,
+        }
+    }
+}
+
+/// The attractor's statistics over the periods of the measurement window.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AttractorRecord {
+    /// Periods measured.
+    pub periods: usize,
+    /// Their length, s.
+    pub period_s: f64,
+    /// As of each period.
+    pub steady_amplitude: SpreadRecord,
+    /// λmax of each period.
+    pub lambda_max: SpreadRecord,
+    /// λmin of each period.
+    pub lambda_min: SpreadRecord,
+}
+
+/// The regime analysis of a run ([`deasim::regime`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RegimeRecord {
+    /// k of a periodic regime's k-cycle.
+    pub period_multiple: Option<usize>,
+    /// Half-width of λ₁'s 95 % confidence interval, 1/s.
+    pub lyapunov_half_width_per_s: Option<f64>,
+    /// λ₁ times the window: e-foldings of the separation.
+    pub e_folds: Option<f64>,
+    /// The window over which λ₁ and the statistics were measured, s.
+    pub window_s: Option<[f64; 2]>,
+    /// Largest return distance of the stroboscopic cycle, in units of the amplitude.
+    pub cycle_error: Option<f64>,
+    /// The attractor's statistics.
+    pub attractor: Option<AttractorRecord>,
+    /// Why the regime is undetermined or its run ended early.
+    pub note: Option<String>,
+    /// The tangent run's solver and tolerances (`dop853 rtol 1e-6 atol 1e-8`).
+    pub solver: String,
+    /// The tangent run's right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+}
+
+impl RegimeRecord {
+    /// The record of `r`, analysed with `settings`.
+    pub fn new(
+        r: &deasim::regime::RegimeAnalysis,
+        settings: &deasim::regime::RegimeSettings,
+    ) -> Self {
+        let s = settings.lyapunov.solver;
+        RegimeRecord {
+            period_multiple: r.regime.multiple(),
+            lyapunov_half_width_per_s: r.lyapunov.map(|l| l.half_width),
+            e_folds: r.lyapunov.map(|l| l.e_folds()),
+            window_s: r.lyapunov.map(|l| [l.window.0, l.window.1]),
+            cycle_error: r.cycle_error,
+            attractor: r.attractor.map(|a| AttractorRecord {
+                periods: a.periods,
+                period_s: a.period,
+                steady_amplitude: a.steady_amplitude.into(),
+                lambda_max: a.lambda_max.into(),
+                lambda_min: a.lambda_min.into(),
+            }),
+            note: r.note.clone(),
+            solver: format!("{} rtol {:e} atol {:e}", s.method, s.rtol, s.atol),
+            rhs_evaluations: r.stats.rhs_evaluations,
         }
     }
 }
@@ -391,6 +480,13 @@ pub struct IndicatorsJson {
     pub spectrum_peaks: Option<Vec<PeakRecord>>,
     /// The solver's work.
     pub solver_stats: SolverStatsRecord,
+    /// The dynamic regime (`periodic`, `quasi_periodic`, `chaotic`, `steady`,
+    /// `transient`, `undetermined`; `None`: not analysed).
+    pub regime: Option<String>,
+    /// The largest Lyapunov exponent λ₁, 1/s.
+    pub largest_lyapunov_exponent_per_s: Option<f64>,
+    /// How the regime was decided.
+    pub regime_analysis: Option<RegimeRecord>,
     /// The resolved case.
     pub case: CaseJson,
     /// The version of deasim that wrote the file.
@@ -450,6 +546,16 @@ impl IndicatorsJson {
                 accepted_steps: sim.stats.accepted_steps,
                 rejected_steps: sim.stats.rejected_steps,
             },
+            regime: sim.regime.as_ref().map(|r| r.regime.name().into()),
+            largest_lyapunov_exponent_per_s: sim
+                .regime
+                .as_ref()
+                .and_then(|r| r.lyapunov)
+                .map(|l| l.exponent),
+            regime_analysis: sim
+                .regime
+                .as_ref()
+                .map(|r| RegimeRecord::new(r, &deasim::simulate::regime_settings(case))),
             case: CaseJson::from(case),
             deasim_version: env!("CARGO_PKG_VERSION").into(),
         }

@@ -22,6 +22,7 @@
 
 use crate::drive::{Drive, Piece};
 use crate::error::{Error, Result};
+use crate::lyapunov::Linearised;
 use crate::material::{ConstitutiveLaw, Hyperelastic, Material};
 use crate::model::{Geometry, Preload, COLLAPSE_LAMBDA, DIVERGENCE_LAMBDA};
 use crate::prestretch::validate_prestretch;
@@ -251,5 +252,15 @@ impl OdeSystem<4> for BiaxialModel {
         } else {
             FailureKind::StepUnderflow
         }
+    }
+}
+
+/// The two-degree-of-freedom model's separation uses the default central-difference
+/// Jacobian ([`crate::lyapunov::finite_difference_tangent`]).
+impl Linearised<4> for BiaxialModel {
+    /// Rates weighed by 1/(2πfₙ) of the lower mode.
+    fn separation_weights(&self) -> [f64; 4] {
+        let w = 1.0 / (2.0 * std::f64::consts::PI * self.natural_frequency_hz().max(1e-300));
+        [1.0, 1.0, w, w]
     }
 }

@@ -25,9 +25,9 @@
 use crate::biaxial::BiaxialModel;
 use crate::case::Case;
 use crate::error::{Error, Result};
+use crate::lyapunov::Linearised;
 use crate::material::MaxwellBranch;
 use crate::model::DeaModel;
-use crate::solver::OdeSystem;
 use crate::viscoelastic::Viscoelastic;
 
 /// What a run reports about the design beside its response (SI).
@@ -51,7 +51,7 @@ pub struct DesignQuantities {
 ///
 /// Energies are those of the one-eighth model, J, at a normalised drive value
 /// w = V(t)/V₀ ([`crate::drive::Drive::shape`]).
-pub trait DynamicModel<const N: usize>: OdeSystem<N> + Sized {
+pub trait DynamicModel<const N: usize>: Linearised<N> + Sized {
     /// Whether the in-plane stretches are degrees of freedom of their own (the
     /// biaxial model): a trajectory then records them.
     const GENERAL_BIAXIAL: bool;

@@ -46,6 +46,7 @@
 
 use crate::drive::{Drive, Piece};
 use crate::error::{require_positive, Error, Result};
+use crate::lyapunov::Linearised;
 use crate::material::{ConstitutiveLaw, Hyperelastic, Material};
 use crate::prestretch::{nominal_prestress, thickness_stretch, validate_prestretch};
 use crate::solver::{FailureKind, OdeSystem};
@@ -287,6 +288,34 @@ impl DeaModel {
             - self.damping_rate * v
     }
 
+    /// The partial derivatives (∂λ̈/∂λ, ∂λ̈/∂λ̇, ∂λ̈/∂extra) of
+    /// [`DeaModel::acceleration_with`] at fixed w and `extra`: with
+    /// λ̈ = 𝒩/D − cλ̇, 𝒩 = (3/2)λ̇²/λ − B(λ²(g(λ) + extra) + Fw² + qλ^(3/2)),
+    /// g = λW′, D = 1 + 2Aλ³:
+    /// ∂λ̈/∂λ = 𝒩_λ/D − 6Aλ²𝒩/D², 𝒩_λ = −(3/2)λ̇²/λ² − B(2λ(g + extra) + λ²g′ +
+    /// (3/2)qλ^(1/2)), g′ = W′ + λW″; ∂λ̈/∂λ̇ = 3λ̇/(λD) − c; ∂λ̈/∂extra = −Bλ²/D.
+    pub(crate) fn acceleration_partials(
+        &self,
+        lambda: f64,
+        v: f64,
+        w: f64,
+        extra: f64,
+    ) -> (f64, f64, f64) {
+        let l = lambda;
+        let l2 = l * l;
+        let den = 1.0 + 2.0 * self.a * l2 * l;
+        let g = self.law.thickness_force_times_stretch(l) + extra;
+        let dg = self.law.thickness_force(l) + l * self.law.thickness_stiffness(l);
+        let num =
+            1.5 * v * v / l - self.b * (l2 * g + self.field_coeff * w * w + self.q * l * l.sqrt());
+        let dnum = -1.5 * v * v / l2 - self.b * (2.0 * l * g + l2 * dg + 1.5 * self.q * l.sqrt());
+        (
+            dnum / den - 6.0 * self.a * l2 * num / (den * den),
+            3.0 * v / (l * den) - self.damping_rate,
+            -self.b * l2 / den,
+        )
+    }
+
     /// λ̈ at time t.
     pub fn acceleration(&self, t: f64, lambda: f64, v: f64) -> f64 {
         self.acceleration_at(lambda, v, self.drive.shape(t))
@@ -436,6 +465,23 @@ impl OdeSystem<2> for DeaModel {
         } else {
             FailureKind::StepUnderflow
         }
+    }
+}
+
+/// The Jacobian of Eq. (19), analytic ([`DeaModel::acceleration_partials`]):
+/// J = [[0, 1], [∂λ̈/∂λ, ∂λ̈/∂λ̇]].
+impl Linearised<2> for DeaModel {
+    fn tangent(&self, _t: f64, y: &[f64; 2], _piece: Piece, w: f64, v: &[f64; 2]) -> [f64; 2] {
+        let (dl, dv, _) = self.acceleration_partials(y[0], y[1], w, 0.0);
+        [v[1], dl * v[0] + dv * v[1]]
+    }
+
+    /// λ̇ weighed by 1/(2πfₙ).
+    fn separation_weights(&self) -> [f64; 2] {
+        [
+            1.0,
+            1.0 / (2.0 * std::f64::consts::PI * self.natural_frequency_hz().max(1e-300)),
+        ]
     }
 }
 

@@ -26,6 +26,7 @@ pub use crate::case::{Case, MIN_SAMPLES_PER_PERIOD};
 use crate::dynamics::{self, DesignQuantities, DynamicModel, ModelVisitor};
 use crate::error::{Error, Result};
 use crate::indicators::{self, Indicators};
+use crate::regime::{self, LyapunovMode, Regime, RegimeAnalysis, RegimeSettings};
 use crate::solver::{self, FailureKind, Method, OutputGrid, SolverStats, Termination};
 use crate::spectrum::{amplitude_spectrum, Peak, Spectrum};
 
@@ -174,8 +175,12 @@ pub struct Simulation {
     /// (one-eighth model); `None` for an elastic material.
     pub dissipated_energy_j: Option<f64>,
     /// What makes a completed run's outputs less than trustworthy, in words (a
-    /// fixed step that does not resolve the ring, an output grid that aliases it).
+    /// fixed step that does not resolve the ring, an output grid that aliases it,
+    /// a chaotic response).
     pub warnings: Vec<String>,
+    /// The dynamic regime, λ₁ and the attractor's statistics ([`crate::regime`]);
+    /// `None` for a failed run or with `lyapunov = off`.
+    pub regime: Option<RegimeAnalysis>,
 }
 
 /// Fewest output samples per period of the fastest motion (the ring or the
@@ -395,6 +400,18 @@ fn conclude<M: DynamicModel<N>, const N: usize>(
     run: SampledRun,
 ) -> Result<Simulation> {
     let design = model.design_quantities(case.drive.amplitude());
+    let regime = (run.status.is_ok() && case.lyapunov != LyapunovMode::Off)
+        .then(|| {
+            regime::analyse(
+                model,
+                model.initial_state(),
+                case.duration,
+                case.drive.period(),
+                design.natural_frequency_hz,
+                &regime_settings(case),
+            )
+        })
+        .transpose()?;
     // What a fixed step must resolve: the stiffest state the film passes through.
     let ring_frequency_hz = if case.solver.method == Method::Rk4 {
         run.trajectory
@@ -405,7 +422,23 @@ fn conclude<M: DynamicModel<N>, const N: usize>(
     } else {
         design.natural_frequency_hz
     };
-    finish(case, run, design, ring_frequency_hz)
+    finish(case, run, design, ring_frequency_hz, regime)
+}
+
+/// The classification settings of a case's `lyapunov` mode: the estimate, or the
+/// case's own adaptive solver (DOP853 at the default tolerances for an RK4 case).
+pub fn regime_settings(case: &Case) -> RegimeSettings {
+    match case.lyapunov {
+        LyapunovMode::Precise => RegimeSettings::with_solver(if case.solver.method.is_adaptive() {
+            case.solver
+        } else {
+            solver::SolverSettings {
+                max_steps: case.solver.max_steps,
+                ..solver::SolverSettings::default()
+            }
+        }),
+        _ => RegimeSettings::estimate(),
+    }
 }
 
 /// Indicators and spectrum of a sampled response, and the run's report;
@@ -416,6 +449,7 @@ fn finish(
     run: SampledRun,
     design: DesignQuantities,
     ring_frequency_hz: f64,
+    regime: Option<RegimeAnalysis>,
 ) -> Result<Simulation> {
     let trajectory = run.trajectory;
     // A failure is classified by the ring about the rest state: near a genuine
@@ -483,16 +517,40 @@ fn finish(
         dissipated_energy_j: run.dissipated,
         stats: run.stats,
         warnings: if status.is_ok() {
-            run_warnings(
+            let mut w = run_warnings(
                 case,
                 design.natural_frequency_hz,
                 ring_frequency_hz,
                 dominant.map(|d| d.frequency_hz),
-            )
+            );
+            w.extend(regime.as_ref().and_then(chaos_warning));
+            w
         } else {
             Vec::new()
         },
+        regime,
     })
+}
+
+/// The warning of a chaotic run: its one-period indicators are one draw from the
+/// attractor.
+fn chaos_warning(r: &RegimeAnalysis) -> Option<String> {
+    let l = r.lyapunov.filter(|_| r.regime == Regime::Chaotic)?;
+    let spread = r
+        .attractor
+        .map(|a| {
+            format!(
+                "; over its last {} periods As ranges {:.4}–{:.4} (mean {:.4})",
+                a.periods, a.steady_amplitude.min, a.steady_amplitude.max, a.steady_amplitude.mean
+            )
+        })
+        .unwrap_or_default();
+    Some(format!(
+        "the response is chaotic (largest Lyapunov exponent {:.3} ± {:.3} /s: a 1e-10 difference grows to O(1) in about {:.2} s), so As, Mp, Ts, λmax and λmin of this run depend on the solver tolerance and are not reproducible{spread}",
+        l.exponent,
+        l.half_width,
+        23.0 / l.exponent
+    ))
 }
 
 /// Steps per period of the natural frequency below which a fixed-step RK4 run does

@@ -34,6 +34,7 @@
 //! response); as t → ∞ under a constant voltage only W_eq remains (both tested).
 
 use crate::drive::Piece;
+use crate::lyapunov::Linearised;
 use crate::material::{Hyperelastic, MaxwellBranch};
 use crate::model::{DeaModel, COLLAPSE_LAMBDA, DIVERGENCE_LAMBDA};
 use crate::solver::{FailureKind, OdeSystem};
@@ -168,5 +169,41 @@ impl<const N: usize> OdeSystem<N> for Viscoelastic<N> {
         } else {
             FailureKind::StepUnderflow
         }
+    }
+}
+
+/// The Jacobian of the viscoelastic system, analytic. With xⱼ = λ/ζⱼ,
+/// gⱼ = xW_j′(x) and gⱼ′ = W_j′ + xW_j″, the branch force F = Σgⱼ(xⱼ) enters λ̈ as
+/// `extra` ([`DeaModel::acceleration_partials`]), ∂F/∂λ = Σgⱼ′/ζⱼ,
+/// ∂F/∂ζⱼ = −gⱼ′xⱼ/ζⱼ, and ζ̇ⱼ = ζⱼgⱼ/(3ηⱼ) has ∂/∂λ = gⱼ′/(3ηⱼ),
+/// ∂/∂ζⱼ = (gⱼ − xⱼgⱼ′)/(3ηⱼ). The dissipated energy 𝒟 feeds back into nothing: its
+/// row and column are left out (its separation stays 0).
+impl<const N: usize> Linearised<N> for Viscoelastic<N> {
+    fn tangent(&self, _t: f64, y: &[f64; N], _piece: Piece, w: f64, v: &[f64; N]) -> [f64; N] {
+        let mut out = [0.0; N];
+        let mut force = 0.0;
+        let mut dforce = 0.0;
+        for (j, b) in self.model.maxwell().iter().enumerate() {
+            let zeta = y[2 + j];
+            let x = y[0] / zeta;
+            let spring = b.spring();
+            let g = spring.thickness_force_times_stretch(x);
+            let dg = spring.thickness_force(x) + x * spring.thickness_stiffness(x);
+            force += g;
+            dforce += dg / zeta * v[0] - dg * x / zeta * v[2 + j];
+            out[2 + j] = self.inv_3eta[j] * (dg * v[0] + (g - x * dg) * v[2 + j]);
+        }
+        let (dl, dv, dextra) = self.model.acceleration_partials(y[0], y[1], w, force);
+        out[0] = v[1];
+        out[1] = dl * v[0] + dv * v[1] + dextra * dforce;
+        out
+    }
+
+    /// λ̇ weighed by 1/(2πfₙ); 𝒟 left out.
+    fn separation_weights(&self) -> [f64; N] {
+        let mut w = [1.0; N];
+        w[1] = 1.0 / (2.0 * std::f64::consts::PI * self.model.natural_frequency_hz().max(1e-300));
+        w[N - 1] = 0.0;
+        w
     }
 }

@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::input::suggest;
 use crate::material::Material;
 use crate::model::{Geometry, Preload};
+use crate::regime::LyapunovMode;
 use crate::solver::Method;
 use crate::spectrum::Window;
 use crate::units::{parse_quantity, Dimension};
@@ -57,6 +58,7 @@ enum Setting {
     Preload(Preload),
     Solver(Method),
     Window(Window),
+    Lyapunov(LyapunovMode),
 }
 
 /// Collects key/value settings (from a file, then flags) and builds a [`Case`].
@@ -200,6 +202,7 @@ impl CaseBuilder {
                 "preload" => Setting::Preload(text()?.parse()?),
                 "solver" => Setting::Solver(text()?.parse()?),
                 "spectrum_window" => Setting::Window(text()?.parse()?),
+                "lyapunov" => Setting::Lyapunov(text()?.parse()?),
                 other => unreachable!("key '{other}' of kind Name has no parser"),
             },
         };
@@ -308,6 +311,10 @@ impl CaseBuilder {
             prestretch_y: self.number("prestretch_y"),
             damping_coefficient: self.number("damping_coefficient").unwrap_or(0.0),
             indicator_settings: base.indicator_settings,
+            lyapunov: match self.get("lyapunov") {
+                Some(Setting::Lyapunov(m)) => *m,
+                _ => base.lyapunov,
+            },
         };
         check_limits(&case)?;
         case.validate()?;

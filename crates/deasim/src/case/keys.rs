@@ -265,6 +265,15 @@ pub const KEYS: &[KeyDef] = &[
         "0",
         "damping_coefficient_per_s",
     ),
+    key(
+        "lyapunov",
+        "lyapunov",
+        Kind::Name,
+        "—",
+        "Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6), precise (at the case's own tolerance) or off.",
+        "estimate",
+        "lyapunov",
+    ),
 ];
 
 /// The key named `name` (canonical spelling, see [`super::canonical_key`]).

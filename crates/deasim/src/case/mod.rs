@@ -28,6 +28,7 @@
 //! | `max_steps` | Step budget of the solver. | — | 1e8 |
 //! | `damping_ratio` | Viscous damping ratio relative to the linearised natural frequency. | — | 0 |
 //! | `damping_coefficient` | Viscous damping coefficient c in 1/s (−c·dλ/dt in the acceleration), instead of --damping-ratio. | 1/s | 0 |
+//! | `lyapunov` | Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6), precise (at the case's own tolerance) or off. | — | estimate |
 
 mod builder;
 pub mod keys;
@@ -42,6 +43,7 @@ use crate::indicators::IndicatorSettings;
 use crate::material::Material;
 use crate::model::{DeaModel, Geometry, Preload};
 use crate::prestretch::validate_prestretch;
+use crate::regime::LyapunovMode;
 use crate::solver::{Method, OutputGrid, SolverSettings};
 use crate::spectrum::Window;
 
@@ -78,6 +80,8 @@ pub struct Case {
     pub prestretch_y: Option<f64>,
     /// Indicator definitions.
     pub indicator_settings: IndicatorSettings,
+    /// How the run's regime is analysed ([`crate::regime`]).
+    pub lyapunov: LyapunovMode,
 }
 
 /// Fewest output samples per drive period: fewer alias the drive in the trajectory
@@ -105,6 +109,7 @@ impl Case {
             damping_coefficient: 0.0,
             prestretch_y: None,
             indicator_settings: IndicatorSettings::default(),
+            lyapunov: LyapunovMode::Estimate,
         }
     }
 
@@ -262,6 +267,7 @@ impl Case {
             "max_steps" => KeyValue::Count(self.solver.max_steps),
             "damping_ratio" => number(self.damping_ratio),
             "damping_coefficient" => number(self.damping_coefficient),
+            "lyapunov" => name(self.lyapunov.name()),
             _ => return None,
         })
     }

@@ -1,0 +1,439 @@
+//! The dynamic regime of a run — steady, periodic, quasi-periodic or chaotic — and
+//! statistics of its attractor.
+//!
+//! # Method
+//! A second integration of the case carries the separation δy of the variational
+//! equations ([`crate::lyapunov`]) in segments that end on the stroboscopic times
+//! t_j = jT of a drive of period T (a segment may be a fraction T/m of a period, so
+//! that each spans at most [`MAX_RINGS_PER_SEGMENT`] ring periods 1/fₙ). It gives:
+//!
+//! - the largest Lyapunov exponent λ₁ with a 95 % confidence half-width h over the
+//!   window after the transient ([`crate::lyapunov::LyapunovSettings::transient_fraction`]);
+//! - the stroboscopic (Poincaré) samples (λ(t_j), λ̇(t_j)) of the drive's period;
+//! - the extremes of λ in every period, hence the attractor's statistics.
+//!
+//! # Classification (in this order)
+//! 1. **chaotic**: λ₁ − h > 0 and λ₁ · (window length) ≥ [`RegimeSettings::min_e_folds`]
+//!    — the separation grew exponentially, by more than e^6 ≈ 400 over the window,
+//!    which the polynomial growth of a ring or a torus never does.
+//! 2. Periodic drive: **periodic** (with multiple k, a k-cycle of the stroboscopic
+//!    map, k ≤ [`RegimeSettings::max_cycle`]) when every stroboscopic sample of the
+//!    last half of the run returns after k drive periods to within
+//!    [`RegimeSettings::cycle_tolerance`] of the motion's amplitude A (both λ and
+//!    λ̇T/(2π) measured in units of A = half the range of λ over the window);
+//!    else **transient** when λ₁ + h < 0 (attracted to a locked response it has
+//!    not reached within the run); else **quasi-periodic** (λ₁ ≈ 0: the undamped
+//!    film's free ring beside the forced response, two incommensurate frequencies).
+//!    With fewer than 2·2 periods in the last half of the run no cycle can be
+//!    tested: **undetermined** unless chaotic.
+//! 3. Aperiodic drive (DC, or a period longer than the run): **steady** when
+//!    λ₁ + h < 0 (attracted to an equilibrium); else **periodic** for a film of one
+//!    degree of freedom (a bounded, non-chaotic orbit of a 2-D autonomous system is
+//!    a closed ring: Poincaré–Bendixson) and **quasi-periodic** for the 2-DOF model.
+//!
+//! # Attractor statistics
+//! Over the drive periods of the window (aperiodic drives: its segments),
+//! As_j = (max λ − min λ)/2, λmax_j and λmin_j of each; their minimum, mean and
+//! maximum. For a chaotic run these, not the last period's As, describe the
+//! response: the last period is one draw from the attractor, and which one depends
+//! on the tolerance.
+
+use crate::error::Result;
+use crate::lyapunov::{self, Linearised, LyapunovEstimate, LyapunovSettings, Segment};
+use crate::solver::{SolverSettings, SolverStats, Termination};
+use std::fmt;
+
+/// How a run's regime is analysed (the case key `lyapunov`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LyapunovMode {
+    /// A second run with the separation at rtol 1e-6 / atol 1e-8
+    /// ([`RegimeSettings::estimate`]): classifies and estimates λ₁ to a few
+    /// per cent, at about 40 % of the cost of the run itself.
+    Estimate,
+    /// The second run at the case's own solver tolerances.
+    Precise,
+    /// No analysis: the regime is not reported.
+    Off,
+}
+
+impl LyapunovMode {
+    /// All modes.
+    pub const ALL: [LyapunovMode; 3] = [
+        LyapunovMode::Estimate,
+        LyapunovMode::Precise,
+        LyapunovMode::Off,
+    ];
+
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            LyapunovMode::Estimate => "estimate",
+            LyapunovMode::Precise => "precise",
+            LyapunovMode::Off => "off",
+        }
+    }
+}
+
+impl std::str::FromStr for LyapunovMode {
+    type Err = crate::error::Error;
+    fn from_str(s: &str) -> Result<Self> {
+        let lower = s.trim().to_ascii_lowercase();
+        LyapunovMode::ALL
+            .into_iter()
+            .find(|m| m.name() == lower)
+            .ok_or_else(|| {
+                crate::error::Error::invalid(
+                    "lyapunov",
+                    s,
+                    "expected one of estimate, precise, off",
+                )
+            })
+    }
+}
+
+/// Most ring periods 1/fₙ a segment of the tangent run spans (the separation is
+/// renormalised at least this often).
+pub const MAX_RINGS_PER_SEGMENT: f64 = 20.0;
+
+/// Fewest segments of a tangent run (for the confidence interval's blocks).
+pub const MIN_SEGMENTS: f64 = 64.0;
+
+/// The regime of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Regime {
+    /// Attracted to an equilibrium (aperiodic drive, λ₁ < 0).
+    Steady,
+    /// Periodic: locked to the drive with a cycle of `multiple` drive periods, or
+    /// (aperiodic drive) a free ring of a one-degree-of-freedom film.
+    Periodic {
+        /// k of the k-cycle of the stroboscopic map (1 for an aperiodic drive).
+        multiple: usize,
+    },
+    /// Regular but not periodic (λ₁ ≈ 0): the free ring beside the forced response.
+    QuasiPeriodic,
+    /// λ₁ > 0 with confidence: the indicators of one period are one draw from the
+    /// attractor; read its statistics instead.
+    Chaotic,
+    /// Attracted (λ₁ < 0) to a periodic response that the run ends before reaching.
+    Transient,
+    /// Too few drive periods to test for a cycle, and not chaotic.
+    Undetermined,
+}
+
+impl Regime {
+    /// The word written to files (`periodic`, `quasi_periodic`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Regime::Steady => "steady",
+            Regime::Periodic { .. } => "periodic",
+            Regime::QuasiPeriodic => "quasi_periodic",
+            Regime::Chaotic => "chaotic",
+            Regime::Transient => "transient",
+            Regime::Undetermined => "undetermined",
+        }
+    }
+
+    /// k of a periodic regime's k-cycle, else `None`.
+    pub fn multiple(self) -> Option<usize> {
+        match self {
+            Regime::Periodic { multiple } => Some(multiple),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for Regime {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Regime::Periodic { multiple } if *multiple > 1 => write!(f, "periodic ({multiple}T)"),
+            r => f.write_str(&r.name().replace('_', "-")),
+        }
+    }
+}
+
+/// Tunable parts of the classification.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegimeSettings {
+    /// The Lyapunov exponent's solver, transient and blocks.
+    pub lyapunov: LyapunovSettings,
+    /// Largest k of a k-cycle looked for. Default 16.
+    pub max_cycle: usize,
+    /// Largest return distance of a cycle, in units of the motion's amplitude.
+    /// Default 1e-3.
+    pub cycle_tolerance: f64,
+    /// Fewest e-foldings of the separation over the window for chaos. Default 6.
+    pub min_e_folds: f64,
+}
+
+impl Default for RegimeSettings {
+    /// [`RegimeSettings::estimate`].
+    fn default() -> Self {
+        RegimeSettings::estimate()
+    }
+}
+
+impl RegimeSettings {
+    /// The estimate of [`LyapunovMode::Estimate`]: DOP853 at rtol 1e-6,
+    /// atol 1e-8. Over the README's cases it gives the same regime as rtol 1e-10
+    /// and λ₁ of the chaotic corner within its confidence interval (tested).
+    pub fn estimate() -> Self {
+        RegimeSettings::with_solver(SolverSettings {
+            rtol: 1e-6,
+            atol: 1e-8,
+            ..SolverSettings::default()
+        })
+    }
+
+    /// The classification with the tangent run solved by `solver`.
+    pub fn with_solver(solver: SolverSettings) -> Self {
+        RegimeSettings {
+            lyapunov: LyapunovSettings {
+                solver,
+                ..LyapunovSettings::default()
+            },
+            max_cycle: 16,
+            cycle_tolerance: 1e-3,
+            min_e_folds: 6.0,
+        }
+    }
+}
+
+/// Minimum, mean and maximum of a quantity over the attractor's periods.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    /// Smallest value.
+    pub min: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+impl Spread {
+    fn of(values: impl Iterator<Item = f64>) -> Option<Spread> {
+        let (mut n, mut sum, mut min, mut max) = (0usize, 0.0, f64::INFINITY, f64::NEG_INFINITY);
+        for v in values {
+            n += 1;
+            sum += v;
+            min = min.min(v);
+            max = max.max(v);
+        }
+        (n > 0).then(|| Spread {
+            min,
+            mean: sum / n as f64,
+            max,
+        })
+    }
+}
+
+/// Statistics of the response over the periods of the measurement window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttractorStatistics {
+    /// Periods (drive periods, or segments of an aperiodic drive) measured.
+    pub periods: usize,
+    /// Their length, s.
+    pub period: f64,
+    /// The half-range As_j of λ in each period.
+    pub steady_amplitude: Spread,
+    /// The largest λ of each period.
+    pub lambda_max: Spread,
+    /// The smallest λ of each period.
+    pub lambda_min: Spread,
+}
+
+/// A stroboscopic (Poincaré) sample: the state's observed λ and its rate at t = jT.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Strobe {
+    /// t_j, s.
+    pub time: f64,
+    /// λ(t_j).
+    pub lambda: f64,
+    /// λ̇(t_j), 1/s.
+    pub rate: f64,
+}
+
+/// The regime of a run and what it was decided from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegimeAnalysis {
+    /// The regime.
+    pub regime: Regime,
+    /// λ₁ (`None` when the tangent run failed or was too short).
+    pub lyapunov: Option<LyapunovEstimate>,
+    /// Statistics of the attractor (`None` without a measured period).
+    pub attractor: Option<AttractorStatistics>,
+    /// The stroboscopic samples at every drive period of the run (empty for an
+    /// aperiodic drive).
+    pub strobes: Vec<Strobe>,
+    /// The largest return distance of the cycle found (or of the 1-cycle), in
+    /// units of the amplitude; `None` without a cycle test.
+    pub cycle_error: Option<f64>,
+    /// Why the regime is undetermined or the tangent run ended early.
+    pub note: Option<String>,
+    /// Work of the tangent run.
+    pub stats: SolverStats,
+}
+
+/// The regime of `system` from y(0) = `y0` over [0, `end`] under a drive of period
+/// `period` (`None`: aperiodic), with `ring_hz` the film's ring frequency (for the
+/// segment length).
+pub fn analyse<S: Linearised<N>, const N: usize>(
+    system: &S,
+    y0: [f64; N],
+    end: f64,
+    period: Option<f64>,
+    ring_hz: f64,
+    settings: &RegimeSettings,
+) -> Result<RegimeAnalysis> {
+    let period = period.filter(|p| *p <= end * (1.0 + 1e-9));
+    let ring = if ring_hz.is_finite() && ring_hz > 0.0 {
+        1.0 / ring_hz
+    } else {
+        end
+    };
+    let longest = (MAX_RINGS_PER_SEGMENT * ring).min(end / MIN_SEGMENTS);
+    let (segment, per_period) = match period {
+        Some(p) => {
+            let m = (p / longest).ceil().max(1.0);
+            (p / m, m as usize)
+        }
+        None => (longest, 1),
+    };
+    let run = lyapunov::tangent_run(system, y0, end, segment, &settings.lyapunov.solver)?;
+    let mut out = RegimeAnalysis {
+        regime: Regime::Undetermined,
+        lyapunov: None,
+        attractor: None,
+        strobes: Vec::new(),
+        cycle_error: None,
+        note: None,
+        stats: run.stats,
+    };
+    if let Termination::Failed(f) = run.termination {
+        out.note = Some(format!(
+            "the tangent run ({} at rtol {:e}) ended at t = {} s: {}",
+            settings.lyapunov.solver.method,
+            settings.lyapunov.solver.rtol,
+            crate::error::number(f.time),
+            f.kind
+        ));
+        return Ok(out);
+    }
+    out.lyapunov = lyapunov::estimate(&run.segments, end, &settings.lyapunov);
+    // Periods: groups of `per_period` segments.
+    let from = settings.lyapunov.transient_fraction.clamp(0.0, 0.95) * end;
+    let periods: Vec<&[Segment<N>]> = run.segments.chunks_exact(per_period).collect();
+    let window: Vec<(f64, f64)> = periods
+        .iter()
+        .filter(|p| p[0].start >= from - 1e-12 * end)
+        .map(|p| {
+            p.iter()
+                .fold((f64::NEG_INFINITY, f64::INFINITY), |(hi, lo), s| {
+                    (hi.max(s.extremes.0), lo.min(s.extremes.1))
+                })
+        })
+        .collect();
+    out.attractor = (!window.is_empty()).then(|| AttractorStatistics {
+        periods: window.len(),
+        period: period.unwrap_or(segment),
+        steady_amplitude: Spread::of(window.iter().map(|(hi, lo)| 0.5 * (hi - lo))).unwrap(),
+        lambda_max: Spread::of(window.iter().map(|w| w.0)).unwrap(),
+        lambda_min: Spread::of(window.iter().map(|w| w.1)).unwrap(),
+    });
+    let chaotic = out
+        .lyapunov
+        .is_some_and(|l| l.exponent - l.half_width > 0.0 && l.e_folds() >= settings.min_e_folds);
+    let attracted = out
+        .lyapunov
+        .is_some_and(|l| l.exponent + l.half_width < 0.0);
+    if let Some(p) = period {
+        let strobe = |s: &Segment<N>| {
+            let dy = system.rhs(s.end, &s.state, system.piece(s.end));
+            Strobe {
+                time: s.end,
+                lambda: system.observed(&s.state),
+                rate: system.observed_rate(&s.state, &dy),
+            }
+        };
+        out.strobes = periods.iter().map(|p| strobe(&p[per_period - 1])).collect();
+        let amplitude = out
+            .attractor
+            .map_or(0.0, |a| 0.5 * (a.lambda_max.max - a.lambda_min.min));
+        let last_half: Vec<Strobe> = out
+            .strobes
+            .iter()
+            .copied()
+            .filter(|s| s.time >= 0.5 * end - 1e-9 * end)
+            .collect();
+        out.regime = if chaotic {
+            Regime::Chaotic
+        } else if last_half.len() < 4 {
+            out.note = Some(format!(
+                "{} drive periods in the last half of the run: too few to test for a cycle (run longer)",
+                last_half.len()
+            ));
+            Regime::Undetermined
+        } else {
+            let (k, err) = cycle(
+                &last_half,
+                amplitude,
+                p,
+                settings.max_cycle,
+                settings.cycle_tolerance,
+            );
+            out.cycle_error = Some(err);
+            if err <= settings.cycle_tolerance {
+                Regime::Periodic { multiple: k }
+            } else if attracted {
+                Regime::Transient
+            } else {
+                Regime::QuasiPeriodic
+            }
+        };
+    } else {
+        out.regime = if chaotic {
+            Regime::Chaotic
+        } else if out.lyapunov.is_none() {
+            out.note = Some("too few segments after the transient for an exponent".into());
+            Regime::Undetermined
+        } else if attracted {
+            Regime::Steady
+        } else if N == 2 {
+            Regime::Periodic { multiple: 1 }
+        } else {
+            Regime::QuasiPeriodic
+        };
+    }
+    Ok(out)
+}
+
+/// The smallest k ≤ `max_cycle` (and ≤ half the samples) whose return distance
+/// max_i d(s_i, s_{i+k}) is least, with that distance in units of `amplitude`:
+/// the first k within `tolerance` wins; failing that, the k of least distance.
+fn cycle(
+    samples: &[Strobe],
+    amplitude: f64,
+    period: f64,
+    max_cycle: usize,
+    tolerance: f64,
+) -> (usize, f64) {
+    let scale = amplitude.max(1e-12 * samples[0].lambda.abs().max(1.0));
+    let omega = 2.0 * std::f64::consts::PI / period;
+    let mut best = (1, f64::INFINITY);
+    for k in 1..=max_cycle.min(samples.len() / 2) {
+        let err = samples
+            .iter()
+            .zip(&samples[k..])
+            .map(|(a, b)| {
+                ((a.lambda - b.lambda).abs()).max((a.rate - b.rate).abs() / omega) / scale
+            })
+            .fold(0.0, f64::max);
+        if err <= tolerance {
+            return (k, err);
+        }
+        if err < best.1 {
+            best = (k, err);
+        }
+    }
+    best
+}

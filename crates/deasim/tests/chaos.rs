@@ -1,0 +1,325 @@
+//! Lyapunov exponents and regimes against systems with known answers: Lorenz
+//! (λ₁ = 0.9056, Sprott, *Chaos and Time-Series Analysis*, 2003), Ueda's forced
+//! Duffing oscillator (λ₁ = 0.0999, ibid.), a linear oscillator (0), a damped one
+//! (−ζωₙ); the DEA's analytic Jacobians against finite differences; and the
+//! regimes of DEA cases, stable across tolerances.
+
+use deasim::case::{Case, CaseBuilder, RawValue};
+use deasim::lyapunov::{finite_difference_tangent, largest_exponent, Linearised, LyapunovSettings};
+use deasim::regime::{analyse, LyapunovMode, Regime, RegimeSettings};
+use deasim::simulate::{regime_settings, simulate};
+use deasim::solver::{FailureKind, OdeSystem};
+use std::f64::consts::PI;
+
+/// Lorenz (σ = 10, ρ = 28, β = 8/3).
+struct Lorenz;
+impl OdeSystem<3> for Lorenz {
+    type Piece = ();
+    fn piece(&self, _t: f64) {}
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    fn rhs(&self, _t: f64, y: &[f64; 3], _p: ()) -> [f64; 3] {
+        [
+            10.0 * (y[1] - y[0]),
+            y[0] * (28.0 - y[2]) - y[1],
+            y[0] * y[1] - 8.0 / 3.0 * y[2],
+        ]
+    }
+    fn check(&self, y: &[f64; 3]) -> Option<FailureKind> {
+        y.iter()
+            .any(|x| !x.is_finite())
+            .then_some(FailureKind::NonFinite)
+    }
+}
+impl Linearised<3> for Lorenz {
+    fn tangent(&self, _t: f64, y: &[f64; 3], _p: (), _w: f64, v: &[f64; 3]) -> [f64; 3] {
+        [
+            10.0 * (v[1] - v[0]),
+            (28.0 - y[2]) * v[0] - v[1] - y[0] * v[2],
+            y[1] * v[0] + y[0] * v[1] - 8.0 / 3.0 * v[2],
+        ]
+    }
+}
+
+/// x″ + k x′ + x³ = B cos t (Ueda 1979).
+struct Ueda {
+    k: f64,
+    b: f64,
+}
+impl OdeSystem<2> for Ueda {
+    type Piece = ();
+    fn piece(&self, _t: f64) {}
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    fn rhs(&self, t: f64, y: &[f64; 2], _p: ()) -> [f64; 2] {
+        [y[1], -self.k * y[1] - y[0].powi(3) + self.b * t.cos()]
+    }
+    fn check(&self, y: &[f64; 2]) -> Option<FailureKind> {
+        y.iter()
+            .any(|x| !x.is_finite())
+            .then_some(FailureKind::NonFinite)
+    }
+}
+impl Linearised<2> for Ueda {
+    fn tangent(&self, _t: f64, y: &[f64; 2], _p: (), _w: f64, v: &[f64; 2]) -> [f64; 2] {
+        [v[1], -3.0 * y[0] * y[0] * v[0] - self.k * v[1]]
+    }
+}
+
+/// x″ + 2ζω x′ + ω² x = 0.
+struct Oscillator {
+    omega: f64,
+    zeta: f64,
+}
+impl OdeSystem<2> for Oscillator {
+    type Piece = ();
+    fn piece(&self, _t: f64) {}
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    fn rhs(&self, _t: f64, y: &[f64; 2], _p: ()) -> [f64; 2] {
+        [
+            y[1],
+            -2.0 * self.zeta * self.omega * y[1] - self.omega * self.omega * y[0],
+        ]
+    }
+    fn check(&self, y: &[f64; 2]) -> Option<FailureKind> {
+        y.iter()
+            .any(|x| !x.is_finite())
+            .then_some(FailureKind::NonFinite)
+    }
+}
+impl Linearised<2> for Oscillator {
+    fn tangent(&self, t: f64, _y: &[f64; 2], p: (), w: f64, v: &[f64; 2]) -> [f64; 2] {
+        self.rhs_forced(t, v, p, w)
+    }
+    fn separation_weights(&self) -> [f64; 2] {
+        [1.0, 1.0 / self.omega]
+    }
+}
+
+#[test]
+fn lorenz_has_its_published_exponent() {
+    let (e, _) = largest_exponent(
+        &Lorenz,
+        [1.0, 1.0, 1.0],
+        1000.0,
+        1.0,
+        &LyapunovSettings::default(),
+    )
+    .unwrap();
+    let e = e.unwrap();
+    assert!((e.exponent - 0.9056).abs() < 0.02, "{e:?}");
+    // The interval covers the published value and is a few per cent wide.
+    assert!(
+        (e.exponent - 0.9056).abs() < e.half_width && e.half_width < 0.05,
+        "{e:?}"
+    );
+}
+
+#[test]
+fn uedas_duffing_oscillator_has_its_published_exponent() {
+    let p = 2.0 * PI;
+    let ueda = Ueda { k: 0.05, b: 7.5 };
+    let s = LyapunovSettings::default();
+    let (e, _) = largest_exponent(&ueda, [2.5, 0.0], 2000.0 * p, p, &s).unwrap();
+    let e = e.unwrap();
+    assert!((e.exponent - 0.0999).abs() < 0.01, "{e:?}");
+    assert!((e.exponent - 0.0999).abs() < e.half_width, "{e:?}");
+    // And the regime says so, at two tolerances.
+    for rtol in [1e-6, 1e-9] {
+        let mut rs = RegimeSettings::estimate();
+        rs.lyapunov.solver.rtol = rtol;
+        rs.lyapunov.solver.atol = rtol * 1e-2;
+        let a = analyse(&ueda, [2.5, 0.0], 500.0 * p, Some(p), 1.0, &rs).unwrap();
+        assert_eq!(a.regime, Regime::Chaotic, "rtol {rtol}: {a:?}");
+    }
+}
+
+#[test]
+fn a_linear_oscillator_has_exponent_zero_and_a_damped_one_minus_zeta_omega() {
+    let s = LyapunovSettings::default();
+    let free = Oscillator {
+        omega: 2.0 * PI * 50.0,
+        zeta: 0.0,
+    };
+    let (e, _) = largest_exponent(&free, [1.0, 0.0], 2.0, 0.01, &s).unwrap();
+    let e = e.unwrap();
+    // |λ₁| ≪ ω: the separation of an isochronous oscillator only rotates.
+    assert!(e.exponent.abs() < 1e-3 * free.omega, "{e:?}");
+    for zeta in [0.01, 0.1, 0.5] {
+        let damped = Oscillator {
+            omega: 2.0 * PI * 50.0,
+            zeta,
+        };
+        let (e, _) = largest_exponent(&damped, [1.0, 0.0], 2.0, 0.01, &s).unwrap();
+        let e = e.unwrap();
+        let exact = -zeta * damped.omega;
+        assert!(
+            (e.exponent - exact).abs() < 0.01 * exact.abs(),
+            "ζ = {zeta}: {e:?} vs {exact}"
+        );
+    }
+}
+
+fn case(text: &str) -> Case {
+    let mut b = CaseBuilder::new();
+    for item in text.split_whitespace() {
+        let (k, v) = item.split_once('=').unwrap();
+        b.set(k, &RawValue::Text(v.to_string()), None).unwrap();
+    }
+    b.build().unwrap()
+}
+
+/// The chaotic corner of Table A1 named in the README.
+const CHAOTIC: &str =
+    "length=40mm thickness=0.2mm voltage=10kV frequency=30Hz material=PDMS-SC2 prestretch=1.2";
+
+#[test]
+fn the_dea_jacobians_match_finite_differences() {
+    let mut states = Vec::new();
+    for text in [
+        CHAOTIC,
+        "preload=released",
+        "damping_ratio=0.05 material=PDMS-SC1",
+        "prestretch=3 voltage=1kV",
+    ] {
+        let m = case(text).model().unwrap();
+        for y in [[0.39, 0.0], [0.7, 120.0], [1.3, -2500.0], [0.2, 40.0]] {
+            for w in [0.0, 0.6, 1.0] {
+                for v in [[1.0, 0.0], [0.0, 1.0], [0.6, -0.8]] {
+                    let exact = m.tangent(0.0, &y, m.piece(0.0), w, &v);
+                    let fd = finite_difference_tangent(&m, 0.0, &y, m.piece(0.0), w, &v);
+                    states.push((text, y, exact, fd));
+                }
+            }
+        }
+    }
+    for (text, y, exact, fd) in states {
+        for j in 0..2 {
+            let scale = exact[j].abs().max(fd[j].abs()).max(1.0);
+            assert!(
+                (exact[j] - fd[j]).abs() < 1e-6 * scale,
+                "{text} at {y:?}: {exact:?} vs {fd:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_viscoelastic_jacobian_matches_finite_differences() {
+    use deasim::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
+    use deasim::viscoelastic::Viscoelastic;
+    let nh = |mu| InvariantModel::NeoHookean { shear_modulus: mu };
+    let gent = InvariantModel::Gent {
+        shear_modulus: 3e4,
+        jlim: 90.0,
+    };
+    let mut c = Case::paper_baseline();
+    c.material = Material::new(
+        "ve",
+        1000.0,
+        4.7,
+        8.85e-12,
+        ConstitutiveLaw::Invariant(nh(2e4)),
+    )
+    .unwrap()
+    .with_maxwell(vec![
+        MaxwellBranch::new(nh(1e4), 0.01).unwrap(),
+        MaxwellBranch::new(gent, 0.3).unwrap(),
+    ])
+    .unwrap();
+    c.damping_ratio = 0.02;
+    let m = Viscoelastic::<5>::new(&c.model().unwrap()).unwrap();
+    let y = [0.5, 80.0, 0.45, 0.62, 1e-3];
+    for v in [
+        [1.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0, 0.0],
+        [0.3, -0.2, 0.5, 0.7, 0.0],
+    ] {
+        let exact = m.tangent(0.0, &y, m.piece(0.0), 0.7, &v);
+        let fd = finite_difference_tangent(&m, 0.0, &y, m.piece(0.0), 0.7, &v);
+        for j in 0..4 {
+            let scale = exact[j].abs().max(fd[j].abs()).max(1.0);
+            assert!(
+                (exact[j] - fd[j]).abs() < 1e-6 * scale,
+                "{v:?}: {exact:?} vs {fd:?}"
+            );
+        }
+        // 𝒟 is left out of the separation.
+        assert_eq!(exact[4], 0.0);
+    }
+}
+
+/// The regime of `text` with the estimate and at rtol 1e-10.
+fn regimes(text: &str) -> [deasim::regime::RegimeAnalysis; 2] {
+    let mut c = case(text);
+    let estimate = simulate(&c).unwrap().regime.unwrap();
+    c.lyapunov = LyapunovMode::Precise;
+    c.solver.rtol = 1e-10;
+    c.solver.atol = 1e-12;
+    let precise = simulate(&c).unwrap().regime.unwrap();
+    [estimate, precise]
+}
+
+#[test]
+fn the_chaotic_corner_is_chaotic_at_every_tolerance() {
+    let [a, b] = regimes(CHAOTIC);
+    for r in [&a, &b] {
+        assert_eq!(r.regime, Regime::Chaotic, "{r:?}");
+        let l = r.lyapunov.unwrap();
+        // A 1e-10 difference e-folds every ~30 ms.
+        assert!(l.exponent - l.half_width > 10.0, "{l:?}");
+    }
+    // The two estimates agree within their intervals.
+    let (la, lb) = (a.lyapunov.unwrap(), b.lyapunov.unwrap());
+    assert!((la.exponent - lb.exponent).abs() < la.half_width + lb.half_width);
+    // The attractor's statistics, unlike one period's As, are reproducible.
+    let (sa, sb) = (a.attractor.unwrap(), b.attractor.unwrap());
+    assert!((sa.lambda_max.max - sb.lambda_max.max).abs() < 0.02 * sb.lambda_max.max);
+    // The run says its indicators are not reproducible.
+    let sim = simulate(&case(CHAOTIC)).unwrap();
+    assert!(
+        sim.warnings.iter().any(|w| w.contains("chaotic")),
+        "{:?}",
+        sim.warnings
+    );
+}
+
+#[test]
+fn regular_cases_keep_their_regime_at_every_tolerance() {
+    let expect = [
+        // Damped: locked to the drive after the transient.
+        ("damping_ratio=0.05", Regime::Periodic { multiple: 1 }),
+        // The paper's undamped baseline: the free ring beside the forced response.
+        ("length=40mm", Regime::QuasiPeriodic),
+        ("preload=released", Regime::QuasiPeriodic),
+        // A DC step: an undamped film rings forever, a damped one settles.
+        ("waveform=dc", Regime::Periodic { multiple: 1 }),
+        ("waveform=dc damping_ratio=0.1", Regime::Steady),
+    ];
+    for (text, regime) in expect {
+        for r in regimes(text) {
+            assert_eq!(r.regime, regime, "{text}: {r:?}");
+        }
+    }
+}
+
+#[test]
+fn the_analysis_leaves_the_run_itself_unchanged() {
+    let mut c = case(CHAOTIC);
+    let with = simulate(&c).unwrap();
+    c.lyapunov = LyapunovMode::Off;
+    let without = simulate(&c).unwrap();
+    assert!(without.regime.is_none());
+    assert_eq!(with.trajectory, without.trajectory);
+    assert_eq!(with.indicators, without.indicators);
+    assert_eq!(with.stats, without.stats);
+    // Precise mode solves the tangent run with the case's own tolerances.
+    c.lyapunov = LyapunovMode::Precise;
+    assert_eq!(regime_settings(&c).lyapunov.solver, c.solver);
+}
