@@ -425,6 +425,41 @@ fn conclude<M: DynamicModel<N>, const N: usize>(
     finish(case, run, design, ring_frequency_hz, regime)
 }
 
+/// The regime of `case` alone ([`crate::regime::analyse`] with
+/// [`regime_settings`]), without the run that [`simulate`] makes for the
+/// indicators: what a bifurcation diagram or a regime map needs of each point (its
+/// stroboscopic samples, λ₁ and the attractor's statistics). `lyapunov = off` is
+/// read as the estimate.
+pub fn analyse_regime(case: &Case) -> Result<RegimeAnalysis> {
+    case.validate()?;
+    dynamics::dispatch(case, RegimeOnly)
+}
+
+/// [`analyse_regime`] for the model of a case.
+struct RegimeOnly;
+
+impl ModelVisitor for RegimeOnly {
+    type Output = RegimeAnalysis;
+
+    fn visit<M: DynamicModel<N>, const N: usize>(
+        self,
+        case: &Case,
+        model: M,
+    ) -> Result<RegimeAnalysis> {
+        let start = Start::new(&model, case)?;
+        regime::analyse(
+            &model,
+            start.y0,
+            case.duration,
+            case.drive.period(),
+            model
+                .design_quantities(case.drive.amplitude())
+                .natural_frequency_hz,
+            &regime_settings(case),
+        )
+    }
+}
+
 /// The classification settings of a case's `lyapunov` mode: the estimate, or the
 /// case's own adaptive solver (DOP853 at the default tolerances for an RK4 case).
 pub fn regime_settings(case: &Case) -> RegimeSettings {

@@ -323,3 +323,17 @@ fn the_analysis_leaves_the_run_itself_unchanged() {
     c.lyapunov = LyapunovMode::Precise;
     assert_eq!(regime_settings(&c).lyapunov.solver, c.solver);
 }
+
+#[test]
+fn the_regime_alone_is_the_regime_of_the_run() {
+    for text in [
+        CHAOTIC,
+        "damping_ratio=0.05",
+        "prestretch_y=1.4 duration=1s",
+        "waveform=dc damping_ratio=0.1",
+    ] {
+        let c = case(text);
+        let alone = deasim::simulate::analyse_regime(&c).unwrap();
+        assert_eq!(Some(alone), simulate(&c).unwrap().regime, "{text}");
+    }
+}
