@@ -98,6 +98,21 @@ fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
     x.map_or_else(|| "—".to_string(), f)
 }
 
+/// The regime in words: its name, λ₁ with its interval, and why when undetermined.
+pub fn regime_text(r: &deasim::regime::RegimeAnalysis) -> String {
+    let mut t = r.regime.to_string();
+    if let Some(l) = r.lyapunov {
+        t.push_str(&format!(
+            " (largest Lyapunov exponent {:.3} ± {:.3} /s)",
+            l.exponent, l.half_width
+        ));
+    }
+    if let Some(n) = &r.note {
+        t.push_str(&format!("; {n}"));
+    }
+    t
+}
+
 /// The summary printed by `deasim simulate`.
 pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
     let mut s = String::new();
@@ -153,6 +168,33 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         row(&mut s, "min stretch λmin", format!("{:.6}", ind.lambda_min));
         if let Some(note) = &ind.note {
             row(&mut s, "note", note.clone());
+        }
+    }
+    if let Some(r) = &sim.regime {
+        row(&mut s, "regime", regime_text(r));
+        if let Some(a) = r
+            .attractor
+            .filter(|_| r.regime == deasim::regime::Regime::Chaotic)
+        {
+            row(
+                &mut s,
+                "attractor As",
+                format!(
+                    "{:.6} to {:.6} (mean {:.6}) over its last {} periods",
+                    a.steady_amplitude.min,
+                    a.steady_amplitude.max,
+                    a.steady_amplitude.mean,
+                    a.periods
+                ),
+            );
+            row(
+                &mut s,
+                "attractor λmax, λmin",
+                format!(
+                    "{:.6} to {:.6}, {:.6} to {:.6}",
+                    a.lambda_max.min, a.lambda_max.max, a.lambda_min.min, a.lambda_min.max
+                ),
+            );
         }
     }
     for w in &sim.warnings {

@@ -46,6 +46,9 @@ impl Simulation {
         });
         d.set_item("frequency_hz", f.into_pyarray(py))?;
         d.set_item("amplitude", a.into_pyarray(py))?;
+        if let Some(r) = self.sim.regime.as_ref().filter(|r| !r.strobes.is_empty()) {
+            strobe_arrays(py, &d, r)?;
+        }
         Ok(d)
     }
 
@@ -115,6 +118,48 @@ pub fn simulate(
         .detach(|| deasim::simulate::simulate(&case))
         .map_err(errors::input)?;
     Ok(Simulation { case, sim })
+}
+
+/// The stroboscopic samples of `r` into `d` as `strobe_t`, `strobe_lam`,
+/// `strobe_dlam_dt` (stroboscopic.csv's columns).
+fn strobe_arrays(
+    py: Python<'_>,
+    d: &Bound<'_, PyDict>,
+    r: &deasim::regime::RegimeAnalysis,
+) -> PyResult<()> {
+    let col = |f: fn(&deasim::regime::Strobe) -> f64| r.strobes.iter().map(f).collect::<Vec<f64>>();
+    d.set_item("strobe_t", col(|s| s.time).into_pyarray(py))?;
+    d.set_item("strobe_lam", col(|s| s.lambda).into_pyarray(py))?;
+    d.set_item("strobe_dlam_dt", col(|s| s.rate).into_pyarray(py))?;
+    Ok(())
+}
+
+/// The regime of one case alone (no indicator run): a dict with `regime`,
+/// `largest_lyapunov_exponent_per_s`, the analysis record of indicators.json's
+/// `regime_analysis`, and the stroboscopic samples as numpy arrays (`strobe_t`,
+/// `strobe_lam`, `strobe_dlam_dt`; empty for an aperiodic drive).
+#[pyfunction]
+#[pyo3(signature = (settings, config = None))]
+pub fn analyse_regime<'py>(
+    py: Python<'py>,
+    settings: &Bound<'py, PyDict>,
+    config: Option<std::path::PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let case = build(settings, config.as_deref())?;
+    let r = py
+        .detach(|| deasim::simulate::analyse_regime(&case))
+        .map_err(errors::input)?;
+    let record =
+        deasim_study::records::RegimeRecord::new(&r, &deasim::simulate::regime_settings(&case));
+    let d = PyDict::new(py);
+    d.set_item("regime", r.regime.name())?;
+    d.set_item(
+        "largest_lyapunov_exponent_per_s",
+        r.lyapunov.map(|l| l.exponent),
+    )?;
+    d.set_item("analysis", to_python(py, &record)?)?;
+    strobe_arrays(py, &d, &r)?;
+    Ok(d)
 }
 
 fn build(settings: &Bound<'_, PyDict>, config: Option<&std::path::Path>) -> PyResult<Case> {

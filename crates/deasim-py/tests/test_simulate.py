@@ -299,3 +299,36 @@ def test_results_pickle_and_a_pickled_result_saves_the_same_bytes(tmp_path):
     st = deasim.run_study({"name": "p", "vary": {"mode": "oat", "voltage": ["1kV", "2kV"]}}, duration=0.05)
     st2 = pickle.loads(pickle.dumps(st))
     assert st2.cases == st.cases and st2.cases_csv() == st.cases_csv() and st2.name == st.name
+
+
+CHAOTIC = dict(length="40mm", thickness="0.2mm", voltage="10kV", frequency="30Hz", material="PDMS-SC2", prestretch=1.2)
+
+
+def test_a_chaotic_run_says_so_and_gives_its_attractor():
+    sim = deasim.simulate(**CHAOTIC)
+    assert sim.regime == "chaotic"
+    assert sim.lyapunov_exponent > 10.0
+    assert any("chaotic" in w for w in sim.warnings)
+    t, lam, rate = sim.strobes
+    # One sample per drive period (30 Hz over 5 s), read-only like every array.
+    assert len(t) == len(lam) == len(rate) == 150
+    assert np.allclose(np.diff(t), 1 / 30)
+    assert not lam.flags.writeable
+    a = sim.indicators["regime_analysis"]["attractor"]
+    assert a["steady_amplitude"]["min"] < sim.indicators["steady_amplitude"] <= a["steady_amplitude"]["max"] * (1 + 1e-9)
+    # The regime alone is the run's.
+    r = deasim.regime(**CHAOTIC)
+    assert r["regime"] == "chaotic"
+    assert r["largest_lyapunov_exponent_per_s"] == sim.lyapunov_exponent
+    assert np.array_equal(r["strobe_lam"], lam)
+
+
+def test_a_damped_run_is_periodic_and_off_means_no_analysis():
+    sim = deasim.simulate(damping_ratio=0.05)
+    assert sim.regime == "periodic"
+    assert sim.indicators["regime_analysis"]["period_multiple"] == 1
+    off = deasim.simulate(damping_ratio=0.05, lyapunov="off")
+    assert off.regime is None and off.strobes is None
+    assert np.array_equal(off.lam, sim.lam)
+    with pytest.raises(deasim.DeasimError, match="estimate, precise, off"):
+        deasim.simulate(lyapunov="maybe")

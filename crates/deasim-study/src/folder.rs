@@ -53,7 +53,7 @@ const TMP_PREFIX: &str = ".deasim-tmp-";
 /// Names deasim writes at the top of a result folder (files and folders): what
 /// `--force` may remove from a folder that has no manifest (an interrupted run, or one
 /// written by a deasim before manifests).
-const KNOWN: [&str; 24] = [
+const KNOWN: [&str; 25] = [
     "cases.csv",
     "shard.json",
     "study.json",
@@ -64,6 +64,7 @@ const KNOWN: [&str; 24] = [
     "parameter_influence.csv",
     "trajectory.csv",
     "spectrum.csv",
+    "stroboscopic.csv",
     "indicators.json",
     "summary.md",
     "frequency_response.csv",

@@ -63,6 +63,18 @@ pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec
     });
     write_atomic(&path, &csv_bytes(&["frequency_hz", "amplitude"], &[f, a])?)?;
     written.push(path);
+    if let Some(r) = sim.regime.as_ref().filter(|r| !r.strobes.is_empty()) {
+        // The stroboscopic (Poincaré) section of the regime analysis: λ, λ̇ at t = jT.
+        let path = dir.join("stroboscopic.csv");
+        let t: Vec<f64> = r.strobes.iter().map(|s| s.time).collect();
+        let l: Vec<f64> = r.strobes.iter().map(|s| s.lambda).collect();
+        let v: Vec<f64> = r.strobes.iter().map(|s| s.rate).collect();
+        write_atomic(
+            &path,
+            &csv_bytes(&["t", "lambda", "dlambda_dt"], &[&t, &l, &v])?,
+        )?;
+        written.push(path);
+    }
     let path = dir.join("indicators.json");
     let mut text = serde_json::to_string_pretty(&indicators_json(case, sim))
         .map_err(|e| Error::encode("indicators.json", e))?;

@@ -130,12 +130,18 @@ pub fn finite_difference_tangent<S: OdeSystem<N> + ?Sized, const N: usize>(
 pub struct Variational<'a, S, const N: usize, const M: usize> {
     system: &'a S,
     start: f64,
+    length: f64,
 }
 
 impl<'a, S: Linearised<N>, const N: usize, const M: usize> Variational<'a, S, N, M> {
-    /// The variational system of `system` from time `start`; `None` unless M = 2N.
-    pub fn new(system: &'a S, start: f64) -> Option<Self> {
-        (M == 2 * N).then_some(Variational { system, start })
+    /// The variational system of `system` on the segment [`start`, `start` +
+    /// `length`] of its time; `None` unless M = 2N.
+    pub fn new(system: &'a S, start: f64, length: f64) -> Option<Self> {
+        (M == 2 * N).then_some(Variational {
+            system,
+            start,
+            length,
+        })
     }
 
     /// The state part of an extended state.
@@ -161,8 +167,22 @@ impl<S: Linearised<N>, const N: usize, const M: usize> OdeSystem<M> for Variatio
         self.system.piece(self.start + t)
     }
 
+    /// The system's next breakpoint in the segment's time. Rounding of start + t
+    /// may put a breakpoint the solver has just stepped onto at or behind t: it is
+    /// skipped, so that the solver never steps back onto it; and a breakpoint within
+    /// rounding of the segment's end is the end (the next segment starts on it),
+    /// not a point a few ulps before it.
     fn next_breakpoint(&self, t: f64) -> f64 {
-        self.system.next_breakpoint(self.start + t) - self.start
+        let mut b = self.system.next_breakpoint(self.start + t);
+        while b.is_finite() && b - self.start <= t {
+            b = self.system.next_breakpoint(b);
+        }
+        let local = b - self.start;
+        if local >= self.length * (1.0 - 1e-12) {
+            f64::INFINITY
+        } else {
+            local
+        }
     }
 
     fn rhs(&self, t: f64, y: &[f64; M], piece: S::Piece) -> [f64; M] {
@@ -370,7 +390,7 @@ fn tangent_run_sized<S: Linearised<N>, const N: usize, const M: usize>(
             (k + 1) as f64 * segment
         };
         let length = stop - start;
-        let ext = Variational::<S, N, M>::new(system, start).expect("M = 2N checked");
+        let ext = Variational::<S, N, M>::new(system, start, length).expect("M = 2N checked");
         let grid = OutputGrid {
             step: length,
             len: 2,

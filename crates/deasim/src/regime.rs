@@ -21,13 +21,14 @@
 //!    last half of the run returns after k drive periods to within
 //!    [`RegimeSettings::cycle_tolerance`] of the motion's amplitude A (both λ and
 //!    λ̇T/(2π) measured in units of A = half the range of λ over the window);
-//!    else **transient** when λ₁ + h < 0 (attracted to a locked response it has
-//!    not reached within the run); else **quasi-periodic** (λ₁ ≈ 0: the undamped
+//!    else **transient** when λ₁ + h < 0 and the separation shrank by at least
+//!    [`RegimeSettings::min_contraction_e_folds`] e-foldings over the window
+//!    (attracted to a locked response it has not reached within the run); else **quasi-periodic** (λ₁ ≈ 0: the undamped
 //!    film's free ring beside the forced response, two incommensurate frequencies).
 //!    With fewer than 2·2 periods in the last half of the run no cycle can be
 //!    tested: **undetermined** unless chaotic.
 //! 3. Aperiodic drive (DC, or a period longer than the run): **steady** when
-//!    λ₁ + h < 0 (attracted to an equilibrium); else **periodic** for a film of one
+//!    attracted as above (to an equilibrium); else **periodic** for a film of one
 //!    degree of freedom (a bounded, non-chaotic orbit of a 2-D autonomous system is
 //!    a closed ring: Poincaré–Bendixson) and **quasi-periodic** for the 2-DOF model.
 //!
@@ -164,6 +165,12 @@ pub struct RegimeSettings {
     pub cycle_tolerance: f64,
     /// Fewest e-foldings of the separation over the window for chaos. Default 6.
     pub min_e_folds: f64,
+    /// Fewest e-foldings the separation must shrink by over the window for a run
+    /// to count as attracted (steady, or transient towards a locked response).
+    /// Default 1: an undamped film's exponent cannot be negative (its flow keeps
+    /// phase-space volume), and a nearly isochronous ring's estimate can come out
+    /// at −1e-5 /s with an even narrower interval.
+    pub min_contraction_e_folds: f64,
 }
 
 impl Default for RegimeSettings {
@@ -195,6 +202,7 @@ impl RegimeSettings {
             max_cycle: 16,
             cycle_tolerance: 1e-3,
             min_e_folds: 6.0,
+            min_contraction_e_folds: 1.0,
         }
     }
 }
@@ -343,9 +351,9 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
     let chaotic = out
         .lyapunov
         .is_some_and(|l| l.exponent - l.half_width > 0.0 && l.e_folds() >= settings.min_e_folds);
-    let attracted = out
-        .lyapunov
-        .is_some_and(|l| l.exponent + l.half_width < 0.0);
+    let attracted = out.lyapunov.is_some_and(|l| {
+        l.exponent + l.half_width < 0.0 && l.e_folds() <= -settings.min_contraction_e_folds
+    });
     if let Some(p) = period {
         let strobe = |s: &Segment<N>| {
             let dy = system.rhs(s.end, &s.state, system.piece(s.end));

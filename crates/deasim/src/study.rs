@@ -481,6 +481,13 @@ impl Study {
         b.build().map_err(|e| e.to_string())
     }
 
+    /// The case of the baseline with `overrides` (key, value) applied, as a plan
+    /// builds each of its cases (e.g. a combination of best values).
+    pub fn case_with(&self, overrides: &[(String, RawValue)]) -> Result<Case> {
+        self.builder(overrides)
+            .map_err(|e| Error::invalid("case", &self.name, &e))
+    }
+
     /// The resolved baseline case (study defaults, then the study's baseline settings).
     pub fn baseline_case(&self) -> Result<Case> {
         self.builder(&[])

@@ -337,3 +337,29 @@ fn the_regime_alone_is_the_regime_of_the_run() {
         assert_eq!(Some(alone), simulate(&c).unwrap().regime, "{text}");
     }
 }
+
+#[test]
+fn non_smooth_drives_are_analysed_through_their_breakpoints() {
+    // Segments end on drive periods, which are breakpoints of a square wave: the
+    // tangent run must step onto them without a sliver step (it once underflowed).
+    for w in ["square", "sawtooth", "triangle"] {
+        for extra in ["", " damping_ratio=0.05"] {
+            let r = simulate(&case(&format!("waveform={w}{extra}")))
+                .unwrap()
+                .regime
+                .unwrap();
+            assert!(
+                r.note.is_none() && r.lyapunov.is_some(),
+                "{w}{extra}: {r:?}"
+            );
+            assert_eq!(r.strobes.len(), 50, "{w}{extra}");
+            if !extra.is_empty() {
+                assert_eq!(
+                    r.regime,
+                    Regime::Periodic { multiple: 1 },
+                    "{w}{extra}: {r:?}"
+                );
+            }
+        }
+    }
+}

@@ -152,6 +152,50 @@ struct ModeResult {
     ranking: Ranking,
     modulated: Vec<(f64, Ranking)>,
     seconds: f64,
+    combinations: Vec<Combination>,
+}
+
+/// A combination of every parameter's best value, and its regime.
+struct Combination {
+    /// Whose best values (`the paper's`, `ours`).
+    who: &'static str,
+    /// (parameter, value) pairs.
+    values: Vec<(String, String)>,
+    /// The regime of the combined case, or why it could not be built or run.
+    regime: std::result::Result<deasim::regime::RegimeAnalysis, String>,
+}
+
+/// The paper's best values and ours, each combined into one case of `study`, with
+/// the regime of that case: combining the radar charts' winners may lead into a
+/// chaotic corner that no one-at-a-time case visits.
+fn combinations(study: &Study, ranking: &Ranking) -> Vec<Combination> {
+    let paper: Vec<(String, String)> = PAPER_BEST
+        .iter()
+        .map(|(g, v)| (g.to_string(), v.to_string()))
+        .collect();
+    let ours: Vec<(String, String)> = ranking
+        .best_per_group
+        .iter()
+        .map(|b| (b.group.clone(), b.label.clone()))
+        .collect();
+    [("the paper's", paper), ("ours", ours)]
+        .into_iter()
+        .map(|(who, values)| {
+            let overrides: Vec<(String, deasim::case::RawValue)> = values
+                .iter()
+                .map(|(k, v)| (k.clone(), deasim::case::RawValue::Text(v.clone())))
+                .collect();
+            let regime = study
+                .case_with(&overrides)
+                .and_then(|c| deasim::simulate::analyse_regime(&c))
+                .map_err(|e| e.to_string());
+            Combination {
+                who,
+                values,
+                regime,
+            }
+        })
+        .collect()
 }
 
 /// A row of `modulator/influence_by_prestretch.csv`: how much each parameter
@@ -213,6 +257,7 @@ fn one_mode(
     let seconds = t0.elapsed().as_secs_f64();
     let ranking = ranking::rank(&design_rows(&records, None), settings)?;
     write_ranking(dir, &ranking)?;
+    let combinations = combinations(&study, &ranking);
     let mut modulated = Vec::new();
     for &lp in &study.modulator {
         let r = ranking::rank(&design_rows(&records, Some(lp)), settings)?;
@@ -295,22 +340,56 @@ fn one_mode(
         ranking,
         modulated,
         seconds,
+        combinations,
     })
 }
 
-fn mode_summary(
-    s: &mut String,
-    preload: Preload,
-    records: &[CaseRecord],
-    ranking: &Ranking,
-    modulated: &[(f64, Ranking)],
-    seconds: f64,
-) {
+fn mode_summary(s: &mut String, preload: Preload, m: &ModeResult) {
+    let (records, ranking, modulated, seconds) =
+        (&m.records, &m.ranking, &m.modulated[..], m.seconds);
     let _ = writeln!(s, "## Preload mode `{}`\n", preload.name());
     let total = records.len();
     let ok = records.iter().filter(|r| r.status == "ok").count();
     let settled = records.iter().filter(|r| r.settling_time.is_some()).count();
     let _ = writeln!(s, "{total} cases ({ok} ok) in {seconds:.1} s; {settled} of them settle within their run (Ts defined).\n");
+    let chaotic: Vec<String> = records
+        .iter()
+        .filter(|r| r.regime == "chaotic")
+        .map(|r| format!("{} = {}", r.parameter, r.value))
+        .collect();
+    let _ = writeln!(
+        s,
+        "Regimes (largest Lyapunov exponent, stroboscopic cycles): {}. {}\n",
+        regime_counts(records),
+        if chaotic.is_empty() {
+            "No case is chaotic.".to_string()
+        } else {
+            format!(
+                "Chaotic, so ranked like failed runs (their one-period indicators depend on the solver tolerance): {}.",
+                chaotic.join(", ")
+            )
+        }
+    );
+    for c in &m.combinations {
+        let values: Vec<String> = c.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        let verdict = match &c.regime {
+            Ok(r) => format!(
+                "**{}**{}",
+                r.regime,
+                r.lyapunov.map_or(String::new(), |l| format!(
+                    " (λ₁ = {:.3} ± {:.3} /s)",
+                    l.exponent, l.half_width
+                ))
+            ),
+            Err(e) => format!("not run: {e}"),
+        };
+        let _ = writeln!(
+            s,
+            "Best values combined, {} ({}): {verdict}.\n",
+            c.who,
+            values.join(", ")
+        );
+    }
     let _ = writeln!(
         s,
         "| parameter | paper's best value | ours | agree |\n|---|---|---|---|"
@@ -369,6 +448,26 @@ fn mode_summary(
     let _ = writeln!(s);
 }
 
+/// "141 quasi-periodic, 10 periodic": how many cases of each regime, commonest first.
+fn regime_counts(records: &[CaseRecord]) -> String {
+    let mut counts: Vec<(String, usize)> = Vec::new();
+    for r in records.iter().filter(|r| !r.regime.is_empty()) {
+        match counts.iter_mut().find(|(k, _)| *k == r.regime) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((r.regime.clone(), 1)),
+        }
+    }
+    counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    if counts.is_empty() {
+        return "not analysed".into();
+    }
+    counts
+        .iter()
+        .map(|(k, n)| format!("{n} {}", k.replace('_', "-")))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Runs everything and writes `out/{dead-load,released}/…` and `out/summary.md`;
 /// `resume` continues the journals of an interrupted run.
 fn run_modes(
@@ -392,14 +491,7 @@ fn run_modes(
     for preload in [Preload::DeadLoad, Preload::Released] {
         let dir = out.join(preload.name());
         let m = one_mode(&dir, preload, opts, settings, plot, resume)?;
-        mode_summary(
-            &mut summary,
-            preload,
-            &m.records,
-            &m.ranking,
-            &m.modulated,
-            m.seconds,
-        );
+        mode_summary(&mut summary, preload, &m);
     }
     let _ = writeln!(
         summary,

@@ -45,6 +45,7 @@ __all__ = [
     "prestress",
     "prestretch_for_stress",
     "read_study",
+    "regime",
     "run_study",
     "simulate",
     "simulate_many",
@@ -108,7 +109,14 @@ class Simulation:
         status: ``"ok"``, or how the run failed (``"collapsed"``, ``"diverged"``, ...).
         reason: the status in words (None for a run within every limit).
         warnings: caveats of a completed run (an unresolved fixed step, an output
-            grid that aliases the motion).
+            grid that aliases the motion, a chaotic response).
+        regime: ``"periodic"``, ``"quasi_periodic"``, ``"chaotic"``, ``"steady"``,
+            ``"transient"``, ``"undetermined"``, or None (a failed run, or
+            ``lyapunov="off"``); details in ``indicators["regime_analysis"]``.
+        lyapunov_exponent: the largest Lyapunov exponent λ₁, 1/s (None: not
+            estimated).
+        strobes: (t, lam, dlam_dt) at every drive period t = jT (the stroboscopic
+            section, stroboscopic.csv's columns), or None.
     """
 
     __slots__ = (
@@ -125,6 +133,9 @@ class Simulation:
         "status",
         "reason",
         "warnings",
+        "regime",
+        "lyapunov_exponent",
+        "strobes",
     )
 
     def __init__(self, core: "_core.Simulation", inputs: Tuple[Dict[str, Any], Optional[str]]) -> None:
@@ -146,6 +157,11 @@ class Simulation:
         self.status: str = core.status
         self.reason: Optional[str] = core.reason
         self.warnings: List[str] = core.warnings
+        self.regime: Optional[str] = self.indicators.get("regime")
+        self.lyapunov_exponent: Optional[float] = self.indicators.get("largest_lyapunov_exponent_per_s")
+        self.strobes: Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]] = (
+            (arrays["strobe_t"], arrays["strobe_lam"], arrays["strobe_dlam_dt"]) if "strobe_t" in arrays else None
+        )
 
     @property
     def case(self) -> Dict[str, Any]:
@@ -174,7 +190,7 @@ class Simulation:
         self._core = None
         for k, v in state.items():
             setattr(self, k, v)
-        for a in (self.t, self.lam, self.dlam_dt, self.voltage, self.lam1, self.lam2, *self.spectrum):
+        for a in (self.t, self.lam, self.dlam_dt, self.voltage, self.lam1, self.lam2, *self.spectrum, *(self.strobes or ())):
             if a is not None:
                 a.flags.writeable = False
 
@@ -184,6 +200,8 @@ class Simulation:
         text = f"As={amp:.6g}" if amp is not None else "As=None"
         lmax = ind.get("lambda_max")
         text += f" lambda_max={lmax:.6g}" if lmax is not None else " lambda_max=None"
+        if self.regime is not None:
+            text += f" regime={self.regime}"
         return f"<deasim.Simulation {self.status} {text} ({len(self.t)} samples)>"
 
 
@@ -218,6 +236,16 @@ def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = N
     for c in cores:
         _warn(c.case_warnings())
     return [Simulation(c, (i, None)) for c, i in zip(cores, inputs)]
+
+
+def regime(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Any) -> Dict[str, Any]:
+    """The dynamic regime of one case without its indicator run (what
+    ``deasim bifurcation`` computes per point): a dict with ``regime``,
+    ``largest_lyapunov_exponent_per_s``, ``analysis`` (indicators.json's
+    ``regime_analysis``: the exponent's 95 % half-width, the attractor's statistics,
+    ...) and the stroboscopic samples ``strobe_t``, ``strobe_lam``,
+    ``strobe_dlam_dt`` (numpy arrays). Keywords are case keys, as ``simulate``'s."""
+    return _core.analyse_regime(_settings(settings), None if config is None else os.fspath(config))
 
 
 def prestress(material: Material, prestretch: Value) -> float:
