@@ -57,6 +57,24 @@ pub trait Linearised<const N: usize>: OdeSystem<N> {
         finite_difference_tangent(self, t, y, piece, w, v)
     }
 
+    /// (f(t, y), J·v) together, given `w` = [`OdeSystem::forcing`]`(t, piece)`:
+    /// what the variational system evaluates. Default: [`OdeSystem::rhs_forced`] and
+    /// [`Linearised::tangent`]; the DEA models share their constitutive law's powers
+    /// of λ between the two.
+    fn rhs_and_tangent(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        piece: Self::Piece,
+        w: f64,
+        v: &[f64; N],
+    ) -> ([f64; N], [f64; N]) {
+        (
+            self.rhs_forced(t, y, piece, w),
+            self.tangent(t, y, piece, w, v),
+        )
+    }
+
     /// The weights wⱼ of the separation's norm ‖δy‖ = √Σ(wⱼδyⱼ)²: by default 1.
     /// The exponent does not depend on the norm, but its estimate over a finite
     /// window does, by up to ln(ratio of the norm's extremes along an orbit)/window:
@@ -196,8 +214,7 @@ impl<S: Linearised<N>, const N: usize, const M: usize> OdeSystem<M> for Variatio
     fn rhs_forced(&self, t: f64, y: &[f64; M], piece: S::Piece, w: f64) -> [f64; M] {
         let (x, v) = (Self::state(y), Self::separation(y));
         let t = self.start + t;
-        let f = self.system.rhs_forced(t, &x, piece, w);
-        let jv = self.system.tangent(t, &x, piece, w, &v);
+        let (f, jv) = self.system.rhs_and_tangent(t, &x, piece, w, &v);
         Self::join(&f, &jv)
     }
 

@@ -288,32 +288,41 @@ impl DeaModel {
             - self.damping_rate * v
     }
 
-    /// The partial derivatives (∂λ̈/∂λ, ∂λ̈/∂λ̇, ∂λ̈/∂extra) of
-    /// [`DeaModel::acceleration_with`] at fixed w and `extra`: with
-    /// λ̈ = 𝒩/D − cλ̇, 𝒩 = (3/2)λ̇²/λ − B(λ²(g(λ) + extra) + Fw² + qλ^(3/2)),
+    /// λ̈ of [`DeaModel::acceleration_with`] and its partial derivatives
+    /// (λ̈, ∂λ̈/∂λ, ∂λ̈/∂λ̇, ∂λ̈/∂extra) at fixed w and `extra`, given the law's
+    /// `(g, g′)` at λ ([`Hyperelastic::thickness_force_times_stretch_and_slope`]).
+    /// With λ̈ = 𝒩/D − cλ̇, 𝒩 = (3/2)λ̇²/λ − B(λ²(g + extra) + Fw² + qλ^(3/2)),
     /// g = λW′, D = 1 + 2Aλ³:
     /// ∂λ̈/∂λ = 𝒩_λ/D − 6Aλ²𝒩/D², 𝒩_λ = −(3/2)λ̇²/λ² − B(2λ(g + extra) + λ²g′ +
-    /// (3/2)qλ^(1/2)), g′ = W′ + λW″; ∂λ̈/∂λ̇ = 3λ̇/(λD) − c; ∂λ̈/∂extra = −Bλ²/D.
-    pub(crate) fn acceleration_partials(
+    /// (3/2)qλ^(1/2)); ∂λ̈/∂λ̇ = 3λ̇/(λD) − c; ∂λ̈/∂extra = −Bλ²/D.
+    pub(crate) fn acceleration_linearised(
         &self,
         lambda: f64,
         v: f64,
         w: f64,
         extra: f64,
-    ) -> (f64, f64, f64) {
+        (g_law, dg): (f64, f64),
+    ) -> [f64; 4] {
         let l = lambda;
         let l2 = l * l;
         let den = 1.0 + 2.0 * self.a * l2 * l;
-        let g = self.law.thickness_force_times_stretch(l) + extra;
-        let dg = self.law.thickness_force(l) + l * self.law.thickness_stiffness(l);
+        let g = g_law + extra;
+        let root = l.sqrt();
         let num =
-            1.5 * v * v / l - self.b * (l2 * g + self.field_coeff * w * w + self.q * l * l.sqrt());
-        let dnum = -1.5 * v * v / l2 - self.b * (2.0 * l * g + l2 * dg + 1.5 * self.q * l.sqrt());
-        (
+            1.5 * v * v / l - self.b * (l2 * g + self.field_coeff * w * w + self.q * l * root);
+        let dnum = -1.5 * v * v / l2 - self.b * (2.0 * l * g + l2 * dg + 1.5 * self.q * root);
+        [
+            num / den - self.damping_rate * v,
             dnum / den - 6.0 * self.a * l2 * num / (den * den),
             3.0 * v / (l * den) - self.damping_rate,
             -self.b * l2 / den,
-        )
+        ]
+    }
+
+    /// The constitutive law's (g, g′) at λ.
+    #[inline]
+    pub(crate) fn law_force_and_slope(&self, lambda: f64) -> (f64, f64) {
+        self.law.thickness_force_times_stretch_and_slope(lambda)
     }
 
     /// λ̈ at time t.
@@ -471,9 +480,21 @@ impl OdeSystem<2> for DeaModel {
 /// The Jacobian of Eq. (19), analytic ([`DeaModel::acceleration_partials`]):
 /// J = [[0, 1], [∂λ̈/∂λ, ∂λ̈/∂λ̇]].
 impl Linearised<2> for DeaModel {
-    fn tangent(&self, _t: f64, y: &[f64; 2], _piece: Piece, w: f64, v: &[f64; 2]) -> [f64; 2] {
-        let (dl, dv, _) = self.acceleration_partials(y[0], y[1], w, 0.0);
-        [v[1], dl * v[0] + dv * v[1]]
+    fn tangent(&self, t: f64, y: &[f64; 2], piece: Piece, w: f64, v: &[f64; 2]) -> [f64; 2] {
+        self.rhs_and_tangent(t, y, piece, w, v).1
+    }
+
+    fn rhs_and_tangent(
+        &self,
+        _t: f64,
+        y: &[f64; 2],
+        _piece: Piece,
+        w: f64,
+        v: &[f64; 2],
+    ) -> ([f64; 2], [f64; 2]) {
+        let [acc, dl, dv, _] =
+            self.acceleration_linearised(y[0], y[1], w, 0.0, self.law_force_and_slope(y[0]));
+        ([y[1], acc], [v[1], dl * v[0] + dv * v[1]])
     }
 
     /// λ̇ weighed by 1/(2πfₙ).

@@ -179,24 +179,45 @@ impl<const N: usize> OdeSystem<N> for Viscoelastic<N> {
 /// ∂/∂ζⱼ = (gⱼ − xⱼgⱼ′)/(3ηⱼ). The dissipated energy 𝒟 feeds back into nothing: its
 /// row and column are left out (its separation stays 0).
 impl<const N: usize> Linearised<N> for Viscoelastic<N> {
-    fn tangent(&self, _t: f64, y: &[f64; N], _piece: Piece, w: f64, v: &[f64; N]) -> [f64; N] {
+    fn tangent(&self, t: f64, y: &[f64; N], piece: Piece, w: f64, v: &[f64; N]) -> [f64; N] {
+        self.rhs_and_tangent(t, y, piece, w, v).1
+    }
+
+    fn rhs_and_tangent(
+        &self,
+        _t: f64,
+        y: &[f64; N],
+        _piece: Piece,
+        w: f64,
+        v: &[f64; N],
+    ) -> ([f64; N], [f64; N]) {
+        let mut dy = [0.0; N];
         let mut out = [0.0; N];
-        let mut force = 0.0;
-        let mut dforce = 0.0;
+        let (mut force, mut power, mut dforce) = (0.0, 0.0, 0.0);
         for (j, b) in self.model.maxwell().iter().enumerate() {
             let zeta = y[2 + j];
             let x = y[0] / zeta;
-            let spring = b.spring();
-            let g = spring.thickness_force_times_stretch(x);
-            let dg = spring.thickness_force(x) + x * spring.thickness_stiffness(x);
+            let (g, dg) = b.spring().thickness_force_times_stretch_and_slope(x);
+            let inv_3eta = self.inv_3eta[j];
             force += g;
+            power += g * g * inv_3eta;
+            dy[2 + j] = zeta * g * inv_3eta;
             dforce += dg / zeta * v[0] - dg * x / zeta * v[2 + j];
-            out[2 + j] = self.inv_3eta[j] * (dg * v[0] + (g - x * dg) * v[2 + j]);
+            out[2 + j] = inv_3eta * (dg * v[0] + (g - x * dg) * v[2 + j]);
         }
-        let (dl, dv, dextra) = self.model.acceleration_partials(y[0], y[1], w, force);
+        let [acc, dl, dv, dextra] = self.model.acceleration_linearised(
+            y[0],
+            y[1],
+            w,
+            force,
+            self.model.law_force_and_slope(y[0]),
+        );
+        dy[0] = y[1];
+        dy[1] = acc;
+        dy[N - 1] = self.volume * power + self.model.dissipation_power(y[0], y[1]);
         out[0] = v[1];
         out[1] = dl * v[0] + dv * v[1] + dextra * dforce;
-        out
+        (dy, out)
     }
 
     /// λ̇ weighed by 1/(2πfₙ); 𝒟 left out.

@@ -363,3 +363,50 @@ fn non_smooth_drives_are_analysed_through_their_breakpoints() {
         }
     }
 }
+
+#[test]
+fn the_combined_evaluation_is_the_right_hand_side_and_the_law_slope_its_derivative() {
+    use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
+    let mut laws: Vec<ConstitutiveLaw> = [
+        Material::vhb4910(),
+        Material::pdms_sc1(),
+        Material::pdms_sc2(),
+    ]
+    .iter()
+    .map(|m| m.law().clone())
+    .collect();
+    laws.push(ConstitutiveLaw::Invariant(InvariantModel::NeoHookean {
+        shear_modulus: 2e4,
+    }));
+    laws.push(ConstitutiveLaw::Invariant(InvariantModel::Gent {
+        shear_modulus: 2e4,
+        jlim: 80.0,
+    }));
+    for law in &laws {
+        for l in [0.2, 0.39, 0.8, 1.0, 1.7] {
+            let (g, dg) = law.thickness_force_times_stretch_and_slope(l);
+            assert!((g - law.thickness_force_times_stretch(l)).abs() <= 1e-13 * g.abs().max(1.0));
+            let h = 1e-6 * l;
+            let fd = (law.thickness_force_times_stretch(l + h)
+                - law.thickness_force_times_stretch(l - h))
+                / (2.0 * h);
+            assert!(
+                (dg - fd).abs() < 1e-6 * dg.abs().max(fd.abs()).max(1.0),
+                "{law:?} at {l}: {dg} vs {fd}"
+            );
+        }
+    }
+    for text in [CHAOTIC, "preload=released damping_ratio=0.02"] {
+        let m = case(text).model().unwrap();
+        for y in [[0.39, 0.0], [0.7, 120.0], [1.3, -2500.0]] {
+            let (f, _) = m.rhs_and_tangent(0.0, &y, m.piece(0.0), 0.8, &[1.0, 0.0]);
+            let exact = m.rhs_forced(0.0, &y, m.piece(0.0), 0.8);
+            for j in 0..2 {
+                assert!(
+                    (f[j] - exact[j]).abs() <= 1e-13 * exact[j].abs().max(1.0),
+                    "{f:?} vs {exact:?}"
+                );
+            }
+        }
+    }
+}

@@ -63,6 +63,16 @@ pub trait Hyperelastic {
     }
     /// d²W/dλ² on the equi-biaxial path, Pa.
     fn thickness_stiffness(&self, lambda: f64) -> f64;
+    /// (g, g′) with g = λ·dW/dλ and g′ = dg/dλ = W′ + λW″, Pa: the generalised
+    /// force of the equation of motion and its slope, for the Jacobian of the
+    /// Lyapunov analysis (implementations may share their powers of λ).
+    #[inline]
+    fn thickness_force_times_stretch_and_slope(&self, lambda: f64) -> (f64, f64) {
+        (
+            self.thickness_force_times_stretch(lambda),
+            self.thickness_force(lambda) + lambda * self.thickness_stiffness(lambda),
+        )
+    }
     /// In-plane nominal stress s(λₚ) of an equi-biaxial stretch λₚ, Pa.
     fn equibiaxial_nominal_stress(&self, lp: f64) -> f64;
     /// ds/dλₚ, Pa.
@@ -118,6 +128,10 @@ impl Hyperelastic for ConstitutiveLaw {
     #[inline]
     fn thickness_force_times_stretch(&self, lambda: f64) -> f64 {
         delegate!(self, thickness_force_times_stretch(lambda))
+    }
+    #[inline]
+    fn thickness_force_times_stretch_and_slope(&self, lambda: f64) -> (f64, f64) {
+        delegate!(self, thickness_force_times_stretch_and_slope(lambda))
     }
     #[inline]
     fn biaxial_nominal_stresses(&self, l1: f64, l2: f64) -> (f64, f64) {

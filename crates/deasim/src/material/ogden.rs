@@ -142,6 +142,21 @@ impl Hyperelastic for Ogden {
         sum
     }
 
+    /// g = Σ μᵢ(sᵢ² − 1/sᵢ) and g′ = Σ μᵢαᵢ(sᵢ² + 1/(2sᵢ))/λ, sᵢ = λ^(αᵢ/2): one ln
+    /// and one exp per term for both.
+    #[inline]
+    fn thickness_force_times_stretch_and_slope(&self, lambda: f64) -> (f64, f64) {
+        let half_ln = 0.5 * lambda.ln();
+        let (mut g, mut dg) = (0.0, 0.0);
+        for t in &self.terms {
+            let s = (t.alpha * half_ln).exp();
+            let inv = 1.0 / s;
+            g += t.mu * (s * s - inv);
+            dg += t.mu * t.alpha * (s * s + 0.5 * inv);
+        }
+        (g, dg / lambda)
+    }
+
     fn thickness_stiffness(&self, lambda: f64) -> f64 {
         let ln = lambda.ln();
         let inv2 = 1.0 / (lambda * lambda);
