@@ -12,7 +12,11 @@
 //! - `released_case_pair`: the same case and its λₚ = 1.9 neighbour in lockstep on
 //!   one thread (`simulate_pair`);
 //! - `paper_released_study`: the 151 cases of `deasim study paper --preload released`;
-//! - `table_a1_corners`: the 2⁷ = 128 corners of Table A1 (dead load).
+//! - `table_a1_corners`: the 2⁷ = 128 corners of Table A1 (dead load);
+//! - `paper_released_study_regime`, `table_a1_corners_regime`: the same studies with
+//!   the regime analysis every study makes by default (`lyapunov = estimate`: a
+//!   second, tangent-linear run of each case at rtol 1e-6); the others run with
+//!   `lyapunov = off`, to measure the integrations alone as issue 13 defines them.
 //!
 //! Studies run on all cores through [`deasim::study::run`], as the CLI runs them.
 //! After the measurements a table lists each one's mean time, its ratio to the C
@@ -20,6 +24,7 @@
 
 use criterion::Criterion;
 use deasim::model::{Geometry, Preload};
+use deasim::regime::LyapunovMode;
 use deasim::simulate::{simulate, simulate_pair, Case};
 use deasim::study::{self, PlannedCase, Study};
 use std::hint::black_box;
@@ -92,11 +97,31 @@ fn released_case(prestretch: f64) -> Case {
     case.geometry = Geometry::new(0.005, 0.001).expect("valid geometry");
     case.solver.rtol = study::STUDY_RTOL;
     case.solver.atol = study::STUDY_ATOL;
+    case.lyapunov = LyapunovMode::Off;
     case
 }
 
 fn plan(study: &Study) -> Vec<PlannedCase> {
     study.plan().expect("the study plans")
+}
+
+/// `cases` with the regime analysis off.
+fn without_regime(mut cases: Vec<PlannedCase>) -> Vec<PlannedCase> {
+    for p in &mut cases {
+        if let Ok(c) = &mut p.case {
+            c.lyapunov = LyapunovMode::Off;
+        }
+    }
+    cases
+}
+
+/// The evaluations of the regime analyses of `outcomes`.
+fn regime_evaluations(outcomes: &[study::CaseOutcome]) -> u64 {
+    outcomes
+        .iter()
+        .filter_map(|o| o.simulation.as_ref()?.regime.as_ref())
+        .map(|r| r.stats.rhs_evaluations)
+        .sum()
 }
 
 fn run_study(cases: &[PlannedCase]) -> Vec<study::CaseOutcome> {
@@ -118,9 +143,11 @@ fn main() {
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(5));
     let reference = c_reference();
-    let released = plan(&Study::paper(Preload::Released));
-    let corners =
+    let released_regime = plan(&Study::paper(Preload::Released));
+    let corners_regime =
         plan(&Study::from_toml_str(CORNERS, Path::new("corners.toml")).expect("the corners parse"));
+    let released = without_regime(released_regime.clone());
+    let corners = without_regime(corners_regime.clone());
     let (one, two) = (released_case(2.0), released_case(1.9));
     let mut evals: Vec<(&str, u64)> = vec![("c_rk4_baseline", 2_000_000)];
     let one_evals = simulate(&one).expect("runs").stats.rhs_evaluations;
@@ -148,6 +175,19 @@ fn main() {
         b.iter(|| study_evals.push(evaluations(&run_study(black_box(&corners)))))
     });
     evals.push(("table_a1_corners", study_evals[0]));
+    for (id, cases) in [
+        ("paper_released_study_regime", &released_regime),
+        ("table_a1_corners_regime", &corners_regime),
+    ] {
+        let mut counts = Vec::new();
+        g.bench_function(id, |b| {
+            b.iter(|| {
+                let out = run_study(black_box(cases));
+                counts.push(evaluations(&out) + regime_evaluations(&out));
+            })
+        });
+        evals.push((id, counts[0]));
+    }
     g.finish();
     c.final_summary();
     report(&evals, reference.is_some());
@@ -175,19 +215,19 @@ fn report(evals: &[(&str, u64)], with_reference: bool) {
         None
     };
     println!(
-        "\n{:<22} {:>12} {:>14} {:>16} {:>10}",
+        "\n{:<28} {:>12} {:>14} {:>16} {:>10}",
         "benchmark", "mean (s)", "evaluations", "ns/evaluation", "× C loop"
     );
     for (id, n) in evals {
         let Some(t) = mean_seconds(id) else { continue };
         let ratio = c.map_or("—".to_string(), |c| format!("{:.1}", t / c));
         println!(
-            "{id:<22} {t:>12.4} {n:>14} {:>16.1} {ratio:>10}",
+            "{id:<28} {t:>12.4} {n:>14} {:>16.1} {ratio:>10}",
             t * 1e9 / *n as f64
         );
     }
     println!(
-        "(studies run on {} threads; ns/evaluation is wall time per evaluation)",
+        "(studies run on {} threads; ns/evaluation is wall time per evaluation; the _regime rows count the tangent runs' evaluations, of a system twice the size, too)",
         rayon::current_num_threads()
     );
 }
