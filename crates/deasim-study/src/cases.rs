@@ -377,6 +377,26 @@ pub fn check_record(r: &CaseRecord) -> std::result::Result<(), String> {
     Ok(())
 }
 
+/// "141 quasi-periodic, 10 periodic": how many cases of each regime, commonest first.
+pub fn regime_counts(records: &[CaseRecord]) -> String {
+    let mut counts: Vec<(String, usize)> = Vec::new();
+    for r in records.iter().filter(|r| !r.regime.is_empty()) {
+        match counts.iter_mut().find(|(k, _)| *k == r.regime) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((r.regime.clone(), 1)),
+        }
+    }
+    counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    if counts.is_empty() {
+        return "not analysed".into();
+    }
+    counts
+        .iter()
+        .map(|(k, n)| format!("{n} {}", k.replace('_', "-")))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Design rows ([`deasim::ranking::Row`]) from `cases.csv` records: the one-at-a-time
 /// parameter rows (of the modulator repeat at `modulator`, or of the main space when
 /// `None`); all rows when the study has no such rows. A chaotic case's row is not

@@ -372,6 +372,8 @@ pub struct RegimeRecord {
     pub window_s: Option<[f64; 2]>,
     /// Largest return distance of the stroboscopic cycle, in units of the amplitude.
     pub cycle_error: Option<f64>,
+    /// The smallest exponent the analysis tells from its solver's drift, 1/s.
+    pub lyapunov_resolution_per_s: f64,
     /// The attractor's statistics.
     pub attractor: Option<AttractorRecord>,
     /// Why the regime is undetermined or its run ended early.
@@ -395,6 +397,7 @@ impl RegimeRecord {
             e_folds: r.lyapunov.map(|l| l.e_folds()),
             window_s: r.lyapunov.map(|l| [l.window.0, l.window.1]),
             cycle_error: r.cycle_error,
+            lyapunov_resolution_per_s: r.resolution,
             attractor: r.attractor.map(|a| AttractorRecord {
                 periods: a.periods,
                 period_s: a.period,

@@ -13,9 +13,15 @@
 //! - the extremes of λ in every period, hence the attractor's statistics.
 //!
 //! # Classification (in this order)
-//! 1. **chaotic**: λ₁ − h > 0 and λ₁ · (window length) ≥ [`RegimeSettings::min_e_folds`]
+//! 1. **chaotic**: λ₁ − h > 0, λ₁ · (window length) ≥ [`RegimeSettings::min_e_folds`]
 //!    — the separation grew exponentially, by more than e^6 ≈ 400 over the window,
-//!    which the polynomial growth of a ring or a torus never does.
+//!    which the polynomial growth of a ring or a torus never does (a linear shear
+//!    gives ln 4 ≈ 1.4 over the window [T/4, T]) — and λ₁ − h above the
+//!    resolution of the tangent run, [`DRIFT_FACTOR`] · rtol · (steps per second):
+//!    a non-symplectic solver's own error makes a separation drift exponentially
+//!    too, at a rate that grows with the steps taken. Growth above the first two
+//!    thresholds but below the resolution is **undetermined**, with the advice to
+//!    re-run at the case's own tolerance (`lyapunov = precise`).
 //! 2. Periodic drive: **periodic** (with multiple k, a k-cycle of the stroboscopic
 //!    map, k ≤ [`RegimeSettings::max_cycle`]) when every stroboscopic sample of the
 //!    last half of the run returns after k drive periods to within
@@ -278,9 +284,21 @@ pub struct RegimeAnalysis {
     pub cycle_error: Option<f64>,
     /// Why the regime is undetermined or the tangent run ended early.
     pub note: Option<String>,
+    /// The smallest λ₁ this analysis tells from the drift its solver's own errors
+    /// add to the separation's growth, 1/s ([`DRIFT_FACTOR`] · rtol · accepted
+    /// steps per second).
+    pub resolution: f64,
     /// Work of the tangent run.
     pub stats: SolverStats,
 }
+
+/// The drift of the separation's growth rate that a non-symplectic solver's own
+/// error adds, per unit of rtol·(accepted steps per second), with a margin:
+/// measured up to 35 on a 1.3 kHz ring followed over 20,000 periods (L₀ = 5 mm,
+/// H₀ = 0.2 mm, 10 kV square at 0.2 Hz, VHB4910, λₚ = 1.2, whose estimate is
+/// 0.59 /s at rtol 1e-6 and 0.124 /s — the ln 4 / window of a linear shear — at
+/// rtol 1e-7 to 1e-9).
+pub const DRIFT_FACTOR: f64 = 100.0;
 
 /// The regime of `system` from y(0) = `y0` over [0, `end`] under a drive of period
 /// `period` (`None`: aperiodic), with `ring_hz` the film's ring frequency (for the
@@ -315,6 +333,8 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
         strobes: Vec::new(),
         cycle_error: None,
         note: None,
+        resolution: DRIFT_FACTOR * settings.lyapunov.solver.rtol * run.stats.accepted_steps as f64
+            / end,
         stats: run.stats,
     };
     if let Termination::Failed(f) = run.termination {
@@ -348,9 +368,15 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
         lambda_max: Spread::of(window.iter().map(|w| w.0)).unwrap(),
         lambda_min: Spread::of(window.iter().map(|w| w.1)).unwrap(),
     });
-    let chaotic = out
+    let growing = out
         .lyapunov
         .is_some_and(|l| l.exponent - l.half_width > 0.0 && l.e_folds() >= settings.min_e_folds);
+    let chaotic = growing
+        && out
+            .lyapunov
+            .is_some_and(|l| l.exponent - l.half_width > out.resolution);
+    // Growth that the solver's own drift could explain: not a verdict.
+    let unresolved = growing && !chaotic;
     let attracted = out.lyapunov.is_some_and(|l| {
         l.exponent + l.half_width < 0.0 && l.e_folds() <= -settings.min_contraction_e_folds
     });
@@ -375,6 +401,9 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
             .collect();
         out.regime = if chaotic {
             Regime::Chaotic
+        } else if unresolved {
+            out.note = Some(unresolved_note(&out, settings));
+            Regime::Undetermined
         } else if last_half.len() < 4 {
             out.note = Some(format!(
                 "{} drive periods in the last half of the run: too few to test for a cycle (run longer)",
@@ -401,6 +430,9 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
     } else {
         out.regime = if chaotic {
             Regime::Chaotic
+        } else if unresolved {
+            out.note = Some(unresolved_note(&out, settings));
+            Regime::Undetermined
         } else if out.lyapunov.is_none() {
             out.note = Some("too few segments after the transient for an exponent".into());
             Regime::Undetermined
@@ -413,6 +445,19 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
         };
     }
     Ok(out)
+}
+
+/// Why a growing separation is no verdict.
+fn unresolved_note(out: &RegimeAnalysis, settings: &RegimeSettings) -> String {
+    let l = out.lyapunov.expect("a growing separation has an estimate");
+    format!(
+        "the separation grew at {:.3} ± {:.3} /s, within what the tangent run's own error can add at rtol {:e} ({:.3} /s over its {} steps): run with lyapunov = precise to tell chaos from solver drift",
+        l.exponent,
+        l.half_width,
+        settings.lyapunov.solver.rtol,
+        out.resolution,
+        out.stats.accepted_steps
+    )
 }
 
 /// The smallest k ≤ `max_cycle` (and ≤ half the samples) whose return distance

@@ -410,3 +410,21 @@ fn the_combined_evaluation_is_the_right_hand_side_and_the_law_slope_its_derivati
         }
     }
 }
+
+#[test]
+fn solver_drift_is_not_called_chaos() {
+    // A 1.3 kHz ring followed over 20,000 periods: at rtol 1e-6 the tangent run's own
+    // error makes its separation grow at 0.6 /s; at rtol 1e-9 it grows as a linear
+    // shear does (ln 4 over the window).
+    let text = "length=5mm thickness=0.2mm voltage=10kV waveform=square frequency=0.2Hz material=VHB4910 prestretch=1.2 duration=10s";
+    let mut c = case(text);
+    let estimate = deasim::simulate::analyse_regime(&c).unwrap();
+    assert_ne!(estimate.regime, Regime::Chaotic, "{estimate:?}");
+    c.lyapunov = LyapunovMode::Precise;
+    c.solver.rtol = 1e-9;
+    c.solver.atol = 1e-11;
+    let precise = deasim::simulate::analyse_regime(&c).unwrap();
+    assert_ne!(precise.regime, Regime::Chaotic, "{precise:?}");
+    let l = precise.lyapunov.unwrap();
+    assert!(l.e_folds() < 3.0, "{l:?}");
+}

@@ -360,7 +360,7 @@ fn mode_summary(s: &mut String, preload: Preload, m: &ModeResult) {
     let _ = writeln!(
         s,
         "Regimes (largest Lyapunov exponent, stroboscopic cycles): {}. {}\n",
-        regime_counts(records),
+        deasim_study::cases::regime_counts(records),
         if chaotic.is_empty() {
             "No case is chaotic.".to_string()
         } else {
@@ -446,26 +446,6 @@ fn mode_summary(s: &mut String, preload: Preload, m: &ModeResult) {
         let _ = writeln!(s, "| {lp} | {} |", cells.join(" | "));
     }
     let _ = writeln!(s);
-}
-
-/// "141 quasi-periodic, 10 periodic": how many cases of each regime, commonest first.
-fn regime_counts(records: &[CaseRecord]) -> String {
-    let mut counts: Vec<(String, usize)> = Vec::new();
-    for r in records.iter().filter(|r| !r.regime.is_empty()) {
-        match counts.iter_mut().find(|(k, _)| *k == r.regime) {
-            Some((_, n)) => *n += 1,
-            None => counts.push((r.regime.clone(), 1)),
-        }
-    }
-    counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-    if counts.is_empty() {
-        return "not analysed".into();
-    }
-    counts
-        .iter()
-        .map(|(k, n)| format!("{n} {}", k.replace('_', "-")))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// Runs everything and writes `out/{dead-load,released}/…` and `out/summary.md`;

@@ -180,6 +180,37 @@ pub fn run(args: &StudyArgs) -> Result<()> {
             r.case_id, r.group, r.value, r.status, r.reason
         );
     }
+    println!(
+        "  regimes: {}",
+        deasim_study::cases::regime_counts(&records)
+    );
+    let chaotic: Vec<&CaseRecord> = records.iter().filter(|r| r.regime == "chaotic").collect();
+    if !chaotic.is_empty() {
+        println!(
+            "  {} chaotic (their one-period indicators depend on the solver tolerance; ranked like failed runs; attractor_amplitude_* columns give their spread):",
+            chaotic.len()
+        );
+        for r in chaotic.iter().take(10) {
+            println!(
+                "    case {} ({} {}): λ1 = {} /s, As {}–{}",
+                r.case_id,
+                r.group,
+                r.value,
+                r.largest_lyapunov_exponent_per_s
+                    .map_or("—".into(), |x| format!("{x:.2}")),
+                r.attractor_amplitude_min
+                    .map_or("—".into(), |x| format!("{x:.4}")),
+                r.attractor_amplitude_max
+                    .map_or("—".into(), |x| format!("{x:.4}")),
+            );
+        }
+        if chaotic.len() > 10 {
+            println!(
+                "    … and {} more (cases.csv, column regime)",
+                chaotic.len() - 10
+            );
+        }
+    }
     if plot.is_some() {
         println!("  figures in {}", args.out.join("figures").display());
     }
