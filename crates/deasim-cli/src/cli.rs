@@ -2,8 +2,8 @@
 //! module under [`crate::commands`].
 
 use crate::commands::{
-    fit, frequency_response, materials, merge, plot, prestress, rank, reproduce, simulate, statics,
-    study,
+    bifurcation, fit, frequency_response, materials, merge, plot, prestress, rank, regime_map,
+    reproduce, simulate, statics, study,
 };
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -41,6 +41,11 @@ enum Command {
     Fit(Box<fit::FitArgs>),
     /// Steady-state amplitude against drive frequency, swept up and down.
     FrequencyResponse(Box<frequency_response::FrequencyResponseArgs>),
+    /// Bifurcation diagram: the regime (periodic, quasi-periodic, chaotic, …), the
+    /// largest Lyapunov exponent and the stroboscopic samples against one varied key.
+    Bifurcation(Box<bifurcation::BifurcationArgs>),
+    /// Regime map: the regime over a grid of two varied keys.
+    RegimeMap(Box<regime_map::RegimeMapArgs>),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
     Study(Box<study::StudyArgs>),
     /// Rank the cases of a study with the radar-chart design method.
@@ -62,6 +67,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Simulate(args) => simulate::run(&args),
         Command::FrequencyResponse(args) => frequency_response::run(&args),
         Command::Statics(args) => statics::run(&args),
+        Command::Bifurcation(args) => bifurcation::run(&args),
+        Command::RegimeMap(args) => regime_map::run(&args),
         Command::Study(args) => study::run(&args),
         Command::Rank(args) => rank::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),

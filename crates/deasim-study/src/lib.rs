@@ -24,6 +24,7 @@
 //! - [`figure_data`]: the long-format data under `figures/` that the figures are
 //!   drawn from;
 //! - [`fit_files`]: the files of a material fit (`deasim fit`);
+//! - [`regime_files`]: the files of a bifurcation diagram and a regime map;
 //! - [`cells`]: how numbers are written in CSV cells.
 
 //!
@@ -78,6 +79,7 @@ pub mod journal;
 pub mod merge;
 pub mod ranking_files;
 pub mod records;
+pub mod regime_files;
 pub mod run;
 pub mod shard;
 pub mod source;

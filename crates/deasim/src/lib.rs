@@ -45,7 +45,8 @@
 //! - [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF);
 //! - [`case`] (a run's input, its key table, builder and limits);
 //! - [`dynamics`] (one trait over the three dynamic models, one dispatcher);
-//! - [`simulate`] (one run), [`response`] (frequency sweeps);
+//! - [`simulate`] (one run), [`response`] (frequency sweeps), [`bifurcation`]
+//!   (the regime over one or two keys: bifurcation diagrams, regime maps);
 //! - [`study`] (parameter studies).
 //!
 //! ## Features
@@ -56,6 +57,7 @@
 #![warn(missing_docs)]
 
 pub mod biaxial;
+pub mod bifurcation;
 pub mod case;
 pub mod drive;
 pub mod dynamics;

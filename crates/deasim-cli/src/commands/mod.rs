@@ -1,5 +1,6 @@
 //! One module per command of `deasim`: its arguments and its `run`.
 
+pub mod bifurcation;
 pub mod fit;
 pub mod frequency_response;
 pub mod materials;
@@ -7,6 +8,7 @@ pub mod merge;
 pub mod plot;
 pub mod prestress;
 pub mod rank;
+pub mod regime_map;
 pub mod reproduce;
 pub mod simulate;
 pub mod statics;
