@@ -174,7 +174,9 @@ fn regime_cells(r: &deasim::Result<RegimeAnalysis>) -> (String, String, String, 
     match r {
         Ok(a) => (
             a.regime.name().to_string(),
-            a.regime.multiple().map_or_else(String::new, |k| k.to_string()),
+            a.regime
+                .multiple()
+                .map_or_else(String::new, |k| k.to_string()),
             opt_exponent(a.lyapunov.map(|l| l.exponent)),
             opt_exponent(a.lyapunov.map(|l| l.half_width)),
             a.note.clone().unwrap_or_default(),
@@ -231,7 +233,11 @@ pub fn bifurcation_points_csv(
     w.write_record(&header).map_err(bad)?;
     for (v, r) in axis.values.iter().zip(results) {
         let (regime, k, l1, h, note) = regime_cells(r);
-        let spread = r.as_ref().ok().and_then(|a| a.attractor).map(|a| a.steady_amplitude);
+        let spread = r
+            .as_ref()
+            .ok()
+            .and_then(|a| a.attractor)
+            .map(|a| a.steady_amplitude);
         w.write_record([
             v.to_string(),
             regime,
@@ -423,15 +429,18 @@ fn read_rows(path: &Path, columns: &[&str]) -> Result<Vec<csv::StringRecord>> {
     }
     r.records()
         .enumerate()
-        .map(|(i, rec)| {
-            rec.map_err(|e| Error::malformed(path, format!("bad row {}", i + 2), e))
-        })
+        .map(|(i, rec)| rec.map_err(|e| Error::malformed(path, format!("bad row {}", i + 2), e)))
         .collect()
 }
 
 fn number(path: &Path, row: usize, cell: &str) -> Result<f64> {
-    cell.parse()
-        .map_err(|e| Error::malformed(path, format!("row {}: '{cell}' is not a number", row + 2), e))
+    cell.parse().map_err(|e| {
+        Error::malformed(
+            path,
+            format!("row {}: '{cell}' is not a number", row + 2),
+            e,
+        )
+    })
 }
 
 fn optional(path: &Path, row: usize, cell: &str) -> Result<Option<f64>> {

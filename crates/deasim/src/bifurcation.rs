@@ -111,7 +111,10 @@ pub fn sweep_key(what: &str, name: &str) -> Result<&'static KeyDef> {
         return Err(Error::invalid(
             what,
             name,
-            &format!("not a case key; {hint}the keys that can be varied: {}", accepted()),
+            &format!(
+                "not a case key; {hint}the keys that can be varied: {}",
+                accepted()
+            ),
         ));
     };
     if !matches!(key.kind, Kind::Quantity(_) | Kind::NonNegative(_)) {
@@ -130,10 +133,7 @@ pub fn sweep_key(what: &str, name: &str) -> Result<&'static KeyDef> {
         return Err(Error::invalid(
             what,
             name,
-            &format!(
-                "{why}; the keys that can be varied: {}",
-                accepted()
-            ),
+            &format!("{why}; the keys that can be varied: {}", accepted()),
         ));
     }
     Ok(key)
@@ -167,7 +167,7 @@ pub struct Axis {
 impl Axis {
     /// `points` values of the key `key` (a name [`sweep_key`] accepts) from `from` to
     /// `to` (SI; either may be the larger), spaced by `spacing`; both ends are
-    /// values exactly. Refuses fewer than 2 or more than [`MAX_POINTS`] points, equal
+    /// values exactly, the others rounded to 12 significant digits. Refuses fewer than 2 or more than [`MAX_POINTS`] points, equal
     /// or non-finite ends, and a log spacing of ends that are zero or of opposite
     /// signs.
     pub fn new(key: &str, from: f64, to: f64, points: usize, spacing: Spacing) -> Result<Axis> {
@@ -218,10 +218,15 @@ impl Axis {
                     return to;
                 }
                 let t = i as f64 / last;
-                match spacing {
-                    Spacing::Linear => from + (to - from) * t,
-                    Spacing::Log => from.signum() * (from.abs().ln() * (1.0 - t) + to.abs().ln() * t).exp(),
-                }
+                let v = match spacing {
+                    Spacing::Linear => from * (1.0 - t) + to * t,
+                    Spacing::Log => {
+                        from.signum() * (from.abs().ln() * (1.0 - t) + to.abs().ln() * t).exp()
+                    }
+                };
+                // 12 significant digits: 6e-4, not 6.000000000000001e-4, in the
+                // files and in the case alike.
+                format!("{v:.11e}").parse().unwrap_or(v)
             })
             .collect();
         Ok(Axis {
@@ -368,11 +373,19 @@ mod tests {
     fn bad_axes_are_refused_with_reasons() {
         let e = |r: Result<Axis>| r.unwrap_err().to_string();
         assert!(e(Axis::new("voltage", 1.0, 2.0, 1, Spacing::Linear)).contains("at least 2"));
-        assert!(e(Axis::new("voltage", 1.0, 2.0, MAX_POINTS + 1, Spacing::Linear))
-            .contains("at most 100000"));
+        assert!(e(Axis::new(
+            "voltage",
+            1.0,
+            2.0,
+            MAX_POINTS + 1,
+            Spacing::Linear
+        ))
+        .contains("at most 100000"));
         assert!(e(Axis::new("voltage", 1.0, 1.0, 5, Spacing::Linear)).contains("equal"));
         assert!(e(Axis::new("voltage", -1.0, 1.0, 5, Spacing::Log)).contains("same sign"));
-        assert!(e(Axis::new("voltag", 1.0, 2.0, 5, Spacing::Linear)).contains("did you mean voltage"));
+        assert!(
+            e(Axis::new("voltag", 1.0, 2.0, 5, Spacing::Linear)).contains("did you mean voltage")
+        );
         assert!(e(Axis::new("material", 1.0, 2.0, 5, Spacing::Linear)).contains("not a number"));
         assert!(e(Axis::new("output-step", 1.0, 2.0, 5, Spacing::Linear)).contains("not used"));
         assert!(sweep_key("vary", "damping-ratio").is_ok());
@@ -382,7 +395,8 @@ mod tests {
     #[test]
     fn grids_are_first_axis_outermost_and_checked() {
         let mut base = CaseBuilder::new();
-        base.set("duration", &RawValue::Text("0.1s".into()), None).unwrap();
+        base.set("duration", &RawValue::Text("0.1s".into()), None)
+            .unwrap();
         let x = Axis::new("voltage", 1e3, 2e3, 2, Spacing::Linear).unwrap();
         let y = Axis::new("frequency", 5.0, 10.0, 3, Spacing::Linear).unwrap();
         let cases = grid_cases(&base, &[x.clone(), y.clone()]).unwrap();
@@ -408,7 +422,8 @@ mod tests {
         let e = grid_cases(&base, &[big, big_y]).unwrap_err().to_string();
         assert!(e.contains("at most 10000"), "{e}");
         let mut off = base.clone();
-        off.set("lyapunov", &RawValue::Text("off".into()), None).unwrap();
+        off.set("lyapunov", &RawValue::Text("off".into()), None)
+            .unwrap();
         assert!(grid_cases(&off, &[y]).is_err());
     }
 

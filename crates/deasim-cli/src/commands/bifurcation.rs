@@ -106,7 +106,10 @@ pub(crate) fn warnings(builder: &CaseBuilder, cases: &[Case], axes: &[&Axis]) ->
 }
 
 /// Runs `cases` with a progress bar; returns the results and the time taken.
-pub(crate) fn analyse(cases: &[Case], quiet: bool) -> (Vec<deasim::Result<RegimeAnalysis>>, Duration) {
+pub(crate) fn analyse(
+    cases: &[Case],
+    quiet: bool,
+) -> (Vec<deasim::Result<RegimeAnalysis>>, Duration) {
     let bar = terminal::progress_bar(cases.len(), "regimes", quiet);
     let start = Instant::now();
     let results = bifurcation::analyse_cases(cases, &|| bar.inc(1));
@@ -121,6 +124,15 @@ pub(crate) fn counts_line(counts: &[RegimeCount]) -> String {
         .map(|c| format!("{} {}", c.points, c.regime.replace('_', "-")))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// "8 kV – 10 kV", or "8 kV" for one value.
+pub(crate) fn range(axis: &Axis, a: f64, b: f64) -> String {
+    if a == b {
+        show(axis, a)
+    } else {
+        format!("{} – {}", show(axis, a), show(axis, b))
+    }
 }
 
 /// A value of `axis` for people: `8.4 kV`, `0.2 mm`, `1.2`.
@@ -143,8 +155,10 @@ pub(crate) fn timing(d: Duration) -> String {
     let s = d.as_secs_f64();
     let t = if s >= 60.0 {
         format!("{} min {:.0} s", (s / 60.0).floor(), s % 60.0)
-    } else {
+    } else if s >= 1.0 {
         format!("{s:.1} s")
+    } else {
+        format!("{:.0} ms", 1e3 * s)
     };
     let n = bifurcation::threads();
     format!("{t} on {n} thread{}", if n == 1 { "" } else { "s" })
@@ -230,13 +244,7 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
         let ranges: Vec<String> = record
             .chaotic_ranges
             .iter()
-            .map(|[a, b]| {
-                if a == b {
-                    show(&axis, *a)
-                } else {
-                    format!("{} – {}", show(&axis, *a), show(&axis, *b))
-                }
-            })
+            .map(|[a, b]| range(&axis, *a, *b))
             .collect();
         println!("  chaotic at {} = {}", axis.key.name, ranges.join(", "));
     }

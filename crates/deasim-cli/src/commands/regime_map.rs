@@ -2,7 +2,7 @@
 //! library's [`deasim::bifurcation`]), with its files
 //! ([`deasim_study::regime_files`]) and its figure.
 
-use super::bifurcation::{analyse, axis, counts_line, failures, show, timing, warnings};
+use super::bifurcation::{analyse, axis, counts_line, failures, range, show, timing, warnings};
 use crate::args::SimulateArgs;
 use crate::terminal;
 use anyhow::Result;
@@ -151,15 +151,13 @@ pub fn run(args: &RegimeMapArgs) -> Result<()> {
         let (x0, x1) = span(&|i| x.values[i / ny]);
         let (y0, y1) = span(&|i| y.values[i % ny]);
         println!(
-            "  chaotic in {} of {} cells, within {} = {} – {} and {} = {} – {}",
+            "  chaotic in {} of {} cells, within {} = {} and {} = {}",
             chaotic.len(),
             cases.len(),
             x.key.name,
-            show(&x, x0),
-            show(&x, x1),
+            range(&x, x0, x1),
             y.key.name,
-            show(&y, y0),
-            show(&y, y1)
+            range(&y, y0, y1)
         );
     }
     for f in failures(&results, at) {

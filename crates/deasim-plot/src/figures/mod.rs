@@ -11,6 +11,8 @@
 //!   (`modulator/influence_by_prestretch.csv`): the paper's Figs. 2–11;
 //! - [`response`]: the frequency response (`frequency_response.csv` and `.json`);
 //! - [`statics`]: the static voltage–stretch curve of `deasim statics --curve`;
+//! - [`regime`]: the bifurcation diagram and the regime map (`bifurcation.csv`,
+//!   `bifurcation_points.csv`, `regime_map.csv` and their JSON);
 //! - [`fit`]: a hyperelastic law fitted by `deasim fit` against its data
 //!   (`NAME.fit.csv`, `NAME.fit_curve.csv`);
 //! - `read` (private): the CSV and JSON readers they share.
@@ -21,12 +23,14 @@
 
 pub mod fit;
 pub(crate) mod read;
+pub mod regime;
 pub mod response;
 pub mod simulation;
 pub mod statics;
 pub mod study;
 
 pub use fit::fit_figure;
+pub use regime::{bifurcation_figure, regime_map_figure};
 pub use response::frequency_response_figure;
 pub use simulation::simulation_figures;
 pub use statics::statics_figure;
