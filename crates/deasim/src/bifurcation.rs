@@ -201,7 +201,7 @@ impl Axis {
                 "the two ends of the range are equal: give two different values",
             ));
         }
-        if spacing == Spacing::Log && !(from * to > 0.0) {
+        if spacing == Spacing::Log && from * to <= 0.0 {
             return Err(Error::invalid(
                 def.name,
                 &range(),

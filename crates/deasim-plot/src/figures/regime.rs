@@ -77,14 +77,15 @@ impl RegimeClass {
         }
     }
 
-    /// Its colour (after Okabe & Ito's palette, distinct for colour-blind readers).
+    /// Its colour (after Okabe & Ito's palette, distinct for colour-blind readers;
+    /// chaos a darker crimson than theirs, to stand apart from the orange).
     pub fn color(self) -> RGBColor {
         match self {
             RegimeClass::Steady => RGBColor(0, 158, 115),
             RegimeClass::Periodic => RGBColor(0, 114, 178),
             RegimeClass::Subharmonic => RGBColor(86, 180, 233),
             RegimeClass::QuasiPeriodic => RGBColor(230, 159, 0),
-            RegimeClass::Chaotic => RGBColor(213, 50, 20),
+            RegimeClass::Chaotic => RGBColor(180, 20, 50),
             RegimeClass::Transient => RGBColor(204, 121, 167),
             RegimeClass::Undetermined => RGBColor(175, 175, 175),
             RegimeClass::Failed => RGBColor(50, 50, 50),
@@ -230,17 +231,23 @@ fn nice_values(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         return vec![lo];
     }
     let raw = span / n as f64;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
+    let e = raw.log10().floor() as i32;
+    // k·m·10^e, computed as k·m / 10^−e for e < 0 so that 3·2·0.1 is 0.6.
+    let scaled = |km: f64| {
+        if e < 0 {
+            km / 10f64.powi(-e)
+        } else {
+            km * 10f64.powi(e)
+        }
+    };
+    let m = [1.0, 2.0, 5.0, 10.0]
         .into_iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw * (1.0 - 1e-9))
-        .unwrap_or(10.0 * mag);
+        .find(|m| scaled(*m) >= raw * (1.0 - 1e-9))
+        .unwrap_or(10.0);
+    let step = scaled(m);
     let first = (lo / step - 1e-9).ceil() as i64;
     (0..60)
-        .map(|k| (first + k) as f64 * step)
-        // 0.30000000000000004 → 0.3
-        .map(|v| (v / step).round() * step)
+        .map(|k| scaled((first + k) as f64 * m))
         .take_while(|v| *v <= hi + 1e-9 * span)
         .collect()
 }
@@ -248,7 +255,7 @@ fn nice_values(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// A range padded by `margin` of its width on both sides (a degenerate one widened).
 fn padded(lo: f64, hi: f64, margin: f64) -> (f64, f64) {
     let w = hi - lo;
-    if !(w > 1e-12 * hi.abs().max(lo.abs()).max(1e-300)) {
+    if w.is_nan() || w <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
         let d = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
         (lo - d, hi + d)
     } else {
@@ -611,6 +618,10 @@ fn present(classes: impl Iterator<Item = RegimeClass>) -> Vec<RegimeClass> {
     v
 }
 
+/// Width of the legend band, pixels (no wider than any plot, so that the band's
+/// rows are those drawn).
+const LEGEND_WIDTH: f64 = 700.0;
+
 /// Figure width, pixels (a single-column figure: text sizes from [`pt_size`]).
 const WIDTH: u32 = 900;
 
@@ -696,7 +707,7 @@ impl Drawing for Bifurcation {
             &root,
             &self.classes,
             (left, legend_top),
-            right - left,
+            LEGEND_WIDTH,
             sz.legend,
             false,
         )?;
@@ -869,7 +880,7 @@ pub fn bifurcation_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
     );
     let sizes = Sizes::of(WIDTH);
     let classes = present(classes_by_value.iter().map(|c| c.1));
-    let (_, legend_h) = legend_layout(&classes, sizes.legend, f64::from(WIDTH) - 200.0);
+    let (_, legend_h) = legend_layout(&classes, sizes.legend, LEGEND_WIDTH);
     let title_text = title(&data.info);
     let title_h = title_band(&title_text, sizes.title);
     let fig = Bifurcation {
@@ -968,7 +979,7 @@ impl Drawing for RegimeMap {
             &root,
             &self.classes,
             (left, t_h + 4.0),
-            right - left,
+            LEGEND_WIDTH,
             sz.legend,
             true,
         )?;
@@ -1065,7 +1076,7 @@ pub fn regime_map_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
         .collect::<Vec<_>>();
     let sizes = Sizes::of(WIDTH);
     let classes = present(cells.iter().map(|c| c.2));
-    let (_, legend_h) = legend_layout(&classes, sizes.legend, f64::from(WIDTH) - 200.0);
+    let (_, legend_h) = legend_layout(&classes, sizes.legend, LEGEND_WIDTH);
     let title_text = title(&data.info);
     let fig = RegimeMap {
         bands: (
