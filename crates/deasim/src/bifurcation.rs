@@ -437,6 +437,7 @@ mod tests {
                 strobes: Vec::new(),
                 cycle_error: None,
                 note: None,
+                resolution: 0.0,
                 stats: Default::default(),
             })
         };

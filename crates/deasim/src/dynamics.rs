@@ -1,7 +1,7 @@
 //! The dynamic models behind one trait, and the one place that picks the model of a
 //! case and its state size.
 //!
-//! Three models integrate a film in time, each an [`OdeSystem`] of its own state
+//! Three models integrate a film in time, each an [`OdeSystem`](crate::solver::OdeSystem) of its own state
 //! size N:
 //!
 //! | model | state y | N | λ (thickness stretch) | λ₁, λ₂ (in-plane) |

@@ -37,6 +37,16 @@
 //!
 //! The total energy H = T + U is conserved when E is constant (tested).
 //!
+//! # Linearisation
+//! The Lyapunov analysis ([`crate::lyapunov`]) needs J = ∂(λ̇, λ̈)/∂(λ, λ̇) =
+//! [[0, 1], [∂λ̈/∂λ, ∂λ̈/∂λ̇]]. With λ̈ = 𝒩/D − cλ̇, 𝒩 = (3/2)λ̇²/λ − B(λ²g + Fw² +
+//! qλ^(3/2)), g = λW′, F = εV₀²/H₀², D = 1 + 2Aλ³:
+//!
+//! ∂λ̈/∂λ = 𝒩_λ/D − 6Aλ²𝒩/D²,  𝒩_λ = −(3/2)λ̇²/λ² − B(2λg + λ²g′ + (3/2)qλ^(1/2)),
+//! g′ = W′ + λW″,  ∂λ̈/∂λ̇ = 3λ̇/(λD) − c,
+//!
+//! tested against central differences for every preset.
+//!
 //! # Viscous damping (optional)
 //! A linear viscous force −c·M(λ)·λ̇ with c = 2ζωₙ, ζ the damping ratio relative to
 //! the linearised natural frequency ωₙ about the zero-voltage rest state, adds −cλ̇ to
@@ -477,7 +487,7 @@ impl OdeSystem<2> for DeaModel {
     }
 }
 
-/// The Jacobian of Eq. (19), analytic ([`DeaModel::acceleration_partials`]):
+/// The Jacobian of Eq. (19), analytic (module documentation, *Linearisation*):
 /// J = [[0, 1], [∂λ̈/∂λ, ∂λ̈/∂λ̇]].
 impl Linearised<2> for DeaModel {
     fn tangent(&self, t: f64, y: &[f64; 2], piece: Piece, w: f64, v: &[f64; 2]) -> [f64; 2] {

@@ -174,7 +174,7 @@ impl<const N: usize> OdeSystem<N> for Viscoelastic<N> {
 
 /// The Jacobian of the viscoelastic system, analytic. With xⱼ = λ/ζⱼ,
 /// gⱼ = xW_j′(x) and gⱼ′ = W_j′ + xW_j″, the branch force F = Σgⱼ(xⱼ) enters λ̈ as
-/// `extra` ([`DeaModel::acceleration_partials`]), ∂F/∂λ = Σgⱼ′/ζⱼ,
+/// `extra` (∂λ̈/∂F = −Bλ²/D, see [`crate::model`]'s *Linearisation*), ∂F/∂λ = Σgⱼ′/ζⱼ,
 /// ∂F/∂ζⱼ = −gⱼ′xⱼ/ζⱼ, and ζ̇ⱼ = ζⱼgⱼ/(3ηⱼ) has ∂/∂λ = gⱼ′/(3ηⱼ),
 /// ∂/∂ζⱼ = (gⱼ − xⱼgⱼ′)/(3ηⱼ). The dissipated energy 𝒟 feeds back into nothing: its
 /// row and column are left out (its separation stays 0).
