@@ -383,3 +383,68 @@ fn a_refused_resume_leaves_the_folder_as_it_was() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(digest(&dir.join("r")), before);
 }
+
+/// Table A1's thin-film corner over thickness × frequency at 10 kV.
+const CORNER: &str = r#"name = "thin-film corner"
+[baseline]
+length = "40mm"
+voltage = "10kV"
+material = "PDMS-SC2"
+prestretch = 1.2
+duration = "2s"
+[vary]
+mode = "factorial"
+thickness = ["0.2mm", "1mm"]
+frequency = ["20Hz", "30Hz"]
+"#;
+
+#[test]
+fn a_two_key_factorial_study_reports_its_regimes_and_their_map() {
+    let dir = scratch("regime-map-study");
+    std::fs::write(dir.join("s.toml"), CORNER).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "r", "--quiet", "--report"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("regimes:") && out.contains("chaotic"), "{out}");
+    // The thin, fast corner is chaotic; the thick film is not.
+    let cases = rows(&dir.join("r/cases.csv"));
+    let header = csv::Reader::from_path(dir.join("r/cases.csv"))
+        .unwrap()
+        .headers()
+        .unwrap()
+        .clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let regime = |t: &str, f: &str| {
+        cases
+            .iter()
+            .find(|r| r[col("thickness_m")] == *t && r[col("frequency_hz")] == *f)
+            .map(|r| r[col("regime")].to_string())
+            .unwrap()
+    };
+    assert_eq!(regime("0.0002", "30.0"), "chaotic");
+    assert_ne!(regime("0.001", "30.0"), "chaotic");
+    // The map of the two keys, its data, and the report's regime section.
+    let map = rows(&dir.join("r/figures/regime_map.csv"));
+    assert_eq!(map.len(), 4);
+    assert!(dir.join("r/figures/regime_map.svg").is_file());
+    let html = std::fs::read_to_string(dir.join("r/report/index.html")).unwrap();
+    assert!(
+        html.contains("<h3>Regimes</h3>") && html.contains("Chaotic cases"),
+        "report"
+    );
+    assert!(
+        html.contains("over the study's two varied parameters"),
+        "report figure"
+    );
+    // A one-at-a-time study has no map.
+    std::fs::write(dir.join("o.toml"), SMALL_STUDY).unwrap();
+    let o = deasim(
+        &["study", "o.toml", "--out", "o", "--quiet", "--plot"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!dir.join("o/figures/regime_map.csv").exists());
+}

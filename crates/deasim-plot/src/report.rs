@@ -58,6 +58,10 @@ pub fn figure_files(dir: &Path, index: &FigureIndex) -> Vec<(PathBuf, String)> {
         fig.join(format!("{comp}.svg")),
         "Comprehensive radar of the best value of each parameter (Fig. 11)".into(),
     ));
+    v.push((
+        fig.join("regime_map.svg"),
+        "Regime of every case (largest Lyapunov exponent, stroboscopic cycles) over the study's two varied parameters".into(),
+    ));
     let modulator = "modulator_influence";
     v.push((
         fig.join(format!("{modulator}.svg")),
@@ -197,6 +201,27 @@ fn study_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
     let ranking = rank.is_file().then(|| csv_table(&rank, 10)).transpose()?;
     let inf = s.dir.join("parameter_influence.csv");
     let influence = inf.is_file().then(|| csv_table(&inf, 100)).transpose()?;
+    // The regimes of the study's cases, from cases.csv (absent: none written).
+    let cases = s.dir.join("cases.csv");
+    let regimes = cases
+        .is_file()
+        .then(|| deasim_study::cases::read_cases(&cases))
+        .transpose()?
+        .map(|records| {
+            let chaotic: Vec<deasim_study::cases::CaseRecord> = records
+                .iter()
+                .filter(|r| r.regime == "chaotic")
+                .cloned()
+                .collect();
+            (
+                format!(
+                    "{} cases: {}.",
+                    records.len(),
+                    deasim_study::cases::regime_counts(&records)
+                ),
+                chaotic,
+            )
+        });
     let mut figures = Vec::new();
     for (path, caption) in figure_files(&s.dir, &index) {
         let id = format!(
@@ -222,6 +247,23 @@ fn study_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
             @if let Some(t) = influence {
                 h3 { "Parameters by influence" } "\n"
                 (t)
+            }
+            @if let Some((counts, chaotic)) = &regimes {
+                h3 { "Regimes" } "\n"
+                p { (counts) } "\n"
+                @if !chaotic.is_empty() {
+                    p { "Chaotic cases: their one-period indicators (As, Mp, Ts, λmax, λmin) depend on the solver tolerance; they are ranked like failed runs. The attractor's As range is reproducible." } "\n"
+                    table {
+                        tr { th { "case" } th { "group" } th { "value" } th { "λ₁ (1/s)" } th { "As over the attractor" } }
+                        @for r in chaotic.iter().take(50) {
+                            tr {
+                                td { (r.case_id) } td { (r.group) } td { (r.value) }
+                                td { (r.largest_lyapunov_exponent_per_s.map_or("—".to_string(), |x| format!("{x:.2} ± {:.2}", r.lyapunov_half_width_per_s.unwrap_or(f64::NAN)))) }
+                                td { (match (r.attractor_amplitude_min, r.attractor_amplitude_max) { (Some(a), Some(b)) => format!("{a:.4} – {b:.4}"), _ => "—".into() }) }
+                            }
+                        }
+                    } "\n"
+                }
             }
             h3 { "Figures" } "\n"
             @for (id, svg, caption) in &figures {

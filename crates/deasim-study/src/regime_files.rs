@@ -521,3 +521,126 @@ pub fn read_regime_map(dir: &Path) -> Result<RegimeMapData> {
         .collect::<Result<Vec<_>>>()?;
     Ok(RegimeMapData { info, cells })
 }
+
+/// Writes `regime_map.csv` and `regime_map.json` into `dir` (a study's `figures/`)
+/// from the records of a factorial study over exactly two numeric keys (every
+/// other key fixed): the regime of each of its cases over the plane of the two, as
+/// `deasim regime-map` writes it for its grid. `None` for any other study (nothing
+/// written).
+pub fn write_study_regime_map(
+    dir: &Path,
+    study: &deasim::study::Study,
+    records: &[crate::cases::CaseRecord],
+) -> Result<Option<Vec<PathBuf>>> {
+    use deasim::case::KeyValue;
+    if study.kind != deasim::study::SpaceKind::Factorial
+        || study.axes.len() != 2
+        || !study.extra.is_empty()
+    {
+        return Ok(None);
+    }
+    let defs: Vec<&'static KeyDef> = study
+        .axes
+        .iter()
+        .filter_map(|a| keys::find(&a.key))
+        .filter(|k| k.kind.is_numeric())
+        .collect();
+    let [kx, ky] = defs[..] else {
+        return Ok(None);
+    };
+    let plan = study.plan()?;
+    let value = |id: usize, k: &KeyDef| match plan.get(id).map(|p| p.case.as_ref()) {
+        Some(Ok(c)) => match c.value(k.name) {
+            Some(KeyValue::Number(x)) => Some(x),
+            _ => None,
+        },
+        _ => None,
+    };
+    let mut w = csv_writer();
+    let bad = |e| Error::encode("regime_map.csv", e);
+    let mut header = vec![kx.csv_column, ky.csv_column];
+    header.extend(MAP_COLUMNS);
+    w.write_record(&header).map_err(bad)?;
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    let mut counts: Vec<RegimeCount> = Vec::new();
+    for r in records {
+        let (Some(x), Some(y)) = (value(r.case_id, kx), value(r.case_id, ky)) else {
+            continue;
+        };
+        xs.push(x);
+        ys.push(y);
+        let regime = if r.status == "ok" {
+            r.regime.clone()
+        } else {
+            String::new()
+        };
+        let name = if regime.is_empty() {
+            "failed".to_string()
+        } else {
+            regime.clone()
+        };
+        match counts.iter_mut().find(|c| c.regime == name) {
+            Some(c) => c.points += 1,
+            None => counts.push(RegimeCount {
+                regime: name,
+                points: 1,
+            }),
+        }
+        let num = |v: Option<f64>| opt_exponent(v);
+        w.write_record([
+            x.to_string(),
+            y.to_string(),
+            regime,
+            r.regime_period_multiple
+                .map_or_else(String::new, |k| k.to_string()),
+            num(r.largest_lyapunov_exponent_per_s),
+            num(r.lyapunov_half_width_per_s),
+            num(r.attractor_amplitude_mean),
+            if r.status == "ok" {
+                String::new()
+            } else {
+                format!("{}: {}", r.status, r.reason)
+            },
+        ])
+        .map_err(bad)?;
+    }
+    if xs.is_empty() {
+        return Ok(None);
+    }
+    counts.sort_by_key(|c| regime_order().iter().position(|n| *n == c.regime));
+    let axis = |k: &KeyDef, v: &[f64]| {
+        let mut d = v.to_vec();
+        d.sort_by(f64::total_cmp);
+        d.dedup();
+        AxisRecord {
+            key: k.name.to_string(),
+            column: k.csv_column.to_string(),
+            unit: k.unit.to_string(),
+            from: d[0],
+            to: d[d.len() - 1],
+            points: d.len(),
+            scale: "linear".into(),
+        }
+    };
+    let mut case = case_json(&study.baseline_case()?);
+    if let Some(obj) = case.as_object_mut() {
+        for k in [kx, ky] {
+            obj.insert(k.json_name.into(), Value::Null);
+        }
+    }
+    let record = SweepJson {
+        command: "study".into(),
+        axes: vec![axis(kx, &xs), axis(ky, &ys)],
+        strobes_per_point: None,
+        regimes: counts,
+        chaotic_ranges: Vec::new(),
+        case,
+        deasim_version: env!("CARGO_PKG_VERSION").into(),
+    };
+    std::fs::create_dir_all(dir).map_err(|e| Error::io("cannot create", dir, e))?;
+    let csv_path = dir.join("regime_map.csv");
+    write_atomic(&csv_path, &finish_csv(w, "regime_map.csv")?)?;
+    let json = dir.join("regime_map.json");
+    write_json(&json, &record, "regime_map.json")?;
+    Ok(Some(vec![csv_path, json]))
+}

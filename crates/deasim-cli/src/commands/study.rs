@@ -298,7 +298,8 @@ pub fn run_study_command(
 }
 
 /// Ranking files, figure data ([`deasim_study::figure_data::write_study_figure_data`])
-/// and figures of a study run with `--plot`.
+/// and figures of a study run with `--plot` (with the regime map of a factorial
+/// study over two numeric keys).
 pub fn study_plots(
     dir: &Path,
     study: &Study,
@@ -308,5 +309,11 @@ pub fn study_plots(
     settings: &DesignSettings,
 ) -> Result<Vec<PathBuf>> {
     write_study_figure_data(dir, study, outcomes, records, settings, plot.steady_window)?;
-    Ok(deasim_plot::figures::study_figures(dir, plot)?)
+    // A factorial study over two numeric keys: the regime of its cases in their plane
+    // (drawn by study_figures).
+    let mut files =
+        deasim_study::regime_files::write_study_regime_map(&dir.join("figures"), study, records)?
+            .unwrap_or_default();
+    files.extend(deasim_plot::figures::study_figures(dir, plot)?);
+    Ok(files)
 }

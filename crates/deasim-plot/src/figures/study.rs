@@ -344,6 +344,11 @@ pub fn study_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
     if modulator.is_file() {
         files.extend(modulator_figure(&modulator, &fig, &index, opts)?);
     }
+    // The regime map of a factorial study over two keys (its data written with the
+    // figure data, `deasim_study::regime_files::write_study_regime_map`).
+    if fig.join("regime_map.json").is_file() {
+        files.extend(super::regime_map_figure(&fig, opts.format)?);
+    }
     Ok(files)
 }
 
