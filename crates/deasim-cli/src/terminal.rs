@@ -98,13 +98,24 @@ fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
     x.map_or_else(|| "—".to_string(), f)
 }
 
+/// A rate in 1/s with three decimals, or two significant digits when smaller
+/// than 0.01 (an exponent of a regular run is often ~1e-5).
+pub fn rate(x: f64) -> String {
+    if x == 0.0 || x.abs() >= 0.01 || !x.is_finite() {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.1e}")
+    }
+}
+
 /// The regime in words: its name, λ₁ with its interval, and why when undetermined.
 pub fn regime_text(r: &deasim::regime::RegimeAnalysis) -> String {
     let mut t = r.regime.to_string();
     if let Some(l) = r.lyapunov {
         t.push_str(&format!(
-            " (largest Lyapunov exponent {:.3} ± {:.3} /s)",
-            l.exponent, l.half_width
+            " (largest Lyapunov exponent {} ± {} /s)",
+            rate(l.exponent),
+            rate(l.half_width)
         ));
     }
     if let Some(n) = &r.note {

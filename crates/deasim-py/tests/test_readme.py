@@ -14,9 +14,10 @@ def test_the_readme_python_example_prints_its_stated_output():
     pytest.importorskip("pandas")
     text = README.read_text()
     section = text[text.index("## Python\n") :]
-    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
-    stated = re.search(r"prints[^\n]*\n\n```text\n(.*?)```", section, re.S).group(1)
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        exec(compile(code, "README.md", "exec"), {})
-    assert out.getvalue() == stated
+    examples = re.findall(r"```python\n(.*?)```\n\nprints[^\n]*\n\n```text\n(.*?)```", section, re.S)
+    assert len(examples) >= 2
+    for code, stated in examples:
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            exec(compile(code, "README.md", "exec"), {})
+        assert out.getvalue() == stated

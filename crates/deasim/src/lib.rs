@@ -36,7 +36,10 @@
 //! - [`error`] (typed errors); [`units`] (unit strings), [`input`] (bounded reading
 //!   of input files, "did you mean", TOML positions), [`drive`] (waveforms),
 //!   [`solver`] (RK4, DOPRI5, DOP853, turning points), [`spectrum`], [`ranking`]
-//!   (the radar-chart ranking of a study's designs);
+//!   (the radar-chart ranking of a study's designs); [`lyapunov`] (the largest
+//!   Lyapunov exponent by Benettin's method on the variational equations) and
+//!   [`regime`] (steady, periodic, quasi-periodic or chaotic; the attractor's
+//!   statistics);
 //! - [`material`] (Ogden and invariant laws, Maxwell branches, presets, files),
 //!   [`indicators`] (As, Mp, Ts, λmax, λmin);
 //! - [`prestretch`] (s(λₚ) and its inverse), [`statics`] (static curve, pull-in),

@@ -377,8 +377,9 @@ fn mode_summary(s: &mut String, preload: Preload, m: &ModeResult) {
                 "**{}**{}",
                 r.regime,
                 r.lyapunov.map_or(String::new(), |l| format!(
-                    " (λ₁ = {:.3} ± {:.3} /s)",
-                    l.exponent, l.half_width
+                    " (λ₁ = {} ± {} /s)",
+                    crate::terminal::rate(l.exponent),
+                    crate::terminal::rate(l.half_width)
                 ))
             ),
             Err(e) => format!("not run: {e}"),
