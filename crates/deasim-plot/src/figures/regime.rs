@@ -15,7 +15,7 @@
 //! (kV, mm, Hz), their axes named after the key ("voltage amplitude V0 (kV)").
 
 use super::facts_title;
-use crate::plot::{fit, pt_size, text, tick, Format, FONT, TICK_PT};
+use crate::plot::{fit, pt_size, text, tick, Drawing, Format, FONT, TICK_PT};
 use crate::Result;
 use deasim_study::regime_files::{
     read_bifurcation, read_regime_map, AxisRecord, RegimeCell, SweepJson,
@@ -555,47 +555,9 @@ fn widest(values: &[f64], size: u32) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// A figure drawn on any backend.
-trait Drawing {
-    fn size(&self) -> (u32, u32);
-    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>;
-}
-
 /// Writes `stem.svg` and/or `stem.png` of `d` atomically; returns the files written.
 fn save<D: Drawing>(d: &D, stem: &Path, format: Format) -> Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
-    let (w, h) = d.size();
-    if format.svg() {
-        let mut s = String::new();
-        {
-            let root =
-                text::Typeset::vector(SVGBackend::with_string(&mut s, (w, h))).into_drawing_area();
-            d.draw(root)?;
-        }
-        let p = stem.with_extension("svg");
-        deasim_study::folder::write_atomic(&p, s.as_bytes())?;
-        files.push(p);
-    }
-    if format.png() {
-        let mut rgb = vec![255u8; w as usize * h as usize * 3];
-        {
-            let root = text::Typeset::raster(BitMapBackend::with_buffer(&mut rgb, (w, h)))
-                .into_drawing_area();
-            d.draw(root)?;
-        }
-        let mut out = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut out, w, h);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            let mut writer = enc.write_header()?;
-            writer.write_image_data(&rgb)?;
-        }
-        let p = stem.with_extension("png");
-        deasim_study::folder::write_atomic(&p, &out)?;
-        files.push(p);
-    }
-    Ok(files)
+    crate::plot::save_drawing(d, stem, format)
 }
 
 /// The title of a sweep's figure: the case's facts without the varied keys.

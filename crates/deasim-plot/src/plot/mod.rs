@@ -206,53 +206,87 @@ impl Figure {
 
     /// The figure as an SVG document.
     pub fn to_svg(&self) -> Result<String> {
-        let mut s = String::new();
-        {
-            let root = text::Typeset::vector(SVGBackend::with_string(&mut s, self.size()))
-                .into_drawing_area();
-            self.draw(root)?;
-        }
-        Ok(s)
+        svg_of(self)
     }
 
     /// The figure as a PNG file's bytes.
     pub fn to_png(&self) -> Result<Vec<u8>> {
-        let (w, h) = self.size();
-        let mut rgb = vec![255u8; w as usize * h as usize * 3];
-        {
-            let root = text::Typeset::raster(BitMapBackend::with_buffer(&mut rgb, (w, h)))
-                .into_drawing_area();
-            self.draw(root)?;
-        }
-        let mut out = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut out, w, h);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            let mut writer = enc.write_header()?;
-            writer.write_image_data(&rgb)?;
-        }
-        Ok(out)
+        png_of(self)
     }
 
     /// Writes `stem.svg` and/or `stem.png` atomically; returns the files written.
     pub fn save(&self, stem: &Path, format: Format) -> Result<Vec<PathBuf>> {
-        let mut files = Vec::new();
-        if let Some(parent) = stem.parent() {
-            std::fs::create_dir_all(parent).map_err(io("cannot create", parent))?;
-        }
-        if format.svg() {
-            let p = stem.with_extension("svg");
-            deasim_study::folder::write_atomic(&p, self.to_svg()?.as_bytes())?;
-            files.push(p);
-        }
-        if format.png() {
-            let p = stem.with_extension("png");
-            deasim_study::folder::write_atomic(&p, &self.to_png()?)?;
-            files.push(p);
-        }
-        Ok(files)
+        save_drawing(self, stem, format)
     }
+}
+
+/// A figure that draws itself on any backend, at a fixed pixel size: what
+/// [`svg_of`], [`png_of`] and [`save_drawing`] render ([`Figure`] and the regime
+/// figures).
+pub(crate) trait Drawing {
+    /// Pixel size.
+    fn size(&self) -> (u32, u32);
+    /// Draws onto `root` (the whole figure).
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>;
+}
+
+impl Drawing for Figure {
+    fn size(&self) -> (u32, u32) {
+        Figure::size(self)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
+        Figure::draw(self, root)
+    }
+}
+
+/// `d` as an SVG document.
+pub(crate) fn svg_of<D: Drawing>(d: &D) -> Result<String> {
+    let mut s = String::new();
+    {
+        let root =
+            text::Typeset::vector(SVGBackend::with_string(&mut s, d.size())).into_drawing_area();
+        d.draw(root)?;
+    }
+    Ok(s)
+}
+
+/// `d` as a PNG file's bytes.
+pub(crate) fn png_of<D: Drawing>(d: &D) -> Result<Vec<u8>> {
+    let (w, h) = d.size();
+    let mut rgb = vec![255u8; w as usize * h as usize * 3];
+    {
+        let root =
+            text::Typeset::raster(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
+        d.draw(root)?;
+    }
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header()?;
+        writer.write_image_data(&rgb)?;
+    }
+    Ok(out)
+}
+
+/// Writes `stem.svg` and/or `stem.png` of `d` atomically; returns the files written.
+pub(crate) fn save_drawing<D: Drawing>(d: &D, stem: &Path, format: Format) -> Result<Vec<PathBuf>> {
+    let mut files = Vec::new();
+    if let Some(parent) = stem.parent() {
+        std::fs::create_dir_all(parent).map_err(io("cannot create", parent))?;
+    }
+    if format.svg() {
+        let p = stem.with_extension("svg");
+        deasim_study::folder::write_atomic(&p, svg_of(d)?.as_bytes())?;
+        files.push(p);
+    }
+    if format.png() {
+        let p = stem.with_extension("png");
+        deasim_study::folder::write_atomic(&p, &png_of(d)?)?;
+        files.push(p);
+    }
+    Ok(files)
 }
 
 /// A drawing error as this crate's error.
