@@ -448,3 +448,40 @@ fn a_two_key_factorial_study_reports_its_regimes_and_their_map() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!dir.join("o/figures/regime_map.csv").exists());
 }
+
+#[test]
+fn an_interrupted_study_of_an_older_deasim_is_refused_with_the_reason() {
+    let dir = scratch("older-journal");
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // As an older version left it when interrupted: no manifest, records without the
+    // regime columns.
+    std::fs::remove_file(dir.join("r/manifest.json")).unwrap();
+    let journal = std::fs::read_to_string(dir.join("r/journal.jsonl")).unwrap();
+    let old: String = journal
+        .lines()
+        .take(2)
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+            let obj = v.as_object_mut().unwrap();
+            for k in [
+                "lyapunov",
+                "regime",
+                "regime_period_multiple",
+                "largest_lyapunov_exponent_per_s",
+            ] {
+                obj.remove(k);
+            }
+            format!("{v}\n")
+        })
+        .collect();
+    std::fs::write(dir.join("r/journal.jsonl"), old).unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "r", "--resume"], &dir);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("older deasim") && err.contains("--force"),
+        "{err}"
+    );
+}

@@ -118,6 +118,14 @@ pub fn read_records(
             Ok(r) => r,
             // A torn write at the end.
             Err(_) if n == lines.len() => break,
+            // A record of an older deasim lacks the columns added since (the regime
+            // analysis): its results are not those this version computes.
+            Err(e) if e.to_string().starts_with("missing field") => {
+                return Err(bad(
+                    n,
+                    format!("a case record of an older deasim ({e}): this version adds results (such as the regime analysis) that its records lack, so they cannot be resumed")
+                ))
+            }
             Err(e) => return Err(bad(n, format!("not a case record ({e})"))),
         };
         check(&rec).map_err(|why| bad(n, why))?;
