@@ -112,6 +112,18 @@ run frequency-response --duration 1s
 run frequency-response --points 1000000000
 run frequency-response --periods 1
 run frequency-response --waveform dc
+run simulate --lyapunov maybe
+run bifurcation --vary voltag --from 1kV --to 12kV --points 10
+run bifurcation --vary material --from 1 --to 2 --points 10
+run bifurcation --vary voltage --from 1kV --to 12kV --points 1
+run bifurcation --vary voltage --from 5kV --to 5kV --points 10
+run bifurcation --vary voltage --from 1kV --to 12kV --points 10 --voltage 3kV
+run bifurcation --vary output_step --from 1e-4 --to 2e-4 --points 10
+run bifurcation --vary voltage --from 1kV --to 12kV --points 10 --waveform dc
+run bifurcation --vary voltage --from 1kV --to 12kV --points 10 --lyapunov off
+run bifurcation --vary voltage --from 1kV --to 12kV --points 10 --periods 0
+run regime-map --x thickness --x-from 0.2mm --x-to 1mm --x-points 200 --y frequency --y-from 5Hz --y-to 30Hz --y-points 200
+run regime-map --x voltage --x-from -1kV --x-to 1kV --x-points 5 --x-scale log --y frequency --y-from 5Hz --y-to 30Hz --y-points 5
 run rank bad-cases.csv
 run rank renamed-cases.csv
 run rank /dev/zero

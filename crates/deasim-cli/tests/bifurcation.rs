@@ -138,7 +138,25 @@ fn bad_input_is_refused_before_anything_is_written() {
     let dir = scratch("bifurcation-bad");
     let out = dir.join("out");
     let o = out.to_str().unwrap();
-    let cases: [(Vec<&str>, &str); 6] = [
+    let cases: [(Vec<&str>, &str); 7] = [
+        (
+            vec![
+                "bifurcation",
+                "--vary",
+                "voltage",
+                "--from",
+                "1kV",
+                "--to",
+                "2kV",
+                "--points",
+                "3",
+                "--waveform",
+                "dc",
+                "--out",
+                o,
+            ],
+            "a DC drive has no period",
+        ),
         (
             vec![
                 "bifurcation",

@@ -439,6 +439,23 @@ fn a_two_key_factorial_study_reports_its_regimes_and_their_map() {
         html.contains("over the study's two varied parameters"),
         "report figure"
     );
+    // Not analysed: no map (not a map of "failed" cells), and the report says so.
+    std::fs::write(
+        dir.join("off.toml"),
+        CORNER.replace("duration = \"2s\"", "duration = \"2s\"\nlyapunov = \"off\""),
+    )
+    .unwrap();
+    let o = deasim(
+        &["study", "off.toml", "--out", "off", "--quiet", "--report"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("regimes: not analysed"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(!dir.join("off/figures/regime_map.csv").exists());
     // A one-at-a-time study has no map.
     std::fs::write(dir.join("o.toml"), SMALL_STUDY).unwrap();
     let o = deasim(

@@ -60,7 +60,7 @@ pub fn figure_files(dir: &Path, index: &FigureIndex) -> Vec<(PathBuf, String)> {
     ));
     v.push((
         fig.join("regime_map.svg"),
-        "Regime of every case (largest Lyapunov exponent, stroboscopic cycles) over the study's two varied parameters".into(),
+        "Regime of every case (largest Lyapunov exponent, stroboscopic cycles) over the study's two varied parameters (on an uneven grid a dot marks each case run)".into(),
     ));
     let modulator = "modulator_influence";
     v.push((

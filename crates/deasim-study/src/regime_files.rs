@@ -525,8 +525,8 @@ pub fn read_regime_map(dir: &Path) -> Result<RegimeMapData> {
 /// Writes `regime_map.csv` and `regime_map.json` into `dir` (a study's `figures/`)
 /// from the records of a factorial study over exactly two numeric keys (every
 /// other key fixed): the regime of each of its cases over the plane of the two, as
-/// `deasim regime-map` writes it for its grid. `None` for any other study (nothing
-/// written).
+/// `deasim regime-map` writes it for its grid. `None` for any other study, and for
+/// one whose completed cases were not analysed (`lyapunov = off`): nothing written.
 pub fn write_study_regime_map(
     dir: &Path,
     study: &deasim::study::Study,
@@ -548,6 +548,13 @@ pub fn write_study_regime_map(
     let [kx, ky] = defs[..] else {
         return Ok(None);
     };
+    // Not analysed (`lyapunov = off`): no map to draw.
+    if records
+        .iter()
+        .any(|r| r.status == "ok" && r.regime.is_empty())
+    {
+        return Ok(None);
+    }
     let plan = study.plan()?;
     let value = |id: usize, k: &KeyDef| match plan.get(id).map(|p| p.case.as_ref()) {
         Some(Ok(c)) => match c.value(k.name) {

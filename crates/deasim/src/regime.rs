@@ -32,7 +32,10 @@
 //!    (attracted to a locked response it has not reached within the run); else **quasi-periodic** (λ₁ ≈ 0: the undamped
 //!    film's free ring beside the forced response, two incommensurate frequencies).
 //!    With fewer than 2·2 periods in the last half of the run no cycle can be
-//!    tested: **undetermined** unless chaotic.
+//!    tested: **undetermined** unless chaotic. A positive λ₁ − h that grew by fewer
+//!    e-folds than [`RegimeSettings::min_e_folds`] leaves the regime regular (a ring
+//!    or torus may grow that much polynomially), with a note to run longer from
+//!    [`NOTED_E_FOLDS`] on.
 //! 3. Aperiodic drive (DC, or a period longer than the run): **steady** when
 //!    attracted as above (to an equilibrium); else **periodic** for a film of one
 //!    degree of freedom (a bounded, non-chaotic orbit of a 2-D autonomous system is
@@ -97,6 +100,11 @@ impl std::str::FromStr for LyapunovMode {
             })
     }
 }
+
+/// E-folds of growth (short of [`RegimeSettings::min_e_folds`]) from which a
+/// regular run carries a note to run longer: beyond the ln 4 ≈ 1.4 a linear shear
+/// gives over the window.
+pub const NOTED_E_FOLDS: f64 = 2.0;
 
 /// Most ring periods 1/fₙ a segment of the tangent run spans (the separation is
 /// renormalised at least this often).
@@ -377,6 +385,12 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
             .is_some_and(|l| l.exponent - l.half_width > out.resolution);
     // Growth that the solver's own drift could explain: not a verdict.
     let unresolved = growing && !chaotic;
+    // Growth beyond a shear's ln 4 but too short to call: said, not hidden.
+    let short_growth = out.lyapunov.filter(|l| {
+        l.exponent - l.half_width > 0.0
+            && l.e_folds() >= NOTED_E_FOLDS
+            && l.e_folds() < settings.min_e_folds
+    });
     let attracted = out.lyapunov.is_some_and(|l| {
         l.exponent + l.half_width < 0.0 && l.e_folds() <= -settings.min_contraction_e_folds
     });
@@ -443,6 +457,15 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
         } else {
             Regime::QuasiPeriodic
         };
+    }
+    if let (Some(l), None) = (short_growth, &out.note) {
+        out.note = Some(format!(
+            "the separation grew at {:.3} ± {:.3} /s, but by only {:.1} e-folds over the window ({} are needed to call it chaotic): a ring or torus grows polynomially, chaos exponentially; run longer to tell",
+            l.exponent,
+            l.half_width,
+            l.e_folds(),
+            settings.min_e_folds
+        ));
     }
     Ok(out)
 }

@@ -429,9 +429,16 @@ fn conclude<M: DynamicModel<N>, const N: usize>(
 /// [`regime_settings`]), without the run that [`simulate`] makes for the
 /// indicators: what a bifurcation diagram or a regime map needs of each point (its
 /// stroboscopic samples, λ₁ and the attractor's statistics). `lyapunov = off` is
-/// read as the estimate.
+/// refused ([`Error::InvalidValue`]): it asks for no analysis.
 pub fn analyse_regime(case: &Case) -> Result<RegimeAnalysis> {
     case.validate()?;
+    if case.lyapunov == LyapunovMode::Off {
+        return Err(Error::invalid(
+            "lyapunov",
+            "off",
+            "the regime analysis was asked for with lyapunov = off: use estimate or precise",
+        ));
+    }
     dynamics::dispatch(case, RegimeOnly)
 }
 

@@ -428,3 +428,26 @@ fn solver_drift_is_not_called_chaos() {
     let l = precise.lyapunov.unwrap();
     assert!(l.e_folds() < 3.0, "{l:?}");
 }
+
+#[test]
+fn the_regime_alone_refuses_lyapunov_off_and_a_short_growth_is_noted() {
+    let mut c = case(CHAOTIC);
+    c.lyapunov = LyapunovMode::Off;
+    let err = deasim::simulate::analyse_regime(&c)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("lyapunov"), "{err}");
+    // A thin film at 28 Hz: the separation grows for a while, by under 6 e-folds; the
+    // run stays regular and says to run longer.
+    let r = deasim::simulate::analyse_regime(&case(
+        "length=40mm thickness=0.2mm voltage=10kV frequency=28Hz material=PDMS-SC2 prestretch=1.2 duration=2s",
+    ))
+    .unwrap();
+    let l = r.lyapunov.unwrap();
+    if r.regime != Regime::Chaotic && l.exponent - l.half_width > 0.0 {
+        assert!(
+            r.note.as_deref().is_some_and(|n| n.contains("run longer")),
+            "{r:?}"
+        );
+    }
+}

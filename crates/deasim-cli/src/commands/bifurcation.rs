@@ -203,6 +203,13 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
         ));
     }
     let cases = bifurcation::grid_cases(&builder, std::slice::from_ref(&axis))?;
+    if let Some(c) = cases.iter().find(|c| c.drive.period().is_none()) {
+        anyhow::bail!(deasim::Error::invalid(
+            "waveform",
+            c.drive.waveform().name(),
+            "a bifurcation diagram plots the stroboscopic samples λ(jT) of a periodic drive, and a DC drive has no period: use a periodic waveform, or deasim regime-map for the regimes of DC steps",
+        ));
+    }
     terminal::print_warnings(&warnings(&builder, &cases, &[&axis]));
     let format = args.format.with_svg();
     let out = args.case.out_dir("out/bifurcation");
@@ -229,7 +236,7 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
     }
     let last = axis.values[axis.values.len() - 1];
     println!(
-        "bifurcation of {} from {} to {} ({} points, {} scale; the last {} drive periods of each run kept)",
+        "bifurcation of {} from {} to {} ({} points, {} scale; up to the last {} drive periods of each run kept)",
         axis.key.name,
         show(&axis, axis.values[0]),
         show(&axis, last),

@@ -563,7 +563,16 @@ fn save<D: Drawing>(d: &D, stem: &Path, format: Format) -> Result<Vec<PathBuf>> 
 /// The title of a sweep's figure: the case's facts without the varied keys.
 fn title(info: &SweepJson) -> String {
     let skip: Vec<&str> = info.axes.iter().map(|a| a.key.as_str()).collect();
-    facts_title(&serde_json::json!({ "case": info.case }), &skip)
+    let mut t = facts_title(&serde_json::json!({ "case": info.case }), &skip);
+    // The regime depends on how long the run is followed.
+    if let Some(d) = info
+        .case
+        .get("duration_s")
+        .and_then(serde_json::Value::as_f64)
+    {
+        t.push_str(&format!(", {} run", deasim::units::format_si(d, "s")));
+    }
+    t
 }
 
 /// The height of the title band of `title`.
@@ -961,6 +970,29 @@ impl Drawing for RegimeMap {
                         .into_text_style(&root)
                         .pos(Pos::new(HPos::Center, VPos::Center));
                     root.draw(&Text::new(label, ((x0 + x1) / 2, (y0 + y1) / 2), style))
+                        .map_err(err)?;
+                }
+            }
+        }
+        // On an unevenly spaced grid (a study's own values) a cell spans more than its
+        // point: a dot marks where each case was run.
+        let uneven = |px: Vec<f64>| {
+            let d: Vec<f64> = px.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+            let (lo, hi) = d.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
+                (lo.min(*x), hi.max(*x))
+            });
+            !d.is_empty() && hi > 1.05 * lo
+        };
+        if uneven(self.xs.iter().map(|x| f.x.at(*x)).collect())
+            || uneven(self.ys.iter().map(|y| f.y.at(*y)).collect())
+        {
+            let r = (0.35 * em(sz.tick)).max(2.0) as i32;
+            for &x in &self.xs {
+                for &y in &self.ys {
+                    let (px, py) = f.px(x, y);
+                    root.draw(&Circle::new((px, py), r, WHITE.filled()))
+                        .map_err(err)?;
+                    root.draw(&Circle::new((px, py), r, BLACK.stroke_width(1)))
                         .map_err(err)?;
                 }
             }
