@@ -337,3 +337,71 @@ fn a_regime_map_writes_its_grid() {
     assert!(out.join("regime_map.svg").is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn plot_redraws_the_figures_of_bifurcation_and_regime_map_folders() {
+    let dir = scratch("bifurcation-plot");
+    let o = deasim(
+        &[
+            "bifurcation",
+            "--vary",
+            "voltage",
+            "--from",
+            "6kV",
+            "--to",
+            "10kV",
+            "--points",
+            "3",
+            "--thickness",
+            "0.2mm",
+            "--frequency",
+            "30Hz",
+            "--material",
+            "PDMS-SC2",
+            "--prestretch",
+            "1.2",
+            "--duration",
+            "1s",
+            "--out",
+            "b",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!dir.join("b/bifurcation.svg").exists());
+    let o = deasim(&["plot", "b", "--format", "both"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("b/bifurcation.svg").is_file() && dir.join("b/bifurcation.png").is_file());
+    let o = deasim(
+        &[
+            "regime-map",
+            "--x",
+            "thickness",
+            "--x-from",
+            "0.2mm",
+            "--x-to",
+            "1mm",
+            "--x-points",
+            "2",
+            "--y",
+            "frequency",
+            "--y-from",
+            "20Hz",
+            "--y-to",
+            "30Hz",
+            "--y-points",
+            "2",
+            "--voltage",
+            "10kV",
+            "--duration",
+            "1s",
+            "--out",
+            "m",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = deasim(&["plot", "m"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("m/regime_map.svg").is_file());
+}

@@ -10,7 +10,8 @@ use std::path::PathBuf;
 /// `deasim plot`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// A result folder: of `simulate`, of `study --plot` or of `reproduce`.
+    /// A result folder: of `simulate`, `frequency-response`, `bifurcation`,
+    /// `regime-map`, `study --plot` or `reproduce`.
     dir: PathBuf,
     /// Also (re)write report/index.html (always done for a reproduce folder).
     #[arg(long)]

@@ -112,6 +112,10 @@ pub enum ResultKind {
     Reproduce,
     /// A `frequency-response` output.
     FrequencyResponse,
+    /// A `bifurcation` output.
+    Bifurcation,
+    /// A `regime-map` output.
+    RegimeMap,
 }
 
 /// Recognises a result folder by its files.
@@ -120,6 +124,10 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         Ok(ResultKind::Simulation)
     } else if dir.join("frequency_response.csv").is_file() {
         Ok(ResultKind::FrequencyResponse)
+    } else if dir.join("bifurcation.json").is_file() {
+        Ok(ResultKind::Bifurcation)
+    } else if dir.join("regime_map.json").is_file() {
+        Ok(ResultKind::RegimeMap)
     } else if dir.join("figures/index.json").is_file() {
         Ok(ResultKind::Study)
     } else if REPRODUCE_MODES
@@ -140,7 +148,7 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         Err(deasim::Error::invalid(
             "plot",
             &dir.display().to_string(),
-            "not a deasim result: expected trajectory.csv (simulate), frequency_response.csv (frequency-response), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
+            "not a deasim result: expected trajectory.csv (simulate), frequency_response.csv (frequency-response), bifurcation.json (bifurcation), regime_map.json (regime-map), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
         )
         .into())
     }
@@ -152,6 +160,8 @@ pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
         ResultKind::Simulation => simulation_figures(dir, opts),
         ResultKind::Study => study_figures(dir, opts),
         ResultKind::FrequencyResponse => frequency_response_figure(dir, opts.format),
+        ResultKind::Bifurcation => bifurcation_figure(dir, opts.format),
+        ResultKind::RegimeMap => regime_map_figure(dir, opts.format),
         ResultKind::Reproduce => {
             let mut files = Vec::new();
             for m in REPRODUCE_MODES {
