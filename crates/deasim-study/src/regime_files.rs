@@ -140,17 +140,21 @@ pub fn regime_order() -> [&'static str; 7] {
 
 /// The points of `results` per regime (those present only).
 pub fn regime_counts(results: &[deasim::Result<RegimeAnalysis>]) -> Vec<RegimeCount> {
+    let names: Vec<&str> = results
+        .iter()
+        .map(|r| r.as_ref().map_or("failed", |a| a.regime.name()))
+        .collect();
+    count_names(&names)
+}
+
+/// The points of each regime name in `names` (those present only), in the order of
+/// [`regime_order`].
+fn count_names(names: &[&str]) -> Vec<RegimeCount> {
     regime_order()
         .into_iter()
         .map(|name| RegimeCount {
             regime: name.to_string(),
-            points: results
-                .iter()
-                .filter(|r| match r {
-                    Ok(a) => a.regime.name() == name,
-                    Err(_) => name == "failed",
-                })
-                .count(),
+            points: names.iter().filter(|n| **n == name).count(),
         })
         .filter(|c| c.points > 0)
         .collect()
@@ -569,7 +573,7 @@ pub fn write_study_regime_map(
     header.extend(MAP_COLUMNS);
     w.write_record(&header).map_err(bad)?;
     let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    let mut counts: Vec<RegimeCount> = Vec::new();
+    let mut names: Vec<&str> = Vec::new();
     for r in records {
         let (Some(x), Some(y)) = (value(r.case_id, kx), value(r.case_id, ky)) else {
             continue;
@@ -581,18 +585,11 @@ pub fn write_study_regime_map(
         } else {
             String::new()
         };
-        let name = if regime.is_empty() {
-            "failed".to_string()
+        names.push(if regime.is_empty() {
+            "failed"
         } else {
-            regime.clone()
-        };
-        match counts.iter_mut().find(|c| c.regime == name) {
-            Some(c) => c.points += 1,
-            None => counts.push(RegimeCount {
-                regime: name,
-                points: 1,
-            }),
-        }
+            r.regime.as_str()
+        });
         let num = |v: Option<f64>| opt_exponent(v);
         w.write_record([
             x.to_string(),
@@ -614,7 +611,6 @@ pub fn write_study_regime_map(
     if xs.is_empty() {
         return Ok(None);
     }
-    counts.sort_by_key(|c| regime_order().iter().position(|n| *n == c.regime));
     let axis = |k: &KeyDef, v: &[f64]| {
         let mut d = v.to_vec();
         d.sort_by(f64::total_cmp);
@@ -639,7 +635,7 @@ pub fn write_study_regime_map(
         command: "study".into(),
         axes: vec![axis(kx, &xs), axis(ky, &ys)],
         strobes_per_point: None,
-        regimes: counts,
+        regimes: count_names(&names),
         chaotic_ranges: Vec::new(),
         case,
         deasim_version: env!("CARGO_PKG_VERSION").into(),
