@@ -46,7 +46,8 @@
 //!   [`fitting`] (a law fitted to measured stress–stretch curves);
 //! - [`model`] (Eq. 19, energies: the equi-biaxial 1-DOF model);
 //! - [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF);
-//! - [`case`] (a run's input, its key table, builder and limits);
+//! - [`case`] (a run's input, its key table, builder and limits); [`sensitivity`]
+//!   (Sobol' indices by Saltelli sampling, Morris elementary effects);
 //! - [`dynamics`] (one trait over the three dynamic models, one dispatcher);
 //! - [`simulate`] (one run), [`response`] (frequency sweeps), [`bifurcation`]
 //!   (the regime over one or two keys: bifurcation diagrams, regime maps);
@@ -75,6 +76,7 @@ pub mod prestretch;
 pub mod ranking;
 pub mod regime;
 pub mod response;
+pub mod sensitivity;
 pub mod simulate;
 pub mod solver;
 pub mod spectrum;
