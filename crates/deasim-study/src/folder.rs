@@ -53,8 +53,10 @@ const TMP_PREFIX: &str = ".deasim-tmp-";
 /// Names deasim writes at the top of a result folder (files and folders): what
 /// `--force` may remove from a folder that has no manifest (an interrupted run, or one
 /// written by a deasim before manifests).
-const KNOWN: [&str; 25] = [
+const KNOWN: [&str; 27] = [
     "cases.csv",
+    "sensitivity.csv",
+    "sensitivity_second_order.csv",
     "shard.json",
     "study.json",
     "journal.jsonl",

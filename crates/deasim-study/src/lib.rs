@@ -25,6 +25,7 @@
 //!   drawn from;
 //! - [`fit_files`]: the files of a material fit (`deasim fit`);
 //! - [`regime_files`]: the files of a bifurcation diagram and a regime map;
+//! - [`sensitivity_files`]: `sensitivity.csv` of a Sobol' or Morris study;
 //! - [`cells`]: how numbers are written in CSV cells.
 
 //!
@@ -81,6 +82,7 @@ pub mod ranking_files;
 pub mod records;
 pub mod regime_files;
 pub mod run;
+pub mod sensitivity_files;
 pub mod shard;
 pub mod source;
 pub mod study_file;

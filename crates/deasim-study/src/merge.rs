@@ -212,8 +212,12 @@ pub fn check_shards(dirs: &[PathBuf]) -> Result<ShardSet> {
 }
 
 /// Writes the merged study into `out`: `study.json`, `journal.jsonl` (by case id),
-/// `cases.csv`, and each shard's `cases/ID/` files.
-pub fn write_merged(out: &Path, set: &ShardSet) -> Result<()> {
+/// `cases.csv`, each shard's `cases/ID/` files and, for a `sobol` or `morris` study,
+/// `sensitivity.csv` ([`crate::sensitivity_files`]: returned).
+pub fn write_merged(
+    out: &Path,
+    set: &ShardSet,
+) -> Result<Option<crate::sensitivity_files::SensitivityFiles>> {
     std::fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
     write_atomic(&out.join(STUDY_FILE), &set.study_json)?;
     let mut journal = Vec::new();
@@ -222,10 +226,26 @@ pub fn write_merged(out: &Path, set: &ShardSet) -> Result<()> {
     }
     write_atomic(&out.join(JOURNAL), &journal)?;
     write_atomic(&out.join("cases.csv"), &records_csv(&set.records)?)?;
+    // A sensitivity study's analysis needs every run: it is the merge's to write.
+    let file: crate::study_file::StudyFile = serde_json::from_slice(&set.study_json)
+        .map_err(|e| refused(format!("{STUDY_FILE} of the shards: {e}")))?;
+    let sensitivity = match &file.sampling {
+        Some(entry) => {
+            let sampling = entry
+                .sampling()
+                .map_err(|e| refused(format!("{STUDY_FILE} of the shards: {e}")))?;
+            Some(crate::sensitivity_files::write_sensitivity_files(
+                out,
+                &sampling,
+                &set.records,
+            )?)
+        }
+        None => None,
+    };
     for d in &set.dirs {
         copy_tree(&d.join("cases"), &out.join("cases"))?;
     }
-    Ok(())
+    Ok(sensitivity)
 }
 
 /// Copies the regular files under `from` (absent: nothing) to `to`.

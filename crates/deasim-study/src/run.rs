@@ -5,8 +5,9 @@
 //! The folder after a complete run: `study.json` (the resolved study), `journal.jsonl`
 //! (a record per case, appended in completion order and rewritten in case order
 //! once every case is in), `cases.csv` (the records by id),
-//! `cases/ID/` (with [`RunSettings::save_trajectories`]) and, for a shard,
-//! `shard.json`. The caller holds the folder's lock ([`crate::folder::ResultDir`]) and
+//! `cases/ID/` (with [`RunSettings::save_trajectories`]), for a `sobol` or `morris`
+//! study `sensitivity.csv` ([`crate::sensitivity_files`], after `cases.csv`) and, for
+//! a shard, `shard.json`. The caller holds the folder's lock ([`crate::folder::ResultDir`]) and
 //! writes its manifest when everything else is there.
 //!
 //! Order of the writes, so that an interruption at any point loses nothing finished:
@@ -20,8 +21,10 @@ use crate::cases::{record, records_csv, CaseRecord};
 use crate::error::{Error, Result};
 use crate::folder::write_atomic;
 use crate::journal::{Journal, JsonlJournal};
+use crate::sensitivity_files::{write_sensitivity_files, SensitivityFiles};
 use crate::shard::{Shard, ShardFile, StudySource, RESULT_FORMAT, SHARD_FILE};
 use crate::study_file::{study_json, STUDY_FILE};
+use deasim::sensitivity::Sampling;
 use deasim::study::{self, CaseOutcome, PlannedCase, Study};
 use std::collections::HashSet;
 use std::path::Path;
@@ -90,6 +93,9 @@ pub struct StudyRun {
     pub outcomes: Vec<CaseOutcome>,
     /// The ids of the cases taken from the journal of an earlier run.
     pub resumed: Vec<usize>,
+    /// The sensitivity files of a complete `sobol` or `morris` study (not of a shard:
+    /// `deasim merge` writes them).
+    pub sensitivity: Option<SensitivityFiles>,
 }
 
 impl StudyRun {
@@ -143,6 +149,7 @@ pub struct BegunRun {
     cases: Vec<PlannedCase>,
     done: Vec<CaseRecord>,
     journal: JsonlJournal,
+    sampling: Option<Sampling>,
 }
 
 /// Begins a run of `study` (planned as `plan`, or its `shard`) in `dir`: the checks
@@ -186,6 +193,8 @@ pub fn begin_run(
         cases,
         done,
         journal,
+        // A shard holds only part of the design: its analysis is the merge's.
+        sampling: study.sampling.clone().filter(|_| shard.is_none()),
     })
 }
 
@@ -252,11 +261,16 @@ impl BegunRun {
         // bytes whatever the thread count, pairing or resume points.
         self.journal.restart(&records)?;
         write_atomic(&dir.join("cases.csv"), &records_csv(&records)?)?;
+        let sensitivity = match &self.sampling {
+            Some(s) => Some(write_sensitivity_files(&dir, s, &records)?),
+            None => None,
+        };
         Ok(StudyRun {
             cases: self.cases,
             records,
             outcomes,
             resumed,
+            sensitivity,
         })
     }
 }

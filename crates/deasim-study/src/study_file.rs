@@ -7,6 +7,7 @@
 use crate::error::{Error, Result};
 use crate::records::case_json;
 use deasim::case::RawValue;
+use deasim::sensitivity::{Factor, Method, Sampling, Scale};
 use deasim::study::{self, PlannedCase, Study};
 use serde::{Deserialize, Serialize};
 
@@ -39,6 +40,154 @@ pub struct VaryAxis {
     pub key: String,
     /// Its values, as written.
     pub values: Vec<Written>,
+}
+
+/// A sensitivity design in `study.json`: the method and its size, the seed and the
+/// factors (range ends in SI).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SamplingEntry {
+    /// `sobol` or `morris`.
+    pub method: String,
+    /// N, the base samples (Sobol').
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
+    /// Whether the design has the runs of second-order indices (Sobol').
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub second_order: Option<bool>,
+    /// r, the trajectories (Morris).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectories: Option<usize>,
+    /// p, the grid levels (Morris).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub levels: Option<usize>,
+    /// The seed of the design (and of the bootstrap).
+    pub seed: u64,
+    /// The factors, in design order.
+    pub factors: Vec<FactorEntry>,
+}
+
+/// One factor of a [`SamplingEntry`]: a range (`min`, `max`, `scale`) or a list of
+/// `values`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FactorEntry {
+    /// The case key.
+    pub key: String,
+    /// Lower end of a range (SI).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// Upper end of a range (SI).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+    /// `linear` or `log` (a range).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<String>,
+    /// The levels of a list, as written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<Written>>,
+}
+
+impl SamplingEntry {
+    /// The entry of `sampling`.
+    pub fn new(sampling: &Sampling) -> SamplingEntry {
+        let (samples, second_order, trajectories, levels) = match sampling.method {
+            Method::Sobol {
+                samples,
+                second_order,
+            } => (Some(samples), Some(second_order), None, None),
+            Method::Morris {
+                trajectories,
+                levels,
+            } => (None, None, Some(trajectories), Some(levels)),
+        };
+        SamplingEntry {
+            method: sampling.method.name().to_string(),
+            samples,
+            second_order,
+            trajectories,
+            levels,
+            seed: sampling.seed,
+            factors: sampling
+                .factors
+                .iter()
+                .map(|f| match f {
+                    Factor::Range {
+                        key,
+                        min,
+                        max,
+                        scale,
+                    } => FactorEntry {
+                        key: key.clone(),
+                        min: Some(*min),
+                        max: Some(*max),
+                        scale: Some(scale.name().to_string()),
+                        values: None,
+                    },
+                    Factor::Levels { key, values } => FactorEntry {
+                        key: key.clone(),
+                        min: None,
+                        max: None,
+                        scale: None,
+                        values: Some(values.iter().map(Written::from).collect()),
+                    },
+                })
+                .collect(),
+        }
+    }
+
+    /// The design it records (validated), or what is wrong with it.
+    pub fn sampling(&self) -> std::result::Result<Sampling, String> {
+        let need = |x: Option<usize>, name: &str| {
+            x.ok_or_else(|| format!("sampling of method '{}' lacks '{name}'", self.method))
+        };
+        let method = match self.method.as_str() {
+            "sobol" => Method::Sobol {
+                samples: need(self.samples, "samples")?,
+                second_order: self.second_order.unwrap_or(false),
+            },
+            "morris" => Method::Morris {
+                trajectories: need(self.trajectories, "trajectories")?,
+                levels: need(self.levels, "levels")?,
+            },
+            other => return Err(format!("unknown sampling method '{other}'")),
+        };
+        let factors = self
+            .factors
+            .iter()
+            .map(|f| match (&f.values, f.min, f.max) {
+                (Some(values), _, _) => Ok(Factor::Levels {
+                    key: f.key.clone(),
+                    values: values
+                        .iter()
+                        .map(|w| match w {
+                            Written::Number(x) => RawValue::Number(*x),
+                            Written::Text(s) => RawValue::Text(s.clone()),
+                        })
+                        .collect(),
+                }),
+                (None, Some(min), Some(max)) => Ok(Factor::Range {
+                    key: f.key.clone(),
+                    min,
+                    max,
+                    scale: match f.scale.as_deref() {
+                        None | Some("linear") => Scale::Linear,
+                        Some("log") => Scale::Log,
+                        Some(other) => return Err(format!("unknown scale '{other}'")),
+                    },
+                }),
+                _ => Err(format!(
+                    "factor '{}' has neither values nor min and max",
+                    f.key
+                )),
+            })
+            .collect::<std::result::Result<Vec<_>, String>>()?;
+        let s = Sampling {
+            method,
+            seed: self.seed,
+            factors,
+        };
+        s.validate().map_err(|e| e.to_string())?;
+        Ok(s)
+    }
 }
 
 /// A planned case's resolved parameters, or why it cannot run.
@@ -82,6 +231,11 @@ pub struct StudyFile {
     pub baseline: Vec<(String, Written)>,
     /// The `[vary]` axes.
     pub vary: Vec<VaryAxis>,
+    /// The sensitivity design of a `sobol` or `morris` study (absent for the other
+    /// kinds, whose `study.json` is unchanged by it): enough to rebuild the analysis
+    /// from the folder alone (`deasim merge`, `deasim plot`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<SamplingEntry>,
     /// The pre-stretches of the `[modulate]` repeat.
     pub modulate_prestretch: Vec<f64>,
     /// The relative tolerance of a study's cases unless set
@@ -113,6 +267,7 @@ impl StudyFile {
                     values: a.values.iter().map(Written::from).collect(),
                 })
                 .collect(),
+            sampling: study.sampling.as_ref().map(SamplingEntry::new),
             modulate_prestretch: study.modulator.clone(),
             default_rtol: study::STUDY_RTOL,
             default_atol: study::STUDY_ATOL,

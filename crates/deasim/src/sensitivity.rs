@@ -30,7 +30,9 @@
 //! - Sᵢₖ = mean_j[ y(BA⁽ⁱ⁾)_j y(AB⁽ᵏ⁾)_j − y(A)_j y(B)_j ] / V − Sᵢ − Sₖ (Saltelli 2002).
 //!
 //! **Confidence**: the half-width of a 95 % interval, z₀.₉₇₅ · sd of the estimate over
-//! `resamples` bootstrap resamples of the blocks (drawn with replacement from the seed).
+//! `resamples` bootstrap resamples of the blocks (drawn with replacement from the seed);
+//! a resample whose outputs have (almost) no variance — it drew one value only, as
+//! happens with few blocks of a quantised output — has no estimate and is left out.
 //!
 //! # Morris elementary effects (screening)
 //! On a grid of p levels {0, 1/(p−1), …, 1} (p even) with step Δ = p / (2(p − 1)), a
@@ -63,6 +65,10 @@ pub const DEFAULT_RESAMPLES: usize = 1000;
 
 /// Largest number of factors (the Sobol' directions cover 2D ≤ 100 dimensions).
 pub const MAX_FACTORS: usize = 50;
+
+/// A bootstrap resample whose output variance is below this share of the whole
+/// design's is left out of the half-widths (see [`sobol_indices`]).
+const DEGENERATE_VARIANCE: f64 = 1e-12;
 
 /// The stream of the seeded generator used to draw the scramble and the trajectories;
 /// the bootstrap uses [`BOOTSTRAP_STREAM`] (the two never share numbers).
@@ -549,13 +555,14 @@ struct Block {
     ba: Vec<f64>,
 }
 
-/// (Sᵢ, S_Tᵢ, Sᵢₖ) of the blocks `idx` (indices into `blocks`).
+/// (Sᵢ, S_Tᵢ, Sᵢₖ) of the blocks `idx` (indices into `blocks`), and the variance
+/// they are divided by.
 fn sobol_estimates(
     blocks: &[Block],
     idx: &[usize],
     d: usize,
     second_order: bool,
-) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+) -> (Vec<f64>, Vec<f64>, Vec<f64>, f64) {
     let n = idx.len() as f64;
     let mean = idx.iter().map(|&j| blocks[j].a + blocks[j].b).sum::<f64>() / (2.0 * n);
     let v = idx
@@ -588,7 +595,7 @@ fn sobol_estimates(
             }
         }
     }
-    (s1, st, s2)
+    (s1, st, s2, v)
 }
 
 /// The 95 % half-width of a statistic from its bootstrap values.
@@ -681,7 +688,7 @@ pub fn sobol_indices(
         })
         .collect();
     let all: Vec<usize> = (0..blocks.len()).collect();
-    let (s1, st, s2) = sobol_estimates(&blocks, &all, d, second_order);
+    let (s1, st, s2, v_all) = sobol_estimates(&blocks, &all, d, second_order);
     let variance = {
         let n = blocks.len() as f64;
         let m = blocks.iter().map(|b| b.a + b.b).sum::<f64>() / (2.0 * n);
@@ -704,7 +711,14 @@ pub fn sobol_indices(
         for x in idx.iter_mut() {
             *x = r.random_range(0..blocks.len());
         }
-        let (a, b, c) = sobol_estimates(&blocks, &idx, d, second_order);
+        let (mut a, mut b, mut c, v) = sobol_estimates(&blocks, &idx, d, second_order);
+        // A resample that drew (nearly) one output value only has no variance to
+        // divide by: its ratios are rounding noise (1e30 and more), not an estimate.
+        if !(v > DEGENERATE_VARIANCE * v_all) {
+            for x in a.iter_mut().chain(b.iter_mut()).chain(c.iter_mut()) {
+                *x = f64::NAN;
+            }
+        }
         for i in 0..d {
             boot_s1[i].push(a[i]);
             boot_st[i].push(b[i]);

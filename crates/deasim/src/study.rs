@@ -7,7 +7,12 @@
 //!   listed parameter takes each of its values with every other parameter at the
 //!   baseline; one group of cases per parameter;
 //! - [`SpaceKind::Factorial`] — the Cartesian product of all listed values;
-//! - [`SpaceKind::List`] — an explicit list of cases, each a set of overrides.
+//! - [`SpaceKind::List`] — an explicit list of cases, each a set of overrides;
+//! - [`SpaceKind::Sobol`] and [`SpaceKind::Morris`] — the runs of a global
+//!   sensitivity design over ranges and lists of values ([`crate::sensitivity`]):
+//!   Saltelli's N (D + 2) (or N (2D + 2)) points of a scrambled Sobol' sequence, or r
+//!   Morris trajectories of D + 1 points; one group (`sobol`, `morris`) labelled by
+//!   each run's role in the design.
 //!
 //! A **modulator** list of pre-stretches repeats the OAT space at each λp (the paper's
 //! "pre-stretch as a global modulator"), so the sensitivity of every parameter can be
@@ -25,6 +30,7 @@ use crate::case::{canonical_key, CaseBuilder, RawValue, CASE_KEYS};
 use crate::error::{Error, Result};
 use crate::input::suggest;
 use crate::model::Preload;
+use crate::sensitivity::{Factor, Method, Role, Sampling, Scale};
 use crate::simulate::{simulate, Simulation};
 use std::path::{Path, PathBuf};
 
@@ -45,6 +51,94 @@ pub const STUDY_ATOL: f64 = 1e-12;
 /// study.json, so a plan is sized before it is built.
 pub const DEFAULT_MAX_CASES: usize = 100_000;
 
+/// Default seed of a sensitivity design (`[vary] seed`).
+pub const DEFAULT_SEED: u64 = 1;
+/// Default number of Morris trajectories (`[vary] trajectories`).
+pub const DEFAULT_TRAJECTORIES: u64 = 10;
+/// Default number of Morris grid levels (`[vary] levels`).
+pub const DEFAULT_LEVELS: u64 = 4;
+
+/// The `[vary]` keys that set a sensitivity design rather than a factor.
+const SAMPLING_SETTINGS: [&str; 5] = ["samples", "second_order", "seed", "trajectories", "levels"];
+
+/// A sensitivity factor from its `[vary]` value: a list of levels, or a range
+/// `{ min, max, scale }` of a numeric key (ends with units, converted to SI).
+fn factor(
+    text: &str,
+    written: &str,
+    key: String,
+    value: &toml::Value,
+    raw: &dyn Fn(&str, &toml::Value) -> Result<RawValue>,
+) -> std::result::Result<Factor, String> {
+    let at = crate::input::locate(text, written);
+    match value {
+        toml::Value::Array(a) if !a.is_empty() => Ok(Factor::Levels {
+            key,
+            values: a
+                .iter()
+                .map(|x| raw(written, x))
+                .collect::<Result<Vec<_>>>()
+                .map_err(|e| e.to_string())?,
+        }),
+        toml::Value::Table(t) => {
+            let dim = match crate::case::keys::find(&key).map(|d| d.kind) {
+                Some(crate::case::keys::Kind::Quantity(d) | crate::case::keys::Kind::NonNegative(d)) => d,
+                _ => {
+                    return Err(format!(
+                        "{at}[vary] {key}: a range needs a numeric key; give '{key}' a list of values (e.g. {key} = [\"a\", \"b\"]), drawn uniformly"
+                    ))
+                }
+            };
+            for k in t.keys() {
+                if !["min", "max", "scale"].contains(&k.as_str()) {
+                    let hint = suggest(k, &["min", "max", "scale"])
+                        .map(|s| format!(" (did you mean '{s}'?)"))
+                        .unwrap_or_default();
+                    return Err(format!(
+                        "{at}[vary] {key}: unknown range key '{k}'{hint}; a range is {{ min = …, max = …, scale = \"linear\" or \"log\" }}"
+                    ));
+                }
+            }
+            let end = |name: &str| -> std::result::Result<f64, String> {
+                match t.get(name) {
+                    None => Err(format!(
+                        "{at}[vary] {key}: a range needs both min and max ({name} is missing)"
+                    )),
+                    Some(toml::Value::Integer(i)) => Ok(*i as f64),
+                    Some(toml::Value::Float(x)) => Ok(*x),
+                    Some(toml::Value::String(s)) => crate::units::parse_quantity(&key, s, dim)
+                        .map_err(|e| format!("{at}[vary] {key}.{name}: {e}")),
+                    Some(other) => Err(format!(
+                        "{at}[vary] {key}.{name}: expected a number or a string with a unit, found {}",
+                        other.type_str()
+                    )),
+                }
+            };
+            let scale = match t.get("scale") {
+                None => Scale::Linear,
+                Some(toml::Value::String(s)) if s == "linear" => Scale::Linear,
+                Some(toml::Value::String(s)) if s == "log" => Scale::Log,
+                Some(other) => {
+                    return Err(format!(
+                        "{at}[vary] {key}.scale = {other}: expected \"linear\" or \"log\""
+                    ))
+                }
+            };
+            let f = Factor::Range {
+                min: end("min")?,
+                max: end("max")?,
+                key,
+                scale,
+            };
+            f.validate().map_err(|e| format!("{at}{e}"))?;
+            Ok(f)
+        }
+        _ => Err(format!(
+            "{at}[vary] {key}: expected a range {{ min = …, max = … }} or a non-empty list of values"
+        )),
+    }
+}
+
 /// The kind of parameter space.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SpaceKind {
@@ -54,6 +148,10 @@ pub enum SpaceKind {
     Factorial,
     /// An explicit list of cases.
     List,
+    /// A Saltelli design for Sobol' indices ([`Study::sampling`]).
+    Sobol,
+    /// Morris trajectories for elementary effects ([`Study::sampling`]).
+    Morris,
 }
 
 impl SpaceKind {
@@ -63,6 +161,8 @@ impl SpaceKind {
             SpaceKind::Oat => "oat",
             SpaceKind::Factorial => "factorial",
             SpaceKind::List => "list",
+            SpaceKind::Sobol => "sobol",
+            SpaceKind::Morris => "morris",
         }
     }
 }
@@ -104,6 +204,9 @@ pub struct Study {
     pub extra: Vec<ExtraGroup>,
     /// Folder against which relative material paths resolve.
     pub base_dir: Option<PathBuf>,
+    /// The sensitivity design of a [`SpaceKind::Sobol`] or [`SpaceKind::Morris`]
+    /// study (its factors replace [`Study::axes`]).
+    pub sampling: Option<Sampling>,
 }
 
 /// One case of a study, before it runs.
@@ -158,6 +261,7 @@ impl Study {
             modulator: Vec::new(),
             extra: Vec::new(),
             base_dir: None,
+            sampling: None,
         }
     }
 
@@ -289,24 +393,59 @@ impl Study {
             study.baseline = flat(b)?;
         }
         if let Some(v) = sub("vary")? {
-            for (k, value) in v {
-                if k == "mode" {
-                    study.kind = match value.as_str() {
-                        Some("oat") => SpaceKind::Oat,
-                        Some("factorial") => SpaceKind::Factorial,
-                        Some("list") => SpaceKind::List,
-                        _ => {
-                            return Err(err(format!(
-                            "[vary] mode = {value}: expected \"oat\", \"factorial\" or \"list\""
+            if let Some(value) = v.get("mode") {
+                study.kind = match value.as_str() {
+                    Some("oat") => SpaceKind::Oat,
+                    Some("factorial") => SpaceKind::Factorial,
+                    Some("list") => SpaceKind::List,
+                    Some("sobol") => SpaceKind::Sobol,
+                    Some("morris") => SpaceKind::Morris,
+                    _ => {
+                        return Err(err(format!(
+                            "{}[vary] mode = {value}: expected \"oat\", \"factorial\", \"list\", \"sobol\" or \"morris\"",
+                            crate::input::locate(text, "mode")
                         )))
-                        }
-                    };
+                    }
+                };
+            }
+            let sampled = matches!(study.kind, SpaceKind::Sobol | SpaceKind::Morris);
+            let settings: &[&str] = match study.kind {
+                SpaceKind::Sobol => &["samples", "second_order", "seed"],
+                SpaceKind::Morris => &["trajectories", "levels", "seed"],
+                _ => &[],
+            };
+            let mut factors = Vec::new();
+            for (k, value) in v {
+                if k == "mode" || settings.contains(&k.as_str()) {
                     continue;
                 }
+                if SAMPLING_SETTINGS.contains(&k.as_str()) {
+                    return Err(err(format!(
+                        "{}[vary] {k} is a setting of mode = \"{}\", not of mode = \"{}\"",
+                        crate::input::locate(text, k),
+                        if k == "samples" || k == "second_order" {
+                            "sobol"
+                        } else {
+                            "morris"
+                        },
+                        study.kind.name()
+                    )));
+                }
                 let key = check_key(k)?;
+                if sampled {
+                    factors.push(factor(text, k, key, value, &raw).map_err(err)?);
+                    continue;
+                }
                 let values = match value {
                     toml::Value::Array(a) if !a.is_empty() => {
                         a.iter().map(|x| raw(k, x)).collect::<Result<Vec<_>>>()?
+                    }
+                    toml::Value::Table(_) => {
+                        return Err(err(format!(
+                            "{}[vary] {k}: a range {{ min, max }} needs mode = \"sobol\" or \"morris\"; mode = \"{}\" takes a non-empty list of values",
+                            crate::input::locate(text, k),
+                            study.kind.name()
+                        )))
                     }
                     _ => {
                         return Err(err(format!(
@@ -315,6 +454,50 @@ impl Study {
                     }
                 };
                 study.axes.push(Axis { key, values });
+            }
+            if sampled {
+                let count = |name: &str, default: Option<u64>| -> Result<u64> {
+                    match v.get(name) {
+                        None => default.ok_or_else(|| {
+                            err(format!(
+                                "[vary] mode = \"{}\" needs {name} = N (a power of two: N (D + 2) runs for D factors, e.g. 256)",
+                                study.kind.name()
+                            ))
+                        }),
+                        Some(toml::Value::Integer(i)) if *i >= 0 => Ok(*i as u64),
+                        Some(other) => Err(err(format!(
+                            "{}[vary] {name} = {other}: expected a whole number >= 0",
+                            crate::input::locate(text, name)
+                        ))),
+                    }
+                };
+                let size = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
+                let method = match study.kind {
+                    SpaceKind::Sobol => Method::Sobol {
+                        samples: size(count("samples", None)?),
+                        second_order: match v.get("second_order") {
+                            None => false,
+                            Some(toml::Value::Boolean(b)) => *b,
+                            Some(other) => {
+                                return Err(err(format!(
+                                    "{}[vary] second_order = {other}: expected true or false",
+                                    crate::input::locate(text, "second_order")
+                                )))
+                            }
+                        },
+                    },
+                    _ => Method::Morris {
+                        trajectories: size(count("trajectories", Some(DEFAULT_TRAJECTORIES))?),
+                        levels: size(count("levels", Some(DEFAULT_LEVELS))?),
+                    },
+                };
+                let sampling = Sampling {
+                    method,
+                    seed: count("seed", Some(DEFAULT_SEED))?,
+                    factors,
+                };
+                sampling.validate().map_err(|e| err(e.to_string()))?;
+                study.sampling = Some(sampling);
             }
         }
         if let Some(m) = sub("modulate")? {
@@ -359,6 +542,12 @@ impl Study {
             SpaceKind::Oat | SpaceKind::Factorial if study.axes.is_empty() => {
                 return Err(err("[vary] lists no parameter to vary".into()))
             }
+            SpaceKind::Sobol | SpaceKind::Morris if study.sampling.is_none() => {
+                return Err(err(format!(
+                    "mode = \"{}\" needs a [vary] table of ranges and lists",
+                    study.kind.name()
+                )))
+            }
             _ => {}
         }
         if !study.modulator.is_empty() && study.kind != SpaceKind::Oat {
@@ -399,6 +588,33 @@ impl Study {
                 check(&[("cases", Some(i))], k, v)?;
             }
         }
+        for f in self.sampling.iter().flat_map(|s| &s.factors) {
+            match f {
+                Factor::Levels { key, values } => {
+                    for v in values {
+                        check(&[("vary", None)], key, v)?;
+                    }
+                }
+                // Each end on the baseline: a range that runs out of what the model
+                // accepts (λp < 1, a negative thickness) is refused now rather than
+                // run as a share of invalid cases.
+                Factor::Range { key, min, max, .. } => {
+                    for end in [*min, *max] {
+                        let v = RawValue::Number(end);
+                        if let Err(e) = self.builder(&[(key.clone(), v)]) {
+                            return Err(Error::File {
+                                path: path.to_path_buf(),
+                                message: format!(
+                                    "{}[vary] {key}: the range end {} is refused on the baseline: {e}",
+                                    crate::input::locate(text, key),
+                                    crate::error::number(end)
+                                ),
+                            });
+                        }
+                    }
+                }
+            }
+        }
         let modulate = [("modulate", None)];
         for &lp in &self.modulator {
             let v = RawValue::Number(lp);
@@ -434,6 +650,7 @@ impl Study {
                 .iter()
                 .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))?,
             SpaceKind::List => self.cases.len(),
+            SpaceKind::Sobol | SpaceKind::Morris => self.sampling.as_ref()?.run_count()?,
         };
         self.extra
             .iter()
@@ -576,6 +793,35 @@ impl Study {
                         index[d] = 0;
                     }
                     break;
+                }
+            }
+            SpaceKind::Sobol | SpaceKind::Morris => {
+                let sampling = self.sampling.as_ref().ok_or_else(|| {
+                    Error::invalid(
+                        "vary",
+                        self.kind.name(),
+                        "a sensitivity study needs its sampling (Study::sampling)",
+                    )
+                })?;
+                let design = sampling.design()?;
+                for (point, role) in design.points.iter().zip(&design.roles) {
+                    let moved = match *role {
+                        Role::Morris(t, k) if k > 0 => Some(design.trajectories[t].moves[k - 1].0),
+                        _ => None,
+                    };
+                    let overrides = sampling
+                        .factors
+                        .iter()
+                        .zip(point)
+                        .map(|(f, &u)| (f.key().to_string(), f.value(u)))
+                        .collect();
+                    push(
+                        self.kind.name().into(),
+                        None,
+                        role.label(&sampling.factors, moved),
+                        None,
+                        overrides,
+                    );
                 }
             }
             SpaceKind::List => {

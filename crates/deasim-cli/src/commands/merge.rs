@@ -53,7 +53,7 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         max_cases: deasim::study::DEFAULT_MAX_CASES,
     };
     let plot = args.plot.then_some((&plot_opts, &settings));
-    let (set, rd) = merge_command(
+    let (set, rd, sensitivity) = merge_command(
         &args.out,
         &args.shards,
         deasim_study::folder::IfExists::from_force(args.force),
@@ -70,6 +70,9 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         failed,
         args.out.join("cases.csv").display()
     );
+    if let Some(files) = &sensitivity {
+        crate::commands::study::print_sensitivity(files);
+    }
     if plot.is_some() {
         println!("  figures in {}", args.out.join("figures").display());
     }
@@ -124,11 +127,15 @@ pub fn merge_command(
     if_exists: IfExists,
     opts: &RunOptions,
     plot: Option<(&PlotOptions, &DesignSettings)>,
-) -> Result<(deasim_study::merge::ShardSet, ResultDir)> {
+) -> Result<(
+    deasim_study::merge::ShardSet,
+    ResultDir,
+    Option<deasim_study::sensitivity_files::SensitivityFiles>,
+)> {
     let set = deasim_study::merge::check_shards(shards)?;
     check_out_apart(out, shards)?;
     let rd = ResultDir::open(out, if_exists, false)?;
-    deasim_study::merge::write_merged(out, &set)?;
+    let sensitivity = deasim_study::merge::write_merged(out, &set)?;
     if let Some((plot, settings)) = plot {
         let first = &set.shards[0];
         let pairs: Vec<(&str, &str)> = first
@@ -159,5 +166,5 @@ pub fn merge_command(
         }
         study_plots(out, &study, &outcomes, &set.records, plot, settings)?;
     }
-    Ok((set, rd))
+    Ok((set, rd, sensitivity))
 }

@@ -14,6 +14,7 @@ use deasim_study::cases::CaseRecord;
 use deasim_study::figure_data::{figure_cases, write_study_figure_data};
 use deasim_study::folder::{IfExists, ResultDir};
 use deasim_study::run::{run_study, RunSettings, ShardSpec, Start};
+use deasim_study::sensitivity_files::SensitivityFiles;
 use deasim_study::warnings::{estimate, plausibility_warnings};
 use std::path::{Path, PathBuf};
 
@@ -128,7 +129,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     };
     let plot = (args.plot || args.report).then_some((&plot_opts, &settings));
     let started = std::time::Instant::now();
-    let (records, rd, resumed) = run_study_command(
+    let (records, rd, resumed, sensitivity) = run_study_command(
         &study,
         &args.out,
         &opts,
@@ -211,6 +212,9 @@ pub fn run(args: &StudyArgs) -> Result<()> {
             );
         }
     }
+    if let Some(files) = &sensitivity {
+        print_sensitivity(files);
+    }
     if plot.is_some() {
         println!("  figures in {}", args.out.join("figures").display());
     }
@@ -256,7 +260,7 @@ pub fn run_study_command(
     save_trajectories: bool,
     plot: Option<(&PlotOptions, &DesignSettings)>,
     shard: Option<&ShardSpec>,
-) -> Result<(Vec<CaseRecord>, ResultDir, usize)> {
+) -> Result<(Vec<CaseRecord>, ResultDir, usize, Option<SensitivityFiles>)> {
     let plan = study.plan_limited(opts.max_cases)?;
     let keep = figure_cases(&plan, save_trajectories, plot.is_some());
     let stop = stop_flag();
@@ -290,11 +294,113 @@ pub fn run_study_command(
     let run = run.map_err(interrupted)?;
     let records = run.records.clone();
     let resumed = run.resumed.len();
+    let sensitivity = run.sensitivity.clone();
     if let Some((plot, settings)) = plot {
         let all = run.kept_outcomes(opts.threads, &keep)?;
         study_plots(dir, study, &all, &records, plot, settings)?;
     }
-    Ok((records, rd, resumed))
+    Ok((records, rd, resumed, sensitivity))
+}
+
+/// Prints a sensitivity study's indices (one line per output, a column per factor:
+/// Sobol' ST with S1 in brackets, or Morris μ*) and says what they rest on.
+pub fn print_sensitivity(files: &SensitivityFiles) {
+    use deasim_study::sensitivity_files::SensitivityRow;
+    let Some(first) = files.rows.first() else {
+        return;
+    };
+    let sobol = matches!(first, SensitivityRow::Sobol { .. });
+    let output = |r: &SensitivityRow| match r {
+        SensitivityRow::Sobol { output, .. } | SensitivityRow::Morris { output, .. } => *output,
+    };
+    let parameter = |r: &SensitivityRow| match r {
+        SensitivityRow::Sobol { parameter, .. } | SensitivityRow::Morris { parameter, .. } => {
+            parameter.clone()
+        }
+    };
+    let factors: Vec<String> = files
+        .rows
+        .iter()
+        .take_while(|r| output(r) == output(first))
+        .map(parameter)
+        .collect();
+    let width = factors.iter().map(String::len).max().unwrap_or(0).max(13);
+    println!(
+        "  {} (— where the output does not vary; 95 % half-widths in {}):",
+        if sobol {
+            "Sobol' indices: total ST (first-order S1)"
+        } else {
+            "Morris μ*: mean |elementary effect| over the whole range, in the output's unit"
+        },
+        files.files[0].display(),
+    );
+    let mut head = format!("    {:<22}", "");
+    for f in &factors {
+        head.push_str(&format!(" {f:>width$}"));
+    }
+    println!("{head}");
+    let fmt = |x: f64, w: usize| {
+        if x.is_finite() {
+            format!("{x:>w$.2}")
+        } else {
+            format!("{:>w$}", "—")
+        }
+    };
+    let mut thin = Vec::new();
+    for chunk in files.rows.chunks(factors.len().max(1)) {
+        let mut line = format!("    {:<22}", output(&chunk[0]));
+        for r in chunk {
+            let cell = match r {
+                SensitivityRow::Sobol { first, total, .. } => {
+                    format!("{} ({})", fmt(total.value, 0), fmt(first.value, 0))
+                }
+                SensitivityRow::Morris { effect, .. } => {
+                    if effect.mu_star.is_finite() {
+                        format!("{:.3e}", effect.mu_star)
+                    } else {
+                        "—".into()
+                    }
+                }
+            };
+            line.push_str(&format!(" {cell:>width$}"));
+        }
+        println!("{line}");
+        // The fewest a factor of this output rests on.
+        let used = chunk
+            .iter()
+            .map(|r| match r {
+                SensitivityRow::Sobol { samples_used, .. } => *samples_used,
+                SensitivityRow::Morris { effect, .. } => effect.effects_used,
+            })
+            .min()
+            .unwrap_or(0);
+        thin.push((output(&chunk[0]), used));
+    }
+    let d = &files.dropped;
+    if d.total() > 0 {
+        eprintln!(
+            "warning: {} of {} runs left out of every output ({} invalid, {} failed, {} chaotic): the indices are those of the runs that succeed",
+            d.total(),
+            files.runs,
+            d.invalid,
+            d.failed,
+            d.chaotic
+        );
+    }
+    let full = files.base;
+    for (name, used) in thin {
+        if used * 10 < full * 9 {
+            eprintln!(
+                "warning: {name} rests on {used} of {full} {} ({}): a longer duration lets more responses settle",
+                if sobol { "base samples" } else { "elementary effects" },
+                if name == "settling_time" {
+                    format!("{} runs never settled", d.unsettled)
+                } else {
+                    "the others hold a missing value".to_string()
+                }
+            );
+        }
+    }
 }
 
 /// Ranking files, figure data ([`deasim_study::figure_data::write_study_figure_data`])
