@@ -699,7 +699,7 @@ pub fn sobol_indices(
             / (2.0 * n)
             / (scale * scale)
     };
-    if !(variance > 0.0) {
+    if variance.is_nan() || variance <= 0.0 {
         return Ok(empty(blocks.len(), variance));
     }
     let mut boot_s1 = vec![Vec::with_capacity(bootstrap.resamples); d];
@@ -714,7 +714,7 @@ pub fn sobol_indices(
         let (mut a, mut b, mut c, v) = sobol_estimates(&blocks, &idx, d, second_order);
         // A resample that drew (nearly) one output value only has no variance to
         // divide by: its ratios are rounding noise (1e30 and more), not an estimate.
-        if !(v > DEGENERATE_VARIANCE * v_all) {
+        if v.is_nan() || v <= DEGENERATE_VARIANCE * v_all {
             for x in a.iter_mut().chain(b.iter_mut()).chain(c.iter_mut()) {
                 *x = f64::NAN;
             }
@@ -934,7 +934,7 @@ mod tests {
         let t = morris_trajectories(5, 20, 4, 3).unwrap();
         let delta = 4.0 / 6.0;
         for tr in &t {
-            let mut moved = vec![false; 5];
+            let mut moved = [false; 5];
             for (k, &(i, s)) in tr.moves.iter().enumerate() {
                 moved[i] = true;
                 let (a, b) = (&tr.points[k], &tr.points[k + 1]);

@@ -414,6 +414,15 @@ pub fn study_plots(
     plot: &PlotOptions,
     settings: &DesignSettings,
 ) -> Result<Vec<PathBuf>> {
+    // A sensitivity study's runs are a design, not parameter groups: its figure is
+    // the indices' (from sensitivity.csv), not a four-panel set or a radar per group.
+    if study.sampling.is_some() {
+        return Ok(deasim_plot::figures::sensitivity_figure(
+            dir,
+            &study.name,
+            plot.format,
+        )?);
+    }
     write_study_figure_data(dir, study, outcomes, records, settings, plot.steady_window)?;
     // A factorial study over two numeric keys: the regime of its cases in their plane
     // (drawn by study_figures).

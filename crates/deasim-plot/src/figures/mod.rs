@@ -13,6 +13,8 @@
 //! - [`statics`]: the static voltage–stretch curve of `deasim statics --curve`;
 //! - [`regime`]: the bifurcation diagram and the regime map (`bifurcation.csv`,
 //!   `bifurcation_points.csv`, `regime_map.csv` and their JSON);
+//! - [`sensitivity`]: the Sobol' indices or Morris statistics of a sensitivity study
+//!   (`sensitivity.csv`);
 //! - [`fit`]: a hyperelastic law fitted by `deasim fit` against its data
 //!   (`NAME.fit.csv`, `NAME.fit_curve.csv`);
 //! - `read` (private): the CSV and JSON readers they share.
@@ -25,6 +27,7 @@ pub mod fit;
 pub(crate) mod read;
 pub mod regime;
 pub mod response;
+pub mod sensitivity;
 pub mod simulation;
 pub mod statics;
 pub mod study;
@@ -32,6 +35,7 @@ pub mod study;
 pub use fit::fit_figure;
 pub use regime::{bifurcation_figure, regime_map_figure};
 pub use response::frequency_response_figure;
+pub use sensitivity::sensitivity_figure;
 pub use simulation::simulation_figures;
 pub use statics::statics_figure;
 pub use study::{ranking_figures, study_figures, MAX_RADAR};
@@ -116,6 +120,8 @@ pub enum ResultKind {
     Bifurcation,
     /// A `regime-map` output.
     RegimeMap,
+    /// A sensitivity study (`sensitivity.csv`).
+    Sensitivity,
 }
 
 /// Recognises a result folder by its files.
@@ -128,6 +134,8 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         Ok(ResultKind::Bifurcation)
     } else if dir.join("regime_map.json").is_file() {
         Ok(ResultKind::RegimeMap)
+    } else if dir.join("sensitivity.csv").is_file() {
+        Ok(ResultKind::Sensitivity)
     } else if dir.join("figures/index.json").is_file() {
         Ok(ResultKind::Study)
     } else if REPRODUCE_MODES
@@ -162,6 +170,13 @@ pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
         ResultKind::FrequencyResponse => frequency_response_figure(dir, opts.format),
         ResultKind::Bifurcation => bifurcation_figure(dir, opts.format),
         ResultKind::RegimeMap => regime_map_figure(dir, opts.format),
+        ResultKind::Sensitivity => {
+            let name = read::read_json(&dir.join("study.json"))
+                .ok()
+                .and_then(|v| v.get("name").and_then(Value::as_str).map(str::to_string))
+                .unwrap_or_default();
+            sensitivity_figure(dir, &name, opts.format)
+        }
         ResultKind::Reproduce => {
             let mut files = Vec::new();
             for m in REPRODUCE_MODES {

@@ -542,3 +542,56 @@ mod tests {
         }
     }
 }
+
+/// A row of `sensitivity.csv` (Sobol' or Morris columns; the other method's are
+/// absent, and an empty cell, an undefined index, is `None`).
+#[derive(Debug, Deserialize)]
+pub(super) struct SensitivityRow {
+    /// The output.
+    pub indicator: String,
+    /// The factor.
+    pub parameter: String,
+    /// S1.
+    #[serde(default, rename = "S1", deserialize_with = "csv::invalid_option")]
+    pub s1: Option<f64>,
+    /// S1's 95 % half-width.
+    #[serde(default, rename = "S1_conf", deserialize_with = "csv::invalid_option")]
+    pub s1_conf: Option<f64>,
+    /// ST.
+    #[serde(default, rename = "ST", deserialize_with = "csv::invalid_option")]
+    pub st: Option<f64>,
+    /// ST's 95 % half-width.
+    #[serde(default, rename = "ST_conf", deserialize_with = "csv::invalid_option")]
+    pub st_conf: Option<f64>,
+    /// Base samples without a missing output (Sobol').
+    #[serde(default, deserialize_with = "csv::invalid_option")]
+    pub samples_used: Option<usize>,
+    /// N (Sobol').
+    #[serde(default, deserialize_with = "csv::invalid_option")]
+    pub samples: Option<usize>,
+    /// Elementary effects used (Morris).
+    #[serde(default, deserialize_with = "csv::invalid_option")]
+    pub effects_used: Option<usize>,
+    /// r (Morris).
+    #[serde(default, deserialize_with = "csv::invalid_option")]
+    pub trajectories: Option<usize>,
+    /// μ* (Morris).
+    #[serde(default, deserialize_with = "csv::invalid_option")]
+    pub mu_star: Option<f64>,
+    /// σ (Morris).
+    #[serde(default, deserialize_with = "csv::invalid_option")]
+    pub sigma: Option<f64>,
+}
+
+/// `sensitivity.csv`: whether it holds Sobol' indices (else Morris statistics), and
+/// its rows.
+pub(super) fn read_sensitivity(path: &Path) -> Result<(bool, Vec<SensitivityRow>)> {
+    let (_, header) = open(path)?;
+    let sobol = header.iter().any(|h| h == "ST");
+    let columns: &[&str] = if sobol {
+        &["indicator", "parameter", "S1", "S1_conf", "ST", "ST_conf"]
+    } else {
+        &["indicator", "parameter", "mu_star", "sigma", "mu_star_conf"]
+    };
+    Ok((sobol, read_rows(path, columns)?))
+}

@@ -6,12 +6,14 @@
 //! embedded in the binary: no system font or library is needed.
 
 mod bars;
+mod indices;
 mod lines;
 mod radar;
 mod table;
 pub mod text;
 
 pub use bars::Bars;
+pub use indices::{IndexKind, Indices};
 pub use lines::{Lines, Mark, Series, Style};
 pub use radar::{Polygon, Radar};
 pub use table::Table;
@@ -118,6 +120,8 @@ pub enum Panel {
     Radar(Radar),
     /// A table of text.
     Table(Table),
+    /// Sensitivity indices per factor.
+    Indices(Indices),
 }
 
 impl Panel {
@@ -127,6 +131,7 @@ impl Panel {
             Panel::Bars(p) => p.draw(area),
             Panel::Radar(p) => p.draw(area),
             Panel::Table(p) => p.draw(area),
+            Panel::Indices(p) => p.draw(area),
         }
     }
 }
