@@ -40,6 +40,7 @@
 //!   Lyapunov exponent by Benettin's method on the variational equations) and
 //!   [`regime`] (steady, periodic, quasi-periodic or chaotic; the attractor's
 //!   statistics);
+//!   [`pareto`] (NSGA-II with constraint domination as an ask/tell engine; hypervolume);
 //! - [`material`] (Ogden and invariant laws, Maxwell branches, presets, files),
 //!   [`indicators`] (As, Mp, Ts, λmax, λmin);
 //! - [`prestretch`] (s(λₚ) and its inverse), [`statics`] (static curve, pull-in),
@@ -72,6 +73,7 @@ pub mod input;
 pub mod lyapunov;
 pub mod material;
 pub mod model;
+pub mod pareto;
 pub mod prestretch;
 pub mod ranking;
 pub mod regime;
