@@ -458,7 +458,11 @@ impl Settings {
             if (0.0..=1.0).contains(&p) {
                 Ok(())
             } else {
-                Err(Error::out_of_range(name, p, "must be a probability in [0, 1]"))
+                Err(Error::out_of_range(
+                    name,
+                    p,
+                    "must be a probability in [0, 1]",
+                ))
             }
         };
         probability("crossover_probability", self.crossover_probability)?;
@@ -504,4 +508,79 @@ pub struct Design {
     pub evaluation: Evaluation,
     /// The generation that evaluated it.
     pub generation: usize,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::variation::{mutate, sample, sbx};
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn a_log_variable_is_searched_on_ln_x_and_decodes_inside_its_bounds() {
+        let v = Variable::log("thickness", 1e-6, 1e-2);
+        let g = v.gene();
+        let (lower, upper) = (1e-6f64.ln(), 1e-2f64.ln());
+        assert_eq!(g, Gene::Continuous { lower, upper });
+        // The ends of the search interval decode to the bounds, never past them.
+        assert!(v.contains(v.decode(lower)) && v.contains(v.decode(upper)));
+        assert!((v.decode(lower) / 1e-6 - 1.0).abs() < 1e-14);
+        assert!((v.decode(upper) / 1e-2 - 1.0).abs() < 1e-14);
+        // Sampled log-uniformly: a quarter of the draws per decade.
+        let mut r = ChaCha8Rng::seed_from_u64(1);
+        let n = 40_000;
+        let mut decades = [0usize; 4];
+        for _ in 0..n {
+            let x = v.decode(sample(&mut r, &g));
+            assert!(v.contains(x));
+            decades[((x.log10() + 6.0).floor() as usize).min(3)] += 1;
+        }
+        for d in decades {
+            assert!((d as f64 / n as f64 - 0.25).abs() < 0.01, "{decades:?}");
+        }
+    }
+
+    #[test]
+    fn offspring_of_log_variables_stay_in_bounds_and_mutate_by_factors() {
+        let vars = [
+            Variable::log("a", 1e-6, 1e-2),
+            Variable::log("b", 0.5, 2.0),
+            Variable::levels("m", 5),
+        ];
+        let genes: Vec<Gene> = vars.iter().map(|v| v.gene()).collect();
+        let mut r = ChaCha8Rng::seed_from_u64(2);
+        for _ in 0..5000 {
+            let p1: Vec<f64> = genes.iter().map(|g| sample(&mut r, g)).collect();
+            let p2: Vec<f64> = genes.iter().map(|g| sample(&mut r, g)).collect();
+            let (mut c1, mut c2) = sbx(&mut r, &genes, &p1, &p2, 1.0, 15.0);
+            mutate(&mut r, &genes, &mut c1, 1.0, 20.0);
+            mutate(&mut r, &genes, &mut c2, 1.0, 20.0);
+            for c in [&c1, &c2] {
+                for ((y, g), v) in c.iter().zip(&genes).zip(&vars) {
+                    assert!(g.contains(*y), "{y} outside {g:?}");
+                    assert!(v.contains(v.decode(*y)), "{} = {}", v.name, v.decode(*y));
+                }
+            }
+        }
+        // A mutation at the lower bound moves by a factor, not by a step of the
+        // linear width (which would jump straight to ~1e-3 for `a`).
+        let mut ratios = Vec::new();
+        for _ in 0..2000 {
+            let mut y = [1e-6f64.ln(), 0.0, 0.0];
+            mutate(&mut r, &genes[..1], &mut y[..1], 1.0, 20.0);
+            ratios.push(vars[0].decode(y[0]) / 1e-6);
+        }
+        ratios.sort_by(f64::total_cmp);
+        let median = ratios[ratios.len() / 2];
+        assert!((1.0..10.0).contains(&median), "median factor {median}");
+    }
+
+    #[test]
+    fn levels_are_whole_numbers_in_range() {
+        let v = Variable::levels("material", 3);
+        assert!(v.contains(0.0) && v.contains(2.0));
+        assert!(!v.contains(3.0) && !v.contains(1.5) && !v.contains(-1.0));
+        assert_eq!(v.gene(), Gene::Discrete { count: 3 });
+    }
 }

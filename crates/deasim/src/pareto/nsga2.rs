@@ -144,7 +144,10 @@ impl Nsga2 {
             .find(|(_, e)| e.objectives.len() != m)
         {
             return Err(Error::out_of_range(
-                &format!("evaluation {i} of generation {}: objectives", self.generation),
+                &format!(
+                    "evaluation {i} of generation {}: objectives",
+                    self.generation
+                ),
                 e.objectives.len() as f64,
                 &format!("must hold {m} values, one per objective (NaN for a failed evaluation)"),
             ));
@@ -249,7 +252,8 @@ impl Nsga2 {
         {
             return;
         }
-        self.archive.retain(|d| !weakly(f, &d.evaluation.objectives));
+        self.archive
+            .retain(|d| !weakly(f, &d.evaluation.objectives));
         self.archive.push(Design {
             x: child.x.clone(),
             evaluation: child.evaluation.clone(),

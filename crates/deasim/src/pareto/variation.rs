@@ -5,7 +5,7 @@
 //! generation, so a batch is a function of the seed, the generation and the
 //! population only.
 
-use super::{Individual, Gene};
+use super::{Gene, Individual};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
@@ -62,10 +62,7 @@ pub(super) fn sample(rng: &mut ChaCha8Rng, v: &Gene) -> f64 {
 /// Deb's crowded comparison: the lower rank wins, then the larger crowding distance;
 /// a tie is a coin toss.
 fn tournament<'a>(rng: &mut ChaCha8Rng, a: &'a Individual, b: &'a Individual) -> &'a Individual {
-    let order = a
-        .rank
-        .cmp(&b.rank)
-        .then(b.crowding.total_cmp(&a.crowding));
+    let order = a.rank.cmp(&b.rank).then(b.crowding.total_cmp(&a.crowding));
     match order {
         std::cmp::Ordering::Less => a,
         std::cmp::Ordering::Greater => b,
