@@ -203,6 +203,84 @@ fn a_constrained_front_lies_on_the_constraint() {
     }
 }
 
+/// Deb's CONSTR (Deb 2001, §14.1): min (x₁, (1 + x₂)/x₁) on [0.1, 1] × [0, 5]
+/// subject to x₂ + 9x₁ ≥ 6 and −x₂ + 9x₁ ≥ 1. Its front: f₂ = 7/f₁ − 9 for
+/// f₁ ∈ [7/18, 2/3] (on the first constraint, x₂ = 6 − 9x₁) and f₂ = 1/f₁ for
+/// f₁ ∈ [2/3, 1] (x₂ = 0).
+fn constr(x: &[f64]) -> Evaluation {
+    Evaluation::from_constraints(
+        vec![x[0], (1.0 + x[1]) / x[0]],
+        &[6.0 - (x[1] + 9.0 * x[0]), 1.0 - (9.0 * x[0] - x[1])],
+    )
+}
+
+/// CONSTR's true front f₂ = φ(f₁).
+fn constr_front(f1: f64) -> f64 {
+    if f1 < 2.0 / 3.0 {
+        7.0 / f1 - 9.0
+    } else {
+        1.0 / f1
+    }
+}
+
+#[test]
+fn deb_constr_ends_on_its_analytic_front() {
+    let vars = vec![
+        Variable::linear("x1", 0.1, 1.0),
+        Variable::linear("x2", 0.0, 5.0),
+    ];
+    let mut s = Settings::new(vars, 2);
+    s.population = 100;
+    s.generations = 100;
+    s.seed = 4;
+    let mut nsga = Nsga2::new(s).unwrap();
+    while !nsga.finished() {
+        let evals = nsga.ask().iter().map(|x| constr(x)).collect();
+        nsga.tell(evals).unwrap();
+    }
+    // HV w.r.t. (1, 9) = ∫ (9 − φ) df₁ over [7/18, 1]
+    //                  = 18·(2/3 − 7/18) − 7 ln(12/7) + 9/3 − ln(3/2).
+    let truth = 8.0 - 7.0 * (12.0f64 / 7.0).ln() - 1.5f64.ln();
+    let pts: Vec<[f64; 2]> = nsga
+        .front()
+        .iter()
+        .map(|d| [d.evaluation.objectives[0], d.evaluation.objectives[1]])
+        .collect();
+    let hv = hypervolume_2d(&pts, [1.0, 9.0]);
+    let worst = pts
+        .iter()
+        .map(|p| p[1] / constr_front(p[0]) - 1.0)
+        .fold(0.0, f64::max);
+    // In the designs: on the front either x₂ = 6 − 9x₁ (the first constraint
+    // active) or x₂ = 0, so min(x₂ + 9x₁ − 6, x₂) is 0 there.
+    let mut slack: Vec<f64> = nsga
+        .front()
+        .iter()
+        .map(|d| (d.x[1] + 9.0 * d.x[0] - 6.0).min(d.x[1]))
+        .collect();
+    slack.sort_by(f64::total_cmp);
+    let (median_slack, worst_slack) = (slack[slack.len() / 2], slack[slack.len() - 1]);
+    eprintln!(
+        "CONSTR: {} archived, HV {hv:.6} vs {truth:.6} ({:+.3} %), f₂ at most {:.3} % above the front, \
+         slack min(x₂ + 9x₁ − 6, x₂) median {median_slack:e}, at most {worst_slack:e}",
+        pts.len(),
+        100.0 * (hv / truth - 1.0),
+        100.0 * worst
+    );
+    assert!(hv <= truth && hv > 0.99 * truth, "HV {hv} vs {truth}");
+    for p in &pts {
+        assert!(
+            p[1] >= constr_front(p[0]) * (1.0 - 1e-12),
+            "below the front: {p:?}"
+        );
+    }
+    // Measured with seed 4: median slack 9e-7; the worst points (f₂ 6 % above the
+    // front, slack 0.09) sit at the steep end f₁ → 7/18, where nothing feasible
+    // lies further left to dominate them.
+    assert!(median_slack < 1e-4, "median slack {median_slack}");
+    assert!(worst < 0.1, "f₂ {worst} above the front");
+}
+
 #[test]
 fn failed_evaluations_never_enter_the_front() {
     // A 2-variable ZDT1 that fails (both kinds of failure) where x₁ < 0.3.
