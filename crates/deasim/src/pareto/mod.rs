@@ -35,9 +35,10 @@
 //!   maximised.
 //! - **Constraints** gᵢ(x) ≤ 0 enter as one number, the violation
 //!   CV = Σᵢ max(0, gᵢ) ([`Evaluation::from_constraints`]); CV ≤ 0 is feasible.
-//! - **A failed evaluation** (any non-finite objective, or a NaN violation) counts
-//!   as infeasible with CV = +∞: worse than any design with a finite violation, and
-//!   never in [`Nsga2::front`].
+//! - **A failed evaluation** (any non-finite objective, or a violation of NaN or
+//!   +∞; [`Evaluation::failed`] makes one) counts as infeasible with CV = +∞:
+//!   worse than any design with a finite violation, and never in
+//!   [`Nsga2::front`].
 //! - **Generations** are numbered from 0: generation 0 is the initial uniform
 //!   sample, generation g ≥ 1 the offspring of the population after g − 1. A run of
 //!   `generations = G` evaluates G batches of `population` designs.
@@ -353,9 +354,12 @@ impl Evaluation {
         }
     }
 
-    /// Whether the evaluation failed (a non-finite objective or a NaN violation).
+    /// Whether the evaluation failed: a non-finite objective, or a violation of
+    /// NaN or +∞ (domination treats all of these alike, as CV = +∞).
     pub fn is_failed(&self) -> bool {
-        self.violation.is_nan() || self.objectives.iter().any(|f| !f.is_finite())
+        self.violation.is_nan()
+            || self.violation == f64::INFINITY
+            || self.objectives.iter().any(|f| !f.is_finite())
     }
 
     /// Whether the design is feasible: not failed and CV ≤ 0.
