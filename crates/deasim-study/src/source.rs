@@ -34,7 +34,7 @@ pub fn check_threads(threads: usize) -> Result<()> {
 
 /// Sets the case settings `pairs` (key, value as text) on top of the study's
 /// `[baseline]` for every case. A setting for a key the study varies (a `[vary]`
-/// axis, a `[[cases]]` key, `[modulate]`'s pre-stretch, an extra group's key) is
+/// axis or sensitivity factor, a `[[cases]]` key, `[modulate]`'s pre-stretch, an extra group's key) is
 /// refused: it would be either ignored or silently win over the study. With `paper`,
 /// `preload` is skipped: it has chosen the paper study's mode already. The study's
 /// name gains `with key=value, …`.
@@ -45,6 +45,11 @@ pub fn apply_case_settings(study: &mut Study, pairs: &[(&str, &str)], paper: boo
             continue;
         }
         let varied = study.axes.iter().any(|a| a.key == key)
+            || study
+                .sampling
+                .iter()
+                .flat_map(|s| &s.factors)
+                .any(|f| f.key() == key)
             || study.cases.iter().flatten().any(|(k, _)| k == key)
             || study
                 .extra
