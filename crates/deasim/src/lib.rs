@@ -36,7 +36,8 @@
 //! - [`error`] (typed errors); [`units`] (unit strings), [`input`] (bounded reading
 //!   of input files, "did you mean", TOML positions), [`drive`] (waveforms),
 //!   [`solver`] (RK4, DOPRI5, DOP853, turning points), [`spectrum`], [`ranking`]
-//!   (the radar-chart ranking of a study's designs); [`lyapunov`] (the largest
+//!   (the radar-chart ranking of a study's designs) and [`acceptability`] (SMAA:
+//!   how much of that ranking survives unknown weights); [`lyapunov`] (the largest
 //!   Lyapunov exponent by Benettin's method on the variational equations) and
 //!   [`regime`] (steady, periodic, quasi-periodic or chaotic; the attractor's
 //!   statistics);
@@ -60,6 +61,7 @@
 
 #![warn(missing_docs)]
 
+pub mod acceptability;
 pub mod biaxial;
 pub mod bifurcation;
 pub mod case;
