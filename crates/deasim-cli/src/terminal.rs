@@ -339,6 +339,58 @@ pub fn on_bar(bar: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
     }
 }
 
+/// Per parameter, its `n` values most often first over the weight draws of `smaa`,
+/// with their probability of ranking first, mean rank and rank under the given
+/// weights (and, under indicator noise, their confidence factor).
+pub fn acceptability_table(smaa: &deasim::acceptability::Smaa, n: usize) -> String {
+    let st = &smaa.settings;
+    let mut s = String::new();
+    let noise = st.indicator_noise.map_or(String::new(), |x| {
+        format!(", relative indicator noise σ = {x}")
+    });
+    let _ = writeln!(
+        s,
+        "  acceptability over {} weight draws (seed {}{noise}): P(first) is the share of weights for which the value ranks first in its parameter",
+        st.samples, st.seed
+    );
+    let conf = st.indicator_noise.is_some();
+    let _ = writeln!(
+        s,
+        "  {:<14} {:<12} {:>8} {:>9} {:>14}{}",
+        "parameter",
+        "value",
+        "P(first)",
+        "mean rank",
+        "rank (weights)",
+        if conf { " confidence" } else { "" }
+    );
+    for g in &smaa.groups {
+        let mut rows: Vec<_> = g.rows.iter().collect();
+        rows.sort_by(|a, b| {
+            b.first_rank()
+                .total_cmp(&a.first_rank())
+                .then(a.deterministic_rank.cmp(&b.deterministic_rank))
+        });
+        for (k, r) in rows.iter().take(n).enumerate() {
+            let c = match (conf, r.confidence) {
+                (false, _) => String::new(),
+                (true, Some(c)) => format!(" {c:>10.4}"),
+                (true, None) => format!(" {:>10}", "—"),
+            };
+            let _ = writeln!(
+                s,
+                "  {:<14} {:<12} {:>8.4} {:>9.2} {:>14}{c}",
+                if k == 0 { r.group.as_str() } else { "" },
+                r.label,
+                r.first_rank(),
+                r.mean_rank,
+                r.deterministic_rank,
+            );
+        }
+    }
+    s
+}
+
 /// A text table of a ranking (top `n`).
 pub fn ranking_table(ranking: &Ranking, n: usize) -> String {
     let mut s = String::new();

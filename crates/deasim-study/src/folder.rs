@@ -53,7 +53,7 @@ const TMP_PREFIX: &str = ".deasim-tmp-";
 /// Names deasim writes at the top of a result folder (files and folders): what
 /// `--force` may remove from a folder that has no manifest (an interrupted run, or one
 /// written by a deasim before manifests).
-const KNOWN: [&str; 25] = [
+const KNOWN: [&str; 28] = [
     "cases.csv",
     "shard.json",
     "study.json",
@@ -62,6 +62,9 @@ const KNOWN: [&str; 25] = [
     "radar.csv",
     "comprehensive.csv",
     "parameter_influence.csv",
+    "acceptability.csv",
+    "rank_acceptability.csv",
+    "acceptability.json",
     "trajectory.csv",
     "spectrum.csv",
     "stroboscopic.csv",

@@ -13,6 +13,8 @@
 //! - [`cases`]: `cases.csv` ([`cases::CaseRecord`], one documented field a column);
 //! - [`study_file`]: `study.json`, the resolved study and its identity;
 //! - [`ranking_files`]: the ranking CSVs of the radar-chart design method;
+//! - [`acceptability_files`]: the files of its acceptability analysis (SMAA: how
+//!   much of the ranking survives unknown weights);
 //! - [`warnings`]: the cost estimate of a big plan and the plausibility warnings;
 //! - [`source`]: the `paper` study or a study file, with case settings on top;
 //! - [`shard`] and [`merge`]: a study split for a cluster, and put back together
@@ -69,6 +71,7 @@
 
 pub use error::{Error, Result};
 
+pub mod acceptability_files;
 pub mod cases;
 pub mod cells;
 pub mod error;

@@ -1,6 +1,9 @@
 //! `deasim rank`: ranks the cases of a study's cases.csv with the radar-chart design
 //! method (the library's [`deasim::ranking`]), writes the ranking files and, with
-//! `--plot`, the radar charts.
+//! `--plot`, the radar charts. With `--weight-samples`, `--weight-bounds` or
+//! `--indicator-noise` it also runs the acceptability analysis
+//! ([`deasim::acceptability`], SMAA): how often each value ranks first over weights
+//! drawn uniformly from the simplex.
 
 use crate::args::DesignArgs;
 use crate::terminal;
@@ -30,16 +33,72 @@ pub struct RankArgs {
     /// Image format of the figures: svg, png or both (SVG is always written).
     #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
     format: deasim_plot::plot::Format,
+    #[command(flatten)]
+    smaa: SmaaArgs,
+}
+
+/// The acceptability analysis (SMAA) of `rank`.
+#[derive(Debug, Args)]
+pub struct SmaaArgs {
+    /// Also rank under N weight vectors drawn uniformly from the simplex (SMAA):
+    /// writes acceptability.csv (each value's probability of ranking first, its
+    /// mean rank and central weights), rank_acceptability.csv (its whole rank
+    /// distribution) and acceptability.json [default with --weight-bounds or
+    /// --indicator-noise: 10000].
+    #[arg(long, value_name = "N")]
+    weight_samples: Option<usize>,
+    /// Seed of the weight (and noise) draws: the same seed gives the same numbers.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Bounds on the drawn weights (which sum to 1), e.g. As=0.1..0.5; an empty end
+    /// is 0 or 1 (Mp=..0.3). Repeatable or comma-separated.
+    #[arg(long, value_name = "NAME=LO..HI", action = clap::ArgAction::Append)]
+    weight_bounds: Vec<String>,
+    /// Relative Gaussian noise on every indicator in every draw, e.g. 0.05 (5 %):
+    /// how much of the ranking survives measurement-level changes.
+    #[arg(long, value_name = "SIGMA", allow_hyphen_values = true)]
+    indicator_noise: Option<f64>,
+}
+
+impl SmaaArgs {
+    /// The draw settings, or `None` when no SMAA flag is given.
+    pub fn settings(&self) -> Result<Option<deasim::acceptability::SmaaSettings>> {
+        if self.weight_samples.is_none()
+            && self.weight_bounds.is_empty()
+            && self.indicator_noise.is_none()
+        {
+            return Ok(None);
+        }
+        let mut s = deasim::acceptability::SmaaSettings {
+            samples: self
+                .weight_samples
+                .unwrap_or(deasim::acceptability::DEFAULT_SAMPLES),
+            seed: self.seed,
+            indicator_noise: self.indicator_noise,
+            ..Default::default()
+        };
+        if self.weight_bounds.is_empty() {
+            s.validate()?;
+        } else {
+            // One list, so that an indicator bounded twice is refused.
+            s.set_bounds(&self.weight_bounds.join(","))?;
+        }
+        Ok(Some(s))
+    }
 }
 
 /// Ranks, writes the files (and figures), prints the top 10.
 pub fn run(args: &RankArgs) -> Result<()> {
     let settings = args.design.settings()?;
+    let smaa_settings = args.smaa.settings()?;
     let format = args.format.with_svg();
     let records = deasim_study::cases::read_cases(&args.cases)?;
     deasim_study::cases::check_modulator(&records, args.modulator)?;
     let rows = deasim_study::cases::design_rows(&records, args.modulator);
     let ranking = deasim::ranking::rank(&rows, &settings)?;
+    let smaa = smaa_settings
+        .map(|s| deasim::acceptability::smaa(&rows, &settings, &s))
+        .transpose()?;
     check_input_outside(&args.cases, &args.out)?;
     let rd = deasim_study::folder::ResultDir::open(
         &args.out,
@@ -47,6 +106,11 @@ pub fn run(args: &RankArgs) -> Result<()> {
         false,
     )?;
     let mut files = deasim_study::ranking_files::write_ranking(&args.out, &ranking)?;
+    if let Some(a) = &smaa {
+        files.extend(deasim_study::acceptability_files::write_acceptability(
+            &args.out, a, &settings,
+        )?);
+    }
     if args.plot {
         let opts = deasim_plot::figures::PlotOptions {
             format,
@@ -62,6 +126,9 @@ pub fn run(args: &RankArgs) -> Result<()> {
     }
     rd.finish()?;
     print!("{}", terminal::ranking_table(&ranking, 10));
+    if let Some(a) = &smaa {
+        print!("{}", terminal::acceptability_table(a, 3));
+    }
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     println!("wrote {}", names.join(", "));
     Ok(())

@@ -10,6 +10,7 @@ use crate::commands::study::{check_threads, RunOptions};
 use crate::terminal::{interrupted, on_bar, progress_bar, ranking_table, stop_flag};
 use anyhow::{Context, Result};
 use clap::Args;
+use deasim::acceptability::{smaa, Scope, Smaa, SmaaSettings};
 use deasim::model::Preload;
 use deasim::ranking::{self, DesignSettings, Ranking};
 use deasim::study::{CaseOutcome, PlannedCase, Study};
@@ -149,10 +150,121 @@ const PAPER_BEST: [(&str, &str); 5] = [
 /// What one preload mode produced.
 struct ModeResult {
     records: Vec<CaseRecord>,
+    survival: Survival,
     ranking: Ranking,
     modulated: Vec<(f64, Ranking)>,
     seconds: f64,
     combinations: Vec<Combination>,
+}
+
+/// Whether the best values survive unknown weights: acceptability analyses
+/// ([`deasim::acceptability`]) of the main OAT space.
+struct Survival {
+    /// Weights drawn uniformly ([`SURVIVAL_SAMPLES`] draws, seed 1), the given directions.
+    weights: Smaa,
+    /// The same with relative indicator noise [`SURVIVAL_NOISE`].
+    noisy: Smaa,
+    /// The ranking with Mp read as larger-is-better (the paper's Section 3.1).
+    mp_larger: Ranking,
+    /// Its acceptability analysis.
+    mp_larger_weights: Smaa,
+}
+
+/// Weight draws of the survival analysis.
+const SURVIVAL_SAMPLES: usize = 10_000;
+/// Its relative indicator noise.
+const SURVIVAL_NOISE: f64 = 0.05;
+
+/// The survival analysis of `rows` ranked with `settings`.
+fn survival(rows: &[deasim::ranking::Row], settings: &DesignSettings) -> Result<Survival> {
+    let draws = SmaaSettings {
+        samples: SURVIVAL_SAMPLES,
+        seed: 1,
+        ..Default::default()
+    };
+    let mut mp = *settings;
+    mp.directions[1] = ranking::Direction::Larger;
+    Ok(Survival {
+        weights: smaa(rows, settings, &draws)?,
+        noisy: smaa(
+            rows,
+            settings,
+            &SmaaSettings {
+                indicator_noise: Some(SURVIVAL_NOISE),
+                ..draws
+            },
+        )?,
+        mp_larger: ranking::rank(rows, &mp)?,
+        mp_larger_weights: smaa(rows, &mp, &draws)?,
+    })
+}
+
+/// The summary's section on `survival` of `ranking`'s best values.
+fn survival_summary(s: &mut String, preload: Preload, ranking: &Ranking, v: &Survival) {
+    let _ = writeln!(
+        s,
+        "### Do the paper's best values survive unknown weights?\n\n\
+         The paper does not state its weights. P(first) is the share of {SURVIVAL_SAMPLES} weight \
+         vectors, drawn uniformly from the simplex (seed 1; SMAA, Lahdelma et al. 1998), for which \
+         the value ranks first among its parameter's values; with noise, every indicator is also \
+         multiplied by (1 + {SURVIVAL_NOISE} z), z ~ N(0, 1), in each draw. The paper reads a \
+         larger Mp as better in Section 3.1 (overshoot \"effectively improving the overall driving \
+         performance\") and as worse in Section 3.2.3 (\"a shorter settling time but a larger \
+         overshoot\"); the last columns rank with Mp larger-is-better. \
+         (`deasim rank {mode}/cases.csv --weight-samples {SURVIVAL_SAMPLES} --seed 1 \
+         [--indicator-noise {SURVIVAL_NOISE}] [--directions Mp=max]`)\n",
+        mode = preload.name()
+    );
+    let _ = writeln!(
+        s,
+        "| parameter | paper's best | ours (given weights) | P(first) of ours | with {} % noise | P(first) of the paper's | most often first | ours with Mp larger-is-better | P(first) of ours then | ours stays best |\n|---|---|---|---|---|---|---|---|---|---|",
+        SURVIVAL_NOISE * 100.0
+    );
+    let p_of = |a: &Smaa, g: &str, id: usize| -> f64 {
+        a.groups
+            .iter()
+            .flat_map(|s| s.rows.iter())
+            .find(|r| r.group == g && r.id == id)
+            .map_or(0.0, |r| r.first_rank())
+    };
+    for b in &ranking.best_per_group {
+        let g = b.group.as_str();
+        let modal = v
+            .weights
+            .groups
+            .iter()
+            .find(|s| s.scope == Scope::Group(g.to_string()))
+            .and_then(|s| s.most_often_first())
+            .map_or("—".to_string(), |r| {
+                format!("{} ({:.3})", r.label, r.first_rank())
+            });
+        let mp_best = v
+            .mp_larger
+            .best_per_group
+            .iter()
+            .find(|x| x.group == g)
+            .map_or("—", |x| x.label.as_str());
+        let paper = PAPER_BEST.iter().find(|(pg, _)| *pg == g).map(|p| p.1);
+        let paper_p = paper.map_or("—".to_string(), |pv| {
+            v.weights
+                .groups
+                .iter()
+                .flat_map(|s| s.rows.iter())
+                .find(|r| r.group == g && r.label == pv)
+                .map_or("—".to_string(), |r| format!("{:.3}", r.first_rank()))
+        });
+        let _ = writeln!(
+            s,
+            "| {g} | {} | {} | {:.3} | {:.3} | {paper_p} | {modal} | {mp_best} | {:.3} | {} |",
+            paper.unwrap_or("(not stated)"),
+            b.label,
+            p_of(&v.weights, g, b.id),
+            p_of(&v.noisy, g, b.id),
+            p_of(&v.mp_larger_weights, g, b.id),
+            if mp_best == b.label { "yes" } else { "no" }
+        );
+    }
+    let _ = writeln!(s);
 }
 
 /// A combination of every parameter's best value, and its regime.
@@ -255,8 +367,10 @@ fn one_mode(
     let records = run.records.clone();
     let outcomes = run.kept_outcomes(opts.threads, &keep)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let ranking = ranking::rank(&design_rows(&records, None), settings)?;
+    let rows = design_rows(&records, None);
+    let ranking = ranking::rank(&rows, settings)?;
     write_ranking(dir, &ranking)?;
+    let survival = survival(&rows, settings)?;
     let combinations = combinations(&study, &ranking);
     let mut modulated = Vec::new();
     for &lp in &study.modulator {
@@ -337,6 +451,7 @@ fn one_mode(
     deasim_plot::figures::study_figures(dir, plot)?;
     Ok(ModeResult {
         records,
+        survival,
         ranking,
         modulated,
         seconds,
@@ -419,6 +534,7 @@ fn mode_summary(s: &mut String, preload: Preload, m: &ModeResult) {
         "\nParameter to fix first — the most influential one, whose score spreads most across its values (`parameter_influence.csv`): ours **{most}**, the paper's **prestretch**{}. (The comprehensive radar, Fig. 11, compares the parameters' best values instead; it puts **{first}** first.)\n",
         if most == "prestretch" { " (agrees)" } else { " (differs)" }
     );
+    survival_summary(s, preload, ranking, &m.survival);
     let _ = writeln!(
         s,
         "Top 10 parameter values (Fig. 10h; equal weights):\n\n```\n{}```\n",

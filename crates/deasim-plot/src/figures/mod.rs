@@ -9,6 +9,8 @@
 //!   `figures/PREFIX_*.csv`), its radars and comprehensive radar (the ranking files,
 //!   `parameter_influence.csv`) and the pre-stretch modulator
 //!   (`modulator/influence_by_prestretch.csv`): the paper's Figs. 2–11;
+//! - [`acceptability`]: each value's rank over uniformly drawn weights
+//!   (`rank_acceptability.csv`, `deasim rank --weight-samples`);
 //! - [`response`]: the frequency response (`frequency_response.csv` and `.json`);
 //! - [`statics`]: the static voltage–stretch curve of `deasim statics --curve`;
 //! - [`regime`]: the bifurcation diagram and the regime map (`bifurcation.csv`,
@@ -21,6 +23,7 @@
 //! folder ([`ResultKind`], [`result_kind`]) and [`plot_dir`], which redraws any of
 //! them.
 
+pub mod acceptability;
 pub mod fit;
 pub(crate) mod read;
 pub mod regime;
@@ -29,6 +32,7 @@ pub mod simulation;
 pub mod statics;
 pub mod study;
 
+pub use acceptability::acceptability_figure;
 pub use fit::fit_figure;
 pub use regime::{bifurcation_figure, regime_map_figure};
 pub use response::frequency_response_figure;

@@ -542,3 +542,23 @@ mod tests {
         }
     }
 }
+
+/// A row of `rank_acceptability.csv` (SMAA, `deasim rank --weight-samples`).
+#[derive(Debug, Deserialize)]
+pub(super) struct RankShare {
+    /// `parameter` (the value among its group's) or `global`.
+    pub scope: String,
+    /// The parameter group.
+    pub group: String,
+    /// The parameter value as the study wrote it.
+    pub value: String,
+    /// The rank, 1 for the best.
+    pub rank: usize,
+    /// The share of weight draws in which the value took that rank.
+    pub acceptability: f64,
+}
+
+/// `rank_acceptability.csv`.
+pub(super) fn read_rank_shares(path: &Path) -> Result<Vec<RankShare>> {
+    read_rows(path, &["scope", "group", "value", "rank", "acceptability"])
+}

@@ -317,6 +317,7 @@ fn design_figures(dir: &Path, index: &FigureIndex, opts: &PlotOptions) -> Result
 }
 
 /// Radars and the comprehensive radar of a ranking folder (`deasim rank --plot`),
+/// and the rank distribution over drawn weights if it has `rank_acceptability.csv`,
 /// with a `figures/index.json` so that `deasim plot` redraws them.
 pub fn ranking_figures(dir: &Path, name: &str, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
     let index = FigureIndex {
@@ -326,7 +327,10 @@ pub fn ranking_figures(dir: &Path, name: &str, opts: &PlotOptions) -> Result<Vec
     let fig = dir.join("figures");
     std::fs::create_dir_all(&fig).map_err(io("cannot create", &fig))?;
     write_index(&fig, &index)?;
-    design_figures(dir, &index, opts)
+    let mut files = design_figures(dir, &index, opts)?;
+    // The acceptability analysis, if `rank` ran one.
+    files.extend(super::acceptability_figure(dir, name, opts)?);
+    Ok(files)
 }
 
 /// The figures of a study folder (`figures/index.json` and the ranking files).
@@ -340,6 +344,8 @@ pub fn study_figures(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
         files.extend(f.save(&fig.join(&g.prefix), opts.format)?);
     }
     files.extend(design_figures(dir, &index, opts)?);
+    // `deasim plot` on a `rank` folder with an acceptability analysis.
+    files.extend(super::acceptability_figure(dir, &index.study, opts)?);
     let modulator = dir.join("modulator/influence_by_prestretch.csv");
     if modulator.is_file() {
         files.extend(modulator_figure(&modulator, &fig, &index, opts)?);

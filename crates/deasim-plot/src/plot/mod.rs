@@ -1,5 +1,5 @@
 //! Figures: line charts (time responses, phase portraits, spectra), indicator bars,
-//! radar charts and tables, drawn with plotters into SVG (always) and PNG (on request).
+//! radar charts, stacked share bars and tables, drawn with plotters into SVG (always) and PNG (on request).
 //!
 //! A [`Figure`] is a grid of [`Panel`]s drawn on any plotters backend, so the SVG and
 //! the PNG of a figure come from the same drawing code. Text uses the DejaVu Sans font
@@ -8,12 +8,14 @@
 mod bars;
 mod lines;
 mod radar;
+mod stacked;
 mod table;
 pub mod text;
 
 pub use bars::Bars;
 pub use lines::{Lines, Mark, Series, Style};
 pub use radar::{Polygon, Radar};
+pub use stacked::{sequential, Stacked};
 pub use table::Table;
 
 use crate::error::io;
@@ -118,6 +120,8 @@ pub enum Panel {
     Radar(Radar),
     /// A table of text.
     Table(Table),
+    /// Horizontal bars of shares stacked by segment (a rank distribution).
+    Stacked(Stacked),
 }
 
 impl Panel {
@@ -127,6 +131,7 @@ impl Panel {
             Panel::Bars(p) => p.draw(area),
             Panel::Radar(p) => p.draw(area),
             Panel::Table(p) => p.draw(area),
+            Panel::Stacked(p) => p.draw(area),
         }
     }
 }
