@@ -211,7 +211,7 @@ fn survival_summary(s: &mut String, preload: Preload, ranking: &Ranking, v: &Sur
          larger Mp as better in Section 3.1 (overshoot \"effectively improving the overall driving \
          performance\") and as worse in Section 3.2.3 (\"a shorter settling time but a larger \
          overshoot\"); the last columns rank with Mp larger-is-better. \
-         (`deasim rank {mode}/cases.csv --weight-samples {SURVIVAL_SAMPLES} --seed 1 \
+         (`deasim rank OUT/{mode}/cases.csv --weight-samples {SURVIVAL_SAMPLES} --seed 1 \
          [--indicator-noise {SURVIVAL_NOISE}] [--directions Mp=max]`)\n",
         mode = preload.name()
     );

@@ -102,11 +102,26 @@ pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Resul
                 })
                 .collect(),
             segments,
-            x_label: "share of weight draws (in brackets: rank 1)".into(),
+            x_label: "share of weight draws".into(),
+            scale: 0,
         }));
     }
     if panels.is_empty() {
         return Ok(Vec::new());
+    }
+    // One colour per rank across the panels.
+    let scale = panels
+        .iter()
+        .map(|p| match p {
+            Panel::Stacked(s) => s.segments.len(),
+            _ => 0,
+        })
+        .max()
+        .unwrap_or(1);
+    for p in &mut panels {
+        if let Panel::Stacked(s) = p {
+            s.scale = scale;
+        }
     }
     let samples = info
         .as_ref()
@@ -117,8 +132,8 @@ pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Resul
         .and_then(|j| j.get("indicator_noise"))
         .and_then(|v| v.as_f64());
     let how = match (samples, noise) {
-        (Some(n), Some(s)) => format!(" ({n} weight draws, indicator noise σ = {s})"),
-        (Some(n), None) => format!(" ({n} weight draws)"),
+        (Some(n), Some(s)) => format!("{n} weight draws, indicator noise σ = {s}; "),
+        (Some(n), None) => format!("{n} weight draws; "),
         _ => String::new(),
     };
     let bars = groups
@@ -128,7 +143,9 @@ pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Resul
         .unwrap_or(1);
     let cols = if panels.len() > 1 { 2 } else { 1 };
     let mut f = Figure::grid(
-        &format!("Rank over uniformly drawn weights{how} — {name}"),
+        &format!(
+            "Rank of each value over uniformly drawn weights ({how}in brackets: P(first)) — {name}"
+        ),
         panels,
         cols,
     );

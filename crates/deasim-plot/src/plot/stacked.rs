@@ -21,6 +21,9 @@ pub struct Stacked {
     pub segments: Vec<String>,
     /// Label of the share axis.
     pub x_label: String,
+    /// Length of the colour scale the segments take their colours from (0: as many
+    /// as segments), so that panels with fewer segments colour rank r as the others.
+    pub scale: usize,
 }
 
 /// Colour of segment `i` of `n`: a sequential scale (viridis) from dark (the first,
@@ -54,6 +57,7 @@ impl Stacked {
             .map_err(err)?;
         let (w, h) = body.dim_in_pixel();
         let n = self.segments.len().max(1);
+        let scale = self.scale.max(n);
         let k = self.categories.len().max(1);
         let tick_size = pt_size(TICK_PT, pw);
         let label_size = pt_size(9.0, pw);
@@ -92,7 +96,11 @@ impl Stacked {
             .x_labels(5)
             .x_label_formatter(&|v| tick(*v))
             .x_desc(&self.x_label)
-            .axis_desc_style(font(label_size))
+            .axis_desc_style(font(super::fit(
+                &self.x_label,
+                label_size,
+                f64::from(w) - label_w - 40.0,
+            )))
             .label_style(font(tick_size))
             .light_line_style(RGBColor(240, 240, 240))
             .bold_line_style(RGBColor(220, 220, 220))
@@ -111,7 +119,7 @@ impl Stacked {
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
                         [(x0, y - 0.36), (x1, y + 0.36)],
-                        sequential(j, n).filled(),
+                        sequential(j, scale).filled(),
                     )))
                     .map_err(err)?;
                 x0 = x1;
@@ -145,7 +153,7 @@ impl Stacked {
             legend_area
                 .draw(&Rectangle::new(
                     [(x, y - s / 2), (x + s, y + s / 2)],
-                    sequential(j, n).filled(),
+                    sequential(j, scale).filled(),
                 ))
                 .map_err(err)?;
             legend_area
