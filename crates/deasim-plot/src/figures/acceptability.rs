@@ -17,6 +17,9 @@ pub const MAX_BARS: usize = 12;
 /// Most ranks named one by one: past them, the remaining ranks are one segment.
 pub const MAX_RANKS: usize = 6;
 
+/// A value and its shares by rank (rank 1 first).
+type ValueRanks = (String, Vec<f64>);
+
 /// Draws `figures/acceptability.{svg,png}` of the acceptability files in `dir` (the
 /// title names `name`); nothing if `dir` has no `rank_acceptability.csv`.
 pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
@@ -27,7 +30,7 @@ pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Resul
     let shares = read_rank_shares(&csv_path)?;
     let info = read_json(&dir.join("acceptability.json")).ok();
     // Per group (order of first appearance), per value (file order), the shares by rank.
-    let mut groups: Vec<(String, Vec<(String, Vec<f64>)>)> = Vec::new();
+    let mut groups: Vec<(String, Vec<ValueRanks>)> = Vec::new();
     for r in shares.iter().filter(|r| r.scope == "parameter") {
         let g = match groups.iter().position(|g| g.0 == r.group) {
             Some(i) => i,
