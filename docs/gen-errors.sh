@@ -133,6 +133,11 @@ run rank full/something --weights Q=1
 run rank full/something --weights As=-1
 run rank full/something --weights Mp=inf
 run rank full/something --directions As=up
+run rank full/something --weight-samples 0
+run rank full/something --indicator-noise -0.1
+run rank full/something --weight-bounds As=0.5..0.2
+run rank full/something --weight-bounds Ass=0.1..0.2
+run rank full/something --weight-bounds As=0.6..,Mp=0.6..
 "$D" study voltage-study.toml --shard 1/2 --out shard1 --quiet >/dev/null 2>&1
 "$D" study voltage-study.toml --shard 1/3 --out other1 --quiet >/dev/null 2>&1
 run study voltage-study.toml --shard 4/3 --out s4
