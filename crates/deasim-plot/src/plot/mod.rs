@@ -1,5 +1,5 @@
 //! Figures: line charts (time responses, phase portraits, spectra), indicator bars,
-//! radar charts and tables, drawn with plotters into SVG (always) and PNG (on request).
+//! radar charts, stacked share bars and tables, drawn with plotters into SVG (always) and PNG (on request).
 //!
 //! A [`Figure`] is a grid of [`Panel`]s drawn on any plotters backend, so the SVG and
 //! the PNG of a figure come from the same drawing code. Text uses the DejaVu Sans font
@@ -9,6 +9,7 @@ mod bars;
 mod indices;
 mod lines;
 mod radar;
+mod stacked;
 mod table;
 pub mod text;
 
@@ -16,6 +17,7 @@ pub use bars::Bars;
 pub use indices::{IndexKind, Indices};
 pub use lines::{Lines, Mark, Series, Style};
 pub use radar::{Polygon, Radar};
+pub use stacked::{sequential, Stacked};
 pub use table::Table;
 
 use crate::error::io;
@@ -122,6 +124,8 @@ pub enum Panel {
     Table(Table),
     /// Sensitivity indices per factor.
     Indices(Indices),
+    /// Horizontal bars of shares stacked by segment (a rank distribution).
+    Stacked(Stacked),
 }
 
 impl Panel {
@@ -132,6 +136,7 @@ impl Panel {
             Panel::Radar(p) => p.draw(area),
             Panel::Table(p) => p.draw(area),
             Panel::Indices(p) => p.draw(area),
+            Panel::Stacked(p) => p.draw(area),
         }
     }
 }
