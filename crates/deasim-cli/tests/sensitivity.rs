@@ -237,3 +237,21 @@ fn what_cannot_be_sampled_is_refused_with_the_place_and_the_fix() {
     assert!(stderr(&o).contains("varies voltage"), "{}", stderr(&o));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_example_designs_plan_the_runs_their_comments_state() {
+    // Planned, not run: --max-cases 1 refuses the plan and says its size.
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    for (file, runs) in [("sensitivity.toml", 1792), ("screening.toml", 120)] {
+        let o = deasim(
+            &["study", file, "--max-cases", "1", "--out", "/nonexistent/x"],
+            &examples,
+        );
+        assert!(!o.status.success());
+        assert!(
+            stderr(&o).contains(&format!("plans {runs}")),
+            "{file}: {}",
+            stderr(&o)
+        );
+    }
+}

@@ -195,7 +195,71 @@ fn comparison(studies: &[ReportStudy]) -> Result<Markup> {
 
 /// One study's section: its name, resolved baseline, ranking tables and figures.
 /// Returns the section and its number of figures.
+/// The section of a sensitivity study (`sensitivity.csv`, `figures/sensitivity.svg`):
+/// its design, its indices as a table and its figure.
+fn sensitivity_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
+    let study = crate::figures::read::read_json(&s.dir.join("study.json"))?;
+    let name = study
+        .get("name")
+        .and_then(Value::as_str)
+        .unwrap_or_default();
+    let design = study
+        .get("sampling")
+        .map(|d| {
+            let n = |k: &str| d.get(k).and_then(Value::as_u64);
+            let factors: Vec<String> = d
+                .get("factors")
+                .and_then(Value::as_array)
+                .map(|f| {
+                    f.iter()
+                        .filter_map(|x| x.get("key").and_then(Value::as_str).map(str::to_string))
+                        .collect()
+                })
+                .unwrap_or_default();
+            match d.get("method").and_then(Value::as_str) {
+                Some("sobol") => format!(
+                    "Sobol' indices by Saltelli sampling: N = {} base samples over {} ({} runs), seed {}.",
+                    n("samples").unwrap_or(0),
+                    factors.join(", "),
+                    study.get("cases").and_then(Value::as_array).map_or(0, Vec::len),
+                    n("seed").unwrap_or(0)
+                ),
+                _ => format!(
+                    "Morris elementary effects: r = {} trajectories on a {}-level grid over {} ({} runs), seed {}.",
+                    n("trajectories").unwrap_or(0),
+                    n("levels").unwrap_or(0),
+                    factors.join(", "),
+                    study.get("cases").and_then(Value::as_array).map_or(0, Vec::len),
+                    n("seed").unwrap_or(0)
+                ),
+            }
+        })
+        .unwrap_or_default();
+    let table = csv_table(&s.dir.join("sensitivity.csv"), 1000)?;
+    let svg = s.dir.join("figures/sensitivity.svg");
+    let figure = svg.is_file().then(|| inline_svg(&svg)).transpose()?;
+    let markup = html! {
+        section id={ "study" (i) } {
+            h2 { (s.heading) } "\n"
+            p { (name) } "\n"
+            p { (design) " Failed, chaotic and (for Ts) unsettled runs are left out, never imputed: samples_used / effects_used say what each row rests on." } "\n"
+            @if let Some(svg) = &figure {
+                figure.plot id={ "s" (i) "-sensitivity" } {
+                    (svg)
+                    figcaption { "Global sensitivity of every output (sensitivity.csv)." }
+                } "\n"
+            }
+            h3 { "Indices (sensitivity.csv)" } "\n"
+            (table)
+        } "\n"
+    };
+    Ok((markup, usize::from(figure.is_some())))
+}
+
 fn study_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
+    if s.dir.join("sensitivity.csv").is_file() && !s.dir.join("figures/index.json").is_file() {
+        return sensitivity_section(i, s);
+    }
     let index = read_index(&s.dir.join("figures"))?;
     let rank = s.dir.join("ranking.csv");
     let ranking = rank.is_file().then(|| csv_table(&rank, 10)).transpose()?;

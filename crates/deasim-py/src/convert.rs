@@ -140,6 +140,16 @@ pub fn toml_text(value: &Value, what: &str) -> PyResult<String> {
     let Some(toml::Value::Table(table)) = convert(value) else {
         return Err(invalid(what, &value.to_string(), "expected a dict"));
     };
+    // A dict inside a section (a sensitivity range, `"vary": {"length": {"min": …}}`)
+    // is written inline, in place: as a `[vary.length]` section after the others it
+    // would move, and the order of `[vary]` is the order of a sensitivity design.
+    let nested = table.values().any(|v| match v {
+        toml::Value::Table(t) => t.values().any(|x| matches!(x, toml::Value::Table(_))),
+        _ => false,
+    });
+    if nested {
+        return Ok(sections_with_inline_tables(&table));
+    }
     toml::to_string(&table).map_err(|e| {
         invalid(
             what,
@@ -147,6 +157,53 @@ pub fn toml_text(value: &Value, what: &str) -> PyResult<String> {
             &format!("cannot be written as TOML ({e})"),
         )
     })
+}
+
+/// A key as TOML writes it: bare when it can be, else quoted.
+fn toml_key(k: &str) -> String {
+    if !k.is_empty()
+        && k.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        k.to_string()
+    } else {
+        toml::Value::String(k.to_string()).to_string()
+    }
+}
+
+/// A value as an inline TOML value (tables as `{ k = v, … }`, in their order).
+fn inline(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Table(t) => {
+            let items: Vec<String> = t
+                .iter()
+                .map(|(k, x)| format!("{} = {}", toml_key(k), inline(x)))
+                .collect();
+            format!("{{ {} }}", items.join(", "))
+        }
+        toml::Value::Array(a) => {
+            format!("[{}]", a.iter().map(inline).collect::<Vec<_>>().join(", "))
+        }
+        scalar => scalar.to_string(),
+    }
+}
+
+/// A table as TOML text: its plain keys, then one `[section]` per table, each key of
+/// a section in its order with tables inline.
+fn sections_with_inline_tables(table: &toml::Table) -> String {
+    let mut text = String::new();
+    for (k, v) in table.iter().filter(|(_, v)| !v.is_table()) {
+        text.push_str(&format!("{} = {}\n", toml_key(k), inline(v)));
+    }
+    for (k, v) in table {
+        if let toml::Value::Table(t) = v {
+            text.push_str(&format!("[{}]\n", toml_key(k)));
+            for (k2, v2) in t {
+                text.push_str(&format!("{} = {}\n", toml_key(k2), inline(v2)));
+            }
+        }
+    }
+    text
 }
 
 /// The message of an error in the TOML text written for a dict named `what`: the

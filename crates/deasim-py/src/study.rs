@@ -10,10 +10,12 @@
 
 use crate::convert::{self, to_python};
 use crate::errors::{self, invalid};
+use deasim::sensitivity::Sampling;
 use deasim::study::{self, PlannedCase, Study};
 use deasim_study::cases::{self, CaseRecord};
 use deasim_study::folder::{sha256_hex, IfExists, ResultDir};
 use deasim_study::run::{begin_run, BegunRun, Progress, RunSettings, Start};
+use deasim_study::study_file::SamplingEntry;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyString};
 use serde::{Deserialize, Serialize};
@@ -255,6 +257,7 @@ impl PlannedStudy {
             name: self.study.name.clone(),
             records: out,
             folder: None,
+            sampling: self.study.sampling.clone(),
         })
     }
 
@@ -274,6 +277,7 @@ impl PlannedStudy {
             name: self.study.name.clone(),
             records,
             folder: None,
+            sampling: self.study.sampling.clone(),
         })
     }
 
@@ -308,6 +312,7 @@ impl PlannedStudy {
             .map_err(errors::study)?;
         Ok(StudyFolder {
             name: self.study.name.clone(),
+            sampling: self.study.sampling.clone(),
             dir: out,
             state: Mutex::new(Some((begun, rd))),
         })
@@ -383,6 +388,7 @@ fn parse_record(text: &str) -> PyResult<CaseRecord> {
 #[pyclass(frozen, module = "deasim._core")]
 pub struct StudyFolder {
     name: String,
+    sampling: Option<Sampling>,
     dir: PathBuf,
     state: Mutex<Option<(BegunRun, ResultDir)>>,
 }
@@ -494,6 +500,7 @@ impl StudyFolder {
                 name: self.name.clone(),
                 records: run.records,
                 folder: Some(self.dir.clone()),
+                sampling: self.sampling.clone(),
             }),
             (Err(deasim_study::Error::Stopped { saved, cases, dir }), why) => {
                 let text = format!(
@@ -521,6 +528,8 @@ pub struct StudyResult {
     name: String,
     records: Vec<CaseRecord>,
     folder: Option<PathBuf>,
+    /// The design of a sensitivity study.
+    sampling: Option<Sampling>,
 }
 
 #[pymethods]
@@ -554,14 +563,49 @@ impl StudyResult {
             .collect()
     }
 
-    /// A result again from its name, [`StudyResult::records_json`] and folder.
+    /// The design of a sensitivity study as the JSON of `study.json`'s `sampling`
+    /// (None for the other kinds), for pickling.
+    fn sampling_json(&self) -> PyResult<Option<String>> {
+        self.sampling
+            .as_ref()
+            .map(|s| {
+                serde_json::to_string(&SamplingEntry::new(s))
+                    .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+            })
+            .transpose()
+    }
+
+    /// The bytes of `sensitivity.csv` of a sensitivity study (`[vary] mode = "sobol"`
+    /// or `"morris"`), computed from the records as `deasim study` does; None for the
+    /// other kinds.
+    fn sensitivity_csv<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyBytes>>> {
+        let Some(sampling) = &self.sampling else {
+            return Ok(None);
+        };
+        let a = py
+            .detach(|| deasim_study::sensitivity_files::sensitivity(sampling, &self.records))
+            .map_err(errors::study)?;
+        Ok(Some(PyBytes::new(py, &a.csv)))
+    }
+
+    /// A result again from its name, [`StudyResult::records_json`], folder and
+    /// [`StudyResult::sampling_json`].
     #[staticmethod]
-    #[pyo3(signature = (name, records, folder = None))]
+    #[pyo3(signature = (name, records, folder = None, sampling = None))]
     fn restore(
         name: String,
         records: Vec<String>,
         folder: Option<PathBuf>,
+        sampling: Option<String>,
     ) -> PyResult<StudyResult> {
+        let sampling = sampling
+            .map(|t| {
+                serde_json::from_str::<SamplingEntry>(&t)
+                    .map_err(|e| e.to_string())
+                    .and_then(|e| e.sampling())
+                    .map_err(|e| invalid("sampling", &t, &e))
+            })
+            .transpose()?;
         let mut records: Vec<CaseRecord> = records
             .iter()
             .map(|t| parse_record(t))
@@ -571,6 +615,7 @@ impl StudyResult {
             name,
             records,
             folder,
+            sampling,
         })
     }
 
@@ -676,14 +721,24 @@ pub fn read_study(py: Python<'_>, folder: PathBuf) -> PyResult<StudyResult> {
     let records = py
         .detach(|| cases::read_cases(&folder.join("cases.csv")))
         .map_err(errors::study)?;
-    let name = std::fs::read(folder.join(deasim_study::study_file::STUDY_FILE))
+    let file = std::fs::read(folder.join(deasim_study::study_file::STUDY_FILE))
         .ok()
-        .and_then(|b| serde_json::from_slice::<deasim_study::study_file::StudyFile>(&b).ok())
+        .and_then(|b| serde_json::from_slice::<deasim_study::study_file::StudyFile>(&b).ok());
+    let sampling = match file.as_ref().and_then(|f| f.sampling.as_ref()) {
+        Some(entry) => Some(
+            entry
+                .sampling()
+                .map_err(|e| invalid("study.json", &folder.display().to_string(), &e))?,
+        ),
+        None => None,
+    };
+    let name = file
         .map(|f| f.name)
         .unwrap_or_else(|| folder.display().to_string());
     Ok(StudyResult {
         name,
         records,
         folder: Some(folder),
+        sampling,
     })
 }

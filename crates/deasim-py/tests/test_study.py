@@ -182,3 +182,56 @@ def test_bad_thread_counts_are_deasim_errors(threads):
         deasim.run_study(SMALL, threads=threads)
     with pytest.raises(deasim.DeasimError, match="threads"):
         deasim.simulate_many([{"duration": 0.01}], threads=threads)
+
+
+SOBOL = {
+    "name": "sobol",
+    "baseline": {"duration": "0.05s"},
+    "vary": {
+        "mode": "sobol",
+        "samples": 8,
+        "seed": 2,
+        "voltage": {"min": "1kV", "max": "8kV"},
+        "prestretch": {"min": 1.2, "max": 2.0},
+        "material": ["VHB4910", "PDMS-SC2"],
+    },
+}
+SOBOL_TOML = """name = "sobol"
+[baseline]
+duration = "0.05s"
+[vary]
+mode = "sobol"
+samples = 8
+seed = 2
+voltage = { min = "1kV", max = "8kV" }
+prestretch = { min = 1.2, max = 2.0 }
+material = ["VHB4910", "PDMS-SC2"]
+"""
+
+
+def test_sensitivity_is_the_cli_sensitivity_csv(cli, tmp_path):
+    import math
+    import pickle
+
+    path = tmp_path / "sobol.toml"
+    path.write_text(SOBOL_TOML)
+    cli("study", path, "--quiet", "--out", tmp_path / "cli")
+    expected = (tmp_path / "cli" / "sensitivity.csv").read_text()
+    want = list(csv.DictReader(io.StringIO(expected)))
+    # In memory, from a dict; into a folder; read back; unpickled: the same rows.
+    mem = deasim.run_study(SOBOL)
+    folder = deasim.run_study(SOBOL, out=tmp_path / "py")
+    assert (tmp_path / "py" / "sensitivity.csv").read_text() == expected
+    for st in (mem, folder, deasim.read_study(tmp_path / "cli"), pickle.loads(pickle.dumps(mem))):
+        rows = st.sensitivity()
+        assert len(rows) == len(want) == 8 * 3
+        for got, w in zip(rows, want):
+            assert got["indicator"] == w["indicator"] and got["parameter"] == w["parameter"]
+            for k in ("S1", "ST", "S1_conf", "ST_conf"):
+                if w[k] == "":
+                    assert math.isnan(got[k])
+                else:
+                    assert got[k] == float(w[k])
+            assert got["samples"] == 8
+    # Another kind of study has none.
+    assert deasim.run_study(SMALL).sensitivity() is None

@@ -84,6 +84,26 @@ pub struct SensitivityFiles {
     pub rows: Vec<SensitivityRow>,
 }
 
+/// The analysis of a sensitivity study ([`sensitivity`]): its rows and the bytes of
+/// its files.
+#[derive(Debug, Clone)]
+pub struct Sensitivity {
+    /// The bytes of `sensitivity.csv`.
+    pub csv: Vec<u8>,
+    /// The bytes of `sensitivity_second_order.csv` (a Sobol' design with second-order
+    /// runs).
+    pub second_order_csv: Option<Vec<u8>>,
+    /// The cases left out, by reason.
+    pub dropped: Dropped,
+    /// The runs of the design.
+    pub runs: usize,
+    /// What `samples_used` and `effects_used` count of: N base samples (Sobol') or
+    /// r trajectories (Morris).
+    pub base: usize,
+    /// The rows of `sensitivity.csv`.
+    pub rows: Vec<SensitivityRow>,
+}
+
 /// One row of `sensitivity.csv`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SensitivityRow {
@@ -173,12 +193,34 @@ fn cell(x: f64) -> String {
 /// design `sampling`, by id) and writes `sensitivity.csv` (and
 /// `sensitivity_second_order.csv`) into `dir`.
 ///
-/// Errors: records that are not the design's runs (a count or id mismatch), I/O.
+/// Errors: those of [`sensitivity`], I/O.
 pub fn write_sensitivity_files(
     dir: &Path,
     sampling: &Sampling,
     records: &[CaseRecord],
 ) -> Result<SensitivityFiles> {
+    let a = sensitivity(sampling, records)?;
+    let mut files = vec![dir.join(SENSITIVITY_FILE)];
+    write_atomic(&files[0], &a.csv)?;
+    if let Some(second) = &a.second_order_csv {
+        files.push(dir.join(SECOND_ORDER_FILE));
+        write_atomic(&files[1], second)?;
+    }
+    Ok(SensitivityFiles {
+        files,
+        dropped: a.dropped,
+        runs: a.runs,
+        base: a.base,
+        rows: a.rows,
+    })
+}
+
+/// Estimates the indices of every output of `records` (the cases of a study of
+/// design `sampling`, by id): the rows and bytes of the files, written by no one
+/// (the Python package returns them).
+///
+/// Errors: records that are not the design's runs (a count or id mismatch).
+pub fn sensitivity(sampling: &Sampling, records: &[CaseRecord]) -> Result<Sensitivity> {
     let design = sampling.design()?;
     let runs = design.points.len();
     if records.len() != runs || records.iter().enumerate().any(|(i, r)| r.case_id != i) {
@@ -277,14 +319,9 @@ pub fn write_sensitivity_files(
             }
         }
     }
-    let mut files = vec![dir.join(SENSITIVITY_FILE)];
-    write_atomic(&files[0], table.as_bytes())?;
-    if !second.is_empty() {
-        files.push(dir.join(SECOND_ORDER_FILE));
-        write_atomic(&files[1], second.as_bytes())?;
-    }
-    Ok(SensitivityFiles {
-        files,
+    Ok(Sensitivity {
+        csv: table.into_bytes(),
+        second_order_csv: (!second.is_empty()).then(|| second.into_bytes()),
         dropped: dropped(records),
         runs,
         base: match sampling.method {

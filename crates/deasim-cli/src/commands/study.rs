@@ -355,7 +355,9 @@ pub fn print_sensitivity(files: &SensitivityFiles) {
                     format!("{} ({})", fmt(total.value, 0), fmt(first.value, 0))
                 }
                 SensitivityRow::Morris { effect, .. } => {
-                    if effect.mu_star.is_finite() {
+                    if effect.mu_star == 0.0 {
+                        "0".into()
+                    } else if effect.mu_star.is_finite() {
                         format!("{:.3e}", effect.mu_star)
                     } else {
                         "—".into()

@@ -156,7 +156,7 @@ fn read_rows<T: DeserializeOwned>(path: &Path, columns: &[&str]) -> Result<Vec<T
 }
 
 /// A JSON file written by a run.
-pub(super) fn read_json(path: &Path) -> Result<Value> {
+pub(crate) fn read_json(path: &Path) -> Result<Value> {
     let t = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES).map_err(|source| {
         Error::Unreadable {
             path: path.to_path_buf(),

@@ -22,6 +22,9 @@ the paper's half-dimensions L0 and H0; ``voltage`` V0 is the one-eighth-model vo
 
 from __future__ import annotations
 
+import csv
+import io
+import math
 import os
 import warnings as _warnings
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
@@ -467,11 +470,42 @@ class Study:
         """
         return self.ranking(weights, directions, modulator)["ranking"]
 
+    def sensitivity(self) -> Optional[List[Dict[str, Any]]]:
+        """The Sobol' indices or Morris statistics of a sensitivity study
+        (``[vary] mode = "sobol"`` or ``"morris"``): the rows of its sensitivity.csv,
+        computed from the cases as ``deasim study`` computes them — ``indicator``,
+        ``parameter``, then ``S1``, ``S1_conf``, ``ST``, ``ST_conf``, ``samples_used``,
+        ``samples`` (Sobol') or ``mu``, ``mu_star``, ``sigma``, ``mu_star_conf``,
+        ``effects_used``, ``trajectories`` (Morris); an undefined index (an output that
+        does not vary) is NaN. None for the other kinds of study."""
+        data = self._core.sensitivity_csv()
+        if data is None:
+            return None
+        rows = []
+        for row in csv.DictReader(io.StringIO(data.decode())):
+            out: Dict[str, Any] = {}
+            for k, v in row.items():
+                if k in ("indicator", "parameter"):
+                    out[k] = v
+                elif k in ("samples_used", "samples", "effects_used", "trajectories"):
+                    out[k] = int(v)
+                else:
+                    out[k] = float(v) if v else math.nan
+            rows.append(out)
+        return rows
+
     def __getstate__(self) -> Dict[str, Any]:
-        return {"name": self.name, "records": self._core.records_json(), "folder": self._core.folder}
+        return {
+            "name": self.name,
+            "records": self._core.records_json(),
+            "folder": self._core.folder,
+            "sampling": self._core.sampling_json(),
+        }
 
     def __setstate__(self, state: Dict[str, Any]) -> None:
-        self._core = _core.StudyResult.restore(state["name"], state["records"], state["folder"])
+        self._core = _core.StudyResult.restore(
+            state["name"], state["records"], state["folder"], state.get("sampling")
+        )
         self._cases = None
 
     def __repr__(self) -> str:
