@@ -14,6 +14,9 @@ printf 'model = "gent"\ndensity = 960\nrelative_permittivity = 4.7\n' > model-ma
 printf '[vary]\nmode = "oat"\nvoltag = ["1kV"]\n' > typo-study.toml
 printf '[vary]\nmode = "random"\nvoltage = ["1kV"]\n' > mode-study.toml
 printf '[vary]\nmode = "oat"\n' > empty-study.toml
+printf '[vary]\nmode = "sobol"\nsamples = 100\nvoltage = { min = "1kV", max = "8kV" }\n' > samples-study.toml
+printf '[vary]\nmode = "sobol"\nsamples = 8\nmaterial = { min = 1, max = 2 }\n' > range-study.toml
+printf '[vary]\nmode = "sobol"\nsamples = 8\nprestretch = { min = 0.5, max = 2.0 }\n' > end-study.toml
 printf '[varry]\nvoltage = ["1kV"]\n' > top-study.toml
 printf 'case_id,group\nx,y\n' > bad-cases.csv
 printf 'model = "neo-hookean"\nshear_modulus = 2e4\ndensity = 960\nrelative_permittivity = 4.7\n[[maxwell]]\nmodel = "neo-hookean"\nshear_modulus = 4e4\n' > tau-material.toml
@@ -100,6 +103,9 @@ run statics --material missing.toml
 run study typo-study.toml
 run study mode-study.toml
 run study empty-study.toml
+run study samples-study.toml
+run study range-study.toml
+run study end-study.toml
 run study top-study.toml
 run study paper --preload held
 run study paper --out full

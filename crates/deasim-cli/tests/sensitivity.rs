@@ -255,3 +255,30 @@ fn the_example_designs_plan_the_runs_their_comments_state() {
         );
     }
 }
+
+#[test]
+fn second_order_indices_come_in_their_own_file() {
+    let dir = scratch("sa-second");
+    let text = SOBOL.replace("samples = 8", "samples = 8\nsecond_order = true");
+    let out = study(&dir, "s.toml", &text, "s", &[]);
+    // N (2D + 2) runs.
+    assert!(out.contains("64 cases"), "{out}");
+    let csv = read(&dir, "s/sensitivity_second_order.csv");
+    let r = rows(&csv);
+    assert!(csv.starts_with("indicator,parameter_i,parameter_k,S2,S2_conf,samples_used\n"));
+    // D (D − 1) / 2 pairs per output, i < k in factor order.
+    assert_eq!(r.len(), 8 * 3);
+    let pairs: Vec<(&str, &str)> = r[..3]
+        .iter()
+        .map(|x| (x["parameter_i"].as_str(), x["parameter_k"].as_str()))
+        .collect();
+    assert_eq!(
+        pairs,
+        [
+            ("voltage", "prestretch"),
+            ("voltage", "spectrum_window"),
+            ("prestretch", "spectrum_window")
+        ]
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -496,7 +496,16 @@ impl Study {
                     seed: count("seed", Some(DEFAULT_SEED))?,
                     factors,
                 };
-                sampling.validate().map_err(|e| err(e.to_string()))?;
+                sampling.validate().map_err(|e| {
+                    // The place of the setting it names (samples, levels, …), if written.
+                    let at = match &e {
+                        Error::InvalidValue { name, .. } if v.contains_key(name.as_str()) => {
+                            crate::input::locate(text, name)
+                        }
+                        _ => String::new(),
+                    };
+                    err(format!("{at}{e}"))
+                })?;
                 study.sampling = Some(sampling);
             }
         }
