@@ -174,6 +174,8 @@ struct Survival {
 const SURVIVAL_SAMPLES: usize = 10_000;
 /// Its relative indicator noise.
 const SURVIVAL_NOISE: f64 = 0.05;
+/// The share of weights for which a best value must rank first to be called robust.
+const SURVIVAL_MOST: f64 = 0.8;
 
 /// The survival analysis of `rows` ranked with `settings`.
 fn survival(rows: &[deasim::ranking::Row], settings: &DesignSettings) -> Result<Survival> {
@@ -264,7 +266,50 @@ fn survival_summary(s: &mut String, preload: Preload, ranking: &Ranking, v: &Sur
             if mp_best == b.label { "yes" } else { "no" }
         );
     }
-    let _ = writeln!(s);
+    // The verdict, by stated thresholds: robust = first for most weights, whichever
+    // way Mp is read; the rest say what they hinge on.
+    let (mut robust, mut weights, mut mp, mut noise) = (vec![], vec![], vec![], vec![]);
+    for b in &ranking.best_per_group {
+        let g = b.group.as_str();
+        let name = format!("{g} {}", b.label);
+        let p = p_of(&v.weights, g, b.id);
+        let stays = v
+            .mp_larger
+            .best_per_group
+            .iter()
+            .any(|x| x.group == g && x.label == b.label);
+        if p < SURVIVAL_MOST {
+            weights.push(format!("{name} ({p:.2})"));
+        }
+        if !stays {
+            mp.push(name.clone());
+        }
+        if p >= SURVIVAL_MOST && stays {
+            robust.push(name.clone());
+        }
+        if p_of(&v.noisy, g, b.id) < 0.5 {
+            noise.push(name);
+        }
+    }
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    let _ = writeln!(
+        s,
+        "\n**Verdict** (robust: first for at least {:.0} % of the weights and whichever way Mp is read): \
+         robust — {}; hinge on the weights — {}; hinge on Mp's direction — {}. \
+         With {} % indicator noise, first in less than half the draws: {}.\n",
+        SURVIVAL_MOST * 100.0,
+        list(&robust),
+        list(&weights),
+        list(&mp),
+        SURVIVAL_NOISE * 100.0,
+        list(&noise)
+    );
 }
 
 /// A combination of every parameter's best value, and its regime.
