@@ -84,7 +84,7 @@ pub struct SensitivityFiles {
     pub rows: Vec<SensitivityRow>,
 }
 
-/// The analysis of a sensitivity study ([`sensitivity`]): its rows and the bytes of
+/// The analysis of a sensitivity study ([`sensitivity()`]): its rows and the bytes of
 /// its files.
 #[derive(Debug, Clone)]
 pub struct Sensitivity {
@@ -193,7 +193,7 @@ fn cell(x: f64) -> String {
 /// design `sampling`, by id) and writes `sensitivity.csv` (and
 /// `sensitivity_second_order.csv`) into `dir`.
 ///
-/// Errors: those of [`sensitivity`], I/O.
+/// Errors: those of [`sensitivity()`], I/O.
 pub fn write_sensitivity_files(
     dir: &Path,
     sampling: &Sampling,
