@@ -52,7 +52,8 @@
 //! - [`dynamics`] (one trait over the three dynamic models, one dispatcher);
 //! - [`simulate`] (one run), [`response`] (frequency sweeps), [`bifurcation`]
 //!   (the regime over one or two keys: bifurcation diagrams, regime maps);
-//! - [`study`] (parameter studies).
+//! - [`study`] (parameter studies); [`optimize`] (a multi-objective design problem
+//!   over a study's baseline, solved by [`pareto`]).
 //!
 //! ## Features
 //! - `test-utils`: the solver test systems with known solutions
@@ -73,6 +74,7 @@ pub mod input;
 pub mod lyapunov;
 pub mod material;
 pub mod model;
+pub mod optimize;
 pub mod pareto;
 pub mod prestretch;
 pub mod ranking;

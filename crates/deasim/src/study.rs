@@ -63,7 +63,7 @@ const SAMPLING_SETTINGS: [&str; 5] = ["samples", "second_order", "seed", "trajec
 
 /// A sensitivity factor from its `[vary]` value: a list of levels, or a range
 /// `{ min, max, scale }` of a numeric key (ends with units, converted to SI).
-fn factor(
+pub(crate) fn factor(
     text: &str,
     written: &str,
     key: String,
