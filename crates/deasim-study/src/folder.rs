@@ -53,8 +53,11 @@ const TMP_PREFIX: &str = ".deasim-tmp-";
 /// Names deasim writes at the top of a result folder (files and folders): what
 /// `--force` may remove from a folder that has no manifest (an interrupted run, or one
 /// written by a deasim before manifests).
-const KNOWN: [&str; 27] = [
+const KNOWN: [&str; 30] = [
     "cases.csv",
+    "optimize.json",
+    "evaluations.csv",
+    "pareto.csv",
     "sensitivity.csv",
     "sensitivity_second_order.csv",
     "shard.json",

@@ -26,6 +26,8 @@
 //! - [`fit_files`]: the files of a material fit (`deasim fit`);
 //! - [`regime_files`]: the files of a bifurcation diagram and a regime map;
 //! - [`sensitivity_files`]: `sensitivity.csv` of a Sobol' or Morris study;
+//! - [`optimize_files`]: a design problem solved by NSGA-II generation by
+//!   generation, journaled and resumable (`deasim optimize`);
 //! - [`cells`]: how numbers are written in CSV cells.
 
 //!
@@ -78,6 +80,7 @@ pub mod fit_files;
 pub mod folder;
 pub mod journal;
 pub mod merge;
+pub mod optimize_files;
 pub mod ranking_files;
 pub mod records;
 pub mod regime_files;
