@@ -2,8 +2,8 @@
 //! module under [`crate::commands`].
 
 use crate::commands::{
-    bifurcation, fit, frequency_response, materials, merge, plot, prestress, rank, regime_map,
-    reproduce, simulate, statics, study,
+    bifurcation, fit, frequency_response, materials, merge, optimize, plot, prestress, rank,
+    regime_map, reproduce, simulate, statics, study,
 };
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -48,6 +48,9 @@ enum Command {
     RegimeMap(Box<regime_map::RegimeMapArgs>),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
     Study(Box<study::StudyArgs>),
+    /// Multi-objective design: the Pareto front of indicators over ranges of keys
+    /// (NSGA-II, journaled and resumable), under constraints.
+    Optimize(Box<optimize::OptimizeArgs>),
     /// Rank the cases of a study with the radar-chart design method.
     Rank(rank::RankArgs),
     /// Run the paper's whole study in both preload modes, rank it, and write the data
@@ -70,6 +73,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Bifurcation(args) => bifurcation::run(&args),
         Command::RegimeMap(args) => regime_map::run(&args),
         Command::Study(args) => study::run(&args),
+        Command::Optimize(args) => optimize::run(&args),
         Command::Rank(args) => rank::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Merge(args) => merge::run(&args),

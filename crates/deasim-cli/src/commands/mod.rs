@@ -5,6 +5,7 @@ pub mod fit;
 pub mod frequency_response;
 pub mod materials;
 pub mod merge;
+pub mod optimize;
 pub mod plot;
 pub mod prestress;
 pub mod rank;

@@ -15,6 +15,8 @@
 //!   `bifurcation_points.csv`, `regime_map.csv` and their JSON);
 //! - [`sensitivity`]: the Sobol' indices or Morris statistics of a sensitivity study
 //!   (`sensitivity.csv`);
+//! - [`pareto`]: the front of `deasim optimize` (`evaluations.csv`, `pareto.csv`,
+//!   `optimize.json`);
 //! - [`fit`]: a hyperelastic law fitted by `deasim fit` against its data
 //!   (`NAME.fit.csv`, `NAME.fit_curve.csv`);
 //! - `read` (private): the CSV and JSON readers they share.
@@ -24,6 +26,7 @@
 //! them.
 
 pub mod fit;
+pub mod pareto;
 pub(crate) mod read;
 pub mod regime;
 pub mod response;
@@ -33,6 +36,7 @@ pub mod statics;
 pub mod study;
 
 pub use fit::fit_figure;
+pub use pareto::pareto_figure;
 pub use regime::{bifurcation_figure, regime_map_figure};
 pub use response::frequency_response_figure;
 pub use sensitivity::sensitivity_figure;

@@ -1,0 +1,202 @@
+//! The figure of `deasim optimize --plot`, drawn from its folder
+//! ([`deasim_study::optimize_files`]): `figures/pareto`.
+//!
+//! - Two objectives: every evaluation with its objectives known (feasible ones grey,
+//!   infeasible ones pale), and the Pareto front (`pareto.csv`) highlighted and
+//!   joined in order of the first objective; axes in the objectives' natural sign
+//!   and units.
+//! - Three or more: the front in parallel coordinates, each objective scaled to
+//!   [0, 1] over the front (0 its smallest, 1 its largest value).
+//! - One: the objective of every evaluation against its case id, the best marked.
+
+use super::read::read_json;
+use crate::error::io;
+use crate::plot::{Figure, Format, Lines, Panel, Series, Style};
+use crate::Result;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The file stem of the figure, under `figures/`.
+pub const PARETO_FIGURE: &str = "pareto";
+
+/// An objective's axis label: `As = steady_amplitude, maximised` (with the unit).
+fn label(name: &str, sense: &str) -> String {
+    let (unit, symbol) = deasim::optimize::indicator(name).unwrap_or(("—", name));
+    let unit = if unit == "—" {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    };
+    let sense = if sense == "max" {
+        "maximised"
+    } else {
+        "minimised"
+    };
+    format!("{symbol} = {name}{unit}, {sense}")
+}
+
+/// The named columns of a CSV file as numbers (NaN for empty or text cells), and
+/// the text of column `text` when given.
+fn columns(
+    path: &Path,
+    names: &[String],
+    text: Option<&str>,
+) -> Result<(Vec<Vec<f64>>, Vec<String>)> {
+    let bad = |e: csv::Error| crate::Error::Csv {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let mut r = csv::Reader::from_path(path).map_err(bad)?;
+    let header = r.headers().map_err(bad)?.clone();
+    let find = |n: &str| {
+        header
+            .iter()
+            .position(|h| h == n)
+            .ok_or_else(|| crate::Error::MissingColumn {
+                path: path.to_path_buf(),
+                column: n.to_string(),
+            })
+    };
+    let at: Vec<usize> = names.iter().map(|n| find(n)).collect::<Result<_>>()?;
+    let t = text.map(find).transpose()?;
+    let mut cols = vec![Vec::new(); names.len()];
+    let mut texts = Vec::new();
+    for row in r.records() {
+        let row = row.map_err(bad)?;
+        for (c, &i) in cols.iter_mut().zip(&at) {
+            c.push(row.get(i).and_then(|s| s.parse().ok()).unwrap_or(f64::NAN));
+        }
+        if let Some(i) = t {
+            texts.push(row.get(i).unwrap_or_default().to_string());
+        }
+    }
+    Ok((cols, texts))
+}
+
+fn markers(label: &str, color: usize, x: Vec<f64>, y: Vec<f64>) -> Series {
+    Series {
+        label: label.into(),
+        color,
+        x,
+        y,
+        style: Style::Markers,
+    }
+}
+
+/// Draws `figures/pareto` of the optimisation in `dir` (see the module
+/// documentation).
+pub fn pareto_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
+    let info = read_json(&dir.join("optimize.json"))?;
+    let objectives: Vec<(String, String)> = info
+        .get("objectives")
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .map(|o| {
+                    let s = |k: &str| o.get(k).and_then(Value::as_str).unwrap_or("").to_string();
+                    (s("name"), s("sense"))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let names: Vec<String> = objectives.iter().map(|o| o.0.clone()).collect();
+    let (all, feasible) = columns(&dir.join("evaluations.csv"), &names, Some("feasible"))?;
+    let (front, _) = columns(&dir.join("pareto.csv"), &names, None)?;
+    let name = info.get("name").and_then(Value::as_str).unwrap_or("");
+    let evaluations = all.first().map_or(0, Vec::len);
+    let title = format!(
+        "optimize '{name}': {} Pareto-optimal of {evaluations} evaluations",
+        front.first().map_or(0, Vec::len)
+    );
+    let lines = match objectives.len() {
+        0 => Lines::default(),
+        1 => {
+            let x: Vec<f64> = (0..evaluations).map(|i| i as f64).collect();
+            Lines {
+                caption: "Objective of every evaluation".into(),
+                x_label: "evaluation (case id = generation × population + design)".into(),
+                y_label: label(&objectives[0].0, &objectives[0].1),
+                series: vec![markers("evaluations", 7, x, all[0].clone())],
+                ..Default::default()
+            }
+        }
+        2 => {
+            let pick = |want: bool| -> (Vec<f64>, Vec<f64>) {
+                (0..evaluations)
+                    .filter(|&i| (feasible[i] == "true") == want)
+                    .filter(|&i| all[0][i].is_finite() && all[1][i].is_finite())
+                    .map(|i| (all[0][i], all[1][i]))
+                    .unzip()
+            };
+            let (fx, fy) = pick(true);
+            let (ix, iy) = pick(false);
+            let mut order: Vec<usize> = (0..front[0].len()).collect();
+            order.sort_by(|&a, &b| front[0][a].total_cmp(&front[0][b]));
+            let px: Vec<f64> = order.iter().map(|&i| front[0][i]).collect();
+            let py: Vec<f64> = order.iter().map(|&i| front[1][i]).collect();
+            let mut series = Vec::new();
+            if !ix.is_empty() {
+                series.push(markers(&format!("infeasible ({})", ix.len()), 9, ix, iy));
+            }
+            series.push(markers(&format!("feasible ({})", fx.len()), 7, fx, fy));
+            series.push(Series {
+                label: format!("Pareto front ({})", px.len()),
+                color: 3,
+                x: px.clone(),
+                y: py.clone(),
+                style: Style::Solid,
+            });
+            series.push(markers("", 3, px, py));
+            Lines {
+                caption: "Every evaluation and the Pareto front".into(),
+                x_label: label(&objectives[0].0, &objectives[0].1),
+                y_label: label(&objectives[1].0, &objectives[1].1),
+                series,
+                ..Default::default()
+            }
+        }
+        m => {
+            let scaled: Vec<Vec<f64>> = front
+                .iter()
+                .map(|c| {
+                    let (lo, hi) = c
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                            (a.min(*v), b.max(*v))
+                        });
+                    c.iter()
+                        .map(|v| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 })
+                        .collect()
+                })
+                .collect();
+            let series = (0..front[0].len())
+                .map(|d| Series {
+                    label: String::new(),
+                    color: d % 10,
+                    x: (0..m).map(|k| k as f64).collect(),
+                    y: scaled.iter().map(|c| c[d]).collect(),
+                    style: Style::Solid,
+                })
+                .collect();
+            let axes: Vec<String> = objectives
+                .iter()
+                .enumerate()
+                .map(|(k, (n, s))| {
+                    let symbol = deasim::optimize::indicator(n).map_or(n.as_str(), |u| u.1);
+                    format!("{k}: {symbol} ({s})")
+                })
+                .collect();
+            Lines {
+                caption: "The Pareto front in parallel coordinates".into(),
+                x_label: format!("objective  {}", axes.join(", ")),
+                y_label: "scaled over the front (0: smallest, 1: largest)".into(),
+                series,
+                x_range: Some((0.0, (m - 1) as f64)),
+                ..Default::default()
+            }
+        }
+    };
+    let figures = dir.join("figures");
+    std::fs::create_dir_all(&figures).map_err(io("cannot create", &figures))?;
+    Figure::single(&title, Panel::Lines(lines)).save(&figures.join(PARETO_FIGURE), format)
+}
