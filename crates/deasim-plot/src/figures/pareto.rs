@@ -146,14 +146,61 @@ pub fn pareto_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
                 y: py.clone(),
                 style: Style::Solid,
             });
-            series.push(markers("", 3, px, py));
-            Lines {
+            series.push(markers("", 3, px.clone(), py.clone()));
+            // The front zoomed: its box with a margin, and the evaluations inside.
+            let span = |v: &[f64]| {
+                let (lo, hi) = v
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                        (a.min(*x), b.max(*x))
+                    });
+                let m = if hi > lo {
+                    0.15 * (hi - lo)
+                } else {
+                    0.01 * lo.abs().max(1e-12)
+                };
+                (lo - m, hi + m)
+            };
+            let ((x0, x1), (y0, y1)) = (span(&px), span(&py));
+            let inside = |x: f64, y: f64| (x0..=x1).contains(&x) && (y0..=y1).contains(&y);
+            let mut zoom: Vec<Series> = series
+                .iter()
+                .map(|s| {
+                    let (x, y): (Vec<f64>, Vec<f64>) =
+                        s.x.iter()
+                            .zip(&s.y)
+                            .filter(|(x, y)| {
+                                s.style != Style::Markers || s.color == 3 || inside(**x, **y)
+                            })
+                            .map(|(x, y)| (*x, *y))
+                            .unzip();
+                    Series { x, y, ..s.clone() }
+                })
+                .filter(|s| !s.x.is_empty())
+                .collect();
+            for s in &mut zoom {
+                if s.color != 3 {
+                    s.label = format!("{} in view", s.label.split(' ').next().unwrap_or(""));
+                }
+            }
+            let whole = Lines {
                 caption: "Every evaluation and the Pareto front".into(),
                 x_label: label(&objectives[0].0, &objectives[0].1),
                 y_label: label(&objectives[1].0, &objectives[1].1),
                 series,
                 ..Default::default()
-            }
+            };
+            let zoomed = Lines {
+                caption: "The front, zoomed to its range".into(),
+                x_range: Some((x0, x1)),
+                series: zoom,
+                ..whole.clone()
+            };
+            let figures = dir.join("figures");
+            std::fs::create_dir_all(&figures).map_err(io("cannot create", &figures))?;
+            let mut f = Figure::grid(&title, vec![Panel::Lines(whole), Panel::Lines(zoomed)], 2);
+            f.panel_size = (760, 560);
+            return f.save(&figures.join(PARETO_FIGURE), format);
         }
         m => {
             let scaled: Vec<Vec<f64>> = front
