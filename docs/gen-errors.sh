@@ -27,6 +27,11 @@ printf 'name = "s"\n[vary]\nmode = "oat"\nvoltage = ["1kV", "5 kv"]\n' > badvalu
 printf 'name = "s"\n[vary]\nmode = "oat"\nvoltage = ["1kV", "3kV"]\n' > voltage-study.toml
 printf 'name = "huge"\n[vary]\nmode = "factorial"\nvoltage = [1e3,2e3,3e3,4e3,5e3,6e3,7e3,8e3,9e3,1e4]\nfrequency = [1,2,3,4,5,6,7,8,9,10]\nlength = [0.01,0.02,0.03,0.04,0.05,0.06,0.07,0.08,0.09,0.1]\nthickness = [1e-4,2e-4,3e-4,4e-4,5e-4,6e-4,7e-4,8e-4,9e-4,1e-3]\nprestretch = [1.1,1.2,1.3,1.4,1.5,1.6,1.7,1.8,1.9,2.0]\nduration = [1,2,3,4,5,6,7,8,9,10]\n' > huge-study.toml
 printf 'case_id,group,value\n0,voltage,1kV\n' > renamed-cases.csv
+printf '[baseline]\nduration = "0.05s"\n[optimize]\nobjectives = [\"max steady_amplitud\"]\nconstraints = [\"lambda_min >= 0.25\"]\npopulation = 8\ngenerations = 3\n[vary]\nlength = { min = \"5mm\", max = \"40mm\" }\nthickness = { min = \"0.2mm\", max = \"1mm\" }\n' > objective-optimize.toml
+printf '[baseline]\nduration = "0.05s"\n[optimize]\nobjectives = [\"max regime\"]\nconstraints = [\"lambda_min >= 0.25\"]\npopulation = 8\ngenerations = 3\n[vary]\nlength = { min = \"5mm\", max = \"40mm\" }\nthickness = { min = \"0.2mm\", max = \"1mm\" }\n' > text-optimize.toml
+printf '[baseline]\nduration = "0.05s"\n[optimize]\nobjectives = [\"max steady_amplitude\"]\nconstraints = [\"lambda_min 0.25\"]\npopulation = 8\ngenerations = 3\n[vary]\nlength = { min = \"5mm\", max = \"40mm\" }\nthickness = { min = \"0.2mm\", max = \"1mm\" }\n' > constraint-optimize.toml
+printf '[baseline]\nduration = "0.05s"\n[optimize]\nobjectives = [\"max steady_amplitude\"]\nconstraints = [\"lambda_min >= 0.25\"]\npopulation = 7\ngenerations = 3\n[vary]\nlength = { min = \"5mm\", max = \"40mm\" }\nthickness = { min = \"0.2mm\", max = \"1mm\" }\n' > population-optimize.toml
+printf '[baseline]\nduration = "0.05s"\n[optimize]\nobjectives = [\"max steady_amplitude\"]\nconstraints = [\"lambda_min >= 0.25\"]\npopulation = 8\ngenerations = 3\n[vary]\nlength = { min = \"5mm\", max = \"40mm\" }\nwaveform = { min = 1, max = 2 }\n' > range-optimize.toml
 mkdir -p full && touch full/something && mkdir -p empty
 ln -s empty link
 mkfifo fifo
@@ -107,6 +112,11 @@ run study badvalue-study.toml
 run study voltage-study.toml --voltage 3kV
 run study huge-study.toml
 run study paper --threads 100000
+run optimize objective-optimize.toml
+run optimize text-optimize.toml
+run optimize constraint-optimize.toml
+run optimize population-optimize.toml
+run optimize range-optimize.toml
 run frequency-response --frequency 5Hz
 run frequency-response --duration 1s
 run frequency-response --points 1000000000
