@@ -55,6 +55,9 @@ const TMP_PREFIX: &str = ".deasim-tmp-";
 /// written by a deasim before manifests).
 const KNOWN: [&str; 30] = [
     "cases.csv",
+    "optimize.json",
+    "evaluations.csv",
+    "pareto.csv",
     "sensitivity.csv",
     "sensitivity_second_order.csv",
     "shard.json",
