@@ -53,7 +53,7 @@ const TMP_PREFIX: &str = ".deasim-tmp-";
 /// Names deasim writes at the top of a result folder (files and folders): what
 /// `--force` may remove from a folder that has no manifest (an interrupted run, or one
 /// written by a deasim before manifests).
-const KNOWN: [&str; 30] = [
+const KNOWN: [&str; 33] = [
     "cases.csv",
     "optimize.json",
     "evaluations.csv",
