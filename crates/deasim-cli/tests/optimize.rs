@@ -222,3 +222,33 @@ fn bad_input_is_refused_clearly() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn case_flags_set_the_baseline_and_plot_redraws_the_front() {
+    let dir = scratch("opt-flags");
+    std::fs::write(dir.join("tiny.toml"), TINY).unwrap();
+    // A flag for a varied key is refused; another is set on every design.
+    let o = deasim(
+        &["optimize", "tiny.toml", "--length", "10mm", "--out", "x"],
+        &dir,
+    );
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("the problem varies length"),
+        "{}",
+        stderr(&o)
+    );
+    run(&dir, &["--thickness", "0.5mm", "--out", "t", "--plot"]);
+    let cases = String::from_utf8(read(&dir.join("t"), "cases.csv")).unwrap();
+    let (header, rows) = csv(&dir.join("t/cases.csv"));
+    let col = header.iter().position(|h| h == "thickness_m").unwrap();
+    assert!(rows.iter().all(|r| r[col] == "0.0005"), "{cases}");
+    let json = String::from_utf8(read(&dir.join("t"), "optimize.json")).unwrap();
+    assert!(json.contains("thickness=0.5mm"), "the name says so: {json}");
+    // deasim plot redraws the figure from the folder alone.
+    std::fs::remove_file(dir.join("t/figures/pareto.svg")).unwrap();
+    let o = deasim(&["plot", "t"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("t/figures/pareto.svg").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}

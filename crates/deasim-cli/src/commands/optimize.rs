@@ -19,6 +19,10 @@ pub struct OptimizeArgs {
     /// The optimisation file (TOML: [baseline], [optimize] objectives, constraints,
     /// population, generations, seed; [vary] ranges and lists).
     file: PathBuf,
+    /// Case flags: set on top of the file's `[baseline]` for every design (as they
+    /// override a study's); a flag for a key the problem varies is refused.
+    #[command(flatten)]
+    case: crate::args::CaseFlags,
     /// Output folder for optimize.json, evaluations.csv, pareto.csv, cases.csv.
     #[arg(long, default_value = "out/optimize")]
     out: PathBuf,
@@ -47,7 +51,20 @@ pub struct OptimizeArgs {
 /// Checks the problem, runs it into its folder, prints the front.
 pub fn run(args: &OptimizeArgs) -> Result<()> {
     deasim_study::source::check_threads(args.threads)?;
-    let problem = Problem::from_toml_file(&args.file)?;
+    let mut problem = Problem::from_toml_file(&args.file)?;
+    let pairs = args.case.pairs();
+    for (key, value) in &pairs {
+        if problem.factors.iter().any(|f| f.key() == *key) {
+            anyhow::bail!(deasim::Error::invalid(
+                key,
+                value,
+                &format!(
+                    "the problem varies {key}: a flag may set only keys it does not vary (change the file instead)"
+                )
+            ));
+        }
+    }
+    deasim_study::source::apply_case_settings(&mut problem.study, &pairs, false)?;
     let rd = ResultDir::open(
         &args.out,
         IfExists::from_flags(args.resume, args.force),
@@ -157,8 +174,9 @@ fn report(problem: &Problem, run: &OptimizeRun, seconds: f64) -> String {
     let objectives: Vec<String> = problem.objectives.iter().map(|o| o.text()).collect();
     let _ = writeln!(
         s,
-        "  Pareto front: {} non-dominated feasible designs of {}",
+        "  Pareto front: {} non-dominated feasible design{} of {}",
         run.front.len(),
+        if run.front.len() == 1 { "" } else { "s" },
         objectives.join(", ")
     );
     if run.front.is_empty() {

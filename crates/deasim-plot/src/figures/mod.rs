@@ -130,6 +130,8 @@ pub enum ResultKind {
     RegimeMap,
     /// A sensitivity study (`sensitivity.csv`).
     Sensitivity,
+    /// An `optimize` output (`optimize.json`, `pareto.csv`).
+    Optimize,
 }
 
 /// Recognises a result folder by its files.
@@ -142,6 +144,8 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         Ok(ResultKind::Bifurcation)
     } else if dir.join("regime_map.json").is_file() {
         Ok(ResultKind::RegimeMap)
+    } else if dir.join("optimize.json").is_file() && dir.join("pareto.csv").is_file() {
+        Ok(ResultKind::Optimize)
     } else if dir.join("sensitivity.csv").is_file() {
         Ok(ResultKind::Sensitivity)
     } else if dir.join("figures/index.json").is_file() {
@@ -164,7 +168,7 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
         Err(deasim::Error::invalid(
             "plot",
             &dir.display().to_string(),
-            "not a deasim result: expected trajectory.csv (simulate), frequency_response.csv (frequency-response), bifurcation.json (bifurcation), regime_map.json (regime-map), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
+            "not a deasim result: expected trajectory.csv (simulate), frequency_response.csv (frequency-response), bifurcation.json (bifurcation), regime_map.json (regime-map), sensitivity.csv (a sobol or morris study), optimize.json (optimize), figures/index.json (study --plot) or dead-load/ and released/ (reproduce)"
         )
         .into())
     }
@@ -178,6 +182,7 @@ pub fn plot_dir(dir: &Path, opts: &PlotOptions) -> Result<Vec<PathBuf>> {
         ResultKind::FrequencyResponse => frequency_response_figure(dir, opts.format),
         ResultKind::Bifurcation => bifurcation_figure(dir, opts.format),
         ResultKind::RegimeMap => regime_map_figure(dir, opts.format),
+        ResultKind::Optimize => pareto_figure(dir, opts.format),
         ResultKind::Sensitivity => {
             let name = read::read_json(&dir.join("study.json"))
                 .ok()

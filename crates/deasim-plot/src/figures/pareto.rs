@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 /// The file stem of the figure, under `figures/`.
 pub const PARETO_FIGURE: &str = "pareto";
 
-/// An objective's axis label: `As = steady_amplitude, maximised` (with the unit).
+/// An objective's axis label: `As, maximised`, `Mp (%), minimised`.
 fn label(name: &str, sense: &str) -> String {
     let (unit, symbol) = deasim::optimize::indicator(name).unwrap_or(("—", name));
     let unit = if unit == "—" {
@@ -32,7 +32,10 @@ fn label(name: &str, sense: &str) -> String {
     } else {
         "minimised"
     };
-    format!("{symbol} = {name}{unit}, {sense}")
+    // The symbol alone keeps the label within a panel's height (the column name is
+    // in pareto.csv).
+    let _ = name;
+    format!("{symbol}{unit}, {sense}")
 }
 
 /// The named columns of a CSV file as numbers (NaN for empty or text cells), and
@@ -73,6 +76,17 @@ fn columns(
     Ok((cols, texts))
 }
 
+/// A number in four significant digits, for a label.
+fn short(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-3..1e5).contains(&x.abs()) {
+        format!("{}", (x * 1e4).round() / 1e4)
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 fn markers(label: &str, color: usize, x: Vec<f64>, y: Vec<f64>) -> Series {
     Series {
         label: label.into(),
@@ -104,9 +118,10 @@ pub fn pareto_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
     let (front, _) = columns(&dir.join("pareto.csv"), &names, None)?;
     let name = info.get("name").and_then(Value::as_str).unwrap_or("");
     let evaluations = all.first().map_or(0, Vec::len);
+    let n = front.first().map_or(0, Vec::len);
     let title = format!(
-        "optimize '{name}': {} Pareto-optimal of {evaluations} evaluations",
-        front.first().map_or(0, Vec::len)
+        "optimize '{name}': {n} Pareto-optimal design{} of {evaluations} evaluations",
+        if n == 1 { "" } else { "s" }
     );
     let lines = match objectives.len() {
         0 => Lines::default(),
@@ -198,6 +213,33 @@ pub fn pareto_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
             };
             let figures = dir.join("figures");
             std::fs::create_dir_all(&figures).map_err(io("cannot create", &figures))?;
+            if px.len() < 2 {
+                // A front of one design has no range to zoom to: the legend names it.
+                let mut whole = whole;
+                let symbol = |k: usize| {
+                    deasim::optimize::indicator(&objectives[k].0)
+                        .map_or(objectives[k].0.clone(), |u| u.1.to_string())
+                };
+                if let (Some(&x), Some(&y)) = (px.first(), py.first()) {
+                    for s in whole
+                        .series
+                        .iter_mut()
+                        .filter(|s| s.color == 3 && !s.label.is_empty())
+                    {
+                        s.label = format!(
+                            "Pareto-optimal: {} {}, {} {}",
+                            symbol(0),
+                            short(x),
+                            symbol(1),
+                            short(y)
+                        );
+                    }
+                }
+                whole.caption = "Every evaluation: one design dominates all".into();
+                let mut f = Figure::single(&title, Panel::Lines(whole));
+                f.panel_size = (900, 640);
+                return f.save(&figures.join(PARETO_FIGURE), format);
+            }
             let mut f = Figure::grid(&title, vec![Panel::Lines(whole), Panel::Lines(zoomed)], 2);
             f.panel_size = (760, 560);
             return f.save(&figures.join(PARETO_FIGURE), format);
