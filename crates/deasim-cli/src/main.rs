@@ -11,9 +11,17 @@ mod terminal;
 use clap::Parser;
 use std::process::ExitCode;
 
+/// A line on standard error; nothing when it is closed too (so that a closed pipe on
+/// both streams ends the run with exit 1, not an abort from a panic in the panic hook).
+fn say(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
 /// A failed write to standard output (a closed pipe, a full disk) ends the run with
 /// one `error:` line and exit 1, like any other I/O error, instead of the standard
-/// library's panic; every other panic keeps the default report.
+/// library's panic; so does a failed write to standard error (silently: there is no
+/// one to tell). Every other panic keeps the default report.
 fn report_stdout_failures() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -24,7 +32,10 @@ fn report_stdout_failures() {
             .or_else(|| payload.downcast_ref::<&str>().copied())
             .unwrap_or("");
         if let Some(why) = msg.strip_prefix("failed printing to stdout: ") {
-            eprintln!("error: cannot write to standard output: {why}");
+            say(&format!("error: cannot write to standard output: {why}"));
+            std::process::exit(1);
+        }
+        if msg.starts_with("failed printing to stderr: ") {
             std::process::exit(1);
         }
         default(info);
@@ -42,10 +53,10 @@ fn main() -> ExitCode {
                 .filter(|e| e.is_interrupted())
             {
                 // SIGINT / SIGTERM: what was saved and how to go on, like a shell's 128 + 2.
-                eprintln!("{i}");
+                say(&i.to_string());
                 return ExitCode::from(130);
             }
-            eprintln!("error: {err:#}");
+            say(&format!("error: {err:#}"));
             // Bad input (the library's typed errors) → 2, like clap's usage errors;
             // anything else (I/O) → 1.
             if err.chain().any(|e| {

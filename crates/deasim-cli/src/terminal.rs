@@ -361,7 +361,7 @@ pub fn acceptability_table(smaa: &deasim::acceptability::Smaa, n: usize) -> Stri
         "value",
         "P(first)",
         "mean rank",
-        "rank (weights)",
+        "radar rank",
         if conf { " confidence" } else { "" }
     );
     for g in &smaa.groups {

@@ -787,6 +787,22 @@ fn a_closed_standard_output_is_an_error_not_a_panic() {
     assert!(dir.join("o/manifest.json").is_file());
 }
 
+#[test]
+fn closed_standard_output_and_error_end_with_exit_1_not_an_abort() {
+    // Both streams full (`deasim … 2>&1 | head` after head has gone): the report of
+    // the failed write cannot be written either; the run still ends with exit 1.
+    let dir = scratch("trust-both");
+    let o = Command::new(env!("CARGO_BIN_EXE_deasim"))
+        .args(["simulate", "--duration", "0.05s", "--out", "o"])
+        .current_dir(&dir)
+        .stdout(std::fs::File::create("/dev/full").unwrap())
+        .stderr(std::fs::File::create("/dev/full").unwrap())
+        .status()
+        .unwrap();
+    assert_eq!(o.code(), Some(1), "{o:?}");
+    assert!(dir.join("o/manifest.json").is_file());
+}
+
 /// `reproduce` runs through the study engine: SIGINT stops it with the command that
 /// continues it, `kill -9` loses no finished case, and `--resume` ends with the golden
 /// folder (every file of an uninterrupted reproduce, byte for byte).

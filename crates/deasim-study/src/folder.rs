@@ -169,7 +169,7 @@ impl ResultDir {
                 return Err(out_error(
                     dir,
                     if resumable {
-                        "the folder is not empty: use --resume to continue the study there, --force to start over, or another --out"
+                        "the folder is not empty: use --resume to continue the run there, --force to start over, or another --out"
                     } else {
                         "the folder is not empty: use --force to replace its results, or another --out"
                     },

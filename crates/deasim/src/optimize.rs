@@ -465,31 +465,10 @@ impl Problem {
             }
         }
         let raw = |key: &str, v: &toml::Value| -> Result<RawValue> {
-            match v {
-                toml::Value::Integer(i) => Ok(RawValue::Number(*i as f64)),
-                toml::Value::Float(x) => Ok(RawValue::Number(*x)),
-                toml::Value::String(s) => Ok(RawValue::Text(s.clone())),
-                other => Err(err(format!(
-                    "{}key '{key}': expected a number or a string, found {}",
-                    at(key),
-                    other.type_str()
-                ))),
-            }
+            crate::study::file_value(text, key, v).map_err(err)
         };
-        let check_key = |key: &str| -> Result<String> {
-            let k = canonical_key(key);
-            if CASE_KEYS.contains(&k.as_str()) {
-                Ok(k)
-            } else {
-                Err(err(at(key)
-                    + &Error::UnknownKey {
-                        suggestion: suggest(&k, &CASE_KEYS).map(str::to_string),
-                        key: k,
-                        accepted: CASE_KEYS.join(", "),
-                    }
-                    .to_string()))
-            }
-        };
+        let check_key =
+            |key: &str| -> Result<String> { crate::study::file_key(text, key).map_err(err) };
         let sub = |key: &str| -> Result<Option<&toml::Table>> {
             match table.get(key) {
                 None => Ok(None),

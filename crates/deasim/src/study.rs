@@ -61,6 +61,42 @@ pub const DEFAULT_LEVELS: u64 = 4;
 /// The `[vary]` keys that set a sensitivity design rather than a factor.
 const SAMPLING_SETTINGS: [&str; 5] = ["samples", "second_order", "seed", "trajectories", "levels"];
 
+/// A value of a study or optimisation file written under `key` as a case value (a
+/// number or a text), or the message, with its place in `text`, of why not.
+pub(crate) fn file_value(
+    text: &str,
+    key: &str,
+    v: &toml::Value,
+) -> std::result::Result<RawValue, String> {
+    match v {
+        toml::Value::Integer(i) => Ok(RawValue::Number(*i as f64)),
+        toml::Value::Float(x) => Ok(RawValue::Number(*x)),
+        toml::Value::String(s) => Ok(RawValue::Text(s.clone())),
+        other => Err(format!(
+            "{}key '{key}': expected a number or a string, found {}",
+            crate::input::locate(text, key),
+            other.type_str()
+        )),
+    }
+}
+
+/// The canonical case key of `key` as a study or optimisation file writes it, or the
+/// message (its place in `text`, "did you mean", the accepted keys) of why not.
+pub(crate) fn file_key(text: &str, key: &str) -> std::result::Result<String, String> {
+    let k = canonical_key(key);
+    if CASE_KEYS.contains(&k.as_str()) {
+        Ok(k)
+    } else {
+        Err(crate::input::locate(text, key)
+            + &Error::UnknownKey {
+                suggestion: suggest(&k, &CASE_KEYS).map(str::to_string),
+                key: k,
+                accepted: CASE_KEYS.join(", "),
+            }
+            .to_string())
+    }
+}
+
 /// A sensitivity factor from its `[vary]` value: a list of levels, or a range
 /// `{ min, max, scale }` of a numeric key (ends with units, converted to SI).
 pub(crate) fn factor(
@@ -330,31 +366,9 @@ impl Study {
         let table: toml::Table =
             toml::from_str(text).map_err(|e| err(crate::input::toml_error(text, &e)))?;
         let raw = |key: &str, v: &toml::Value| -> Result<RawValue> {
-            match v {
-                toml::Value::Integer(i) => Ok(RawValue::Number(*i as f64)),
-                toml::Value::Float(x) => Ok(RawValue::Number(*x)),
-                toml::Value::String(s) => Ok(RawValue::Text(s.clone())),
-                other => Err(err(format!(
-                    "{}key '{key}': expected a number or a string, found {}",
-                    crate::input::locate(text, key),
-                    other.type_str()
-                ))),
-            }
+            file_value(text, key, v).map_err(err)
         };
-        let check_key = |key: &str| -> Result<String> {
-            let k = canonical_key(key);
-            if CASE_KEYS.contains(&k.as_str()) {
-                Ok(k)
-            } else {
-                Err(err(crate::input::locate(text, key)
-                    + &Error::UnknownKey {
-                        suggestion: suggest(&k, &CASE_KEYS).map(str::to_string),
-                        key: k,
-                        accepted: CASE_KEYS.join(", "),
-                    }
-                    .to_string()))
-            }
-        };
+        let check_key = |key: &str| -> Result<String> { file_key(text, key).map_err(err) };
         let flat = |t: &toml::Table| -> Result<Vec<(String, RawValue)>> {
             t.iter()
                 .map(|(k, v)| Ok((check_key(k)?, raw(k, v)?)))

@@ -186,24 +186,21 @@ fn report(problem: &Problem, run: &OptimizeRun, seconds: f64) -> String {
         );
         return s;
     }
-    // The best few by each objective, in front order.
+    // The best few by each objective, best first, objective by objective.
     const BEST: usize = 3;
-    let mut shown: Vec<usize> = Vec::new();
+    let mut rows: Vec<usize> = Vec::new();
     for (k, o) in problem.objectives.iter().enumerate() {
         let mut by: Vec<usize> = run.front.clone();
         by.sort_by(|&a, &b| {
             let f = |i: usize| o.minimised(run.evaluations[i].scored.objectives[k]);
             f(a).total_cmp(&f(b)).then(a.cmp(&b))
         });
-        shown.extend(by.into_iter().take(BEST));
+        for i in by.into_iter().take(BEST) {
+            if !rows.contains(&i) {
+                rows.push(i);
+            }
+        }
     }
-    let mut rows: Vec<usize> = run
-        .front
-        .iter()
-        .copied()
-        .filter(|i| shown.contains(i))
-        .collect();
-    rows.dedup();
     let mut head: Vec<String> = vec!["gen".into()];
     head.extend(problem.factors.iter().map(|f| f.key().to_string()));
     head.extend(problem.objectives.iter().map(|o| o.name.clone()));
@@ -237,7 +234,7 @@ fn report(problem: &Problem, run: &OptimizeRun, seconds: f64) -> String {
     };
     let _ = writeln!(
         s,
-        "  the best {BEST} by each objective{}:",
+        "  the best {BEST} by each objective, best first{}:",
         if rows.len() < run.front.len() {
             format!(" ({} of the front; all in pareto.csv)", rows.len())
         } else {

@@ -330,7 +330,7 @@ pub fn print_sensitivity(files: &SensitivityFiles) {
         if sobol {
             "Sobol' indices: total ST (first-order S1)"
         } else {
-            "Morris μ*: mean |elementary effect| over the whole range, in the output's unit"
+            "Morris μ*: mean |elementary effect| (a step of Δ of each range), in the output's unit"
         },
         files.files[0].display(),
     );

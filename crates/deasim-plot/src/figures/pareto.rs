@@ -2,7 +2,7 @@
 //! ([`deasim_study::optimize_files`]): `figures/pareto`.
 //!
 //! - Two objectives: every evaluation with its objectives known (feasible ones grey,
-//!   infeasible ones pale), and the Pareto front (`pareto.csv`) highlighted and
+//!   infeasible ones cyan), and the Pareto front (`pareto.csv`) highlighted and
 //!   joined in order of the first objective; axes in the objectives' natural sign
 //!   and units.
 //! - Three or more: the front in parallel coordinates, each objective scaled to
