@@ -86,11 +86,14 @@ pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Resul
                 .iter()
                 .map(|&i| {
                     let (v, b) = &values[i];
-                    format!(
-                        "{} ({:.2})",
-                        value_label(group, v),
-                        b.first().copied().unwrap_or(0.0)
-                    )
+                    let p = b.first().copied().unwrap_or(0.0);
+                    // A share that is not zero is not written as one.
+                    let p = if p > 0.0 && p < 0.005 {
+                        "<0.01".to_string()
+                    } else {
+                        format!("{p:.2}")
+                    };
+                    format!("{} ({p})", value_label(group, v))
                 })
                 .collect(),
             shares: order
@@ -134,6 +137,27 @@ pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Resul
         .as_ref()
         .and_then(|j| j.get("indicator_noise"))
         .and_then(|v| v.as_f64());
+    // Bounds other than [0, 1] on any indicator's weight, as `As 0.1–0.5`.
+    let bounds: Vec<String> = info
+        .as_ref()
+        .and_then(|j| j.get("indicators"))
+        .and_then(|v| v.as_array())
+        .map(|a| {
+            a.iter()
+                .filter_map(|i| {
+                    let lo = i.get("lo")?.as_f64()?;
+                    let hi = i.get("hi")?.as_f64()?;
+                    let name = i.get("indicator")?.as_str()?;
+                    (lo > 0.0 || hi < 1.0).then(|| format!("{name} {lo}–{hi}"))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let drawn = if bounds.is_empty() {
+        "uniformly drawn weights".to_string()
+    } else {
+        format!("weights drawn uniformly within {}", bounds.join(", "))
+    };
     let how = match (samples, noise) {
         (Some(n), Some(s)) => format!("{n} weight draws, indicator noise σ = {s}; "),
         (Some(n), None) => format!("{n} weight draws; "),
@@ -146,9 +170,7 @@ pub fn acceptability_figure(dir: &Path, name: &str, opts: &PlotOptions) -> Resul
         .unwrap_or(1);
     let cols = if panels.len() > 1 { 2 } else { 1 };
     let mut f = Figure::grid(
-        &format!(
-            "Rank of each value over uniformly drawn weights ({how}in brackets: P(first)) — {name}"
-        ),
+        &format!("Rank of each value over {drawn} ({how}in brackets: P(first)) — {name}"),
         panels,
         cols,
     );

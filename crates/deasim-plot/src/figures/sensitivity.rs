@@ -52,6 +52,16 @@ pub fn sensitivity_figure(
 ) -> Result<Vec<PathBuf>> {
     let (sobol, rows) = read_sensitivity(&dir.join("sensitivity.csv"))?;
     let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
+    // One index axis for every panel, so that bars compare across outputs: [0, 1]
+    // widened to the estimates and their whiskers, within [−1, 2].
+    let (lo, hi) = rows
+        .iter()
+        .flat_map(|r| [(r.s1, r.s1_conf), (r.st, r.st_conf)])
+        .filter_map(|(v, c)| v.map(|v| (v, c.filter(|c| c.is_finite()).unwrap_or(0.0))))
+        .fold((0.0f64, 1.0f64), |(lo, hi), (v, c)| {
+            (lo.min(v - c), hi.max(v + c))
+        });
+    let shared = Some((lo.max(-1.0), hi.min(2.0)));
     let panels: Vec<Panel> = by_output(rows)
         .into_iter()
         .map(|(name, rows)| {
@@ -91,6 +101,7 @@ pub fn sensitivity_figure(
                         },
                     ],
                     note: undefined.then(|| "no variance over the runs".to_string()),
+                    x_range: shared,
                 })
             } else {
                 let top = rows

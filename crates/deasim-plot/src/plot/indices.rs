@@ -32,6 +32,9 @@ pub struct Indices {
     pub kinds: Vec<IndexKind>,
     /// Text drawn in the panel when nothing is defined (e.g. "no variance").
     pub note: Option<String>,
+    /// The index axis, when the panels of a figure share one (default: this panel's
+    /// values and whiskers, within [−1, 2], always covering [0, 1]).
+    pub x_range: Option<(f64, f64)>,
 }
 
 impl Indices {
@@ -85,7 +88,7 @@ impl Indices {
             let c = if c.is_finite() { *c } else { 0.0 };
             (lo.min(v - c), hi.max(v + c))
         });
-        let (lo, hi) = (lo.max(-1.0), hi.min(2.0));
+        let (lo, hi) = self.x_range.unwrap_or((lo.max(-1.0), hi.min(2.0)));
         let pad = 0.04 * (hi - lo);
         let m = self.factors.len().max(1);
         let name_w = self
