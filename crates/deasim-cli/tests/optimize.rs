@@ -250,5 +250,13 @@ fn case_flags_set_the_baseline_and_plot_redraws_the_front() {
     let o = deasim(&["plot", "t"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.join("t/figures/pareto.svg").is_file());
+    // --report: one page with the problem, the figure inline and the front's table.
+    run(&dir, &["--out", "r", "--report"]);
+    let page = std::fs::read_to_string(dir.join("r/report/index.html")).unwrap();
+    assert!(
+        page.contains("<svg") && page.contains("max steady_amplitude"),
+        "{page}"
+    );
+    assert!(page.contains("The Pareto front (pareto.csv"));
     std::fs::remove_dir_all(&dir).ok();
 }

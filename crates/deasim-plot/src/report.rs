@@ -256,7 +256,56 @@ fn sensitivity_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
     Ok((markup, usize::from(figure.is_some())))
 }
 
+/// The section of an optimisation (`optimize.json`, `pareto.csv`,
+/// `figures/pareto.svg`): its problem, its front as a figure and a table.
+fn optimize_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
+    let info = crate::figures::read::read_json(&s.dir.join("optimize.json"))?;
+    let list = |k: &str, field: &str| -> Vec<String> {
+        info.get(k)
+            .and_then(Value::as_array)
+            .map(|a| {
+                a.iter()
+                    .filter_map(|x| {
+                        x.get(field)
+                            .and_then(Value::as_str)
+                            .or_else(|| x.as_str())
+                            .map(str::to_string)
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let objectives = list("objectives", "text");
+    let constraints = list("constraints", "text");
+    let factors = list("factors", "key");
+    let table = csv_table(&s.dir.join("pareto.csv"), 50)?;
+    let svg = s.dir.join("figures/pareto.svg");
+    let figure = svg.is_file().then(|| inline_svg(&svg)).transpose()?;
+    let markup = html! {
+        section id={ "study" (i) } {
+            h2 { (s.heading) } "\n"
+            p {
+                "NSGA-II over " (factors.join(", ")) ": objectives " (objectives.join(", "))
+                @if !constraints.is_empty() { "; constraints " (constraints.join(", ")) }
+                ". Failed, invalid and chaotic runs are infeasible; the front holds the feasible designs no other evaluated design dominates."
+            } "\n"
+            @if let Some(svg) = &figure {
+                figure.plot id={ "s" (i) "-pareto" } {
+                    (svg)
+                    figcaption { "Every evaluation and the Pareto front (pareto.csv)." }
+                } "\n"
+            }
+            h3 { "The Pareto front (pareto.csv, first 50 rows)" } "\n"
+            (table)
+        } "\n"
+    };
+    Ok((markup, usize::from(figure.is_some())))
+}
+
 fn study_section(i: usize, s: &ReportStudy) -> Result<(Markup, usize)> {
+    if s.dir.join("optimize.json").is_file() && s.dir.join("pareto.csv").is_file() {
+        return optimize_section(i, s);
+    }
     if s.dir.join("sensitivity.csv").is_file() && !s.dir.join("figures/index.json").is_file() {
         return sensitivity_section(i, s);
     }

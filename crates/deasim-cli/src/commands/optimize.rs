@@ -43,6 +43,10 @@ pub struct OptimizeArgs {
     /// more: the front in parallel coordinates).
     #[arg(long)]
     plot: bool,
+    /// Also write --out/report/index.html: the problem, the front's figure and
+    /// pareto.csv (implies --plot).
+    #[arg(long)]
+    report: bool,
     /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
     format: deasim_plot::plot::Format,
@@ -95,11 +99,23 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
     );
     bar.finish_and_clear();
     let mut run = run.map_err(interrupted)?;
-    if args.plot {
+    if args.plot || args.report {
         run.files.extend(deasim_plot::figures::pareto_figure(
             &args.out,
             args.format.with_svg(),
         )?);
+    }
+    if args.report {
+        let (path, _) = deasim_plot::report::write_report(
+            &args.out,
+            &format!("deasim optimize — {}", problem.study.name),
+            None,
+            &[deasim_plot::report::ReportStudy {
+                heading: problem.study.name.clone(),
+                dir: args.out.clone(),
+            }],
+        )?;
+        run.files.push(path);
     }
     rd.finish()?;
     print!(
