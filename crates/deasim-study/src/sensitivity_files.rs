@@ -235,6 +235,14 @@ pub fn sensitivity(sampling: &Sampling, records: &[CaseRecord]) -> Result<Sensit
     }
     let d = sampling.factors.len();
     let score = scores(records);
+    // One output of every run, in design order.
+    let outputs = |name: &str| -> Vec<f64> {
+        records
+            .iter()
+            .zip(&score)
+            .map(|(r, &s)| output(r, name, s))
+            .collect()
+    };
     let bootstrap = Bootstrap {
         resamples: sensitivity::DEFAULT_RESAMPLES,
         seed: sampling.seed,
@@ -252,11 +260,7 @@ pub fn sensitivity(sampling: &Sampling, records: &[CaseRecord]) -> Result<Sensit
                 second.push_str("indicator,parameter_i,parameter_k,S2,S2_conf,samples_used\n");
             }
             for name in OUTPUTS {
-                let y: Vec<f64> = records
-                    .iter()
-                    .zip(&score)
-                    .map(|(r, &s)| output(r, name, s))
-                    .collect();
+                let y = outputs(name);
                 let ix = sensitivity::sobol_indices(&y, d, second_order, bootstrap)?;
                 for (i, f) in sampling.factors.iter().enumerate() {
                     let (s1, st) = (ix.first[i], ix.total[i]);
@@ -294,11 +298,7 @@ pub fn sensitivity(sampling: &Sampling, records: &[CaseRecord]) -> Result<Sensit
                 "indicator,parameter,mu,mu_star,sigma,mu_star_conf,effects_used,trajectories\n",
             );
             for name in OUTPUTS {
-                let y: Vec<f64> = records
-                    .iter()
-                    .zip(&score)
-                    .map(|(r, &s)| output(r, name, s))
-                    .collect();
+                let y = outputs(name);
                 let effects = sensitivity::morris_effects(&design.trajectories, &y, d, bootstrap)?;
                 for (f, e) in sampling.factors.iter().zip(effects) {
                     table.push_str(&format!(

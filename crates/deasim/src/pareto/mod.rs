@@ -128,16 +128,11 @@ pub use nsga2::Nsga2;
 
 use crate::error::{Error, Result};
 
-/// How a continuous variable is searched.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Scale {
-    /// On [min, max] itself: sampled uniformly, mutated by increments.
-    Linear,
-    /// On [ln min, ln max] (min > 0): sampled log-uniformly, mutated by factors.
-    /// For quantities spanning decades (a thickness, a modulus, a frequency).
-    Log,
-}
+/// How a continuous variable is searched: `Linear` on [min, max] itself (sampled
+/// uniformly, mutated by increments), `Log` on [ln min, ln max] (min > 0: sampled
+/// log-uniformly, mutated by factors; for quantities spanning decades). The scale of a
+/// sensitivity factor's range, so that a `[vary]` range means the same to both.
+pub use crate::sensitivity::Scale;
 
 /// The values a variable can take.
 #[derive(Debug, Clone, Copy, PartialEq)]
