@@ -102,7 +102,7 @@ impl DynamicModel<2> for DeaModel {
     const GENERAL_BIAXIAL: bool = false;
 
     fn from_case(case: &Case) -> Result<Self> {
-        case.model()
+        case.model().map(DeaModel::tabulated)
     }
     fn initial_state(&self) -> [f64; 2] {
         DeaModel::initial_state(self)
@@ -242,7 +242,7 @@ pub fn dispatch<V: ModelVisitor>(case: &Case, visitor: V) -> Result<V::Output> {
     }
     let model = case.model()?;
     match model.maxwell().len() {
-        0 => visitor.visit(case, model),
+        0 => visitor.visit(case, model.tabulated()),
         1 => visitor.visit(case, with_branches::<4>(&model)?),
         2 => visitor.visit(case, with_branches::<5>(&model)?),
         3 => visitor.visit(case, with_branches::<6>(&model)?),

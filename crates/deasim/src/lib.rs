@@ -73,6 +73,7 @@ pub mod error;
 pub mod fitting;
 pub mod indicators;
 pub mod input;
+pub mod interpolant;
 pub mod lyapunov;
 pub mod material;
 pub mod model;

@@ -56,6 +56,7 @@
 
 use crate::drive::{Drive, Piece};
 use crate::error::{require_positive, Error, Result};
+use crate::interpolant::PiecewiseChebyshev;
 use crate::lyapunov::Linearised;
 use crate::material::{ConstitutiveLaw, Hyperelastic, Material};
 use crate::prestretch::{nominal_prestress, thickness_stretch, validate_prestretch};
@@ -158,6 +159,19 @@ pub struct DeaModel {
     field_coeff: f64,
     damping_rate: f64,
     maxwell: Vec<crate::material::MaxwellBranch>,
+    table: Option<ForceTable>,
+}
+
+/// Eq. (19) as λ̈ = P(λ) + R·S(λ)·w² + K(λ)·λ̇² − cλ̇ with P, S, K interpolated
+/// ([`DeaModel::tabulated`]); R = −BF is a constant, so the table does not depend on
+/// the drive.
+#[derive(Clone, PartialEq)]
+struct ForceTable(std::sync::Arc<PiecewiseChebyshev<3>>);
+
+impl fmt::Debug for ForceTable {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "ForceTable({:.3} covered)", self.0.coverage())
+    }
 }
 
 impl DeaModel {
@@ -192,7 +206,40 @@ impl DeaModel {
             field_coeff: eps * e0 * e0,
             damping_rate: 0.0,
             maxwell: material.maxwell().to_vec(),
+            table: None,
         })
+    }
+
+    /// The same model with Eq. (19)'s functions of λ interpolated piecewise for its
+    /// integration (module docs, *Interpolated right-hand side*): P(λ) =
+    /// −B(λ²g(λ) + qλ^(3/2))/(1 + 2Aλ³), S(λ) = 1/(1 + 2Aλ³) and K(λ) =
+    /// (3/2)S(λ)/λ, so that λ̈ = P + (−BF)·S·w² + K·λ̇² − cλ̇ costs no logarithm,
+    /// exponential, square root or division. Where a piece cannot reach rounding, and
+    /// outside [[`crate::interpolant::LOWEST`], [`crate::interpolant::HIGHEST`]), the
+    /// exact formula is used.
+    pub fn tabulated(mut self) -> Self {
+        let exact = |l: f64| {
+            let s = 1.0 / (1.0 + 2.0 * self.a * l * l * l);
+            let elastic = l * l * self.law.thickness_force_times_stretch(l);
+            let load = self.q * l * l.sqrt();
+            let k = 1.5 * s / l;
+            // The size of the law's terms, which cancel in g near λ = 1.
+            let terms = l * l * self.law.shear_modulus() * (l * l + 1.0 / l);
+            (
+                [-self.b * (elastic + load) * s, s, k],
+                [self.b * s * (elastic.abs() + terms + load.abs()), s, k],
+            )
+        };
+        self.table = Some(ForceTable(std::sync::Arc::new(PiecewiseChebyshev::new(
+            exact,
+        ))));
+        self
+    }
+
+    /// Whether the integration uses the interpolated right-hand side
+    /// ([`DeaModel::tabulated`]).
+    pub fn is_tabulated(&self) -> bool {
+        self.table.is_some()
     }
 
     /// The same model with viscous damping of ratio ζ ≥ 0 relative to the linearised
@@ -462,7 +509,14 @@ impl OdeSystem<2> for DeaModel {
 
     #[inline(always)]
     fn rhs_forced(&self, _t: f64, y: &[f64; 2], _piece: Piece, w: f64) -> [f64; 2] {
-        [y[1], self.acceleration_at(y[0], y[1], w)]
+        let (l, v) = (y[0], y[1]);
+        let acc = match self.table.as_ref().and_then(|t| t.0.eval(l)) {
+            Some([p, s, k]) => {
+                p + (-self.b * self.field_coeff) * s * (w * w) + k * (v * v) - self.damping_rate * v
+            }
+            None => self.acceleration_at(l, v, w),
+        };
+        [v, acc]
     }
 
     #[inline]
@@ -520,6 +574,7 @@ impl Linearised<2> for DeaModel {
 mod tests {
     use super::*;
     use crate::drive::Waveform;
+    use crate::material::InvariantModel;
     use approx::assert_relative_eq;
 
     fn model(preload: Preload, volts: f64, waveform: Waveform) -> DeaModel {
@@ -531,6 +586,105 @@ mod tests {
             Drive::new(waveform, volts, 10.0).unwrap(),
         )
         .unwrap()
+    }
+
+    /// The interpolated right-hand side against Eq. (19) as written, for every preset
+    /// and the invariant laws (Gent beside its lock included), both preloads, thin and
+    /// thick, short and long films, over λ ∈ [0.035, 7.9] and a range of λ̇ and w: the
+    /// difference is at most 24 units in the last place of the terms' magnitude
+    /// B·S·(λ²(|g| + μ₀(λ² + 1/λ)) + |qλ^(3/2)| + Fw²) + K·λ̇² + |cλ̇|, i.e. at the
+    /// rounding of the exact formula itself (μ₀(λ² + 1/λ) is the size of the law's
+    /// terms, which cancel in g near λ = 1). Within [0.09, 5] it is at most 10; beyond,
+    /// the exact formula's own rounding grows, exp(αᵢ·½ln λ) erring by about
+    /// |αᵢ ln λ|/2 units in the last place (17 at λ = 7.7 for α = 6).
+    #[test]
+    fn interpolated_rhs_is_eq_19_to_rounding() {
+        let invariant = |law: InvariantModel| {
+            Material::new(
+                "law",
+                1000.0,
+                4.7,
+                8.854_187_812_8e-12,
+                ConstitutiveLaw::Invariant(law),
+            )
+            .unwrap()
+        };
+        let mut materials = Material::presets();
+        materials.push(invariant(InvariantModel::NeoHookean { shear_modulus: 5e4 }));
+        materials.push(invariant(InvariantModel::MooneyRivlin {
+            c10: 2e4,
+            c01: 5e3,
+        }));
+        materials.push(invariant(InvariantModel::Gent {
+            shear_modulus: 5e4,
+            jlim: 20.0,
+        }));
+        let mut worst = 0.0f64;
+        let mut fallback = 0usize;
+        let mut checked = 0usize;
+        for material in &materials {
+            for (l0, h0) in [
+                (0.005, 0.0002),
+                (0.005, 0.001),
+                (0.04, 0.0002),
+                (0.04, 0.001),
+            ] {
+                for lp in [1.0, 1.2, 2.0, 4.0] {
+                    for preload in [Preload::DeadLoad, Preload::Released] {
+                        // (A Gent law that locks before λp has no model.)
+                        let Ok(exact) = DeaModel::new(
+                            material,
+                            Geometry::new(l0, h0).unwrap(),
+                            lp,
+                            preload,
+                            Drive::new(Waveform::Sine, 10_000.0, 10.0).unwrap(),
+                        ) else {
+                            continue;
+                        };
+                        let exact = exact.with_damping_ratio(0.05).unwrap();
+                        let table = exact.clone().tabulated();
+                        let mut l = 0.035;
+                        while l < 7.9 {
+                            for v in [0.0, -3.0, 250.0] {
+                                for w in [0.0, -0.6, 1.0] {
+                                    let y = [l, v];
+                                    let [_, a] = table.rhs_forced(0.0, &y, table.piece(0.0), w);
+                                    let b = exact.acceleration_at(l, v, w);
+                                    if !b.is_finite() {
+                                        // Past a Gent lock: no state there.
+                                        assert!(!a.is_finite() || a == b);
+                                        continue;
+                                    }
+                                    let s = 1.0 / (1.0 + 2.0 * exact.a * l * l * l);
+                                    let g = exact.law.thickness_force_times_stretch(l);
+                                    let mu0 = exact.law.shear_modulus();
+                                    let scale = exact.b
+                                        * s
+                                        * (l * l * (g.abs() + mu0 * (l * l + 1.0 / l))
+                                            + (exact.q * l * l.sqrt()).abs()
+                                            + exact.field_coeff * w * w)
+                                        + 1.5 * s / l * v * v
+                                        + (exact.damping_rate * v).abs();
+                                    let e = (a - b).abs() / scale / f64::EPSILON;
+                                    worst = worst.max(e);
+                                    checked += 1;
+                                }
+                            }
+                            if table.table.as_ref().unwrap().0.eval(l).is_none() {
+                                fallback += 1;
+                            }
+                            l *= 1.003_7;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(worst <= 24.0, "worst {worst} ulp of the terms' scale");
+        // Only the Gent law, beside its lock, needs the exact formula.
+        assert!(
+            fallback > 0 && fallback < checked / 9 / 20,
+            "{fallback} of {checked}"
+        );
     }
 
     /// Euler–Lagrange acceleration computed numerically from L = T − U alone:

@@ -272,7 +272,7 @@ impl ModelVisitor for Simulator {
 pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
     let prepare = |c: &Case| -> Result<(crate::model::DeaModel, Start<2>)> {
         c.validate()?;
-        let model = c.model()?;
+        let model = <crate::model::DeaModel as crate::dynamics::DynamicModel<2>>::from_case(c)?;
         let start = Start::new(&model, c)?;
         Ok((model, start))
     };
@@ -349,7 +349,8 @@ pub fn simulate_each(
             lockstep_able(c)
                 .then(|| -> Result<_> {
                     c.validate()?;
-                    let model = c.model()?;
+                    let model =
+                        <crate::model::DeaModel as crate::dynamics::DynamicModel<2>>::from_case(c)?;
                     let start = Start::new(&model, c)?;
                     Ok((model, start))
                 })
