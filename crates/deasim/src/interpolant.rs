@@ -141,16 +141,33 @@ impl<const F: usize> PiecewiseChebyshev<F> {
             return None;
         }
         let t = (x - piece.centre) * piece.inv_half_width;
-        // Estrin's scheme for degree 8: four levels of multiply–add instead of
-        // Horner's eight, so the evaluation waits less on itself.
-        let t2 = t * t;
-        let t4 = t2 * t2;
-        Some(std::array::from_fn(|i| {
+        Some(std::array::from_fn(|i| estrin(&piece.coeffs[i], t)))
+    }
+
+    /// The F interpolated values and their derivatives d/dx at x (the derivative of
+    /// the piece's polynomial, accurate to about n²·2⁷ units in the last place of the
+    /// function's scale per unit x: enough for the tangent-linear runs of the regime
+    /// analysis), or `None` where [`PiecewiseChebyshev::eval`] is `None`.
+    #[inline(always)]
+    pub fn eval_with_derivative(&self, x: f64) -> Option<([f64; F], [f64; F])> {
+        let index = (x.to_bits() >> SHIFT).wrapping_sub(self.first_key) as usize;
+        let piece = self.pieces.get(index)?;
+        if !piece.valid {
+            return None;
+        }
+        let t = (x - piece.centre) * piece.inv_half_width;
+        // The values exactly as `eval` computes them; the slopes by Horner's rule on
+        // p′(t) = Σₖ k·aₖtᵏ⁻¹.
+        let values = std::array::from_fn(|i| estrin(&piece.coeffs[i], t));
+        let slopes = std::array::from_fn(|i| {
             let a = &piece.coeffs[i];
-            let q0 = (a[0] + a[1] * t) + (a[2] + a[3] * t) * t2;
-            let q1 = (a[4] + a[5] * t) + (a[6] + a[7] * t) * t2;
-            q0 + (q1 + a[8] * t4) * t4
-        }))
+            let mut dp = DEGREE as f64 * a[DEGREE];
+            for k in (1..DEGREE).rev() {
+                dp = dp * t + k as f64 * a[k];
+            }
+            dp * piece.inv_half_width
+        });
+        Some((values, slopes))
     }
 
     /// The share of pieces that passed their check (1 when every piece did).
@@ -205,6 +222,17 @@ fn chebyshev_vandermonde_inverse(nodes: &[f64]) -> [[f64; DEGREE + 1]; DEGREE + 
     inv
 }
 
+/// Σₖ aₖtᵏ by Estrin's scheme for degree 8: four levels of multiply–add instead of
+/// Horner's eight, so that the evaluation waits less on itself.
+#[inline(always)]
+fn estrin(a: &[f64; DEGREE + 1], t: f64) -> f64 {
+    let t2 = t * t;
+    let t4 = t2 * t2;
+    let q0 = (a[0] + a[1] * t) + (a[2] + a[3] * t) * t2;
+    let q1 = (a[4] + a[5] * t) + (a[6] + a[7] * t) * t2;
+    q0 + (q1 + a[8] * t4) * t4
+}
+
 /// row p, column k: the coefficient of tᵖ in Tₖ(t) (T₀ = 1, T₁ = t,
 /// Tₖ₊₁ = 2tTₖ − Tₖ₋₁), exact integers.
 fn chebyshev_to_monomial() -> [[f64; DEGREE + 1]; DEGREE + 1] {
@@ -245,6 +273,20 @@ mod tests {
                 x *= 1.000_123_7;
             }
             assert!(worst < 4.0 * f64::EPSILON, "α = {alpha}: {worst:e}");
+        }
+    }
+
+    #[test]
+    fn derivatives_of_powers() {
+        let alpha = 5.3f64;
+        let table = PiecewiseChebyshev::<1>::new(|x| ([x.powf(alpha)], [x.powf(alpha)]));
+        let mut x = LOWEST;
+        while x < HIGHEST {
+            let ([p], [dp]) = table.eval_with_derivative(x).unwrap();
+            assert!(((p - x.powf(alpha)) / x.powf(alpha)).abs() < 1e-15);
+            let exact = alpha * x.powf(alpha - 1.0);
+            assert!(((dp - exact) / exact).abs() < 1e-12, "{x}: {dp} {exact}");
+            x *= 1.000_731;
         }
     }
 

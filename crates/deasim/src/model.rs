@@ -556,9 +556,22 @@ impl Linearised<2> for DeaModel {
         w: f64,
         v: &[f64; 2],
     ) -> ([f64; 2], [f64; 2]) {
+        let (l, rate) = (y[0], y[1]);
+        if let Some(([p, s, k], [dp, ds, dk])) = self
+            .table
+            .as_ref()
+            .and_then(|t| t.0.eval_with_derivative(l))
+        {
+            // λ̈ = P + R·S·w² + K·λ̇² − cλ̇ (the interpolated form of `rhs_forced`).
+            let r = -self.b * self.field_coeff;
+            let acc = p + r * s * (w * w) + k * (rate * rate) - self.damping_rate * rate;
+            let dl = dp + r * ds * (w * w) + dk * (rate * rate);
+            let dv = 2.0 * k * rate - self.damping_rate;
+            return ([rate, acc], [v[1], dl * v[0] + dv * v[1]]);
+        }
         let [acc, dl, dv, _] =
-            self.acceleration_linearised(y[0], y[1], w, 0.0, self.law_force_and_slope(y[0]));
-        ([y[1], acc], [v[1], dl * v[0] + dv * v[1]])
+            self.acceleration_linearised(l, rate, w, 0.0, self.law_force_and_slope(l));
+        ([rate, acc], [v[1], dl * v[0] + dv * v[1]])
     }
 
     /// λ̇ weighed by 1/(2πfₙ).
@@ -685,6 +698,40 @@ mod tests {
             fallback > 0 && fallback < checked / 9 / 20,
             "{fallback} of {checked}"
         );
+    }
+
+    /// The tangent of the interpolated model (the regime analysis's variational
+    /// equation) against the analytic Jacobian of Eq. (19), and its right-hand side
+    /// against the interpolated `rhs_forced` bit for bit.
+    #[test]
+    fn interpolated_tangent_is_the_analytic_jacobian() {
+        for material in Material::presets() {
+            for preload in [Preload::DeadLoad, Preload::Released] {
+                let exact = DeaModel::new(
+                    &material,
+                    Geometry::new(0.005, 0.001).unwrap(),
+                    2.0,
+                    preload,
+                    Drive::new(Waveform::Sine, 10_000.0, 10.0).unwrap(),
+                )
+                .unwrap();
+                let table = exact.clone().tabulated();
+                let piece = exact.piece(0.0);
+                let mut l = 0.05;
+                while l < 4.0 {
+                    for (rate, w) in [(0.0, 1.0), (40.0, -0.5), (-300.0, 0.0)] {
+                        let y = [l, rate];
+                        let dv = [0.3, -1e-3];
+                        let (fa, ja) = table.rhs_and_tangent(0.0, &y, piece, w, &dv);
+                        let (fb, jb) = exact.rhs_and_tangent(0.0, &y, piece, w, &dv);
+                        assert_eq!(fa, table.rhs_forced(0.0, &y, piece, w));
+                        assert_relative_eq!(fa[1], fb[1], epsilon = 1e-6, max_relative = 1e-11);
+                        assert_relative_eq!(ja[1], jb[1], epsilon = 1e-3, max_relative = 1e-8);
+                    }
+                    l *= 1.011;
+                }
+            }
+        }
     }
 
     /// Euler–Lagrange acceleration computed numerically from L = T − U alone:
