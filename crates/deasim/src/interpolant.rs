@@ -188,9 +188,9 @@ fn chebyshev_vandermonde_inverse(nodes: &[f64]) -> [[f64; DEGREE + 1]; DEGREE + 
         let (mut prev, mut cur) = (1.0, t);
         a[j][0] = 1.0;
         a[j][1] = t;
-        for k in 2..N {
+        for entry in a[j].iter_mut().take(N).skip(2) {
             let next = 2.0 * t * cur - prev;
-            a[j][k] = next;
+            *entry = next;
             (prev, cur) = (cur, next);
         }
         a[j][N + j] = 1.0;
@@ -208,8 +208,9 @@ fn chebyshev_vandermonde_inverse(nodes: &[f64]) -> [[f64; DEGREE + 1]; DEGREE + 
             if row != col {
                 let factor = a[row][col];
                 if factor != 0.0 {
-                    for k in 0..2 * N {
-                        a[row][k] -= factor * a[col][k];
+                    let pivot_row = a[col];
+                    for (x, p) in a[row].iter_mut().zip(pivot_row) {
+                        *x -= factor * p;
                     }
                 }
             }

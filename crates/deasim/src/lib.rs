@@ -34,7 +34,8 @@
 //! ## Modules
 //! In layers, each using only those before it (tested by `tests/architecture.rs`):
 //! - [`error`] (typed errors); [`units`] (unit strings), [`input`] (bounded reading
-//!   of input files, "did you mean", TOML positions), [`drive`] (waveforms),
+//!   of input files, "did you mean", TOML positions), [`interpolant`] (piecewise
+//!   Chebyshev interpolants on a stretch's floating-point bits), [`drive`] (waveforms),
 //!   [`solver`] (RK4, DOPRI5, DOP853, turning points), [`spectrum`], [`ranking`]
 //!   (the radar-chart ranking of a study's designs) and [`acceptability`] (SMAA:
 //!   how much of that ranking survives unknown weights); [`lyapunov`] (the largest

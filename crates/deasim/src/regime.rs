@@ -486,6 +486,7 @@ fn unresolved_note(out: &RegimeAnalysis, settings: &RegimeSettings) -> String {
 /// The smallest k ≤ `max_cycle` (and ≤ half the samples) whose return distance
 /// max_i d(s_i, s_{i+k}) is least, with that distance in units of `amplitude`:
 /// the first k within `tolerance` wins; failing that, the k of least distance.
+/// (An amplitude below 1e-10·|λ| counts as 1e-10·|λ|.)
 fn cycle(
     samples: &[Strobe],
     amplitude: f64,
@@ -493,7 +494,11 @@ fn cycle(
     max_cycle: usize,
     tolerance: f64,
 ) -> (usize, f64) {
-    let scale = amplitude.max(1e-12 * samples[0].lambda.abs().max(1.0));
+    // A film at rest (a damped square drive: w² is constant) has no amplitude; its
+    // strobes then differ by the rounding of the right-hand side, which the floor of
+    // 1e-10·|λ| (the studies' rtol: motion below it is not resolved) keeps out of
+    // the verdict.
+    let scale = amplitude.max(1e-10 * samples[0].lambda.abs().max(1.0));
     let omega = 2.0 * std::f64::consts::PI / period;
     let mut best = (1, f64::INFINITY);
     for k in 1..=max_cycle.min(samples.len() / 2) {
