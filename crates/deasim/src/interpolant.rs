@@ -21,8 +21,8 @@
 //! power of two) are exact in floating point.
 //!
 //! For f analytic in the ellipse through its nearest singularity, |cₖ| falls like
-//! ρ⁻ᵏ; for xᵅ, singular at 0 only, ρ ≥ 2·64·2 = 256, so n = 7 reaches rounding:
-//! |c₇| ≈ |α(α−1)…(α−6)|/7!·(1/256)⁷ relative. Each piece **checks itself**: it is
+//! ρ⁻ᵏ; for xᵅ, singular at 0 only, ρ ≥ 2·64·2 = 256, so n = 8 reaches rounding:
+//! |c₈| ≈ |α(α−1)…(α−7)|/8!·(1/256)⁸ relative (n = 7 left |c₇| above 8 ulp for α = −4). Each piece **checks itself**: it is
 //! kept only when its last coefficient is below [`TAIL_TOLERANCE`] times the
 //! function's scale (the magnitude of the terms that make it up, given by the
 //! caller, so that a function passing through zero is judged by the rounding of

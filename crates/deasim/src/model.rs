@@ -70,7 +70,8 @@ pub const DIVERGENCE_LAMBDA: f64 = 1.0e3;
 
 /// Thickness stretch below which a step-size underflow is reported as a collapse:
 /// the film has thinned to under 5 % of its thickness and is falling through zero
-/// (the inertia term (3/2)λ̇²/λ is singular there).
+/// (the inertia term (3/2)λ̇²/λ is singular there). A film that starts below 0.1
+/// uses half its starting λ instead.
 pub const COLLAPSE_LAMBDA: f64 = 0.05;
 
 /// Film geometry: half-length L₀ and half-thickness H₀ of the 2L₀ × 2L₀ × 2H₀ film, m.
@@ -532,8 +533,12 @@ impl OdeSystem<2> for DeaModel {
         }
     }
 
+    /// A collapse below min([`COLLAPSE_LAMBDA`], ½λₚ⁻²): a film pre-stretched thinner
+    /// than 0.1 of its thickness (λₚ > √10) starts below 0.05, so for it only half its
+    /// starting thickness counts (a spent step budget at the start is not a pull-in).
     fn underflow_reason(&self, y: &[f64; 2]) -> FailureKind {
-        if y[0] < COLLAPSE_LAMBDA {
+        let start = 1.0 / (self.prestretch * self.prestretch);
+        if y[0] < COLLAPSE_LAMBDA.min(0.5 * start) {
             FailureKind::Collapsed
         } else {
             FailureKind::StepUnderflow
@@ -602,7 +607,7 @@ mod tests {
     }
 
     /// The interpolated right-hand side against Eq. (19) as written, for every preset
-    /// and the invariant laws (Gent beside its lock included), both preloads, thin and
+    /// and the four invariant laws (Gent beside its lock included), both preloads, thin and
     /// thick, short and long films, over λ ∈ [0.035, 7.9] and a range of λ̇ and w: the
     /// difference is at most 24 units in the last place of the terms' magnitude
     /// B·S·(λ²(|g| + μ₀(λ² + 1/λ)) + |qλ^(3/2)| + Fw²) + K·λ̇² + |cλ̇|, i.e. at the
@@ -631,6 +636,11 @@ mod tests {
         materials.push(invariant(InvariantModel::Gent {
             shear_modulus: 5e4,
             jlim: 20.0,
+        }));
+        materials.push(invariant(InvariantModel::Yeoh {
+            c10: 2e4,
+            c20: -200.0,
+            c30: 5.0,
         }));
         let mut worst = 0.0f64;
         let mut fallback = 0usize;
@@ -732,6 +742,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A spent step budget at the start of a film pre-stretched below λ = 0.05 is not a
+    /// collapse; half its starting thickness is.
+    #[test]
+    fn a_thin_start_is_not_a_collapse() {
+        let m = DeaModel::new(
+            &Material::vhb4910(),
+            Geometry::new(0.04, 0.001).unwrap(),
+            6.0,
+            Preload::DeadLoad,
+            Drive::new(Waveform::Sine, 10_000.0, 10.0).unwrap(),
+        )
+        .unwrap();
+        let y0 = m.initial_state();
+        assert!(y0[0] < COLLAPSE_LAMBDA);
+        assert_eq!(m.underflow_reason(&y0), FailureKind::StepUnderflow);
+        assert_eq!(
+            m.underflow_reason(&[0.4 * y0[0], -1.0]),
+            FailureKind::Collapsed
+        );
+        // An ordinary pre-stretch keeps the 0.05 threshold.
+        let m = model(Preload::DeadLoad, 10_000.0, Waveform::Sine);
+        assert_eq!(m.underflow_reason(&[0.049, 0.0]), FailureKind::Collapsed);
+        assert_eq!(
+            m.underflow_reason(&[0.051, 0.0]),
+            FailureKind::StepUnderflow
+        );
     }
 
     /// Euler–Lagrange acceleration computed numerically from L = T − U alone:
