@@ -476,14 +476,7 @@ impl Problem {
                 Some(_) => Err(err(format!("'{key}' must be a table ([{key}])"))),
             }
         };
-        let name = match table.get("name") {
-            Some(toml::Value::String(s)) => s.clone(),
-            Some(_) => return Err(err("'name' must be a string".into())),
-            None => path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "optimize".into()),
-        };
+        let name = crate::study::file_name(&table, path, "optimize").map_err(err)?;
         let mut study = Study::new(&name, SpaceKind::List);
         study.base_dir = path.parent().map(Path::to_path_buf);
         if let Some(b) = sub("baseline")? {

@@ -80,6 +80,23 @@ pub(crate) fn file_value(
     }
 }
 
+/// The `name` of a study or optimisation file: its `name` string, else the file's
+/// stem, else `default`; the message of why not when `name` is not a string.
+pub(crate) fn file_name(
+    table: &toml::Table,
+    path: &Path,
+    default: &str,
+) -> std::result::Result<String, String> {
+    match table.get("name") {
+        Some(toml::Value::String(s)) => Ok(s.clone()),
+        Some(_) => Err("'name' must be a string".into()),
+        None => Ok(path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| default.into())),
+    }
+}
+
 /// The canonical case key of `key` as a study or optimisation file writes it, or the
 /// message (its place in `text`, "did you mean", the accepted keys) of why not.
 pub(crate) fn file_key(text: &str, key: &str) -> std::result::Result<String, String> {
@@ -374,14 +391,7 @@ impl Study {
                 .map(|(k, v)| Ok((check_key(k)?, raw(k, v)?)))
                 .collect()
         };
-        let name = match table.get("name") {
-            Some(toml::Value::String(s)) => s.clone(),
-            Some(_) => return Err(err("'name' must be a string".into())),
-            None => path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "study".into()),
-        };
+        let name = file_name(&table, path, "study").map_err(err)?;
         for key in table.keys() {
             if !["name", "baseline", "vary", "modulate", "cases"].contains(&key.as_str()) {
                 let top = ["name", "baseline", "vary", "modulate", "cases"];
