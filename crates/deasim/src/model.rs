@@ -37,6 +37,13 @@
 //!
 //! The total energy H = T + U is conserved when E is constant (tested).
 //!
+//! # Interpolated right-hand side
+//! Grouped by what they depend on, λ̈ = P(λ) + R·S(λ)·w² + K(λ)·λ̇² − cλ̇ with
+//! P = −B(λ²g + qλ^(3/2))·S, S = 1/(1 + 2Aλ³), K = (3/2)·S/λ and R = −BF. The dynamic
+//! runs ([`DeaModel::tabulated`]) interpolate P, S and K once per case with
+//! [`crate::interpolant::PiecewiseChebyshev`], to within 24 units in the last place of
+//! the terms' size (tested); statics and energies use the formulas above as written.
+//!
 //! # Linearisation
 //! The Lyapunov analysis ([`crate::lyapunov`]) needs J = ∂(λ̇, λ̈)/∂(λ, λ̇) =
 //! [[0, 1], [∂λ̈/∂λ, ∂λ̈/∂λ̇]]. With λ̈ = 𝒩/D − cλ̇, 𝒩 = (3/2)λ̇²/λ − B(λ²g + Fw² +
