@@ -11,6 +11,11 @@
 //!   λₚ = 2, 10 kV, 10 Hz, 5 s, DOP853 at the studies' tolerances);
 //! - `released_case_pair`: the same case and its λₚ = 1.9 neighbour in lockstep on
 //!   one thread (`simulate_pair`);
+//! - `released_case_dop853`, `released_case_dprkn12_xi`: that case's integration alone
+//!   (no indicators, 11 output points), DOP853 in λ at the studies' tolerances
+//!   against DPRKN12 in the constant-mass coordinate ξ ([`deasim::nystrom_form`],
+//!   both interpolated) at rtol 1e-9, which is at least as accurate there (checked
+//!   and printed before the measurements, against DOP853 at rtol 1e-13);
 //! - `paper_released_study`: the 151 cases of `deasim study paper --preload released`;
 //! - `table_a1_corners`: the 2⁷ = 128 corners of Table A1 (dead load);
 //! - `paper_released_study_regime`, `table_a1_corners_regime`: the same studies with
@@ -23,9 +28,13 @@
 //! loop and its right-hand-side evaluations.
 
 use criterion::Criterion;
-use deasim::model::{Geometry, Preload};
+use deasim::dynamics::DynamicModel;
+use deasim::model::{DeaModel, Geometry, Preload};
+use deasim::nystrom_form::NystromForm;
 use deasim::regime::LyapunovMode;
 use deasim::simulate::{simulate, simulate_pair, Case};
+use deasim::solver::nystrom::{solve_second_order, DenseOutput, NystromMethod, NystromSettings};
+use deasim::solver::{solve, OutputGrid, SolverSettings};
 use deasim::study::{self, PlannedCase, Study};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -155,6 +164,49 @@ fn main() {
     evals.push(("released_case", one_evals));
     evals.push(("released_case_pair", one_evals + two_evals));
 
+    // One case's integration alone, in λ and in ξ, at equal or better error.
+    let model = <DeaModel as DynamicModel<2>>::from_case(&one)
+        .expect("the case builds")
+        .tabulated();
+    let form = NystromForm::new(&model)
+        .expect("undamped elastic")
+        .tabulated();
+    let grid = OutputGrid::covering(one.duration, one.duration / 10.0).expect("grid");
+    let rkn = NystromSettings {
+        dense: DenseOutput::Restep,
+        ..NystromSettings::adaptive(NystromMethod::Dprkn12, 1e-9, 1e-11)
+    };
+    let run_dop853 = |settings: &SolverSettings| {
+        solve(&model, model.initial_state(), one.duration, grid, settings).expect("runs")
+    };
+    let run_dprkn12 = || {
+        let [q0, v0] = form.initial_state();
+        solve_second_order(&form, [q0], [v0], one.duration, grid, &rkn).expect("runs")
+    };
+    {
+        let reference = run_dop853(&SolverSettings {
+            rtol: 1e-13,
+            atol: 1e-15,
+            ..one.solver
+        });
+        let (a, b) = (run_dop853(&one.solver), run_dprkn12());
+        let error_a = a
+            .states
+            .iter()
+            .zip(&reference.states)
+            .map(|(x, r)| (x[0] - r[0]).abs())
+            .fold(0.0, f64::max);
+        let error_b = b
+            .positions
+            .iter()
+            .zip(&reference.states)
+            .map(|(x, r)| (form.stretch(x[0]) - r[0]).abs())
+            .fold(0.0, f64::max);
+        println!("released case over {} s, max |λ − λ(rtol 1e-13)| on 11 points: DOP853 {error_a:.1e} ({} evaluations), DPRKN12 in ξ {error_b:.1e} ({} evaluations)", one.duration, a.stats.rhs_evaluations, b.stats.rhs_evaluations);
+        evals.push(("released_case_dop853", a.stats.rhs_evaluations));
+        evals.push(("released_case_dprkn12_xi", b.stats.rhs_evaluations));
+    }
+
     let mut g = c.benchmark_group("sweep");
     if let Some(bin) = &reference {
         g.bench_function("c_rk4_baseline", |b| b.iter_custom(|n| run_c(bin, n)));
@@ -165,6 +217,10 @@ fn main() {
     g.bench_function("released_case_pair", |b| {
         b.iter(|| simulate_pair(black_box(&one), black_box(&two)))
     });
+    g.bench_function("released_case_dop853", |b| {
+        b.iter(|| run_dop853(black_box(&one.solver)))
+    });
+    g.bench_function("released_case_dprkn12_xi", |b| b.iter(run_dprkn12));
     let mut study_evals = Vec::new();
     g.bench_function("paper_released_study", |b| {
         b.iter(|| study_evals.push(evaluations(&run_study(black_box(&released)))))

@@ -171,6 +171,34 @@ impl Drive {
         }
     }
 
+    /// (w, dw/dt, d²w/dt²) at t on the smooth piece of t (at a jump or a kink, the
+    /// piece after it).
+    pub fn shape_derivatives(&self, t: f64) -> [f64; 3] {
+        self.shape_derivatives_on(t, self.piece(t))
+    }
+
+    /// (w, dw/dt, d²w/dt²) at t using the smooth formula of `piece`.
+    pub fn shape_derivatives_on(&self, t: f64, piece: Piece) -> [f64; 3] {
+        let w = self.shape_on(t, piece);
+        let f = self.frequency;
+        match self.waveform {
+            Waveform::Sine => {
+                let omega = 2.0 * PI * f;
+                [w, omega * (omega * t).cos(), -omega * omega * w]
+            }
+            Waveform::Dc | Waveform::Square => [w, 0.0, 0.0],
+            Waveform::Triangle => {
+                let sign = if piece.0.rem_euclid(2) == 0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                [w, 4.0 * f * sign, 0.0]
+            }
+            Waveform::Sawtooth => [w, 2.0 * f, 0.0],
+        }
+    }
+
     /// The normalised waveform w(t) ∈ [−1, 1]. At a jump, the value after it.
     pub fn shape(&self, t: f64) -> f64 {
         self.shape_on(t, self.piece(t))

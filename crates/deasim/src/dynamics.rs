@@ -30,6 +30,9 @@ use crate::error::{Error, Result};
 use crate::lyapunov::Linearised;
 use crate::material::MaxwellBranch;
 use crate::model::DeaModel;
+use crate::nystrom_form::NystromForm;
+use crate::solver::nystrom::{DenseOutput, NystromMethod, NystromSettings};
+use crate::solver::{OutputGrid, Solution, SolverSettings};
 use crate::viscoelastic::Viscoelastic;
 
 /// What a run reports about the design beside its response (SI).
@@ -103,6 +106,20 @@ pub trait DynamicModel<const N: usize>: Linearised<N> + Sized {
     fn circuit_report(&self, _y: &[f64; N]) -> Option<CircuitReport> {
         None
     }
+
+    /// The run by [`crate::solver::Method::Dprkn12`] in the model's constant-mass
+    /// coordinate, reported in the model's state as [`crate::solver::solve_marked`]
+    /// reports it: `Some` for the models that have that coordinate (the undamped
+    /// elastic equi-biaxial film, [`crate::nystrom_form`]), `None` otherwise.
+    fn solve_nystrom(
+        &self,
+        _end: f64,
+        _grid: OutputGrid,
+        _settings: &SolverSettings,
+        _marks: &[f64],
+    ) -> Option<Result<Solution<N>>> {
+        None
+    }
 }
 
 /// Equi-biaxial design quantities, from the 1-DOF model.
@@ -122,6 +139,28 @@ impl DynamicModel<2> for DeaModel {
 
     fn from_case(case: &Case) -> Result<Self> {
         case.model().map(DeaModel::tabulated)
+    }
+    /// DPRKN12 in ξ with the degree-9 Hermite interpolant (turning points, marks and
+    /// the output grid from it), at the settings' tolerances and step budget.
+    fn solve_nystrom(
+        &self,
+        end: f64,
+        grid: OutputGrid,
+        settings: &SolverSettings,
+        marks: &[f64],
+    ) -> Option<Result<Solution<2>>> {
+        let nystrom = NystromSettings {
+            method: NystromMethod::Dprkn12,
+            rtol: settings.rtol,
+            atol: settings.atol,
+            max_steps: settings.max_steps,
+            fixed_step: None,
+            dense: DenseOutput::Hermite,
+        };
+        Some(
+            NystromForm::new(self)
+                .and_then(|form| form.tabulated().solve(end, grid, &nystrom, marks)),
+        )
     }
     fn initial_state(&self) -> [f64; 2] {
         DeaModel::initial_state(self)

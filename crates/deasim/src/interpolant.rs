@@ -170,6 +170,41 @@ impl<const F: usize> PiecewiseChebyshev<F> {
         Some((values, slopes))
     }
 
+    /// The F interpolated values and their first and second derivatives d/dx, d²/dx²
+    /// at x (the piece's polynomial differentiated; the second derivative is good to
+    /// about 10⁻⁸ of the function's scale over the piece's width squared: for
+    /// interpolating a solution, not for measuring a curvature), or `None` where
+    /// [`PiecewiseChebyshev::eval`] is `None`.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    pub fn eval_with_two_derivatives(&self, x: f64) -> Option<([f64; F], [f64; F], [f64; F])> {
+        let index = (x.to_bits() >> SHIFT).wrapping_sub(self.first_key) as usize;
+        let piece = self.pieces.get(index)?;
+        if !piece.valid {
+            return None;
+        }
+        let t = (x - piece.centre) * piece.inv_half_width;
+        let values = std::array::from_fn(|i| estrin(&piece.coeffs[i], t));
+        let mut slopes = [0.0; F];
+        let mut curvatures = [0.0; F];
+        for i in 0..F {
+            let a = &piece.coeffs[i];
+            let (mut dp, mut ddp) = (
+                DEGREE as f64 * a[DEGREE],
+                (DEGREE * (DEGREE - 1)) as f64 * a[DEGREE],
+            );
+            for k in (1..DEGREE).rev() {
+                dp = dp * t + k as f64 * a[k];
+                if k >= 2 {
+                    ddp = ddp * t + (k * (k - 1)) as f64 * a[k];
+                }
+            }
+            slopes[i] = dp * piece.inv_half_width;
+            curvatures[i] = ddp * piece.inv_half_width * piece.inv_half_width;
+        }
+        Some((values, slopes, curvatures))
+    }
+
     /// The share of pieces that passed their check (1 when every piece did).
     pub fn coverage(&self) -> f64 {
         self.pieces.iter().filter(|p| p.valid).count() as f64 / self.pieces.len() as f64

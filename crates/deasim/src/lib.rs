@@ -50,6 +50,8 @@
 //!   of tension: the failure envelope),
 //!   [`fitting`] (a law fitted to measured stress–stretch curves);
 //! - [`model`] (Eq. 19, energies: the equi-biaxial 1-DOF model);
+//! - [`nystrom_form`] (Eq. 19 in a coordinate of constant mass, for the
+//!   Runge–Kutta–Nyström pairs);
 //! - [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF),
 //!   [`circuit`] (the film charged through a source resistance, with leakage);
 //! - [`case`] (a run's input, its key table, builder and limits); [`sensitivity`]
@@ -85,6 +87,7 @@ pub mod interpolant;
 pub mod lyapunov;
 pub mod material;
 pub mod model;
+pub mod nystrom_form;
 pub mod optimize;
 pub mod pareto;
 pub mod prestretch;

@@ -226,24 +226,30 @@ impl DeaModel {
     /// outside [[`crate::interpolant::LOWEST`], [`crate::interpolant::HIGHEST`]), the
     /// exact formula is used.
     pub fn tabulated(mut self) -> Self {
-        let exact = |l: f64| {
-            let s = 1.0 / (1.0 + 2.0 * self.a * l * l * l);
-            // The field's term, with the force permittivity's factor (1 for a constant ε).
-            let field = s * self.dielectric.force_factor(l);
-            let elastic = l * l * self.law.thickness_force_times_stretch(l);
-            let load = self.q * l * l.sqrt();
-            let k = 1.5 * s / l;
-            // The size of the law's terms, which cancel in g near λ = 1.
-            let terms = l * l * self.law.shear_modulus() * (l * l + 1.0 / l);
-            (
-                [-self.b * (elastic + load) * s, field, k],
-                [self.b * s * (elastic.abs() + terms + load.abs()), field, k],
-            )
-        };
-        self.table = Some(ForceTable(std::sync::Arc::new(PiecewiseChebyshev::new(
-            exact,
-        ))));
+        let table = PiecewiseChebyshev::new(|l| self.force_terms(l));
+        self.table = Some(ForceTable(std::sync::Arc::new(table)));
         self
+    }
+
+    /// P(λ), S(λ) (with the force permittivity's factor, 1 for a constant ε) and K(λ)
+    /// of the interpolated right-hand side ([`DeaModel::tabulated`]), with the size of
+    /// the terms each is a sum of (the law's terms cancel in g near λ = 1).
+    pub(crate) fn force_terms(&self, l: f64) -> ([f64; 3], [f64; 3]) {
+        let s = 1.0 / (1.0 + 2.0 * self.a * l * l * l);
+        let field = s * self.dielectric.force_factor(l);
+        let elastic = l * l * self.law.thickness_force_times_stretch(l);
+        let load = self.q * l * l.sqrt();
+        let k = 1.5 * s / l;
+        let terms = l * l * self.law.shear_modulus() * (l * l + 1.0 / l);
+        (
+            [-self.b * (elastic + load) * s, field, k],
+            [self.b * s * (elastic.abs() + terms + load.abs()), field, k],
+        )
+    }
+
+    /// R = −B·F, the constant of the field's term R·S(λ)·w² of λ̈.
+    pub(crate) fn field_constant(&self) -> f64 {
+        -self.b * self.field_coeff
     }
 
     /// Whether the integration uses the interpolated right-hand side
@@ -556,7 +562,7 @@ impl OdeSystem<2> for DeaModel {
         let (l, v) = (y[0], y[1]);
         let acc = match self.table.as_ref().and_then(|t| t.0.eval(l)) {
             Some([p, s, k]) => {
-                p + (-self.b * self.field_coeff) * s * (w * w) + k * (v * v) - self.damping_rate * v
+                p + self.field_constant() * s * (w * w) + k * (v * v) - self.damping_rate * v
             }
             None => self.acceleration_at(l, v, w),
         };

@@ -267,14 +267,19 @@ impl ModelVisitor for Simulator {
         model: M,
     ) -> Result<Simulation> {
         let start = Start::new(&model, case)?;
-        let sol = solver::solve_marked(
-            &model,
-            start.y0,
-            case.duration,
-            start.grid,
-            &case.solver,
-            &start.marks,
-        )?;
+        let sol = match case.solver.method {
+            Method::Dprkn12 => model
+                .solve_nystrom(case.duration, start.grid, &case.solver, &start.marks)
+                .unwrap_or_else(|| Err(crate::case::dprkn12_refusal("a model without one")))?,
+            _ => solver::solve_marked(
+                &model,
+                start.y0,
+                case.duration,
+                start.grid,
+                &case.solver,
+                &start.marks,
+            )?,
+        };
         conclude(&model, case, sampled(&model, case, sol))
     }
 }
@@ -490,14 +495,22 @@ impl ModelVisitor for RegimeOnly {
 /// case's own adaptive solver (DOP853 at the default tolerances for an RK4 case).
 pub fn regime_settings(case: &Case) -> RegimeSettings {
     match case.lyapunov {
-        LyapunovMode::Precise => RegimeSettings::with_solver(if case.solver.method.is_adaptive() {
-            case.solver
-        } else {
-            solver::SolverSettings {
-                max_steps: case.solver.max_steps,
-                ..solver::SolverSettings::default()
-            }
-        }),
+        LyapunovMode::Precise => {
+            RegimeSettings::with_solver(if case.solver.method == Method::Dprkn12 {
+                // The tangent-linear run is first order: DOP853 at the run's tolerances.
+                solver::SolverSettings {
+                    method: Method::Dop853,
+                    ..case.solver
+                }
+            } else if case.solver.method.is_adaptive() {
+                case.solver
+            } else {
+                solver::SolverSettings {
+                    max_steps: case.solver.max_steps,
+                    ..solver::SolverSettings::default()
+                }
+            })
+        }
         _ => RegimeSettings::estimate(),
     }
 }

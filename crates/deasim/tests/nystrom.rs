@@ -28,6 +28,17 @@ impl SecondOrderSystem<1> for Oscillator {
     fn acceleration(&self, _t: f64, q: &[f64; 1]) -> [f64; 1] {
         [-self.omega * self.omega * q[0]]
     }
+    fn jerk_and_snap(
+        &self,
+        _t: f64,
+        _q: &[f64; 1],
+        v: &[f64; 1],
+        a: &[f64; 1],
+        _mid: f64,
+    ) -> Option<([f64; 1], [f64; 1])> {
+        let w2 = self.omega * self.omega;
+        Some(([-w2 * v[0]], [-w2 * a[0]]))
+    }
 }
 
 impl Oscillator {
@@ -372,8 +383,16 @@ fn dense_error(method: NystromMethod, dense: DenseOutput, n: u32) -> (f64, f64) 
 fn dense_output_has_its_documented_order() {
     // (method, interpolant, step counts, expected order of q, of q′). DPRKN6's extension:
     // local O(h⁷)/O(h⁶) on top of the global O(h⁶); the quintic Hermite: O(h⁶)/O(h⁵)
-    // dominating DPRKN8's O(h⁸); re-stepping: the method's own order.
-    let cases: [(NystromMethod, DenseOutput, &[u32], f64, f64); 3] = [
+    // dominating DPRKN8's O(h⁸); re-stepping: the method's own order; the degree-9
+    // Hermite from (q … q⁗) at both ends: O(h¹⁰)/O(h⁹), below DPRKN12's O(h¹²).
+    let cases: [(NystromMethod, DenseOutput, &[u32], f64, f64); 4] = [
+        (
+            NystromMethod::Dprkn12,
+            DenseOutput::Hermite,
+            &[4, 5, 6, 8],
+            10.0,
+            9.0,
+        ),
         (
             NystromMethod::Dprkn6,
             DenseOutput::Interpolant,

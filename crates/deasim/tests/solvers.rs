@@ -72,14 +72,38 @@ fn leaving_the_domain_is_an_outcome_near_the_exact_time() {
 }
 
 #[test]
-fn nystrom_methods_are_refused_for_the_dea_models_with_the_reason() {
-    for name in ["dprkn6", "DPRKN8", "dprkn12"] {
+fn only_dprkn12_of_the_nystrom_pairs_is_a_dea_solver() {
+    for name in ["dprkn6", "DPRKN8"] {
         let e = name.parse::<Method>().unwrap_err().to_string();
-        assert!(e.contains("depends on λ̇") && e.contains("dop853"), "{e}");
+        assert!(e.contains("depends on λ̇") && e.contains("dprkn12"), "{e}");
     }
+    assert_eq!(" DPRKN12 ".parse::<Method>().unwrap(), Method::Dprkn12);
     assert!("euler"
         .parse::<Method>()
         .unwrap_err()
         .to_string()
-        .contains("rk4, dopri5, dop853"));
+        .contains("rk4, dopri5, dop853, dprkn12"));
+    // A general first-order system is not special: solve refuses it.
+    let settings = SolverSettings {
+        method: Method::Dprkn12,
+        ..Default::default()
+    };
+    let grid = OutputGrid { step: 0.5, len: 3 };
+    let e = deasim::solver::solve(
+        &deasim::model::DeaModel::new(
+            &deasim::material::Material::preset("VHB4910").unwrap(),
+            deasim::model::Geometry::new(0.04, 0.001).unwrap(),
+            1.6,
+            deasim::model::Preload::DeadLoad,
+            deasim::drive::Drive::new(deasim::drive::Waveform::Sine, 1e4, 10.0).unwrap(),
+        )
+        .unwrap(),
+        [0.39, 0.0],
+        1.0,
+        grid,
+        &settings,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("constant-mass coordinate"), "{e}");
 }

@@ -179,7 +179,7 @@ pub const KEYS: &[KeyDef] = &[
         "solver",
         Kind::Name,
         "—",
-        "rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). The Runge–Kutta–Nyström pairs (dprkn6/8/12) are refused: Eq. (19)'s acceleration depends on λ̇ (README: Performance).",
+        "rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance).",
         "dop853",
         "solver",
     ),

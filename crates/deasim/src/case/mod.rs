@@ -18,7 +18,7 @@
 //! | `waveform` | sine, square, triangle, sawtooth or dc. | — | sine |
 //! | `preload` | dead-load (pre-stretch held by constant forces) or released. | — | dead-load |
 //! | `duration` | Simulated time. | s | max(5s, 3/f) |
-//! | `solver` | rk4 (fixed step, the paper's), dopri5 or dop853 (adaptive). The Runge–Kutta–Nyström pairs (dprkn6/8/12) are refused: Eq. (19)'s acceleration depends on λ̇ (README: Performance). | — | dop853 |
+//! | `solver` | rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance). | — | dop853 |
 //! | `dt` | Step of rk4. | s | 1e-5 |
 //! | `rtol` | Relative tolerance of the adaptive solvers. | — | 1e-11 |
 //! | `atol` | Absolute tolerance of the adaptive solvers. | — | 1e-13 |
@@ -93,6 +93,15 @@ pub struct Case {
     /// The source's resistance and the film's leakage ([`crate::circuit`]); the
     /// default is the paper's ideal voltage source.
     pub circuit: CircuitSettings,
+}
+
+/// The refusal of `solver = dprkn12` for a case with `what`.
+pub(crate) fn dprkn12_refusal(what: &str) -> Error {
+    Error::invalid(
+        "solver",
+        "dprkn12",
+        &format!("integrates the undamped elastic equi-biaxial film behind an ideal source only (in its constant-mass coordinate, where the acceleration does not depend on λ̇), and this case has {what}: use dop853"),
+    )
 }
 
 /// Fewest output samples per drive period: fewer alias the drive in the trajectory
@@ -187,6 +196,22 @@ impl Case {
             }
             // The two-degree-of-freedom model's own checks (damping, branches).
             self.biaxial_model()?;
+        }
+        if self.solver.method == Method::Dprkn12 {
+            let what = if self.damping_ratio != 0.0 || self.damping_coefficient != 0.0 {
+                Some("damping")
+            } else if !self.material.maxwell().is_empty() {
+                Some("Maxwell branches")
+            } else if self.biaxial_y().is_some() {
+                Some("prestretch_y (the 2-DOF model)")
+            } else if !self.circuit.is_ideal() {
+                Some("a source resistance or leakage (the circuit)")
+            } else {
+                None
+            };
+            if let Some(what) = what {
+                return Err(dprkn12_refusal(what));
+            }
         }
         require_positive("duration", self.duration)?;
         require_positive("output_step", self.output_step)?;

@@ -30,7 +30,9 @@
 //!
 //! [`nystrom`] adds Runge–Kutta–Nyström pairs (DPRKN6, DPRKN8, DPRKN12) for special
 //! second-order systems q″ = f(t, q) whose acceleration does not depend on the velocity
-//! — a library capability, not for the DEA models (their accelerations all do).
+//! — a library capability, not for the DEA models in λ (their accelerations all do);
+//! the undamped elastic model becomes such a system in its constant-mass coordinate
+//! ([`crate::nystrom_form`]).
 
 // Index loops over stages and state components mirror the method tableaux.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
@@ -176,10 +178,18 @@ pub enum Method {
     Dopri5,
     /// Adaptive Dormand–Prince 8(5,3).
     Dop853,
+    /// Adaptive Runge–Kutta–Nyström 12(10) of Dormand, El-Mikkawy & Prince
+    /// ([`nystrom`]), for the undamped elastic equi-biaxial film only, integrated in
+    /// its constant-mass coordinate ξ ([`crate::nystrom_form`]), where the
+    /// acceleration does not depend on the velocity; rtol and atol then apply to ξ
+    /// (≈ λ^(−1/2)) and ξ̇. [`solve_marked`] refuses it (a general system is not
+    /// special); [`crate::simulate`] runs it.
+    Dprkn12,
 }
 
 impl Method {
-    /// All methods.
+    /// The methods for any first-order system ([`solve_marked`]); [`Method::Dprkn12`]
+    /// is not among them.
     pub const ALL: [Method; 3] = [Method::Rk4, Method::Dopri5, Method::Dop853];
 
     /// The name used on the command line and in files.
@@ -188,6 +198,7 @@ impl Method {
             Method::Rk4 => "rk4",
             Method::Dopri5 => "dopri5",
             Method::Dop853 => "dop853",
+            Method::Dprkn12 => "dprkn12",
         }
     }
 
@@ -207,17 +218,22 @@ impl FromStr for Method {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
         let lower = s.trim().to_ascii_lowercase();
+        if lower == "dprkn12" {
+            return Ok(Method::Dprkn12);
+        }
         if lower.starts_with("dprkn") {
             return Err(Error::invalid(
                 "solver",
                 s,
-                "the DPRKN (Runge–Kutta–Nyström) methods integrate q″ = f(t, q) only, and every deasim model's acceleration depends on λ̇ (Eq. (19)'s (3/2)λ̇²/(λ(1 + 2Aλ³)) term of the stretch-dependent mass; damping and viscoelasticity add more), so they would give wrong answers here; use dop853 (the library offers them for special systems as deasim::solver::nystrom)",
+                "the Runge–Kutta–Nyström pair offered for the DEA model is dprkn12 (in the film's constant-mass coordinate; in λ every deasim model's acceleration depends on λ̇); dprkn6 and dprkn8 are library solvers (deasim::solver::nystrom)",
             ));
         }
         Method::ALL
             .into_iter()
             .find(|m| m.name() == lower)
-            .ok_or_else(|| Error::invalid("solver", s, "expected one of rk4, dopri5, dop853"))
+            .ok_or_else(|| {
+                Error::invalid("solver", s, "expected one of rk4, dopri5, dop853, dprkn12")
+            })
     }
 }
 
@@ -409,6 +425,13 @@ pub fn solve_marked<S: OdeSystem<N>, const N: usize>(
         }
         Method::Dop853 => {
             adaptive::integrate::<dop853::Dop853<N>, S, N>(system, y0, end, grid, settings, marks)
+        }
+        Method::Dprkn12 => {
+            return Err(Error::invalid(
+                "solver",
+                "dprkn12",
+                "integrates only the undamped elastic film, in its constant-mass coordinate (deasim::nystrom_form, which deasim::simulate uses); a general first-order system needs rk4, dopri5 or dop853",
+            ))
         }
     })
 }
@@ -649,7 +672,13 @@ pub(crate) fn locate_turning_points<S: OdeSystem<N>, const N: usize>(
 /// A root of g in [a, b] with g(a) = ga, g(b) = gb of opposite signs, by the
 /// Illinois variant of regula falsi (the end kept twice in a row has its value
 /// halved), until the estimate moves by at most 2ε or the bracket is that small.
-fn illinois(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut ga: f64, mut gb: f64) -> f64 {
+pub(crate) fn illinois(
+    g: &impl Fn(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    mut ga: f64,
+    mut gb: f64,
+) -> f64 {
     let mut kept = 0i8; // −1: a was kept by the last iteration, +1: b
     let mut best = if ga.abs() < gb.abs() { a } else { b };
     let mut previous = f64::NAN;

@@ -38,15 +38,24 @@
 //! (full order, s − 1 evaluations a point); the free alternative, the quintic Hermite
 //! interpolant of (q, q′, q″) at both ends of the step, is only O(h⁶) in q and O(h⁵) in
 //! q′ locally — at DPRKN12's large steps (h ≈ 0.7 for the unit oscillator at rtol
-//! 1e-10) its error is ~1e-4 where the steps' ends are good to 1e-13.
+//! 1e-10) its error is ~1e-4 where the steps' ends are good to 1e-13. A system that
+//! knows q‴ and q⁗ ([`SecondOrderSystem::jerk_and_snap`]) gets the free degree-9 Hermite
+//! interpolant of (q, q′, q″, q‴, q⁗) at both ends ([`DenseOutput::Hermite`]): local error
+//! O(h¹⁰) in q, O(h⁹) in q′ (observed 9.7 and 8.7 on the oscillator), 1.7e-8 at four
+//! DPRKN12 steps per period where the quintic one is off by 2e-4. With the end
+//! conditions scaled to θ ∈ [0, 1] (dₖ = hᵏq⁽ᵏ⁾), its coefficients are c₀…c₄ = d₀ₖ/k!
+//! and c₅…c₉ = M⁻¹r, Mₖⱼ = (j + 5)!/(j + 5 − k)!, r the end conditions at θ = 1 less
+//! what c₀…c₄ contribute.
 //!
-//! **Not for the DEA models.** An RKN method applied to an acceleration that depends on
-//! q′ is simply wrong (the stages never see the velocity). Every DEA model of this
-//! crate has such a term: Eq. (19)'s (3/2)λ̇²/(λ(1 + 2Aλ³)) from the stretch-dependent
-//! mass, and damping and viscoelasticity add more. These solvers are a library
-//! capability for special systems (celestial mechanics, undamped oscillators,
-//! wave equations after discretisation in space), not a replacement for
-//! [`crate::solver::solve`].
+//! **Not for the DEA models in λ.** An RKN method applied to an acceleration that
+//! depends on q′ is simply wrong (the stages never see the velocity). Every DEA model of
+//! this crate has such a term in λ: Eq. (19)'s (3/2)λ̇²/(λ(1 + 2Aλ³)) from the
+//! stretch-dependent mass, and damping and viscoelasticity add more. The undamped
+//! elastic model has none in its constant-mass coordinate ξ = λₚ − ½∫√(λ⁻³ + 2A) dλ
+//! ([`crate::nystrom_form`]), where DPRKN12 needs 0.34–0.47 of DOP853's evaluations at
+//! equal error (tested); these solvers are otherwise a library capability for special
+//! systems (celestial mechanics, undamped oscillators, wave equations after
+//! discretisation in space), not a replacement for [`crate::solver::solve`].
 //!
 //! Everything is sequential and allocation-free per step (outputs aside); the library
 //! never prints.
@@ -54,7 +63,7 @@
 #[rustfmt::skip]
 mod tableaux;
 
-use super::{Failure, FailureKind, OutputGrid, SolverStats, Termination, MAX_RTOL};
+use super::{Failure, FailureKind, Observation, OutputGrid, SolverStats, Termination, MAX_RTOL};
 use crate::error::{require_positive, Error, Result};
 use std::fmt;
 use std::str::FromStr;
@@ -69,6 +78,43 @@ pub trait SecondOrderSystem<const N: usize> {
     /// are caught by the solver itself).
     fn check(&self, _q: &[f64; N]) -> Option<FailureKind> {
         None
+    }
+
+    /// q‴ and q⁗ along the motion through (t, q, q′) with q″ = `a` = f(t, q): the total
+    /// time derivatives f_t + f_q·q′ and f_tt + 2f_tq·q′ + f_qq·q′² + f_q·a, on the
+    /// smooth piece of the step whose midpoint is `mid` (see
+    /// [`SecondOrderSystem::acceleration_on`]), for the degree-9 Hermite interpolant
+    /// ([`DenseOutput::Hermite`]). Default `None`: that output then uses the quintic
+    /// interpolant.
+    fn jerk_and_snap(
+        &self,
+        _t: f64,
+        _q: &[f64; N],
+        _v: &[f64; N],
+        _a: &[f64; N],
+        _mid: f64,
+    ) -> Option<([f64; N], [f64; N])> {
+        None
+    }
+
+    /// The first time after `t` at which f stops being smooth in t (a drive's jump or
+    /// kink), or +∞ (the default). Adaptive steps end exactly there, and the next step
+    /// starts with f on the next piece.
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+
+    /// f(t, q) with the formula of the smooth piece that contains `mid`, the midpoint
+    /// of the step being taken: a step that ends at a breakpoint sees f from before it
+    /// at its last stage. Default: [`SecondOrderSystem::acceleration`].
+    fn acceleration_on(&self, t: f64, q: &[f64; N], _mid: f64) -> [f64; N] {
+        self.acceleration(t, q)
+    }
+
+    /// Why a step size underflowed at position `q` (default
+    /// [`FailureKind::StepUnderflow`]; a model may call it a collapse).
+    fn underflow_reason(&self, _q: &[f64; N]) -> FailureKind {
+        FailureKind::StepUnderflow
     }
 }
 
@@ -183,6 +229,11 @@ pub enum DenseOutput {
     /// A fresh step of the method from the step's start to each output time: the
     /// method's full order, at s − 1 evaluations per output point inside a step.
     Restep,
+    /// The degree-9 Hermite interpolant of (q, q′, q″, q‴, q⁗) at both ends of the step,
+    /// free of evaluations, where the system gives q‴ and q⁗
+    /// ([`SecondOrderSystem::jerk_and_snap`]; else the quintic one): local error O(h¹⁰)
+    /// in q, O(h⁹) in q′.
+    Hermite,
 }
 
 impl Default for NystromSettings {
@@ -276,6 +327,13 @@ pub struct SecondOrderSolution<const N: usize> {
     pub last: PhaseState<N>,
     /// Work counters (`rhs_evaluations` counts acceleration evaluations).
     pub stats: SolverStats,
+    /// Every turning point (q₀′ = 0) of the first component in (0, end of run], on
+    /// each step's interpolant ([`solve_second_order_marked`]; empty from
+    /// [`solve_second_order`]), in time order.
+    pub turning_points: Vec<Observation>,
+    /// q₀ at the requested mark times reached by the run, in time order, from the same
+    /// interpolant.
+    pub marks: Vec<Observation>,
 }
 
 /// Integrates q″ = f(t, q) from q(0) = `q0`, q′(0) = `v0` to t = `end`, reporting q and
@@ -292,6 +350,38 @@ pub fn solve_second_order<S: SecondOrderSystem<N>, const N: usize>(
     end: f64,
     grid: OutputGrid,
     settings: &NystromSettings,
+) -> Result<SecondOrderSolution<N>> {
+    solve(system, q0, v0, end, grid, settings, None)
+}
+
+/// [`solve_second_order`], also locating every turning point of the first component
+/// (q₀′ = 0) inside each step and recording q₀ at the `marks` (times in [0, end], in
+/// any order), both on the step's interpolant (the degree-9 Hermite one with
+/// [`DenseOutput::Hermite`] and a system that gives q‴ and q⁗: use that for
+/// measurements). Turning points are bracketed by the signs of q₀′ at nine points of
+/// each step and refined by the Illinois method.
+pub fn solve_second_order_marked<S: SecondOrderSystem<N>, const N: usize>(
+    system: &S,
+    q0: [f64; N],
+    v0: [f64; N],
+    end: f64,
+    grid: OutputGrid,
+    settings: &NystromSettings,
+    marks: &[f64],
+) -> Result<SecondOrderSolution<N>> {
+    let mut sorted: Vec<f64> = marks.iter().copied().filter(|m| m.is_finite()).collect();
+    sorted.sort_by(f64::total_cmp);
+    solve(system, q0, v0, end, grid, settings, Some(&sorted))
+}
+
+fn solve<S: SecondOrderSystem<N>, const N: usize>(
+    system: &S,
+    q0: [f64; N],
+    v0: [f64; N],
+    end: f64,
+    grid: OutputGrid,
+    settings: &NystromSettings,
+    marks: Option<&[f64]>,
 ) -> Result<SecondOrderSolution<N>> {
     settings.validate()?;
     require_positive("duration", end)?;
@@ -324,6 +414,7 @@ pub fn solve_second_order<S: SecondOrderSystem<N>, const N: usize>(
         end,
         grid,
         settings,
+        marks,
     };
     Ok(match settings.method {
         NystromMethod::Dprkn6 => run.integrate(
@@ -365,6 +456,50 @@ struct Step<const N: usize, const S: usize> {
     q1: [f64; N],
     v1: [f64; N],
     a1: [f64; N],
+    /// (q‴, q⁗) at both ends, for [`DenseOutput::Hermite`].
+    higher: Option<[([f64; N], [f64; N]); 2]>,
+}
+
+/// The inverse of Mₖⱼ = (j + 5)!/(j + 5 − k)!, k, j = 0…4: the top five coefficients of
+/// the degree-9 two-point Hermite interpolant from its end conditions at θ = 1.
+const HERMITE9_INVERSE: [[f64; 5]; 5] = [
+    [126.0, -56.0, 10.5, -1.0, 1.0 / 24.0],
+    [-420.0, 196.0, -38.5, 23.0 / 6.0, -1.0 / 6.0],
+    [540.0, -260.0, 53.0, -5.5, 0.25],
+    [-315.0, 155.0, -32.5, 3.5, -1.0 / 6.0],
+    [70.0, -35.0, 7.5, -5.0 / 6.0, 1.0 / 24.0],
+];
+
+/// (p(θ), p′(θ)) of the degree-9 polynomial with p⁽ᵏ⁾(0) = `d0`[k], p⁽ᵏ⁾(1) =
+/// `d1`[k], k = 0…4.
+fn hermite9(d0: [f64; 5], d1: [f64; 5], theta: f64) -> (f64, f64) {
+    const FACTORIAL: [f64; 5] = [1.0, 1.0, 2.0, 6.0, 24.0];
+    let mut c = [0.0; 10];
+    for k in 0..5 {
+        c[k] = d0[k] / FACTORIAL[k];
+    }
+    // What the low coefficients leave of each end condition: r_k = d1_k − Σᵢ cᵢ·i!/(i−k)!.
+    let mut r = [0.0; 5];
+    for k in 0..5 {
+        let mut low = 0.0;
+        for i in k..5 {
+            low += c[i] * FACTORIAL[i] / FACTORIAL[i - k];
+        }
+        r[k] = d1[k] - low;
+    }
+    for j in 0..5 {
+        let mut x = 0.0;
+        for k in 0..5 {
+            x += HERMITE9_INVERSE[j][k] * r[k];
+        }
+        c[5 + j] = x;
+    }
+    let (mut p, mut dp) = (c[9], 9.0 * c[9]);
+    for i in (1..9).rev() {
+        p = p * theta + c[i];
+        dp = dp * theta + i as f64 * c[i];
+    }
+    (p * theta + c[0], dp)
 }
 
 impl<const N: usize, const S: usize> Step<N, S> {
@@ -373,6 +508,32 @@ impl<const N: usize, const S: usize> Step<N, S> {
         let h = self.h;
         let mut q = [0.0; N];
         let mut v = [0.0; N];
+        if let Some([(j0, s0), (j1, s1)]) = self.higher {
+            let (h2, h3) = (h * h, h * h * h);
+            let h4 = h2 * h2;
+            for d in 0..N {
+                let (p, dp) = hermite9(
+                    [
+                        self.q0[d],
+                        h * self.v0[d],
+                        h2 * self.a0[d],
+                        h3 * j0[d],
+                        h4 * s0[d],
+                    ],
+                    [
+                        self.q1[d],
+                        h * self.v1[d],
+                        h2 * self.a1[d],
+                        h3 * j1[d],
+                        h4 * s1[d],
+                    ],
+                    theta,
+                );
+                q[d] = p;
+                v[d] = dp / h;
+            }
+            return (q, v);
+        }
         match ext {
             Some((bq, bv)) => {
                 let poly = |c: &[f64; 5]| {
@@ -440,6 +601,8 @@ struct Run<'a, Sys, const N: usize> {
     end: f64,
     grid: OutputGrid,
     settings: &'a NystromSettings,
+    /// `Some(sorted marks)`: locate turning points and record the marks.
+    marks: Option<&'a [f64]>,
 }
 
 /// Outputs collected so far.
@@ -469,6 +632,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         &self,
         t: f64,
         q: &[f64; N],
+        mid: f64,
         evals: &mut u64,
     ) -> std::result::Result<[f64; N], FailureKind> {
         if !finite(q) {
@@ -478,7 +642,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             return Err(kind);
         }
         *evals += 1;
-        let a = self.sys.acceleration(t, q);
+        let a = self.sys.acceleration_on(t, q, mid);
         if finite(&a) {
             Ok(a)
         } else {
@@ -509,7 +673,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 }
                 y[d] = q[d] + tab.c[i] * h * v[d] + hh * s;
             }
-            k[i] = self.accel(t + tab.c[i] * h, &y, evals)?;
+            k[i] = self.accel(t + tab.c[i] * h, &y, t + 0.5 * h, evals)?;
         }
         let mut q1 = [0.0; N];
         let mut v1 = [0.0; N];
@@ -574,7 +738,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         for d in 0..N {
             q1[d] = q[d] + h * v[d];
         }
-        let Ok(a1) = self.accel(h, &q1, evals) else {
+        let Ok(a1) = self.accel(h, &q1, 0.5 * h, evals) else {
             return (1e-6f64).min(self.end);
         };
         // y′(h) − y′(0) for the Euler step: (h·a, a₁ − a).
@@ -616,6 +780,13 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         let mut stats = SolverStats::default();
         let mut evals = 0u64;
         let (mut t, mut q, mut v) = (0.0f64, q0, v0);
+        let mut turning_points: Vec<Observation> = Vec::new();
+        let mut marked: Vec<Observation> = Vec::new();
+        let mut next_mark = 0usize;
+        let observe = self.marks.is_some();
+        let marks = self.marks.unwrap_or(&[]);
+        // The midpoint of a step from t that the breakpoints allow (its piece).
+        let piece_mid = |t: f64| 0.5 * (t + self.sys.next_breakpoint(t).min(end));
         macro_rules! finish {
             ($termination:expr) => {{
                 stats.rhs_evaluations = evals;
@@ -630,6 +801,8 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                         velocity: v,
                     },
                     stats,
+                    turning_points,
+                    marks: marked,
                 };
             }};
         }
@@ -643,11 +816,18 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 finish!(Termination::Failed(failure))
             }};
         }
-        let mut a = match self.accel(0.0, &q, &mut evals) {
+        let mut a = match self.accel(0.0, &q, piece_mid(0.0), &mut evals) {
             Ok(a) => a,
             Err(kind) => fail!(kind),
         };
         out.push(0.0, q, v);
+        while next_mark < marks.len() && marks[next_mark] <= 0.0 {
+            marked.push(Observation {
+                time: marks[next_mark],
+                value: q[0],
+            });
+            next_mark += 1;
+        }
 
         let fixed = self.settings.fixed_step.map(|dt| {
             let n = (end / dt - 1e-9).ceil().max(1.0);
@@ -656,9 +836,12 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         let p_hat = tab.embedded_order as f64;
         let restep = match self.settings.dense {
             DenseOutput::Auto => ext.is_none(),
-            DenseOutput::Interpolant => false,
+            DenseOutput::Interpolant | DenseOutput::Hermite => false,
             DenseOutput::Restep => true,
         };
+        let hermite = self.settings.dense == DenseOutput::Hermite;
+        // (q‴, q⁗) at the current step's start, when the last step computed them.
+        let mut higher_start: Option<([f64; N], [f64; N])> = None;
         let mut h = match fixed {
             Some((_, h)) => h,
             None => self.initial_step(tab.order, &q, &v, &a, &mut evals),
@@ -687,14 +870,20 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 }
                 None => {
                     let mut h_try = h;
-                    let last = t + 1.01 * h_try >= end;
-                    if last {
-                        h_try = end - t;
+                    // The run's end or the next breakpoint, whichever comes first.
+                    let stop = self.sys.next_breakpoint(t).min(end);
+                    let reach = t + 1.01 * h_try >= stop;
+                    if reach {
+                        h_try = stop - t;
                     }
                     if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
-                        fail!(last_bad.unwrap_or(FailureKind::StepUnderflow));
+                        fail!(last_bad.unwrap_or_else(|| self.sys.underflow_reason(&q)));
                     }
-                    (h_try, if last { end } else { t + h_try }, last)
+                    (
+                        h_try,
+                        if reach { stop } else { t + h_try },
+                        reach && stop >= end,
+                    )
                 }
             };
             // The stage times use t + cᵢh; the step's end is t_new exactly.
@@ -727,17 +916,41 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 continue;
             }
             // f at the step's end: the FSAL stage, or one evaluation (the next step's k₁).
+            let mid = t + 0.5 * h_try;
             let a1 = if tab.fsal {
                 k[S - 1]
             } else {
-                match self.accel(t_new, &q1, &mut evals) {
+                match self.accel(t_new, &q1, mid, &mut evals) {
                     Ok(a1) => a1,
                     Err(kind) => outside!(kind),
                 }
             };
+            // At a breakpoint the next step starts with f on the next piece.
+            let at_breakpoint =
+                fixed.is_none() && !last_step && t_new == self.sys.next_breakpoint(t);
+            let a_next = if at_breakpoint {
+                match self.accel(t_new, &q1, piece_mid(t_new), &mut evals) {
+                    Ok(a) => a,
+                    Err(kind) => outside!(kind),
+                }
+            } else {
+                a1
+            };
             stats.accepted_steps += 1;
             accepted += 1;
             last_bad = None;
+            // The degree-9 interpolant's data, only for a step with output inside it.
+            let inside = out.next < self.grid.len && self.grid.time(out.next) < t_new - slack;
+            let higher = if hermite && (inside || observe) {
+                let start = higher_start.or_else(|| self.sys.jerk_and_snap(t, &q, &v, &a, mid));
+                let end_values = self.sys.jerk_and_snap(t_new, &q1, &v1, &a1, mid);
+                // Across a breakpoint the next step's derivatives are another piece's.
+                higher_start = if at_breakpoint { None } else { end_values };
+                start.zip(end_values).map(|(x, y)| [x, y])
+            } else {
+                higher_start = None;
+                None
+            };
             let step: Step<N, S> = Step {
                 h: h_try,
                 q0: q,
@@ -746,6 +959,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 q1,
                 v1,
                 a1,
+                higher,
             };
             while out.next < self.grid.len {
                 let tk = self.grid.time(out.next);
@@ -771,6 +985,40 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     out.push(tk, qk, vk);
                 }
             }
+            if observe {
+                // Turning points of q₀ between nine probes of q₀′, then the marks.
+                let rate = |th: f64| step.dense(th, &k, ext).1[0];
+                const PROBES: usize = 8;
+                let mut ga = v[0];
+                for j in 1..=PROBES {
+                    let b = j as f64 / PROBES as f64;
+                    let gb = if j == PROBES { v1[0] } else { rate(b) };
+                    let a_th = (j - 1) as f64 / PROBES as f64;
+                    if ga * gb < 0.0 {
+                        let th = super::illinois(&rate, a_th, b, ga, gb);
+                        turning_points.push(Observation {
+                            time: t + th * h_try,
+                            value: step.dense(th, &k, ext).0[0],
+                        });
+                    } else if gb == 0.0 && j < PROBES {
+                        turning_points.push(Observation {
+                            time: t + b * h_try,
+                            value: step.dense(b, &k, ext).0[0],
+                        });
+                    }
+                    ga = gb;
+                }
+                while next_mark < marks.len() && marks[next_mark] <= t_new {
+                    let tm = marks[next_mark];
+                    let value = if tm >= t_new {
+                        q1[0]
+                    } else {
+                        step.dense(((tm - t) / h_try).clamp(0.0, 1.0), &k, ext).0[0]
+                    };
+                    marked.push(Observation { time: tm, value });
+                    next_mark += 1;
+                }
+            }
             if fixed.is_none() {
                 let grow = if rejected_last { 1.0 } else { 5.0 };
                 let fac = if err > 0.0 {
@@ -784,7 +1032,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             t = t_new;
             q = q1;
             v = v1;
-            a = a1;
+            a = a_next;
             if last_step {
                 finish!(Termination::Completed);
             }

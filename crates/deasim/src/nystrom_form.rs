@@ -1,0 +1,424 @@
+//! Eq. (19) in a coordinate of constant mass: a special second-order system
+//! q″ = f(t, q) that the Runge–Kutta–Nyström pairs of [`crate::solver::nystrom`] may
+//! integrate.
+//!
+//! # The coordinate
+//! Eq. (19) is Lagrange's equation of T = ½M(λ)λ̇², M(λ) = (ρH₀L₀⁴/6)·m(λ)²,
+//! m(λ) = √(λ⁻³ + 2A), A = H₀²/L₀² ([`crate::model`]). Its velocity term
+//! (3/2)λ̇²/(λ(1 + 2Aλ³)) = −(m′/m)·λ̇² comes from M′ alone. In the coordinate
+//!
+//! ξ(λ) = λ₀^(−1/2) − ½ ∫_{λ₀}^{λ} m(x) dx,  λ₀ = λₚ⁻² (the initial stretch),
+//!
+//! ξ̇ = −½m(λ)λ̇ and the kinetic energy (ρH₀L₀⁴/3)·ξ̇² has a constant mass; with
+//! ξ̈ = −½(mλ̈ + m′λ̇²) the velocity terms cancel:
+//!
+//! ξ̈ = −½ m(λ) · [P(λ) + R·S(λ)·w(t)²],  λ = λ(ξ),
+//!
+//! −½m times the acceleration of Eq. (19) at rest (P, R, S as in [`crate::model`]).
+//! The equation is the same; only the coordinate differs, so a trajectory in ξ maps
+//! back onto Eq. (19)'s exactly (tested against DOP853 in λ). For a thin film (A → 0)
+//! ξ is the in-plane stretch λ^(−1/2) itself; a run starts at ξ = λₚ, ξ̇ = 0, and ξ
+//! stays of order one, so the solvers' relative tolerance means what it means for λ.
+//!
+//! # Computing ξ and its inverse
+//! ξ is not elementary (a binomial integral outside Chebyshev's three cases). With
+//! u = λ^(−1/2), dλ = −2u⁻³du and
+//!
+//! ξ = u₀ + ∫_{u₀}^{u} √(1 + 2A v⁻⁶) dv,
+//!
+//! evaluated by 10-point Gauss–Legendre quadrature on panels in geometric progression
+//! of ratio at most 1.25. The integrand's singularities are v = 0 and the six roots of
+//! v⁶ = −2A, none nearer a panel than about four of its half-widths, so each panel is
+//! exact to rounding (tested against an independent quadrature in λ); for A = 0 the
+//! integrand is 1 and ξ = u. ξ maps λ ∈ (0, ∞) onto ℝ, decreasing. Its inverse is
+//! Newton's method in u: dξ/du = √(1 + 2Aλ³) ≥ 1 and ξ is concave in u, so after the
+//! first step the iterates rise to the root from below and cannot cycle; the start is
+//! a lower bound of the root.
+//!
+//! # The interpolated form
+//! [`NystromForm::tabulated`] interpolates λ(ξ), −½m·P and −½m·S as functions of ξ
+//! with [`crate::interpolant::PiecewiseChebyshev`] (ξ > 0 and the functions' power
+//! laws in λ ≈ ξ⁻² are what its grid on the floating-point bits is made for), so that
+//! ξ̈ = F₁(ξ) + R·F₂(ξ)·w² costs what Eq. (19)'s interpolated right-hand side costs; each
+//! node's λ comes from the Newton iteration above, started from the previous node's.
+//! Pieces that fail their check and ξ outside the table use the exact inverse.
+//!
+//! # Scope
+//! Undamped elastic films only ([`NystromForm::new`] refuses damping and Maxwell
+//! branches, whose forces depend on the velocity or on internal states). The drive
+//! enters through w(t) at the stage times, on the smooth piece of each step: the
+//! Nyström driver ends its steps at a square wave's jumps
+//! ([`SecondOrderSystem::next_breakpoint`]). [`NystromForm::solve`] reports a run in
+//! λ as [`crate::solver::solve_marked`] does, and is what `solver = dprkn12`
+//! ([`crate::solver::Method::Dprkn12`]) runs for a case.
+
+use crate::error::{Error, Result};
+use crate::interpolant::PiecewiseChebyshev;
+use crate::model::{DeaModel, COLLAPSE_LAMBDA, DIVERGENCE_LAMBDA};
+use crate::solver::nystrom::{solve_second_order_marked, NystromSettings, SecondOrderSystem};
+use crate::solver::{Failure, FailureKind, Observation, OutputGrid, Solution, Termination};
+use std::cell::Cell;
+use std::sync::Arc;
+
+/// Nodes (positive half) of the 10-point Gauss–Legendre rule on [−1, 1].
+const GAUSS_NODES: [f64; 5] = [
+    0.148_874_338_981_631_22,
+    0.433_395_394_129_247_2,
+    0.679_409_568_299_024_4,
+    0.865_063_366_688_984_5,
+    0.973_906_528_517_171_7,
+];
+
+/// Weights of [`GAUSS_NODES`] (each node ±x has the same weight).
+const GAUSS_WEIGHTS: [f64; 5] = [
+    0.295_524_224_714_752_87,
+    0.269_266_719_309_996_35,
+    0.219_086_362_515_982_04,
+    0.149_451_349_150_580_6,
+    0.066_671_344_308_688_14,
+];
+
+/// Largest ratio of a quadrature panel's ends in u.
+const PANEL_RATIO: f64 = 1.25;
+
+/// Newton iterations allowed when inverting ξ (the iteration converges
+/// quadratically from its first step; the bound only stops a pathological target).
+const MAX_NEWTON: usize = 60;
+
+/// An undamped elastic [`DeaModel`] in the constant-mass coordinate ξ (module docs).
+#[derive(Debug, Clone)]
+pub struct NystromForm {
+    model: DeaModel,
+    /// A = H₀²/L₀².
+    a: f64,
+    /// u₀ = λ₀^(−1/2) = λₚ, the initial ξ.
+    u0: f64,
+    /// R = −B·F of Eq. (19).
+    field_constant: f64,
+    /// ξ(λ) at [`DIVERGENCE_LAMBDA`]: smaller ξ is a diverged film.
+    divergence: f64,
+    /// [λ, −½m·P, −½m·S] as functions of ξ ([`NystromForm::tabulated`]).
+    table: Option<Arc<PiecewiseChebyshev<3>>>,
+}
+
+impl NystromForm {
+    /// The model in the coordinate ξ, which starts at ξ = λₚ (λ = λₚ⁻²).
+    ///
+    /// Errors: a damped model or one with Maxwell branches (their accelerations depend
+    /// on the velocity or on internal states, so no coordinate makes them special).
+    pub fn new(model: &DeaModel) -> Result<Self> {
+        if model.damping_rate() != 0.0 {
+            return Err(Error::invalid(
+                "damping",
+                &crate::error::number(model.damping_rate()),
+                "0: a damping force depends on the velocity, which a Runge–Kutta–Nyström method never sees",
+            ));
+        }
+        if !model.maxwell().is_empty() {
+            return Err(Error::invalid(
+                "material",
+                "with Maxwell branches",
+                "an elastic material: the branches' internal states are first-order equations",
+            ));
+        }
+        let lambda0 = model.initial_state()[0];
+        let mut form = NystromForm {
+            a: model.coefficient_a(),
+            u0: 1.0 / lambda0.sqrt(),
+            field_constant: model.field_constant(),
+            divergence: f64::NEG_INFINITY,
+            model: model.clone(),
+            table: None,
+        };
+        form.divergence = form.coordinate(DIVERGENCE_LAMBDA);
+        Ok(form)
+    }
+
+    /// The same form with λ(ξ) and the two terms of ξ̈ interpolated (module docs).
+    pub fn tabulated(mut self) -> Self {
+        // The previous node's (u, ξ): consecutive nodes are close, so an inversion
+        // integrates over a short interval only. The first node of each piece is
+        // measured from u₀ instead, so that the rounding of the chained intervals does
+        // not accumulate over the pieces.
+        let last = Cell::new((self.u0, self.u0));
+        let count = Cell::new(0usize);
+        let table = PiecewiseChebyshev::new(|xi| {
+            let (u_prev, xi_prev) = last.get();
+            let start = u_prev + (xi - xi_prev) / self.integrand(u_prev);
+            let base = if count.get() % (crate::interpolant::DEGREE + 1) == 0 {
+                (self.u0, self.u0)
+            } else {
+                (u_prev, xi_prev)
+            };
+            count.set(count.get() + 1);
+            let u = self.invert(xi, start, base);
+            if !u.is_finite() {
+                return ([f64::NAN; 3], [f64::NAN; 3]);
+            }
+            last.set((u, xi));
+            let lambda = 1.0 / (u * u);
+            let (terms, scales) = self.model.force_terms(lambda);
+            let half_m = -0.5 * self.mass_factor(lambda);
+            (
+                [lambda, half_m * terms[0], half_m * terms[1]],
+                [lambda, half_m * scales[0], half_m * scales[1]],
+            )
+        });
+        self.table = Some(Arc::new(table));
+        self
+    }
+
+    /// Whether ξ̈ is interpolated ([`NystromForm::tabulated`]).
+    pub fn is_tabulated(&self) -> bool {
+        self.table.is_some()
+    }
+
+    /// The model in λ.
+    pub fn model(&self) -> &DeaModel {
+        &self.model
+    }
+
+    /// The initial state (ξ, ξ̇) = (λₚ, 0).
+    pub fn initial_state(&self) -> [f64; 2] {
+        [self.u0, 0.0]
+    }
+
+    /// m(λ) = √(λ⁻³ + 2A) = −2 dξ/dλ.
+    pub fn mass_factor(&self, lambda: f64) -> f64 {
+        (1.0 / (lambda * lambda * lambda) + 2.0 * self.a).sqrt()
+    }
+
+    /// ξ(λ) = λ₀^(−1/2) − ½∫_{λ₀}^{λ} m(x) dx (λ > 0; NaN otherwise).
+    pub fn coordinate(&self, lambda: f64) -> f64 {
+        self.u0 + self.integral(self.u0, 1.0 / lambda.sqrt())
+    }
+
+    /// ∫_{from}^{to} √(1 + 2Av⁻⁶) dv on panels of ratio at most [`PANEL_RATIO`]; NaN
+    /// unless both ends are positive and finite.
+    fn integral(&self, from: f64, to: f64) -> f64 {
+        if from == to {
+            return 0.0;
+        }
+        if !(from > 0.0 && to > 0.0 && from.is_finite() && to.is_finite()) {
+            return f64::NAN;
+        }
+        if self.a == 0.0 {
+            return to - from;
+        }
+        let ratio = to / from;
+        let panels = (ratio.ln().abs() / PANEL_RATIO.ln()).ceil().max(1.0) as usize;
+        let r = ratio.powf(1.0 / panels as f64);
+        let mut sum = 0.0;
+        let mut lo = from;
+        for p in 0..panels {
+            let hi = if p + 1 == panels { to } else { lo * r };
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            let mut panel = 0.0;
+            for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
+                panel += w * (self.integrand(mid + half * x) + self.integrand(mid - half * x));
+            }
+            sum += half * panel;
+            lo = hi;
+        }
+        sum
+    }
+
+    /// √(1 + 2A v⁻⁶) = √(1 + 2Aλ³) = dξ/du at v = u = λ^(−1/2).
+    #[inline]
+    fn integrand(&self, v: f64) -> f64 {
+        let v3 = v * v * v;
+        (1.0 + 2.0 * self.a / (v3 * v3)).sqrt()
+    }
+
+    /// λ(ξ), the inverse of [`NystromForm::coordinate`]: from the table where it has
+    /// ξ, else exactly; NaN when `xi` is not finite, +∞ beyond the end of a thin
+    /// film's range (A = 0, ξ ≤ 0).
+    pub fn stretch(&self, xi: f64) -> f64 {
+        if let Some([lambda, _, _]) = self.table.as_ref().and_then(|t| t.eval(xi)) {
+            return lambda;
+        }
+        self.exact_stretch(xi)
+    }
+
+    /// λ(ξ) by the Newton iteration (module docs).
+    pub fn exact_stretch(&self, xi: f64) -> f64 {
+        if !xi.is_finite() {
+            return f64::NAN;
+        }
+        if self.a == 0.0 {
+            return if xi > 0.0 {
+                1.0 / (xi * xi)
+            } else {
+                f64::INFINITY
+            };
+        }
+        // A lower bound of the root u*. dξ/du ≥ 1 gives u* ≥ ξ when ξ < u₀; with
+        // ξ ≤ u₀ − ½√(2A)(λ − λ₀) also u* ≥ (λ₀ + 2(u₀ − ξ)/√(2A))^(−1/2). For ξ > u₀,
+        // dξ/du ≤ √(1 + 2Au₀⁻⁶) on u > u₀ gives u* ≥ u₀ + (ξ − u₀)/√(1 + 2Au₀⁻⁶).
+        let start = if xi < self.u0 {
+            let lambda0 = 1.0 / (self.u0 * self.u0);
+            xi.max(1.0 / (lambda0 + 2.0 * (self.u0 - xi) / (2.0 * self.a).sqrt()).sqrt())
+        } else {
+            self.u0 + (xi - self.u0) / self.integrand(self.u0)
+        };
+        let u = self.invert(xi, start, (self.u0, self.u0));
+        1.0 / (u * u)
+    }
+
+    /// The root u of ξ(u) = `xi` by Newton's method from `start`, with ξ measured from
+    /// the known point `base` = (u_b, ξ(u_b)); NaN if it does not converge.
+    fn invert(&self, xi: f64, start: f64, (base_u, base_xi): (f64, f64)) -> f64 {
+        let mut u = start;
+        if u.is_nan() || u <= 0.0 {
+            u = 0.5 * base_u;
+        }
+        for _ in 0..MAX_NEWTON {
+            let g = base_xi + self.integral(base_u, u) - xi;
+            let next = u - g / self.integrand(u);
+            let next = if next > 0.0 { next } else { 0.5 * u };
+            // At the quadrature's rounding (a few ε of u and ξ): the last step was
+            // quadratic, so `next` is the root to rounding.
+            let done = (next - u).abs() <= 4.0 * f64::EPSILON * (u + xi.abs());
+            u = next;
+            if done {
+                return u;
+            }
+        }
+        f64::NAN
+    }
+
+    /// (ξ, ξ̇) of the state (λ, λ̇).
+    pub fn to_coordinate(&self, state: [f64; 2]) -> [f64; 2] {
+        [
+            self.coordinate(state[0]),
+            -0.5 * self.mass_factor(state[0]) * state[1],
+        ]
+    }
+
+    /// (λ, λ̇) of the state (ξ, ξ̇).
+    pub fn to_stretch(&self, xi: f64, xi_dot: f64) -> [f64; 2] {
+        let lambda = self.stretch(xi);
+        [lambda, -2.0 * xi_dot / self.mass_factor(lambda)]
+    }
+}
+
+impl NystromForm {
+    /// ξ̈ for the drive value w.
+    #[inline(always)]
+    fn acceleration_with(&self, w: f64, q: &[f64; 1]) -> [f64; 1] {
+        if let Some([_, f1, f2]) = self.table.as_ref().and_then(|t| t.eval(q[0])) {
+            return [f1 + self.field_constant * f2 * (w * w)];
+        }
+        let lambda = self.exact_stretch(q[0]);
+        [-0.5 * self.mass_factor(lambda) * self.model.acceleration_at(lambda, 0.0, w)]
+    }
+
+    /// Integrates the film from rest at λₚ⁻² with a Nyström pair in ξ and reports in
+    /// λ, as [`crate::solver::solve_marked`] does for Eq. (19) in λ: (λ, λ̇) on `grid`,
+    /// the turning points of λ (those of ξ: the map is monotone) and λ at `marks`, on
+    /// the step's interpolant (use [`crate::solver::nystrom::DenseOutput::Hermite`] with a
+    /// [tabulated](NystromForm::tabulated) form for the degree-9 one), the
+    /// termination with its state in λ, and the work counters.
+    ///
+    /// Errors: those of [`solve_second_order_marked`].
+    pub fn solve(
+        &self,
+        end: f64,
+        grid: OutputGrid,
+        settings: &NystromSettings,
+        marks: &[f64],
+    ) -> Result<Solution<2>> {
+        let [q0, v0] = self.initial_state();
+        let run = solve_second_order_marked(self, [q0], [v0], end, grid, settings, marks)?;
+        let in_lambda = |o: &Observation| Observation {
+            time: o.time,
+            value: self.stretch(o.value),
+        };
+        let termination = match run.termination {
+            Termination::Completed => Termination::Completed,
+            Termination::Failed(f) => Termination::Failed(Failure {
+                kind: f.kind,
+                time: f.time,
+                state: self.to_stretch(f.state[0], run.last.velocity[0]),
+            }),
+        };
+        Ok(Solution {
+            times: run.times,
+            states: run
+                .positions
+                .iter()
+                .zip(&run.velocities)
+                .map(|(q, v)| self.to_stretch(q[0], v[0]))
+                .collect(),
+            termination,
+            stats: run.stats,
+            turning_points: run.turning_points.iter().map(in_lambda).collect(),
+            marks: run.marks.iter().map(in_lambda).collect(),
+        })
+    }
+}
+
+impl SecondOrderSystem<1> for NystromForm {
+    #[inline]
+    fn acceleration(&self, t: f64, q: &[f64; 1]) -> [f64; 1] {
+        self.acceleration_with(self.model.drive().shape(t), q)
+    }
+
+    #[inline]
+    fn acceleration_on(&self, t: f64, q: &[f64; 1], mid: f64) -> [f64; 1] {
+        let drive = self.model.drive();
+        self.acceleration_with(drive.shape_on(t, drive.piece(mid)), q)
+    }
+
+    fn next_breakpoint(&self, t: f64) -> f64 {
+        self.model.drive().next_breakpoint(t)
+    }
+
+    /// A collapse where the model in λ calls one ([`DeaModel`]'s rule: below
+    /// min(0.05, ½λₚ⁻²)).
+    fn underflow_reason(&self, q: &[f64; 1]) -> FailureKind {
+        let start = 1.0 / (self.u0 * self.u0);
+        if self.stretch(q[0]) < COLLAPSE_LAMBDA.min(0.5 * start) {
+            FailureKind::Collapsed
+        } else {
+            FailureKind::StepUnderflow
+        }
+    }
+
+    /// ξ‴ = f_t + f_ξ·ξ̇ and ξ⁗ = f_tt + 2f_tξ·ξ̇ + f_ξξ·ξ̇² + f_ξ·ξ̈ of
+    /// f = F₁(ξ) + R·F₂(ξ)·w(t)², from the interpolated terms' derivatives and the
+    /// drive's; `None` off the table (the exact form has no derivatives).
+    fn jerk_and_snap(
+        &self,
+        t: f64,
+        q: &[f64; 1],
+        v: &[f64; 1],
+        a: &[f64; 1],
+        mid: f64,
+    ) -> Option<([f64; 1], [f64; 1])> {
+        let ([_, _, f2], [_, d1, d2], [_, dd1, dd2]) =
+            self.table.as_ref()?.eval_with_two_derivatives(q[0])?;
+        let drive = self.model.drive();
+        let [w, dw, ddw] = drive.shape_derivatives_on(t, drive.piece(mid));
+        let r = self.field_constant;
+        // W = w², W′ = 2ww′, W″ = 2(w′² + ww″).
+        let (big_w, big_dw, big_ddw) = (w * w, 2.0 * w * dw, 2.0 * (dw * dw + w * ddw));
+        let f_t = r * f2 * big_dw;
+        let f_x = d1 + r * d2 * big_w;
+        let f_tt = r * f2 * big_ddw;
+        let f_tx = r * d2 * big_dw;
+        let f_xx = dd1 + r * dd2 * big_w;
+        let xd = v[0];
+        Some((
+            [f_t + f_x * xd],
+            [f_tt + 2.0 * f_tx * xd + f_xx * xd * xd + f_x * a[0]],
+        ))
+    }
+
+    /// λ > [`DIVERGENCE_LAMBDA`] (ξ below its image) is a diverged film; λ(ξ) is
+    /// positive for every finite ξ, so nothing else is outside the domain.
+    #[inline]
+    fn check(&self, q: &[f64; 1]) -> Option<FailureKind> {
+        (q[0] < self.divergence).then_some(FailureKind::Diverged)
+    }
+}
