@@ -130,17 +130,23 @@ impl<const F: usize> PiecewiseChebyshev<F> {
         PiecewiseChebyshev { first_key, pieces }
     }
 
-    /// The F interpolated values at x, or `None` where the table defers to the exact
-    /// formula (x outside the range, not finite, or on a piece that failed its check).
+    /// The valid piece of x and x's place t ∈ [−1, 1) on it, or `None` (module docs).
     #[inline(always)]
-    pub fn eval(&self, x: f64) -> Option<[f64; F]> {
+    fn locate(&self, x: f64) -> Option<(&Piece<F>, f64)> {
         // Negative x and NaN have keys far above the range: `get` returns None.
         let index = (x.to_bits() >> SHIFT).wrapping_sub(self.first_key) as usize;
         let piece = self.pieces.get(index)?;
         if !piece.valid {
             return None;
         }
-        let t = (x - piece.centre) * piece.inv_half_width;
+        Some((piece, (x - piece.centre) * piece.inv_half_width))
+    }
+
+    /// The F interpolated values at x, or `None` where the table defers to the exact
+    /// formula (x outside the range, not finite, or on a piece that failed its check).
+    #[inline(always)]
+    pub fn eval(&self, x: f64) -> Option<[f64; F]> {
+        let (piece, t) = self.locate(x)?;
         Some(std::array::from_fn(|i| estrin(&piece.coeffs[i], t)))
     }
 
@@ -150,12 +156,7 @@ impl<const F: usize> PiecewiseChebyshev<F> {
     /// analysis), or `None` where [`PiecewiseChebyshev::eval`] is `None`.
     #[inline(always)]
     pub fn eval_with_derivative(&self, x: f64) -> Option<([f64; F], [f64; F])> {
-        let index = (x.to_bits() >> SHIFT).wrapping_sub(self.first_key) as usize;
-        let piece = self.pieces.get(index)?;
-        if !piece.valid {
-            return None;
-        }
-        let t = (x - piece.centre) * piece.inv_half_width;
+        let (piece, t) = self.locate(x)?;
         // The values exactly as `eval` computes them; the slopes by Horner's rule on
         // p′(t) = Σₖ k·aₖtᵏ⁻¹.
         let values = std::array::from_fn(|i| estrin(&piece.coeffs[i], t));
@@ -178,12 +179,7 @@ impl<const F: usize> PiecewiseChebyshev<F> {
     #[inline]
     #[allow(clippy::type_complexity)]
     pub fn eval_with_two_derivatives(&self, x: f64) -> Option<([f64; F], [f64; F], [f64; F])> {
-        let index = (x.to_bits() >> SHIFT).wrapping_sub(self.first_key) as usize;
-        let piece = self.pieces.get(index)?;
-        if !piece.valid {
-            return None;
-        }
-        let t = (x - piece.centre) * piece.inv_half_width;
+        let (piece, t) = self.locate(x)?;
         let values = std::array::from_fn(|i| estrin(&piece.coeffs[i], t));
         let mut slopes = [0.0; F];
         let mut curvatures = [0.0; F];

@@ -154,16 +154,10 @@ fn the_interpolated_acceleration_is_the_exact_one_to_rounding() {
     }
 }
 
-#[test]
-fn damped_and_viscoelastic_models_are_refused() {
-    let m = model(0.04, 0.001, 1e4, Waveform::Sine, 1.6, Preload::DeadLoad);
-    let damped = m.clone().with_damping_ratio(0.05).unwrap();
-    assert!(NystromForm::new(&damped)
-        .unwrap_err()
-        .to_string()
-        .contains("velocity"));
+/// A neo-Hookean film with one Maxwell branch.
+fn viscoelastic() -> Material {
     let nh = |mu| InvariantModel::NeoHookean { shear_modulus: mu };
-    let material = Material::new(
+    Material::new(
         "ve",
         1000.0,
         3.0,
@@ -172,9 +166,19 @@ fn damped_and_viscoelastic_models_are_refused() {
     )
     .unwrap()
     .with_maxwell(vec![MaxwellBranch::new(nh(5e4), 0.1).unwrap()])
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn damped_and_viscoelastic_models_are_refused() {
+    let m = model(0.04, 0.001, 1e4, Waveform::Sine, 1.6, Preload::DeadLoad);
+    let damped = m.clone().with_damping_ratio(0.05).unwrap();
+    assert!(NystromForm::new(&damped)
+        .unwrap_err()
+        .to_string()
+        .contains("velocity"));
     let ve = DeaModel::new(
-        &material,
+        &viscoelastic(),
         Geometry::new(0.04, 0.001).unwrap(),
         1.6,
         Preload::DeadLoad,
@@ -600,16 +604,5 @@ fn dprkn12_is_refused_where_the_acceleration_depends_on_the_velocity() {
     assert!(dprkn12(&|c| c.damping_ratio = 0.05).contains("damping"));
     assert!(dprkn12(&|c| c.prestretch_y = Some(1.2)).contains("prestretch_y"));
     assert!(dprkn12(&|c| c.circuit.source_resistance = 1e6).contains("circuit"));
-    let nh = |mu| InvariantModel::NeoHookean { shear_modulus: mu };
-    let ve = Material::new(
-        "ve",
-        1000.0,
-        3.0,
-        8.854e-12,
-        ConstitutiveLaw::Invariant(nh(1e5)),
-    )
-    .unwrap()
-    .with_maxwell(vec![MaxwellBranch::new(nh(5e4), 0.1).unwrap()])
-    .unwrap();
-    assert!(dprkn12(&|c| c.material = ve.clone()).contains("Maxwell"));
+    assert!(dprkn12(&|c| c.material = viscoelastic()).contains("Maxwell"));
 }

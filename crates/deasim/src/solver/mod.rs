@@ -225,7 +225,7 @@ impl FromStr for Method {
             return Err(Error::invalid(
                 "solver",
                 s,
-                "the Runge–Kutta–Nyström pair offered for the DEA model is dprkn12 (in the film's constant-mass coordinate; in λ every deasim model's acceleration depends on λ̇); dprkn6 and dprkn8 are library solvers (deasim::solver::nystrom)",
+                "use dprkn12: it is the Runge–Kutta–Nyström pair offered for the DEA model (in the film's constant-mass coordinate; in λ every deasim model's acceleration depends on λ̇); dprkn6 and dprkn8 are library solvers (deasim::solver::nystrom)",
             ));
         }
         Method::ALL
