@@ -456,8 +456,9 @@ struct Step<const N: usize, const S: usize> {
     q1: [f64; N],
     v1: [f64; N],
     a1: [f64; N],
-    /// (q‴, q⁗) at both ends, for [`DenseOutput::Hermite`].
-    higher: Option<[([f64; N], [f64; N]); 2]>,
+    /// The degree-9 Hermite interpolant's coefficients in θ, one set a component, from
+    /// (q‴, q⁗) at both ends ([`DenseOutput::Hermite`]).
+    hermite: Option<[[f64; 10]; N]>,
 }
 
 /// The inverse of Mₖⱼ = (j + 5)!/(j + 5 − k)!, k, j = 0…4: the top five coefficients of
@@ -470,9 +471,9 @@ const HERMITE9_INVERSE: [[f64; 5]; 5] = [
     [70.0, -35.0, 7.5, -5.0 / 6.0, 1.0 / 24.0],
 ];
 
-/// (p(θ), p′(θ)) of the degree-9 polynomial with p⁽ᵏ⁾(0) = `d0`[k], p⁽ᵏ⁾(1) =
-/// `d1`[k], k = 0…4.
-fn hermite9(d0: [f64; 5], d1: [f64; 5], theta: f64) -> (f64, f64) {
+/// The monomial coefficients c₀…c₉ of the degree-9 polynomial with p⁽ᵏ⁾(0) =
+/// `d0`[k], p⁽ᵏ⁾(1) = `d1`[k], k = 0…4 (once per step; [`hermite9`] evaluates it).
+fn hermite9_coefficients(d0: [f64; 5], d1: [f64; 5]) -> [f64; 10] {
     const FACTORIAL: [f64; 5] = [1.0, 1.0, 2.0, 6.0, 24.0];
     let mut c = [0.0; 10];
     for k in 0..5 {
@@ -494,6 +495,11 @@ fn hermite9(d0: [f64; 5], d1: [f64; 5], theta: f64) -> (f64, f64) {
         }
         c[5 + j] = x;
     }
+    c
+}
+
+/// (p(θ), p′(θ)) of the polynomial with coefficients `c` ([`hermite9_coefficients`]).
+fn hermite9(c: &[f64; 10], theta: f64) -> (f64, f64) {
     let (mut p, mut dp) = (c[9], 9.0 * c[9]);
     for i in (1..9).rev() {
         p = p * theta + c[i];
@@ -508,27 +514,9 @@ impl<const N: usize, const S: usize> Step<N, S> {
         let h = self.h;
         let mut q = [0.0; N];
         let mut v = [0.0; N];
-        if let Some([(j0, s0), (j1, s1)]) = self.higher {
-            let (h2, h3) = (h * h, h * h * h);
-            let h4 = h2 * h2;
+        if let Some(coefficients) = &self.hermite {
             for d in 0..N {
-                let (p, dp) = hermite9(
-                    [
-                        self.q0[d],
-                        h * self.v0[d],
-                        h2 * self.a0[d],
-                        h3 * j0[d],
-                        h4 * s0[d],
-                    ],
-                    [
-                        self.q1[d],
-                        h * self.v1[d],
-                        h2 * self.a1[d],
-                        h3 * j1[d],
-                        h4 * s1[d],
-                    ],
-                    theta,
-                );
+                let (p, dp) = hermite9(&coefficients[d], theta);
                 q[d] = p;
                 v[d] = dp / h;
             }
@@ -946,11 +934,21 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 let end_values = self.sys.jerk_and_snap(t_new, &q1, &v1, &a1, mid);
                 // Across a breakpoint the next step's derivatives are another piece's.
                 higher_start = if at_breakpoint { None } else { end_values };
-                start.zip(end_values).map(|(x, y)| [x, y])
+                start.zip(end_values)
             } else {
                 higher_start = None;
                 None
             };
+            let coefficients = higher.map(|((j0, s0), (j1, s1))| {
+                let (h2, h3) = (h_try * h_try, h_try * h_try * h_try);
+                let h4 = h2 * h2;
+                std::array::from_fn(|d| {
+                    hermite9_coefficients(
+                        [q[d], h_try * v[d], h2 * a[d], h3 * j0[d], h4 * s0[d]],
+                        [q1[d], h_try * v1[d], h2 * a1[d], h3 * j1[d], h4 * s1[d]],
+                    )
+                })
+            });
             let step: Step<N, S> = Step {
                 h: h_try,
                 q0: q,
@@ -959,7 +957,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 q1,
                 v1,
                 a1,
-                higher,
+                hermite: coefficients,
             };
             while out.next < self.grid.len {
                 let tk = self.grid.time(out.next);
