@@ -5,6 +5,7 @@ use deasim::case::Warning;
 use deasim::material::{ConstitutiveLaw, Material};
 use deasim::ranking::Ranking;
 use deasim::simulate::{Case, Simulation};
+use deasim::solver::Method;
 use deasim_study::run::Progress;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fmt::Write;
@@ -205,7 +206,8 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         damping(case),
         case.duration,
         if case.solver.method.is_adaptive() {
-            format!("{} (rtol {:e}, atol {:e})", case.solver.method, case.solver.rtol, case.solver.atol)
+            let chosen = if case.solver.method == Method::Auto { ", chosen automatically" } else { "" };
+            format!("{} (rtol {:e}, atol {:e}{chosen})", case.method(), case.solver.rtol, case.solver.atol)
         } else {
             format!("rk4 (dt {:e} s)", case.solver.dt)
         }

@@ -52,7 +52,8 @@ pub struct CaseRecord {
     pub preload: String,
     /// The simulated time, s.
     pub duration_s: Option<f64>,
-    /// The integrator (`dop853`, `rk4`, …).
+    /// The integrator that ran (`dprkn12`, `dop853`, `rk4`, …; `solver = auto`
+    /// resolved, [`deasim::case::Case::method`]).
     pub solver: String,
     /// The integrator's relative tolerance.
     pub rtol: Option<f64>,
@@ -251,7 +252,7 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
             .unwrap_or_default(),
         duration_s: case.map(|c| c.duration),
         solver: case
-            .map(|c| c.solver.method.name().to_string())
+            .map(|c| c.method().name().to_string())
             .unwrap_or_default(),
         rtol: case.map(|c| c.solver.rtol),
         atol: case.map(|c| c.solver.atol),

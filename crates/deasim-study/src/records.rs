@@ -308,7 +308,8 @@ pub struct CaseJson {
     pub duration_s: f64,
     /// Output grid spacing, s.
     pub output_step_s: f64,
-    /// `rk4`, `dopri5`, `dop853`.
+    /// The method that ran: `rk4`, `dopri5`, `dop853` or `dprkn12` (`solver = auto`
+    /// resolved, [`deasim::case::Case::method`]).
     pub solver: String,
     /// RK4 step, s.
     pub dt_s: f64,
@@ -366,7 +367,7 @@ impl From<&Case> for CaseJson {
             preload: case.preload.name().into(),
             duration_s: case.duration,
             output_step_s: case.output_step,
-            solver: case.solver.method.name().into(),
+            solver: case.method().name().into(),
             dt_s: case.solver.dt,
             rtol: case.solver.rtol,
             atol: case.solver.atol,

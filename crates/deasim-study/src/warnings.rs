@@ -7,7 +7,9 @@ use deasim::study::{PlannedCase, Study};
 
 /// Right-hand-side evaluations per simulated second of a case: the most over the
 /// paper study (dead load ≈ 9.2e4, released ≈ 3.1e5, dop853 at the study tolerances;
-/// from the `rhs_evaluations` and `duration_s` columns of its cases.csv).
+/// from the `rhs_evaluations` and `duration_s` columns of its cases.csv). `solver =
+/// auto` runs undamped films by DPRKN12 with about half as many, so the estimate is
+/// an upper bound for them.
 const RHS_PER_SIMULATED_SECOND: f64 = 3.1e5;
 /// Seconds of one right-hand-side evaluation on one thread (the paper study: 75e6
 /// evaluations in 2.5 s, 256e6 in 8 s, on 2 threads).

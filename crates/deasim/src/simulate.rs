@@ -267,16 +267,17 @@ impl ModelVisitor for Simulator {
         model: M,
     ) -> Result<Simulation> {
         let start = Start::new(&model, case)?;
-        let sol = match case.solver.method {
+        let settings = case.solver_settings();
+        let sol = match settings.method {
             Method::Dprkn12 => model
-                .solve_nystrom(case.duration, start.grid, &case.solver, &start.marks)
+                .solve_nystrom(case.duration, start.grid, &settings, &start.marks)
                 .unwrap_or_else(|| Err(crate::case::dprkn12_refusal("a model without one")))?,
             _ => solver::solve_marked(
                 &model,
                 start.y0,
                 case.duration,
                 start.grid,
-                &case.solver,
+                &settings,
                 &start.marks,
             )?,
         };
@@ -285,7 +286,8 @@ impl ModelVisitor for Simulator {
 }
 
 /// Runs two cases, as [`simulate`] does each, but faster when both are elastic
-/// equi-biaxial films solved by DOP853 (the studies' common case): their
+/// equi-biaxial films solved by DOP853 (damped films, or a forced `solver = dop853`;
+/// `auto` runs the undamped ones by DPRKN12, one at a time): their
 /// integrations then advance in lockstep on one thread
 /// ([`solver::solve_marked_pair`]), which overlaps the two chains of dependent
 /// evaluations. The results are bit for bit those of two [`simulate`] calls.
@@ -316,9 +318,9 @@ pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
 }
 
 /// Whether a case's integrations can run in lockstep with others: an elastic
-/// equi-biaxial film solved by DOP853 (the studies' common case).
+/// equi-biaxial film solved by DOP853 ([`Case::method`]).
 fn lockstep_able(c: &Case) -> bool {
-    c.solver.method == Method::Dop853
+    c.method() == Method::Dop853
         && c.biaxial_y().is_none()
         && c.material.maxwell().is_empty()
         && c.circuit.is_ideal()
@@ -496,14 +498,14 @@ impl ModelVisitor for RegimeOnly {
 pub fn regime_settings(case: &Case) -> RegimeSettings {
     match case.lyapunov {
         LyapunovMode::Precise => {
-            RegimeSettings::with_solver(if case.solver.method == Method::Dprkn12 {
+            RegimeSettings::with_solver(if case.method() == Method::Dprkn12 {
                 // The tangent-linear run is first order: DOP853 at the run's tolerances.
                 solver::SolverSettings {
                     method: Method::Dop853,
                     ..case.solver
                 }
             } else if case.solver.method.is_adaptive() {
-                case.solver
+                case.solver_settings()
             } else {
                 solver::SolverSettings {
                     max_steps: case.solver.max_steps,

@@ -319,9 +319,14 @@ fn the_analysis_leaves_the_run_itself_unchanged() {
     assert_eq!(with.trajectory, without.trajectory);
     assert_eq!(with.indicators, without.indicators);
     assert_eq!(with.stats, without.stats);
-    // Precise mode solves the tangent run with the case's own tolerances.
+    // Precise mode solves the tangent run with the case's own tolerances (by DOP853:
+    // the tangent-linear system is first order, whatever ran the case).
     c.lyapunov = LyapunovMode::Precise;
-    assert_eq!(regime_settings(&c).lyapunov.solver, c.solver);
+    let expected = deasim::solver::SolverSettings {
+        method: deasim::solver::Method::Dop853,
+        ..c.solver
+    };
+    assert_eq!(regime_settings(&c).lyapunov.solver, expected);
 }
 
 #[test]

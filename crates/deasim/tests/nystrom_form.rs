@@ -555,6 +555,7 @@ fn simulate_with_dprkn12_meets_the_indicator_rule_against_dop853_at_rtol_1e_12()
     ];
     for (name, base) in variants {
         let mut reference = base.clone();
+        reference.solver.method = Method::Dop853;
         reference.solver.rtol = 1e-12;
         reference.solver.atol = 1e-14;
         let mut test = base.clone();
@@ -588,7 +589,16 @@ fn simulate_with_dprkn12_meets_the_indicator_rule_against_dop853_at_rtol_1e_12()
             rel(ri.steady_amplitude, ti.steady_amplitude),
             rel(ri.lambda_max, ti.lambda_max),
             t.stats.rhs_evaluations,
-            simulate(&base).unwrap().stats.rhs_evaluations,
+            simulate(&Case {
+                solver: SolverSettings {
+                    method: Method::Dop853,
+                    ..base.solver
+                },
+                ..base.clone()
+            })
+            .unwrap()
+            .stats
+            .rhs_evaluations,
             base.solver.rtol
         );
     }
@@ -605,4 +615,61 @@ fn dprkn12_is_refused_where_the_acceleration_depends_on_the_velocity() {
     assert!(dprkn12(&|c| c.prestretch_y = Some(1.2)).contains("prestretch_y"));
     assert!(dprkn12(&|c| c.circuit.source_resistance = 1e6).contains("circuit"));
     assert!(dprkn12(&|c| c.material = viscoelastic()).contains("Maxwell"));
+}
+
+#[test]
+fn auto_runs_dprkn12_where_it_applies_and_dop853_elsewhere_bit_for_bit() {
+    // The choice (Case::method) and that the run is the chosen method's, to the bit.
+    let forced = |c: &Case, m: Method| Case {
+        solver: SolverSettings {
+            method: m,
+            ..c.solver
+        },
+        ..c.clone()
+    };
+    let undamped = [
+        case(|_| {}),
+        case(|c| c.preload = Preload::Released),
+        case(|c| c.drive = Drive::new(Waveform::Square, 1e4, 30.0).unwrap()),
+        case(|c| c.lyapunov = LyapunovMode::Estimate),
+    ];
+    for c in &undamped {
+        assert_eq!(
+            c.solver.method,
+            Method::Auto,
+            "the baseline's default is auto"
+        );
+        assert_eq!(c.method(), Method::Dprkn12);
+        let (a, b) = (
+            simulate(c).unwrap(),
+            simulate(&forced(c, Method::Dprkn12)).unwrap(),
+        );
+        assert_eq!(a.trajectory, b.trajectory);
+        assert_eq!(a.indicators, b.indicators);
+        assert_eq!(a.stats, b.stats);
+        assert_eq!(a.regime, b.regime);
+    }
+    let others: [(&str, Case); 4] = [
+        ("damping", case(|c| c.damping_ratio = 0.05)),
+        ("prestretch_y", case(|c| c.prestretch_y = Some(1.2))),
+        ("circuit", case(|c| c.circuit.source_resistance = 1e6)),
+        ("Maxwell", case(|c| c.material = viscoelastic())),
+    ];
+    for (name, c) in &others {
+        assert_eq!(c.method(), Method::Dop853, "{name}");
+        assert!(c.nystrom_obstacle().unwrap().contains(name), "{name}");
+        let (a, b) = (
+            simulate(c).unwrap(),
+            simulate(&forced(c, Method::Dop853)).unwrap(),
+        );
+        assert_eq!(a.trajectory, b.trajectory, "{name}");
+        assert_eq!(a.indicators, b.indicators, "{name}");
+        assert_eq!(a.stats, b.stats, "{name}");
+    }
+    // A forced method is the method, whatever the case.
+    for m in [Method::Rk4, Method::Dopri5, Method::Dop853, Method::Dprkn12] {
+        assert_eq!(forced(&undamped[0], m).method(), m);
+    }
+    assert_eq!("auto".parse::<Method>().unwrap(), Method::Auto);
+    assert_eq!(" Auto ".parse::<Method>().unwrap(), Method::Auto);
 }

@@ -5,11 +5,16 @@
 //! square and sine drives, 0.2–30 Hz, thin and thick films, L₀ = 5 and 40 mm, both
 //! materials and both preloads (the whole studies: README, "Speed").
 //!
+//! The studies' cases run by `solver = auto` (DPRKN12 for these undamped films); the
+//! reference is DOP853 at rtol = 1e-12, another method, so the check is also one of
+//! the automatic choice against an independent solver.
+//!
 //! The overshoot Mp is a percentage that is often near 0: it is compared to 0.1 % of
 //! max(Mp, 1 percentage point), i.e. to 1e-3 percentage points below 1 %.
 
 use deasim::case::{CaseBuilder, RawValue};
 use deasim::simulate::{simulate, Case};
+use deasim::solver::Method;
 use deasim::study::{STUDY_ATOL, STUDY_RTOL};
 
 fn case(pairs: &[(&str, &str)]) -> Case {
@@ -58,8 +63,10 @@ fn study_tolerances_keep_every_indicator_within_a_tenth_of_a_percent() {
     for base in cases {
         let mut loose = base.clone();
         (loose.solver.rtol, loose.solver.atol) = (STUDY_RTOL, STUDY_ATOL);
+        assert_eq!(loose.method(), Method::Dprkn12, "auto chooses DPRKN12");
         let mut tight = base.clone();
         (tight.solver.rtol, tight.solver.atol) = (1e-12, 1e-14);
+        tight.solver.method = Method::Dop853;
         let (a, b) = (simulate(&loose).unwrap(), simulate(&tight).unwrap());
         let (ia, ib) = (a.indicators.unwrap(), b.indicators.unwrap());
         let what = format!(

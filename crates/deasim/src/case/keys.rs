@@ -179,8 +179,8 @@ pub const KEYS: &[KeyDef] = &[
         "solver",
         Kind::Name,
         "—",
-        "rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance).",
-        "dop853",
+        "auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance).",
+        "auto",
         "solver",
     ),
     key(

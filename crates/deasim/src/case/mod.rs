@@ -18,7 +18,7 @@
 //! | `waveform` | sine, square, triangle, sawtooth or dc. | — | sine |
 //! | `preload` | dead-load (pre-stretch held by constant forces) or released. | — | dead-load |
 //! | `duration` | Simulated time. | s | max(5s, 3/f) |
-//! | `solver` | rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance). | — | dop853 |
+//! | `solver` | auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance). | — | auto |
 //! | `dt` | Step of rk4. | s | 1e-5 |
 //! | `rtol` | Relative tolerance of the adaptive solvers. | — | 1e-11 |
 //! | `atol` | Absolute tolerance of the adaptive solvers. | — | 1e-13 |
@@ -100,7 +100,7 @@ pub(crate) fn dprkn12_refusal(what: &str) -> Error {
     Error::invalid(
         "solver",
         "dprkn12",
-        &format!("integrates the undamped elastic equi-biaxial film behind an ideal source only (in its constant-mass coordinate, where the acceleration does not depend on λ̇), and this case has {what}: use dop853"),
+        &format!("integrates the undamped elastic equi-biaxial film behind an ideal source only (in its constant-mass coordinate, where the acceleration does not depend on λ̇), and this case has {what}: use dop853, or auto (which chooses dop853 here)"),
     )
 }
 
@@ -109,8 +109,45 @@ pub(crate) fn dprkn12_refusal(what: &str) -> Error {
 pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
 
 impl Case {
+    /// What keeps [`Method::Dprkn12`] from integrating this case, if anything: damping,
+    /// Maxwell branches, the 2-DOF model or a circuit (each makes the acceleration
+    /// depend on the velocity or on internal states).
+    pub fn nystrom_obstacle(&self) -> Option<&'static str> {
+        if self.damping_ratio != 0.0 || self.damping_coefficient != 0.0 {
+            Some("damping")
+        } else if !self.material.maxwell().is_empty() {
+            Some("Maxwell branches")
+        } else if self.biaxial_y().is_some() {
+            Some("prestretch_y (the 2-DOF model)")
+        } else if !self.circuit.is_ideal() {
+            Some("a source resistance or leakage (the circuit)")
+        } else {
+            None
+        }
+    }
+
+    /// The method that runs: the case's own, with [`Method::Auto`] resolved to
+    /// [`Method::Dprkn12`] where the case allows it ([`Case::nystrom_obstacle`]) and to
+    /// [`Method::Dop853`] otherwise.
+    pub fn method(&self) -> Method {
+        match self.solver.method {
+            Method::Auto if self.nystrom_obstacle().is_none() => Method::Dprkn12,
+            Method::Auto => Method::Dop853,
+            m => m,
+        }
+    }
+
+    /// The solver settings that run: [`Case::solver`] with [`Case::method`].
+    pub fn solver_settings(&self) -> SolverSettings {
+        SolverSettings {
+            method: self.method(),
+            ..self.solver
+        }
+    }
+
     /// The paper's baseline: VHB4910, λₚ = 1.6, L₀ = 40 mm, H₀ = 1 mm, V₀ = 10 kV,
-    /// f = 10 Hz, sine, dead load, 5 s; DOP853 (rtol 1e-11, atol 1e-13), output every
+    /// f = 10 Hz, sine, dead load, 5 s; the solver chosen automatically
+    /// ([`Method::Auto`]: DPRKN12 for this film; rtol 1e-11, atol 1e-13), output every
     /// 0.1 ms.
     pub fn paper_baseline() -> Case {
         let drive = Drive::new(Waveform::Sine, 10.0e3, 10.0).expect("baseline drive is valid");
@@ -121,7 +158,10 @@ impl Case {
             drive,
             preload: Preload::DeadLoad,
             duration: Case::default_duration(&drive),
-            solver: SolverSettings::default(),
+            solver: SolverSettings {
+                method: Method::Auto,
+                ..SolverSettings::default()
+            },
             output_step: 1e-4,
             spectrum_window: Window::Rectangular,
             spectrum_start: 0.0,
@@ -198,18 +238,7 @@ impl Case {
             self.biaxial_model()?;
         }
         if self.solver.method == Method::Dprkn12 {
-            let what = if self.damping_ratio != 0.0 || self.damping_coefficient != 0.0 {
-                Some("damping")
-            } else if !self.material.maxwell().is_empty() {
-                Some("Maxwell branches")
-            } else if self.biaxial_y().is_some() {
-                Some("prestretch_y (the 2-DOF model)")
-            } else if !self.circuit.is_ideal() {
-                Some("a source resistance or leakage (the circuit)")
-            } else {
-                None
-            };
-            if let Some(what) = what {
+            if let Some(what) = self.nystrom_obstacle() {
                 return Err(dprkn12_refusal(what));
             }
         }

@@ -185,6 +185,13 @@ pub enum Method {
     /// (≈ λ^(−1/2)) and ξ̇. [`solve_marked`] refuses it (a general system is not
     /// special); [`crate::simulate`] runs it.
     Dprkn12,
+    /// The method chosen for the problem: for a case ([`crate::case::Case::method`])
+    /// [`Method::Dprkn12`] where the case allows it (an undamped elastic equi-biaxial
+    /// film behind an ideal source) and [`Method::Dop853`] otherwise; for a general
+    /// first-order system ([`solve_marked`]) [`Method::Dop853`]. The tolerances are
+    /// applied as given to whichever method runs (DPRKN12 is the more accurate at
+    /// the same rtol; README: Performance).
+    Auto,
 }
 
 impl Method {
@@ -199,6 +206,16 @@ impl Method {
             Method::Dopri5 => "dopri5",
             Method::Dop853 => "dop853",
             Method::Dprkn12 => "dprkn12",
+            Method::Auto => "auto",
+        }
+    }
+
+    /// The method that runs for a general first-order system ([`solve_marked`]):
+    /// [`Method::Auto`] is [`Method::Dop853`], any other method itself.
+    pub fn for_first_order(self) -> Method {
+        match self {
+            Method::Auto => Method::Dop853,
+            m => m,
         }
     }
 
@@ -221,6 +238,9 @@ impl FromStr for Method {
         if lower == "dprkn12" {
             return Ok(Method::Dprkn12);
         }
+        if lower == "auto" {
+            return Ok(Method::Auto);
+        }
         if lower.starts_with("dprkn") {
             return Err(Error::invalid(
                 "solver",
@@ -232,7 +252,11 @@ impl FromStr for Method {
             .into_iter()
             .find(|m| m.name() == lower)
             .ok_or_else(|| {
-                Error::invalid("solver", s, "expected one of rk4, dopri5, dop853, dprkn12")
+                Error::invalid(
+                    "solver",
+                    s,
+                    "expected one of auto, rk4, dopri5, dop853, dprkn12",
+                )
             })
     }
 }
@@ -423,7 +447,7 @@ pub fn solve_marked<S: OdeSystem<N>, const N: usize>(
         Method::Dopri5 => {
             adaptive::integrate::<dopri5::Dopri5<N>, S, N>(system, y0, end, grid, settings, marks)
         }
-        Method::Dop853 => {
+        Method::Dop853 | Method::Auto => {
             adaptive::integrate::<dop853::Dop853<N>, S, N>(system, y0, end, grid, settings, marks)
         }
         Method::Dprkn12 => {
@@ -446,7 +470,8 @@ pub fn solve_marked_pair<S: OdeSystem<N>, const N: usize>(
     a: (&S, [f64; N], f64, OutputGrid, &SolverSettings, &[f64]),
     b: (&S, [f64; N], f64, OutputGrid, &SolverSettings, &[f64]),
 ) -> [Result<Solution<N>>; 2] {
-    let both_dop853 = a.4.method == Method::Dop853 && b.4.method == Method::Dop853;
+    let both_dop853 = a.4.method.for_first_order() == Method::Dop853
+        && b.4.method.for_first_order() == Method::Dop853;
     let prepare = |p: &(&S, [f64; N], f64, OutputGrid, &SolverSettings, &[f64])| -> Result<Marks> {
         p.4.validate()?;
         require_positive("duration", p.2)?;
@@ -495,7 +520,7 @@ pub(crate) fn solve_stream<'a, S: OdeSystem<N> + 'a, T, const N: usize>(
     adaptive::integrate_stream::<dop853::Dop853<N>, S, T, N>(
         || loop {
             let (tag, sys, y0, end, grid, settings, marks) = next()?;
-            let checked = if settings.method == Method::Dop853 {
+            let checked = if settings.method.for_first_order() == Method::Dop853 {
                 settings
                     .validate()
                     .and_then(|_| require_positive("duration", end))
