@@ -8,9 +8,9 @@
 //!
 //! - `c_rk4_baseline`: that loop;
 //! - `released_case`: one costly case of the released paper study (L₀ = 5 mm,
-//!   λₚ = 2, 10 kV, 10 Hz, 5 s, DOP853 at the studies' tolerances);
-//! - `released_case_pair`: the same case and its λₚ = 1.9 neighbour in lockstep on
-//!   one thread (`simulate_pair`);
+//!   λₚ = 2, 10 kV, 10 Hz, 5 s, at the studies' tolerances, `solver = auto`: DPRKN12);
+//! - `released_case_pair`: the same case and its λₚ = 1.9 neighbour, both forced to
+//!   DOP853, in lockstep on one thread (`simulate_pair`);
 //! - `released_case_dop853`, `released_case_dprkn12_xi`: that case's integration alone
 //!   (no indicators, 11 output points), DOP853 in λ at the studies' tolerances
 //!   against DPRKN12 in the constant-mass coordinate ξ ([`deasim::nystrom_form`],
@@ -18,6 +18,9 @@
 //!   and printed before the measurements, against DOP853 at rtol 1e-13);
 //! - `paper_released_study`: the 151 cases of `deasim study paper --preload released`;
 //! - `table_a1_corners`: the 2⁷ = 128 corners of Table A1 (dead load);
+//! - `paper_released_study_dop853`, `table_a1_corners_dop853`: the same with every
+//!   case forced to DOP853 (the default before `solver = auto`), for the share of the
+//!   Nyström method;
 //! - `paper_released_study_regime`, `table_a1_corners_regime`: the same studies with
 //!   the regime analysis every study makes by default (`lyapunov = estimate`: a
 //!   second, tangent-linear run of each case at rtol 1e-6); the others run with
@@ -34,7 +37,7 @@ use deasim::nystrom_form::NystromForm;
 use deasim::regime::LyapunovMode;
 use deasim::simulate::{simulate, simulate_pair, Case};
 use deasim::solver::nystrom::{solve_second_order, DenseOutput, NystromMethod, NystromSettings};
-use deasim::solver::{solve, OutputGrid, SolverSettings};
+use deasim::solver::{solve, Method, OutputGrid, SolverSettings};
 use deasim::study::{self, PlannedCase, Study};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -114,6 +117,16 @@ fn plan(study: &Study) -> Vec<PlannedCase> {
     study.plan().expect("the study plans")
 }
 
+/// `cases` with every case forced to `method`.
+fn forced(mut cases: Vec<PlannedCase>, method: Method) -> Vec<PlannedCase> {
+    for p in &mut cases {
+        if let Ok(c) = &mut p.case {
+            c.solver.method = method;
+        }
+    }
+    cases
+}
+
 /// `cases` with the regime analysis off.
 fn without_regime(mut cases: Vec<PlannedCase>) -> Vec<PlannedCase> {
     for p in &mut cases {
@@ -157,12 +170,24 @@ fn main() {
         plan(&Study::from_toml_str(CORNERS, Path::new("corners.toml")).expect("the corners parse"));
     let released = without_regime(released_regime.clone());
     let corners = without_regime(corners_regime.clone());
+    let released_dop853 = forced(released.clone(), Method::Dop853);
+    let corners_dop853 = forced(corners.clone(), Method::Dop853);
     let (one, two) = (released_case(2.0), released_case(1.9));
+    let dop853_case = |c: &Case| Case {
+        solver: SolverSettings {
+            method: Method::Dop853,
+            ..c.solver
+        },
+        ..c.clone()
+    };
+    let (one_dop853, two_dop853) = (dop853_case(&one), dop853_case(&two));
     let mut evals: Vec<(&str, u64)> = vec![("c_rk4_baseline", 2_000_000)];
-    let one_evals = simulate(&one).expect("runs").stats.rhs_evaluations;
-    let two_evals = simulate(&two).expect("runs").stats.rhs_evaluations;
-    evals.push(("released_case", one_evals));
-    evals.push(("released_case_pair", one_evals + two_evals));
+    let evaluations_of = |c: &Case| simulate(c).expect("runs").stats.rhs_evaluations;
+    evals.push(("released_case", evaluations_of(&one)));
+    evals.push((
+        "released_case_pair",
+        evaluations_of(&one_dop853) + evaluations_of(&two_dop853),
+    ));
 
     // One case's integration alone, in λ and in ξ, at equal or better error.
     let model = <DeaModel as DynamicModel<2>>::from_case(&one)
@@ -189,7 +214,7 @@ fn main() {
             atol: 1e-15,
             ..one.solver
         });
-        let (a, b) = (run_dop853(&one.solver), run_dprkn12());
+        let (a, b) = (run_dop853(&one_dop853.solver), run_dprkn12());
         let error_a = a
             .states
             .iter()
@@ -215,22 +240,24 @@ fn main() {
         b.iter(|| simulate(black_box(&one)).expect("runs"))
     });
     g.bench_function("released_case_pair", |b| {
-        b.iter(|| simulate_pair(black_box(&one), black_box(&two)))
+        b.iter(|| simulate_pair(black_box(&one_dop853), black_box(&two_dop853)))
     });
     g.bench_function("released_case_dop853", |b| {
-        b.iter(|| run_dop853(black_box(&one.solver)))
+        b.iter(|| run_dop853(black_box(&one_dop853.solver)))
     });
     g.bench_function("released_case_dprkn12_xi", |b| b.iter(run_dprkn12));
-    let mut study_evals = Vec::new();
-    g.bench_function("paper_released_study", |b| {
-        b.iter(|| study_evals.push(evaluations(&run_study(black_box(&released)))))
-    });
-    evals.push(("paper_released_study", study_evals[0]));
-    study_evals.clear();
-    g.bench_function("table_a1_corners", |b| {
-        b.iter(|| study_evals.push(evaluations(&run_study(black_box(&corners)))))
-    });
-    evals.push(("table_a1_corners", study_evals[0]));
+    for (id, cases) in [
+        ("paper_released_study", &released),
+        ("paper_released_study_dop853", &released_dop853),
+        ("table_a1_corners", &corners),
+        ("table_a1_corners_dop853", &corners_dop853),
+    ] {
+        let mut counts = Vec::new();
+        g.bench_function(id, |b| {
+            b.iter(|| counts.push(evaluations(&run_study(black_box(cases)))))
+        });
+        evals.push((id, counts[0]));
+    }
     for (id, cases) in [
         ("paper_released_study_regime", &released_regime),
         ("table_a1_corners_regime", &corners_regime),

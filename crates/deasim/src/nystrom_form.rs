@@ -330,16 +330,27 @@ impl NystromForm {
     ) -> Result<Solution<2>> {
         let [q0, v0] = self.initial_state();
         let run = solve_second_order_marked(self, [q0], [v0], end, grid, settings, marks)?;
+        // The start is reported as the model's own initial state, to the bit (the
+        // inverse of ξ is within a few ulp of it, not exact).
+        let start = self.model.initial_state();
+        let stretch = |xi: f64| if xi == q0 { start[0] } else { self.stretch(xi) };
+        let to_stretch = |xi: f64, xi_dot: f64| {
+            if xi == q0 && xi_dot == v0 {
+                start
+            } else {
+                self.to_stretch(xi, xi_dot)
+            }
+        };
         let in_lambda = |o: &Observation| Observation {
             time: o.time,
-            value: self.stretch(o.value),
+            value: stretch(o.value),
         };
         let termination = match run.termination {
             Termination::Completed => Termination::Completed,
             Termination::Failed(f) => Termination::Failed(Failure {
                 kind: f.kind,
                 time: f.time,
-                state: self.to_stretch(f.state[0], run.last.velocity[0]),
+                state: to_stretch(f.state[0], run.last.velocity[0]),
             }),
         };
         Ok(Solution {
@@ -348,7 +359,7 @@ impl NystromForm {
                 .positions
                 .iter()
                 .zip(&run.velocities)
-                .map(|(q, v)| self.to_stretch(q[0], v[0]))
+                .map(|(q, v)| to_stretch(q[0], v[0]))
                 .collect(),
             termination,
             stats: run.stats,

@@ -634,6 +634,11 @@ fn auto_runs_dprkn12_where_it_applies_and_dop853_elsewhere_bit_for_bit() {
         case(|c| c.lyapunov = LyapunovMode::Estimate),
     ];
     for c in &undamped {
+        // The first sample is the initial state itself, as DOP853 reports it.
+        let first =
+            |s: &deasim::simulate::Simulation| (s.trajectory.lambda[0], s.trajectory.dlambda_dt[0]);
+        let dop853 = simulate(&forced(c, Method::Dop853)).unwrap();
+        assert_eq!(first(&simulate(c).unwrap()), first(&dop853));
         assert_eq!(
             c.solver.method,
             Method::Auto,
