@@ -141,7 +141,8 @@ impl DynamicModel<2> for DeaModel {
         case.model().map(DeaModel::tabulated)
     }
     /// DPRKN12 in ξ with the degree-9 Hermite interpolant (turning points, marks and
-    /// the output grid from it), at the settings' tolerances and step budget.
+    /// the output grid from it), at the settings' rtol and step budget, and their atol
+    /// (of λ and λ̇) carried over to ξ and ξ̇ ([`NystromForm::absolute_tolerance_scale`]).
     fn solve_nystrom(
         &self,
         end: f64,
@@ -149,18 +150,17 @@ impl DynamicModel<2> for DeaModel {
         settings: &SolverSettings,
         marks: &[f64],
     ) -> Option<Result<Solution<2>>> {
-        let nystrom = NystromSettings {
-            method: NystromMethod::Dprkn12,
-            rtol: settings.rtol,
-            atol: settings.atol,
-            max_steps: settings.max_steps,
-            fixed_step: None,
-            dense: DenseOutput::Hermite,
-        };
-        Some(
-            NystromForm::new(self)
-                .and_then(|form| form.tabulated().solve(end, grid, &nystrom, marks)),
-        )
+        Some(NystromForm::new(self).and_then(|form| {
+            let nystrom = NystromSettings {
+                method: NystromMethod::Dprkn12,
+                rtol: settings.rtol,
+                atol: settings.atol * form.absolute_tolerance_scale(),
+                max_steps: settings.max_steps,
+                fixed_step: None,
+                dense: DenseOutput::Hermite,
+            };
+            form.tabulated().solve(end, grid, &nystrom, marks)
+        }))
     }
     fn initial_state(&self) -> [f64; 2] {
         DeaModel::initial_state(self)

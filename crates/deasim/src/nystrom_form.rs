@@ -183,6 +183,16 @@ impl NystromForm {
         [self.u0, 0.0]
     }
 
+    /// |dξ/dλ| = ½m(λ₀) at the start: the factor that carries an absolute tolerance of
+    /// λ and λ̇ over to ξ and ξ̇ (ξ̇ = −½m·λ̇), so that an atol means the same for
+    /// DPRKN12 in ξ as for DOP853 in λ. It matters where the atol controls the step
+    /// (a small ring, whose velocity error estimate sits at the noise of the
+    /// acceleration): there the cost goes as 1/atol, and at λₚ = 2 (½m = 4) ξ's own
+    /// atol would cost four times as many steps for the same error in λ.
+    pub fn absolute_tolerance_scale(&self) -> f64 {
+        0.5 * self.mass_factor(1.0 / (self.u0 * self.u0))
+    }
+
     /// m(λ) = √(λ⁻³ + 2A) = −2 dξ/dλ.
     pub fn mass_factor(&self, lambda: f64) -> f64 {
         (1.0 / (lambda * lambda * lambda) + 2.0 * self.a).sqrt()

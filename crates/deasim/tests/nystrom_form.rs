@@ -8,6 +8,7 @@
 //! `cargo test --release -p deasim --test nystrom_form -- --nocapture` prints the
 //! evaluation counts at equal error that README (Performance) quotes.
 
+use approx::assert_relative_eq;
 use deasim::drive::{Drive, Waveform};
 use deasim::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
 use deasim::model::{DeaModel, Geometry, Preload};
@@ -677,4 +678,61 @@ fn auto_runs_dprkn12_where_it_applies_and_dop853_elsewhere_bit_for_bit() {
     }
     assert_eq!("auto".parse::<Method>().unwrap(), Method::Auto);
     assert_eq!(" Auto ".parse::<Method>().unwrap(), Method::Auto);
+}
+
+#[test]
+fn an_absolute_tolerance_means_in_xi_what_it_means_in_lambda() {
+    // A small ring (L0 = 5 mm, λp = 2, 1 kV at 0.2 Hz: As ≈ 7e-6) is atol-bound: its
+    // velocity error estimate sits at the noise of the acceleration, and the cost goes
+    // as 1/atol. ξ̇ = −½m·λ̇ with ½m(λ₀) = ½√(λp⁶ + 2A) ≈ 4 here, so ξ's own atol would
+    // be four times tighter than λ's and cost about four times the steps (measured:
+    // 21.7 M evaluations against DOP853's 4.1 M over 15 s); carried over, it costs
+    // about DOP853's, and the indicators stay within the rule of DOP853 at rtol 1e-12.
+    let base = case(|c| {
+        c.geometry = Geometry::new(0.005, 0.001).unwrap();
+        c.prestretch = 2.0;
+        c.drive = Drive::new(Waveform::Sine, 1e3, 0.2).unwrap();
+        c.duration = 2.0;
+        c.solver.rtol = 1e-10;
+        c.solver.atol = 1e-12;
+    });
+    let model = base.model().unwrap();
+    let form = NystromForm::new(&model).unwrap();
+    let a = (0.001f64 / 0.005).powi(2);
+    assert_relative_eq!(
+        form.absolute_tolerance_scale(),
+        0.5 * (2f64.powi(6) + 2.0 * a).sqrt(),
+        max_relative = 1e-14
+    );
+    let with = |m: Method, rtol: f64, atol: f64| {
+        let mut c = base.clone();
+        (c.solver.method, c.solver.rtol, c.solver.atol) = (m, rtol, atol);
+        simulate(&c).unwrap()
+    };
+    let (rkn, dop) = (
+        with(Method::Dprkn12, 1e-10, 1e-12),
+        with(Method::Dop853, 1e-10, 1e-12),
+    );
+    let ratio = rkn.stats.rhs_evaluations as f64 / dop.stats.rhs_evaluations as f64;
+    assert!(
+        ratio < 2.0,
+        "DPRKN12 {} against DOP853 {}",
+        rkn.stats.rhs_evaluations,
+        dop.stats.rhs_evaluations
+    );
+    let reference = with(Method::Dop853, 1e-12, 1e-14).indicators.unwrap();
+    let got = rkn.indicators.unwrap();
+    for (x, r) in [
+        (got.steady_amplitude, reference.steady_amplitude),
+        (got.lambda_max, reference.lambda_max),
+        (got.lambda_min, reference.lambda_min),
+    ] {
+        assert!((x - r).abs() <= 1e-3 * r.abs(), "{x} against {r}");
+    }
+    println!(
+        "small ring over 2 s: DPRKN12 {} evaluations, DOP853 {} ({ratio:.2}); As {:.2e} relative to DOP853 at rtol 1e-12",
+        rkn.stats.rhs_evaluations,
+        dop.stats.rhs_evaluations,
+        (got.steady_amplitude - reference.steady_amplitude).abs() / reference.steady_amplitude
+    );
 }
