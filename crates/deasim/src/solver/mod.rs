@@ -181,9 +181,11 @@ pub enum Method {
     /// Adaptive Runge–Kutta–Nyström 12(10) of Dormand, El-Mikkawy & Prince
     /// ([`nystrom`]), for the undamped elastic equi-biaxial film only, integrated in
     /// its constant-mass coordinate ξ ([`crate::nystrom_form`]), where the
-    /// acceleration does not depend on the velocity; rtol and atol then apply to ξ
-    /// (≈ λ^(−1/2)) and ξ̇. [`solve_marked`] refuses it (a general system is not
-    /// special); [`crate::simulate`] runs it.
+    /// acceleration does not depend on the velocity; rtol then applies to ξ
+    /// (≈ λ^(−1/2)) and ξ̇, and atol, which is λ's and λ̇'s, is carried over to them
+    /// ([`crate::nystrom_form::NystromForm::absolute_tolerance_scale`]).
+    /// [`solve_marked`] refuses it (a general system is not special);
+    /// [`crate::simulate`] runs it.
     Dprkn12,
     /// The method chosen for the problem: for a case ([`crate::case::Case::method`])
     /// [`Method::Dprkn12`] where the case allows it (an undamped elastic equi-biaxial
