@@ -54,6 +54,7 @@ run simulate --frequency 0 --waveform sine
 run simulate --waveform sinus
 run simulate --preload held
 run simulate --solver euler
+run simulate --solver dprkn12 --damping-ratio 0.05
 run simulate --solver rk4 --dt 0
 run simulate --solver rk4 --output-step 1e-6
 run simulate --solver rk4 --output-step 1.5e-5
