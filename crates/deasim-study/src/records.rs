@@ -444,9 +444,12 @@ pub struct RegimeRecord {
     pub attractor: Option<AttractorRecord>,
     /// Why the regime is undetermined or its run ended early.
     pub note: Option<String>,
-    /// The tangent run's solver and tolerances (`dop853 rtol 1e-6 atol 1e-8`).
+    /// The tangent run's solver and tolerances (`dop853 rtol 1e-6 atol 1e-8`; `dprkn12
+    /// rtol 1e-11 atol 1e-13, carried along the run` for a separation that rode along
+    /// the run itself).
     pub solver: String,
-    /// The tangent run's right-hand-side evaluations.
+    /// The tangent run's right-hand-side evaluations (carried along the run: only
+    /// those the analysis added, at the ends of its segments).
     pub rhs_evaluations: u64,
 }
 
@@ -472,7 +475,17 @@ impl RegimeRecord {
                 lambda_min: a.lambda_min.into(),
             }),
             note: r.note.clone(),
-            solver: format!("{} rtol {:e} atol {:e}", s.method, s.rtol, s.atol),
+            solver: format!(
+                "{} rtol {:e} atol {:e}{}",
+                s.method,
+                s.rtol,
+                s.atol,
+                if r.carried {
+                    ", carried along the run"
+                } else {
+                    ""
+                }
+            ),
             rhs_evaluations: r.stats.rhs_evaluations,
         }
     }

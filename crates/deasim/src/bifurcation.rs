@@ -438,6 +438,7 @@ mod tests {
                 cycle_error: None,
                 note: None,
                 resolution: 0.0,
+                carried: false,
                 stats: Default::default(),
             })
         };

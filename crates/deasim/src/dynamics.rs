@@ -27,7 +27,7 @@ use crate::biaxial::BiaxialModel;
 use crate::case::Case;
 use crate::circuit::{Circuit, CircuitReport};
 use crate::error::{Error, Result};
-use crate::lyapunov::Linearised;
+use crate::lyapunov::{initial_separation, CarriedSample, Linearised};
 use crate::material::MaxwellBranch;
 use crate::model::DeaModel;
 use crate::nystrom_form::NystromForm;
@@ -120,6 +120,41 @@ pub trait DynamicModel<const N: usize>: Linearised<N> + Sized {
     ) -> Option<Result<Solution<N>>> {
         None
     }
+
+    /// [`DynamicModel::solve_nystrom`] with a separation of the variational equation
+    /// carried along the run, started from [`crate::lyapunov::initial_separation`] of
+    /// the model's weights and sampled at the `probes` (sorted times in (0, end]):
+    /// the run (to the bit the one without the separation), the samples, and the
+    /// probes' own evaluations (not in the run's counters). `None` where
+    /// [`DynamicModel::solve_nystrom`] is `None`.
+    fn solve_nystrom_separated(
+        &self,
+        _end: f64,
+        _grid: OutputGrid,
+        _settings: &SolverSettings,
+        _marks: &[f64],
+        _probes: &[f64],
+    ) -> Option<Result<CarriedRun<N>>> {
+        None
+    }
+}
+
+/// A run with its separation carried along ([`DynamicModel::solve_nystrom_separated`]):
+/// the solution, the separation at the probes, and the probes' evaluations.
+pub type CarriedRun<const N: usize> = (Solution<N>, Vec<CarriedSample<N>>, u64);
+
+/// DPRKN12 at `settings`' rtol and step budget, with their atol (of λ and λ̇) carried
+/// over to ξ and ξ̇ ([`NystromForm::absolute_tolerance_scale`]), and the degree-9
+/// Hermite interpolant.
+fn nystrom_settings(form: &NystromForm, settings: &SolverSettings) -> NystromSettings {
+    NystromSettings {
+        method: NystromMethod::Dprkn12,
+        rtol: settings.rtol,
+        atol: settings.atol * form.absolute_tolerance_scale(),
+        max_steps: settings.max_steps,
+        fixed_step: None,
+        dense: DenseOutput::Hermite,
+    }
 }
 
 /// Equi-biaxial design quantities, from the 1-DOF model.
@@ -151,15 +186,24 @@ impl DynamicModel<2> for DeaModel {
         marks: &[f64],
     ) -> Option<Result<Solution<2>>> {
         Some(NystromForm::new(self).and_then(|form| {
-            let nystrom = NystromSettings {
-                method: NystromMethod::Dprkn12,
-                rtol: settings.rtol,
-                atol: settings.atol * form.absolute_tolerance_scale(),
-                max_steps: settings.max_steps,
-                fixed_step: None,
-                dense: DenseOutput::Hermite,
-            };
+            let nystrom = nystrom_settings(&form, settings);
             form.tabulated().solve(end, grid, &nystrom, marks)
+        }))
+    }
+    /// As [`DynamicModel::solve_nystrom`], with [`NystromForm::solve_separated`].
+    fn solve_nystrom_separated(
+        &self,
+        end: f64,
+        grid: OutputGrid,
+        settings: &SolverSettings,
+        marks: &[f64],
+        probes: &[f64],
+    ) -> Option<Result<CarriedRun<2>>> {
+        Some(NystromForm::new(self).and_then(|form| {
+            let nystrom = nystrom_settings(&form, settings);
+            let separation = initial_separation(&self.separation_weights());
+            form.tabulated()
+                .solve_separated(end, grid, &nystrom, marks, probes, separation)
         }))
     }
     fn initial_state(&self) -> [f64; 2] {

@@ -88,8 +88,8 @@ pub trait Linearised<const N: usize>: OdeSystem<N> {
 }
 
 /// The unit separation δy(0) of `weights`: equal weighted parts of every
-/// component that counts.
-fn initial_separation<const N: usize>(weights: &[f64; N]) -> [f64; N] {
+/// component that counts (what every tangent run starts from).
+pub fn initial_separation<const N: usize>(weights: &[f64; N]) -> [f64; N] {
     let n = weights.iter().filter(|w| **w > 0.0).count().max(1) as f64;
     weights.map(|w| if w > 0.0 { 1.0 / (w * n.sqrt()) } else { 0.0 })
 }
@@ -292,8 +292,13 @@ pub struct TangentRun<const N: usize> {
     pub segments: Vec<Segment<N>>,
     /// How the run ended (a failure keeps the segments before it).
     pub termination: Termination<N>,
-    /// Solver work over all segments (of the 2N-component system).
+    /// Solver work over all segments (of the 2N-component system); for a run that
+    /// carried the separation ([`carried_run`]), that run's steps and the evaluations
+    /// its probes added.
     pub stats: SolverStats,
+    /// Whether the separation was carried along one run ([`carried_run`]) rather
+    /// than integrated segment by segment ([`tangent_run`]).
+    pub carried: bool,
 }
 
 /// An estimate of the largest Lyapunov exponent.
@@ -381,15 +386,8 @@ fn tangent_run_sized<S: Linearised<N>, const N: usize, const M: usize>(
             ),
         ));
     }
-    let count = (end / segment - 1e-9).ceil().max(1.0);
-    if count > 1e7 {
-        return Err(Error::out_of_range(
-            "segment",
-            segment,
-            &format!("gives {count:e} segments over {end} s, more than 1e7"),
-        ));
-    }
-    let count = count as usize;
+    let ends = segment_ends(end, segment)?;
+    let count = ends.len();
     let weights = system.separation_weights();
     let mut separation = initial_separation(&weights);
     let mut y = y0;
@@ -398,14 +396,11 @@ fn tangent_run_sized<S: Linearised<N>, const N: usize, const M: usize>(
         segments: Vec::with_capacity(count),
         termination: Termination::Completed,
         stats: SolverStats::default(),
+        carried: false,
     };
     for k in 0..count {
-        let start = k as f64 * segment;
-        let stop = if k + 1 == count {
-            end
-        } else {
-            (k + 1) as f64 * segment
-        };
+        let start = if k == 0 { 0.0 } else { ends[k - 1] };
+        let stop = ends[k];
         let length = stop - start;
         let ext = Variational::<S, N, M>::new(system, start, length).expect("M = 2N checked");
         let grid = OutputGrid {
@@ -467,6 +462,102 @@ fn tangent_run_sized<S: Linearised<N>, const N: usize, const M: usize>(
         y = state;
     }
     Ok(out)
+}
+
+/// The ends t₁ … t_K = `end` of Benettin's segments of length `segment` over
+/// [0, `end`] (the last one shorter if `segment` does not divide `end`): t_k = k·τ.
+///
+/// Errors: `end` or `segment` not finite and > 0, or more than 1e7 segments.
+pub fn segment_ends(end: f64, segment: f64) -> Result<Vec<f64>> {
+    require_positive("duration", end)?;
+    require_positive("segment", segment)?;
+    let count = (end / segment - 1e-9).ceil().max(1.0);
+    if count > 1e7 {
+        return Err(Error::out_of_range(
+            "segment",
+            segment,
+            &format!("gives {count:e} segments over {end} s, more than 1e7"),
+        ));
+    }
+    let count = count as usize;
+    Ok((1..=count)
+        .map(|k| if k == count { end } else { k as f64 * segment })
+        .collect())
+}
+
+/// The state and the separation at the end of a segment of a run that carries the
+/// separation along ([`carried_run`]), rather than integrating it segment by
+/// segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CarriedSample<const N: usize> {
+    /// t_k, s.
+    pub time: f64,
+    /// y(t_k).
+    pub state: [f64; N],
+    /// δy(t_k) / 2^`log2_scale`: the separation of the variational equation started
+    /// from [`initial_separation`] at t = 0 and never renormalised (it is linear).
+    pub separation: [f64; N],
+    /// The separation's binary exponent left out of `separation`.
+    pub log2_scale: i32,
+}
+
+/// A [`TangentRun`] from a separation carried along one run instead of integrated
+/// segment by segment: the same segments, with ln g_k = ln‖δy(t_k)‖ − ln‖δy(t_k−1)‖
+/// (Benettin's renormalisation only rescales a solution of a linear equation, so it
+/// need not be done to measure the growth), and each segment's extremes of the
+/// observed quantity from its ends and the run's `turning_points` inside it.
+/// `samples` are at the segment ends of [`segment_ends`], in order; a non-finite or
+/// zero separation ends the run there ([`FailureKind::NonFinite`]), as a missing
+/// sample ends it at the last one reached (`failure`, the run's own).
+pub fn carried_run<S: Linearised<N>, const N: usize>(
+    system: &S,
+    y0: [f64; N],
+    samples: &[CarriedSample<N>],
+    turning_points: &[Observation],
+    failure: Option<solver::Failure<N>>,
+    stats: SolverStats,
+) -> TangentRun<N> {
+    let weights = system.separation_weights();
+    let mut out = TangentRun {
+        initial: y0,
+        segments: Vec::with_capacity(samples.len()),
+        termination: Termination::Completed,
+        stats,
+        carried: true,
+    };
+    let (mut start, mut state, mut log_norm) = (0.0, y0, 0.0f64);
+    let mut turning = turning_points.iter().peekable();
+    for sample in samples {
+        let norm = weighted_norm(&sample.separation, &weights);
+        if !(norm.is_finite() && norm > 0.0) {
+            out.termination = Termination::Failed(solver::Failure {
+                kind: FailureKind::NonFinite,
+                time: sample.time,
+                state: sample.state,
+            });
+            return out;
+        }
+        let log = norm.ln() + f64::from(sample.log2_scale) * std::f64::consts::LN_2;
+        let (x0, x1) = (system.observed(&state), system.observed(&sample.state));
+        let mut extremes = (x0.max(x1), x0.min(x1));
+        while let Some(o) = turning.next_if(|o| o.time <= sample.time) {
+            if o.time > start {
+                extremes = (extremes.0.max(o.value), extremes.1.min(o.value));
+            }
+        }
+        out.segments.push(Segment {
+            start,
+            end: sample.time,
+            state: sample.state,
+            log_growth: log - log_norm,
+            extremes,
+        });
+        (start, state, log_norm) = (sample.time, sample.state, log);
+    }
+    if let Some(f) = failure {
+        out.termination = Termination::Failed(f);
+    }
+    out
 }
 
 /// Two-sided 97.5 % quantiles of Student's t for 1…30 degrees of freedom.

@@ -51,11 +51,27 @@
 //! ([`SecondOrderSystem::next_breakpoint`]). [`NystromForm::solve`] reports a run in
 //! λ as [`crate::solver::solve_marked`] does, and is what `solver = dprkn12`
 //! ([`crate::solver::Method::Dprkn12`]) runs for a case.
+//!
+//! # The separation, carried along
+//! A separation δξ of the variational equation is special too:
+//!
+//! δξ̈ = f_ξ(t, ξ)·δξ,  f_ξ = ∂ξ̈/∂ξ = (F₁′ + R·F₂′·w²)(ξ) = λ̈_λ + (m′/m)·λ̈ (at λ̇ = 0),
+//!
+//! with m′/m = −3/(2λ⁴m²), so [`SeparationForm`] carries it beside ξ as a passenger of the
+//! Nyström driver ([`SecondOrderSystem::CONTROLLED`] = 1): the steps are those of the
+//! run without it, and ξ to the bit. [`NystromForm::solve_separated`] reports it in λ
+//! at the ends of Benettin's segments (probes: full order), by
+//! δλ = −2δξ/m and δλ̇ = −2δξ̇/m + 2ξ̇·m′·δλ/m² (the derivatives of λ = λ(ξ) and
+//! λ̇ = −2ξ̇/m(λ)); [`crate::lyapunov::carried_run`] turns that into a tangent run.
 
 use crate::error::{Error, Result};
 use crate::interpolant::PiecewiseChebyshev;
+use crate::lyapunov::{CarriedSample, Linearised};
 use crate::model::{DeaModel, COLLAPSE_LAMBDA, DIVERGENCE_LAMBDA};
-use crate::solver::nystrom::{solve_second_order_marked, NystromSettings, SecondOrderSystem};
+use crate::solver::nystrom::{
+    solve_second_order_marked, solve_second_order_probed, NystromSettings, SecondOrderSolution,
+    SecondOrderSystem,
+};
 use crate::solver::{Failure, FailureKind, Observation, OutputGrid, Solution, Termination};
 use std::cell::Cell;
 use std::sync::Arc;
@@ -340,6 +356,12 @@ impl NystromForm {
     ) -> Result<Solution<2>> {
         let [q0, v0] = self.initial_state();
         let run = solve_second_order_marked(self, [q0], [v0], end, grid, settings, marks)?;
+        Ok(self.report(&run))
+    }
+
+    /// The run in λ of a run whose first component is ξ.
+    fn report<const M: usize>(&self, run: &SecondOrderSolution<M>) -> Solution<2> {
+        let [q0, v0] = self.initial_state();
         // The start is reported as the model's own initial state, to the bit (the
         // inverse of ξ is within a few ulp of it, not exact).
         let start = self.model.initial_state();
@@ -363,8 +385,8 @@ impl NystromForm {
                 state: to_stretch(f.state[0], run.last.velocity[0]),
             }),
         };
-        Ok(Solution {
-            times: run.times,
+        Solution {
+            times: run.times.clone(),
             states: run
                 .positions
                 .iter()
@@ -375,7 +397,163 @@ impl NystromForm {
             stats: run.stats,
             turning_points: run.turning_points.iter().map(in_lambda).collect(),
             marks: run.marks.iter().map(in_lambda).collect(),
-        })
+        }
+    }
+
+    /// [`NystromForm::solve`] with a separation carried along ([`SeparationForm`];
+    /// module docs), started from `separation` = (δλ, δλ̇) at t = 0 and reported in λ
+    /// at the `probes` (times in (0, end], sorted): the run in λ (the same as
+    /// [`NystromForm::solve`]'s, to the bit) and the samples, with the probes' own
+    /// evaluations. The separation is never renormalised (it is linear); the driver
+    /// keeps it in range by powers of two.
+    ///
+    /// Errors: those of [`solve_second_order_probed`].
+    pub fn solve_separated(
+        &self,
+        end: f64,
+        grid: OutputGrid,
+        settings: &NystromSettings,
+        marks: &[f64],
+        probes: &[f64],
+        separation: [f64; 2],
+    ) -> Result<(Solution<2>, Vec<CarriedSample<2>>, u64)> {
+        let [q0, v0] = self.initial_state();
+        let [d0, dv0] = self.separation_to_coordinate(self.model.initial_state(), separation);
+        let run = solve_second_order_probed(
+            &SeparationForm(self),
+            [q0, d0],
+            [v0, dv0],
+            end,
+            grid,
+            settings,
+            marks,
+            probes,
+        )?;
+        let samples = run
+            .probes
+            .iter()
+            .map(|p| {
+                let (q, v) = (p.state.position, p.state.velocity);
+                let state = self.to_stretch(q[0], v[0]);
+                CarriedSample {
+                    time: p.state.time,
+                    state,
+                    separation: self.separation_to_stretch(q[0], v[0], q[1], v[1]),
+                    log2_scale: p.log2_scale,
+                }
+            })
+            .collect();
+        Ok((self.report(&run), samples, run.probe_evaluations))
+    }
+
+    /// (δξ, δξ̇) of the separation (δλ, δλ̇) at the state (λ, λ̇): δξ = −½m·δλ,
+    /// δξ̇ = −½(m·δλ̇ + m′·λ̇·δλ).
+    pub fn separation_to_coordinate(&self, state: [f64; 2], separation: [f64; 2]) -> [f64; 2] {
+        let m = self.mass_factor(state[0]);
+        let dm = self.mass_factor_slope(state[0], m);
+        [
+            -0.5 * m * separation[0],
+            -0.5 * (m * separation[1] + dm * state[1] * separation[0]),
+        ]
+    }
+
+    /// (δλ, δλ̇) of the separation (δξ, δξ̇) at the state (ξ, ξ̇) (module docs).
+    pub fn separation_to_stretch(&self, xi: f64, xi_dot: f64, d: f64, d_dot: f64) -> [f64; 2] {
+        let lambda = self.stretch(xi);
+        let m = self.mass_factor(lambda);
+        let dm = self.mass_factor_slope(lambda, m);
+        let dl = -2.0 * d / m;
+        [dl, -2.0 * d_dot / m + 2.0 * xi_dot * dm * dl / (m * m)]
+    }
+
+    /// m′(λ) = −(3/2)λ⁻⁴/m, given m = m(λ).
+    fn mass_factor_slope(&self, lambda: f64, m: f64) -> f64 {
+        let l2 = lambda * lambda;
+        -1.5 / (l2 * l2 * m)
+    }
+
+    /// (ξ̈, ∂ξ̈/∂ξ) for the drive value w: ξ̈ as [`NystromForm`]'s own acceleration
+    /// computes it (to the bit), and its slope from the table's derivatives, or off the
+    /// table from the model's linearisation (module docs).
+    #[inline(always)]
+    fn acceleration_and_slope_with(&self, w: f64, xi: f64) -> (f64, f64) {
+        if let Some(([_, f1, f2], [_, d1, d2])) =
+            self.table.as_ref().and_then(|t| t.eval_with_derivative(xi))
+        {
+            let w2 = w * w;
+            return (
+                f1 + self.field_constant * f2 * w2,
+                d1 + self.field_constant * d2 * w2,
+            );
+        }
+        let lambda = self.exact_stretch(xi);
+        let m = self.mass_factor(lambda);
+        let acc = self.model.acceleration_at(lambda, 0.0, w);
+        let piece = self.model.drive().piece(0.0);
+        let slope = self
+            .model
+            .rhs_and_tangent(0.0, &[lambda, 0.0], piece, w, &[1.0, 0.0])
+            .1[1];
+        (
+            -0.5 * m * acc,
+            slope + self.mass_factor_slope(lambda, m) / m * acc,
+        )
+    }
+}
+
+/// A [`NystromForm`] with a separation δξ of its variational equation as a passenger:
+/// q = (ξ, δξ), q″ = (f(t, ξ), f_ξ(t, ξ)·δξ) (module docs). ξ is computed as the form
+/// alone computes it, so a run takes the same steps and gives the same ξ, to the bit.
+#[derive(Debug, Clone, Copy)]
+pub struct SeparationForm<'a>(pub &'a NystromForm);
+
+impl SeparationForm<'_> {
+    #[inline(always)]
+    fn with(&self, w: f64, q: &[f64; 2]) -> [f64; 2] {
+        let (f, slope) = self.0.acceleration_and_slope_with(w, q[0]);
+        [f, slope * q[1]]
+    }
+}
+
+impl SecondOrderSystem<2> for SeparationForm<'_> {
+    const CONTROLLED: usize = 1;
+
+    #[inline]
+    fn acceleration(&self, t: f64, q: &[f64; 2]) -> [f64; 2] {
+        self.with(self.0.model.drive().shape(t), q)
+    }
+
+    #[inline]
+    fn acceleration_on(&self, t: f64, q: &[f64; 2], mid: f64) -> [f64; 2] {
+        let drive = self.0.model.drive();
+        self.with(drive.shape_on(t, drive.piece(mid)), q)
+    }
+
+    fn next_breakpoint(&self, t: f64) -> f64 {
+        self.0.next_breakpoint(t)
+    }
+
+    fn underflow_reason(&self, q: &[f64; 2]) -> FailureKind {
+        self.0.underflow_reason(&[q[0]])
+    }
+
+    /// ξ's, as [`NystromForm`]'s; NaN for the separation (it takes the quintic
+    /// interpolant: its values that count come from probes).
+    fn jerk_and_snap(
+        &self,
+        t: f64,
+        q: &[f64; 2],
+        v: &[f64; 2],
+        a: &[f64; 2],
+        mid: f64,
+    ) -> Option<([f64; 2], [f64; 2])> {
+        let ([j], [s]) = self.0.jerk_and_snap(t, &[q[0]], &[v[0]], &[a[0]], mid)?;
+        Some(([j, f64::NAN], [s, f64::NAN]))
+    }
+
+    #[inline]
+    fn check(&self, q: &[f64; 2]) -> Option<FailureKind> {
+        self.0.check(&[q[0]])
     }
 }
 

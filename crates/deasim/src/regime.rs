@@ -2,10 +2,21 @@
 //! statistics of its attractor.
 //!
 //! # Method
-//! A second integration of the case carries the separation δy of the variational
-//! equations ([`crate::lyapunov`]) in segments that end on the stroboscopic times
-//! t_j = jT of a drive of period T (a segment may be a fraction T/m of a period, so
-//! that each spans at most [`MAX_RINGS_PER_SEGMENT`] ring periods 1/fₙ). It gives:
+//! The separation δy of the variational equations ([`crate::lyapunov`]) is followed
+//! over segments that end on the stroboscopic times t_j = jT of a drive of period T
+//! (a segment may be a fraction T/m of a period, so that each spans at most
+//! [`MAX_RINGS_PER_SEGMENT`] ring periods 1/fₙ; [`SegmentPlan`]), in one of two ways:
+//!
+//! - **carried along the run** ([`classify`] of [`crate::lyapunov::carried_run`]) for
+//!   a case solved by DPRKN12 (the undamped film, [`crate::nystrom_form`]): the
+//!   separation δξ rides along the run's own steps as a passenger, never changing
+//!   them, and is sampled at the segment ends at the method's full order. The
+//!   analysis is then at the run's tolerances in either mode, and costs a fraction
+//!   of the run (the passenger's arithmetic), not a second run;
+//! - **a second integration** ([`analyse`]) otherwise: the case and its separation
+//!   by DOP853, segment by segment, at the estimate's or the case's tolerances.
+//!
+//! Either gives:
 //!
 //! - the largest Lyapunov exponent λ₁ with a 95 % confidence half-width h over the
 //!   window after the transient ([`crate::lyapunov::LyapunovSettings::transient_fraction`]);
@@ -58,9 +69,11 @@ use std::fmt;
 pub enum LyapunovMode {
     /// A second run with the separation at rtol 1e-6 / atol 1e-8
     /// ([`RegimeSettings::estimate`]): classifies and estimates λ₁ to a few
-    /// per cent, at about 40 % of the cost of the run itself.
+    /// per cent. A case solved by DPRKN12 carries its separation along the run
+    /// itself instead, at the run's tolerances (module docs).
     Estimate,
-    /// The second run at the case's own solver tolerances.
+    /// The second run at the case's own solver tolerances (carried along the run,
+    /// as for [`LyapunovMode::Estimate`], for a case solved by DPRKN12).
     Precise,
     /// No analysis: the regime is not reported.
     Off,
@@ -296,8 +309,13 @@ pub struct RegimeAnalysis {
     /// add to the separation's growth, 1/s ([`DRIFT_FACTOR`] · rtol · accepted
     /// steps per second).
     pub resolution: f64,
-    /// Work of the tangent run.
+    /// Work of the tangent run. Carried along the run ([`RegimeAnalysis::carried`]):
+    /// the run's own steps, and only the evaluations the analysis added (those of its
+    /// probes; the run's are the run's).
     pub stats: SolverStats,
+    /// Whether the separation rode along the run itself ([`classify`] of
+    /// [`lyapunov::carried_run`]) rather than a second run.
+    pub carried: bool,
 }
 
 /// The drift of the separation's growth rate that a non-symplectic solver's own
@@ -306,6 +324,11 @@ pub struct RegimeAnalysis {
 /// H₀ = 0.2 mm, 10 kV square at 0.2 Hz, VHB4910, λₚ = 1.2, whose estimate is
 /// 0.59 /s at rtol 1e-6 and 0.124 /s — the ln 4 / window of a linear shear — at
 /// rtol 1e-7 to 1e-9).
+///
+/// A separation carried along a DPRKN12 run in ξ drifts less: on the same ring over
+/// 15 s its estimate is the shear's 0.12 /s at rtol 1e-8 to 1e-11 and within its
+/// half-width of that at 1e-6 and 1e-7 (−0.03 ± 0.50, 0.17 ± 0.15 /s), so the same
+/// factor is a conservative bound there.
 pub const DRIFT_FACTOR: f64 = 100.0;
 
 /// The regime of `system` from y(0) = `y0` over [0, `end`] under a drive of period
@@ -319,21 +342,70 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
     ring_hz: f64,
     settings: &RegimeSettings,
 ) -> Result<RegimeAnalysis> {
-    let period = period.filter(|p| *p <= end * (1.0 + 1e-9));
-    let ring = if ring_hz.is_finite() && ring_hz > 0.0 {
-        1.0 / ring_hz
-    } else {
-        end
-    };
-    let longest = (MAX_RINGS_PER_SEGMENT * ring).min(end / MIN_SEGMENTS);
-    let (segment, per_period) = match period {
-        Some(p) => {
-            let m = (p / longest).ceil().max(1.0);
-            (p / m, m as usize)
+    let plan = SegmentPlan::new(end, period, ring_hz);
+    let run = lyapunov::tangent_run(system, y0, end, plan.segment, &settings.lyapunov.solver)?;
+    Ok(classify(system, &run, &plan, settings))
+}
+
+/// How a run of length `end` is cut into Benettin's segments (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentPlan {
+    /// The run's length, s.
+    pub end: f64,
+    /// The drive's period, if it fits in the run, s.
+    pub period: Option<f64>,
+    /// A segment's length τ (T/m for a periodic drive), s.
+    pub segment: f64,
+    /// Segments m per drive period (1 for an aperiodic drive).
+    pub per_period: usize,
+}
+
+impl SegmentPlan {
+    /// The segments of a run of length `end` under a drive of period `period`
+    /// (`None`: aperiodic) for a film ringing at `ring_hz`: each spans at most
+    /// [`MAX_RINGS_PER_SEGMENT`] ring periods, there are at least [`MIN_SEGMENTS`],
+    /// and a periodic drive's period is a whole number of them.
+    pub fn new(end: f64, period: Option<f64>, ring_hz: f64) -> Self {
+        let period = period.filter(|p| *p <= end * (1.0 + 1e-9));
+        let ring = if ring_hz.is_finite() && ring_hz > 0.0 {
+            1.0 / ring_hz
+        } else {
+            end
+        };
+        let longest = (MAX_RINGS_PER_SEGMENT * ring).min(end / MIN_SEGMENTS);
+        let (segment, per_period) = match period {
+            Some(p) => {
+                let m = (p / longest).ceil().max(1.0);
+                (p / m, m as usize)
+            }
+            None => (longest, 1),
+        };
+        SegmentPlan {
+            end,
+            period,
+            segment,
+            per_period,
         }
-        None => (longest, 1),
-    };
-    let run = lyapunov::tangent_run(system, y0, end, segment, &settings.lyapunov.solver)?;
+    }
+
+    /// The segments' ends ([`lyapunov::segment_ends`]).
+    ///
+    /// Errors: those of [`lyapunov::segment_ends`].
+    pub fn ends(&self) -> Result<Vec<f64>> {
+        lyapunov::segment_ends(self.end, self.segment)
+    }
+}
+
+/// The regime from a tangent run over the segments of `plan` (from
+/// [`lyapunov::tangent_run`], or from a separation carried along the run itself,
+/// [`lyapunov::carried_run`]), whose solver `settings.lyapunov.solver` names.
+pub fn classify<S: Linearised<N>, const N: usize>(
+    system: &S,
+    run: &lyapunov::TangentRun<N>,
+    plan: &SegmentPlan,
+    settings: &RegimeSettings,
+) -> RegimeAnalysis {
+    let (end, period, segment, per_period) = (plan.end, plan.period, plan.segment, plan.per_period);
     let mut out = RegimeAnalysis {
         regime: Regime::Undetermined,
         lyapunov: None,
@@ -344,6 +416,7 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
         resolution: DRIFT_FACTOR * settings.lyapunov.solver.rtol * run.stats.accepted_steps as f64
             / end,
         stats: run.stats,
+        carried: run.carried,
     };
     if let Termination::Failed(f) = run.termination {
         out.note = Some(format!(
@@ -353,7 +426,7 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
             crate::error::number(f.time),
             f.kind
         ));
-        return Ok(out);
+        return out;
     }
     out.lyapunov = lyapunov::estimate(&run.segments, end, &settings.lyapunov);
     // Periods: groups of `per_period` segments.
@@ -467,19 +540,25 @@ pub fn analyse<S: Linearised<N>, const N: usize>(
             settings.min_e_folds
         ));
     }
-    Ok(out)
+    out
 }
 
 /// Why a growing separation is no verdict.
 fn unresolved_note(out: &RegimeAnalysis, settings: &RegimeSettings) -> String {
     let l = out.lyapunov.expect("a growing separation has an estimate");
     format!(
-        "the separation grew at {:.3} ± {:.3} /s, within what the tangent run's own error can add at rtol {:e} ({:.3} /s over its {} steps): run with lyapunov = precise to tell chaos from solver drift",
+        "the separation grew at {:.3} ± {:.3} /s, within what the tangent run's own error can add at rtol {:e} ({:.3} /s over its {} steps): {}",
         l.exponent,
         l.half_width,
         settings.lyapunov.solver.rtol,
         out.resolution,
-        out.stats.accepted_steps
+        out.stats.accepted_steps,
+        if settings.lyapunov.solver.method == crate::solver::Method::Dprkn12 {
+            // Carried along the run: already at the run's tolerances.
+            "run at a smaller rtol to tell chaos from solver drift"
+        } else {
+            "run with lyapunov = precise to tell chaos from solver drift"
+        }
     )
 }
 

@@ -268,6 +268,15 @@ impl ModelVisitor for Simulator {
     ) -> Result<Simulation> {
         let start = Start::new(&model, case)?;
         let settings = case.solver_settings();
+        if let Some((plan, design)) = carried_plan(&model, case) {
+            let (sol, tangent) = solve_carried(&model, case, &start, &plan)?;
+            let run = sampled(&model, case, sol);
+            let regime = run
+                .status
+                .is_ok()
+                .then(|| regime::classify(&model, &tangent, &plan, &regime_settings(case)));
+            return finish(case, run, design, design.natural_frequency_hz, regime);
+        }
         let sol = match settings.method {
             Method::Dprkn12 => model
                 .solve_nystrom(case.duration, start.grid, &settings, &start.marks)
@@ -419,6 +428,64 @@ pub fn simulate_each(
     Ok(())
 }
 
+/// The segments of the regime analysis when it is carried along the run itself: a
+/// case solved by DPRKN12 with the analysis on (its separation then rides along
+/// the run's steps as a passenger, [`crate::nystrom_form`], at the run's own
+/// tolerances); `None` otherwise (a second run, [`crate::regime::analyse`]).
+/// With the plan, the model's design quantities (its fₙ sets the segments).
+fn carried_plan<M: DynamicModel<N>, const N: usize>(
+    model: &M,
+    case: &Case,
+) -> Option<(regime::SegmentPlan, DesignQuantities)> {
+    (case.method() == Method::Dprkn12 && case.lyapunov != LyapunovMode::Off).then(|| {
+        let design = model.design_quantities(case.drive.amplitude());
+        let plan = regime::SegmentPlan::new(
+            case.duration,
+            case.drive.period(),
+            design.natural_frequency_hz,
+        );
+        (plan, design)
+    })
+}
+
+/// The run of a case with its separation carried along ([`carried_plan`]), and the
+/// tangent run it gives.
+fn solve_carried<M: DynamicModel<N>, const N: usize>(
+    model: &M,
+    case: &Case,
+    start: &Start<N>,
+    plan: &regime::SegmentPlan,
+) -> Result<(solver::Solution<N>, crate::lyapunov::TangentRun<N>)> {
+    let probes = plan.ends()?;
+    let (sol, samples, probe_evaluations) = model
+        .solve_nystrom_separated(
+            case.duration,
+            start.grid,
+            &case.solver_settings(),
+            &start.marks,
+            &probes,
+        )
+        .unwrap_or_else(|| Err(crate::case::dprkn12_refusal("a model without one")))?;
+    let failure = match sol.termination {
+        Termination::Completed => None,
+        Termination::Failed(f) => Some(f),
+    };
+    // The run's steps (the resolution counts them), and the evaluations added.
+    let stats = SolverStats {
+        rhs_evaluations: probe_evaluations,
+        ..sol.stats
+    };
+    let tangent = crate::lyapunov::carried_run(
+        model,
+        start.y0,
+        &samples,
+        &sol.turning_points,
+        failure,
+        stats,
+    );
+    Ok((sol, tangent))
+}
+
 /// The outputs of a run of `model` over `case` from its solution.
 fn conclude<M: DynamicModel<N>, const N: usize>(
     model: &M,
@@ -480,6 +547,15 @@ impl ModelVisitor for RegimeOnly {
         model: M,
     ) -> Result<RegimeAnalysis> {
         let start = Start::new(&model, case)?;
+        if let Some((plan, _)) = carried_plan(&model, case) {
+            let (_, tangent) = solve_carried(&model, case, &start, &plan)?;
+            return Ok(regime::classify(
+                &model,
+                &tangent,
+                &plan,
+                &regime_settings(case),
+            ));
+        }
         regime::analyse(
             &model,
             start.y0,
@@ -495,24 +571,22 @@ impl ModelVisitor for RegimeOnly {
 
 /// The classification settings of a case's `lyapunov` mode: the estimate, or the
 /// case's own adaptive solver (DOP853 at the default tolerances for an RK4 case).
+/// A case solved by DPRKN12 carries its separation along the run itself, so in
+/// either mode its analysis is at the run's own solver and tolerances.
 pub fn regime_settings(case: &Case) -> RegimeSettings {
+    if case.method() == Method::Dprkn12 {
+        // Carried along the run itself, at its tolerances, whatever the mode.
+        return RegimeSettings::with_solver(case.solver_settings());
+    }
     match case.lyapunov {
-        LyapunovMode::Precise => {
-            RegimeSettings::with_solver(if case.method() == Method::Dprkn12 {
-                // The tangent-linear run is first order: DOP853 at the run's tolerances.
-                solver::SolverSettings {
-                    method: Method::Dop853,
-                    ..case.solver
-                }
-            } else if case.solver.method.is_adaptive() {
-                case.solver_settings()
-            } else {
-                solver::SolverSettings {
-                    max_steps: case.solver.max_steps,
-                    ..solver::SolverSettings::default()
-                }
-            })
-        }
+        LyapunovMode::Precise => RegimeSettings::with_solver(if case.solver.method.is_adaptive() {
+            case.solver_settings()
+        } else {
+            solver::SolverSettings {
+                max_steps: case.solver.max_steps,
+                ..solver::SolverSettings::default()
+            }
+        }),
         _ => RegimeSettings::estimate(),
     }
 }

@@ -319,14 +319,78 @@ fn the_analysis_leaves_the_run_itself_unchanged() {
     assert_eq!(with.trajectory, without.trajectory);
     assert_eq!(with.indicators, without.indicators);
     assert_eq!(with.stats, without.stats);
-    // Precise mode solves the tangent run with the case's own tolerances (by DOP853:
-    // the tangent-linear system is first order, whatever ran the case).
-    c.lyapunov = LyapunovMode::Precise;
-    let expected = deasim::solver::SolverSettings {
-        method: deasim::solver::Method::Dop853,
-        ..c.solver
-    };
-    assert_eq!(regime_settings(&c).lyapunov.solver, expected);
+    // An undamped film solved by DPRKN12 carries its separation along the run: the
+    // analysis is at the run's own solver and tolerances in either mode.
+    for mode in [LyapunovMode::Estimate, LyapunovMode::Precise] {
+        c.lyapunov = mode;
+        assert_eq!(regime_settings(&c).lyapunov.solver, c.solver_settings());
+        assert_eq!(c.method(), deasim::solver::Method::Dprkn12);
+    }
+    // Forced to DOP853, precise mode solves the tangent run at the case's tolerances.
+    c.solver.method = deasim::solver::Method::Dop853;
+    assert_eq!(regime_settings(&c).lyapunov.solver, c.solver);
+    c.lyapunov = LyapunovMode::Estimate;
+    assert_eq!(
+        regime_settings(&c).lyapunov.solver,
+        deasim::regime::RegimeSettings::estimate().lyapunov.solver
+    );
+}
+
+/// The separation carried along a DPRKN12 run (in ξ, a passenger of the run's own
+/// steps) against an independent tangent run: DOP853 in λ, segment by segment, at
+/// the same tolerances. Both estimate one exponent and one attractor.
+#[test]
+fn the_carried_separation_agrees_with_a_dop853_tangent_run() {
+    for text in [
+        CHAOTIC,
+        // Quasi-periodic: a free ring beside the forced response.
+        "length=5mm preload=released",
+        // A square drive: steps end at its jumps, and so do segments.
+        "waveform=square frequency=2Hz duration=2s",
+    ] {
+        let mut c = case(text);
+        c.lyapunov = LyapunovMode::Precise;
+        c.solver.rtol = 1e-10;
+        c.solver.atol = 1e-12;
+        let carried = deasim::simulate::analyse_regime(&c).unwrap();
+        c.solver.method = deasim::solver::Method::Dop853;
+        let second = deasim::simulate::analyse_regime(&c).unwrap();
+        assert_eq!(
+            carried.regime, second.regime,
+            "{text}: {carried:?} {second:?}"
+        );
+        let (a, b) = (carried.lyapunov.unwrap(), second.lyapunov.unwrap());
+        assert_eq!(a.window, b.window, "{text}");
+        assert_eq!(a.segments, b.segments, "{text}");
+        assert!(
+            (a.exponent - b.exponent).abs() < 0.25 * (a.half_width + b.half_width),
+            "{text}: {a:?} {b:?}"
+        );
+        let (sa, sb) = (carried.attractor.unwrap(), second.attractor.unwrap());
+        assert_eq!(sa.periods, sb.periods, "{text}");
+        if carried.regime != Regime::Chaotic {
+            // The same orbit, so the same extremes period by period (to the
+            // tolerance); a chaotic one only has the same statistics.
+            let close = |x: f64, y: f64| (x - y).abs() < 1e-7 * y.abs();
+            assert!(close(sa.lambda_max.max, sb.lambda_max.max), "{text}");
+            assert!(close(sa.lambda_min.min, sb.lambda_min.min), "{text}");
+            assert!(
+                close(sa.steady_amplitude.mean, sb.steady_amplitude.mean),
+                "{text}"
+            );
+            // The first stroboscopic sample (the last one differs by the runs'
+            // phase errors, grown over thousands of ring periods).
+            let (ka, kb) = (carried.strobes[0], second.strobes[0]);
+            assert!(
+                (ka.lambda - kb.lambda).abs() < 1e-6 * kb.lambda,
+                "{text}: {ka:?} {kb:?}"
+            );
+            assert!(
+                (ka.rate - kb.rate).abs() < 1e-6 * kb.rate.abs().max(1.0),
+                "{text}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -588,3 +588,177 @@ fn leaving_the_domain_or_blowing_up_ends_the_run_without_panicking() {
         assert_eq!(sol.stats.accepted_steps + sol.stats.rejected_steps, 3);
     }
 }
+
+// --- passengers and probes ---------------------------------------------------------------
+
+/// The Duffing oscillator q″ = −q − q³, alone (N = 1) or with a separation δ of its
+/// variational equation δ″ = −(1 + 3q²)δ as a passenger (N = 2, controlled 1).
+struct Duffing;
+
+impl SecondOrderSystem<1> for Duffing {
+    fn acceleration(&self, _t: f64, q: &[f64; 1]) -> [f64; 1] {
+        [-q[0] - q[0] * q[0] * q[0]]
+    }
+}
+
+struct DuffingWithSeparation;
+
+impl SecondOrderSystem<2> for DuffingWithSeparation {
+    const CONTROLLED: usize = 1;
+    fn acceleration(&self, _t: f64, q: &[f64; 2]) -> [f64; 2] {
+        [
+            -q[0] - q[0] * q[0] * q[0],
+            -(1.0 + 3.0 * q[0] * q[0]) * q[1],
+        ]
+    }
+}
+
+/// The same four equations, first order, for DOP853.
+struct DuffingFirstOrder;
+
+impl OdeSystem<4> for DuffingFirstOrder {
+    type Piece = ();
+    fn piece(&self, _t: f64) {}
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+    fn check(&self, y: &[f64; 4]) -> Option<FailureKind> {
+        (!y.iter().all(|v| v.is_finite())).then_some(FailureKind::NonFinite)
+    }
+    fn rhs(&self, _t: f64, y: &[f64; 4], _piece: ()) -> [f64; 4] {
+        [
+            y[1],
+            -y[0] - y[0] * y[0] * y[0],
+            y[3],
+            -(1.0 + 3.0 * y[0] * y[0]) * y[2],
+        ]
+    }
+}
+
+#[test]
+fn a_passenger_rides_along_without_changing_a_step_and_probes_are_full_order() {
+    use deasim::solver::nystrom::{solve_second_order_marked, solve_second_order_probed};
+    let settings = NystromSettings {
+        dense: DenseOutput::Restep,
+        ..NystromSettings::adaptive(NystromMethod::Dprkn12, 1e-10, 1e-12)
+    };
+    let (end, grid) = (
+        50.0,
+        OutputGrid {
+            step: 0.5,
+            len: 101,
+        },
+    );
+    let alone =
+        solve_second_order_marked(&Duffing, [1.5], [0.0], end, grid, &settings, &[7.3]).unwrap();
+    let probes = [0.0, 3.7, 12.25, 31.0, 49.999, 50.0];
+    let with = solve_second_order_probed(
+        &DuffingWithSeparation,
+        [1.5, 1.0],
+        [0.0, 0.0],
+        end,
+        grid,
+        &settings,
+        &[7.3],
+        &probes,
+    )
+    .unwrap();
+    // The same steps, the same controlled component, to the bit.
+    assert_eq!(alone.stats, with.stats);
+    assert_eq!(alone.turning_points, with.turning_points);
+    assert_eq!(alone.marks, with.marks);
+    for (a, b) in alone.positions.iter().zip(&with.positions) {
+        assert_eq!(a[0], b[0]);
+    }
+    assert!(with.probe_evaluations > 0);
+    assert_eq!(with.passenger_log2_scale, 0);
+    // The probes against DOP853 on the first-order system at rtol 1e-13.
+    assert_eq!(with.probes.len(), probes.len());
+    let reference = SolverSettings {
+        method: Method::Dop853,
+        rtol: 1e-13,
+        atol: 1e-15,
+        ..SolverSettings::default()
+    };
+    for (p, &t) in with.probes.iter().zip(&probes) {
+        assert_eq!(p.state.time, t);
+        let y = if t == 0.0 {
+            [1.5, 0.0, 1.0, 0.0]
+        } else {
+            let sol = solve(
+                &DuffingFirstOrder,
+                [1.5, 0.0, 1.0, 0.0],
+                t,
+                OutputGrid { step: t, len: 2 },
+                &reference,
+            )
+            .unwrap();
+            sol.states[1]
+        };
+        let got = [
+            p.state.position[0],
+            p.state.velocity[0],
+            p.state.position[1],
+            p.state.velocity[1],
+        ];
+        // The separation grows (the period depends on the amplitude): compare
+        // relative to its size.
+        let scale = y[2].abs().max(y[3].abs()).max(1.0);
+        for j in 0..2 {
+            assert!((got[j] - y[j]).abs() < 1e-8, "t = {t}: {got:?} vs {y:?}");
+            assert!(
+                (got[j + 2] - y[j + 2]).abs() < 1e-8 * scale,
+                "t = {t}: {got:?} vs {y:?}"
+            );
+        }
+    }
+}
+
+/// q″ = −q with a passenger p″ = k²p, p = e^(kt): past e^709 it would overflow. (A
+/// passenger is only as accurate as the steps make it: k must be of the controlled
+/// motion's time scale.)
+struct Growing {
+    k: f64,
+}
+
+impl SecondOrderSystem<2> for Growing {
+    const CONTROLLED: usize = 1;
+    fn acceleration(&self, _t: f64, q: &[f64; 2]) -> [f64; 2] {
+        [-q[0], self.k * self.k * q[1]]
+    }
+}
+
+#[test]
+fn passengers_are_kept_in_range_by_exact_powers_of_two() {
+    use deasim::solver::nystrom::solve_second_order_probed;
+    let k = 1.0;
+    let settings = NystromSettings::adaptive(NystromMethod::Dprkn12, 1e-10, 1e-12);
+    let sol = solve_second_order_probed(
+        &Growing { k },
+        [1.0, 1.0],
+        [0.0, k],
+        1500.0,
+        OutputGrid {
+            step: 1500.0,
+            len: 2,
+        },
+        &settings,
+        &[],
+        &[500.0, 1000.0, 1500.0],
+    )
+    .unwrap();
+    assert_eq!(sol.termination, Termination::Completed);
+    // ln p = kt, from the reported value and its binary exponent.
+    for p in &sol.probes {
+        let ln_p = p.state.position[1].ln() + f64::from(p.log2_scale) * std::f64::consts::LN_2;
+        let exact = k * p.state.time;
+        assert!(
+            (ln_p - exact).abs() < 1e-7 * exact,
+            "{p:?}: {ln_p} vs {exact}"
+        );
+        assert!(p.log2_scale > 0 && p.log2_scale % 400 == 0, "{p:?}");
+    }
+    assert_eq!(sol.passenger_log2_scale, sol.probes[2].log2_scale);
+    // The controlled component is the oscillator's, unaffected.
+    assert!((sol.last.position[0] - 1500f64.cos()).abs() < 1e-6);
+}

@@ -155,6 +155,69 @@ fn the_interpolated_acceleration_is_the_exact_one_to_rounding() {
     }
 }
 
+#[test]
+fn the_separation_obeys_the_slope_of_the_acceleration() {
+    use deasim::nystrom_form::SeparationForm;
+    for (name, m, _) in films() {
+        for form in [
+            NystromForm::new(&m).unwrap(),
+            NystromForm::new(&m).unwrap().tabulated(),
+        ] {
+            let carried = SeparationForm(&form);
+            let mut xi = 0.3;
+            let mut worst = 0.0f64;
+            while xi < 3.0 {
+                for t in [0.0, 0.013, 0.025] {
+                    // ξ itself, to the bit; its separation's acceleration is f_ξ·δξ,
+                    // against the central difference of f (δξ = 1).
+                    let [f, slope] = carried.acceleration(t, &[xi, 1.0]);
+                    assert_eq!(f, form.acceleration(t, &[xi])[0], "{name}");
+                    let h = 1e-5 * xi;
+                    let fd = (form.acceleration(t, &[xi + h])[0]
+                        - form.acceleration(t, &[xi - h])[0])
+                        / (2.0 * h);
+                    let scale = fd.abs() + (f / xi).abs() + 1e-300;
+                    worst = worst.max((slope - fd).abs() / scale);
+                    assert_eq!(carried.acceleration(t, &[xi, -2.5])[1], -2.5 * slope);
+                }
+                xi *= 1.031;
+            }
+            println!(
+                "{name} (table {}): f_ξ within {worst:.1e} of the difference",
+                form.is_tabulated()
+            );
+            assert!(worst < 1e-6, "{name}: {worst:e}");
+        }
+    }
+}
+
+#[test]
+fn the_separation_maps_between_xi_and_lambda_as_the_coordinate_does() {
+    // δλ = (dλ/dξ)·δξ, and δλ̇ from λ̇ = −2ξ̇/m(λ(ξ)): against differences of the maps.
+    for (name, m, _) in films() {
+        let form = NystromForm::new(&m).unwrap();
+        for (lambda, rate) in [(0.3, 0.0), (0.39, 12.0), (0.7, -250.0)] {
+            let d = [1e-3, 0.7];
+            let coordinate = form.separation_to_coordinate([lambda, rate], d);
+            let back = form.to_coordinate([lambda, rate]);
+            let eps = 1e-6;
+            let plus = form.to_coordinate([lambda + eps * d[0], rate + eps * d[1]]);
+            let minus = form.to_coordinate([lambda - eps * d[0], rate - eps * d[1]]);
+            for j in 0..2 {
+                let fd = (plus[j] - minus[j]) / (2.0 * eps);
+                assert!(
+                    (coordinate[j] - fd).abs() < 1e-6 * (fd.abs() + back[j].abs() * 1e-3),
+                    "{name} λ = {lambda}: {coordinate:?} vs {fd}"
+                );
+            }
+            let round = form.separation_to_stretch(back[0], back[1], coordinate[0], coordinate[1]);
+            for j in 0..2 {
+                assert_relative_eq!(round[j], d[j], max_relative = 1e-9, epsilon = 1e-12);
+            }
+        }
+    }
+}
+
 /// A neo-Hookean film with one Maxwell branch.
 fn viscoelastic() -> Material {
     let nh = |mu| InvariantModel::NeoHookean { shear_modulus: mu };

@@ -333,7 +333,7 @@ pub const KEYS: &[KeyDef] = &[
         "lyapunov",
         Kind::Name,
         "—",
-        "Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6), precise (at the case's own tolerance) or off.",
+        "Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6; carried along the run itself, at its tolerances, when dprkn12 runs the case), precise (at the case's own tolerance) or off.",
         "estimate",
         "lyapunov",
     ),

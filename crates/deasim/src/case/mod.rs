@@ -35,7 +35,7 @@
 //! | `source_resistance` | Output resistance R of the voltage source (1MOhm): the film, a capacitor C(λ), charges through it (time constant RC); 0 is the paper's ideal source. | Ohm | 0 |
 //! | `leakage_conductivity` | Leakage conductivity σ0 of the elastomer (1e-14S/m): charge leaks through the film at the rate σ/ε; needs --source-resistance. | S/m | 0 |
 //! | `leakage_field` | E_σ of a field-dependent leakage σ = σ0·exp(E/E_σ) (40MV/m), E the magnitude of the true field. | V/m | none (σ constant) |
-//! | `lyapunov` | Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6), precise (at the case's own tolerance) or off. | — | estimate |
+//! | `lyapunov` | Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6; carried along the run itself, at its tolerances, when dprkn12 runs the case), precise (at the case's own tolerance) or off. | — | estimate |
 
 mod builder;
 pub mod keys;

@@ -70,6 +70,20 @@ use std::str::FromStr;
 
 /// A special second-order system q″ = f(t, q) with a fixed-size position.
 pub trait SecondOrderSystem<const N: usize> {
+    /// The leading components of q that the solver controls (default: all N). The
+    /// others are *passengers* carried along the same steps, such as the separation
+    /// of a variational equation: the error estimate, the initial step and the checks
+    /// for non-finite values see only the controlled components, so a passenger never
+    /// changes a step (a run with passengers takes the steps of the run without them
+    /// and gives its controlled components to the bit, if the system computes them
+    /// alike). Passengers are interpolated as without [`DenseOutput::Hermite`] unless
+    /// [`SecondOrderSystem::jerk_and_snap`] gives them finite values; use probes
+    /// ([`solve_second_order_probed`]) for their values at the method's full order.
+    /// Passengers must be a linear equation's (a separation): the solver rescales them
+    /// together by exact powers of two to keep them in range
+    /// ([`SecondOrderSolution::passenger_log2_scale`]).
+    const CONTROLLED: usize = N;
+
     /// The acceleration f(t, q) (it may not depend on the velocity).
     fn acceleration(&self, t: f64, q: &[f64; N]) -> [f64; N];
 
@@ -85,7 +99,8 @@ pub trait SecondOrderSystem<const N: usize> {
     /// smooth piece of the step whose midpoint is `mid` (see
     /// [`SecondOrderSystem::acceleration_on`]), for the degree-9 Hermite interpolant
     /// ([`DenseOutput::Hermite`]). Default `None`: that output then uses the quintic
-    /// interpolant.
+    /// interpolant (so does a component whose q‴ or q⁗ is NaN: it takes the
+    /// interpolant the step would have without [`DenseOutput::Hermite`]).
     fn jerk_and_snap(
         &self,
         _t: f64,
@@ -334,7 +349,30 @@ pub struct SecondOrderSolution<const N: usize> {
     /// q₀ at the requested mark times reached by the run, in time order, from the same
     /// interpolant.
     pub marks: Vec<Observation>,
+    /// The whole state at the requested probe times reached by the run, in time order,
+    /// each from a fresh step of the method from its step's start (full order), with
+    /// the passengers as scaled then ([`SecondOrderSolution::passenger_log2_scale`]).
+    pub probes: Vec<Probe<N>>,
+    /// Acceleration evaluations spent on the probes (not in `stats`, so that a run
+    /// with probes reports the work of the run without them).
+    pub probe_evaluations: u64,
+    /// The passengers' true values are their reported ones times 2^this, at the end of
+    /// the run (0 without passengers, or while they stay within 2^±[`PASSENGER_RANGE`]).
+    pub passenger_log2_scale: i32,
 }
+
+/// The state at a probe time ([`solve_second_order_probed`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Probe<const N: usize> {
+    /// The time, position and velocity (passengers as scaled at that time).
+    pub state: PhaseState<N>,
+    /// The passengers' true values are these times 2^`log2_scale`.
+    pub log2_scale: i32,
+}
+
+/// The passengers are rescaled by 2^∓this when their largest magnitude leaves
+/// [2^−this, 2^this] at the end of a step (exact in binary floating point).
+pub const PASSENGER_RANGE: i32 = 400;
 
 /// Integrates q″ = f(t, q) from q(0) = `q0`, q′(0) = `v0` to t = `end`, reporting q and
 /// q′ on `grid` (see the module docs for the method and its limits).
@@ -351,7 +389,7 @@ pub fn solve_second_order<S: SecondOrderSystem<N>, const N: usize>(
     grid: OutputGrid,
     settings: &NystromSettings,
 ) -> Result<SecondOrderSolution<N>> {
-    solve(system, q0, v0, end, grid, settings, None)
+    solve(system, q0, v0, end, grid, settings, None, &[])
 }
 
 /// [`solve_second_order`], also locating every turning point of the first component
@@ -369,11 +407,35 @@ pub fn solve_second_order_marked<S: SecondOrderSystem<N>, const N: usize>(
     settings: &NystromSettings,
     marks: &[f64],
 ) -> Result<SecondOrderSolution<N>> {
-    let mut sorted: Vec<f64> = marks.iter().copied().filter(|m| m.is_finite()).collect();
-    sorted.sort_by(f64::total_cmp);
-    solve(system, q0, v0, end, grid, settings, Some(&sorted))
+    solve_second_order_probed(system, q0, v0, end, grid, settings, marks, &[])
 }
 
+/// [`solve_second_order_marked`], also reporting the whole state (passengers
+/// included) at the `probes` (times in (0, end], in any order), each from a fresh step
+/// of the method from the start of the step that contains it (s − 1 evaluations a
+/// probe inside a step, none at a step's end): what a separation needs at the end of
+/// each of Benettin's segments, at the method's full order.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_second_order_probed<S: SecondOrderSystem<N>, const N: usize>(
+    system: &S,
+    q0: [f64; N],
+    v0: [f64; N],
+    end: f64,
+    grid: OutputGrid,
+    settings: &NystromSettings,
+    marks: &[f64],
+    probes: &[f64],
+) -> Result<SecondOrderSolution<N>> {
+    let sorted = |x: &[f64]| {
+        let mut v: Vec<f64> = x.iter().copied().filter(|m| m.is_finite()).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let (marks, probes) = (sorted(marks), sorted(probes));
+    solve(system, q0, v0, end, grid, settings, Some(&marks), &probes)
+}
+
+#[allow(clippy::too_many_arguments)]
 fn solve<S: SecondOrderSystem<N>, const N: usize>(
     system: &S,
     q0: [f64; N],
@@ -382,6 +444,7 @@ fn solve<S: SecondOrderSystem<N>, const N: usize>(
     grid: OutputGrid,
     settings: &NystromSettings,
     marks: Option<&[f64]>,
+    probes: &[f64],
 ) -> Result<SecondOrderSolution<N>> {
     settings.validate()?;
     require_positive("duration", end)?;
@@ -409,12 +472,20 @@ fn solve<S: SecondOrderSystem<N>, const N: usize>(
             return Err(Error::out_of_range(name, *bad, "must be finite"));
         }
     }
+    if S::CONTROLLED == 0 || S::CONTROLLED > N {
+        return Err(Error::invalid(
+            "controlled components",
+            &S::CONTROLLED.to_string(),
+            &format!("must be 1 to the position's {N}"),
+        ));
+    }
     let run = Run {
         sys: system,
         end,
         grid,
         settings,
         marks,
+        probes,
     };
     Ok(match settings.method {
         NystromMethod::Dprkn6 => run.integrate(
@@ -511,16 +582,47 @@ fn hermite9(c: &[f64; 10], theta: f64) -> (f64, f64) {
 impl<const N: usize, const S: usize> Step<N, S> {
     /// (q, q′) at θ ∈ [0, 1].
     fn dense(&self, theta: f64, k: &[[f64; N]; S], ext: Option<Dense>) -> ([f64; N], [f64; N]) {
+        self.dense_upto(theta, k, ext, N)
+    }
+
+    /// (q₀, q₀′) at θ ∈ [0, 1]: what turning points and marks need.
+    #[inline]
+    fn dense_first(&self, theta: f64, k: &[[f64; N]; S], ext: Option<Dense>) -> (f64, f64) {
+        if let Some(c) = self.hermite.as_ref().filter(|c| !c[0][9].is_nan()) {
+            let (p, dp) = hermite9(&c[0], theta);
+            return (p, dp / self.h);
+        }
+        let (q, v) = self.dense_upto(theta, k, ext, 1);
+        (q[0], v[0])
+    }
+
+    /// (q, q′) at θ ∈ [0, 1] in the first `n` components (the others 0).
+    fn dense_upto(
+        &self,
+        theta: f64,
+        k: &[[f64; N]; S],
+        ext: Option<Dense>,
+        n: usize,
+    ) -> ([f64; N], [f64; N]) {
         let h = self.h;
         let mut q = [0.0; N];
         let mut v = [0.0; N];
+        // Components without the degree-9 data (NaN) take the interpolant below.
+        let mut quintic = [false; N];
+        quintic[..n].fill(true);
         if let Some(coefficients) = &self.hermite {
-            for d in 0..N {
+            for d in 0..n {
+                if coefficients[d][9].is_nan() {
+                    continue;
+                }
                 let (p, dp) = hermite9(&coefficients[d], theta);
                 q[d] = p;
                 v[d] = dp / h;
+                quintic[d] = false;
             }
-            return (q, v);
+            if !quintic.contains(&true) {
+                return (q, v);
+            }
         }
         match ext {
             Some((bq, bv)) => {
@@ -528,7 +630,7 @@ impl<const N: usize, const S: usize> Step<N, S> {
                     (((c[4] * theta + c[3]) * theta + c[2]) * theta + c[1]) * theta + c[0]
                 };
                 let th = theta * h;
-                for d in 0..N {
+                for d in (0..N).filter(|&d| quintic[d]) {
                     let (mut sq, mut sv) = (0.0, 0.0);
                     for i in 0..S {
                         sq += poly(&bq[i]) * k[i][d];
@@ -561,7 +663,7 @@ impl<const N: usize, const S: usize> Step<N, S> {
                     0.5 * (3.0 * t2 - 8.0 * t3 + 5.0 * t4),
                 ];
                 let hh = h * h;
-                for d in 0..N {
+                for d in (0..N).filter(|&d| quintic[d]) {
                     let data = [
                         self.q0[d],
                         h * self.v0[d],
@@ -591,6 +693,8 @@ struct Run<'a, Sys, const N: usize> {
     settings: &'a NystromSettings,
     /// `Some(sorted marks)`: locate turning points and record the marks.
     marks: Option<&'a [f64]>,
+    /// Sorted probe times.
+    probes: &'a [f64],
 }
 
 /// Outputs collected so far.
@@ -610,11 +714,14 @@ impl<const N: usize> Outputs<N> {
     }
 }
 
-fn finite<const N: usize>(x: &[f64; N]) -> bool {
-    x.iter().all(|v| v.is_finite())
-}
-
 impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
+    /// Whether the controlled components of `x` are finite (passengers may overflow
+    /// without ending the run).
+    #[inline]
+    fn finite(x: &[f64; N]) -> bool {
+        x[..Sys::CONTROLLED].iter().all(|v| v.is_finite())
+    }
+
     /// f(t, q), or the reason the position is inadmissible.
     fn accel(
         &self,
@@ -623,7 +730,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         mid: f64,
         evals: &mut u64,
     ) -> std::result::Result<[f64; N], FailureKind> {
-        if !finite(q) {
+        if !Self::finite(q) {
             return Err(FailureKind::NonFinite);
         }
         if let Some(kind) = self.sys.check(q) {
@@ -631,7 +738,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         }
         *evals += 1;
         let a = self.sys.acceleration_on(t, q, mid);
-        if finite(&a) {
+        if Self::finite(&a) {
             Ok(a)
         } else {
             Err(FailureKind::NonFinite)
@@ -652,34 +759,47 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         evals: &mut u64,
     ) -> std::result::Result<([f64; N], [f64; N], f64), FailureKind> {
         let hh = h * h;
+        // The sums run over the stages in order for every component alike (the
+        // components innermost, so that several of them share each coefficient).
         for i in 1..S {
+            let mut s = [0.0; N];
+            for j in 0..i {
+                let a = tab.a[i][j];
+                for d in 0..N {
+                    s[d] += a * k[j][d];
+                }
+            }
             let mut y = [0.0; N];
             for d in 0..N {
-                let mut s = 0.0;
-                for j in 0..i {
-                    s += tab.a[i][j] * k[j][d];
-                }
-                y[d] = q[d] + tab.c[i] * h * v[d] + hh * s;
+                y[d] = q[d] + tab.c[i] * h * v[d] + hh * s[d];
             }
             k[i] = self.accel(t + tab.c[i] * h, &y, t + 0.5 * h, evals)?;
+        }
+        let (mut sb, mut sbp) = ([0.0; N], [0.0; N]);
+        for i in 0..S {
+            for d in 0..N {
+                sb[d] += tab.b[i] * k[i][d];
+                sbp[d] += tab.bp[i] * k[i][d];
+            }
+        }
+        // The error estimate, of the controlled components only.
+        let (mut se, mut sep) = ([0.0; N], [0.0; N]);
+        for i in 0..S {
+            for d in 0..Sys::CONTROLLED {
+                se[d] += tab.e[i] * k[i][d];
+                sep[d] += tab.ep[i] * k[i][d];
+            }
         }
         let mut q1 = [0.0; N];
         let mut v1 = [0.0; N];
         let (mut eq, mut ev) = ([0.0; N], [0.0; N]);
         for d in 0..N {
-            let (mut sb, mut sbp, mut se, mut sep) = (0.0, 0.0, 0.0, 0.0);
-            for i in 0..S {
-                sb += tab.b[i] * k[i][d];
-                sbp += tab.bp[i] * k[i][d];
-                se += tab.e[i] * k[i][d];
-                sep += tab.ep[i] * k[i][d];
-            }
-            q1[d] = q[d] + h * v[d] + hh * sb;
-            v1[d] = v[d] + h * sbp;
-            eq[d] = hh * se;
-            ev[d] = h * sep;
+            q1[d] = q[d] + h * v[d] + hh * sb[d];
+            v1[d] = v[d] + h * sbp[d];
+            eq[d] = hh * se[d];
+            ev[d] = h * sep[d];
         }
-        if !(finite(&q1) && finite(&v1)) {
+        if !(Self::finite(&q1) && Self::finite(&v1)) {
             return Err(FailureKind::NonFinite);
         }
         if let Some(kind) = self.sys.check(&q1) {
@@ -690,12 +810,12 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         } else {
             let (rtol, atol) = (self.settings.rtol, self.settings.atol);
             let mut sum = 0.0;
-            for d in 0..N {
+            for d in 0..Sys::CONTROLLED {
                 let sq = atol + rtol * q[d].abs().max(q1[d].abs());
                 let sv = atol + rtol * v[d].abs().max(v1[d].abs());
                 sum += (eq[d] / sq).powi(2) + (ev[d] / sv).powi(2);
             }
-            (sum / (2 * N) as f64).sqrt()
+            (sum / (2 * Sys::CONTROLLED) as f64).sqrt()
         };
         Ok((q1, v1, err))
     }
@@ -711,7 +831,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
     ) -> f64 {
         let (rtol, atol) = (self.settings.rtol, self.settings.atol);
         let (mut dny, mut dnf) = (0.0, 0.0);
-        for d in 0..N {
+        for d in 0..Sys::CONTROLLED {
             let (sq, sv) = (atol + rtol * q[d].abs(), atol + rtol * v[d].abs());
             dny += (q[d] / sq).powi(2) + (v[d] / sv).powi(2);
             dnf += (v[d] / sq).powi(2) + (a[d] / sv).powi(2);
@@ -731,7 +851,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         };
         // y′(h) − y′(0) for the Euler step: (h·a, a₁ − a).
         let mut der2 = 0.0;
-        for d in 0..N {
+        for d in 0..Sys::CONTROLLED {
             let (sq, sv) = (atol + rtol * q[d].abs(), atol + rtol * v[d].abs());
             der2 += (h * a[d] / sq).powi(2) + ((a1[d] - a[d]) / sv).powi(2);
         }
@@ -771,6 +891,10 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         let mut turning_points: Vec<Observation> = Vec::new();
         let mut marked: Vec<Observation> = Vec::new();
         let mut next_mark = 0usize;
+        let mut probes: Vec<Probe<N>> = Vec::with_capacity(self.probes.len());
+        let mut next_probe = 0usize;
+        let mut probe_evaluations = 0u64;
+        let mut log2_scale = 0i32;
         let observe = self.marks.is_some();
         let marks = self.marks.unwrap_or(&[]);
         // The midpoint of a step from t that the breakpoints allow (its piece).
@@ -791,6 +915,9 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     stats,
                     turning_points,
                     marks: marked,
+                    probes,
+                    probe_evaluations,
+                    passenger_log2_scale: log2_scale,
                 };
             }};
         }
@@ -809,6 +936,17 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             Err(kind) => fail!(kind),
         };
         out.push(0.0, q, v);
+        while next_probe < self.probes.len() && self.probes[next_probe] <= 0.0 {
+            probes.push(Probe {
+                state: PhaseState {
+                    time: self.probes[next_probe],
+                    position: q,
+                    velocity: v,
+                },
+                log2_scale,
+            });
+            next_probe += 1;
+        }
         while next_mark < marks.len() && marks[next_mark] <= 0.0 {
             marked.push(Observation {
                 time: marks[next_mark],
@@ -943,6 +1081,9 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 let (h2, h3) = (h_try * h_try, h_try * h_try * h_try);
                 let h4 = h2 * h2;
                 std::array::from_fn(|d| {
+                    if [j0[d], s0[d], j1[d], s1[d]].iter().any(|x| x.is_nan()) {
+                        return [f64::NAN; 10];
+                    }
                     hermite9_coefficients(
                         [q[d], h_try * v[d], h2 * a[d], h3 * j0[d], h4 * s0[d]],
                         [q1[d], h_try * v1[d], h2 * a1[d], h3 * j1[d], h4 * s1[d]],
@@ -983,9 +1124,32 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     out.push(tk, qk, vk);
                 }
             }
+            // Probes: the step's end, or a fresh step of the method to the probe.
+            while next_probe < self.probes.len() && self.probes[next_probe] <= t_new {
+                let tp = self.probes[next_probe];
+                let (qp, vp) = if tp >= t_new - 4.0 * f64::EPSILON * t_new.abs() {
+                    (q1, v1)
+                } else {
+                    let mut ks = [[0.0; N]; S];
+                    ks[0] = step.a0;
+                    match self.attempt(tab, t, tp - t, &q, &v, &mut ks, &mut probe_evaluations) {
+                        Ok((qp, vp, _)) => (qp, vp),
+                        Err(_) => step.dense(((tp - t) / h_try).clamp(0.0, 1.0), &k, ext),
+                    }
+                };
+                probes.push(Probe {
+                    state: PhaseState {
+                        time: tp,
+                        position: qp,
+                        velocity: vp,
+                    },
+                    log2_scale,
+                });
+                next_probe += 1;
+            }
             if observe {
                 // Turning points of q₀ between nine probes of q₀′, then the marks.
-                let rate = |th: f64| step.dense(th, &k, ext).1[0];
+                let rate = |th: f64| step.dense_first(th, &k, ext).1;
                 const PROBES: usize = 8;
                 let mut ga = v[0];
                 for j in 1..=PROBES {
@@ -996,12 +1160,12 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                         let th = super::illinois(&rate, a_th, b, ga, gb);
                         turning_points.push(Observation {
                             time: t + th * h_try,
-                            value: step.dense(th, &k, ext).0[0],
+                            value: step.dense_first(th, &k, ext).0,
                         });
                     } else if gb == 0.0 && j < PROBES {
                         turning_points.push(Observation {
                             time: t + b * h_try,
-                            value: step.dense(b, &k, ext).0[0],
+                            value: step.dense_first(b, &k, ext).0,
                         });
                     }
                     ga = gb;
@@ -1011,7 +1175,8 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     let value = if tm >= t_new {
                         q1[0]
                     } else {
-                        step.dense(((tm - t) / h_try).clamp(0.0, 1.0), &k, ext).0[0]
+                        step.dense_first(((tm - t) / h_try).clamp(0.0, 1.0), &k, ext)
+                            .0
                     };
                     marked.push(Observation { time: tm, value });
                     next_mark += 1;
@@ -1027,6 +1192,33 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 h = h_try * fac;
             }
             rejected_last = false;
+            let (mut q1, mut v1, mut a_next) = (q1, v1, a_next);
+            if Sys::CONTROLLED < N {
+                // Keep the passengers in range by an exact power of two.
+                let largest = (Sys::CONTROLLED..N)
+                    .map(|d| q1[d].abs().max(v1[d].abs()))
+                    .fold(0.0f64, f64::max);
+                let shift = if largest > 2f64.powi(PASSENGER_RANGE) {
+                    PASSENGER_RANGE
+                } else if largest > 0.0 && largest < 2f64.powi(-PASSENGER_RANGE) {
+                    -PASSENGER_RANGE
+                } else {
+                    0
+                };
+                if shift != 0 {
+                    let factor = 2f64.powi(-shift);
+                    log2_scale += shift;
+                    for d in Sys::CONTROLLED..N {
+                        q1[d] *= factor;
+                        v1[d] *= factor;
+                        a_next[d] *= factor;
+                        if let Some((j, s)) = higher_start.as_mut() {
+                            j[d] *= factor;
+                            s[d] *= factor;
+                        }
+                    }
+                }
+            }
             t = t_new;
             q = q1;
             v = v1;
