@@ -269,7 +269,8 @@ impl ModelVisitor for Simulator {
         let start = Start::new(&model, case)?;
         let settings = case.solver_settings();
         if let Some((plan, design)) = carried_plan(&model, case) {
-            let (sol, tangent) = solve_carried(&model, case, &start, &plan)?;
+            let (sol, tangent) =
+                solve_carried(&model, case, (start.y0, start.grid, &start.marks), &plan)?;
             let run = sampled(&model, case, sol);
             let regime = run
                 .status
@@ -449,22 +450,17 @@ fn carried_plan<M: DynamicModel<N>, const N: usize>(
 }
 
 /// The run of a case with its separation carried along ([`carried_plan`]), and the
-/// tangent run it gives.
+/// tangent run it gives. The output `grid` and the indicators' `marks` do not change
+/// a step, so the regime alone may leave them out.
 fn solve_carried<M: DynamicModel<N>, const N: usize>(
     model: &M,
     case: &Case,
-    start: &Start<N>,
+    (y0, grid, marks): ([f64; N], OutputGrid, &[f64]),
     plan: &regime::SegmentPlan,
 ) -> Result<(solver::Solution<N>, crate::lyapunov::TangentRun<N>)> {
     let probes = plan.ends()?;
     let (sol, samples, probe_evaluations) = model
-        .solve_nystrom_separated(
-            case.duration,
-            start.grid,
-            &case.solver_settings(),
-            &start.marks,
-            &probes,
-        )
+        .solve_nystrom_separated(case.duration, grid, &case.solver_settings(), marks, &probes)
         .unwrap_or_else(|| Err(crate::case::dprkn12_refusal("a model without one")))?;
     let failure = match sol.termination {
         Termination::Completed => None,
@@ -475,14 +471,8 @@ fn solve_carried<M: DynamicModel<N>, const N: usize>(
         rhs_evaluations: probe_evaluations,
         ..sol.stats
     };
-    let tangent = crate::lyapunov::carried_run(
-        model,
-        start.y0,
-        &samples,
-        &sol.turning_points,
-        failure,
-        stats,
-    );
+    let tangent =
+        crate::lyapunov::carried_run(model, y0, &samples, &sol.turning_points, failure, stats);
     Ok((sol, tangent))
 }
 
@@ -548,7 +538,12 @@ impl ModelVisitor for RegimeOnly {
     ) -> Result<RegimeAnalysis> {
         let start = Start::new(&model, case)?;
         if let Some((plan, _)) = carried_plan(&model, case) {
-            let (_, tangent) = solve_carried(&model, case, &start, &plan)?;
+            // Only the run's ends on the output grid, and no indicator marks.
+            let grid = OutputGrid {
+                step: case.duration,
+                len: 2,
+            };
+            let (_, tangent) = solve_carried(&model, case, (start.y0, grid, &[]), &plan)?;
             return Ok(regime::classify(
                 &model,
                 &tangent,
