@@ -22,8 +22,9 @@
 //!   case forced to DOP853 (the default before `solver = auto`), for the share of the
 //!   Nyström method;
 //! - `paper_released_study_regime`, `table_a1_corners_regime`: the same studies with
-//!   the regime analysis every study makes by default (`lyapunov = estimate`: a
-//!   second, tangent-linear run of each case at rtol 1e-6); the others run with
+//!   the regime analysis every study makes by default (`lyapunov = estimate`: for
+//!   these undamped films the separation carried along each DPRKN12 run, at its
+//!   tolerances; their evaluations add only the probes'); the others run with
 //!   `lyapunov = off`, to measure the integrations alone as issue 13 defines them.
 //!
 //! Studies run on all cores through [`deasim::study::run`], as the CLI runs them.
@@ -310,7 +311,7 @@ fn report(evals: &[(&str, u64)], with_reference: bool) {
         );
     }
     println!(
-        "(studies run on {} threads; ns/evaluation is wall time per evaluation; the _regime rows count the tangent runs' evaluations, of a system twice the size, too)",
+        "(studies run on {} threads; ns/evaluation is wall time per evaluation; the _regime rows count the regime analysis' evaluations too: carried along a DPRKN12 run, only its probes')",
         rayon::current_num_threads()
     );
 }
