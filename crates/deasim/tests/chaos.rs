@@ -362,8 +362,15 @@ fn the_carried_separation_agrees_with_a_dop853_tangent_run() {
         let (a, b) = (carried.lyapunov.unwrap(), second.lyapunov.unwrap());
         assert_eq!(a.window, b.window, "{text}");
         assert_eq!(a.segments, b.segments, "{text}");
+        // A chaotic run's two estimates are two draws of a finite-time statistic:
+        // their 95 % intervals overlap. A regular run's agree far closer.
+        let margin = if carried.regime == Regime::Chaotic {
+            1.0
+        } else {
+            0.25
+        };
         assert!(
-            (a.exponent - b.exponent).abs() < 0.25 * (a.half_width + b.half_width),
+            (a.exponent - b.exponent).abs() < margin * (a.half_width + b.half_width),
             "{text}: {a:?} {b:?}"
         );
         let (sa, sb) = (carried.attractor.unwrap(), second.attractor.unwrap());
