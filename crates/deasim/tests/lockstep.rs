@@ -1,5 +1,5 @@
-//! Two runs in lockstep on one thread (`solve_marked_pair`, `simulate_pair`, and the
-//! study engine that uses them) give bit for bit what each run gives alone: the
+//! Runs in lockstep on one thread (`solve_marked_pair`, `simulate_pair`, and the
+//! study engine's DOP853 and DPRKN12 lanes, `simulate_each`) give bit for bit what each run gives alone: the
 //! interleaving may only change when results arrive, never what they are.
 
 use deasim::case::{CaseBuilder, RawValue};
@@ -165,6 +165,47 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
     let mut bad = cases[0].clone();
     bad.output_step = 0.0;
     cases.push(bad);
+    // DPRKN12's lanes (solver = auto on these undamped films): with the regime analysis
+    // carried along and without it, a square drive's breakpoints, a film that pulls
+    // in, and a forced dprkn12 that is refused (damping) or forced dop853 beside them.
+    for (i, p) in ["1.3", "1.6", "2.0"].iter().enumerate() {
+        cases.push(case(&[
+            ("prestretch", p),
+            ("length", "20mm"),
+            ("duration", "0.2s"),
+            ("lyapunov", if i == 1 { "estimate" } else { "off" }),
+        ]));
+    }
+    cases.push(case(&[
+        ("waveform", "square"),
+        ("frequency", "30Hz"),
+        ("duration", "0.15s"),
+    ]));
+    cases.push(case(&[
+        ("waveform", "square"),
+        ("frequency", "30Hz"),
+        ("duration", "0.15s"),
+        ("lyapunov", "off"),
+    ]));
+    let mut pull_in = case(&[
+        ("waveform", "dc"),
+        ("voltage", "40kV"),
+        ("duration", "0.1s"),
+    ]);
+    pull_in.material = Material::new(
+        "nh",
+        1000.0,
+        4.7,
+        8.85e-12,
+        ConstitutiveLaw::Invariant(nh(5e4)),
+    )
+    .unwrap();
+    cases.push(pull_in);
+    // (The builder refuses it; a case made by hand reaches the solver.)
+    let mut refused = case(&[("damping_ratio", "0.05"), ("duration", "0.05s")]);
+    refused.solver.method = Method::Dprkn12;
+    cases.push(refused);
+    cases.push(case(&[("solver", "dop853"), ("duration", "0.05s")]));
     let refs: Vec<&Case> = cases.iter().collect();
     let order: Vec<usize> = (0..cases.len()).rev().collect();
     let got: Mutex<Vec<Option<String>>> = Mutex::new(vec![None; cases.len()]);
@@ -179,14 +220,27 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
         })
     })
     .unwrap();
+    let (mut pulled_in, mut refused) = (false, false);
     for (i, c) in cases.iter().enumerate() {
         let alone = format!("{:?}", simulate(c));
+        pulled_in |= alone.contains("Collapsed");
+        refused |= alone.starts_with("Err") && alone.contains("dprkn12");
         assert_eq!(
             got.lock().unwrap()[i].as_deref(),
             Some(alone.as_str()),
             "case {i}"
         );
     }
+    assert!(pulled_in, "a case that fails mid-run");
+    assert!(refused, "a dprkn12 case that is refused");
+    assert_eq!(
+        cases
+            .iter()
+            .filter(|c| c.method() == Method::Dprkn12)
+            .count(),
+        13,
+        "DPRKN12 lanes (the refused and the invalid case among them)"
+    );
     // Stopped before it starts: nothing runs.
     let stop = AtomicBool::new(true);
     let ran = Mutex::new(0);

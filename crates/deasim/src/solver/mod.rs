@@ -40,6 +40,7 @@
 mod adaptive;
 mod dop853;
 mod dopri5;
+mod lockstep;
 pub mod nystrom;
 mod rk4;
 
