@@ -157,32 +157,6 @@ fn nystrom_settings(form: &NystromForm, settings: &SolverSettings) -> NystromSet
     }
 }
 
-/// What a DPRKN12 run of an equi-biaxial film needs ([`DynamicModel::solve_nystrom`]
-/// and [`DynamicModel::solve_nystrom_separated`] of [`DeaModel`], and the study
-/// engine's lanes, which must run it the same way): the tabulated form, the
-/// settings, and the separation a carried regime analysis starts from.
-pub(crate) struct NystromSetup {
-    /// The film in ξ, tabulated.
-    pub form: NystromForm,
-    /// [`nystrom_settings`] of the case's settings.
-    pub settings: NystromSettings,
-    /// (δλ, δλ̇) at t = 0 ([`initial_separation`] of the model's weights).
-    pub separation: [f64; 2],
-}
-
-impl NystromSetup {
-    /// The setup of `model` for `settings` (errors: those of [`NystromForm::new`]).
-    pub(crate) fn new(model: &DeaModel, settings: &SolverSettings) -> Result<Self> {
-        let form = NystromForm::new(model)?;
-        let settings = nystrom_settings(&form, settings);
-        Ok(NystromSetup {
-            form: form.tabulated(),
-            settings,
-            separation: initial_separation(&model.separation_weights()),
-        })
-    }
-}
-
 /// Equi-biaxial design quantities, from the 1-DOF model.
 fn equibiaxial_design(model: &DeaModel, voltage: f64) -> DesignQuantities {
     DesignQuantities {
@@ -211,10 +185,10 @@ impl DynamicModel<2> for DeaModel {
         settings: &SolverSettings,
         marks: &[f64],
     ) -> Option<Result<Solution<2>>> {
-        Some(
-            NystromSetup::new(self, settings)
-                .and_then(|n| n.form.solve(end, grid, &n.settings, marks)),
-        )
+        Some(NystromForm::new(self).and_then(|form| {
+            let nystrom = nystrom_settings(&form, settings);
+            form.tabulated().solve(end, grid, &nystrom, marks)
+        }))
     }
     /// As [`DynamicModel::solve_nystrom`], with [`NystromForm::solve_separated`].
     fn solve_nystrom_separated(
@@ -225,9 +199,11 @@ impl DynamicModel<2> for DeaModel {
         marks: &[f64],
         probes: &[f64],
     ) -> Option<Result<CarriedRun<2>>> {
-        Some(NystromSetup::new(self, settings).and_then(|n| {
-            n.form
-                .solve_separated(end, grid, &n.settings, marks, probes, n.separation)
+        Some(NystromForm::new(self).and_then(|form| {
+            let nystrom = nystrom_settings(&form, settings);
+            let separation = initial_separation(&self.separation_weights());
+            form.tabulated()
+                .solve_separated(end, grid, &nystrom, marks, probes, separation)
         }))
     }
     fn initial_state(&self) -> [f64; 2] {

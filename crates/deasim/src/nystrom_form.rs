@@ -354,19 +354,13 @@ impl NystromForm {
         settings: &NystromSettings,
         marks: &[f64],
     ) -> Result<Solution<2>> {
-        let (q0, v0) = self.start();
-        let run = solve_second_order_marked(self, q0, v0, end, grid, settings, marks)?;
+        let [q0, v0] = self.initial_state();
+        let run = solve_second_order_marked(self, [q0], [v0], end, grid, settings, marks)?;
         Ok(self.report(&run))
     }
 
-    /// The start (ξ₀, ξ̇₀) of [`NystromForm::solve`]'s run, as the driver takes it.
-    pub(crate) fn start(&self) -> ([f64; 1], [f64; 1]) {
-        let [q0, v0] = self.initial_state();
-        ([q0], [v0])
-    }
-
     /// The run in λ of a run whose first component is ξ.
-    pub(crate) fn report<const M: usize>(&self, run: &SecondOrderSolution<M>) -> Solution<2> {
+    fn report<const M: usize>(&self, run: &SecondOrderSolution<M>) -> Solution<2> {
         let [q0, v0] = self.initial_state();
         // The start is reported as the model's own initial state, to the bit (the
         // inverse of ξ is within a few ulp of it, not exact).
@@ -423,34 +417,18 @@ impl NystromForm {
         probes: &[f64],
         separation: [f64; 2],
     ) -> Result<(Solution<2>, Vec<CarriedSample<2>>, u64)> {
-        let (q0, v0) = self.separated_start(separation);
+        let [q0, v0] = self.initial_state();
+        let [d0, dv0] = self.separation_to_coordinate(self.model.initial_state(), separation);
         let run = solve_second_order_probed(
             &SeparationForm(self),
-            q0,
-            v0,
+            [q0, d0],
+            [v0, dv0],
             end,
             grid,
             settings,
             marks,
             probes,
         )?;
-        Ok(self.separated_report(&run))
-    }
-
-    /// The start ((ξ₀, δξ₀), (ξ̇₀, δξ̇₀)) of [`NystromForm::solve_separated`]'s run from
-    /// the separation (δλ, δλ̇) at t = 0.
-    pub(crate) fn separated_start(&self, separation: [f64; 2]) -> ([f64; 2], [f64; 2]) {
-        let [q0, v0] = self.initial_state();
-        let [d0, dv0] = self.separation_to_coordinate(self.model.initial_state(), separation);
-        ([q0, d0], [v0, dv0])
-    }
-
-    /// What [`NystromForm::solve_separated`] reports of its run in (ξ, δξ): the run
-    /// in λ, the separation in λ at the probes, and the probes' evaluations.
-    pub(crate) fn separated_report(
-        &self,
-        run: &SecondOrderSolution<2>,
-    ) -> (Solution<2>, Vec<CarriedSample<2>>, u64) {
         let samples = run
             .probes
             .iter()
@@ -465,7 +443,7 @@ impl NystromForm {
                 }
             })
             .collect();
-        (self.report(run), samples, run.probe_evaluations)
+        Ok((self.report(&run), samples, run.probe_evaluations))
     }
 
     /// (δξ, δξ̇) of the separation (δλ, δλ̇) at the state (λ, λ̇): δξ = −½m·δλ,
@@ -547,17 +525,8 @@ impl SecondOrderSystem<2> for SeparationForm<'_> {
 
     #[inline]
     fn acceleration_on(&self, t: f64, q: &[f64; 2], mid: f64) -> [f64; 2] {
-        self.with(self.forcing(t, mid), q)
-    }
-
-    #[inline(always)]
-    fn forcing(&self, t: f64, mid: f64) -> f64 {
-        self.0.forcing(t, mid)
-    }
-
-    #[inline(always)]
-    fn acceleration_forced(&self, _t: f64, q: &[f64; 2], _mid: f64, w: f64) -> [f64; 2] {
-        self.with(w, q)
+        let drive = self.0.model.drive();
+        self.with(drive.shape_on(t, drive.piece(mid)), q)
     }
 
     fn next_breakpoint(&self, t: f64) -> f64 {
@@ -596,19 +565,8 @@ impl SecondOrderSystem<1> for NystromForm {
 
     #[inline]
     fn acceleration_on(&self, t: f64, q: &[f64; 1], mid: f64) -> [f64; 1] {
-        self.acceleration_with(self.forcing(t, mid), q)
-    }
-
-    /// w(t) of the drive on the piece of `mid`.
-    #[inline(always)]
-    fn forcing(&self, t: f64, mid: f64) -> f64 {
         let drive = self.model.drive();
-        drive.shape_on(t, drive.piece(mid))
-    }
-
-    #[inline(always)]
-    fn acceleration_forced(&self, _t: f64, q: &[f64; 1], _mid: f64, w: f64) -> [f64; 1] {
-        self.acceleration_with(w, q)
+        self.acceleration_with(drive.shape_on(t, drive.piece(mid)), q)
     }
 
     fn next_breakpoint(&self, t: f64) -> f64 {

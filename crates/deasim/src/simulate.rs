@@ -271,7 +271,12 @@ impl ModelVisitor for Simulator {
         if let Some((plan, design)) = carried_plan(&model, case) {
             let (sol, tangent) =
                 solve_carried(&model, case, (start.y0, start.grid, &start.marks), &plan)?;
-            return finish_carried(&model, case, (&plan, design), sol, &tangent);
+            let run = sampled(&model, case, sol);
+            let regime = run
+                .status
+                .is_ok()
+                .then(|| regime::classify(&model, &tangent, &plan, &regime_settings(case)));
+            return finish(case, run, design, design.natural_frequency_hz, regime);
         }
         let sol = match settings.method {
             Method::Dprkn12 => model
@@ -325,61 +330,10 @@ pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
 /// Whether a case's integrations can run in lockstep with others: an elastic
 /// equi-biaxial film solved by DOP853 ([`Case::method`]).
 fn lockstep_able(c: &Case) -> bool {
-    c.method() == Method::Dop853 && elastic_equibiaxial(c)
-}
-
-/// An elastic equi-biaxial film behind an ideal source: the model of
-/// [`crate::model::DeaModel`] alone.
-fn elastic_equibiaxial(c: &Case) -> bool {
-    c.biaxial_y().is_none() && c.material.maxwell().is_empty() && c.circuit.is_ideal()
-}
-
-/// How [`simulate_each`] runs a case.
-// One per case, built once: the variants' sizes do not matter.
-#[allow(clippy::large_enum_variant)]
-enum Lanes {
-    /// In DOP853's lanes.
-    Dop853(crate::model::DeaModel, Start<2>),
-    /// In DPRKN12's lanes, with the regime analysis carried along (the segments'
-    /// ends, their plan and the design quantities) or not.
-    Dprkn12 {
-        model: crate::model::DeaModel,
-        start: Start<2>,
-        setup: dynamics::NystromSetup,
-        carried: Option<(Vec<f64>, regime::SegmentPlan, DesignQuantities)>,
-    },
-    /// Alone, as [`simulate`] runs it: another model or method, or an error.
-    Alone,
-}
-
-impl Lanes {
-    /// The lanes of `c`, from what [`simulate`] would build for it.
-    fn of(c: &Case) -> Self {
-        let prepared = || -> Result<Lanes> {
-            let method = c.method();
-            if !(elastic_equibiaxial(c) && matches!(method, Method::Dop853 | Method::Dprkn12)) {
-                return Ok(Lanes::Alone);
-            }
-            c.validate()?;
-            let model = <crate::model::DeaModel as crate::dynamics::DynamicModel<2>>::from_case(c)?;
-            let start = Start::new(&model, c)?;
-            if method == Method::Dop853 {
-                return Ok(Lanes::Dop853(model, start));
-            }
-            let setup = dynamics::NystromSetup::new(&model, &c.solver_settings())?;
-            let carried = match carried_plan(&model, c) {
-                Some((plan, design)) => Some((plan.ends()?, plan, design)),
-                None => None,
-            };
-            Ok(Lanes::Dprkn12 {
-                model,
-                start,
-                setup,
-                carried,
-            })
-        };
-        prepared().unwrap_or(Lanes::Alone)
-    }
+    c.method() == Method::Dop853
+        && c.biaxial_y().is_none()
+        && c.material.maxwell().is_empty()
+        && c.circuit.is_ideal()
 }
 
 /// Runs `cases[i]` for every i of `order` (in that order: costliest first finishes
@@ -388,9 +342,6 @@ impl Lanes {
 /// [`solver::solve_marked_pair`] for two; a lane takes the next case as soon as its
 /// own ends), and calls `done(i, result)` from the worker thread
 /// as each case ends. Each result is bit for bit that of [`simulate`]`(cases[i])`.
-/// The lanes are DPRKN12's (the cases `solver = auto` runs by it: first those with
-/// the regime analysis carried along, then those without) and then DOP853's; other
-/// models and methods run alone in between.
 /// Once `stop` is set no new case starts; the running ones finish and are reported,
 /// and `done` is never called for the cases that did not start. `order` may leave
 /// cases out; any order gives the same results (the study engine puts the costliest
@@ -404,8 +355,6 @@ pub fn simulate_each(
     stop: &std::sync::atomic::AtomicBool,
     done: &(dyn Fn(usize, Result<Simulation>) + Sync),
 ) -> Result<()> {
-    use crate::nystrom_form::SeparationForm;
-    use crate::solver::nystrom::{solve_second_order_stream, StreamProblem};
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
     let mut seen = vec![false; cases.len()];
@@ -428,103 +377,31 @@ pub fn simulate_each(
             }
         }
     }
-    // Models, starts and forms up front (cheap), so that the lanes can borrow them.
-    let prepared: Vec<Lanes> = cases.par_iter().map(|c| Lanes::of(c)).collect();
-    // Each kind of lane in `order`'s order.
-    let mut separated = Vec::new();
-    let mut plain = Vec::new();
-    let mut first_order = Vec::new();
-    for &i in order {
-        match &prepared[i] {
-            Lanes::Dprkn12 {
-                model,
-                start,
-                setup,
-                carried: Some(carried),
-            } => separated.push((i, model, start, setup, carried)),
-            Lanes::Dprkn12 {
-                model,
-                start,
-                setup,
-                carried: None,
-            } => plain.push((i, model, start, setup)),
-            _ => first_order.push(i),
-        }
-    }
-    let separation_forms: Vec<SeparationForm<'_>> = separated
-        .iter()
-        .map(|(_, _, _, setup, _)| SeparationForm(&setup.form))
+    // Models and starts up front (cheap), so that the lanes can borrow them.
+    let prepared: Vec<Option<(crate::model::DeaModel, Start<2>)>> = cases
+        .par_iter()
+        .map(|c| {
+            lockstep_able(c)
+                .then(|| -> Result<_> {
+                    c.validate()?;
+                    let model =
+                        <crate::model::DeaModel as crate::dynamics::DynamicModel<2>>::from_case(c)?;
+                    let start = Start::new(&model, c)?;
+                    Ok((model, start))
+                })
+                .and_then(Result::ok)
+        })
         .collect();
-    let cursors = [0, 1, 2].map(|_| AtomicUsize::new(0));
-    // The next index of a list, unless stopped.
-    let take = |list: usize, len: usize| {
-        (!stop.load(Ordering::SeqCst))
-            .then(|| cursors[list].fetch_add(1, Ordering::SeqCst))
-            .filter(|&j| j < len)
-    };
+    let cursor = AtomicUsize::new(0);
     rayon::broadcast(|_| {
-        solve_second_order_stream(
-            || {
-                let j = take(0, separated.len())?;
-                let (i, _, start, setup, (probes, _, _)) = separated[j];
-                let (q0, v0) = setup.form.separated_start(setup.separation);
-                Some(StreamProblem {
-                    tag: j,
-                    system: &separation_forms[j],
-                    q0,
-                    v0,
-                    end: cases[i].duration,
-                    grid: start.grid,
-                    settings: setup.settings,
-                    marks: &start.marks,
-                    probes,
-                })
-            },
-            |j, run| {
-                let (i, model, start, setup, (_, plan, design)) = separated[j];
-                done(
-                    i,
-                    run.and_then(|run| {
-                        let carried = setup.form.separated_report(&run);
-                        let (sol, tangent) = carried_tangent(model, start.y0, carried);
-                        finish_carried(model, cases[i], (plan, *design), sol, &tangent)
-                    }),
-                );
-            },
-        );
-        solve_second_order_stream(
-            || {
-                let j = take(1, plain.len())?;
-                let (i, _, start, setup) = plain[j];
-                let (q0, v0) = setup.form.start();
-                Some(StreamProblem {
-                    tag: j,
-                    system: &setup.form,
-                    q0,
-                    v0,
-                    end: cases[i].duration,
-                    grid: start.grid,
-                    settings: setup.settings,
-                    marks: &start.marks,
-                    probes: &[],
-                })
-            },
-            |j, run| {
-                let (i, model, _, setup) = plain[j];
-                done(
-                    i,
-                    run.and_then(|run| {
-                        let sol = setup.form.report(&run);
-                        conclude(model, cases[i], sampled(model, cases[i], sol))
-                    }),
-                );
-            },
-        );
         solver::solve_stream(
             || loop {
-                let i = first_order[take(2, first_order.len())?];
+                if stop.load(Ordering::SeqCst) {
+                    return None;
+                }
+                let i = *order.get(cursor.fetch_add(1, Ordering::SeqCst))?;
                 match &prepared[i] {
-                    Lanes::Dop853(model, start) => {
+                    Some((model, start)) => {
                         let c = cases[i];
                         return Some((
                             i,
@@ -537,13 +414,11 @@ pub fn simulate_each(
                         ));
                     }
                     // Another model or method, or an error: alone, as simulate does it.
-                    _ => done(i, simulate(cases[i])),
+                    None => done(i, simulate(cases[i])),
                 }
             },
             |i, sol| {
-                let Lanes::Dop853(model, _) = &prepared[i] else {
-                    unreachable!("a DOP853 lane runs a prepared case")
-                };
+                let (model, _) = prepared[i].as_ref().expect("a lane runs a prepared case");
                 done(
                     i,
                     sol.and_then(|s| conclude(model, cases[i], sampled(model, cases[i], s))),
@@ -584,18 +459,9 @@ fn solve_carried<M: DynamicModel<N>, const N: usize>(
     plan: &regime::SegmentPlan,
 ) -> Result<(solver::Solution<N>, crate::lyapunov::TangentRun<N>)> {
     let probes = plan.ends()?;
-    let carried = model
+    let (sol, samples, probe_evaluations) = model
         .solve_nystrom_separated(case.duration, grid, &case.solver_settings(), marks, &probes)
         .unwrap_or_else(|| Err(crate::case::dprkn12_refusal("a model without one")))?;
-    Ok(carried_tangent(model, y0, carried))
-}
-
-/// The run and the tangent run of a run with its separation carried along from `y0`.
-fn carried_tangent<M: DynamicModel<N>, const N: usize>(
-    model: &M,
-    y0: [f64; N],
-    (sol, samples, probe_evaluations): dynamics::CarriedRun<N>,
-) -> (solver::Solution<N>, crate::lyapunov::TangentRun<N>) {
     let failure = match sol.termination {
         Termination::Completed => None,
         Termination::Failed(f) => Some(f),
@@ -607,24 +473,7 @@ fn carried_tangent<M: DynamicModel<N>, const N: usize>(
     };
     let tangent =
         crate::lyapunov::carried_run(model, y0, &samples, &sol.turning_points, failure, stats);
-    (sol, tangent)
-}
-
-/// The outputs of a run with its separation carried along ([`carried_plan`]): the
-/// regime classified from its tangent run.
-fn finish_carried<M: DynamicModel<N>, const N: usize>(
-    model: &M,
-    case: &Case,
-    (plan, design): (&regime::SegmentPlan, DesignQuantities),
-    sol: solver::Solution<N>,
-    tangent: &crate::lyapunov::TangentRun<N>,
-) -> Result<Simulation> {
-    let run = sampled(model, case, sol);
-    let regime = run
-        .status
-        .is_ok()
-        .then(|| regime::classify(model, tangent, plan, &regime_settings(case)));
-    finish(case, run, design, design.natural_frequency_hz, regime)
+    Ok((sol, tangent))
 }
 
 /// The outputs of a run of `model` over `case` from its solution.

@@ -1,5 +1,6 @@
 //! Runs in lockstep on one thread (`solve_marked_pair`, `simulate_pair`, and the
-//! study engine's DOP853 and DPRKN12 lanes, `simulate_each`) give bit for bit what each run gives alone: the
+//! study engine's DOP853 lanes, `simulate_each`, with the DPRKN12 cases between them)
+//! give bit for bit what each run gives alone: the
 //! interleaving may only change when results arrive, never what they are.
 
 use deasim::case::{CaseBuilder, RawValue};
@@ -165,9 +166,10 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
     let mut bad = cases[0].clone();
     bad.output_step = 0.0;
     cases.push(bad);
-    // DPRKN12's lanes (solver = auto on these undamped films): with the regime analysis
-    // carried along and without it, a square drive's breakpoints, a film that pulls
-    // in, and a forced dprkn12 that is refused (damping) or forced dop853 beside them.
+    // DPRKN12 cases (solver = auto on these undamped films), which run alone between
+    // the lanes: with the regime analysis carried along and without it, a square
+    // drive's breakpoints, a film that pulls in, a forced dprkn12 that is refused
+    // (damping), and a forced dop853 beside them.
     for (i, p) in ["1.3", "1.6", "2.0"].iter().enumerate() {
         cases.push(case(&[
             ("prestretch", p),
@@ -239,7 +241,7 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
             .filter(|c| c.method() == Method::Dprkn12)
             .count(),
         13,
-        "DPRKN12 lanes (the refused and the invalid case among them)"
+        "DPRKN12 cases (the refused and the invalid case among them)"
     );
     // Stopped before it starts: nothing runs.
     let stop = AtomicBool::new(true);

@@ -15,7 +15,6 @@
 //! After a rejection the step may not grow; a rejected step is retried with
 //! h / min(1/fac_min, err^(1/k)/0.9). The initial step is Hairer's `hinit`.
 
-use super::lockstep::{run_lanes, Lockstep};
 use super::{
     locate_turning_points, turning_probes, Failure, FailureKind, Marks, Observation, OdeSystem,
     OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination,
@@ -561,32 +560,34 @@ pub(super) type Problem<'a, S, T, const N: usize> = (
     Marks,
 );
 
-impl<P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lockstep for Lane<'_, P, S, N> {
-    #[inline]
-    fn prepare(&mut self) -> bool {
-        Lane::prepare(self)
-    }
+/// How many runs [`integrate_stream`] keeps going on one thread (its step code has
+/// arms for up to four).
+pub(super) const LANES: usize = 4;
+// Four chains fill the pipeline: on the studies of the README, two lanes run 1.3× and
+// four 1.45× faster than one; eight are no faster than four.
 
-    fn step_lanes<const K: usize>(mut lanes: [&mut Self; K]) -> [bool; K] {
-        let trials: [Trial<N>; K] = std::array::from_fn(|c| trial!(lanes[c]));
-        let results = {
-            let mut views = lanes.each_mut().map(|l| (&mut l.pair, &mut l.f));
-            P::attempt_lanes::<S, K>(&mut views, &trials)
-        };
-        std::array::from_fn(|c| {
-            let lane = &mut lanes[c];
-            let (y1, err) = results[c];
-            lane.conclude(y1, err) && lane.prepare()
-        })
-    }
+/// Trial steps of K active lanes at once (stage by stage across them), each then
+/// accepted or rejected; `false` for each lane whose run ended.
+fn step_lanes<P: EmbeddedPair<N>, S: OdeSystem<N>, T, const N: usize, const K: usize>(
+    mut lanes: [&mut (T, Lane<'_, P, S, N>); K],
+) -> [bool; K] {
+    let trials: [Trial<N>; K] = std::array::from_fn(|c| trial!(lanes[c].1));
+    let results = {
+        let mut views = lanes.each_mut().map(|l| (&mut l.1.pair, &mut l.1.f));
+        P::attempt_lanes::<S, K>(&mut views, &trials)
+    };
+    std::array::from_fn(|c| {
+        let lane = &mut lanes[c].1;
+        let (y1, err) = results[c];
+        lane.conclude(y1, err) && lane.prepare()
+    })
 }
 
-/// Runs the problems that `next` hands out, [`super::lockstep::LANES`] at a time on
-/// this thread: their trial steps interleave stage by stage
-/// ([`EmbeddedPair::attempt_lanes`]), so that the processor overlaps the chains of
-/// dependent evaluations, and a lane whose run ends takes the next problem at once.
-/// Each run's arithmetic is exactly that of [`integrate`]; `done` receives each
-/// solution with its tag as the run ends.
+/// Runs the problems that `next` hands out, [`LANES`] at a time on this thread: their
+/// trial steps interleave stage by stage ([`EmbeddedPair::attempt_lanes`]), so that the
+/// processor overlaps the chains of dependent evaluations, and a lane whose run ends
+/// takes the next problem at once. Each run's arithmetic is exactly that of
+/// [`integrate`]; `done` receives each solution with its tag as the run ends.
 pub(super) fn integrate_stream<'a, P, S, T, const N: usize>(
     mut next: impl FnMut() -> Option<Problem<'a, S, T, N>>,
     mut done: impl FnMut(T, Solution<N>),
@@ -594,14 +595,60 @@ pub(super) fn integrate_stream<'a, P, S, T, const N: usize>(
     P: EmbeddedPair<N>,
     S: OdeSystem<N> + 'a,
 {
-    run_lanes(
-        || {
-            let (tag, sys, y0, end, grid, settings, marks) = next()?;
-            Some((
-                tag,
-                Lane::<P, S, N>::new(sys, y0, end, grid, settings, marks),
-            ))
-        },
-        |tag, lane| done(tag, lane.into_solution()),
-    );
+    let mut slots: [Option<(T, Lane<'a, P, S, N>)>; LANES] = std::array::from_fn(|_| None);
+    loop {
+        for slot in slots.iter_mut() {
+            while slot.is_none() {
+                let Some((tag, sys, y0, end, grid, settings, marks)) = next() else {
+                    break;
+                };
+                let mut lane = Lane::<P, S, N>::new(sys, y0, end, grid, settings, marks);
+                if lane.prepare() {
+                    *slot = Some((tag, lane));
+                } else {
+                    done(tag, lane.into_solution());
+                }
+            }
+        }
+        let mut live = [true; LANES];
+        {
+            let mut refs = slots.each_mut().map(|s| s.as_mut());
+            let mut index = [0usize; LANES];
+            let mut count = 0;
+            for (i, r) in refs.iter().enumerate() {
+                if r.is_some() {
+                    index[count] = i;
+                    count += 1;
+                }
+            }
+            macro_rules! take {
+                ($($k:literal),*) => {
+                    [$(refs[index[$k]].take().expect("an active lane")),*]
+                };
+            }
+            // Fewer than LANES active: nothing is left to start (the tail).
+            fn widen<const K: usize>(x: [bool; K]) -> [bool; LANES] {
+                let mut out = [true; LANES];
+                out[..K].copy_from_slice(&x);
+                out
+            }
+            let stepped = match count {
+                0 => return,
+                1 => widen(step_lanes(take!(0))),
+                2 => widen(step_lanes(take!(0, 1))),
+                3 => widen(step_lanes(take!(0, 1, 2))),
+                _ => widen(step_lanes(take!(0, 1, 2, 3))),
+            };
+            for k in 0..count {
+                live[index[k]] = stepped[k];
+            }
+        }
+        for (slot, live) in slots.iter_mut().zip(live) {
+            if !live {
+                if let Some((tag, lane)) = slot.take() {
+                    done(tag, lane.into_solution());
+                }
+            }
+        }
+    }
 }

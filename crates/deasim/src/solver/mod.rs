@@ -40,7 +40,6 @@
 mod adaptive;
 mod dop853;
 mod dopri5;
-mod lockstep;
 pub mod nystrom;
 mod rk4;
 

@@ -63,7 +63,6 @@
 #[rustfmt::skip]
 mod tableaux;
 
-use super::lockstep::{run_lanes, Lockstep};
 use super::{Failure, FailureKind, Observation, OutputGrid, SolverStats, Termination, MAX_RTOL};
 use crate::error::{require_positive, Error, Result};
 use std::fmt;
@@ -125,24 +124,6 @@ pub trait SecondOrderSystem<const N: usize> {
     /// at its last stage. Default: [`SecondOrderSystem::acceleration`].
     fn acceleration_on(&self, t: f64, q: &[f64; N], _mid: f64) -> [f64; N] {
         self.acceleration(t, q)
-    }
-
-    /// The part of f that depends on t alone (for the DEA models: the normalised drive
-    /// w(t)) on the piece of `mid`. The adaptive driver computes it for all stages of a
-    /// step before the first stage, so that it runs beside the chain of dependent
-    /// stage evaluations (and those of the other lanes, [`solve_second_order_probed`]'s
-    /// lockstep) instead of lengthening each of them. Default: 0 (unused).
-    #[inline(always)]
-    fn forcing(&self, _t: f64, _mid: f64) -> f64 {
-        0.0
-    }
-
-    /// f(t, q) on the piece of `mid` given `w` = [`SecondOrderSystem::forcing`]`(t, mid)`;
-    /// must equal [`SecondOrderSystem::acceleration_on`] bit for bit. Default:
-    /// `acceleration_on` (ignoring `w`).
-    #[inline(always)]
-    fn acceleration_forced(&self, t: f64, q: &[f64; N], mid: f64, _w: f64) -> [f64; N] {
-        self.acceleration_on(t, q, mid)
     }
 
     /// Why a step size underflowed at position `q` (default
@@ -408,7 +389,7 @@ pub fn solve_second_order<S: SecondOrderSystem<N>, const N: usize>(
     grid: OutputGrid,
     settings: &NystromSettings,
 ) -> Result<SecondOrderSolution<N>> {
-    solve(system, q0, v0, end, grid, settings, None, Vec::new())
+    solve(system, q0, v0, end, grid, settings, None, &[])
 }
 
 /// [`solve_second_order`], also locating every turning point of the first component
@@ -445,25 +426,26 @@ pub fn solve_second_order_probed<S: SecondOrderSystem<N>, const N: usize>(
     marks: &[f64],
     probes: &[f64],
 ) -> Result<SecondOrderSolution<N>> {
-    let (marks, probes) = (sorted_times(marks), sorted_times(probes));
-    solve(system, q0, v0, end, grid, settings, Some(marks), probes)
+    let sorted = |x: &[f64]| {
+        let mut v: Vec<f64> = x.iter().copied().filter(|m| m.is_finite()).collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let (marks, probes) = (sorted(marks), sorted(probes));
+    solve(system, q0, v0, end, grid, settings, Some(&marks), &probes)
 }
 
-/// The finite times of `x`, sorted.
-fn sorted_times(x: &[f64]) -> Vec<f64> {
-    let mut v: Vec<f64> = x.iter().copied().filter(|m| m.is_finite()).collect();
-    v.sort_by(f64::total_cmp);
-    v
-}
-
-/// The errors of [`solve_second_order`] (module docs), before any step.
-fn check_problem<S: SecondOrderSystem<N>, const N: usize>(
-    q0: &[f64; N],
-    v0: &[f64; N],
+#[allow(clippy::too_many_arguments)]
+fn solve<S: SecondOrderSystem<N>, const N: usize>(
+    system: &S,
+    q0: [f64; N],
+    v0: [f64; N],
     end: f64,
     grid: OutputGrid,
     settings: &NystromSettings,
-) -> Result<()> {
+    marks: Option<&[f64]>,
+    probes: &[f64],
+) -> Result<SecondOrderSolution<N>> {
     settings.validate()?;
     require_positive("duration", end)?;
     require_positive("output_step", grid.step)?;
@@ -485,7 +467,7 @@ fn check_problem<S: SecondOrderSystem<N>, const N: usize>(
             ),
         ));
     }
-    for (name, x) in [("initial position", q0), ("initial velocity", v0)] {
+    for (name, x) in [("initial position", &q0), ("initial velocity", &v0)] {
         if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
             return Err(Error::out_of_range(name, *bad, "must be finite"));
         }
@@ -497,26 +479,11 @@ fn check_problem<S: SecondOrderSystem<N>, const N: usize>(
             &format!("must be 1 to the position's {N}"),
         ));
     }
-    Ok(())
-}
-
-#[allow(clippy::too_many_arguments)]
-fn solve<S: SecondOrderSystem<N>, const N: usize>(
-    system: &S,
-    q0: [f64; N],
-    v0: [f64; N],
-    end: f64,
-    grid: OutputGrid,
-    settings: &NystromSettings,
-    marks: Option<Vec<f64>>,
-    probes: Vec<f64>,
-) -> Result<SecondOrderSolution<N>> {
-    check_problem::<S, N>(&q0, &v0, end, grid, settings)?;
     let run = Run {
         sys: system,
         end,
         grid,
-        settings: *settings,
+        settings,
         marks,
         probes,
     };
@@ -530,76 +497,6 @@ fn solve<S: SecondOrderSystem<N>, const N: usize>(
         NystromMethod::Dprkn8 => run.integrate(&tableaux::DPRKN8, None, q0, v0),
         NystromMethod::Dprkn12 => run.integrate(&tableaux::DPRKN12, None, q0, v0),
     })
-}
-
-/// One run for [`solve_second_order_stream`]: the arguments of
-/// [`solve_second_order_probed`] with a caller's tag.
-pub(crate) struct StreamProblem<'a, Sys, T, const N: usize> {
-    /// The caller's name for the run.
-    pub tag: T,
-    /// The system.
-    pub system: &'a Sys,
-    /// q(0).
-    pub q0: [f64; N],
-    /// q′(0).
-    pub v0: [f64; N],
-    /// The final time.
-    pub end: f64,
-    /// The output grid.
-    pub grid: OutputGrid,
-    /// The settings.
-    pub settings: NystromSettings,
-    /// The mark times (any order).
-    pub marks: &'a [f64],
-    /// The probe times (any order).
-    pub probes: &'a [f64],
-}
-
-/// [`solve_second_order_probed`] for every run `next` hands out: DPRKN12 runs four at
-/// a time in lockstep on this thread (their trial steps interleaved stage by stage,
-/// so that the processor overlaps their chains of evaluations; a lane takes the next
-/// run as soon as its own ends), each with exactly the arithmetic, and so the bits,
-/// of the run alone; other methods, and problems that the solver refuses, run alone
-/// with its own result. `done` receives each result with its tag.
-pub(crate) fn solve_second_order_stream<'a, Sys, T, const N: usize>(
-    mut next: impl FnMut() -> Option<StreamProblem<'a, Sys, T, N>>,
-    done: impl Fn(T, Result<SecondOrderSolution<N>>),
-) where
-    Sys: SecondOrderSystem<N> + 'a,
-{
-    run_lanes(
-        || loop {
-            let p = next()?;
-            let (marks, probes) = (sorted_times(p.marks), sorted_times(p.probes));
-            let checked = check_problem::<Sys, N>(&p.q0, &p.v0, p.end, p.grid, &p.settings);
-            if checked.is_ok() && p.settings.method == NystromMethod::Dprkn12 {
-                let run = Run {
-                    sys: p.system,
-                    end: p.end,
-                    grid: p.grid,
-                    settings: p.settings,
-                    marks: Some(marks),
-                    probes,
-                };
-                return Some((p.tag, Lane::new(run, &tableaux::DPRKN12, None, p.q0, p.v0)));
-            }
-            // Alone, with the solver's own result (its error, or another method).
-            let alone = checked.and_then(|_| {
-                solve(
-                    p.system,
-                    p.q0,
-                    p.v0,
-                    p.end,
-                    p.grid,
-                    &p.settings,
-                    Some(marks),
-                    probes,
-                )
-            });
-            done(p.tag, alone);
-        },
-        |tag, lane| done(tag, Ok(lane.into_solution())),
-    );
 }
 
 /// An explicit RKN pair with s stages (generated in `tableaux.rs`).
@@ -789,16 +686,15 @@ impl<const N: usize, const S: usize> Step<N, S> {
     }
 }
 
-/// What a run integrates: the system, the interval, the outputs wanted, the settings.
 struct Run<'a, Sys, const N: usize> {
     sys: &'a Sys,
     end: f64,
     grid: OutputGrid,
-    settings: NystromSettings,
+    settings: &'a NystromSettings,
     /// `Some(sorted marks)`: locate turning points and record the marks.
-    marks: Option<Vec<f64>>,
+    marks: Option<&'a [f64]>,
     /// Sorted probe times.
-    probes: Vec<f64>,
+    probes: &'a [f64],
 }
 
 /// Outputs collected so far.
@@ -818,9 +714,6 @@ impl<const N: usize> Outputs<N> {
     }
 }
 
-/// A trial step's q₁, q₁′ and scaled error norm, or why a stage was inadmissible.
-type Attempt<const N: usize> = std::result::Result<([f64; N], [f64; N], f64), FailureKind>;
-
 impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
     /// Whether the controlled components of `x` are finite (passengers may overflow
     /// without ending the run).
@@ -830,7 +723,6 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
     }
 
     /// f(t, q), or the reason the position is inadmissible.
-    #[inline(always)]
     fn accel(
         &self,
         t: f64,
@@ -853,89 +745,36 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         }
     }
 
-    /// [`Run::accel`] given the forcing `w` at t ([`SecondOrderSystem::forcing`]).
-    #[inline(always)]
-    fn accel_forced(
-        &self,
-        t: f64,
-        q: &[f64; N],
-        mid: f64,
-        w: f64,
-        evals: &mut u64,
-    ) -> std::result::Result<[f64; N], FailureKind> {
-        if !Self::finite(q) {
-            return Err(FailureKind::NonFinite);
-        }
-        if let Some(kind) = self.sys.check(q) {
-            return Err(kind);
-        }
-        *evals += 1;
-        let a = self.sys.acceleration_forced(t, q, mid, w);
-        if Self::finite(&a) {
-            Ok(a)
-        } else {
-            Err(FailureKind::NonFinite)
-        }
-    }
-
-    /// The forcing of stages 1…s − 1 of a trial step from t of length h (entry 0
-    /// unused): it does not depend on the stages.
-    #[inline(always)]
-    fn stage_forcing<const S: usize>(&self, tab: &Tableau<S>, t: f64, h: f64) -> [f64; S] {
-        let mid = t + 0.5 * h;
-        std::array::from_fn(|i| {
-            if i == 0 {
-                0.0
-            } else {
-                self.sys.forcing(t + tab.c[i] * h, mid)
-            }
-        })
-    }
-
-    /// Stage i ≥ 1 of a trial step from (t, q, q′) of length h into `k`[i] (the
-    /// stages before it in `k`), given its forcing `w`, or the reason its position is
-    /// inadmissible.
-    #[inline(always)]
-    fn stage<const S: usize>(
+    /// One trial step: the stages into `k` (k[0] = a0 given), q₁, q₁′, and the scaled
+    /// error norm (NaN in fixed mode), or the reason a stage was inadmissible.
+    #[allow(clippy::type_complexity)]
+    fn attempt<const S: usize>(
         &self,
         tab: &Tableau<S>,
-        i: usize,
-        (t, h, w): (f64, f64, f64),
+        t: f64,
+        h: f64,
         q: &[f64; N],
         v: &[f64; N],
         k: &mut [[f64; N]; S],
         evals: &mut u64,
-    ) -> std::result::Result<(), FailureKind> {
+    ) -> std::result::Result<([f64; N], [f64; N], f64), FailureKind> {
         let hh = h * h;
         // The sums run over the stages in order for every component alike (the
         // components innermost, so that several of them share each coefficient).
-        let mut s = [0.0; N];
-        for j in 0..i {
-            let a = tab.a[i][j];
-            for d in 0..N {
-                s[d] += a * k[j][d];
+        for i in 1..S {
+            let mut s = [0.0; N];
+            for j in 0..i {
+                let a = tab.a[i][j];
+                for d in 0..N {
+                    s[d] += a * k[j][d];
+                }
             }
+            let mut y = [0.0; N];
+            for d in 0..N {
+                y[d] = q[d] + tab.c[i] * h * v[d] + hh * s[d];
+            }
+            k[i] = self.accel(t + tab.c[i] * h, &y, t + 0.5 * h, evals)?;
         }
-        let mut y = [0.0; N];
-        for d in 0..N {
-            y[d] = q[d] + tab.c[i] * h * v[d] + hh * s[d];
-        }
-        k[i] = self.accel_forced(t + tab.c[i] * h, &y, t + 0.5 * h, w, evals)?;
-        Ok(())
-    }
-
-    /// q₁, q₁′ and the scaled error norm (NaN in fixed mode) of a trial step of length
-    /// h from (q, q′) whose stages are in `k`, or the reason q₁ is inadmissible.
-    #[inline(always)]
-    fn combine<const S: usize>(
-        &self,
-        tab: &Tableau<S>,
-        h: f64,
-        q: &[f64; N],
-        v: &[f64; N],
-        k: &[[f64; N]; S],
-    ) -> Attempt<N> {
-        let hh = h * h;
         let (mut sb, mut sbp) = ([0.0; N], [0.0; N]);
         for i in 0..S {
             for d in 0..N {
@@ -979,25 +818,6 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             (sum / (2 * Sys::CONTROLLED) as f64).sqrt()
         };
         Ok((q1, v1, err))
-    }
-
-    /// One trial step: the stages into `k` (k[0] = a0 given), q₁, q₁′, and the scaled
-    /// error norm (NaN in fixed mode), or the reason a stage was inadmissible.
-    fn attempt<const S: usize>(
-        &self,
-        tab: &Tableau<S>,
-        t: f64,
-        h: f64,
-        q: &[f64; N],
-        v: &[f64; N],
-        k: &mut [[f64; N]; S],
-        evals: &mut u64,
-    ) -> Attempt<N> {
-        let w = self.stage_forcing(tab, t, h);
-        for i in 1..S {
-            self.stage(tab, i, (t, h, w[i]), q, v, k, evals)?;
-        }
-        self.combine(tab, h, q, v, k)
     }
 
     /// Hairer's initial step for the first-order system y = (q, q′), y′ = (q′, f).
@@ -1050,578 +870,363 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         }
     }
 
-    /// The run from (q₀, q₀′) with the pair `tab` (and its continuous extension), alone.
     fn integrate<const S: usize>(
-        self,
-        tab: &'static Tableau<S>,
+        &self,
+        tab: &Tableau<S>,
         ext: Option<Dense>,
         q0: [f64; N],
         v0: [f64; N],
     ) -> SecondOrderSolution<N> {
-        let mut lane = Lane::new(self, tab, ext, q0, v0);
-        while lane.prepare() {
-            let result = lane.attempt();
-            if !lane.conclude(result) {
-                break;
-            }
+        let end = self.end;
+        let slack = 1e-9 * self.grid.step;
+        let mut out = Outputs {
+            next: 0,
+            times: Vec::with_capacity(self.grid.len),
+            positions: Vec::with_capacity(self.grid.len),
+            velocities: Vec::with_capacity(self.grid.len),
+        };
+        let mut stats = SolverStats::default();
+        let mut evals = 0u64;
+        let (mut t, mut q, mut v) = (0.0f64, q0, v0);
+        let mut turning_points: Vec<Observation> = Vec::new();
+        let mut marked: Vec<Observation> = Vec::new();
+        let mut next_mark = 0usize;
+        let mut probes: Vec<Probe<N>> = Vec::with_capacity(self.probes.len());
+        let mut next_probe = 0usize;
+        let mut probe_evaluations = 0u64;
+        let mut log2_scale = 0i32;
+        let observe = self.marks.is_some();
+        let marks = self.marks.unwrap_or(&[]);
+        // The midpoint of a step from t that the breakpoints allow (its piece).
+        let piece_mid = |t: f64| 0.5 * (t + self.sys.next_breakpoint(t).min(end));
+        macro_rules! finish {
+            ($termination:expr) => {{
+                stats.rhs_evaluations = evals;
+                return SecondOrderSolution {
+                    times: out.times,
+                    positions: out.positions,
+                    velocities: out.velocities,
+                    termination: $termination,
+                    last: PhaseState {
+                        time: t,
+                        position: q,
+                        velocity: v,
+                    },
+                    stats,
+                    turning_points,
+                    marks: marked,
+                    probes,
+                    probe_evaluations,
+                    passenger_log2_scale: log2_scale,
+                };
+            }};
         }
-        lane.into_solution()
-    }
-}
+        macro_rules! fail {
+            ($kind:expr) => {{
+                let failure = Failure {
+                    kind: $kind,
+                    time: t,
+                    state: q,
+                };
+                finish!(Termination::Failed(failure))
+            }};
+        }
+        let mut a = match self.accel(0.0, &q, piece_mid(0.0), &mut evals) {
+            Ok(a) => a,
+            Err(kind) => fail!(kind),
+        };
+        out.push(0.0, q, v);
+        while next_probe < self.probes.len() && self.probes[next_probe] <= 0.0 {
+            probes.push(Probe {
+                state: PhaseState {
+                    time: self.probes[next_probe],
+                    position: q,
+                    velocity: v,
+                },
+                log2_scale,
+            });
+            next_probe += 1;
+        }
+        while next_mark < marks.len() && marks[next_mark] <= 0.0 {
+            marked.push(Observation {
+                time: marks[next_mark],
+                value: q[0],
+            });
+            next_mark += 1;
+        }
 
-/// One integration in progress: the driver's whole state between trial steps, so
-/// that several independent runs can advance in lockstep on one thread
-/// ([`solve_second_order_stream`]) with exactly the arithmetic of a run alone.
-struct Lane<'a, Sys, const N: usize, const S: usize> {
-    run: Run<'a, Sys, N>,
-    tab: &'static Tableau<S>,
-    ext: Option<Dense>,
-    /// `Some((steps, h))` in fixed mode.
-    fixed: Option<(u64, f64)>,
-    /// Output times inside a step by a fresh step, not the interpolant.
-    restep: bool,
-    /// The degree-9 interpolant where the system gives q‴ and q⁗.
-    hermite: bool,
-    out: Outputs<N>,
-    stats: SolverStats,
-    evals: u64,
-    t: f64,
-    q: [f64; N],
-    v: [f64; N],
-    a: [f64; N],
-    turning_points: Vec<Observation>,
-    marked: Vec<Observation>,
-    next_mark: usize,
-    probed: Vec<Probe<N>>,
-    next_probe: usize,
-    probe_evaluations: u64,
-    log2_scale: i32,
-    /// (q‴, q⁗) at the current step's start, when the last step computed them.
-    higher_start: Option<([f64; N], [f64; N])>,
-    /// The next step to try.
-    h: f64,
-    /// The stages of the current trial step.
-    k: [[f64; N]; S],
-    steps: u64,
-    accepted: u64,
-    rejected_last: bool,
-    last_bad: Option<FailureKind>,
-    /// The trial step chosen by [`Lane::prepare`]: its length, its end, and whether
-    /// it ends the run.
-    h_try: f64,
-    t_new: f64,
-    last_step: bool,
-    /// The solution once the run has ended.
-    done: Option<SecondOrderSolution<N>>,
-}
-
-impl<'a, Sys: SecondOrderSystem<N>, const N: usize, const S: usize> Lane<'a, Sys, N, S> {
-    /// The run of `run` from (q₀, q₀′) with the pair `tab` (already finished when the
-    /// start is outside the domain).
-    fn new(
-        run: Run<'a, Sys, N>,
-        tab: &'static Tableau<S>,
-        ext: Option<Dense>,
-        q0: [f64; N],
-        v0: [f64; N],
-    ) -> Self {
-        let end = run.end;
-        let fixed = run.settings.fixed_step.map(|dt| {
+        let fixed = self.settings.fixed_step.map(|dt| {
             let n = (end / dt - 1e-9).ceil().max(1.0);
             (n as u64, end / n)
         });
-        let restep = match run.settings.dense {
+        let p_hat = tab.embedded_order as f64;
+        let restep = match self.settings.dense {
             DenseOutput::Auto => ext.is_none(),
             DenseOutput::Interpolant | DenseOutput::Hermite => false,
             DenseOutput::Restep => true,
         };
-        let hermite = run.settings.dense == DenseOutput::Hermite;
-        let out = Outputs {
-            next: 0,
-            times: Vec::with_capacity(run.grid.len),
-            positions: Vec::with_capacity(run.grid.len),
-            velocities: Vec::with_capacity(run.grid.len),
-        };
-        let probed = Vec::with_capacity(run.probes.len());
-        let mut lane = Lane {
-            run,
-            tab,
-            ext,
-            fixed,
-            restep,
-            hermite,
-            out,
-            stats: SolverStats::default(),
-            evals: 0,
-            t: 0.0,
-            q: q0,
-            v: v0,
-            a: [0.0; N],
-            turning_points: Vec::new(),
-            marked: Vec::new(),
-            next_mark: 0,
-            probed,
-            next_probe: 0,
-            probe_evaluations: 0,
-            log2_scale: 0,
-            higher_start: None,
-            h: 0.0,
-            k: [[0.0; N]; S],
-            steps: 0,
-            accepted: 0,
-            rejected_last: false,
-            last_bad: None,
-            h_try: 0.0,
-            t_new: 0.0,
-            last_step: false,
-            done: None,
-        };
-        let mid = lane.piece_mid(0.0);
-        match lane.run.accel(0.0, &q0, mid, &mut lane.evals) {
-            Ok(a) => lane.a = a,
-            Err(kind) => {
-                lane.fail(kind);
-                return lane;
-            }
-        }
-        lane.out.push(0.0, q0, v0);
-        let probes = &lane.run.probes;
-        while lane.next_probe < probes.len() && probes[lane.next_probe] <= 0.0 {
-            lane.probed.push(Probe {
-                state: PhaseState {
-                    time: probes[lane.next_probe],
-                    position: q0,
-                    velocity: v0,
-                },
-                log2_scale: 0,
-            });
-            lane.next_probe += 1;
-        }
-        let marks = lane.run.marks.as_deref().unwrap_or(&[]);
-        while lane.next_mark < marks.len() && marks[lane.next_mark] <= 0.0 {
-            lane.marked.push(Observation {
-                time: marks[lane.next_mark],
-                value: q0[0],
-            });
-            lane.next_mark += 1;
-        }
-        lane.h = match fixed {
+        let hermite = self.settings.dense == DenseOutput::Hermite;
+        // (q‴, q⁗) at the current step's start, when the last step computed them.
+        let mut higher_start: Option<([f64; N], [f64; N])> = None;
+        let mut h = match fixed {
             Some((_, h)) => h,
-            None => {
-                let a = lane.a;
-                lane.run
-                    .initial_step(tab.order, &q0, &v0, &a, &mut lane.evals)
-            }
+            None => self.initial_step(tab.order, &q, &v, &a, &mut evals),
         };
-        lane
-    }
-
-    /// The midpoint of a step from t that the breakpoints allow (its piece).
-    #[inline]
-    fn piece_mid(&self, t: f64) -> f64 {
-        0.5 * (t + self.run.sys.next_breakpoint(t).min(self.run.end))
-    }
-
-    /// Ends the run with `kind` at the current time and state.
-    fn fail(&mut self, kind: FailureKind) {
-        let failure = Failure {
-            kind,
-            time: self.t,
-            state: self.q,
-        };
-        self.finish(Termination::Failed(failure));
-    }
-
-    /// Ends the run: its solution, with the outputs and observations made so far.
-    fn finish(&mut self, termination: Termination<N>) {
-        self.stats.rhs_evaluations = self.evals;
-        let out = std::mem::replace(
-            &mut self.out,
-            Outputs {
-                next: 0,
-                times: Vec::new(),
-                positions: Vec::new(),
-                velocities: Vec::new(),
-            },
-        );
-        self.done = Some(SecondOrderSolution {
-            times: out.times,
-            positions: out.positions,
-            velocities: out.velocities,
-            termination,
-            last: PhaseState {
-                time: self.t,
-                position: self.q,
-                velocity: self.v,
-            },
-            stats: self.stats,
-            turning_points: std::mem::take(&mut self.turning_points),
-            marks: std::mem::take(&mut self.marked),
-            probes: std::mem::take(&mut self.probed),
-            probe_evaluations: self.probe_evaluations,
-            passenger_log2_scale: self.log2_scale,
-        });
-    }
-
-    /// Chooses the next trial step (its first stage is the acceleration at its
-    /// start); `false` when the run has ended instead.
-    #[inline]
-    fn prepare(&mut self) -> bool {
-        if self.done.is_some() {
-            return false;
-        }
-        if self.steps >= self.run.settings.max_steps {
-            self.fail(FailureKind::TooManySteps);
-            return false;
-        }
-        let (t, end) = (self.t, self.run.end);
-        let (h_try, t_new, last_step) = match self.fixed {
-            Some((n, hf)) => {
-                let last = self.accepted + 1 == n;
-                (
-                    hf,
-                    if last {
-                        end
-                    } else {
-                        (self.accepted + 1) as f64 * hf
-                    },
-                    last,
-                )
+        let mut k = [[0.0; N]; S];
+        let mut steps: u64 = 0;
+        let mut accepted: u64 = 0;
+        let mut rejected_last = false;
+        let mut last_bad: Option<FailureKind> = None;
+        loop {
+            if steps >= self.settings.max_steps {
+                fail!(FailureKind::TooManySteps);
             }
-            None => {
-                let mut h_try = self.h;
-                // The run's end or the next breakpoint, whichever comes first.
-                let stop = self.run.sys.next_breakpoint(t).min(end);
-                let reach = t + 1.01 * h_try >= stop;
-                if reach {
-                    h_try = stop - t;
+            let (h_try, t_new, last_step) = match fixed {
+                Some((n, hf)) => {
+                    let last = accepted + 1 == n;
+                    (
+                        hf,
+                        if last {
+                            end
+                        } else {
+                            (accepted + 1) as f64 * hf
+                        },
+                        last,
+                    )
                 }
-                if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
-                    let kind = self
-                        .last_bad
-                        .unwrap_or_else(|| self.run.sys.underflow_reason(&self.q));
-                    self.fail(kind);
-                    return false;
-                }
-                (
-                    h_try,
-                    if reach { stop } else { t + h_try },
-                    reach && stop >= end,
-                )
-            }
-        };
-        // The stage times use t + cᵢh; the step's end is t_new exactly.
-        self.h_try = if self.fixed.is_some() {
-            t_new - t
-        } else {
-            h_try
-        };
-        self.t_new = t_new;
-        self.last_step = last_step;
-        self.steps += 1;
-        self.k[0] = self.a;
-        true
-    }
-
-    /// The trial step chosen by [`Lane::prepare`], alone.
-    #[inline]
-    fn attempt(&mut self) -> Attempt<N> {
-        self.run.attempt(
-            self.tab,
-            self.t,
-            self.h_try,
-            &self.q,
-            &self.v,
-            &mut self.k,
-            &mut self.evals,
-        )
-    }
-
-    /// The trial steps of K lanes, stage by stage across them (a lane whose stage is
-    /// inadmissible evaluates no more): for each, what [`Lane::attempt`] gives alone.
-    #[inline]
-    fn attempt_lanes<const K: usize>(lanes: &mut [&mut Self; K]) -> [Attempt<N>; K] {
-        let w: [[f64; S]; K] = std::array::from_fn(|c| {
-            let l = &*lanes[c];
-            l.run.stage_forcing(l.tab, l.t, l.h_try)
-        });
-        let mut bad: [Option<FailureKind>; K] = [None; K];
-        for i in 1..S {
-            for c in 0..K {
-                if bad[c].is_none() {
-                    let l = &mut *lanes[c];
-                    let stage = l.run.stage(
-                        l.tab,
-                        i,
-                        (l.t, l.h_try, w[c][i]),
-                        &l.q,
-                        &l.v,
-                        &mut l.k,
-                        &mut l.evals,
-                    );
-                    if let Err(kind) = stage {
-                        bad[c] = Some(kind);
+                None => {
+                    let mut h_try = h;
+                    // The run's end or the next breakpoint, whichever comes first.
+                    let stop = self.sys.next_breakpoint(t).min(end);
+                    let reach = t + 1.01 * h_try >= stop;
+                    if reach {
+                        h_try = stop - t;
                     }
+                    if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
+                        fail!(last_bad.unwrap_or_else(|| self.sys.underflow_reason(&q)));
+                    }
+                    (
+                        h_try,
+                        if reach { stop } else { t + h_try },
+                        reach && stop >= end,
+                    )
                 }
+            };
+            // The stage times use t + cᵢh; the step's end is t_new exactly.
+            let h_try = if fixed.is_some() { t_new - t } else { h_try };
+            steps += 1;
+            k[0] = a;
+            // A stage outside the domain: a fixed step fails, an adaptive one retries
+            // four times smaller.
+            macro_rules! outside {
+                ($kind:expr) => {{
+                    if fixed.is_some() {
+                        fail!($kind);
+                    }
+                    last_bad = Some($kind);
+                    stats.rejected_steps += 1;
+                    rejected_last = true;
+                    h = 0.25 * h_try;
+                    continue;
+                }};
             }
-        }
-        std::array::from_fn(|c| {
-            let l = &*lanes[c];
-            match bad[c] {
-                Some(kind) => Err(kind),
-                None => l.run.combine(l.tab, l.h_try, &l.q, &l.v, &l.k),
-            }
-        })
-    }
-
-    /// Accepts or rejects the trial step's `result`: on acceptance the outputs, probes,
-    /// turning points and marks inside the step, and the next step's size; `false`
-    /// when the run has ended.
-    fn conclude(&mut self, result: Attempt<N>) -> bool {
-        let (t, h_try, t_new, last_step) = (self.t, self.h_try, self.t_new, self.last_step);
-        let (fixed, ext) = (self.fixed, self.ext);
-        let p_hat = self.tab.embedded_order as f64;
-        // A stage outside the domain: a fixed step fails, an adaptive one retries
-        // four times smaller.
-        macro_rules! outside {
-            ($kind:expr) => {{
-                let kind = $kind;
-                if fixed.is_some() {
-                    self.fail(kind);
-                    return false;
-                }
-                self.last_bad = Some(kind);
-                self.stats.rejected_steps += 1;
-                self.rejected_last = true;
-                self.h = 0.25 * h_try;
-                return true;
-            }};
-        }
-        let (q1, v1, err) = match result {
-            Ok(r) => r,
-            Err(kind) => outside!(kind),
-        };
-        if fixed.is_none() && (err > 1.0 || err.is_nan()) {
-            self.stats.rejected_steps += 1;
-            self.rejected_last = true;
-            let fac = (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, 1.0);
-            self.h = h_try * if fac.is_finite() { fac } else { 0.2 };
-            return true;
-        }
-        let (q, v, a) = (self.q, self.v, self.a);
-        // f at the step's end: the FSAL stage, or one evaluation (the next step's k₁).
-        let mid = t + 0.5 * h_try;
-        let a1 = if self.tab.fsal {
-            self.k[S - 1]
-        } else {
-            match self.run.accel(t_new, &q1, mid, &mut self.evals) {
-                Ok(a1) => a1,
+            let (q1, v1, err) = match self.attempt(tab, t, h_try, &q, &v, &mut k, &mut evals) {
+                Ok(r) => r,
                 Err(kind) => outside!(kind),
+            };
+            if fixed.is_none() && (err > 1.0 || err.is_nan()) {
+                stats.rejected_steps += 1;
+                rejected_last = true;
+                let fac = (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, 1.0);
+                h = h_try * if fac.is_finite() { fac } else { 0.2 };
+                continue;
             }
-        };
-        // At a breakpoint the next step starts with f on the next piece.
-        let at_breakpoint =
-            fixed.is_none() && !last_step && t_new == self.run.sys.next_breakpoint(t);
-        let a_next = if at_breakpoint {
-            let piece_mid = self.piece_mid(t_new);
-            match self.run.accel(t_new, &q1, piece_mid, &mut self.evals) {
-                Ok(a) => a,
-                Err(kind) => outside!(kind),
-            }
-        } else {
-            a1
-        };
-        self.stats.accepted_steps += 1;
-        self.accepted += 1;
-        self.last_bad = None;
-        let run = &self.run;
-        let (grid, slack) = (run.grid, 1e-9 * run.grid.step);
-        let observe = run.marks.is_some();
-        // The degree-9 interpolant's data, only for a step with output inside it.
-        let inside = self.out.next < grid.len && grid.time(self.out.next) < t_new - slack;
-        let higher = if self.hermite && (inside || observe) {
-            let start = self
-                .higher_start
-                .or_else(|| run.sys.jerk_and_snap(t, &q, &v, &a, mid));
-            let end_values = run.sys.jerk_and_snap(t_new, &q1, &v1, &a1, mid);
-            // Across a breakpoint the next step's derivatives are another piece's.
-            self.higher_start = if at_breakpoint { None } else { end_values };
-            start.zip(end_values)
-        } else {
-            self.higher_start = None;
-            None
-        };
-        let coefficients = higher.map(|((j0, s0), (j1, s1))| {
-            let (h2, h3) = (h_try * h_try, h_try * h_try * h_try);
-            let h4 = h2 * h2;
-            std::array::from_fn(|d| {
-                if [j0[d], s0[d], j1[d], s1[d]].iter().any(|x| x.is_nan()) {
-                    return [f64::NAN; 10];
-                }
-                hermite9_coefficients(
-                    [q[d], h_try * v[d], h2 * a[d], h3 * j0[d], h4 * s0[d]],
-                    [q1[d], h_try * v1[d], h2 * a1[d], h3 * j1[d], h4 * s1[d]],
-                )
-            })
-        });
-        let step: Step<N, S> = Step {
-            h: h_try,
-            q0: q,
-            v0: v,
-            a0: a,
-            q1,
-            v1,
-            a1,
-            hermite: coefficients,
-        };
-        let (tab, k) = (self.tab, &self.k);
-        while self.out.next < grid.len {
-            let tk = grid.time(self.out.next);
-            if tk > t_new + slack {
-                break;
-            }
-            if tk >= t_new - slack {
-                self.out.push(tk, q1, v1);
+            // f at the step's end: the FSAL stage, or one evaluation (the next step's k₁).
+            let mid = t + 0.5 * h_try;
+            let a1 = if tab.fsal {
+                k[S - 1]
             } else {
-                let theta = ((tk - t) / h_try).clamp(0.0, 1.0);
-                let interpolated = || step.dense(theta, k, ext);
-                let (qk, vk) = if self.restep {
+                match self.accel(t_new, &q1, mid, &mut evals) {
+                    Ok(a1) => a1,
+                    Err(kind) => outside!(kind),
+                }
+            };
+            // At a breakpoint the next step starts with f on the next piece.
+            let at_breakpoint =
+                fixed.is_none() && !last_step && t_new == self.sys.next_breakpoint(t);
+            let a_next = if at_breakpoint {
+                match self.accel(t_new, &q1, piece_mid(t_new), &mut evals) {
+                    Ok(a) => a,
+                    Err(kind) => outside!(kind),
+                }
+            } else {
+                a1
+            };
+            stats.accepted_steps += 1;
+            accepted += 1;
+            last_bad = None;
+            // The degree-9 interpolant's data, only for a step with output inside it.
+            let inside = out.next < self.grid.len && self.grid.time(out.next) < t_new - slack;
+            let higher = if hermite && (inside || observe) {
+                let start = higher_start.or_else(|| self.sys.jerk_and_snap(t, &q, &v, &a, mid));
+                let end_values = self.sys.jerk_and_snap(t_new, &q1, &v1, &a1, mid);
+                // Across a breakpoint the next step's derivatives are another piece's.
+                higher_start = if at_breakpoint { None } else { end_values };
+                start.zip(end_values)
+            } else {
+                higher_start = None;
+                None
+            };
+            let coefficients = higher.map(|((j0, s0), (j1, s1))| {
+                let (h2, h3) = (h_try * h_try, h_try * h_try * h_try);
+                let h4 = h2 * h2;
+                std::array::from_fn(|d| {
+                    if [j0[d], s0[d], j1[d], s1[d]].iter().any(|x| x.is_nan()) {
+                        return [f64::NAN; 10];
+                    }
+                    hermite9_coefficients(
+                        [q[d], h_try * v[d], h2 * a[d], h3 * j0[d], h4 * s0[d]],
+                        [q1[d], h_try * v1[d], h2 * a1[d], h3 * j1[d], h4 * s1[d]],
+                    )
+                })
+            });
+            let step: Step<N, S> = Step {
+                h: h_try,
+                q0: q,
+                v0: v,
+                a0: a,
+                q1,
+                v1,
+                a1,
+                hermite: coefficients,
+            };
+            while out.next < self.grid.len {
+                let tk = self.grid.time(out.next);
+                if tk > t_new + slack {
+                    break;
+                }
+                if tk >= t_new - slack {
+                    out.push(tk, q1, v1);
+                } else {
+                    let theta = ((tk - t) / h_try).clamp(0.0, 1.0);
+                    let interpolated = || step.dense(theta, &k, ext);
+                    let (qk, vk) = if restep {
+                        let mut ks = [[0.0; N]; S];
+                        ks[0] = step.a0;
+                        match self.attempt(tab, t, tk - t, &step.q0, &step.v0, &mut ks, &mut evals)
+                        {
+                            Ok((qk, vk, _)) => (qk, vk),
+                            Err(_) => interpolated(),
+                        }
+                    } else {
+                        interpolated()
+                    };
+                    out.push(tk, qk, vk);
+                }
+            }
+            // Probes: the step's end, or a fresh step of the method to the probe.
+            while next_probe < self.probes.len() && self.probes[next_probe] <= t_new {
+                let tp = self.probes[next_probe];
+                let (qp, vp) = if tp >= t_new - 4.0 * f64::EPSILON * t_new.abs() {
+                    (q1, v1)
+                } else {
                     let mut ks = [[0.0; N]; S];
                     ks[0] = step.a0;
-                    match run.attempt(tab, t, tk - t, &step.q0, &step.v0, &mut ks, &mut self.evals)
-                    {
-                        Ok((qk, vk, _)) => (qk, vk),
-                        Err(_) => interpolated(),
+                    match self.attempt(tab, t, tp - t, &q, &v, &mut ks, &mut probe_evaluations) {
+                        Ok((qp, vp, _)) => (qp, vp),
+                        Err(_) => step.dense(((tp - t) / h_try).clamp(0.0, 1.0), &k, ext),
                     }
-                } else {
-                    interpolated()
                 };
-                self.out.push(tk, qk, vk);
+                probes.push(Probe {
+                    state: PhaseState {
+                        time: tp,
+                        position: qp,
+                        velocity: vp,
+                    },
+                    log2_scale,
+                });
+                next_probe += 1;
             }
-        }
-        // Probes: the step's end, or a fresh step of the method to the probe.
-        let probes = &run.probes;
-        while self.next_probe < probes.len() && probes[self.next_probe] <= t_new {
-            let tp = probes[self.next_probe];
-            let (qp, vp) = if tp >= t_new - 4.0 * f64::EPSILON * t_new.abs() {
-                (q1, v1)
-            } else {
-                let mut ks = [[0.0; N]; S];
-                ks[0] = step.a0;
-                match run.attempt(tab, t, tp - t, &q, &v, &mut ks, &mut self.probe_evaluations) {
-                    Ok((qp, vp, _)) => (qp, vp),
-                    Err(_) => step.dense(((tp - t) / h_try).clamp(0.0, 1.0), k, ext),
+            if observe {
+                // Turning points of q₀ between nine probes of q₀′, then the marks.
+                let rate = |th: f64| step.dense_first(th, &k, ext).1;
+                const PROBES: usize = 8;
+                let mut ga = v[0];
+                for j in 1..=PROBES {
+                    let b = j as f64 / PROBES as f64;
+                    let gb = if j == PROBES { v1[0] } else { rate(b) };
+                    let a_th = (j - 1) as f64 / PROBES as f64;
+                    if ga * gb < 0.0 {
+                        let th = super::illinois(&rate, a_th, b, ga, gb);
+                        turning_points.push(Observation {
+                            time: t + th * h_try,
+                            value: step.dense_first(th, &k, ext).0,
+                        });
+                    } else if gb == 0.0 && j < PROBES {
+                        turning_points.push(Observation {
+                            time: t + b * h_try,
+                            value: step.dense_first(b, &k, ext).0,
+                        });
+                    }
+                    ga = gb;
                 }
-            };
-            self.probed.push(Probe {
-                state: PhaseState {
-                    time: tp,
-                    position: qp,
-                    velocity: vp,
-                },
-                log2_scale: self.log2_scale,
-            });
-            self.next_probe += 1;
-        }
-        if let Some(marks) = run.marks.as_deref() {
-            // Turning points of q₀ between nine probes of q₀′, then the marks.
-            let rate = |th: f64| step.dense_first(th, k, ext).1;
-            const PROBES: usize = 8;
-            let mut ga = v[0];
-            for j in 1..=PROBES {
-                let b = j as f64 / PROBES as f64;
-                let gb = if j == PROBES { v1[0] } else { rate(b) };
-                let a_th = (j - 1) as f64 / PROBES as f64;
-                if ga * gb < 0.0 {
-                    let th = super::illinois(&rate, a_th, b, ga, gb);
-                    self.turning_points.push(Observation {
-                        time: t + th * h_try,
-                        value: step.dense_first(th, k, ext).0,
-                    });
-                } else if gb == 0.0 && j < PROBES {
-                    self.turning_points.push(Observation {
-                        time: t + b * h_try,
-                        value: step.dense_first(b, k, ext).0,
-                    });
+                while next_mark < marks.len() && marks[next_mark] <= t_new {
+                    let tm = marks[next_mark];
+                    let value = if tm >= t_new {
+                        q1[0]
+                    } else {
+                        step.dense_first(((tm - t) / h_try).clamp(0.0, 1.0), &k, ext)
+                            .0
+                    };
+                    marked.push(Observation { time: tm, value });
+                    next_mark += 1;
                 }
-                ga = gb;
             }
-            while self.next_mark < marks.len() && marks[self.next_mark] <= t_new {
-                let tm = marks[self.next_mark];
-                let value = if tm >= t_new {
-                    q1[0]
+            if fixed.is_none() {
+                let grow = if rejected_last { 1.0 } else { 5.0 };
+                let fac = if err > 0.0 {
+                    (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, grow)
                 } else {
-                    step.dense_first(((tm - t) / h_try).clamp(0.0, 1.0), k, ext)
-                        .0
+                    grow
                 };
-                self.marked.push(Observation { time: tm, value });
-                self.next_mark += 1;
+                h = h_try * fac;
             }
-        }
-        if fixed.is_none() {
-            let grow = if self.rejected_last { 1.0 } else { 5.0 };
-            let fac = if err > 0.0 {
-                (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, grow)
-            } else {
-                grow
-            };
-            self.h = h_try * fac;
-        }
-        self.rejected_last = false;
-        let (mut q1, mut v1, mut a_next) = (q1, v1, a_next);
-        if Sys::CONTROLLED < N {
-            // Keep the passengers in range by an exact power of two.
-            let largest = (Sys::CONTROLLED..N)
-                .map(|d| q1[d].abs().max(v1[d].abs()))
-                .fold(0.0f64, f64::max);
-            let shift = if largest > 2f64.powi(PASSENGER_RANGE) {
-                PASSENGER_RANGE
-            } else if largest > 0.0 && largest < 2f64.powi(-PASSENGER_RANGE) {
-                -PASSENGER_RANGE
-            } else {
-                0
-            };
-            if shift != 0 {
-                let factor = 2f64.powi(-shift);
-                self.log2_scale += shift;
-                for d in Sys::CONTROLLED..N {
-                    q1[d] *= factor;
-                    v1[d] *= factor;
-                    a_next[d] *= factor;
-                    if let Some((j, s)) = self.higher_start.as_mut() {
-                        j[d] *= factor;
-                        s[d] *= factor;
+            rejected_last = false;
+            let (mut q1, mut v1, mut a_next) = (q1, v1, a_next);
+            if Sys::CONTROLLED < N {
+                // Keep the passengers in range by an exact power of two.
+                let largest = (Sys::CONTROLLED..N)
+                    .map(|d| q1[d].abs().max(v1[d].abs()))
+                    .fold(0.0f64, f64::max);
+                let shift = if largest > 2f64.powi(PASSENGER_RANGE) {
+                    PASSENGER_RANGE
+                } else if largest > 0.0 && largest < 2f64.powi(-PASSENGER_RANGE) {
+                    -PASSENGER_RANGE
+                } else {
+                    0
+                };
+                if shift != 0 {
+                    let factor = 2f64.powi(-shift);
+                    log2_scale += shift;
+                    for d in Sys::CONTROLLED..N {
+                        q1[d] *= factor;
+                        v1[d] *= factor;
+                        a_next[d] *= factor;
+                        if let Some((j, s)) = higher_start.as_mut() {
+                            j[d] *= factor;
+                            s[d] *= factor;
+                        }
                     }
                 }
             }
+            t = t_new;
+            q = q1;
+            v = v1;
+            a = a_next;
+            if last_step {
+                finish!(Termination::Completed);
+            }
         }
-        self.t = t_new;
-        self.q = q1;
-        self.v = v1;
-        self.a = a_next;
-        if last_step {
-            self.finish(Termination::Completed);
-            return false;
-        }
-        true
-    }
-
-    /// The solution (once [`Lane::prepare`] or [`Lane::conclude`] returned `false`).
-    fn into_solution(self) -> SecondOrderSolution<N> {
-        self.done
-            .expect("a lane is read only after its run has ended")
-    }
-}
-
-impl<Sys: SecondOrderSystem<N>, const N: usize, const S: usize> Lockstep for Lane<'_, Sys, N, S> {
-    #[inline]
-    fn prepare(&mut self) -> bool {
-        Lane::prepare(self)
-    }
-
-    fn step_lanes<const K: usize>(mut lanes: [&mut Self; K]) -> [bool; K] {
-        let results = Self::attempt_lanes(&mut lanes);
-        std::array::from_fn(|c| lanes[c].conclude(results[c]) && lanes[c].prepare())
     }
 }
 
@@ -1656,105 +1261,6 @@ mod tests {
         rows(&tableaux::DPRKN6);
         rows(&tableaux::DPRKN8);
         rows(&tableaux::DPRKN12);
-    }
-
-    /// x″ = −x − x³ + γ·w(t), w a square wave switching at the integers (through the
-    /// forcing hook), with its variational equation δ″ = −(1 + 3x²)·δ as a passenger;
-    /// |x| > `limit` is outside the domain.
-    struct SquareDuffing {
-        gamma: f64,
-        limit: f64,
-    }
-    impl SecondOrderSystem<2> for SquareDuffing {
-        const CONTROLLED: usize = 1;
-        fn acceleration(&self, t: f64, q: &[f64; 2]) -> [f64; 2] {
-            self.acceleration_on(t, q, t)
-        }
-        fn acceleration_on(&self, t: f64, q: &[f64; 2], mid: f64) -> [f64; 2] {
-            self.acceleration_forced(t, q, mid, self.forcing(t, mid))
-        }
-        fn forcing(&self, _t: f64, mid: f64) -> f64 {
-            if (mid.floor() as i64).rem_euclid(2) == 0 {
-                1.0
-            } else {
-                -1.0
-            }
-        }
-        fn acceleration_forced(&self, _t: f64, q: &[f64; 2], _mid: f64, w: f64) -> [f64; 2] {
-            let x = q[0];
-            [-x - x * x * x + self.gamma * w, -(1.0 + 3.0 * x * x) * q[1]]
-        }
-        fn next_breakpoint(&self, t: f64) -> f64 {
-            t.floor() + 1.0
-        }
-        fn check(&self, q: &[f64; 2]) -> Option<FailureKind> {
-            (q[0].abs() > self.limit).then_some(FailureKind::Diverged)
-        }
-    }
-
-    #[test]
-    fn runs_in_lockstep_give_what_each_gives_alone() {
-        // Lanes that end at different times, fail, run out of steps, or are refused,
-        // and methods that run alone in between.
-        let ok = SquareDuffing {
-            gamma: 0.3,
-            limit: 10.0,
-        };
-        let wild = SquareDuffing {
-            gamma: 40.0,
-            limit: 2.0,
-        };
-        let marks = [0.0, 2.5, 7.25, 1.0];
-        let probes = [3.0, 1.5, 6.0];
-        let mut problems = Vec::new();
-        for (i, end) in [7.5, 2.0, 11.0, 0.5, 9.0, 4.0, 6.5].into_iter().enumerate() {
-            let mut s = NystromSettings::adaptive(NystromMethod::Dprkn12, 1e-9, 1e-11);
-            s.dense = [DenseOutput::Hermite, DenseOutput::Restep][i % 2];
-            if i == 4 {
-                s.method = NystromMethod::Dprkn8;
-            }
-            if i == 5 {
-                s.max_steps = 3;
-            }
-            if i == 6 {
-                s.rtol = 0.0;
-            }
-            let sys = if i == 2 { &wild } else { &ok };
-            let grid = OutputGrid::covering(end, end / 16.0).unwrap();
-            let q0 = [0.1 * i as f64, 1.0];
-            problems.push((sys, q0, [0.2, 0.0], end, grid, s));
-        }
-        let alone: Vec<String> = problems
-            .iter()
-            .map(|&(sys, q0, v0, end, grid, s)| {
-                format!(
-                    "{:?}",
-                    solve_second_order_probed(sys, q0, v0, end, grid, &s, &marks, &probes)
-                )
-            })
-            .collect();
-        assert!(alone[2].contains("Diverged") && alone[5].contains("TooManySteps"));
-        assert!(alone[6].contains("rtol"));
-        let got = std::cell::RefCell::new(vec![String::new(); problems.len()]);
-        let mut next = problems.iter().enumerate();
-        solve_second_order_stream(
-            || {
-                let (tag, &(system, q0, v0, end, grid, settings)) = next.next()?;
-                Some(StreamProblem {
-                    tag,
-                    system,
-                    q0,
-                    v0,
-                    end,
-                    grid,
-                    settings,
-                    marks: &marks,
-                    probes: &probes,
-                })
-            },
-            |tag, r| got.borrow_mut()[tag] = format!("{r:?}"),
-        );
-        assert_eq!(got.into_inner(), alone);
     }
 
     #[test]
