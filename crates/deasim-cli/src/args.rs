@@ -108,6 +108,16 @@ impl clap::FromArgMatches for CaseFlags {
     }
 }
 
+/// The help text of a case flag whose default a study plans differently (its
+/// tolerances: [`deasim::study::STUDY_RTOL`], [`deasim::study::STUDY_ATOL`]).
+pub fn study_help(name: &str, default: f64) -> String {
+    let meaning = deasim::case::KEYS
+        .iter()
+        .find(|k| k.name == name)
+        .map_or("", |k| k.meaning);
+    format!("{meaning} [default in a study: {default:e}, unless its [baseline] sets it]")
+}
+
 impl Args for CaseFlags {
     fn augment_args(cmd: clap::Command) -> clap::Command {
         deasim::case::KEYS.iter().fold(cmd, |cmd, key| {

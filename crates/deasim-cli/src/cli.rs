@@ -51,6 +51,10 @@ enum Command {
     /// Regime map: the regime over a grid of two varied keys.
     RegimeMap(Box<regime_map::RegimeMapArgs>),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
+    #[command(
+        mut_arg("rtol", |a| a.help(crate::args::study_help("rtol", deasim::study::STUDY_RTOL))),
+        mut_arg("atol", |a| a.help(crate::args::study_help("atol", deasim::study::STUDY_ATOL)))
+    )]
     Study(Box<study::StudyArgs>),
     /// Multi-objective design: the Pareto front of indicators over ranges of keys
     /// (NSGA-II, journaled and resumable), under constraints.
@@ -95,7 +99,8 @@ mod tests {
     use clap::CommandFactory;
 
     /// `simulate`, `frequency-response` and `study` have one flag per key of the
-    /// table, with its help, and hand back exactly the pairs given.
+    /// table, with its help (the tolerances' defaults of a study are its own), and
+    /// hand back exactly the pairs given.
     #[test]
     fn case_flags_are_the_key_table() {
         let cli = Cli::command();
@@ -107,7 +112,12 @@ mod tests {
                     .find(|a| a.get_long() == Some(key.flag))
                     .unwrap_or_else(|| panic!("{sub}: no --{}", key.flag));
                 assert_eq!(arg.get_id().as_str(), key.name);
-                assert_eq!(arg.get_help().unwrap().to_string(), key.help());
+                let help = match (sub, key.name) {
+                    ("study", "rtol") => crate::args::study_help("rtol", deasim::study::STUDY_RTOL),
+                    ("study", "atol") => crate::args::study_help("atol", deasim::study::STUDY_ATOL),
+                    _ => key.help(),
+                };
+                assert_eq!(arg.get_help().unwrap().to_string(), help);
             }
         }
         let cli = Cli::try_parse_from([

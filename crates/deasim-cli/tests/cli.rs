@@ -935,6 +935,21 @@ fn help_says_what_deasim_is() {
 }
 
 #[test]
+fn study_help_gives_the_tolerances_a_study_plans_at() {
+    let o = deasim(&["study", "--help"], &scratch("study-help"));
+    let out = stdout(&o);
+    assert!(
+        out.contains("[default in a study: 1e-10, unless its [baseline] sets it]")
+            && out.contains("[default in a study: 1e-12, unless its [baseline] sets it]"),
+        "{out}"
+    );
+    assert!(!out.contains("[default: 1e-11]"), "{out}");
+    // A single run's defaults are unchanged.
+    let o = deasim(&["simulate", "--help"], &scratch("simulate-help"));
+    assert!(stdout(&o).contains("[default: 1e-11]"));
+}
+
+#[test]
 fn a_study_warns_about_implausible_values_once_with_its_cases() {
     let dir = scratch("plausible-study");
     std::fs::write(
