@@ -150,18 +150,21 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
     let mut viscous = cases[1].clone();
     viscous.duration = 0.05;
     let nh = |mu: f64| deasim::material::InvariantModel::NeoHookean { shear_modulus: mu };
-    viscous.material = Material::new(
-        "v",
+    // A neo-Hookean film (it pulls in, where the Ogden presets stiffen).
+    let neo_hookean = Material::new(
+        "nh",
         1000.0,
         4.7,
         8.85e-12,
         ConstitutiveLaw::Invariant(nh(5e4)),
     )
-    .unwrap()
-    .with_maxwell(vec![
-        deasim::material::MaxwellBranch::new(nh(2e4), 0.01).unwrap()
-    ])
     .unwrap();
+    viscous.material = neo_hookean
+        .clone()
+        .with_maxwell(vec![
+            deasim::material::MaxwellBranch::new(nh(2e4), 0.01).unwrap()
+        ])
+        .unwrap();
     cases.push(viscous);
     let mut bad = cases[0].clone();
     bad.output_step = 0.0;
@@ -194,14 +197,7 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
         ("voltage", "40kV"),
         ("duration", "0.1s"),
     ]);
-    pull_in.material = Material::new(
-        "nh",
-        1000.0,
-        4.7,
-        8.85e-12,
-        ConstitutiveLaw::Invariant(nh(5e4)),
-    )
-    .unwrap();
+    pull_in.material = neo_hookean;
     cases.push(pull_in);
     // (The builder refuses it; a case made by hand reaches the solver.)
     let mut refused = case(&[("damping_ratio", "0.05"), ("duration", "0.05s")]);
