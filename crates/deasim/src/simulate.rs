@@ -337,11 +337,13 @@ fn lockstep_able(c: &Case) -> bool {
 }
 
 /// Runs `cases[i]` for every i of `order` (in that order: costliest first finishes
-/// soonest) on all threads of the current rayon pool, four at a time in lockstep on
-/// each thread (their trial steps interleaved stage by stage, as in
-/// [`solver::solve_marked_pair`] for two; a lane takes the next case as soon as its
-/// own ends), and calls `done(i, result)` from the worker thread
-/// as each case ends. Each result is bit for bit that of [`simulate`]`(cases[i])`.
+/// soonest) on all threads of the current rayon pool, and calls `done(i, result)` from
+/// the worker thread as each case ends. The cases DOP853 runs (damped films, or a
+/// forced `solver = dop853`) go four at a time in lockstep on each thread (their trial
+/// steps interleaved stage by stage, as in [`solver::solve_marked_pair`] for two; a
+/// lane takes the next case as soon as its own ends); the others (the DPRKN12 runs of
+/// `solver = auto` on undamped films, whose steps gain nothing from lanes, and other
+/// models and methods) run one at a time between them. Each result is bit for bit that of [`simulate`]`(cases[i])`.
 /// Once `stop` is set no new case starts; the running ones finish and are reported,
 /// and `done` is never called for the cases that did not start. `order` may leave
 /// cases out; any order gives the same results (the study engine puts the costliest
