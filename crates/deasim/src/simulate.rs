@@ -343,7 +343,8 @@ fn lockstep_able(c: &Case) -> bool {
 /// steps interleaved stage by stage, as in [`solver::solve_marked_pair`] for two; a
 /// lane takes the next case as soon as its own ends); the others (the DPRKN12 runs of
 /// `solver = auto` on undamped films, whose steps gain nothing from lanes, and other
-/// models and methods) run one at a time between them. Each result is bit for bit that of [`simulate`]`(cases[i])`.
+/// models and methods) run one at a time between them. Each result is bit for bit
+/// that of [`simulate`]`(cases[i])`.
 /// Once `stop` is set no new case starts; the running ones finish and are reported,
 /// and `done` is never called for the cases that did not start. `order` may leave
 /// cases out; any order gives the same results (the study engine puts the costliest
