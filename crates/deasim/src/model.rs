@@ -593,6 +593,19 @@ impl OdeSystem<2> for DeaModel {
             FailureKind::StepUnderflow
         }
     }
+
+    /// [0, ωₙ²·ε·λ*]: the rounding of λ̈ at a stretch rounded to ε·λ, ωₙ = 2πfₙ
+    /// ([`DeaModel::natural_frequency_hz`], the stiffness |∂λ̈/∂λ| about the rest
+    /// state) and λ* the smaller of the start and the rest state (the run moves
+    /// between them; the smaller gives the smaller floor). Near an equilibrium the
+    /// elastic force, the load and the Maxwell stress cancel, and their rounding is
+    /// of this size. 0 (no floor) when the rest state has no positive stiffness.
+    fn rhs_rounding(&self) -> [f64; 2] {
+        let omega = 2.0 * std::f64::consts::PI * self.natural_frequency_hz();
+        let lambda = self.initial_state()[0].min(self.rest_stretch());
+        let rounding = omega * omega * f64::EPSILON * lambda;
+        [0.0, if rounding.is_finite() { rounding } else { 0.0 }]
+    }
 }
 
 /// The Jacobian of Eq. (19), analytic (module documentation, *Linearisation*):

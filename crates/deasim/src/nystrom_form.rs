@@ -201,12 +201,35 @@ impl NystromForm {
 
     /// |dξ/dλ| = ½m(λ₀) at the start: the factor that carries an absolute tolerance of
     /// λ and λ̇ over to ξ and ξ̇ (ξ̇ = −½m·λ̇), so that an atol means the same for
-    /// DPRKN12 in ξ as for DOP853 in λ. It matters where the atol controls the step
-    /// (a small ring, whose velocity error estimate sits at the noise of the
-    /// acceleration): there the cost goes as 1/atol, and at λₚ = 2 (½m = 4) ξ's own
-    /// atol would cost four times as many steps for the same error in λ.
+    /// DPRKN12 in ξ as for DOP853 in λ. It matters where the atol controls the step: at
+    /// λₚ = 2 (½m = 4) ξ's own atol would ask four times the accuracy in λ. (Where
+    /// the velocity's error estimate is the rounding noise of the acceleration, the
+    /// rounding floor takes over from atol: [`NystromForm::acceleration_rounding`].)
     pub fn absolute_tolerance_scale(&self) -> f64 {
         0.5 * self.mass_factor(1.0 / (self.u0 * self.u0))
+    }
+
+    /// The rounding error of one evaluation of ξ̈
+    /// ([`SecondOrderSystem::acceleration_rounding`]): ωₙ²·ε·ξ*, ωₙ = 2πfₙ the
+    /// linearised natural frequency about the rest state
+    /// ([`DeaModel::natural_frequency_hz`]; the same in ξ as in λ: an equilibrium's
+    /// frequency does not depend on the coordinate) and ξ* the smaller of the start
+    /// ξ₀ = λₚ and the rest state (the run moves between them; the smaller gives the
+    /// smaller floor). It is the lower bound |f_ξ|·ε·|ξ| of a stage whose position is
+    /// rounded; near an equilibrium the elastic force, the dead load and the Maxwell
+    /// stress, each of order ωₙ²ξ, cancel, and their rounding is of that size too
+    /// (measured on a 4.4 kHz ring at rest: the velocity's error estimates sat at
+    /// 0.1–2 times the noise this predicts). 0 when the rest state has no positive
+    /// stiffness.
+    pub fn acceleration_rounding(&self) -> f64 {
+        let omega = 2.0 * std::f64::consts::PI * self.model.natural_frequency_hz();
+        let xi = self.u0.min(self.coordinate(self.model.rest_stretch()));
+        let rounding = omega * omega * f64::EPSILON * xi;
+        if rounding.is_finite() {
+            rounding
+        } else {
+            0.0
+        }
     }
 
     /// m(λ) = √(λ⁻³ + 2A) = −2 dξ/dλ.
@@ -537,6 +560,11 @@ impl SecondOrderSystem<2> for SeparationForm<'_> {
         self.0.underflow_reason(&[q[0]])
     }
 
+    /// ξ's ([`NystromForm`]'s): the separation is a passenger, never controlled.
+    fn acceleration_rounding(&self) -> f64 {
+        self.0.acceleration_rounding()
+    }
+
     /// ξ's, as [`NystromForm`]'s; NaN for the separation (it takes the quintic
     /// interpolant: its values that count come from probes).
     fn jerk_and_snap(
@@ -571,6 +599,11 @@ impl SecondOrderSystem<1> for NystromForm {
 
     fn next_breakpoint(&self, t: f64) -> f64 {
         self.model.drive().next_breakpoint(t)
+    }
+
+    /// ωₙ²·ε·ξ₀ ([`NystromForm::acceleration_rounding`]).
+    fn acceleration_rounding(&self) -> f64 {
+        NystromForm::acceleration_rounding(self)
     }
 
     /// A collapse where the model in λ calls one ([`DeaModel`]'s rule: below

@@ -762,3 +762,83 @@ fn passengers_are_kept_in_range_by_exact_powers_of_two() {
     // The controlled component is the oscillator's, unaffected.
     assert!((sol.last.position[0] - 1500f64.cos()).abs() < 1e-6);
 }
+
+// --- a tolerance below the rounding floor -----------------------------------------------
+
+/// q″ = −ω²q + ω²Q: an oscillator about an offset Q ≫ its amplitude, its two forces
+/// computed apart so that they cancel, as the elastic force and the load of a film near
+/// equilibrium do; q(0) = Q + a, q′(0) = 0, q = Q + a·cos ωt. With `hint`, it reports
+/// the rounding of its acceleration, ω²·ε·Q.
+struct OffsetOscillator {
+    omega: f64,
+    offset: f64,
+    hint: bool,
+}
+
+impl SecondOrderSystem<1> for OffsetOscillator {
+    fn acceleration(&self, _t: f64, q: &[f64; 1]) -> [f64; 1] {
+        let w2 = self.omega * self.omega;
+        [-w2 * q[0] + w2 * self.offset]
+    }
+    fn acceleration_rounding(&self) -> f64 {
+        if self.hint {
+            self.omega * self.omega * f64::EPSILON * self.offset
+        } else {
+            0.0
+        }
+    }
+}
+
+#[test]
+fn a_tolerance_below_the_rounding_floor_costs_no_steps_and_no_accuracy() {
+    // A ring of amplitude 1e-9 at 1 kHz about Q = 1, for 1,000 periods: the velocity's
+    // error estimate sits at the rounding noise of the cancelling forces (ω²·ε·Q ≈ 9e-9
+    // per evaluation), so without the hint the steps shrink until h times that noise is
+    // below atol and the cost goes as 1/atol. With the hint the estimate is never asked to
+    // resolve its own noise: a hundred times smaller atol costs about the same, and the
+    // run is as accurate as the exact solution can be told apart from rounding.
+    let (omega, offset, amplitude, end) = (2.0 * PI * 1000.0, 1.0, 1e-9, 1.0);
+    let run = |hint: bool, atol: f64| {
+        let sys = OffsetOscillator {
+            omega,
+            offset,
+            hint,
+        };
+        let settings = NystromSettings::adaptive(NystromMethod::Dprkn12, 1e-12, atol);
+        let sol = solve_second_order(
+            &sys,
+            [offset + amplitude],
+            [0.0],
+            end,
+            grid_to(end),
+            &settings,
+        )
+        .unwrap();
+        assert_eq!(sol.termination, Termination::Completed);
+        let (s, c) = (omega * end).sin_cos();
+        let last = &sol.last;
+        let error = ((last.position[0] - (offset + amplitude * c)).abs())
+            .max((last.velocity[0] + amplitude * omega * s).abs() / omega);
+        (sol.stats.rhs_evaluations, error)
+    };
+    let (plain_12, plain_error_12) = run(false, 1e-12);
+    let (plain_14, plain_error_14) = run(false, 1e-14);
+    let (hint_12, hint_error_12) = run(true, 1e-12);
+    let (hint_14, hint_error_14) = run(true, 1e-14);
+    println!(
+        "plain: {plain_12} evaluations at atol 1e-12 (error {plain_error_12:.1e}), {plain_14} at 1e-14 ({plain_error_14:.1e}); \
+         with the rounding floor: {hint_12} ({hint_error_12:.1e}), {hint_14} ({hint_error_14:.1e})"
+    );
+    // Without the floor, 1/atol: a hundredfold atol costs tens of times the steps.
+    assert!(plain_14 > 20 * plain_12, "{plain_14} against {plain_12}");
+    // With it, no more than a fifth more, and fewer than without it at either atol.
+    assert!(5 * hint_14 <= 6 * hint_12, "{hint_14} against {hint_12}");
+    assert!(hint_12 <= plain_12 && hint_14 < plain_14);
+    // And as accurate as rounding lets any run be: within 500 ulp of Q of the exact
+    // solution, 1e-4 of the ring's amplitude (measured: 53 and 130 ulp; the plain runs
+    // 19 and 77 ulp, the second one at 88 times the evaluations).
+    let ulp = f64::EPSILON * offset;
+    for e in [hint_error_12, hint_error_14, plain_error_12, plain_error_14] {
+        assert!(e < 500.0 * ulp, "{:.0} ulp", e / ulp);
+    }
+}

@@ -745,10 +745,10 @@ fn auto_runs_dprkn12_where_it_applies_and_dop853_elsewhere_bit_for_bit() {
 
 #[test]
 fn an_absolute_tolerance_means_in_xi_what_it_means_in_lambda() {
-    // A small ring (L0 = 5 mm, λp = 2, 1 kV at 0.2 Hz: As ≈ 7e-6) is atol-bound: its
-    // velocity error estimate sits at the noise of the acceleration, and the cost goes
-    // as 1/atol. ξ̇ = −½m·λ̇ with ½m(λ₀) = ½√(λp⁶ + 2A) ≈ 4 here, so ξ's own atol would
-    // be four times tighter than λ's and cost about four times the steps (measured:
+    // A small ring (L0 = 5 mm, λp = 2, 1 kV at 0.2 Hz: As ≈ 7e-6) was atol-bound before
+    // the rounding floor: its velocity error estimate sits at the noise of the
+    // acceleration, and the cost went as 1/atol. ξ̇ = −½m·λ̇ with ½m(λ₀) = ½√(λp⁶ + 2A)
+    // ≈ 4 here, so ξ's own atol would be four times tighter than λ's (measured then:
     // 21.7 M evaluations against DOP853's 4.1 M over 15 s); carried over, it costs
     // about DOP853's, and the indicators stay within the rule of DOP853 at rtol 1e-12.
     let base = case(|c| {
@@ -797,5 +797,72 @@ fn an_absolute_tolerance_means_in_xi_what_it_means_in_lambda() {
         rkn.stats.rhs_evaluations,
         dop.stats.rhs_evaluations,
         (got.steady_amplitude - reference.steady_amplitude).abs() / reference.steady_amplitude
+    );
+}
+
+#[test]
+fn the_rounding_floor_is_the_films_stiffness_and_makes_a_tiny_atol_cost_nothing() {
+    // The floor's δf = ωₙ²·ε·ξ₀ is |f_ξ|·ε·ξ at the start: checked against the slope of
+    // the film's own ξ̈ there, by a secant over ±1e-7·ξ₀ (dead load: the start is the rest
+    // state ωₙ is computed about).
+    let base = case(|c| {
+        c.geometry = Geometry::new(0.005, 0.0002).unwrap();
+        c.prestretch = 2.0;
+        c.drive = Drive::new(Waveform::Sine, 1e3, 0.2).unwrap();
+        c.duration = 2.0;
+        c.solver.method = Method::Dprkn12;
+        c.solver.rtol = 1e-12;
+    });
+    let model = base.model().unwrap();
+    let form = NystromForm::new(&model).unwrap().tabulated();
+    let xi0 = 2.0;
+    let step = 1e-7 * xi0;
+    let slope = (form.acceleration(0.0, &[xi0 + step])[0]
+        - form.acceleration(0.0, &[xi0 - step])[0])
+        / (2.0 * step);
+    assert_relative_eq!(
+        form.acceleration_rounding(),
+        slope.abs() * f64::EPSILON * xi0,
+        max_relative = 1e-3
+    );
+    // A small ring (1 kV at 0.2 Hz on a 5 mm film: 4.4 kHz, As ≈ 2e-4) is noise-bound: at
+    // rtol 1e-12 the velocity's error estimate is rounding, and before the floor atol
+    // 1e-14 cost 87 times the evaluations of 1e-12 over 15 s, and drifted by 4e-8 in As.
+    // Now the two cost the same within a fifth and agree to 1e-9 in every indicator, and
+    // with DOP853 at rtol 1e-12 to the 0.1 % rule.
+    let with = |m: Method, atol: f64| {
+        let mut c = base.clone();
+        (c.solver.method, c.solver.atol) = (m, atol);
+        simulate(&c).unwrap()
+    };
+    let (loose, tight) = (with(Method::Dprkn12, 1e-12), with(Method::Dprkn12, 1e-14));
+    let (n12, n14) = (loose.stats.rhs_evaluations, tight.stats.rhs_evaluations);
+    assert!(5 * n14 <= 6 * n12, "{n14} against {n12}");
+    let reference = with(Method::Dop853, 1e-12);
+    let (a, b, r) = (
+        loose.indicators.unwrap(),
+        tight.indicators.unwrap(),
+        reference.indicators.unwrap(),
+    );
+    for (name, x, y, z) in [
+        (
+            "As",
+            a.steady_amplitude,
+            b.steady_amplitude,
+            r.steady_amplitude,
+        ),
+        ("λmax", a.lambda_max, b.lambda_max, r.lambda_max),
+        ("λmin", a.lambda_min, b.lambda_min, r.lambda_min),
+    ] {
+        assert!((x - y).abs() <= 1e-9 * y.abs(), "{name}: {x} against {y}");
+        assert!(
+            (x - z).abs() <= 1e-3 * z.abs(),
+            "{name}: {x} against DOP853's {z}"
+        );
+    }
+    println!(
+        "small ring over 2 s at rtol 1e-12: {n12} evaluations at atol 1e-12, {n14} at 1e-14 (DOP853 at 1e-12: {}); As {:.2e} apart",
+        reference.stats.rhs_evaluations,
+        (a.steady_amplitude - b.steady_amplitude).abs() / b.steady_amplitude
     );
 }

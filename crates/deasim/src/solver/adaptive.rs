@@ -17,7 +17,7 @@
 
 use super::{
     locate_turning_points, turning_probes, Failure, FailureKind, Marks, Observation, OdeSystem,
-    OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination,
+    OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination, ROUNDING_MARGIN,
 };
 
 /// Step-size controller of an embedded pair (see the module docs).
@@ -42,6 +42,9 @@ pub(super) trait EmbeddedPair<const N: usize>: Default {
     const FAC_MIN: f64;
     /// Largest allowed h_new/h.
     const FAC_MAX: f64;
+    /// Σ|eₛ| of the error estimate's weights: its rounding noise per unit h and δf
+    /// ([`OdeSystem::rhs_rounding`]).
+    const ERROR_WEIGHT: f64;
 
     /// Trial steps of K independent lanes (each from (t, y) with f(t, y) = `f0`),
     /// computed stage by stage across the lanes so that their evaluations overlap;
@@ -93,6 +96,9 @@ pub(super) struct Trial<const N: usize> {
     pub rtol: f64,
     /// Absolute tolerance.
     pub atol: f64,
+    /// The floor of each component's scale per unit |h|: κ·Σ|eₛ|·δfᵢ
+    /// ([`OdeSystem::rhs_rounding`]).
+    pub floor: [f64; N],
 }
 
 /// The right-hand side as the pairs see it: f on the current piece of the system,
@@ -141,7 +147,8 @@ impl<'a, S: OdeSystem<N>, const N: usize> Rhs<'a, S, N> {
     }
 }
 
-/// Scaled RMS norm of `err` against atol + rtol·max(|y|, |y1|).
+/// Scaled RMS norm of `err` against atol + rtol·max(|y|, |y1|), floored at |h|·`floor`
+/// ([`Trial::floor`]).
 #[inline(always)]
 pub(super) fn error_norm<const N: usize>(
     err: &[f64; N],
@@ -149,10 +156,12 @@ pub(super) fn error_norm<const N: usize>(
     y1: &[f64; N],
     rtol: f64,
     atol: f64,
+    h: f64,
+    floor: &[f64; N],
 ) -> f64 {
     let mut s = 0.0;
     for i in 0..N {
-        let sk = atol + rtol * y[i].abs().max(y1[i].abs());
+        let sk = (atol + rtol * y[i].abs().max(y1[i].abs())).max(h.abs() * floor[i]);
         s += (err[i] / sk) * (err[i] / sk);
     }
     (s / N as f64).sqrt()
@@ -218,6 +227,7 @@ macro_rules! trial {
             h: $lane.h_try,
             rtol: $lane.rtol,
             atol: $lane.atol,
+            floor: $lane.floor,
         }
     };
 }
@@ -231,6 +241,8 @@ pub(super) struct Lane<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> 
     end: f64,
     rtol: f64,
     atol: f64,
+    /// [`Trial::floor`].
+    floor: [f64; N],
     max_steps: u64,
     stats: SolverStats,
     rec: Recorder<N>,
@@ -284,11 +296,14 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
                 (f0, h)
             }
         };
+        let rounding = sys.rhs_rounding();
+        let floor = std::array::from_fn(|i| ROUNDING_MARGIN * P::ERROR_WEIGHT * rounding[i]);
         let mut lane = Lane {
             pair: P::default(),
             end,
             rtol,
             atol,
+            floor,
             max_steps: settings.max_steps,
             stats: SolverStats::default(),
             rec,

@@ -3,7 +3,8 @@
 //! Twelve stages give the 8th-order solution y₁ = y + h Σ bᵢkᵢ. The error estimate
 //! combines a 5th-order (err₅ = Σ eᵢkᵢ) and a 3rd-order (err₃ = Σ bᵢkᵢ − bhh₁k₁ −
 //! bhh₂k₉ − bhh₃k₁₂) embedded solution as in Hairer's code:
-//! err = |h|·‖err₅‖² / √(N (‖err₅‖² + 0.01‖err₃‖²)), norms scaled by atol + rtol·max(|y|,|y₁|).
+//! err = |h|·‖err₅‖² / √(N (‖err₅‖² + 0.01‖err₃‖²)), norms scaled by atol + rtol·max(|y|,|y₁|)
+//! (floored at κ·|h|·Σ|e₅|·δf, [`super::OdeSystem::rhs_rounding`]).
 //! The dense output uses k₁₃ = f(t + h, y₁) and three more stages (c = 0.1, 0.2, 7/9):
 //! y(t + θh) = r₀ + θ(r₁ + (1−θ)(r₂ + θ(r₃ + (1−θ)(r₄ + θ(r₅ + (1−θ)(r₆ + θ r₇)))))).
 //!
@@ -425,6 +426,15 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
     const CONTROLLER: Controller = Controller::H211b;
     const FAC_MIN: f64 = 0.333;
     const FAC_MAX: f64 = 6.0;
+    const ERROR_WEIGHT: f64 = {
+        let mut sum = 0.0;
+        let mut s = 0;
+        while s < 12 {
+            sum += if E5[s] < 0.0 { -E5[s] } else { E5[s] };
+            s += 1;
+        }
+        sum
+    };
 
     #[inline]
     fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
@@ -548,7 +558,12 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         std::array::from_fn(|c| {
             let me = &*lanes[c].0;
             let Trial {
-                y, h, rtol, atol, ..
+                y,
+                h,
+                rtol,
+                atol,
+                floor,
+                ..
             } = trials[c];
             let mut y1 = [0.0; N];
             let mut err5 = 0.0;
@@ -572,7 +587,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
                     + E5[10] * me.k[10][i]
                     + E5[11] * me.k[11][i];
                 let e3 = bk - BHH[0] * me.k[0][i] - BHH[1] * me.k[8][i] - BHH[2] * me.k[11][i];
-                let sk = atol + rtol * y[i].abs().max(y1[i].abs());
+                let sk = (atol + rtol * y[i].abs().max(y1[i].abs())).max(h.abs() * floor[i]);
                 err5 += (e5 / sk) * (e5 / sk);
                 err3 += (e3 / sk) * (e3 / sk);
             }

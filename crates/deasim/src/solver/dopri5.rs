@@ -89,6 +89,7 @@ impl<const N: usize> Dopri5<N> {
         h: f64,
         rtol: f64,
         atol: f64,
+        floor: &[f64; N],
     ) -> ([f64; N], f64) {
         self.k[0] = *f0;
         // The forcing of the six new stages first: it does not depend on the stages.
@@ -111,7 +112,7 @@ impl<const N: usize> Dopri5<N> {
             }
             err[i] = h * e;
         }
-        (y1, error_norm(&err, y, &y1, rtol, atol))
+        (y1, error_norm(&err, y, &y1, rtol, atol, h, floor))
     }
 }
 
@@ -120,6 +121,15 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
     const CONTROLLER: Controller = Controller::HairerPi { beta: 0.04 };
     const FAC_MIN: f64 = 0.2;
     const FAC_MAX: f64 = 10.0;
+    const ERROR_WEIGHT: f64 = {
+        let mut sum = 0.0;
+        let mut s = 0;
+        while s < 7 {
+            sum += if E[s] < 0.0 { -E[s] } else { E[s] };
+            s += 1;
+        }
+        sum
+    };
 
     #[inline]
     fn attempt_lanes<S: OdeSystem<N>, const K: usize>(
@@ -135,9 +145,10 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
                 h,
                 rtol,
                 atol,
+                floor,
             } = trials[c];
             let (pair, f) = &mut lanes[c];
-            pair.attempt(f, t, &y, &f0, h, rtol, atol)
+            pair.attempt(f, t, &y, &f0, h, rtol, atol, &floor)
         })
     }
 

@@ -11,7 +11,10 @@
 //!
 //! The adaptive methods accept a step when the scaled error
 //! ‖err/(atol + rtol·max(|y₀|, |y₁|))‖₂/√N ≤ 1 and interpolate the solution onto a
-//! uniform output grid. All three never step across a non-smooth point of the
+//! uniform output grid. A system that knows the rounding of its right-hand side
+//! ([`OdeSystem::rhs_rounding`]) floors each component's scale at the noise that
+//! rounding puts into the estimate (a tolerance below it cannot be checked, and
+//! chasing it only costs steps). All three never step across a non-smooth point of the
 //! right-hand side ([`OdeSystem::next_breakpoint`]): they step exactly onto it and
 //! restart the derivative there. A trial step whose stages leave the system's domain
 //! ([`OdeSystem::check`], e.g. λ ≤ 0 or NaN) is rejected and retried with a step four
@@ -95,6 +98,17 @@ pub trait OdeSystem<const N: usize> {
     /// ẋ at the state `y` whose derivative is `dy` = y′. Default: y′₀.
     fn observed_rate(&self, _y: &[f64; N], dy: &[f64; N]) -> f64 {
         dy[0]
+    }
+
+    /// δfᵢ ≥ 0: the size of the rounding error of one evaluation of each component of
+    /// f at a state that is itself rounded (a lower bound is Σⱼ|∂fᵢ/∂yⱼ|·ε·|yⱼ|). The
+    /// adaptive pairs never take a component's scale below the noise that rounding
+    /// puts into its error estimate, κ·|h|·Σ|eₛ|·δfᵢ (κ = [`ROUNDING_MARGIN`], eₛ the
+    /// pair's error weights): an estimate below that floor measures rounding, and
+    /// asking it to be smaller only shrinks the step (the cost then goes as 1/atol).
+    /// Default 0: the tolerances are taken as given.
+    fn rhs_rounding(&self) -> [f64; N] {
+        [0.0; N]
     }
 }
 
@@ -262,6 +276,14 @@ impl FromStr for Method {
             })
     }
 }
+
+/// κ: how many times the rounding noise an error estimate carries is the floor of its
+/// scale ([`OdeSystem::rhs_rounding`],
+/// [`nystrom::SecondOrderSystem::acceleration_rounding`]). Measured on a noise-bound
+/// run (a 4.4 kHz ring driven at 0.2 Hz, DPRKN12 at atol 1e-12): the estimates of q′ were
+/// 0.10, 0.70 and 2.0 times h·Σ|b′ᵢ − b̂′ᵢ|·δf at their median, 99th and 99.9th
+/// percentiles, so with κ = 4 fewer than one step in a thousand is rejected by noise.
+pub const ROUNDING_MARGIN: f64 = 4.0;
 
 /// Largest accepted relative tolerance.
 pub const MAX_RTOL: f64 = 1e-2;

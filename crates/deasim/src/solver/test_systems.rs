@@ -514,6 +514,7 @@ mod tests {
                 h,
                 rtol: 1e-10,
                 atol: 1e-12,
+                floor: [0.0; 2],
             }];
             let [(y1, _)] = P::attempt_lanes::<Harmonic, 1>(&mut [(&mut pair, &mut f)], &trial);
             let f1 = pair.end_derivative(&mut f, h, &y1);

@@ -23,7 +23,14 @@
 //!
 //! **Step-size control.** A step is accepted when the scaled RMS norm over the 2N
 //! components of (eq, ev), each divided by atol + rtol·max(|y₀|, |y₁|) (y = q or q′),
-//! is at most 1 — the norm of the first-order solvers. The next step is
+//! is at most 1 — the norm of the first-order solvers — with one floor: a system that
+//! knows the rounding error δf of one evaluation of its acceleration
+//! ([`SecondOrderSystem::acceleration_rounding`]) never has its components' scales
+//! taken below the noise that rounding puts into the estimates themselves,
+//! κ·h²·Σ|bᵢ − b̂ᵢ|·δf for q and κ·h·Σ|b′ᵢ − b̂′ᵢ|·δf for q′ (κ = [`super::ROUNDING_MARGIN`]).
+//! Below that floor an estimate measures rounding, not the step's truncation error,
+//! and asking it to be smaller only shrinks the step until h·δf falls below atol: the
+//! cost goes as 1/atol and the extra steps add rounding of their own. The next step is
 //! h·clamp(0.9·err^(−1/(p̂+1)), 0.2, 5) with p̂ the embedded order; after a rejection the
 //! step may not grow. A stage outside the system's domain
 //! ([`SecondOrderSystem::check`], or NaN) rejects the step and retries it four times
@@ -63,7 +70,10 @@
 #[rustfmt::skip]
 mod tableaux;
 
-use super::{Failure, FailureKind, Observation, OutputGrid, SolverStats, Termination, MAX_RTOL};
+use super::{
+    Failure, FailureKind, Observation, OutputGrid, SolverStats, Termination, MAX_RTOL,
+    ROUNDING_MARGIN,
+};
 use crate::error::{require_positive, Error, Result};
 use std::fmt;
 use std::str::FromStr;
@@ -130,6 +140,17 @@ pub trait SecondOrderSystem<const N: usize> {
     /// [`FailureKind::StepUnderflow`]; a model may call it a collapse).
     fn underflow_reason(&self, _q: &[f64; N]) -> FailureKind {
         FailureKind::StepUnderflow
+    }
+
+    /// δf: the size of the rounding error of one evaluation of the acceleration of a
+    /// controlled component at a position that is itself rounded, ≥ 0. A lower bound
+    /// is |∂f/∂q|·ε·|q| (the stage's position is known to ε·|q|); for an oscillator of
+    /// angular frequency ω about a position of size |q| that is ω²·ε·|q|, which the
+    /// cancellation of large forces near an equilibrium makes the actual rounding.
+    /// The error control then never asks an estimate to resolve less than the noise
+    /// it carries (module docs). Default 0: the tolerances are taken as given.
+    fn acceleration_rounding(&self) -> f64 {
+        0.0
     }
 }
 
@@ -486,6 +507,7 @@ fn solve<S: SecondOrderSystem<N>, const N: usize>(
         settings,
         marks,
         probes,
+        rounding: ROUNDING_MARGIN * system.acceleration_rounding(),
     };
     Ok(match settings.method {
         NystromMethod::Dprkn6 => run.integrate(
@@ -695,6 +717,8 @@ struct Run<'a, Sys, const N: usize> {
     marks: Option<&'a [f64]>,
     /// Sorted probe times.
     probes: &'a [f64],
+    /// κ·δf ([`SecondOrderSystem::acceleration_rounding`]), once per run.
+    rounding: f64,
 }
 
 /// Outputs collected so far.
@@ -809,10 +833,20 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             f64::NAN
         } else {
             let (rtol, atol) = (self.settings.rtol, self.settings.atol);
+            // The floors of the scales: the noise rounding puts into eq and ev.
+            let rounding = self.rounding;
+            let (floor_q, floor_v) = if rounding > 0.0 {
+                let (se, sep) = (0..S).fold((0.0, 0.0), |(se, sep), i| {
+                    (se + tab.e[i].abs(), sep + tab.ep[i].abs())
+                });
+                (hh * se * rounding, h * sep * rounding)
+            } else {
+                (0.0, 0.0)
+            };
             let mut sum = 0.0;
             for d in 0..Sys::CONTROLLED {
-                let sq = atol + rtol * q[d].abs().max(q1[d].abs());
-                let sv = atol + rtol * v[d].abs().max(v1[d].abs());
+                let sq = (atol + rtol * q[d].abs().max(q1[d].abs())).max(floor_q);
+                let sv = (atol + rtol * v[d].abs().max(v1[d].abs())).max(floor_v);
                 sum += (eq[d] / sq).powi(2) + (ev[d] / sv).powi(2);
             }
             (sum / (2 * Sys::CONTROLLED) as f64).sqrt()
