@@ -52,6 +52,14 @@
 //! λ as [`crate::solver::solve_marked`] does, and is what `solver = dprkn12`
 //! ([`crate::solver::Method::Dprkn12`]) runs for a case.
 //!
+//! # The rounding floor
+//! Near an equilibrium the two terms of ξ̈ (and the dead load in F₁) cancel, each of
+//! order ωₙ²ξ, so an evaluation carries rounding noise δf = ωₙ²·ε·ξ* (ξ* the smaller of
+//! ξ₀ and the rest state's ξ; [`NystromForm::acceleration_rounding`]); the Nyström
+//! driver floors the scales of its error estimates at κ·h²·Σ|bᵢ − b̂ᵢ|·δf and
+//! κ·h·Σ|b′ᵢ − b̂′ᵢ|·δf, so that a small ring's steps are set by its truncation error,
+//! not by the noise ([`crate::solver::nystrom`], step-size control).
+//!
 //! # The separation, carried along
 //! A separation δξ of the variational equation is special too:
 //!
@@ -601,7 +609,7 @@ impl SecondOrderSystem<1> for NystromForm {
         self.model.drive().next_breakpoint(t)
     }
 
-    /// ωₙ²·ε·ξ₀ ([`NystromForm::acceleration_rounding`]).
+    /// ωₙ²·ε·ξ* ([`NystromForm::acceleration_rounding`]).
     fn acceleration_rounding(&self) -> f64 {
         NystromForm::acceleration_rounding(self)
     }
