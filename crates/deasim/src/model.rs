@@ -596,8 +596,8 @@ impl OdeSystem<2> for DeaModel {
 
     /// [0, ωₙ²·ε·λ*]: the rounding of λ̈ at a stretch rounded to ε·λ, ωₙ = 2πfₙ
     /// ([`DeaModel::natural_frequency_hz`], the stiffness |∂λ̈/∂λ| about the rest
-    /// state) and λ* the smaller of the start and the rest state (the run moves
-    /// between them; the smaller gives the smaller floor). Near an equilibrium the
+    /// state) and λ* the smaller of the start and the rest state (a run starts at one
+    /// and swings about the other; the smaller gives the smaller floor). Near an equilibrium the
     /// elastic force, the load and the Maxwell stress cancel, and their rounding is
     /// of this size. 0 (no floor) when the rest state has no positive stiffness.
     fn rhs_rounding(&self) -> [f64; 2] {

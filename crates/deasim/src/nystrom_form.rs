@@ -222,9 +222,9 @@ impl NystromForm {
     /// linearised natural frequency about the rest state
     /// ([`DeaModel::natural_frequency_hz`]; the same in ξ as in λ: an equilibrium's
     /// frequency does not depend on the coordinate) and ξ* the smaller of the start
-    /// ξ₀ = λₚ and the rest state (the run moves between them; the smaller gives the
-    /// smaller floor). It is the lower bound |f_ξ|·ε·|ξ| of a stage whose position is
-    /// rounded; near an equilibrium the elastic force, the dead load and the Maxwell
+    /// ξ₀ = λₚ and the rest state (a run starts at one and swings about the other; the
+    /// smaller gives the smaller floor). At the rest state it is the lower bound
+    /// |f_ξ|·ε·|ξ| of a stage whose position is rounded; near an equilibrium the elastic force, the dead load and the Maxwell
     /// stress, each of order ωₙ²ξ, cancel, and their rounding is of that size too
     /// (measured on a 4.4 kHz ring at rest: the velocity's error estimates sat at
     /// 0.1–2 times the noise this predicts). 0 when the rest state has no positive

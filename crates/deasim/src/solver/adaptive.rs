@@ -147,6 +147,18 @@ impl<'a, S: OdeSystem<N>, const N: usize> Rhs<'a, S, N> {
     }
 }
 
+/// Σ|wₛ|: the rounding noise a combination Σ wₛkₛ of stages carries per unit noise in
+/// each stage ([`EmbeddedPair::ERROR_WEIGHT`]).
+pub(crate) const fn abs_sum<const S: usize>(weights: &[f64; S]) -> f64 {
+    let mut sum = 0.0;
+    let mut s = 0;
+    while s < S {
+        sum += weights[s].abs();
+        s += 1;
+    }
+    sum
+}
+
 /// Scaled RMS norm of `err` against atol + rtol·max(|y|, |y1|), floored at |h|·`floor`
 /// ([`Trial::floor`]).
 #[inline(always)]

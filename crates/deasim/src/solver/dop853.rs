@@ -13,7 +13,7 @@
 
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
-use super::adaptive::{Controller, EmbeddedPair, Rhs, Trial};
+use super::adaptive::{abs_sum, Controller, EmbeddedPair, Rhs, Trial};
 use super::OdeSystem;
 
 /// Stage matrix a[i][j], stages 1..=16 as rows 0..16 (row 12 is the FSAL stage
@@ -426,15 +426,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
     const CONTROLLER: Controller = Controller::H211b;
     const FAC_MIN: f64 = 0.333;
     const FAC_MAX: f64 = 6.0;
-    const ERROR_WEIGHT: f64 = {
-        let mut sum = 0.0;
-        let mut s = 0;
-        while s < 12 {
-            sum += if E5[s] < 0.0 { -E5[s] } else { E5[s] };
-            s += 1;
-        }
-        sum
-    };
+    const ERROR_WEIGHT: f64 = abs_sum(&E5);
 
     #[inline]
     fn attempt_lanes<S: OdeSystem<N>, const K: usize>(

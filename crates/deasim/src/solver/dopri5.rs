@@ -5,7 +5,7 @@
 //! err = h Σ eᵢkᵢ. The dense output is
 //! y(t + θh) = r₁ + θ(r₂ + (1−θ)(r₃ + θ(r₄ + (1−θ) r₅))).
 
-use super::adaptive::{error_norm, Controller, EmbeddedPair, Rhs, Trial};
+use super::adaptive::{abs_sum, error_norm, Controller, EmbeddedPair, Rhs, Trial};
 use super::combine;
 use super::OdeSystem;
 
@@ -121,15 +121,7 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5<N> {
     const CONTROLLER: Controller = Controller::HairerPi { beta: 0.04 };
     const FAC_MIN: f64 = 0.2;
     const FAC_MAX: f64 = 10.0;
-    const ERROR_WEIGHT: f64 = {
-        let mut sum = 0.0;
-        let mut s = 0;
-        while s < 7 {
-            sum += if E[s] < 0.0 { -E[s] } else { E[s] };
-            s += 1;
-        }
-        sum
-    };
+    const ERROR_WEIGHT: f64 = abs_sum(&E);
 
     #[inline]
     fn attempt_lanes<S: OdeSystem<N>, const K: usize>(

@@ -282,7 +282,9 @@ impl FromStr for Method {
 /// [`nystrom::SecondOrderSystem::acceleration_rounding`]). Measured on a noise-bound
 /// run (a 4.4 kHz ring driven at 0.2 Hz, DPRKN12 at atol 1e-12): the estimates of q′ were
 /// 0.10, 0.70 and 2.0 times h·Σ|b′ᵢ − b̂′ᵢ|·δf at their median, 99th and 99.9th
-/// percentiles, so with κ = 4 fewer than one step in a thousand is rejected by noise.
+/// percentiles, so with κ = 4 fewer than one step in a thousand is rejected by noise
+/// (the other rejections are the truncation error's). DOPRI5 and DOP853 take the same
+/// margin over their own Σ|eₛ|.
 pub const ROUNDING_MARGIN: f64 = 4.0;
 
 /// Largest accepted relative tolerance.

@@ -70,6 +70,7 @@
 #[rustfmt::skip]
 mod tableaux;
 
+use super::adaptive::abs_sum;
 use super::{
     Failure, FailureKind, Observation, OutputGrid, SolverStats, Termination, MAX_RTOL,
     ROUNDING_MARGIN,
@@ -142,8 +143,9 @@ pub trait SecondOrderSystem<const N: usize> {
         FailureKind::StepUnderflow
     }
 
-    /// δf: the size of the rounding error of one evaluation of the acceleration of a
-    /// controlled component at a position that is itself rounded, ≥ 0. A lower bound
+    /// δf: the size of the rounding error of one evaluation of the acceleration at a
+    /// position that is itself rounded, ≥ 0; one value for every controlled component
+    /// (unlike the per-component [`crate::solver::OdeSystem::rhs_rounding`]). A lower bound
     /// is |∂f/∂q|·ε·|q| (the stage's position is known to ε·|q|); for an oscillator of
     /// angular frequency ω about a position of size |q| that is ω²·ε·|q|, which the
     /// cancellation of large forces near an equilibrium makes the actual rounding.
@@ -836,9 +838,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             // The floors of the scales: the noise rounding puts into eq and ev.
             let rounding = self.rounding;
             let (floor_q, floor_v) = if rounding > 0.0 {
-                let (se, sep) = (0..S).fold((0.0, 0.0), |(se, sep), i| {
-                    (se + tab.e[i].abs(), sep + tab.ep[i].abs())
-                });
+                let (se, sep) = (abs_sum(&tab.e), abs_sum(&tab.ep));
                 (hh * se * rounding, h * sep * rounding)
             } else {
                 (0.0, 0.0)
