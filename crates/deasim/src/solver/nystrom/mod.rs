@@ -710,6 +710,14 @@ impl<const N: usize, const S: usize> Step<N, S> {
     }
 }
 
+/// Σ|bᵢ − b̂ᵢ| and Σ|b′ᵢ − b̂′ᵢ| of a tableau: the rounding noise its error estimates
+/// carry per unit h²·δf and h·δf (summed once per run, not per step).
+#[derive(Clone, Copy)]
+struct ErrorWeights {
+    se: f64,
+    sep: f64,
+}
+
 struct Run<'a, Sys, const N: usize> {
     sys: &'a Sys,
     end: f64,
@@ -783,6 +791,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         v: &[f64; N],
         k: &mut [[f64; N]; S],
         evals: &mut u64,
+        weights: ErrorWeights,
     ) -> std::result::Result<([f64; N], [f64; N], f64), FailureKind> {
         let hh = h * h;
         // The sums run over the stages in order for every component alike (the
@@ -838,7 +847,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             // The floors of the scales: the noise rounding puts into eq and ev.
             let rounding = self.rounding;
             let (floor_q, floor_v) = if rounding > 0.0 {
-                let (se, sep) = (abs_sum(&tab.e), abs_sum(&tab.ep));
+                let ErrorWeights { se, sep } = weights;
                 (hh * se * rounding, h * sep * rounding)
             } else {
                 (0.0, 0.0)
@@ -913,6 +922,10 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
     ) -> SecondOrderSolution<N> {
         let end = self.end;
         let slack = 1e-9 * self.grid.step;
+        let weights = ErrorWeights {
+            se: abs_sum(&tab.e),
+            sep: abs_sum(&tab.ep),
+        };
         let mut out = Outputs {
             next: 0,
             times: Vec::with_capacity(self.grid.len),
@@ -1064,10 +1077,11 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     continue;
                 }};
             }
-            let (q1, v1, err) = match self.attempt(tab, t, h_try, &q, &v, &mut k, &mut evals) {
-                Ok(r) => r,
-                Err(kind) => outside!(kind),
-            };
+            let (q1, v1, err) =
+                match self.attempt(tab, t, h_try, &q, &v, &mut k, &mut evals, weights) {
+                    Ok(r) => r,
+                    Err(kind) => outside!(kind),
+                };
             if fixed.is_none() && (err > 1.0 || err.is_nan()) {
                 stats.rejected_steps += 1;
                 rejected_last = true;
@@ -1147,8 +1161,16 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     let (qk, vk) = if restep {
                         let mut ks = [[0.0; N]; S];
                         ks[0] = step.a0;
-                        match self.attempt(tab, t, tk - t, &step.q0, &step.v0, &mut ks, &mut evals)
-                        {
+                        match self.attempt(
+                            tab,
+                            t,
+                            tk - t,
+                            &step.q0,
+                            &step.v0,
+                            &mut ks,
+                            &mut evals,
+                            weights,
+                        ) {
                             Ok((qk, vk, _)) => (qk, vk),
                             Err(_) => interpolated(),
                         }
@@ -1166,7 +1188,16 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 } else {
                     let mut ks = [[0.0; N]; S];
                     ks[0] = step.a0;
-                    match self.attempt(tab, t, tp - t, &q, &v, &mut ks, &mut probe_evaluations) {
+                    match self.attempt(
+                        tab,
+                        t,
+                        tp - t,
+                        &q,
+                        &v,
+                        &mut ks,
+                        &mut probe_evaluations,
+                        weights,
+                    ) {
                         Ok((qp, vp, _)) => (qp, vp),
                         Err(_) => step.dense(((tp - t) / h_try).clamp(0.0, 1.0), &k, ext),
                     }
