@@ -26,7 +26,7 @@
 //! base.set("duration", &RawValue::Text("0.3s".into()), None)?;
 //! let voltage = Axis::new("voltage", 1e3, 2e3, 2, Spacing::Linear)?;
 //! let cases = grid_cases(&base, &[voltage])?;
-//! let regimes = analyse_cases(&cases, &|| {});
+//! let regimes = analyse_cases(&cases, &|| {})?;
 //! assert_eq!(regimes.len(), 2);
 //! assert!(regimes.iter().all(|r| r.is_ok()));
 //! # Ok::<(), deasim::Error>(())
@@ -315,18 +315,86 @@ fn at_point(e: Error, axes: &[Axis], index: &[usize]) -> Error {
 /// The regime of every case, analysed on the current rayon pool; `done` is called
 /// (from a worker thread) as each case ends. The results are in the order of
 /// `cases`, each that of [`crate::simulate::analyse_regime`] on its case (so bit for
-/// bit the same for any number of threads).
-pub fn analyse_cases(cases: &[Case], done: &(dyn Fn() + Sync)) -> Vec<Result<RegimeAnalysis>> {
+/// bit the same for any number of threads). A stop request
+/// ([`crate::interrupt`]) ends the whole analysis with [`Error::Interrupted`]: no
+/// point is left to stand for a regime it was not given the time to show.
+pub fn analyse_cases(
+    cases: &[Case],
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<Result<RegimeAnalysis>>> {
     use rayon::prelude::*;
-    cases
+    let results: Vec<Result<RegimeAnalysis>> = cases
         .par_iter()
         .with_max_len(1)
         .map(|c| {
+            if crate::interrupt::requested() {
+                return Err(Error::Interrupted);
+            }
             let r = crate::simulate::analyse_regime(c);
             done();
             r
         })
-        .collect()
+        .collect();
+    if results.iter().any(|r| matches!(r, Err(Error::Interrupted))) {
+        return Err(Error::Interrupted);
+    }
+    Ok(results)
+}
+
+/// Most points [`check_work`] estimates one by one; the others are represented by
+/// these, evenly spaced (first and last included).
+pub const SAMPLED_POINTS: usize = 64;
+
+/// The work of a bifurcation's or regime map's points, at most: the bound T·f*·k of
+/// [`crate::work::bound`] on at most [`SAMPLED_POINTS`] of them, evenly spaced,
+/// scaled to all; each sampled point is checked by [`crate::simulate::check_work`]
+/// (one that would exhaust its step budget is refused, named by its index).
+pub fn check_work(cases: &[Case]) -> Result<crate::work::WorkEstimate> {
+    let n = cases.len();
+    let picks: Vec<usize> = if n <= SAMPLED_POINTS {
+        (0..n).collect()
+    } else {
+        let mut v: Vec<usize> = (0..SAMPLED_POINTS)
+            .map(|k| k * (n - 1) / (SAMPLED_POINTS - 1))
+            .collect();
+        v.dedup();
+        v
+    };
+    let mut total = crate::work::WorkEstimate {
+        steps: 0.0,
+        ring_hz: 0.0,
+        measured: false,
+        seconds_per_step: crate::work::SECONDS_PER_STEP,
+    };
+    let mut seconds = 0.0;
+    for &i in &picks {
+        let c = &cases[i];
+        crate::simulate::check_work(c).map_err(|e| match e {
+            Error::InvalidValue { expected, .. } => {
+                Error::invalid("point", &format!("{} of {n}", i + 1), &expected)
+            }
+            e => e,
+        })?;
+        let w = match crate::work::bound(c)? {
+            Ok(w) => w,
+            Err(ring_hz) => crate::work::WorkEstimate {
+                steps: c.duration * ring_hz * crate::work::STEPS_PER_RING,
+                ring_hz,
+                measured: false,
+                seconds_per_step: crate::work::SECONDS_PER_STEP,
+            },
+        };
+        total.steps += w.steps;
+        total.ring_hz = total.ring_hz.max(w.ring_hz);
+        total.measured |= w.measured;
+        seconds += w.seconds();
+    }
+    let scale = n as f64 / picks.len().max(1) as f64;
+    total.steps *= scale;
+    if total.steps > 0.0 {
+        total.seconds_per_step = seconds * scale / total.steps;
+    }
+    Ok(total)
 }
 
 /// The threads [`analyse_cases`] runs on (those of the current rayon pool).

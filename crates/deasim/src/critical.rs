@@ -95,9 +95,9 @@ pub fn critical_amplitude(
     }
     if !(1e-12..=0.5).contains(&rel_tol) {
         return Err(Error::out_of_range(
-            "rel_tol",
+            "amplitude_tolerance",
             rel_tol,
-            "must be in [1e-12, 0.5]",
+            "the bracket's relative width must be in [1e-12, 0.5] (1e-4 by default)",
         ));
     }
     let amplitudes: Vec<f64> = (1..=scan_points)

@@ -79,6 +79,10 @@ pub enum Error {
         /// Why it stopped.
         detail: String,
     },
+    /// The computation was stopped from outside ([`crate::interrupt::request`]:
+    /// Ctrl-C, SIGTERM, `KeyboardInterrupt`) before it finished: there is no result.
+    #[error("interrupted before the computation finished")]
+    Interrupted,
 }
 
 impl Error {

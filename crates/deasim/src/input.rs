@@ -95,6 +95,47 @@ pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> String {
     }
 }
 
+/// Parses a TOML text into a table, refusing two keys of one table that differ only
+/// in case or in `-` against `_` (`voltage` and `Voltage`, `output_step` and
+/// `output-step`): deasim reads both as one key, so one of them would be silently
+/// dropped. The error is "line L, column C: message", naming both keys and lines.
+pub(crate) fn parse_toml(text: &str) -> std::result::Result<toml::Table, String> {
+    let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+    if let Ok(doc) = toml::de::DeTable::parse(text) {
+        same_key_twice(text, doc.get_ref())?;
+    }
+    Ok(table)
+}
+
+/// [`parse_toml`]'s check of one table and every table under it.
+fn same_key_twice(text: &str, table: &toml::de::DeTable<'_>) -> std::result::Result<(), String> {
+    use toml::de::DeValue;
+    fn within(text: &str, value: &DeValue<'_>) -> std::result::Result<(), String> {
+        match value {
+            DeValue::Table(t) => same_key_twice(text, t),
+            DeValue::Array(items) => items.iter().try_for_each(|v| within(text, v.get_ref())),
+            _ => Ok(()),
+        }
+    }
+    let keys: Vec<_> = table.keys().collect();
+    let spelt = |k: &str| k.to_lowercase().replace('-', "_");
+    for (i, k) in keys.iter().enumerate() {
+        if let Some(first) = keys[..i]
+            .iter()
+            .find(|f| spelt(f.get_ref()) == spelt(k.get_ref()))
+        {
+            return Err(format!(
+                "{}: '{}' is the key '{}' of {} spelt another way (deasim reads keys without regard to case or - and _); keep one of them",
+                position(text, k.span().start),
+                k.get_ref(),
+                first.get_ref(),
+                position(text, first.span().start),
+            ));
+        }
+    }
+    table.values().try_for_each(|v| within(text, v.get_ref()))
+}
+
 /// "line L, column C: " of the first appearance of `key` as a key of `text` (in
 /// document order, in any table), from the spans of toml's own parse; empty when
 /// the text does not parse or has no such key.

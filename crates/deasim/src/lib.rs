@@ -33,7 +33,8 @@
 //!
 //! ## Modules
 //! In layers, each using only those before it (tested by `tests/architecture.rs`):
-//! - [`error`] (typed errors); [`units`] (unit strings), [`input`] (bounded reading
+//! - [`error`] (typed errors); [`interrupt`] (the process-wide stop request that
+//!   every solver loop reads); [`units`] (unit strings), [`input`] (bounded reading
 //!   of input files, "did you mean", TOML positions), [`interpolant`] (piecewise
 //!   Chebyshev interpolants on a stretch's floating-point bits), [`drive`] (waveforms),
 //!   [`solver`] (RK4, DOPRI5, DOP853, turning points), [`spectrum`], [`ranking`]
@@ -57,7 +58,8 @@
 //! - [`case`] (a run's input, its key table, builder and limits); [`sensitivity`]
 //!   (Sobol' indices by Saltelli sampling, Morris elementary effects);
 //! - [`dynamics`] (one trait over the three dynamic models, one dispatcher);
-//! - [`simulate`] (one run), [`critical`] (the critical amplitude of a drive, by
+//! - [`simulate`] (one run) and [`work`] (its cost, estimated before it starts;
+//!   a run that would exhaust its step budget is refused), [`critical`] (the critical amplitude of a drive, by
 //!   bisection), [`response`] (frequency sweeps), [`bifurcation`]
 //!   (the regime over one or two keys: bifurcation diagrams, regime maps);
 //! - [`study`] (parameter studies); [`optimize`] (a multi-objective design problem
@@ -84,6 +86,7 @@ pub mod fitting;
 pub mod indicators;
 pub mod input;
 pub mod interpolant;
+pub mod interrupt;
 pub mod lyapunov;
 pub mod material;
 pub mod model;
@@ -102,5 +105,6 @@ pub mod statics;
 pub mod study;
 pub mod units;
 pub mod viscoelastic;
+pub mod work;
 
 pub use error::{Error, Result};

@@ -479,6 +479,47 @@ impl DeaModel {
             .map(|p| p.field * self.geometry.half_thickness)
     }
 
+    /// The fastest ring this design's drive can make: the frequency of small
+    /// oscillations ([`DeaModel::local_frequency_hz`]) at the thinnest state a step
+    /// of the drive's peak voltage `volts` reaches from the initial state (the energy
+    /// method, [`crate::envelope::step_excursion`]; a periodic drive below resonance
+    /// reaches less far), and never less than about the rest state, Hz. A film that
+    /// pulls in collapses instead; its ring about the rest state is returned. An
+    /// adaptive solver takes a number of steps per period of this ring, so it sets a
+    /// run's cost ([`crate::case::Case::work_estimate`]).
+    pub fn stiffest_frequency_hz(&self, volts: f64) -> f64 {
+        let rest = self.natural_frequency_hz();
+        let start = self.initial_state()[0];
+        let field = volts.abs() / self.geometry.half_thickness;
+        let thinnest = crate::envelope::step_excursion(
+            &self.law,
+            self.dielectric,
+            self.q,
+            start,
+            field,
+            self.dynamic_pull_in(),
+        )
+        .map_or_else(
+            // No turning point: past dynamic pull-in the film collapses through the
+            // pull-in stretch; without one it is squeezed below the scan's floor,
+            // 1e-3 of its start, ringing faster still.
+            || match self.dynamic_pull_in() {
+                Some(p) if field > p.field => p.lambda,
+                _ => start * 1e-3,
+            },
+            |x| x.thinnest.min(start),
+        );
+        let at = |l: f64| {
+            let f = self.local_frequency_hz(l);
+            if f.is_finite() {
+                f
+            } else {
+                0.0
+            }
+        };
+        rest.max(at(thinnest)).max(at(start))
+    }
+
     /// The static curve of this design (its preload, from its rest state down to 1e-3
     /// of it), see [`crate::statics::static_curve`].
     pub fn static_curve(&self, points: usize) -> crate::statics::StaticCurve {

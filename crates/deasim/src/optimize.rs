@@ -429,6 +429,11 @@ pub struct Scored {
     pub evaluation: Evaluation,
 }
 
+/// Largest accepted `population` of an optimisation.
+pub const MAX_POPULATION: usize = 10_000;
+/// Largest accepted `generations` of an optimisation.
+pub const MAX_GENERATIONS: usize = 100_000;
+
 /// A design problem (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
@@ -450,6 +455,22 @@ pub struct Problem {
 }
 
 impl Problem {
+    /// The number of evaluations, population × generations, refused when it is more
+    /// than `max_cases` (checked before any allocation; `--max-cases` raises it).
+    pub fn check_size(&self, max_cases: usize) -> Result<usize> {
+        let n = self.population.checked_mul(self.generations);
+        match n {
+            Some(n) if n <= max_cases => Ok(n),
+            _ => Err(Error::invalid(
+                "[optimize] population × generations",
+                &format!("{} × {}", self.population, self.generations),
+                &format!(
+                    "an optimisation runs at most {max_cases} evaluations (--max-cases raises the limit): lower population or generations"
+                ),
+            )),
+        }
+    }
+
     /// Parses an optimisation file (see the module documentation). Every value is
     /// checked before anything runs: names, syntax, the settings, each range end and
     /// list value on the baseline.
@@ -459,8 +480,7 @@ impl Problem {
             message,
         };
         let at = |key: &str| crate::input::locate(text, key);
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| err(crate::input::toml_error(text, &e)))?;
+        let table: toml::Table = crate::input::parse_toml(text).map_err(err)?;
         for key in table.keys() {
             if !TOP.contains(&key.as_str()) {
                 let hint = suggest(key, &TOP)
@@ -577,6 +597,20 @@ impl Problem {
         if generations == 0 {
             return Err(err(format!(
                 "{}[optimize] generations = 0: must be at least 1 (generation 0 is the initial sample)",
+                at("generations")
+            )));
+        }
+        // Checked here, before anything is allocated for the run: a population of 10⁹
+        // would ask for a terabyte.
+        if population > MAX_POPULATION {
+            return Err(err(format!(
+                "{}[optimize] population = {population}: at most {MAX_POPULATION} (each generation of NSGA-II sorts its population; give more generations instead)",
+                at("population")
+            )));
+        }
+        if generations > MAX_GENERATIONS {
+            return Err(err(format!(
+                "{}[optimize] generations = {generations}: at most {MAX_GENERATIONS}",
                 at("generations")
             )));
         }

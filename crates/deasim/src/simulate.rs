@@ -105,6 +105,7 @@ impl RunStatus {
                     FailureKind::Unstable => {
                         "the fixed-step solver went numerically unstable (its step does not resolve the film's ring; this is not a pull-in)"
                     }
+                    FailureKind::Interrupted => "the run was interrupted",
                 };
                 Some(format!(
                     "{what} after t = {time:.6e} s (last state λ = {lambda:.6e}, dλ/dt = {dlambda_dt:.6e} /s); outputs end there"
@@ -252,7 +253,60 @@ fn run_warnings(
 /// ```
 pub fn simulate(case: &Case) -> Result<Simulation> {
     case.validate()?;
+    check_work(case)?;
+    simulate_unchecked(case)
+}
+
+/// [`simulate`] of a valid case without the work check (the probe of
+/// [`estimate_work`] itself).
+fn simulate_unchecked(case: &Case) -> Result<Simulation> {
     dynamics::dispatch(case, Simulator)
+}
+
+/// The estimated work of a valid `case` before it runs ([`crate::work`]: the bound
+/// T·f*·k, or above [`crate::work::MEASURE_ABOVE`] steps the rate of a probe run).
+/// Errors: those of the case and of its probe.
+pub fn estimate_work(case: &Case) -> Result<crate::work::WorkEstimate> {
+    let ring_hz = match crate::work::bound(case)? {
+        Ok(w) => return Ok(w),
+        Err(ring_hz) => ring_hz,
+    };
+    let probe = crate::work::probe_case(case, ring_hz);
+    probe.validate()?;
+    let started = std::time::Instant::now();
+    let sim = simulate_unchecked(&probe)?;
+    let ended = match sim.status {
+        RunStatus::Ok => None,
+        RunStatus::Failed { kind, time, .. } => Some((kind, time)),
+    };
+    Ok(crate::work::from_probe(
+        case,
+        &probe,
+        ring_hz,
+        sim.stats.accepted_steps + sim.stats.rejected_steps,
+        ended,
+        started.elapsed().as_secs_f64(),
+    ))
+}
+
+/// Refuses a case whose estimated work exceeds its step budget `max_steps`
+/// ([`crate::work::within_budget`]): such a run could only end as `too_many_steps`,
+/// after an hour or more. Cheap for every case within budget: the bound T·f*·k
+/// decides, and only a case whose bound is over the budget is measured by a probe
+/// (so the refusal is never the bound's pessimism alone). [`simulate`] and
+/// [`analyse_regime`] check this before they start; [`estimate_work`] gives the
+/// estimate to announce.
+pub fn check_work(case: &Case) -> Result<()> {
+    let over = match crate::work::bound(case)? {
+        Ok(w) => w.steps > case.solver.max_steps as f64,
+        Err(ring) => {
+            case.duration * ring * crate::work::STEPS_PER_RING > case.solver.max_steps as f64
+        }
+    };
+    if over {
+        crate::work::within_budget(case, &estimate_work(case)?)?;
+    }
+    Ok(())
 }
 
 /// [`simulate`] for the model of a case, whatever its type and state size.
@@ -304,6 +358,7 @@ impl ModelVisitor for Simulator {
 pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
     let prepare = |c: &Case| -> Result<(crate::model::DeaModel, Start<2>)> {
         c.validate()?;
+        check_work(c)?;
         let model = <crate::model::DeaModel as crate::dynamics::DynamicModel<2>>::from_case(c)?;
         let start = Start::new(&model, c)?;
         Ok((model, start))
@@ -387,6 +442,7 @@ pub fn simulate_each(
             lockstep_able(c)
                 .then(|| -> Result<_> {
                     c.validate()?;
+                    check_work(c)?;
                     let model =
                         <crate::model::DeaModel as crate::dynamics::DynamicModel<2>>::from_case(c)?;
                     let start = Start::new(&model, c)?;
@@ -399,7 +455,7 @@ pub fn simulate_each(
     rayon::broadcast(|_| {
         solver::solve_stream(
             || loop {
-                if stop.load(Ordering::SeqCst) {
+                if stop.load(Ordering::SeqCst) || crate::interrupt::requested() {
                     return None;
                 }
                 let i = *order.get(cursor.fetch_add(1, Ordering::SeqCst))?;
@@ -525,6 +581,7 @@ pub fn analyse_regime(case: &Case) -> Result<RegimeAnalysis> {
             "the regime analysis was asked for with lyapunov = off: use estimate or precise",
         ));
     }
+    check_work(case)?;
     dynamics::dispatch(case, RegimeOnly)
 }
 
@@ -599,6 +656,13 @@ fn finish(
     ring_frequency_hz: f64,
     regime: Option<RegimeAnalysis>,
 ) -> Result<Simulation> {
+    if let RunStatus::Failed {
+        kind: FailureKind::Interrupted,
+        ..
+    } = run.status
+    {
+        return Err(Error::Interrupted);
+    }
     let trajectory = run.trajectory;
     // A failure is classified by the ring about the rest state: near a genuine
     // pull-in the elastic stiffness at λ → 0 is large, but the film is collapsing.

@@ -380,8 +380,7 @@ impl Study {
             path: path.to_path_buf(),
             message,
         };
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| err(crate::input::toml_error(text, &e)))?;
+        let table: toml::Table = crate::input::parse_toml(text).map_err(err)?;
         let raw = |key: &str, v: &toml::Value| -> Result<RawValue> {
             file_value(text, key, v).map_err(err)
         };
@@ -591,8 +590,22 @@ impl Study {
         // Every value is checked on its own before anything runs, with its place in
         // the file; a bad baseline is refused now. The plan is not built here (its
         // size is checked against a limit first, by the caller).
+        if let Err(e) = study.builder(&[]) {
+            // Placed at the first baseline key that cannot be set on its own (a
+            // material file that is not there), else at the table.
+            let key = study.baseline.iter().find_map(|(k, v)| {
+                CaseBuilder::new()
+                    .set(k, v, study.base_dir.as_deref())
+                    .is_err()
+                    .then_some(k.as_str())
+            });
+            let at = match key {
+                Some(k) => crate::input::locate_value(text, &[("baseline", None)], k, &|_| false),
+                None => crate::input::locate(text, "baseline"),
+            };
+            return Err(err(format!("{at}[baseline]: {e}")));
+        }
         study.check_values(text, path)?;
-        study.baseline_case()?;
         Ok(study)
     }
 
@@ -611,9 +624,69 @@ impl Study {
                     message: format!("{}{e}", place(table, key, v)),
                 })
         };
+        // Each value also on the baseline: a value the model refuses (a thickness of
+        // 0, λp < 1, a duration of 1e308 s) is refused now, at its place, rather than
+        // run as a group of invalid cases.
+        let refuse =
+            |table: &[(&str, Option<usize>)], key: &str, v: &RawValue, e: String| Error::File {
+                path: path.to_path_buf(),
+                message: format!(
+                    "{}[vary] {key} = {}: refused on the baseline: {e}",
+                    place(table, key, v),
+                    match v {
+                        RawValue::Number(x) => crate::error::number(*x),
+                        RawValue::Text(t) => format!("\"{t}\""),
+                    }
+                ),
+            };
+        // A plan past the default size limit is refused by it before it is built
+        // (unless --max-cases raises the limit): its values are then parsed here, and
+        // checked on the baseline as its cases are planned.
+        let within_limit = self.case_count().is_some_and(|n| n <= DEFAULT_MAX_CASES);
+        let on_baseline = |table: &[(&str, Option<usize>)], key: &str, v: &RawValue| {
+            check(table, key, v)?;
+            if !within_limit {
+                return Ok(None);
+            }
+            self.builder(&[(key.to_string(), v.clone())])
+                .map(Some)
+                .map_err(|e| refuse(table, key, v, e))
+        };
+        // The work of a run that would exhaust its step budget (1 GV, a film of 1 nm)
+        // is refused too. Its check scans the film's excursion (about a millisecond),
+        // so it is made at the ends of a numeric list, where the work is largest, and
+        // at every value of a list of names.
+        let work = |table: &[(&str, Option<usize>)], key: &str, v: &RawValue, c: &Case| {
+            crate::simulate::check_work(c).map_err(|e| refuse(table, key, v, e.to_string()))
+        };
+        let vary = [("vary", None)];
         for axis in &self.axes {
+            let mut seen: std::collections::HashMap<String, &RawValue> =
+                std::collections::HashMap::new();
+            let mut cases = Vec::with_capacity(axis.values.len());
             for v in &axis.values {
-                check(&[("vary", None)], &axis.key, v)?;
+                let Some(c) = on_baseline(&vary, &axis.key, v)? else {
+                    continue;
+                };
+                // One value twice ("1kV" and "1000V") would make the same cases twice:
+                // the same resolved case (all its parameters; two material files of
+                // one name are two values).
+                if let Some(first) = seen.insert(format!("{c:?}"), v) {
+                    return Err(Error::File {
+                        path: path.to_path_buf(),
+                        message: format!(
+                            "{}[vary] {}: {} is the value {} again; give each value once",
+                            place(&vary, &axis.key, v),
+                            axis.key,
+                            describe(v),
+                            describe(first)
+                        ),
+                    });
+                }
+                cases.push(c);
+            }
+            for i in work_checked(&axis.key, &cases) {
+                work(&vary, &axis.key, &axis.values[i], &cases[i])?;
             }
         }
         for (i, case) in self.cases.iter().enumerate() {
@@ -624,8 +697,13 @@ impl Study {
         for f in self.sampling.iter().flat_map(|s| &s.factors) {
             match f {
                 Factor::Levels { key, values } => {
-                    for v in values {
-                        check(&[("vary", None)], key, v)?;
+                    let cases = values
+                        .iter()
+                        .map(|v| on_baseline(&vary, key, v))
+                        .collect::<Result<Option<Vec<_>>>>()?
+                        .unwrap_or_default();
+                    for i in work_checked(key, &cases) {
+                        work(&vary, key, &values[i], &cases[i])?;
                     }
                 }
                 // Each end on the baseline: a range that runs out of what the model
@@ -634,7 +712,10 @@ impl Study {
                 Factor::Range { key, min, max, .. } => {
                     for end in [*min, *max] {
                         let v = RawValue::Number(end);
-                        if let Err(e) = self.builder(&[(key.clone(), v)]) {
+                        let checked = self.builder(&[(key.clone(), v)]).and_then(|c| {
+                            crate::simulate::check_work(&c).map_err(|e| e.to_string())
+                        });
+                        if let Err(e) = checked {
                             return Err(Error::File {
                                 path: path.to_path_buf(),
                                 message: format!(
@@ -695,8 +776,10 @@ impl Study {
         let n = self.case_count().ok_or_else(|| {
             Error::invalid(
                 "cases",
-                &format!("more than {}", usize::MAX),
-                &format!("a study of at most {max_cases} cases (--max-cases raises the limit)"),
+                &format!("study '{}'", self.name),
+                &format!(
+                    "its plan has more cases than can be counted (the product of its [vary] lists overflows 2^64); a study runs at most {max_cases} cases (--max-cases raises the limit)"
+                ),
             )
         })?;
         if n > max_cases {
@@ -989,7 +1072,7 @@ pub fn run_until(
         .filter(|&i| cases[i].case.is_ok())
         .collect();
     for i in (0..cases.len()).filter(|&i| cases[i].case.is_err()) {
-        if !stop.load(std::sync::atomic::Ordering::SeqCst) {
+        if !stop.load(std::sync::atomic::Ordering::SeqCst) && !crate::interrupt::requested() {
             finish(i, run_case(&cases[i]));
         }
     }
@@ -1019,6 +1102,10 @@ pub fn run_until(
     order.sort_by(|&i, &j| cost[j].total_cmp(&cost[i]).then(i.cmp(&j)));
     pool.install(|| {
         crate::simulate::simulate_each(&refs, &order, stop, &|u, result| {
+            // A case cut short by a stop request is no outcome: it was not run.
+            if matches!(result, Err(Error::Interrupted)) {
+                return;
+            }
             for &i in &twins[u] {
                 finish(i, outcome(&cases[i], result.clone()));
             }
@@ -1031,6 +1118,34 @@ pub fn run_until(
         .into_iter()
         .flatten()
         .collect())
+}
+
+/// The indices of `cases` (one list's values on the baseline) whose work
+/// [`Study::check_values`] checks: the smallest and the largest value of a numeric
+/// key, every value of a key of names.
+fn work_checked(key: &str, cases: &[Case]) -> Vec<usize> {
+    let numbers: Option<Vec<f64>> = cases
+        .iter()
+        .map(|c| match c.value(key) {
+            Some(crate::case::KeyValue::Number(x)) => Some(x),
+            Some(crate::case::KeyValue::Count(n)) => Some(n as f64),
+            _ => None,
+        })
+        .collect();
+    match numbers {
+        Some(xs) if !xs.is_empty() => {
+            let by = |f: fn(f64, f64) -> bool| {
+                (0..xs.len()).fold(0, |best, i| if f(xs[i], xs[best]) { i } else { best })
+            };
+            let (lo, hi) = (by(|a, b| a < b), by(|a, b| a > b));
+            if lo == hi {
+                vec![lo]
+            } else {
+                vec![lo, hi]
+            }
+        }
+        _ => (0..cases.len()).collect(),
+    }
 }
 
 /// Whether the TOML value `d` is the value `v` as read (a string of the same text, a

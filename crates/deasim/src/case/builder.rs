@@ -230,8 +230,7 @@ impl CaseBuilder {
             path: path.to_path_buf(),
             message,
         };
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| file_err(crate::input::toml_error(text, &e)))?;
+        let table: toml::Table = crate::input::parse_toml(text).map_err(file_err)?;
         let base_dir = path.parent();
         for (key, value) in &table {
             let raw = match value {

@@ -224,18 +224,17 @@ const MATERIAL_KEYS: [&str; 18] = [
 
 pub(super) fn parse(text: &str, default_name: &str) -> Result<Material> {
     // Unknown keys first, with a suggestion and their position.
-    if let Ok(table) = toml::from_str::<toml::Table>(text) {
-        for key in table.keys() {
-            if !MATERIAL_KEYS.contains(&key.as_str()) {
-                let hint = crate::input::suggest(key, &MATERIAL_KEYS)
-                    .map(|s| format!(" (did you mean '{s}'?)"))
-                    .unwrap_or_default();
-                return Err(file_error(format!(
-                    "{}unknown key '{key}'{hint}; accepted keys: {}",
-                    crate::input::locate(text, key),
-                    MATERIAL_KEYS.join(", ")
-                )));
-            }
+    let table = crate::input::parse_toml(text).map_err(file_error)?;
+    for key in table.keys() {
+        if !MATERIAL_KEYS.contains(&key.as_str()) {
+            let hint = crate::input::suggest(key, &MATERIAL_KEYS)
+                .map(|s| format!(" (did you mean '{s}'?)"))
+                .unwrap_or_default();
+            return Err(file_error(format!(
+                "{}unknown key '{key}'{hint}; accepted keys: {}",
+                crate::input::locate(text, key),
+                MATERIAL_KEYS.join(", ")
+            )));
         }
     }
     let f: MaterialFile =

@@ -386,6 +386,10 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
             self.fail(kind);
             return false;
         }
+        if crate::interrupt::requested() {
+            self.fail(FailureKind::Interrupted);
+            return false;
+        }
         let (t, stop, end) = (self.t, self.stop, self.end);
         let mut h_try = self.h.min(end);
         let reaches_stop = t + 1.01 * h_try >= stop;

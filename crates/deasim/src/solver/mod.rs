@@ -140,6 +140,10 @@ pub enum FailureKind {
     /// fastest motion of the system (set by the caller, which knows the system's
     /// frequencies; the solver itself reports the domain edge it crossed).
     Unstable,
+    /// The run was stopped from outside ([`crate::interrupt::request`]); what it
+    /// computed is no result, and [`crate::simulate::simulate`] reports
+    /// [`crate::Error::Interrupted`] instead.
+    Interrupted,
 }
 
 impl FailureKind {
@@ -152,6 +156,7 @@ impl FailureKind {
             FailureKind::StepUnderflow => "step_underflow",
             FailureKind::TooManySteps => "too_many_steps",
             FailureKind::Unstable => "unstable",
+            FailureKind::Interrupted => "interrupted",
         }
     }
 }
@@ -368,6 +373,18 @@ impl SolverSettings {
     }
 }
 
+/// `x` > 0 rounded up to `digits` significant digits (1.00000005e-4 → 1.01e-4).
+fn round_up(x: f64, digits: i32) -> f64 {
+    let unit = 10f64.powi(x.log10().floor() as i32 - digits + 1);
+    let up = (x / unit).ceil() * unit;
+    // The product can round below x: one unit more then.
+    if up < x {
+        up + unit
+    } else {
+        up
+    }
+}
+
 /// A uniform output grid tₖ = k·step, k = 0, 1, …, len − 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutputGrid {
@@ -392,7 +409,9 @@ impl OutputGrid {
                     "gives {:.3e} output points over {} s, more than the limit {MAX_OUTPUT_POINTS:e} (about 70 bytes each in trajectory.csv): use a larger output_step (≥ {:.3e} s) or a shorter duration",
                     n + 1.0,
                     crate::error::number(end),
-                    end / (MAX_OUTPUT_POINTS - 1.0)
+                    // Rounded up (3 digits), so that the step suggested is one that
+                    // passes, never the one refused.
+                    round_up(end / (MAX_OUTPUT_POINTS - 1.0), 3)
                 ),
             ));
         }
@@ -468,7 +487,7 @@ pub fn solve_marked<S: OdeSystem<N>, const N: usize>(
     settings.validate()?;
     require_positive("duration", end)?;
     let marks = Marks::new(sorted_marks(marks, end));
-    Ok(match settings.method {
+    finished(match settings.method {
         Method::Rk4 => rk4::integrate(system, y0, end, grid, settings, marks)?,
         Method::Dopri5 => {
             adaptive::integrate::<dopri5::Dopri5<N>, S, N>(system, y0, end, grid, settings, marks)
@@ -516,7 +535,7 @@ pub fn solve_marked_pair<S: OdeSystem<N>, const N: usize>(
                 || problems.next(),
                 |k, sol| out[k] = Some(sol),
             );
-            out.map(|s| Ok(s.expect("both runs end")))
+            out.map(|s| finished(s.expect("both runs end")))
         }
         _ => [
             solve_marked(a.0, a.1, a.2, a.3, a.4, a.5),
@@ -566,8 +585,26 @@ pub(crate) fn solve_stream<'a, S: OdeSystem<N> + 'a, T, const N: usize>(
                 Err(_) => done(tag, solve_marked(sys, y0, end, grid, settings, marks)),
             }
         },
-        |tag, sol| done(tag, Ok(sol)),
+        |tag, sol| done(tag, finished(sol)),
     );
+}
+
+/// A run's solution, or [`Error::Interrupted`] when it was stopped from outside
+/// ([`crate::interrupt`]): an interrupted run is no result, so no caller can mistake
+/// it for a failure of the system.
+pub(crate) fn finished<const N: usize>(sol: Solution<N>) -> Result<Solution<N>> {
+    if sol.termination.is_interrupted() {
+        Err(Error::Interrupted)
+    } else {
+        Ok(sol)
+    }
+}
+
+impl<const N: usize> Termination<N> {
+    /// Whether the run was stopped from outside ([`FailureKind::Interrupted`]).
+    pub fn is_interrupted(&self) -> bool {
+        matches!(self, Termination::Failed(f) if f.kind == FailureKind::Interrupted)
+    }
 }
 
 /// The mark times in [0, end], sorted, without repeats.

@@ -188,6 +188,9 @@ pub(super) fn integrate<S: OdeSystem<N>, const N: usize>(
         if stats.accepted_steps >= settings.max_steps {
             fail!(FailureKind::TooManySteps, n as f64 * dt, y);
         }
+        if crate::interrupt::requested() {
+            fail!(FailureKind::Interrupted, n as f64 * dt, y);
+        }
         let ta = n as f64 * dt;
         let tb = if n + 1 == steps {
             end

@@ -511,7 +511,7 @@ fn solve<S: SecondOrderSystem<N>, const N: usize>(
         probes,
         rounding: ROUNDING_MARGIN * system.acceleration_rounding(),
     };
-    Ok(match settings.method {
+    let sol = match settings.method {
         NystromMethod::Dprkn6 => run.integrate(
             &tableaux::DPRKN6,
             Some((&tableaux::DPRKN6_DENSE_B, &tableaux::DPRKN6_DENSE_BP)),
@@ -520,7 +520,12 @@ fn solve<S: SecondOrderSystem<N>, const N: usize>(
         ),
         NystromMethod::Dprkn8 => run.integrate(&tableaux::DPRKN8, None, q0, v0),
         NystromMethod::Dprkn12 => run.integrate(&tableaux::DPRKN12, None, q0, v0),
-    })
+    };
+    // An interrupted run is no result (as for the first-order solvers).
+    if sol.termination.is_interrupted() {
+        return Err(Error::Interrupted);
+    }
+    Ok(sol)
 }
 
 /// An explicit RKN pair with s stages (generated in `tableaux.rs`).
@@ -1027,6 +1032,9 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         loop {
             if steps >= self.settings.max_steps {
                 fail!(FailureKind::TooManySteps);
+            }
+            if crate::interrupt::requested() {
+                fail!(FailureKind::Interrupted);
             }
             let (h_try, t_new, last_step) = match fixed {
                 Some((n, hf)) => {
