@@ -264,24 +264,22 @@ pub fn fit_paths(out: &std::path::Path) -> [std::path::PathBuf; 4] {
     ]
 }
 
-/// Refuses to write the files of a fit as `out` over anything but regular files, and
-/// over an earlier fit's files without `force`.
-pub fn check_fit_paths(out: &std::path::Path, force: bool) -> Result<()> {
-    for f in fit_paths(out) {
-        if let Ok(m) = std::fs::symlink_metadata(&f) {
-            let why = if !m.is_file() {
-                "exists and is not a regular file: choose another --out"
-            } else if !force {
-                "exists: use --force to replace the files of an earlier fit, or another --out"
-            } else {
-                continue;
-            };
-            return Err(Error::Input(deasim::Error::invalid(
-                "out",
-                &f.display().to_string(),
-                why,
-            )));
-        }
+/// Refuses to write the files of a fit as `out` over one of the fit's `inputs`
+/// (its data files), over anything but regular files, over an earlier fit's files
+/// without `force`, and over files deasim did not write even with `force`
+/// ([`crate::folder::check_output_file`]): the material file is deasim's when its
+/// first line is a fit's header comment, the others by their own names.
+pub fn check_fit_paths(
+    out: &std::path::Path,
+    force: bool,
+    inputs: &[&std::path::Path],
+) -> Result<()> {
+    let [material, rest @ ..] = fit_paths(out);
+    crate::folder::check_output_file(&material, "--out", force, inputs, &|first| {
+        first.starts_with('#') && first.contains(" fitted by ")
+    })?;
+    for f in rest {
+        crate::folder::check_output_file(&f, "--out", force, inputs, &|_| true)?;
     }
     Ok(())
 }

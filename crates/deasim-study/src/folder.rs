@@ -107,6 +107,54 @@ pub struct ResultDir {
     path: PathBuf,
     _lock: fs::File,
     had_files: bool,
+    /// What a run that writes nothing must leave behind: the folder as it was found.
+    found: Found,
+    finished: bool,
+}
+
+/// The state of a result folder before [`ResultDir::open`] touched it: what a refusal
+/// restores.
+#[derive(Debug, Default)]
+struct Found {
+    /// The folder did not exist (open created it).
+    created: bool,
+    /// Its lock file existed already (an interrupted run's).
+    had_lock: bool,
+    /// Its top-level names, without the lock.
+    names: Vec<String>,
+}
+
+/// The first symbolic link at any depth under `dir` (not `dir` itself), if any.
+fn find_link(dir: &Path) -> Result<Option<PathBuf>> {
+    for e in fs::read_dir(dir).map_err(io("cannot read folder", dir))? {
+        let e = e.map_err(io("cannot read folder", dir))?;
+        let t = e.file_type().map_err(io("cannot read folder", dir))?;
+        if t.is_symlink() {
+            return Ok(Some(e.path()));
+        }
+        if t.is_dir() {
+            if let Some(link) = find_link(&e.path())? {
+                return Ok(Some(link));
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// Refuses a result folder that holds a symbolic link at any depth: deasim writes
+/// into its folders, and a link planted there (`figures -> /elsewhere`) would carry
+/// those writes outside.
+fn refuse_links(dir: &Path) -> Result<()> {
+    match find_link(dir)? {
+        Some(link) => Err(out_error(
+            dir,
+            &format!(
+                "holds a symbolic link, {}: deasim never writes through a link it did not create; remove the link (or start over with --force, which removes links, not their targets)",
+                link.display()
+            ),
+        )),
+        None => Ok(()),
+    }
 }
 
 fn out_error(dir: &Path, expected: &str) -> Error {
@@ -152,7 +200,9 @@ impl ResultDir {
                 ));
             }
         }
+        let created = !dir.exists();
         fs::create_dir_all(dir).map_err(io("cannot create output folder", dir))?;
+        let had_lock = fs::symlink_metadata(dir.join(LOCK)).is_ok();
         // deasim's mark on a folder: its lock file (left in place) or a manifest. Without
         // either, no file there is known to be deasim's, whatever its name.
         let marked = dir.join(LOCK).exists() || dir.join(MANIFEST).exists();
@@ -163,6 +213,12 @@ impl ResultDir {
             path: dir.to_path_buf(),
             _lock: lock,
             had_files,
+            found: Found {
+                created,
+                had_lock,
+                names: names.clone(),
+            },
+            finished: false,
         };
         match existing {
             IfExists::Refuse if had_files => {
@@ -206,6 +262,7 @@ impl ResultDir {
                 }
             }
             IfExists::Resume if had_files => {
+                refuse_links(dir)?;
                 // Verified, and kept until the resume's own checks pass
                 // ([`ResultDir::begin_writing`]): a refused resume leaves a complete
                 // folder complete.
@@ -231,16 +288,25 @@ impl ResultDir {
                 }
             }
         }
+        let had_lock = fs::symlink_metadata(dir.join(LOCK)).is_ok();
         let lock = lock(dir)?;
+        let rd = ResultDir {
+            path: dir.to_path_buf(),
+            _lock: lock,
+            had_files: true,
+            found: Found {
+                created: false,
+                had_lock,
+                names: entries(dir)?,
+            },
+            finished: false,
+        };
+        refuse_links(dir)?;
         // The data must be intact; the drawn files are about to be redrawn. The
         // manifest stays until `finish` rewrites it: a `plot` refused on its inputs
         // (or killed while drawing) leaves a folder whose data still verify.
         verify_files(dir, None, true)?;
-        Ok(ResultDir {
-            path: dir.to_path_buf(),
-            _lock: lock,
-            had_files: true,
-        })
+        Ok(rd)
     }
 
     /// Marks the folder incomplete before its first write: removes the manifest. Opening
@@ -256,8 +322,10 @@ impl ResultDir {
         self.had_files
     }
 
-    /// Writes the manifest: the folder is complete. Releases the lock.
-    pub fn finish(self) -> Result<PathBuf> {
+    /// Writes the manifest: the folder is complete. Removes the lock file and
+    /// releases the lock: a finished folder holds only its results and manifest (so
+    /// that two runs of one study compare equal file for file).
+    pub fn finish(mut self) -> Result<PathBuf> {
         let mut files = Vec::new();
         collect_files(&self.path, "", &mut files)?;
         files.sort();
@@ -281,7 +349,27 @@ impl ResultDir {
         text.push('\n');
         let path = self.path.join(MANIFEST);
         write_atomic(&path, text.as_bytes())?;
+        self.finished = true;
+        remove_entry(&self.path.join(LOCK))?;
         Ok(path)
+    }
+}
+
+impl Drop for ResultDir {
+    /// A run that ends without [`ResultDir::finish`] and wrote nothing at the top of
+    /// the folder (a refusal after the folder was opened) leaves it as it was found:
+    /// its own lock file removed, and the folder too when open created it. A run that
+    /// wrote keeps its lock file, deasim's mark on an incomplete folder.
+    fn drop(&mut self) {
+        if self.finished || self.found.had_lock {
+            return;
+        }
+        if entries(&self.path).is_ok_and(|now| now == self.found.names) {
+            let _ = fs::remove_file(self.path.join(LOCK));
+            if self.found.created {
+                let _ = fs::remove_dir(&self.path);
+            }
+        }
     }
 }
 
@@ -475,6 +563,73 @@ fn verify_files(dir: &Path, under: Option<&str>, skip_drawn: bool) -> Result<()>
         }
     }
     Ok(())
+}
+
+/// Checks that a single output file (not a result folder: `statics --curve`, the
+/// files of `fit --out`) may be written at `path`: refused when it is one of the
+/// command's `inputs` (writing would destroy the data it reads), when it exists and
+/// is not a regular file, when it exists and `force` is not given, and — even with
+/// `force` — when its first line does not show it is deasim's (`ours`): deasim
+/// replaces only files it wrote. `flag` names the option that gave `path`.
+pub fn check_output_file(
+    path: &Path,
+    flag: &str,
+    force: bool,
+    inputs: &[&Path],
+    ours: &dyn Fn(&str) -> bool,
+) -> Result<()> {
+    use std::os::unix::fs::MetadataExt;
+    let refuse = |why: &str| out_file_error(flag, path, why);
+    let Ok(m) = fs::symlink_metadata(path) else {
+        return Ok(());
+    };
+    let same =
+        |input: &Path| fs::metadata(input).is_ok_and(|i| i.dev() == m.dev() && i.ino() == m.ino());
+    if let Some(input) = inputs.iter().find(|i| same(i)) {
+        return Err(refuse(&format!(
+            "is also this command's input {}: writing it would destroy the data; choose another {flag}",
+            input.display()
+        )));
+    }
+    if !m.is_file() {
+        return Err(refuse(&format!(
+            "exists and is not a regular file: choose another {flag}"
+        )));
+    }
+    if !force {
+        return Err(refuse(&format!(
+            "exists: use --force to replace a file deasim wrote, or another {flag}"
+        )));
+    }
+    let first = first_line(path);
+    if !ours(&first) {
+        return Err(refuse(&format!(
+            "exists and was not written by deasim (its first line is not a deasim header), so even --force does not replace it: move it away or choose another {flag}"
+        )));
+    }
+    Ok(())
+}
+
+/// The first line of a file (at most 4 KiB of it), empty when unreadable.
+fn first_line(path: &Path) -> String {
+    use std::io::Read;
+    let mut head = Vec::new();
+    if let Ok(f) = fs::File::open(path) {
+        let _ = f.take(4096).read_to_end(&mut head);
+    }
+    String::from_utf8_lossy(&head)
+        .lines()
+        .next()
+        .unwrap_or("")
+        .to_string()
+}
+
+fn out_file_error(flag: &str, path: &Path, why: &str) -> Error {
+    Error::Input(deasim::Error::invalid(
+        flag.trim_start_matches('-'),
+        &path.display().to_string(),
+        why,
+    ))
 }
 
 /// Writes `contents` to `path` through a new temporary file in the same folder

@@ -75,7 +75,19 @@ fn read_shard(dir: &Path) -> Result<ShardFile> {
             "{shown} is not a shard folder (no shard.json; a whole study?): give the --out folders of `deasim study … --shard K/N`"
         )));
     }
-    verify(dir, None)?;
+    // An edited shard is refused; its advice is the shard's own command (a plain
+    // --force would write the whole study there as shard 1/1).
+    verify(dir, None).map_err(|e| {
+        let what = e.to_string();
+        let what = what
+            .split(": the folder mixes")
+            .next()
+            .unwrap_or(&what)
+            .to_string();
+        refused(format!(
+            "shard {shown} was changed after its run ({what}): run that shard again with its own `deasim study FILE --shard K/N --out {shown} --force`, then merge again"
+        ))
+    })?;
     let path = dir.join(SHARD_FILE);
     let text = deasim::input::read_text(&path, deasim::input::MAX_INPUT_BYTES)?;
     serde_json::from_str(&text).map_err(|e| {

@@ -85,6 +85,10 @@ pub struct OptimizeSettings<'a> {
     pub stop: &'a AtomicBool,
     /// Called with each generation's [`Progress`] (`Started` once per generation).
     pub progress: &'a (dyn Fn(Progress) + Sync),
+    /// The most evaluations (population × generations) to run: a larger problem is
+    /// refused before anything is allocated or written
+    /// ([`deasim::study::DEFAULT_MAX_CASES`] unless raised).
+    pub max_cases: usize,
 }
 
 fn raw_json(v: &RawValue) -> Value {
@@ -191,9 +195,9 @@ pub fn run_optimize(
     start: Start,
     settings: &OptimizeSettings,
 ) -> Result<OptimizeRun> {
+    let total = problem.check_size(settings.max_cases)?;
     let json = problem_json(problem)?;
     let n = problem.population;
-    let total = n * problem.generations;
     let journal_path = dir.join(crate::journal::JOURNAL);
     let mut kept: Vec<CaseRecord> = Vec::new();
     if let Start::Resume = start {
@@ -458,6 +462,7 @@ mod tests {
         let problem = Problem::from_toml_str(text, Path::new("t.toml")).unwrap();
         let stop = AtomicBool::new(false);
         let settings = OptimizeSettings {
+            max_cases: deasim::study::DEFAULT_MAX_CASES,
             threads: 1,
             stop: &stop,
             progress: &|_| {},

@@ -152,6 +152,39 @@ pub struct BegunRun {
     sampling: Option<Sampling>,
 }
 
+/// Refuses to resume the study in `dir` with `--save-trajectories` when cases it has
+/// already run were run without it (a case journaled as simulated, without its
+/// `cases/ID/trajectory.csv`): the folder would end with the trajectories of only
+/// the cases run after the resume. Nothing is written.
+pub fn check_saved_trajectories(dir: &Path) -> Result<()> {
+    let journal = dir.join(crate::journal::JOURNAL);
+    let records = crate::journal::read_records(&journal, |_| Ok(()))?;
+    let unsaved: Vec<usize> = records
+        .iter()
+        .filter(|r| r.status != "invalid")
+        .filter(|r| {
+            !dir.join("cases")
+                .join(r.case_id.to_string())
+                .join("trajectory.csv")
+                .is_file()
+        })
+        .map(|r| r.case_id)
+        .collect();
+    if let Some(first) = unsaved.first() {
+        return Err(Error::Input(deasim::Error::invalid(
+            "save_trajectories",
+            "on a resume",
+            &format!(
+                "{} of the {} cases already run in {} (case {first} first) ran without --save-trajectories, so their trajectories were not kept: resume without --save-trajectories, or start over with --force --save-trajectories",
+                unsaved.len(),
+                records.len(),
+                dir.display()
+            ),
+        )));
+    }
+    Ok(())
+}
+
 /// Begins a run of `study` (planned as `plan`, or its `shard`) in `dir`: the checks
 /// and first writes of [`run_study`], before any case runs.
 pub fn begin_run(

@@ -54,6 +54,30 @@ pub fn estimate(plan: &[PlannedCase], threads: usize) -> Option<String> {
     ))
 }
 
+/// Cases whose bound T·f*·k ([`deasim::work::bound`]) exceeds this many steps are
+/// measured by a probe ([`deasim::simulate::estimate_work`]) before a study runs.
+pub const PROBE_CASES_ABOVE: f64 = 1e8;
+
+/// The cases of a plan that will run long (over [`deasim::work::ANNOUNCE_SECONDS`]
+/// on one thread), each with its estimate: "case 3 (voltage = 1GV) needs about
+/// 1.6e7 solver steps (about 3 min on one thread)". Only cases whose cheap bound is
+/// above [`PROBE_CASES_ABOVE`] steps are measured, so an ordinary plan costs no
+/// probe; a case past its step budget is not listed (its run refuses it).
+pub fn long_cases(plan: &[PlannedCase]) -> Vec<String> {
+    plan.iter()
+        .filter_map(|p| {
+            let case = p.case.as_ref().ok()?;
+            let ring = deasim::work::bound(case).ok()?.err()?;
+            if case.duration * ring * deasim::work::STEPS_PER_RING <= PROBE_CASES_ABOVE {
+                return None;
+            }
+            let w = deasim::simulate::estimate_work(case).ok()?;
+            (w.worth_announcing() && w.steps <= case.solver.max_steps as f64)
+                .then(|| format!("case {} needs {}", p.id, w.describe()))
+        })
+        .collect()
+}
+
 /// The plausibility warnings of a study's cases ([`deasim::case::plausibility`]),
 /// each once with the cases it concerns; the unit suggestion only for a value the
 /// study gives as a plain number.

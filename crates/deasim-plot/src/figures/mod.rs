@@ -164,6 +164,13 @@ pub fn result_kind(dir: &Path) -> Result<ResultKind> {
             "a study run without --plot has no figure data: add them with the same study command and --resume --plot (the cases the figures draw are simulated again), or `deasim merge … --plot` for shards",
         )
         .into())
+    } else if dir.is_file() {
+        Err(deasim::Error::invalid(
+            "plot",
+            &dir.display().to_string(),
+            "is a file: deasim plot takes the result folder a command wrote (its --out)",
+        )
+        .into())
     } else if !dir.is_dir() {
         Err(deasim::Error::invalid("plot", &dir.display().to_string(), "no such folder").into())
     } else {
