@@ -7,9 +7,9 @@
 # This script submits itself twice: the array (each task runs one shard) and the
 # merge, with --dependency=afterok on the array's job id.
 #
-# Shards: task K of the array runs the cases with id mod 16 = K - 1 into
+# Shards: task K of the array runs the cases with id mod SHARDS = K - FIRST into
 # out/factorial-shards/K (deasim reads SLURM_ARRAY_TASK_ID, _COUNT and _MIN, so
-# --array=1-16 and --array=0-15 both work). Every task runs with --resume, which
+# FIRST=1 (--array=1-16) and FIRST=0 (--array=0-15) both work). Every task runs with --resume, which
 # starts an empty folder afresh and continues an interrupted one: a task killed by its
 # time limit or a preemption loses no finished case. After such a failure the merge
 # job can never start (afterok): `scancel` it and run this script again; complete
@@ -18,28 +18,36 @@
 # shard 1/1, which deasim refuses to resume shard K's folder as.) The merge refuses an
 # incomplete shard, naming it.
 #
-# Results do not depend on the sharding: out/factorial is byte-identical to
-# `deasim study examples/table_a1_factorial.toml --out out/factorial --threads 1`.
+# Results do not depend on the sharding: out/factorial is identical, file for file
+# (`diff -r`), to `deasim study examples/table_a1_factorial.toml --out out/factorial
+# --threads 1`. A task's interruption message names the shard it ran as
+# `--shard K/N`, so the command it prints also works from a shell.
 
 #SBATCH --job-name=deasim-a1
-#SBATCH --cpus-per-task=4
 #SBATCH --mem-per-cpu=1G
 #SBATCH --time=02:00:00
-#SBATCH --output=out/slurm-%x-%A_%a.log
 
 set -euo pipefail
-STUDY=examples/table_a1_factorial.toml
-SHARDS=16
-DIR=out/factorial-shards
+# Every number of the run, in one place (override any of them from the environment:
+# `SHARDS=8 CPUS=2 bash examples/slurm/table_a1_factorial.sbatch`).
+STUDY=${STUDY:-examples/table_a1_factorial.toml}
+SHARDS=${SHARDS:-16}          # array tasks, one shard each
+CPUS=${CPUS:-4}               # threads of each task, and of the merge
+FIRST=${FIRST:-1}             # the array's first task id: 1 (--array=1-16) or 0
+DIR=${DIR:-out/factorial-shards}
+OUT=${OUT:-out/factorial}
 DEASIM=${DEASIM:-deasim}
+LAST=$((FIRST + SHARDS - 1))
 
 case "${1:-submit}" in
 submit)
     mkdir -p out "$DIR"
-    jobid=$(sbatch --parsable --array=1-"$SHARDS" "$0" shard)
+    jobid=$(sbatch --parsable --array="$FIRST-$LAST" --cpus-per-task="$CPUS" \
+        --output="out/slurm-%x-%A_%a.log" "$0" shard)
+    # The merge is no array task: its log is named by its own job id.
     sbatch --dependency=afterok:"$jobid" --job-name=deasim-a1-merge \
-        --cpus-per-task=4 "$0" merge
-    echo "submitted array $jobid and its merge"
+        --cpus-per-task="$CPUS" --output="out/slurm-%x-%j.log" "$0" merge
+    echo "submitted array $jobid ($SHARDS tasks, $FIRST-$LAST) and its merge"
     ;;
 shard)
     # --resume: a requeued or re-submitted task continues its journal.
@@ -47,9 +55,13 @@ shard)
         --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --resume
     ;;
 merge)
-    # --force: a merge job that was itself cut short (time limit, preemption) is run
-    # again over its incomplete folder (only files deasim wrote are replaced).
-    "$DEASIM" merge out/factorial "$DIR"/* --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --force
+    # Exactly this split's folders (not "$DIR"/*, which would take the stale
+    # folders of an earlier split too). --force: a merge job that was itself cut
+    # short (time limit, preemption) is run again over its incomplete folder (only
+    # files deasim wrote are replaced).
+    shards=()
+    for k in $(seq "$FIRST" "$LAST"); do shards+=("$DIR/$k"); done
+    "$DEASIM" merge "$OUT" "${shards[@]}" --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet --force
     ;;
 *)
     echo "usage: $0 [submit|shard|merge]" >&2

@@ -45,6 +45,9 @@ fn report_stdout_failures() {
 fn main() -> ExitCode {
     report_stdout_failures();
     let args = cli::Cli::parse();
+    // SIGINT and SIGTERM stop every command within a step of its integrations (also
+    // where the shell started it with SIGINT ignored, as for a background job).
+    let stop = terminal::stop_flag();
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
@@ -54,6 +57,12 @@ fn main() -> ExitCode {
             {
                 // SIGINT / SIGTERM: what was saved and how to go on, like a shell's 128 + 2.
                 say(&i.to_string());
+                return ExitCode::from(130);
+            }
+            if stop.load(std::sync::atomic::Ordering::SeqCst) {
+                // Cut short by the signal (whatever the computation made of that):
+                // a command that saves nothing until it completes saved nothing.
+                say("interrupted: nothing was saved (this command writes its results only when it completes); run it again");
                 return ExitCode::from(130);
             }
             say(&format!("error: {err:#}"));

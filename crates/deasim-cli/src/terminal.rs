@@ -22,6 +22,35 @@ pub fn print_warnings(warnings: &[Warning]) {
     }
 }
 
+/// Checks the work of a run before it starts ([`deasim::simulate::check_work`]: a run
+/// that would exhaust its step budget is refused) and announces a long one on
+/// standard error with its estimate.
+pub fn announce_work(case: &Case) -> deasim::Result<()> {
+    deasim::simulate::check_work(case)?;
+    let w = deasim::simulate::estimate_work(case)?;
+    if w.worth_announcing() {
+        eprintln!("note: this run needs {}; Ctrl-C stops it", w.describe());
+    }
+    Ok(())
+}
+
+/// [`announce_work`] for the points of a bifurcation or regime map
+/// ([`deasim::bifurcation::check_work`]), the wall time spread over `threads`.
+pub fn announce_points(cases: &[Case], threads: usize) -> deasim::Result<()> {
+    let w = deasim::bifurcation::check_work(cases)?;
+    let threads = threads.max(1);
+    if w.seconds() / threads as f64 > deasim::work::ANNOUNCE_SECONDS {
+        eprintln!(
+            "note: {} points need up to about {:.1e} solver steps in all ({} on {threads} thread{}, at most); Ctrl-C stops them",
+            cases.len(),
+            w.steps,
+            deasim::work::wall_time(w.seconds() / threads as f64),
+            if threads == 1 { "" } else { "s" }
+        );
+    }
+    Ok(())
+}
+
 /// The damping of a case for a header: ` | damping ζ = 0.05` (or `c = 30 1/s`), or
 /// nothing when undamped.
 pub fn damping(case: &Case) -> String {
@@ -410,17 +439,35 @@ pub fn stop_flag() -> &'static AtomicBool {
             if STOP.swap(true, Ordering::SeqCst) {
                 std::process::exit(130);
             }
+            // The running integrations too, at their next step.
+            deasim::interrupt::request();
         });
     });
     &STOP
 }
 
+/// The shard of this Slurm array task (`--shard-from-env`), from its variables.
+pub fn slurm_shard() -> deasim_study::Result<deasim_study::shard::Shard> {
+    let var = |n: &str| std::env::var(n).ok();
+    deasim_study::shard::Shard::from_slurm(
+        var("SLURM_ARRAY_TASK_ID").as_deref(),
+        var("SLURM_ARRAY_TASK_COUNT").as_deref(),
+        var("SLURM_ARRAY_TASK_MIN").as_deref(),
+        var("SLURM_ARRAY_TASK_MAX").as_deref(),
+    )
+}
+
 /// The command line that continues an interrupted study: this one, with `--resume`
-/// instead of `--force`.
+/// instead of `--force`, and an array task's `--shard-from-env` spelt out as its
+/// `--shard K/N` (so that it also works outside the array, from a shell).
 fn resume_command() -> String {
     let mut args: Vec<String> = std::env::args()
         .skip(1)
         .filter(|a| a != "--force")
+        .flat_map(|a| match (a.as_str(), slurm_shard()) {
+            ("--shard-from-env", Ok(s)) => vec!["--shard".to_string(), s.to_string()],
+            _ => vec![a],
+        })
         .collect();
     if !args.iter().any(|a| a == "--resume") {
         args.push("--resume".into());

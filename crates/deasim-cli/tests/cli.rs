@@ -954,13 +954,13 @@ fn a_study_warns_about_implausible_values_once_with_its_cases() {
     let dir = scratch("plausible-study");
     std::fs::write(
         dir.join("s.toml"),
-        "name = \"plain\"\n[baseline]\nduration = \"0.05s\"\n[vary]\nmode = \"oat\"\nlength = [40, \"40m\", \"40mm\"]\nvoltage = [\"50V\", \"10kV\"]\n",
+        "name = \"plain\"\n[baseline]\nduration = \"0.05s\"\n[vary]\nmode = \"oat\"\nlength = [40, \"41m\", \"40mm\"]\nvoltage = [\"50V\", \"10kV\"]\n",
     )
     .unwrap();
     let o = deasim(&["study", "s.toml", "--out", "r", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
-    // A plain number gets the unit it probably meant; "40m" (a unit given) does not.
+    // A plain number gets the unit it probably meant; "41m" (a unit given) does not.
     assert!(
         err.contains("warning: length = 40 m is outside")
             && err.contains("did you mean 40mm? (case 0)"),

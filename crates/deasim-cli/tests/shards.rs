@@ -10,14 +10,15 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-/// Every file under `root` (relative paths), without the lock.
+/// Every file under `root` (relative paths), hidden ones included: a finished
+/// folder holds no lock file, so `diff -r` of two finished folders compares all.
 fn files(root: &Path) -> Vec<PathBuf> {
     fn walk(root: &Path, dir: &Path, out: &mut Vec<PathBuf>) {
         for e in std::fs::read_dir(dir).unwrap() {
             let p = e.unwrap().path();
             if p.is_dir() {
                 walk(root, &p, out);
-            } else if p.file_name().unwrap() != ".deasim.lock" {
+            } else {
                 out.push(p.strip_prefix(root).unwrap().to_path_buf());
             }
         }
@@ -409,4 +410,95 @@ fn a_folder_resumes_only_as_the_split_it_holds() {
         &study(&["--shard", "1/3", "--resume"], "w"),
         "it holds the whole study and this run is shard 1/3",
     );
+}
+
+/// The shipped Slurm script, run without Slurm: a stand-in `sbatch` records what it
+/// is asked to submit, then each array task and the merge run as Slurm would run
+/// them. Its numbers come from one place (here from the environment: 3 shards of
+/// 2 threads, a 0-based array); the merge takes exactly this split's folders (a
+/// stale folder of another split beside them is left out); the merged folder is the
+/// unsharded run's, file for file.
+#[test]
+fn the_slurm_script_takes_its_numbers_in_one_place_and_merges_its_own_split() {
+    let dir = scratch("shards-sbatch");
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    ok(&deasim(
+        &[
+            "study",
+            "s.toml",
+            "--out",
+            "whole",
+            "--quiet",
+            "--threads",
+            "1",
+        ],
+        &dir,
+    ));
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/slurm/table_a1_factorial.sbatch");
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let fake = bin.join("sbatch");
+    std::fs::write(
+        &fake,
+        "#!/bin/sh\necho \"$@\" >> \"$SBATCH_LOG\"\necho 42\n",
+    )
+    .unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let run = |mode: &str, env: &[(&str, String)]| {
+        let mut c = Command::new("bash");
+        c.arg(&script).arg(mode).current_dir(&dir);
+        c.env(
+            "PATH",
+            format!("{}:{}", bin.display(), std::env::var("PATH").unwrap()),
+        )
+        .env("SBATCH_LOG", dir.join("sbatch.log"))
+        .env("STUDY", "s.toml")
+        .env("SHARDS", "3")
+        .env("CPUS", "2")
+        .env("FIRST", "0")
+        .env("DIR", "shards")
+        .env("OUT", "merged")
+        .env("DEASIM", env!("CARGO_BIN_EXE_deasim"));
+        for (k, v) in env {
+            c.env(k, v);
+        }
+        c.output().unwrap()
+    };
+    ok(&run("submit", &[]));
+    let log = std::fs::read_to_string(dir.join("sbatch.log")).unwrap();
+    let lines: Vec<&str> = log.lines().collect();
+    assert_eq!(lines.len(), 2, "{log}");
+    assert!(
+        lines[0].contains("--array=0-2") && lines[0].contains("--cpus-per-task=2"),
+        "{log}"
+    );
+    assert!(
+        lines[1].contains("--dependency=afterok:42") && lines[1].contains("--cpus-per-task=2"),
+        "{log}"
+    );
+    assert!(
+        lines[1].contains("%j.log") && !lines[1].contains("%a"),
+        "{log}"
+    );
+    // A stale folder of an earlier, other split.
+    ok(&deasim(
+        &[
+            "study", "s.toml", "--shard", "1/2", "--out", "shards/7", "--quiet",
+        ],
+        &dir,
+    ));
+    for task in 0..3 {
+        let env = [
+            ("SLURM_ARRAY_TASK_ID", task.to_string()),
+            ("SLURM_ARRAY_TASK_COUNT", "3".to_string()),
+            ("SLURM_ARRAY_TASK_MIN", "0".to_string()),
+            ("SLURM_ARRAY_TASK_MAX", "2".to_string()),
+            ("SLURM_CPUS_PER_TASK", "2".to_string()),
+        ];
+        ok(&run("shard", &env));
+    }
+    ok(&run("merge", &[("SLURM_CPUS_PER_TASK", "2".to_string())]));
+    assert_same_folder(&dir.join("whole"), &dir.join("merged"));
 }

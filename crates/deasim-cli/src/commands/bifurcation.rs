@@ -109,12 +109,12 @@ pub(crate) fn warnings(builder: &CaseBuilder, cases: &[Case], axes: &[&Axis]) ->
 pub(crate) fn analyse(
     cases: &[Case],
     quiet: bool,
-) -> (Vec<deasim::Result<RegimeAnalysis>>, Duration) {
+) -> deasim::Result<(Vec<deasim::Result<RegimeAnalysis>>, Duration)> {
     let bar = terminal::progress_bar(cases.len(), "regimes", quiet);
     let start = Instant::now();
     let results = bifurcation::analyse_cases(cases, &|| bar.inc(1));
     bar.finish_and_clear();
-    (results, start.elapsed())
+    Ok((results?, start.elapsed()))
 }
 
 /// "80 periodic, 30 chaotic, 10 quasi-periodic".
@@ -211,6 +211,7 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
         ));
     }
     terminal::print_warnings(&warnings(&builder, &cases, &[&axis]));
+    terminal::announce_points(&cases, deasim::bifurcation::threads())?;
     let format = args.format.with_svg();
     let out = args.case.out_dir("out/bifurcation");
     let rd = deasim_study::folder::ResultDir::open(
@@ -218,7 +219,7 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
         deasim_study::folder::IfExists::from_force(args.force),
         false,
     )?;
-    let (results, took) = analyse(&cases, args.case.json);
+    let (results, took) = analyse(&cases, args.case.json)?;
     let (mut files, record) = deasim_study::regime_files::write_bifurcation(
         &out,
         &cases[0],

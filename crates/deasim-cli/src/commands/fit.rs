@@ -141,7 +141,12 @@ pub fn run(args: &FitArgs) -> Result<()> {
             .map_or_else(|| "fitted".into(), |s| s.to_string_lossy().into_owned())
     });
     if let Some(out) = &args.out {
-        deasim_study::fit_files::check_fit_paths(out, args.force)?;
+        let inputs: Vec<&std::path::Path> = [&args.uniaxial, &args.equibiaxial, &args.pure_shear]
+            .into_iter()
+            .flatten()
+            .map(|p| p.as_path())
+            .collect();
+        deasim_study::fit_files::check_fit_paths(out, args.force, &inputs)?;
     }
     let settings = FitSettings {
         model,

@@ -47,6 +47,10 @@ pub struct OptimizeArgs {
     /// pareto.csv (implies --plot).
     #[arg(long)]
     report: bool,
+    /// The most evaluations (population × generations) to run: a larger problem is
+    /// refused before it starts.
+    #[arg(long, default_value_t = deasim::study::DEFAULT_MAX_CASES)]
+    max_cases: usize,
     /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
     format: deasim_plot::plot::Format,
@@ -69,6 +73,7 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
         }
     }
     deasim_study::source::apply_case_settings(&mut problem.study, &pairs, false)?;
+    problem.check_size(args.max_cases)?;
     let rd = ResultDir::open(
         &args.out,
         IfExists::from_flags(args.resume, args.force),
@@ -95,6 +100,7 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
             threads: args.threads,
             stop: stop_flag(),
             progress: &progress,
+            max_cases: args.max_cases,
         },
     );
     bar.finish_and_clear();

@@ -24,8 +24,9 @@ pub struct PlotArgs {
 pub fn run(args: &PlotArgs) -> Result<()> {
     let mut opts = args.figures.options()?;
     let kind = deasim_plot::figures::result_kind(&args.dir)?;
-    // The folder must be one consistent set (its manifest), and is locked
-    // while its figures are redrawn; its manifest is rewritten at the end.
+    // The folder must be one consistent set (its manifest), without links planted in
+    // it, and is locked while its figures are redrawn; its manifest is rewritten at
+    // the end.
     let rd = deasim_study::folder::ResultDir::update(&args.dir)?;
     if args.report || kind == deasim_plot::figures::ResultKind::Reproduce {
         opts.format = opts.format.with_svg();

@@ -84,6 +84,7 @@ pub fn run(args: &RegimeMapArgs) -> Result<()> {
     )?;
     let cases = bifurcation::grid_cases(&builder, &[x.clone(), y.clone()])?;
     terminal::print_warnings(&warnings(&builder, &cases, &[&x, &y]));
+    terminal::announce_points(&cases, deasim::bifurcation::threads())?;
     let format = args.format.with_svg();
     let out = args.case.out_dir("out/regime-map");
     let rd = deasim_study::folder::ResultDir::open(
@@ -91,7 +92,7 @@ pub fn run(args: &RegimeMapArgs) -> Result<()> {
         deasim_study::folder::IfExists::from_force(args.force),
         false,
     )?;
-    let (results, took) = analyse(&cases, args.case.json);
+    let (results, took) = analyse(&cases, args.case.json)?;
     let (mut files, record) =
         deasim_study::regime_files::write_regime_map(&out, &cases[0], &x, &y, &results)?;
     if args.plot {

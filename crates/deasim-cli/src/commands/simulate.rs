@@ -43,6 +43,7 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let builder = args.case_builder()?;
     let case = builder.build()?;
     terminal::print_warnings(&builder.plausibility(&case));
+    terminal::announce_work(&case)?;
     let plot = cmd.figures.options()?;
     let out = args.out_dir("out/simulate");
     let rd = deasim_study::folder::ResultDir::open(

@@ -27,6 +27,9 @@ pub struct StaticsArgs {
     /// Write the whole curve to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub curve: Option<PathBuf>,
+    /// Replace an existing --curve file that deasim wrote (never another file).
+    #[arg(long, requires = "curve")]
+    pub force: bool,
     /// Also draw the curve (needs --curve; written next to it as .svg/.png).
     #[arg(long, requires = "curve")]
     pub plot: bool,
@@ -81,17 +84,23 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
     terminal::print_warnings(&b.plausibility(&case));
     let v = deasim_study::records::StaticsJson::new(&case, &model, &curve);
     if let Some(path) = &args.curve {
-        // Replace a regular file only: never a device, FIFO or folder given by mistake.
-        if let Ok(m) = std::fs::symlink_metadata(path) {
-            if !m.is_file() {
-                anyhow::bail!(deasim::Error::invalid(
-                    "curve",
-                    &path.display().to_string(),
-                    "exists and is not a regular file: give a new file name or a CSV file to replace",
-                ));
-            }
-        }
         let bytes = deasim_study::records::static_curve_csv(&curve, h0)?;
+        // Never over a user's file, nor a device, FIFO or folder given by mistake; an
+        // earlier curve (its header line) with --force.
+        let header = String::from_utf8_lossy(&bytes)
+            .lines()
+            .next()
+            .unwrap_or("")
+            .to_string();
+        let inputs: Vec<&std::path::Path> = args
+            .material
+            .as_deref()
+            .map(std::path::Path::new)
+            .into_iter()
+            .collect();
+        deasim_study::folder::check_output_file(path, "--curve", args.force, &inputs, &|first| {
+            first == header
+        })?;
         deasim_study::folder::write_atomic(path, &bytes)?;
         if args.plot {
             deasim_plot::figures::statics_figure(

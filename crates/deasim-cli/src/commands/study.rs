@@ -86,13 +86,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     };
     let if_exists = deasim_study::folder::IfExists::from_flags(args.resume, args.force);
     let shard = if args.shard_from_env {
-        let var = |n: &str| std::env::var(n).ok();
-        Some(deasim_study::shard::Shard::from_slurm(
-            var("SLURM_ARRAY_TASK_ID").as_deref(),
-            var("SLURM_ARRAY_TASK_COUNT").as_deref(),
-            var("SLURM_ARRAY_TASK_MIN").as_deref(),
-            var("SLURM_ARRAY_TASK_MAX").as_deref(),
-        )?)
+        Some(crate::terminal::slurm_shard()?)
     } else {
         args.shard
             .as_deref()
@@ -275,11 +269,17 @@ pub fn run_study_command(
     for w in plausibility_warnings(study, &cases) {
         eprintln!("warning: {w}");
     }
+    for note in deasim_study::warnings::long_cases(&cases) {
+        eprintln!("note: {note}; Ctrl-C stops the study, --resume continues it");
+    }
     let start = if if_exists == IfExists::Resume && rd.had_files() {
         Start::Resume
     } else {
         Start::Fresh
     };
+    if save_trajectories && matches!(start, Start::Resume) {
+        deasim_study::run::check_saved_trajectories(dir)?;
+    }
     let bar = progress_bar(cases.len(), &study.name, opts.quiet);
     let progress = on_bar(&bar);
     let settings = RunSettings {
