@@ -21,14 +21,22 @@ use serde_json::Value;
 /// A case setting's value: a number (SI) or text.
 pub fn raw_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<RawValue> {
     if value.is_instance_of::<PyBool>() {
-        return Err(invalid(
-            key,
-            &value.to_string(),
-            "expected a number (SI units) or a string such as \"40mm\", not a bool",
-        ));
+        let expected = match deasim::case::canonical_key(key).as_str() {
+            "lyapunov" => "expected \"estimate\", \"precise\" or \"off\", not a bool".to_string(),
+            k => format!(
+                "expected a number (SI units) or a string (a unit such as \"40mm\", or a name: see case_keys() for {k}), not a bool"
+            ),
+        };
+        return Err(invalid(key, &value.to_string(), &expected));
     }
     if value.is_instance_of::<PyInt>() || value.is_instance_of::<PyFloat>() {
-        return Ok(RawValue::Number(value.extract::<f64>()?));
+        return value.extract::<f64>().map(RawValue::Number).map_err(|_| {
+            invalid(
+                key,
+                &value.to_string(),
+                "is too large for a floating-point number (about 1.8e308 at most)",
+            )
+        });
     }
     if let Ok(s) = value.cast::<PyString>() {
         return Ok(RawValue::Text(s.extract::<String>()?));
@@ -49,9 +57,27 @@ pub fn raw_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<RawValue> {
     ))
 }
 
+/// How deeply the dicts and lists of an input may nest: deasim's files nest three
+/// levels (a study's `[vary]` table of lists; a material's list of Maxwell branch
+/// tables). Deeper is refused, which also refuses a dict or list that contains
+/// itself (it would nest without end).
+pub const MAX_DEPTH: usize = 32;
+
 /// A Python value (dict, list, str, int, float, bool) as JSON, for a dict that stands
 /// for a TOML file. `what` names the dict in errors.
 pub fn to_json(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
+    to_json_at(value, what, 0)
+}
+
+/// [`to_json`] of a value nested `depth` levels deep.
+fn to_json_at(value: &Bound<'_, PyAny>, what: &str, depth: usize) -> PyResult<Value> {
+    if depth > MAX_DEPTH {
+        return Err(invalid(
+            what,
+            "…",
+            &format!("nests more than {MAX_DEPTH} dicts and lists deep (does a dict or list contain itself?); deasim's inputs nest at most three levels"),
+        ));
+    }
     if value.is_none() {
         return Err(invalid(
             what,
@@ -84,7 +110,7 @@ pub fn to_json(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
                 .map_err(|_| invalid(what, &k.to_string(), "keys must be strings"))?
                 .extract::<String>()?;
             let inner = format!("{what}.{key}");
-            map.insert(key, to_json(&v, &inner)?);
+            map.insert(key, to_json_at(&v, &inner, depth + 1)?);
         }
         return Ok(Value::Object(map));
     }
@@ -93,7 +119,7 @@ pub fn to_json(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
     if !value.is_instance_of::<PyList>() && value.hasattr("tolist").unwrap_or(false) {
         if let Ok(plain) = value.call_method0("tolist") {
             if !plain.hasattr("tolist").unwrap_or(false) {
-                return to_json(&plain, what);
+                return to_json_at(&plain, what, depth + 1);
             }
         }
     }
@@ -102,7 +128,7 @@ pub fn to_json(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
         return items
             .iter()
             .enumerate()
-            .map(|(i, v)| to_json(v, &format!("{what}[{i}]")))
+            .map(|(i, v)| to_json_at(v, &format!("{what}[{i}]"), depth + 1))
             .collect::<PyResult<Vec<Value>>>()
             .map(Value::Array);
     }
@@ -207,30 +233,29 @@ fn sections_with_inline_tables(table: &toml::Table) -> String {
 }
 
 /// The message of an error in the TOML text written for a dict named `what`: the
-/// dict's name for the file's, and no line and column (they are the generated
-/// text's, which the user never saw; the message names the key).
-pub fn dict_error(e: deasim::Error, file: &str, what: &str) -> PyErr {
-    let text = crate::errors::message(&e).replace(file, what);
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text.as_str();
+/// dict's name for the file's, and each "line L, column C: " of the generated text
+/// (which the user never saw) replaced by the key written on that line
+/// (`maxwell[0].relaxation_time: `), so that every message names its key.
+pub fn dict_error(e: deasim::Error, file: &str, what: &str, text: &str) -> PyErr {
+    let message = crate::errors::message(&e).replace(file, what);
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message.as_str();
     while let Some(i) = rest.find("line ") {
         out.push_str(&rest[..i]);
         let tail = &rest[i + 5..];
-        let digits = |t: &str| t.find(|c: char| !c.is_ascii_digit()).unwrap_or(t.len());
-        let n = digits(tail);
-        let after = &tail[n..];
-        match after.strip_prefix(", column ") {
-            Some(c) if n > 0 => {
-                let m = digits(c);
-                match c[m..].strip_prefix(": ") {
-                    Some(next) if m > 0 => rest = next,
-                    _ => {
-                        out.push_str("line ");
-                        rest = tail;
+        match position(tail) {
+            Some((line, next)) => {
+                // Named unless the message names it already ("unknown key 'densty'").
+                if let Some(key) = key_on_line(text, line) {
+                    let last = key.rsplit('.').next().unwrap_or(&key);
+                    if !next.contains(&format!("'{last}'")) {
+                        out.push_str(&key);
+                        out.push_str(": ");
                     }
                 }
+                rest = next;
             }
-            _ => {
+            None => {
                 out.push_str("line ");
                 rest = tail;
             }
@@ -238,6 +263,42 @@ pub fn dict_error(e: deasim::Error, file: &str, what: &str) -> PyErr {
     }
     out.push_str(rest);
     crate::errors::DeasimError::new_err(crate::errors::python_words(&out))
+}
+
+/// "L, column C: rest" → (L, rest).
+fn position(tail: &str) -> Option<(usize, &str)> {
+    let digits = |t: &str| t.find(|c: char| !c.is_ascii_digit()).unwrap_or(t.len());
+    let n = digits(tail);
+    let line: usize = tail[..n].parse().ok()?;
+    let c = tail[n..].strip_prefix(", column ")?;
+    let m = digits(c);
+    (m > 0).then_some(())?;
+    Some((line, c[m..].strip_prefix(": ")?))
+}
+
+/// The dotted key written on line `line` (from 1) of a generated TOML text: its
+/// table's header (`[baseline]`, `[[maxwell]]` counted as `maxwell[i]`) and its key.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?.trim();
+    let key = here.split('=').next()?.trim().trim_matches('"');
+    let mut table = String::new();
+    for (i, l) in lines[..line - 1].iter().enumerate().rev() {
+        let l = l.trim();
+        if let Some(name) = l.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let index = lines[..i].iter().filter(|x| x.trim() == l).count();
+            table = format!("{name}[{index}].");
+            break;
+        }
+        if let Some(name) = l.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            table = format!("{name}.");
+            break;
+        }
+    }
+    if here.starts_with('[') {
+        return Some(here.trim_matches(|c| c == '[' || c == ']').to_string());
+    }
+    Some(format!("{table}{key}"))
 }
 
 /// A material: a preset name or file path (`str`), or a dict of a material file's keys.
@@ -248,7 +309,7 @@ pub fn material(value: &Bound<'_, PyAny>) -> PyResult<Material> {
     if value.is_instance_of::<PyDict>() {
         let text = toml_text(&to_json(value, "material")?, "material")?;
         return Material::from_toml_str(&text, "material dict")
-            .map_err(|e| dict_error(e, "<material>", "material dict"));
+            .map_err(|e| dict_error(e, "<material>", "material dict", &text));
     }
     Err(invalid(
         "material",
@@ -265,11 +326,21 @@ pub fn case_builder(settings: &Bound<'_, PyDict>, config: Option<&str>) -> PyRes
         b.merge_toml_file(std::path::Path::new(path))
             .map_err(errors::input)?;
     }
+    let mut seen: Vec<(String, String)> = Vec::new();
     for (k, v) in settings.iter() {
         let key = k
             .cast::<PyString>()
             .map_err(|_| invalid("case", &k.to_string(), "keys must be strings"))?
             .extract::<String>()?;
+        let canonical = deasim::case::canonical_key(&key);
+        if let Some((first, _)) = seen.iter().find(|(_, c)| *c == canonical) {
+            return Err(invalid(
+                &key,
+                &v.repr().map(|r| r.to_string()).unwrap_or_default(),
+                &format!("'{key}' and '{first}' are one key spelt two ways (keys are read without regard to case or - and _): give it once"),
+            ));
+        }
+        seen.push((key.clone(), canonical));
         if deasim::case::canonical_key(&key) == "material" && !v.is_instance_of::<PyString>() {
             b.set_material(material(&v)?);
             continue;

@@ -42,8 +42,8 @@ pub fn fit<'py>(
     let model: ModelSpec = model.parse().map_err(errors::input)?;
     let error: ErrorMeasure = error.parse().map_err(errors::input)?;
     let mut curves = Vec::new();
-    for (m, path) in files {
-        curves.push(Curve::from_csv_file(mode(&m)?, &path).map_err(errors::input)?);
+    for (m, path) in &files {
+        curves.push(Curve::from_csv_file(mode(m)?, path).map_err(errors::input)?);
     }
     for (m, stretch, stress) in arrays {
         curves.push(Curve::new(mode(&m)?, stretch, stress).map_err(errors::input)?);
@@ -82,7 +82,8 @@ pub fn fit<'py>(
         ));
     }
     if let Some(o) = &out {
-        deasim_study::fit_files::check_fit_paths(o, force).map_err(errors::study)?;
+        let inputs: Vec<&std::path::Path> = files.iter().map(|(_, p)| p.as_path()).collect();
+        deasim_study::fit_files::check_fit_paths(o, force, &inputs).map_err(errors::study)?;
     }
     let name = name.unwrap_or_else(|| {
         out.as_ref()

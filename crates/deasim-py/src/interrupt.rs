@@ -4,7 +4,9 @@
 //! wakes every [`POLL`] to take the GIL briefly, run Python's signal handlers and a
 //! progress callback. A `KeyboardInterrupt` (or an exception from the callback) sets
 //! the work's stop flag: the work ends early its own way (a study journals the cases
-//! that finish and stops) and the exception is returned beside its result.
+//! that finish and stops) and the exception is returned beside its result. A
+//! `KeyboardInterrupt` also stops the integrations running
+//! ([`deasim::interrupt::request`]), within a step: a single long run ends at once.
 
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -22,6 +24,8 @@ pub fn run<T: Send>(
     work: impl FnOnce() -> T + Send,
     mut poll: impl FnMut(Python<'_>) -> PyResult<()> + Send,
 ) -> (T, Option<PyErr>) {
+    // A request left from an earlier call must not stop this one.
+    deasim::interrupt::reset();
     py.detach(|| {
         std::thread::scope(|scope| {
             let handle = scope.spawn(work);
@@ -32,7 +36,8 @@ pub fn run<T: Send>(
                 }
                 let r = Python::attach(|py| {
                     if signals {
-                        py.check_signals()?;
+                        py.check_signals()
+                            .inspect_err(|_| deasim::interrupt::request())?;
                     }
                     poll(py)
                 });
@@ -53,4 +58,19 @@ pub fn run<T: Send>(
             (out, pending)
         })
     })
+}
+
+/// Runs one long library call (a simulation, a regime analysis, a frequency sweep)
+/// with the GIL released and Ctrl-C live: a `KeyboardInterrupt` stops its
+/// integrations within a step and is raised here; the call's own error becomes a
+/// `DeasimError`.
+pub fn long<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce() -> deasim::Result<T> + Send,
+) -> PyResult<T> {
+    let stop = AtomicBool::new(false);
+    match run(py, &stop, work, |_| Ok(())) {
+        (_, Some(interrupt)) => Err(interrupt),
+        (out, None) => out.map_err(crate::errors::input),
+    }
 }

@@ -45,11 +45,9 @@ pub fn frequency_response<'py>(
     let freqs = deasim::response::linear_frequencies(from, to, points).map_err(errors::input)?;
     let output_step = builder.is_set("output_step").then_some(case.output_step);
     deasim::response::check_sweep(&case, &freqs, periods, output_step).map_err(errors::input)?;
-    let r = py
-        .detach(|| {
-            deasim::response::frequency_response_sampled(&case, &freqs, periods, output_step)
-        })
-        .map_err(errors::input)?;
+    let r = crate::interrupt::long(py, || {
+        deasim::response::frequency_response_sampled(&case, &freqs, periods, output_step)
+    })?;
     let record = match &out {
         Some(dir) => py
             .detach(|| {

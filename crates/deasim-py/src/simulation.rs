@@ -17,41 +17,76 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::sync::atomic::AtomicBool;
 
-/// A completed (or failed) run: its case and everything `simulate` returns.
+/// A completed (or failed) run: its case and everything `simulate` returns. Its
+/// trajectory is handed to Python once ([`Simulation::arrays`]): the numpy arrays
+/// then own those buffers, and the run is not held twice.
 #[pyclass(frozen, module = "deasim._core")]
 pub struct Simulation {
     case: Case,
-    sim: deasim::simulate::Simulation,
+    sim: std::sync::Mutex<deasim::simulate::Simulation>,
+}
+
+impl Simulation {
+    fn new(case: Case, sim: deasim::simulate::Simulation) -> Self {
+        Simulation {
+            case,
+            sim: std::sync::Mutex::new(sim),
+        }
+    }
+
+    /// The run (its trajectory as handed over, or empty).
+    fn run(&self) -> std::sync::MutexGuard<'_, deasim::simulate::Simulation> {
+        self.sim.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// One trajectory column given back by Python for [`Simulation::save`].
+fn column(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Option<Vec<f64>>> {
+    match d.get_item(key)? {
+        None => Ok(None),
+        Some(v) if v.is_none() => Ok(None),
+        Some(v) => match v.extract::<numpy::PyReadonlyArray1<'_, f64>>() {
+            Ok(a) => Ok(Some(a.as_array().to_vec())),
+            Err(_) => Ok(Some(v.extract::<Vec<f64>>()?)),
+        },
+    }
 }
 
 #[pymethods]
 impl Simulation {
-    /// The trajectory and spectrum as new numpy float64 arrays: `t`, `lam`,
-    /// `dlam_dt`, `voltage` (trajectory.csv's columns), `lam1`, `lam2` (the in-plane
-    /// stretches of a biaxial run, else absent), `film_voltage`, `current` (a run
-    /// through a source resistance, else absent), `frequency_hz`, `amplitude`
-    /// (spectrum.csv's).
+    /// The trajectory and spectrum as numpy float64 arrays: `t`, `lam`, `dlam_dt`,
+    /// `voltage` (trajectory.csv's columns), `lam1`, `lam2` (the in-plane stretches
+    /// of a biaxial run, else absent), `film_voltage`, `current` (a run through a
+    /// source resistance, else absent), `frequency_hz`, `amplitude` (spectrum.csv's).
+    /// The trajectory's buffers move into the arrays (no copy, not kept here):
+    /// a second call raises `RuntimeError`; `save` takes them back as an argument.
     fn arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        let tr = &self.sim.trajectory;
-        d.set_item("t", tr.time.clone().into_pyarray(py))?;
-        d.set_item("lam", tr.lambda.clone().into_pyarray(py))?;
-        d.set_item("dlam_dt", tr.dlambda_dt.clone().into_pyarray(py))?;
-        d.set_item("voltage", tr.voltage.clone().into_pyarray(py))?;
-        if let Some([l1, l2]) = &tr.in_plane {
-            d.set_item("lam1", l1.clone().into_pyarray(py))?;
-            d.set_item("lam2", l2.clone().into_pyarray(py))?;
+        let mut sim = self.run();
+        if sim.trajectory.time.is_empty() && sim.trajectory.lambda.is_empty() {
+            return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                "this result's arrays were handed over already (deasim.Simulation holds them)",
+            ));
         }
-        if let Some([phi, current]) = &tr.electrical {
-            d.set_item("film_voltage", phi.clone().into_pyarray(py))?;
-            d.set_item("current", current.clone().into_pyarray(py))?;
+        let tr = std::mem::take(&mut sim.trajectory);
+        d.set_item("t", tr.time.into_pyarray(py))?;
+        d.set_item("lam", tr.lambda.into_pyarray(py))?;
+        d.set_item("dlam_dt", tr.dlambda_dt.into_pyarray(py))?;
+        d.set_item("voltage", tr.voltage.into_pyarray(py))?;
+        if let Some([l1, l2]) = tr.in_plane {
+            d.set_item("lam1", l1.into_pyarray(py))?;
+            d.set_item("lam2", l2.into_pyarray(py))?;
         }
-        let (f, a) = self.sim.spectrum.as_ref().map_or((vec![], vec![]), |s| {
+        if let Some([phi, current]) = tr.electrical {
+            d.set_item("film_voltage", phi.into_pyarray(py))?;
+            d.set_item("current", current.into_pyarray(py))?;
+        }
+        let (f, a) = sim.spectrum.as_ref().map_or((vec![], vec![]), |s| {
             (s.frequencies.clone(), s.amplitudes.clone())
         });
         d.set_item("frequency_hz", f.into_pyarray(py))?;
         d.set_item("amplitude", a.into_pyarray(py))?;
-        if let Some(r) = self.sim.regime.as_ref().filter(|r| !r.strobes.is_empty()) {
+        if let Some(r) = sim.regime.as_ref().filter(|r| !r.strobes.is_empty()) {
             strobe_arrays(py, &d, r)?;
         }
         Ok(d)
@@ -59,25 +94,25 @@ impl Simulation {
 
     /// `indicators.json` as a dict.
     fn indicators<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &IndicatorsJson::new(&self.case, &self.sim))
+        to_python(py, &IndicatorsJson::new(&self.case, &self.run()))
     }
 
     /// `ok`, or how the run failed (`collapsed`, `diverged`, `unstable`, …).
     #[getter]
     fn status(&self) -> &'static str {
-        self.sim.status.name()
+        self.run().status.name()
     }
 
     /// The status in words (a failure, the static pull-in limit exceeded), or None.
     #[getter]
     fn reason(&self) -> Option<String> {
-        self.sim.status_detail(self.case.drive.amplitude())
+        self.run().status_detail(self.case.drive.amplitude())
     }
 
     /// Caveats of a completed run (an unresolved fixed step, an aliasing grid).
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.sim.warnings.clone()
+        self.run().warnings.clone()
     }
 
     /// The plausibility warnings of the case (a value far outside the paper's
@@ -91,16 +126,49 @@ impl Simulation {
 
     /// Writes trajectory.csv, spectrum.csv, indicators.json and manifest.json into
     /// `out`, as `deasim simulate --out OUT` does (the same bytes); `force` replaces
-    /// the results of an earlier run there. Returns the paths written.
-    #[pyo3(signature = (out, force = false))]
-    fn save(&self, py: Python<'_>, out: std::path::PathBuf, force: bool) -> PyResult<Vec<String>> {
+    /// the results of an earlier run there. `trajectory` gives back the arrays that
+    /// [`Simulation::arrays`] handed over (`t`, `lam`, `dlam_dt`, `voltage` and, where
+    /// the run has them, `lam1`, `lam2`, `film_voltage`, `current`): they are copied
+    /// for the write only. Returns the paths written.
+    #[pyo3(signature = (out, trajectory, force = false))]
+    fn save(
+        &self,
+        py: Python<'_>,
+        out: std::path::PathBuf,
+        trajectory: &Bound<'_, PyDict>,
+        force: bool,
+    ) -> PyResult<Vec<String>> {
+        let need = |key: &str| -> PyResult<Vec<f64>> {
+            column(trajectory, key)?.ok_or_else(|| {
+                errors::invalid(
+                    "trajectory",
+                    key,
+                    "the arrays of arrays() are needed to save",
+                )
+            })
+        };
+        let pair = |a: &str, b: &str| -> PyResult<Option<[Vec<f64>; 2]>> {
+            Ok(match (column(trajectory, a)?, column(trajectory, b)?) {
+                (Some(x), Some(y)) => Some([x, y]),
+                _ => None,
+            })
+        };
+        let mut sim = self.run().clone();
+        sim.trajectory = deasim::simulate::Trajectory {
+            time: need("t")?,
+            lambda: need("lam")?,
+            dlambda_dt: need("dlam_dt")?,
+            voltage: need("voltage")?,
+            in_plane: pair("lam1", "lam2")?,
+            electrical: pair("film_voltage", "current")?,
+        };
         py.detach(|| {
             let rd = deasim_study::folder::ResultDir::open(
                 &out,
                 deasim_study::folder::IfExists::from_force(force),
                 false,
             )?;
-            let mut written = deasim_study::records::write_simulation(&out, &self.case, &self.sim)?;
+            let mut written = deasim_study::records::write_simulation(&out, &self.case, &sim)?;
             written.push(rd.finish()?);
             Ok::<_, deasim_study::Error>(written)
         })
@@ -119,10 +187,8 @@ pub fn simulate(
     config: Option<std::path::PathBuf>,
 ) -> PyResult<Simulation> {
     let case = build(settings, config.as_deref())?;
-    let sim = py
-        .detach(|| deasim::simulate::simulate(&case))
-        .map_err(errors::input)?;
-    Ok(Simulation { case, sim })
+    let sim = crate::interrupt::long(py, || deasim::simulate::simulate(&case))?;
+    Ok(Simulation::new(case, sim))
 }
 
 /// The stroboscopic samples of `r` into `d` as `strobe_t`, `strobe_lam`,
@@ -151,9 +217,7 @@ pub fn analyse_regime<'py>(
     config: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let case = build(settings, config.as_deref())?;
-    let r = py
-        .detach(|| deasim::simulate::analyse_regime(&case))
-        .map_err(errors::input)?;
+    let r = crate::interrupt::long(py, || deasim::simulate::analyse_regime(&case))?;
     let record =
         deasim_study::records::RegimeRecord::new(&r, &deasim::simulate::regime_settings(&case));
     let d = PyDict::new(py);
@@ -238,7 +302,7 @@ pub fn simulate_many(
             let sim = run.expect("no stop without an interrupt").map_err(|e| {
                 errors::DeasimError::new_err(format!("case {i}: {}", errors::message(&e)))
             })?;
-            Ok(Simulation { case, sim })
+            Ok(Simulation::new(case, sim))
         })
         .collect()
 }

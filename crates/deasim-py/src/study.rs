@@ -63,7 +63,7 @@ fn plan(spec: Spec) -> PyResult<PlannedStudy> {
         let path = PathBuf::from(spec.path.as_deref().unwrap_or(DICT_PATH));
         let mut s = Study::from_toml_str(text, &path).map_err(|e| {
             if spec.path.is_none() {
-                convert::dict_error(e, DICT_PATH, "study dict")
+                convert::dict_error(e, DICT_PATH, "study dict", text)
             } else {
                 errors::input(e)
             }
@@ -443,6 +443,9 @@ impl StudyFolder {
         progress: Option<Py<PyAny>>,
     ) -> PyResult<StudyResult> {
         deasim_study::source::check_threads(threads).map_err(errors::study)?;
+        if save_trajectories {
+            deasim_study::run::check_saved_trajectories(&self.dir).map_err(errors::study)?;
+        }
         let (begun, rd) = self
             .state
             .lock()

@@ -80,14 +80,70 @@ def _settings(settings: Mapping[str, Any]) -> Dict[str, Any]:
 
 
 def _threads(threads: Any, default: int = 0) -> int:
-    """A thread count: None for ``default`` (0: all cores), else a whole number >= 0."""
+    """A thread count: None for ``default`` (0: all cores), else a whole number from
+    0 to 4 × the cores (as ``deasim --threads``)."""
     if threads is None:
         return default
-    if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)) or threads < 0:
+    limit = max(8, 4 * (os.cpu_count() or 1))
+    if (
+        isinstance(threads, (bool, np.bool_))
+        or not isinstance(threads, (int, np.integer))
+        or not 0 <= threads <= limit
+    ):
         raise DeasimError(
-            f"threads: cannot use {threads!r}: expected a whole number >= 0 (0 or None: all cores)"
+            f"threads: cannot use {threads!r}: expected a whole number from 0 to {limit} (0 or None: all cores)"
         )
     return int(threads)
+
+
+def _count(name: str, value: Any, minimum: int = 0, maximum: Optional[int] = None) -> int:
+    """A whole-number argument, checked here so that its message names it."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise DeasimError(
+            f"{name}: cannot use {value!r}: expected a whole number (an int) >= {minimum}"
+        )
+    if value < minimum or (maximum is not None and value > maximum):
+        bound = f" and <= {maximum}" if maximum is not None else ""
+        raise DeasimError(f"{name}: cannot use {value!r}: expected a whole number >= {minimum}{bound}")
+    return int(value)
+
+
+def _real(name: str, value: Any, optional: bool = True) -> Optional[float]:
+    """A plain-number argument (not a bool, not a string), checked here so that its
+    message names it."""
+    if value is None and optional:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise DeasimError(f"{name}: cannot use {value!r}: expected a number (an int or float)")
+    x = float(value)
+    if not np.isfinite(x):
+        raise DeasimError(f"{name}: cannot use {value!r}: the value must be finite")
+    return x
+
+
+def _callable(name: str, value: Any) -> Any:
+    if value is not None and not callable(value):
+        raise DeasimError(f"{name}: cannot use {value!r}: expected a function (done, total) or None")
+    return value
+
+
+def _config(config: Any, function: str) -> Optional[str]:
+    """A case file's path (or None); a dict given in its place is refused with the
+    call that was meant."""
+    if config is None:
+        return None
+    if isinstance(config, Mapping):
+        raise TypeError(
+            f"{function}(config): config is the path of a case TOML file; give case keys as "
+            f"keywords, e.g. {function}(**{dict(config)!r})"
+        )
+    try:
+        return os.fspath(config)
+    except TypeError:
+        raise TypeError(
+            f"{function}(config): expected the path of a case TOML file (str or os.PathLike), "
+            f"not {type(config).__name__}; give case keys as keywords"
+        ) from None
 
 
 def _warn(messages: Iterable[str], stacklevel: int = 3) -> None:
@@ -192,7 +248,17 @@ class Simulation:
                     "(another deasim version, or a material file that differs)"
                 )
             self._core = core
-        return self._core.save(os.fspath(out), force)
+        trajectory = {
+            "t": self.t,
+            "lam": self.lam,
+            "dlam_dt": self.dlam_dt,
+            "voltage": self.voltage,
+            "lam1": self.lam1,
+            "lam2": self.lam2,
+            "film_voltage": self.film_voltage,
+            "current": self.current,
+        }
+        return self._core.save(os.fspath(out), trajectory, force)
 
     def __getstate__(self) -> Dict[str, Any]:
         return {k: getattr(self, k) for k in self.__slots__ if k != "_core"}
@@ -238,7 +304,7 @@ def simulate(config: Union[None, str, "os.PathLike[str]"] = None, **settings: An
     set take the paper's baseline (VHB4910, λp = 1.6, L0 = 40 mm, H0 = 1 mm, 10 kV,
     10 Hz sine, dead load). Bad input raises :class:`DeasimError`.
     """
-    inputs = (_settings(settings), None if config is None else os.fspath(config))
+    inputs = (_settings(settings), _config(config, "simulate"))
     core = _core.simulate(*inputs)
     _warn(core.case_warnings())
     return Simulation(core, inputs)
@@ -267,7 +333,7 @@ def regime(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Any)
     ``regime_analysis``: the exponent's 95 % half-width, the attractor's statistics,
     ...) and the stroboscopic samples ``strobe_t``, ``strobe_lam``,
     ``strobe_dlam_dt`` (numpy arrays). Keywords are case keys, as ``simulate``'s."""
-    return _core.analyse_regime(_settings(settings), None if config is None else os.fspath(config))
+    return _core.analyse_regime(_settings(settings), _config(config, "regime"))
 
 
 def prestress(material: Material, prestretch: Value) -> float:
@@ -288,7 +354,7 @@ def statics(curve: bool = False, curve_points: int = 2000, **settings: Any) -> D
     ``prestretch``, ``thickness``, ``length``, ``preload``). With ``curve=True`` the
     dict also holds ``"curve"``: numpy arrays ``lam``, ``field_v_per_m``,
     ``voltage_v`` and ``stable`` (the equilibria from rest towards thinner films)."""
-    record, arrays = _core.statics(_settings(settings), curve_points)
+    record, arrays = _core.statics(_settings(settings), _count("curve_points", curve_points, 2))
     if curve:
         record["curve"] = arrays
     return record
@@ -318,7 +384,8 @@ def frequency_response(
     (``up_status``, ``down_status``); with ``out`` it also writes both files there.
     """
     return _core.frequency_response(
-        _settings(settings), _plain(start), _plain(stop), points, periods,
+        _settings(settings), _plain(start), _plain(stop), _count("points", points, 1),
+        _real("periods", periods, optional=False),
         None if out is None else os.fspath(out), force,
     )
 
@@ -387,6 +454,13 @@ def fit(
         if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
             raise DeasimError(f"weights: cannot use {k}={v!r}: a weight is a finite number >= 0")
         w.append((str(k), float(v)))
+    if not isinstance(model, str):
+        raise DeasimError(f"model: cannot use {model!r}: expected a name such as \"ogden:2\" or \"neo-hookean\"")
+    if not isinstance(error, str):
+        raise DeasimError(f"error: cannot use {error!r}: expected \"relative\" or \"absolute\"")
+    density = _real("density", density)
+    relative_permittivity = _real("relative_permittivity", relative_permittivity)
+    vacuum_permittivity = _real("vacuum_permittivity", vacuum_permittivity)
     record = _core.fit(
         files, arrays, model, error, w, density, relative_permittivity, vacuum_permittivity, name,
         None if out is None else os.fspath(out), force,
@@ -469,7 +543,7 @@ class Study:
         return self._core.rank(
             None if weights is None else dict(weights),
             None if directions is None else dict(directions),
-            modulator,
+            _real("modulator", modulator),
             None if out is None else os.fspath(out),
             force,
         )
@@ -569,6 +643,14 @@ def run_study(
     if save_trajectories and client is not None:
         raise DeasimError("save_trajectories=True runs locally only: leave out client=")
     _threads(threads)
+    _callable("progress", progress)
+    if max_cases is not None:
+        _count("max_cases", max_cases, 1)
+    if client is not None and not hasattr(client, "submit"):
+        raise DeasimError(
+            f"client: cannot use {client!r}: expected a dask.distributed.Client "
+            "(e.g. Client(\"tcp://scheduler:8786\")), not its address"
+        )
     source = _plain(study)
     planned = _core.PlannedStudy.new(
         dict(source) if isinstance(source, Mapping) else source,
