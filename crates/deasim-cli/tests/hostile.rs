@@ -559,3 +559,38 @@ fn the_bad_input_census_finds_no_abort() {
         "{out}"
     );
 }
+
+// ---- item 4: memory is bounded before a study starts ----
+
+#[test]
+fn a_study_that_could_not_fit_in_memory_is_refused_before_it_starts() {
+    let dir = scratch("hostile-memory");
+    // 32 cases of 2e7 output points each, 8 threads × 4 lanes at once: about 51 GB.
+    let v: Vec<String> = (1..=32).map(|i| format!("\"{i}kV\"")).collect();
+    std::fs::write(
+        dir.join("big.toml"),
+        format!(
+            "[baseline]\nduration = \"1999s\"\nlyapunov = \"off\"\n[vary]\nmode = \"oat\"\nvoltage = [{}]\n",
+            v.join(", ")
+        ),
+    )
+    .unwrap();
+    let started = Instant::now();
+    let o = deasim(
+        &[
+            "study",
+            "big.toml",
+            "--out",
+            "b",
+            "--quiet",
+            "--threads",
+            "8",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("GB") && e.contains("--threads"), "{e}");
+    assert!(started.elapsed() < Duration::from_secs(10));
+    assert!(!dir.join("b").exists());
+}

@@ -50,6 +50,24 @@ fn assert_same_folder(a: &Path, b: &Path) {
     }
 }
 
+/// SMALL_STUDY as s.toml in `dir`, and its unsharded run on one thread in whole/:
+/// the reference a merge must equal.
+fn whole_study(dir: &Path) {
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    ok(&deasim(
+        &[
+            "study",
+            "s.toml",
+            "--out",
+            "whole",
+            "--quiet",
+            "--threads",
+            "1",
+        ],
+        dir,
+    ));
+}
+
 fn ok(o: &Output) {
     assert!(o.status.success(), "{}{}", stdout(o), stderr(o));
 }
@@ -93,19 +111,7 @@ fn shard_and_merge(dir: &Path, study: &str, n: usize, prefix: &str, merged: &str
 #[test]
 fn shards_merge_byte_identical_to_the_whole_study() {
     let dir = scratch("shards-identical");
-    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
-    ok(&deasim(
-        &[
-            "study",
-            "s.toml",
-            "--out",
-            "whole",
-            "--quiet",
-            "--threads",
-            "1",
-        ],
-        &dir,
-    ));
+    whole_study(&dir);
     // 12 cases: one shard, a few, a prime count, more shards than cases.
     for n in [1usize, 3, 7, 20] {
         let merged = format!("merged{n}");
@@ -227,19 +233,7 @@ fn a_shard_killed_mid_run_resumes_and_merges_identical() {
 #[test]
 fn slurm_array_tasks_from_0_or_from_1_give_the_same_merge() {
     let dir = scratch("shards-slurm");
-    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
-    ok(&deasim(
-        &[
-            "study",
-            "s.toml",
-            "--out",
-            "whole",
-            "--quiet",
-            "--threads",
-            "1",
-        ],
-        &dir,
-    ));
+    whole_study(&dir);
     for min in [0usize, 1] {
         let n = 4;
         let mut shards = Vec::new();
@@ -421,19 +415,7 @@ fn a_folder_resumes_only_as_the_split_it_holds() {
 #[test]
 fn the_slurm_script_takes_its_numbers_in_one_place_and_merges_its_own_split() {
     let dir = scratch("shards-sbatch");
-    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
-    ok(&deasim(
-        &[
-            "study",
-            "s.toml",
-            "--out",
-            "whole",
-            "--quiet",
-            "--threads",
-            "1",
-        ],
-        &dir,
-    ));
+    whole_study(&dir);
     let script = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../examples/slurm/table_a1_factorial.sbatch");
     let bin = dir.join("bin");

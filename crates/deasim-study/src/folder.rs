@@ -332,11 +332,10 @@ impl ResultDir {
         let list: Vec<ManifestEntry> = files
             .into_iter()
             .map(|rel| {
-                let bytes = fs::read(self.path.join(&rel))
-                    .map_err(io("cannot read", &self.path.join(&rel)))?;
+                let (bytes, sha256) = sha256_of_file(&self.path.join(&rel))?;
                 Ok(ManifestEntry {
-                    bytes: bytes.len() as u64,
-                    sha256: sha256_hex(&bytes),
+                    bytes,
+                    sha256,
                     path: rel,
                 })
             })
@@ -488,6 +487,21 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
+/// The size and SHA-256 (lowercase hex) of a file, read in pieces: a 1.3 GB
+/// trajectory.csv is hashed without holding it in memory.
+pub fn sha256_of_file(path: &Path) -> Result<(u64, String)> {
+    use sha2::Digest;
+    let mut f = fs::File::open(path).map_err(io("cannot read", path))?;
+    let mut hasher = sha2::Sha256::new();
+    let n = std::io::copy(&mut f, &mut hasher).map_err(io("cannot read", path))?;
+    let hex = hasher
+        .finalize()
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    Ok((n, hex))
+}
+
 /// A short, stable fingerprint of some bytes (the first 16 hex digits of SHA-256).
 pub fn fingerprint(bytes: &[u8]) -> String {
     sha256_hex(bytes)[..16].to_string()
@@ -557,8 +571,7 @@ fn verify_files(dir: &Path, under: Option<&str>, skip_drawn: bool) -> Result<()>
         if !m.is_file() || m.len() != size {
             return Err(mismatch("does not match"));
         }
-        let bytes = fs::read(&path).map_err(io("cannot read", &path))?;
-        if sha256_hex(&bytes) != hash {
+        if sha256_of_file(&path)?.1 != hash {
             return Err(mismatch("does not match"));
         }
     }
@@ -698,6 +711,45 @@ mod tests {
         assert_eq!(fs::read_to_string(&victim).unwrap(), "precious");
         let m = fs::symlink_metadata(out.join("cases.csv")).unwrap();
         assert!(m.is_file());
+    }
+
+    #[test]
+    fn a_link_planted_at_any_depth_is_refused_and_a_refusal_leaves_no_trace() {
+        let d = scratch("depth");
+        let target = d.join("elsewhere");
+        fs::create_dir_all(&target).unwrap();
+        for depth in 1..=5 {
+            let out = d.join(format!("r{depth}"));
+            let rd = ResultDir::open(&out, IfExists::Refuse, true).unwrap();
+            write_atomic(&out.join("cases.csv"), b"a\n1\n").unwrap();
+            rd.finish().unwrap();
+            assert!(!out.join(LOCK).exists(), "a finished folder holds no lock");
+            let mut dir = out.clone();
+            for level in 1..depth {
+                dir = dir.join(format!("d{level}"));
+            }
+            fs::create_dir_all(&dir).unwrap();
+            std::os::unix::fs::symlink(&target, dir.join("link")).unwrap();
+            let before = entries(&out).unwrap();
+            for e in [
+                ResultDir::open(&out, IfExists::Resume, true).err(),
+                ResultDir::update(&out).err(),
+            ] {
+                let e = e.expect("refused").to_string();
+                assert!(e.contains("symbolic link"), "{depth}: {e}");
+            }
+            assert_eq!(
+                entries(&out).unwrap(),
+                before,
+                "{depth}: the folder changed"
+            );
+            assert!(!out.join(LOCK).exists(), "{depth}: a refusal left its lock");
+        }
+        assert!(fs::read_dir(&target).unwrap().next().is_none());
+        // A folder made by a refused open is removed again.
+        let fresh = d.join("fresh");
+        drop(ResultDir::open(&fresh, IfExists::Refuse, false).unwrap());
+        assert!(!fresh.exists());
     }
 
     #[test]

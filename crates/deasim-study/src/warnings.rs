@@ -54,6 +54,61 @@ pub fn estimate(plan: &[PlannedCase], threads: usize) -> Option<String> {
     ))
 }
 
+/// Bytes a study case holds per output point while it runs: its trajectory (time,
+/// λ, dλ/dt, voltage), the solver's output states and the spectrum's share
+/// (measured: 145 bytes a point for `simulate`, whose folder also hashes its CSV;
+/// a study case without `--save-trajectories` keeps about half of that).
+pub const BYTES_PER_POINT: f64 = 80.0;
+/// Cases a worker thread runs at once (the DOP853 cases go four in lockstep).
+pub const CASES_PER_THREAD: f64 = 4.0;
+
+/// The memory of this machine, bytes (`MemTotal` of /proc/meminfo), if known.
+pub fn machine_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuses a plan whose running cases could not fit in this machine's memory: the
+/// largest case's output points × [`BYTES_PER_POINT`], times the cases running at
+/// once (`threads` × [`CASES_PER_THREAD`], at most the plan's size), against 80 % of
+/// [`machine_memory`]. The bound of one case is its output grid: at most
+/// [`deasim::solver::MAX_OUTPUT_POINTS`] points, about 1.6 GB.
+pub fn check_memory(plan: &[PlannedCase], threads: usize) -> crate::Result<()> {
+    let Some(memory) = machine_memory() else {
+        return Ok(());
+    };
+    let (points, id) = plan
+        .iter()
+        .filter_map(|p| {
+            let c = p.case.as_ref().ok()?;
+            Some(((c.duration / c.output_step).floor() + 1.0, p.id))
+        })
+        .fold((0.0, 0), |best, x| if x.0 > best.0 { x } else { best });
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    let at_once = (threads as f64 * CASES_PER_THREAD).min(plan.len() as f64);
+    let need = points * BYTES_PER_POINT * at_once;
+    if need > 0.8 * memory {
+        let gb = |b: f64| format!("{:.1} GB", b / 1e9);
+        return Err(crate::Error::Input(deasim::Error::invalid(
+            "output_step",
+            &format!("case {id}'s {points:.3e} output points"),
+            &format!(
+                "with {} cases running at once ({threads} threads × {CASES_PER_THREAD}), the study would hold about {} of trajectories, more than this machine's {} allows: use fewer --threads, a larger output_step or a shorter duration",
+                at_once,
+                gb(need),
+                gb(memory)
+            ),
+        )));
+    }
+    Ok(())
+}
+
 /// Cases whose bound T·f*·k ([`deasim::work::bound`]) exceeds this many steps are
 /// measured by a probe ([`deasim::simulate::estimate_work`]) before a study runs.
 pub const PROBE_CASES_ABOVE: f64 = 1e8;

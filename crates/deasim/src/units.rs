@@ -126,6 +126,10 @@ fn suffix_factor(suffix: &str, dim: Dimension) -> Option<f64> {
         let bottom = prefix_factor(metres.strip_suffix('m')?, Dimension::Length)?;
         return Some(top / bottom);
     }
+    // A rate per second is a frequency: `5/s`, `5 1/s` (damping_coefficient's unit).
+    if dim == Dimension::Frequency && (suffix == "/s" || suffix == "1/s") {
+        return Some(1.0);
+    }
     let prefix = match dim {
         Dimension::Resistance => suffix
             .strip_suffix("Ohm")
@@ -279,6 +283,8 @@ mod tests {
             ("10kV", Dimension::Voltage, 1e4),
             ("10Hz", Dimension::Frequency, 10.0),
             ("0.2Hz", Dimension::Frequency, 0.2),
+            ("5/s", Dimension::Frequency, 5.0),
+            ("5 1/s", Dimension::Frequency, 5.0),
             ("5s", Dimension::Time, 5.0),
             ("500ms", Dimension::Time, 0.5),
             ("10us", Dimension::Time, 1e-5),

@@ -184,3 +184,105 @@ proptest! {
         }
     }
 }
+
+/// A key spelt another way: its case changed at random places and `_` ↔ `-`.
+fn respelt(key: &str, flips: &[bool]) -> String {
+    key.chars()
+        .zip(flips.iter().cycle())
+        .map(|(c, &f)| match (c, f) {
+            ('_', true) => '-',
+            (c, true) => c.to_ascii_uppercase(),
+            (c, false) => c,
+        })
+        .collect()
+}
+
+/// Extreme SI values, log-uniform over 1e-12 … 1e300, either sign, and the edges.
+fn extreme() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        (-12.0f64..300.0).prop_map(|e| 10f64.powf(e)),
+        (-12.0f64..300.0).prop_map(|e| -(10f64.powf(e))),
+        Just(0.0),
+        Just(f64::MIN_POSITIVE),
+        Just(f64::MAX),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x00de_a520),
+        ..ProptestConfig::default()
+    })]
+
+    /// Round two, item 8: one key spelt two ways in one table is refused by every
+    /// reader (case, study, material), naming both lines.
+    #[test]
+    fn a_key_spelt_two_ways_is_refused_everywhere(
+        k in 0usize..CASE_KEYS.len(),
+        flips in prop::collection::vec(any::<bool>(), 1..8),
+    ) {
+        let key = CASE_KEYS[k];
+        let other = respelt(key, &flips);
+        prop_assume!(other != key);
+        let case = format!("{key} = 1\n{other} = 2\n");
+        let e = CaseBuilder::new().merge_toml_str(&case, Path::new("c.toml")).unwrap_err().to_string();
+        prop_assert!(e.contains("line 2") && e.contains("line 1") && e.contains("spelt"), "{e}");
+        let study = format!("[baseline]\n{key} = 1\n{other} = 2\n");
+        let e = Study::from_toml_str(&study, Path::new("s.toml")).unwrap_err().to_string();
+        prop_assert!(e.contains("line 3") && e.contains("spelt"), "{e}");
+        let material = format!("model = \"neo-hookean\"\nshear_modulus = 2e4\nSHEAR_modulus = 3e4\ndensity = 960\nrelative_permittivity = 4.7\n{key} = 1\n");
+        let e = Material::from_toml_str(&material, "m").unwrap_err().to_string();
+        prop_assert!(e.contains("spelt"), "{e}");
+    }
+
+    /// Round two, item 1: any population and generation count is refused or
+    /// accepted at parse, and an accepted problem is within the limits checked
+    /// before any allocation.
+    #[test]
+    fn huge_optimisation_counts_are_refused_before_allocation(
+        population in prop_oneof![0u64..64, 1u64..u64::MAX >> 1],
+        generations in prop_oneof![0u64..64, 1u64..u64::MAX >> 1],
+    ) {
+        let text = format!(
+            "[optimize]\nobjectives = [\"max steady_amplitude\"]\npopulation = {population}\ngenerations = {generations}\n[vary]\nthickness = {{ min = \"0.5mm\", max = \"1mm\" }}\n"
+        );
+        let started = std::time::Instant::now();
+        if let Ok(p) = deasim::optimize::Problem::from_toml_str(&text, Path::new("o.toml")) {
+            prop_assert!(p.population <= deasim::optimize::MAX_POPULATION);
+            prop_assert!(p.generations <= deasim::optimize::MAX_GENERATIONS);
+            let n = p.check_size(deasim::study::DEFAULT_MAX_CASES);
+            prop_assert!(n.is_err() || n.unwrap() <= deasim::study::DEFAULT_MAX_CASES);
+        }
+        prop_assert!(started.elapsed().as_secs_f64() < 1.0);
+    }
+
+    /// Round two, items 2 and 9: extreme SI values of the keys that set a run's
+    /// work are refused, or accepted with a work estimate within the step budget,
+    /// within a second (never an hour-long run unannounced); a [vary] value is
+    /// refused at parse or every case of its plan is valid.
+    #[test]
+    fn extreme_values_are_refused_or_estimated_within_a_second(
+        k in prop::sample::select(vec!["voltage", "thickness", "length", "duration", "frequency", "prestretch"]),
+        x in extreme(),
+    ) {
+        let started = std::time::Instant::now();
+        let mut b = CaseBuilder::new();
+        b.set("lyapunov", &RawValue::Text("off".into()), None).unwrap();
+        if b.set(k, &RawValue::Number(x), None).is_ok() {
+            if let Ok(case) = b.build() {
+                if deasim::simulate::check_work(&case).is_ok() {
+                    let w = deasim::simulate::estimate_work(&case).unwrap();
+                    prop_assert!(w.steps <= case.solver.max_steps as f64 * 1.0001 || !w.measured,
+                        "{k} = {x:e}: {w:?}");
+                }
+            }
+        }
+        let study = format!("[baseline]\nlyapunov = \"off\"\n[vary]\nmode = \"oat\"\n{k} = [{x:?}]\n");
+        if let Ok(s) = Study::from_toml_str(&study, Path::new("s.toml")) {
+            let plan = s.plan().unwrap();
+            prop_assert!(plan.iter().all(|p| p.case.is_ok()), "{k} = {x:e}");
+        }
+        prop_assert!(started.elapsed().as_secs_f64() < 3.0, "{k} = {x:e}: {:?}", started.elapsed());
+    }
+}

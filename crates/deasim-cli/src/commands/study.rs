@@ -258,6 +258,7 @@ pub fn run_study_command(
     let plan = study.plan_limited(opts.max_cases)?;
     let keep = figure_cases(&plan, save_trajectories, plot.is_some());
     let stop = stop_flag();
+    deasim_study::warnings::check_memory(&plan, opts.threads)?;
     let rd = ResultDir::open(dir, if_exists, true)?;
     let cases: Vec<PlannedCase> = match shard {
         Some(s) => s.shard.select(&plan),
