@@ -6,6 +6,12 @@ D=$(realpath "${1:-target/release/deasim}")
 work=$(mktemp -d)
 cd "$work" || exit 1
 printf 'thicknes = "1mm"\n' > typo-case.toml
+printf 'voltage = "5kV"\nVoltage = "6kV"\n' > twice-case.toml
+printf '[vary]\nmode = "oat"\nthickness = ["1mm", "0"]\n' > zero-study.toml
+printf '[vary]\nmode = "oat"\nvoltage = ["1kV", "1000V"]\n' > twice-value-study.toml
+printf '[optimize]\nobjectives = ["max steady_amplitude"]\npopulation = 1000000000\n[vary]\nthickness = { min = "0.5mm", max = "1mm" }\n' > bigpop-optimize.toml
+printf 'my,notes\n1,2\n' > notes.csv
+printf 'stretch,nominal_stress_pa\n1.0,0\n1.5,30000\n2.0,52000\n' > u.csv
 printf 'voltage = [1, 2]\n' > type-case.toml
 printf 'voltage = \n' > syntax-case.toml
 printf 'model = "ogden"\ndensty = 960\nrelative_permittivity = 4.7\nmu = [3e4]\nalpha = [2]\n' > typo-material.toml
@@ -61,6 +67,16 @@ run simulate --solver rk4 --output-step 1.5e-5
 run simulate --duration -5s
 run simulate --output-step 10s --duration 5s
 run simulate --rtol 2
+run simulate --voltage 1GV
+run simulate --duration 2000
+run simulate --critical-amplitude --amplitude-tolerance 0
+run simulate --config twice-case.toml
+run study zero-study.toml --out z
+run study twice-value-study.toml --out z
+run optimize bigpop-optimize.toml --out z
+run statics --curve notes.csv --force
+run fit --uniaxial u.csv --model neo-hookean --density 960 --relative-permittivity 4.7 --out u.csv --force
+run plot u.csv
 run simulate --max-steps 0.5
 run simulate --spectrum-window blackman
 run simulate --spectrum-start 9s --duration 5s
