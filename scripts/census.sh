@@ -65,6 +65,7 @@ inputs=(
     "bifurcation --vary voltage --from 1kV --to 2kV --points 100000000 --out o"
     "regime-map --x voltage --x-from 1kV --x-to 1GV --x-points 3 --y frequency --y-from 5Hz --y-to 10Hz --y-points 3 --out o"
     "frequency-response --from 1Hz --to 1e300Hz --out o"
+    "frequency-response --voltage 1GV --out o"
     "frequency-response --from 1Hz --to 2Hz --points 100000000 --out o"
     "study zero.toml --out o --quiet"
     "study half.toml --out o --quiet"

@@ -107,6 +107,14 @@ fn a_run_that_would_last_an_hour_is_refused_with_its_estimate() {
         assert!(started.elapsed() < Duration::from_secs(10), "{args:?}");
         assert!(!dir.join("s").exists());
     }
+    // A frequency sweep bounds its periods of the fastest ring, not the rest ring.
+    let o = deasim(
+        &["frequency-response", "--voltage", "1GV", "--out", "f"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("fastest ring"), "{}", stderr(&o));
+    assert!(!dir.join("f").exists());
     // In a study: the value is refused at its place, before any case runs.
     std::fs::write(
         dir.join("s.toml"),

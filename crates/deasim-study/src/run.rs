@@ -201,9 +201,21 @@ pub fn begin_run(
         Start::Resume => resumed_records(dir, plan, &json, this_shard.as_ref(), &mut journal)?,
         Start::Fresh => Vec::new(),
     };
-    // Checked: from here on the folder is being written.
+    let cases: Vec<PlannedCase> = match shard {
+        Some(s) => s.shard.select(plan),
+        None => plan.to_vec(),
+    };
+    // Checked: from here on the folder is being written. A resume of a complete
+    // folder with every case done rewrites only the same bytes, each atomically: it
+    // keeps its manifest (until the new one replaces it), so a write that fails
+    // there (a full disk) leaves the folder complete.
+    let complete = matches!(start, Start::Resume)
+        && dir.join(crate::folder::MANIFEST).is_file()
+        && cases.iter().all(|c| done.iter().any(|r| r.case_id == c.id));
     std::fs::create_dir_all(dir).map_err(crate::error::io("cannot create output folder", dir))?;
-    crate::folder::mark_incomplete(dir)?;
+    if !complete {
+        crate::folder::mark_incomplete(dir)?;
+    }
     let shard_path = dir.join(SHARD_FILE);
     // The folder says from the start which shard it holds (so that a resume as
     // another split is refused); it is complete only with its manifest.
@@ -216,10 +228,6 @@ pub fn begin_run(
     write_atomic(&dir.join(STUDY_FILE), &json)?;
     // The records kept, without a torn tail.
     journal.restart(&done)?;
-    let cases: Vec<PlannedCase> = match shard {
-        Some(s) => s.shard.select(plan),
-        None => plan.to_vec(),
-    };
     Ok(BegunRun {
         dir: dir.to_path_buf(),
         plan: plan.to_vec(),

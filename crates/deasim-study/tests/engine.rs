@@ -185,3 +185,46 @@ fn shards_merge_to_the_whole_study() {
     assert!(e.contains("shard 4/4 missing"), "{e}");
     assert!(check_shards(&dirs[..3]).unwrap_err().is_bad_input());
 }
+
+/// A resume of a complete study, with every case done, keeps its manifest while it
+/// rewrites the same bytes: a write that fails there (a full disk) leaves the folder
+/// complete. An incomplete one is marked incomplete before its first write.
+#[test]
+fn a_resume_of_a_complete_study_keeps_its_manifest_until_replaced() {
+    use deasim_study::folder::{IfExists, ResultDir, MANIFEST};
+    let (s, plan) = study();
+    let never = AtomicBool::new(false);
+    let quiet = |_: Progress| {};
+    let keep = |_: &PlannedCase| false;
+    let dir = scratch("complete");
+    let out = dir.join("r");
+    let rd = ResultDir::open(&out, IfExists::Refuse, true).unwrap();
+    run_study(
+        &s,
+        &plan,
+        &out,
+        Start::Fresh,
+        None,
+        &settings(&never, &quiet, &keep),
+    )
+    .unwrap();
+    rd.finish().unwrap();
+    let manifest = std::fs::read(out.join(MANIFEST)).unwrap();
+    let rd = ResultDir::open(&out, IfExists::Resume, true).unwrap();
+    let begun = deasim_study::run::begin_run(&s, &plan, &out, Start::Resume, None).unwrap();
+    assert_eq!(std::fs::read(out.join(MANIFEST)).unwrap(), manifest);
+    begun.run(&settings(&never, &quiet, &keep)).unwrap();
+    rd.finish().unwrap();
+    assert_eq!(std::fs::read(out.join(MANIFEST)).unwrap(), manifest);
+    // With a case missing from its journal, the folder is marked incomplete first.
+    let journal = out.join(JOURNAL);
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let kept: Vec<&str> = text.lines().take(plan.len() - 1).collect();
+    std::fs::write(&journal, kept.join("\n") + "\n").unwrap();
+    std::fs::remove_file(out.join(MANIFEST)).unwrap();
+    let rd = ResultDir::open(&out, IfExists::Resume, true).unwrap();
+    std::fs::write(out.join(MANIFEST), &manifest).unwrap();
+    drop(deasim_study::run::begin_run(&s, &plan, &out, Start::Resume, None).unwrap());
+    assert!(!out.join(MANIFEST).exists());
+    drop(rd);
+}

@@ -37,8 +37,9 @@ pub const MAX_POINTS: usize = 100_000;
 pub const MAX_PERIODS: f64 = 10_000.0;
 /// Most output samples of one frequency's run (periods × samples per period).
 pub const MAX_SAMPLES_PER_POINT: f64 = 1.0e7;
-/// Most periods of the film's linearised natural frequency one sweep direction may
-/// simulate (the default sweep: about 6 300; 1e7 is a few minutes of work).
+/// Most periods of the film's fastest ring (its ring at the thinnest state the
+/// drive pushes it to) one sweep direction may simulate (the default sweep: about
+/// 6 600; 1e7 is a few minutes of work).
 pub const MAX_NATURAL_PERIODS: f64 = 1.0e7;
 /// Default samples per drive period.
 pub const SAMPLES_PER_PERIOD: f64 = 200.0;
@@ -245,7 +246,7 @@ pub fn frequency_response(
 /// [`MAX_PERIODS`] periods, 1 to [`MAX_POINTS`] ascending positive frequencies, the
 /// sampling of the highest frequency ([`sample_step`]) and at most
 /// [`MAX_SAMPLES_PER_POINT`] samples at the lowest, and at most
-/// [`MAX_NATURAL_PERIODS`] natural periods of the film simulated per direction.
+/// [`MAX_NATURAL_PERIODS`] periods of the film's fastest ring simulated per direction.
 pub fn check_sweep(
     case: &Case,
     freqs: &[f64],
@@ -302,16 +303,17 @@ pub fn check_sweep(
         ));
     }
     // The work of a sweep grows with the simulated time in units of the film's own
-    // period (an adaptive solver resolves the free ring): bounded too.
+    // period (an adaptive solver resolves its fastest ring, at the thinnest state the
+    // drive pushes it to: crate::model::DeaModel::stiffest_frequency_hz): bounded too.
     let simulated: f64 = freqs.iter().map(|f| settle_periods / f).sum();
-    let fnat = case.model()?.natural_frequency_hz();
+    let fnat = case.model()?.stiffest_frequency_hz(case.drive.amplitude());
     let rings = simulated * fnat;
     if rings > MAX_NATURAL_PERIODS {
         return Err(Error::out_of_range(
             "periods",
             settle_periods,
             &format!(
-                "this sweep would simulate {simulated:.4e} s per direction, {rings:.3e} periods of the film's natural frequency {fnat:.2} Hz; at most {MAX_NATURAL_PERIODS:e} (fewer periods or points, or higher frequencies)"
+                "this sweep would simulate {simulated:.4e} s per direction, {rings:.3e} periods of the film's fastest ring ({fnat:.4e} Hz, at the thinnest state the drive pushes it to); at most {MAX_NATURAL_PERIODS:e} (fewer periods or points, higher frequencies, or a lower voltage)"
             ),
         ));
     }
