@@ -486,7 +486,7 @@ impl DeaModel {
     /// reaches less far), and never less than about the rest state, Hz. A film that
     /// pulls in collapses instead; its ring about the rest state is returned. An
     /// adaptive solver takes a number of steps per period of this ring, so it sets a
-    /// run's cost ([`crate::case::Case::work_estimate`]).
+    /// run's cost ([`crate::simulate::estimate_work`]).
     pub fn stiffest_frequency_hz(&self, volts: f64) -> f64 {
         let rest = self.natural_frequency_hz();
         let start = self.initial_state()[0];
