@@ -602,3 +602,28 @@ fn a_study_that_could_not_fit_in_memory_is_refused_before_it_starts() {
     assert!(started.elapsed() < Duration::from_secs(10));
     assert!(!dir.join("b").exists());
 }
+
+// ---- item 18: advice that does not destroy a shard ----
+
+#[test]
+fn a_shard_resumed_as_another_split_is_told_its_own_flags() {
+    let dir = scratch("hostile-shard-advice");
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--shard", "2/3", "--out", "k", "--quiet"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = snapshot(&dir.join("k"));
+    let o = deasim(
+        &["study", "s.toml", "--out", "k", "--resume", "--quiet"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--shard 2/3 --resume") && !e.contains("use --force"),
+        "{e}"
+    );
+    assert!(snapshot(&dir.join("k")) == before);
+}

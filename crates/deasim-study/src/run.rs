@@ -408,11 +408,17 @@ fn check_same_split(
         Some(f) => format!("shard {}/{}", f.k, f.n),
         None => "the whole study".to_string(),
     };
+    // The advice names the flags of the split the folder holds: a plain --force
+    // would replace a shard's cases with this run's.
+    let same = match old.as_ref() {
+        Some(f) => format!("--shard {}/{} --resume", f.k, f.n),
+        None => "--resume without --shard".to_string(),
+    };
     Err(Error::Input(deasim::Error::invalid(
         "resume",
         &dir.display().to_string(),
         &format!(
-            "it holds {} and this run is {}: resume it with the same split, or use --force to start over",
+            "it holds {} and this run is {}: continue it with {same}, or write this run to another --out (--force would replace what it holds)",
             name(old.as_ref()),
             name(this)
         ),
