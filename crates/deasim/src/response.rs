@@ -531,9 +531,10 @@ mod tests {
         // 10 000 periods at 0.01 Hz, sampled every 1e-4 s: 1e10 samples per run.
         let err = frequency_response_sampled(&c, &[0.01, 0.02], 1e4, Some(1e-4)).unwrap_err();
         assert!(err.to_string().contains("samples per run"), "{err}");
-        // 1e4 periods at 1–2 mHz: about 7e6 s, 2e9 periods of the 314 Hz film.
+        // 1e4 periods at 1–2 mHz: about 1.5e7 s, 5e9 periods of the 327 Hz ring (the
+        // film's fastest, at the thinnest state the 10 kV drive pushes it to).
         let err = frequency_response(&c, &[0.001, 0.002], 1e4).unwrap_err();
-        assert!(err.to_string().contains("natural frequency"), "{err}");
+        assert!(err.to_string().contains("fastest ring"), "{err}");
         assert!(frequency_response(&c, &[], 10.0).is_err());
         assert!(frequency_response(&c, &[1.0, f64::NAN], 10.0).is_err());
         let mut dc = c.clone();
