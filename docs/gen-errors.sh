@@ -68,6 +68,7 @@ run simulate --duration -5s
 run simulate --output-step 10s --duration 5s
 run simulate --rtol 2
 run simulate --voltage 1GV
+run simulate --thickness 1um --duration 60s
 run simulate --duration 2000
 run simulate --critical-amplitude --amplitude-tolerance 0
 run simulate --config twice-case.toml

@@ -95,13 +95,24 @@ fn a_run_that_would_last_an_hour_is_refused_with_its_estimate() {
     for args in [
         &["simulate", "--voltage", "1GV", "--out", "s"][..],
         &["simulate", "--thickness", "1nm", "--out", "s"][..],
+        &[
+            "simulate",
+            "--thickness",
+            "1um",
+            "--duration",
+            "60s",
+            "--out",
+            "s",
+        ][..],
     ] {
         let started = Instant::now();
         let o = deasim(args, &dir);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         let e = stderr(&o);
+        // Past the step budget (measured by a probe), or with no turning point at all.
         assert!(
-            e.contains("solver steps") && e.contains("max_steps") && e.contains("--max-steps"),
+            (e.contains("solver steps") && e.contains("--max-steps"))
+                || e.contains("far past any breakdown field"),
             "{e}"
         );
         assert!(started.elapsed() < Duration::from_secs(10), "{args:?}");
@@ -113,7 +124,7 @@ fn a_run_that_would_last_an_hour_is_refused_with_its_estimate() {
         &dir,
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("fastest ring"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("breakdown"), "{}", stderr(&o));
     assert!(!dir.join("f").exists());
     // In a study: the value is refused at its place, before any case runs.
     std::fs::write(
@@ -145,7 +156,7 @@ fn a_run_that_would_last_an_hour_is_refused_with_its_estimate() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
-        e.contains("point: cannot use '") && e.contains(" of 20'") && e.contains("max_steps"),
+        e.contains("point: cannot use '") && e.contains(" of 20'") && e.contains("breakdown"),
         "{e}"
     );
     assert!(!dir.join("b").exists());
@@ -626,4 +637,88 @@ fn a_shard_resumed_as_another_split_is_told_its_own_flags() {
         "{e}"
     );
     assert!(snapshot(&dir.join("k")) == before);
+}
+
+// ---- found by a new user's trial: nested user files, fit's other files, [[cases]] ----
+
+#[test]
+fn force_keeps_a_users_file_inside_a_folder_deasim_made() {
+    let dir = scratch("hostile-nested-force");
+    std::fs::write(dir.join("s.toml"), SMALL_STUDY).unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "s", "--plot", "--quiet"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(dir.join("s/figures/notes.txt"), "mine").unwrap();
+    let o = deasim(
+        &["study", "s.toml", "--out", "s", "--force", "--quiet"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("figures/notes.txt"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("s/figures/notes.txt")).unwrap(),
+        "mine"
+    );
+}
+
+#[test]
+fn fit_force_replaces_none_of_a_users_files_beside_the_material() {
+    let dir = scratch("hostile-fit-files");
+    std::fs::write(
+        dir.join("u.csv"),
+        "stretch,nominal_stress_pa\n1.0,0\n1.5,30000\n2.0,52000\n3.0,90000\n",
+    )
+    .unwrap();
+    let fit = |force: bool| {
+        let mut a = vec![
+            "fit",
+            "--uniaxial",
+            "u.csv",
+            "--model",
+            "neo-hookean",
+            "--density",
+            "960",
+            "--relative-permittivity",
+            "4.7",
+            "--out",
+            "k.toml",
+        ];
+        if force {
+            a.push("--force");
+        }
+        deasim(&a, &dir)
+    };
+    assert!(fit(false).status.success());
+    assert!(
+        fit(true).status.success(),
+        "an earlier fit's files are replaced"
+    );
+    for name in ["k.fit.json", "k.fit.csv", "k.fit_curve.csv"] {
+        assert!(fit(true).status.success());
+        std::fs::write(dir.join(name), "my,own\n").unwrap();
+        let o = fit(true);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+        assert_eq!(std::fs::read_to_string(dir.join(name)).unwrap(), "my,own\n");
+        std::fs::remove_file(dir.join(name)).unwrap();
+    }
+}
+
+#[test]
+fn a_listed_case_the_model_refuses_is_refused_before_any_case() {
+    let dir = scratch("hostile-list");
+    std::fs::write(
+        dir.join("l.toml"),
+        "[vary]\nmode = \"list\"\n[[cases]]\nvoltage = \"1kV\"\n[[cases]]\nthickness = \"0\"\n",
+    )
+    .unwrap();
+    let o = deasim(&["study", "l.toml", "--out", "l", "--quiet"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("line 6") && e.contains("[[cases]] number 2"),
+        "{e}"
+    );
+    assert!(!dir.join("l").exists());
 }

@@ -130,8 +130,10 @@ def test_messages_name_the_argument_and_the_fix():
         deasim.simulate({"length": 0.04})
     with pytest.raises(deasim.DeasimError, match="voltage.*too large"):
         deasim.simulate(voltage=10**400)
-    with pytest.raises(deasim.DeasimError, match="duration.*max_steps"):
+    with pytest.raises(deasim.DeasimError, match="voltage.*breakdown"):
         deasim.simulate(voltage="1GV")
+    with pytest.raises(deasim.DeasimError, match="duration.*max_steps"):
+        deasim.simulate(thickness="1um", duration="60s")
 
 
 def test_a_vary_value_the_model_refuses_is_refused_before_any_case():

@@ -274,13 +274,18 @@ pub fn check_fit_paths(
     force: bool,
     inputs: &[&std::path::Path],
 ) -> Result<()> {
-    let [material, rest @ ..] = fit_paths(out);
+    let [material, record, points, curve] = fit_paths(out);
     crate::folder::check_output_file(&material, "--out", force, inputs, &|first| {
         first.starts_with('#') && first.contains(" fitted by ")
     })?;
-    for f in rest {
-        crate::folder::check_output_file(&f, "--out", force, inputs, &|_| true)?;
-    }
+    // The others by their first line: the record's JSON object, the CSV headers.
+    crate::folder::check_output_file(&record, "--out", force, inputs, &|first| first == "{")?;
+    crate::folder::check_output_file(&points, "--out", force, inputs, &|first| {
+        first.starts_with("mode,stretch,")
+    })?;
+    crate::folder::check_output_file(&curve, "--out", force, inputs, &|first| {
+        first.starts_with("mode,stretch,model_pa")
+    })?;
     Ok(())
 }
 

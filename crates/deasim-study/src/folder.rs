@@ -124,6 +124,28 @@ struct Found {
     names: Vec<String>,
 }
 
+/// The files under `dir/sub` that deasim did not write (relative paths): those the
+/// manifest `listed` does not name, and, when there is no manifest, those of a kind
+/// deasim never writes (its files are .csv, .json, .jsonl, .svg, .png, .html, .md and
+/// .toml, and its temporary files).
+fn foreign_files(dir: &Path, sub: &str, listed: &[(String, u64, String)]) -> Result<Vec<String>> {
+    let mut files = Vec::new();
+    collect_files(&dir.join(sub), sub, &mut files)?;
+    let ours = |rel: &str| {
+        if listed.iter().any(|(p, _, _)| p == rel) {
+            return true;
+        }
+        let name = rel.rsplit('/').next().unwrap_or(rel);
+        let kind = name.rsplit_once('.').map_or("", |(_, e)| e);
+        let drawn = matches!(kind, "svg" | "png" | "html");
+        drawn
+            || (listed.is_empty() && matches!(kind, "csv" | "json" | "jsonl" | "md" | "toml"))
+            || name.starts_with(TMP_PREFIX)
+            || name.contains(".tmp-")
+    };
+    Ok(files.into_iter().filter(|f| !ours(f)).collect())
+}
+
 /// The first symbolic link at any depth under `dir` (not `dir` itself), if any.
 fn find_link(dir: &Path) -> Result<Option<PathBuf>> {
     for e in fs::read_dir(dir).map_err(io("cannot read folder", dir))? {
@@ -244,7 +266,14 @@ impl ResultDir {
                             .iter()
                             .any(|(p, _, _)| p.split('/').next() == Some(n))
                 };
-                let unknown: Vec<&String> = names.iter().filter(|n| !known(n)).collect();
+                let mut unknown: Vec<String> =
+                    names.iter().filter(|n| !known(n)).cloned().collect();
+                // Inside deasim's folders (figures/, cases/, report/, a mode folder), a
+                // file is deasim's when the old manifest lists it, or — without one (an
+                // interrupted run) — when it is of a kind deasim writes there.
+                for n in names.iter().filter(|n| known(n) && dir.join(n).is_dir()) {
+                    unknown.extend(foreign_files(dir, n, &listed)?);
+                }
                 if !unknown.is_empty() {
                     let list: Vec<&str> = unknown.iter().map(|s| s.as_str()).collect();
                     return Err(out_error(

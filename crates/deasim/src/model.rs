@@ -484,7 +484,9 @@ impl DeaModel {
     /// of the drive's peak voltage `volts` reaches from the initial state (the energy
     /// method, [`crate::envelope::step_excursion`]; a periodic drive below resonance
     /// reaches less far), and never less than about the rest state, Hz. A film that
-    /// pulls in collapses instead; its ring about the rest state is returned. An
+    /// pulls in collapses through its pull-in stretch; one squeezed below 1e-3 of its
+    /// initial thickness without a turning point (a field thousands of times any
+    /// breakdown field) has no ring a solver could follow: +∞. An
     /// adaptive solver takes a number of steps per period of this ring, so it sets a
     /// run's cost ([`crate::simulate::estimate_work`]).
     pub fn stiffest_frequency_hz(&self, volts: f64) -> f64 {
@@ -505,10 +507,13 @@ impl DeaModel {
             // 1e-3 of its start, ringing faster still.
             || match self.dynamic_pull_in() {
                 Some(p) if field > p.field => p.lambda,
-                _ => start * 1e-3,
+                _ => 0.0,
             },
             |x| x.thinnest.min(start),
         );
+        if thinnest == 0.0 {
+            return f64::INFINITY;
+        }
         let at = |l: f64| {
             let f = self.local_frequency_hz(l);
             if f.is_finite() {

@@ -307,6 +307,10 @@ pub fn check_sweep(
     // drive pushes it to: crate::model::DeaModel::stiffest_frequency_hz): bounded too.
     let simulated: f64 = freqs.iter().map(|f| settle_periods / f).sum();
     let fnat = case.model()?.stiffest_frequency_hz(case.drive.amplitude());
+    if fnat.is_infinite() {
+        // No turning point: refused with the reason.
+        crate::simulate::check_work(case)?;
+    }
     let rings = simulated * fnat;
     if rings > MAX_NATURAL_PERIODS {
         return Err(Error::out_of_range(

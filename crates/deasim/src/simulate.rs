@@ -271,6 +271,15 @@ pub fn estimate_work(case: &Case) -> Result<crate::work::WorkEstimate> {
         Ok(w) => return Ok(w),
         Err(ring_hz) => ring_hz,
     };
+    if ring_hz.is_infinite() {
+        // No turning point to bound the ring ([`check_work`] refuses such a case).
+        return Ok(crate::work::WorkEstimate {
+            steps: f64::INFINITY,
+            ring_hz,
+            measured: false,
+            seconds_per_step: crate::work::SECONDS_PER_STEP,
+        });
+    }
     let probe = crate::work::probe_case(case, ring_hz);
     probe.validate()?;
     let started = std::time::Instant::now();
@@ -297,7 +306,18 @@ pub fn estimate_work(case: &Case) -> Result<crate::work::WorkEstimate> {
 /// [`analyse_regime`] check this before they start; [`estimate_work`] gives the
 /// estimate to announce.
 pub fn check_work(case: &Case) -> Result<()> {
-    let over = match crate::work::bound(case)? {
+    let bound = crate::work::bound(case)?;
+    if bound.as_ref().is_err_and(|ring| ring.is_infinite()) {
+        return Err(Error::invalid(
+            "voltage",
+            &format!("{} V", crate::error::number(case.drive.amplitude())),
+            &format!(
+                "a step to this voltage (a nominal field of {:.1e} V/m, far past any breakdown field) squeezes the film below 1/1000 of its thickness without a turning point: no solver can follow its ring; lower the voltage or thicken the film",
+                case.drive.amplitude().abs() / case.geometry.half_thickness()
+            ),
+        ));
+    }
+    let over = match bound {
         Ok(w) => w.steps > case.solver.max_steps as f64,
         Err(ring) => {
             case.duration * ring * crate::work::STEPS_PER_RING > case.solver.max_steps as f64

@@ -690,8 +690,30 @@ impl Study {
             }
         }
         for (i, case) in self.cases.iter().enumerate() {
+            let table = [("cases", Some(i))];
             for (k, v) in case {
-                check(&[("cases", Some(i))], k, v)?;
+                check(&table, k, v)?;
+            }
+            // The whole case on the baseline, as it will run (its work too, for a
+            // list of at most a thousand cases; a longer one is checked as it runs).
+            if !within_limit {
+                continue;
+            }
+            let built = self.builder(case).and_then(|c| {
+                if self.cases.len() <= 1000 {
+                    crate::simulate::check_work(&c).map_err(|e| e.to_string())?;
+                }
+                Ok(c)
+            });
+            if let Err(e) = built {
+                let at = case
+                    .first()
+                    .map(|(k, v)| place(&table, k, v))
+                    .unwrap_or_default();
+                return Err(Error::File {
+                    path: path.to_path_buf(),
+                    message: format!("{at}[[cases]] number {}: refused: {e}", i + 1),
+                });
             }
         }
         for f in self.sampling.iter().flat_map(|s| &s.factors) {
