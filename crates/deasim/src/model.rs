@@ -484,9 +484,10 @@ impl DeaModel {
     /// of the drive's peak voltage `volts` reaches from the initial state (the energy
     /// method, [`crate::envelope::step_excursion`]; a periodic drive below resonance
     /// reaches less far), and never less than about the rest state, Hz. A film that
-    /// pulls in collapses through its pull-in stretch; one squeezed below 1e-3 of its
-    /// initial thickness without a turning point (a field thousands of times any
-    /// breakdown field) has no ring a solver could follow: +∞. An
+    /// pulls in collapses through its pull-in stretch; one without a pull-in that is
+    /// squeezed below 1e-3 of its initial thickness without a turning point (a field
+    /// thousands of times any breakdown field) has no ring a solver could follow: +∞.
+    /// An
     /// adaptive solver takes a number of steps per period of this ring, so it sets a
     /// run's cost ([`crate::simulate::estimate_work`]).
     pub fn stiffest_frequency_hz(&self, volts: f64) -> f64 {
@@ -506,8 +507,10 @@ impl DeaModel {
             // pull-in stretch; without one it is squeezed below the scan's floor,
             // 1e-3 of its start, ringing faster still.
             || match self.dynamic_pull_in() {
-                Some(p) if field > p.field => p.lambda,
-                _ => 0.0,
+                // At or past dynamic pull-in the film collapses through (or lingers
+                // at) the pull-in stretch.
+                Some(p) => p.lambda,
+                None => 0.0,
             },
             |x| x.thinnest.min(start),
         );
