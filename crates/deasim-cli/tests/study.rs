@@ -76,23 +76,28 @@ fn factorial_and_list_studies() {
     let o = deasim(&["study", "f.toml", "--out", "f", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(rows(&dir.join("f/cases.csv")).len(), 6);
-    // A list with an invalid case: recorded, and the study goes on.
+    // A list with a case the model refuses: refused before any case runs, naming
+    // the case and its line; without it the list runs.
+    let list = "[baseline]\nduration = \"0.1s\"\n[vary]\nmode = \"list\"\n[[cases]]\nvoltage = \"2kV\"\n[[cases]]\nthickness = \"-1mm\"\n[[cases]]\nprestretch = 1.2\n";
+    std::fs::write(dir.join("l.toml"), list).unwrap();
+    let o = deasim(&["study", "l.toml", "--out", "l", "--quiet"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("[[cases]] number 2") && e.contains("line 8"),
+        "{e}"
+    );
+    assert!(!dir.join("l").exists());
     std::fs::write(
         dir.join("l.toml"),
-        "[baseline]\nduration = \"0.1s\"\n[vary]\nmode = \"list\"\n[[cases]]\nvoltage = \"2kV\"\n[[cases]]\nthickness = \"-1mm\"\n[[cases]]\nprestretch = 1.2\n",
+        list.replace("[[cases]]\nthickness = \"-1mm\"\n", ""),
     )
     .unwrap();
     let o = deasim(&["study", "l.toml", "--out", "l", "--quiet"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
-    let r = rows(&dir.join("l/cases.csv"));
-    assert_eq!(r.len(), 3);
     let text = std::fs::read_to_string(dir.join("l/cases.csv")).unwrap();
+    assert_eq!(rows(&dir.join("l/cases.csv")).len(), 2);
     assert_eq!(text.matches(",ok,").count(), 2, "{text}");
-    assert!(
-        text.contains("invalid") && text.contains("thickness"),
-        "{text}"
-    );
-    assert!(String::from_utf8_lossy(&o.stdout).contains("1 not ok"));
 }
 
 #[test]
