@@ -692,7 +692,7 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig {
             cases: 256,
-            // Seeded: the same inputs on every run and machine (STYLE.md).
+            // Seeded: the same inputs on every run and machine (CONTRIBUTING.md).
             rng_seed: proptest::test_runner::RngSeed::Fixed(0x00ca_5e5c),
             ..ProptestConfig::default()
         })]

@@ -68,7 +68,7 @@ fn toml_like() -> impl Strategy<Value = String> {
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 512,
-        // Seeded: the same inputs on every run and machine (STYLE.md).
+        // Seeded: the same inputs on every run and machine (CONTRIBUTING.md).
         rng_seed: proptest::test_runner::RngSeed::Fixed(0x00de_a51f),
         ..ProptestConfig::default()
     })]

@@ -84,7 +84,7 @@ fn the_three_solvers_agree_on_when_the_film_collapses() {
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 32,
-        // Seeded: the same inputs on every run and machine (STYLE.md).
+        // Seeded: the same inputs on every run and machine (CONTRIBUTING.md).
         rng_seed: proptest::test_runner::RngSeed::Fixed(0x00de_a520),
         ..ProptestConfig::default()
     })]

@@ -163,7 +163,7 @@ fn weight() -> impl Strategy<Value = f64> {
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 256,
-        // Seeded: the same inputs on every run and machine (STYLE.md).
+        // Seeded: the same inputs on every run and machine (CONTRIBUTING.md).
         rng_seed: proptest::test_runner::RngSeed::Fixed(0x00de_a521),
         ..ProptestConfig::default()
     })]
