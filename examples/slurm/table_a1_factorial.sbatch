@@ -24,8 +24,6 @@
 # `--shard K/N`, so the command it prints also works from a shell.
 
 #SBATCH --job-name=deasim-a1
-#SBATCH --mem-per-cpu=1G
-#SBATCH --time=02:00:00
 
 set -euo pipefail
 # Every number of the run, in one place (override any of them from the environment:
@@ -36,6 +34,8 @@ CPUS=${CPUS:-4}               # threads of each task, and of the merge
 FIRST=${FIRST:-1}             # the array's first task id: 1 (--array=1-16) or 0
 DIR=${DIR:-out/factorial-shards}
 OUT=${OUT:-out/factorial}
+MEM=${MEM:-1G}                # memory per CPU (a case holds a few MB)
+TIME=${TIME:-02:00:00}        # time limit of each task and of the merge
 DEASIM=${DEASIM:-deasim}
 LAST=$((FIRST + SHARDS - 1))
 
@@ -43,10 +43,11 @@ case "${1:-submit}" in
 submit)
     mkdir -p out "$DIR"
     jobid=$(sbatch --parsable --array="$FIRST-$LAST" --cpus-per-task="$CPUS" \
-        --output="out/slurm-%x-%A_%a.log" "$0" shard)
+        --mem-per-cpu="$MEM" --time="$TIME" --output="out/slurm-%x-%A_%a.log" "$0" shard)
     # The merge is no array task: its log is named by its own job id.
     sbatch --dependency=afterok:"$jobid" --job-name=deasim-a1-merge \
-        --cpus-per-task="$CPUS" --output="out/slurm-%x-%j.log" "$0" merge
+        --cpus-per-task="$CPUS" --mem-per-cpu="$MEM" --time="$TIME" \
+        --output="out/slurm-%x-%j.log" "$0" merge
     echo "submitted array $jobid ($SHARDS tasks, $FIRST-$LAST) and its merge"
     ;;
 shard)

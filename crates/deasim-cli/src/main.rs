@@ -62,7 +62,7 @@ fn main() -> ExitCode {
             if stop.load(std::sync::atomic::Ordering::SeqCst) {
                 // Cut short by the signal (whatever the computation made of that):
                 // a command that saves nothing until it completes saved nothing.
-                say("interrupted: nothing was saved (this command writes its results only when it completes); run it again");
+                say("interrupted before anything was saved: run it again");
                 return ExitCode::from(130);
             }
             say(&format!("error: {err:#}"));

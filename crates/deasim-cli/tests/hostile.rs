@@ -202,6 +202,57 @@ fn ctrl_c_stops_a_single_long_run_at_once_and_leaves_nothing() {
     }
 }
 
+#[test]
+fn ctrl_c_while_a_big_study_is_planned_stops_it_and_leaves_nothing() {
+    let dir = scratch("hostile-sigint-plan");
+    let study = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/table_a1_factorial.toml"
+    );
+    let mut child = spawn(&["study", study, "--out", "f", "--quiet"], &dir);
+    // Planning 18,000 cases takes seconds on a slow machine; the signal lands in it
+    // (or at the latest in the first cases, which then leave a resumable folder).
+    std::thread::sleep(Duration::from_millis(300));
+    signal(&child, "-INT");
+    let status = wait_within(&mut child, Duration::from_secs(3));
+    assert_eq!(status.code(), Some(130));
+    let mut err = String::new();
+    use std::io::Read;
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(!dir.join("f").exists(), "{err}\n{:?}", listing(&dir));
+}
+
+#[test]
+fn force_replaces_only_results_of_the_same_command() {
+    let dir = scratch("hostile-force-kind");
+    let study = dir.join("s.toml");
+    std::fs::write(
+        &study,
+        "name = \"two\"\n[baseline]\nduration = \"0.05s\"\n[vary]\nvoltage = [\"4kV\", \"5kV\"]\n",
+    )
+    .unwrap();
+    let o = deasim(&["study", "s.toml", "--out", "st", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = snapshot(&dir.join("st"));
+    std::fs::copy(dir.join("st/cases.csv"), dir.join("c.csv")).unwrap();
+    let o = deasim(&["rank", "c.csv", "--out", "st", "--force"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("`deasim rank`"), "{}", stderr(&o));
+    let o2 = deasim(
+        &["simulate", "--duration", "0.05s", "--out", "st", "--force"],
+        &dir,
+    );
+    assert_eq!(o2.status.code(), Some(2), "{}", stderr(&o2));
+    assert!(stderr(&o2).contains("`deasim study`"), "{}", stderr(&o2));
+    assert_eq!(snapshot(&dir.join("st")), before, "the study was changed");
+}
+
 // ---- item 5: planted symbolic links at any depth ----
 
 /// Copies the files of `from` into `to` (made), recursively.
@@ -381,6 +432,22 @@ fn a_refusal_leaves_no_lock_and_no_folder_behind() {
     assert!(stderr(&o).contains("amplitude_tolerance"), "{}", stderr(&o));
     assert!(!stderr(&o).contains("rel_tol"), "{}", stderr(&o));
     assert!(!dir.join("new").exists(), "{:?}", listing(&dir));
+    // Nor the new parents of a deeper --out.
+    let o = deasim(
+        &[
+            "simulate",
+            "--duration",
+            "0.1s",
+            "--critical-amplitude",
+            "--amplitude-tolerance",
+            "0",
+            "--out",
+            "n/x/y",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!dir.join("n").exists(), "{:?}", listing(&dir));
     // An existing empty folder stays empty.
     std::fs::create_dir_all(dir.join("empty")).unwrap();
     let o = deasim(

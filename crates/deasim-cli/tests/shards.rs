@@ -442,13 +442,20 @@ fn the_slurm_script_takes_its_numbers_in_one_place_and_merges_its_own_split() {
         .env("FIRST", "0")
         .env("DIR", "shards")
         .env("OUT", "merged")
+        .env("MEM", "3G")
+        .env("TIME", "00:30:00")
         .env("DEASIM", env!("CARGO_BIN_EXE_deasim"));
         for (k, v) in env {
             c.env(k, v);
         }
         c.output().unwrap()
     };
-    ok(&run("submit", &[]));
+    let submitted = run("submit", &[]);
+    ok(&submitted);
+    assert_eq!(
+        String::from_utf8_lossy(&submitted.stdout).lines().last(),
+        Some("submitted array 42 (3 tasks, 0-2) and its merge")
+    );
     let log = std::fs::read_to_string(dir.join("sbatch.log")).unwrap();
     let lines: Vec<&str> = log.lines().collect();
     assert_eq!(lines.len(), 2, "{log}");
@@ -464,6 +471,12 @@ fn the_slurm_script_takes_its_numbers_in_one_place_and_merges_its_own_split() {
         lines[1].contains("%j.log") && !lines[1].contains("%a"),
         "{log}"
     );
+    for line in &lines {
+        assert!(
+            line.contains("--mem-per-cpu=3G") && line.contains("--time=00:30:00"),
+            "{log}"
+        );
+    }
     // A stale folder of an earlier, other split.
     ok(&deasim(
         &[

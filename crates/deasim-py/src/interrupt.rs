@@ -55,6 +55,8 @@ pub fn run<T: Send>(
                 Ok(out) => out,
                 Err(panic) => std::panic::resume_unwind(panic),
             };
+            // Nor must it outlive this call (planning a study checks it too).
+            deasim::interrupt::reset();
             (out, pending)
         })
     })

@@ -54,7 +54,7 @@ pub fn frequency_response<'py>(
                 let rd = deasim_study::folder::ResultDir::open(
                     dir,
                     deasim_study::folder::IfExists::from_force(force),
-                    false,
+                    deasim_study::folder::Writer::FrequencyResponse,
                 )?;
                 let (_, record) = deasim_study::records::write_frequency_response(
                     dir,

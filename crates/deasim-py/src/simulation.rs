@@ -166,7 +166,7 @@ impl Simulation {
             let rd = deasim_study::folder::ResultDir::open(
                 &out,
                 deasim_study::folder::IfExists::from_force(force),
-                false,
+                deasim_study::folder::Writer::Simulate,
             )?;
             let mut written = deasim_study::records::write_simulation(&out, &self.case, &sim)?;
             written.push(rd.finish()?);

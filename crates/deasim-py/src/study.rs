@@ -271,7 +271,7 @@ impl PlannedStudy {
         threads: usize,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<StudyResult> {
-        deasim_study::source::check_threads(threads).map_err(errors::study)?;
+        self.check_memory(threads)?;
         let records = simulate_records(py, &self.plan, threads, progress.as_ref())?;
         Ok(StudyResult {
             name: self.study.name.clone(),
@@ -279,6 +279,14 @@ impl PlannedStudy {
             folder: None,
             sampling: self.study.sampling.clone(),
         })
+    }
+
+    /// Refuses `threads` beyond four per core, and a plan whose running cases could
+    /// not fit in this machine's memory on `threads` threads (0: all cores), as
+    /// `deasim study` does before it opens its folder.
+    fn check_memory(&self, threads: usize) -> PyResult<()> {
+        deasim_study::source::check_threads(threads).map_err(errors::study)?;
+        deasim_study::warnings::check_memory(&self.plan, threads).map_err(errors::study)
     }
 
     /// Opens the result folder `out` for this study (its lock, `resume`/`force` as
@@ -300,7 +308,11 @@ impl PlannedStudy {
         }
         let (begun, rd) = py
             .detach(|| {
-                let rd = ResultDir::open(&out, IfExists::from_flags(resume, force), true)?;
+                let rd = ResultDir::open(
+                    &out,
+                    IfExists::from_flags(resume, force),
+                    deasim_study::folder::Writer::Study,
+                )?;
                 let start = if resume && rd.had_files() {
                     Start::Resume
                 } else {
@@ -664,7 +676,11 @@ impl StudyResult {
         let ranking = deasim::ranking::rank(&rows, &settings).map_err(errors::input)?;
         if let Some(out) = out {
             py.detach(|| {
-                let rd = ResultDir::open(&out, IfExists::from_force(force), false)?;
+                let rd = ResultDir::open(
+                    &out,
+                    IfExists::from_force(force),
+                    deasim_study::folder::Writer::Rank,
+                )?;
                 deasim_study::ranking_files::write_ranking(&out, &ranking)?;
                 rd.finish()
             })

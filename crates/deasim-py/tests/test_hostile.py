@@ -181,6 +181,10 @@ def test_a_long_run_holds_its_arrays_once():
         (lambda: deasim.run_study("paper", progress="x"), "progress"),
         (lambda: deasim.simulate_many([{}], threads=10**30), "threads"),
         (lambda: deasim.simulate(lyapunov=False), '"off"'),
+        (lambda: deasim.statics(curve=-1), "curve"),
+        (lambda: deasim.run_study("paper", resume="no"), "resume"),
+        (lambda: deasim.simulate_many(5), "cases"),
+        (lambda: deasim.simulate_many({"duration": "1s"}), "cases"),
     ],
 )
 def test_every_message_names_its_argument(call, needle):
@@ -202,3 +206,19 @@ def test_a_dict_value_of_the_wrong_type_names_its_key():
     branch = dict(bad, density=960, maxwell=[{"model": "neo-hookean", "shear_modulus": 4e4, "relaxation_time": "1"}])
     with pytest.raises(deasim.DeasimError, match=r"maxwell\[0\]\.relaxation_time"):
         deasim.material(branch)
+
+
+@pytest.mark.parametrize("with_folder", [False, True])
+def test_a_study_that_could_not_fit_in_memory_is_refused_before_it_starts(tmp_path, with_folder):
+    # 32 cases of 2e7 output points each, 8 threads x 4 lanes at once: about 51 GB.
+    study = {
+        "baseline": {"duration": "1999s", "lyapunov": "off"},
+        "vary": {"mode": "oat", "voltage": [f"{i}kV" for i in range(1, 33)]},
+    }
+    out = tmp_path / "b" if with_folder else None
+    started = time.monotonic()
+    with pytest.raises(deasim.DeasimError) as e:
+        deasim.run_study(study, out=out, threads=8)
+    assert "GB" in str(e.value) and "threads" in str(e.value), str(e.value)
+    assert time.monotonic() - started < 10
+    assert not (tmp_path / "b").exists()

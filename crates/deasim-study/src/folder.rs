@@ -39,6 +39,53 @@ impl IfExists {
     }
 }
 
+/// The command whose results a folder holds: recorded in its manifest, so that
+/// `--force` replaces only results of the same kind (a `rank --out STUDY --force` does
+/// not wipe a study).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Writer {
+    /// `deasim simulate` and Python `simulate(out=…)`.
+    Simulate,
+    /// `deasim study`, `merge` and Python `run_study`.
+    Study,
+    /// `deasim rank` and Python `rank(out=…)`.
+    Rank,
+    /// `deasim reproduce`.
+    Reproduce,
+    /// `deasim optimize`.
+    Optimize,
+    /// `deasim frequency-response` and its Python function.
+    FrequencyResponse,
+    /// `deasim bifurcation`.
+    Bifurcation,
+    /// `deasim regime-map`.
+    RegimeMap,
+    /// `deasim envelope`.
+    Envelope,
+}
+
+impl Writer {
+    /// The command's name, as the manifest records it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Writer::Simulate => "simulate",
+            Writer::Study => "study",
+            Writer::Rank => "rank",
+            Writer::Reproduce => "reproduce",
+            Writer::Optimize => "optimize",
+            Writer::FrequencyResponse => "frequency-response",
+            Writer::Bifurcation => "bifurcation",
+            Writer::RegimeMap => "regime-map",
+            Writer::Envelope => "envelope",
+        }
+    }
+
+    /// Whether an interrupted run of the command can be continued (`--resume`).
+    pub fn resumable(self) -> bool {
+        matches!(self, Writer::Study | Writer::Reproduce | Writer::Optimize)
+    }
+}
+
 /// The two pre-load modes of a `reproduce` folder, one sub-folder each.
 pub const REPRODUCE_MODES: [&str; 2] = ["dead-load", "released"];
 
@@ -105,6 +152,9 @@ const KNOWN: [&str; 33] = [
 ///   `--resume` verify.
 pub struct ResultDir {
     path: PathBuf,
+    /// The command recorded in the manifest ([`Writer::name`]); `None` keeps an old
+    /// folder's (none recorded) when `plot` updates it.
+    writer: Option<String>,
     _lock: fs::File,
     had_files: bool,
     /// What a run that writes nothing must leave behind: the folder as it was found.
@@ -116,8 +166,8 @@ pub struct ResultDir {
 /// restores.
 #[derive(Debug, Default)]
 struct Found {
-    /// The folder did not exist (open created it).
-    created: bool,
+    /// The folders open created, deepest first (`--out new/a/b` creates three).
+    created: Vec<PathBuf>,
     /// Its lock file existed already (an interrupted run's).
     had_lock: bool,
     /// Its top-level names, without the lock.
@@ -205,9 +255,11 @@ fn entries(dir: &Path) -> Result<Vec<String>> {
 }
 
 impl ResultDir {
-    /// Opens `dir` for writing (see the type's documentation). `resumable` adds
-    /// `--resume` to the advice given for a non-empty folder.
-    pub fn open(dir: &Path, existing: IfExists, resumable: bool) -> Result<ResultDir> {
+    /// Opens `dir` for `writer`'s results (see the type's documentation). A resumable
+    /// writer adds `--resume` to the advice given for a non-empty folder; `--force`
+    /// refuses a folder whose manifest records another command.
+    pub fn open(dir: &Path, existing: IfExists, writer: Writer) -> Result<ResultDir> {
+        let resumable = writer.resumable();
         if let Ok(m) = fs::symlink_metadata(dir) {
             if m.file_type().is_symlink() {
                 return Err(out_error(
@@ -222,7 +274,7 @@ impl ResultDir {
                 ));
             }
         }
-        let created = !dir.exists();
+        let created = missing_ancestors(dir);
         fs::create_dir_all(dir).map_err(io("cannot create output folder", dir))?;
         let had_lock = fs::symlink_metadata(dir.join(LOCK)).is_ok();
         // deasim's mark on a folder: its lock file (left in place) or a manifest. Without
@@ -233,6 +285,7 @@ impl ResultDir {
         let had_files = !names.is_empty();
         let rd = ResultDir {
             path: dir.to_path_buf(),
+            writer: Some(writer.name().to_string()),
             _lock: lock,
             had_files,
             found: Found {
@@ -254,6 +307,15 @@ impl ResultDir {
                 ))
             }
             IfExists::Replace if had_files => {
+                if let Some(other) = manifest_writer(dir).filter(|w| w != writer.name()) {
+                    return Err(out_error(
+                        dir,
+                        &format!(
+                            "holds the results of `deasim {other}`, and --force replaces only results of `deasim {}`: choose another --out (or remove the folder yourself)",
+                            writer.name()
+                        ),
+                    ));
+                }
                 let listed = manifest_entries(dir).unwrap_or_default();
                 let known = |n: &str| {
                     (marked
@@ -321,10 +383,11 @@ impl ResultDir {
         let lock = lock(dir)?;
         let rd = ResultDir {
             path: dir.to_path_buf(),
+            writer: manifest_writer(dir),
             _lock: lock,
             had_files: true,
             found: Found {
-                created: false,
+                created: Vec::new(),
                 had_lock,
                 names: entries(dir)?,
             },
@@ -371,6 +434,7 @@ impl ResultDir {
             .collect::<Result<_>>()?;
         let mut text = serde_json::to_string_pretty(&Manifest {
             deasim_version: env!("CARGO_PKG_VERSION").to_string(),
+            written_by: self.writer.clone(),
             files: list,
         })
         .map_err(|e| Error::encode("manifest.json", e))?;
@@ -386,7 +450,8 @@ impl ResultDir {
 impl Drop for ResultDir {
     /// A run that ends without [`ResultDir::finish`] and wrote nothing at the top of
     /// the folder (a refusal after the folder was opened) leaves it as it was found:
-    /// its own lock file removed, and the folder too when open created it. A run that
+    /// its own lock file removed, and the folders open created (the result folder and
+    /// any new parents), each only while empty. A run that
     /// wrote keeps its lock file, deasim's mark on an incomplete folder.
     fn drop(&mut self) {
         if self.finished || self.found.had_lock {
@@ -394,8 +459,10 @@ impl Drop for ResultDir {
         }
         if entries(&self.path).is_ok_and(|now| now == self.found.names) {
             let _ = fs::remove_file(self.path.join(LOCK));
-            if self.found.created {
-                let _ = fs::remove_dir(&self.path);
+            for d in &self.found.created {
+                if fs::remove_dir(d).is_err() {
+                    break;
+                }
             }
         }
     }
@@ -407,6 +474,10 @@ pub struct Manifest {
     /// The deasim that wrote the folder.
     #[serde(default)]
     pub deasim_version: String,
+    /// The command whose results these are ([`Writer::name`]); absent in folders
+    /// written before deasim recorded it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub written_by: Option<String>,
     /// Every file (not the lock, the manifest or temporary files), by path.
     pub files: Vec<ManifestEntry>,
 }
@@ -537,6 +608,23 @@ pub fn fingerprint(bytes: &[u8]) -> String {
 }
 
 /// The (path, size, sha256) entries of the manifest of `dir`.
+/// The folders of `dir` and its ancestors that do not exist yet, deepest first.
+fn missing_ancestors(dir: &Path) -> Vec<PathBuf> {
+    dir.ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .take_while(|a| fs::symlink_metadata(a).is_err())
+        .map(Path::to_path_buf)
+        .collect()
+}
+
+/// The command a folder's manifest records as its writer, if it has one.
+fn manifest_writer(dir: &Path) -> Option<String> {
+    let text =
+        deasim::input::read_text(&dir.join(MANIFEST), deasim::input::MAX_INPUT_BYTES).ok()?;
+    let m: Manifest = serde_json::from_str(&text).ok()?;
+    m.written_by
+}
+
 fn manifest_entries(dir: &Path) -> Result<Vec<(String, u64, String)>> {
     let path = dir.join(MANIFEST);
     let text = deasim::input::read_text(&path, deasim::input::MAX_INPUT_BYTES)?;
@@ -749,7 +837,7 @@ mod tests {
         fs::create_dir_all(&target).unwrap();
         for depth in 1..=5 {
             let out = d.join(format!("r{depth}"));
-            let rd = ResultDir::open(&out, IfExists::Refuse, true).unwrap();
+            let rd = ResultDir::open(&out, IfExists::Refuse, Writer::Study).unwrap();
             write_atomic(&out.join("cases.csv"), b"a\n1\n").unwrap();
             rd.finish().unwrap();
             assert!(!out.join(LOCK).exists(), "a finished folder holds no lock");
@@ -761,7 +849,7 @@ mod tests {
             std::os::unix::fs::symlink(&target, dir.join("link")).unwrap();
             let before = entries(&out).unwrap();
             for e in [
-                ResultDir::open(&out, IfExists::Resume, true).err(),
+                ResultDir::open(&out, IfExists::Resume, Writer::Study).err(),
                 ResultDir::update(&out).err(),
             ] {
                 let e = e.expect("refused").to_string();
@@ -777,14 +865,39 @@ mod tests {
         assert!(fs::read_dir(&target).unwrap().next().is_none());
         // A folder made by a refused open is removed again.
         let fresh = d.join("fresh");
-        drop(ResultDir::open(&fresh, IfExists::Refuse, false).unwrap());
+        drop(ResultDir::open(&fresh, IfExists::Refuse, Writer::Simulate).unwrap());
         assert!(!fresh.exists());
+        // And so are the new parents it made, up to the first that existed.
+        drop(ResultDir::open(&d.join("n/x/y"), IfExists::Refuse, Writer::Simulate).unwrap());
+        assert!(!d.join("n").exists());
+        assert!(d.exists());
+    }
+
+    #[test]
+    fn force_replaces_only_results_of_the_same_command() {
+        let d = scratch("writer");
+        let out = d.join("study");
+        let rd = ResultDir::open(&out, IfExists::Refuse, Writer::Study).unwrap();
+        write_atomic(&out.join("cases.csv"), b"a\n1\n").unwrap();
+        rd.finish().unwrap();
+        let e = ResultDir::open(&out, IfExists::Replace, Writer::Rank)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains("`deasim study`") && e.contains("`deasim rank`"),
+            "{e}"
+        );
+        assert!(out.join("cases.csv").exists() && out.join(MANIFEST).exists());
+        // The same command replaces it.
+        drop(ResultDir::open(&out, IfExists::Replace, Writer::Study).unwrap());
+        assert!(!out.join("cases.csv").exists());
     }
 
     #[test]
     fn the_manifest_catches_a_changed_file() {
         let d = scratch("manifest");
-        let rd = ResultDir::open(&d.join("r"), IfExists::Refuse, false).unwrap();
+        let rd = ResultDir::open(&d.join("r"), IfExists::Refuse, Writer::Simulate).unwrap();
         write_atomic(&d.join("r/cases.csv"), b"a,b\n1,2\n").unwrap();
         rd.finish().unwrap();
         verify(&d.join("r"), None).unwrap();
@@ -792,8 +905,8 @@ mod tests {
         let e = verify(&d.join("r"), None).unwrap_err().to_string();
         assert!(e.contains("cases.csv"), "{e}");
         // A second writer is refused while the first holds the lock.
-        let first = ResultDir::open(&d.join("s"), IfExists::Refuse, false).unwrap();
-        let e = ResultDir::open(&d.join("s"), IfExists::Replace, false)
+        let first = ResultDir::open(&d.join("s"), IfExists::Refuse, Writer::Simulate).unwrap();
+        let e = ResultDir::open(&d.join("s"), IfExists::Replace, Writer::Simulate)
             .err()
             .unwrap()
             .to_string();

@@ -37,7 +37,7 @@
 //! ## Example: a study into a result folder, as the CLI runs it
 //! ```
 //! use deasim::study::Study;
-//! use deasim_study::folder::{IfExists, ResultDir};
+//! use deasim_study::folder::{IfExists, ResultDir, Writer};
 //! use deasim_study::run::{run_study, RunSettings, Start};
 //! use std::sync::atomic::AtomicBool;
 //!
@@ -48,7 +48,7 @@
 //! let plan = study.plan()?;
 //! let dir = std::env::temp_dir().join(format!("deasim-study-doc-{}", std::process::id()));
 //! // Locks the folder; refuses one with foreign files; `Resume` would continue a journal.
-//! let folder = ResultDir::open(&dir, IfExists::Replace, true)?;
+//! let folder = ResultDir::open(&dir, IfExists::Replace, Writer::Study)?;
 //! let stop = AtomicBool::new(false); // a signal handler may set it: the run then ends
 //! let run = run_study(
 //!     &study,

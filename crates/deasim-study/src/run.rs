@@ -194,6 +194,11 @@ pub fn begin_run(
     start: Start,
     shard: Option<&ShardSpec>,
 ) -> Result<BegunRun> {
+    if deasim::interrupt::requested() {
+        return Err(Error::Interrupted(
+            "interrupted before the first case ran: nothing was saved".into(),
+        ));
+    }
     let json = study_json(study, plan)?;
     let mut journal = JsonlJournal::in_folder(dir);
     let this_shard = shard_file(shard, plan, &json);
@@ -341,6 +346,11 @@ pub fn check_resume(
     dir: &Path,
     shard: Option<&ShardSpec>,
 ) -> Result<()> {
+    if deasim::interrupt::requested() {
+        return Err(Error::Interrupted(
+            "interrupted before the first case ran: nothing was saved".into(),
+        ));
+    }
     let json = study_json(study, plan)?;
     let mut journal = JsonlJournal::in_folder(dir);
     resumed_records(

@@ -46,10 +46,13 @@ pub fn estimate(plan: &[PlannedCase], threads: usize) -> Option<String> {
     } else {
         format!("{:.1} h", seconds / 3600.0)
     };
+    // Five significant digits, no trailing zeros: "126000 s", "7 s", "0.05 s".
+    let g = |x: f64| format!("{x:.4e}").parse::<f64>().unwrap_or(x).to_string();
     Some(format!(
-        "estimate: {} cases, {simulated:.4} s simulated in all (mean {:.4} s) ≈ up to {rhs:.2e} right-hand-side evaluations, at most about {wall} on {threads} thread{}",
+        "estimate: {} cases, {} s simulated in all (mean {} s) ≈ up to {rhs:.2e} right-hand-side evaluations, at most about {wall} on {threads} thread{}",
         plan.len(),
-        simulated / plan.len() as f64,
+        g(simulated),
+        g(simulated / plan.len() as f64),
         if threads == 1 { "" } else { "s" },
     ))
 }
@@ -120,6 +123,7 @@ pub const PROBE_CASES_ABOVE: f64 = 1e8;
 /// probe; a case past its step budget is not listed (its run refuses it).
 pub fn long_cases(plan: &[PlannedCase]) -> Vec<String> {
     plan.iter()
+        .take_while(|_| !deasim::interrupt::requested())
         .filter_map(|p| {
             let case = p.case.as_ref().ok()?;
             let ring = deasim::work::bound(case).ok()?.err()?;
@@ -139,7 +143,7 @@ pub fn long_cases(plan: &[PlannedCase]) -> Vec<String> {
 pub fn plausibility_warnings(study: &Study, plan: &[PlannedCase]) -> Vec<String> {
     use deasim::case::{canonical_key, RawValue};
     let mut seen: Vec<(String, Vec<usize>)> = Vec::new();
-    for p in plan {
+    for p in plan.iter().take_while(|_| !deasim::interrupt::requested()) {
         let Ok(case) = &p.case else { continue };
         for mut w in deasim::case::plausibility(case) {
             let plain = p

@@ -165,10 +165,14 @@ fn shards_merge_to_the_whole_study() {
         .unwrap();
         assert!(run.records.iter().all(|r| r.case_id % n == k - 1));
         // The manifest marks a complete shard; the engine leaves it to the caller.
-        deasim_study::folder::ResultDir::open(d, deasim_study::folder::IfExists::Resume, true)
-            .unwrap()
-            .finish()
-            .unwrap();
+        deasim_study::folder::ResultDir::open(
+            d,
+            deasim_study::folder::IfExists::Resume,
+            deasim_study::folder::Writer::Study,
+        )
+        .unwrap()
+        .finish()
+        .unwrap();
     }
     let set = check_shards(&dirs).unwrap();
     assert_eq!(set.study_name(), "engine");
@@ -198,7 +202,7 @@ fn a_resume_of_a_complete_study_keeps_its_manifest_until_replaced() {
     let keep = |_: &PlannedCase| false;
     let dir = scratch("complete");
     let out = dir.join("r");
-    let rd = ResultDir::open(&out, IfExists::Refuse, true).unwrap();
+    let rd = ResultDir::open(&out, IfExists::Refuse, deasim_study::folder::Writer::Study).unwrap();
     run_study(
         &s,
         &plan,
@@ -210,7 +214,7 @@ fn a_resume_of_a_complete_study_keeps_its_manifest_until_replaced() {
     .unwrap();
     rd.finish().unwrap();
     let manifest = std::fs::read(out.join(MANIFEST)).unwrap();
-    let rd = ResultDir::open(&out, IfExists::Resume, true).unwrap();
+    let rd = ResultDir::open(&out, IfExists::Resume, deasim_study::folder::Writer::Study).unwrap();
     let begun = deasim_study::run::begin_run(&s, &plan, &out, Start::Resume, None).unwrap();
     assert_eq!(std::fs::read(out.join(MANIFEST)).unwrap(), manifest);
     begun.run(&settings(&never, &quiet, &keep)).unwrap();
@@ -222,7 +226,7 @@ fn a_resume_of_a_complete_study_keeps_its_manifest_until_replaced() {
     let kept: Vec<&str> = text.lines().take(plan.len() - 1).collect();
     std::fs::write(&journal, kept.join("\n") + "\n").unwrap();
     std::fs::remove_file(out.join(MANIFEST)).unwrap();
-    let rd = ResultDir::open(&out, IfExists::Resume, true).unwrap();
+    let rd = ResultDir::open(&out, IfExists::Resume, deasim_study::folder::Writer::Study).unwrap();
     std::fs::write(out.join(MANIFEST), &manifest).unwrap();
     drop(deasim_study::run::begin_run(&s, &plan, &out, Start::Resume, None).unwrap());
     assert!(!out.join(MANIFEST).exists());

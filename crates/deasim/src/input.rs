@@ -88,10 +88,29 @@ fn position(text: &str, offset: usize) -> String {
 /// A TOML error on one line: "line L, column C: message" (the position of the
 /// error's span, as toml reports it).
 pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> String {
-    let message = e.message().trim().replace('\n', "; ");
+    let mut message = e.message().trim().replace('\n', "; ");
+    // toml's words for a whole number beyond 64 bits.
+    if message.contains("as i128") {
+        let number = e.span().map_or("", |s| text.get(s).unwrap_or(""));
+        message = format!(
+            "the whole number {number} is too large (the largest TOML integer is 9223372036854775807)"
+        );
+    }
     match e.span() {
         Some(span) => format!("{}: {message}", position(text, span.start)),
         None => message,
+    }
+}
+
+/// "VALUE: expected a whole number >= 0", for a TOML value given where a count is:
+/// a float with a whole value (`1e9`, `64.0`) is told to drop its point or exponent.
+pub(crate) fn not_a_count(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(f) if *f >= 0.0 && f.fract() == 0.0 && *f < 1e19 => format!(
+            "{value}: expected a whole number >= 0, written without a decimal point or exponent ({})",
+            *f as u64
+        ),
+        _ => format!("{value}: expected a whole number >= 0"),
     }
 }
 

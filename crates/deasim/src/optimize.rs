@@ -579,8 +579,9 @@ impl Problem {
                 None => Ok(default),
                 Some(toml::Value::Integer(i)) if *i >= 0 => Ok(*i as u64),
                 Some(other) => Err(err(format!(
-                    "{}[optimize] {key} = {other}: expected a whole number >= 0",
-                    at(key)
+                    "{}[optimize] {key} = {}",
+                    at(key),
+                    crate::input::not_a_count(other)
                 ))),
             }
         };

@@ -489,8 +489,9 @@ impl Study {
                         }),
                         Some(toml::Value::Integer(i)) if *i >= 0 => Ok(*i as u64),
                         Some(other) => Err(err(format!(
-                            "{}[vary] {name} = {other}: expected a whole number >= 0",
-                            crate::input::locate(text, name)
+                            "{}[vary] {name} = {}",
+                            crate::input::locate(text, name),
+                            crate::input::not_a_count(other)
                         ))),
                     }
                 };
@@ -856,7 +857,8 @@ impl Study {
         self.plan_limited(DEFAULT_MAX_CASES)
     }
 
-    /// [`Study::plan`] with a given largest number of cases.
+    /// [`Study::plan`] with a given largest number of cases. An interruption
+    /// ([`crate::interrupt::request`]) while planning is [`Error::Interrupted`].
     pub fn plan_limited(&self, max_cases: usize) -> Result<Vec<PlannedCase>> {
         let count = self.check_size(max_cases)?;
         self.baseline_case()?;
@@ -866,6 +868,9 @@ impl Study {
                         label: String,
                         modulator: Option<f64>,
                         overrides: Vec<(String, RawValue)>| {
+            if crate::interrupt::requested() {
+                return;
+            }
             let case = self.builder(&overrides);
             out.push(PlannedCase {
                 id: out.len(),
@@ -991,6 +996,10 @@ impl Study {
                     c.clone(),
                 );
             }
+        }
+        // An interruption stops the planning (a big plan builds for seconds).
+        if crate::interrupt::requested() {
+            return Err(Error::Interrupted);
         }
         Ok(out)
     }

@@ -217,7 +217,7 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
     let rd = deasim_study::folder::ResultDir::open(
         &out,
         deasim_study::folder::IfExists::from_force(args.force),
-        false,
+        deasim_study::folder::Writer::Bifurcation,
     )?;
     let (results, took) = analyse(&cases, args.case.json)?;
     let (mut files, record) = deasim_study::regime_files::write_bifurcation(

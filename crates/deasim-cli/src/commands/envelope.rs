@@ -161,7 +161,7 @@ pub fn run(args: &EnvelopeArgs) -> Result<()> {
     let rd = deasim_study::folder::ResultDir::open(
         &out,
         deasim_study::folder::IfExists::from_force(args.force),
-        false,
+        deasim_study::folder::Writer::Envelope,
     )?;
     let mut files = deasim_study::envelope_files::write_envelope(
         &out,

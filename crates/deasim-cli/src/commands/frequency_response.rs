@@ -92,7 +92,7 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     let rd = deasim_study::folder::ResultDir::open(
         &out,
         deasim_study::folder::IfExists::from_force(args.force),
-        false,
+        deasim_study::folder::Writer::FrequencyResponse,
     )?;
     let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
     let (path, v) = deasim_study::records::write_frequency_response(

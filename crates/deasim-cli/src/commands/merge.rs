@@ -134,7 +134,7 @@ pub fn merge_command(
 )> {
     let set = deasim_study::merge::check_shards(shards)?;
     check_out_apart(out, shards)?;
-    let rd = ResultDir::open(out, if_exists, false)?;
+    let rd = ResultDir::open(out, if_exists, deasim_study::folder::Writer::Study)?;
     let sensitivity = deasim_study::merge::write_merged(out, &set)?;
     if let Some((plot, settings)) = plot {
         let first = &set.shards[0];

@@ -77,7 +77,7 @@ pub fn run(args: &OptimizeArgs) -> Result<()> {
     let rd = ResultDir::open(
         &args.out,
         IfExists::from_flags(args.resume, args.force),
-        true,
+        deasim_study::folder::Writer::Optimize,
     )?;
     let start = if args.resume && rd.had_files() {
         Start::Resume

@@ -120,7 +120,7 @@ pub fn run(args: &RankArgs) -> Result<()> {
     let rd = deasim_study::folder::ResultDir::open(
         &args.out,
         deasim_study::folder::IfExists::from_force(args.force),
-        false,
+        deasim_study::folder::Writer::Rank,
     )?;
     let mut files = deasim_study::ranking_files::write_ranking(&args.out, &ranking)?;
     if let Some(a) = &smaa {

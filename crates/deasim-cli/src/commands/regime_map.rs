@@ -90,7 +90,7 @@ pub fn run(args: &RegimeMapArgs) -> Result<()> {
     let rd = deasim_study::folder::ResultDir::open(
         &out,
         deasim_study::folder::IfExists::from_force(args.force),
-        false,
+        deasim_study::folder::Writer::RegimeMap,
     )?;
     let (results, took) = analyse(&cases, args.case.json)?;
     let (mut files, record) =

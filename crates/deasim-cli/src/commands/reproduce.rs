@@ -66,7 +66,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let rd = deasim_study::folder::ResultDir::open(
         &args.out,
         deasim_study::folder::IfExists::from_flags(args.resume, args.force),
-        true,
+        deasim_study::folder::Writer::Reproduce,
     )?;
     if args.resume && rd.had_files() {
         check_resumable(&args.out, &opts)?;

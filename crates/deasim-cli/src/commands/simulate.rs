@@ -49,7 +49,7 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
     let rd = deasim_study::folder::ResultDir::open(
         &out,
         deasim_study::folder::IfExists::from_force(cmd.force),
-        false,
+        deasim_study::folder::Writer::Simulate,
     )?;
     if cmd.critical_amplitude {
         let found = deasim::critical::critical_amplitude(

@@ -259,7 +259,7 @@ pub fn run_study_command(
     let keep = figure_cases(&plan, save_trajectories, plot.is_some());
     let stop = stop_flag();
     deasim_study::warnings::check_memory(&plan, opts.threads)?;
-    let rd = ResultDir::open(dir, if_exists, true)?;
+    let rd = ResultDir::open(dir, if_exists, deasim_study::folder::Writer::Study)?;
     let cases: Vec<PlannedCase> = match shard {
         Some(s) => s.shard.select(&plan),
         None => plan.clone(),

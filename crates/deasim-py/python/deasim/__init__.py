@@ -121,6 +121,14 @@ def _real(name: str, value: Any, optional: bool = True) -> Optional[float]:
     return x
 
 
+def _flag(name: str, value: Any) -> bool:
+    """A True/False argument: a number or string in its place is refused, not read
+    as its truth value (``curve=-1``, ``resume="no"``)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise DeasimError(f"{name}: cannot use {value!r}: expected True or False")
+    return bool(value)
+
+
 def _callable(name: str, value: Any) -> Any:
     if value is not None and not callable(value):
         raise DeasimError(f"{name}: cannot use {value!r}: expected a function (done, total) or None")
@@ -315,6 +323,10 @@ def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = N
     parallel on ``threads`` threads (None: all cores). The results are in the order
     of ``cases`` and bit for bit those of ``simulate`` one by one. Every case is
     checked before any runs; an error names the case's position."""
+    if isinstance(cases, (str, bytes, Mapping)) or not isinstance(cases, Iterable):
+        raise DeasimError(
+            f"cases: cannot use {cases!r}: expected a list of cases, each a dict of case keys"
+        )
     inputs = []
     for i, c in enumerate(cases):
         if not isinstance(c, Mapping):
@@ -354,6 +366,7 @@ def statics(curve: bool = False, curve_points: int = 2000, **settings: Any) -> D
     ``prestretch``, ``thickness``, ``length``, ``preload``). With ``curve=True`` the
     dict also holds ``"curve"``: numpy arrays ``lam``, ``field_v_per_m``,
     ``voltage_v`` and ``stable`` (the equilibria from rest towards thinner films)."""
+    curve = _flag("curve", curve)
     record, arrays = _core.statics(_settings(settings), _count("curve_points", curve_points, 2))
     if curve:
         record["curve"] = arrays
@@ -636,6 +649,9 @@ def run_study(
     finish. Ctrl-C stops the run (``KeyboardInterrupt``; with ``out`` the finished
     cases are kept for ``resume=True``).
     """
+    resume = _flag("resume", resume)
+    force = _flag("force", force)
+    save_trajectories = _flag("save_trajectories", save_trajectories)
     if resume and out is None:
         raise DeasimError("resume=True needs out=: the folder of the run to continue")
     if save_trajectories and out is None:
@@ -675,6 +691,7 @@ def run_study(
     elif folder is None:
         core = planned.run(_threads(threads), progress)
     else:
+        planned.check_memory(_threads(threads))
         opened = planned.open_folder(folder, resume, force)
         core = opened.run(_threads(threads), save_trajectories, progress)
     return Study(core)
