@@ -218,25 +218,37 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
     let drive = &case.drive;
     let _ = writeln!(
         s,
-        "deasim simulate: {} | {} ({}, s{} = {:.2} kPa) | L0 = {}, H0 = {} | V0 = {} {} at {}{} | {} s, {}",
+        "deasim simulate: {} | {} ({}, s{} = {:.2} kPa) | {}, {} | {} {} at {}{} | {} s, {}",
         case.material.name(),
         match case.biaxial_y() {
-            Some(y) => format!("λ0x = {}, λ0y = {y}, general biaxial (2 DOF)", case.prestretch),
+            Some(y) => format!(
+                "λ0x = {}, λ0y = {y}, general biaxial (2 DOF)",
+                case.prestretch
+            ),
             None => format!("λp = {}", case.prestretch),
         },
         case.preload,
         if case.biaxial_y().is_some() { "x" } else { "" },
         sim.prestress_pa / 1e3,
-        si(case.geometry.half_length(), "m"),
-        si(case.geometry.half_thickness(), "m"),
-        si(drive.amplitude(), "V"),
+        deasim::units::both_views("length", case.geometry.half_length()),
+        deasim::units::both_views("thickness", case.geometry.half_thickness()),
+        deasim::units::both_views("voltage", drive.amplitude()),
         drive.waveform(),
         si(drive.frequency(), "Hz"),
         damping(case),
         case.duration,
         if case.solver.method.is_adaptive() {
-            let chosen = if case.solver.method == Method::Auto { ", chosen automatically" } else { "" };
-            format!("{} (rtol {:e}, atol {:e}{chosen})", case.method(), case.solver.rtol, case.solver.atol)
+            let chosen = if case.solver.method == Method::Auto {
+                ", chosen automatically"
+            } else {
+                ""
+            };
+            format!(
+                "{} (rtol {:e}, atol {:e}{chosen})",
+                case.method(),
+                case.solver.rtol,
+                case.solver.atol
+            )
         } else {
             format!("rk4 (dt {:e} s)", case.solver.dt)
         }

@@ -7,7 +7,7 @@ mod common;
 use common::*;
 
 #[test]
-fn simulate_through_a_resistance_writes_the_film_voltage() {
+fn simulate_through_a_resistance_writes_the_electrode_voltage() {
     let dir = scratch("circuit");
     let o = deasim(
         &[
@@ -30,7 +30,7 @@ fn simulate_through_a_resistance_writes_the_film_voltage() {
     let csv = std::fs::read_to_string(dir.join("rc/trajectory.csv")).unwrap();
     assert_eq!(
         csv.lines().next(),
-        Some("t,lambda,dlambda_dt,voltage,film_voltage,current")
+        Some("t,lambda,dlambda_dt,voltage,electrode_voltage,current")
     );
     // At t = 0 the film is uncharged; later it lags the source.
     let row: Vec<f64> = csv

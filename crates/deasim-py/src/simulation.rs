@@ -56,7 +56,7 @@ fn column(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Option<Vec<f64>>> {
 impl Simulation {
     /// The trajectory and spectrum as numpy float64 arrays: `t`, `lam`, `dlam_dt`,
     /// `voltage` (trajectory.csv's columns), `lam1`, `lam2` (the in-plane stretches
-    /// of a biaxial run, else absent), `film_voltage`, `current` (a run through a
+    /// of a biaxial run, else absent), `electrode_voltage`, `current` (a run through a
     /// source resistance, else absent), `frequency_hz`, `amplitude` (spectrum.csv's).
     /// The trajectory's buffers move into the arrays (no copy, not kept here):
     /// a second call raises `RuntimeError`; `save` takes them back as an argument.
@@ -78,7 +78,7 @@ impl Simulation {
             d.set_item("lam2", l2.into_pyarray(py))?;
         }
         if let Some([phi, current]) = tr.electrical {
-            d.set_item("film_voltage", phi.into_pyarray(py))?;
+            d.set_item("electrode_voltage", phi.into_pyarray(py))?;
             d.set_item("current", current.into_pyarray(py))?;
         }
         let (f, a) = sim.spectrum.as_ref().map_or((vec![], vec![]), |s| {
@@ -128,7 +128,7 @@ impl Simulation {
     /// `out`, as `deasim simulate --out OUT` does (the same bytes); `force` replaces
     /// the results of an earlier run there. `trajectory` gives back the arrays that
     /// [`Simulation::arrays`] handed over (`t`, `lam`, `dlam_dt`, `voltage` and, where
-    /// the run has them, `lam1`, `lam2`, `film_voltage`, `current`): they are copied
+    /// the run has them, `lam1`, `lam2`, `electrode_voltage`, `current`): they are copied
     /// for the write only. Returns the paths written.
     #[pyo3(signature = (out, trajectory, force = false))]
     fn save(
@@ -160,7 +160,7 @@ impl Simulation {
             dlambda_dt: need("dlam_dt")?,
             voltage: need("voltage")?,
             in_plane: pair("lam1", "lam2")?,
-            electrical: pair("film_voltage", "current")?,
+            electrical: pair("electrode_voltage", "current")?,
         };
         py.detach(|| {
             let rd = deasim_study::folder::ResultDir::open(

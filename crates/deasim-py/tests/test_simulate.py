@@ -66,16 +66,16 @@ def test_biaxial_runs_have_in_plane_stretches():
     assert r.lam1[0] == pytest.approx(1.6) and r.lam2[0] == pytest.approx(1.2)
 
 
-def test_a_run_through_a_resistance_has_the_film_voltage(tmp_path):
+def test_a_run_through_a_resistance_has_the_electrode_voltage(tmp_path):
     r = deasim.simulate(waveform="dc", voltage="100V", source_resistance="1MOhm", duration=0.01, output_step=1e-5)
     tau = r.indicators["circuit"]["time_constant_s"]
     assert tau == pytest.approx(8.7231e-4, rel=1e-4)
     # A small step charges the film as an RC circuit.
-    np.testing.assert_allclose(r.film_voltage, 100 * (1 - np.exp(-r.t / tau)), atol=1e-3)
+    np.testing.assert_allclose(r.electrode_voltage, 100 * (1 - np.exp(-r.t / tau)), atol=1e-3)
     assert r.current[0] == pytest.approx(2 * 100 / 1e6)
-    assert not r.film_voltage.flags.writeable
+    assert not r.electrode_voltage.flags.writeable
     ideal = deasim.simulate(duration=0.01)
-    assert ideal.film_voltage is None and "circuit" not in ideal.indicators
+    assert ideal.electrode_voltage is None and "circuit" not in ideal.indicators
 
 
 def test_material_as_name_file_or_dict_is_the_same_film(tmp_path):
@@ -360,3 +360,14 @@ def test_a_damped_run_is_periodic_and_off_means_no_analysis():
     assert np.array_equal(off.lam, sim.lam)
     with pytest.raises(deasim.DeasimError, match="estimate, precise, off"):
         deasim.simulate(lyapunov="maybe")
+
+
+def test_whole_film_keywords_give_the_one_eighth_models_run_to_the_bit():
+    film = deasim.simulate(film_voltage="20kV", film_thickness="2mm", film_length="80mm", duration="0.1s")
+    half = deasim.simulate(voltage="10kV", thickness="1mm", length="40mm", duration="0.1s")
+    assert np.array_equal(film.lam, half.lam) and np.array_equal(film.t, half.t)
+    assert film.case["film_voltage_v"] == 20e3 and film.case["voltage_v"] == 10e3
+    assert film.case["film_thickness_m"] == 2e-3 and film.case["film_length_m"] == 0.08
+    with pytest.raises(deasim.DeasimError) as e:
+        deasim.simulate(film_voltage="20kV", voltage="10kV")
+    assert "film_voltage" in str(e.value) and "'voltage'" in str(e.value)

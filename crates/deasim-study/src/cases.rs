@@ -38,11 +38,11 @@ pub struct CaseRecord {
     pub prestretch: Option<f64>,
     /// The pre-stretch along y of the two-degree-of-freedom model (empty: equi-biaxial).
     pub prestretch_y: Option<f64>,
-    /// The film's length L₀, m (the paper's half-model dimension).
+    /// The half-length L₀, m (the one-eighth model's: the film is 2L₀ square; see `film_length_m`).
     pub length_m: Option<f64>,
-    /// The film's thickness H₀, m (the paper's half-model dimension).
+    /// The half-thickness H₀, m (the one-eighth model's: the film is 2H₀ thick; see `film_thickness_m`).
     pub thickness_m: Option<f64>,
-    /// The drive's amplitude V₀, V.
+    /// The drive's amplitude V₀ of the one-eighth model, V (2V₀ across the film: `film_voltage_v`).
     pub voltage_v: Option<f64>,
     /// The drive's frequency f, Hz.
     pub frequency_hz: Option<f64>,
@@ -89,6 +89,15 @@ pub struct CaseRecord {
     pub leakage_conductivity_s_per_m: Option<f64>,
     /// E_σ of a field-dependent leakage, V/m (empty: σ constant).
     pub leakage_field_v_per_m: Option<f64>,
+    /// The whole film's side 2L₀, m.
+    #[serde(default)]
+    pub film_length_m: Option<f64>,
+    /// The whole film's thickness 2H₀ before pre-stretch, m.
+    #[serde(default)]
+    pub film_thickness_m: Option<f64>,
+    /// The voltage amplitude 2V₀ across the whole film, V.
+    #[serde(default)]
+    pub film_voltage_v: Option<f64>,
     /// The steady amplitude As (half the peak-to-peak of λ in the steady window).
     pub steady_amplitude: Option<f64>,
     /// The overshoot Mp, %, clamped at 0 (the ranking's indicator).
@@ -275,6 +284,9 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         source_resistance_ohm: case.map(|c| c.circuit.source_resistance),
         leakage_conductivity_s_per_m: case.map(|c| c.circuit.leakage_conductivity),
         leakage_field_v_per_m: case.and_then(|c| c.circuit.leakage_field),
+        film_length_m: case.map(|c| 2.0 * c.geometry.half_length()),
+        film_thickness_m: case.map(|c| 2.0 * c.geometry.half_thickness()),
+        film_voltage_v: case.map(|c| 2.0 * c.drive.amplitude()),
         steady_amplitude: ind.map(|i| i.steady_amplitude),
         overshoot_percent: ind.and_then(|i| i.overshoot_percent),
         overshoot_signed_percent: ind.and_then(|i| i.overshoot_signed_percent),
@@ -596,7 +608,7 @@ mod tests {
         p
     }
 
-    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,lyapunov,breakdown_field_v_per_m,breakdown_field_exponent,rupture_stretch,permittivity_exponent,source_resistance_ohm,leakage_conductivity_s_per_m,leakage_field_v_per_m,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations,regime,regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,attractor_amplitude_min,attractor_amplitude_mean,attractor_amplitude_max,static_pull_in_voltage_v,dynamic_pull_in_voltage_v,static_pull_in_margin,dynamic_pull_in_margin,limit,limit_time_s,peak_true_field_v_per_m,breakdown_margin,rupture_margin,min_in_plane_stress_pa";
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,lyapunov,breakdown_field_v_per_m,breakdown_field_exponent,rupture_stretch,permittivity_exponent,source_resistance_ohm,leakage_conductivity_s_per_m,leakage_field_v_per_m,film_length_m,film_thickness_m,film_voltage_v,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations,regime,regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,attractor_amplitude_min,attractor_amplitude_mean,attractor_amplitude_max,static_pull_in_voltage_v,dynamic_pull_in_voltage_v,static_pull_in_margin,dynamic_pull_in_margin,limit,limit_time_s,peak_true_field_v_per_m,breakdown_margin,rupture_margin,min_in_plane_stress_pa";
 
     #[test]
     fn bad_cell_names_file_and_row() {

@@ -79,13 +79,13 @@ pub fn case_facts(case: &Value) -> Vec<(&'static str, String)> {
         v.push(("prestretch", format!("λp = {x}")));
     }
     if let Some(x) = num("length_m") {
-        v.push(("length", format!("L0 = {}", si(x, "m"))));
+        v.push(("length", deasim::units::both_views("length", x)));
     }
     if let Some(x) = num("thickness_m") {
-        v.push(("thickness", format!("H0 = {}", si(x, "m"))));
+        v.push(("thickness", deasim::units::both_views("thickness", x)));
     }
     if let Some(x) = num("voltage_v") {
-        v.push(("voltage", format!("V0 = {}", si(x, "V"))));
+        v.push(("voltage", deasim::units::both_views("voltage", x)));
     }
     if let Some(x) = num("frequency_hz") {
         v.push(("frequency", format!("f = {}", si(x, "Hz"))));
@@ -123,6 +123,9 @@ fn symbol(key: &str) -> &str {
         "length" => "L0",
         "thickness" => "H0",
         "voltage" => "V0",
+        "film_length" => "film side",
+        "film_thickness" => "film thickness",
+        "film_voltage" => "film voltage",
         "frequency" => "f",
         "damping_ratio" => "ζ",
         "damping_coefficient" => "c",

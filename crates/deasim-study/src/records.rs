@@ -50,7 +50,7 @@ pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec
                 "lambda",
                 "dlambda_dt",
                 "voltage",
-                "film_voltage",
+                "electrode_voltage",
                 "current",
             ],
             &[
@@ -352,6 +352,15 @@ pub struct CaseJson {
     pub leakage_field_v_per_m: Option<f64>,
     /// The regime analysis mode (`estimate`, `precise`, `off`).
     pub lyapunov: String,
+    /// The whole film's side 2L₀, m.
+    #[serde(default)]
+    pub film_length_m: f64,
+    /// The whole film's thickness 2H₀ before pre-stretch, m.
+    #[serde(default)]
+    pub film_thickness_m: f64,
+    /// The voltage amplitude 2V₀ across the whole film, V.
+    #[serde(default)]
+    pub film_voltage_v: f64,
 }
 
 impl From<&Case> for CaseJson {
@@ -385,6 +394,9 @@ impl From<&Case> for CaseJson {
             leakage_conductivity_s_per_m: case.circuit.leakage_conductivity,
             leakage_field_v_per_m: case.circuit.leakage_field,
             lyapunov: case.lyapunov.name().into(),
+            film_length_m: 2.0 * case.geometry.half_length(),
+            film_thickness_m: 2.0 * case.geometry.half_thickness(),
+            film_voltage_v: 2.0 * case.drive.amplitude(),
         }
     }
 }

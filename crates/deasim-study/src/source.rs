@@ -6,6 +6,7 @@
 //! `study.json`.
 
 use crate::error::{Error, Result};
+use deasim::case::keys::quantity;
 use deasim::case::{CaseBuilder, RawValue};
 use deasim::model::Preload;
 use deasim::study::Study;
@@ -44,26 +45,29 @@ pub fn apply_case_settings(study: &mut Study, pairs: &[(&str, &str)], paper: boo
         if paper && key == "preload" {
             continue;
         }
-        let varied = study.axes.iter().any(|a| a.key == key)
+        // One quantity, however spelt: `--film-voltage` sets what `voltage` varies.
+        let same = |k: &str| quantity(k) == quantity(key);
+        let varied = study.axes.iter().any(|a| same(&a.key))
             || study
                 .sampling
                 .iter()
                 .flat_map(|s| &s.factors)
-                .any(|f| f.key() == key)
-            || study.cases.iter().flatten().any(|(k, _)| k == key)
+                .any(|f| same(f.key()))
+            || study.cases.iter().flatten().any(|(k, _)| same(k))
             || study
                 .extra
                 .iter()
                 .flat_map(|g| g.cases.iter().flatten())
-                .any(|(k, _)| k == key)
+                .any(|(k, _)| same(k))
             || (key == "prestretch" && !study.modulator.is_empty());
         if varied {
             return Err(Error::Input(deasim::Error::invalid(
                 key,
                 value,
                 &format!(
-                    "study '{}' varies {key}: a flag may set only keys the study does not vary (change the study file instead)",
-                    study.name
+                    "study '{}' varies {}: a flag may set only keys the study does not vary (change the study file instead)",
+                    study.name,
+                    quantity(key)
                 ),
             )));
         }

@@ -145,13 +145,20 @@ pub fn plausibility_warnings(study: &Study, plan: &[PlannedCase]) -> Vec<String>
     let mut seen: Vec<(String, Vec<usize>)> = Vec::new();
     for p in plan.iter().take_while(|_| !deasim::interrupt::requested()) {
         let Ok(case) = &p.case else { continue };
-        for mut w in deasim::case::plausibility(case) {
-            let plain = p
-                .overrides
-                .iter()
-                .chain(&study.baseline)
-                .find(|(k, _)| canonical_key(k) == w.key)
-                .is_some_and(|(_, v)| matches!(v, RawValue::Number(_)));
+        for w in deasim::case::plausibility(case) {
+            let given = |key: &str| {
+                p.overrides
+                    .iter()
+                    .chain(&study.baseline)
+                    .find(|(k, _)| canonical_key(k) == key)
+                    .cloned()
+            };
+            // Told in the terms the study gave the value in.
+            let mut w = match deasim::case::keys::film_key(w.key) {
+                Some(film) if given(film).is_some() => w.in_film_terms(),
+                _ => w,
+            };
+            let plain = given(w.key).is_some_and(|(_, v)| matches!(v, RawValue::Number(_)));
             if !plain {
                 w.suggestion = None;
             }

@@ -239,6 +239,32 @@ fn numeric_prefix_len(s: &str) -> usize {
     i
 }
 
+/// A one-eighth-model dimension with its whole-film view, for people:
+/// `both_views("length", 0.04)` → "L0 = 40 mm (film 80 mm square)",
+/// `("thickness", 1e-3)` → "H0 = 1 mm (film 2 mm thick)", `("voltage", 1e4)` →
+/// "V0 = 10 kV (20 kV across the film)". Any other key: its value with `format_si`.
+pub fn both_views(key: &str, half: f64) -> String {
+    let whole = 2.0 * half;
+    match key {
+        "length" => format!(
+            "L0 = {} (film {} square)",
+            format_si(half, "m"),
+            format_si(whole, "m")
+        ),
+        "thickness" => format!(
+            "H0 = {} (film {} thick)",
+            format_si(half, "m"),
+            format_si(whole, "m")
+        ),
+        "voltage" => format!(
+            "V0 = {} ({} across the film)",
+            format_si(half, "V"),
+            format_si(whole, "V")
+        ),
+        _ => format_si(half, ""),
+    }
+}
+
 /// Formats an SI value with an SI prefix for people: `format_si(0.04, "m")` → "40 mm"
 /// (four decimals at most, trailing zeros dropped; −0 prints as 0). The inverse, up
 /// to rounding, of [`parse_quantity`] on the unspaced text.

@@ -167,7 +167,7 @@ class Simulation:
             (s, λ, 1/s, V) on the output grid, up to a failure if the run failed.
         lam1, lam2: the in-plane stretches of a biaxial run (``prestretch_y`` set),
             else None.
-        film_voltage, current: the film's voltage (V, one-eighth convention like
+        electrode_voltage, current: the voltage on the film's electrodes (V, one-eighth convention like
             ``voltage``) and the source current (A, whole film) of a run through a
             source resistance (``source_resistance`` set), else None; the circuit's
             time constant, work and losses are ``indicators["circuit"]``.
@@ -199,7 +199,7 @@ class Simulation:
         "voltage",
         "lam1",
         "lam2",
-        "film_voltage",
+        "electrode_voltage",
         "current",
         "spectrum",
         "indicators",
@@ -225,7 +225,7 @@ class Simulation:
         self.voltage: np.ndarray = arrays["voltage"]
         self.lam1: Optional[np.ndarray] = arrays.get("lam1")
         self.lam2: Optional[np.ndarray] = arrays.get("lam2")
-        self.film_voltage: Optional[np.ndarray] = arrays.get("film_voltage")
+        self.electrode_voltage: Optional[np.ndarray] = arrays.get("electrode_voltage")
         self.current: Optional[np.ndarray] = arrays.get("current")
         self.spectrum: Tuple[np.ndarray, np.ndarray] = (arrays["frequency_hz"], arrays["amplitude"])
         self.indicators: Dict[str, Any] = core.indicators()
@@ -263,7 +263,7 @@ class Simulation:
             "voltage": self.voltage,
             "lam1": self.lam1,
             "lam2": self.lam2,
-            "film_voltage": self.film_voltage,
+            "electrode_voltage": self.electrode_voltage,
             "current": self.current,
         }
         return self._core.save(os.fspath(out), trajectory, force)
@@ -282,7 +282,7 @@ class Simulation:
             self.voltage,
             self.lam1,
             self.lam2,
-            self.film_voltage,
+            self.electrode_voltage,
             self.current,
             *self.spectrum,
             *(self.strobes or ()),

@@ -131,6 +131,10 @@ impl CaseBuilder {
     pub fn plausibility(&self, case: &Case) -> Vec<super::Warning> {
         super::plausibility(case)
             .into_iter()
+            .map(|w| match keys::film_key(w.key) {
+                Some(film) if self.is_set(film) => w.in_film_terms(),
+                _ => w,
+            })
             .map(|mut w| {
                 if !self.is_plain(w.key) {
                     w.suggestion = None;
@@ -257,6 +261,31 @@ impl CaseBuilder {
         self.merge_toml_str(&text, path)
     }
 
+    /// The one-eighth-model value of `half` (`voltage`): as given, or half the
+    /// whole-film key's value (`film_voltage`, exactly: halving is exact in binary).
+    /// Both given is refused, naming both; a whole-film length or thickness must be
+    /// > 0 (the error names the whole-film key).
+    fn half_value(&self, half: &str) -> Result<Option<f64>> {
+        let film = keys::film_key(half).expect("a key with a whole-film twin");
+        match (self.number(half), self.number(film)) {
+            (Some(_), Some(x)) => Err(Error::invalid(
+                film,
+                &crate::error::number(x),
+                &format!(
+                    "'{half}' is given too, and they are one setting ({film} = 2 x {half}, the whole film's against the one-eighth model's): give one of them"
+                ),
+            )),
+            (Some(h), None) => Ok(Some(h)),
+            (None, Some(x)) => {
+                if half != "voltage" && x <= 0.0 {
+                    return Err(Error::out_of_range(film, x, "must be > 0"));
+                }
+                Ok(Some(0.5 * x))
+            }
+            (None, None) => Ok(None),
+        }
+    }
+
     /// Builds and validates the case, filling unset keys from the paper's baseline.
     pub fn build(&self) -> Result<Case> {
         let base = Case::paper_baseline();
@@ -266,12 +295,14 @@ impl CaseBuilder {
         };
         let drive = Drive::new(
             waveform,
-            self.number("voltage").unwrap_or(base.drive.amplitude()),
+            self.half_value("voltage")?
+                .unwrap_or(base.drive.amplitude()),
             self.number("frequency").unwrap_or(base.drive.frequency()),
         )?;
         let geometry = Geometry::new(
-            self.number("length").unwrap_or(base.geometry.half_length()),
-            self.number("thickness")
+            self.half_value("length")?
+                .unwrap_or(base.geometry.half_length()),
+            self.half_value("thickness")?
                 .unwrap_or(base.geometry.half_thickness()),
         )?;
         let mut solver = base.solver;

@@ -116,27 +116,54 @@ pub const KEYS: &[KeyDef] = &[
         "length",
         Kind::Quantity(Dimension::Length),
         "m",
-        "Half-length L0 of the 2L0 x 2L0 film.",
+        "Half-length L0 of the 2L0 x 2L0 film (the one-eighth model's; --film-length gives the side).",
         "40mm",
         "length_m",
+    ),
+    key(
+        "film_length",
+        "film-length",
+        Kind::Quantity(Dimension::Length),
+        "m",
+        "Side 2L0 of the whole square film (instead of --length).",
+        "80mm",
+        "film_length_m",
     ),
     key(
         "thickness",
         "thickness",
         Kind::Quantity(Dimension::Length),
         "m",
-        "Half-thickness H0 of the film (2H0 thick).",
+        "Half-thickness H0 of the film, 2H0 thick before pre-stretch (the one-eighth model's; --film-thickness gives the whole).",
         "1mm",
         "thickness_m",
+    ),
+    key(
+        "film_thickness",
+        "film-thickness",
+        Kind::Quantity(Dimension::Length),
+        "m",
+        "Thickness 2H0 of the whole film before pre-stretch (instead of --thickness).",
+        "2mm",
+        "film_thickness_m",
     ),
     key(
         "voltage",
         "voltage",
         Kind::Quantity(Dimension::Voltage),
         "V",
-        "Voltage amplitude V0 of the one-eighth model (2V0 across the film).",
+        "Voltage amplitude V0 of the one-eighth model, 2V0 across the film (--film-voltage gives the voltage across the film).",
         "10kV",
         "voltage_v",
+    ),
+    key(
+        "film_voltage",
+        "film-voltage",
+        Kind::Quantity(Dimension::Voltage),
+        "V",
+        "Voltage amplitude 2V0 across the whole film (instead of --voltage).",
+        "20kV",
+        "film_voltage_v",
     ),
     key(
         "frequency",
@@ -338,6 +365,31 @@ pub const KEYS: &[KeyDef] = &[
         "lyapunov",
     ),
 ];
+
+/// The whole-film keys and the one-eighth-model keys they set, each at half the
+/// value: the film's side 2L₀, its thickness 2H₀ and the voltage 2V₀ across it.
+pub const FILM_KEYS: [(&str, &str); 3] = [
+    ("film_length", "length"),
+    ("film_thickness", "thickness"),
+    ("film_voltage", "voltage"),
+];
+
+/// The one-eighth-model key that `name` sets: `voltage` for `film_voltage`, `name`
+/// itself for every other key. Two keys of one quantity are one setting given twice.
+pub fn quantity(name: &str) -> &str {
+    FILM_KEYS
+        .iter()
+        .find(|(film, _)| *film == name)
+        .map_or(name, |(_, half)| half)
+}
+
+/// The whole-film key of a one-eighth-model key (`film_voltage` for `voltage`).
+pub fn film_key(name: &str) -> Option<&'static str> {
+    FILM_KEYS
+        .iter()
+        .find(|(_, half)| *half == name)
+        .map(|(film, _)| *film)
+}
 
 /// The key named `name` (canonical spelling, see [`super::canonical_key`]).
 pub fn find(name: &str) -> Option<&'static KeyDef> {

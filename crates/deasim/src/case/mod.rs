@@ -11,9 +11,12 @@
 //! | `material` | Material: VHB4910, PDMS-SC1, PDMS-SC2 or a material TOML file. | — | VHB4910 |
 //! | `prestretch` | Equi-biaxial pre-stretch ratio λp (>= 1). | — | 1.6 |
 //! | `prestretch_y` | Pre-stretch along y when it differs from --prestretch (then along x): the two-degree-of-freedom general biaxial model. | — | equi-biaxial |
-//! | `length` | Half-length L0 of the 2L0 x 2L0 film. | m | 40mm |
-//! | `thickness` | Half-thickness H0 of the film (2H0 thick). | m | 1mm |
-//! | `voltage` | Voltage amplitude V0 of the one-eighth model (2V0 across the film). | V | 10kV |
+//! | `length` | Half-length L0 of the 2L0 x 2L0 film (the one-eighth model's; --film-length gives the side). | m | 40mm |
+//! | `film_length` | Side 2L0 of the whole square film (instead of --length). | m | 80mm |
+//! | `thickness` | Half-thickness H0 of the film, 2H0 thick before pre-stretch (the one-eighth model's; --film-thickness gives the whole). | m | 1mm |
+//! | `film_thickness` | Thickness 2H0 of the whole film before pre-stretch (instead of --thickness). | m | 2mm |
+//! | `voltage` | Voltage amplitude V0 of the one-eighth model, 2V0 across the film (--film-voltage gives the voltage across the film). | V | 10kV |
+//! | `film_voltage` | Voltage amplitude 2V0 across the whole film (instead of --voltage). | V | 20kV |
 //! | `frequency` | Drive frequency. | Hz | 10Hz |
 //! | `waveform` | sine, square, triangle, sawtooth or dc. | — | sine |
 //! | `preload` | dead-load (pre-stretch held by constant forces) or released. | — | dead-load |
@@ -341,8 +344,11 @@ impl Case {
             "prestretch" => number(self.prestretch),
             "prestretch_y" => self.prestretch_y.map_or(KeyValue::Unset, number),
             "length" => number(self.geometry.half_length()),
+            "film_length" => number(2.0 * self.geometry.half_length()),
             "thickness" => number(self.geometry.half_thickness()),
+            "film_thickness" => number(2.0 * self.geometry.half_thickness()),
             "voltage" => number(self.drive.amplitude()),
+            "film_voltage" => number(2.0 * self.drive.amplitude()),
             "frequency" => number(self.drive.frequency()),
             "waveform" => name(self.drive.waveform().name()),
             "preload" => name(self.preload.name()),
@@ -534,6 +540,48 @@ pub struct Warning {
     /// The value with the unit the user probably meant (`40mm`), when the number
     /// was typed without one.
     pub suggestion: Option<String>,
+}
+
+impl Warning {
+    /// The same warning told in the whole film's terms, for a value given by its
+    /// whole-film key ([`keys::FILM_KEYS`]): `film_length` = 2L₀ against twice the
+    /// plausible range, and so on. Other warnings are returned as they are.
+    pub fn in_film_terms(self) -> Warning {
+        let Some(film) = keys::film_key(self.key) else {
+            return self;
+        };
+        let value = 2.0 * self.value;
+        let (message, range, units): (&str, (f64, f64), &[(&str, f64)]) = match self.key {
+            "length" => (
+                "the plausible range of a DEA film's side 2L0 (0.2 mm – 2 m)",
+                (2.0 * PLAUSIBLE_LENGTH.0, 2.0 * PLAUSIBLE_LENGTH.1),
+                &[("mm", 1e-3), ("um", 1e-6)],
+            ),
+            "thickness" => (
+                "the plausible range of a DEA film's thickness 2H0 (0.2 µm – 20 mm)",
+                (2.0 * PLAUSIBLE_THICKNESS.0, 2.0 * PLAUSIBLE_THICKNESS.1),
+                &[("mm", 1e-3), ("um", 1e-6)],
+            ),
+            _ => (
+                "the plausible range of the voltage across a DEA film (|2V0| >= 200 V; DEAs need kilovolts)",
+                (2.0 * PLAUSIBLE_MIN_VOLTAGE, 2e6),
+                &[("kV", 1e3)],
+            ),
+        };
+        let suggestion = self.suggestion.as_ref().and_then(|_| {
+            units
+                .iter()
+                .find(|(_, scale)| (range.0..=range.1).contains(&(value.abs() * scale)))
+                .map(|(u, _)| format!("{}{u}", crate::error::number(value)))
+        });
+        Warning {
+            key: film,
+            value,
+            unit: self.unit,
+            message: message.into(),
+            suggestion,
+        }
+    }
 }
 
 impl std::fmt::Display for Warning {

@@ -1,0 +1,184 @@
+//! Whole-film inputs: `film_voltage`, `film_thickness` and `film_length` (2V₀, 2H₀,
+//! 2L₀) give, to the bit, what the one-eighth model's keys give, wherever a key is
+//! accepted; giving both of a pair is refused, naming both; every record shows both
+//! views.
+
+mod common;
+
+use common::*;
+
+fn files_equal(a: &std::path::Path, b: &std::path::Path, names: &[&str]) {
+    for n in names {
+        let (x, y) = (
+            std::fs::read(a.join(n)).unwrap(),
+            std::fs::read(b.join(n)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{n} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn whole_film_flags_give_the_one_eighth_models_run_to_the_bit() {
+    let dir = scratch("film-flags");
+    let film = deasim(
+        &[
+            "simulate",
+            "--film-voltage",
+            "20kV",
+            "--film-thickness",
+            "2mm",
+            "--film-length",
+            "80mm",
+            "--duration",
+            "0.2s",
+            "--out",
+            "film",
+        ],
+        &dir,
+    );
+    assert!(film.status.success(), "{}", stderr(&film));
+    let half = deasim(
+        &[
+            "simulate",
+            "--voltage",
+            "10kV",
+            "--thickness",
+            "1mm",
+            "--length",
+            "40mm",
+            "--duration",
+            "0.2s",
+            "--out",
+            "half",
+        ],
+        &dir,
+    );
+    assert!(half.status.success(), "{}", stderr(&half));
+    files_equal(
+        &dir.join("film"),
+        &dir.join("half"),
+        &["trajectory.csv", "spectrum.csv", "indicators.json"],
+    );
+    // Both views in the summary and the record.
+    let head = stdout(&film);
+    assert!(
+        head.contains("L0 = 40 mm (film 80 mm square)")
+            && head.contains("H0 = 1 mm (film 2 mm thick)")
+            && head.contains("V0 = 10 kV (20 kV across the film)"),
+        "{head}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("film/indicators.json")).unwrap()).unwrap();
+    let case = &json["case"];
+    assert_eq!(case["voltage_v"], 10000.0);
+    assert_eq!(case["film_voltage_v"], 20000.0);
+    assert_eq!(case["film_thickness_m"], 0.002);
+    assert_eq!(case["film_length_m"], 0.08);
+}
+
+#[test]
+fn a_case_file_takes_whole_film_keys_and_refuses_both_of_a_pair() {
+    let dir = scratch("film-case");
+    std::fs::write(
+        dir.join("c.toml"),
+        "film_voltage = \"8kV\"\nfilm_thickness = \"0.5mm\"\nduration = \"0.05s\"\n",
+    )
+    .unwrap();
+    let a = deasim(&["simulate", "--config", "c.toml", "--out", "a"], &dir);
+    assert!(a.status.success(), "{}", stderr(&a));
+    let b = deasim(
+        &[
+            "simulate",
+            "--voltage",
+            "4kV",
+            "--thickness",
+            "0.25mm",
+            "--duration",
+            "0.05s",
+            "--out",
+            "b",
+        ],
+        &dir,
+    );
+    assert!(b.status.success(), "{}", stderr(&b));
+    files_equal(&dir.join("a"), &dir.join("b"), &["trajectory.csv"]);
+    // A flag for the other key of a pair the file gives: both named, nothing run.
+    let o = deasim(
+        &[
+            "simulate",
+            "--config",
+            "c.toml",
+            "--voltage",
+            "4kV",
+            "--out",
+            "x",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("film_voltage") && e.contains("'voltage'"), "{e}");
+    assert!(!dir.join("x").exists());
+    // A whole-film length must be positive, and the error says which key.
+    let o = deasim(&["simulate", "--film-length", "-80mm"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("film_length"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_study_varies_a_whole_film_key_as_its_half() {
+    let dir = scratch("film-study");
+    let study = |key: &str, values: &str| {
+        format!("name = \"v\"\n[baseline]\nduration = \"0.05s\"\n[vary]\n{key} = [{values}]\n")
+    };
+    std::fs::write(
+        dir.join("film.toml"),
+        study("film_voltage", "\"4kV\", \"8kV\""),
+    )
+    .unwrap();
+    std::fs::write(dir.join("half.toml"), study("voltage", "\"2kV\", \"4kV\"")).unwrap();
+    for s in ["film", "half"] {
+        let o = deasim(
+            &["study", &format!("{s}.toml"), "--out", s, "--quiet"],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let rows = |s: &str| -> Vec<Vec<String>> {
+        let mut r = csv::Reader::from_path(dir.join(s).join("cases.csv")).unwrap();
+        let h = r.headers().unwrap().clone();
+        let keep: Vec<usize> = h
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| !matches!(*n, "parameter" | "group" | "value"))
+            .map(|(i, _)| i)
+            .collect();
+        r.records()
+            .map(|x| {
+                let x = x.unwrap();
+                keep.iter().map(|&i| x[i].to_string()).collect()
+            })
+            .collect()
+    };
+    // The same cases, indicators and all; only the words the study used differ.
+    assert_eq!(rows("film"), rows("half"));
+    let mut r = csv::Reader::from_path(dir.join("film/cases.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let at = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let first = r.records().next().unwrap().unwrap();
+    assert_eq!(&first[at("film_voltage_v")], "4000.0");
+    assert_eq!(&first[at("voltage_v")], "2000.0");
+    assert_eq!(&first[at("parameter")], "film_voltage");
+    // A flag for the quantity the study varies, in either spelling, is refused.
+    let o = deasim(
+        &["study", "half.toml", "--film-voltage", "6kV", "--out", "x"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("varies voltage"), "{}", stderr(&o));
+}
