@@ -212,6 +212,67 @@ pub fn regime_text(r: &deasim::regime::RegimeAnalysis) -> String {
     t
 }
 
+/// The whole film's rows of the summary ([`deasim::physical`]): SI, whole film.
+fn physical_rows(s: &mut String, p: &deasim::physical::Physical) {
+    let row = |s: &mut String, k: &str, v: String| {
+        let _ = writeln!(s, "  {k:<26} {v}");
+    };
+    let opt = |x: Option<f64>, unit: &str| x.map_or_else(|| "—".to_string(), |v| si(v, unit));
+    row(
+        s,
+        "whole film at rest",
+        format!(
+            "{} thick, {} square (the film's values below are all the whole film's)",
+            si(p.film_thickness_m, "m"),
+            si(p.side_length_m, "m")
+        ),
+    );
+    row(
+        s,
+        "stroke",
+        format!(
+            "{} per edge peak-to-peak (side {}); area strain ±{:.4} %",
+            si(p.stroke_m, "m"),
+            si(2.0 * p.stroke_m, "m"),
+            p.area_strain_percent
+        ),
+    );
+    row(
+        s,
+        "capacitance",
+        format!(
+            "{} at rest ({} – {}); peak charge {}",
+            si(p.capacitance_f, "F"),
+            si(p.capacitance_min_f, "F"),
+            si(p.capacitance_max_f, "F"),
+            si(p.charge_peak_c, "C")
+        ),
+    );
+    row(
+        s,
+        "current, power",
+        match p.current_peak_a {
+            Some(i) => format!(
+                "peak {}, peak {}; mean {} net, {} supplied per period",
+                si(i, "A"),
+                opt(p.power_peak_w, "W"),
+                opt(p.power_mean_w, "W"),
+                opt(p.energy_supplied_per_period_j, "J"),
+            ),
+            None => "a square wave behind an ideal source carries its charge in an instant (no finite peak current): give --source-resistance".into(),
+        },
+    );
+    row(
+        s,
+        "blocked force, free stroke",
+        format!(
+            "{} per edge, {} (statics at the peak voltage)",
+            si(p.blocked_force_n, "N"),
+            opt(p.free_stroke_m, "m")
+        ),
+    );
+}
+
 /// The summary printed by `deasim simulate`.
 pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
     let mut s = String::new();
@@ -396,6 +457,9 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
             )
         }),
     );
+    if let Some(p) = &sim.physical {
+        physical_rows(&mut s, p);
+    }
     let l = &sim.limits;
     row(
         &mut s,

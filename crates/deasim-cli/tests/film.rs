@@ -182,3 +182,37 @@ fn a_study_varies_a_whole_film_key_as_its_half() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("varies voltage"), "{}", stderr(&o));
 }
+
+/// The README's example of physical outputs is what the command prints.
+#[test]
+fn the_readme_example_of_physical_outputs_is_what_simulate_prints() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let start = readme
+        .find("$ deasim simulate --film-thickness 2mm --film-voltage 5kV --out out/film")
+        .expect("the example is in the README");
+    let block = &readme[start..readme[start..].find("```").unwrap() + start];
+    let dir = scratch("film-readme");
+    let o = deasim(
+        &[
+            "simulate",
+            "--film-thickness",
+            "2mm",
+            "--film-voltage",
+            "5kV",
+            "--out",
+            "out/film",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let printed = stdout(&o);
+    let lines: Vec<&str> = block.lines().skip(1).filter(|l| *l != "…").collect();
+    assert!(lines.len() >= 5);
+    for line in lines {
+        assert!(
+            printed.contains(line),
+            "the README says\n{line}\nbut simulate printed\n{printed}"
+        );
+    }
+}

@@ -21,3 +21,23 @@ def test_the_readme_python_example_prints_its_stated_output():
         with contextlib.redirect_stdout(out):
             exec(compile(code, "README.md", "exec"), {})
         assert out.getvalue() == stated
+
+
+def test_every_readme_python_example_with_stated_output_prints_it():
+    """A ```python block whose last lines are comments "# …" prints those lines."""
+    text = README.read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    checked = 0
+    for code in blocks:
+        lines = code.rstrip("\n").split("\n")
+        stated = []
+        while lines and lines[-1].startswith("# "):
+            stated.insert(0, lines.pop()[2:])
+        if not stated:
+            continue
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            exec(compile("\n".join(lines), "README.md", "exec"), {})
+        assert out.getvalue().splitlines() == stated
+        checked += 1
+    assert checked >= 1

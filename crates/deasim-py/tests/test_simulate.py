@@ -371,3 +371,21 @@ def test_whole_film_keywords_give_the_one_eighth_models_run_to_the_bit():
     with pytest.raises(deasim.DeasimError) as e:
         deasim.simulate(film_voltage="20kV", voltage="10kV")
     assert "film_voltage" in str(e.value) and "'voltage'" in str(e.value)
+
+
+def test_a_run_reports_the_whole_film_in_si_units():
+    # A 2 mm film with 5 kV across it: no one-eighth convention in sight.
+    r = deasim.simulate(film_thickness="2mm", film_voltage="5kV", duration="1s")
+    p = r.physical
+    assert p.convention == "whole film"
+    assert p.film_thickness_m == pytest.approx(2e-3 / 1.6**2)
+    assert p.side_length_m == pytest.approx(0.08 * 1.6)
+    # Parallel-plate capacitor of the pre-stretched film.
+    m = r.indicators["case"]["material"]
+    eps = m["relative_permittivity"] * m["vacuum_permittivity"]
+    area, thick = (0.08 * 1.6) ** 2, 2e-3 / 1.6**2
+    assert p.capacitance_f == pytest.approx(eps * area / thick, rel=1e-12)
+    # The current of a sine drive is about C·ω·V (the film barely moves at 5 kV).
+    assert p.current_peak_a == pytest.approx(p.capacitance_f * 2 * math.pi * 10 * 5e3, rel=0.02)
+    assert 0 < p.stroke_m < 1e-3 and p.blocked_force_n > 0
+    assert p.as_dict() == r.indicators["physical"]

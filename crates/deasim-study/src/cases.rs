@@ -161,11 +161,38 @@ pub struct CaseRecord {
     pub rupture_margin: Option<f64>,
     /// The smallest in-plane true stress of the run, Pa (below 0: loss of tension).
     pub min_in_plane_stress_pa: Option<f64>,
+    /// Steady peak-to-peak displacement of one edge, m (whole film; `deasim::physical`).
+    #[serde(default)]
+    pub stroke_m: Option<f64>,
+    /// Steady amplitude of the area strain relative to the rest state, %.
+    #[serde(default)]
+    pub area_strain_percent: Option<f64>,
+    /// The whole film's capacitance at rest, F.
+    #[serde(default)]
+    pub capacitance_f: Option<f64>,
+    /// Largest |source current|, A (empty: a square wave behind an ideal source).
+    #[serde(default)]
+    pub current_peak_a: Option<f64>,
+    /// Largest |source power|, W.
+    #[serde(default)]
+    pub power_peak_w: Option<f64>,
+    /// Net mean source power over the steady window, W.
+    #[serde(default)]
+    pub power_mean_w: Option<f64>,
+    /// Energy per drive period a supply that cannot take energy back delivers, J.
+    #[serde(default)]
+    pub energy_supplied_per_period_j: Option<f64>,
+    /// Inward edge force holding the film at its rest size at the peak voltage, N.
+    #[serde(default)]
+    pub blocked_force_n: Option<f64>,
+    /// Static edge displacement at the peak voltage without a load, m.
+    #[serde(default)]
+    pub free_stroke_m: Option<f64>,
 }
 
 /// The result columns of `cases.csv`: every other column is a parameter of the case
 /// (what a journal record must share with the plan).
-pub const RESULT_COLUMNS: [&str; 29] = [
+pub const RESULT_COLUMNS: [&str; 38] = [
     "steady_amplitude",
     "overshoot_percent",
     "overshoot_signed_percent",
@@ -195,6 +222,15 @@ pub const RESULT_COLUMNS: [&str; 29] = [
     "breakdown_margin",
     "rupture_margin",
     "min_in_plane_stress_pa",
+    "stroke_m",
+    "area_strain_percent",
+    "capacitance_f",
+    "current_peak_a",
+    "power_peak_w",
+    "power_mean_w",
+    "energy_supplied_per_period_j",
+    "blocked_force_n",
+    "free_stroke_m",
 ];
 
 /// The statuses a `cases.csv` row may carry.
@@ -235,6 +271,7 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
     let regime = sim.and_then(|s| s.regime.as_ref());
     let lyapunov = regime.and_then(|r| r.lyapunov);
     let attractor = regime.and_then(|r| r.attractor);
+    let physical = sim.and_then(|s| s.physical.as_ref());
     CaseRecord {
         case_id: p.id,
         group: p.group.clone(),
@@ -335,6 +372,15 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         breakdown_margin: sim.and_then(|s| s.limits.breakdown_margin),
         rupture_margin: sim.and_then(|s| s.limits.rupture_margin),
         min_in_plane_stress_pa: sim.and_then(|s| s.limits.min_in_plane_stress_pa),
+        stroke_m: physical.map(|p| p.stroke_m),
+        area_strain_percent: physical.map(|p| p.area_strain_percent),
+        capacitance_f: physical.map(|p| p.capacitance_f),
+        current_peak_a: physical.and_then(|p| p.current_peak_a),
+        power_peak_w: physical.and_then(|p| p.power_peak_w),
+        power_mean_w: physical.and_then(|p| p.power_mean_w),
+        energy_supplied_per_period_j: physical.and_then(|p| p.energy_supplied_per_period_j),
+        blocked_force_n: physical.map(|p| p.blocked_force_n),
+        free_stroke_m: physical.and_then(|p| p.free_stroke_m),
     }
 }
 
@@ -608,7 +654,7 @@ mod tests {
         p
     }
 
-    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,lyapunov,breakdown_field_v_per_m,breakdown_field_exponent,rupture_stretch,permittivity_exponent,source_resistance_ohm,leakage_conductivity_s_per_m,leakage_field_v_per_m,film_length_m,film_thickness_m,film_voltage_v,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations,regime,regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,attractor_amplitude_min,attractor_amplitude_mean,attractor_amplitude_max,static_pull_in_voltage_v,dynamic_pull_in_voltage_v,static_pull_in_margin,dynamic_pull_in_margin,limit,limit_time_s,peak_true_field_v_per_m,breakdown_margin,rupture_margin,min_in_plane_stress_pa";
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,lyapunov,breakdown_field_v_per_m,breakdown_field_exponent,rupture_stretch,permittivity_exponent,source_resistance_ohm,leakage_conductivity_s_per_m,leakage_field_v_per_m,film_length_m,film_thickness_m,film_voltage_v,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations,regime,regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,attractor_amplitude_min,attractor_amplitude_mean,attractor_amplitude_max,static_pull_in_voltage_v,dynamic_pull_in_voltage_v,static_pull_in_margin,dynamic_pull_in_margin,limit,limit_time_s,peak_true_field_v_per_m,breakdown_margin,rupture_margin,min_in_plane_stress_pa,stroke_m,area_strain_percent,capacitance_f,current_peak_a,power_peak_w,power_mean_w,energy_supplied_per_period_j,blocked_force_n,free_stroke_m";
 
     #[test]
     fn bad_cell_names_file_and_row() {

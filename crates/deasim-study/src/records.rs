@@ -671,6 +671,10 @@ pub struct IndicatorsJson {
     /// ideal source).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub circuit: Option<CircuitRecord>,
+    /// What the run means for the whole film, SI ([`deasim::physical`]; absent for a
+    /// biaxial run or one without indicators).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physical: Option<PhysicalRecord>,
     /// Bin width of the spectrum, Hz.
     pub spectrum_resolution_hz: Option<f64>,
     /// Up to 8 largest peaks above 1e-3 of the largest.
@@ -738,6 +742,7 @@ impl IndicatorsJson {
                 resistive_loss_j: c.resistive_loss_j,
                 leakage_and_damping_loss_j: c.leakage_and_damping_loss_j,
             }),
+            physical: sim.physical.as_ref().map(PhysicalRecord::from),
             spectrum_resolution_hz: sim.spectrum.as_ref().map(|s| s.resolution()),
             spectrum_peaks: sim.spectrum.as_ref().map(|s| {
                 s.peaks(8, 1e-3)
@@ -765,6 +770,71 @@ impl IndicatorsJson {
                 .map(|r| RegimeRecord::new(r, &deasim::simulate::regime_settings(case))),
             case: CaseJson::from(case),
             deasim_version: env!("CARGO_PKG_VERSION").into(),
+        }
+    }
+}
+
+/// indicators.json's `physical`: the whole film in SI units ([`deasim::physical`]).
+/// Every value is the whole film's (energies, charge and current too), named with
+/// its unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PhysicalRecord {
+    /// "whole film": the convention of every value here.
+    pub convention: String,
+    /// Thickness at rest (pre-stretched, unpowered), m.
+    pub film_thickness_m: f64,
+    /// Steady amplitude of the thickness, m.
+    pub film_thickness_amplitude_m: f64,
+    /// Side at rest, m.
+    pub side_length_m: f64,
+    /// Steady peak-to-peak displacement of one edge, m.
+    pub stroke_m: f64,
+    /// Steady amplitude of the area strain relative to the rest state, %.
+    pub area_strain_percent: f64,
+    /// Capacitance at rest, F.
+    pub capacitance_f: f64,
+    /// Smallest capacitance over the run, F.
+    pub capacitance_min_f: f64,
+    /// Largest capacitance over the run, F.
+    pub capacitance_max_f: f64,
+    /// Largest |charge|, C.
+    pub charge_peak_c: f64,
+    /// Largest |source current|, A (`null`: a square wave behind an ideal source).
+    pub current_peak_a: Option<f64>,
+    /// Largest |source power|, W.
+    pub power_peak_w: Option<f64>,
+    /// Net mean source power over the steady window, W.
+    pub power_mean_w: Option<f64>,
+    /// Net electrical energy per drive period, J.
+    pub energy_per_period_j: Option<f64>,
+    /// Energy per period a supply that cannot take energy back delivers, J.
+    pub energy_supplied_per_period_j: Option<f64>,
+    /// Inward edge force holding the film at its rest size at the peak voltage, N.
+    pub blocked_force_n: f64,
+    /// Static edge displacement at the peak voltage without a load, m.
+    pub free_stroke_m: Option<f64>,
+}
+
+impl From<&deasim::physical::Physical> for PhysicalRecord {
+    fn from(p: &deasim::physical::Physical) -> Self {
+        PhysicalRecord {
+            convention: "whole film".into(),
+            film_thickness_m: p.film_thickness_m,
+            film_thickness_amplitude_m: p.film_thickness_amplitude_m,
+            side_length_m: p.side_length_m,
+            stroke_m: p.stroke_m,
+            area_strain_percent: p.area_strain_percent,
+            capacitance_f: p.capacitance_f,
+            capacitance_min_f: p.capacitance_min_f,
+            capacitance_max_f: p.capacitance_max_f,
+            charge_peak_c: p.charge_peak_c,
+            current_peak_a: p.current_peak_a,
+            power_peak_w: p.power_peak_w,
+            power_mean_w: p.power_mean_w,
+            energy_per_period_j: p.energy_per_period_j,
+            energy_supplied_per_period_j: p.energy_supplied_per_period_j,
+            blocked_force_n: p.blocked_force_n,
+            free_stroke_m: p.free_stroke_m,
         }
     }
 }
@@ -1020,6 +1090,21 @@ pub struct StaticsJson {
     pub natural_frequency_hz: f64,
     /// λ at rest (no voltage).
     pub rest_lambda: f64,
+    /// The actuator's force–stroke line at the case's voltage ([`deasim::physical`]).
+    pub force_stroke: ForceStrokeRecord,
+}
+
+/// The two ends of the force–stroke line at one voltage: whole film, SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ForceStrokeRecord {
+    /// V₀ (one-eighth model), V.
+    pub voltage_v: f64,
+    /// 2V₀, the voltage across the film, V.
+    pub film_voltage_v: f64,
+    /// Inward edge force holding the film at its rest size, N.
+    pub blocked_force_n: f64,
+    /// Static edge displacement without a load, m (`None`: past static pull-in).
+    pub free_stroke_m: Option<f64>,
 }
 
 impl StaticsJson {
@@ -1053,6 +1138,12 @@ impl StaticsJson {
             dynamic_pull_in_lambda: dynamic.map(|d| d.lambda),
             natural_frequency_hz: model.natural_frequency_hz(),
             rest_lambda: model.rest_stretch(),
+            force_stroke: ForceStrokeRecord {
+                voltage_v: case.drive.amplitude(),
+                film_voltage_v: 2.0 * case.drive.amplitude(),
+                blocked_force_n: deasim::physical::blocked_force(case, case.drive.amplitude()),
+                free_stroke_m: deasim::physical::free_stroke(case, case.drive.amplitude()),
+            },
         }
     }
 }

@@ -93,6 +93,7 @@ pub mod model;
 pub mod nystrom_form;
 pub mod optimize;
 pub mod pareto;
+pub mod physical;
 pub mod prestretch;
 pub mod ranking;
 pub mod regime;

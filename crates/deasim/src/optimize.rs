@@ -68,7 +68,7 @@ use std::path::Path;
 
 /// The numeric result columns of `cases.csv` an objective or a constraint may name,
 /// with the unit of each (`—` for a pure number) and the symbol used in figures.
-pub const INDICATORS: [(&str, &str, &str); 25] = [
+pub const INDICATORS: [(&str, &str, &str); 34] = [
     ("steady_amplitude", "—", "As"),
     ("overshoot_percent", "%", "Mp"),
     ("overshoot_signed_percent", "%", "Mp (signed)"),
@@ -94,6 +94,15 @@ pub const INDICATORS: [(&str, &str, &str); 25] = [
     ("breakdown_margin", "—", "breakdown margin"),
     ("rupture_margin", "—", "rupture margin"),
     ("min_in_plane_stress_pa", "Pa", "min in-plane stress"),
+    ("stroke_m", "m", "stroke"),
+    ("area_strain_percent", "%", "area strain"),
+    ("capacitance_f", "F", "capacitance"),
+    ("current_peak_a", "A", "peak current"),
+    ("power_peak_w", "W", "peak power"),
+    ("power_mean_w", "W", "mean power"),
+    ("energy_supplied_per_period_j", "J", "energy per period"),
+    ("blocked_force_n", "N", "blocked force"),
+    ("free_stroke_m", "m", "free stroke"),
 ];
 
 /// The result columns of `cases.csv` that are text, refused as objectives.

@@ -152,6 +152,10 @@ impl Simulation {
 pub struct Simulation {
     /// The response on the output grid (up to the failure, if any).
     pub trajectory: Trajectory,
+    /// What the run means for the whole film in SI units: stroke, strain,
+    /// capacitance, current, power, blocked force ([`crate::physical`]); `None` for a
+    /// biaxial run or one without indicators.
+    pub physical: Option<crate::physical::Physical>,
     /// How the run ended.
     pub status: RunStatus,
     /// Indicators (`None` if the run failed before three output samples).
@@ -772,8 +776,26 @@ fn finish(
         critical,
         design.dynamic_pull_in_voltage_v,
     );
+    let physical = match &trajectory.in_plane {
+        Some(_) => None,
+        None => crate::physical::physical(
+            case,
+            &crate::physical::Series {
+                time: &trajectory.time,
+                lambda: &trajectory.lambda,
+                dlambda_dt: &trajectory.dlambda_dt,
+                voltage: &trajectory.voltage,
+                electrical: trajectory
+                    .electrical
+                    .as_ref()
+                    .map(|[phi, i]| (phi.as_slice(), i.as_slice())),
+            },
+            indicators.as_ref(),
+        ),
+    };
     Ok(Simulation {
         trajectory,
+        physical,
         status,
         indicators,
         dominant,

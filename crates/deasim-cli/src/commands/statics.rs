@@ -18,9 +18,21 @@ pub struct StaticsArgs {
     /// Half-thickness H0. [default: 1mm]
     #[arg(long, allow_hyphen_values = true)]
     pub thickness: Option<String>,
+    /// Thickness 2H0 of the whole film (instead of --thickness). [default: 2mm]
+    #[arg(long, allow_hyphen_values = true)]
+    pub film_thickness: Option<String>,
     /// Half-length L0 (enters the natural frequency). [default: 40mm]
     #[arg(long, allow_hyphen_values = true)]
     pub length: Option<String>,
+    /// Side 2L0 of the whole film (instead of --length). [default: 80mm]
+    #[arg(long, allow_hyphen_values = true)]
+    pub film_length: Option<String>,
+    /// Voltage V0 (one-eighth model) of the force–stroke line. [default: 10kV]
+    #[arg(long, allow_hyphen_values = true)]
+    pub voltage: Option<String>,
+    /// Voltage 2V0 across the whole film (instead of --voltage). [default: 20kV]
+    #[arg(long, allow_hyphen_values = true)]
+    pub film_voltage: Option<String>,
     /// dead-load or released. [default: dead-load]
     #[arg(long)]
     pub preload: Option<String>,
@@ -49,7 +61,11 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
         ("material", &args.material),
         ("prestretch", &args.prestretch),
         ("thickness", &args.thickness),
+        ("film_thickness", &args.film_thickness),
         ("length", &args.length),
+        ("film_length", &args.film_length),
+        ("voltage", &args.voltage),
+        ("film_voltage", &args.film_voltage),
         ("preload", &args.preload),
     ] {
         if let Some(v) = v {
@@ -128,6 +144,14 @@ pub fn run(args: &StaticsArgs) -> Result<()> {
                 case.material.name(), case.prestretch, case.preload, 1e-3 * model.rest_stretch(), model.natural_frequency_hz()
             ),
         }
+        let fs = &v.force_stroke;
+        println!(
+            "force–stroke line at V0 = {} ({} across the film), whole film: blocked force {} per edge, free stroke {} per edge",
+            terminal::si(fs.voltage_v, "V"),
+            terminal::si(fs.film_voltage_v, "V"),
+            terminal::si(fs.blocked_force_n, "N"),
+            fs.free_stroke_m.map_or_else(|| "— (past static pull-in)".to_string(), |u| terminal::si(u, "m"))
+        );
         match model.dynamic_pull_in() {
             Some(d) => println!(
                 "dynamic pull-in of a step from the pre-stretched state: V0 = {} ({} across the film), E = {:.4e} V/m, barrier at λ = {:.4} (energy method, undamped)",

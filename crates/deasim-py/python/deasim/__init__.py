@@ -39,6 +39,7 @@ __all__ = [
     "DeasimWarning",
     "fit",
     "frequency_response",
+    "Physical",
     "Simulation",
     "Study",
     "__version__",
@@ -159,6 +160,22 @@ def _warn(messages: Iterable[str], stacklevel: int = 3) -> None:
         _warnings.warn(m, DeasimWarning, stacklevel=stacklevel)
 
 
+class Physical:
+    """The whole film's physical outputs of a run, SI, each an attribute named with
+    its unit (indicators.json's ``physical``; ``deasim::physical`` documents each)."""
+
+    def __init__(self, values: Mapping[str, Any]) -> None:
+        self.__dict__.update(values)
+
+    def __repr__(self) -> str:
+        inner = ", ".join(f"{k}={v!r}" for k, v in self.__dict__.items())
+        return f"Physical({inner})"
+
+    def as_dict(self) -> Dict[str, Any]:
+        """The values as a dict (a copy)."""
+        return dict(self.__dict__)
+
+
 class Simulation:
     """One run's results (what ``deasim simulate`` writes).
 
@@ -188,10 +205,16 @@ class Simulation:
             estimated).
         strobes: (t, lam, dlam_dt) at every drive period t = jT (the stroboscopic
             section, stroboscopic.csv's columns), or None.
+        physical: what the run means for the whole film, SI, as attributes
+            (``stroke_m``, ``area_strain_percent``, ``capacitance_f``,
+            ``current_peak_a``, ``power_peak_w``, ``blocked_force_n``,
+            ``free_stroke_m``, ...: indicators.json's ``physical``), or None for a
+            biaxial run or one without indicators.
     """
 
     __slots__ = (
         "_core",
+        "physical",
         "_inputs",
         "t",
         "lam",
@@ -234,6 +257,8 @@ class Simulation:
         self.warnings: List[str] = core.warnings
         self.regime: Optional[str] = self.indicators.get("regime")
         self.lyapunov_exponent: Optional[float] = self.indicators.get("largest_lyapunov_exponent_per_s")
+        physical = self.indicators.get("physical")
+        self.physical: Optional[Physical] = None if physical is None else Physical(physical)
         self.strobes: Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]] = (
             (arrays["strobe_t"], arrays["strobe_lam"], arrays["strobe_dlam_dt"]) if "strobe_t" in arrays else None
         )
