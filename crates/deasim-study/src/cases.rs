@@ -98,6 +98,15 @@ pub struct CaseRecord {
     /// The voltage amplitude 2V₀ across the whole film, V.
     #[serde(default)]
     pub film_voltage_v: Option<f64>,
+    /// The mass moving with each edge, kg.
+    #[serde(default)]
+    pub load_mass_kg: Option<f64>,
+    /// The stiffness of each edge's spring, N/m.
+    #[serde(default)]
+    pub load_stiffness_n_per_m: Option<f64>,
+    /// The constant outward force on each edge, N.
+    #[serde(default)]
+    pub load_force_n: Option<f64>,
     /// The steady amplitude As (half the peak-to-peak of λ in the steady window).
     pub steady_amplitude: Option<f64>,
     /// The overshoot Mp, %, clamped at 0 (the ranking's indicator).
@@ -188,11 +197,17 @@ pub struct CaseRecord {
     /// Static edge displacement at the peak voltage without a load, m.
     #[serde(default)]
     pub free_stroke_m: Option<f64>,
+    /// Work delivered to the four edges' loads per drive period, J (empty: no load).
+    #[serde(default)]
+    pub load_work_per_period_j: Option<f64>,
+    /// That work over the energy supplied per period.
+    #[serde(default)]
+    pub efficiency: Option<f64>,
 }
 
 /// The result columns of `cases.csv`: every other column is a parameter of the case
 /// (what a journal record must share with the plan).
-pub const RESULT_COLUMNS: [&str; 38] = [
+pub const RESULT_COLUMNS: [&str; 40] = [
     "steady_amplitude",
     "overshoot_percent",
     "overshoot_signed_percent",
@@ -231,6 +246,8 @@ pub const RESULT_COLUMNS: [&str; 38] = [
     "energy_supplied_per_period_j",
     "blocked_force_n",
     "free_stroke_m",
+    "load_work_per_period_j",
+    "efficiency",
 ];
 
 /// The statuses a `cases.csv` row may carry.
@@ -324,6 +341,9 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         film_length_m: case.map(|c| 2.0 * c.geometry.half_length()),
         film_thickness_m: case.map(|c| 2.0 * c.geometry.half_thickness()),
         film_voltage_v: case.map(|c| 2.0 * c.drive.amplitude()),
+        load_mass_kg: case.map(|c| c.load.mass),
+        load_stiffness_n_per_m: case.map(|c| c.load.stiffness),
+        load_force_n: case.map(|c| c.load.force),
         steady_amplitude: ind.map(|i| i.steady_amplitude),
         overshoot_percent: ind.and_then(|i| i.overshoot_percent),
         overshoot_signed_percent: ind.and_then(|i| i.overshoot_signed_percent),
@@ -381,6 +401,8 @@ pub fn record(o: &CaseOutcome) -> CaseRecord {
         energy_supplied_per_period_j: physical.and_then(|p| p.energy_supplied_per_period_j),
         blocked_force_n: physical.map(|p| p.blocked_force_n),
         free_stroke_m: physical.and_then(|p| p.free_stroke_m),
+        load_work_per_period_j: physical.and_then(|p| p.load_work_per_period_j),
+        efficiency: physical.and_then(|p| p.efficiency),
     }
 }
 
@@ -654,11 +676,11 @@ mod tests {
         p
     }
 
-    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,lyapunov,breakdown_field_v_per_m,breakdown_field_exponent,rupture_stretch,permittivity_exponent,source_resistance_ohm,leakage_conductivity_s_per_m,leakage_field_v_per_m,film_length_m,film_thickness_m,film_voltage_v,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations,regime,regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,attractor_amplitude_min,attractor_amplitude_mean,attractor_amplitude_max,static_pull_in_voltage_v,dynamic_pull_in_voltage_v,static_pull_in_margin,dynamic_pull_in_margin,limit,limit_time_s,peak_true_field_v_per_m,breakdown_margin,rupture_margin,min_in_plane_stress_pa,stroke_m,area_strain_percent,capacitance_f,current_peak_a,power_peak_w,power_mean_w,energy_supplied_per_period_j,blocked_force_n,free_stroke_m";
+    const HEADER: &str = "case_id,group,parameter,value,modulator_prestretch,material,material_fingerprint,prestretch,prestretch_y,length_m,thickness_m,voltage_v,frequency_hz,waveform,preload,duration_s,solver,rtol,atol,dt_s,max_steps,output_step_s,spectrum_window,spectrum_start_s,damping_ratio,damping_coefficient_per_s,lyapunov,breakdown_field_v_per_m,breakdown_field_exponent,rupture_stretch,permittivity_exponent,source_resistance_ohm,leakage_conductivity_s_per_m,leakage_field_v_per_m,film_length_m,film_thickness_m,film_voltage_v,load_mass_kg,load_stiffness_n_per_m,load_force_n,steady_amplitude,overshoot_percent,overshoot_signed_percent,settling_time,lambda_max,lambda_min,dominant_frequency_hz,natural_frequency_hz,prestress_pa,status,reason,rhs_evaluations,regime,regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,attractor_amplitude_min,attractor_amplitude_mean,attractor_amplitude_max,static_pull_in_voltage_v,dynamic_pull_in_voltage_v,static_pull_in_margin,dynamic_pull_in_margin,limit,limit_time_s,peak_true_field_v_per_m,breakdown_margin,rupture_margin,min_in_plane_stress_pa,stroke_m,area_strain_percent,capacitance_f,current_peak_a,power_peak_w,power_mean_w,energy_supplied_per_period_j,blocked_force_n,free_stroke_m,load_work_per_period_j,efficiency";
 
     #[test]
     fn bad_cell_names_file_and_row() {
-        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,,0.0,,0.0,0.0,0.0,,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11,,,,,,,1e7,,,1000.0";
+        let row_ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,,0.0,,0.0,0.0,0.0,,,,,,,,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11,,,,,,,1e7,,,1000.0,,,,,,,,,,,";
         let row_bad = row_ok.replacen("0.1,1.0", "zero-point-one,1.0", 1);
         let p = temp("bad", format!("{HEADER}\n{row_ok}\n{row_bad}\n").as_bytes());
         let err = read_cases(&p).unwrap_err().to_string();
@@ -674,7 +696,7 @@ mod tests {
 
     #[test]
     fn records_round_trip_through_csv() {
-        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,precise,30000000.0,0.5,6.0,0.2,1000000.0,1e-14,40000000.0,0.341787,0.017,-0.5,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456,periodic,2,-3.5,0.25,0.341,0.3415,0.342,20000.0,18000.0,0.5,0.44,tension_loss,0.0125,12000000.0,0.25,0.5,-3.5";
+        let row = "7,length,length,5mm,1.2,VHB4910,0123456789abcdef,1.2,1.4,0.005,0.001,10000.0,10.0,sine,released,5.0,dop853,1e-10,1e-12,0.00001,100000000,0.0001,hann,0.5,0.05,0.0,precise,30000000.0,0.5,6.0,0.2,1000000.0,1e-14,40000000.0,,,,,,,0.341787,0.017,-0.5,,1.36859,0.684948,191.2,178.9,105800.0,ok,,123456,periodic,2,-3.5,0.25,0.341,0.3415,0.342,20000.0,18000.0,0.5,0.44,tension_loss,0.0125,12000000.0,0.25,0.5,-3.5,,,,,,,,,,,";
         let p = temp("rt", format!("{HEADER}\n{row}\n").as_bytes());
         let recs = read_cases(&p).unwrap();
         let again = records_csv(&recs).unwrap();
@@ -708,9 +730,13 @@ mod tests {
 
     #[test]
     fn margins_exclude_rows_below_the_bound() {
-        let ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,,0.0,,0.0,0.0,0.0,,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11,,,,,,,1e7,,,1000.0";
+        let ok = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,,0.0,,0.0,0.0,0.0,,,,,,,,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11,,,,,,,1e7,,,1000.0,,,,,,,,,,,";
+        // The limit columns, then the eleven physical ones (empty here).
+        let physical = ",,,,,,,,,,,";
         let tail = ",,,,,,,1e7,,,1000.0";
-        let variant = |id: &str, t: &str| format!("{id}{}", &ok[1..ok.len() - tail.len()]) + t;
+        let variant = |id: &str, t: &str| {
+            format!("{id}{}", &ok[1..ok.len() - tail.len() - physical.len()]) + t + physical
+        };
         let text = [
             ok.to_string(),
             variant("1", ",,,,,breakdown,0.01,1e7,,,1000.0"),
@@ -740,7 +766,7 @@ mod tests {
 
     #[test]
     fn a_missing_column_is_named() {
-        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,,0.0,,0.0,0.0,0.0,,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11,,,,,,,1e7,,,1000.0";
+        let row = "0,voltage,voltage,1kV,,VHB4910,0123456789abcdef,1.6,,0.04,0.001,1000.0,10.0,sine,dead-load,5.0,dop853,1e-10,1e-12,1e-5,100000000,0.0001,rect,0.0,0.0,0.0,estimate,,0.0,,0.0,0.0,0.0,,,,,,,,0.1,1.0,1.0,,0.4,0.3,20.0,313.0,558000.0,ok,,100,quasi_periodic,,0.02,0.5,0.09,0.1,0.11,,,,,,,1e7,,,1000.0,,,,,,,,,,,";
         let header = HEADER.replace("lambda_min", "lambda_low");
         let p = temp("renamed", format!("{header}\n{row}\n").as_bytes());
         let err = read_cases(&p).unwrap_err().to_string();
