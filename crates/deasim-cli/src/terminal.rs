@@ -262,6 +262,22 @@ fn physical_rows(s: &mut String, p: &deasim::physical::Physical) {
             None => "a square wave behind an ideal source carries its charge in an instant (no finite peak current): give --source-resistance".into(),
         },
     );
+    if let Some(w) = p.load_work_per_period_j {
+        let f = (p.effective_stiffness_n_per_m / p.effective_mass_kg).sqrt()
+            / (2.0 * std::f64::consts::PI);
+        row(
+            s,
+            "load",
+            format!(
+                "m_eff {}, k_eff {} per edge (√(k_eff/m_eff)/2π = {f:.2} Hz); {} delivered to the loads per period, efficiency {}",
+                deasim::units::format_si(p.effective_mass_kg * 1e3, "g"),
+                si(p.effective_stiffness_n_per_m, "N/m"),
+                si(w, "J"),
+                p.efficiency
+                    .map_or_else(|| "—".into(), |e| format!("{:.3} %", 100.0 * e)),
+            ),
+        );
+    }
     row(
         s,
         "blocked force, free stroke",

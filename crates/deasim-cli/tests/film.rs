@@ -216,3 +216,50 @@ fn the_readme_example_of_physical_outputs_is_what_simulate_prints() {
         );
     }
 }
+
+/// The README's loaded examples (a simulation and the shipped optimisation) print
+/// what the README shows, wall times aside.
+#[test]
+fn the_readme_examples_of_a_load_are_what_deasim_prints() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+    let dir = scratch("film-readme-load");
+    std::fs::create_dir_all(dir.join("examples")).unwrap();
+    std::fs::copy(
+        format!("{examples}/load_5g_1mm_20hz.toml"),
+        dir.join("examples/load_5g_1mm_20hz.toml"),
+    )
+    .unwrap();
+    let wall = |s: &str| {
+        s.split(" in ")
+            .enumerate()
+            .map(|(i, part)| match (i, part.split_once(" s;")) {
+                (i, Some((_, rest))) if i > 0 => format!("T s;{rest}"),
+                _ => part.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join(" in ")
+    };
+    for command in [
+        "deasim simulate --load-mass 5g --load-stiffness 1kN/m --out out/loaded",
+        "deasim optimize examples/load_5g_1mm_20hz.toml --out out/load",
+    ] {
+        let start = readme
+            .find(&format!("$ {command}\n"))
+            .unwrap_or_else(|| panic!("the README shows `{command}`"));
+        let block = &readme[start..readme[start..].find("```").unwrap() + start];
+        let args: Vec<&str> = command.split_whitespace().skip(1).collect();
+        let o = deasim(&args, &dir);
+        assert!(o.status.success(), "{command}: {}", stderr(&o));
+        let printed = wall(&(stdout(&o) + &stderr(&o)));
+        let lines: Vec<&str> = block.lines().skip(1).filter(|l| *l != "…").collect();
+        assert!(lines.len() >= 4, "{command}");
+        for line in lines {
+            assert!(
+                printed.contains(&wall(line)),
+                "the README says\n{line}\nbut `{command}` printed\n{printed}"
+            );
+        }
+    }
+}

@@ -389,3 +389,19 @@ def test_a_run_reports_the_whole_film_in_si_units():
     assert p.current_peak_a == pytest.approx(p.capacitance_f * 2 * math.pi * 10 * 5e3, rel=0.02)
     assert 0 < p.stroke_m < 1e-3 and p.blocked_force_n > 0
     assert p.as_dict() == r.indicators["physical"]
+
+
+def test_a_load_on_the_edges_is_a_keyword_and_its_numbers_check_by_hand():
+    r = deasim.simulate(load_mass="5g", load_stiffness="1kN/m", duration="0.3s")
+    p = r.physical
+    f = math.sqrt(p.effective_stiffness_n_per_m / p.effective_mass_kg) / (2 * math.pi)
+    assert f == pytest.approx(r.indicators["natural_frequency_hz"], rel=1e-12)
+    assert p.load_work_per_period_j > 0 and 0 < p.efficiency < 1
+    assert r.case["load_mass_kg"] == 0.005 and r.case["load_stiffness_n_per_m"] == 1000.0
+    free = deasim.simulate(duration="0.3s").physical
+    # A mass and a spring on the edges slow the film's ring.
+    assert p.effective_mass_kg == pytest.approx(free.effective_mass_kg + 0.005, rel=1e-12)
+    assert r.indicators["natural_frequency_hz"] < deasim.simulate(duration="0.3s").indicators["natural_frequency_hz"]
+    with pytest.raises(deasim.DeasimError) as e:
+        deasim.simulate(load_mass="1g", prestretch_y=2.0)
+    assert "equi-biaxial" in str(e.value)

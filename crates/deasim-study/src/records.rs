@@ -361,6 +361,15 @@ pub struct CaseJson {
     /// The voltage amplitude 2V₀ across the whole film, V.
     #[serde(default)]
     pub film_voltage_v: f64,
+    /// The mass moving with each edge, kg.
+    #[serde(default)]
+    pub load_mass_kg: f64,
+    /// The stiffness of each edge's spring, N/m.
+    #[serde(default)]
+    pub load_stiffness_n_per_m: f64,
+    /// The constant outward force on each edge, N.
+    #[serde(default)]
+    pub load_force_n: f64,
 }
 
 impl From<&Case> for CaseJson {
@@ -397,6 +406,9 @@ impl From<&Case> for CaseJson {
             film_length_m: 2.0 * case.geometry.half_length(),
             film_thickness_m: 2.0 * case.geometry.half_thickness(),
             film_voltage_v: 2.0 * case.drive.amplitude(),
+            load_mass_kg: case.load.mass,
+            load_stiffness_n_per_m: case.load.stiffness,
+            load_force_n: case.load.force,
         }
     }
 }
@@ -813,6 +825,14 @@ pub struct PhysicalRecord {
     pub blocked_force_n: f64,
     /// Static edge displacement at the peak voltage without a load, m.
     pub free_stroke_m: Option<f64>,
+    /// Effective mass per edge (film and load) in the edge coordinate, kg.
+    pub effective_mass_kg: f64,
+    /// Effective stiffness per edge at rest, N/m (fₙ = √(k_eff/m_eff)/2π).
+    pub effective_stiffness_n_per_m: f64,
+    /// Work delivered to the four edges' loads per drive period, J (`null`: no load).
+    pub load_work_per_period_j: Option<f64>,
+    /// That work over the energy supplied per period.
+    pub efficiency: Option<f64>,
 }
 
 impl From<&deasim::physical::Physical> for PhysicalRecord {
@@ -835,6 +855,10 @@ impl From<&deasim::physical::Physical> for PhysicalRecord {
             energy_supplied_per_period_j: p.energy_supplied_per_period_j,
             blocked_force_n: p.blocked_force_n,
             free_stroke_m: p.free_stroke_m,
+            effective_mass_kg: p.effective_mass_kg,
+            effective_stiffness_n_per_m: p.effective_stiffness_n_per_m,
+            load_work_per_period_j: p.load_work_per_period_j,
+            efficiency: p.efficiency,
         }
     }
 }

@@ -54,6 +54,42 @@
 //!
 //! tested against central differences for every preset.
 //!
+//! # A load on the edges (optional, [`Load`])
+//! Each of the film's four edges carries the same lumped load: a mass m moving with
+//! it, a linear spring k resisting its displacement u = L₀(λ₁ − λₚ), λ₁ = λ^(−1/2),
+//! from the pre-stretched state, and a constant outward force F (on top of the dead
+//! loads, from t = 0). The one-eighth block's faces X = L₀ and Y = L₀ are each a
+//! quarter of an edge (half its length, half its thickness), so each carries a
+//! quarter of an edge's load, and the block's Lagrangian gains
+//!
+//! T_L = 2·½·(m/4)·(L₀λ̇₁)² = (mL₀²/16)·λ⁻³λ̇²,  V_L = ¼kL₀²(λ₁ − λₚ)² − ½FL₀(λ₁ − λₚ)
+//!
+//! (λ̇₁ = −½λ^(−3/2)λ̇; one eighth of the whole film's 4·½mu̇², 4·½ku² and −4Fu). With
+//! the film's mass m_f = 8ρL₀²H₀, μ = 6m/m_f, k_n = k/(4H₀) and f_n = F/(4L₀H₀) (the
+//! load as nominal stresses on the reference edge area 2L₀·2H₀):
+//!
+//! M(λ) = ρH₀L₀⁴(1 + μ + 2Aλ³)/(6λ³),
+//! U_L = H₀L₀²[k_n(λ₁ − λₚ)² − 2f_n(λ₁ − λₚ)],
+//! ∂U_L/∂λ = H₀L₀²·(f_n − k_n(λ₁ − λₚ))·λ^(−3/2),
+//!
+//! so the load is a dead load q_eff(λ) = q + f_n − k_n(λ₁ − λₚ) plus the mass ratio
+//! μ, and Lagrange's equation gives
+//!
+//! λ̈ = (3/2)(1 + μ)λ̇²/(λ(1 + μ + 2Aλ³)) − B/(1 + μ + 2Aλ³)·[λ²g + Fw² + q′λ^(3/2) − k_nλ],
+//! q′ = q + f_n + k_nλₚ,
+//!
+//! (q_eff·λ^(3/2) = q′λ^(3/2) − k_nλ). With no load μ = k_n = f_n = 0 and every
+//! term is Eq. (19)'s, bit for bit (tested). The linearised stiffness gains
+//! d/dλ[q_eff λ^(−3/2)] = −(3/2)q′λ^(−5/2) + 2k_nλ⁻³ and the mass 1 + μ, so
+//! ω² = Bλ³/(1 + μ + 2Aλ³)·(W″ − (3/2)q′λ^(−5/2) + 2k_nλ⁻³). Per edge, in the edge
+//! coordinate u, the film's and the load's effective mass and stiffness are
+//! m_eff = (m_f/6)(1 + 2Aλ³) + m and k_eff = 8H₀λ³·(W″ − (3/2)q′λ^(−5/2) + 2k_nλ⁻³)
+//! (at the pre-stretched state a spring adds exactly k), with ω² = k_eff/m_eff. The
+//! mass keeps the acceleration velocity-free in the coordinate of constant mass (with
+//! A/(1 + μ) for A, [`crate::nystrom_form`]), so DPRKN12 integrates loaded films too.
+//! Statics (pull-in voltages, the free stroke) are the unloaded film's under its dead
+//! load; a spring stiffens the film, so they are conservative for it.
+//!
 //! # Viscous damping (optional)
 //! A linear viscous force −c·M(λ)·λ̇ with c = 2ζωₙ, ζ the damping ratio relative to
 //! the linearised natural frequency ωₙ about the zero-voltage rest state, adds −cλ̇ to
@@ -168,6 +204,43 @@ pub struct DeaModel {
     damping_rate: f64,
     maxwell: Vec<crate::material::MaxwellBranch>,
     table: Option<ForceTable>,
+    /// The load on the edges ([`Load`]) in the model's terms.
+    load: LoadTerms,
+}
+
+/// A lumped load on the film's four edges, alike in both in-plane directions (an
+/// equi-biaxial frame), each edge carrying the same: a mass moving with the edge, a
+/// linear spring resisting its displacement u = L₀(λ^(−1/2) − λₚ) from the
+/// pre-stretched state, and a constant outward force on top of the dead load (module
+/// documentation, *A load on the edges*). Whole-film SI values, per edge.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Load {
+    /// Mass moving with each edge, kg (≥ 0).
+    pub mass: f64,
+    /// Stiffness of each edge's spring, N/m (≥ 0).
+    pub stiffness: f64,
+    /// Constant outward force on each edge, N (from t = 0; negative pushes inwards).
+    pub force: f64,
+}
+
+impl Load {
+    /// Whether there is no load at all.
+    pub fn is_none(&self) -> bool {
+        self.mass == 0.0 && self.stiffness == 0.0 && self.force == 0.0
+    }
+}
+
+/// A [`Load`] in the one-eighth model's terms: the mass ratio μ = 6m/m_f (m_f the
+/// film's mass, 8ρL₀²H₀), the spring as a nominal stress per in-plane stretch
+/// k_n = k/(4H₀) and the force as a nominal stress f_n = F/(4L₀H₀) (the reference
+/// edge area is 2L₀·2H₀), with q′ = q + f_n + k_n·λₚ, the constant of the load term
+/// q′λ^(3/2) − k_n·λ of λ̈.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct LoadTerms {
+    mu: f64,
+    spring: f64,
+    force: f64,
+    q_total: f64,
 }
 
 /// Eq. (19) as λ̈ = P(λ) + R·S(λ)·w² + K(λ)·λ̇² − cλ̇ with P, S, K interpolated
@@ -215,7 +288,108 @@ impl DeaModel {
             damping_rate: 0.0,
             maxwell: material.maxwell().to_vec(),
             table: None,
+            load: LoadTerms {
+                q_total: match preload {
+                    Preload::DeadLoad => prestress,
+                    Preload::Released => 0.0,
+                },
+                ..LoadTerms::default()
+            },
         })
+    }
+
+    /// The same model with a load on its edges ([`Load`]); give it before damping (a
+    /// damping ratio refers to the loaded natural frequency) and before
+    /// [`DeaModel::tabulated`]. No load leaves every term's bits as they were.
+    pub fn with_load(mut self, load: Load) -> Result<Self> {
+        for (name, x) in [("load_mass", load.mass), ("load_stiffness", load.stiffness)] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(Error::out_of_range(name, x, "must be a finite number >= 0"));
+            }
+        }
+        if !load.force.is_finite() {
+            return Err(Error::out_of_range(
+                "load_force",
+                load.force,
+                "must be finite",
+            ));
+        }
+        let (l0, h0) = (self.geometry.half_length, self.geometry.half_thickness);
+        let film_mass = 8.0 * self.density * l0 * l0 * h0;
+        let spring = load.stiffness / (4.0 * h0);
+        let force = load.force / (4.0 * l0 * h0);
+        self.load = LoadTerms {
+            mu: 6.0 * load.mass / film_mass,
+            spring,
+            force,
+            q_total: self.q + force + spring * self.prestretch,
+        };
+        Ok(self)
+    }
+
+    /// Whether the model carries a load on its edges.
+    pub fn is_loaded(&self) -> bool {
+        self.load
+            != LoadTerms {
+                q_total: self.q,
+                ..LoadTerms::default()
+            }
+    }
+
+    /// The load's mass ratio μ = 6m/m_f (0 without a load mass).
+    pub fn load_mass_ratio(&self) -> f64 {
+        self.load.mu
+    }
+
+    /// The constant of M(λ)'s λ-independent part per unit of its λ⁻³ part,
+    /// A/(1 + μ): the A of the coordinate of constant mass
+    /// ([`crate::nystrom_form`]), A itself without a load mass.
+    pub fn mass_coefficient_a(&self) -> f64 {
+        if self.load.mu == 0.0 {
+            self.a
+        } else {
+            self.a / (1.0 + self.load.mu)
+        }
+    }
+
+    /// The load's generalised force q′λ^(3/2) − k_n·λ (Pa), the dead load's
+    /// qλ^(3/2) without a load.
+    #[inline(always)]
+    fn load_term(&self, l: f64) -> f64 {
+        self.load.q_total * l * l.sqrt() - self.load.spring * l
+    }
+
+    /// The edge displacement u = L₀(λ^(−1/2) − λₚ) of the thickness stretch λ, m.
+    pub fn edge_displacement(&self, lambda: f64) -> f64 {
+        self.geometry.half_length * (1.0 / lambda.sqrt() - self.prestretch)
+    }
+
+    /// The effective mass per edge in the edge coordinate u at λ (whole film, kg):
+    /// the film's m_f/6·(1 + 2Aλ³) plus the load's mass, so that the whole film's
+    /// kinetic energy is 4·½m_eff·u̇².
+    pub fn effective_mass_kg(&self, lambda: f64) -> f64 {
+        let (l0, h0) = (self.geometry.half_length, self.geometry.half_thickness);
+        let l3 = lambda.powi(3);
+        4.0 / 3.0 * self.density * h0 * l0 * l0 * (1.0 + self.load.mu + 2.0 * self.a * l3)
+    }
+
+    /// The effective stiffness per edge in the edge coordinate u at λ (whole film,
+    /// N/m): 4·½k_eff·δu² is the whole film's potential energy to second order
+    /// (zero voltage), so that fₙ = √(k_eff/m_eff)/2π ([`DeaModel::local_frequency_hz`]).
+    pub fn effective_stiffness_n_per_m(&self, lambda: f64) -> f64 {
+        let h0 = self.geometry.half_thickness;
+        8.0 * h0 * lambda.powi(3) * self.stiffness_term(lambda)
+    }
+
+    /// d/dλ of W′(λ) + q_eff(λ)λ^(−3/2) at zero field, Pa: the stiffness of
+    /// [`DeaModel::local_frequency_hz`], W″ − (3/2)q′λ^(−5/2) + 2k_n·λ⁻³.
+    fn stiffness_term(&self, l: f64) -> f64 {
+        let k = self.law.thickness_stiffness(l) - 1.5 * self.load.q_total * l.powf(-2.5);
+        if self.load.spring == 0.0 {
+            k
+        } else {
+            k + 2.0 * self.load.spring / (l * l * l)
+        }
     }
 
     /// The same model with Eq. (19)'s functions of λ interpolated piecewise for its
@@ -235,11 +409,11 @@ impl DeaModel {
     /// of the interpolated right-hand side ([`DeaModel::tabulated`]), with the size of
     /// the terms each is a sum of (the law's terms cancel in g near λ = 1).
     pub(crate) fn force_terms(&self, l: f64) -> ([f64; 3], [f64; 3]) {
-        let s = 1.0 / (1.0 + 2.0 * self.a * l * l * l);
+        let s = 1.0 / (1.0 + self.load.mu + 2.0 * self.a * l * l * l);
         let field = s * self.dielectric.force_factor(l);
         let elastic = l * l * self.law.thickness_force_times_stretch(l);
-        let load = self.q * l * l.sqrt();
-        let k = 1.5 * s / l;
+        let load = self.load_term(l);
+        let k = 1.5 * (1.0 + self.load.mu) * s / l;
         let terms = l * l * self.law.shear_modulus() * (l * l + 1.0 / l);
         (
             [-self.b * (elastic + load) * s, field, k],
@@ -364,9 +538,9 @@ impl DeaModel {
         // constitutive law instead of after them: λ³W′ = λ²·(λW′).
         let l = lambda;
         let l2 = l * l;
-        let inv_den = 1.0 / (1.0 + 2.0 * self.a * l2 * l);
-        let inertia = 1.5 * v * v / l;
-        let load = self.q * l * l.sqrt();
+        let inv_den = 1.0 / (1.0 + self.load.mu + 2.0 * self.a * l2 * l);
+        let inertia = 1.5 * (1.0 + self.load.mu) * v * v / l;
+        let load = self.load_term(l);
         let elastic = l2 * (self.law.thickness_force_times_stretch(l) + extra);
         let field = self.field_coeff * self.dielectric.force_factor(l) * w * w;
         (inertia - self.b * (elastic + field + load)) * inv_den - self.damping_rate * v
@@ -389,19 +563,21 @@ impl DeaModel {
     ) -> [f64; 4] {
         let l = lambda;
         let l2 = l * l;
-        let den = 1.0 + 2.0 * self.a * l2 * l;
+        let den = 1.0 + self.load.mu + 2.0 * self.a * l2 * l;
         let g = g_law + extra;
         let root = l.sqrt();
         let field = self.field_coeff * self.dielectric.force_factor(l) * w * w;
         let dfield = self.field_coeff * self.dielectric.force_factor_slope(l) * w * w;
-        let num = 1.5 * v * v / l - self.b * (l2 * g + field + self.q * l * root);
-        let dnum = -1.5 * v * v / l2
-            - self.b * (2.0 * l * g + l2 * dg + 1.5 * self.q * root)
+        let inertia = 1.5 * (1.0 + self.load.mu);
+        let (q, spring) = (self.load.q_total, self.load.spring);
+        let num = inertia * v * v / l - self.b * (l2 * g + field + (q * l * root - spring * l));
+        let dnum = -inertia * v * v / l2
+            - self.b * (2.0 * l * g + l2 * dg + (1.5 * q * root - spring))
             - self.b * dfield;
         [
             num / den - self.damping_rate * v,
             dnum / den - 6.0 * self.a * l2 * num / (den * den),
-            3.0 * v / (l * den) - self.damping_rate,
+            2.0 * inertia * v / (l * den) - self.damping_rate,
             -self.b * l2 / den,
         ]
     }
@@ -421,7 +597,9 @@ impl DeaModel {
     pub fn kinetic_energy(&self, lambda: f64, v: f64) -> f64 {
         let (l0, h0) = (self.geometry.half_length, self.geometry.half_thickness);
         let l3 = lambda.powi(3);
-        self.density * h0 * l0.powi(4) * (1.0 + 2.0 * self.a * l3) / (12.0 * l3) * v * v
+        self.density * h0 * l0.powi(4) * (1.0 + self.load.mu + 2.0 * self.a * l3) / (12.0 * l3)
+            * v
+            * v
     }
 
     /// Potential energy U(λ) of the one-eighth model for a normalised drive value w,
@@ -433,7 +611,14 @@ impl DeaModel {
         let electric = 0.5 * self.field_coeff * self.dielectric.energy_factor(lambda) * w * w
             / (lambda * lambda);
         let load = 2.0 * self.q * (1.0 / lambda.sqrt() - 1.0);
-        h0 * l0 * l0 * (w_el - electric - load)
+        let mut u = h0 * l0 * l0 * (w_el - electric - load);
+        if self.is_loaded() {
+            // The spring's energy k_n(λ₁ − λₚ)² and the load force's potential
+            // −2f_n(λ₁ − λₚ), per H₀L₀² (module documentation).
+            let du = 1.0 / lambda.sqrt() - self.prestretch;
+            u += h0 * l0 * l0 * (self.load.spring * du * du - 2.0 * self.load.force * du);
+        }
+        u
     }
 
     /// Total energy T + U, J.
@@ -555,10 +740,13 @@ impl DeaModel {
         )?;
         let l3 = l.powi(3);
         let ef = self.dielectric.force(l);
-        let k = self.law.thickness_stiffness(l) - 3.0 * ef * e * e / (l3 * l)
+        let mut k = self.law.thickness_stiffness(l) - 3.0 * ef * e * e / (l3 * l)
             + e * e * self.dielectric.force_slope(l) / l3
-            - 1.5 * self.q * l.powf(-2.5);
-        let omega2 = self.b * l3 / (1.0 + 2.0 * self.a * l3) * k;
+            - 1.5 * self.load.q_total * l.powf(-2.5);
+        if self.load.spring != 0.0 {
+            k += 2.0 * self.load.spring / (l3);
+        }
+        let omega2 = self.b * l3 / (1.0 + self.load.mu + 2.0 * self.a * l3) * k;
         Some(omega2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
     }
 
@@ -574,8 +762,8 @@ impl DeaModel {
     /// film swinging to small λ rings far faster there than about its rest state.
     pub fn local_frequency_hz(&self, l: f64) -> f64 {
         let l3 = l.powi(3);
-        let k = self.law.thickness_stiffness(l) - 1.5 * self.q * l.powf(-2.5);
-        let omega2 = self.b * l3 / (1.0 + 2.0 * self.a * l3) * k;
+        let k = self.stiffness_term(l);
+        let omega2 = self.b * l3 / (1.0 + self.load.mu + 2.0 * self.a * l3) * k;
         if omega2.is_finite() {
             omega2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
         } else {

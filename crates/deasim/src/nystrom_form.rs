@@ -147,7 +147,8 @@ impl NystromForm {
         }
         let lambda0 = model.initial_state()[0];
         let mut form = NystromForm {
-            a: model.coefficient_a(),
+            // A load's mass scales the λ⁻³ part of M(λ): m(λ)² ∝ λ⁻³ + 2A/(1 + μ).
+            a: model.mass_coefficient_a(),
             u0: 1.0 / lambda0.sqrt(),
             field_constant: model.field_constant(),
             divergence: f64::NEG_INFINITY,

@@ -68,7 +68,7 @@ use std::path::Path;
 
 /// The numeric result columns of `cases.csv` an objective or a constraint may name,
 /// with the unit of each (`—` for a pure number) and the symbol used in figures.
-pub const INDICATORS: [(&str, &str, &str); 34] = [
+pub const INDICATORS: [(&str, &str, &str); 36] = [
     ("steady_amplitude", "—", "As"),
     ("overshoot_percent", "%", "Mp"),
     ("overshoot_signed_percent", "%", "Mp (signed)"),
@@ -103,6 +103,8 @@ pub const INDICATORS: [(&str, &str, &str); 34] = [
     ("energy_supplied_per_period_j", "J", "energy per period"),
     ("blocked_force_n", "N", "blocked force"),
     ("free_stroke_m", "m", "free stroke"),
+    ("load_work_per_period_j", "J", "load work per period"),
+    ("efficiency", "—", "efficiency"),
 ];
 
 /// The result columns of `cases.csv` that are text, refused as objectives.

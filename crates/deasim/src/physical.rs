@@ -24,6 +24,12 @@
 //! period, the integral of max(p, 0) the energy a supply that cannot take energy back
 //! must deliver, and their ratio to the window's length the mean powers.
 //!
+//! # A load ([`crate::model::Load`])
+//! The effective mass and stiffness per edge are the model's at rest; the work the
+//! film delivers to its loads per period is the positive part of the power
+//! 4(m·ü + k·u − F)·u̇ into the four edges' loads (ü by central differences on the
+//! output grid), and the efficiency that work over the energy supplied per period.
+//!
 //! # Force–stroke line (statics)
 //! Holding the film at its rest size λ₀ under a nominal field E = |V₀|/H₀ needs the
 //! edges' nominal stress to drop by ε_f(λ₀)E²λ₀^(−3/2) (the static balance
@@ -98,6 +104,18 @@ pub struct Physical {
     /// Static edge displacement at the peak voltage without a load, m; `None` past
     /// static pull-in.
     pub free_stroke_m: Option<f64>,
+    /// The film's and the load's effective mass per edge in the edge coordinate, at
+    /// rest, kg ([`crate::model::DeaModel::effective_mass_kg`]).
+    pub effective_mass_kg: f64,
+    /// The effective stiffness per edge at rest (zero voltage), N/m: fₙ =
+    /// √(k_eff/m_eff)/2π.
+    pub effective_stiffness_n_per_m: f64,
+    /// Work the film delivers to the loads of its four edges per drive period, J: the
+    /// positive part of the power (m·ü + k·u − F)·u̇ into each (a spring or a mass
+    /// gives back what it takes; this is what it took). `None` without a load.
+    pub load_work_per_period_j: Option<f64>,
+    /// `load_work_per_period_j` over `energy_supplied_per_period_j`.
+    pub efficiency: Option<f64>,
 }
 
 /// The whole film's capacitance at thickness stretch λ, 2ε(λ)L₀²/(H₀λ²), F.
@@ -193,6 +211,30 @@ pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Optio
         (net, supplied)
     });
     let span = t1 - t0;
+    let model = case.model().ok()?;
+    let load = case.load;
+    // The power into the loads: per edge (m·ü + k·u − F)·u̇, ü by central
+    // differences of u̇ on the output grid.
+    let load_work = (!load.is_none()).then(|| {
+        let rate: Vec<f64> = (0..n)
+            .map(|k| -0.5 * l0 * tr.lambda[k].powf(-1.5) * tr.dlambda_dt[k])
+            .collect();
+        let power: Vec<f64> = (0..n)
+            .map(|k| {
+                let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                let acc = if b > a {
+                    (rate[b] - rate[a]) / (tr.time[b] - tr.time[a])
+                } else {
+                    0.0
+                };
+                let u = model.edge_displacement(tr.lambda[k]);
+                4.0 * (load.mass * acc + load.stiffness * u - load.force) * rate[k]
+            })
+            .collect();
+        window(&power, &|x| x.max(0.0))
+    });
+    let load_work_per_period = load_work.zip(periods).map(|(w, k)| w / k);
+    let supplied = energies.zip(periods).map(|((_, s), k)| s / k);
     Some(Physical {
         film_thickness_m: 2.0 * h0 * rest,
         film_thickness_amplitude_m: 2.0 * h0 * ind.steady_amplitude,
@@ -207,8 +249,15 @@ pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Optio
         power_peak_w: power.as_deref().map(peak),
         power_mean_w: energies.filter(|_| span > 0.0).map(|(net, _)| net / span),
         energy_per_period_j: energies.zip(periods).map(|((net, _), k)| net / k),
-        energy_supplied_per_period_j: energies.zip(periods).map(|((_, s), k)| s / k),
+        energy_supplied_per_period_j: supplied,
         blocked_force_n: blocked_force(case, case.drive.amplitude()),
         free_stroke_m: free_stroke(case, case.drive.amplitude()),
+        effective_mass_kg: model.effective_mass_kg(rest),
+        effective_stiffness_n_per_m: model.effective_stiffness_n_per_m(rest),
+        load_work_per_period_j: load_work_per_period,
+        efficiency: load_work_per_period
+            .zip(supplied)
+            .filter(|(_, s)| *s > 0.0)
+            .map(|(w, s)| w / s),
     })
 }

@@ -29,6 +29,12 @@ pub enum Dimension {
     Resistance,
     /// Siemens per metre (`S/m`), for conductivities (`1e-14S/m`, `10fS/m`).
     Conductivity,
+    /// Kilograms (`kg`; also `g`, `mg`), for a load's mass.
+    Mass,
+    /// Newtons (`N`; `mN`, `kN`), for forces.
+    Force,
+    /// Newtons per metre (`N/m`; `kN/m`, `N/mm`), for spring stiffnesses.
+    Stiffness,
     /// A pure number (no unit accepted).
     Dimensionless,
 }
@@ -45,6 +51,9 @@ impl Dimension {
             Dimension::Field => "V/m",
             Dimension::Resistance => "Ohm",
             Dimension::Conductivity => "S/m",
+            Dimension::Mass => "kg",
+            Dimension::Force => "N",
+            Dimension::Stiffness => "N/m",
             Dimension::Dimensionless => "",
         }
     }
@@ -60,6 +69,9 @@ impl Dimension {
             Dimension::Field => "an electric field",
             Dimension::Resistance => "a resistance",
             Dimension::Conductivity => "a conductivity",
+            Dimension::Mass => "a mass",
+            Dimension::Force => "a force",
+            Dimension::Stiffness => "a stiffness",
             Dimension::Dimensionless => "a plain number",
         }
     }
@@ -74,11 +86,14 @@ impl Dimension {
             Dimension::Field => "e.g. 3e7, 30MV/m, 30V/um, 30kV/mm",
             Dimension::Resistance => "e.g. 1e6, 1MOhm, 470kΩ",
             Dimension::Conductivity => "e.g. 1e-14, 1e-14S/m, 10fS/m, 0.01pS/m",
+            Dimension::Mass => "e.g. 0.005, 5g, 0.005kg",
+            Dimension::Force => "e.g. 0.1, 100mN, 0.1N",
+            Dimension::Stiffness => "e.g. 1000, 1kN/m, 1N/mm",
             Dimension::Dimensionless => "e.g. 1.6",
         }
     }
 
-    const ALL: [Dimension; 8] = [
+    const ALL: [Dimension; 11] = [
         Dimension::Length,
         Dimension::Voltage,
         Dimension::Frequency,
@@ -87,6 +102,9 @@ impl Dimension {
         Dimension::Field,
         Dimension::Resistance,
         Dimension::Conductivity,
+        Dimension::Mass,
+        Dimension::Force,
+        Dimension::Stiffness,
     ];
 }
 
@@ -125,6 +143,17 @@ fn suffix_factor(suffix: &str, dim: Dimension) -> Option<f64> {
         let top = prefix_factor(siemens.strip_suffix('S')?, dim)?;
         let bottom = prefix_factor(metres.strip_suffix('m')?, Dimension::Length)?;
         return Some(top / bottom);
+    }
+    if dim == Dimension::Stiffness {
+        // A prefixed newton over a prefixed metre: N/m, kN/m, N/mm.
+        let (newtons, metres) = suffix.split_once('/')?;
+        let top = prefix_factor(newtons.strip_suffix('N')?, Dimension::Force)?;
+        let bottom = prefix_factor(metres.strip_suffix('m')?, Dimension::Length)?;
+        return Some(top / bottom);
+    }
+    if dim == Dimension::Mass {
+        // Grams with a prefix, in kilograms: g, mg, kg.
+        return prefix_factor(suffix.strip_suffix('g')?, dim).map(|f| f * 1e-3);
     }
     // A rate per second is a frequency: `5/s`, `5 1/s` (damping_coefficient's unit).
     if dim == Dimension::Frequency && (suffix == "/s" || suffix == "1/s") {

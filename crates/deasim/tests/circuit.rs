@@ -146,8 +146,22 @@ fn a_leaking_film_settles_at_the_voltage_divider() {
 /// the solver's states.
 #[test]
 fn the_energy_balance_closes() {
-    for waveform in [Waveform::Dc, Waveform::Sine, Waveform::Square] {
+    // Unloaded, and with a load on the edges (its kinetic and spring energy and the
+    // force's work are in the mechanics' energy).
+    let loads = [
+        deasim::model::Load::default(),
+        deasim::model::Load {
+            mass: 3e-3,
+            stiffness: 2e3,
+            force: 0.1,
+        },
+    ];
+    for (waveform, load) in [Waveform::Dc, Waveform::Sine, Waveform::Square]
+        .into_iter()
+        .flat_map(|w| loads.map(|l| (w, l)))
+    {
         let mut c = case(waveform, 8e3, 20.0, 0.15, 2e5);
+        c.load = load;
         c.circuit.leakage_conductivity = 1e-12;
         c.circuit.leakage_field = Some(2e7);
         c.damping_ratio = 0.05;

@@ -62,7 +62,7 @@ enum Setting {
 }
 
 /// Collects key/value settings (from a file, then flags) and builds a [`Case`].
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CaseBuilder {
     /// The value of each key of [`KEYS`] (same positions), `None` until set.
     values: [Option<Setting>; KEYS.len()],
@@ -76,6 +76,16 @@ pub struct CaseBuilder {
 /// values are SI, so `--length 40` means 40 m.
 pub fn is_plain_number(text: &str) -> bool {
     text.trim().parse::<f64>().is_ok()
+}
+
+impl Default for CaseBuilder {
+    fn default() -> Self {
+        CaseBuilder {
+            values: std::array::from_fn(|_| None),
+            given: Vec::new(),
+            plain: Vec::new(),
+        }
+    }
 }
 
 impl CaseBuilder {
@@ -366,6 +376,11 @@ impl CaseBuilder {
                 source_resistance: self.number("source_resistance").unwrap_or(0.0),
                 leakage_conductivity: self.number("leakage_conductivity").unwrap_or(0.0),
                 leakage_field: self.number("leakage_field"),
+            },
+            load: crate::model::Load {
+                mass: self.number("load_mass").unwrap_or(0.0),
+                stiffness: self.number("load_stiffness").unwrap_or(0.0),
+                force: self.number("load_force").unwrap_or(0.0),
             },
         };
         check_limits(&case)?;

@@ -38,6 +38,9 @@
 //! | `source_resistance` | Output resistance R of the voltage source (1MOhm): the film, a capacitor C(λ), charges through it (time constant RC); 0 is the paper's ideal source. | Ohm | 0 |
 //! | `leakage_conductivity` | Leakage conductivity σ0 of the elastomer (1e-14S/m): charge leaks through the film at the rate σ/ε; needs --source-resistance. | S/m | 0 |
 //! | `leakage_field` | E_σ of a field-dependent leakage σ = σ0·exp(E/E_σ) (40MV/m), E the magnitude of the true field. | V/m | none (σ constant) |
+//! | `load_mass` | Mass moving with each of the film's four edges (5g): a lumped load, alike in both in-plane directions. | kg | 0 |
+//! | `load_stiffness` | Stiffness of a linear spring on each edge (1kN/m), resisting its displacement from the pre-stretched state. | N/m | 0 |
+//! | `load_force` | Constant outward force on each edge (0.1N) on top of the dead load that holds the pre-stretch, from t = 0 (negative: inwards). | N | 0 |
 //! | `lyapunov` | Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6; carried along the run itself, at its tolerances, when dprkn12 runs the case), precise (at the case's own tolerance) or off. | — | estimate |
 
 mod builder;
@@ -96,6 +99,8 @@ pub struct Case {
     /// The source's resistance and the film's leakage ([`crate::circuit`]); the
     /// default is the paper's ideal voltage source.
     pub circuit: CircuitSettings,
+    /// The load on the film's edges ([`crate::model::Load`]); the default is none.
+    pub load: crate::model::Load,
 }
 
 /// The refusal of `solver = dprkn12` for a case with `what`.
@@ -174,6 +179,7 @@ impl Case {
             indicator_settings: IndicatorSettings::default(),
             lyapunov: LyapunovMode::Estimate,
             circuit: CircuitSettings::default(),
+            load: crate::model::Load::default(),
         }
     }
 
@@ -213,6 +219,13 @@ impl Case {
             }
         }
         self.circuit.validate()?;
+        if !self.load.is_none() && self.biaxial_y().is_some() {
+            return Err(Error::invalid(
+                "prestretch_y",
+                &crate::error::number(self.prestretch_y.unwrap_or(self.prestretch)),
+                "a load acts alike on both in-plane directions (an equi-biaxial frame); the two-degree-of-freedom model's edges move differently, so loads are modelled for equi-biaxial pre-stretch only",
+            ));
+        }
         if !self.circuit.is_ideal() {
             let why = if self.biaxial_y().is_some() {
                 Some("the circuit is modelled for equi-biaxial pre-stretch only (not with prestretch_y)")
@@ -378,6 +391,9 @@ impl Case {
             "source_resistance" => number(self.circuit.source_resistance),
             "leakage_conductivity" => number(self.circuit.leakage_conductivity),
             "leakage_field" => self.circuit.leakage_field.map_or(KeyValue::Unset, number),
+            "load_mass" => number(self.load.mass),
+            "load_stiffness" => number(self.load.stiffness),
+            "load_force" => number(self.load.force),
             "lyapunov" => name(self.lyapunov.name()),
             _ => return None,
         })
@@ -409,7 +425,8 @@ impl Case {
             self.prestretch,
             self.preload,
             self.drive,
-        )?;
+        )?
+        .with_load(self.load)?;
         if self.damping_coefficient != 0.0 {
             model.with_damping_rate(self.damping_coefficient)
         } else {
@@ -485,6 +502,33 @@ pub fn check_limits(case: &Case) -> Result<()> {
                 name,
                 x,
                 "must be between 1e-9 m and 1e3 m (plain numbers are metres: 40mm, 1um)",
+            ));
+        }
+    }
+    for (name, x, most, words) in [
+        ("load_mass", case.load.mass, 1e6, "at most 1e6 kg"),
+        (
+            "load_stiffness",
+            case.load.stiffness,
+            1e12,
+            "at most 1e12 N/m",
+        ),
+        (
+            "load_force",
+            case.load.force.abs(),
+            1e9,
+            "|load_force| at most 1e9 N",
+        ),
+    ] {
+        if x.is_nan() || x > most {
+            return Err(Error::out_of_range(
+                name,
+                if name == "load_force" {
+                    case.load.force
+                } else {
+                    x
+                },
+                &format!("must be {words}"),
             ));
         }
     }
