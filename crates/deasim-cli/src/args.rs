@@ -178,7 +178,19 @@ impl SimulateArgs {
         if let Some(path) = &self.config {
             builder.merge_toml_file(path)?;
         }
-        for (key, value) in self.pairs() {
+        let pairs = self.pairs();
+        if let Some((film, half)) = deasim::case::keys::twins_given(pairs.iter().map(|(k, _)| *k)) {
+            let value = pairs
+                .iter()
+                .find(|(k, _)| *k == film)
+                .map_or("", |(_, v)| *v);
+            anyhow::bail!(deasim::Error::invalid(
+                film,
+                value,
+                &format!("--{} is given too, and they are one setting ({film} = 2 x {half}): give one of them", half.replace('_', "-"))
+            ));
+        }
+        for (key, value) in pairs {
             builder.set(key, &RawValue::Text(value.to_string()), None)?;
         }
         Ok(builder)

@@ -467,8 +467,9 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         "dynamic pull-in voltage",
         opt(sim.dynamic_pull_in_voltage_v, |v| {
             format!(
-                "{} (a step from the pre-stretched state, energy method; margin {:.3})",
+                "{} ({} across the film; a step from the pre-stretched state, energy method; margin {:.3})",
                 si(v, "V"),
+                si(2.0 * v, "V"),
                 sim.limits.dynamic_pull_in_margin.unwrap_or(f64::NAN)
             )
         }),

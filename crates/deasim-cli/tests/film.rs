@@ -107,7 +107,7 @@ fn a_case_file_takes_whole_film_keys_and_refuses_both_of_a_pair() {
     );
     assert!(b.status.success(), "{}", stderr(&b));
     files_equal(&dir.join("a"), &dir.join("b"), &["trajectory.csv"]);
-    // A flag for the other key of a pair the file gives: both named, nothing run.
+    // A flag overrides the file's value in either spelling (the later setting wins).
     let o = deasim(
         &[
             "simulate",
@@ -120,10 +120,44 @@ fn a_case_file_takes_whole_film_keys_and_refuses_both_of_a_pair() {
         ],
         &dir,
     );
+    assert!(o.status.success(), "{}", stderr(&o));
+    files_equal(&dir.join("x"), &dir.join("b"), &["trajectory.csv"]);
+    // Both keys of a pair in one source are refused, naming both: a file, or flags.
+    std::fs::write(
+        dir.join("both.toml"),
+        "voltage = \"4kV\"\nfilm_voltage = \"8kV\"\n",
+    )
+    .unwrap();
+    let o = deasim(&["simulate", "--config", "both.toml", "--out", "y"], &dir);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let e = stderr(&o);
-    assert!(e.contains("film_voltage") && e.contains("'voltage'"), "{e}");
-    assert!(!dir.join("x").exists());
+    assert!(
+        e.contains("'film_voltage'") && e.contains("'voltage'") && e.contains("both.toml"),
+        "{e}"
+    );
+    let o = deasim(
+        &[
+            "simulate",
+            "--voltage",
+            "4kV",
+            "--film-voltage",
+            "8kV",
+            "--out",
+            "y",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("film_voltage") && stderr(&o).contains("--voltage"));
+    assert!(!dir.join("y").exists());
+    // A whole-film value out of range is told in the whole film's terms.
+    let o = deasim(&["simulate", "--film-thickness", "1nm"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("film_thickness = 1e-9"),
+        "{}",
+        stderr(&o)
+    );
     // A whole-film length must be positive, and the error says which key.
     let o = deasim(&["simulate", "--film-length", "-80mm"], &dir);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));

@@ -327,6 +327,18 @@ pub fn case_builder(settings: &Bound<'_, PyDict>, config: Option<&str>) -> PyRes
             .map_err(errors::input)?;
     }
     let mut seen: Vec<(String, String)> = Vec::new();
+    let names: Vec<String> = settings.keys().iter().map(|k| k.to_string()).collect();
+    if let Some((film, half)) = deasim::case::keys::twins_given(names.iter().map(String::as_str)) {
+        return Err(invalid(
+            film,
+            &settings
+                .iter()
+                .find(|(k, _)| deasim::case::canonical_key(&k.to_string()) == film)
+                .map(|(_, v)| v.to_string())
+                .unwrap_or_default(),
+            &format!("'{half}' is given too, and they are one setting ({film} = 2 x {half}, the whole film's against the one-eighth model's): give one of them"),
+        ));
+    }
     for (k, v) in settings.iter() {
         let key = k
             .cast::<PyString>()

@@ -371,6 +371,9 @@ def test_whole_film_keywords_give_the_one_eighth_models_run_to_the_bit():
     with pytest.raises(deasim.DeasimError) as e:
         deasim.simulate(film_voltage="20kV", voltage="10kV")
     assert "film_voltage" in str(e.value) and "'voltage'" in str(e.value)
+    # A keyword overrides a case file's value in either spelling.
+    over = deasim.simulate(config=os.path.join(os.path.dirname(__file__), "..", "..", "..", "examples", "case.toml"), film_voltage="8kV", duration="0.05s")
+    assert over.case["voltage_v"] == 4e3
 
 
 def test_a_run_reports_the_whole_film_in_si_units():

@@ -98,6 +98,19 @@ impl CaseBuilder {
     pub fn set(&mut self, key: &str, value: &RawValue, base_dir: Option<&Path>) -> Result<()> {
         let key = canonical_key(key);
         self.set_value(&key, value, base_dir)?;
+        // A whole-film key and its one-eighth twin are one setting: the later wins
+        // (flags over a file), as for any key given twice.
+        let twin = keys::film_key(&key).or_else(|| {
+            keys::FILM_KEYS
+                .iter()
+                .find(|(film, _)| *film == key)
+                .map(|(_, half)| *half)
+        });
+        if let Some(twin) = twin {
+            self.values[keys::index(twin).expect("a key of the table")] = None;
+            self.given.retain(|k| k != twin);
+            self.plain.retain(|k| k != twin);
+        }
         if !self.given.contains(&key) {
             self.given.push(key.clone());
         }
@@ -245,6 +258,12 @@ impl CaseBuilder {
             message,
         };
         let table: toml::Table = crate::input::parse_toml(text).map_err(file_err)?;
+        if let Some((film, half)) = keys::twins_given(table.keys().map(String::as_str)) {
+            return Err(file_err(format!(
+                "{}'{film}' and '{half}' are one setting ({film} = 2 x {half}, the whole film's against the one-eighth model's): give one of them",
+                crate::input::locate(text, film)
+            )));
+        }
         let base_dir = path.parent();
         for (key, value) in &table {
             let raw = match value {
@@ -287,8 +306,22 @@ impl CaseBuilder {
             )),
             (Some(h), None) => Ok(Some(h)),
             (None, Some(x)) => {
-                if half != "voltage" && x <= 0.0 {
-                    return Err(Error::out_of_range(film, x, "must be > 0"));
+                if half == "voltage" {
+                    if x.abs() > 2.0 * super::MAX_VOLTAGE {
+                        return Err(Error::out_of_range(
+                            film,
+                            x,
+                            "|2V0| must be at most 2e9 V (2 GV across the film)",
+                        ));
+                    }
+                } else if !(2.0 * super::LENGTH_LIMITS.0..=2.0 * super::LENGTH_LIMITS.1)
+                    .contains(&x)
+                {
+                    return Err(Error::out_of_range(
+                        film,
+                        x,
+                        "must be between 2e-9 m and 2e3 m (the whole film; plain numbers are metres: 80mm, 2um)",
+                    ));
                 }
                 Ok(Some(0.5 * x))
             }

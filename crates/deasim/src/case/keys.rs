@@ -410,6 +410,19 @@ pub fn quantity(name: &str) -> &str {
         .map_or(name, |(_, half)| half)
 }
 
+/// The first whole-film key given together with its one-eighth twin among `keys`
+/// (canonical spellings), as (film key, half key): one source (a file, a command
+/// line, a call) that gives both is refused; a later source overrides an earlier.
+pub fn twins_given<'a>(
+    keys: impl IntoIterator<Item = &'a str>,
+) -> Option<(&'static str, &'static str)> {
+    let keys: Vec<String> = keys.into_iter().map(super::canonical_key).collect();
+    FILM_KEYS
+        .iter()
+        .find(|(film, half)| keys.iter().any(|k| k == film) && keys.iter().any(|k| k == half))
+        .copied()
+}
+
 /// The whole-film key of a one-eighth-model key (`film_voltage` for `voltage`).
 pub fn film_key(name: &str) -> Option<&'static str> {
     FILM_KEYS
