@@ -250,6 +250,20 @@ fn force_replaces_only_results_of_the_same_command() {
     );
     assert_eq!(o2.status.code(), Some(2), "{}", stderr(&o2));
     assert!(stderr(&o2).contains("`deasim study`"), "{}", stderr(&o2));
+    // Nor is a study pointed at a simulation's folder told to --resume or --force it.
+    let o3 = deasim(&["simulate", "--duration", "0.05s", "--out", "sim"], &dir);
+    assert!(o3.status.success(), "{}", stderr(&o3));
+    for flags in [&[][..], &["--resume"][..]] {
+        let mut args = vec!["study", "s.toml", "--out", "sim", "--quiet"];
+        args.extend(flags);
+        let o = deasim(&args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("`deasim simulate`") && !e.contains("--force") && !e.contains("--resume"),
+            "{e}"
+        );
+    }
     assert_eq!(snapshot(&dir.join("st")), before, "the study was changed");
 }
 

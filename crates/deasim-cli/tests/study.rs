@@ -368,9 +368,7 @@ fn a_refused_resume_leaves_the_folder_as_it_was() {
     let o = deasim(&["reproduce", "--out", "r", "--resume", "--quiet"], &dir);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains(
-            "it is not a reproduce folder (it holds cases.csv, journal.jsonl, study.json)"
-        ),
+        stderr(&o).contains("holds the results of `deasim study`, not of `deasim reproduce`"),
         "{}",
         stderr(&o)
     );

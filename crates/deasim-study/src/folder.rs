@@ -295,6 +295,18 @@ impl ResultDir {
             },
             finished: false,
         };
+        // A folder of another command's results: neither --resume nor --force applies.
+        if had_files && existing != IfExists::Replace {
+            if let Some(other) = manifest_writer(dir).filter(|w| w != writer.name()) {
+                return Err(out_error(
+                    dir,
+                    &format!(
+                        "holds the results of `deasim {other}`, not of `deasim {}`: choose another --out",
+                        writer.name()
+                    ),
+                ));
+            }
+        }
         match existing {
             IfExists::Refuse if had_files => {
                 return Err(out_error(
