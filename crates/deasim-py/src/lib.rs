@@ -45,6 +45,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::StudyFolder>()?;
     m.add_class::<study::StudyResult>()?;
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulation::work_note, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::analyse_regime, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::statics, m)?)?;

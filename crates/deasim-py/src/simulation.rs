@@ -191,6 +191,25 @@ pub fn simulate(
     Ok(Simulation::new(case, sim))
 }
 
+/// The note `deasim simulate` prints before a run estimated at more than 30 s
+/// ("this run needs about 4.7e7 solver steps (about 3 min on one thread)"), or
+/// `None`; errors as `simulate`'s (a run past its budget is refused).
+#[pyfunction]
+#[pyo3(signature = (settings, config = None))]
+pub fn work_note(
+    py: Python<'_>,
+    settings: &Bound<'_, PyDict>,
+    config: Option<std::path::PathBuf>,
+) -> PyResult<Option<String>> {
+    let case = build(settings, config.as_deref())?;
+    let w = crate::interrupt::long(py, || {
+        deasim::simulate::check_work(&case)?;
+        deasim::simulate::estimate_work(&case)
+    })?;
+    Ok(w.worth_announcing()
+        .then(|| format!("this run needs {}; Ctrl-C stops it", w.describe())))
+}
+
 /// The stroboscopic samples of `r` into `d` as `strobe_t`, `strobe_lam`,
 /// `strobe_dlam_dt` (stroboscopic.csv's columns).
 fn strobe_arrays(

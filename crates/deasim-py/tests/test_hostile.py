@@ -222,3 +222,26 @@ def test_a_study_that_could_not_fit_in_memory_is_refused_before_it_starts(tmp_pa
     assert "GB" in str(e.value) and "threads" in str(e.value), str(e.value)
     assert time.monotonic() - started < 10
     assert not (tmp_path / "b").exists()
+
+
+def test_a_long_run_is_announced_before_it_starts():
+    # A film ringing near a MHz: minutes of integration. The note comes first; Ctrl-C
+    # (here: the test's SIGINT after the note) stops the run.
+    code = textwrap.dedent(
+        """
+        import signal, threading, os, warnings, deasim
+        def on_warning(message, category, *a, **k):
+            print("WARNED", category.__name__, message, flush=True)
+            threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        warnings.showwarning = on_warning
+        try:
+            deasim.simulate(load_stiffness=1e12)
+        except KeyboardInterrupt:
+            print("STOPPED", flush=True)
+        """
+    )
+    started = time.monotonic()
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert "WARNED DeasimWarning this run needs about" in out.stdout, out.stdout + out.stderr
+    assert "STOPPED" in out.stdout, out.stdout + out.stderr
+    assert time.monotonic() - started < 60

@@ -335,9 +335,14 @@ def simulate(config: Union[None, str, "os.PathLike[str]"] = None, **settings: An
     is a preset name (``materials()``), a path to a material TOML file, or a dict of
     that file's keys. ``config`` is a case TOML file the keywords override. Keys not
     set take the paper's baseline (VHB4910, λp = 1.6, L0 = 40 mm, H0 = 1 mm, 10 kV,
-    10 Hz sine, dead load). Bad input raises :class:`DeasimError`.
+    10 Hz sine, dead load). Bad input raises :class:`DeasimError`. A run estimated at
+    more than 30 s is announced first with a :class:`DeasimWarning`; Ctrl-C stops it.
     """
     inputs = (_settings(settings), _config(config, "simulate"))
+    # A run estimated at more than 30 s is announced before it starts, as the CLI does.
+    note = _core.work_note(*inputs)
+    if note is not None:
+        _warn([note])
     core = _core.simulate(*inputs)
     _warn(core.case_warnings())
     return Simulation(core, inputs)
