@@ -254,15 +254,20 @@ fn report(problem: &Problem, run: &OptimizeRun, seconds: f64) -> String {
             .collect();
         format!("  {}", parts.join("  "))
     };
-    let _ = writeln!(
-        s,
-        "  the best {BEST} by each objective, best first{}:",
-        if rows.len() < run.front.len() {
-            format!(" ({} of the front; all in pareto.csv)", rows.len())
-        } else {
-            String::new()
-        }
-    );
+    if run.front.len() == 1 {
+        let _ = writeln!(s, "  the front's one design:");
+    } else {
+        let _ = writeln!(
+            s,
+            "  the best {} by each objective, best first{}:",
+            BEST.min(run.front.len()),
+            if rows.len() < run.front.len() {
+                format!(" ({} of the front; all in pareto.csv)", rows.len())
+            } else {
+                String::new()
+            }
+        );
+    }
     let _ = writeln!(s, "{}", line(&head));
     for r in &cells {
         let _ = writeln!(s, "{}", line(r));
