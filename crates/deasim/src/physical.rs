@@ -147,6 +147,22 @@ pub fn free_stroke(case: &Case, volts: f64) -> Option<f64> {
     Some(case.geometry.half_length() * (1.0 / l.sqrt() - lp))
 }
 
+/// Running peaks and steady-window integrals of one pass over a run's samples
+/// ([`physical`]): no series is stored, so the pass costs no memory per sample.
+#[derive(Debug, Clone, Copy)]
+struct Sums {
+    cap_min: f64,
+    cap_max: f64,
+    charge_peak: f64,
+    current_peak: f64,
+    power_peak: f64,
+    /// ∫p and ∫max(p, 0) over the steady window.
+    net: f64,
+    supplied: f64,
+    /// ∫max(p_load, 0) over the steady window.
+    load: f64,
+}
+
 /// The physical outputs of an equi-biaxial run of `case` (`None` without
 /// indicators or samples).
 pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Option<Physical> {
@@ -154,6 +170,7 @@ pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Optio
     if tr.lambda.is_empty() {
         return None;
     }
+    let model = case.model().ok()?;
     let (l0, h0) = (case.geometry.half_length(), case.geometry.half_thickness());
     let lp = case.prestretch;
     let rest = 1.0 / (lp * lp);
@@ -161,80 +178,21 @@ pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Optio
         ind.steady_center + ind.steady_amplitude,
         ind.steady_center - ind.steady_amplitude,
     );
-    let beta = case.material.dielectric().exponent();
-    let n = tr.lambda.len();
-    let caps: Vec<f64> = tr.lambda.iter().map(|&l| capacitance(case, l)).collect();
-    // The voltage across the film and the source current, whole film.
-    let across: Vec<f64> = match tr.electrical {
-        Some((phi, _)) => phi.iter().map(|v| 2.0 * v).collect(),
-        None => tr.voltage.iter().map(|v| 2.0 * v).collect(),
-    };
-    let impulsive = tr.electrical.is_none() && case.drive.waveform() == Waveform::Square;
-    let current: Option<Vec<f64>> = match tr.electrical {
-        Some((_, i)) => Some(i.to_vec()),
-        None if impulsive => None,
-        None => Some(
-            (0..n)
-                .map(|k| {
-                    let (l, rate, t) = (tr.lambda[k], tr.dlambda_dt[k], tr.time[k]);
-                    let dc = (beta - 2.0) * caps[k] / l;
-                    let dv = 2.0 * case.drive.amplitude() * case.drive.shape_derivatives(t)[1];
-                    dc * rate * across[k] + caps[k] * dv
-                })
-                .collect(),
-        ),
-    };
-    let peak = |x: &[f64]| x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let charge_peak = (0..n).fold(0.0f64, |m, k| m.max((caps[k] * across[k]).abs()));
-    let power: Option<Vec<f64>> = current
-        .as_ref()
-        .map(|i| (0..n).map(|k| 2.0 * tr.voltage[k] * i[k]).collect());
     let (t0, t1) = ind.steady_window;
-    let window = |p: &[f64], f: &dyn Fn(f64) -> f64| -> f64 {
-        let mut sum = 0.0;
-        for k in 1..n {
-            let (a, b) = (tr.time[k - 1], tr.time[k]);
-            if a >= t0 - 1e-9 * (t1 - t0) && b <= t1 + 1e-9 * (t1 - t0) {
-                sum += 0.5 * (f(p[k - 1]) + f(p[k])) * (b - a);
-            }
-        }
-        sum
-    };
+    let span = t1 - t0;
+    let impulsive = tr.electrical.is_none() && case.drive.waveform() == Waveform::Square;
+    let sums = integrate(case, &model, tr, (t0, t1), impulsive);
     let periods = case
         .drive
         .period()
-        .filter(|&t| t <= t1 - t0 + 1e-9 * t)
-        .map(|t| ((t1 - t0) / t).round().max(1.0));
-    let energies = power.as_ref().map(|p| {
-        let net = window(p, &|x| x);
-        let supplied = window(p, &|x| x.max(0.0));
-        (net, supplied)
-    });
-    let span = t1 - t0;
-    let model = case.model().ok()?;
-    let load = case.load;
-    // The power into the loads: per edge (m·ü + k·u − F)·u̇, ü by central
-    // differences of u̇ on the output grid.
-    let load_work = (!load.is_none()).then(|| {
-        let rate: Vec<f64> = (0..n)
-            .map(|k| -0.5 * l0 * tr.lambda[k].powf(-1.5) * tr.dlambda_dt[k])
-            .collect();
-        let power: Vec<f64> = (0..n)
-            .map(|k| {
-                let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-                let acc = if b > a {
-                    (rate[b] - rate[a]) / (tr.time[b] - tr.time[a])
-                } else {
-                    0.0
-                };
-                let u = model.edge_displacement(tr.lambda[k]);
-                4.0 * (load.mass * acc + load.stiffness * u - load.force) * rate[k]
-            })
-            .collect();
-        window(&power, &|x| x.max(0.0))
-    });
-    let load_work_per_period = load_work.zip(periods).map(|(w, k)| w / k);
+        .filter(|&t| t <= span + 1e-9 * t)
+        .map(|t| (span / t).round().max(1.0));
+    let energies = (!impulsive).then_some((sums.net, sums.supplied));
     let supplied = energies.zip(periods).map(|((_, s), k)| s / k);
+    let load_work = (!case.load.is_none())
+        .then_some(sums.load)
+        .zip(periods)
+        .map(|(w, k)| w / k);
     Some(Physical {
         film_thickness_m: 2.0 * h0 * rest,
         film_thickness_amplitude_m: 2.0 * h0 * ind.steady_amplitude,
@@ -242,11 +200,11 @@ pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Optio
         stroke_m: l0 * (1.0 / lo.sqrt() - 1.0 / hi.sqrt()),
         area_strain_percent: 50.0 * (rest / lo - rest / hi),
         capacitance_f: capacitance(case, rest),
-        capacitance_min_f: caps.iter().copied().fold(f64::INFINITY, f64::min),
-        capacitance_max_f: caps.iter().copied().fold(0.0, f64::max),
-        charge_peak_c: charge_peak,
-        current_peak_a: current.as_deref().map(peak),
-        power_peak_w: power.as_deref().map(peak),
+        capacitance_min_f: sums.cap_min,
+        capacitance_max_f: sums.cap_max,
+        charge_peak_c: sums.charge_peak,
+        current_peak_a: (!impulsive).then_some(sums.current_peak),
+        power_peak_w: (!impulsive).then_some(sums.power_peak),
         power_mean_w: energies.filter(|_| span > 0.0).map(|(net, _)| net / span),
         energy_per_period_j: energies.zip(periods).map(|((net, _), k)| net / k),
         energy_supplied_per_period_j: supplied,
@@ -254,10 +212,90 @@ pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Optio
         free_stroke_m: free_stroke(case, case.drive.amplitude()),
         effective_mass_kg: model.effective_mass_kg(rest),
         effective_stiffness_n_per_m: model.effective_stiffness_n_per_m(rest),
-        load_work_per_period_j: load_work_per_period,
-        efficiency: load_work_per_period
+        load_work_per_period_j: load_work,
+        efficiency: load_work
             .zip(supplied)
             .filter(|(_, s)| *s > 0.0)
             .map(|(w, s)| w / s),
     })
+}
+
+/// One pass over the samples of `tr`: the capacitance's range, the peaks of charge,
+/// current and power, and the trapezoidal integrals of the source's power (net and
+/// positive part) and of the power into the loads over the steady `window`. Behind
+/// an ideal source the current is 2(dC/dλ·λ̇·V + C·dV/dt) (none when `impulsive`);
+/// the loads' power is 4(m·ü + k·u − F)·u̇, ü by central differences of u̇.
+fn integrate(
+    case: &Case,
+    model: &crate::model::DeaModel,
+    tr: &Series<'_>,
+    (t0, t1): (f64, f64),
+    impulsive: bool,
+) -> Sums {
+    let n = tr.lambda.len();
+    let l0 = case.geometry.half_length();
+    let beta = case.material.dielectric().exponent();
+    let load = case.load;
+    let loaded = !load.is_none();
+    let across = |k: usize| match tr.electrical {
+        Some((phi, _)) => 2.0 * phi[k],
+        None => 2.0 * tr.voltage[k],
+    };
+    let edge_rate = |k: usize| -0.5 * l0 * tr.lambda[k].powf(-1.5) * tr.dlambda_dt[k];
+    // (C, source current, source power, power into the loads) at sample k.
+    let at = |k: usize| -> (f64, f64, f64, f64) {
+        let cap = capacitance(case, tr.lambda[k]);
+        let current = match tr.electrical {
+            Some((_, i)) => i[k],
+            None if impulsive => 0.0,
+            None => {
+                let dc = (beta - 2.0) * cap / tr.lambda[k];
+                let dv = 2.0 * case.drive.amplitude() * case.drive.shape_derivatives(tr.time[k])[1];
+                dc * tr.dlambda_dt[k] * across(k) + cap * dv
+            }
+        };
+        let into_loads = if loaded {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+            let acc = if b > a {
+                (edge_rate(b) - edge_rate(a)) / (tr.time[b] - tr.time[a])
+            } else {
+                0.0
+            };
+            let u = model.edge_displacement(tr.lambda[k]);
+            4.0 * (load.mass * acc + load.stiffness * u - load.force) * edge_rate(k)
+        } else {
+            0.0
+        };
+        (cap, current, 2.0 * tr.voltage[k] * current, into_loads)
+    };
+    let mut sums = Sums {
+        cap_min: f64::INFINITY,
+        cap_max: 0.0,
+        charge_peak: 0.0,
+        current_peak: 0.0,
+        power_peak: 0.0,
+        net: 0.0,
+        supplied: 0.0,
+        load: 0.0,
+    };
+    let slack = 1e-9 * (t1 - t0);
+    let mut previous: Option<(f64, f64)> = None;
+    for k in 0..n {
+        let (cap, current, power, into_loads) = at(k);
+        sums.cap_min = sums.cap_min.min(cap);
+        sums.cap_max = sums.cap_max.max(cap);
+        sums.charge_peak = sums.charge_peak.max((cap * across(k)).abs());
+        sums.current_peak = sums.current_peak.max(current.abs());
+        sums.power_peak = sums.power_peak.max(power.abs());
+        if let Some((p0, q0)) = previous {
+            let (a, b) = (tr.time[k - 1], tr.time[k]);
+            if a >= t0 - slack && b <= t1 + slack {
+                sums.net += 0.5 * (p0 + power) * (b - a);
+                sums.supplied += 0.5 * (p0.max(0.0) + power.max(0.0)) * (b - a);
+                sums.load += 0.5 * (q0.max(0.0) + into_loads.max(0.0)) * (b - a);
+            }
+        }
+        previous = Some((power, into_loads));
+    }
+    sums
 }
