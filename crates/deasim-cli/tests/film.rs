@@ -217,14 +217,17 @@ fn a_study_varies_a_whole_film_key_as_its_half() {
     assert!(stderr(&o).contains("varies voltage"), "{}", stderr(&o));
 }
 
-/// The README's example of physical outputs is what the command prints.
+/// The docs' example of physical outputs (docs/units-and-loads.md) is what the command prints.
 #[test]
 fn the_readme_example_of_physical_outputs_is_what_simulate_prints() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let readme = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/units-and-loads.md"
+    ))
+    .unwrap();
     let start = readme
         .find("$ deasim simulate --film-thickness 2mm --film-voltage 5kV --out out/film")
-        .expect("the example is in the README");
+        .expect("the example is in the docs");
     let block = &readme[start..readme[start..].find("```").unwrap() + start];
     let dir = scratch("film-readme");
     let o = deasim(
@@ -246,17 +249,20 @@ fn the_readme_example_of_physical_outputs_is_what_simulate_prints() {
     for line in lines {
         assert!(
             printed.contains(line),
-            "the README says\n{line}\nbut simulate printed\n{printed}"
+            "the docs say\n{line}\nbut simulate printed\n{printed}"
         );
     }
 }
 
-/// The README's loaded examples (a simulation and the shipped optimisation) print
-/// what the README shows, wall times aside.
+/// The docs' loaded examples (a simulation and the shipped optimisation) print
+/// what the docs show, wall times aside.
 #[test]
 fn the_readme_examples_of_a_load_are_what_deasim_prints() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let readme = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/units-and-loads.md"
+    ))
+    .unwrap();
     let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
     let dir = scratch("film-readme-load");
     std::fs::create_dir_all(dir.join("examples")).unwrap();
@@ -281,7 +287,7 @@ fn the_readme_examples_of_a_load_are_what_deasim_prints() {
     ] {
         let start = readme
             .find(&format!("$ {command}\n"))
-            .unwrap_or_else(|| panic!("the README shows `{command}`"));
+            .unwrap_or_else(|| panic!("the docs show `{command}`"));
         let block = &readme[start..readme[start..].find("```").unwrap() + start];
         let args: Vec<&str> = command.split_whitespace().skip(1).collect();
         let o = deasim(&args, &dir);
@@ -292,7 +298,7 @@ fn the_readme_examples_of_a_load_are_what_deasim_prints() {
         for line in lines {
             assert!(
                 printed.contains(&wall(line)),
-                "the README says\n{line}\nbut `{command}` printed\n{printed}"
+                "the docs say\n{line}\nbut `{command}` printed\n{printed}"
             );
         }
     }

@@ -24,8 +24,9 @@ def test_the_readme_python_example_prints_its_stated_output():
 
 
 def test_every_readme_python_example_with_stated_output_prints_it():
-    """A ```python block whose last lines are comments "# …" prints those lines."""
-    text = README.read_text()
+    """A ```python block of the README or the docs whose last lines are comments
+    "# …" prints those lines."""
+    text = README.read_text() + "".join(p.read_text() for p in sorted((README.parent / "docs").glob("*.md")))
     blocks = re.findall(r"```python\n(.*?)```", text, re.S)
     checked = 0
     for code in blocks:
