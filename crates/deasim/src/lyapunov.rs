@@ -81,7 +81,8 @@ pub trait Linearised<const N: usize>: OdeSystem<N> {
     /// an oscillator's (δx, δẋ) under the plain norm swings by its ω between
     /// δx-like and δẋ-like phases, so the DEA models weigh a rate by 1/(2πfₙ),
     /// which makes the norm of a ring nearly constant. A weight of 0 leaves a
-    /// component out: it starts at 0 and must stay there (its column of J zero).
+    /// component out: its column of J must be zero (it does not act on the others),
+    /// and its separation is held at 0 ([`Variational`]).
     fn separation_weights(&self) -> [f64; N] {
         [1.0; N]
     }
@@ -149,16 +150,21 @@ pub struct Variational<'a, S, const N: usize, const M: usize> {
     system: &'a S,
     start: f64,
     length: f64,
+    /// Which components count ([`Linearised::separation_weights`] > 0): the
+    /// separation of the others is held at 0.
+    counted: [bool; N],
 }
 
 impl<'a, S: Linearised<N>, const N: usize, const M: usize> Variational<'a, S, N, M> {
     /// The variational system of `system` on the segment [`start`, `start` +
     /// `length`] of its time; `None` unless M = 2N.
     pub fn new(system: &'a S, start: f64, length: f64) -> Option<Self> {
-        (M == 2 * N).then_some(Variational {
+        let weights = system.separation_weights();
+        (M == 2 * N).then(|| Variational {
             system,
             start,
             length,
+            counted: weights.map(|w| w > 0.0),
         })
     }
 
@@ -212,9 +218,22 @@ impl<S: Linearised<N>, const N: usize, const M: usize> OdeSystem<M> for Variatio
     }
 
     fn rhs_forced(&self, t: f64, y: &[f64; M], piece: S::Piece, w: f64) -> [f64; M] {
-        let (x, v) = (Self::state(y), Self::separation(y));
+        let (x, mut v) = (Self::state(y), Self::separation(y));
         let t = self.start + t;
-        let (f, jv) = self.system.rhs_and_tangent(t, &x, piece, w, &v);
+        // A component left out (weight 0, e.g. a circuit's work and loss
+        // accumulators) keeps a zero separation even where its row of J is not
+        // zero: grown, it would shrink the finite-difference step to rounding noise.
+        for (vj, &c) in v.iter_mut().zip(&self.counted) {
+            if !c {
+                *vj = 0.0;
+            }
+        }
+        let (f, mut jv) = self.system.rhs_and_tangent(t, &x, piece, w, &v);
+        for (j, &c) in jv.iter_mut().zip(&self.counted) {
+            if !c {
+                *j = 0.0;
+            }
+        }
         Self::join(&f, &jv)
     }
 

@@ -269,3 +269,25 @@ fn a_frequency_sweep_rolls_off_as_the_rc_low_pass_squared() {
     eprintln!("sweep roll-off: worst relative deviation {worst:e}");
     assert!(worst < 3e-3, "{worst:e}");
 }
+
+/// The regime analysis of a circuit run carries only the separation of λ, λ̇ and
+/// the charge: the work and loss accumulators grow without bound along the run and,
+/// carried along, shrank the tangent's finite-difference step to rounding noise
+/// until the adaptive steps collapsed (5 s of the baseline through 1 MΩ ran for
+/// hours). Its work is now of the order of the run's own, and its exponent that of
+/// a damped periodic response (negative).
+#[test]
+fn the_regime_analysis_of_a_circuit_run_costs_about_a_run() {
+    let mut c = case(Waveform::Sine, 10e3, 10.0, 5.0, 1e6);
+    c.lyapunov = deasim::regime::LyapunovMode::Estimate;
+    let sim = simulate(&c).unwrap();
+    let r = sim.regime.as_ref().expect("a regime analysis");
+    let own = sim.stats.rhs_evaluations;
+    assert!(
+        r.stats.rhs_evaluations < 20 * own,
+        "tangent run {} RHS evaluations against the run's {own}",
+        r.stats.rhs_evaluations
+    );
+    let l = r.lyapunov.expect("an exponent");
+    assert!(l.exponent < 0.0, "{l:?}");
+}
