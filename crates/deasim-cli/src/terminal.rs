@@ -400,7 +400,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         &mut s,
         "natural frequency",
         format!(
-            "{:.2} Hz (linearised about the rest state at 0 V{})",
+            "{:.2} Hz (linearised about the rest state at 0 V{}{})",
             sim.natural_frequency_hz,
             if case.biaxial_y().is_some() {
                 "; lowest of the two modes"
@@ -408,6 +408,11 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
                 "; equilibrium spring only"
             } else {
                 ""
+            },
+            if case.load.is_none() {
+                ""
+            } else {
+                ", with the load"
             }
         ),
     );
@@ -426,7 +431,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
                 &mut s,
                 "source work",
                 format!(
-                    "{}: {} lost in the resistance, {} to leakage and damping; at the end {} in the field and {} in the film's motion and strain (one-eighth model)",
+                    "{}: {} lost in the resistance, {} to leakage and damping; at the end {} in the field and {} in the film's motion and strain (whole film)",
                     si(c.source_work_j, "J"),
                     si(c.resistive_loss_j, "J"),
                     si(c.leakage_and_damping_loss_j, "J"),
@@ -444,10 +449,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         (None, Some(d)) => row(
             &mut s,
             "dissipated energy",
-            format!(
-                "{} (Maxwell branches and damping, one-eighth model)",
-                si(d, "J")
-            ),
+            format!("{} (Maxwell branches and damping, whole film)", si(d, "J")),
         ),
         (None, None) => {}
     }

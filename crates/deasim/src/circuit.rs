@@ -38,7 +38,8 @@
 //! J. Appl. Phys. 111, 034102, 2012; σ₀ and E_σ are the user's: no preset has
 //! them). The state is y = (λ, λ̇, q, 𝒲, 𝒟_R, 𝒟_L): 𝒲 the work the source did, 𝒟_R the
 //! energy the resistor dissipated and 𝒟_L that of leakage and viscous damping, all
-//! in the one-eighth model's joules (an eighth of the whole film's). With
+//! in the one-eighth model's joules (an eighth of the whole film's; the
+//! [`CircuitReport`] of a run gives the whole film's, eight times these). With
 //! 𝓔 = εL₀²V₀²/H₀:
 //!
 //! 𝒲̇ = 𝓔·w(w − qλ²)/τ₀,  𝒟̇_R = 𝓔·(w − qλ²)²/τ₀,  𝒟̇_L = 𝓔·(σ/ε)·q²λ² + cM(λ)λ̇²,
@@ -57,7 +58,7 @@ use crate::drive::Piece;
 use crate::error::{Error, Result};
 use crate::lyapunov::Linearised;
 use crate::material::{Dielectric, Permittivity};
-use crate::model::DeaModel;
+use crate::model::{DeaModel, BLOCKS_IN_FILM};
 use crate::solver::{FailureKind, OdeSystem};
 
 /// The electrical side of a case: the source's resistance and the film's leakage.
@@ -134,7 +135,8 @@ impl CircuitSettings {
 }
 
 /// What a run through a resistance reports of its electrical side (energies of the
-/// one-eighth model, J, at the end of the run).
+/// whole film, J, at the end of the run: [`crate::model::BLOCKS_IN_FILM`] times the
+/// one-eighth model's state).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CircuitReport {
     /// τ = RC(λ₀) at the pre-stretched state, s.
@@ -268,10 +270,10 @@ impl Circuit {
         CircuitReport {
             time_constant_s: self.time_constant(l0),
             capacitance_f: self.c0 / (l0 * l0),
-            source_work_j: y[3],
-            electrical_energy_j: self.electrical_energy(y),
-            resistive_loss_j: y[4],
-            leakage_and_damping_loss_j: y[5],
+            source_work_j: BLOCKS_IN_FILM * y[3],
+            electrical_energy_j: BLOCKS_IN_FILM * self.electrical_energy(y),
+            resistive_loss_j: BLOCKS_IN_FILM * y[4],
+            leakage_and_damping_loss_j: BLOCKS_IN_FILM * y[5],
         }
     }
 

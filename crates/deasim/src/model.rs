@@ -107,6 +107,12 @@ use crate::solver::{FailureKind, OdeSystem};
 use std::fmt;
 use std::str::FromStr;
 
+/// How many one-eighth blocks make the whole film: its volume, mass, energies and
+/// work are this many times the one-eighth model's (the model's own energies,
+/// [`DeaModel::total_energy`] and the like, are one block's; what a run reports,
+/// [`crate::simulate::Simulation`], is the whole film's).
+pub const BLOCKS_IN_FILM: f64 = 8.0;
+
 /// Thickness stretch above which a run is declared `diverged` (the in-plane
 /// stretch would be below 0.03).
 pub const DIVERGENCE_LAMBDA: f64 = 1.0e3;

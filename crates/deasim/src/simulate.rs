@@ -188,7 +188,7 @@ pub struct Simulation {
     /// Solver work.
     pub stats: SolverStats,
     /// Energy dissipated by the Maxwell branches and viscous damping over the run, J
-    /// (one-eighth model), and by the circuit's resistance and leakage; `None` for
+    /// (whole film), and by the circuit's resistance and leakage; `None` for
     /// an elastic material driven by an ideal source.
     pub dissipated_energy_j: Option<f64>,
     /// The circuit's time constant, work and losses ([`crate::circuit`]); `None` for
@@ -1012,7 +1012,11 @@ fn sampled<M: DynamicModel<N>, const N: usize>(
     };
     SampledRun {
         trajectory,
-        dissipated: sol.states.last().and_then(|y| model.dissipated_energy(y)),
+        dissipated: sol
+            .states
+            .last()
+            .and_then(|y| model.dissipated_energy(y))
+            .map(|d| crate::model::BLOCKS_IN_FILM * d),
         circuit: sol.states.last().and_then(|y| model.circuit_report(y)),
         status,
         stats: sol.stats,
