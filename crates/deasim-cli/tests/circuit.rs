@@ -30,7 +30,7 @@ fn simulate_through_a_resistance_writes_the_electrode_voltage() {
     let csv = std::fs::read_to_string(dir.join("rc/trajectory.csv")).unwrap();
     assert_eq!(
         csv.lines().next(),
-        Some("t,lambda,dlambda_dt,voltage,electrode_voltage,current")
+        Some("t,lambda,dlambda_dt,voltage,electrode_voltage,edge_displacement_m,film_thickness_m,area_strain_percent,capacitance_f,charge_c,current_a,power_w")
     );
     // At t = 0 the film is uncharged; later it lags the source.
     let row: Vec<f64> = csv
@@ -94,4 +94,64 @@ fn circuit_refusals_name_the_key() {
         let e = stderr(&o);
         assert!(e.contains(want), "{args:?}: {e}");
     }
+}
+
+/// One convention for energies: the circuit record's source work is the whole
+/// film's, the trapezoidal integral of trajectory.csv's `power_w` (2V·i, whole film)
+/// over the run — an eighth of it would be the one-eighth model's. The trajectory
+/// names its physical columns by their units, the circuit's current `current_a`.
+#[test]
+fn the_circuit_records_work_is_the_whole_films_integral_of_its_power() {
+    let dir = scratch("circuit-work");
+    let o = deasim(
+        &[
+            "simulate",
+            "--source-resistance",
+            "10MOhm",
+            "--duration",
+            "0.2",
+            "--lyapunov",
+            "off",
+            "--out",
+            "rc",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.join("rc/trajectory.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header,
+        [
+            "t",
+            "lambda",
+            "dlambda_dt",
+            "voltage",
+            "electrode_voltage",
+            "edge_displacement_m",
+            "film_thickness_m",
+            "area_strain_percent",
+            "capacitance_f",
+            "charge_c",
+            "current_a",
+            "power_w"
+        ]
+    );
+    let (t, p) = (0, header.len() - 1);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let integral: f64 = rows
+        .windows(2)
+        .map(|w| 0.5 * (w[0][p] + w[1][p]) * (w[1][t] - w[0][t]))
+        .sum();
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("rc/indicators.json")).unwrap())
+            .unwrap();
+    let work = v["circuit"]["source_work_j"].as_f64().unwrap();
+    assert!(
+        (integral / work - 1.0).abs() < 1e-3,
+        "∫p dt = {integral} J against the record's {work} J"
+    );
 }

@@ -12,7 +12,10 @@ fn simulate_writes_the_three_files() {
     assert!(o.status.success(), "{}", stderr(&o));
     let traj = std::fs::read_to_string(dir.join("run/trajectory.csv")).unwrap();
     let mut lines = traj.lines();
-    assert_eq!(lines.next(), Some("t,lambda,dlambda_dt,voltage"));
+    assert_eq!(
+        lines.next(),
+        Some("t,lambda,dlambda_dt,voltage,edge_displacement_m,film_thickness_m,area_strain_percent,capacitance_f,charge_c,current_a,power_w")
+    );
     assert_eq!(traj.lines().count(), 1 + 3001);
     let first: Vec<f64> = lines
         .next()

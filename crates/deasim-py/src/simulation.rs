@@ -124,6 +124,26 @@ impl Simulation {
             .collect()
     }
 
+    /// `trajectory.csv`'s columns, by the file's names and in its order, as numpy
+    /// float64 arrays: those [`Simulation::arrays`] handed over (given back as
+    /// `trajectory`, as for `save`) and, for an equi-biaxial run, the whole film's
+    /// `edge_displacement_m`, `film_thickness_m`, `area_strain_percent`,
+    /// `capacitance_f`, `charge_c`, `current_a`, `power_w` computed from them.
+    fn columns<'py>(
+        &self,
+        py: Python<'py>,
+        trajectory: &Bound<'_, PyDict>,
+    ) -> PyResult<Vec<(&'static str, Bound<'py, numpy::PyArray1<f64>>)>> {
+        let tr = trajectory_from(trajectory)?;
+        let physical = deasim_study::records::physical_columns(&self.case, &tr);
+        Ok(
+            deasim_study::records::trajectory_columns(&tr, physical.as_ref())
+                .into_iter()
+                .map(|(name, values)| (name, numpy::PyArray1::from_slice(py, values)))
+                .collect(),
+        )
+    }
+
     /// Writes trajectory.csv, spectrum.csv, indicators.json and manifest.json into
     /// `out`, as `deasim simulate --out OUT` does (the same bytes); `force` replaces
     /// the results of an earlier run there. `trajectory` gives back the arrays that
@@ -138,30 +158,8 @@ impl Simulation {
         trajectory: &Bound<'_, PyDict>,
         force: bool,
     ) -> PyResult<Vec<String>> {
-        let need = |key: &str| -> PyResult<Vec<f64>> {
-            column(trajectory, key)?.ok_or_else(|| {
-                errors::invalid(
-                    "trajectory",
-                    key,
-                    "the arrays of arrays() are needed to save",
-                )
-            })
-        };
-        let pair = |a: &str, b: &str| -> PyResult<Option<[Vec<f64>; 2]>> {
-            Ok(match (column(trajectory, a)?, column(trajectory, b)?) {
-                (Some(x), Some(y)) => Some([x, y]),
-                _ => None,
-            })
-        };
         let mut sim = self.run().clone();
-        sim.trajectory = deasim::simulate::Trajectory {
-            time: need("t")?,
-            lambda: need("lam")?,
-            dlambda_dt: need("dlam_dt")?,
-            voltage: need("voltage")?,
-            in_plane: pair("lam1", "lam2")?,
-            electrical: pair("electrode_voltage", "current")?,
-        };
+        sim.trajectory = trajectory_from(trajectory)?;
         py.detach(|| {
             let rd = deasim_study::folder::ResultDir::open(
                 &out,
@@ -175,6 +173,35 @@ impl Simulation {
         .map_err(errors::study)
         .map(|w| w.iter().map(|p| p.display().to_string()).collect())
     }
+}
+
+/// The trajectory that [`Simulation::arrays`] handed over, given back by Python as
+/// a dict (`t`, `lam`, `dlam_dt`, `voltage` and, where the run has them, `lam1`,
+/// `lam2`, `electrode_voltage`, `current`).
+fn trajectory_from(d: &Bound<'_, PyDict>) -> PyResult<deasim::simulate::Trajectory> {
+    let need = |key: &str| -> PyResult<Vec<f64>> {
+        column(d, key)?.ok_or_else(|| {
+            errors::invalid(
+                "trajectory",
+                key,
+                "the arrays of arrays() are needed to save",
+            )
+        })
+    };
+    let pair = |a: &str, b: &str| -> PyResult<Option<[Vec<f64>; 2]>> {
+        Ok(match (column(d, a)?, column(d, b)?) {
+            (Some(x), Some(y)) => Some([x, y]),
+            _ => None,
+        })
+    };
+    Ok(deasim::simulate::Trajectory {
+        time: need("t")?,
+        lambda: need("lam")?,
+        dlambda_dt: need("dlam_dt")?,
+        voltage: need("voltage")?,
+        in_plane: pair("lam1", "lam2")?,
+        electrical: pair("electrode_voltage", "current")?,
+    })
 }
 
 /// Runs one case: `settings` maps case keys to values (see `case_keys()`), on top of

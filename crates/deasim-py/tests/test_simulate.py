@@ -408,3 +408,32 @@ def test_a_load_on_the_edges_is_a_keyword_and_its_numbers_check_by_hand():
     with pytest.raises(deasim.DeasimError) as e:
         deasim.simulate(load_mass="1g", prestretch_y=2.0)
     assert "equi-biaxial" in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "settings",
+    [
+        dict(duration=0.05),
+        dict(duration=0.05, source_resistance="1MOhm", lyapunov="off"),
+        dict(duration=0.05, waveform="square"),
+        dict(duration=0.05, prestretch_y=2.0),
+    ],
+)
+def test_columns_are_the_trajectory_file_and_survive_a_pickle(settings, tmp_path):
+    import pickle
+
+    pd = pytest.importorskip("pandas")
+    r = deasim.simulate(**settings)
+    r.save(tmp_path / "run")
+    with open(tmp_path / "run" / "trajectory.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    cols = r.columns()
+    assert list(cols) == rows[0]
+    got = np.column_stack(list(cols.values()))
+    assert np.array_equal(got, np.array(rows[1:], dtype=float))
+    frame = r.to_pandas()
+    assert list(frame.columns) == rows[0] and len(frame) == len(r.t)
+    again = pickle.loads(pickle.dumps(r))
+    assert list(again.columns()) == rows[0]
+    physical = {"edge_displacement_m", "capacitance_f", "charge_c"}
+    assert physical <= set(cols) or "prestretch_y" in settings

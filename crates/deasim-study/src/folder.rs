@@ -779,6 +779,15 @@ fn out_file_error(flag: &str, path: &Path, why: &str) -> Error {
 /// over `path` (a symbolic link there is replaced, not followed), fsync of the
 /// folder: readers never see a half-written file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    write_atomic_with(path, |w| w.write_all(contents))
+}
+
+/// [`write_atomic`] of what `fill` writes, streamed through a buffer (a large file
+/// is never held in memory).
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -790,9 +799,13 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
         .permissions(fs::Permissions::from_mode(0o644))
         .tempfile_in(dir)
         .map_err(io("cannot write to folder", dir))?;
-    tmp.write_all(contents)
-        .and_then(|_| tmp.as_file().sync_all())
-        .map_err(io("cannot write", path))?;
+    {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, tmp.as_file_mut());
+        fill(&mut w)
+            .and_then(|_| w.flush())
+            .map_err(io("cannot write", path))?;
+    }
+    tmp.as_file().sync_all().map_err(io("cannot write", path))?;
     tmp.persist(path)
         .map_err(|e| e.error)
         .map_err(io("cannot write", path))?;

@@ -1,35 +1,82 @@
 //! The records of one simulation: `trajectory.csv` (t, λ, λ̇, V and, for the 2-DOF
-//! model, λ₁, λ₂), `spectrum.csv` (single-sided amplitude of λ − mean against
+//! model, λ₁, λ₂; for an equi-biaxial run the whole film's edge displacement,
+//! thickness, area strain, capacitance, charge, current and power), `spectrum.csv` (single-sided amplitude of λ − mean against
 //! frequency) and `indicators.json` (the five indicators As, Mp, Ts, λmax, λmin, the
 //! run's status, the linearised fₙ, and the resolved case in SI units, so that a run
 //! can be repeated exactly).
 
 use crate::cells::{display, exponent};
 use crate::error::{io, Error, Result};
-use crate::folder::write_atomic;
+use crate::folder::{write_atomic, write_atomic_with};
 use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
 use deasim::model::DeaModel;
+use deasim::physical::Columns;
 use deasim::response::{FrequencyResponse, ResponsePoint};
-use deasim::simulate::{Case, RunStatus, Simulation};
+use deasim::simulate::{Case, RunStatus, Simulation, Trajectory};
 use deasim::statics::StaticCurve;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-fn csv_bytes(header: &[&str], columns: &[&[f64]]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let bad = |e| Error::encode("a CSV file", e);
-    w.write_record(header).map_err(bad)?;
-    let rows = columns.first().map_or(0, |c| c.len());
-    let mut record = Vec::with_capacity(columns.len());
-    for i in 0..rows {
-        record.clear();
-        record.extend(columns.iter().map(|c| format!("{:e}", c[i])));
-        w.write_record(&record).map_err(bad)?;
+/// Writes the CSV file `path` of `columns` under `header` (values in `{:e}`, the
+/// shortest form that reads back to the same bits), streamed: the text is never
+/// held whole in memory.
+fn write_csv(path: &Path, header: &[&str], columns: &[&[f64]]) -> Result<()> {
+    write_atomic_with(path, |out| {
+        let mut w = csv::Writer::from_writer(out);
+        w.write_record(header)?;
+        let rows = columns.first().map_or(0, |c| c.len());
+        let mut record = Vec::with_capacity(columns.len());
+        for i in 0..rows {
+            record.clear();
+            record.extend(columns.iter().map(|c| format!("{:e}", c[i])));
+            w.write_record(&record)?;
+        }
+        w.flush()
+    })
+}
+
+/// The whole film's state at every sample of an equi-biaxial run
+/// ([`deasim::physical::series`]); `None` for a biaxial run.
+pub fn physical_columns(case: &Case, tr: &Trajectory) -> Option<Columns> {
+    deasim::physical::series(
+        case,
+        &deasim::physical::Series {
+            time: &tr.time,
+            lambda: &tr.lambda,
+            dlambda_dt: &tr.dlambda_dt,
+            voltage: &tr.voltage,
+            electrical: tr.electrical.as_ref().map(|[p, i]| (&p[..], &i[..])),
+        },
+    )
+}
+
+/// `trajectory.csv`'s columns, name and values in the file's order: t, λ, λ̇ and
+/// the source's V (one-eighth model); λ₁, λ₂ of a biaxial run; the electrode
+/// voltage behind a source resistance; then the whole film's `physical` columns
+/// (SI, names ending in their unit; the circuit's current is `current_a`).
+pub fn trajectory_columns<'a>(
+    tr: &'a Trajectory,
+    physical: Option<&'a Columns>,
+) -> Vec<(&'static str, &'a [f64])> {
+    let mut out: Vec<(&str, &[f64])> = vec![
+        ("t", &tr.time),
+        ("lambda", &tr.lambda),
+        ("dlambda_dt", &tr.dlambda_dt),
+        ("voltage", &tr.voltage),
+    ];
+    if let Some([l1, l2]) = &tr.in_plane {
+        out.extend([("lambda_1", &l1[..]), ("lambda_2", &l2[..])]);
     }
-    w.into_inner()
-        .map_err(|e| Error::encode("a CSV file", e.into_error()))
+    if let Some([phi, current]) = &tr.electrical {
+        out.push(("electrode_voltage", phi));
+        if physical.is_none() {
+            out.push(("current_a", current));
+        }
+    }
+    out.extend(physical.map(Columns::named).unwrap_or_default());
+    out
 }
 
 /// Writes trajectory.csv, spectrum.csv and indicators.json into `dir`.
@@ -38,49 +85,17 @@ pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec
     let tr = &sim.trajectory;
     let mut written = Vec::new();
     let path = dir.join("trajectory.csv");
-    let bytes = match (&tr.in_plane, &tr.electrical) {
-        (None, None) => csv_bytes(
-            &["t", "lambda", "dlambda_dt", "voltage"],
-            &[&tr.time, &tr.lambda, &tr.dlambda_dt, &tr.voltage],
-        )?,
-        // Behind a source resistance: the film's voltage and the source current.
-        (None, Some([phi, current])) => csv_bytes(
-            &[
-                "t",
-                "lambda",
-                "dlambda_dt",
-                "voltage",
-                "electrode_voltage",
-                "current",
-            ],
-            &[
-                &tr.time,
-                &tr.lambda,
-                &tr.dlambda_dt,
-                &tr.voltage,
-                phi,
-                current,
-            ],
-        )?,
-        (Some([l1, l2]), _) => csv_bytes(
-            &[
-                "t",
-                "lambda",
-                "dlambda_dt",
-                "voltage",
-                "lambda_1",
-                "lambda_2",
-            ],
-            &[&tr.time, &tr.lambda, &tr.dlambda_dt, &tr.voltage, l1, l2],
-        )?,
-    };
-    write_atomic(&path, &bytes)?;
+    let physical = physical_columns(case, tr);
+    let (header, columns): (Vec<&str>, Vec<&[f64]>) = trajectory_columns(tr, physical.as_ref())
+        .into_iter()
+        .unzip();
+    write_csv(&path, &header, &columns)?;
     written.push(path);
     let path = dir.join("spectrum.csv");
     let (f, a) = sim.spectrum.as_ref().map_or((&[][..], &[][..]), |s| {
         (&s.frequencies[..], &s.amplitudes[..])
     });
-    write_atomic(&path, &csv_bytes(&["frequency_hz", "amplitude"], &[f, a])?)?;
+    write_csv(&path, &["frequency_hz", "amplitude"], &[f, a])?;
     written.push(path);
     if let Some(r) = sim.regime.as_ref().filter(|r| !r.strobes.is_empty()) {
         // The stroboscopic (Poincaré) section of the regime analysis: λ, λ̇ at t = jT.
@@ -88,10 +103,7 @@ pub fn write_simulation(dir: &Path, case: &Case, sim: &Simulation) -> Result<Vec
         let t: Vec<f64> = r.strobes.iter().map(|s| s.time).collect();
         let l: Vec<f64> = r.strobes.iter().map(|s| s.lambda).collect();
         let v: Vec<f64> = r.strobes.iter().map(|s| s.rate).collect();
-        write_atomic(
-            &path,
-            &csv_bytes(&["t", "lambda", "dlambda_dt"], &[&t, &l, &v])?,
-        )?;
+        write_csv(&path, &["t", "lambda", "dlambda_dt"], &[&t, &l, &v])?;
         written.push(path);
     }
     let path = dir.join("indicators.json");
@@ -527,8 +539,8 @@ pub struct FailureRecord {
 }
 
 /// The electrical side of a run through a source resistance
-/// ([`deasim::circuit::CircuitReport`]; energies of the one-eighth model at the end
-/// of the run, J).
+/// ([`deasim::circuit::CircuitReport`]; energies of the whole film at the end of
+/// the run, J).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CircuitRecord {
     /// τ = RC(λ₀), s.
@@ -677,7 +689,7 @@ pub struct IndicatorsJson {
     /// Linearised fₙ at the static state under V₀, Hz.
     pub natural_frequency_at_v0_hz: Option<f64>,
     /// Energy dissipated by damping and dashpots (and a circuit's resistance and
-    /// leakage), J.
+    /// leakage), whole film, J.
     pub dissipated_energy_j: Option<f64>,
     /// The electrical side of a run through a source resistance (absent for an
     /// ideal source).

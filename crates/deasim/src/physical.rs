@@ -220,11 +220,171 @@ pub fn physical(case: &Case, tr: &Series<'_>, ind: Option<&Indicators>) -> Optio
     })
 }
 
-/// One pass over the samples of `tr`: the capacitance's range, the peaks of charge,
-/// current and power, and the trapezoidal integrals of the source's power (net and
-/// positive part) and of the power into the loads over the steady `window`. Behind
-/// an ideal source the current is 2(dC/dλ·λ̇·V + C·dV/dt) (none when `impulsive`);
-/// the loads' power is 4(m·ü + k·u − F)·u̇, ü by central differences of u̇.
+/// The whole film's state at each sample of a run, SI: what `trajectory.csv` adds
+/// to λ, λ̇ and V for an equi-biaxial run ([`series`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Columns {
+    /// Displacement of each edge from the rest state, L₀(λ^(−1/2) − λₚ), m.
+    pub edge_displacement_m: Vec<f64>,
+    /// Thickness 2H₀λ, m.
+    pub film_thickness_m: Vec<f64>,
+    /// Area strain relative to the rest state, 100(λ₀/λ − 1), %.
+    pub area_strain_percent: Vec<f64>,
+    /// Capacitance C(λ), F.
+    pub capacitance_f: Vec<f64>,
+    /// Charge C·2Φ on the electrodes, C.
+    pub charge_c: Vec<f64>,
+    /// The source current, A; `None` for a square wave behind an ideal source (its
+    /// jumps carry their charge in an instant).
+    pub current_a: Option<Vec<f64>>,
+    /// The source's power 2V_s·i, W (`None` with the current).
+    pub power_w: Option<Vec<f64>>,
+}
+
+impl Columns {
+    /// The columns with their `trajectory.csv` names, in the file's order.
+    pub fn named(&self) -> Vec<(&'static str, &[f64])> {
+        let mut out = vec![
+            ("edge_displacement_m", &self.edge_displacement_m[..]),
+            ("film_thickness_m", &self.film_thickness_m[..]),
+            ("area_strain_percent", &self.area_strain_percent[..]),
+            ("capacitance_f", &self.capacitance_f[..]),
+            ("charge_c", &self.charge_c[..]),
+        ];
+        if let (Some(i), Some(p)) = (&self.current_a, &self.power_w) {
+            out.push(("current_a", &i[..]));
+            out.push(("power_w", &p[..]));
+        }
+        out
+    }
+}
+
+/// The whole film's state at every sample of an equi-biaxial run of `case`
+/// (`None` when its model cannot be built, e.g. a biaxial case).
+pub fn series(case: &Case, tr: &Series<'_>) -> Option<Columns> {
+    if case.biaxial_y().is_some() {
+        return None;
+    }
+    let model = case.model().ok()?;
+    let impulsive = tr.electrical.is_none() && case.drive.waveform() == Waveform::Square;
+    let sampler = Sampler::new(case, &model, tr, impulsive);
+    let (l0, h0) = (case.geometry.half_length(), case.geometry.half_thickness());
+    let (lp, n) = (case.prestretch, tr.lambda.len());
+    let rest = 1.0 / (lp * lp);
+    let mut c = Columns {
+        current_a: (!impulsive).then(|| Vec::with_capacity(n)),
+        power_w: (!impulsive).then(|| Vec::with_capacity(n)),
+        ..Columns::default()
+    };
+    for (k, &lambda) in tr.lambda.iter().enumerate() {
+        let s = sampler.at(k);
+        c.edge_displacement_m.push(l0 * (1.0 / lambda.sqrt() - lp));
+        c.film_thickness_m.push(2.0 * h0 * lambda);
+        c.area_strain_percent.push(100.0 * (rest / lambda - 1.0));
+        c.capacitance_f.push(s.capacitance);
+        c.charge_c.push(s.capacitance * sampler.across(k));
+        if let (Some(i), Some(p)) = (c.current_a.as_mut(), c.power_w.as_mut()) {
+            i.push(s.current);
+            p.push(s.power);
+        }
+    }
+    Some(c)
+}
+
+/// What one sample of a run means electrically and for the loads.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    /// C(λ), F.
+    capacitance: f64,
+    /// The source current, A (0 when impulsive).
+    current: f64,
+    /// The source's power, W.
+    power: f64,
+    /// The power into the four edges' loads, W.
+    into_loads: f64,
+}
+
+/// Evaluates [`Sample`]s of one run: behind an ideal source the current is
+/// 2(dC/dλ·λ̇·V + C·dV/dt) (none when `impulsive`); the loads' power is
+/// 4(m·ü + k·u − F)·u̇, ü by central differences of u̇ on the output grid.
+struct Sampler<'a> {
+    case: &'a Case,
+    model: &'a crate::model::DeaModel,
+    tr: &'a Series<'a>,
+    impulsive: bool,
+    beta: f64,
+}
+
+impl<'a> Sampler<'a> {
+    fn new(
+        case: &'a Case,
+        model: &'a crate::model::DeaModel,
+        tr: &'a Series<'a>,
+        impulsive: bool,
+    ) -> Self {
+        let beta = case.material.dielectric().exponent();
+        Sampler {
+            case,
+            model,
+            tr,
+            impulsive,
+            beta,
+        }
+    }
+
+    /// The voltage across the whole film at sample k (twice the electrode's), V.
+    fn across(&self, k: usize) -> f64 {
+        match self.tr.electrical {
+            Some((phi, _)) => 2.0 * phi[k],
+            None => 2.0 * self.tr.voltage[k],
+        }
+    }
+
+    /// The edge velocity u̇ = −½L₀λ^(−3/2)λ̇ at sample k, m/s.
+    fn edge_rate(&self, k: usize) -> f64 {
+        let l0 = self.case.geometry.half_length();
+        -0.5 * l0 * self.tr.lambda[k].powf(-1.5) * self.tr.dlambda_dt[k]
+    }
+
+    fn at(&self, k: usize) -> Sample {
+        let (case, tr) = (self.case, self.tr);
+        let capacitance = capacitance(case, tr.lambda[k]);
+        let current = match tr.electrical {
+            Some((_, i)) => i[k],
+            None if self.impulsive => 0.0,
+            None => {
+                let dc = (self.beta - 2.0) * capacitance / tr.lambda[k];
+                let dv = 2.0 * case.drive.amplitude() * case.drive.shape_derivatives(tr.time[k])[1];
+                dc * tr.dlambda_dt[k] * self.across(k) + capacitance * dv
+            }
+        };
+        let load = case.load;
+        let into_loads = if load.is_none() {
+            0.0
+        } else {
+            let n = tr.lambda.len();
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+            let acc = if b > a {
+                (self.edge_rate(b) - self.edge_rate(a)) / (tr.time[b] - tr.time[a])
+            } else {
+                0.0
+            };
+            let u = self.model.edge_displacement(tr.lambda[k]);
+            4.0 * (load.mass * acc + load.stiffness * u - load.force) * self.edge_rate(k)
+        };
+        Sample {
+            capacitance,
+            current,
+            power: 2.0 * tr.voltage[k] * current,
+            into_loads,
+        }
+    }
+}
+
+/// One pass over the samples of `tr` ([`Sampler`]): the capacitance's range, the
+/// peaks of charge, current and power, and the trapezoidal integrals of the
+/// source's power (net and positive part) and of the power into the loads over the
+/// steady `window`.
 fn integrate(
     case: &Case,
     model: &crate::model::DeaModel,
@@ -232,42 +392,7 @@ fn integrate(
     (t0, t1): (f64, f64),
     impulsive: bool,
 ) -> Sums {
-    let n = tr.lambda.len();
-    let l0 = case.geometry.half_length();
-    let beta = case.material.dielectric().exponent();
-    let load = case.load;
-    let loaded = !load.is_none();
-    let across = |k: usize| match tr.electrical {
-        Some((phi, _)) => 2.0 * phi[k],
-        None => 2.0 * tr.voltage[k],
-    };
-    let edge_rate = |k: usize| -0.5 * l0 * tr.lambda[k].powf(-1.5) * tr.dlambda_dt[k];
-    // (C, source current, source power, power into the loads) at sample k.
-    let at = |k: usize| -> (f64, f64, f64, f64) {
-        let cap = capacitance(case, tr.lambda[k]);
-        let current = match tr.electrical {
-            Some((_, i)) => i[k],
-            None if impulsive => 0.0,
-            None => {
-                let dc = (beta - 2.0) * cap / tr.lambda[k];
-                let dv = 2.0 * case.drive.amplitude() * case.drive.shape_derivatives(tr.time[k])[1];
-                dc * tr.dlambda_dt[k] * across(k) + cap * dv
-            }
-        };
-        let into_loads = if loaded {
-            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-            let acc = if b > a {
-                (edge_rate(b) - edge_rate(a)) / (tr.time[b] - tr.time[a])
-            } else {
-                0.0
-            };
-            let u = model.edge_displacement(tr.lambda[k]);
-            4.0 * (load.mass * acc + load.stiffness * u - load.force) * edge_rate(k)
-        } else {
-            0.0
-        };
-        (cap, current, 2.0 * tr.voltage[k] * current, into_loads)
-    };
+    let sampler = Sampler::new(case, model, tr, impulsive);
     let mut sums = Sums {
         cap_min: f64::INFINITY,
         cap_max: 0.0,
@@ -280,11 +405,16 @@ fn integrate(
     };
     let slack = 1e-9 * (t1 - t0);
     let mut previous: Option<(f64, f64)> = None;
-    for k in 0..n {
-        let (cap, current, power, into_loads) = at(k);
+    for k in 0..tr.lambda.len() {
+        let Sample {
+            capacitance: cap,
+            current,
+            power,
+            into_loads,
+        } = sampler.at(k);
         sums.cap_min = sums.cap_min.min(cap);
         sums.cap_max = sums.cap_max.max(cap);
-        sums.charge_peak = sums.charge_peak.max((cap * across(k)).abs());
+        sums.charge_peak = sums.charge_peak.max((cap * sampler.across(k)).abs());
         sums.current_peak = sums.current_peak.max(current.abs());
         sums.power_peak = sums.power_peak.max(power.abs());
         if let Some((p0, q0)) = previous {

@@ -180,3 +180,106 @@ fn a_slow_drive_strokes_through_the_free_stroke() {
         p.stroke_m
     );
 }
+
+/// The series of `case`'s run ([`deasim::physical::series`]).
+fn columns(c: &Case) -> (deasim::simulate::Simulation, deasim::physical::Columns) {
+    let sim = simulate(c).unwrap();
+    let tr = &sim.trajectory;
+    let series = deasim::physical::Series {
+        time: &tr.time,
+        lambda: &tr.lambda,
+        dlambda_dt: &tr.dlambda_dt,
+        voltage: &tr.voltage,
+        electrical: tr.electrical.as_ref().map(|[p, i]| (&p[..], &i[..])),
+    };
+    let cols = deasim::physical::series(c, &series).expect("an equi-biaxial run");
+    (sim, cols)
+}
+
+/// The time series keep the film's volume (side² × thickness = 8L₀²H₀, from the
+/// edge displacement and the thickness alone), are the parallel-plate capacitor of
+/// that side and thickness at every sample, carry the charge C·2V, and their current
+/// integrates (trapezoid) to the change of that charge, their power being 2V·i.
+#[test]
+fn the_time_series_keep_the_volume_and_integrate_their_current_to_the_charge() {
+    for settings in [
+        &[("duration", "0.3"), ("film_voltage", "5kV")][..],
+        &[
+            ("duration", "0.3"),
+            ("load_mass", "5g"),
+            ("permittivity_exponent", "0.3"),
+        ][..],
+        &[
+            ("duration", "0.05"),
+            ("source_resistance", "1MOhm"),
+            ("lyapunov", "off"),
+        ][..],
+    ] {
+        let c = case(settings);
+        let (sim, s) = columns(&c);
+        let tr = &sim.trajectory;
+        let (l0, h0, lp) = (
+            c.geometry.half_length(),
+            c.geometry.half_thickness(),
+            c.prestretch,
+        );
+        let volume = 8.0 * l0 * l0 * h0;
+        let current = s.current_a.as_ref().unwrap();
+        let power = s.power_w.as_ref().unwrap();
+        let mut flowed = 0.0;
+        for k in 0..tr.time.len() {
+            let side = 2.0 * (l0 * lp + s.edge_displacement_m[k]);
+            let thick = s.film_thickness_m[k];
+            assert!(
+                (side * side * thick / volume - 1.0).abs() < 1e-12,
+                "{settings:?} {k}"
+            );
+            let lambda = thick / (2.0 * h0);
+            let eps = c.material.dielectric().energy(lambda);
+            let plate = eps * side * side / thick;
+            assert!(
+                (s.capacitance_f[k] / plate - 1.0).abs() < 1e-12,
+                "{settings:?} {k}"
+            );
+            let across = 2.0 * tr.electrical.as_ref().map_or(tr.voltage[k], |[p, _]| p[k]);
+            assert!(
+                (s.charge_c[k] - plate * across).abs() <= 1e-12 * plate * 2.0 * c.drive.amplitude()
+            );
+            assert_eq!(power[k], 2.0 * tr.voltage[k] * current[k]);
+            let strain = 100.0 * (1.0 / (lp * lp * lambda) - 1.0);
+            assert!(
+                (s.area_strain_percent[k] - strain).abs() < 1e-9,
+                "{settings:?} {k}"
+            );
+            if k > 0 {
+                flowed += 0.5 * (current[k] + current[k - 1]) * (tr.time[k] - tr.time[k - 1]);
+            }
+        }
+        let dq = s.charge_c.last().unwrap() - s.charge_c[0];
+        let peak = s.charge_c.iter().fold(0.0_f64, |m, q| m.max(q.abs()));
+        assert!(
+            (flowed - dq).abs() < 2e-4 * peak,
+            "{settings:?}: ∫i dt = {flowed}, ΔQ = {dq}, peak {peak}"
+        );
+    }
+}
+
+/// A square wave behind an ideal source moves its charge in jumps: no current or
+/// power column (rather than a finite number that means nothing).
+#[test]
+fn a_square_wave_behind_an_ideal_source_has_no_current_series() {
+    let c = case(&[("duration", "0.05"), ("waveform", "square")]);
+    let (_, s) = columns(&c);
+    assert!(s.current_a.is_none() && s.power_w.is_none());
+    let names: Vec<_> = s.named().into_iter().map(|(n, _)| n).collect();
+    assert_eq!(
+        names,
+        [
+            "edge_displacement_m",
+            "film_thickness_m",
+            "area_strain_percent",
+            "capacitance_f",
+            "charge_c"
+        ]
+    );
+}

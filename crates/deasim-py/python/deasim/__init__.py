@@ -269,19 +269,15 @@ class Simulation:
         return self.indicators["case"]
 
     def save(self, out: Union[str, "os.PathLike[str]"], force: bool = False) -> List[str]:
-        """Writes trajectory.csv, spectrum.csv, indicators.json and manifest.json into
-        the folder ``out``, the same bytes as ``deasim simulate --out OUT``; ``force``
-        replaces an earlier run's files there. Returns the paths written. (A copy
-        that was pickled, e.g. returned by a Dask task, runs its case again first.)"""
-        if self._core is None:
-            core = _core.simulate(*self._inputs)
-            if core.indicators() != self.indicators:
-                raise DeasimError(
-                    "this unpickled result cannot be saved: its case runs differently here "
-                    "(another deasim version, or a material file that differs)"
-                )
-            self._core = core
-        trajectory = {
+        """Writes trajectory.csv, spectrum.csv, stroboscopic.csv (when the regime was
+        analysed), indicators.json and manifest.json into the folder ``out``, the same
+        bytes as ``deasim simulate --out OUT``; ``force`` replaces an earlier run's
+        files there. Returns the paths written. (A copy that was pickled, e.g.
+        returned by a Dask task, runs its case again first.)"""
+        return self._ensure_core().save(os.fspath(out), self._trajectory(), force)
+
+    def _trajectory(self) -> Dict[str, Optional[np.ndarray]]:
+        return {
             "t": self.t,
             "lam": self.lam,
             "dlam_dt": self.dlam_dt,
@@ -291,7 +287,36 @@ class Simulation:
             "electrode_voltage": self.electrode_voltage,
             "current": self.current,
         }
-        return self._core.save(os.fspath(out), trajectory, force)
+
+    def _ensure_core(self) -> "_core.Simulation":
+        if self._core is None:
+            core = _core.simulate(*self._inputs)
+            if core.indicators() != self.indicators:
+                raise DeasimError(
+                    "this unpickled result cannot be saved: its case runs differently here "
+                    "(another deasim version, or a material file that differs)"
+                )
+            self._core = core
+        return self._core
+
+    def columns(self) -> Dict[str, np.ndarray]:
+        """trajectory.csv's columns by the file's names, in its order (float64 arrays):
+        ``t``, ``lambda``, ``dlambda_dt``, ``voltage`` (one-eighth model), ``lambda_1``,
+        ``lambda_2`` (biaxial), ``electrode_voltage`` (behind a source resistance)
+        and, for an equi-biaxial run, the whole film's ``edge_displacement_m``,
+        ``film_thickness_m``, ``area_strain_percent``, ``capacitance_f``,
+        ``charge_c``, ``current_a`` and ``power_w`` (no current or power for a square
+        wave behind an ideal source). The physical columns are computed on each call
+        and not kept."""
+        return dict(self._ensure_core().columns(self._trajectory()))
+
+    def to_pandas(self) -> "Any":
+        """trajectory.csv as a pandas DataFrame (:meth:`columns`); needs pandas."""
+        try:
+            import pandas as pd
+        except ImportError as e:
+            raise ImportError("Simulation.to_pandas() needs pandas: pip install pandas") from e
+        return pd.DataFrame(self.columns())
 
     def __getstate__(self) -> Dict[str, Any]:
         return {k: getattr(self, k) for k in self.__slots__ if k != "_core"}

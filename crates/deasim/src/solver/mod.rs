@@ -406,7 +406,7 @@ impl OutputGrid {
                 "output_step",
                 step,
                 &format!(
-                    "gives {:.3e} output points over {} s, more than the limit {MAX_OUTPUT_POINTS:e} (about 70 bytes each in trajectory.csv): use a larger output_step (≥ {:.3e} s) or a shorter duration",
+                    "gives {:.3e} output points over {} s, more than the limit {MAX_OUTPUT_POINTS:e} (about 230 bytes each in trajectory.csv): use a larger output_step (≥ {:.3e} s) or a shorter duration",
                     n + 1.0,
                     crate::error::number(end),
                     // Rounded up (3 digits), so that the step suggested is one that
