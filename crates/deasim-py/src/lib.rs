@@ -57,5 +57,15 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::read_study, m)?)?;
     m.add_function(wrap_pyfunction!(response::frequency_response, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
+    m.add_function(wrap_pyfunction!(cli, m)?)?;
     Ok(())
+}
+
+/// Runs the `deasim` command with `args` (the program name first) and returns its
+/// exit code: the CLI itself ([`deasim_cli::run`]), for the wheel's console entry
+/// point (`deasim._cli`). It takes the process's signals and may exit it (`--help`,
+/// `--version`, a usage error): not for use inside a running Python program.
+#[pyfunction]
+fn cli(py: Python<'_>, args: Vec<std::ffi::OsString>) -> u8 {
+    py.detach(|| deasim_cli::run(args))
 }
