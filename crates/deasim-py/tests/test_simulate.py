@@ -253,7 +253,7 @@ def test_bad_input_raises_the_cli_message(cli, settings, flags, tmp_path):
     [
         (dict(lenght="40mm"), "did you mean 'length'"),
         (dict(voltage=True), "not a bool"),
-        (dict(voltage=None), "found NoneType"),
+        (dict(voltage=object()), "found object"),
         (dict(voltage=[1, 2]), "found list"),
         (dict(voltage=float("nan")), "finite"),
         (dict(voltage=1e300), "voltage"),

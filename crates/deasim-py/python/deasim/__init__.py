@@ -27,14 +27,20 @@ import io
 import math
 import os
 import warnings as _warnings
-from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+import inspect
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, TypeVar, Union
 
 import numpy as np
 
 from . import _core
+from ._case import CaseSettings, Material, Value
 from ._core import DeasimError, __version__
 
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
 __all__ = [
+    "CaseSettings",
     "DeasimError",
     "DeasimWarning",
     "fit",
@@ -56,8 +62,6 @@ __all__ = [
     "statics",
 ]
 
-Value = Union[float, int, str]
-Material = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 Progress = Callable[[int, int], Any]
 
 
@@ -77,7 +81,44 @@ def _plain(value: Any) -> Any:
 
 
 def _settings(settings: Mapping[str, Any]) -> Dict[str, Any]:
-    return {k: _plain(v) for k, v in settings.items()}
+    """Case keys for the engine: None is a key not set (the baseline's value)."""
+    return {k: _plain(v) for k, v in settings.items() if v is not None}
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
+    """Lists every case key (``case_keys()``, but ``skipped``) in the decorated
+    function's signature, as a keyword-only parameter defaulting to None (the
+    baseline), and in its docstring with its unit, default and meaning: what
+    ``help()``, ``inspect.signature`` and IDEs show. Type checkers read the same keys
+    from :class:`deasim._case.CaseSettings`."""
+
+    def wrap(fn: _F) -> _F:
+        sig = inspect.signature(fn)
+        own = [p for p in sig.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+        keys = [k for k in _core.case_keys() if k["name"] not in skipped]
+        extra = [
+            inspect.Parameter(
+                k["name"],
+                inspect.Parameter.KEYWORD_ONLY,
+                default=None,
+                annotation="Material" if k["name"] == "material" else "Value",
+            )
+            for k in keys
+        ]
+        fn.__signature__ = sig.replace(parameters=own + extra)  # type: ignore[attr-defined]
+        section = ["", "Case keys", "---------"]
+        for k in keys:
+            kind = "str, path or dict" if k["name"] == "material" else "float or str"
+            unit = "" if k["unit"] == "—" else f" ({k['unit']})"
+            section.append(f"{k['name']} : {kind}{unit}, default {k['default']}")
+            section.append(f"    {k['meaning']}")
+        fn.__doc__ = inspect.cleandoc(fn.__doc__ or "") + "\n" + "\n".join(section) + "\n"
+        return fn
+
+    return wrap
 
 
 def _threads(threads: Any, default: int = 0) -> int:
@@ -351,7 +392,8 @@ class Simulation:
         return f"<deasim.Simulation {self.status} {text} ({len(self.t)} samples)>"
 
 
-def simulate(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Any) -> Simulation:
+@_case_keywords()
+def simulate(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Unpack[CaseSettings]) -> Simulation:
     """Simulates one actuator, like ``deasim simulate``.
 
     Every keyword is a case key (``case_keys()``): a number in SI units or a string
@@ -393,7 +435,8 @@ def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = N
     return [Simulation(c, (i, None)) for c, i in zip(cores, inputs)]
 
 
-def regime(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Any) -> Dict[str, Any]:
+@_case_keywords()
+def regime(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Unpack[CaseSettings]) -> Dict[str, Any]:
     """The dynamic regime of one case without its indicator run (what
     ``deasim bifurcation`` computes per point): a dict with ``regime``,
     ``largest_lyapunov_exponent_per_s``, ``analysis`` (indicators.json's
@@ -415,7 +458,8 @@ def prestretch_for_stress(material: Material, stress: Value) -> float:
     return _core.prestretch_for_stress(_plain(material), _plain(stress))
 
 
-def statics(curve: bool = False, curve_points: int = 2000, **settings: Any) -> Dict[str, Any]:
+@_case_keywords()
+def statics(*, curve: bool = False, curve_points: int = 2000, **settings: Unpack[CaseSettings]) -> Dict[str, Any]:
     """The static voltage–stretch curve's pull-in and the natural frequency of a design
     (``deasim statics --json``): keywords as ``simulate``'s (``material``,
     ``prestretch``, ``thickness``, ``length``, ``preload``). With ``curve=True`` the
@@ -428,14 +472,16 @@ def statics(curve: bool = False, curve_points: int = 2000, **settings: Any) -> D
     return record
 
 
+@_case_keywords("frequency", "duration")
 def frequency_response(
     start: Value = "100Hz",
     stop: Value = "200Hz",
+    *,
     points: int = 51,
     periods: float = 60.0,
     out: Union[None, str, "os.PathLike[str]"] = None,
     force: bool = False,
-    **settings: Any,
+    **settings: Unpack[CaseSettings],
 ) -> Dict[str, Any]:
     """Sweeps the drive frequency up and down (``deasim frequency-response``): at each
     of ``points`` drive frequencies from ``start`` to ``stop`` the film runs
@@ -463,6 +509,7 @@ Curve = Union[str, "os.PathLike[str]", Tuple[Sequence[float], Sequence[float]], 
 
 def fit(
     uniaxial: Optional[Curve] = None,
+    *,
     equibiaxial: Optional[Curve] = None,
     pure_shear: Optional[Curve] = None,
     model: str = "ogden:2",
