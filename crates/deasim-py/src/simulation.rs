@@ -40,6 +40,9 @@ impl Simulation {
     }
 }
 
+/// A named column of `trajectory.csv` as a numpy array ([`Simulation::columns`]).
+type NamedColumn<'py> = (&'static str, Bound<'py, numpy::PyArray1<f64>>);
+
 /// One trajectory column given back by Python for [`Simulation::save`].
 fn column(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Option<Vec<f64>>> {
     match d.get_item(key)? {
@@ -133,7 +136,7 @@ impl Simulation {
         &self,
         py: Python<'py>,
         trajectory: &Bound<'_, PyDict>,
-    ) -> PyResult<Vec<(&'static str, Bound<'py, numpy::PyArray1<f64>>)>> {
+    ) -> PyResult<Vec<NamedColumn<'py>>> {
         let tr = trajectory_from(trajectory)?;
         let physical = deasim_study::records::physical_columns(&self.case, &tr);
         Ok(
@@ -448,8 +451,16 @@ pub fn case_keys(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     let rows: Vec<serde_json::Value> = deasim::case::KEYS
         .iter()
         .map(|k| {
+            use deasim::case::Kind;
+            let kind = match k.kind {
+                Kind::Material => "material",
+                Kind::Count => "count",
+                Kind::Name => "name",
+                _ => "number",
+            };
             serde_json::json!({
                 "name": k.name,
+                "kind": kind,
                 "unit": k.unit,
                 "default": k.default,
                 "meaning": k.meaning,
