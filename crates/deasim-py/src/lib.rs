@@ -25,6 +25,7 @@
 use pyo3::prelude::*;
 
 mod convert;
+mod envelope;
 mod errors;
 mod fitting;
 mod interrupt;
@@ -57,6 +58,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::read_study, m)?)?;
     m.add_function(wrap_pyfunction!(response::frequency_response, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
+    m.add_function(wrap_pyfunction!(envelope::envelope, m)?)?;
     m.add_function(wrap_pyfunction!(cli, m)?)?;
     Ok(())
 }

@@ -32,11 +32,14 @@ def render(keys):
         "",
     ]
     for k in keys:
-        kind = "Material" if k["name"] == "material" else "Value"
-        lines.append(f"    {k['name']}: {kind}")
+        lines.append(f"    {k['name']}: {TYPES[k['kind']]}")
         lines.append(f'    """{doc_line(k)}"""')
     lines.append("")
     return "\n".join(lines)
+
+
+# The Python type of each kind of key (deasim.case_keys()'s "kind").
+TYPES = {"material": "Material", "name": "str", "count": "Union[int, float]", "number": "Value"}
 
 
 def doc_line(k):

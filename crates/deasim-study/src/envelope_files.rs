@@ -79,6 +79,139 @@ pub struct EnvelopeJson {
     pub deasim_version: String,
 }
 
+/// Most pre-stretches of one envelope.
+pub const MAX_POINTS: usize = 2000;
+
+/// What one failure envelope is computed for, checked: the film (the material with
+/// its limits, H₀, the preload) and the grid (λₚ evenly from FROM to TO, voltages up
+/// to the range's end). The CLI's `deasim envelope` and Python's `deasim.envelope`
+/// both build one, so that they compute and write the same.
+#[derive(Debug, Clone)]
+pub struct EnvelopeSpec {
+    /// The material, with the limits of the envelope.
+    pub material: Material,
+    /// H₀, m.
+    pub half_thickness: f64,
+    /// `dead-load` or `released`.
+    pub preload: deasim::model::Preload,
+    /// The pre-stretches, in order.
+    pub prestretches: Vec<f64>,
+    /// The voltage range [FROM, TO], V (one-eighth model).
+    pub voltage_range: [f64; 2],
+}
+
+/// Overrides of a material's failure limits (`None`: the material's own).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LimitOverrides {
+    /// E_B0, V/m.
+    pub breakdown_field: Option<f64>,
+    /// k of E_B = E_B0·λ^(−k).
+    pub breakdown_field_exponent: Option<f64>,
+    /// Rupture stretch (in-plane).
+    pub rupture_stretch: Option<f64>,
+}
+
+impl EnvelopeSpec {
+    /// Checks and builds the envelope of `case`'s film (its material, H₀ and preload)
+    /// over `points` pre-stretches from `prestretch.0` to `prestretch.1` and the
+    /// voltages `voltages` (V₀, one-eighth model), with `limits` laid on the
+    /// material's. Bad input is a typed error naming the parameter.
+    pub fn new(
+        case: &deasim::case::Case,
+        prestretch: (f64, f64),
+        points: usize,
+        voltages: (f64, f64),
+        limits: LimitOverrides,
+    ) -> Result<Self> {
+        let bad = |e: deasim::Error| Error::Input(e);
+        let text = |a: f64, b: f64| format!("{a}..{b}");
+        deasim::prestretch::validate_prestretch(prestretch.0).map_err(bad)?;
+        deasim::prestretch::validate_prestretch(prestretch.1).map_err(bad)?;
+        if prestretch.1 <= prestretch.0 {
+            return Err(bad(deasim::Error::invalid(
+                "prestretch-range",
+                &text(prestretch.0, prestretch.1),
+                "TO must be larger than FROM",
+            )));
+        }
+        if voltages.1 <= voltages.0 || !voltages.1.is_finite() {
+            return Err(bad(deasim::Error::invalid(
+                "voltage-range",
+                &text(voltages.0, voltages.1),
+                "TO must be larger than FROM",
+            )));
+        }
+        if voltages.0 < 0.0 {
+            return Err(bad(deasim::Error::out_of_range(
+                "voltage-range",
+                voltages.0,
+                "starts at 0 V or above (the envelope is symmetric in V0)",
+            )));
+        }
+        if !(2..=MAX_POINTS).contains(&points) {
+            return Err(bad(deasim::Error::out_of_range(
+                "points",
+                points as f64,
+                "must be between 2 and 2000",
+            )));
+        }
+        let given = case.material.limits();
+        let limits = deasim::material::FailureLimits::new(
+            limits.breakdown_field.or(given.breakdown_field()),
+            limits
+                .breakdown_field_exponent
+                .unwrap_or(given.breakdown_field_exponent()),
+            limits.rupture_stretch.or(given.rupture_stretch()),
+        )
+        .map_err(bad)?;
+        let (lp0, lp1) = prestretch;
+        Ok(EnvelopeSpec {
+            material: case.material.clone().with_limits(limits),
+            half_thickness: case.geometry.half_thickness(),
+            preload: case.preload,
+            prestretches: (0..points)
+                .map(|i| lp0 + (lp1 - lp0) * i as f64 / (points - 1) as f64)
+                .collect(),
+            voltage_range: [voltages.0, voltages.1],
+        })
+    }
+
+    /// The envelope's rows ([`deasim::envelope::envelope`]).
+    pub fn compute(&self) -> deasim::Result<Vec<EnvelopeRow>> {
+        deasim::envelope::envelope(
+            &self.material,
+            self.half_thickness,
+            self.preload == deasim::model::Preload::Released,
+            &self.prestretches,
+            self.voltage_range[1],
+        )
+    }
+
+    /// `envelope.json`'s record of `rows` ([`envelope_record`]).
+    pub fn record(&self, rows: &[EnvelopeRow]) -> Result<EnvelopeJson> {
+        envelope_record(
+            rows,
+            &self.material,
+            self.half_thickness,
+            self.preload.name(),
+            self.voltage_range,
+        )
+    }
+
+    /// Writes `envelope.csv` and `envelope.json` of `rows` into `dir`
+    /// ([`write_envelope`]).
+    pub fn write(&self, dir: &Path, rows: &[EnvelopeRow]) -> Result<Vec<PathBuf>> {
+        write_envelope(
+            dir,
+            rows,
+            &self.material,
+            self.half_thickness,
+            self.preload.name(),
+            self.voltage_range,
+        )
+    }
+}
+
 /// `envelope.csv` of `rows`.
 pub fn envelope_csv(rows: &[EnvelopeRow]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -88,6 +221,30 @@ pub fn envelope_csv(rows: &[EnvelopeRow]) -> Result<Vec<u8>> {
     }
     w.into_inner()
         .map_err(|e| Error::encode("envelope.csv", e.into_error()))
+}
+
+/// `envelope.json`'s record of `rows`.
+pub fn envelope_record(
+    rows: &[EnvelopeRow],
+    material: &Material,
+    thickness: f64,
+    preload: &str,
+    voltage_range: [f64; 2],
+) -> Result<EnvelopeJson> {
+    Ok(EnvelopeJson {
+        material: serde_json::from_value(material_json(material))
+            .map_err(|e| Error::encode("envelope.json", e))?,
+        rupture_stretch: material.rupture_stretch(),
+        thickness_m: thickness,
+        preload: preload.to_string(),
+        prestretch_range: [
+            rows.first().map_or(f64::NAN, |r| r.prestretch),
+            rows.last().map_or(f64::NAN, |r| r.prestretch),
+        ],
+        points: rows.len(),
+        voltage_range_v: voltage_range,
+        deasim_version: env!("CARGO_PKG_VERSION").into(),
+    })
 }
 
 /// Writes `envelope.csv` and `envelope.json` into `dir`; returns the files written.
@@ -101,20 +258,7 @@ pub fn write_envelope(
 ) -> Result<Vec<PathBuf>> {
     let csv_path = dir.join("envelope.csv");
     write_atomic(&csv_path, &envelope_csv(rows)?)?;
-    let record = EnvelopeJson {
-        material: serde_json::from_value(material_json(material))
-            .map_err(|e| Error::encode("envelope.json", e))?,
-        rupture_stretch: material.rupture_stretch(),
-        thickness_m: thickness,
-        preload: preload.to_string(),
-        prestretch_range: [
-            rows.first().map_or(f64::NAN, |r| r.prestretch),
-            rows.last().map_or(f64::NAN, |r| r.prestretch),
-        ],
-        points: rows.len(),
-        voltage_range_v: voltage_range,
-        deasim_version: env!("CARGO_PKG_VERSION").into(),
-    };
+    let record = envelope_record(rows, material, thickness, preload, voltage_range)?;
     let json_path = dir.join("envelope.json");
     let mut text =
         serde_json::to_string_pretty(&record).map_err(|e| Error::encode("envelope.json", e))?;

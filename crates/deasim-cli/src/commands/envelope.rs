@@ -8,9 +8,6 @@ use clap::Args;
 use deasim::units::{parse_quantity, Dimension};
 use std::path::PathBuf;
 
-/// Most pre-stretches of one envelope.
-const MAX_POINTS: usize = 2000;
-
 /// `deasim envelope`.
 #[derive(Debug, Args)]
 pub struct EnvelopeArgs {
@@ -108,54 +105,36 @@ pub fn run(args: &EnvelopeArgs) -> Result<()> {
         &args.prestretch_range,
         Dimension::Dimensionless,
     )?;
-    deasim::prestretch::validate_prestretch(lp0)?;
-    deasim::prestretch::validate_prestretch(lp1)?;
     let (v0, v1) = range("voltage-range", &args.voltage_range, Dimension::Voltage)?;
-    if v0 < 0.0 {
-        anyhow::bail!(deasim::Error::out_of_range(
-            "voltage-range",
-            v0,
-            "starts at 0 V or above (the envelope is symmetric in V0)"
-        ));
-    }
-    if !(2..=MAX_POINTS).contains(&args.points) {
-        anyhow::bail!(deasim::Error::out_of_range(
-            "points",
-            args.points as f64,
-            "must be between 2 and 2000"
-        ));
-    }
-    let given = case.material.limits();
     let number = |name: &str, v: &Option<String>, dim| -> Result<Option<f64>> {
         v.as_deref()
             .map(|t| parse_quantity(name, t, dim))
             .transpose()
             .map_err(Into::into)
     };
-    let limits = deasim::material::FailureLimits::new(
-        number("breakdown-field", &args.breakdown_field, Dimension::Field)?
-            .or(given.breakdown_field()),
-        number(
+    let limits = deasim_study::envelope_files::LimitOverrides {
+        breakdown_field: number("breakdown-field", &args.breakdown_field, Dimension::Field)?,
+        breakdown_field_exponent: number(
             "breakdown-field-exponent",
             &args.breakdown_field_exponent,
             Dimension::Dimensionless,
-        )?
-        .unwrap_or(given.breakdown_field_exponent()),
-        number(
+        )?,
+        rupture_stretch: number(
             "rupture-stretch",
             &args.rupture_stretch,
             Dimension::Dimensionless,
-        )?
-        .or(given.rupture_stretch()),
+        )?,
+    };
+    let spec = deasim_study::envelope_files::EnvelopeSpec::new(
+        &case,
+        (lp0, lp1),
+        args.points,
+        (v0, v1),
+        limits,
     )?;
-    let material = case.material.clone().with_limits(limits);
-    let h0 = case.geometry.half_thickness();
-    let released = case.preload == deasim::model::Preload::Released;
-    let prestretches: Vec<f64> = (0..args.points)
-        .map(|i| lp0 + (lp1 - lp0) * i as f64 / (args.points - 1) as f64)
-        .collect();
-    let rows = deasim::envelope::envelope(&material, h0, released, &prestretches, v1)
-        .context("computing the envelope")?;
+    let rows = spec.compute().context("computing the envelope")?;
+    let (material, h0) = (&spec.material, spec.half_thickness);
+    let limits = material.limits();
     let format = args.format.with_svg();
     let out = args.out.clone().unwrap_or_else(|| "out/envelope".into());
     let rd = deasim_study::folder::ResultDir::open(
@@ -163,14 +142,7 @@ pub fn run(args: &EnvelopeArgs) -> Result<()> {
         deasim_study::folder::IfExists::from_force(args.force),
         deasim_study::folder::Writer::Envelope,
     )?;
-    let mut files = deasim_study::envelope_files::write_envelope(
-        &out,
-        &rows,
-        &material,
-        h0,
-        case.preload.name(),
-        [v0, v1],
-    )?;
+    let mut files = spec.write(&out, &rows)?;
     if args.plot {
         files.extend(deasim_plot::figures::envelope_figure(&out, format)?);
     }

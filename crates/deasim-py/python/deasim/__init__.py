@@ -43,6 +43,8 @@ __all__ = [
     "CaseSettings",
     "DeasimError",
     "DeasimWarning",
+    "Envelope",
+    "envelope",
     "fit",
     "frequency_response",
     "Physical",
@@ -87,6 +89,14 @@ def _settings(settings: Mapping[str, Any]) -> Dict[str, Any]:
 
 _F = TypeVar("_F", bound=Callable[..., Any])
 
+# Each kind of case key (``case_keys()``'s "kind"): its annotation and its type in words.
+_KEY_TYPES = {
+    "material": ("Material", "str, path or dict"),
+    "name": ("str", "str"),
+    "count": ("Union[int, float]", "int"),
+    "number": ("Value", "float or str"),
+}
+
 
 def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
     """Lists every case key (``case_keys()``, but ``skipped``) in the decorated
@@ -104,14 +114,14 @@ def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
                 k["name"],
                 inspect.Parameter.KEYWORD_ONLY,
                 default=None,
-                annotation="Material" if k["name"] == "material" else "Value",
+                annotation=_KEY_TYPES[k["kind"]][0],
             )
             for k in keys
         ]
         fn.__signature__ = sig.replace(parameters=own + extra)  # type: ignore[attr-defined]
         section = ["", "Case keys", "---------"]
         for k in keys:
-            kind = "str, path or dict" if k["name"] == "material" else "float or str"
+            kind = _KEY_TYPES[k["kind"]][1]
             unit = "" if k["unit"] == "—" else f" ({k['unit']})"
             section.append(f"{k['name']} : {kind}{unit}, default {k['default']}")
             section.append(f"    {k['meaning']}")
@@ -227,8 +237,9 @@ class Simulation:
             else None.
         electrode_voltage, current: the voltage on the film's electrodes (V, one-eighth convention like
             ``voltage``) and the source current (A, whole film) of a run through a
-            source resistance (``source_resistance`` set), else None; the circuit's
-            time constant, work and losses are ``indicators["circuit"]``.
+            source resistance (``source_resistance`` set), else None (an ideal
+            source's current is ``columns()["current_a"]``); the circuit's time
+            constant, work and losses are ``indicators["circuit"]``.
         spectrum: (frequency_hz, amplitude), the single-sided amplitude spectrum of
             λ − mean (spectrum.csv's columns).
         indicators: the dict of indicators.json (As ``steady_amplitude``, Mp
@@ -719,6 +730,126 @@ class Study:
     def __repr__(self) -> str:
         where = f" in {self.folder}" if self.folder else ""
         return f"<deasim.Study {self.name!r}: {len(self)} cases{where}>"
+
+
+class Envelope:
+    """A failure envelope (what ``deasim envelope`` writes): for each pre-stretch λp,
+    the voltage V0 (one-eighth model, V; 2·V0 across the film) at which each limit is
+    first reached, NaN where it is not reached below the range's end.
+
+    Attributes:
+        prestretch: λp, read-only float64 array.
+        static_pull_in_v, static_breakdown_v, static_rupture_v, static_allowable_v:
+            a slow ramp's limits and the lowest of them, V.
+        dynamic_pull_in_v, step_breakdown_v, step_rupture_v, step_tension_loss_v,
+            step_allowable_v: a step's limits from the pre-stretched state and the
+            lowest of them, V.
+        record: envelope.json as a dict (the material with its limits, H0, the
+            preload, the ranges).
+    """
+
+    COLUMNS = (
+        "prestretch",
+        "static_pull_in_v",
+        "static_breakdown_v",
+        "static_rupture_v",
+        "static_allowable_v",
+        "dynamic_pull_in_v",
+        "step_breakdown_v",
+        "step_rupture_v",
+        "step_tension_loss_v",
+        "step_allowable_v",
+    )
+
+    def __init__(self, result: Dict[str, Any]) -> None:
+        for name in self.COLUMNS:
+            a = result.pop(name)
+            a.flags.writeable = False
+            setattr(self, name, a)
+        self.record: Dict[str, Any] = result
+
+    def columns(self) -> Dict[str, np.ndarray]:
+        """envelope.csv's columns by name, in the file's order."""
+        return {name: getattr(self, name) for name in self.COLUMNS}
+
+    def to_pandas(self) -> "Any":
+        """envelope.csv as a pandas DataFrame (float64 columns, NaN: not reached); needs
+        pandas."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Envelope.to_pandas() needs pandas: pip install pandas") from e
+        return pd.DataFrame(self.columns())
+
+    def __repr__(self) -> str:
+        return f"<deasim.Envelope {len(self.prestretch)} pre-stretches of {self.record['material']['name']}>"
+
+
+def envelope(
+    material: Optional[Material] = None,
+    *,
+    preload: Optional[str] = None,
+    thickness: Optional[Value] = None,
+    film_thickness: Optional[Value] = None,
+    prestretch_range: Tuple[Value, Value] = (1, 4),
+    points: int = 61,
+    voltage_range: Tuple[Value, Value] = (0, "30kV"),
+    breakdown_field: Optional[Value] = None,
+    breakdown_field_exponent: Optional[Value] = None,
+    rupture_stretch: Optional[Value] = None,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    force: bool = False,
+) -> Envelope:
+    """The failure envelope of a film in the (λp, V0) plane, like ``deasim envelope``.
+
+    Parameters
+    ----------
+    material : str, path or dict, default VHB4910
+        The film (its breakdown_field, breakdown_field_exponent and rupture_stretch
+        are the limits).
+    preload : str, default dead-load
+        ``"dead-load"`` or ``"released"``.
+    thickness, film_thickness : float or str (m), default 1mm (2mm)
+        H0, or the whole film's 2·H0 (voltages scale with it).
+    prestretch_range : (from, to), default (1, 4)
+        The pre-stretches λp (≥ 1), ``points`` of them evenly (2 to 2000).
+    voltage_range : (from, to), V, default (0, "30kV")
+        V0 (one-eighth model); a limit beyond ``to`` is not reported.
+    breakdown_field, breakdown_field_exponent, rupture_stretch : optional
+        E_B0 (V/m, true field), k of E_B = E_B0·λ^(−k), the in-plane rupture stretch,
+        instead of the material's.
+    out : path, optional
+        Writes envelope.csv and envelope.json there (the CLI's bytes); ``force``
+        replaces an earlier envelope's files.
+
+    Returns
+    -------
+    Envelope
+    """
+    settings = _settings(dict(material=material, preload=preload, thickness=thickness, film_thickness=film_thickness))
+    lp = _pair("prestretch_range", prestretch_range)
+    volts = _pair("voltage_range", voltage_range)
+    result = _core.envelope(
+        settings,
+        lp[0],
+        lp[1],
+        _count("points", points),
+        volts[0],
+        volts[1],
+        _plain(breakdown_field),
+        _plain(breakdown_field_exponent),
+        _plain(rupture_stretch),
+        None if out is None else os.fspath(out),
+        _flag("force", force),
+    )
+    return Envelope(result)
+
+
+def _pair(name: str, value: Any) -> Tuple[Any, Any]:
+    """A (from, to) pair of numbers or strings with units."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or len(value) != 2:
+        raise DeasimError(f"{name}: cannot use {value!r}: expected (from, to), e.g. (1, 4) or (0, \"30kV\")")
+    return (_plain(value[0]), _plain(value[1]))
 
 
 def run_study(

@@ -35,13 +35,13 @@ class CaseSettings(TypedDict, total=False):
     """Voltage amplitude 2V0 across the whole film (instead of --voltage). Unit V; default 20kV."""
     frequency: Value
     """Drive frequency. Unit Hz; default 10Hz."""
-    waveform: Value
+    waveform: str
     """sine, square, triangle, sawtooth or dc. default sine."""
-    preload: Value
+    preload: str
     """dead-load (pre-stretch held by constant forces) or released. default dead-load."""
     duration: Value
     """Simulated time. Unit s; default max(5s, 3/f)."""
-    solver: Value
+    solver: str
     """auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance). default auto."""
     dt: Value
     """Step of rk4. Unit s; default 1e-5."""
@@ -51,11 +51,11 @@ class CaseSettings(TypedDict, total=False):
     """Absolute tolerance of the adaptive solvers. default 1e-13."""
     output_step: Value
     """Spacing of the output grid. Unit s; default 1e-4."""
-    spectrum_window: Value
+    spectrum_window: str
     """Spectrum window: rect or hann. default rect."""
     spectrum_start: Value
     """Start of the time range the spectrum uses. Unit s; default 0."""
-    max_steps: Value
+    max_steps: Union[int, float]
     """Step budget of the solver. default 1e8."""
     damping_ratio: Value
     """Viscous damping ratio relative to the linearised natural frequency. default 0."""
@@ -81,5 +81,5 @@ class CaseSettings(TypedDict, total=False):
     """Stiffness of a linear spring on each edge (1kN/m), resisting its displacement from the pre-stretched state. Unit N/m; default 0."""
     load_force: Value
     """Constant outward force on each edge (0.1N) on top of the dead load that holds the pre-stretch, from t = 0 (negative: inwards). Unit N; default 0."""
-    lyapunov: Value
+    lyapunov: str
     """Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6; carried along the run itself, at its tolerances, when dprkn12 runs the case), precise (at the case's own tolerance) or off. default estimate."""

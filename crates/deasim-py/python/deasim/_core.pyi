@@ -114,3 +114,16 @@ def fit(
     force: bool = False,
 ) -> Dict[str, Any]: ...
 def cli(args: List[str]) -> int: ...
+def envelope(
+    settings: Mapping[str, Any],
+    prestretch_from: Any,
+    prestretch_to: Any,
+    points: int,
+    voltage_from: Any,
+    voltage_to: Any,
+    breakdown_field: Any = None,
+    breakdown_field_exponent: Any = None,
+    rupture_stretch: Any = None,
+    out: Optional[_Path] = None,
+    force: bool = False,
+) -> Dict[str, Any]: ...

@@ -47,7 +47,7 @@ mod builder;
 pub mod keys;
 
 pub use builder::{canonical_key, is_plain_number, CaseBuilder, RawValue, CASE_KEYS};
-pub use keys::{KeyDef, KeyValue, KEYS};
+pub use keys::{KeyDef, KeyValue, Kind, KEYS};
 
 use crate::biaxial::BiaxialModel;
 use crate::circuit::CircuitSettings;

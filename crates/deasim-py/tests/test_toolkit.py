@@ -1,0 +1,48 @@
+"""The CLI's analyses beyond one run, from Python: the same engine, the same files."""
+
+import csv
+import io
+import math
+
+import numpy as np
+import pytest
+
+import deasim
+
+
+def test_envelope_writes_the_cli_files_and_gives_their_columns(cli, tmp_path):
+    kw = dict(material="PDMS-SC2", preload="released", prestretch_range=(1.2, 3), points=7,
+              voltage_range=(0, "20kV"), breakdown_field="60MV/m", rupture_stretch=4)
+    env = deasim.envelope(**kw, out=tmp_path / "py")
+    cli("envelope", "--material", "PDMS-SC2", "--preload", "released", "--prestretch-range", "1.2..3",
+        "--points", "7", "--voltage-range", "0..20kV", "--breakdown-field", "60MV/m",
+        "--rupture-stretch", "4", "--out", tmp_path / "cli")
+    for name in ("envelope.csv", "envelope.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "cli" / "envelope.csv").read_text())))
+    assert list(env.columns()) == list(rows[0])
+    for name, values in env.columns().items():
+        assert values.dtype == np.float64 and not values.flags.writeable
+        want = [float(r[name]) if r[name] else math.nan for r in rows]
+        assert np.array_equal(values, want, equal_nan=True), name
+    # Without out= nothing is written and the record is the same but for nothing.
+    again = deasim.envelope(**kw)
+    assert again.record == env.record
+    assert again.to_pandas().dtypes.eq(np.float64).all()
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(points=1), "points = 1 is out of range"),
+        (dict(points=2.5), "points: cannot use 2.5"),
+        (dict(prestretch_range=(2, 1)), "TO must be larger than FROM"),
+        (dict(prestretch_range="1..4"), r"expected \(from, to\)"),
+        (dict(voltage_range=(-1, "10kV")), "starts at 0 V or above"),
+        (dict(voltage_range=(0, "10mm")), "'mm' is a length"),
+        (dict(breakdown_field="1kV"), "breakdown_field"),
+    ],
+)
+def test_envelope_refuses_bad_input_by_name(kw, match):
+    with pytest.raises(deasim.DeasimError, match=match):
+        deasim.envelope(**kw)
