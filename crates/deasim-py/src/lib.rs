@@ -56,6 +56,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::material, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::case_keys, m)?)?;
     m.add_function(wrap_pyfunction!(study::read_study, m)?)?;
+    m.add_function(wrap_pyfunction!(study::case_columns, m)?)?;
     m.add_function(wrap_pyfunction!(response::frequency_response, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
     m.add_function(wrap_pyfunction!(envelope::envelope, m)?)?;

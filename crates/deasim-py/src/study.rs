@@ -733,6 +733,13 @@ fn pairs_spec(d: &Bound<'_, PyDict>) -> PyResult<String> {
     Ok(parts.join(","))
 }
 
+/// `cases.csv`'s columns in the file's order, and which of them hold text (the rest
+/// hold numbers): what `Study.to_pandas` types its columns by.
+#[pyfunction]
+pub fn case_columns() -> (Vec<String>, Vec<String>) {
+    (cases::case_columns(), cases::text_columns())
+}
+
 /// The result of a study folder written before (by `deasim study` or `run_study`):
 /// its `cases.csv`, checked.
 #[pyfunction]

@@ -3,7 +3,9 @@
 import csv
 import io
 import json
+import math
 
+import numpy as np
 import pytest
 
 import deasim
@@ -93,6 +95,52 @@ def test_to_pandas_has_the_cases_csv_columns():
     assert len(df) == 5
     back = pd.read_csv(io.BytesIO(st.cases_csv()))
     assert (back["steady_amplitude"] == df["steady_amplitude"]).all()
+
+
+@pytest.mark.parametrize(
+    "study",
+    [
+        SMALL,
+        # Every case fails (an RK4 step far beyond the ring's): result columns all empty.
+        {
+            "baseline": {"duration": "0.2s", "solver": "rk4", "dt": "5ms", "output_step": "5ms"},
+            "vary": {"mode": "oat", "prestretch": [1.2, 1.4]},
+        },
+    ],
+)
+def test_to_pandas_is_typed_by_the_file_format_whatever_the_data(study):
+    pd = pytest.importorskip("pandas")
+    st = deasim.run_study(study)
+    if "solver" in study["baseline"]:
+        assert {c["status"] for c in st.cases} == {"unstable"}
+    df = st.to_pandas()
+    names, text = deasim._core.case_columns()
+    back = pd.read_csv(io.BytesIO(st.cases_csv()), keep_default_na=False, dtype=str)
+    for name in names:
+        col = df[name]
+        if name == "case_id":
+            assert col.dtype == np.int64
+        elif name == "reason":
+            assert col.dtype == object and list(col) == list(back[name])
+        elif name in text:
+            assert isinstance(col.dtype, pd.CategoricalDtype), name
+            assert list(col.astype(str)) == list(back[name]), name
+        else:
+            assert col.dtype == np.float64, name
+            want = [float(v) if v else math.nan for v in back[name]]
+            assert np.array_equal(col.to_numpy(), want, equal_nan=True), name
+    assert {"status", "material", "regime", "value"} <= set(text)
+    assert not {"steady_amplitude", "stroke_m", "voltage_v"} & set(text)
+
+
+def test_an_empty_study_frame_has_the_columns():
+    pytest.importorskip("pandas")
+    st = deasim.run_study(SMALL)
+    empty = deasim.Study.__new__(deasim.Study)
+    empty._core, empty._cases = st._core, []
+    df = empty.to_pandas()
+    assert list(df.columns) == deasim._core.case_columns()[0] and len(df) == 0
+    assert df["steady_amplitude"].dtype == np.float64
 
 
 def test_interrupted_then_resumed_is_the_uninterrupted_run(tmp_path):

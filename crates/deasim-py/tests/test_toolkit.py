@@ -46,3 +46,25 @@ def test_envelope_writes_the_cli_files_and_gives_their_columns(cli, tmp_path):
 def test_envelope_refuses_bad_input_by_name(kw, match):
     with pytest.raises(deasim.DeasimError, match=match):
         deasim.envelope(**kw)
+
+
+def test_every_array_handed_out_is_read_only():
+    results = [
+        deasim.regime(duration=0.3),
+        deasim.statics(curve=True, curve_points=20),
+        deasim.frequency_response(start="140Hz", stop="160Hz", points=3, periods=5),
+    ]
+    seen = 0
+
+    def walk(d):
+        nonlocal seen
+        for v in d.values():
+            if isinstance(v, np.ndarray):
+                assert not v.flags.writeable
+                seen += 1
+            elif isinstance(v, dict):
+                walk(v)
+
+    for r in results:
+        walk(r)
+    assert seen >= 3 + 4 + 5

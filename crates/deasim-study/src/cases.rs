@@ -438,6 +438,30 @@ pub fn case_columns() -> Vec<String> {
         .collect()
 }
 
+/// The text columns of `cases.csv` (the [`CaseRecord`] fields that are strings: the
+/// group, parameter and value label, the material and its fingerprint, the named
+/// settings, the status, reason, regime and limit); every other column is a number
+/// (empty: none). Read off the record type itself, so it cannot drift from it.
+pub fn text_columns() -> Vec<String> {
+    let planned = planned_record(&PlannedCase {
+        id: 0,
+        group: String::new(),
+        parameter: None,
+        label: String::new(),
+        modulator: None,
+        overrides: Vec::new(),
+        case: Err(String::new()),
+    });
+    match serde_json::to_value(planned) {
+        Ok(serde_json::Value::Object(fields)) => fields
+            .into_iter()
+            .filter(|(_, v)| v.is_string())
+            .map(|(k, _)| k)
+            .collect(),
+        _ => Vec::new(),
+    }
+}
+
 /// Reads `cases.csv` (at most [`deasim::input::MAX_INPUT_BYTES`]); refuses a file that
 /// lacks any column of the current format, naming the missing columns, and a row no
 /// run writes ([`check_record`]), naming the row.

@@ -131,6 +131,17 @@ def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
     return wrap
 
 
+def _read_only(result: Dict[str, Any]) -> Dict[str, Any]:
+    """``result`` with every numpy array in it (and in its nested dicts) read-only, as
+    every array deasim hands out is."""
+    for value in result.values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+        elif isinstance(value, dict):
+            _read_only(value)
+    return result
+
+
 def _threads(threads: Any, default: int = 0) -> int:
     """A thread count: None for ``default`` (0: all cores), else a whole number from
     0 to 4 × the cores (as ``deasim --threads``)."""
@@ -173,6 +184,13 @@ def _real(name: str, value: Any, optional: bool = True) -> Optional[float]:
     return x
 
 
+def _required_real(name: str, value: Any) -> float:
+    """A plain-number argument that must be given (:func:`_real`)."""
+    x = _real(name, value, optional=False)
+    assert x is not None
+    return x
+
+
 def _flag(name: str, value: Any) -> bool:
     """A True/False argument: a number or string in its place is refused, not read
     as its truth value (``curve=-1``, ``resume="no"``)."""
@@ -198,7 +216,7 @@ def _config(config: Any, function: str) -> Optional[str]:
             f"keywords, e.g. {function}(**{dict(config)!r})"
         )
     try:
-        return os.fspath(config)
+        return str(os.fspath(config))
     except TypeError:
         raise TypeError(
             f"{function}(config): expected the path of a case TOML file (str or os.PathLike), "
@@ -318,7 +336,8 @@ class Simulation:
     @property
     def case(self) -> Dict[str, Any]:
         """The resolved case (SI units), as in indicators.json."""
-        return self.indicators["case"]
+        case: Dict[str, Any] = self.indicators["case"]
+        return case
 
     def save(self, out: Union[str, "os.PathLike[str]"], force: bool = False) -> List[str]:
         """Writes trajectory.csv, spectrum.csv, stroboscopic.csv (when the regime was
@@ -441,9 +460,9 @@ def simulate_many(cases: Sequence[Mapping[str, Any]], threads: Optional[int] = N
             raise DeasimError(f"case {i}: cannot use {c!r}: each case must be a dict of case keys")
         inputs.append(_settings(c))
     cores = _core.simulate_many(inputs, _threads(threads))
-    for c in cores:
-        _warn(c.case_warnings())
-    return [Simulation(c, (i, None)) for c, i in zip(cores, inputs)]
+    for core in cores:
+        _warn(core.case_warnings())
+    return [Simulation(core, (i, None)) for core, i in zip(cores, inputs)]
 
 
 @_case_keywords()
@@ -454,7 +473,7 @@ def regime(config: Union[None, str, "os.PathLike[str]"] = None, **settings: Unpa
     ``regime_analysis``: the exponent's 95 % half-width, the attractor's statistics,
     ...) and the stroboscopic samples ``strobe_t``, ``strobe_lam``,
     ``strobe_dlam_dt`` (numpy arrays). Keywords are case keys, as ``simulate``'s."""
-    return _core.analyse_regime(_settings(settings), _config(config, "regime"))
+    return _read_only(_core.analyse_regime(_settings(settings), _config(config, "regime")))
 
 
 def prestress(material: Material, prestretch: Value) -> float:
@@ -480,7 +499,7 @@ def statics(*, curve: bool = False, curve_points: int = 2000, **settings: Unpack
     record, arrays = _core.statics(_settings(settings), _count("curve_points", curve_points, 2))
     if curve:
         record["curve"] = arrays
-    return record
+    return _read_only(record)
 
 
 @_case_keywords("frequency", "duration")
@@ -508,10 +527,12 @@ def frequency_response(
     ``up_center``, ``down_center``, ``up_restarted``, ``down_restarted``) and lists
     (``up_status``, ``down_status``); with ``out`` it also writes both files there.
     """
-    return _core.frequency_response(
-        _settings(settings), _plain(start), _plain(stop), _count("points", points, 1),
-        _real("periods", periods, optional=False),
-        None if out is None else os.fspath(out), force,
+    return _read_only(
+        _core.frequency_response(
+            _settings(settings), _plain(start), _plain(stop), _count("points", points, 1),
+            _required_real("periods", periods),
+            None if out is None else os.fspath(out), force,
+        )
     )
 
 
@@ -648,12 +669,31 @@ class Study:
         return self._core.cases_csv()
 
     def to_pandas(self) -> "Any":
-        """The cases as a pandas DataFrame (columns in cases.csv's order); needs pandas."""
+        """The cases as a pandas DataFrame, columns in cases.csv's order, typed by the
+        file's format whatever the data (also for a study whose cases all failed, or
+        none): ``case_id`` int64; every number float64 (NaN for an empty cell: no
+        settling within the run, an invalid case's results); the text columns
+        categorical (``""`` for an empty cell), but ``reason`` (free text, ``str``).
+        Needs pandas."""
         try:
             import pandas as pd
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("Study.to_pandas() needs pandas: pip install pandas") from e
-        return pd.DataFrame(self.cases, columns=list(self.cases[0]) if self.cases else None)
+        names, text = _core.case_columns()
+        text_columns = set(text)
+        rows = self.cases
+        data: Dict[str, Any] = {}
+        for name in names:
+            values = [r[name] for r in rows]
+            if name == "case_id":
+                data[name] = np.array(values, dtype=np.int64)
+            elif name == "reason":
+                data[name] = pd.Series(["" if v is None else v for v in values], dtype=object)
+            elif name in text_columns:
+                data[name] = pd.Categorical(["" if v is None else v for v in values])
+            else:
+                data[name] = np.array([math.nan if v is None else v for v in values], dtype=np.float64)
+        return pd.DataFrame(data, columns=names)
 
     def ranking(
         self,
@@ -747,6 +787,17 @@ class Envelope:
         record: envelope.json as a dict (the material with its limits, H0, the
             preload, the ranges).
     """
+
+    prestretch: np.ndarray
+    static_pull_in_v: np.ndarray
+    static_breakdown_v: np.ndarray
+    static_rupture_v: np.ndarray
+    static_allowable_v: np.ndarray
+    dynamic_pull_in_v: np.ndarray
+    step_breakdown_v: np.ndarray
+    step_rupture_v: np.ndarray
+    step_tension_loss_v: np.ndarray
+    step_allowable_v: np.ndarray
 
     COLUMNS = (
         "prestretch",

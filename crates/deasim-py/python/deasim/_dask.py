@@ -77,7 +77,7 @@ def run_on_client(
     records: List[str] = []
     done = total - len(todo)
     try:
-        for future in as_completed(futures):
+        for future in as_completed(futures):  # type: ignore[no-untyped-call]
             lines = future.result()
             if folder is not None:
                 folder.append(lines)
