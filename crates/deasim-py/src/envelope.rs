@@ -3,7 +3,10 @@
 //! [`deasim_study::envelope_files::EnvelopeSpec`], as `deasim envelope`): for each
 //! pre-stretch, the voltage at which static pull-in, breakdown (E_B = E_B0·λ^(−k) on
 //! the true field V₀/(H₀λ)) and rupture are first reached on a slow ramp, and dynamic
-//! pull-in, breakdown, rupture and loss of tension for a step.
+//! pull-in, breakdown, rupture and loss of tension for a step; and
+//! `critical_amplitude`, the smallest drive amplitude V₀ whose run pulls in
+//! ([`deasim::critical::critical_amplitude`], as `deasim simulate
+//! --critical-amplitude`).
 
 use crate::convert::{self, to_python};
 use crate::errors;
@@ -119,4 +122,47 @@ pub fn envelope<'py>(
         d.set_item(name, col(f).into_pyarray(py))?;
     }
     Ok(d)
+}
+
+/// The critical amplitude of the case `settings` (on top of the case file `config`):
+/// the smallest V₀ up to the case's `voltage` whose run pulls in, by a scan of
+/// `scan_points` amplitudes and bisection to `amplitude_tolerance` (relative).
+/// Returns `critical_amplitude.json`'s record; with `out`, writes it there, as
+/// `deasim simulate --critical-amplitude`.
+#[pyfunction]
+#[pyo3(signature = (settings, config = None, scan_points = 16, amplitude_tolerance = 1e-4, out = None, force = false))]
+pub fn critical_amplitude<'py>(
+    py: Python<'py>,
+    settings: &Bound<'py, PyDict>,
+    config: Option<std::path::PathBuf>,
+    scan_points: usize,
+    amplitude_tolerance: f64,
+    out: Option<std::path::PathBuf>,
+    force: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let case = crate::simulation::build(settings, config.as_deref())?;
+    let found = crate::interrupt::long(py, || {
+        deasim::critical::critical_amplitude(
+            &case,
+            case.drive.amplitude().abs(),
+            scan_points,
+            amplitude_tolerance,
+        )
+    })?;
+    if let Some(dir) = &out {
+        py.detach(|| {
+            let rd = deasim_study::folder::ResultDir::open(
+                dir,
+                deasim_study::folder::IfExists::from_force(force),
+                deasim_study::folder::Writer::Simulate,
+            )?;
+            deasim_study::envelope_files::write_critical_amplitude(dir, &case, &found)?;
+            rd.finish()
+        })
+        .map_err(errors::study)?;
+    }
+    to_python(
+        py,
+        &deasim_study::envelope_files::critical_amplitude_record(&case, &found),
+    )
 }

@@ -280,7 +280,8 @@ pub fn analyse_regime<'py>(
     Ok(d)
 }
 
-fn build(settings: &Bound<'_, PyDict>, config: Option<&std::path::Path>) -> PyResult<Case> {
+/// The case of `settings` on top of the case file `config` (None: the baseline).
+pub fn build(settings: &Bound<'_, PyDict>, config: Option<&std::path::Path>) -> PyResult<Case> {
     let config = config.map(|p| p.to_string_lossy().into_owned());
     convert::case_builder(settings, config.as_deref())?
         .build()

@@ -68,3 +68,21 @@ def test_every_array_handed_out_is_read_only():
     for r in results:
         walk(r)
     assert seen >= 3 + 4 + 5
+
+
+def test_critical_amplitude_writes_the_cli_file(cli, examples, tmp_path):
+    nh = examples / "nh.toml"
+    kw = dict(material=nh, prestretch=1, voltage="20kV", duration=0.3, scan_points=6)
+    got = deasim.critical_amplitude(**kw, out=tmp_path / "py")
+    cli("simulate", "--material", nh, "--prestretch", "1", "--voltage", "20kV", "--duration", "0.3",
+        "--critical-amplitude", "--scan-points", "6", "--out", tmp_path / "cli")
+    a = (tmp_path / "py" / "critical_amplitude.json").read_bytes()
+    assert a == (tmp_path / "cli" / "critical_amplitude.json").read_bytes()
+    assert got["critical_amplitude_v"] is not None
+    assert got["survives_v"] < got["critical_amplitude_v"] <= got["pulls_in_v"]
+    # A 10 Hz sine is slow against the ring: between the step's (energy method) and the
+    # static pull-in voltages, two independent computations.
+    assert got["dynamic_pull_in_voltage_v"] < got["critical_amplitude_v"] < got["static_pull_in_voltage_v"]
+    assert got == deasim.critical_amplitude(**kw)
+    with pytest.raises(deasim.DeasimError, match="scan"):
+        deasim.critical_amplitude(scan_points=0)

@@ -324,14 +324,13 @@ pub struct CriticalAmplitudeJson {
     pub deasim_version: String,
 }
 
-/// Writes `critical_amplitude.json` into `dir`; returns its path.
-pub fn write_critical_amplitude(
-    dir: &Path,
+/// `critical_amplitude.json`'s record of `found` for `case`.
+pub fn critical_amplitude_record(
     case: &deasim::case::Case,
     found: &deasim::critical::CriticalAmplitude,
-) -> Result<PathBuf> {
+) -> CriticalAmplitudeJson {
     let model = case.model().ok();
-    let record = CriticalAmplitudeJson {
+    CriticalAmplitudeJson {
         critical_amplitude_v: found.voltage_v,
         survives_v: found.survives_v,
         pulls_in_v: found.pulls_in_v,
@@ -344,7 +343,16 @@ pub fn write_critical_amplitude(
         static_pull_in_voltage_v: model.as_ref().and_then(|m| m.critical_voltage()),
         case: crate::records::CaseJson::from(case),
         deasim_version: env!("CARGO_PKG_VERSION").into(),
-    };
+    }
+}
+
+/// Writes `critical_amplitude.json` into `dir`; returns its path.
+pub fn write_critical_amplitude(
+    dir: &Path,
+    case: &deasim::case::Case,
+    found: &deasim::critical::CriticalAmplitude,
+) -> Result<PathBuf> {
+    let record = critical_amplitude_record(case, found);
     let path = dir.join("critical_amplitude.json");
     let mut text = serde_json::to_string_pretty(&record)
         .map_err(|e| Error::encode("critical_amplitude.json", e))?;

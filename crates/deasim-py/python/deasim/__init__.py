@@ -52,6 +52,7 @@ __all__ = [
     "Study",
     "__version__",
     "case_keys",
+    "critical_amplitude",
     "material",
     "materials",
     "prestress",
@@ -770,6 +771,37 @@ class Study:
     def __repr__(self) -> str:
         where = f" in {self.folder}" if self.folder else ""
         return f"<deasim.Study {self.name!r}: {len(self)} cases{where}>"
+
+
+@_case_keywords()
+def critical_amplitude(
+    config: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    scan_points: int = 16,
+    amplitude_tolerance: float = 1e-4,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    force: bool = False,
+    **settings: Unpack[CaseSettings],
+) -> Dict[str, Any]:
+    """The critical amplitude of a drive, like ``deasim simulate --critical-amplitude``:
+    the smallest V0 (one-eighth model; 2·V0 across the film) up to the case's
+    ``voltage`` whose run pulls in, found by a scan of ``scan_points`` amplitudes
+    (1 to 1000) and bisection to the relative ``amplitude_tolerance``.
+
+    Returns critical_amplitude.json's record as a dict: ``critical_amplitude_v``
+    (None: none up to the bound), ``survives_v``, ``pulls_in_v``, ``pull_in_time_s``,
+    the scan, the static and dynamic (step) pull-in voltages and the resolved
+    ``case``; with ``out`` it also writes the file there (``force`` replaces an
+    earlier run's files). Case keywords as :func:`simulate`'s.
+    """
+    inputs = (_settings(settings), _config(config, "critical_amplitude"))
+    return _core.critical_amplitude(
+        *inputs,
+        _count("scan_points", scan_points),
+        _required_real("amplitude_tolerance", amplitude_tolerance),
+        None if out is None else os.fspath(out),
+        _flag("force", force),
+    )
 
 
 class Envelope:

@@ -128,3 +128,11 @@ def envelope(
     force: bool = False,
 ) -> Dict[str, Any]: ...
 def case_columns() -> Tuple[List[str], List[str]]: ...
+def critical_amplitude(
+    settings: Mapping[str, Any],
+    config: Optional[_Path] = None,
+    scan_points: int = 16,
+    amplitude_tolerance: float = 1e-4,
+    out: Optional[_Path] = None,
+    force: bool = False,
+) -> Dict[str, Any]: ...
