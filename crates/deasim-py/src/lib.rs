@@ -29,6 +29,7 @@ mod envelope;
 mod errors;
 mod fitting;
 mod interrupt;
+mod optimize;
 mod response;
 mod simulation;
 mod study;
@@ -60,6 +61,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(response::frequency_response, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
     m.add_function(wrap_pyfunction!(envelope::envelope, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(envelope::critical_amplitude, m)?)?;
     m.add_function(wrap_pyfunction!(cli, m)?)?;
     Ok(())

@@ -83,7 +83,7 @@ fn plan(spec: Spec) -> PyResult<PlannedStudy> {
 
 /// A case setting's value as the text a flag would carry (numbers in their shortest
 /// round-tripping form: SI, as a plain number in a file).
-fn setting_text(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
+pub(crate) fn setting_text(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
     Ok(match convert::raw_value(key, value)? {
         deasim::case::RawValue::Number(x) => x.to_string(),
         deasim::case::RawValue::Text(t) => t,
@@ -373,7 +373,7 @@ fn simulate_records(
 
 /// Calls `progress(done, total)` when given and `done` has changed since the last
 /// call (`last`).
-fn report(
+pub(crate) fn report(
     py: Python<'_>,
     progress: Option<&Py<PyAny>>,
     last: &mut Option<usize>,

@@ -86,3 +86,45 @@ def test_critical_amplitude_writes_the_cli_file(cli, examples, tmp_path):
     assert got == deasim.critical_amplitude(**kw)
     with pytest.raises(deasim.DeasimError, match="scan"):
         deasim.critical_amplitude(scan_points=0)
+
+
+PROBLEM = {
+    "name": "small",
+    "baseline": {"duration": "0.3s"},
+    "optimize": {
+        "objectives": ["max steady_amplitude", "min overshoot_percent"],
+        "constraints": ["lambda_min >= 0.25"],
+        "population": 8,
+        "generations": 3,
+        "seed": 3,
+    },
+    "vary": {"prestretch": {"min": 1.2, "max": 2.0}, "voltage": {"min": "1kV", "max": "8kV"}},
+}
+
+
+def test_optimize_writes_the_cli_folder_and_gives_its_front(cli, tmp_path):
+    pd = pytest.importorskip("pandas")
+    import json
+
+    seen = []
+    got = deasim.optimize(PROBLEM, tmp_path / "py", threads=2, progress=lambda d, t: seen.append((d, t)))
+    (tmp_path / "small.toml").write_text(
+        'name = "small"\n[baseline]\nduration = "0.3s"\n[optimize]\n'
+        'objectives = ["max steady_amplitude", "min overshoot_percent"]\n'
+        'constraints = ["lambda_min >= 0.25"]\npopulation = 8\ngenerations = 3\nseed = 3\n'
+        '[vary]\nprestretch = { min = 1.2, max = 2.0 }\nvoltage = { min = "1kV", max = "8kV" }\n'
+    )
+    cli("optimize", tmp_path / "small.toml", "--out", tmp_path / "cli", "--quiet", "--threads", "1")
+    for name in ("evaluations.csv", "pareto.csv", "cases.csv"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert got.problem == json.loads((tmp_path / "cli" / "optimize.json").read_text())
+    assert len(got.evaluations) == 24 and 1 <= len(got.pareto) <= 24
+    assert got.pareto["steady_amplitude"].dtype.kind == "f"
+    assert seen and seen[-1] == (24, 24)
+    # Without out= the same front, and no folder left behind.
+    again = deasim.optimize(PROBLEM)
+    assert again.folder is None and again.pareto_csv == got.pareto_csv
+    with pytest.raises(deasim.DeasimError, match="the problem varies voltage"):
+        deasim.optimize(PROBLEM, voltage="5kV")
+    with pytest.raises(deasim.DeasimError, match="problem: cannot use"):
+        deasim.optimize(42)

@@ -185,6 +185,24 @@ fn refuse(dir: &Path, message: String) -> Error {
     })
 }
 
+/// Sets the case `pairs` (key, value as a flag would carry it) on top of the
+/// problem's `[baseline]` for every design, as they override a study's; a key the
+/// problem varies is refused (the file is where it changes).
+pub fn apply_case_settings(problem: &mut Problem, pairs: &[(&str, &str)]) -> Result<()> {
+    for (key, value) in pairs {
+        if problem.factors.iter().any(|f| f.key() == *key) {
+            return Err(Error::Input(deasim::Error::invalid(
+                key,
+                value,
+                &format!(
+                    "the problem varies {key}: a flag may set only keys it does not vary (change the file instead)"
+                ),
+            )));
+        }
+    }
+    crate::source::apply_case_settings(&mut problem.study, pairs, false)
+}
+
 /// Runs `problem` into `dir` (see the module documentation); the caller holds the
 /// folder's lock and writes its manifest after. With [`Start::Resume`] the folder's
 /// `optimize.json` must be this problem's and its journal records are re-told; a

@@ -60,19 +60,7 @@ pub struct OptimizeArgs {
 pub fn run(args: &OptimizeArgs) -> Result<()> {
     deasim_study::source::check_threads(args.threads)?;
     let mut problem = Problem::from_toml_file(&args.file)?;
-    let pairs = args.case.pairs();
-    for (key, value) in &pairs {
-        if problem.factors.iter().any(|f| f.key() == *key) {
-            anyhow::bail!(deasim::Error::invalid(
-                key,
-                value,
-                &format!(
-                    "the problem varies {key}: a flag may set only keys it does not vary (change the file instead)"
-                )
-            ));
-        }
-    }
-    deasim_study::source::apply_case_settings(&mut problem.study, &pairs, false)?;
+    deasim_study::optimize_files::apply_case_settings(&mut problem, &args.case.pairs())?;
     problem.check_size(args.max_cases)?;
     let rd = ResultDir::open(
         &args.out,

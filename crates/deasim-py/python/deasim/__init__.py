@@ -55,6 +55,8 @@ __all__ = [
     "critical_amplitude",
     "material",
     "materials",
+    "Optimization",
+    "optimize",
     "prestress",
     "prestretch_for_stress",
     "read_study",
@@ -933,6 +935,102 @@ def _pair(name: str, value: Any) -> Tuple[Any, Any]:
     if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or len(value) != 2:
         raise DeasimError(f"{name}: cannot use {value!r}: expected (from, to), e.g. (1, 4) or (0, \"30kV\")")
     return (_plain(value[0]), _plain(value[1]))
+
+
+class Optimization:
+    """An optimisation's results (what ``deasim optimize`` writes).
+
+    Attributes:
+        folder: the result folder (None when ``optimize`` ran without ``out``).
+        problem: optimize.json as a dict (objectives, constraints, factors, NSGA-II
+            settings).
+        evaluations_csv, pareto_csv: the bytes of evaluations.csv (every design, by
+            case id) and pareto.csv (the front, by the first objective, best first).
+    """
+
+    def __init__(self, folder: str, keep: bool) -> None:
+        import json
+
+        self.folder: Optional[str] = folder if keep else None
+        with open(os.path.join(folder, "optimize.json"), encoding="utf-8") as f:
+            self.problem: Dict[str, Any] = json.load(f)
+        with open(os.path.join(folder, "evaluations.csv"), "rb") as f:
+            self.evaluations_csv: bytes = f.read()
+        with open(os.path.join(folder, "pareto.csv"), "rb") as f:
+            self.pareto_csv: bytes = f.read()
+
+    @property
+    def pareto(self) -> "Any":
+        """pareto.csv as a pandas DataFrame (the front, best first by the first
+        objective); needs pandas."""
+        return _read_csv_frame(self.pareto_csv, "Optimization.pareto")
+
+    @property
+    def evaluations(self) -> "Any":
+        """evaluations.csv as a pandas DataFrame (every design); needs pandas."""
+        return _read_csv_frame(self.evaluations_csv, "Optimization.evaluations")
+
+    def __repr__(self) -> str:
+        fronts = self.pareto_csv.count(b"\n") - 1
+        return f"<deasim.Optimization {self.problem.get('name')!r}: {fronts} designs on the front>"
+
+
+def _read_csv_frame(data: bytes, what: str) -> "Any":
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError(f"{what} needs pandas: pip install pandas") from e
+    return pd.read_csv(io.BytesIO(data))
+
+
+def optimize(
+    problem: Union[str, "os.PathLike[str]", Mapping[str, Any]],
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    threads: Optional[int] = None,
+    resume: bool = False,
+    force: bool = False,
+    max_cases: Optional[int] = None,
+    progress: Optional[Progress] = None,
+    **settings: Unpack[CaseSettings],
+) -> Optimization:
+    """Pareto design by NSGA-II, like ``deasim optimize``.
+
+    ``problem`` is a path to an optimisation TOML file (``[baseline]``, ``[optimize]``
+    objectives, constraints, population, generations, seed; ``[vary]`` ranges and
+    lists) or a dict of its keys. Case keywords are set on top of its baseline for
+    every design (a key it varies is refused). ``out``: the result folder, written
+    exactly as ``deasim optimize --out`` writes it (``resume=True`` continues an
+    interrupted run, ``force=True`` replaces an earlier one); without it the run
+    goes to a temporary folder that is removed. ``threads``: worker threads (None:
+    all cores; results do not depend on it). ``max_cases``: the most evaluations
+    (population × generations) to run. ``progress(done, total)`` is called as
+    evaluations finish. Ctrl-C stops it, the journal kept.
+    """
+    import tempfile
+
+    source: Any = os.fspath(problem) if isinstance(problem, (str, os.PathLike)) else problem
+    if not isinstance(source, (str, Mapping)):
+        raise DeasimError(
+            f"problem: cannot use {problem!r}: expected a path to an optimisation TOML file or a dict of its keys"
+        )
+    if isinstance(source, Mapping):
+        source = dict(source)
+    limit = _core.DEFAULT_MAX_CASES if max_cases is None else _count("max_cases", max_cases, 1)
+
+    def run(folder: str) -> None:
+        _core.optimize(
+            source, _settings(settings), folder, _threads(threads), _flag("resume", resume),
+            _flag("force", force), limit, progress,
+        )
+
+    if out is not None:
+        run(os.fspath(out))
+        return Optimization(os.fspath(out), keep=True)
+    with tempfile.TemporaryDirectory(prefix="deasim-optimize-") as tmp:
+        folder = os.path.join(tmp, "optimize")
+        run(folder)
+        return Optimization(folder, keep=False)
 
 
 def run_study(

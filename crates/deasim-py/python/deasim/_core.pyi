@@ -136,3 +136,13 @@ def critical_amplitude(
     out: Optional[_Path] = None,
     force: bool = False,
 ) -> Dict[str, Any]: ...
+def optimize(
+    source: Union[str, Mapping[str, Any]],
+    settings: Mapping[str, Any],
+    out: _Path,
+    threads: int = 0,
+    resume: bool = False,
+    force: bool = False,
+    max_cases: int = ...,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> List[str]: ...
