@@ -30,6 +30,7 @@ mod errors;
 mod fitting;
 mod interrupt;
 mod optimize;
+mod regimes;
 mod response;
 mod simulation;
 mod study;
@@ -62,6 +63,8 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
     m.add_function(wrap_pyfunction!(envelope::envelope, m)?)?;
     m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(regimes::bifurcation, m)?)?;
+    m.add_function(wrap_pyfunction!(regimes::regime_map, m)?)?;
     m.add_function(wrap_pyfunction!(envelope::critical_amplitude, m)?)?;
     m.add_function(wrap_pyfunction!(cli, m)?)?;
     Ok(())

@@ -128,3 +128,28 @@ def test_optimize_writes_the_cli_folder_and_gives_its_front(cli, tmp_path):
         deasim.optimize(PROBLEM, voltage="5kV")
     with pytest.raises(deasim.DeasimError, match="problem: cannot use"):
         deasim.optimize(42)
+
+
+def test_bifurcation_and_regime_map_write_the_cli_files(cli, tmp_path):
+    pd = pytest.importorskip("pandas")
+    got = deasim.bifurcation("voltage", "2kV", "8kV", 4, periods=8, duration=0.5, damping_ratio=0.05,
+                             out=tmp_path / "py-b")
+    cli("bifurcation", "--vary", "voltage", "--from", "2kV", "--to", "8kV", "--points", "4", "--periods", "8",
+        "--duration", "0.5", "--damping-ratio", "0.05", "--out", tmp_path / "cli-b")
+    for name in ("bifurcation.csv", "bifurcation_points.csv", "bifurcation.json"):
+        assert (tmp_path / "py-b" / name).read_bytes() == (tmp_path / "cli-b" / name).read_bytes(), name
+    assert got.files["bifurcation_points.csv"] == (tmp_path / "cli-b" / "bifurcation_points.csv").read_bytes()
+    assert len(got.to_pandas()) == 4 and sum(c["points"] for c in got.record["regimes"]) == 4
+
+    grid = deasim.regime_map("voltage", ("2kV", "8kV"), 2, "frequency", (5, 20), 2, duration=0.5,
+                             out=tmp_path / "py-m")
+    cli("regime-map", "--x", "voltage", "--x-from", "2kV", "--x-to", "8kV", "--x-points", "2",
+        "--y", "frequency", "--y-from", "5", "--y-to", "20", "--y-points", "2", "--duration", "0.5",
+        "--out", tmp_path / "cli-m")
+    for name in ("regime_map.csv", "regime_map.json"):
+        assert (tmp_path / "py-m" / name).read_bytes() == (tmp_path / "cli-m" / name).read_bytes(), name
+    assert len(grid.to_pandas()) == 4
+    with pytest.raises(deasim.DeasimError, match="sweeps it"):
+        deasim.bifurcation("voltage", "2kV", "8kV", 4, voltage="5kV")
+    with pytest.raises(deasim.DeasimError, match="no period"):
+        deasim.bifurcation("voltage", "2kV", "8kV", 4, waveform="dc")

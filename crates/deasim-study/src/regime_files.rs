@@ -298,7 +298,8 @@ pub fn regime_map_csv(
 }
 
 /// The JSON record of a sweep of `case` (the first point's) over `axes`.
-fn sweep_json(
+/// `bifurcation.json`'s or `regime_map.json`'s record of a sweep.
+pub fn sweep_json(
     command: &str,
     case: &Case,
     axes: &[&Axis],
@@ -354,6 +355,29 @@ pub fn write_bifurcation(
     let json = dir.join("bifurcation.json");
     write_json(&json, &record, "bifurcation.json")?;
     Ok((vec![strobes, points, json], record))
+}
+
+/// Most stroboscopic samples kept per point of a bifurcation diagram.
+pub const MAX_PERIODS: usize = 1_000_000;
+
+/// Refuses a bifurcation diagram that keeps no or too many stroboscopic samples per
+/// point, or whose drive has no period (a DC step: no stroboscopic section).
+pub fn check_bifurcation(cases: &[Case], periods: usize) -> Result<()> {
+    if !(1..=MAX_PERIODS).contains(&periods) {
+        return Err(Error::Input(deasim::Error::out_of_range(
+            "periods",
+            periods as f64,
+            &format!("keep 1 to {MAX_PERIODS} stroboscopic samples per point"),
+        )));
+    }
+    if let Some(c) = cases.iter().find(|c| c.drive.period().is_none()) {
+        return Err(Error::Input(deasim::Error::invalid(
+            "waveform",
+            c.drive.waveform().name(),
+            "a bifurcation diagram plots the stroboscopic samples λ(jT) of a periodic drive, and a DC drive has no period: use a periodic waveform, or a regime map for the regimes of DC steps",
+        )));
+    }
+    Ok(())
 }
 
 /// Writes `regime_map.csv` and `regime_map.json` of the grid `x` × `y` (x

@@ -56,9 +56,6 @@ pub struct BifurcationArgs {
     pub case: SimulateArgs,
 }
 
-/// Most stroboscopic samples kept per point.
-const MAX_PERIODS: usize = 1_000_000;
-
 /// The axis of the options `--<what>`, `--<what>-from`/`-to`, … (`vary`, `x`, `y`):
 /// the key checked (not also given as its own flag), the ends read in its unit, the
 /// values spaced.
@@ -195,21 +192,8 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
         args.points,
         &args.scale,
     )?;
-    if !(1..=MAX_PERIODS).contains(&args.periods) {
-        anyhow::bail!(deasim::Error::out_of_range(
-            "periods",
-            args.periods as f64,
-            &format!("keep 1 to {MAX_PERIODS} stroboscopic samples per point"),
-        ));
-    }
     let cases = bifurcation::grid_cases(&builder, std::slice::from_ref(&axis))?;
-    if let Some(c) = cases.iter().find(|c| c.drive.period().is_none()) {
-        anyhow::bail!(deasim::Error::invalid(
-            "waveform",
-            c.drive.waveform().name(),
-            "a bifurcation diagram plots the stroboscopic samples λ(jT) of a periodic drive, and a DC drive has no period: use a periodic waveform, or deasim regime-map for the regimes of DC steps",
-        ));
-    }
+    deasim_study::regime_files::check_bifurcation(&cases, args.periods)?;
     terminal::print_warnings(&warnings(&builder, &cases, &[&axis]));
     terminal::announce_points(&cases, deasim::bifurcation::threads())?;
     let format = args.format.with_svg();

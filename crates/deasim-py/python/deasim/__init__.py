@@ -42,6 +42,9 @@ if TYPE_CHECKING:
 __all__ = [
     "CaseSettings",
     "DeasimError",
+    "bifurcation",
+    "regime_map",
+    "RegimeSweep",
     "DeasimWarning",
     "Envelope",
     "envelope",
@@ -803,6 +806,96 @@ def critical_amplitude(
         _required_real("amplitude_tolerance", amplitude_tolerance),
         None if out is None else os.fspath(out),
         _flag("force", force),
+    )
+
+
+class RegimeSweep:
+    """The regimes of a sweep (what ``deasim bifurcation`` or ``deasim regime-map``
+    writes).
+
+    Attributes:
+        record: bifurcation.json or regime_map.json as a dict (the axes, the counts
+            of each regime, the chaotic ranges, the resolved case of the first point).
+        files: the CSV files' bytes by name (``bifurcation.csv`` with the
+            stroboscopic samples and ``bifurcation_points.csv`` with each point's
+            regime and exponent; or ``regime_map.csv``).
+    """
+
+    def __init__(self, result: Dict[str, Any]) -> None:
+        self.record: Dict[str, Any] = result.pop("record")
+        self.files: Dict[str, bytes] = result
+
+    def to_pandas(self, name: Optional[str] = None) -> "Any":
+        """A CSV file (default: the points, ``bifurcation_points.csv`` or
+        ``regime_map.csv``) as a pandas DataFrame; needs pandas."""
+        if name is None:
+            name = "bifurcation_points.csv" if "bifurcation_points.csv" in self.files else "regime_map.csv"
+        if name not in self.files:
+            raise DeasimError(f"name: cannot use {name!r}: expected one of {sorted(self.files)}")
+        return _read_csv_frame(self.files[name], "RegimeSweep.to_pandas()")
+
+    def __repr__(self) -> str:
+        counts = ", ".join(f"{c['points']} {c['regime']}" for c in self.record.get("regimes", []))
+        return f"<deasim.RegimeSweep {self.record.get('command')}: {counts}>"
+
+
+@_case_keywords()
+def bifurcation(
+    vary: str,
+    start: Value,
+    stop: Value,
+    points: int,
+    *,
+    scale: str = "linear",
+    periods: int = 64,
+    config: Union[None, str, "os.PathLike[str]"] = None,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    force: bool = False,
+    **settings: Unpack[CaseSettings],
+) -> RegimeSweep:
+    """A bifurcation diagram, like ``deasim bifurcation``: the regime (periodic,
+    quasi-periodic, chaotic, ...) and the stroboscopic samples λ(jT) of the case over
+    ``points`` values of the key ``vary`` from ``start`` to ``stop`` (``scale``
+    ``"linear"`` or ``"log"``), the last ``periods`` drive periods of each run kept.
+    Case keywords (not ``vary`` itself) as :func:`simulate`'s, on top of the case
+    file ``config``; ``out`` writes the CLI's three files there."""
+    return RegimeSweep(
+        _core.bifurcation(
+            _settings(settings), _config(config, "bifurcation"), vary, _plain(start), _plain(stop),
+            _count("points", points), scale, _count("periods", periods),
+            None if out is None else os.fspath(out), _flag("force", force),
+        )
+    )
+
+
+@_case_keywords()
+def regime_map(
+    x: str,
+    x_range: Tuple[Value, Value],
+    x_points: int,
+    y: str,
+    y_range: Tuple[Value, Value],
+    y_points: int,
+    *,
+    x_scale: str = "linear",
+    y_scale: str = "linear",
+    config: Union[None, str, "os.PathLike[str]"] = None,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    force: bool = False,
+    **settings: Unpack[CaseSettings],
+) -> RegimeSweep:
+    """A regime map, like ``deasim regime-map``: the regime and largest Lyapunov
+    exponent of the case over the grid of ``x`` (``x_points`` values over
+    ``x_range``) and ``y`` (likewise), x outermost. Case keywords (not ``x`` or
+    ``y``) as :func:`simulate`'s, on top of ``config``; ``out`` writes the CLI's two
+    files there."""
+    xr, yr = _pair("x_range", x_range), _pair("y_range", y_range)
+    return RegimeSweep(
+        _core.regime_map(
+            _settings(settings), _config(config, "regime_map"), x, xr, _count("x_points", x_points), x_scale,
+            y, yr, _count("y_points", y_points), y_scale, None if out is None else os.fspath(out),
+            _flag("force", force),
+        )
     )
 
 

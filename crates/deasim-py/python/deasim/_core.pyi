@@ -146,3 +146,29 @@ def optimize(
     max_cases: int = ...,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> List[str]: ...
+def bifurcation(
+    settings: Mapping[str, Any],
+    config: Optional[_Path],
+    key: str,
+    start: Any,
+    stop: Any,
+    points: int,
+    scale: str = "linear",
+    periods: int = 64,
+    out: Optional[_Path] = None,
+    force: bool = False,
+) -> Dict[str, Any]: ...
+def regime_map(
+    settings: Mapping[str, Any],
+    config: Optional[_Path],
+    x: str,
+    x_range: Tuple[Any, Any],
+    x_points: int,
+    x_scale: str,
+    y: str,
+    y_range: Tuple[Any, Any],
+    y_points: int,
+    y_scale: str,
+    out: Optional[_Path] = None,
+    force: bool = False,
+) -> Dict[str, Any]: ...
