@@ -660,17 +660,7 @@ impl StudyResult {
         out: Option<PathBuf>,
         force: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let mut settings = deasim::ranking::DesignSettings::default();
-        if let Some(w) = weights.filter(|w| !w.is_empty()) {
-            settings
-                .set_weights(&pairs_spec(w)?)
-                .map_err(errors::input)?;
-        }
-        if let Some(d) = directions.filter(|d| !d.is_empty()) {
-            settings
-                .set_directions(&pairs_spec(d)?)
-                .map_err(errors::input)?;
-        }
+        let settings = design_settings(weights, directions)?;
         cases::check_modulator(&self.records, modulator).map_err(errors::study)?;
         let rows = cases::design_rows(&self.records, modulator);
         let ranking = deasim::ranking::rank(&rows, &settings).map_err(errors::input)?;
@@ -694,6 +684,86 @@ impl StudyResult {
         });
         to_python(py, &numbers_as_floats(all))
     }
+
+    /// The acceptability analysis (SMAA) of `deasim rank --weight-samples`: the
+    /// ranking under `weight_samples` weight vectors drawn uniformly from the simplex
+    /// (within `weight_bounds`, `As=0.1..0.5,Mp=..0.3`), from `seed`, with relative
+    /// `indicator_noise`; `directions` and `modulator` as for `rank`. Returns the
+    /// bytes of acceptability.csv, rank_acceptability.csv and acceptability.json by
+    /// name; with `out`, also writes them there.
+    #[pyo3(signature = (weight_samples = None, seed = 1, weight_bounds = "", indicator_noise = None, directions = None, modulator = None, out = None, force = false))]
+    #[allow(clippy::too_many_arguments)]
+    fn acceptability<'py>(
+        &self,
+        py: Python<'py>,
+        weight_samples: Option<usize>,
+        seed: u64,
+        weight_bounds: &str,
+        indicator_noise: Option<f64>,
+        directions: Option<&Bound<'py, PyDict>>,
+        modulator: Option<f64>,
+        out: Option<PathBuf>,
+        force: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use deasim_study::acceptability_files as files;
+        let settings = design_settings(None, directions)?;
+        let smaa_settings = deasim::acceptability::SmaaSettings::from_options(
+            weight_samples,
+            seed,
+            weight_bounds,
+            indicator_noise,
+        )
+        .map_err(errors::input)?;
+        cases::check_modulator(&self.records, modulator).map_err(errors::study)?;
+        let rows = cases::design_rows(&self.records, modulator);
+        let smaa = crate::interrupt::long(py, || {
+            deasim::acceptability::smaa(&rows, &settings, &smaa_settings)
+        })?;
+        if let Some(out) = &out {
+            py.detach(|| {
+                let rd = ResultDir::open(
+                    out,
+                    IfExists::from_force(force),
+                    deasim_study::folder::Writer::Rank,
+                )?;
+                files::write_acceptability(out, &smaa, &settings)?;
+                rd.finish()
+            })
+            .map_err(errors::study)?;
+        }
+        let json = serde_json::to_vec_pretty(&files::AcceptabilityInfo::new(&smaa, &settings))
+            .map_err(|e| errors::study(deasim_study::Error::encode("acceptability.json", e)))?;
+        let d = PyDict::new(py);
+        let contents = [
+            files::acceptability_csv(&smaa).map_err(errors::study)?,
+            files::rank_acceptability_csv(&smaa).map_err(errors::study)?,
+            json,
+        ];
+        for (name, bytes) in files::ACCEPTABILITY_FILES.iter().zip(contents) {
+            d.set_item(*name, PyBytes::new(py, &bytes))?;
+        }
+        Ok(d)
+    }
+}
+
+/// The ranking's design settings of `weights` and `directions` (indicator → weight,
+/// `max`/`min`).
+fn design_settings(
+    weights: Option<&Bound<'_, PyDict>>,
+    directions: Option<&Bound<'_, PyDict>>,
+) -> PyResult<deasim::ranking::DesignSettings> {
+    let mut settings = deasim::ranking::DesignSettings::default();
+    if let Some(w) = weights.filter(|w| !w.is_empty()) {
+        settings
+            .set_weights(&pairs_spec(w)?)
+            .map_err(errors::input)?;
+    }
+    if let Some(d) = directions.filter(|d| !d.is_empty()) {
+        settings
+            .set_directions(&pairs_spec(d)?)
+            .map_err(errors::input)?;
+    }
+    Ok(settings)
 }
 
 /// The ranking files write numbers as text (their shortest round-tripping form); in

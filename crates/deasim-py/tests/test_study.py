@@ -283,3 +283,25 @@ def test_sensitivity_is_the_cli_sensitivity_csv(cli, tmp_path):
             assert got["samples"] == 8
     # Another kind of study has none.
     assert deasim.run_study(SMALL).sensitivity() is None
+
+
+def test_acceptability_writes_the_cli_files(cli, tmp_path):
+    pytest.importorskip("pandas")
+    st = deasim.run_study(SMALL, out=tmp_path / "s")
+    got = st.acceptability(2000, seed=7, weight_bounds={"As": (0.1, None)}, indicator_noise=0.02,
+                           out=tmp_path / "py")
+    cli("rank", tmp_path / "s" / "cases.csv", "--weight-samples", "2000", "--seed", "7",
+        "--weight-bounds", "As=0.1..", "--indicator-noise", "0.02", "--out", tmp_path / "cli")
+    for name in ("acceptability.csv", "rank_acceptability.csv", "acceptability.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+        assert got.files[name] == (tmp_path / "cli" / name).read_bytes(), name
+    table = got.table
+    # One row per case in the global ranking and one within its parameter's group; in
+    # each ranking the probabilities of ranking first sum to 1.
+    assert len(table) == 2 * len(st.cases)
+    rankings = [table[table.scope == "global"]] + [g for _, g in table[table.scope == "parameter"].groupby("group")]
+    for g in rankings:
+        assert abs(g["p_first"].sum() - 1) < 1e-9
+    assert got.info["samples"] == 2000
+    with pytest.raises(deasim.DeasimError, match="weight_samples"):
+        st.acceptability(0)

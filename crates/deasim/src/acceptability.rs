@@ -163,6 +163,31 @@ impl SmaaSettings {
         check_bounds(&self.bounds)
     }
 
+    /// The settings of `samples` draws (`None`: [`DEFAULT_SAMPLES`]) from `seed`,
+    /// with the weight `bounds` (`As=0.1..0.5,Mp=..0.3`; empty: free) and the
+    /// relative `indicator_noise`, checked: what `deasim rank` and Python's
+    /// `Study.acceptability` both build.
+    pub fn from_options(
+        samples: Option<usize>,
+        seed: u64,
+        bounds: &str,
+        indicator_noise: Option<f64>,
+    ) -> Result<SmaaSettings> {
+        let mut s = SmaaSettings {
+            samples: samples.unwrap_or(DEFAULT_SAMPLES),
+            seed,
+            indicator_noise,
+            ..Default::default()
+        };
+        if bounds.trim().is_empty() {
+            s.validate()?;
+        } else {
+            // One list, so that an indicator bounded twice is refused.
+            s.set_bounds(bounds)?;
+        }
+        Ok(s)
+    }
+
     /// Applies `As=0.1..0.5,Mp=..0.3,Ts=0.2..` to the bounds (an empty end is 0 or
     /// 1), then checks them ([`SmaaSettings::validate`]).
     pub fn set_bounds(&mut self, spec: &str) -> Result<()> {

@@ -75,20 +75,12 @@ impl SmaaArgs {
         {
             return Ok(None);
         }
-        let mut s = deasim::acceptability::SmaaSettings {
-            samples: self
-                .weight_samples
-                .unwrap_or(deasim::acceptability::DEFAULT_SAMPLES),
-            seed: self.seed,
-            indicator_noise: self.indicator_noise,
-            ..Default::default()
-        };
-        if self.weight_bounds.is_empty() {
-            s.validate()?;
-        } else {
-            // One list, so that an indicator bounded twice is refused.
-            s.set_bounds(&self.weight_bounds.join(","))?;
-        }
+        let s = deasim::acceptability::SmaaSettings::from_options(
+            self.weight_samples,
+            self.seed,
+            &self.weight_bounds.join(","),
+            self.indicator_noise,
+        )?;
         Ok(Some(s))
     }
 }

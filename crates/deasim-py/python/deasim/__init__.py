@@ -41,6 +41,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CaseSettings",
+    "Acceptability",
     "DeasimError",
     "bifurcation",
     "regime_map",
@@ -639,6 +640,37 @@ def case_keys() -> List[Dict[str, str]]:
     return _core.case_keys()
 
 
+class Acceptability:
+    """An acceptability analysis (SMAA) of a study's ranking.
+
+    Attributes:
+        info: acceptability.json as a dict (the draws, the bounds, the noise, the
+            directions).
+        files: the three files' bytes by name.
+    """
+
+    def __init__(self, files: Dict[str, bytes]) -> None:
+        import json
+
+        self.files = files
+        self.info: Dict[str, Any] = json.loads(files["acceptability.json"])
+
+    @property
+    def table(self) -> "Any":
+        """acceptability.csv as a pandas DataFrame: each value's probability of
+        ranking first, its mean rank and central weights; needs pandas."""
+        return _read_csv_frame(self.files["acceptability.csv"], "Acceptability.table")
+
+    @property
+    def ranks(self) -> "Any":
+        """rank_acceptability.csv as a pandas DataFrame: each value's whole rank
+        distribution; needs pandas."""
+        return _read_csv_frame(self.files["rank_acceptability.csv"], "Acceptability.ranks")
+
+    def __repr__(self) -> str:
+        return f"<deasim.Acceptability of {self.info.get('samples')} weight draws>"
+
+
 class Study:
     """A study's results: ``cases`` (the rows of cases.csv as dicts) and the
     radar-chart ranking of the paper's design method."""
@@ -734,6 +766,42 @@ class Study:
         smaller); ``modulator`` ranks the ``[modulate]`` repeat at that pre-stretch.
         """
         return self.ranking(weights, directions, modulator)["ranking"]
+
+    def acceptability(
+        self,
+        weight_samples: Optional[int] = None,
+        *,
+        seed: int = 1,
+        weight_bounds: Optional[Mapping[str, Tuple[Optional[float], Optional[float]]]] = None,
+        indicator_noise: Optional[float] = None,
+        directions: Optional[Mapping[str, str]] = None,
+        modulator: Optional[float] = None,
+        out: Union[None, str, "os.PathLike[str]"] = None,
+        force: bool = False,
+    ) -> "Acceptability":
+        """The acceptability analysis (SMAA) of ``deasim rank --weight-samples``: the
+        ranking under ``weight_samples`` weight vectors (default 10000) drawn
+        uniformly from the simplex, from ``seed``, within ``weight_bounds``
+        (indicator → (lo, hi), None for an open end: ``{"As": (0.1, 0.5)}``), with
+        relative Gaussian ``indicator_noise`` on every indicator (0.05: 5 %);
+        ``directions`` and ``modulator`` as for :meth:`rank`. With ``out`` it writes
+        acceptability.csv, rank_acceptability.csv and acceptability.json there, the
+        CLI's bytes."""
+        def end(x: Optional[float]) -> str:
+            return "" if x is None else repr(float(x))
+
+        bounds = ",".join(f"{k}={end(lo)}..{end(hi)}" for k, (lo, hi) in (weight_bounds or {}).items())
+        files = self._core.acceptability(
+            None if weight_samples is None else _count("weight_samples", weight_samples),
+            _count("seed", seed),
+            bounds,
+            _real("indicator_noise", indicator_noise),
+            None if directions is None else dict(directions),
+            _real("modulator", modulator),
+            None if out is None else os.fspath(out),
+            _flag("force", force),
+        )
+        return Acceptability(files)
 
     def sensitivity(self) -> Optional[List[Dict[str, Any]]]:
         """The Sobol' indices or Morris statistics of a sensitivity study

@@ -47,6 +47,17 @@ class StudyResult:
         out: Optional[_Path] = None,
         force: bool = False,
     ) -> Dict[str, List[Dict[str, Any]]]: ...
+    def acceptability(
+        self,
+        weight_samples: Optional[int] = None,
+        seed: int = 1,
+        weight_bounds: str = "",
+        indicator_noise: Optional[float] = None,
+        directions: Optional[Mapping[str, str]] = None,
+        modulator: Optional[float] = None,
+        out: Optional[_Path] = None,
+        force: bool = False,
+    ) -> Dict[str, bytes]: ...
 
 class StudyFolder:
     @property
