@@ -30,3 +30,20 @@ def test_example_runs_quick(script, needs, figures, tmp_path):
         for ext in ("png", "svg"):
             f = tmp_path / f"{name}.{ext}"
             assert f.is_file() and f.stat().st_size > 0, f"{script} did not write {f.name}"
+
+
+def test_the_tutorial_notebook_runs(tmp_path):
+    """examples/python/tutorial.ipynb, every cell executed (in a fresh kernel, in a
+    scratch folder): it cannot go stale."""
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    pytest.importorskip("ipykernel")
+    pytest.importorskip("matplotlib")
+    pytest.importorskip("pandas")
+    nb = nbformat.read(EXAMPLES / "tutorial.ipynb", as_version=4)
+    nbclient.NotebookClient(nb, timeout=300, resources={"metadata": {"path": str(tmp_path)}}).execute()
+    printed = "".join(
+        o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.get("name") == "stdout"
+    )
+    assert "status ok" in printed and "fitted shear modulus 50000.0 Pa" in printed, printed
+    assert (tmp_path / "tutorial_stroke.png").stat().st_size > 0
