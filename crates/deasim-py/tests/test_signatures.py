@@ -61,6 +61,11 @@ def test_every_case_key_is_in_the_signatures_and_help():
         (deasim.regime, ()),
         (deasim.statics, ()),
         (deasim.frequency_response, ("frequency", "duration")),
+        (deasim.run_study, ()),
+        (deasim.optimize, ()),
+        (deasim.critical_amplitude, ()),
+        (deasim.bifurcation, ()),
+        (deasim.regime_map, ()),
     ]:
         params = inspect.signature(fn).parameters
         for key in keys:

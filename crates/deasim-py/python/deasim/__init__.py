@@ -1144,6 +1144,7 @@ def _read_csv_frame(data: bytes, what: str) -> "Any":
     return pd.read_csv(io.BytesIO(data))
 
 
+@_case_keywords()
 def optimize(
     problem: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     out: Union[None, str, "os.PathLike[str]"] = None,
@@ -1194,6 +1195,7 @@ def optimize(
         return Optimization(folder, keep=False)
 
 
+@_case_keywords()
 def run_study(
     study: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     out: Union[None, str, "os.PathLike[str]"] = None,
@@ -1205,7 +1207,7 @@ def run_study(
     max_cases: Optional[int] = None,
     chunk_size: Optional[int] = None,
     progress: Optional[Progress] = None,
-    **settings: Any,
+    **settings: Unpack[CaseSettings],
 ) -> Study:
     """Runs a parameter study, like ``deasim study``.
 
