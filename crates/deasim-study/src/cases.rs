@@ -419,15 +419,7 @@ pub fn records_csv(records: &[CaseRecord]) -> Result<Vec<u8>> {
 /// The columns of `cases.csv`, in order.
 pub fn case_columns() -> Vec<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let _ = w.serialize(planned_record(&PlannedCase {
-        id: 0,
-        group: String::new(),
-        parameter: None,
-        label: String::new(),
-        modulator: None,
-        overrides: Vec::new(),
-        case: Err(String::new()),
-    }));
+    let _ = w.serialize(empty_record());
     let bytes = w.into_inner().unwrap_or_default();
     let text = String::from_utf8_lossy(&bytes);
     text.lines()
@@ -438,12 +430,10 @@ pub fn case_columns() -> Vec<String> {
         .collect()
 }
 
-/// The text columns of `cases.csv` (the [`CaseRecord`] fields that are strings: the
-/// group, parameter and value label, the material and its fingerprint, the named
-/// settings, the status, reason, regime and limit); every other column is a number
-/// (empty: none). Read off the record type itself, so it cannot drift from it.
-pub fn text_columns() -> Vec<String> {
-    let planned = planned_record(&PlannedCase {
+/// The row of an invalid planned case without parameters: every column present,
+/// the numbers empty (what the column lists are read off).
+fn empty_record() -> CaseRecord {
+    planned_record(&PlannedCase {
         id: 0,
         group: String::new(),
         parameter: None,
@@ -451,8 +441,15 @@ pub fn text_columns() -> Vec<String> {
         modulator: None,
         overrides: Vec::new(),
         case: Err(String::new()),
-    });
-    match serde_json::to_value(planned) {
+    })
+}
+
+/// The text columns of `cases.csv` (the [`CaseRecord`] fields that are strings: the
+/// group, parameter and value label, the material and its fingerprint, the named
+/// settings, the status, reason, regime and limit); every other column is a number
+/// (empty: none). Read off the record type itself, so it cannot drift from it.
+pub fn text_columns() -> Vec<String> {
+    match serde_json::to_value(empty_record()) {
         Ok(serde_json::Value::Object(fields)) => fields
             .into_iter()
             .filter(|(_, v)| v.is_string())
