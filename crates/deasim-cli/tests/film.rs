@@ -303,3 +303,66 @@ fn the_readme_examples_of_a_load_are_what_deasim_prints() {
         }
     }
 }
+
+/// A command that varies a key refuses a setting of the same quantity in either
+/// spelling (before, `--film-voltage` beside a varied `voltage` was taken and then
+/// ignored), and `envelope` takes the whole film's thickness.
+#[test]
+fn a_varied_key_refuses_its_twin_and_envelope_takes_the_film_thickness() {
+    let dir = scratch("film-twins");
+    std::fs::write(
+        dir.join("p.toml"),
+        "[baseline]\nduration = \"0.3s\"\n[optimize]\nobjectives = [\"max steady_amplitude\"]\npopulation = 4\ngenerations = 2\n[vary]\nvoltage = { min = \"1kV\", max = \"8kV\" }\n",
+    )
+    .unwrap();
+    let o = deasim(
+        &["optimize", "p.toml", "--film-voltage", "5kV", "--out", "o"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the problem varies voltage"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.join("o").exists());
+    let o = deasim(
+        &[
+            "bifurcation",
+            "--vary",
+            "voltage",
+            "--from",
+            "1kV",
+            "--to",
+            "2kV",
+            "--points",
+            "2",
+            "--film-voltage",
+            "5kV",
+            "--out",
+            "b",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("remove --film-voltage 5kV"),
+        "{}",
+        stderr(&o)
+    );
+    for (flag, value, out) in [
+        ("--film-thickness", "2mm", "e1"),
+        ("--thickness", "1mm", "e2"),
+    ] {
+        let o = deasim(
+            &["envelope", flag, value, "--points", "3", "--out", out],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    files_equal(
+        &dir.join("e1"),
+        &dir.join("e2"),
+        &["envelope.csv", "envelope.json"],
+    );
+}

@@ -24,14 +24,17 @@ fn axis(
     scale: &str,
 ) -> PyResult<Axis> {
     let def = sweep::sweep_key(what, key).map_err(errors::input)?;
+    use deasim::case::keys::quantity;
     for (k, v) in settings.iter() {
-        if deasim::case::canonical_key(&k.extract::<String>()?) == def.name {
+        let given = deasim::case::canonical_key(&k.extract::<String>()?);
+        // One quantity, however spelt: `film_voltage` sets what `voltage` sweeps.
+        if quantity(&given) == quantity(def.name) {
             return Err(invalid(
-                def.name,
-                &setting_text(def.name, &v)?,
+                &given,
+                &setting_text(&given, &v)?,
                 &format!(
-                    "{what}={:?} sweeps it from its start to its stop: remove {}=...",
-                    def.name, def.name
+                    "{what}={:?} sweeps it from its start to its stop: remove {given}=...",
+                    def.name
                 ),
             ));
         }

@@ -153,3 +153,12 @@ def test_bifurcation_and_regime_map_write_the_cli_files(cli, tmp_path):
         deasim.bifurcation("voltage", "2kV", "8kV", 4, voltage="5kV")
     with pytest.raises(deasim.DeasimError, match="no period"):
         deasim.bifurcation("voltage", "2kV", "8kV", 4, waveform="dc")
+
+
+def test_a_swept_key_refuses_its_whole_film_twin():
+    with pytest.raises(deasim.DeasimError, match="the problem varies voltage"):
+        deasim.optimize(PROBLEM, film_voltage="5kV")
+    with pytest.raises(deasim.DeasimError, match="remove film_voltage"):
+        deasim.bifurcation("voltage", "2kV", "8kV", 2, film_voltage="1kV")
+    with pytest.raises(deasim.DeasimError, match="remove film_voltage"):
+        deasim.regime_map("voltage", ("2kV", "8kV"), 2, "frequency", (5, 20), 2, film_voltage="1kV")

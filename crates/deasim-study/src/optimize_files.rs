@@ -189,13 +189,20 @@ fn refuse(dir: &Path, message: String) -> Error {
 /// problem's `[baseline]` for every design, as they override a study's; a key the
 /// problem varies is refused (the file is where it changes).
 pub fn apply_case_settings(problem: &mut Problem, pairs: &[(&str, &str)]) -> Result<()> {
+    use deasim::case::keys::quantity;
     for (key, value) in pairs {
-        if problem.factors.iter().any(|f| f.key() == *key) {
+        // One quantity, however spelt: `film_voltage` sets what `voltage` varies.
+        if let Some(f) = problem
+            .factors
+            .iter()
+            .find(|f| quantity(f.key()) == quantity(key))
+        {
             return Err(Error::Input(deasim::Error::invalid(
                 key,
                 value,
                 &format!(
-                    "the problem varies {key}: a flag may set only keys it does not vary (change the file instead)"
+                    "the problem varies {}: a setting may give only keys it does not vary (change the problem instead)",
+                    f.key()
                 ),
             )));
         }

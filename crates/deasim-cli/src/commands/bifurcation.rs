@@ -69,13 +69,16 @@ pub(crate) fn axis(
     scale: &str,
 ) -> Result<Axis> {
     let def = bifurcation::sweep_key(what, key)?;
-    if let Some((_, v)) = args.pairs().into_iter().find(|(k, _)| *k == def.name) {
+    // One quantity, however spelt: `--film-voltage` sets what `--vary voltage` varies.
+    let same = |k: &str| deasim::case::keys::quantity(k) == deasim::case::keys::quantity(def.name);
+    if let Some((k, v)) = args.pairs().into_iter().find(|(k, _)| same(k)) {
+        let flag = deasim::case::keys::find(k).map_or(k, |d| d.flag);
         anyhow::bail!(deasim::Error::invalid(
-            def.name,
+            k,
             v,
             &format!(
-                "--{what} {} varies it from --{from_flag} to --{to_flag}: remove --{} {v}",
-                def.name, def.flag
+                "--{what} {} varies it from --{from_flag} to --{to_flag}: remove --{flag} {v}",
+                def.name
             ),
         ));
     }
