@@ -21,6 +21,10 @@ pub struct EnvelopeArgs {
     /// Half-thickness H0 (voltages scale with it). [default: 1mm]
     #[arg(long, allow_hyphen_values = true)]
     pub thickness: Option<String>,
+    /// Thickness 2H0 of the whole film before pre-stretch (instead of --thickness).
+    /// [default: 2mm]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "thickness")]
+    pub film_thickness: Option<String>,
     /// Pre-stretches λp, FROM..TO (>= 1).
     #[arg(long, default_value = "1..4", allow_hyphen_values = true)]
     pub prestretch_range: String,
@@ -93,6 +97,7 @@ pub fn run(args: &EnvelopeArgs) -> Result<()> {
     for (k, v) in [
         ("material", &args.material),
         ("thickness", &args.thickness),
+        ("film_thickness", &args.film_thickness),
         ("preload", &args.preload),
     ] {
         if let Some(v) = v {
