@@ -2,6 +2,8 @@
 key table, and help() / inspect.signature list each key with its unit and default."""
 
 import inspect
+import re
+import typing
 import os
 import pathlib
 
@@ -44,7 +46,8 @@ TYPES = {"material": "Material", "name": "str", "count": "Union[int, float]", "n
 
 def doc_line(k):
     unit = "" if k["unit"] == "—" else f"Unit {k['unit']}; "
-    return f"{k['meaning']} {unit}default {k['default']}.".replace('"', "'")
+    meaning = re.sub(r"--([a-z][a-z0-9-]*)", lambda m: m.group(1).replace("-", "_"), k["meaning"])
+    return f"{meaning} {unit}default {k['default']}.".replace('"', "'")
 
 
 def test_the_case_types_are_generated_from_the_key_table():
@@ -83,3 +86,11 @@ def test_the_signature_s_defaults_are_the_baseline():
     a = deasim.simulate(duration=0.05, voltage=None, thickness=None)
     b = deasim.simulate(duration=0.05)
     assert a.indicators == b.indicators
+
+
+def test_type_hints_resolve_and_the_docs_speak_python():
+    for fn in (deasim.simulate, deasim.run_study, deasim.optimize, deasim.statics):
+        hints = typing.get_type_hints(fn)
+        assert "settings" in hints, fn.__name__
+        assert not re.search(r"--[a-z]", fn.__doc__.split("Case keys", 1)[1]), fn.__name__
+    assert "rtol 1e-10" in deasim.run_study.__doc__

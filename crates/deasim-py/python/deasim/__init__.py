@@ -23,12 +23,14 @@ the paper's half-dimensions L0 and H0; ``voltage`` V0 is the one-eighth-model vo
 from __future__ import annotations
 
 import csv
+import inspect
 import io
 import math
 import os
+import re
+import sys
 import warnings as _warnings
-import inspect
-from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, TypeVar, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, TypeVar, Union
 
 import numpy as np
 
@@ -36,7 +38,9 @@ from . import _core
 from ._case import CaseSettings, Material, Value
 from ._core import DeasimError, __version__
 
-if TYPE_CHECKING:
+if sys.version_info >= (3, 11):
+    from typing import Unpack
+else:  # pragma: no cover - depends on the interpreter
     from typing_extensions import Unpack
 
 __all__ = [
@@ -105,7 +109,12 @@ _KEY_TYPES = {
 }
 
 
-def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
+def _python_words(text: str) -> str:
+    """A key table text in Python's words: ``--film-length`` is ``film_length``."""
+    return re.sub(r"--([a-z][a-z0-9-]*)", lambda m: m.group(1).replace("-", "_"), text)
+
+
+def _case_keywords(*skipped: str, note: str = "") -> Callable[[_F], _F]:
     """Lists every case key (``case_keys()``, but ``skipped``) in the decorated
     function's signature, as a keyword-only parameter defaulting to None (the
     baseline), and in its docstring with its unit, default and meaning: what
@@ -126,12 +135,12 @@ def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
             for k in keys
         ]
         fn.__signature__ = sig.replace(parameters=own + extra)  # type: ignore[attr-defined]
-        section = ["", "Case keys", "---------"]
+        section = ["", "Case keys", "---------"] + ([note, ""] if note else [])
         for k in keys:
             kind = _KEY_TYPES[k["kind"]][1]
             unit = "" if k["unit"] == "—" else f" ({k['unit']})"
             section.append(f"{k['name']} : {kind}{unit}, default {k['default']}")
-            section.append(f"    {k['meaning']}")
+            section.append(f"    {_python_words(k['meaning'])}")
         fn.__doc__ = inspect.cleandoc(fn.__doc__ or "") + "\n" + "\n".join(section) + "\n"
         return fn
 
@@ -863,8 +872,9 @@ def critical_amplitude(
 
     Returns critical_amplitude.json's record as a dict: ``critical_amplitude_v``
     (None: none up to the bound), ``survives_v``, ``pulls_in_v``, ``pull_in_time_s``,
-    the scan, the static and dynamic (step) pull-in voltages and the resolved
-    ``case``; with ``out`` it also writes the file there (``force`` replaces an
+    the scan (``scan_amplitudes_v``, ``scan_pulled_in``), ``runs``,
+    ``static_pull_in_voltage_v``, ``dynamic_pull_in_voltage_v`` (a step's) and the
+    resolved ``case``; with ``out`` it also writes the file there (``force`` replaces an
     earlier run's files). Case keywords as :func:`simulate`'s.
     """
     inputs = (_settings(settings), _config(config, "critical_amplitude"))
@@ -1144,7 +1154,7 @@ def _read_csv_frame(data: bytes, what: str) -> "Any":
     return pd.read_csv(io.BytesIO(data))
 
 
-@_case_keywords()
+@_case_keywords(note="The defaults are simulate's; the designs run at rtol 1e-10 and atol 1e-12 unless the problem sets them.")
 def optimize(
     problem: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     out: Union[None, str, "os.PathLike[str]"] = None,
@@ -1195,7 +1205,7 @@ def optimize(
         return Optimization(folder, keep=False)
 
 
-@_case_keywords()
+@_case_keywords(note="The defaults are simulate's; a study's cases run at rtol 1e-10 and atol 1e-12 unless the study sets them.")
 def run_study(
     study: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     out: Union[None, str, "os.PathLike[str]"] = None,

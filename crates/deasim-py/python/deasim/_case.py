@@ -20,19 +20,19 @@ class CaseSettings(TypedDict, total=False):
     prestretch: Value
     """Equi-biaxial pre-stretch ratio λp (>= 1). default 1.6."""
     prestretch_y: Value
-    """Pre-stretch along y when it differs from --prestretch (then along x): the two-degree-of-freedom general biaxial model. default equi-biaxial."""
+    """Pre-stretch along y when it differs from prestretch (then along x): the two-degree-of-freedom general biaxial model. default equi-biaxial."""
     length: Value
-    """Half-length L0 of the 2L0 x 2L0 film (the one-eighth model's; --film-length gives the side). Unit m; default 40mm."""
+    """Half-length L0 of the 2L0 x 2L0 film (the one-eighth model's; film_length gives the side). Unit m; default 40mm."""
     film_length: Value
-    """Side 2L0 of the whole square film (instead of --length). Unit m; default 80mm."""
+    """Side 2L0 of the whole square film (instead of length). Unit m; default 80mm."""
     thickness: Value
-    """Half-thickness H0 of the film, 2H0 thick before pre-stretch (the one-eighth model's; --film-thickness gives the whole). Unit m; default 1mm."""
+    """Half-thickness H0 of the film, 2H0 thick before pre-stretch (the one-eighth model's; film_thickness gives the whole). Unit m; default 1mm."""
     film_thickness: Value
-    """Thickness 2H0 of the whole film before pre-stretch (instead of --thickness). Unit m; default 2mm."""
+    """Thickness 2H0 of the whole film before pre-stretch (instead of thickness). Unit m; default 2mm."""
     voltage: Value
-    """Voltage amplitude V0 of the one-eighth model, 2V0 across the film (--film-voltage gives the voltage across the film). Unit V; default 10kV."""
+    """Voltage amplitude V0 of the one-eighth model, 2V0 across the film (film_voltage gives the voltage across the film). Unit V; default 10kV."""
     film_voltage: Value
-    """Voltage amplitude 2V0 across the whole film (instead of --voltage). Unit V; default 20kV."""
+    """Voltage amplitude 2V0 across the whole film (instead of voltage). Unit V; default 20kV."""
     frequency: Value
     """Drive frequency. Unit Hz; default 10Hz."""
     waveform: str
@@ -60,7 +60,7 @@ class CaseSettings(TypedDict, total=False):
     damping_ratio: Value
     """Viscous damping ratio relative to the linearised natural frequency. default 0."""
     damping_coefficient: Value
-    """Viscous damping coefficient c in 1/s (−c·dλ/dt in the acceleration), instead of --damping-ratio. Unit 1/s; default 0."""
+    """Viscous damping coefficient c in 1/s (−c·dλ/dt in the acceleration), instead of damping_ratio. Unit 1/s; default 0."""
     breakdown_field: Value
     """Breakdown field E_B0 (true field at λ = 1; 30MV/m), instead of the material's: the limit of the breakdown margin. Unit V/m; default the material's (none for the presets)."""
     breakdown_field_exponent: Value
@@ -72,7 +72,7 @@ class CaseSettings(TypedDict, total=False):
     source_resistance: Value
     """Output resistance R of the voltage source (1MOhm): the film, a capacitor C(λ), charges through it (time constant RC); 0 is the paper's ideal source. Unit Ohm; default 0."""
     leakage_conductivity: Value
-    """Leakage conductivity σ0 of the elastomer (1e-14S/m): charge leaks through the film at the rate σ/ε; needs --source-resistance. Unit S/m; default 0."""
+    """Leakage conductivity σ0 of the elastomer (1e-14S/m): charge leaks through the film at the rate σ/ε; needs source_resistance. Unit S/m; default 0."""
     leakage_field: Value
     """E_σ of a field-dependent leakage σ = σ0·exp(E/E_σ) (40MV/m), E the magnitude of the true field. Unit V/m; default none (σ constant)."""
     load_mass: Value
