@@ -92,5 +92,5 @@ def test_type_hints_resolve_and_the_docs_speak_python():
     for fn in (deasim.simulate, deasim.run_study, deasim.optimize, deasim.statics):
         hints = typing.get_type_hints(fn)
         assert "settings" in hints, fn.__name__
-        assert not re.search(r"--[a-z]", fn.__doc__.split("Case keys", 1)[1]), fn.__name__
+        assert not re.search(r"--[a-z]", fn.__doc__.split("Other Parameters", 1)[1]), fn.__name__
     assert "rtol 1e-10" in deasim.run_study.__doc__

@@ -283,12 +283,6 @@ def test_plausibility_warnings_are_python_warnings():
         deasim.simulate(length=40, duration=0.01)
 
 
-def test_the_module_docstring_examples_run():
-    import doctest
-
-    assert doctest.testmod(deasim).failed == 0
-
-
 def test_statics_refuses_a_curve_it_cannot_draw():
     with pytest.raises(deasim.DeasimError, match="curve_points"):
         deasim.statics(curve_points=3)

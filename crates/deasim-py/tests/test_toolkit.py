@@ -107,7 +107,7 @@ def test_optimize_writes_the_cli_folder_and_gives_its_front(cli, tmp_path):
     import json
 
     seen = []
-    got = deasim.optimize(PROBLEM, tmp_path / "py", threads=2, progress=lambda d, t: seen.append((d, t)))
+    got = deasim.optimize(PROBLEM, out=tmp_path / "py", threads=2, progress=lambda d, t: seen.append((d, t)))
     (tmp_path / "small.toml").write_text(
         'name = "small"\n[baseline]\nduration = "0.3s"\n[optimize]\n'
         'objectives = ["max steady_amplitude", "min overshoot_percent"]\n'
@@ -162,3 +162,26 @@ def test_a_swept_key_refuses_its_whole_film_twin():
         deasim.bifurcation("voltage", "2kV", "8kV", 2, film_voltage="1kV")
     with pytest.raises(deasim.DeasimError, match="remove film_voltage"):
         deasim.regime_map("voltage", ("2kV", "8kV"), 2, "frequency", (5, 20), 2, film_voltage="1kV")
+
+
+def test_frames_are_typed_whatever_the_data():
+    # The frames of optimize, acceptability and the regime sweeps are typed as a
+    # study's: ids and ranks int64, every other number float64 even when the values
+    # happen to be whole (a 0/1 probability, a voltage in whole volts), text
+    # categorical, free text str.
+    pd = pytest.importorskip("pandas")
+    st = deasim.run_study({"name": "v", "baseline": {"duration": "0.05s"}, "vary": {"mode": "oat", "voltage": ["4kV", "8kV"]}})
+    acc = st.acceptability(200)
+    assert acc.table["p_first"].dtype == np.float64 and acc.table["case_id"].dtype == np.int64
+    assert isinstance(acc.table["value"].dtype, pd.CategoricalDtype)
+    ranks = acc.ranks
+    assert ranks["rank"].dtype == np.int64 and ranks["acceptability"].dtype == np.float64
+    sweep = deasim.bifurcation("voltage", "1kV", "2kV", 2, periods=8, duration=0.3)
+    points = sweep.to_pandas()
+    assert points["voltage_v"].dtype == np.float64
+    assert isinstance(points["regime"].dtype, pd.CategoricalDtype)
+    assert points["note"].dtype == object and all(isinstance(v, str) for v in points["note"])
+    opt = deasim.optimize(PROBLEM, threads=2)
+    ev = opt.evaluations
+    assert ev["violation"].dtype == np.float64 and ev["feasible"].dtype == bool
+    assert ev["generation"].dtype == np.int64 and isinstance(ev["status"].dtype, pd.CategoricalDtype)
