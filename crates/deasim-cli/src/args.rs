@@ -4,9 +4,9 @@
 
 use anyhow::Result;
 use clap::Args;
-use deasim::case::{CaseBuilder, RawValue};
-use deasim::ranking::DesignSettings;
-use deasim::units::{parse_quantity, Dimension};
+use deasim::base::units::{parse_quantity, Dimension};
+use deasim::design::ranking::DesignSettings;
+use deasim::run::case::{CaseBuilder, RawValue};
 use std::path::PathBuf;
 
 /// How figures are drawn.
@@ -73,7 +73,7 @@ impl DesignArgs {
 }
 
 /// The case flags, shared by `simulate`, `frequency-response` and `study`: one
-/// `--<flag>` per key of [`deasim::case::KEYS`] (its help and default from there).
+/// `--<flag>` per key of [`deasim::run::case::KEYS`] (its help and default from there).
 /// Every flag is also a key of case files (`--config`) and of a study's `[baseline]`.
 #[derive(Debug, Clone, Default)]
 pub struct CaseFlags {
@@ -96,22 +96,22 @@ impl clap::FromArgMatches for CaseFlags {
     }
 
     fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
-        for key in deasim::case::KEYS {
+        for key in deasim::run::case::KEYS {
             if let Some(v) = matches.get_one::<String>(key.name) {
                 self.given.retain(|(k, _)| *k != key.name);
                 self.given.push((key.name, v.clone()));
             }
         }
-        let order = |k: &str| deasim::case::KEYS.iter().position(|d| d.name == k);
+        let order = |k: &str| deasim::run::case::KEYS.iter().position(|d| d.name == k);
         self.given.sort_by_key(|(k, _)| order(k));
         Ok(())
     }
 }
 
 /// The help text of a case flag whose default a study plans differently (its
-/// tolerances: [`deasim::study::STUDY_RTOL`], [`deasim::study::STUDY_ATOL`]).
+/// tolerances: [`deasim::design::study::STUDY_RTOL`], [`deasim::design::study::STUDY_ATOL`]).
 pub fn study_help(name: &str, default: f64) -> String {
-    let meaning = deasim::case::KEYS
+    let meaning = deasim::run::case::KEYS
         .iter()
         .find(|k| k.name == name)
         .map_or("", |k| k.meaning);
@@ -120,7 +120,7 @@ pub fn study_help(name: &str, default: f64) -> String {
 
 impl Args for CaseFlags {
     fn augment_args(cmd: clap::Command) -> clap::Command {
-        deasim::case::KEYS.iter().fold(cmd, |cmd, key| {
+        deasim::run::case::KEYS.iter().fold(cmd, |cmd, key| {
             cmd.arg(
                 clap::Arg::new(key.name)
                     .long(key.flag)
@@ -179,7 +179,9 @@ impl SimulateArgs {
             builder.merge_toml_file(path)?;
         }
         let pairs = self.pairs();
-        if let Some((film, half)) = deasim::case::keys::twins_given(pairs.iter().map(|(k, _)| *k)) {
+        if let Some((film, half)) =
+            deasim::run::case::keys::twins_given(pairs.iter().map(|(k, _)| *k))
+        {
             let value = pairs
                 .iter()
                 .find(|(k, _)| *k == film)

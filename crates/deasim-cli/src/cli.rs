@@ -52,8 +52,8 @@ enum Command {
     RegimeMap(Box<regime_map::RegimeMapArgs>),
     /// Run a parameter study (a study TOML file, or `paper` for Table A1).
     #[command(
-        mut_arg("rtol", |a| a.help(crate::args::study_help("rtol", deasim::study::STUDY_RTOL))),
-        mut_arg("atol", |a| a.help(crate::args::study_help("atol", deasim::study::STUDY_ATOL)))
+        mut_arg("rtol", |a| a.help(crate::args::study_help("rtol", deasim::design::study::STUDY_RTOL))),
+        mut_arg("atol", |a| a.help(crate::args::study_help("atol", deasim::design::study::STUDY_ATOL)))
     )]
     Study(Box<study::StudyArgs>),
     /// Multi-objective design: the Pareto front of indicators over ranges of keys
@@ -106,15 +106,19 @@ mod tests {
         let cli = Cli::command();
         for sub in ["simulate", "frequency-response", "study"] {
             let cmd = cli.find_subcommand(sub).unwrap();
-            for key in deasim::case::KEYS {
+            for key in deasim::run::case::KEYS {
                 let arg = cmd
                     .get_arguments()
                     .find(|a| a.get_long() == Some(key.flag))
                     .unwrap_or_else(|| panic!("{sub}: no --{}", key.flag));
                 assert_eq!(arg.get_id().as_str(), key.name);
                 let help = match (sub, key.name) {
-                    ("study", "rtol") => crate::args::study_help("rtol", deasim::study::STUDY_RTOL),
-                    ("study", "atol") => crate::args::study_help("atol", deasim::study::STUDY_ATOL),
+                    ("study", "rtol") => {
+                        crate::args::study_help("rtol", deasim::design::study::STUDY_RTOL)
+                    }
+                    ("study", "atol") => {
+                        crate::args::study_help("atol", deasim::design::study::STUDY_ATOL)
+                    }
                     _ => key.help(),
                 };
                 assert_eq!(arg.get_help().unwrap().to_string(), help);
@@ -157,7 +161,7 @@ mod tests {
         let case = json["case"].as_object().unwrap();
         let csv = std::fs::read_to_string(dir.join("small_cases.csv")).unwrap();
         let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-        for key in deasim::case::KEYS {
+        for key in deasim::run::case::KEYS {
             assert!(case.contains_key(key.json_name), "{}", key.json_name);
             assert!(header.contains(&key.csv_column), "{}", key.csv_column);
         }

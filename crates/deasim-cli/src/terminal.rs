@@ -1,11 +1,12 @@
 //! Human-readable terminal output: warnings, the tables and summaries of the
 //! commands, and the progress bar and SIGINT/SIGTERM glue of the study commands.
 
-use deasim::case::Warning;
-use deasim::material::{ConstitutiveLaw, Material};
-use deasim::ranking::Ranking;
-use deasim::simulate::{Case, Simulation};
-use deasim::solver::Method;
+use deasim::design::ranking::Ranking;
+use deasim::numerics::solver::Method;
+use deasim::physics::material::{ConstitutiveLaw, Material};
+use deasim::run::case::Case;
+use deasim::run::case::Warning;
+use deasim::run::simulate::Simulation;
 use deasim_study::run::Progress;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fmt::Write;
@@ -13,7 +14,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-pub use deasim::units::format_si as si;
+pub use deasim::base::units::format_si as si;
 
 /// Prints each warning on stderr as `warning: …`.
 pub fn print_warnings(warnings: &[Warning]) {
@@ -22,12 +23,12 @@ pub fn print_warnings(warnings: &[Warning]) {
     }
 }
 
-/// Checks the work of a run before it starts ([`deasim::simulate::check_work`]: a run
+/// Checks the work of a run before it starts ([`deasim::run::simulate::check_work`]: a run
 /// that would exhaust its step budget is refused) and announces a long one on
 /// standard error with its estimate.
 pub fn announce_work(case: &Case) -> deasim::Result<()> {
-    deasim::simulate::check_work(case)?;
-    let w = deasim::simulate::estimate_work(case)?;
+    deasim::run::simulate::check_work(case)?;
+    let w = deasim::run::simulate::estimate_work(case)?;
     if w.worth_announcing() {
         eprintln!("note: this run needs {}; Ctrl-C stops it", w.describe());
     }
@@ -35,16 +36,16 @@ pub fn announce_work(case: &Case) -> deasim::Result<()> {
 }
 
 /// [`announce_work`] for the points of a bifurcation or regime map
-/// ([`deasim::bifurcation::check_work`]), the wall time spread over `threads`.
+/// ([`deasim::analysis::bifurcation::check_work`]), the wall time spread over `threads`.
 pub fn announce_points(cases: &[Case], threads: usize) -> deasim::Result<()> {
-    let w = deasim::bifurcation::check_work(cases)?;
+    let w = deasim::analysis::bifurcation::check_work(cases)?;
     let threads = threads.max(1);
-    if w.seconds() / threads as f64 > deasim::work::ANNOUNCE_SECONDS {
+    if w.seconds() / threads as f64 > deasim::run::work::ANNOUNCE_SECONDS {
         eprintln!(
             "note: {} points need up to about {:.1e} solver steps in all ({} on {threads} thread{}, at most); Ctrl-C stops them",
             cases.len(),
             w.steps,
-            deasim::work::wall_time(w.seconds() / threads as f64),
+            deasim::run::work::wall_time(w.seconds() / threads as f64),
             if threads == 1 { "" } else { "s" }
         );
     }
@@ -57,12 +58,12 @@ pub fn damping(case: &Case) -> String {
     if case.damping_ratio != 0.0 {
         format!(
             " | damping ζ = {}",
-            deasim::error::number(case.damping_ratio)
+            deasim::base::error::number(case.damping_ratio)
         )
     } else if case.damping_coefficient != 0.0 {
         format!(
             " | damping c = {} 1/s",
-            deasim::error::number(case.damping_coefficient)
+            deasim::base::error::number(case.damping_coefficient)
         )
     } else {
         String::new()
@@ -83,12 +84,18 @@ pub fn materials(presets: &[Material]) -> String {
                 let terms: Vec<String> = o
                     .terms()
                     .iter()
-                    .map(|t| format!("μ={:.4e} Pa, α={}", t.mu, deasim::error::number(t.alpha)))
+                    .map(|t| {
+                        format!(
+                            "μ={:.4e} Pa, α={}",
+                            t.mu,
+                            deasim::base::error::number(t.alpha)
+                        )
+                    })
                     .collect();
                 format!("Ogden: {}", terms.join("; "))
             }
             ConstitutiveLaw::Invariant(i) => {
-                use deasim::material::InvariantModel::*;
+                use deasim::physics::material::InvariantModel::*;
                 let p = |x: f64| format!("{x:.4e} Pa");
                 match *i {
                     NeoHookean { shear_modulus } => format!("neo-Hookean: μ={}", p(shear_modulus)),
@@ -104,7 +111,7 @@ pub fn materials(presets: &[Material]) -> String {
                     } => format!(
                         "Gent: μ={}, Jlim={}",
                         p(shear_modulus),
-                        deasim::error::number(jlim)
+                        deasim::base::error::number(jlim)
                     ),
                     _ => i.name().to_string(),
                 }
@@ -127,7 +134,7 @@ pub fn materials(presets: &[Material]) -> String {
 /// The summary of `simulate --critical-amplitude`.
 pub fn critical_amplitude(
     case: &Case,
-    found: &deasim::critical::CriticalAmplitude,
+    found: &deasim::analysis::critical::CriticalAmplitude,
     path: &std::path::Path,
 ) -> String {
     let mut s = String::new();
@@ -137,11 +144,11 @@ pub fn critical_amplitude(
         "critical amplitude of a {} drive{} over {} s (V0 of the one-eighth model; 2V0 across the film)",
         d.waveform().name(),
         if d.waveform().is_periodic() {
-            format!(" at {} Hz", deasim::error::number(d.frequency()))
+            format!(" at {} Hz", deasim::base::error::number(d.frequency()))
         } else {
             String::new()
         },
-        deasim::error::number(case.duration)
+        deasim::base::error::number(case.duration)
     );
     match (found.voltage_v, found.pulls_in_v) {
         (Some(v), Some(hi)) => {
@@ -197,7 +204,7 @@ pub fn rate(x: f64) -> String {
 }
 
 /// The regime in words: its name, λ₁ with its interval, and why when undetermined.
-pub fn regime_text(r: &deasim::regime::RegimeAnalysis) -> String {
+pub fn regime_text(r: &deasim::run::regime::RegimeAnalysis) -> String {
     let mut t = r.regime.to_string();
     if let Some(l) = r.lyapunov {
         t.push_str(&format!(
@@ -212,8 +219,8 @@ pub fn regime_text(r: &deasim::regime::RegimeAnalysis) -> String {
     t
 }
 
-/// The whole film's rows of the summary ([`deasim::physical`]): SI, whole film.
-fn physical_rows(s: &mut String, p: &deasim::physical::Physical) {
+/// The whole film's rows of the summary ([`deasim::run::physical`]): SI, whole film.
+fn physical_rows(s: &mut String, p: &deasim::run::physical::Physical) {
     let row = |s: &mut String, k: &str, v: String| {
         let _ = writeln!(s, "  {k:<26} {v}");
     };
@@ -270,7 +277,7 @@ fn physical_rows(s: &mut String, p: &deasim::physical::Physical) {
             "load",
             format!(
                 "m_eff {}, k_eff {} per edge (√(k_eff/m_eff)/2π = {f:.2} Hz); {} delivered to the loads per period, efficiency {}",
-                deasim::units::format_si(p.effective_mass_kg * 1e3, "g"),
+                deasim::base::units::format_si(p.effective_mass_kg * 1e3, "g"),
                 si(p.effective_stiffness_n_per_m, "N/m"),
                 si(w, "J"),
                 p.efficiency
@@ -307,9 +314,9 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         case.preload,
         if case.biaxial_y().is_some() { "x" } else { "" },
         sim.prestress_pa / 1e3,
-        deasim::units::both_views("length", case.geometry.half_length()),
-        deasim::units::both_views("thickness", case.geometry.half_thickness()),
-        deasim::units::both_views("voltage", drive.amplitude()),
+        deasim::base::units::both_views("length", case.geometry.half_length()),
+        deasim::base::units::both_views("thickness", case.geometry.half_thickness()),
+        deasim::base::units::both_views("voltage", drive.amplitude()),
         drive.waveform(),
         si(drive.frequency(), "Hz"),
         damping(case),
@@ -363,7 +370,7 @@ pub fn summary(case: &Case, sim: &Simulation, written: &[PathBuf]) -> String {
         row(&mut s, "regime", regime_text(r));
         if let Some(a) = r
             .attractor
-            .filter(|_| r.regime == deasim::regime::Regime::Chaotic)
+            .filter(|_| r.regime == deasim::run::regime::Regime::Chaotic)
         {
             row(
                 &mut s,
@@ -535,7 +542,7 @@ pub fn stop_flag() -> &'static AtomicBool {
                 std::process::exit(130);
             }
             // The running integrations too, at their next step.
-            deasim::interrupt::request();
+            deasim::base::interrupt::request();
         });
     });
     &STOP
@@ -617,7 +624,7 @@ pub fn on_bar(bar: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
 /// Per parameter, its `n` values most often first over the weight draws of `smaa`,
 /// with their probability of ranking first, mean rank and rank under the given
 /// weights (and, under indicator noise, their confidence factor).
-pub fn acceptability_table(smaa: &deasim::acceptability::Smaa, n: usize) -> String {
+pub fn acceptability_table(smaa: &deasim::design::acceptability::Smaa, n: usize) -> String {
     let st = &smaa.settings;
     let mut s = String::new();
     let noise = st.indicator_noise.map_or(String::new(), |x| {

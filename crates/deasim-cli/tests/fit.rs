@@ -2,8 +2,8 @@
 
 mod common;
 use common::{deasim, scratch, stderr, stdout};
-use deasim::fitting::Mode;
-use deasim::material::{Hyperelastic, Material};
+use deasim::analysis::fitting::Mode;
+use deasim::physics::material::{Hyperelastic, Material};
 use serde_json::Value;
 use std::path::Path;
 

@@ -4,9 +4,10 @@
 //!
 //! `cargo run --release -p deasim-plot --example failure_figures -- docs/figures`
 
-use deasim::drive::{Drive, Waveform};
-use deasim::response::{frequency_response, linear_frequencies};
-use deasim::simulate::{simulate, Case};
+use deasim::analysis::response::{frequency_response, linear_frequencies};
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::run::case::Case;
+use deasim::run::simulate::simulate;
 use deasim_plot::plot::{Figure, Format, Lines, Panel, Series, Style};
 use std::path::PathBuf;
 
@@ -29,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&out)?;
 
     // 1. Steps below and above the dynamic pull-in (examples/nh.toml, λp = 1).
-    let nh = deasim::material::Material::from_toml_str(
+    let nh = deasim::physics::material::Material::from_toml_str(
         &std::fs::read_to_string("examples/nh.toml")?,
         "nh",
     )?;
@@ -37,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     base.material = nh;
     base.prestretch = 1.0;
     base.duration = 0.2;
-    base.lyapunov = deasim::regime::LyapunovMode::Off;
+    base.lyapunov = deasim::run::regime::LyapunovMode::Off;
     let model = base.model()?;
     let vd = model
         .dynamic_pull_in_voltage()
@@ -90,7 +91,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut ideal = Case::paper_baseline();
     ideal.damping_ratio = 0.05;
     ideal.drive = Drive::new(Waveform::Sine, 1e3, 10.0)?;
-    ideal.lyapunov = deasim::regime::LyapunovMode::Off;
+    ideal.lyapunov = deasim::run::regime::LyapunovMode::Off;
     let freqs = linear_frequencies(20.0, 400.0, 96)?;
     let a = frequency_response(&ideal, &freqs, 60.0)?;
     let mut curves = vec![series(
@@ -105,7 +106,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         c.circuit.source_resistance = r;
         let b = frequency_response(&c, &freqs, 60.0)?;
         let rest = 1.0 / (c.prestretch * c.prestretch);
-        let cap = deasim::circuit::capacitance(
+        let cap = deasim::physics::circuit::capacitance(
             c.material.permittivity(),
             c.geometry.half_length(),
             c.geometry.half_thickness(),
@@ -121,7 +122,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ));
         let w = |f: f64| 2.0 * std::f64::consts::PI * f * tau;
         // The prediction at every sixth frequency, as markers over the curves.
-        let every: Vec<&deasim::response::ResponsePoint> = a.up.iter().step_by(6).collect();
+        let every: Vec<&deasim::analysis::response::ResponsePoint> =
+            a.up.iter().step_by(6).collect();
         curves.push(series(
             if i == 0 {
                 "ideal × 1/(1 + (ωRC)²)"

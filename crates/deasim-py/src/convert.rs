@@ -12,8 +12,8 @@
 //!   (floats in their shortest round-tripping form, so nothing is rounded on the way).
 
 use crate::errors::{self, invalid};
-use deasim::case::{CaseBuilder, RawValue};
-use deasim::material::Material;
+use deasim::physics::material::Material;
+use deasim::run::case::{CaseBuilder, RawValue};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::Value;
@@ -21,7 +21,7 @@ use serde_json::Value;
 /// A case setting's value: a number (SI) or text.
 pub fn raw_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<RawValue> {
     if value.is_instance_of::<PyBool>() {
-        let expected = match deasim::case::canonical_key(key).as_str() {
+        let expected = match deasim::run::case::canonical_key(key).as_str() {
             "lyapunov" => "expected \"estimate\", \"precise\" or \"off\", not a bool".to_string(),
             k => format!(
                 "expected a number (SI units) or a string (a unit such as \"40mm\", or a name: see case_keys() for {k}), not a bool"
@@ -328,12 +328,14 @@ pub fn case_builder(settings: &Bound<'_, PyDict>, config: Option<&str>) -> PyRes
     }
     let mut seen: Vec<(String, String)> = Vec::new();
     let names: Vec<String> = settings.keys().iter().map(|k| k.to_string()).collect();
-    if let Some((film, half)) = deasim::case::keys::twins_given(names.iter().map(String::as_str)) {
+    if let Some((film, half)) =
+        deasim::run::case::keys::twins_given(names.iter().map(String::as_str))
+    {
         return Err(invalid(
             film,
             &settings
                 .iter()
-                .find(|(k, _)| deasim::case::canonical_key(&k.to_string()) == film)
+                .find(|(k, _)| deasim::run::case::canonical_key(&k.to_string()) == film)
                 .map(|(_, v)| v.to_string())
                 .unwrap_or_default(),
             &format!("'{half}' is given too, and they are one setting ({film} = 2 x {half}, the whole film's against the one-eighth model's): give one of them"),
@@ -344,7 +346,7 @@ pub fn case_builder(settings: &Bound<'_, PyDict>, config: Option<&str>) -> PyRes
             .cast::<PyString>()
             .map_err(|_| invalid("case", &k.to_string(), "keys must be strings"))?
             .extract::<String>()?;
-        let canonical = deasim::case::canonical_key(&key);
+        let canonical = deasim::run::case::canonical_key(&key);
         if let Some((first, _)) = seen.iter().find(|(_, c)| *c == canonical) {
             return Err(invalid(
                 &key,
@@ -353,7 +355,7 @@ pub fn case_builder(settings: &Bound<'_, PyDict>, config: Option<&str>) -> PyRes
             ));
         }
         seen.push((key.clone(), canonical));
-        if deasim::case::canonical_key(&key) == "material" && !v.is_instance_of::<PyString>() {
+        if deasim::run::case::canonical_key(&key) == "material" && !v.is_instance_of::<PyString>() {
             b.set_material(material(&v)?);
             continue;
         }

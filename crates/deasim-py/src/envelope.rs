@@ -1,17 +1,17 @@
 //! `envelope`: the failure envelope of a film in the (λₚ, V₀) plane (the library's
-//! [`deasim::envelope::envelope`], checked and written by
+//! [`deasim::physics::envelope::envelope`], checked and written by
 //! [`deasim_study::envelope_files::EnvelopeSpec`], as `deasim envelope`): for each
 //! pre-stretch, the voltage at which static pull-in, breakdown (E_B = E_B0·λ^(−k) on
 //! the true field V₀/(H₀λ)) and rupture are first reached on a slow ramp, and dynamic
 //! pull-in, breakdown, rupture and loss of tension for a step; and
 //! `critical_amplitude`, the smallest drive amplitude V₀ whose run pulls in
-//! ([`deasim::critical::critical_amplitude`], as `deasim simulate
+//! ([`deasim::analysis::critical::critical_amplitude`], as `deasim simulate
 //! --critical-amplitude`).
 
 use crate::convert::{self, to_python};
 use crate::errors;
 use crate::simulation::number;
-use deasim::units::Dimension;
+use deasim::base::units::Dimension;
 use deasim_study::envelope_files::{EnvelopeJson, EnvelopeRecord, EnvelopeSpec, LimitOverrides};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -142,7 +142,7 @@ pub fn critical_amplitude<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let case = crate::simulation::build(settings, config.as_deref())?;
     let found = crate::interrupt::long(py, || {
-        deasim::critical::critical_amplitude(
+        deasim::analysis::critical::critical_amplitude(
             &case,
             case.drive.amplitude().abs(),
             scan_points,

@@ -1,13 +1,15 @@
 //! `fit`: a hyperelastic law fitted to measured stress–stretch curves (the library's
-//! [`deasim::fitting`]: nominal stresses P₁ = ∂W̃/∂λ₁ of the dynamics' own W in
+//! [`deasim::analysis::fitting`]: nominal stresses P₁ = ∂W̃/∂λ₁ of the dynamics' own W in
 //! uniaxial, equibiaxial and pure-shear tension, Levenberg–Marquardt from
 //! deterministic starts), with the record `deasim fit --json` prints and the material
 //! as a dict `simulate(material=...)` accepts.
 
 use crate::convert::to_python;
 use crate::errors;
-use deasim::fitting::{fit as fit_law, Curve, ErrorMeasure, FitSettings, Mode, ModelSpec};
-use deasim::material::{Material, VACUUM_PERMITTIVITY};
+use deasim::analysis::fitting::{
+    fit as fit_law, Curve, ErrorMeasure, FitSettings, Mode, ModelSpec,
+};
+use deasim::physics::material::{Material, VACUUM_PERMITTIVITY};
 use deasim_study::fit_files::FitJson;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -53,7 +55,8 @@ pub fn fit<'py>(
         .iter()
         .map(|(m, w)| Ok((mode(m)?, *w)))
         .collect::<PyResult<Vec<_>>>()?;
-    let weights = deasim::fitting::mode_weights(&pairs, &curves).map_err(errors::input)?;
+    let weights =
+        deasim::analysis::fitting::mode_weights(&pairs, &curves).map_err(errors::input)?;
     let electrical = match (density, relative_permittivity) {
         (Some(d), Some(e)) => Some((d, e)),
         (None, None) => None,

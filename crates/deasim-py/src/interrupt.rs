@@ -6,7 +6,7 @@
 //! the work's stop flag: the work ends early its own way (a study journals the cases
 //! that finish and stops) and the exception is returned beside its result. A
 //! `KeyboardInterrupt` also stops the integrations running
-//! ([`deasim::interrupt::request`]), within a step: a single long run ends at once.
+//! ([`deasim::base::interrupt::request`]), within a step: a single long run ends at once.
 
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -25,7 +25,7 @@ pub fn run<T: Send>(
     mut poll: impl FnMut(Python<'_>) -> PyResult<()> + Send,
 ) -> (T, Option<PyErr>) {
     // A request left from an earlier call must not stop this one.
-    deasim::interrupt::reset();
+    deasim::base::interrupt::reset();
     py.detach(|| {
         std::thread::scope(|scope| {
             let handle = scope.spawn(work);
@@ -37,7 +37,7 @@ pub fn run<T: Send>(
                 let r = Python::attach(|py| {
                     if signals {
                         py.check_signals()
-                            .inspect_err(|_| deasim::interrupt::request())?;
+                            .inspect_err(|_| deasim::base::interrupt::request())?;
                     }
                     poll(py)
                 });
@@ -56,7 +56,7 @@ pub fn run<T: Send>(
                 Err(panic) => std::panic::resume_unwind(panic),
             };
             // Nor must it outlive this call (planning a study checks it too).
-            deasim::interrupt::reset();
+            deasim::base::interrupt::reset();
             (out, pending)
         })
     })

@@ -42,7 +42,10 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("DeasimError", py.get_type::<errors::DeasimError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("DEFAULT_MAX_CASES", deasim::study::DEFAULT_MAX_CASES)?;
+    m.add(
+        "DEFAULT_MAX_CASES",
+        deasim::design::study::DEFAULT_MAX_CASES,
+    )?;
     m.add_class::<simulation::Simulation>()?;
     m.add_class::<study::PlannedStudy>()?;
     m.add_class::<study::StudyFolder>()?;

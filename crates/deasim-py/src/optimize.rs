@@ -1,5 +1,5 @@
 //! `optimize`: the Pareto design of a problem by NSGA-II (the library's
-//! [`deasim::optimize`], run by [`deasim_study::optimize_files::run_optimize`], as
+//! [`deasim::design::optimize`], run by [`deasim_study::optimize_files::run_optimize`], as
 //! `deasim optimize`): every design a case of the problem's `[baseline]` with its
 //! factors set, scored by the objectives (e.g. `max steady_amplitude`) under the
 //! constraints, into a folder of `optimize.json`, `evaluations.csv`, `pareto.csv`
@@ -8,7 +8,7 @@
 use crate::convert;
 use crate::errors::{self, invalid};
 use crate::study::{report, setting_text};
-use deasim::optimize::Problem;
+use deasim::design::optimize::Problem;
 use deasim_study::folder::{IfExists, ResultDir};
 use deasim_study::optimize_files::{apply_case_settings, run_optimize, OptimizeSettings};
 use deasim_study::run::{Progress, Start};
@@ -45,7 +45,7 @@ fn problem(source: &Bound<'_, PyAny>) -> PyResult<Problem> {
 /// called as evaluations finish. Returns the paths of the files written; Ctrl-C
 /// stops it with the journal kept (`resume=True` continues).
 #[pyfunction]
-#[pyo3(signature = (source, settings, out, threads = 0, resume = false, force = false, max_cases = deasim::study::DEFAULT_MAX_CASES, progress = None))]
+#[pyo3(signature = (source, settings, out, threads = 0, resume = false, force = false, max_cases = deasim::design::study::DEFAULT_MAX_CASES, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn optimize(
     py: Python<'_>,
@@ -69,7 +69,7 @@ pub fn optimize(
     let mut problem = problem(source)?;
     let mut pairs = Vec::new();
     for (k, v) in settings.iter() {
-        let key = deasim::case::canonical_key(&k.extract::<String>()?);
+        let key = deasim::run::case::canonical_key(&k.extract::<String>()?);
         let value = setting_text(&key, &v)?;
         pairs.push((key, value));
     }

@@ -1,13 +1,13 @@
 //! `bifurcation` and `regime_map`: the regime of a case over one varied key, with
 //! the stroboscopic samples λ(jT) of every point, or over a grid of two (the
-//! library's [`deasim::bifurcation`]: each point's largest Lyapunov exponent and
+//! library's [`deasim::analysis::bifurcation`]: each point's largest Lyapunov exponent and
 //! cycle test), with the files of `deasim bifurcation` and `deasim regime-map`
 //! ([`deasim_study::regime_files`]).
 
 use crate::convert::to_python;
 use crate::errors::{self, invalid};
 use crate::study::setting_text;
-use deasim::bifurcation::{self as sweep, Axis, Spacing};
+use deasim::analysis::bifurcation::{self as sweep, Axis, Spacing};
 use deasim_study::regime_files;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
@@ -24,9 +24,9 @@ fn axis(
     scale: &str,
 ) -> PyResult<Axis> {
     let def = sweep::sweep_key(what, key).map_err(errors::input)?;
-    use deasim::case::keys::quantity;
+    use deasim::run::case::keys::quantity;
     for (k, v) in settings.iter() {
-        let given = deasim::case::canonical_key(&k.extract::<String>()?);
+        let given = deasim::run::case::canonical_key(&k.extract::<String>()?);
         // One quantity, however spelt: `film_voltage` sets what `voltage` sweeps.
         if quantity(&given) == quantity(def.name) {
             return Err(invalid(
@@ -54,8 +54,8 @@ fn axis(
 /// The regimes of `cases`, Ctrl-C live.
 fn analyse(
     py: Python<'_>,
-    cases: &[deasim::case::Case],
-) -> PyResult<Vec<deasim::Result<deasim::regime::RegimeAnalysis>>> {
+    cases: &[deasim::run::case::Case],
+) -> PyResult<Vec<deasim::Result<deasim::run::regime::RegimeAnalysis>>> {
     crate::interrupt::long(py, || sweep::analyse_cases(cases, &|| {}))
 }
 

@@ -1,5 +1,5 @@
 //! `frequency_response`: the drive frequency swept up and down (the library's
-//! [`deasim::response`]): at each drive frequency f the film runs a number of drive
+//! [`deasim::analysis::response`]): at each drive frequency f the film runs a number of drive
 //! periods from where the previous frequency left it, and the steady amplitude As of
 //! the last period is measured; the Maxwell stress goes as V², so the film responds at
 //! 2f and the linearised peak is expected at f = fₙ/2.
@@ -28,7 +28,7 @@ pub fn frequency_response<'py>(
     force: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let builder = convert::case_builder(settings, None)?;
-    for key in deasim::response::SWEEP_OWNED_KEYS {
+    for key in deasim::analysis::response::SWEEP_OWNED_KEYS {
         if builder.is_set(key) {
             let why = match key {
                 "frequency" => "frequency_response sweeps the drive frequency (give start, stop and points)",
@@ -39,14 +39,16 @@ pub fn frequency_response<'py>(
         }
     }
     let case = builder.build().map_err(errors::input)?;
-    let dim = deasim::units::Dimension::Frequency;
+    let dim = deasim::base::units::Dimension::Frequency;
     let from = crate::simulation::number("start", start, dim)?;
     let to = crate::simulation::number("stop", stop, dim)?;
-    let freqs = deasim::response::linear_frequencies(from, to, points).map_err(errors::input)?;
+    let freqs =
+        deasim::analysis::response::linear_frequencies(from, to, points).map_err(errors::input)?;
     let output_step = builder.is_set("output_step").then_some(case.output_step);
-    deasim::response::check_sweep(&case, &freqs, periods, output_step).map_err(errors::input)?;
+    deasim::analysis::response::check_sweep(&case, &freqs, periods, output_step)
+        .map_err(errors::input)?;
     let r = crate::interrupt::long(py, || {
-        deasim::response::frequency_response_sampled(&case, &freqs, periods, output_step)
+        deasim::analysis::response::frequency_response_sampled(&case, &freqs, periods, output_step)
     })?;
     let record = match &out {
         Some(dir) => py
@@ -82,8 +84,8 @@ pub fn frequency_response<'py>(
     if out.is_none() {
         d.del_item("file")?;
     }
-    let col = |v: &[deasim::response::ResponsePoint],
-               f: fn(&deasim::response::ResponsePoint) -> f64|
+    let col = |v: &[deasim::analysis::response::ResponsePoint],
+               f: fn(&deasim::analysis::response::ResponsePoint) -> f64|
      -> Vec<f64> { v.iter().map(f).collect() };
     d.set_item("drive_frequency_hz", freqs.clone().into_pyarray(py))?;
     d.set_item("up_amplitude", col(&r.up, |p| p.amplitude).into_pyarray(py))?;
@@ -93,12 +95,12 @@ pub fn frequency_response<'py>(
     )?;
     d.set_item("up_center", col(&r.up, |p| p.center).into_pyarray(py))?;
     d.set_item("down_center", col(&r.down, |p| p.center).into_pyarray(py))?;
-    let status = |v: &[deasim::response::ResponsePoint]| -> Vec<&'static str> {
+    let status = |v: &[deasim::analysis::response::ResponsePoint]| -> Vec<&'static str> {
         v.iter().map(|p| p.status).collect()
     };
     d.set_item("up_status", status(&r.up))?;
     d.set_item("down_status", status(&r.down))?;
-    let restarted = |v: &[deasim::response::ResponsePoint]| -> Vec<bool> {
+    let restarted = |v: &[deasim::analysis::response::ResponsePoint]| -> Vec<bool> {
         v.iter().map(|p| p.restarted).collect()
     };
     d.set_item("up_restarted", restarted(&r.up).into_pyarray(py))?;

@@ -1,7 +1,7 @@
 //! One run and many: `simulate`, `simulate_many`, and the static quantities
 //! (`statics`, `prestress`, `prestretch_for_stress`, `materials`, `case_keys`).
 //!
-//! A run is the library's [`deasim::simulate::simulate`] of the case built from the
+//! A run is the library's [`deasim::run::simulate::simulate`] of the case built from the
 //! settings (the paper's baseline where a key is not set), the model
 //! M(λ)λ̈ + ½M′(λ)λ̇² + ∂U/∂λ − ε(V₀w(t)/H₀)²… of Eq. 19 integrated by the case's
 //! solver; its outputs are those of `deasim simulate`: the trajectory (t, λ, dλ/dt,
@@ -10,7 +10,7 @@
 
 use crate::convert::{self, to_python};
 use crate::errors;
-use deasim::case::Case;
+use deasim::run::case::Case;
 use deasim_study::records::{material_json, IndicatorsJson, StaticsJson};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -23,11 +23,11 @@ use std::sync::atomic::AtomicBool;
 #[pyclass(frozen, module = "deasim._core")]
 pub struct Simulation {
     case: Case,
-    sim: std::sync::Mutex<deasim::simulate::Simulation>,
+    sim: std::sync::Mutex<deasim::run::simulate::Simulation>,
 }
 
 impl Simulation {
-    fn new(case: Case, sim: deasim::simulate::Simulation) -> Self {
+    fn new(case: Case, sim: deasim::run::simulate::Simulation) -> Self {
         Simulation {
             case,
             sim: std::sync::Mutex::new(sim),
@@ -35,7 +35,7 @@ impl Simulation {
     }
 
     /// The run (its trajectory as handed over, or empty).
-    fn run(&self) -> std::sync::MutexGuard<'_, deasim::simulate::Simulation> {
+    fn run(&self) -> std::sync::MutexGuard<'_, deasim::run::simulate::Simulation> {
         self.sim.lock().unwrap_or_else(|e| e.into_inner())
     }
 }
@@ -121,7 +121,7 @@ impl Simulation {
     /// The plausibility warnings of the case (a value far outside the paper's
     /// ranges), as `deasim simulate` prints them.
     fn case_warnings(&self) -> Vec<String> {
-        deasim::case::plausibility(&self.case)
+        deasim::run::case::plausibility(&self.case)
             .iter()
             .map(ToString::to_string)
             .collect()
@@ -181,7 +181,7 @@ impl Simulation {
 /// The trajectory that [`Simulation::arrays`] handed over, given back by Python as
 /// a dict (`t`, `lam`, `dlam_dt`, `voltage` and, where the run has them, `lam1`,
 /// `lam2`, `electrode_voltage`, `current`).
-fn trajectory_from(d: &Bound<'_, PyDict>) -> PyResult<deasim::simulate::Trajectory> {
+fn trajectory_from(d: &Bound<'_, PyDict>) -> PyResult<deasim::run::simulate::Trajectory> {
     let need = |key: &str| -> PyResult<Vec<f64>> {
         column(d, key)?.ok_or_else(|| {
             errors::invalid(
@@ -197,7 +197,7 @@ fn trajectory_from(d: &Bound<'_, PyDict>) -> PyResult<deasim::simulate::Trajecto
             _ => None,
         })
     };
-    Ok(deasim::simulate::Trajectory {
+    Ok(deasim::run::simulate::Trajectory {
         time: need("t")?,
         lambda: need("lam")?,
         dlambda_dt: need("dlam_dt")?,
@@ -217,7 +217,7 @@ pub fn simulate(
     config: Option<std::path::PathBuf>,
 ) -> PyResult<Simulation> {
     let case = build(settings, config.as_deref())?;
-    let sim = crate::interrupt::long(py, || deasim::simulate::simulate(&case))?;
+    let sim = crate::interrupt::long(py, || deasim::run::simulate::simulate(&case))?;
     Ok(Simulation::new(case, sim))
 }
 
@@ -233,8 +233,8 @@ pub fn work_note(
 ) -> PyResult<Option<String>> {
     let case = build(settings, config.as_deref())?;
     let w = crate::interrupt::long(py, || {
-        deasim::simulate::check_work(&case)?;
-        deasim::simulate::estimate_work(&case)
+        deasim::run::simulate::check_work(&case)?;
+        deasim::run::simulate::estimate_work(&case)
     })?;
     Ok(w.worth_announcing()
         .then(|| format!("this run needs {}; Ctrl-C stops it", w.describe())))
@@ -245,9 +245,10 @@ pub fn work_note(
 fn strobe_arrays(
     py: Python<'_>,
     d: &Bound<'_, PyDict>,
-    r: &deasim::regime::RegimeAnalysis,
+    r: &deasim::run::regime::RegimeAnalysis,
 ) -> PyResult<()> {
-    let col = |f: fn(&deasim::regime::Strobe) -> f64| r.strobes.iter().map(f).collect::<Vec<f64>>();
+    let col =
+        |f: fn(&deasim::run::regime::Strobe) -> f64| r.strobes.iter().map(f).collect::<Vec<f64>>();
     d.set_item("strobe_t", col(|s| s.time).into_pyarray(py))?;
     d.set_item("strobe_lam", col(|s| s.lambda).into_pyarray(py))?;
     d.set_item("strobe_dlam_dt", col(|s| s.rate).into_pyarray(py))?;
@@ -266,9 +267,11 @@ pub fn analyse_regime<'py>(
     config: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let case = build(settings, config.as_deref())?;
-    let r = crate::interrupt::long(py, || deasim::simulate::analyse_regime(&case))?;
-    let record =
-        deasim_study::records::RegimeRecord::new(&r, &deasim::simulate::regime_settings(&case));
+    let r = crate::interrupt::long(py, || deasim::run::simulate::analyse_regime(&case))?;
+    let record = deasim_study::records::RegimeRecord::new(
+        &r,
+        &deasim::run::simulate::regime_settings(&case),
+    );
     let d = PyDict::new(py);
     d.set_item("regime", r.regime.name())?;
     d.set_item(
@@ -327,12 +330,13 @@ pub fn simulate_many(
         || {
             // Four cases at a time in lockstep on each thread (simulate_each: the
             // same bits as one at a time, sooner), in the order given.
-            let refs: Vec<&deasim::simulate::Case> = built.iter().collect();
+            let refs: Vec<&deasim::run::case::Case> = built.iter().collect();
             let order: Vec<usize> = (0..refs.len()).collect();
-            let out: std::sync::Mutex<Vec<Option<deasim::Result<deasim::simulate::Simulation>>>> =
-                std::sync::Mutex::new((0..refs.len()).map(|_| None).collect());
+            let out: std::sync::Mutex<
+                Vec<Option<deasim::Result<deasim::run::simulate::Simulation>>>,
+            > = std::sync::Mutex::new((0..refs.len()).map(|_| None).collect());
             pool.install(|| {
-                deasim::simulate::simulate_each(&refs, &order, &stop, &|i, r| {
+                deasim::run::simulate::simulate_each(&refs, &order, &stop, &|i, r| {
                     out.lock().expect("no worker panicked")[i] = Some(r);
                 })
             })
@@ -379,7 +383,7 @@ pub fn statics<'py>(
     let json = to_python(py, &StaticsJson::new(&case, &model, &curve))?;
     let h0 = case.geometry.half_thickness();
     let d = PyDict::new(py);
-    let col = |f: &dyn Fn(&deasim::statics::CurvePoint) -> f64| -> Vec<f64> {
+    let col = |f: &dyn Fn(&deasim::physics::statics::CurvePoint) -> f64| -> Vec<f64> {
         curve.points.iter().map(f).collect()
     };
     d.set_item("lam", col(&|p| p.lambda).into_pyarray(py))?;
@@ -397,9 +401,9 @@ pub fn prestress(material: &Bound<'_, PyAny>, prestretch: &Bound<'_, PyAny>) -> 
     let lp = number(
         "prestretch",
         prestretch,
-        deasim::units::Dimension::Dimensionless,
+        deasim::base::units::Dimension::Dimensionless,
     )?;
-    deasim::prestretch::nominal_prestress(&m, lp).map_err(errors::input)
+    deasim::physics::prestretch::nominal_prestress(&m, lp).map_err(errors::input)
 }
 
 /// The pre-stretch λₚ at which `material` carries the nominal pre-stress `stress`
@@ -410,21 +414,25 @@ pub fn prestretch_for_stress(
     stress: &Bound<'_, PyAny>,
 ) -> PyResult<f64> {
     let m = convert::material(material)?;
-    let s = number("stress", stress, deasim::units::Dimension::Stress)?;
-    deasim::prestretch::prestretch_for_stress(&m, s).map_err(errors::input)
+    let s = number("stress", stress, deasim::base::units::Dimension::Stress)?;
+    deasim::physics::prestretch::prestretch_for_stress(&m, s).map_err(errors::input)
 }
 
 /// A number (SI) or a unit string of dimension `dim`, as a setting of `key`.
-pub fn number(key: &str, value: &Bound<'_, PyAny>, dim: deasim::units::Dimension) -> PyResult<f64> {
+pub fn number(
+    key: &str,
+    value: &Bound<'_, PyAny>,
+    dim: deasim::base::units::Dimension,
+) -> PyResult<f64> {
     match convert::raw_value(key, value)? {
-        deasim::case::RawValue::Number(x) if x.is_finite() => Ok(x),
-        deasim::case::RawValue::Number(x) => Err(errors::invalid(
+        deasim::run::case::RawValue::Number(x) if x.is_finite() => Ok(x),
+        deasim::run::case::RawValue::Number(x) => Err(errors::invalid(
             key,
             &x.to_string(),
             "must be a finite number",
         )),
-        deasim::case::RawValue::Text(t) => {
-            deasim::units::parse_quantity(key, &t, dim).map_err(errors::input)
+        deasim::run::case::RawValue::Text(t) => {
+            deasim::base::units::parse_quantity(key, &t, dim).map_err(errors::input)
         }
     }
 }
@@ -432,7 +440,7 @@ pub fn number(key: &str, value: &Bound<'_, PyAny>, dim: deasim::units::Dimension
 /// The built-in materials (`deasim materials --json`), as a list of dicts.
 #[pyfunction]
 pub fn materials(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
-    let list: Vec<_> = deasim::material::Material::presets()
+    let list: Vec<_> = deasim::physics::material::Material::presets()
         .iter()
         .map(material_json)
         .collect();
@@ -449,10 +457,10 @@ pub fn material<'py>(py: Python<'py>, material: &Bound<'py, PyAny>) -> PyResult<
 /// The case keys: name, unit, default and meaning of each (the README's table).
 #[pyfunction]
 pub fn case_keys(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
-    let rows: Vec<serde_json::Value> = deasim::case::KEYS
+    let rows: Vec<serde_json::Value> = deasim::run::case::KEYS
         .iter()
         .map(|k| {
-            use deasim::case::Kind;
+            use deasim::run::case::Kind;
             let kind = match k.kind {
                 Kind::Material => "material",
                 Kind::Count => "count",

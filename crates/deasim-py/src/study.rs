@@ -10,8 +10,8 @@
 
 use crate::convert::{self, to_python};
 use crate::errors::{self, invalid};
-use deasim::sensitivity::Sampling;
-use deasim::study::{self, PlannedCase, Study};
+use deasim::design::sensitivity::Sampling;
+use deasim::design::study::{self, PlannedCase, Study};
 use deasim_study::cases::{self, CaseRecord};
 use deasim_study::folder::{sha256_hex, IfExists, ResultDir};
 use deasim_study::run::{begin_run, BegunRun, Progress, RunSettings, Start};
@@ -85,8 +85,8 @@ fn plan(spec: Spec) -> PyResult<PlannedStudy> {
 /// round-tripping form: SI, as a plain number in a file).
 pub(crate) fn setting_text(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
     Ok(match convert::raw_value(key, value)? {
-        deasim::case::RawValue::Number(x) => x.to_string(),
-        deasim::case::RawValue::Text(t) => t,
+        deasim::run::case::RawValue::Number(x) => x.to_string(),
+        deasim::run::case::RawValue::Text(t) => t,
     })
 }
 
@@ -105,7 +105,7 @@ impl PlannedStudy {
         let mut pairs = Vec::new();
         for (k, v) in settings.iter() {
             let key: String = k.extract()?;
-            let key = deasim::case::canonical_key(&key);
+            let key = deasim::run::case::canonical_key(&key);
             pairs.push((key.clone(), setting_text(&key, &v)?));
         }
         let mut spec = Spec {
@@ -122,8 +122,9 @@ impl PlannedStudy {
                 spec.paper = true;
             } else {
                 let path = Path::new(s);
-                let text = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES)
-                    .map_err(errors::input)?;
+                let text =
+                    deasim::base::input::read_text(path, deasim::base::input::MAX_INPUT_BYTES)
+                        .map_err(errors::input)?;
                 spec.toml = Some(text);
                 // Absolute, so that a worker in another folder resolves the study's
                 // material paths as the client does.
@@ -663,7 +664,7 @@ impl StudyResult {
         let settings = design_settings(weights, directions)?;
         cases::check_modulator(&self.records, modulator).map_err(errors::study)?;
         let rows = cases::design_rows(&self.records, modulator);
-        let ranking = deasim::ranking::rank(&rows, &settings).map_err(errors::input)?;
+        let ranking = deasim::design::ranking::rank(&rows, &settings).map_err(errors::input)?;
         if let Some(out) = out {
             py.detach(|| {
                 let rd = ResultDir::open(
@@ -707,7 +708,7 @@ impl StudyResult {
     ) -> PyResult<Bound<'py, PyDict>> {
         use deasim_study::acceptability_files as files;
         let settings = design_settings(None, directions)?;
-        let smaa_settings = deasim::acceptability::SmaaSettings::from_options(
+        let smaa_settings = deasim::design::acceptability::SmaaSettings::from_options(
             weight_samples,
             seed,
             weight_bounds,
@@ -717,7 +718,7 @@ impl StudyResult {
         cases::check_modulator(&self.records, modulator).map_err(errors::study)?;
         let rows = cases::design_rows(&self.records, modulator);
         let smaa = crate::interrupt::long(py, || {
-            deasim::acceptability::smaa(&rows, &settings, &smaa_settings)
+            deasim::design::acceptability::smaa(&rows, &settings, &smaa_settings)
         })?;
         if let Some(out) = &out {
             py.detach(|| {
@@ -751,8 +752,8 @@ impl StudyResult {
 fn design_settings(
     weights: Option<&Bound<'_, PyDict>>,
     directions: Option<&Bound<'_, PyDict>>,
-) -> PyResult<deasim::ranking::DesignSettings> {
-    let mut settings = deasim::ranking::DesignSettings::default();
+) -> PyResult<deasim::design::ranking::DesignSettings> {
+    let mut settings = deasim::design::ranking::DesignSettings::default();
     if let Some(w) = weights.filter(|w| !w.is_empty()) {
         settings
             .set_weights(&pairs_spec(w)?)

@@ -3,7 +3,7 @@
 Written from the documentation only (docs/model.md, docs/physics-beyond-the-paper.md,
 README.md), not from the Rust sources. Numeric facts copied from the sources:
 
-* Material presets (crates/deasim/src/material/mod.rs, Table A2 of the paper):
+* Material presets (crates/deasim/src/physics/material/mod.rs, Table A2 of the paper):
     VHB4910 : rho = 960 kg/m^3,  eps_r = 4.7, eps0 = 8.85e-12 F/m,
               Ogden mu = (3.0e4, -1.5e4) Pa, alpha = (5.3, -3.8)
     PDMS-SC1: rho = 1020 kg/m^3, eps_r = 2.7, eps0 = 8.85e-12 F/m,
@@ -12,7 +12,7 @@ README.md), not from the Rust sources. Numeric facts copied from the sources:
               Ogden mu = (1.8e4, -0.45e4) Pa, alpha = (5.0, -3.5)
   (epsilon = eps0 * eps_r, each material with its own eps0.)
 
-* Waveforms w(t) (crates/deasim/src/drive.rs), phase p = f*t:
+* Waveforms w(t) (crates/deasim/src/physics/drive.rs), phase p = f*t:
     sine     : sin(2 pi p)                       smooth
     square   : +1 if frac(p) < 1/2 else -1       jumps at p = k/2 (w(0) = +1)
     triangle : (2/pi) asin(sin 2 pi p)           kinks at p = 1/4 + k/2

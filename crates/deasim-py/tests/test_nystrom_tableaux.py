@@ -4,7 +4,7 @@ the generated Rust table.
 Runs crates/deasim/tests/data/nystrom/verify.py (standard library only, exact
 fractions): DPRKN6 and DPRKN8 satisfy their order conditions exactly and DPRKN12 to
 within 1e-45, each pair fails some condition of one order higher, and the committed
-crates/deasim/src/solver/nystrom/tableaux.rs is exactly what the generator writes from
+crates/deasim/src/numerics/solver/nystrom/tableaux.rs is exactly what the generator writes from
 the verified exact numbers.
 """
 
@@ -47,6 +47,6 @@ def test_the_rust_table_is_what_the_generator_writes():
     assert V.roundtrip_ok()
     committed = V.RUST_FILE.read_text()
     assert committed == V.rust_table(), (
-        "crates/deasim/src/solver/nystrom/tableaux.rs differs from the verified exact "
+        "crates/deasim/src/numerics/solver/nystrom/tableaux.rs differs from the verified exact "
         "tableaux: run python3 crates/deasim/tests/data/nystrom/verify.py --write"
     )

@@ -1,5 +1,5 @@
 //! The files of a stochastic multicriteria acceptability analysis
-//! ([`deasim::acceptability`], `deasim rank --weight-samples N`):
+//! ([`deasim::design::acceptability`], `deasim rank --weight-samples N`):
 //!
 //! - `acceptability.csv`: one row per parameter value and scope (`parameter`: the
 //!   value among its group's values, normalised within the group; `global`: among all
@@ -19,8 +19,8 @@
 
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
-use deasim::acceptability::{ScopeAcceptability, Smaa};
-use deasim::ranking::{DesignSettings, Indicator};
+use deasim::design::acceptability::{ScopeAcceptability, Smaa};
+use deasim::design::ranking::{DesignSettings, Indicator};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -207,8 +207,8 @@ pub fn write_acceptability(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use deasim::acceptability::{smaa, SmaaSettings};
-    use deasim::ranking::Row;
+    use deasim::design::acceptability::{smaa, SmaaSettings};
+    use deasim::design::ranking::Row;
 
     fn rows() -> Vec<Row> {
         let r = |id, group: &str, v: [f64; 5]| Row {

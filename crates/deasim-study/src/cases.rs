@@ -9,8 +9,8 @@
 //! `settling_time`; an invalid case: every result column).
 
 use crate::error::{Error, Result};
-use deasim::ranking::Row;
-use deasim::study::{CaseOutcome, PlannedCase};
+use deasim::design::ranking::Row;
+use deasim::design::study::{CaseOutcome, PlannedCase};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -53,7 +53,7 @@ pub struct CaseRecord {
     /// The simulated time, s.
     pub duration_s: Option<f64>,
     /// The integrator that ran (`dprkn12`, `dop853`, `rk4`, …; `solver = auto`
-    /// resolved, [`deasim::case::Case::method`]).
+    /// resolved, [`deasim::run::case::Case::method`]).
     pub solver: String,
     /// The integrator's relative tolerance.
     pub rtol: Option<f64>,
@@ -132,7 +132,7 @@ pub struct CaseRecord {
     pub reason: String,
     /// The right-hand-side evaluations of the integrator (its cost).
     pub rhs_evaluations: Option<u64>,
-    /// The dynamic regime ([`deasim::regime::Regime::name`]: `periodic`,
+    /// The dynamic regime ([`deasim::run::regime::Regime::name`]: `periodic`,
     /// `quasi_periodic`, `chaotic`, …; empty: not analysed).
     pub regime: String,
     /// k of a periodic regime's k-cycle of drive periods.
@@ -170,7 +170,7 @@ pub struct CaseRecord {
     pub rupture_margin: Option<f64>,
     /// The smallest in-plane true stress of the run, Pa (below 0: loss of tension).
     pub min_in_plane_stress_pa: Option<f64>,
-    /// Steady peak-to-peak displacement of one edge, m (whole film; `deasim::physical`).
+    /// Steady peak-to-peak displacement of one edge, m (whole film; `deasim::run::physical`).
     #[serde(default)]
     pub stroke_m: Option<f64>,
     /// Steady amplitude of the area strain relative to the rest state, %.
@@ -265,7 +265,7 @@ pub const STATUSES: [&str; 8] = [
 /// The identity of a material's resolved parameters: the first 16 hex digits of the
 /// SHA-256 of its canonical JSON ([`crate::records::material_json`]), so that two
 /// different films of one name are told apart.
-pub fn material_fingerprint(m: &deasim::material::Material) -> String {
+pub fn material_fingerprint(m: &deasim::physics::material::Material) -> String {
     crate::folder::fingerprint(crate::records::material_json(m).to_string().as_bytes())
 }
 
@@ -459,11 +459,11 @@ pub fn text_columns() -> Vec<String> {
     }
 }
 
-/// Reads `cases.csv` (at most [`deasim::input::MAX_INPUT_BYTES`]); refuses a file that
+/// Reads `cases.csv` (at most [`deasim::base::input::MAX_INPUT_BYTES`]); refuses a file that
 /// lacks any column of the current format, naming the missing columns, and a row no
 /// run writes ([`check_record`]), naming the row.
 pub fn read_cases(path: &Path) -> Result<Vec<CaseRecord>> {
-    let text = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES)?;
+    let text = deasim::base::input::read_text(path, deasim::base::input::MAX_INPUT_BYTES)?;
     let file_err = |message: String| {
         Error::Input(deasim::Error::File {
             path: path.to_path_buf(),
@@ -566,7 +566,7 @@ pub fn regime_counts(records: &[CaseRecord]) -> String {
         .join(", ")
 }
 
-/// Design rows ([`deasim::ranking::Row`]) from `cases.csv` records: the one-at-a-time
+/// Design rows ([`deasim::design::ranking::Row`]) from `cases.csv` records: the one-at-a-time
 /// parameter rows (of the modulator repeat at `modulator`, or of the main space when
 /// `None`); all rows when the study has no such rows. A chaotic case's row is not
 /// `ok` (it scores 0 on every axis, as a failed run does): its indicators are one
@@ -608,7 +608,7 @@ pub fn design_rows(records: &[CaseRecord], modulator: Option<f64>) -> Vec<Row> {
 }
 
 /// The smallest of a case's failure margins (static and dynamic pull-in, breakdown,
-/// rupture: each 1 − load/limit, see [`deasim::envelope::LimitReport`]), and −∞ when
+/// rupture: each 1 − load/limit, see [`deasim::physics::envelope::LimitReport`]), and −∞ when
 /// its run crossed a limit (`limit` not empty: loss of tension included); `None`
 /// when it has no margin at all (no limit given, none reachable).
 pub fn least_margin(r: &CaseRecord) -> Option<f64> {

@@ -1,4 +1,4 @@
-//! The files of a failure envelope (`deasim envelope`, [`deasim::envelope::envelope`]):
+//! The files of a failure envelope (`deasim envelope`, [`deasim::physics::envelope::envelope`]):
 //!
 //! - `envelope.csv`: one row per pre-stretch λₚ with the voltage V₀ (one-eighth
 //!   model, V; 2V₀ across the film) at which each limit is first reached, for a slow
@@ -11,8 +11,8 @@
 use crate::error::{Error, Result};
 use crate::folder::write_atomic;
 use crate::records::{material_json, MaterialRecord};
-use deasim::envelope::EnvelopeRow;
-use deasim::material::Material;
+use deasim::physics::envelope::EnvelopeRow;
+use deasim::physics::material::Material;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -93,7 +93,7 @@ pub struct EnvelopeSpec {
     /// H₀, m.
     pub half_thickness: f64,
     /// `dead-load` or `released`.
-    pub preload: deasim::model::Preload,
+    pub preload: deasim::physics::model::Preload,
     /// The pre-stretches, in order.
     pub prestretches: Vec<f64>,
     /// The voltage range [FROM, TO], V (one-eighth model).
@@ -117,7 +117,7 @@ impl EnvelopeSpec {
     /// voltages `voltages` (V₀, one-eighth model), with `limits` laid on the
     /// material's. Bad input is a typed error naming the parameter.
     pub fn new(
-        case: &deasim::case::Case,
+        case: &deasim::run::case::Case,
         prestretch: (f64, f64),
         points: usize,
         voltages: (f64, f64),
@@ -125,8 +125,8 @@ impl EnvelopeSpec {
     ) -> Result<Self> {
         let bad = |e: deasim::Error| Error::Input(e);
         let text = |a: f64, b: f64| format!("{a}..{b}");
-        deasim::prestretch::validate_prestretch(prestretch.0).map_err(bad)?;
-        deasim::prestretch::validate_prestretch(prestretch.1).map_err(bad)?;
+        deasim::physics::prestretch::validate_prestretch(prestretch.0).map_err(bad)?;
+        deasim::physics::prestretch::validate_prestretch(prestretch.1).map_err(bad)?;
         if prestretch.1 <= prestretch.0 {
             return Err(bad(deasim::Error::invalid(
                 "prestretch-range",
@@ -156,7 +156,7 @@ impl EnvelopeSpec {
             )));
         }
         let given = case.material.limits();
-        let limits = deasim::material::FailureLimits::new(
+        let limits = deasim::physics::material::FailureLimits::new(
             limits.breakdown_field.or(given.breakdown_field()),
             limits
                 .breakdown_field_exponent
@@ -176,12 +176,12 @@ impl EnvelopeSpec {
         })
     }
 
-    /// The envelope's rows ([`deasim::envelope::envelope`]).
+    /// The envelope's rows ([`deasim::physics::envelope::envelope`]).
     pub fn compute(&self) -> deasim::Result<Vec<EnvelopeRow>> {
-        deasim::envelope::envelope(
+        deasim::physics::envelope::envelope(
             &self.material,
             self.half_thickness,
-            self.preload == deasim::model::Preload::Released,
+            self.preload == deasim::physics::model::Preload::Released,
             &self.prestretches,
             self.voltage_range[1],
         )
@@ -270,7 +270,7 @@ pub fn write_envelope(
 /// Reads `envelope.csv` and `envelope.json` of `dir` back (for the figure).
 pub fn read_envelope(dir: &Path) -> Result<(Vec<EnvelopeRecord>, EnvelopeJson)> {
     let csv_path = dir.join("envelope.csv");
-    let text = deasim::input::read_text(&csv_path, deasim::input::MAX_INPUT_BYTES)?;
+    let text = deasim::base::input::read_text(&csv_path, deasim::base::input::MAX_INPUT_BYTES)?;
     let mut rows = Vec::new();
     for (i, r) in csv::Reader::from_reader(text.as_bytes())
         .deserialize()
@@ -284,7 +284,7 @@ pub fn read_envelope(dir: &Path) -> Result<(Vec<EnvelopeRecord>, EnvelopeJson)> 
         })?);
     }
     let json_path = dir.join("envelope.json");
-    let text = deasim::input::read_text(&json_path, deasim::input::MAX_INPUT_BYTES)?;
+    let text = deasim::base::input::read_text(&json_path, deasim::base::input::MAX_INPUT_BYTES)?;
     let info = serde_json::from_str(&text).map_err(|e| {
         Error::Input(deasim::Error::File {
             path: json_path.clone(),
@@ -295,7 +295,7 @@ pub fn read_envelope(dir: &Path) -> Result<(Vec<EnvelopeRecord>, EnvelopeJson)> 
 }
 
 /// `critical_amplitude.json`: the critical amplitude of a case's drive
-/// ([`deasim::critical::critical_amplitude`]) with its bracket, scan and the case.
+/// ([`deasim::analysis::critical::critical_amplitude`]) with its bracket, scan and the case.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CriticalAmplitudeJson {
     /// The critical amplitude V₀ (one-eighth model), V; `None`: none up to the bound.
@@ -326,8 +326,8 @@ pub struct CriticalAmplitudeJson {
 
 /// `critical_amplitude.json`'s record of `found` for `case`.
 pub fn critical_amplitude_record(
-    case: &deasim::case::Case,
-    found: &deasim::critical::CriticalAmplitude,
+    case: &deasim::run::case::Case,
+    found: &deasim::analysis::critical::CriticalAmplitude,
 ) -> CriticalAmplitudeJson {
     let model = case.model().ok();
     CriticalAmplitudeJson {
@@ -349,8 +349,8 @@ pub fn critical_amplitude_record(
 /// Writes `critical_amplitude.json` into `dir`; returns its path.
 pub fn write_critical_amplitude(
     dir: &Path,
-    case: &deasim::case::Case,
-    found: &deasim::critical::CriticalAmplitude,
+    case: &deasim::run::case::Case,
+    found: &deasim::analysis::critical::CriticalAmplitude,
 ) -> Result<PathBuf> {
     let record = critical_amplitude_record(case, found);
     let path = dir.join("critical_amplitude.json");

@@ -11,8 +11,8 @@ use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
 use crate::ranking_files::write_ranking;
 use crate::records::case_json;
-use deasim::ranking::DesignSettings;
-use deasim::study::{CaseOutcome, PlannedCase, Study};
+use deasim::design::ranking::DesignSettings;
+use deasim::design::study::{CaseOutcome, PlannedCase, Study};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::path::Path;
@@ -67,7 +67,7 @@ pub fn case_facts(case: &Value) -> Vec<(&'static str, String)> {
             .unwrap_or("")
             .to_string()
     };
-    let si = deasim::units::format_si;
+    let si = deasim::base::units::format_si;
     let mut v = vec![(
         "material",
         case.pointer("/material/name")
@@ -79,13 +79,13 @@ pub fn case_facts(case: &Value) -> Vec<(&'static str, String)> {
         v.push(("prestretch", format!("λp = {x}")));
     }
     if let Some(x) = num("length_m") {
-        v.push(("length", deasim::units::both_views("length", x)));
+        v.push(("length", deasim::base::units::both_views("length", x)));
     }
     if let Some(x) = num("thickness_m") {
-        v.push(("thickness", deasim::units::both_views("thickness", x)));
+        v.push(("thickness", deasim::base::units::both_views("thickness", x)));
     }
     if let Some(x) = num("voltage_v") {
-        v.push(("voltage", deasim::units::both_views("voltage", x)));
+        v.push(("voltage", deasim::base::units::both_views("voltage", x)));
     }
     if let Some(x) = num("frequency_hz") {
         v.push(("frequency", format!("f = {}", si(x, "Hz"))));
@@ -266,7 +266,7 @@ pub fn write_group_data(
 ) -> Result<GroupEntry> {
     std::fs::create_dir_all(dir).map_err(io("cannot create", dir))?;
     let label = |o: &CaseOutcome| o.planned.label.clone();
-    let sims: Vec<(&CaseOutcome, &deasim::simulate::Simulation)> = cases
+    let sims: Vec<(&CaseOutcome, &deasim::run::simulate::Simulation)> = cases
         .iter()
         .filter_map(|o| o.simulation.as_ref().map(|s| (*o, s)))
         .collect();
@@ -458,12 +458,13 @@ pub fn plain_file_name(what: &str, value: &str) -> Result<()> {
 /// Reads `figures/index.json`, refusing group prefixes that are not plain file names.
 pub fn read_index(fig: &Path) -> Result<FigureIndex> {
     let p = fig.join("index.json");
-    let t = deasim::input::read_text(&p, deasim::input::MAX_INPUT_BYTES).map_err(|e| {
-        Error::from(e).context(format!(
-            "cannot read {} (was the study run with --plot?)",
-            p.display()
-        ))
-    })?;
+    let t =
+        deasim::base::input::read_text(&p, deasim::base::input::MAX_INPUT_BYTES).map_err(|e| {
+            Error::from(e).context(format!(
+                "cannot read {} (was the study run with --plot?)",
+                p.display()
+            ))
+        })?;
     let index: FigureIndex =
         serde_json::from_str(&t).map_err(|e| Error::malformed(&p, "not a figure index", e))?;
     for g in &index.groups {
@@ -508,7 +509,7 @@ pub fn write_study_figure_data(
     settings: &DesignSettings,
     steady_window: f64,
 ) -> Result<FigureIndex> {
-    let ranking = deasim::ranking::rank(&design_rows(records, None), settings)?;
+    let ranking = deasim::design::ranking::rank(&design_rows(records, None), settings)?;
     write_ranking(dir, &ranking)?;
     let fig = dir.join("figures");
     let mut index = FigureIndex {
@@ -524,7 +525,7 @@ pub fn write_study_figure_data(
         }
     }
     for g in groups {
-        let cases: Vec<&deasim::study::CaseOutcome> =
+        let cases: Vec<&deasim::design::study::CaseOutcome> =
             outcomes.iter().filter(|o| o.planned.group == g).collect();
         // The group's size in the study, not in this run (a resumed run holds fewer).
         if records.iter().filter(|r| r.group == g).count() > MAX_OVERLAY {

@@ -1,4 +1,4 @@
-//! The files of `deasim fit` (the library's [`deasim::fitting`]), next to the material
+//! The files of `deasim fit` (the library's [`deasim::analysis::fitting`]), next to the material
 //! file `NAME.toml` it writes:
 //!
 //! - `NAME.fit.json` ([`FitJson`]): the law, its parameters with standard errors and
@@ -15,8 +15,8 @@
 use crate::cells::display;
 use crate::error::{Error, Result};
 use crate::records::MaterialRecord;
-use deasim::fitting::{Curve, Fit, Mode};
-use deasim::material::Material;
+use deasim::analysis::fitting::{Curve, Fit, Mode};
+use deasim::physics::material::Material;
 use serde::{Deserialize, Serialize};
 
 /// One fitted parameter in `NAME.fit.json`.
@@ -105,8 +105,8 @@ impl FitJson {
         FitJson {
             model: fit.model.to_string(),
             error_measure: match fit.error {
-                deasim::fitting::ErrorMeasure::Relative => "relative".into(),
-                deasim::fitting::ErrorMeasure::Absolute => "absolute".into(),
+                deasim::analysis::fitting::ErrorMeasure::Relative => "relative".into(),
+                deasim::analysis::fitting::ErrorMeasure::Absolute => "absolute".into(),
             },
             mode_weights: weights,
             parameters: fit

@@ -632,14 +632,15 @@ fn missing_ancestors(dir: &Path) -> Vec<PathBuf> {
 /// The command a folder's manifest records as its writer, if it has one.
 fn manifest_writer(dir: &Path) -> Option<String> {
     let text =
-        deasim::input::read_text(&dir.join(MANIFEST), deasim::input::MAX_INPUT_BYTES).ok()?;
+        deasim::base::input::read_text(&dir.join(MANIFEST), deasim::base::input::MAX_INPUT_BYTES)
+            .ok()?;
     let m: Manifest = serde_json::from_str(&text).ok()?;
     m.written_by
 }
 
 fn manifest_entries(dir: &Path) -> Result<Vec<(String, u64, String)>> {
     let path = dir.join(MANIFEST);
-    let text = deasim::input::read_text(&path, deasim::input::MAX_INPUT_BYTES)?;
+    let text = deasim::base::input::read_text(&path, deasim::base::input::MAX_INPUT_BYTES)?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| deasim::Error::File {
         path: path.clone(),
         message: e.to_string(),

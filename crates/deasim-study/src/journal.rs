@@ -11,7 +11,7 @@
 use crate::cases::{planned_record, CaseRecord, RESULT_COLUMNS};
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
-use deasim::study::PlannedCase;
+use deasim::design::study::PlannedCase;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -26,7 +26,7 @@ pub const JOURNAL: &str = "journal.jsonl";
 /// ```
 /// use deasim_study::cases::CaseRecord;
 /// use deasim_study::journal::Journal;
-/// use deasim::study::PlannedCase;
+/// use deasim::design::study::PlannedCase;
 ///
 /// /// A journal in memory (a test double, or a front end that keeps nothing).
 /// struct InMemory(Vec<CaseRecord>);

@@ -36,7 +36,7 @@
 //!
 //! ## Example: a study into a result folder, as the CLI runs it
 //! ```
-//! use deasim::study::Study;
+//! use deasim::design::study::Study;
 //! use deasim_study::folder::{IfExists, ResultDir, Writer};
 //! use deasim_study::run::{run_study, RunSettings, Start};
 //! use std::sync::atomic::AtomicBool;

@@ -89,7 +89,7 @@ fn read_shard(dir: &Path) -> Result<ShardFile> {
         ))
     })?;
     let path = dir.join(SHARD_FILE);
-    let text = deasim::input::read_text(&path, deasim::input::MAX_INPUT_BYTES)?;
+    let text = deasim::base::input::read_text(&path, deasim::base::input::MAX_INPUT_BYTES)?;
     serde_json::from_str(&text).map_err(|e| {
         Error::Input(deasim::Error::File {
             path: path.clone(),

@@ -1,5 +1,5 @@
-//! `deasim optimize`: a design problem ([`deasim::optimize::Problem`]) solved by
-//! NSGA-II ([`deasim::pareto::Nsga2`]) generation by generation, each generation's
+//! `deasim optimize`: a design problem ([`deasim::design::optimize::Problem`]) solved by
+//! NSGA-II ([`deasim::design::pareto::Nsga2`]) generation by generation, each generation's
 //! designs run as the planned cases of a study, journaled, into a result folder.
 //!
 //! The folder after a complete run:
@@ -9,8 +9,8 @@
 //! | `optimize.json` | the resolved problem (objectives, constraints, factors, the baseline and its resolved case, the optimiser's settings and seed): written first; a `--resume` must find it byte for byte |
 //! | `journal.jsonl` | one `cases.csv` record per evaluated case (id = generation · N + design), appended as each case completes, rewritten by id at the end |
 //! | `cases.csv` | every evaluated case, by id (the columns of a study's `cases.csv`) |
-//! | `evaluations.csv` | one row per evaluation: `generation`, `design`, `case_id`, each factor (SI, or a list's value as written), each objective in its natural sign, each constraint's gᵢ (≤ 0: satisfied; normalised, see [`deasim::optimize`]), `violation` CV = Σ max(0, gᵢ) (`inf`: failed), `feasible`, `status`, `regime` |
-//! | `pareto.csv` | the feasible non-dominated designs of the whole run ([`deasim::pareto::Nsga2::front`]), by the first objective, best first: `generation`, `case_id`, the factors, the objectives (natural sign), the gᵢ |
+//! | `evaluations.csv` | one row per evaluation: `generation`, `design`, `case_id`, each factor (SI, or a list's value as written), each objective in its natural sign, each constraint's gᵢ (≤ 0: satisfied; normalised, see [`deasim::design::optimize`]), `violation` CV = Σ max(0, gᵢ) (`inf`: failed), `feasible`, `status`, `regime` |
+//! | `pareto.csv` | the feasible non-dominated designs of the whole run ([`deasim::design::pareto::Nsga2::front`]), by the first objective, best first: `generation`, `case_id`, the factors, the objectives (natural sign), the gᵢ |
 //!
 //! **Exact replay.** Generation g's designs depend only on the seed and on the
 //! evaluations of generations 0 … g − 1, and each evaluation only on its case's
@@ -25,11 +25,11 @@ use crate::error::{Error, Result};
 use crate::folder::write_atomic;
 use crate::journal::{check_against_plan, read_records, Journal, JsonlJournal};
 use crate::run::{run_with_journal, Progress, RunSettings, Start};
-use deasim::case::RawValue;
-use deasim::optimize::{Problem, Scored};
-use deasim::pareto::Nsga2;
-use deasim::sensitivity::Factor;
-use deasim::study::PlannedCase;
+use deasim::design::optimize::{Problem, Scored};
+use deasim::design::pareto::Nsga2;
+use deasim::design::sensitivity::Factor;
+use deasim::design::study::PlannedCase;
+use deasim::run::case::RawValue;
 use serde_json::{json, Value};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -87,7 +87,7 @@ pub struct OptimizeSettings<'a> {
     pub progress: &'a (dyn Fn(Progress) + Sync),
     /// The most evaluations (population × generations) to run: a larger problem is
     /// refused before anything is allocated or written
-    /// ([`deasim::study::DEFAULT_MAX_CASES`] unless raised).
+    /// ([`deasim::design::study::DEFAULT_MAX_CASES`] unless raised).
     pub max_cases: usize,
 }
 
@@ -116,7 +116,7 @@ fn cell(x: f64) -> String {
 
 /// The column of a factor: the key's `cases.csv` column (`length_m`).
 pub fn factor_column(key: &str) -> String {
-    deasim::case::keys::find(key).map_or_else(|| key.to_string(), |k| k.csv_column.to_string())
+    deasim::run::case::keys::find(key).map_or_else(|| key.to_string(), |k| k.csv_column.to_string())
 }
 
 /// `optimize.json` of `problem`.
@@ -189,7 +189,7 @@ fn refuse(dir: &Path, message: String) -> Error {
 /// problem's `[baseline]` for every design, as they override a study's; a key the
 /// problem varies is refused (the file is where it changes).
 pub fn apply_case_settings(problem: &mut Problem, pairs: &[(&str, &str)]) -> Result<()> {
-    use deasim::case::keys::quantity;
+    use deasim::run::case::keys::quantity;
     for (key, value) in pairs {
         // One quantity, however spelt: `film_voltage` sets what `voltage` varies.
         if let Some(f) = problem
@@ -468,14 +468,14 @@ mod tests {
     #[test]
     fn indicators_are_numeric_record_columns() {
         let columns = crate::cases::case_columns();
-        for (name, _, _) in deasim::optimize::INDICATORS {
+        for (name, _, _) in deasim::design::optimize::INDICATORS {
             assert!(columns.iter().any(|c| c == name), "{name}");
             assert!(crate::cases::RESULT_COLUMNS.contains(&name), "{name}");
         }
         for name in crate::cases::RESULT_COLUMNS {
             assert!(
-                deasim::optimize::indicator(name).is_some()
-                    || deasim::optimize::TEXT_COLUMNS.contains(&name),
+                deasim::design::optimize::indicator(name).is_some()
+                    || deasim::design::optimize::TEXT_COLUMNS.contains(&name),
                 "{name} is neither an indicator nor a text column"
             );
         }
@@ -487,7 +487,7 @@ mod tests {
         let problem = Problem::from_toml_str(text, Path::new("t.toml")).unwrap();
         let stop = AtomicBool::new(false);
         let settings = OptimizeSettings {
-            max_cases: deasim::study::DEFAULT_MAX_CASES,
+            max_cases: deasim::design::study::DEFAULT_MAX_CASES,
             threads: 1,
             stop: &stop,
             progress: &|_| {},

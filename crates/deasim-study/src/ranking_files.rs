@@ -1,4 +1,4 @@
-//! The ranking files of the radar-chart design method ([`deasim::ranking`]):
+//! The ranking files of the radar-chart design method ([`deasim::design::ranking`]):
 //! `ranking.csv` (every parameter value by its score S, with the normalised
 //! indicators and the radar area A), `radar.csv` (the same per group, unranked),
 //! `comprehensive.csv` (each parameter's best value, ranked) and
@@ -10,13 +10,13 @@
 use crate::cells::display;
 use crate::error::{io, Error, Result};
 use crate::folder::write_atomic;
-use deasim::ranking::{Ranking, Scored};
+use deasim::design::ranking::{Ranking, Scored};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// A row of `ranking.csv` and `comprehensive.csv` (its serde names are the columns).
 /// The `*_norm` columns are the indicators normalised to [0, 1] in
-/// [`deasim::ranking::Indicator::ALL`] order.
+/// [`deasim::design::ranking::Indicator::ALL`] order.
 #[derive(Debug, Serialize)]
 pub struct RankedRow<'a> {
     /// 1 for the best.
@@ -230,7 +230,7 @@ pub fn write_ranking(dir: &Path, ranking: &Ranking) -> Result<Vec<PathBuf>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use deasim::ranking::Indicator;
+    use deasim::design::ranking::Indicator;
 
     #[test]
     fn the_norm_columns_follow_the_indicators() {

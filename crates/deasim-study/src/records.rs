@@ -8,12 +8,13 @@
 use crate::cells::{display, exponent};
 use crate::error::{io, Error, Result};
 use crate::folder::{write_atomic, write_atomic_with};
-use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
-use deasim::model::DeaModel;
-use deasim::physical::Columns;
-use deasim::response::{FrequencyResponse, ResponsePoint};
-use deasim::simulate::{Case, RunStatus, Simulation, Trajectory};
-use deasim::statics::StaticCurve;
+use deasim::analysis::response::{FrequencyResponse, ResponsePoint};
+use deasim::physics::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
+use deasim::physics::model::DeaModel;
+use deasim::physics::statics::StaticCurve;
+use deasim::run::case::Case;
+use deasim::run::physical::Columns;
+use deasim::run::simulate::{RunStatus, Simulation, Trajectory};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fs;
@@ -38,11 +39,11 @@ fn write_csv(path: &Path, header: &[&str], columns: &[&[f64]]) -> Result<()> {
 }
 
 /// The whole film's state at every sample of an equi-biaxial run
-/// ([`deasim::physical::series`]); `None` for a biaxial run.
+/// ([`deasim::run::physical::series`]); `None` for a biaxial run.
 pub fn physical_columns(case: &Case, tr: &Trajectory) -> Option<Columns> {
-    deasim::physical::series(
+    deasim::run::physical::series(
         case,
-        &deasim::physical::Series {
+        &deasim::run::physical::Series {
             time: &tr.time,
             lambda: &tr.lambda,
             dlambda_dt: &tr.dlambda_dt,
@@ -321,7 +322,7 @@ pub struct CaseJson {
     /// Output grid spacing, s.
     pub output_step_s: f64,
     /// The method that ran: `rk4`, `dopri5`, `dop853` or `dprkn12` (`solver = auto`
-    /// resolved, [`deasim::case::Case::method`]).
+    /// resolved, [`deasim::run::case::Case::method`]).
     pub solver: String,
     /// RK4 step, s.
     pub dt_s: f64,
@@ -436,8 +437,8 @@ pub struct SpreadRecord {
     pub max: f64,
 }
 
-impl From<deasim::regime::Spread> for SpreadRecord {
-    fn from(s: deasim::regime::Spread) -> Self {
+impl From<deasim::run::regime::Spread> for SpreadRecord {
+    fn from(s: deasim::run::regime::Spread) -> Self {
         SpreadRecord {
             min: s.min,
             mean: s.mean,
@@ -461,7 +462,7 @@ pub struct AttractorRecord {
     pub lambda_min: SpreadRecord,
 }
 
-/// The regime analysis of a run ([`deasim::regime`]).
+/// The regime analysis of a run ([`deasim::run::regime`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RegimeRecord {
     /// k of a periodic regime's k-cycle.
@@ -492,8 +493,8 @@ pub struct RegimeRecord {
 impl RegimeRecord {
     /// The record of `r`, analysed with `settings`.
     pub fn new(
-        r: &deasim::regime::RegimeAnalysis,
-        settings: &deasim::regime::RegimeSettings,
+        r: &deasim::run::regime::RegimeAnalysis,
+        settings: &deasim::run::regime::RegimeSettings,
     ) -> Self {
         let s = settings.lyapunov.solver;
         RegimeRecord {
@@ -539,7 +540,7 @@ pub struct FailureRecord {
 }
 
 /// The electrical side of a run through a source resistance
-/// ([`deasim::circuit::CircuitReport`]; energies of the whole film at the end of
+/// ([`deasim::physics::circuit::CircuitReport`]; energies of the whole film at the end of
 /// the run, J).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CircuitRecord {
@@ -557,7 +558,7 @@ pub struct CircuitRecord {
     pub leakage_and_damping_loss_j: f64,
 }
 
-/// The failure limits of a run ([`deasim::envelope::LimitReport`]).
+/// The failure limits of a run ([`deasim::physics::envelope::LimitReport`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LimitsRecord {
     /// The first limit crossed (`breakdown`, `rupture`, `tension_loss`, `pull_in`),
@@ -594,8 +595,8 @@ pub struct CrossingRecord {
     pub time_s: f64,
 }
 
-impl From<&deasim::envelope::LimitReport> for LimitsRecord {
-    fn from(r: &deasim::envelope::LimitReport) -> Self {
+impl From<&deasim::physics::envelope::LimitReport> for LimitsRecord {
+    fn from(r: &deasim::physics::envelope::LimitReport) -> Self {
         LimitsRecord {
             first_limit: r.first().map(|c| c.limit.name().into()),
             first_limit_time_s: r.first().map(|c| c.time),
@@ -695,7 +696,7 @@ pub struct IndicatorsJson {
     /// ideal source).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub circuit: Option<CircuitRecord>,
-    /// What the run means for the whole film, SI ([`deasim::physical`]; absent for a
+    /// What the run means for the whole film, SI ([`deasim::run::physical`]; absent for a
     /// biaxial run or one without indicators).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub physical: Option<PhysicalRecord>,
@@ -791,14 +792,14 @@ impl IndicatorsJson {
             regime_analysis: sim
                 .regime
                 .as_ref()
-                .map(|r| RegimeRecord::new(r, &deasim::simulate::regime_settings(case))),
+                .map(|r| RegimeRecord::new(r, &deasim::run::simulate::regime_settings(case))),
             case: CaseJson::from(case),
             deasim_version: env!("CARGO_PKG_VERSION").into(),
         }
     }
 }
 
-/// indicators.json's `physical`: the whole film in SI units ([`deasim::physical`]).
+/// indicators.json's `physical`: the whole film in SI units ([`deasim::run::physical`]).
 /// Every value is the whole film's (energies, charge and current too), named with
 /// its unit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -847,8 +848,8 @@ pub struct PhysicalRecord {
     pub efficiency: Option<f64>,
 }
 
-impl From<&deasim::physical::Physical> for PhysicalRecord {
-    fn from(p: &deasim::physical::Physical) -> Self {
+impl From<&deasim::run::physical::Physical> for PhysicalRecord {
+    fn from(p: &deasim::run::physical::Physical) -> Self {
         PhysicalRecord {
             convention: "whole film".into(),
             film_thickness_m: p.film_thickness_m,
@@ -1034,7 +1035,7 @@ pub fn frequency_response_record(
         expected_peak_drive_frequency_hz: fnat / 2.0,
         rc_corner_drive_frequency_hz: (case.circuit.source_resistance > 0.0).then(|| {
             let rest = 1.0 / (case.prestretch * case.prestretch);
-            let c = deasim::circuit::capacitance(
+            let c = deasim::physics::circuit::capacitance(
                 case.material.dielectric(),
                 case.geometry.half_length(),
                 case.geometry.half_thickness(),
@@ -1126,7 +1127,7 @@ pub struct StaticsJson {
     pub natural_frequency_hz: f64,
     /// λ at rest (no voltage).
     pub rest_lambda: f64,
-    /// The actuator's force–stroke line at the case's voltage ([`deasim::physical`]).
+    /// The actuator's force–stroke line at the case's voltage ([`deasim::run::physical`]).
     pub force_stroke: ForceStrokeRecord,
 }
 
@@ -1177,8 +1178,8 @@ impl StaticsJson {
             force_stroke: ForceStrokeRecord {
                 voltage_v: case.drive.amplitude(),
                 film_voltage_v: 2.0 * case.drive.amplitude(),
-                blocked_force_n: deasim::physical::blocked_force(case, case.drive.amplitude()),
-                free_stroke_m: deasim::physical::free_stroke(case, case.drive.amplitude()),
+                blocked_force_n: deasim::run::physical::blocked_force(case, case.drive.amplitude()),
+                free_stroke_m: deasim::run::physical::free_stroke(case, case.drive.amplitude()),
             },
         }
     }

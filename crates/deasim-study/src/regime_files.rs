@@ -1,5 +1,5 @@
 //! The files of a bifurcation diagram and of a regime map
-//! ([`deasim::bifurcation`]), and their readers (what the figures are drawn from).
+//! ([`deasim::analysis::bifurcation`]), and their readers (what the figures are drawn from).
 //!
 //! A bifurcation folder holds
 //! - `bifurcation.csv`: `<key column>,time_s,lambda,dlambda_dt`, the last
@@ -16,7 +16,7 @@
 //! regime_period_multiple,largest_lyapunov_exponent_per_s,lyapunov_half_width_per_s,
 //! attractor_amplitude_mean,note`, x outermost) and `regime_map.json`.
 //!
-//! The key columns are those of `cases.csv` ([`deasim::case::keys::KeyDef::csv_column`]:
+//! The key columns are those of `cases.csv` ([`deasim::run::case::keys::KeyDef::csv_column`]:
 //! `voltage_v`, `thickness_m`, …), SI. Parameters are written in Rust's shortest
 //! round-trip decimal ([`crate::cells::display`]), computed signals in the same
 //! digits in scientific form ([`crate::cells::exponent`]); a missing value is an
@@ -25,10 +25,10 @@
 use crate::error::{Error, Result};
 use crate::folder::write_atomic;
 use crate::records::case_json;
-use deasim::bifurcation::Axis;
-use deasim::case::keys::{self, KeyDef};
-use deasim::regime::RegimeAnalysis;
-use deasim::simulate::Case;
+use deasim::analysis::bifurcation::Axis;
+use deasim::run::case::keys::{self, KeyDef};
+use deasim::run::case::Case;
+use deasim::run::regime::RegimeAnalysis;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -313,7 +313,7 @@ pub fn sweep_json(
         }
     }
     let chaotic = if axes.len() == 1 {
-        deasim::bifurcation::chaotic_ranges(&axes[0].values, results)
+        deasim::analysis::bifurcation::chaotic_ranges(&axes[0].values, results)
             .into_iter()
             .map(|(a, b)| [a, b])
             .collect()
@@ -433,7 +433,7 @@ pub struct RegimeMapData {
 }
 
 fn read_json(path: &Path) -> Result<SweepJson> {
-    let text = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES)?;
+    let text = deasim::base::input::read_text(path, deasim::base::input::MAX_INPUT_BYTES)?;
     serde_json::from_str(&text).map_err(|e| Error::malformed(path, "not a sweep record", e))
 }
 
@@ -557,11 +557,11 @@ pub fn read_regime_map(dir: &Path) -> Result<RegimeMapData> {
 /// one whose completed cases were not analysed (`lyapunov = off`): nothing written.
 pub fn write_study_regime_map(
     dir: &Path,
-    study: &deasim::study::Study,
+    study: &deasim::design::study::Study,
     records: &[crate::cases::CaseRecord],
 ) -> Result<Option<Vec<PathBuf>>> {
-    use deasim::case::KeyValue;
-    if study.kind != deasim::study::SpaceKind::Factorial
+    use deasim::run::case::KeyValue;
+    if study.kind != deasim::design::study::SpaceKind::Factorial
         || study.axes.len() != 2
         || !study.extra.is_empty()
     {

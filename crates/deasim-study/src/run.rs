@@ -24,8 +24,8 @@ use crate::journal::{Journal, JsonlJournal};
 use crate::sensitivity_files::{write_sensitivity_files, SensitivityFiles};
 use crate::shard::{Shard, ShardFile, StudySource, RESULT_FORMAT, SHARD_FILE};
 use crate::study_file::{study_json, STUDY_FILE};
-use deasim::sensitivity::Sampling;
-use deasim::study::{self, CaseOutcome, PlannedCase, Study};
+use deasim::design::sensitivity::Sampling;
+use deasim::design::study::{self, CaseOutcome, PlannedCase, Study};
 use std::collections::HashSet;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -194,7 +194,7 @@ pub fn begin_run(
     start: Start,
     shard: Option<&ShardSpec>,
 ) -> Result<BegunRun> {
-    if deasim::interrupt::requested() {
+    if deasim::base::interrupt::requested() {
         return Err(Error::Interrupted(
             "interrupted before the first case ran: nothing was saved".into(),
         ));
@@ -346,7 +346,7 @@ pub fn check_resume(
     dir: &Path,
     shard: Option<&ShardSpec>,
 ) -> Result<()> {
-    if deasim::interrupt::requested() {
+    if deasim::base::interrupt::requested() {
         return Err(Error::Interrupted(
             "interrupted before the first case ran: nothing was saved".into(),
         ));

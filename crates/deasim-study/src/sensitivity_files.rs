@@ -1,4 +1,4 @@
-//! The files of a global sensitivity study ([`deasim::sensitivity`]):
+//! The files of a global sensitivity study ([`deasim::design::sensitivity`]):
 //! `sensitivity.csv` (one row per output and factor) and, for a Sobol' design with
 //! second-order runs, `sensitivity_second_order.csv` (one row per output and pair).
 //!
@@ -7,7 +7,7 @@
 //! `settling_time`, `lambda_max`, `lambda_min`), `dominant_frequency_hz`,
 //! `natural_frequency_hz` and `score`, the design method's weighted score S of the
 //! case among all the study's cases (equal weights, the default directions:
-//! [`deasim::ranking::normalize`] over every row).
+//! [`deasim::design::ranking::normalize`] over every row).
 //!
 //! **Missing outputs, explicitly.** A case that is not `ok` (invalid parameters, a
 //! collapsed or failed run) and a chaotic case (its one-period indicators are one draw
@@ -20,14 +20,14 @@
 //! has no variance over the runs left (a constant, or no run left) its indices are
 //! NaN, written as empty cells.
 //!
-//! Indices are estimated with [`deasim::sensitivity::DEFAULT_RESAMPLES`] bootstrap
+//! Indices are estimated with [`deasim::design::sensitivity::DEFAULT_RESAMPLES`] bootstrap
 //! resamples of the design's seed: the files are the same bytes for the same study.
 
 use crate::cases::CaseRecord;
 use crate::error::{Error, Result};
 use crate::folder::write_atomic;
-use deasim::ranking::{normalize, DesignSettings, Row};
-use deasim::sensitivity::{self, Bootstrap, Method, Sampling};
+use deasim::design::ranking::{normalize, DesignSettings, Row};
+use deasim::design::sensitivity::{self, Bootstrap, Method, Sampling};
 use std::path::{Path, PathBuf};
 
 /// The file of the indices.

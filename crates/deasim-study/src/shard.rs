@@ -16,7 +16,7 @@
 //! study it came from (to re-run the cases the figures need at merge time).
 
 use crate::error::{Error, Result};
-use deasim::study::PlannedCase;
+use deasim::design::study::PlannedCase;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;

@@ -6,10 +6,10 @@
 //! `study.json`.
 
 use crate::error::{Error, Result};
-use deasim::case::keys::quantity;
-use deasim::case::{CaseBuilder, RawValue};
-use deasim::model::Preload;
-use deasim::study::Study;
+use deasim::design::study::Study;
+use deasim::physics::model::Preload;
+use deasim::run::case::keys::quantity;
+use deasim::run::case::{CaseBuilder, RawValue};
 use std::path::Path;
 
 /// Largest thread count: this many times the cores (more only adds memory and

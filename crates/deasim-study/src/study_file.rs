@@ -6,9 +6,10 @@
 
 use crate::error::{Error, Result};
 use crate::records::case_json;
-use deasim::case::RawValue;
-use deasim::sensitivity::{Factor, Method, Sampling, Scale};
-use deasim::study::{self, PlannedCase, Study};
+use deasim::design::sensitivity::{Factor, Method, Sampling};
+use deasim::design::space::Scale;
+use deasim::design::study::{self, PlannedCase, Study};
+use deasim::run::case::RawValue;
 use serde::{Deserialize, Serialize};
 
 /// The file name of a study's resolved settings.
@@ -239,10 +240,10 @@ pub struct StudyFile {
     /// The pre-stretches of the `[modulate]` repeat.
     pub modulate_prestretch: Vec<f64>,
     /// The relative tolerance of a study's cases unless set
-    /// ([`deasim::study::STUDY_RTOL`]).
+    /// ([`deasim::design::study::STUDY_RTOL`]).
     pub default_rtol: f64,
     /// The absolute tolerance of a study's cases unless set
-    /// ([`deasim::study::STUDY_ATOL`]).
+    /// ([`deasim::design::study::STUDY_ATOL`]).
     pub default_atol: f64,
     /// Every planned case, by id.
     pub cases: Vec<PlannedCaseEntry>,

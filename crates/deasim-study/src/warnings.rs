@@ -3,7 +3,7 @@
 //! probably in the wrong unit). The library returns the texts; the front end prints
 //! them (the CLI on standard error, `warning: ` before each warning).
 
-use deasim::study::{PlannedCase, Study};
+use deasim::design::study::{PlannedCase, Study};
 
 /// Right-hand-side evaluations per simulated second of a case: the most over the
 /// paper study (dead load ≈ 9.2e4, released ≈ 3.1e5, dop853 at the study tolerances;
@@ -77,7 +77,7 @@ pub fn machine_memory() -> Option<f64> {
 /// largest case's output points × [`BYTES_PER_POINT`], times the cases running at
 /// once (`threads` × [`CASES_PER_THREAD`], at most the plan's size), against 80 % of
 /// [`machine_memory`]. The bound of one case is its output grid: at most
-/// [`deasim::solver::MAX_OUTPUT_POINTS`] points, about 1.6 GB.
+/// [`deasim::numerics::solver::MAX_OUTPUT_POINTS`] points, about 1.6 GB.
 pub fn check_memory(plan: &[PlannedCase], threads: usize) -> crate::Result<()> {
     let Some(memory) = machine_memory() else {
         return Ok(());
@@ -112,40 +112,43 @@ pub fn check_memory(plan: &[PlannedCase], threads: usize) -> crate::Result<()> {
     Ok(())
 }
 
-/// Cases whose bound T·f*·k ([`deasim::work::bound`]) exceeds this many steps are
-/// measured by a probe ([`deasim::simulate::estimate_work`]) before a study runs.
+/// Cases whose bound T·f*·k ([`deasim::run::work::bound`]) exceeds this many steps are
+/// measured by a probe ([`deasim::run::simulate::estimate_work`]) before a study runs.
 pub const PROBE_CASES_ABOVE: f64 = 1e8;
 
-/// The cases of a plan that will run long (over [`deasim::work::ANNOUNCE_SECONDS`]
+/// The cases of a plan that will run long (over [`deasim::run::work::ANNOUNCE_SECONDS`]
 /// on one thread), each with its estimate: "case 3 (voltage = 1GV) needs about
 /// 1.6e7 solver steps (about 3 min on one thread)". Only cases whose cheap bound is
 /// above [`PROBE_CASES_ABOVE`] steps are measured, so an ordinary plan costs no
 /// probe; a case past its step budget is not listed (its run refuses it).
 pub fn long_cases(plan: &[PlannedCase]) -> Vec<String> {
     plan.iter()
-        .take_while(|_| !deasim::interrupt::requested())
+        .take_while(|_| !deasim::base::interrupt::requested())
         .filter_map(|p| {
             let case = p.case.as_ref().ok()?;
-            let ring = deasim::work::bound(case).ok()?.err()?;
-            if case.duration * ring * deasim::work::STEPS_PER_RING <= PROBE_CASES_ABOVE {
+            let ring = deasim::run::work::bound(case).ok()?.err()?;
+            if case.duration * ring * deasim::run::work::STEPS_PER_RING <= PROBE_CASES_ABOVE {
                 return None;
             }
-            let w = deasim::simulate::estimate_work(case).ok()?;
+            let w = deasim::run::simulate::estimate_work(case).ok()?;
             (w.worth_announcing() && w.steps <= case.solver.max_steps as f64)
                 .then(|| format!("case {} needs {}", p.id, w.describe()))
         })
         .collect()
 }
 
-/// The plausibility warnings of a study's cases ([`deasim::case::plausibility`]),
+/// The plausibility warnings of a study's cases ([`deasim::run::case::plausibility`]),
 /// each once with the cases it concerns; the unit suggestion only for a value the
 /// study gives as a plain number.
 pub fn plausibility_warnings(study: &Study, plan: &[PlannedCase]) -> Vec<String> {
-    use deasim::case::{canonical_key, RawValue};
+    use deasim::run::case::{canonical_key, RawValue};
     let mut seen: Vec<(String, Vec<usize>)> = Vec::new();
-    for p in plan.iter().take_while(|_| !deasim::interrupt::requested()) {
+    for p in plan
+        .iter()
+        .take_while(|_| !deasim::base::interrupt::requested())
+    {
         let Ok(case) = &p.case else { continue };
-        for w in deasim::case::plausibility(case) {
+        for w in deasim::run::case::plausibility(case) {
             let given = |key: &str| {
                 p.overrides
                     .iter()
@@ -154,7 +157,7 @@ pub fn plausibility_warnings(study: &Study, plan: &[PlannedCase]) -> Vec<String>
                     .cloned()
             };
             // Told in the terms the study gave the value in.
-            let mut w = match deasim::case::keys::film_key(w.key) {
+            let mut w = match deasim::run::case::keys::film_key(w.key) {
                 Some(film) if given(film).is_some() => w.in_film_terms(),
                 _ => w,
             };

@@ -2,7 +2,7 @@
 //! ends it with what is saved, a resume continues the journal to the same records,
 //! shards and their merge give the whole study's bytes.
 
-use deasim::study::{PlannedCase, Study};
+use deasim::design::study::{PlannedCase, Study};
 use deasim_study::cases::records_csv;
 use deasim_study::journal::JOURNAL;
 use deasim_study::merge::{check_shards, write_merged};

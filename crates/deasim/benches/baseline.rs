@@ -6,8 +6,9 @@
 //! rtol 1e-8 under 10 ms.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use deasim::simulate::{simulate, Case};
-use deasim::solver::{solve, Method, OdeSystem, OutputGrid, SolverSettings};
+use deasim::numerics::solver::{solve, Method, OdeSystem, OutputGrid, SolverSettings};
+use deasim::run::case::Case;
+use deasim::run::simulate::simulate;
 use std::hint::black_box;
 
 fn settings(method: Method) -> SolverSettings {

@@ -13,7 +13,7 @@
 //!   DOP853, in lockstep on one thread (`simulate_pair`);
 //! - `released_case_dop853`, `released_case_dprkn12_xi`: that case's integration alone
 //!   (no indicators, 11 output points), DOP853 in λ at the studies' tolerances
-//!   against DPRKN12 in the constant-mass coordinate ξ ([`deasim::nystrom_form`],
+//!   against DPRKN12 in the constant-mass coordinate ξ ([`deasim::physics::constant_mass`],
 //!   both interpolated) at rtol 1e-9, which is at least as accurate there (checked
 //!   and printed before the measurements, against DOP853 at rtol 1e-13);
 //! - `paper_released_study`: the 151 cases of `deasim study paper --preload released`;
@@ -27,19 +27,22 @@
 //!   tolerances; their evaluations add only the probes'); the others run with
 //!   `lyapunov = off`, to measure the integrations alone as issue 13 defines them.
 //!
-//! Studies run on all cores through [`deasim::study::run`], as the CLI runs them.
+//! Studies run on all cores through [`deasim::design::study::run`], as the CLI runs them.
 //! After the measurements a table lists each one's mean time, its ratio to the C
 //! loop and its right-hand-side evaluations.
 
 use criterion::Criterion;
-use deasim::dynamics::DynamicModel;
-use deasim::model::{DeaModel, Geometry, Preload};
-use deasim::nystrom_form::NystromForm;
-use deasim::regime::LyapunovMode;
-use deasim::simulate::{simulate, simulate_pair, Case};
-use deasim::solver::nystrom::{solve_second_order, DenseOutput, NystromMethod, NystromSettings};
-use deasim::solver::{solve, Method, OutputGrid, SolverSettings};
-use deasim::study::{self, PlannedCase, Study};
+use deasim::design::study::{self, PlannedCase, Study};
+use deasim::numerics::solver::nystrom::{
+    solve_second_order, DenseOutput, NystromMethod, NystromSettings,
+};
+use deasim::numerics::solver::{solve, Method, OutputGrid, SolverSettings};
+use deasim::physics::constant_mass::NystromForm;
+use deasim::physics::model::{DeaModel, Geometry, Preload};
+use deasim::run::case::Case;
+use deasim::run::dynamics::DynamicModel;
+use deasim::run::regime::LyapunovMode;
+use deasim::run::simulate::{simulate, simulate_pair};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -4,9 +4,9 @@
 //!
 //! `cargo run --release -p deasim --example overshoot_clamp`
 
-use deasim::model::Preload;
-use deasim::ranking::{rank, DesignSettings, Row};
-use deasim::study::{self, Study};
+use deasim::design::ranking::{rank, DesignSettings, Row};
+use deasim::design::study::{self, Study};
+use deasim::physics::model::Preload;
 fn main() {
     for preload in [Preload::DeadLoad, Preload::Released] {
         let s = Study::paper(preload);

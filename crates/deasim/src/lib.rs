@@ -6,7 +6,7 @@
 //!
 //! ## Conventions (read these once)
 //! - **SI units** everywhere: m, s, V, Hz, Pa, kg/m³, F/m. Unit strings (`40mm`)
-//!   are parsed by [`units`] at the edges.
+//!   are parsed by [`base::units`] at the edges.
 //! - **λ is the thickness stretch** λ₃ relative to the undeformed film; the
 //!   in-plane stretches are λ₁ = λ₂ = λ^(−1/2). The pre-stretched film starts at
 //!   λ = λₚ^(−2) (0.390625 for λₚ = 1.6). λ < 1 is compression (thinning).
@@ -16,12 +16,13 @@
 //! - **Stresses are nominal** (per reference area), tension positive.
 //! - **Energies** are those of the one-eighth model, J.
 //! - **Spectra** are single-sided amplitudes of λ − mean, in units of λ, ascending
-//!   frequency from 0 Hz ([`spectrum`]).
+//!   frequency from 0 Hz ([`numerics::spectrum`]).
 //!
 //! ## Example
 //! ```
-//! use deasim::simulate::{simulate, Case};
-//! use deasim::model::Preload;
+//! use deasim::run::case::Case;
+//! use deasim::run::simulate::simulate;
+//! use deasim::physics::model::Preload;
 //!
 //! let mut case = Case::paper_baseline();          // VHB4910, λp = 1.6, 10 kV, 10 Hz sine
 //! case.duration = 0.2;
@@ -32,38 +33,20 @@
 //! ```
 //!
 //! ## Modules
-//! In layers, each using only those before it (tested by `tests/architecture.rs`):
-//! - [`error`] (typed errors); [`interrupt`] (the process-wide stop request that
-//!   every solver loop reads); [`units`] (unit strings), [`input`] (bounded reading
-//!   of input files, "did you mean", TOML positions), [`interpolant`] (piecewise
-//!   Chebyshev interpolants on a stretch's floating-point bits), [`drive`] (waveforms),
-//!   [`solver`] (RK4, DOPRI5, DOP853, turning points), [`spectrum`], [`ranking`]
-//!   (the radar-chart ranking of a study's designs) and [`acceptability`] (SMAA:
-//!   how much of that ranking survives unknown weights); [`lyapunov`] (the largest
-//!   Lyapunov exponent by Benettin's method on the variational equations) and
-//!   [`regime`] (steady, periodic, quasi-periodic or chaotic; the attractor's
-//!   statistics);
-//!   [`pareto`] (NSGA-II with constraint domination as an ask/tell engine; hypervolume);
-//! - [`material`] (Ogden and invariant laws, Maxwell branches, presets, files),
-//!   [`indicators`] (As, Mp, Ts, λmax, λmin);
-//! - [`prestretch`] (s(λₚ) and its inverse), [`statics`] (static curve, pull-in),
-//!   [`envelope`] (dynamic pull-in by the energy method, breakdown, rupture, loss
-//!   of tension: the failure envelope),
-//!   [`fitting`] (a law fitted to measured stress–stretch curves);
-//! - [`model`] (Eq. 19, energies: the equi-biaxial 1-DOF model);
-//! - [`nystrom_form`] (Eq. 19 in a coordinate of constant mass, for the
-//!   Runge–Kutta–Nyström pairs);
-//! - [`viscoelastic`] (Maxwell branches), [`biaxial`] (unequal pre-stretch, 2 DOF),
-//!   [`circuit`] (the film charged through a source resistance, with leakage);
-//! - [`case`] (a run's input, its key table, builder and limits); [`sensitivity`]
-//!   (Sobol' indices by Saltelli sampling, Morris elementary effects);
-//! - [`dynamics`] (one trait over the three dynamic models, one dispatcher);
-//! - [`simulate`] (one run) and [`work`] (its cost, estimated before it starts;
-//!   a run that would exhaust its step budget is refused), [`critical`] (the critical amplitude of a drive, by
-//!   bisection), [`response`] (frequency sweeps), [`bifurcation`]
-//!   (the regime over one or two keys: bifurcation diagrams, regime maps);
-//! - [`study`] (parameter studies); [`optimize`] (a multi-objective design problem
-//!   over a study's baseline, solved by [`pareto`]).
+//! Six layers, each using only those before it (asserted by `tests/architecture.rs`,
+//! which prints the order):
+//! - [`base`]: errors, the stop request, unit strings, bounded input reading;
+//! - [`numerics`]: ODE solvers and their step control, interpolants, Lyapunov
+//!   exponents, spectra — nothing of actuators;
+//! - [`physics`]: materials, pre-stretch, drives, statics and failure limits, the
+//!   equations of motion (equi-biaxial, constant-mass form, viscoelastic, biaxial,
+//!   circuit);
+//! - [`run`]: one case — its keys, the model dispatcher, the run, its indicators,
+//!   regime and physical outputs;
+//! - [`analysis`]: critical amplitude, frequency response, bifurcation and regime
+//!   maps, material fitting;
+//! - [`design`]: parameter spaces, studies, sensitivity, ranking, SMAA, NSGA-II
+//!   (generic: base and parameter spaces only) and optimisation.
 //!
 //! ## Features
 //! - `test-utils`: the solver test systems with known solutions
@@ -72,40 +55,11 @@
 
 #![warn(missing_docs)]
 
-pub mod acceptability;
-pub mod biaxial;
-pub mod bifurcation;
-pub mod case;
-pub mod circuit;
-pub mod critical;
-pub mod drive;
-pub mod dynamics;
-pub mod envelope;
-pub mod error;
-pub mod fitting;
-pub mod indicators;
-pub mod input;
-pub mod interpolant;
-pub mod interrupt;
-pub mod lyapunov;
-pub mod material;
-pub mod model;
-pub mod nystrom_form;
-pub mod optimize;
-pub mod pareto;
-pub mod physical;
-pub mod prestretch;
-pub mod ranking;
-pub mod regime;
-pub mod response;
-pub mod sensitivity;
-pub mod simulate;
-pub mod solver;
-pub mod spectrum;
-pub mod statics;
-pub mod study;
-pub mod units;
-pub mod viscoelastic;
-pub mod work;
+pub mod analysis;
+pub mod base;
+pub mod design;
+pub mod numerics;
+pub mod physics;
+pub mod run;
 
-pub use error::{Error, Result};
+pub use base::error::{Error, Result};

@@ -1,11 +1,13 @@
-//! SMAA ([`deasim::acceptability`]) against references that do not use it: the
+//! SMAA ([`deasim::design::acceptability`]) against references that do not use it: the
 //! Dirichlet(1, …, 1) law of uniform simplex points (Beta(1, 4) marginals, their
 //! covariance, a Kolmogorov–Smirnov test), acceptabilities equal to simplex volumes
 //! computed in closed form, and the bookkeeping identities of the indices.
 
 use approx::assert_abs_diff_eq;
-use deasim::acceptability::{smaa, Scope, Smaa, SmaaSettings, WeightSampler, MIN_ACCEPTANCE};
-use deasim::ranking::{rank, DesignSettings, Row, AXES};
+use deasim::design::acceptability::{
+    smaa, Scope, Smaa, SmaaSettings, WeightSampler, MIN_ACCEPTANCE,
+};
+use deasim::design::ranking::{rank, DesignSettings, Row, AXES};
 
 fn row(id: usize, group: &str, v: [f64; AXES]) -> Row {
     Row {

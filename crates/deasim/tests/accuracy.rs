@@ -4,11 +4,12 @@
 //! against DOPRI5 at rtol 1e-13 (a different method and error estimator: agreement
 //! shows both are converged); the default settings must then stay within 1e-6 of it.
 
-use deasim::drive::{Drive, Waveform};
-use deasim::material::Material;
-use deasim::model::{Geometry, Preload};
-use deasim::simulate::{simulate, Case, Simulation};
-use deasim::solver::{Method, SolverSettings};
+use deasim::numerics::solver::{Method, SolverSettings};
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::Material;
+use deasim::physics::model::{Geometry, Preload};
+use deasim::run::case::Case;
+use deasim::run::simulate::{simulate, Simulation};
 
 fn case(f: impl FnOnce(&mut Case)) -> Case {
     let mut c = Case::paper_baseline();

@@ -1,17 +1,20 @@
-//! The modules of every crate of the workspace form a layered order: no import
-//! circles (the science library, the study engine, the figures and the binary).
+//! The module order of every crate of the workspace (the science library, the study
+//! engine, the figures, the binary and the Python module): no import circles, and
+//! in the science library six layers, each using only those below it.
 //!
-//! Every file under `src/` is parsed (with `syn`); its `crate::<module>` references —
-//! in `use` items, in paths in code, and in the tokens of macro calls (`format!(…,
-//! crate::error::number(x))`) — are edges from the file's top-level module to
-//! `<module>`. Items under `#[cfg(test)]` are skipped (unit tests may reach anywhere),
+//! Every file under `src/` is parsed (with `syn`); its `crate::…` references — in
+//! `use` items, in paths in code, and in the tokens of macro calls (`format!(…,
+//! crate::base::error::number(x))`) — are edges from the file's module to the module
+//! it names. Items under `#[cfg(test)]` are skipped (unit tests may reach anywhere),
 //! and so are doc comments (an intra-doc link is a mention, not a dependency).
 //!
-//! Nodes are the **top-level modules** (`material/file.rs` belongs to `material`):
-//! inside a module folder, `mod.rs` re-exporting its submodules' types and the
-//! submodules using the traits of `mod.rs` is the normal shape of a Rust module, not
-//! a layering fault. The test asserts the graph is acyclic and prints a cycle when it
-//! is not; [`layers`] prints the order (lowest layer first) with `--nocapture`.
+//! Nodes are the **top-level modules** of a crate (`material/file.rs` belongs to
+//! `material`) — in the science library, whose top level is its layers, the modules
+//! of a layer (`physics::material`): inside a module folder, `mod.rs` re-exporting its
+//! submodules' types and the submodules using the traits of `mod.rs` is the normal
+//! shape of a Rust module, not a layering fault. The tests assert the graph is
+//! acyclic (printing a cycle when it is not) and that the library's layers are
+//! ordered; run with `--nocapture` to print the order.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -45,30 +48,41 @@ fn is_test_only(attrs: &[syn::Attribute]) -> bool {
     })
 }
 
-/// Collects the modules named after `crate::`.
+/// Collects the paths named after `crate::`: their first two segments
+/// (`crate::run::case::Case` → `["run", "case"]`).
 #[derive(Default)]
 struct Refs {
-    modules: BTreeSet<String>,
+    paths: BTreeSet<Vec<String>>,
 }
 
 impl Refs {
-    /// `crate :: name` sequences in a token stream (macro arguments).
+    /// Records a path (its first two segments).
+    fn insert(&mut self, segments: impl IntoIterator<Item = String>) {
+        let path: Vec<String> = segments.into_iter().take(2).collect();
+        if !path.is_empty() {
+            self.paths.insert(path);
+        }
+    }
+
+    /// `crate :: a (:: b)` sequences in a token stream (macro arguments).
     fn tokens(&mut self, tokens: proc_macro2::TokenStream) {
         use proc_macro2::TokenTree;
         let tt: Vec<TokenTree> = tokens.into_iter().collect();
+        // The identifier after `:: ` at position i (a `:` `:` pair, then an ident).
+        let ident_after = |i: usize| match (tt.get(i), tt.get(i + 1), tt.get(i + 2)) {
+            (Some(TokenTree::Punct(a)), Some(TokenTree::Punct(b)), Some(TokenTree::Ident(m)))
+                if a.as_char() == ':' && b.as_char() == ':' =>
+            {
+                Some(m.to_string())
+            }
+            _ => None,
+        };
         for (i, t) in tt.iter().enumerate() {
             match t {
                 TokenTree::Group(g) => self.tokens(g.stream()),
                 TokenTree::Ident(id) if id == "crate" => {
-                    if let (
-                        Some(TokenTree::Punct(a)),
-                        Some(TokenTree::Punct(b)),
-                        Some(TokenTree::Ident(m)),
-                    ) = (tt.get(i + 1), tt.get(i + 2), tt.get(i + 3))
-                    {
-                        if a.as_char() == ':' && b.as_char() == ':' {
-                            self.modules.insert(m.to_string());
-                        }
+                    if let Some(first) = ident_after(i + 1) {
+                        self.insert(std::iter::once(first).chain(ident_after(i + 4)));
                     }
                 }
                 _ => {}
@@ -76,18 +90,20 @@ impl Refs {
         }
     }
 
-    /// The modules a `use` tree starting at `crate` names.
-    fn use_tree(&mut self, tree: &syn::UseTree) {
-        match tree {
-            syn::UseTree::Path(p) => self.modules.insert(p.ident.to_string()),
-            syn::UseTree::Name(n) => self.modules.insert(n.ident.to_string()),
-            syn::UseTree::Rename(r) => self.modules.insert(r.ident.to_string()),
-            syn::UseTree::Group(g) => {
-                g.items.iter().for_each(|t| self.use_tree(t));
-                true
-            }
-            syn::UseTree::Glob(_) => panic!("`use crate::*` hides the module graph"),
+    /// The paths a `use` tree below `crate` names, after `prefix`.
+    fn use_tree(&mut self, prefix: &[String], tree: &syn::UseTree) {
+        let with = |ident: &syn::Ident| {
+            let mut p = prefix.to_vec();
+            p.push(ident.to_string());
+            p
         };
+        match tree {
+            syn::UseTree::Path(p) => self.use_tree(&with(&p.ident), &p.tree),
+            syn::UseTree::Name(n) => self.insert(with(&n.ident)),
+            syn::UseTree::Rename(r) => self.insert(with(&r.ident)),
+            syn::UseTree::Group(g) => g.items.iter().for_each(|t| self.use_tree(prefix, t)),
+            syn::UseTree::Glob(_) => panic!("`use crate::*` hides the module graph"),
+        }
     }
 }
 
@@ -121,17 +137,15 @@ impl<'ast> Visit<'ast> for Refs {
     fn visit_item_use(&mut self, u: &'ast syn::ItemUse) {
         if let syn::UseTree::Path(p) = &u.tree {
             if p.ident == "crate" {
-                self.use_tree(&p.tree);
+                self.use_tree(&[], &p.tree);
             }
         }
     }
 
     fn visit_path(&mut self, path: &'ast syn::Path) {
         let mut seg = path.segments.iter();
-        if let (Some(first), Some(second)) = (seg.next(), seg.next()) {
-            if first.ident == "crate" {
-                self.modules.insert(second.ident.to_string());
-            }
+        if seg.next().is_some_and(|first| first.ident == "crate") {
+            self.insert(seg.map(|s| s.ident.to_string()));
         }
         syn::visit::visit_path(self, path);
     }
@@ -146,20 +160,28 @@ impl<'ast> Visit<'ast> for Refs {
     }
 }
 
-/// The module graph of the crate whose sources are in `src`: top-level module → the
-/// modules it uses.
-fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+/// The module graph of the crate whose sources are in `src`: module → the modules it
+/// uses. A module is a path of `depth` segments below the crate root (`material` at
+/// depth 1; `physics::material` at depth 2, for a crate whose top level is layers).
+fn module_graph(src: &Path, depth: usize) -> BTreeMap<String, BTreeSet<String>> {
     let src = src.to_path_buf();
     let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for file in rust_files(&src) {
         let rel = file.strip_prefix(&src).unwrap();
-        let first = rel
+        let parts: Vec<String> = rel
             .components()
-            .next()
-            .unwrap()
-            .as_os_str()
-            .to_string_lossy();
-        let node = first.trim_end_matches(".rs").to_string();
+            .map(|c| {
+                c.as_os_str()
+                    .to_string_lossy()
+                    .trim_end_matches(".rs")
+                    .to_string()
+            })
+            .collect();
+        // The crate root, and a layer's own `mod.rs` (which only declares modules).
+        if parts.len() < depth || (parts.len() == depth && parts[depth - 1] == "mod") {
+            continue;
+        }
+        let node = parts[..depth].join("::");
         if node == "lib" || node == "main" {
             continue;
         }
@@ -169,13 +191,23 @@ fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
         let mut refs = Refs::default();
         refs.visit_file(&ast);
         let deps = graph.entry(node.clone()).or_default();
-        // `crate::Error` and the like name an item the crate root re-exports (from
-        // a module whose own edges are counted), not a module.
-        deps.extend(
-            refs.modules
-                .into_iter()
-                .filter(|m| *m != node && !m.starts_with(char::is_uppercase)),
-        );
+        for path in refs.paths {
+            // `crate::Error` and the like name an item the crate root re-exports (from
+            // a module whose own edges are counted), not a module.
+            if path[0].starts_with(char::is_uppercase) {
+                continue;
+            }
+            assert!(
+                path.len() >= depth,
+                "{}: `crate::{}` names a layer; name the module",
+                file.display(),
+                path.join("::")
+            );
+            let dep = path[..depth].join("::");
+            if dep != node {
+                deps.insert(dep);
+            }
+        }
     }
     graph
 }
@@ -247,26 +279,71 @@ fn layers(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
     out
 }
 
-/// The `src` folders of the workspace's crates: this library, the study engine, the
-/// figures, the binary and the Python module. (Between crates, cargo itself refuses a
-/// circle.)
-const CRATES: [&str; 5] = [
-    "deasim",
-    "deasim-study",
-    "deasim-plot",
-    "deasim-cli",
-    "deasim-py",
-];
+/// The `src` folders of the workspace's crates other than the science library: the
+/// study engine, the figures, the binary and the Python module. (Between crates, cargo
+/// itself refuses a circle.)
+const CRATES: [&str; 4] = ["deasim-study", "deasim-plot", "deasim-cli", "deasim-py"];
+
+/// The science library's layers, lowest first: a module may use only modules of its
+/// own layer (without a circle) and of the layers before it.
+const LAYERS: [&str; 6] = ["base", "numerics", "physics", "run", "analysis", "design"];
+
+/// Modules held to a lower floor than their layer's: the generic NSGA-II and the
+/// parameter spaces it searches import no physics and no runs (base, numerics and
+/// each other only).
+const GENERIC: [&str; 2] = ["design::pareto", "design::space"];
 
 #[test]
 fn modules_form_no_import_circle() {
     let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     for name in CRATES {
         println!("{name}:");
-        check_acyclic(&module_graph(&crates.join(name).join("src")));
+        check_acyclic(&module_graph(&crates.join(name).join("src"), 1));
     }
 }
 
+#[test]
+fn the_library_s_layers_are_ordered() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let graph = module_graph(&src, 2);
+    let rank = |module: &str| {
+        let layer = module.split("::").next().unwrap();
+        LAYERS
+            .iter()
+            .position(|l| *l == layer)
+            .unwrap_or_else(|| panic!("{module}: not in a layer of {LAYERS:?}"))
+    };
+    let mut wrong = Vec::new();
+    for (node, deps) in &graph {
+        for dep in deps {
+            if rank(dep) > rank(node) {
+                wrong.push(format!("{node} uses crate::{dep}, a higher layer"));
+            }
+            if GENERIC.contains(&node.as_str()) && rank(dep) > 1 && !GENERIC.contains(&dep.as_str())
+            {
+                wrong.push(format!("{node} is generic but uses crate::{dep}"));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "layering faults:\n  {}",
+        wrong.join("\n  ")
+    );
+    println!("deasim (layers, lowest first):");
+    for (k, layer) in LAYERS.iter().enumerate() {
+        let modules: Vec<&str> = graph
+            .keys()
+            .filter(|m| rank(m) == k)
+            .map(|m| &m[layer.len() + 2..])
+            .collect();
+        println!("  {layer}: {}", modules.join(", "));
+    }
+    check_acyclic(&graph);
+}
+
+/// Asserts `graph` has no circle and that every edge points at one of its modules;
+/// prints its layers (lowest first).
 fn check_acyclic(graph: &BTreeMap<String, BTreeSet<String>>) {
     // Every edge points at a module of the crate (a typo'd path would not compile,
     // but a name the test misreads would hide an edge).
@@ -287,7 +364,7 @@ fn check_acyclic(graph: &BTreeMap<String, BTreeSet<String>>) {
         );
     }
     for (k, layer) in layers(graph).iter().enumerate() {
-        println!("  layer {k}: {}", layer.join(", "));
+        println!("  order {k}: {}", layer.join(", "));
     }
 }
 
@@ -304,8 +381,8 @@ fn the_graph_reader_sees_every_kind_of_reference() {
     "#;
     let mut refs = Refs::default();
     refs.visit_file(&syn::parse_file(text).unwrap());
-    let got: Vec<&str> = refs.modules.iter().map(String::as_str).collect();
-    assert_eq!(got, ["a", "b", "c", "d", "e"]);
+    let got: Vec<String> = refs.paths.iter().map(|p| p.join("::")).collect();
+    assert_eq!(got, ["a::X", "b", "c::Y", "d::g", "e::h"]);
     let g: BTreeMap<String, BTreeSet<String>> = [("x", "y"), ("y", "x")]
         .iter()
         .map(|(a, b)| (a.to_string(), BTreeSet::from([b.to_string()])))

@@ -3,12 +3,13 @@
 //! pre-stretch is equi-biaxial, it conserves T + U under a constant field, and its
 //! dead loads hold an unequal pre-stretch at rest.
 
-use deasim::biaxial::BiaxialModel;
-use deasim::drive::{Drive, Waveform};
-use deasim::material::Material;
-use deasim::model::{DeaModel, Geometry, Preload};
-use deasim::simulate::{simulate, Case};
-use deasim::solver::{solve, Method, OutputGrid, SolverSettings, Termination};
+use deasim::numerics::solver::{solve, Method, OutputGrid, SolverSettings, Termination};
+use deasim::physics::biaxial::BiaxialModel;
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::Material;
+use deasim::physics::model::{DeaModel, Geometry, Preload};
+use deasim::run::case::Case;
+use deasim::run::simulate::simulate;
 
 fn tight() -> SolverSettings {
     SolverSettings {

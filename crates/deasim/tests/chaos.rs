@@ -4,11 +4,13 @@
 //! (−ζωₙ); the DEA's analytic Jacobians against finite differences; and the
 //! regimes of DEA cases, stable across tolerances.
 
-use deasim::case::{Case, CaseBuilder, RawValue};
-use deasim::lyapunov::{finite_difference_tangent, largest_exponent, Linearised, LyapunovSettings};
-use deasim::regime::{analyse, LyapunovMode, Regime, RegimeSettings};
-use deasim::simulate::{regime_settings, simulate};
-use deasim::solver::{FailureKind, OdeSystem};
+use deasim::numerics::lyapunov::{
+    finite_difference_tangent, largest_exponent, Linearised, LyapunovSettings,
+};
+use deasim::numerics::solver::{FailureKind, OdeSystem};
+use deasim::run::case::{Case, CaseBuilder, RawValue};
+use deasim::run::regime::{analyse, LyapunovMode, Regime, RegimeSettings};
+use deasim::run::simulate::{regime_settings, simulate};
 use std::f64::consts::PI;
 
 /// Lorenz (σ = 10, ρ = 28, β = 8/3).
@@ -210,8 +212,8 @@ fn the_dea_jacobians_match_finite_differences() {
 
 #[test]
 fn the_viscoelastic_jacobian_matches_finite_differences() {
-    use deasim::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
-    use deasim::viscoelastic::Viscoelastic;
+    use deasim::physics::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
+    use deasim::physics::viscoelastic::Viscoelastic;
     let nh = |mu| InvariantModel::NeoHookean { shear_modulus: mu };
     let gent = InvariantModel::Gent {
         shear_modulus: 3e4,
@@ -256,7 +258,7 @@ fn the_viscoelastic_jacobian_matches_finite_differences() {
 }
 
 /// The regime of `text` with the estimate and at rtol 1e-10.
-fn regimes(text: &str) -> [deasim::regime::RegimeAnalysis; 2] {
+fn regimes(text: &str) -> [deasim::run::regime::RegimeAnalysis; 2] {
     let mut c = case(text);
     let estimate = simulate(&c).unwrap().regime.unwrap();
     c.lyapunov = LyapunovMode::Precise;
@@ -324,15 +326,17 @@ fn the_analysis_leaves_the_run_itself_unchanged() {
     for mode in [LyapunovMode::Estimate, LyapunovMode::Precise] {
         c.lyapunov = mode;
         assert_eq!(regime_settings(&c).lyapunov.solver, c.solver_settings());
-        assert_eq!(c.method(), deasim::solver::Method::Dprkn12);
+        assert_eq!(c.method(), deasim::numerics::solver::Method::Dprkn12);
     }
     // Forced to DOP853, precise mode solves the tangent run at the case's tolerances.
-    c.solver.method = deasim::solver::Method::Dop853;
+    c.solver.method = deasim::numerics::solver::Method::Dop853;
     assert_eq!(regime_settings(&c).lyapunov.solver, c.solver);
     c.lyapunov = LyapunovMode::Estimate;
     assert_eq!(
         regime_settings(&c).lyapunov.solver,
-        deasim::regime::RegimeSettings::estimate().lyapunov.solver
+        deasim::run::regime::RegimeSettings::estimate()
+            .lyapunov
+            .solver
     );
 }
 
@@ -352,9 +356,9 @@ fn the_carried_separation_agrees_with_a_dop853_tangent_run() {
         c.lyapunov = LyapunovMode::Precise;
         c.solver.rtol = 1e-10;
         c.solver.atol = 1e-12;
-        let carried = deasim::simulate::analyse_regime(&c).unwrap();
-        c.solver.method = deasim::solver::Method::Dop853;
-        let second = deasim::simulate::analyse_regime(&c).unwrap();
+        let carried = deasim::run::simulate::analyse_regime(&c).unwrap();
+        c.solver.method = deasim::numerics::solver::Method::Dop853;
+        let second = deasim::run::simulate::analyse_regime(&c).unwrap();
         assert_eq!(
             carried.regime, second.regime,
             "{text}: {carried:?} {second:?}"
@@ -409,7 +413,7 @@ fn the_regime_alone_is_the_regime_of_the_run() {
         "waveform=dc damping_ratio=0.1",
     ] {
         let c = case(text);
-        let alone = deasim::simulate::analyse_regime(&c).unwrap();
+        let alone = deasim::run::simulate::analyse_regime(&c).unwrap();
         assert_eq!(Some(alone), simulate(&c).unwrap().regime, "{text}");
     }
 }
@@ -442,7 +446,7 @@ fn non_smooth_drives_are_analysed_through_their_breakpoints() {
 
 #[test]
 fn the_combined_evaluation_is_the_right_hand_side_and_the_law_slope_its_derivative() {
-    use deasim::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
+    use deasim::physics::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Material};
     let mut laws: Vec<ConstitutiveLaw> = [
         Material::vhb4910(),
         Material::pdms_sc1(),
@@ -494,12 +498,12 @@ fn solver_drift_is_not_called_chaos() {
     // shear does (ln 4 over the window).
     let text = "length=5mm thickness=0.2mm voltage=10kV waveform=square frequency=0.2Hz material=VHB4910 prestretch=1.2 duration=10s";
     let mut c = case(text);
-    let estimate = deasim::simulate::analyse_regime(&c).unwrap();
+    let estimate = deasim::run::simulate::analyse_regime(&c).unwrap();
     assert_ne!(estimate.regime, Regime::Chaotic, "{estimate:?}");
     c.lyapunov = LyapunovMode::Precise;
     c.solver.rtol = 1e-9;
     c.solver.atol = 1e-11;
-    let precise = deasim::simulate::analyse_regime(&c).unwrap();
+    let precise = deasim::run::simulate::analyse_regime(&c).unwrap();
     assert_ne!(precise.regime, Regime::Chaotic, "{precise:?}");
     let l = precise.lyapunov.unwrap();
     assert!(l.e_folds() < 3.0, "{l:?}");
@@ -509,13 +513,13 @@ fn solver_drift_is_not_called_chaos() {
 fn the_regime_alone_refuses_lyapunov_off_and_a_short_growth_is_noted() {
     let mut c = case(CHAOTIC);
     c.lyapunov = LyapunovMode::Off;
-    let err = deasim::simulate::analyse_regime(&c)
+    let err = deasim::run::simulate::analyse_regime(&c)
         .unwrap_err()
         .to_string();
     assert!(err.contains("lyapunov"), "{err}");
     // A thin film at 28 Hz: the separation grows for a while, by under 6 e-folds; the
     // run stays regular and says to run longer.
-    let r = deasim::simulate::analyse_regime(&case(
+    let r = deasim::run::simulate::analyse_regime(&case(
         "length=40mm thickness=0.2mm voltage=10kV frequency=28Hz material=PDMS-SC2 prestretch=1.2 duration=2s",
     ))
     .unwrap();

@@ -1,14 +1,15 @@
-//! The film charged through a source resistance ([`deasim::circuit`]) against
+//! The film charged through a source resistance ([`deasim::physics::circuit`]) against
 //! independent references: the ideal source as R → 0 (first order in R), the RC
 //! charging curve of a small step, the RC low-pass of a sine's film voltage, the
 //! voltage divider of a leaking film, and the energy balance of source work, field
 //! energy, mechanics and losses.
 
-use deasim::circuit::{capacitance, Circuit};
-use deasim::drive::{Drive, Waveform};
-use deasim::dynamics::DynamicModel;
-use deasim::simulate::{simulate, Case, Simulation};
-use deasim::solver::{solve, OutputGrid, SolverSettings, Termination};
+use deasim::numerics::solver::{solve, OutputGrid, SolverSettings, Termination};
+use deasim::physics::circuit::{capacitance, Circuit};
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::run::case::Case;
+use deasim::run::dynamics::DynamicModel;
+use deasim::run::simulate::{simulate, Simulation};
 
 /// The paper's baseline film (VHB4910, λp = 1.6, L0 = 40 mm, H0 = 1 mm) under a
 /// drive, through R.
@@ -17,7 +18,7 @@ fn case(waveform: Waveform, volts: f64, hz: f64, duration: f64, r: f64) -> Case 
     c.drive = Drive::new(waveform, volts, hz).unwrap();
     c.duration = duration;
     c.circuit.source_resistance = r;
-    c.lyapunov = deasim::regime::LyapunovMode::Off;
+    c.lyapunov = deasim::run::regime::LyapunovMode::Off;
     c
 }
 
@@ -149,8 +150,8 @@ fn the_energy_balance_closes() {
     // Unloaded, and with a load on the edges (its kinetic and spring energy and the
     // force's work are in the mechanics' energy).
     let loads = [
-        deasim::model::Load::default(),
-        deasim::model::Load {
+        deasim::physics::model::Load::default(),
+        deasim::physics::model::Load {
             mass: 3e-3,
             stiffness: 2e3,
             force: 0.1,
@@ -249,7 +250,7 @@ fn unsupported_combinations_are_refused() {
 /// frequency (ω = 2πf), across the resonance (ζ = 0.05, V0 = 1 kV).
 #[test]
 fn a_frequency_sweep_rolls_off_as_the_rc_low_pass_squared() {
-    use deasim::response::{frequency_response, linear_frequencies};
+    use deasim::analysis::response::{frequency_response, linear_frequencies};
     let mut ideal = case(Waveform::Sine, 1e3, 10.0, 1.0, 0.0);
     ideal.damping_ratio = 0.05;
     let mut behind = ideal.clone();
@@ -279,7 +280,7 @@ fn a_frequency_sweep_rolls_off_as_the_rc_low_pass_squared() {
 #[test]
 fn the_regime_analysis_of_a_circuit_run_costs_about_a_run() {
     let mut c = case(Waveform::Sine, 10e3, 10.0, 5.0, 1e6);
-    c.lyapunov = deasim::regime::LyapunovMode::Estimate;
+    c.lyapunov = deasim::run::regime::LyapunovMode::Estimate;
     let sim = simulate(&c).unwrap();
     let r = sim.regime.as_ref().expect("a regime analysis");
     let own = sim.stats.rhs_evaluations;

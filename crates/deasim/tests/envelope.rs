@@ -3,13 +3,14 @@
 //! against the simulated extremes, the limits along a run against their definitions,
 //! and the envelope's boundaries against the functions they are made of.
 
-use deasim::drive::{Drive, Waveform};
-use deasim::envelope::{self, Limit};
-use deasim::material::{FailureLimits, Material};
-use deasim::model::Preload;
-use deasim::regime::LyapunovMode;
-use deasim::simulate::{simulate, Case, RunStatus};
-use deasim::solver::FailureKind;
+use deasim::numerics::solver::FailureKind;
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::envelope::{self, Limit};
+use deasim::physics::material::{FailureLimits, Material};
+use deasim::physics::model::Preload;
+use deasim::run::case::Case;
+use deasim::run::regime::LyapunovMode;
+use deasim::run::simulate::{simulate, RunStatus};
 
 fn material(text: &str) -> Material {
     Material::from_toml_str(text, "m").unwrap()
@@ -215,7 +216,7 @@ fn envelope_boundaries_are_where_their_limits_are_reached() {
     // An unstretched film has no tension to lose: any voltage wrinkles it.
     assert_eq!(rows[0].step_tension_loss_v, Some(0.0));
     for r in &rows {
-        let model_q = deasim::prestretch::nominal_prestress(&m, r.prestretch).unwrap();
+        let model_q = deasim::physics::prestretch::nominal_prestress(&m, r.prestretch).unwrap();
         let l0 = 1.0 / (r.prestretch * r.prestretch);
         let d = envelope::dynamic_pull_in(m.law(), eps, model_q, l0);
         // Each step boundary below V_d, each ramp boundary below V_c.
@@ -253,7 +254,7 @@ fn the_critical_amplitude_of_a_step_is_the_dynamic_pull_in() {
     let m = neo_hookean();
     let c = step(&m, 1.0, Preload::DeadLoad, 1e4, 30.0);
     let vd = c.model().unwrap().dynamic_pull_in_voltage().unwrap();
-    let found = deasim::critical::critical_amplitude(&c, 2e4, 8, 1e-6).unwrap();
+    let found = deasim::analysis::critical::critical_amplitude(&c, 2e4, 8, 1e-6).unwrap();
     let v = found.voltage_v.unwrap();
     eprintln!(
         "critical step {v} V, energy method {vd} V, {} runs",
@@ -264,6 +265,6 @@ fn the_critical_amplitude_of_a_step_is_the_dynamic_pull_in() {
     assert_eq!(found.scan.len(), 8);
     assert!(!found.scan[4].1 && found.scan[5].1, "{:?}", found.scan);
     // Nothing below the bound: None, the bound survives.
-    let none = deasim::critical::critical_amplitude(&c, 1e4, 2, 1e-3).unwrap();
+    let none = deasim::analysis::critical::critical_amplitude(&c, 1e4, 2, 1e-3).unwrap();
     assert_eq!((none.voltage_v, none.survives_v, none.runs), (None, 1e4, 2));
 }

@@ -4,12 +4,13 @@
 //! step, and agree with a far finer independent run. Failed runs are named for what
 //! they are and report no indicators.
 
-use deasim::drive::{Drive, Waveform};
-use deasim::indicators::Indicators;
-use deasim::material::Material;
-use deasim::model::{Geometry, Preload};
-use deasim::simulate::{simulate, Case, RunStatus};
-use deasim::solver::{FailureKind, Method, SolverSettings};
+use deasim::numerics::solver::{FailureKind, Method, SolverSettings};
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::Material;
+use deasim::physics::model::{Geometry, Preload};
+use deasim::run::case::Case;
+use deasim::run::indicators::Indicators;
+use deasim::run::simulate::{simulate, RunStatus};
 
 fn indicators(c: &Case) -> Indicators {
     let sim = simulate(c).unwrap();
@@ -130,7 +131,7 @@ fn samples_alone_would_not_do() {
     c.output_step = 1e-4;
     let sim = simulate(&c).unwrap();
     let tr = &sim.trajectory;
-    let from_samples = deasim::indicators::compute(
+    let from_samples = deasim::run::indicators::compute(
         &tr.time,
         &tr.lambda,
         &tr.dlambda_dt,

@@ -1,11 +1,11 @@
-//! `deasim::fitting` on Treloar's 1944 rubber data (tests/data/treloar/: uniaxial,
+//! `deasim::analysis::fitting` on Treloar's 1944 rubber data (tests/data/treloar/: uniaxial,
 //! equibiaxial, pure shear; sources and conversions in its README) against the
 //! published Ogden (1972) fit and an independent SciPy reference
 //! (tests/data/treloar/reference_fits.md, `reference_fits.py`): each law's fit must be
 //! at least as good, on the same data and error measure (the relative RMS with the
 //! three modes weighted equally).
 
-use deasim::fitting::{fit, Curve, FitSettings, Mode, ModelSpec};
+use deasim::analysis::fitting::{fit, Curve, FitSettings, Mode, ModelSpec};
 use std::path::Path;
 
 fn treloar() -> Vec<Curve> {
@@ -21,7 +21,7 @@ fn treloar() -> Vec<Curve> {
 }
 
 /// √(mean over the modes of each mode's mean squared relative error).
-fn overall(law: &deasim::material::ConstitutiveLaw, curves: &[Curve]) -> f64 {
+fn overall(law: &deasim::physics::material::ConstitutiveLaw, curves: &[Curve]) -> f64 {
     let ms: Vec<f64> = curves
         .iter()
         .map(|c| {

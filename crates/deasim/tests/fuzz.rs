@@ -2,10 +2,10 @@
 //! strings, case files, study files and material files. On arbitrary input each
 //! returns a value or a typed error — never a panic.
 
-use deasim::case::{CaseBuilder, RawValue, CASE_KEYS};
-use deasim::material::Material;
-use deasim::study::Study;
-use deasim::units::{parse_quantity, Dimension};
+use deasim::base::units::{parse_quantity, Dimension};
+use deasim::design::study::Study;
+use deasim::physics::material::Material;
+use deasim::run::case::{CaseBuilder, RawValue, CASE_KEYS};
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -162,9 +162,9 @@ proptest! {
         };
         let text = format!("density = {rho:?}\nrelative_permittivity = 4.7\n{law}");
         let Ok(m) = Material::from_toml_str(&text, "fuzz") else { return Ok(()); };
-        if let Ok(s) = deasim::prestretch::nominal_prestress(&m, lp) {
+        if let Ok(s) = deasim::physics::prestretch::nominal_prestress(&m, lp) {
             prop_assert!(s.is_finite(), "{text} at {lp}: {s}");
-            let back = deasim::prestretch::prestretch_for_stress(&m, s.max(0.0));
+            let back = deasim::physics::prestretch::prestretch_for_stress(&m, s.max(0.0));
             if let Ok(x) = back { prop_assert!(x.is_finite()); }
         }
         let mut bld = CaseBuilder::new();
@@ -173,7 +173,7 @@ proptest! {
         bld.set("thickness", &RawValue::Number(h0), None).unwrap();
         let mut case = match bld.build() { Ok(c) => c, Err(_) => return Ok(()) };
         case.material = m;
-        if deasim::case::check_limits(&case).is_err() { return Ok(()); }
+        if deasim::run::case::check_limits(&case).is_err() { return Ok(()); }
         let Ok(model) = case.model() else { return Ok(()); };
         prop_assert!(model.prestress().is_finite(), "{text}");
         prop_assert!(model.natural_frequency_hz().is_finite(), "{text}");
@@ -248,11 +248,11 @@ proptest! {
             "[optimize]\nobjectives = [\"max steady_amplitude\"]\npopulation = {population}\ngenerations = {generations}\n[vary]\nthickness = {{ min = \"0.5mm\", max = \"1mm\" }}\n"
         );
         let started = std::time::Instant::now();
-        if let Ok(p) = deasim::optimize::Problem::from_toml_str(&text, Path::new("o.toml")) {
-            prop_assert!(p.population <= deasim::optimize::MAX_POPULATION);
-            prop_assert!(p.generations <= deasim::optimize::MAX_GENERATIONS);
-            let n = p.check_size(deasim::study::DEFAULT_MAX_CASES);
-            prop_assert!(n.is_err() || n.unwrap() <= deasim::study::DEFAULT_MAX_CASES);
+        if let Ok(p) = deasim::design::optimize::Problem::from_toml_str(&text, Path::new("o.toml")) {
+            prop_assert!(p.population <= deasim::design::optimize::MAX_POPULATION);
+            prop_assert!(p.generations <= deasim::design::optimize::MAX_GENERATIONS);
+            let n = p.check_size(deasim::design::study::DEFAULT_MAX_CASES);
+            prop_assert!(n.is_err() || n.unwrap() <= deasim::design::study::DEFAULT_MAX_CASES);
         }
         prop_assert!(started.elapsed().as_secs_f64() < 1.0);
     }
@@ -271,8 +271,8 @@ proptest! {
         b.set("lyapunov", &RawValue::Text("off".into()), None).unwrap();
         if b.set(k, &RawValue::Number(x), None).is_ok() {
             if let Ok(case) = b.build() {
-                if deasim::simulate::check_work(&case).is_ok() {
-                    let w = deasim::simulate::estimate_work(&case).unwrap();
+                if deasim::run::simulate::check_work(&case).is_ok() {
+                    let w = deasim::run::simulate::estimate_work(&case).unwrap();
                     prop_assert!(w.steps <= case.solver.max_steps as f64 * 1.0001 || !w.measured,
                         "{k} = {x:e}: {w:?}");
                 }

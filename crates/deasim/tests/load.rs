@@ -1,13 +1,13 @@
-//! A lumped load on the film's edges ([`deasim::model::Load`]) against independent
+//! A lumped load on the film's edges ([`deasim::physics::model::Load`]) against independent
 //! references: no load is the unloaded run to the bit; energy is conserved undamped
 //! and balanced through a circuit with losses; a very stiff spring blocks the motion
 //! and carries the blocked force; the linearised frequency is the simulated ring's
 //! and √(k_eff/m_eff)/2π; DPRKN12 (constant-mass coordinate) agrees with DOP853.
 
-use deasim::case::{Case, CaseBuilder, RawValue};
-use deasim::model::Load;
-use deasim::simulate::simulate;
-use deasim::solver::Method;
+use deasim::numerics::solver::Method;
+use deasim::physics::model::Load;
+use deasim::run::case::{Case, CaseBuilder, RawValue};
+use deasim::run::simulate::simulate;
 
 fn case(settings: &[(&str, &str)]) -> Case {
     let mut b = CaseBuilder::new();
@@ -89,7 +89,7 @@ fn a_very_stiff_spring_blocks_the_motion_and_carries_the_blocked_force() {
         (c, u)
     };
     let (c, free) = settle("0N/m");
-    let blocked = deasim::physical::blocked_force(&c, c.drive.amplitude());
+    let blocked = deasim::run::physical::blocked_force(&c, c.drive.amplitude());
     let k_film = c.model().unwrap().effective_stiffness_n_per_m(1.0 / 2.56);
     let mut last_ratio = 0.0;
     for factor in [10.0, 100.0, 1000.0] {

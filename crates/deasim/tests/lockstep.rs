@@ -3,11 +3,14 @@
 //! give bit for bit what each run gives alone: the
 //! interleaving may only change when results arrive, never what they are.
 
-use deasim::case::{CaseBuilder, RawValue};
-use deasim::material::{ConstitutiveLaw, Material, Ogden};
-use deasim::simulate::{simulate, simulate_pair, Case};
-use deasim::solver::test_systems::SquareForced;
-use deasim::solver::{solve_marked, solve_marked_pair, Method, OutputGrid, SolverSettings};
+use deasim::numerics::solver::test_systems::SquareForced;
+use deasim::numerics::solver::{
+    solve_marked, solve_marked_pair, Method, OutputGrid, SolverSettings,
+};
+use deasim::physics::material::{ConstitutiveLaw, Material, Ogden};
+use deasim::run::case::Case;
+use deasim::run::case::{CaseBuilder, RawValue};
+use deasim::run::simulate::{simulate, simulate_pair};
 
 fn case(pairs: &[(&str, &str)]) -> Case {
     let mut b = CaseBuilder::new();
@@ -19,7 +22,7 @@ fn case(pairs: &[(&str, &str)]) -> Case {
 
 /// Everything a simulation reports, compared exactly (f64 bits through `==` on the
 /// whole structure; NaN never appears in a completed run's outputs).
-fn assert_same(a: &deasim::simulate::Simulation, b: &deasim::simulate::Simulation) {
+fn assert_same(a: &deasim::run::simulate::Simulation, b: &deasim::run::simulate::Simulation) {
     assert_eq!(a, b);
     assert_eq!(a.stats, b.stats);
 }
@@ -131,7 +134,7 @@ fn paired_simulations_are_those_of_each_case_alone() {
 
 #[test]
 fn cases_run_four_at_a_time_give_what_each_gives_alone() {
-    use deasim::simulate::simulate_each;
+    use deasim::run::simulate::simulate_each;
     use std::sync::atomic::AtomicBool;
     use std::sync::Mutex;
     // Lanes end at different times and take the next case; other models and
@@ -149,7 +152,7 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
     cases.push(case(&[("prestretch_y", "1.3"), ("duration", "0.05s")]));
     let mut viscous = cases[1].clone();
     viscous.duration = 0.05;
-    let nh = |mu: f64| deasim::material::InvariantModel::NeoHookean { shear_modulus: mu };
+    let nh = |mu: f64| deasim::physics::material::InvariantModel::NeoHookean { shear_modulus: mu };
     // A neo-Hookean film (it pulls in, where the Ogden presets stiffen).
     let neo_hookean = Material::new(
         "nh",
@@ -161,9 +164,11 @@ fn cases_run_four_at_a_time_give_what_each_gives_alone() {
     .unwrap();
     viscous.material = neo_hookean
         .clone()
-        .with_maxwell(vec![
-            deasim::material::MaxwellBranch::new(nh(2e4), 0.01).unwrap()
-        ])
+        .with_maxwell(vec![deasim::physics::material::MaxwellBranch::new(
+            nh(2e4),
+            0.01,
+        )
+        .unwrap()])
         .unwrap();
     cases.push(viscous);
     let mut bad = cases[0].clone();

@@ -1,4 +1,4 @@
-//! The Runge–Kutta–Nyström solvers (`deasim::solver::nystrom`) against independent
+//! The Runge–Kutta–Nyström solvers (`deasim::numerics::solver::nystrom`) against independent
 //! references only: closed-form solutions (the harmonic oscillator's cosine, Kepler's
 //! equation for the two-body orbit) and DOP853 on the equivalent first-order system.
 //! Nothing here is a number copied from the solvers' own output; the asserted
@@ -7,12 +7,12 @@
 //! `cargo test -p deasim --test nystrom -- --nocapture` prints the measured orders,
 //! errors and evaluation counts.
 
-use deasim::error::Error;
-use deasim::solver::nystrom::{
+use deasim::base::error::Error;
+use deasim::numerics::solver::nystrom::{
     solve_second_order, DenseOutput, NystromMethod, NystromSettings, SecondOrderSolution,
     SecondOrderSystem,
 };
-use deasim::solver::{
+use deasim::numerics::solver::{
     solve, FailureKind, Method, OdeSystem, OutputGrid, SolverSettings, Termination,
 };
 use std::f64::consts::PI;
@@ -637,7 +637,7 @@ impl OdeSystem<4> for DuffingFirstOrder {
 
 #[test]
 fn a_passenger_rides_along_without_changing_a_step_and_probes_are_full_order() {
-    use deasim::solver::nystrom::{solve_second_order_marked, solve_second_order_probed};
+    use deasim::numerics::solver::nystrom::{solve_second_order_marked, solve_second_order_probed};
     let settings = NystromSettings {
         dense: DenseOutput::Restep,
         ..NystromSettings::adaptive(NystromMethod::Dprkn12, 1e-10, 1e-12)
@@ -730,7 +730,7 @@ impl SecondOrderSystem<2> for Growing {
 
 #[test]
 fn passengers_are_kept_in_range_by_exact_powers_of_two() {
-    use deasim::solver::nystrom::solve_second_order_probed;
+    use deasim::numerics::solver::nystrom::solve_second_order_probed;
     let k = 1.0;
     let settings = NystromSettings::adaptive(NystromMethod::Dprkn12, 1e-10, 1e-12);
     let sol = solve_second_order_probed(

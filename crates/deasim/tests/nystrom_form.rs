@@ -1,4 +1,4 @@
-//! Eq. (19) in the constant-mass coordinate ξ (`deasim::nystrom_form`) against
+//! Eq. (19) in the constant-mass coordinate ξ (`deasim::physics::constant_mass`) against
 //! independent references: ξ(λ) against a quadrature in λ written here (composite
 //! Simpson with Richardson extrapolation), its inverse, the interpolated form against
 //! the exact one, and the Nyström pairs' trajectories mapped back to λ against DOP853
@@ -9,17 +9,18 @@
 //! evaluation counts at equal error that README (Performance) quotes.
 
 use approx::assert_relative_eq;
-use deasim::drive::{Drive, Waveform};
-use deasim::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
-use deasim::model::{DeaModel, Geometry, Preload};
-use deasim::nystrom_form::NystromForm;
-use deasim::regime::LyapunovMode;
-use deasim::simulate::{simulate, Case};
-use deasim::solver::nystrom::{
+use deasim::numerics::solver::nystrom::{
     solve_second_order, DenseOutput, NystromMethod, NystromSettings, SecondOrderSolution,
     SecondOrderSystem,
 };
-use deasim::solver::{solve, Method, OutputGrid, Solution, SolverSettings, Termination};
+use deasim::numerics::solver::{solve, Method, OutputGrid, Solution, SolverSettings, Termination};
+use deasim::physics::constant_mass::NystromForm;
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
+use deasim::physics::model::{DeaModel, Geometry, Preload};
+use deasim::run::case::Case;
+use deasim::run::regime::LyapunovMode;
+use deasim::run::simulate::simulate;
 
 fn model(
     length: f64,
@@ -157,7 +158,7 @@ fn the_interpolated_acceleration_is_the_exact_one_to_rounding() {
 
 #[test]
 fn the_separation_obeys_the_slope_of_the_acceleration() {
-    use deasim::nystrom_form::SeparationForm;
+    use deasim::physics::constant_mass::SeparationForm;
     for (name, m, _) in films() {
         for form in [
             NystromForm::new(&m).unwrap(),
@@ -528,9 +529,15 @@ fn turning_points_marks_and_square_drives_in_xi_match_dop853_in_lambda() {
             atol: 1e-15,
             ..Default::default()
         };
-        let reference =
-            deasim::solver::solve_marked(&m, m.initial_state(), end, grid, &settings, &marks)
-                .unwrap();
+        let reference = deasim::numerics::solver::solve_marked(
+            &m,
+            m.initial_state(),
+            end,
+            grid,
+            &settings,
+            &marks,
+        )
+        .unwrap();
         let run = marked_run(&m, end, grid, 1e-11, &marks);
         assert!(matches!(run.termination, Termination::Completed), "{name}");
         // A scale for errors: the swing of λ.
@@ -699,8 +706,9 @@ fn auto_runs_dprkn12_where_it_applies_and_dop853_elsewhere_bit_for_bit() {
     ];
     for c in &undamped {
         // The first sample is the initial state itself, as DOP853 reports it.
-        let first =
-            |s: &deasim::simulate::Simulation| (s.trajectory.lambda[0], s.trajectory.dlambda_dt[0]);
+        let first = |s: &deasim::run::simulate::Simulation| {
+            (s.trajectory.lambda[0], s.trajectory.dlambda_dt[0])
+        };
         let dop853 = simulate(&forced(c, Method::Dop853)).unwrap();
         assert_eq!(first(&simulate(c).unwrap()), first(&dop853));
         assert_eq!(

@@ -1,11 +1,12 @@
 //! Failure is an outcome, not a crash: every run ends `ok` with finite indicators or
 //! with a typed status, at a known time, with the outputs up to there.
 
-use deasim::drive::{Drive, Waveform};
-use deasim::material::{ConstitutiveLaw, Material, Ogden};
-use deasim::model::{Geometry, Preload};
-use deasim::simulate::{simulate, Case, RunStatus};
-use deasim::solver::{FailureKind, Method, SolverSettings};
+use deasim::numerics::solver::{FailureKind, Method, SolverSettings};
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::{ConstitutiveLaw, Material, Ogden};
+use deasim::physics::model::{Geometry, Preload};
+use deasim::run::case::Case;
+use deasim::run::simulate::{simulate, RunStatus};
 use proptest::prelude::*;
 
 fn soft_film() -> Material {

@@ -1,4 +1,4 @@
-//! NSGA-II (`deasim::pareto`) against problems with known Pareto fronts, and its
+//! NSGA-II (`deasim::design::pareto`) against problems with known Pareto fronts, and its
 //! building blocks against hand-computed values.
 //!
 //! Oracles:
@@ -13,7 +13,7 @@
 //! Every run is seeded; the bit-identity tests compare `f64::to_bits`.
 
 use approx::assert_relative_eq;
-use deasim::pareto::{
+use deasim::design::pareto::{
     constrained_dominates, crowding_distance, hypervolume, hypervolume_2d, non_dominated_sort,
     Evaluation, Nsga2, Settings, Variable,
 };

@@ -1,17 +1,18 @@
-//! A stretch-dependent permittivity ε(λ) = ε·λ^β ([`deasim::material::Dielectric`])
+//! A stretch-dependent permittivity ε(λ) = ε·λ^β ([`deasim::physics::material::Dielectric`])
 //! against independent references: the neo-Hookean pull-in in closed form, the
 //! energy it must conserve (its force is the energy's derivative), the static curve
 //! a damped run settles on, the energy method's dynamic pull-in against simulated
 //! steps, and the circuit's energy balance.
 
-use deasim::circuit::Circuit;
-use deasim::drive::{Drive, Waveform};
-use deasim::dynamics::DynamicModel;
-use deasim::material::{Dielectric, Material};
-use deasim::model::Preload;
-use deasim::regime::LyapunovMode;
-use deasim::simulate::{simulate, Case};
-use deasim::solver::{solve, OutputGrid, SolverSettings, Termination};
+use deasim::numerics::solver::{solve, OutputGrid, SolverSettings, Termination};
+use deasim::physics::circuit::Circuit;
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::{Dielectric, Material};
+use deasim::physics::model::Preload;
+use deasim::run::case::Case;
+use deasim::run::dynamics::DynamicModel;
+use deasim::run::regime::LyapunovMode;
+use deasim::run::simulate::simulate;
 
 const NH: &str = "model = \"neo-hookean\"\nshear_modulus = 2.0e4\ndensity = 1000.0\nrelative_permittivity = 4.7\n";
 
@@ -26,7 +27,7 @@ fn the_neo_hookean_pull_in_moves_as_the_closed_form_says() {
     for beta in [-0.5, 0.0, 0.3, 0.8] {
         let m = neo_hookean(beta);
         let d = m.dielectric();
-        let p = deasim::statics::pull_in(m.law(), d, 0.0, 1.0).unwrap();
+        let p = deasim::physics::statics::pull_in(m.law(), d, 0.0, 1.0).unwrap();
         let lc = ((1.0 - beta) / (4.0 - beta)).cbrt();
         let ec = (2e4 * (lc - lc.powi(4))
             / (m.permittivity() * (1.0 - 0.5 * beta) * lc.powf(beta)))
@@ -107,7 +108,7 @@ fn a_damped_run_settles_on_the_static_curve() {
         let sim = simulate(&c).unwrap();
         assert!(sim.status.is_ok());
         let model = c.model().unwrap();
-        let want = deasim::statics::equilibrium(
+        let want = deasim::physics::statics::equilibrium(
             m.law(),
             model.dielectric(),
             model.dead_load(),
@@ -118,7 +119,7 @@ fn a_damped_run_settles_on_the_static_curve() {
         let got = *sim.trajectory.lambda.last().unwrap();
         assert!((got / want - 1.0).abs() < 1e-8, "β {beta}: {got} vs {want}");
         // and the constant permittivity's equilibrium is elsewhere.
-        let constant = deasim::statics::equilibrium(
+        let constant = deasim::physics::statics::equilibrium(
             m.law(),
             m.permittivity(),
             model.dead_load(),
@@ -138,7 +139,7 @@ fn the_dynamic_pull_in_agrees_with_simulated_steps() {
         let m = neo_hookean(beta);
         let c = step(&m, 1.0, 1e4, 0.5);
         let vd = c.model().unwrap().dynamic_pull_in_voltage().unwrap();
-        let found = deasim::critical::critical_amplitude(&c, 2.0 * vd, 4, 1e-6).unwrap();
+        let found = deasim::analysis::critical::critical_amplitude(&c, 2.0 * vd, 4, 1e-6).unwrap();
         let v = found.voltage_v.unwrap();
         eprintln!("β {beta}: energy method {vd} V, simulated {v} V");
         assert!((v / vd - 1.0).abs() < 2e-5, "β {beta}: {v} vs {vd}");
@@ -179,7 +180,7 @@ fn the_circuit_balance_closes_with_a_stretch_dependent_permittivity() {
     // The time constant uses C(λ0) = C0·λ0^β/λ0².
     let l0 = 1.0 / 2.56;
     let d = Dielectric::new(m.permittivity(), 0.5).unwrap();
-    let cap = deasim::circuit::capacitance(d, 0.04, 0.001, l0);
+    let cap = deasim::physics::circuit::capacitance(d, 0.04, 0.001, l0);
     assert!((model.time_constant(l0) / (2e5 * cap) - 1.0).abs() < 1e-14);
 }
 

@@ -1,11 +1,11 @@
-//! The whole film's physical outputs ([`deasim::physical`]) against independent
+//! The whole film's physical outputs ([`deasim::run::physical`]) against independent
 //! references: the parallel-plate capacitor, the true Maxwell stress on the edge, the
 //! static curve, charge conservation, the circuit model as R → 0, the trajectory
 //! itself and the quasi-static limit.
 
-use deasim::case::{Case, CaseBuilder, RawValue};
-use deasim::material::Permittivity;
-use deasim::simulate::simulate;
+use deasim::physics::material::Permittivity;
+use deasim::run::case::{Case, CaseBuilder, RawValue};
+use deasim::run::simulate::simulate;
 
 fn case(settings: &[(&str, &str)]) -> Case {
     let mut b = CaseBuilder::new();
@@ -25,7 +25,7 @@ fn the_capacitance_is_the_parallel_plate_capacitors_of_the_deformed_film() {
             let thick = 2.0 * h0 * lambda;
             let eps = c.material.dielectric().energy(lambda);
             let want = eps * side * side / thick;
-            let got = deasim::physical::capacitance(&c, lambda);
+            let got = deasim::run::physical::capacitance(&c, lambda);
             assert!(
                 (got / want - 1.0).abs() < 1e-14,
                 "{beta} {lambda}: {got} {want}"
@@ -44,7 +44,7 @@ fn the_blocked_force_is_the_true_maxwell_stress_on_the_edge_and_balances_the_sta
     );
     let rest = 1.0 / (lp * lp);
     let v0 = c.drive.amplitude();
-    let f = deasim::physical::blocked_force(&c, v0);
+    let f = deasim::run::physical::blocked_force(&c, v0);
     // The true field V0/(H0 λ0) and the current edge area (2L0 λp)(2H0 λ0).
     let eps = c.material.permittivity();
     let true_field = v0 / (h0 * rest);
@@ -52,8 +52,8 @@ fn the_blocked_force_is_the_true_maxwell_stress_on_the_edge_and_balances_the_sta
     assert!((f / maxwell - 1.0).abs() < 1e-13, "{f} {maxwell}");
     // Lowering the edges' nominal stress by F/(4 L0 H0) keeps the film at its rest
     // size under the field: the static curve through λ0 passes through E there.
-    let q = deasim::prestretch::nominal_prestress(&c.material, lp).unwrap();
-    let e2 = deasim::statics::field_squared(
+    let q = deasim::physics::prestretch::nominal_prestress(&c.material, lp).unwrap();
+    let e2 = deasim::physics::statics::field_squared(
         c.material.law(),
         c.material.dielectric(),
         q - f / (4.0 * l0 * h0),
@@ -71,14 +71,14 @@ fn the_free_stroke_lies_on_the_static_curve() {
         c.geometry.half_thickness(),
         c.prestretch,
     );
-    let u = deasim::physical::free_stroke(&c, c.drive.amplitude()).unwrap();
+    let u = deasim::run::physical::free_stroke(&c, c.drive.amplitude()).unwrap();
     let e = c.drive.amplitude() / h0;
     // Interpolate the sampled static curve (its own equilibria) at the field.
-    let curve = deasim::model::DeaModel::new(
+    let curve = deasim::physics::model::DeaModel::new(
         &c.material,
         c.geometry,
         lp,
-        deasim::model::Preload::DeadLoad,
+        deasim::physics::model::Preload::DeadLoad,
         c.drive,
     )
     .unwrap()
@@ -123,12 +123,12 @@ fn a_runs_outputs_agree_with_its_trajectory_and_conserve_charge() {
         p.stroke_m
     );
     // ∫ i dt over the run is the change of charge C·2V.
-    let q = |k: usize| deasim::physical::capacitance(&c, tr.lambda[k]) * 2.0 * tr.voltage[k];
+    let q = |k: usize| deasim::run::physical::capacitance(&c, tr.lambda[k]) * 2.0 * tr.voltage[k];
     let n = tr.time.len();
     let beta = 0.0;
     let current: Vec<f64> = (0..n)
         .map(|k| {
-            let cap = deasim::physical::capacitance(&c, tr.lambda[k]);
+            let cap = deasim::run::physical::capacitance(&c, tr.lambda[k]);
             let dv = 2.0 * c.drive.amplitude() * c.drive.shape_derivatives(tr.time[k])[1];
             (beta - 2.0) * cap / tr.lambda[k] * tr.dlambda_dt[k] * 2.0 * tr.voltage[k] + cap * dv
         })
@@ -181,18 +181,23 @@ fn a_slow_drive_strokes_through_the_free_stroke() {
     );
 }
 
-/// The series of `case`'s run ([`deasim::physical::series`]).
-fn columns(c: &Case) -> (deasim::simulate::Simulation, deasim::physical::Columns) {
+/// The series of `case`'s run ([`deasim::run::physical::series`]).
+fn columns(
+    c: &Case,
+) -> (
+    deasim::run::simulate::Simulation,
+    deasim::run::physical::Columns,
+) {
     let sim = simulate(c).unwrap();
     let tr = &sim.trajectory;
-    let series = deasim::physical::Series {
+    let series = deasim::run::physical::Series {
         time: &tr.time,
         lambda: &tr.lambda,
         dlambda_dt: &tr.dlambda_dt,
         voltage: &tr.voltage,
         electrical: tr.electrical.as_ref().map(|[p, i]| (&p[..], &i[..])),
     };
-    let cols = deasim::physical::series(c, &series).expect("an equi-biaxial run");
+    let cols = deasim::run::physical::series(c, &series).expect("an equi-biaxial run");
     (sim, cols)
 }
 

@@ -3,11 +3,12 @@
 //! behaviour, a cross-check against the `ode_solvers` crate, and determinism.
 
 use approx::assert_relative_eq;
-use deasim::drive::{Drive, Waveform};
-use deasim::material::Material;
-use deasim::model::{DeaModel, Geometry, Preload};
-use deasim::simulate::{simulate, Case, Simulation};
-use deasim::solver::{Method, OdeSystem, SolverSettings};
+use deasim::numerics::solver::{Method, OdeSystem, SolverSettings};
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::Material;
+use deasim::physics::model::{DeaModel, Geometry, Preload};
+use deasim::run::case::Case;
+use deasim::run::simulate::{simulate, Simulation};
 use ode_solvers::{Dop853, Dopri5, Rk4, System, Vector2};
 
 fn tight() -> SolverSettings {

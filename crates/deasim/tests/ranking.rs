@@ -1,7 +1,7 @@
 //! The design method under hostile weights and indicator values: scores are always
 //! finite and in [0, 1], and the best case is ranked first.
 
-use deasim::ranking::{rank, DesignSettings, Row, AXES};
+use deasim::design::ranking::{rank, DesignSettings, Row, AXES};
 use proptest::prelude::*;
 
 fn row(id: usize, group: &str, values: [Option<f64>; AXES]) -> Row {

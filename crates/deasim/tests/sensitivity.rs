@@ -2,7 +2,7 @@
 //! form: Ishigami (a = 7, b = 0.1) and Sobol's g-function for Sobol' indices (first,
 //! total, second order), linear and product functions for Morris effects.
 
-use deasim::sensitivity::{
+use deasim::design::sensitivity::{
     morris_effects, morris_trajectories, saltelli_points, sobol_indices, Bootstrap,
 };
 use std::f64::consts::PI;

@@ -1,9 +1,11 @@
 //! Every public solver method on the test systems with closed-form solutions
-//! (`deasim::solver::test_systems`, shared through the `test-utils` feature).
+//! (`deasim::numerics::solver::test_systems`, shared through the `test-utils` feature).
 
 use approx::assert_abs_diff_eq;
-use deasim::solver::test_systems::{BlowUp, Falling, Harmonic, SquareForced};
-use deasim::solver::{solve, FailureKind, Method, OutputGrid, SolverSettings, Termination};
+use deasim::numerics::solver::test_systems::{BlowUp, Falling, Harmonic, SquareForced};
+use deasim::numerics::solver::{
+    solve, FailureKind, Method, OutputGrid, SolverSettings, Termination,
+};
 
 fn settings(method: Method) -> SolverSettings {
     SolverSettings {
@@ -89,13 +91,14 @@ fn only_dprkn12_of_the_nystrom_pairs_is_a_dea_solver() {
         ..Default::default()
     };
     let grid = OutputGrid { step: 0.5, len: 3 };
-    let e = deasim::solver::solve(
-        &deasim::model::DeaModel::new(
-            &deasim::material::Material::preset("VHB4910").unwrap(),
-            deasim::model::Geometry::new(0.04, 0.001).unwrap(),
+    let e = deasim::numerics::solver::solve(
+        &deasim::physics::model::DeaModel::new(
+            &deasim::physics::material::Material::preset("VHB4910").unwrap(),
+            deasim::physics::model::Geometry::new(0.04, 0.001).unwrap(),
             1.6,
-            deasim::model::Preload::DeadLoad,
-            deasim::drive::Drive::new(deasim::drive::Waveform::Sine, 1e4, 10.0).unwrap(),
+            deasim::physics::model::Preload::DeadLoad,
+            deasim::physics::drive::Drive::new(deasim::physics::drive::Waveform::Sine, 1e4, 10.0)
+                .unwrap(),
         )
         .unwrap(),
         [0.39, 0.0],

@@ -13,10 +13,11 @@
 //! The overshoot Mp is a percentage that is often near 0: it is compared to 0.1 % of
 //! max(Mp, 1 percentage point), i.e. to 1e-3 percentage points below 1 %.
 
-use deasim::case::{CaseBuilder, RawValue};
-use deasim::simulate::{simulate, Case};
-use deasim::solver::Method;
-use deasim::study::{STUDY_ATOL, STUDY_RTOL};
+use deasim::design::study::{STUDY_ATOL, STUDY_RTOL};
+use deasim::numerics::solver::Method;
+use deasim::run::case::Case;
+use deasim::run::case::{CaseBuilder, RawValue};
+use deasim::run::simulate::simulate;
 
 fn case(pairs: &[(&str, &str)]) -> Case {
     let mut b = CaseBuilder::new();

@@ -3,12 +3,13 @@
 //! instantaneous stiffness of all springs (t = 0⁺), and the energy balance
 //! T + U + 𝒟 = const with 𝒟 ≥ 0 non-decreasing.
 
-use deasim::drive::{Drive, Waveform};
-use deasim::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
-use deasim::model::Geometry;
-use deasim::simulate::{simulate, Case};
-use deasim::solver::{solve, Method, OutputGrid, SolverSettings, Termination};
-use deasim::viscoelastic::Viscoelastic;
+use deasim::numerics::solver::{solve, Method, OutputGrid, SolverSettings, Termination};
+use deasim::physics::drive::{Drive, Waveform};
+use deasim::physics::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};
+use deasim::physics::model::Geometry;
+use deasim::physics::viscoelastic::Viscoelastic;
+use deasim::run::case::Case;
+use deasim::run::simulate::simulate;
 
 const EPS0: f64 = 8.854e-12;
 const ER: f64 = 4.7;

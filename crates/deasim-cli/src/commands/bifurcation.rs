@@ -1,5 +1,5 @@
 //! `deasim bifurcation`: the regime and the stroboscopic samples of a case over one
-//! varied key (the library's [`deasim::bifurcation`]), with its files
+//! varied key (the library's [`deasim::analysis::bifurcation`]), with its files
 //! ([`deasim_study::regime_files`]) and its figure.
 //!
 //! The helpers shared with `regime-map` (reading an axis, the warnings of every
@@ -9,10 +9,10 @@ use crate::args::SimulateArgs;
 use crate::terminal;
 use anyhow::Result;
 use clap::Args;
-use deasim::bifurcation::{self, Axis, Spacing};
-use deasim::case::{CaseBuilder, Warning};
-use deasim::regime::RegimeAnalysis;
-use deasim::simulate::Case;
+use deasim::analysis::bifurcation::{self, Axis, Spacing};
+use deasim::run::case::Case;
+use deasim::run::case::{CaseBuilder, Warning};
+use deasim::run::regime::RegimeAnalysis;
 use deasim_study::regime_files::RegimeCount;
 use std::time::{Duration, Instant};
 
@@ -70,9 +70,11 @@ pub(crate) fn axis(
 ) -> Result<Axis> {
     let def = bifurcation::sweep_key(what, key)?;
     // One quantity, however spelt: `--film-voltage` sets what `--vary voltage` varies.
-    let same = |k: &str| deasim::case::keys::quantity(k) == deasim::case::keys::quantity(def.name);
+    let same = |k: &str| {
+        deasim::run::case::keys::quantity(k) == deasim::run::case::keys::quantity(def.name)
+    };
     if let Some((k, v)) = args.pairs().into_iter().find(|(k, _)| same(k)) {
-        let flag = deasim::case::keys::find(k).map_or(k, |d| d.flag);
+        let flag = deasim::run::case::keys::find(k).map_or(k, |d| d.flag);
         anyhow::bail!(deasim::Error::invalid(
             k,
             v,
@@ -139,7 +141,7 @@ pub(crate) fn range(axis: &Axis, a: f64, b: f64) -> String {
 pub(crate) fn show(axis: &Axis, v: f64) -> String {
     let unit = axis.key.unit;
     if unit == "—" || unit.contains('/') {
-        let n = deasim::error::number(v);
+        let n = deasim::base::error::number(v);
         if unit == "—" {
             n
         } else {
@@ -198,7 +200,7 @@ pub fn run(args: &BifurcationArgs) -> Result<()> {
     let cases = bifurcation::grid_cases(&builder, std::slice::from_ref(&axis))?;
     deasim_study::regime_files::check_bifurcation(&cases, args.periods)?;
     terminal::print_warnings(&warnings(&builder, &cases, &[&axis]));
-    terminal::announce_points(&cases, deasim::bifurcation::threads())?;
+    terminal::announce_points(&cases, deasim::analysis::bifurcation::threads())?;
     let format = args.format.with_svg();
     let out = args.case.out_dir("out/bifurcation");
     let rd = deasim_study::folder::ResultDir::open(

@@ -1,11 +1,11 @@
 //! `deasim envelope`: the failure envelope of a material in the (λₚ, V₀) plane (the
-//! library's [`deasim::envelope::envelope`]) with its files
+//! library's [`deasim::physics::envelope::envelope`]) with its files
 //! ([`deasim_study::envelope_files`]) and its figure.
 
 use crate::terminal;
 use anyhow::{Context, Result};
 use clap::Args;
-use deasim::units::{parse_quantity, Dimension};
+use deasim::base::units::{parse_quantity, Dimension};
 use std::path::PathBuf;
 
 /// `deasim envelope`.
@@ -92,7 +92,7 @@ fn range(name: &str, text: &str, dim: Dimension) -> Result<(f64, f64)> {
 /// Checks everything, computes the envelope, writes its files (and the figure) and
 /// prints the summary. Nothing is written for bad input.
 pub fn run(args: &EnvelopeArgs) -> Result<()> {
-    use deasim::case::{CaseBuilder, RawValue};
+    use deasim::run::case::{CaseBuilder, RawValue};
     let mut b = CaseBuilder::new();
     for (k, v) in [
         ("material", &args.material),

@@ -1,11 +1,11 @@
 //! `deasim fit`: fits a hyperelastic law to measured stress–stretch curves (the
-//! library's [`deasim::fitting`]), prints how good the fit is and writes a material
+//! library's [`deasim::analysis::fitting`]), prints how good the fit is and writes a material
 //! file every command accepts, with the fit's record, data and figure beside it.
 
 use anyhow::{bail, Result};
 use clap::Args;
-use deasim::fitting::{fit, Curve, ErrorMeasure, Fit, FitSettings, Mode, ModelSpec};
-use deasim::material::{Material, VACUUM_PERMITTIVITY};
+use deasim::analysis::fitting::{fit, Curve, ErrorMeasure, Fit, FitSettings, Mode, ModelSpec};
+use deasim::physics::material::{Material, VACUUM_PERMITTIVITY};
 use deasim_study::fit_files::FitJson;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -80,7 +80,7 @@ fn weights(spec: Option<&str>, curves: &[Curve]) -> Result<[f64; 3]> {
         })?;
         pairs.push((k.parse::<Mode>()?, w));
     }
-    Ok(deasim::fitting::mode_weights(&pairs, curves)?)
+    Ok(deasim::analysis::fitting::mode_weights(&pairs, curves)?)
 }
 
 /// Fits, writes, prints.

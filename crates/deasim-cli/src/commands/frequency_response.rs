@@ -1,12 +1,12 @@
 //! `deasim frequency-response`: sweeps the drive frequency up and down and measures
-//! the steady amplitude at each (the library's [`deasim::response`]), with its files
+//! the steady amplitude at each (the library's [`deasim::analysis::response`]), with its files
 //! and its figure.
 
 use crate::args::SimulateArgs;
 use crate::terminal;
 use anyhow::Result;
 use clap::Args;
-use deasim::units::{parse_quantity, Dimension};
+use deasim::base::units::{parse_quantity, Dimension};
 
 /// `deasim frequency-response`.
 #[derive(Debug, Args)]
@@ -41,7 +41,7 @@ pub struct FrequencyResponseArgs {
 }
 
 /// Case keys that a sweep cannot honour, with why: refused rather than replaced.
-/// Why each key of [`deasim::response::SWEEP_OWNED_KEYS`] is refused, in the flags' words.
+/// Why each key of [`deasim::analysis::response::SWEEP_OWNED_KEYS`] is refused, in the flags' words.
 fn refused_because(key: &str) -> &'static str {
     match key {
         "frequency" => "frequency-response sweeps the drive frequency (set --from, --to and --points); remove it",
@@ -54,7 +54,7 @@ fn refused_because(key: &str) -> &'static str {
 /// Everything is checked before the first run: nothing is written for bad input.
 pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     let builder = args.case.case_builder()?;
-    for key in deasim::response::SWEEP_OWNED_KEYS {
+    for key in deasim::analysis::response::SWEEP_OWNED_KEYS {
         let why = refused_because(key);
         if builder.is_set(key) {
             let given = args
@@ -73,13 +73,13 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
     let format = args.format.with_svg();
     let from = parse_quantity("from", &args.from, Dimension::Frequency)?;
     let to = parse_quantity("to", &args.to, Dimension::Frequency)?;
-    let freqs = deasim::response::linear_frequencies(from, to, args.points)?;
+    let freqs = deasim::analysis::response::linear_frequencies(from, to, args.points)?;
     // The output step is honoured when given (flag or case file), else period/200.
     let output_step = builder.is_set("output_step").then_some(case.output_step);
-    deasim::response::check_sweep(&case, &freqs, args.periods, output_step)?;
+    deasim::analysis::response::check_sweep(&case, &freqs, args.periods, output_step)?;
     let mut warnings = builder.plausibility(&case);
-    if to > deasim::case::PLAUSIBLE_MAX_FREQUENCY {
-        warnings.push(deasim::case::Warning {
+    if to > deasim::run::case::PLAUSIBLE_MAX_FREQUENCY {
+        warnings.push(deasim::run::case::Warning {
             key: "to",
             value: to,
             unit: "Hz",
@@ -94,7 +94,12 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         deasim_study::folder::IfExists::from_force(args.force),
         deasim_study::folder::Writer::FrequencyResponse,
     )?;
-    let r = deasim::response::frequency_response_sampled(&case, &freqs, args.periods, output_step)?;
+    let r = deasim::analysis::response::frequency_response_sampled(
+        &case,
+        &freqs,
+        args.periods,
+        output_step,
+    )?;
     let (path, v) = deasim_study::records::write_frequency_response(
         &out,
         &case,
@@ -104,13 +109,13 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
         output_step,
     )?;
     let fnat = v.natural_frequency_hz;
-    let peak = |v: &[deasim::response::ResponsePoint]| {
+    let peak = |v: &[deasim::analysis::response::ResponsePoint]| {
         v.iter()
             .filter(|p| p.ok)
             .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
             .map(|p| (p.drive_frequency_hz, p.amplitude))
     };
-    let failed = |v: &[deasim::response::ResponsePoint]| -> Vec<deasim::response::ResponsePoint> {
+    let failed = |v: &[deasim::analysis::response::ResponsePoint]| -> Vec<deasim::analysis::response::ResponsePoint> {
         v.iter().filter(|p| !p.ok).copied().collect()
     };
     let figures = if args.plot {
@@ -155,7 +160,11 @@ pub fn run(args: &FrequencyResponseArgs) -> Result<()> {
 }
 
 /// "up-sweep: 3 of 51 points failed (collapsed at f = 150, 152, 154 Hz); …".
-fn failure_summary(name: &str, bad: &[deasim::response::ResponsePoint], n: usize) -> String {
+fn failure_summary(
+    name: &str,
+    bad: &[deasim::analysis::response::ResponsePoint],
+    n: usize,
+) -> String {
     let mut kinds: Vec<&str> = bad.iter().map(|p| p.status).collect();
     kinds.dedup();
     kinds.sort_unstable();

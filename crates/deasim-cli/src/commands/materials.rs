@@ -4,7 +4,7 @@
 use crate::terminal;
 use anyhow::Result;
 use clap::Args;
-use deasim::material::Material;
+use deasim::physics::material::Material;
 
 /// `deasim materials`.
 #[derive(Debug, Args)]

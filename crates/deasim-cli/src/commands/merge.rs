@@ -7,8 +7,8 @@ use crate::commands::study::{check_threads, load_study, study_plots, RunOptions}
 use crate::terminal::{progress_bar, stop_flag};
 use anyhow::Result;
 use clap::Args;
-use deasim::ranking::DesignSettings;
-use deasim::study::PlannedCase;
+use deasim::design::ranking::DesignSettings;
+use deasim::design::study::PlannedCase;
 use deasim_plot::figures::PlotOptions;
 use deasim_study::figure_data::figure_cases;
 use deasim_study::folder::{IfExists, ResultDir};
@@ -50,7 +50,7 @@ pub fn run(args: &MergeArgs) -> Result<()> {
     let opts = RunOptions {
         threads: args.threads,
         quiet: args.quiet,
-        max_cases: deasim::study::DEFAULT_MAX_CASES,
+        max_cases: deasim::design::study::DEFAULT_MAX_CASES,
     };
     let plot = args.plot.then_some((&plot_opts, &settings));
     let (set, rd, sensitivity) = merge_command(
@@ -156,7 +156,8 @@ pub fn merge_command(
         let redo: Vec<PlannedCase> = plan.iter().filter(|p| keep(p)).cloned().collect();
         let stop = stop_flag();
         let bar = progress_bar(redo.len(), &study.name, opts.quiet);
-        let outcomes = deasim::study::run_until(&redo, opts.threads, &keep, &|_| bar.inc(1), stop)?;
+        let outcomes =
+            deasim::design::study::run_until(&redo, opts.threads, &keep, &|_| bar.inc(1), stop)?;
         bar.finish_and_clear();
         if stop.load(Ordering::SeqCst) {
             anyhow::bail!(deasim_study::Error::Interrupted(format!(

@@ -1,12 +1,12 @@
 //! `deasim optimize`: the Pareto front of a design problem (the library's
-//! [`deasim::optimize`]) by NSGA-II, run generation by generation through the study
+//! [`deasim::design::optimize`]) by NSGA-II, run generation by generation through the study
 //! engine ([`deasim_study::optimize_files`]), with its figure.
 
 use crate::terminal::{interrupted, on_bar, progress_bar, si, stop_flag};
 use anyhow::Result;
 use clap::Args;
-use deasim::optimize::Problem;
-use deasim::sensitivity::Factor;
+use deasim::design::optimize::Problem;
+use deasim::design::sensitivity::Factor;
 use deasim_study::folder::{IfExists, ResultDir};
 use deasim_study::optimize_files::{run_optimize, EvaluatedDesign, OptimizeRun, OptimizeSettings};
 use deasim_study::run::Start;
@@ -49,7 +49,7 @@ pub struct OptimizeArgs {
     report: bool,
     /// The most evaluations (population × generations) to run: a larger problem is
     /// refused before it starts.
-    #[arg(long, default_value_t = deasim::study::DEFAULT_MAX_CASES)]
+    #[arg(long, default_value_t = deasim::design::study::DEFAULT_MAX_CASES)]
     max_cases: usize,
     /// Image format of the figure: svg, png or both (SVG is always written).
     #[arg(long, value_enum, ignore_case = true, default_value_t = deasim_plot::plot::Format::Svg)]
@@ -141,7 +141,7 @@ fn num(x: f64) -> String {
 fn value(problem: &Problem, i: usize, e: &EvaluatedDesign) -> String {
     match &problem.factors[i] {
         Factor::Range { key, .. } => {
-            let unit = deasim::case::keys::find(key).map_or("—", |k| k.unit);
+            let unit = deasim::run::case::keys::find(key).map_or("—", |k| k.unit);
             if unit == "—" {
                 num(e.x[i])
             } else {
@@ -149,8 +149,8 @@ fn value(problem: &Problem, i: usize, e: &EvaluatedDesign) -> String {
             }
         }
         Factor::Levels { values, .. } => match &values[e.x[i] as usize] {
-            deasim::case::RawValue::Number(x) => num(*x),
-            deasim::case::RawValue::Text(s) => s.clone(),
+            deasim::run::case::RawValue::Number(x) => num(*x),
+            deasim::run::case::RawValue::Text(s) => s.clone(),
         },
     }
 }

@@ -1,11 +1,11 @@
 //! `deasim prestress`: the nominal pre-stress s(λp) of a pre-stretch, or the
-//! pre-stretch a nominal pre-stress holds (the library's [`deasim::prestretch`]).
+//! pre-stretch a nominal pre-stress holds (the library's [`deasim::physics::prestretch`]).
 
 use anyhow::Result;
 use clap::Args;
-use deasim::material::{Hyperelastic, Material};
-use deasim::prestretch::{nominal_prestress, prestretch_for_stress};
-use deasim::units::{parse_quantity, Dimension};
+use deasim::base::units::{parse_quantity, Dimension};
+use deasim::physics::material::{Hyperelastic, Material};
+use deasim::physics::prestretch::{nominal_prestress, prestretch_for_stress};
 
 /// `deasim prestress`.
 #[derive(Debug, Args)]

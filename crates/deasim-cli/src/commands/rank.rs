@@ -1,8 +1,8 @@
 //! `deasim rank`: ranks the cases of a study's cases.csv with the radar-chart design
-//! method (the library's [`deasim::ranking`]), writes the ranking files and, with
+//! method (the library's [`deasim::design::ranking`]), writes the ranking files and, with
 //! `--plot`, the radar charts. With `--weight-samples`, `--weight-bounds` or
 //! `--indicator-noise` it also runs the acceptability analysis
-//! ([`deasim::acceptability`], SMAA): how often each value ranks first over weights
+//! ([`deasim::design::acceptability`], SMAA): how often each value ranks first over weights
 //! drawn uniformly from the simplex.
 
 use crate::args::DesignArgs;
@@ -68,14 +68,14 @@ pub struct SmaaArgs {
 
 impl SmaaArgs {
     /// The draw settings, or `None` when no SMAA flag is given.
-    pub fn settings(&self) -> Result<Option<deasim::acceptability::SmaaSettings>> {
+    pub fn settings(&self) -> Result<Option<deasim::design::acceptability::SmaaSettings>> {
         if self.weight_samples.is_none()
             && self.weight_bounds.is_empty()
             && self.indicator_noise.is_none()
         {
             return Ok(None);
         }
-        let s = deasim::acceptability::SmaaSettings::from_options(
+        let s = deasim::design::acceptability::SmaaSettings::from_options(
             self.weight_samples,
             self.seed,
             &self.weight_bounds.join(","),
@@ -104,9 +104,9 @@ pub fn run(args: &RankArgs) -> Result<()> {
             rows.len()
         );
     }
-    let ranking = deasim::ranking::rank(&rows, &settings)?;
+    let ranking = deasim::design::ranking::rank(&rows, &settings)?;
     let smaa = smaa_settings
-        .map(|s| deasim::acceptability::smaa(&rows, &settings, &s))
+        .map(|s| deasim::design::acceptability::smaa(&rows, &settings, &s))
         .transpose()?;
     check_input_outside(&args.cases, &args.out)?;
     let rd = deasim_study::folder::ResultDir::open(

@@ -1,5 +1,5 @@
 //! `deasim regime-map`: the regime of a case over a grid of two varied keys (the
-//! library's [`deasim::bifurcation`]), with its files
+//! library's [`deasim::analysis::bifurcation`]), with its files
 //! ([`deasim_study::regime_files`]) and its figure.
 
 use super::bifurcation::{analyse, axis, counts_line, failures, range, show, timing, warnings};
@@ -7,7 +7,7 @@ use crate::args::SimulateArgs;
 use crate::terminal;
 use anyhow::Result;
 use clap::Args;
-use deasim::bifurcation;
+use deasim::analysis::bifurcation;
 
 /// `deasim regime-map`.
 #[derive(Debug, Args)]
@@ -84,7 +84,7 @@ pub fn run(args: &RegimeMapArgs) -> Result<()> {
     )?;
     let cases = bifurcation::grid_cases(&builder, &[x.clone(), y.clone()])?;
     terminal::print_warnings(&warnings(&builder, &cases, &[&x, &y]));
-    terminal::announce_points(&cases, deasim::bifurcation::threads())?;
+    terminal::announce_points(&cases, deasim::analysis::bifurcation::threads())?;
     let format = args.format.with_svg();
     let out = args.case.out_dir("out/regime-map");
     let rd = deasim_study::folder::ResultDir::open(
@@ -133,7 +133,7 @@ pub fn run(args: &RegimeMapArgs) -> Result<()> {
     let chaotic: Vec<usize> = results
         .iter()
         .enumerate()
-        .filter(|(_, r)| matches!(r, Ok(a) if a.regime == deasim::regime::Regime::Chaotic))
+        .filter(|(_, r)| matches!(r, Ok(a) if a.regime == deasim::run::regime::Regime::Chaotic))
         .map(|(i, _)| i)
         .collect();
     if chaotic.is_empty() {

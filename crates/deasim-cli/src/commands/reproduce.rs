@@ -10,10 +10,10 @@ use crate::commands::study::{check_threads, RunOptions};
 use crate::terminal::{interrupted, on_bar, progress_bar, ranking_table, stop_flag};
 use anyhow::{Context, Result};
 use clap::Args;
-use deasim::acceptability::{smaa, Scope, Smaa, SmaaSettings};
-use deasim::model::Preload;
-use deasim::ranking::{self, DesignSettings, Ranking};
-use deasim::study::{CaseOutcome, PlannedCase, Study};
+use deasim::design::acceptability::{smaa, Scope, Smaa, SmaaSettings};
+use deasim::design::ranking::{self, DesignSettings, Ranking};
+use deasim::design::study::{CaseOutcome, PlannedCase, Study};
+use deasim::physics::model::Preload;
 use deasim_plot::figures::PlotOptions;
 use deasim_study::cases::{design_rows, CaseRecord};
 use deasim_study::cells::display;
@@ -58,7 +58,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let opts = RunOptions {
         threads: args.threads,
         quiet: args.quiet,
-        max_cases: deasim::study::DEFAULT_MAX_CASES,
+        max_cases: deasim::design::study::DEFAULT_MAX_CASES,
     };
     let mut plot = args.figures.options()?;
     // The report inlines the SVGs.
@@ -158,7 +158,7 @@ struct ModeResult {
 }
 
 /// Whether the best values survive unknown weights: acceptability analyses
-/// ([`deasim::acceptability`]) of the main OAT space.
+/// ([`deasim::design::acceptability`]) of the main OAT space.
 struct Survival {
     /// Weights drawn uniformly ([`SURVIVAL_SAMPLES`] draws, seed 1), the given directions.
     weights: Smaa,
@@ -178,7 +178,7 @@ const SURVIVAL_NOISE: f64 = 0.05;
 const SURVIVAL_MOST: f64 = 0.8;
 
 /// The survival analysis of `rows` ranked with `settings`.
-fn survival(rows: &[deasim::ranking::Row], settings: &DesignSettings) -> Result<Survival> {
+fn survival(rows: &[deasim::design::ranking::Row], settings: &DesignSettings) -> Result<Survival> {
     let draws = SmaaSettings {
         samples: SURVIVAL_SAMPLES,
         seed: 1,
@@ -319,7 +319,7 @@ struct Combination {
     /// (parameter, value) pairs.
     values: Vec<(String, String)>,
     /// The regime of the combined case, or why it could not be built or run.
-    regime: std::result::Result<deasim::regime::RegimeAnalysis, String>,
+    regime: std::result::Result<deasim::run::regime::RegimeAnalysis, String>,
 }
 
 /// The paper's best values and ours, each combined into one case of `study`, with
@@ -338,13 +338,13 @@ fn combinations(study: &Study, ranking: &Ranking) -> Vec<Combination> {
     [("the paper's", paper), ("ours", ours)]
         .into_iter()
         .map(|(who, values)| {
-            let overrides: Vec<(String, deasim::case::RawValue)> = values
+            let overrides: Vec<(String, deasim::run::case::RawValue)> = values
                 .iter()
-                .map(|(k, v)| (k.clone(), deasim::case::RawValue::Text(v.clone())))
+                .map(|(k, v)| (k.clone(), deasim::run::case::RawValue::Text(v.clone())))
                 .collect();
             let regime = study
                 .case_with(&overrides)
-                .and_then(|c| deasim::simulate::analyse_regime(&c))
+                .and_then(|c| deasim::run::simulate::analyse_regime(&c))
                 .map_err(|e| e.to_string());
             Combination {
                 who,

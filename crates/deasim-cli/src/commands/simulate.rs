@@ -5,7 +5,7 @@ use crate::args::{FigureArgs, SimulateArgs};
 use crate::terminal;
 use anyhow::Result;
 use clap::Args;
-use deasim::simulate::simulate;
+use deasim::run::simulate::simulate;
 
 /// `deasim simulate`.
 #[derive(Debug, Args)]
@@ -52,7 +52,7 @@ pub fn run(cmd: &SimulateCommand) -> Result<()> {
         deasim_study::folder::Writer::Simulate,
     )?;
     if cmd.critical_amplitude {
-        let found = deasim::critical::critical_amplitude(
+        let found = deasim::analysis::critical::critical_amplitude(
             &case,
             case.drive.amplitude().abs(),
             cmd.scan_points,

@@ -1,5 +1,5 @@
 //! `deasim statics`: computes the static voltage–stretch curve, pull-in and natural
-//! frequency (the library's [`deasim::statics`]), with its files and its figure.
+//! frequency (the library's [`deasim::physics::statics`]), with its files and its figure.
 
 use crate::terminal;
 use anyhow::Result;
@@ -55,7 +55,7 @@ pub struct StaticsArgs {
 
 /// Computes and prints the statics of a design; writes the curve (and its figure).
 pub fn run(args: &StaticsArgs) -> Result<()> {
-    use deasim::case::{CaseBuilder, RawValue};
+    use deasim::run::case::{CaseBuilder, RawValue};
     let mut b = CaseBuilder::new();
     for (k, v) in [
         ("material", &args.material),

@@ -7,8 +7,8 @@ use crate::args::{CaseFlags, DesignArgs, FigureArgs};
 use crate::terminal::{interrupted, on_bar, progress_bar, stop_flag};
 use anyhow::Result;
 use clap::Args;
-use deasim::ranking::DesignSettings;
-use deasim::study::{PlannedCase, Study};
+use deasim::design::ranking::DesignSettings;
+use deasim::design::study::{PlannedCase, Study};
 use deasim_plot::figures::PlotOptions;
 use deasim_study::cases::CaseRecord;
 use deasim_study::figure_data::{figure_cases, write_study_figure_data};
@@ -30,7 +30,7 @@ pub struct StudyArgs {
     case: CaseFlags,
     /// Largest number of cases a study may plan (a bigger plan is refused before it
     /// is built).
-    #[arg(long, default_value_t = deasim::study::DEFAULT_MAX_CASES)]
+    #[arg(long, default_value_t = deasim::design::study::DEFAULT_MAX_CASES)]
     max_cases: usize,
     /// Output folder for cases.csv and study.json.
     #[arg(long, default_value = "out/study")]
@@ -412,7 +412,7 @@ pub fn print_sensitivity(files: &SensitivityFiles) {
 pub fn study_plots(
     dir: &Path,
     study: &Study,
-    outcomes: &[deasim::study::CaseOutcome],
+    outcomes: &[deasim::design::study::CaseOutcome],
     records: &[CaseRecord],
     plot: &PlotOptions,
     settings: &DesignSettings,

@@ -21,7 +21,7 @@ pub const PARETO_FIGURE: &str = "pareto";
 
 /// An objective's axis label: `As, maximised`, `Mp (%), minimised`.
 fn label(name: &str, sense: &str) -> String {
-    let (unit, symbol) = deasim::optimize::indicator(name).unwrap_or(("—", name));
+    let (unit, symbol) = deasim::design::optimize::indicator(name).unwrap_or(("—", name));
     let unit = if unit == "—" {
         String::new()
     } else {
@@ -217,7 +217,7 @@ pub fn pareto_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
                 // A front of one design has no range to zoom to: the legend names it.
                 let mut whole = whole;
                 let symbol = |k: usize| {
-                    deasim::optimize::indicator(&objectives[k].0)
+                    deasim::design::optimize::indicator(&objectives[k].0)
                         .map_or(objectives[k].0.clone(), |u| u.1.to_string())
                 };
                 if let (Some(&x), Some(&y)) = (px.first(), py.first()) {
@@ -271,7 +271,7 @@ pub fn pareto_figure(dir: &Path, format: Format) -> Result<Vec<PathBuf>> {
                 .iter()
                 .enumerate()
                 .map(|(k, (n, s))| {
-                    let symbol = deasim::optimize::indicator(n).map_or(n.as_str(), |u| u.1);
+                    let symbol = deasim::design::optimize::indicator(n).map_or(n.as_str(), |u| u.1);
                     format!("{k}: {symbol} ({s})")
                 })
                 .collect();

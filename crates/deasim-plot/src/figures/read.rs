@@ -157,12 +157,12 @@ fn read_rows<T: DeserializeOwned>(path: &Path, columns: &[&str]) -> Result<Vec<T
 
 /// A JSON file written by a run.
 pub(crate) fn read_json(path: &Path) -> Result<Value> {
-    let t = deasim::input::read_text(path, deasim::input::MAX_INPUT_BYTES).map_err(|source| {
-        Error::Unreadable {
+    let t = deasim::base::input::read_text(path, deasim::base::input::MAX_INPUT_BYTES).map_err(
+        |source| Error::Unreadable {
             path: path.to_path_buf(),
             source,
-        }
-    })?;
+        },
+    )?;
     serde_json::from_str(&t).map_err(|source| Error::NotJson {
         path: path.to_path_buf(),
         source,
@@ -187,7 +187,7 @@ struct ScoredRow {
 }
 
 /// The columns of [`ScoredRow`], the normalised indicators in the order of
-/// `deasim::ranking::Indicator::ALL` (a test holds them to it).
+/// `deasim::design::ranking::Indicator::ALL` (a test holds them to it).
 const SCORED_COLUMNS: [&str; 8] = [
     "group",
     "value",
@@ -437,7 +437,7 @@ mod tests {
 
     #[test]
     fn scored_columns_follow_the_indicator_order() {
-        let names: Vec<String> = deasim::ranking::Indicator::ALL
+        let names: Vec<String> = deasim::design::ranking::Indicator::ALL
             .iter()
             .map(|i| format!("{}_norm", i.name()))
             .collect();

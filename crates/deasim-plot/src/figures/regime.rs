@@ -570,7 +570,7 @@ fn title(info: &SweepJson) -> String {
         .get("duration_s")
         .and_then(serde_json::Value::as_f64)
     {
-        t.push_str(&format!(", {} run", deasim::units::format_si(d, "s")));
+        t.push_str(&format!(", {} run", deasim::base::units::format_si(d, "s")));
     }
     t
 }

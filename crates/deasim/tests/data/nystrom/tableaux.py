@@ -1,7 +1,7 @@
 """Exact coefficients of the Runge–Kutta–Nyström pairs DPRKN6, DPRKN8 and DPRKN12.
 
 This file is the source of truth: ``verify.py`` checks the order conditions on these
-exact numbers and writes ``crates/deasim/src/solver/nystrom/tableaux.rs`` from them
+exact numbers and writes ``crates/deasim/src/numerics/solver/nystrom/tableaux.rs`` from them
 (README.md in this folder says where each table comes from).
 
 A method for q'' = f(t, q) with s stages reads

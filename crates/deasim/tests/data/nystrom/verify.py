@@ -2,7 +2,7 @@
 generator of the Rust coefficient table.
 
     python3 verify.py            # report the checks (exits 1 if one fails)
-    python3 verify.py --write    # also rewrite crates/deasim/src/solver/nystrom/tableaux.rs
+    python3 verify.py --write    # also rewrite crates/deasim/src/numerics/solver/nystrom/tableaux.rs
     python3 verify.py --check    # exit 1 if that file differs from what would be written
 
 Standard library only: every check is exact arithmetic on fractions.Fraction (DPRKN6: on

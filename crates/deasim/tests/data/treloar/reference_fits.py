@@ -10,7 +10,7 @@ incompressible formulas, checked against a numerical derivative of W along each
 path; (b) evaluates published fits on the data; (c) fits each law itself; and
 prints the tables saved as reference_fits.md.
 
-Conventions (the same as deasim's, crates/deasim/src/material/{invariant,ogden}.rs):
+Conventions (the same as deasim's, crates/deasim/src/physics/material/{invariant,ogden}.rs):
   neo-Hookean    W = mu/2 (I1-3)                                  mu0 = mu
   Mooney-Rivlin  W = C10 (I1-3) + C01 (I2-3)                      mu0 = 2(C10+C01)
   Yeoh           W = C10 (I1-3) + C20 (I1-3)^2 + C30 (I1-3)^3     mu0 = 2 C10
