@@ -1,5 +1,8 @@
 //! End-to-end tests of the `deasim` binary.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use serde_json::Value;
 mod common;
 

@@ -2,6 +2,9 @@
 //! the expected series, axes and labels; PNG that decodes to the stated size; a
 //! self-contained HTML page; `deasim plot` redrawing the same bytes.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 mod common;
 use common::{deasim, scratch, stderr, stdout, SMALL_STUDY};
 use std::path::Path;

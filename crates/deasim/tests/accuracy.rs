@@ -4,6 +4,9 @@
 //! against DOPRI5 at rtol 1e-13 (a different method and error estimator: agreement
 //! shows both are converged); the default settings must then stay within 1e-6 of it.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::numerics::solver::{Method, SolverSettings};
 use deasim::physics::drive::{Drive, Waveform};
 use deasim::physics::material::Material;

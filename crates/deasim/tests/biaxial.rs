@@ -3,6 +3,9 @@
 //! pre-stretch is equi-biaxial, it conserves T + U under a constant field, and its
 //! dead loads hold an unequal pre-stretch at rest.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::numerics::solver::{solve, Method, OutputGrid, SolverSettings, Termination};
 use deasim::physics::biaxial::BiaxialModel;
 use deasim::physics::drive::{Drive, Waveform};

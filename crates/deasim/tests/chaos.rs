@@ -4,6 +4,9 @@
 //! (−ζωₙ); the DEA's analytic Jacobians against finite differences; and the
 //! regimes of DEA cases, stable across tolerances.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::numerics::lyapunov::{
     finite_difference_tangent, largest_exponent, Linearised, LyapunovSettings,
 };

@@ -4,6 +4,9 @@
 //! voltage divider of a leaking film, and the energy balance of source work, field
 //! energy, mechanics and losses.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::numerics::solver::{solve, OutputGrid, SolverSettings, Termination};
 use deasim::physics::circuit::{capacitance, Circuit};
 use deasim::physics::drive::{Drive, Waveform};

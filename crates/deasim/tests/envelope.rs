@@ -3,6 +3,9 @@
 //! against the simulated extremes, the limits along a run against their definitions,
 //! and the envelope's boundaries against the functions they are made of.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::numerics::solver::FailureKind;
 use deasim::physics::drive::{Drive, Waveform};
 use deasim::physics::envelope::{self, Limit};

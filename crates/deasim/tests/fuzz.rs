@@ -2,6 +2,9 @@
 //! strings, case files, study files and material files. On arbitrary input each
 //! returns a value or a typed error — never a panic.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::base::units::{parse_quantity, Dimension};
 use deasim::design::study::Study;
 use deasim::physics::material::Material;

@@ -7,6 +7,9 @@
 //! `cargo test -p deasim --test nystrom -- --nocapture` prints the measured orders,
 //! errors and evaluation counts.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::base::error::Error;
 use deasim::numerics::solver::nystrom::{
     solve_second_order, DenseOutput, NystromMethod, NystromSettings, SecondOrderSolution,

@@ -12,6 +12,9 @@
 //!
 //! Every run is seeded; the bit-identity tests compare `f64::to_bits`.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use approx::assert_relative_eq;
 use deasim::design::pareto::{
     constrained_dominates, crowding_distance, hypervolume, hypervolume_2d, non_dominated_sort,

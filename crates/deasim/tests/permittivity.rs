@@ -4,6 +4,9 @@
 //! a damped run settles on, the energy method's dynamic pull-in against simulated
 //! steps, and the circuit's energy balance.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::numerics::solver::{solve, OutputGrid, SolverSettings, Termination};
 use deasim::physics::circuit::Circuit;
 use deasim::physics::drive::{Drive, Waveform};

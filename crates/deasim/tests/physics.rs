@@ -2,6 +2,9 @@
 //! energy, the linearised natural frequency, the paper's dead-load vs released
 //! behaviour, a cross-check against the `ode_solvers` crate, and determinism.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use approx::assert_relative_eq;
 use deasim::numerics::solver::{Method, OdeSystem, SolverSettings};
 use deasim::physics::drive::{Drive, Waveform};

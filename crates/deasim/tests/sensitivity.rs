@@ -2,6 +2,9 @@
 //! form: Ishigami (a = 7, b = 0.1) and Sobol's g-function for Sobol' indices (first,
 //! total, second order), linear and product functions for Morris effects.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::design::sensitivity::{
     morris_effects, morris_trajectories, saltelli_points, sobol_indices, Bootstrap,
 };

@@ -3,6 +3,9 @@
 //! instantaneous stiffness of all springs (t = 0⁺), and the energy balance
 //! T + U + 𝒟 = const with 𝒟 ≥ 0 non-decreasing.
 
+// The platform's functions are this test's independent reference.
+#![allow(clippy::disallowed_methods)]
+
 use deasim::numerics::solver::{solve, Method, OutputGrid, SolverSettings, Termination};
 use deasim::physics::drive::{Drive, Waveform};
 use deasim::physics::material::{ConstitutiveLaw, InvariantModel, Material, MaxwellBranch};

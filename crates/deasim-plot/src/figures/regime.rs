@@ -17,6 +17,7 @@
 use super::facts_title;
 use crate::plot::{fit, pt_size, text, tick, Drawing, Format, FONT, TICK_PT};
 use crate::Result;
+use deasim::base::math;
 use deasim_study::regime_files::{
     read_bifurcation, read_regime_map, AxisRecord, RegimeCell, SweepJson,
 };
@@ -170,7 +171,7 @@ struct Scale {
 impl Scale {
     fn t(&self, v: f64) -> f64 {
         if self.log {
-            v.log10()
+            math::log10(v)
         } else {
             v
         }
@@ -199,7 +200,10 @@ impl Scale {
         if self.log {
             for mantissas in [&[1.0, 2.0, 5.0][..], &[1.0][..]] {
                 let mut v = Vec::new();
-                let (a, b) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+                let (a, b) = (
+                    math::log10(lo).floor() as i32,
+                    math::log10(hi).ceil() as i32,
+                );
                 for k in a..=b {
                     for m in mantissas {
                         let x = m * 10f64.powi(k);
@@ -231,7 +235,7 @@ fn nice_values(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         return vec![lo];
     }
     let raw = span / n as f64;
-    let e = raw.log10().floor() as i32;
+    let e = math::log10(raw).floor() as i32;
     // k·m·10^e, computed as k·m / 10^−e for e < 0 so that 3·2·0.1 is 0.6.
     let scaled = |km: f64| {
         if e < 0 {
@@ -267,8 +271,8 @@ fn padded(lo: f64, hi: f64, margin: f64) -> (f64, f64) {
 /// of its width (in log10 for a log axis).
 fn padded_axis(lo: f64, hi: f64, margin: f64, log: bool) -> (f64, f64) {
     if log {
-        let (a, b) = padded(lo.log10(), hi.log10(), margin);
-        (10f64.powf(a), 10f64.powf(b))
+        let (a, b) = padded(math::log10(lo), math::log10(hi), margin);
+        (math::pow(10f64, a), math::pow(10f64, b))
     } else {
         padded(lo, hi, margin)
     }
@@ -891,8 +895,8 @@ struct RegimeMap {
 /// Cell edges of ascending centres `v` on a scale (midpoints, the ends half a step
 /// out), in the scale's own values.
 fn edges(v: &[f64], log: bool) -> Vec<f64> {
-    let t = |x: f64| if log { x.log10() } else { x };
-    let u = |x: f64| if log { 10f64.powf(x) } else { x };
+    let t = |x: f64| if log { math::log10(x) } else { x };
+    let u = |x: f64| if log { math::pow(10f64, x) } else { x };
     let n = v.len();
     let mut e = Vec::with_capacity(n + 1);
     e.push(u(t(v[0]) - 0.5 * (t(v[1]) - t(v[0]))));

@@ -4,6 +4,7 @@
 
 use super::{color, err, fit, font, pt_size, tick, TICK_PT};
 use crate::Result;
+use deasim::base::math;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -275,7 +276,7 @@ pub fn nice_values(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         return vec![lo];
     }
     let raw = span / n as f64;
-    let mag = 10f64.powf(raw.log10().floor());
+    let mag = math::pow(10f64, math::log10(raw).floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .into_iter()
         .map(|m| m * mag)
@@ -337,7 +338,7 @@ impl Lines {
     fn transform(&self, y: f64) -> f64 {
         if self.log_y {
             if y > 0.0 {
-                y.log10()
+                math::log10(y)
             } else {
                 f64::NAN
             }
@@ -804,7 +805,7 @@ mod tests {
         let x: Vec<f64> = (0..=50_000).map(|i| i as f64 * 1e-4).collect();
         let y: Vec<f64> = x
             .iter()
-            .map(|t| (1.0 + t) * (2.0 * std::f64::consts::PI * 300.0 * t).sin())
+            .map(|t| (1.0 + t) * math::sin(2.0 * std::f64::consts::PI * 300.0 * t))
             .collect();
         let d = decimate(&x, &y, true);
         assert!(d.len() <= MAX_POINTS + 4, "{}", d.len());
@@ -923,8 +924,8 @@ mod tests {
     fn a_small_trace_is_drawn_over_a_large_one() {
         // Fig. 2: λp = 1.0 (small swing, colour 0) under λp = 1.2 (large, colour 1).
         let t: Vec<f64> = (0..500).map(|i| f64::from(i) * 1e-3).collect();
-        let small = t.iter().map(|t| 1.0 + 0.01 * (60.0 * t).sin()).collect();
-        let large = t.iter().map(|t| 1.0 + 0.3 * (900.0 * t).sin()).collect();
+        let small = t.iter().map(|t| 1.0 + 0.01 * math::sin(60.0 * t)).collect();
+        let large = t.iter().map(|t| 1.0 + 0.3 * math::sin(900.0 * t)).collect();
         let svg = figure_svg(Lines {
             series: vec![
                 Series {
@@ -968,8 +969,8 @@ mod tests {
             series: vec![Series {
                 label: String::new(),
                 color: 0,
-                x: th.iter().map(|t| 0.5 + 0.01 * t.cos()).collect(),
-                y: th.iter().map(|t| t.sin()).collect(),
+                x: th.iter().map(|t| 0.5 + 0.01 * math::cos(*t)).collect(),
+                y: th.iter().map(|t| math::sin(*t)).collect(),
                 style: Style::Solid,
             }],
             ..Default::default()

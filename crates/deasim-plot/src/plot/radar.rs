@@ -4,6 +4,7 @@
 
 use super::{color, err, font, pt_size};
 use crate::Result;
+use deasim::base::math;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -34,8 +35,8 @@ pub struct Radar {
 pub fn vertex(center: (i32, i32), radius: f64, j: usize, m: usize, r: f64) -> (i32, i32) {
     let th = std::f64::consts::FRAC_PI_2 - std::f64::consts::TAU * j as f64 / m as f64;
     (
-        center.0 + (radius * r * th.cos()).round() as i32,
-        center.1 - (radius * r * th.sin()).round() as i32,
+        center.0 + (radius * r * math::cos(th)).round() as i32,
+        center.1 - (radius * r * math::sin(th)).round() as i32,
     )
 }
 

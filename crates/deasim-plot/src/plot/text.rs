@@ -18,6 +18,7 @@
 //!   dense ring) grows no miter spike.
 
 use ab_glyph::{Font, FontRef, GlyphId, PxScale, ScaleFont};
+use deasim::base::math;
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
@@ -189,7 +190,7 @@ impl<B: DrawingBackend> DrawingBackend for Typeset<B> {
         for s in pts.windows(2) {
             let (a, b) = (s[0], s[1]);
             let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
-            let len = dx.hypot(dy);
+            let len = math::hypot(dx, dy);
             let (nx, ny) = (-dy / len * r, dx / len * r);
             let off = |p: BackendCoord, k: f64| {
                 (

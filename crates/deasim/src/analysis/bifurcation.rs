@@ -33,6 +33,7 @@
 //! ```
 
 use crate::base::error::{number, Error, Result};
+use crate::base::math;
 use crate::base::units::{parse_quantity, Dimension};
 use crate::run::case::keys::{self, KeyDef, Kind};
 use crate::run::case::{Case, CaseBuilder, RawValue};
@@ -221,7 +222,8 @@ impl Axis {
                 let v = match spacing {
                     Spacing::Linear => from * (1.0 - t) + to * t,
                     Spacing::Log => {
-                        from.signum() * (from.abs().ln() * (1.0 - t) + to.abs().ln() * t).exp()
+                        from.signum()
+                            * math::exp(math::ln(from.abs()) * (1.0 - t) + math::ln(to.abs()) * t)
                     }
                 };
                 // 12 significant digits: 6e-4, not 6.000000000000001e-4, in the

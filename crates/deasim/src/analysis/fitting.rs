@@ -35,6 +35,7 @@
 //! and reported on λ ∈ [0.2, 10] outside it.
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 use crate::physics::material::{ConstitutiveLaw, Hyperelastic, InvariantModel, Ogden};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn};
@@ -68,7 +69,7 @@ impl Mode {
     /// The in-plane stretches (λ₁, λ₂) at the test stretch λ.
     pub fn stretches(self, lambda: f64) -> (f64, f64) {
         match self {
-            Mode::Uniaxial => (lambda, lambda.powf(-0.5)),
+            Mode::Uniaxial => (lambda, math::pow(lambda, -0.5)),
             Mode::Equibiaxial => (lambda, lambda),
             Mode::PureShear => (lambda, 1.0),
         }
@@ -558,12 +559,12 @@ impl Transform {
     fn physical(&self, q: &[f64]) -> Vec<f64> {
         match self {
             Transform::Identity => q.to_vec(),
-            Transform::NeoHookean => vec![q[0].exp()],
-            Transform::Gent { jmin } => vec![q[0].exp(), jmin * (1.0 + q[1].exp())],
+            Transform::NeoHookean => vec![math::exp(q[0])],
+            Transform::Gent { jmin } => vec![math::exp(q[0]), jmin * (1.0 + math::exp(q[1]))],
             Transform::Ogden { signs } => q
                 .iter()
                 .enumerate()
-                .map(|(i, x)| signs[i / 2] * x.exp())
+                .map(|(i, x)| signs[i / 2] * math::exp(*x))
                 .collect(),
         }
     }
@@ -572,8 +573,8 @@ impl Transform {
     fn slope(&self, q: &[f64]) -> Vec<f64> {
         match self {
             Transform::Identity => vec![1.0; q.len()],
-            Transform::NeoHookean => vec![q[0].exp()],
-            Transform::Gent { jmin } => vec![q[0].exp(), jmin * q[1].exp()],
+            Transform::NeoHookean => vec![math::exp(q[0])],
+            Transform::Gent { jmin } => vec![math::exp(q[0]), jmin * math::exp(q[1])],
             Transform::Ogden { .. } => self.physical(q),
         }
     }
@@ -581,9 +582,9 @@ impl Transform {
     fn internal(&self, p: &[f64]) -> Vec<f64> {
         match self {
             Transform::Identity => p.to_vec(),
-            Transform::NeoHookean => vec![p[0].ln()],
-            Transform::Gent { jmin } => vec![p[0].ln(), (p[1] / jmin - 1.0).ln()],
-            Transform::Ogden { .. } => p.iter().map(|x| x.abs().ln()).collect(),
+            Transform::NeoHookean => vec![math::ln(p[0])],
+            Transform::Gent { jmin } => vec![math::ln(p[0]), math::ln(p[1] / jmin - 1.0)],
+            Transform::Ogden { .. } => p.iter().map(|x| math::ln(x.abs())).collect(),
         }
     }
 }
@@ -972,7 +973,7 @@ fn unstable_point(law: &ConstitutiveLaw, curves: &[Curve]) -> Option<(Mode, f64)
     curves.iter().find_map(|c| {
         let (lo, hi) = c.range();
         (0..=200)
-            .map(|k| lo * (hi / lo).powf(k as f64 / 200.0))
+            .map(|k| lo * math::pow(hi / lo, k as f64 / 200.0))
             .find(|l| c.mode.tangent(law, *l).is_nan() || c.mode.tangent(law, *l) <= 0.0)
             .map(|l| (c.mode, l))
     })
@@ -1018,7 +1019,7 @@ fn mode_fit(law: &ConstitutiveLaw, c: &Curve) -> ModeFit {
 /// it) rather than a loss of stability.
 fn stability(law: &ConstitutiveLaw, mode: Mode) -> Stability {
     let grid =
-        |from: f64, to: f64| (1..=400).map(move |k| from * (to / from).powf(k as f64 / 400.0));
+        |from: f64, to: f64| (1..=400).map(move |k| from * math::pow(to / from, k as f64 / 400.0));
     let last = |it: &mut dyn Iterator<Item = f64>| {
         let mut ok = 1.0;
         for l in it {

@@ -53,6 +53,7 @@
 //! ([`MorrisEffect::effects_used`]). No output is imputed.
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 use crate::design::space::Scale;
 use crate::run::case::RawValue;
 use rand::{RngExt, SeedableRng};
@@ -155,7 +156,7 @@ impl Factor {
                 min, max, scale, ..
             } => RawValue::Number(match scale {
                 Scale::Linear => (min + u * (max - min)).clamp(*min, *max),
-                Scale::Log => (min * (max / min).powf(u)).clamp(*min, *max),
+                Scale::Log => (min * math::pow(max / min, u)).clamp(*min, *max),
             }),
             Factor::Levels { values, .. } => {
                 let k = values.len();

@@ -31,6 +31,8 @@
 //! formula ([`PiecewiseChebyshev::eval`] returns `None`). The table is a function of
 //! its inputs only, so results stay deterministic.
 
+use crate::base::math;
+
 /// Pieces per binade: 2^`PIECE_BITS`.
 pub const PIECE_BITS: u32 = 6;
 
@@ -83,7 +85,7 @@ impl<const F: usize> PiecewiseChebyshev<F> {
         // and the inverse of Vⱼₖ = Tₖ(tⱼ), shared by every piece.
         let nodes: Vec<f64> = (0..n)
             .map(|j| {
-                let t = (std::f64::consts::PI * (j as f64 + 0.5) / n as f64).cos();
+                let t = math::cos(std::f64::consts::PI * (j as f64 + 0.5) / n as f64);
                 (t * NODE_GRID).round() / NODE_GRID
             })
             .collect();
@@ -294,12 +296,13 @@ mod tests {
     fn powers_to_rounding() {
         // x^α for the presets' exponents, judged in units of the value.
         for alpha in [-4.0f64, -3.8, 1.5, 3.0, 5.3, 6.0] {
-            let table = PiecewiseChebyshev::<1>::new(|x| ([x.powf(alpha)], [x.powf(alpha)]));
+            let table =
+                PiecewiseChebyshev::<1>::new(|x| ([math::pow(x, alpha)], [math::pow(x, alpha)]));
             assert_eq!(table.coverage(), 1.0, "α = {alpha}");
             let mut worst = 0.0f64;
             let mut x = LOWEST;
             while x < HIGHEST {
-                let exact = x.powf(alpha);
+                let exact = math::pow(x, alpha);
                 let [p] = table.eval(x).unwrap();
                 worst = worst.max(((p - exact) / exact).abs());
                 x *= 1.000_123_7;
@@ -311,12 +314,13 @@ mod tests {
     #[test]
     fn derivatives_of_powers() {
         let alpha = 5.3f64;
-        let table = PiecewiseChebyshev::<1>::new(|x| ([x.powf(alpha)], [x.powf(alpha)]));
+        let table =
+            PiecewiseChebyshev::<1>::new(|x| ([math::pow(x, alpha)], [math::pow(x, alpha)]));
         let mut x = LOWEST;
         while x < HIGHEST {
             let ([p], [dp]) = table.eval_with_derivative(x).unwrap();
-            assert!(((p - x.powf(alpha)) / x.powf(alpha)).abs() < 1e-15);
-            let exact = alpha * x.powf(alpha - 1.0);
+            assert!(((p - math::pow(x, alpha)) / math::pow(x, alpha)).abs() < 1e-15);
+            let exact = alpha * math::pow(x, alpha - 1.0);
             assert!(((dp - exact) / exact).abs() < 1e-12, "{x}: {dp} {exact}");
             x *= 1.000_731;
         }

@@ -46,6 +46,7 @@
 //! component stays 0.
 
 use crate::base::error::{require_positive, Error, Result};
+use crate::base::math;
 use crate::numerics::solver::{
     self, FailureKind, Observation, OdeSystem, OutputGrid, SolverSettings,
 };
@@ -476,7 +477,7 @@ fn tangent_run_sized<S: Linearised<N>, const N: usize, const M: usize>(
             start,
             end: stop,
             state,
-            log_growth: norm.ln(),
+            log_growth: math::ln(norm),
             extremes,
         });
         separation = sep.map(|x| x / norm);
@@ -558,7 +559,7 @@ pub fn carried_run<S: Linearised<N>, const N: usize>(
             });
             return out;
         }
-        let log = norm.ln() + f64::from(sample.log2_scale) * std::f64::consts::LN_2;
+        let log = math::ln(norm) + f64::from(sample.log2_scale) * std::f64::consts::LN_2;
         let (x0, x1) = (system.observed(&state), system.observed(&sample.state));
         let mut extremes = (x0.max(x1), x0.min(x1));
         while let Some(o) = turning.next_if(|o| o.time <= sample.time) {

@@ -11,6 +11,7 @@
 //! the resolution is 1/(NΔt).
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 use realfft::RealFftPlanner;
 use std::fmt;
 use std::str::FromStr;
@@ -136,7 +137,7 @@ pub fn amplitude_spectrum(samples: &[f64], interval: f64, window: Window) -> Res
     let weights: Vec<f64> = match window {
         Window::Rectangular => vec![1.0; n],
         Window::Hann => (0..n)
-            .map(|i| (std::f64::consts::PI * i as f64 / n as f64).sin().powi(2))
+            .map(|i| math::sin(std::f64::consts::PI * i as f64 / n as f64).powi(2))
             .collect(),
     };
     let gain: f64 = weights.iter().sum();
@@ -184,7 +185,7 @@ mod tests {
         let w: Vec<f64> = (0..n)
             .map(|i| match window {
                 Window::Rectangular => 1.0,
-                Window::Hann => (PI * i as f64 / n as f64).sin().powi(2),
+                Window::Hann => math::sin(PI * i as f64 / n as f64).powi(2),
             })
             .collect();
         let gain: f64 = w.iter().sum();
@@ -193,8 +194,8 @@ mod tests {
                 let (mut re, mut im) = (0.0, 0.0);
                 for (i, x) in samples.iter().enumerate() {
                     let ph = -2.0 * PI * (k * i) as f64 / n as f64;
-                    re += (x - mean) * w[i] * ph.cos();
-                    im += (x - mean) * w[i] * ph.sin();
+                    re += (x - mean) * w[i] * math::cos(ph);
+                    im += (x - mean) * w[i] * math::sin(ph);
                 }
                 let c = if k == 0 || (n % 2 == 0 && k == n / 2) {
                     1.0
@@ -240,7 +241,8 @@ mod tests {
         let x: Vec<f64> = (0..5000)
             .map(|i| {
                 let t = i as f64 * dt;
-                0.3 + 0.012 * (2.0 * PI * 20.0 * t).sin() + 0.004 * (2.0 * PI * 314.2 * t).cos()
+                0.3 + 0.012 * math::sin(2.0 * PI * 20.0 * t)
+                    + 0.004 * math::cos(2.0 * PI * 314.2 * t)
             })
             .collect();
         for window in [Window::Rectangular, Window::Hann] {

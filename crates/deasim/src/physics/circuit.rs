@@ -55,6 +55,7 @@
 //! source's low-passed by 1/√(1 + (ωτ)²).
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 use crate::numerics::lyapunov::Linearised;
 use crate::numerics::solver::{FailureKind, OdeSystem};
 use crate::physics::drive::Piece;
@@ -290,7 +291,7 @@ impl Circuit {
         if self.field_gain == 0.0 {
             self.relax
         } else {
-            self.relax * (self.field_gain * (y[2] * y[0] / factor).abs()).exp()
+            self.relax * math::exp(self.field_gain * (y[2] * y[0] / factor).abs())
         }
     }
 }

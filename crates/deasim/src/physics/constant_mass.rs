@@ -73,6 +73,7 @@
 //! λ̇ = −2ξ̇/m(λ)); [`crate::numerics::lyapunov::carried_run`] turns that into a tangent run.
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 use crate::numerics::interpolant::PiecewiseChebyshev;
 use crate::numerics::lyapunov::{CarriedSample, Linearised};
 use crate::numerics::solver::nystrom::{
@@ -266,8 +267,10 @@ impl NystromForm {
             return to - from;
         }
         let ratio = to / from;
-        let panels = (ratio.ln().abs() / PANEL_RATIO.ln()).ceil().max(1.0) as usize;
-        let r = ratio.powf(1.0 / panels as f64);
+        let panels = (math::ln(ratio).abs() / math::ln(PANEL_RATIO))
+            .ceil()
+            .max(1.0) as usize;
+        let r = math::pow(ratio, 1.0 / panels as f64);
         let mut sum = 0.0;
         let mut lo = from;
         for p in 0..panels {

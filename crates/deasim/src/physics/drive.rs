@@ -19,6 +19,7 @@
 //! seen by a Runge–Kutta step is smooth even at the step's ends.
 
 use crate::base::error::{require_finite, require_positive, Error, Result};
+use crate::base::math;
 use std::f64::consts::PI;
 use std::fmt;
 use std::str::FromStr;
@@ -154,7 +155,7 @@ impl Drive {
         let p = self.frequency * t;
         let m = piece.0;
         match self.waveform {
-            Waveform::Sine => (2.0 * PI * p).sin(),
+            Waveform::Sine => math::sin(2.0 * PI * p),
             Waveform::Dc => 1.0,
             Waveform::Square => {
                 if m.rem_euclid(2) == 0 {
@@ -184,7 +185,7 @@ impl Drive {
         match self.waveform {
             Waveform::Sine => {
                 let omega = 2.0 * PI * f;
-                [w, omega * (omega * t).cos(), -omega * omega * w]
+                [w, omega * math::cos(omega * t), -omega * omega * w]
             }
             Waveform::Dc | Waveform::Square => [w, 0.0, 0.0],
             Waveform::Triangle => {
@@ -248,10 +249,10 @@ mod tests {
             let p = f * t;
             assert_abs_diff_eq!(
                 drive(Waveform::Sine).shape(t),
-                (2.0 * PI * p).sin(),
+                math::sin(2.0 * PI * p),
                 epsilon = 1e-14
             );
-            let tri = 2.0 / PI * (2.0 * PI * p).sin().asin();
+            let tri = 2.0 / PI * math::asin(math::sin(2.0 * PI * p));
             assert_abs_diff_eq!(drive(Waveform::Triangle).shape(t), tri, epsilon = 1e-9);
             let saw = 2.0 * (p - (p + 0.5).floor());
             assert_abs_diff_eq!(drive(Waveform::Sawtooth).shape(t), saw, epsilon = 1e-12);

@@ -57,6 +57,7 @@
 //! A state below every boundary is allowable.
 
 use crate::base::error::Result;
+use crate::base::math;
 use crate::numerics::solver::Observation;
 use crate::physics::material::{ConstitutiveLaw, Hyperelastic, Material, Permittivity};
 use crate::physics::statics::field_squared;
@@ -124,7 +125,7 @@ impl<'a, P: Permittivity> StepEnergy<'a, P> {
 
 /// The ratio between successive points of the thinning scan.
 fn scan_ratio() -> f64 {
-    SCAN_FLOOR.powf(1.0 / SCAN_POINTS as f64)
+    math::pow(SCAN_FLOOR, 1.0 / SCAN_POINTS as f64)
 }
 
 /// The dynamic pull-in of a film of law `law` and permittivity ε under dead load q
@@ -645,7 +646,7 @@ fn envelope_row(
     let tension_floor = -1e-9 * law.shear_modulus();
     let slack = |lo: f64, hi: f64, field: f64| {
         (0..=32).any(|i| {
-            let l = lo * (hi / lo).powf(i as f64 / 32.0);
+            let l = lo * math::pow(hi / lo, i as f64 / 32.0);
             in_plane_true_stress(law, eps, l, field) < tension_floor
         })
     };

@@ -98,6 +98,7 @@
 //! the rate c may also be set directly ([`DeaModel::with_damping_rate`]).
 
 use crate::base::error::{require_positive, Error, Result};
+use crate::base::math;
 use crate::numerics::interpolant::PiecewiseChebyshev;
 use crate::numerics::lyapunov::Linearised;
 use crate::numerics::solver::{FailureKind, OdeSystem};
@@ -390,7 +391,7 @@ impl DeaModel {
     /// d/dλ of W′(λ) + q_eff(λ)λ^(−3/2) at zero field, Pa: the stiffness of
     /// [`DeaModel::local_frequency_hz`], W″ − (3/2)q′λ^(−5/2) + 2k_n·λ⁻³.
     fn stiffness_term(&self, l: f64) -> f64 {
-        let k = self.law.thickness_stiffness(l) - 1.5 * self.load.q_total * l.powf(-2.5);
+        let k = self.law.thickness_stiffness(l) - 1.5 * self.load.q_total * math::pow(l, -2.5);
         if self.load.spring == 0.0 {
             k
         } else {
@@ -748,7 +749,7 @@ impl DeaModel {
         let ef = self.dielectric.force(l);
         let mut k = self.law.thickness_stiffness(l) - 3.0 * ef * e * e / (l3 * l)
             + e * e * self.dielectric.force_slope(l) / l3
-            - 1.5 * self.load.q_total * l.powf(-2.5);
+            - 1.5 * self.load.q_total * math::pow(l, -2.5);
         if self.load.spring != 0.0 {
             k += 2.0 * self.load.spring / (l3);
         }
@@ -1177,7 +1178,7 @@ mod tests {
         // goes as (Vc − V)^(1/4): a tenfold closer approach divides it by 10^(1/4).
         let near = |frac: f64| m.natural_frequency_under_bias_hz(frac * vc).unwrap();
         let ratio = near(1.0 - 1e-5) / near(1.0 - 1e-4);
-        assert_relative_eq!(ratio, 10f64.powf(-0.25), max_relative = 0.02);
+        assert_relative_eq!(ratio, math::pow(10f64, -0.25), max_relative = 0.02);
         assert!(last < 0.2 * f0, "{last} vs {f0}");
         assert!(m.natural_frequency_under_bias_hz(1.01 * vc).is_none());
         // Against the closed-form acceleration: ω² = −∂λ̈/∂λ at the biased equilibrium.

@@ -18,6 +18,7 @@
 //! Classical check (tested): a neo-Hookean film without pre-stretch has
 //! E_c = 0.687·√(μ/ε) at an in-plane stretch of 2^(1/3) (Zhao & Suo 2007).
 
+use crate::base::math;
 use crate::physics::material::{ConstitutiveLaw, Hyperelastic, Permittivity};
 
 /// The static pull-in point of a design.
@@ -60,7 +61,7 @@ pub fn pull_in(
     let e2 = |l: f64| field_squared(law, permittivity, dead_load, l);
     // Logarithmic scan downwards, then golden-section refinement of the bracket.
     let n = 4000;
-    let ratio = (1e-3f64).powf(1.0 / n as f64);
+    let ratio = math::pow(1e-3f64, 1.0 / n as f64);
     let mut prev_l = rest;
     let mut prev = e2(rest);
     let mut l = rest * ratio;
@@ -135,7 +136,7 @@ pub fn static_curve(
     lowest: f64,
     n: usize,
 ) -> StaticCurve {
-    let ratio = lowest.powf(1.0 / (n.max(2) - 1) as f64);
+    let ratio = math::pow(lowest, 1.0 / (n.max(2) - 1) as f64);
     let lambdas: Vec<f64> = (0..n.max(2)).map(|i| rest * ratio.powi(i as i32)).collect();
     let e2: Vec<f64> = lambdas
         .iter()
@@ -269,13 +270,13 @@ mod tests {
         let (mu, eps) = (1e5, 4e-11);
         let p = pull_in(&neo_hookean(mu), eps, 0.0, 1.0).unwrap();
         // E² = μ(λ − λ⁴)/ε peaks at λ = 4^(−1/3): E_c = √(μ/ε)·√(3/4^(4/3)) = 0.687√(μ/ε).
-        assert_relative_eq!(p.lambda, 4f64.powf(-1.0 / 3.0), max_relative = 1e-7);
+        assert_relative_eq!(p.lambda, math::pow(4f64, -1.0 / 3.0), max_relative = 1e-7);
         assert_relative_eq!(
             p.in_plane_stretch(),
-            2f64.powf(1.0 / 3.0),
+            math::pow(2f64, 1.0 / 3.0),
             max_relative = 1e-7
         );
-        let exact = (0.75 * 4f64.powf(-1.0 / 3.0)).sqrt();
+        let exact = (0.75 * math::pow(4f64, -1.0 / 3.0)).sqrt();
         assert_relative_eq!(p.field / (mu / eps).sqrt(), exact, max_relative = 1e-10);
         assert!((p.field / (mu / eps).sqrt() - 0.687).abs() < 5e-4);
     }

@@ -409,6 +409,7 @@ fn evaluate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::base::math;
     use approx::assert_relative_eq;
     use std::f64::consts::PI;
 
@@ -421,10 +422,10 @@ mod tests {
     /// Unit step response of x″ + 2ζωx′ + ω²x = ω², from rest (closed form).
     fn step_response(zeta: f64, omega: f64, t: f64) -> (f64, f64) {
         let wd = omega * (1.0 - zeta * zeta).sqrt();
-        let e = (-zeta * omega * t).exp();
+        let e = math::exp(-zeta * omega * t);
         let r = zeta / (1.0 - zeta * zeta).sqrt();
-        let x = 1.0 - e * ((wd * t).cos() + r * (wd * t).sin());
-        let v = e * omega * omega / wd * (wd * t).sin();
+        let x = 1.0 - e * (math::cos(wd * t) + r * math::sin(wd * t));
+        let v = e * omega * omega / wd * math::sin(wd * t);
         (x, v)
     }
 
@@ -437,11 +438,11 @@ mod tests {
             let (x, v): (Vec<f64>, Vec<f64>) =
                 t.iter().map(|&t| step_response(zeta, omega, t)).unzip();
             let ind = compute(&t, &x, &v, None, &IndicatorSettings::default()).unwrap();
-            let mp = 100.0 * (-PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
+            let mp = 100.0 * math::exp(-PI * zeta / (1.0 - zeta * zeta).sqrt());
             assert_relative_eq!(ind.overshoot_percent.unwrap(), mp, max_relative = 1e-6);
             // |x − 1| ≤ e^(−ζωt)/√(1−ζ²): the band is entered for good before the envelope
             // does, and at most half a damped period earlier.
-            let t_env = -(0.01 * (1.0 - zeta * zeta).sqrt()).ln() / (zeta * omega);
+            let t_env = -math::ln(0.01 * (1.0 - zeta * zeta).sqrt()) / (zeta * omega);
             let half = PI / (omega * (1.0 - zeta * zeta).sqrt());
             let ts = ind.settling_time.unwrap();
             assert!(
@@ -473,9 +474,10 @@ mod tests {
     fn forced(t: f64, f: f64, tau: f64, b: f64) -> (f64, f64) {
         let (c, a, w) = (0.5, 0.02, 2.0 * PI * 137.0);
         let wf = 2.0 * PI * 2.0 * f;
-        let e = (-t / tau).exp();
-        let x = c + a * (wf * t).sin() + b * e * (w * t).sin();
-        let v = a * wf * (wf * t).cos() + b * e * (w * (w * t).cos() - (w * t).sin() / tau);
+        let e = math::exp(-t / tau);
+        let x = c + a * math::sin(wf * t) + b * e * math::sin(w * t);
+        let v =
+            a * wf * math::cos(wf * t) + b * e * (w * math::cos(w * t) - math::sin(w * t) / tau);
         (x, v)
     }
 
@@ -488,7 +490,7 @@ mod tests {
         assert_relative_eq!(ind.steady_amplitude, 0.02, max_relative = 1e-6);
         assert_relative_eq!(ind.steady_center, 0.5, epsilon = 1e-8);
         // Ring envelope b·e^(−t/τ) falls below 1 % of As at τ ln(b / (0.01 a)).
-        let t_env = tau * (b / (0.01 * 0.02)).ln();
+        let t_env = tau * math::ln(b / (0.01 * 0.02));
         let ts = ind.settling_time.unwrap();
         assert!(
             ts <= t_env + dt && ts >= t_env - 0.5 / 137.0,
@@ -535,7 +537,7 @@ mod tests {
         let t = grid(6.0, dt);
         let (x, v): (Vec<f64>, Vec<f64>) = t.iter().map(|&t| forced(t, f, tau, b)).unzip();
         let ind = compute(&t, &x, &v, Some(1.0 / f), &IndicatorSettings::default()).unwrap();
-        let t_env = tau * (b / (0.01 * 0.02)).ln();
+        let t_env = tau * math::ln(b / (0.01 * 0.02));
         let ts = ind.settling_time.unwrap();
         assert!(
             ts <= t_env + dt && ts >= t_env - 0.5 / 137.0,
@@ -560,8 +562,8 @@ mod tests {
         let dt = 0.01;
         let t = grid(0.3, dt); // one crest (t ≈ 0.0674) and one trough (t ≈ 0.2341)
         let w = 2.0 * PI * 3.0;
-        let x: Vec<f64> = t.iter().map(|&t| (w * t + 0.3).sin()).collect();
-        let v: Vec<f64> = t.iter().map(|&t| w * (w * t + 0.3).cos()).collect();
+        let x: Vec<f64> = t.iter().map(|&t| math::sin(w * t + 0.3)).collect();
+        let v: Vec<f64> = t.iter().map(|&t| w * math::cos(w * t + 0.3)).collect();
         let raw = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let ind = compute(&t, &x, &v, None, &IndicatorSettings::default()).unwrap();
         assert!(1.0 - raw > 1e-3, "the grid should miss the crest");

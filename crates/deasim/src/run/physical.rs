@@ -44,6 +44,7 @@
 //! load s(λₚ), L₀(λₑ^(−1/2) − λₚ) ([`crate::physics::statics::equilibrium`]); `None` past
 //! static pull-in.
 
+use crate::base::math;
 use crate::physics::drive::Waveform;
 use crate::physics::material::Permittivity;
 use crate::physics::prestretch::nominal_prestress;
@@ -348,7 +349,7 @@ impl<'a> Sampler<'a> {
     /// The edge velocity u̇ = −½L₀λ^(−3/2)λ̇ at sample k, m/s.
     fn edge_rate(&self, k: usize) -> f64 {
         let l0 = self.case.geometry.half_length();
-        -0.5 * l0 * self.tr.lambda[k].powf(-1.5) * self.tr.dlambda_dt[k]
+        -0.5 * l0 * math::pow(self.tr.lambda[k], -1.5) * self.tr.dlambda_dt[k]
     }
 
     fn at(&self, k: usize) -> Sample {

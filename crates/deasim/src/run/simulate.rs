@@ -247,7 +247,8 @@ fn run_warnings(
 /// Runs one case.
 ///
 /// ```
-/// use deasim::run::simulate::{simulate, Case};
+/// use deasim::run::case::Case;
+/// use deasim::run::simulate::simulate;
 /// let mut case = Case::paper_baseline();
 /// case.duration = 0.05;
 /// let sim = simulate(&case).unwrap();

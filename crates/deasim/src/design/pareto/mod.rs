@@ -127,6 +127,7 @@ pub use hypervolume::{hypervolume, hypervolume_2d};
 pub use nsga2::Nsga2;
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 
 // How a continuous variable is searched: `Linear` on [min, max] itself (sampled
 // uniformly, mutated by increments), `Log` on [ln min, ln max] (min > 0: sampled
@@ -264,8 +265,8 @@ impl Variable {
                 max,
                 scale: Scale::Log,
             } => Gene::Continuous {
-                lower: min.ln(),
-                upper: max.ln(),
+                lower: math::ln(min),
+                upper: math::ln(max),
             },
             Domain::Levels { count } => Gene::Discrete { count },
         }
@@ -279,7 +280,7 @@ impl Variable {
                 min,
                 max,
                 scale: Scale::Log,
-            } => y.exp().clamp(min, max),
+            } => math::exp(y).clamp(min, max),
             Domain::Continuous { min, max, .. } => y.clamp(min, max),
             Domain::Levels { .. } => y,
         }
@@ -520,7 +521,7 @@ mod tests {
     fn a_log_variable_is_searched_on_ln_x_and_decodes_inside_its_bounds() {
         let v = Variable::log("thickness", 1e-6, 1e-2);
         let g = v.gene();
-        let (lower, upper) = (1e-6f64.ln(), 1e-2f64.ln());
+        let (lower, upper) = (math::ln(1e-6f64), math::ln(1e-2f64));
         assert_eq!(g, Gene::Continuous { lower, upper });
         // The ends of the search interval decode to the bounds, never past them.
         assert!(v.contains(v.decode(lower)) && v.contains(v.decode(upper)));
@@ -533,7 +534,7 @@ mod tests {
         for _ in 0..n {
             let x = v.decode(sample(&mut r, &g));
             assert!(v.contains(x));
-            decades[((x.log10() + 6.0).floor() as usize).min(3)] += 1;
+            decades[((math::log10(x) + 6.0).floor() as usize).min(3)] += 1;
         }
         for d in decades {
             assert!((d as f64 / n as f64 - 0.25).abs() < 0.01, "{decades:?}");
@@ -566,7 +567,7 @@ mod tests {
         // linear width (which would jump straight to ~1e-3 for `a`).
         let mut ratios = Vec::new();
         for _ in 0..2000 {
-            let mut y = [1e-6f64.ln(), 0.0, 0.0];
+            let mut y = [math::ln(1e-6f64), 0.0, 0.0];
             mutate(&mut r, &genes[..1], &mut y[..1], 1.0, 20.0);
             ratios.push(vars[0].decode(y[0]) / 1e-6);
         }

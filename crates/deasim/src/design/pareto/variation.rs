@@ -6,6 +6,7 @@
 //! population only.
 
 use super::{Gene, Individual};
+use crate::base::math;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
@@ -79,11 +80,11 @@ fn tournament<'a>(rng: &mut ChaCha8Rng, a: &'a Individual, b: &'a Individual) ->
 /// The spread factor β_q of bounded SBX for one side: β = 1 + 2·(distance of the
 /// nearer parent to its bound)/(y₂ − y₁), α = 2 − β^−(η+1).
 fn sbx_beta_q(beta: f64, eta: f64, u: f64) -> f64 {
-    let alpha = 2.0 - beta.powf(-(eta + 1.0));
+    let alpha = 2.0 - math::pow(beta, -(eta + 1.0));
     if u <= 1.0 / alpha {
-        (u * alpha).powf(1.0 / (eta + 1.0))
+        math::pow(u * alpha, 1.0 / (eta + 1.0))
     } else {
-        (1.0 / (2.0 - u * alpha)).powf(1.0 / (eta + 1.0))
+        math::pow(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0))
     }
 }
 
@@ -152,11 +153,11 @@ pub(super) fn mutate(
                 let r: f64 = rng.random();
                 let power = 1.0 / (eta + 1.0);
                 let dq = if r < 0.5 {
-                    let val = 2.0 * r + (1.0 - 2.0 * r) * (1.0 - d1).powf(eta + 1.0);
-                    val.powf(power) - 1.0
+                    let val = 2.0 * r + (1.0 - 2.0 * r) * math::pow(1.0 - d1, eta + 1.0);
+                    math::pow(val, power) - 1.0
                 } else {
-                    let val = 2.0 * (1.0 - r) + 2.0 * (r - 0.5) * (1.0 - d2).powf(eta + 1.0);
-                    1.0 - val.powf(power)
+                    let val = 2.0 * (1.0 - r) + 2.0 * (r - 0.5) * math::pow(1.0 - d2, eta + 1.0);
+                    1.0 - math::pow(val, power)
                 };
                 *xi = repair(v, *xi + dq * width);
             }

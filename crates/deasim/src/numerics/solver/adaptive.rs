@@ -19,6 +19,7 @@ use super::{
     locate_turning_points, turning_probes, Failure, FailureKind, Marks, Observation, OdeSystem,
     OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination, ROUNDING_MARGIN,
 };
+use crate::base::math;
 
 /// Step-size controller of an embedded pair (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -218,7 +219,7 @@ fn initial_step<S: OdeSystem<N>, const N: usize>(
     let h1 = if der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
     } else {
-        (0.01 / der12).powf(1.0 / order)
+        math::pow(0.01 / der12, 1.0 / order)
     };
     let h = (100.0 * h).min(h1).min(h_max);
     if h.is_finite() && h > 0.0 {
@@ -434,7 +435,7 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
         if err > 1.0 {
             self.stats.rejected_steps += 1;
             self.rejected_last = true;
-            self.h = h_try / (1.0 / P::FAC_MIN).min(err.powf(1.0 / P::ORDER) / 0.9);
+            self.h = h_try / (1.0 / P::FAC_MIN).min(math::pow(err, 1.0 / P::ORDER) / 0.9);
             return true;
         }
         let y = self.y;
@@ -510,7 +511,7 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
         let mut h_new = match P::CONTROLLER {
             Controller::HairerPi { beta } => {
                 let e = 1.0 / P::ORDER - 0.75 * beta;
-                let fac = (err.powf(e) / self.err_prev.powf(beta) / 0.9)
+                let fac = (math::pow(err, e) / math::pow(self.err_prev, beta) / 0.9)
                     .clamp(1.0 / P::FAC_MAX, 1.0 / P::FAC_MIN);
                 h_try / fac
             }
@@ -521,8 +522,11 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
                 } else {
                     1.0
                 };
-                let r = 0.9 * (1.0 / (err.max(1e-10) * self.err_prev)).powf(1.0 / (4.0 * P::ORDER))
-                    / ratio.sqrt().sqrt();
+                let r =
+                    0.9 * math::pow(
+                        1.0 / (err.max(1e-10) * self.err_prev),
+                        1.0 / (4.0 * P::ORDER),
+                    ) / ratio.sqrt().sqrt();
                 h_try * r.clamp(P::FAC_MIN, P::FAC_MAX)
             }
         };

@@ -47,6 +47,7 @@ pub mod nystrom;
 mod rk4;
 
 use crate::base::error::{require_positive, Error, Result};
+use crate::base::math;
 use std::fmt;
 use std::str::FromStr;
 
@@ -375,7 +376,7 @@ impl SolverSettings {
 
 /// `x` > 0 rounded up to `digits` significant digits (1.00000005e-4 → 1.01e-4).
 fn round_up(x: f64, digits: i32) -> f64 {
-    let unit = 10f64.powi(x.log10().floor() as i32 - digits + 1);
+    let unit = 10f64.powi(math::log10(x).floor() as i32 - digits + 1);
     let up = (x / unit).ceil() * unit;
     // The product can round below x: one unit more then.
     if up < x {

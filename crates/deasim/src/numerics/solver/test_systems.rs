@@ -5,6 +5,7 @@
 //! Each system's `exact(t)` is its analytic solution from its `initial_state()`.
 
 use super::{FailureKind, OdeSystem};
+use crate::base::math;
 
 /// x″ = −ω²x, x(0) = 1, x′(0) = 0: x = cos ωt.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,7 +22,7 @@ impl Harmonic {
 
     /// (cos ωt, −ω sin ωt).
     pub fn exact(&self, t: f64) -> [f64; 2] {
-        let (s, c) = (self.omega * t).sin_cos();
+        let (s, c) = math::sin_cos(self.omega * t);
         [c, -self.omega * s]
     }
 }
@@ -77,7 +78,7 @@ impl SquareForced {
             let te = t1.min(t);
             let xp = self.level(k) / (w * w);
             let tau = te - t0;
-            let (s, c) = (w * tau).sin_cos();
+            let (s, c) = math::sin_cos(w * tau);
             let nx = xp + (x - xp) * c + v / w * s;
             let nv = -(x - xp) * w * s + v * c;
             x = nx;
@@ -221,13 +222,13 @@ mod tests {
             omega: 2.0 * std::f64::consts::PI,
         };
         let exact = |t: f64| {
-            let (s, c) = (sys.omega * t).sin_cos();
+            let (s, c) = math::sin_cos(sys.omega * t);
             [c, -sys.omega * s]
         };
         let e1 = max_error(&sys, exact, 2.0, 0.01, &settings(Method::Rk4, 1e-2, 1e-6));
         let e2 = max_error(&sys, exact, 2.0, 0.01, &settings(Method::Rk4, 5e-3, 1e-6));
         let e3 = max_error(&sys, exact, 2.0, 0.01, &settings(Method::Rk4, 2.5e-3, 1e-6));
-        let (p1, p2) = ((e1 / e2).log2(), (e2 / e3).log2());
+        let (p1, p2) = (math::log2(e1 / e2), math::log2(e2 / e3));
         assert!(
             (p1 - 4.0).abs() < 0.1 && (p2 - 4.0).abs() < 0.1,
             "observed orders {p1}, {p2}"
@@ -245,7 +246,7 @@ mod tests {
         let exact = |t: f64| sys.exact(t);
         let e1 = max_error(&sys, exact, 1.0, 0.01, &settings(Method::Rk4, 1e-2, 1e-6));
         let e2 = max_error(&sys, exact, 1.0, 0.01, &settings(Method::Rk4, 5e-3, 1e-6));
-        let p = (e1 / e2).log2();
+        let p = math::log2(e1 / e2);
         assert!(
             (p - 4.0).abs() < 0.3,
             "observed order {p} ({e1:e} → {e2:e})"
@@ -258,7 +259,7 @@ mod tests {
             omega: 2.0 * std::f64::consts::PI,
         };
         let exact = |t: f64| {
-            let (s, c) = (sys.omega * t).sin_cos();
+            let (s, c) = math::sin_cos(sys.omega * t);
             [c, -sys.omega * s]
         };
         for method in [Method::Dopri5, Method::Dop853] {
@@ -274,7 +275,7 @@ mod tests {
                 );
             }
             // Log-log slope of error against tolerance over six decades.
-            let slope = (errs[0] / errs[3]).log10() / 6.0;
+            let slope = math::log10(errs[0] / errs[3]) / 6.0;
             assert!(
                 (0.7..=1.2).contains(&slope),
                 "{method}: slope {slope} from {errs:?}"
@@ -303,7 +304,7 @@ mod tests {
             omega: 2.0 * std::f64::consts::PI,
         };
         let exact = |t: f64| {
-            let (s, c) = (sys.omega * t).sin_cos();
+            let (s, c) = math::sin_cos(sys.omega * t);
             [c, -sys.omega * s]
         };
         for method in [Method::Dopri5, Method::Dop853] {
@@ -473,7 +474,7 @@ mod tests {
             assert_eq!(m, vec![0.05, end], "{method}");
             for mk in &sol.marks {
                 assert!(
-                    (mk.value - (sys.omega * mk.time).cos()).abs() < tol_x,
+                    (mk.value - math::cos(sys.omega * mk.time)).abs() < tol_x,
                     "{method}"
                 );
             }

@@ -26,6 +26,7 @@
 //! ideal dielectric's results do not change by a bit.
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 
 /// Largest accepted |β| of ε(λ) = ε_ref·λ^β.
 pub const MAX_PERMITTIVITY_EXPONENT: f64 = 1.0;
@@ -130,7 +131,7 @@ impl Permittivity for Dielectric {
         if self.exponent == 0.0 {
             1.0
         } else {
-            lambda.powf(self.exponent)
+            math::pow(lambda, self.exponent)
         }
     }
 
@@ -140,7 +141,7 @@ impl Permittivity for Dielectric {
         if self.exponent == 0.0 {
             1.0
         } else {
-            lambda.powf(self.exponent) * (1.0 - 0.5 * self.exponent)
+            math::pow(lambda, self.exponent) * (1.0 - 0.5 * self.exponent)
         }
     }
 
@@ -150,7 +151,7 @@ impl Permittivity for Dielectric {
         if self.exponent == 0.0 {
             0.0
         } else {
-            self.exponent * lambda.powf(self.exponent - 1.0) * (1.0 - 0.5 * self.exponent)
+            self.exponent * math::pow(lambda, self.exponent - 1.0) * (1.0 - 0.5 * self.exponent)
         }
     }
 }

@@ -18,6 +18,7 @@
 
 use super::Hyperelastic;
 use crate::base::error::{Error, Result};
+use crate::base::math;
 
 /// An invariant-based strain-energy function.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -172,7 +173,7 @@ impl InvariantModel {
                     };
                 }
                 Derivs {
-                    w: -0.5 * mu * jlim * r.ln(),
+                    w: -0.5 * mu * jlim * math::ln(r),
                     w1: 0.5 * mu / r,
                     w2: 0.0,
                     w11: 0.5 * mu / (jlim * r * r),
@@ -340,7 +341,7 @@ mod tests {
     fn derivatives_match_finite_differences_of_the_energy() {
         for m in models() {
             for &l in &[0.4f64, 0.7, 1.0, 1.3] {
-                let s = l.powf(-0.5);
+                let s = math::pow(l, -0.5);
                 assert_relative_eq!(
                     m.thickness_energy(l),
                     m.strain_energy(s, s, l),

@@ -15,6 +15,7 @@
 //! sets them (`breakdown_field`, `breakdown_field_exponent`, `rupture_stretch`).
 
 use crate::base::error::{Error, Result};
+use crate::base::math;
 
 /// Largest accepted |k| of E_B = E_B0·λ^(−k).
 pub const MAX_BREAKDOWN_EXPONENT: f64 = 10.0;
@@ -105,7 +106,7 @@ impl FailureLimits {
             if self.breakdown_field_exponent == 0.0 {
                 e
             } else {
-                e * lambda.powf(-self.breakdown_field_exponent)
+                e * math::pow(lambda, -self.breakdown_field_exponent)
             }
         })
     }

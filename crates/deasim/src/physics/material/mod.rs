@@ -43,6 +43,7 @@ pub use limits::{
 pub use ogden::{Ogden, OgdenTerm};
 
 use crate::base::error::{require_positive, Error, Result};
+use crate::base::math;
 use std::path::Path;
 
 /// Vacuum permittivity used when a material file gives none, F/m (CODATA 2018).
@@ -274,7 +275,7 @@ pub fn check_path_stability(name: &str, law: &ConstitutiveLaw) -> Result<()> {
         _ => false,
     };
     for i in 0..n {
-        let l = lo * (hi / lo).powf(i as f64 / (n - 1) as f64);
+        let l = lo * math::pow(hi / lo, i as f64 / (n - 1) as f64);
         if locked(l) {
             continue;
         }

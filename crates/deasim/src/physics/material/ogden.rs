@@ -18,6 +18,7 @@
 
 use super::Hyperelastic;
 use crate::base::error::{Error, Result};
+use crate::base::math;
 
 /// One term (μᵢ, αᵢ) of an Ogden series.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,7 +98,9 @@ impl Hyperelastic for Ogden {
         self.terms
             .iter()
             .map(|t| {
-                t.mu / t.alpha * (l1.powf(t.alpha) + l2.powf(t.alpha) + l3.powf(t.alpha) - 3.0)
+                t.mu / t.alpha
+                    * (math::pow(l1, t.alpha) + math::pow(l2, t.alpha) + math::pow(l3, t.alpha)
+                        - 3.0)
             })
             .sum()
     }
@@ -107,11 +110,11 @@ impl Hyperelastic for Ogden {
     }
 
     fn thickness_energy(&self, lambda: f64) -> f64 {
-        let ln = lambda.ln();
+        let ln = math::ln(lambda);
         self.terms
             .iter()
             .map(|t| {
-                let a = (t.alpha * ln).exp();
+                let a = math::exp(t.alpha * ln);
                 t.mu / t.alpha * (2.0 / a.sqrt() + a - 3.0)
             })
             .sum()
@@ -126,17 +129,17 @@ impl Hyperelastic for Ogden {
     fn thickness_force_times_stretch(&self, lambda: f64) -> f64 {
         // λW′(λ) = Σ μᵢ (λ^αᵢ − λ^(−αᵢ/2)) = Σ μᵢ (sᵢ² − 1/sᵢ), sᵢ = λ^(αᵢ/2):
         // one ln, then one exp and one division per term.
-        let half_ln = 0.5 * lambda.ln();
+        let half_ln = 0.5 * math::ln(lambda);
         // Straight-line code for the common two-term law (the same operations in the
         // same order as the loop below, so the same bits).
         if let [a, b] = self.terms.as_slice() {
-            let sa = (a.alpha * half_ln).exp();
-            let sb = (b.alpha * half_ln).exp();
+            let sa = math::exp(a.alpha * half_ln);
+            let sb = math::exp(b.alpha * half_ln);
             return 0.0 + a.mu * (sa * sa - 1.0 / sa) + b.mu * (sb * sb - 1.0 / sb);
         }
         let mut sum = 0.0;
         for t in &self.terms {
-            let s = (t.alpha * half_ln).exp();
+            let s = math::exp(t.alpha * half_ln);
             sum += t.mu * (s * s - 1.0 / s);
         }
         sum
@@ -146,10 +149,10 @@ impl Hyperelastic for Ogden {
     /// and one exp per term for both.
     #[inline]
     fn thickness_force_times_stretch_and_slope(&self, lambda: f64) -> (f64, f64) {
-        let half_ln = 0.5 * lambda.ln();
+        let half_ln = 0.5 * math::ln(lambda);
         let (mut g, mut dg) = (0.0, 0.0);
         for t in &self.terms {
-            let s = (t.alpha * half_ln).exp();
+            let s = math::exp(t.alpha * half_ln);
             let inv = 1.0 / s;
             g += t.mu * (s * s - inv);
             dg += t.mu * t.alpha * (s * s + 0.5 * inv);
@@ -158,12 +161,12 @@ impl Hyperelastic for Ogden {
     }
 
     fn thickness_stiffness(&self, lambda: f64) -> f64 {
-        let ln = lambda.ln();
+        let ln = math::ln(lambda);
         let inv2 = 1.0 / (lambda * lambda);
         self.terms
             .iter()
             .map(|t| {
-                let a = (t.alpha * ln).exp();
+                let a = math::exp(t.alpha * ln);
                 t.mu * ((t.alpha - 1.0) * a + (t.alpha + 2.0) / 2.0 / a.sqrt())
             })
             .sum::<f64>()
@@ -175,9 +178,9 @@ impl Hyperelastic for Ogden {
         let l3 = 1.0 / (l1 * l2);
         let (mut a, mut b) = (0.0, 0.0);
         for t in &self.terms {
-            let p3 = l3.powf(t.alpha);
-            a += t.mu * (l1.powf(t.alpha) - p3);
-            b += t.mu * (l2.powf(t.alpha) - p3);
+            let p3 = math::pow(l3, t.alpha);
+            a += t.mu * (math::pow(l1, t.alpha) - p3);
+            b += t.mu * (math::pow(l2, t.alpha) - p3);
         }
         (a / l1, b / l2)
     }
@@ -185,7 +188,7 @@ impl Hyperelastic for Ogden {
     fn equibiaxial_nominal_stress(&self, lp: f64) -> f64 {
         self.terms
             .iter()
-            .map(|t| t.mu * (lp.powf(t.alpha - 1.0) - lp.powf(-2.0 * t.alpha - 1.0)))
+            .map(|t| t.mu * (math::pow(lp, t.alpha - 1.0) - math::pow(lp, -2.0 * t.alpha - 1.0)))
             .sum()
     }
 
@@ -193,8 +196,8 @@ impl Hyperelastic for Ogden {
         self.terms
             .iter()
             .map(|t| {
-                t.mu * ((t.alpha - 1.0) * lp.powf(t.alpha - 2.0)
-                    + (2.0 * t.alpha + 1.0) * lp.powf(-2.0 * t.alpha - 2.0))
+                t.mu * ((t.alpha - 1.0) * math::pow(lp, t.alpha - 2.0)
+                    + (2.0 * t.alpha + 1.0) * math::pow(lp, -2.0 * t.alpha - 2.0))
             })
             .sum()
     }
@@ -218,7 +221,7 @@ mod tests {
     fn thickness_path_matches_principal_energy() {
         let m = vhb();
         for &l in &[0.3f64, 0.39, 0.7, 1.0, 1.4, 2.1] {
-            let s = l.powf(-0.5);
+            let s = math::pow(l, -0.5);
             assert_relative_eq!(
                 m.thickness_energy(l),
                 m.strain_energy(s, s, l),

@@ -76,6 +76,7 @@ use super::{
     ROUNDING_MARGIN,
 };
 use crate::base::error::{require_positive, Error, Result};
+use crate::base::math;
 use std::fmt;
 use std::str::FromStr;
 
@@ -908,7 +909,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         let h1 = if der12 <= 1e-15 {
             (h * 1e-3).max(1e-6)
         } else {
-            (0.01 / der12).powf(1.0 / (order as f64 + 1.0))
+            math::pow(0.01 / der12, 1.0 / (order as f64 + 1.0))
         };
         let h = (100.0 * h).min(h1).min(self.end);
         if h.is_finite() && h > 0.0 {
@@ -1093,7 +1094,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             if fixed.is_none() && (err > 1.0 || err.is_nan()) {
                 stats.rejected_steps += 1;
                 rejected_last = true;
-                let fac = (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, 1.0);
+                let fac = (0.9 * math::pow(err, -1.0 / (p_hat + 1.0))).clamp(0.2, 1.0);
                 h = h_try * if fac.is_finite() { fac } else { 0.2 };
                 continue;
             }
@@ -1258,7 +1259,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             if fixed.is_none() {
                 let grow = if rejected_last { 1.0 } else { 5.0 };
                 let fac = if err > 0.0 {
-                    (0.9 * err.powf(-1.0 / (p_hat + 1.0))).clamp(0.2, grow)
+                    (0.9 * math::pow(err, -1.0 / (p_hat + 1.0))).clamp(0.2, grow)
                 } else {
                     grow
                 };
@@ -1360,8 +1361,8 @@ mod tests {
                 .iter()
                 .zip(sol.positions.iter().zip(&sol.velocities))
             {
-                assert!((q[0] - t.cos()).abs() < 1e-9, "{m} q at {t}");
-                assert!((v[0] + t.sin()).abs() < 1e-9, "{m} v at {t}");
+                assert!((q[0] - math::cos(*t)).abs() < 1e-9, "{m} q at {t}");
+                assert!((v[0] + math::sin(*t)).abs() < 1e-9, "{m} v at {t}");
             }
             assert!((sol.last.position[0] - 1.0).abs() < 1e-9, "{m}");
             assert_eq!(sol.last.time, end);
