@@ -1,37 +1,19 @@
 //! The shared driver of the embedded (error-controlled) Runge–Kutta pairs.
 //!
-//! A trial step h is accepted when its scaled error norm `err` ≤ 1. The next step
-//! comes from one of two controllers, chosen per method:
-//!
-//! - [`Controller::HairerPi`] (Hairer, Nørsett & Wanner, §II.4, with Lund
-//!   stabilisation): fac = err^e / err_prev^β, h_new = h / clamp(fac/0.9, 1/fac_max,
-//!   1/fac_min), e = 1/5 − 0.75β (DOPRI5, β = 0.04);
-//! - [`Controller::H211b`] (Söderlind's digital filter, b = 4, k = 8):
-//!   h_new = h · 0.9 (1/err)^(1/bk) (1/err_prev)^(1/bk) (h/h_prev)^(−1/b), clamped to
-//!   [fac_min, fac_max] (DOP853: its error estimate dips when a component crosses
-//!   zero, and the PI controller then overshoots into a rejection; H211b cuts DOP853's
-//!   rejections on the paper's baseline from 15 % to 4 %).
-//!
-//! After a rejection the step may not grow; a rejected step is retried with
-//! h / min(1/fac_min, err^(1/k)/0.9). The initial step is Hairer's `hinit`.
+//! A trial step h is accepted when its scaled error norm `err` ≤ 1. The step rules —
+//! the initial step, the step towards the next stop, the retry of an inadmissible
+//! trial and the error-based laws — are [`super::control`]'s, shared with the
+//! Runge–Kutta–Nyström driver; each pair chooses its law: DOPRI5 Hairer's PI
+//! controller with Lund stabilisation (β = 0.04), DOP853 Söderlind's H211b filter
+//! (its error estimate dips when a component crosses zero, and the PI controller then
+//! overshoots into a rejection; H211b cuts DOP853's rejections on the paper's
+//! baseline from 15 % to 4 %).
 
+use super::control::{self, Controller, StepLaw};
 use super::{
     locate_turning_points, turning_probes, Failure, FailureKind, Marks, Observation, OdeSystem,
     OutputGrid, Recorder, Solution, SolverSettings, SolverStats, Termination, ROUNDING_MARGIN,
 };
-use crate::base::math;
-
-/// Step-size controller of an embedded pair (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum Controller {
-    /// Hairer's PI controller with Lund stabilisation β.
-    HairerPi {
-        /// β.
-        beta: f64,
-    },
-    /// Söderlind's H211b filter with b = 4.
-    H211b,
-}
 
 /// An embedded explicit Runge–Kutta pair with dense output.
 pub(super) trait EmbeddedPair<const N: usize>: Default {
@@ -198,12 +180,7 @@ fn initial_step<S: OdeSystem<N>, const N: usize>(
         dnf += (f0[i] / sk) * (f0[i] / sk);
         dny += (y[i] / sk) * (y[i] / sk);
     }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
-    h = h.min(h_max);
+    let h = control::first_guess(dnf, dny, h_max);
     let mut y1 = *y;
     for i in 0..N {
         y1[i] = y[i] + h * f0[i];
@@ -214,19 +191,7 @@ fn initial_step<S: OdeSystem<N>, const N: usize>(
         let sk = atol + rtol * y[i].abs();
         der2 += ((f1[i] - f0[i]) / sk) * ((f1[i] - f0[i]) / sk);
     }
-    let der2 = der2.sqrt() / h;
-    let der12 = der2.abs().max(dnf.sqrt());
-    let h1 = if der12 <= 1e-15 {
-        (h * 1e-3).max(1e-6)
-    } else {
-        math::pow(0.01 / der12, 1.0 / order)
-    };
-    let h = (100.0 * h).min(h1).min(h_max);
-    if h.is_finite() && h > 0.0 {
-        h
-    } else {
-        1e-6f64.min(h_max)
-    }
+    control::refined_guess(h, der2.sqrt() / h, dnf, 1.0 / order, h_max)
 }
 
 /// The trial step that [`Lane::prepare`] chose for a lane (a macro, not a method,
@@ -271,9 +236,8 @@ pub(super) struct Lane<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> 
     h: f64,
     h_try: f64,
     reaches_stop: bool,
-    err_prev: f64,
-    h_prev: f64,
-    rejected_last: bool,
+    /// The step law and its memory of the steps before.
+    law: StepLaw,
     last_bad: Option<FailureKind>,
     steps: u64,
     /// The solution once the run has ended.
@@ -331,9 +295,7 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
             h,
             h_try: 0.0,
             reaches_stop: false,
-            err_prev: 1e-4,
-            h_prev: 0.0,
-            rejected_last: false,
+            law: StepLaw::new(P::CONTROLLER, P::ORDER, P::FAC_MIN, P::FAC_MAX),
             last_bad: None,
             steps: 0,
             done: None,
@@ -392,18 +354,13 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
             return false;
         }
         let (t, stop, end) = (self.t, self.stop, self.end);
-        let mut h_try = self.h.min(end);
-        let reaches_stop = t + 1.01 * h_try >= stop;
-        if reaches_stop {
-            h_try = stop - t;
-        }
-        if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
+        let Some((h_try, reaches_stop)) = control::trial_step(t, self.h.min(end), stop, end) else {
             let kind = self
                 .last_bad
                 .unwrap_or_else(|| self.f.sys.underflow_reason(&self.y));
             self.fail(kind);
             return false;
-        }
+        };
         self.steps += 1;
         self.f.bad = None;
         self.h_try = h_try;
@@ -428,14 +385,12 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
         if inadmissible.is_some() || !err.is_finite() {
             self.last_bad = inadmissible.or(Some(FailureKind::NonFinite));
             self.stats.rejected_steps += 1;
-            self.rejected_last = true;
-            self.h = 0.25 * h_try;
+            self.h = self.law.inadmissible(h_try);
             return true;
         }
         if err > 1.0 {
             self.stats.rejected_steps += 1;
-            self.rejected_last = true;
-            self.h = h_try / (1.0 / P::FAC_MIN).min(math::pow(err, 1.0 / P::ORDER) / 0.9);
+            self.h = self.law.rejected(err, h_try);
             return true;
         }
         let y = self.y;
@@ -465,8 +420,7 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
                 self.turning.truncate(before);
                 self.last_bad = Some(kind);
                 self.stats.rejected_steps += 1;
-                self.rejected_last = true;
-                self.h = 0.25 * h_try;
+                self.h = self.law.inadmissible(h_try);
                 return true;
             }
         }
@@ -507,35 +461,7 @@ impl<'a, P: EmbeddedPair<N>, S: OdeSystem<N>, const N: usize> Lane<'a, P, S, N> 
                 self.rec.push(self.pair.dense((tk - t) / h_try));
             }
         }
-        // Controller.
-        let mut h_new = match P::CONTROLLER {
-            Controller::HairerPi { beta } => {
-                let e = 1.0 / P::ORDER - 0.75 * beta;
-                let fac = (math::pow(err, e) / math::pow(self.err_prev, beta) / 0.9)
-                    .clamp(1.0 / P::FAC_MAX, 1.0 / P::FAC_MIN);
-                h_try / fac
-            }
-            Controller::H211b => {
-                // (1/err)^(1/bk)·(1/err_prev)^(1/bk)·(h/h_prev)^(−1/4), one powf.
-                let ratio = if self.h_prev > 0.0 {
-                    h_try / self.h_prev
-                } else {
-                    1.0
-                };
-                let r =
-                    0.9 * math::pow(
-                        1.0 / (err.max(1e-10) * self.err_prev),
-                        1.0 / (4.0 * P::ORDER),
-                    ) / ratio.sqrt().sqrt();
-                h_try * r.clamp(P::FAC_MIN, P::FAC_MAX)
-            }
-        };
-        self.h_prev = h_try;
-        if self.rejected_last {
-            h_new = h_new.min(h_try);
-        }
-        self.err_prev = err.max(1e-4);
-        self.rejected_last = false;
+        let h_new = self.law.accepted(err, h_try);
         self.t = t_new;
         self.y = y1;
         self.f0 = f1;

@@ -13,7 +13,8 @@
 
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
-use super::adaptive::{abs_sum, Controller, EmbeddedPair, Rhs, Trial};
+use super::adaptive::{abs_sum, EmbeddedPair, Rhs, Trial};
+use super::control::Controller;
 use super::OdeSystem;
 
 /// Stage matrix a[i][j], stages 1..=16 as rows 0..16 (row 12 is the FSAL stage

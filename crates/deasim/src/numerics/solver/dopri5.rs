@@ -5,8 +5,9 @@
 //! err = h Σ eᵢkᵢ. The dense output is
 //! y(t + θh) = r₁ + θ(r₂ + (1−θ)(r₃ + θ(r₄ + (1−θ) r₅))).
 
-use super::adaptive::{abs_sum, error_norm, Controller, EmbeddedPair, Rhs, Trial};
+use super::adaptive::{abs_sum, error_norm, EmbeddedPair, Rhs, Trial};
 use super::combine;
+use super::control::Controller;
 use super::OdeSystem;
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];

@@ -19,8 +19,10 @@
 //! restart the derivative there. A trial step whose stages leave the system's domain
 //! ([`OdeSystem::check`], e.g. λ ≤ 0 or NaN) is rejected and retried with a step four
 //! times smaller; if the step size then underflows, the run ends with the reason that
-//! caused the rejections. Everything is sequential and allocation-free per step, so
-//! equal inputs give bit-identical outputs.
+//! caused the rejections. These step rules — and the initial step and the error-based
+//! step laws — are one module's, `control`, shared by every adaptive driver (the
+//! pairs' and the Nyström pairs'). Everything is sequential and allocation-free per
+//! step, so equal inputs give bit-identical outputs.
 //!
 //! Each evaluation of a DEA right-hand side waits on the one before (a ln, then exps,
 //! then a division), so one run leaves most of the processor idle.
@@ -41,6 +43,7 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 mod adaptive;
+mod control;
 mod dop853;
 mod dopri5;
 pub mod nystrom;

@@ -71,12 +71,12 @@
 mod tableaux;
 
 use super::adaptive::abs_sum;
+use super::control::{self, Controller, StepLaw};
 use super::{
     Failure, FailureKind, Observation, OutputGrid, SolverStats, Termination, MAX_RTOL,
     ROUNDING_MARGIN,
 };
 use crate::base::error::{require_positive, Error, Result};
-use crate::base::math;
 use std::fmt;
 use std::str::FromStr;
 
@@ -885,12 +885,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             dny += (q[d] / sq).powi(2) + (v[d] / sv).powi(2);
             dnf += (v[d] / sq).powi(2) + (a[d] / sv).powi(2);
         }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
-        h = h.min(self.end);
+        let h = control::first_guess(dnf, dny, self.end);
         let mut q1 = *q;
         for d in 0..N {
             q1[d] = q[d] + h * v[d];
@@ -904,19 +899,13 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
             let (sq, sv) = (atol + rtol * q[d].abs(), atol + rtol * v[d].abs());
             der2 += (h * a[d] / sq).powi(2) + ((a1[d] - a[d]) / sv).powi(2);
         }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            math::pow(0.01 / der12, 1.0 / (order as f64 + 1.0))
-        };
-        let h = (100.0 * h).min(h1).min(self.end);
-        if h.is_finite() && h > 0.0 {
-            h
-        } else {
-            1e-6f64.min(self.end)
-        }
+        control::refined_guess(
+            h,
+            der2.sqrt() / h,
+            dnf,
+            1.0 / (order as f64 + 1.0),
+            self.end,
+        )
     }
 
     fn integrate<const S: usize>(
@@ -1028,7 +1017,8 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
         let mut k = [[0.0; N]; S];
         let mut steps: u64 = 0;
         let mut accepted: u64 = 0;
-        let mut rejected_last = false;
+        // The elementary controller: the pairs' error estimates are of order p̂ + 1.
+        let mut law = StepLaw::new(Controller::Integral, p_hat + 1.0, 0.2, 5.0);
         let mut last_bad: Option<FailureKind> = None;
         loop {
             if steps >= self.settings.max_steps {
@@ -1051,16 +1041,11 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     )
                 }
                 None => {
-                    let mut h_try = h;
                     // The run's end or the next breakpoint, whichever comes first.
                     let stop = self.sys.next_breakpoint(t).min(end);
-                    let reach = t + 1.01 * h_try >= stop;
-                    if reach {
-                        h_try = stop - t;
-                    }
-                    if h_try <= 10.0 * f64::EPSILON * t.abs().max(end) || h_try.is_nan() {
-                        fail!(last_bad.unwrap_or_else(|| self.sys.underflow_reason(&q)));
-                    }
+                    let Some((h_try, reach)) = control::trial_step(t, h, stop, end) else {
+                        fail!(last_bad.unwrap_or_else(|| self.sys.underflow_reason(&q)))
+                    };
                     (
                         h_try,
                         if reach { stop } else { t + h_try },
@@ -1081,8 +1066,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                     }
                     last_bad = Some($kind);
                     stats.rejected_steps += 1;
-                    rejected_last = true;
-                    h = 0.25 * h_try;
+                    h = law.inadmissible(h_try);
                     continue;
                 }};
             }
@@ -1093,9 +1077,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 };
             if fixed.is_none() && (err > 1.0 || err.is_nan()) {
                 stats.rejected_steps += 1;
-                rejected_last = true;
-                let fac = (0.9 * math::pow(err, -1.0 / (p_hat + 1.0))).clamp(0.2, 1.0);
-                h = h_try * if fac.is_finite() { fac } else { 0.2 };
+                h = law.rejected(err, h_try);
                 continue;
             }
             // f at the step's end: the FSAL stage, or one evaluation (the next step's k₁).
@@ -1257,15 +1239,8 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
                 }
             }
             if fixed.is_none() {
-                let grow = if rejected_last { 1.0 } else { 5.0 };
-                let fac = if err > 0.0 {
-                    (0.9 * math::pow(err, -1.0 / (p_hat + 1.0))).clamp(0.2, grow)
-                } else {
-                    grow
-                };
-                h = h_try * fac;
+                h = law.accepted(err, h_try);
             }
-            rejected_last = false;
             let (mut q1, mut v1, mut a_next) = (q1, v1, a_next);
             if Sys::CONTROLLED < N {
                 // Keep the passengers in range by an exact power of two.
@@ -1307,6 +1282,7 @@ impl<Sys: SecondOrderSystem<N>, const N: usize> Run<'_, Sys, N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::base::math;
 
     struct Harmonic;
     impl SecondOrderSystem<1> for Harmonic {
