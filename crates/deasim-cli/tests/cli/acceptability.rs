@@ -1,9 +1,7 @@
 //! `deasim rank --weight-samples`: the acceptability analysis (SMAA) of a small
 //! study's cases.csv: its files, their identities, determinism, and the refusals.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 
 /// Three values of each of two parameters (six cases of a few ms).

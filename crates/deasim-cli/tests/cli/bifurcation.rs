@@ -1,9 +1,7 @@
 //! `deasim bifurcation` and `deasim regime-map`: their files, their determinism over
 //! thread counts, their figures and their refusals of bad input.
 
-mod common;
-
-use common::{deasim, scratch, stderr, stdout};
+use crate::common::{deasim, scratch, stderr, stdout};
 use std::path::Path;
 use std::process::Command;
 

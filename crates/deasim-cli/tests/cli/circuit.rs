@@ -2,9 +2,8 @@
 //! trajectory's film voltage and current, the circuit's record and its refusals.
 
 use serde_json::Value;
-mod common;
 
-use common::*;
+use crate::common::*;
 
 #[test]
 fn simulate_through_a_resistance_writes_the_electrode_voltage() {

@@ -4,9 +4,8 @@
 #![allow(clippy::disallowed_methods)]
 
 use serde_json::Value;
-mod common;
 
-use common::*;
+use crate::common::*;
 
 #[test]
 fn simulate_writes_the_three_files() {

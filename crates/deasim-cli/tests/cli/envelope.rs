@@ -1,9 +1,8 @@
 //! `deasim envelope` and the failure limits of `simulate` and `statics`, end to end.
 
 use serde_json::Value;
-mod common;
 
-use common::*;
+use crate::common::*;
 
 const NH: &str = "model = \"neo-hookean\"\nshear_modulus = 2.0e4\ndensity = 1000.0\nrelative_permittivity = 4.7\n";
 

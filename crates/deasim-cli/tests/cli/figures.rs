@@ -5,8 +5,7 @@
 // The platform's functions are this test's independent reference.
 #![allow(clippy::disallowed_methods)]
 
-mod common;
-use common::{deasim, scratch, stderr, stdout, SMALL_STUDY};
+use crate::common::{deasim, scratch, stderr, stdout, SMALL_STUDY};
 use std::path::Path;
 
 /// Palette colours 0..4 as plotters writes them.

@@ -3,9 +3,7 @@
 //! accepted; giving both of a pair is refused, naming both; every record shows both
 //! views.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 
 fn files_equal(a: &std::path::Path, b: &std::path::Path, names: &[&str]) {
     for n in names {

@@ -1,7 +1,6 @@
 //! `deasim fit`: a material file from measured curves that every command accepts.
 
-mod common;
-use common::{deasim, scratch, stderr, stdout};
+use crate::common::{deasim, scratch, stderr, stdout};
 use deasim::analysis::fitting::Mode;
 use deasim::physics::material::{Hyperelastic, Material};
 use serde_json::Value;

@@ -2,7 +2,7 @@
 //! refactors (the engine moving into the library, new front ends): a change that
 //! should not change results must leave these files byte-identical. A change that
 //! deliberately changes results regenerates them with `DEASIM_BLESS=1 cargo test -p
-//! deasim-cli --test golden` and says why in its commit.
+//! deasim-cli --test cli golden::` and says why in its commit.
 //!
 //! Bytes are this platform's (Linux x86_64, where the goldens were blessed): the
 //! engine's elementary functions are portable (`deasim::base::math`), but the FFT's
@@ -15,9 +15,7 @@
 //! goldens by at most 8e-9 relative outside those floors (a peak power), and by
 //! 5e-16 in a spectrum's noise floor.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 
 /// Whether this is the platform the byte goldens were blessed on.

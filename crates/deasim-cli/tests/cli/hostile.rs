@@ -4,9 +4,7 @@
 //! inputs, refusals that must leave the folder as they found it, keys spelt two
 //! ways, values the model refuses. Each test fails without the mechanism it names.
 
-mod common;
-
-use common::{deasim, scratch, spawn, stderr, SMALL_STUDY};
+use crate::common::{deasim, scratch, spawn, stderr, SMALL_STUDY};
 use std::path::Path;
 use std::time::{Duration, Instant};
 

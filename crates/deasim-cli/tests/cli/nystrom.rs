@@ -3,9 +3,8 @@
 //! the default `--solver auto` runs it where it applies and says so.
 
 use serde_json::Value;
-mod common;
 
-use common::*;
+use crate::common::*;
 
 fn indicators(dir: &std::path::Path, out: &str) -> Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join(out).join("indicators.json")).unwrap())

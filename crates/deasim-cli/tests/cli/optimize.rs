@@ -2,9 +2,7 @@
 //! count or on a resume; the front is feasible, mutually non-dominated, and each of
 //! its designs simulated alone gives its objectives; bad input is refused.
 
-mod common;
-
-use common::{deasim, scratch, stderr, stdout};
+use crate::common::{deasim, scratch, stderr, stdout};
 use std::path::Path;
 
 /// Two factors, eight designs, three generations, 50 ms runs of the released film.

@@ -3,9 +3,7 @@
 //! `sensitivity.csv`, refuse what they cannot sample, and give indices that a
 //! factor with no effect on an output must have: a total index of exactly 0.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 
 const SOBOL: &str = r#"

@@ -3,9 +3,7 @@
 //! one thread (its journal is then in case order): the merged folder must be
 //! `cmp`-identical to it, file for file, manifest included.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};

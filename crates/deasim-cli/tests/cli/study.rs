@@ -1,8 +1,6 @@
 //! End-to-end tests of `deasim study` and `deasim rank`.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 use std::process::Command;
 

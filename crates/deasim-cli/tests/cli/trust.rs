@@ -1,9 +1,7 @@
 //! Issue #10 ("trustworthy under bad input, interruption and misuse"): result folders,
 //! journals, locks, signals and limits of `study`, `rank`, `simulate` and `plot`.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};

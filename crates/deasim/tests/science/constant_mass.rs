@@ -5,7 +5,7 @@
 //! integrating Eq. (19) itself in λ, with its velocity term, at rtol 1e-13; the energy
 //! of Eq. (19) along them.
 //!
-//! `cargo test --release -p deasim --test nystrom_form -- --nocapture` prints the
+//! `cargo test --release -p deasim --test science constant_mass:: -- --nocapture` prints the
 //! evaluation counts at equal error that README (Performance) quotes.
 
 use approx::assert_relative_eq;

@@ -4,7 +4,7 @@
 //! Nothing here is a number copied from the solvers' own output; the asserted
 //! inequalities are the theory's (orders, tolerance proportionality) or robust margins.
 //!
-//! `cargo test -p deasim --test nystrom -- --nocapture` prints the measured orders,
+//! `cargo test -p deasim --test science nystrom:: -- --nocapture` prints the measured orders,
 //! errors and evaluation counts.
 
 // The platform's functions are this test's independent reference.

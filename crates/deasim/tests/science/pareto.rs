@@ -136,7 +136,7 @@ fn zdt2_reaches_99_percent_of_the_true_hypervolume() {
 }
 
 /// The generation at which the archive comes within 1 % of the true hypervolume,
-/// over seeds 1–10 (a measurement, not a check: `cargo test --release --test pareto
+/// over seeds 1–10 (a measurement, not a check: `cargo test --release -p deasim --test science pareto::
 /// -- --ignored --nocapture`).
 #[test]
 #[ignore]

@@ -25,8 +25,19 @@ pub fn spawn(args: &[&str], cwd: &Path) -> std::process::Child {
 }
 
 /// A fresh, empty folder for one test.
+///
+/// The folder's name holds the calling test file's name, so that tests of different
+/// files, which share one process, never share a folder.
+#[track_caller]
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("deasim-test-{name}-{}", std::process::id()));
+    let file = std::path::Path::new(std::panic::Location::caller().file());
+    let subject = file
+        .file_stem()
+        .map_or("test".into(), |s| s.to_string_lossy());
+    let dir = std::env::temp_dir().join(format!(
+        "deasim-test-{subject}-{name}-{}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
