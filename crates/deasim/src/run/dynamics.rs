@@ -33,7 +33,7 @@ use crate::physics::constant_mass::NystromForm;
 use crate::physics::material::MaxwellBranch;
 use crate::physics::model::DeaModel;
 use crate::physics::viscoelastic::Viscoelastic;
-use crate::run::case::Case;
+use crate::run::case::{Case, ModelKind};
 
 /// What a run reports about the design beside its response (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -380,17 +380,16 @@ pub trait ModelVisitor {
     ) -> Result<Self::Output>;
 }
 
-/// Builds the model of `case` and runs `visitor` on it: [`BiaxialModel`] (N = 4)
-/// when λ₀ᵧ ≠ λ₀ₓ, [`Circuit`] (N = 6) with a source resistance, else [`DeaModel`]
+/// Builds the model of `case` ([`Case::model_kind`]) and runs `visitor` on it:
+/// [`BiaxialModel`] (N = 4) when λ₀ᵧ ≠ λ₀ₓ, [`Circuit`] (N = 6) with a source resistance, else [`DeaModel`]
 /// (N = 2) for an elastic material or
 /// [`Viscoelastic`] with N = k + 3 for k = 1…[`MaxwellBranch::MAX_BRANCHES`]
 /// branches.
 pub fn dispatch<V: ModelVisitor>(case: &Case, visitor: V) -> Result<V::Output> {
-    if case.biaxial_y().is_some() {
-        return visitor.visit(case, BiaxialModel::from_case(case)?);
-    }
-    if !case.circuit.is_ideal() {
-        return visitor.visit(case, Circuit::from_case(case)?);
+    match case.model_kind() {
+        ModelKind::Biaxial => return visitor.visit(case, BiaxialModel::from_case(case)?),
+        ModelKind::Circuit => return visitor.visit(case, Circuit::from_case(case)?),
+        ModelKind::Elastic | ModelKind::Viscoelastic => {}
     }
     let model = case.model()?;
     match model.maxwell().len() {

@@ -25,7 +25,7 @@ use crate::base::error::{Error, Result};
 use crate::numerics::solver::{self, FailureKind, Method, OutputGrid, SolverStats, Termination};
 use crate::numerics::spectrum::{amplitude_spectrum, Peak, Spectrum};
 use crate::physics::envelope::{LimitReport, Response};
-use crate::run::case::Case;
+use crate::run::case::{Case, ModelKind};
 use crate::run::dynamics::{self, DesignQuantities, DynamicModel, ModelVisitor};
 use crate::run::indicators::{self, Indicators};
 use crate::run::regime::{self, LyapunovMode, Regime, RegimeAnalysis, RegimeSettings};
@@ -412,10 +412,7 @@ pub fn simulate_pair(a: &Case, b: &Case) -> [Result<Simulation>; 2] {
 /// Whether a case's integrations can run in lockstep with others: an elastic
 /// equi-biaxial film solved by DOP853 ([`Case::method`]).
 fn lockstep_able(c: &Case) -> bool {
-    c.method() == Method::Dop853
-        && c.biaxial_y().is_none()
-        && c.material.maxwell().is_empty()
-        && c.circuit.is_ideal()
+    c.method() == Method::Dop853 && c.model_kind() == ModelKind::Elastic
 }
 
 /// Runs `cases[i]` for every i of `order` (in that order: costliest first finishes

@@ -44,9 +44,11 @@
 //! | `lyapunov` | Regime analysis (largest Lyapunov exponent, periodic/quasi-periodic/chaotic): estimate (a second run at rtol 1e-6; carried along the run itself, at its tolerances, when dprkn12 runs the case), precise (at the case's own tolerance) or off. | — | estimate |
 
 mod builder;
+mod combine;
 pub mod keys;
 
 pub use builder::{canonical_key, is_plain_number, CaseBuilder, RawValue, CASE_KEYS};
+pub use combine::{Feature, ModelKind, Refusal, DPRKN12_OBSTACLES, REFUSED};
 pub use keys::{KeyDef, KeyValue, Kind, KEYS};
 
 use crate::base::error::{require_positive, Error, Result};
@@ -117,23 +119,6 @@ pub(crate) fn dprkn12_refusal(what: &str) -> Error {
 pub const MIN_SAMPLES_PER_PERIOD: f64 = 10.0;
 
 impl Case {
-    /// What keeps [`Method::Dprkn12`] from integrating this case, if anything: damping,
-    /// Maxwell branches, the 2-DOF model or a circuit (each makes the acceleration
-    /// depend on the velocity or on internal states).
-    pub fn nystrom_obstacle(&self) -> Option<&'static str> {
-        if self.damping_ratio != 0.0 || self.damping_coefficient != 0.0 {
-            Some("damping")
-        } else if !self.material.maxwell().is_empty() {
-            Some("Maxwell branches")
-        } else if self.biaxial_y().is_some() {
-            Some("prestretch_y (the 2-DOF model)")
-        } else if !self.circuit.is_ideal() {
-            Some("a source resistance or leakage (the circuit)")
-        } else {
-            None
-        }
-    }
-
     /// The method that runs: the case's own, with [`Method::Auto`] resolved to
     /// [`Method::Dprkn12`] where the case allows it ([`Case::nystrom_obstacle`]) and to
     /// [`Method::Dop853`] otherwise.
@@ -219,37 +204,8 @@ impl Case {
             }
         }
         self.circuit.validate()?;
-        if !self.load.is_none() && self.biaxial_y().is_some() {
-            return Err(Error::invalid(
-                "prestretch_y",
-                &crate::base::error::number(self.prestretch_y.unwrap_or(self.prestretch)),
-                "a load acts alike on both in-plane directions (an equi-biaxial frame); the two-degree-of-freedom model's edges move differently, so loads are modelled for equi-biaxial pre-stretch only",
-            ));
-        }
-        if !self.circuit.is_ideal() {
-            let why = if self.biaxial_y().is_some() {
-                Some("the circuit is modelled for equi-biaxial pre-stretch only (not with prestretch_y)")
-            } else if !self.material.maxwell().is_empty() {
-                Some("the circuit is modelled for elastic materials only (not with Maxwell branches)")
-            } else {
-                None
-            };
-            if let Some(why) = why {
-                return Err(Error::invalid(
-                    "source_resistance",
-                    &crate::base::error::number(self.circuit.source_resistance),
-                    why,
-                ));
-            }
-        }
-        if self.biaxial_y().is_some() {
-            if self.material.permittivity_exponent() != 0.0 {
-                return Err(Error::invalid(
-                    "permittivity_exponent",
-                    &crate::base::error::number(self.material.permittivity_exponent()),
-                    "a stretch-dependent permittivity is modelled on the equi-biaxial path only (not with prestretch_y)",
-                ));
-            }
+        self.check_combinations()?;
+        if self.model_kind() == ModelKind::Biaxial {
             // The two-degree-of-freedom model's own checks (damping, branches).
             self.biaxial_model()?;
         }
