@@ -1,4 +1,4 @@
-//! The README's figures of "Where it fails": a step just below and just above the
+//! The manual's figures of "Where it fails" (docs/limits.md): a step just below and just above the
 //! dynamic pull-in of a neo-Hookean film, and the RC roll-off of a frequency sweep
 //! behind a source resistance against the low-pass prediction.
 //!

@@ -454,7 +454,7 @@ pub fn material<'py>(py: Python<'py>, material: &Bound<'py, PyAny>) -> PyResult<
     to_python(py, &material_json(&convert::material(material)?))
 }
 
-/// The case keys: name, unit, default and meaning of each (the README's table).
+/// The case keys: name, unit, default and meaning of each (the manual's table).
 #[pyfunction]
 pub fn case_keys(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     let rows: Vec<serde_json::Value> = deasim::run::case::KEYS

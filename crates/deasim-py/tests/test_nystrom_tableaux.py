@@ -1,4 +1,4 @@
-"""The Runge-Kutta-Nystrom tableaux (deasim::solver::nystrom): exact order conditions and
+"""The Runge-Kutta-Nystrom tableaux (deasim::numerics::solver::nystrom): exact order conditions and
 the generated Rust table.
 
 Runs crates/deasim/tests/data/nystrom/verify.py (standard library only, exact

@@ -1,4 +1,4 @@
-"""The README's Python example prints what the README says it prints."""
+"""The Python examples of the README and the manual print what they say they print."""
 
 import contextlib
 import io
@@ -8,25 +8,29 @@ import re
 import pytest
 
 README = pathlib.Path(__file__).resolve().parents[3] / "README.md"
+PAGES = [README, *sorted((README.parent / "docs").rglob("*.md"))]
 
 
-def test_the_readme_python_example_prints_its_stated_output():
+def test_every_python_example_with_its_output_prints_it():
+    """A ```python block followed (after an optional "prints …" line) by a ```text
+    block prints that text, in the README and on every page of the manual."""
     pytest.importorskip("pandas")
-    text = README.read_text()
-    section = text[text.index("## Python\n") :]
-    examples = re.findall(r"```python\n(.*?)```\n\nprints[^\n]*\n\n```text\n(.*?)```", section, re.S)
-    assert len(examples) >= 2
-    for code, stated in examples:
-        out = io.StringIO()
-        with contextlib.redirect_stdout(out):
-            exec(compile(code, "README.md", "exec"), {})
-        assert out.getvalue() == stated
+    checked = {}
+    for page in PAGES:
+        pattern = r"```python\n(.*?)```\n\n(?:prints[^\n]*\n\n)?```text\n(.*?)```"
+        for code, stated in re.findall(pattern, page.read_text(), re.S):
+            out = io.StringIO()
+            with contextlib.redirect_stdout(out):
+                exec(compile(code, str(page), "exec"), {})
+            assert out.getvalue() == stated, page.name
+            checked[page.name] = checked.get(page.name, 0) + 1
+    assert checked.get("README.md", 0) >= 1 and checked.get("python.md", 0) >= 2, checked
 
 
 def test_every_readme_python_example_with_stated_output_prints_it():
     """A ```python block of the README or the docs whose last lines are comments
     "# …" prints those lines."""
-    text = README.read_text() + "".join(p.read_text() for p in sorted((README.parent / "docs").glob("*.md")))
+    text = "".join(p.read_text() for p in PAGES)
     blocks = re.findall(r"```python\n(.*?)```", text, re.S)
     checked = 0
     for code in blocks:

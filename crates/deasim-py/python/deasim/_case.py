@@ -42,7 +42,7 @@ class CaseSettings(TypedDict, total=False):
     duration: Value
     """Simulated time. Unit s; default max(5s, 3/f)."""
     solver: str
-    """auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance). default auto."""
+    """auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; its speed: the benchmark report). default auto."""
     dt: Value
     """Step of rk4. Unit s; default 1e-5."""
     rtol: Value

@@ -209,7 +209,7 @@ impl Default for RegimeSettings {
 
 impl RegimeSettings {
     /// The estimate of [`LyapunovMode::Estimate`]: DOP853 at rtol 1e-6,
-    /// atol 1e-8. Over the README's cases it gives the same regime as rtol 1e-10
+    /// atol 1e-8. Over the manual's cases it gives the same regime as rtol 1e-10
     /// and λ₁ of the chaotic corner within its confidence interval (tested).
     pub fn estimate() -> Self {
         RegimeSettings::with_solver(SolverSettings {

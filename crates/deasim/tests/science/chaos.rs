@@ -178,7 +178,7 @@ fn case(text: &str) -> Case {
     b.build().unwrap()
 }
 
-/// The chaotic corner of Table A1 named in the README.
+/// The chaotic corner of Table A1 named in the manual (docs/chaos.md).
 const CHAOTIC: &str =
     "length=40mm thickness=0.2mm voltage=10kV frequency=30Hz material=PDMS-SC2 prestretch=1.2";
 

@@ -6,7 +6,7 @@
 //! of Eq. (19) along them.
 //!
 //! `cargo test --release -p deasim --test science constant_mass:: -- --nocapture` prints the
-//! evaluation counts at equal error that README (Performance) quotes.
+//! evaluation counts at equal error that the benchmark report quotes.
 
 use approx::assert_relative_eq;
 use deasim::numerics::solver::nystrom::{
@@ -603,7 +603,7 @@ fn case(f: impl Fn(&mut Case)) -> Case {
 #[test]
 fn simulate_with_dprkn12_meets_the_indicator_rule_against_dop853_at_rtol_1e_12() {
     // As, λmax, λmin and the dominant frequency within 0.1 % relative, Ts identical,
-    // Mp within 0.1 % of max(Mp, 1 %) (README, Performance), for DPRKN12 at rtol 1e-9
+    // Mp within 0.1 % of max(Mp, 1 %) (the benchmark report), for DPRKN12 at rtol 1e-9
     // against DOP853 at rtol 1e-12, over both preloads, sine and square, two lengths.
     let variants: Vec<(&str, Case)> = vec![
         ("baseline", case(|_| {})),

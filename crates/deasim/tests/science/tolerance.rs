@@ -4,7 +4,7 @@
 //! here on a subset of Table A1's corners and of the released paper study that spans
 //! square and sine drives, 0.2–30 Hz, thin and thick films, L₀ = 5 and 40 mm, both
 //! materials and both preloads, and a small ring bound by rounding (the whole studies:
-//! README, "Sweeps").
+//! benchmark report, "Sweeps").
 //!
 //! The studies' cases run by `solver = auto` (DPRKN12 for these undamped films); the
 //! reference is DOP853 at rtol = 1e-12, another method, so the check is also one of
@@ -59,7 +59,7 @@ fn study_tolerances_keep_every_indicator_within_a_tenth_of_a_percent() {
         corner("40mm", "0.2mm", "10kV", "sine", "30Hz", "PDMS-SC2", "2.0"),
         corner("5mm", "0.2mm", "1kV", "sine", "30Hz", "PDMS-SC2", "1.2"),
         // A small ring whose error estimates sit at rounding noise: before the rounding
-        // floor its DOP853 reference cost 440 M evaluations (README, "The rounding floor").
+        // floor its DOP853 reference cost 440 M evaluations (the benchmark report, "The rounding floor").
         corner("5mm", "1mm", "1kV", "sine", "0.2Hz", "VHB4910", "2.0"),
         released("1mm", "sine", "1.0"),
         released("0.2mm", "sine", "1.4"),

@@ -524,7 +524,7 @@ pub(super) type Problem<'a, S, T, const N: usize> = (
 /// How many runs [`integrate_stream`] keeps going on one thread (its step code has
 /// arms for up to four).
 pub(super) const LANES: usize = 4;
-// Four chains fill the pipeline: on the studies of the README, two lanes run 1.3× and
+// Four chains fill the pipeline: on the benchmark report's studies, two lanes run 1.3× and
 // four 1.45× faster than one; eight are no faster than four.
 
 /// Trial steps of K active lanes at once (stage by stage across them), each then

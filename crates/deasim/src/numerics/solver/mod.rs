@@ -31,7 +31,7 @@
 //! its bits — exactly those of the run alone. The studies keep four runs going per
 //! thread this way, a lane taking the next case as soon as its own ends
 //! ([`crate::run::simulate::simulate_each`]): 1.45× the throughput of one at a time on the
-//! README's studies.
+//! benchmark report's studies (`crates/deasim/benches/README.md`).
 //!
 //! [`nystrom`] adds Runge–Kutta–Nyström pairs (DPRKN6, DPRKN8, DPRKN12) for special
 //! second-order systems q″ = f(t, q) whose acceleration does not depend on the velocity
@@ -215,7 +215,7 @@ pub enum Method {
     /// film behind an ideal source) and [`Method::Dop853`] otherwise; for a general
     /// first-order system ([`solve_marked`]) [`Method::Dop853`]. The tolerances are
     /// applied as given to whichever method runs (DPRKN12 is the more accurate at
-    /// the same rtol; README: Performance).
+    /// the same rtol; the benchmark report, `crates/deasim/benches/README.md`).
     Auto,
 }
 

@@ -206,7 +206,7 @@ pub const KEYS: &[KeyDef] = &[
         "solver",
         Kind::Name,
         "—",
-        "auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance).",
+        "auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; its speed: the benchmark report).",
         "auto",
         "solver",
     ),

@@ -21,7 +21,7 @@
 //! | `waveform` | sine, square, triangle, sawtooth or dc. | — | sine |
 //! | `preload` | dead-load (pre-stretch held by constant forces) or released. | — | dead-load |
 //! | `duration` | Simulated time. | s | max(5s, 3/f) |
-//! | `solver` | auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; README: Performance). | — | auto |
+//! | `solver` | auto (dprkn12 where it applies, else dop853), rk4 (fixed step, the paper's), dopri5, dop853 (adaptive) or dprkn12 (adaptive Runge–Kutta–Nyström in the film's constant-mass coordinate; undamped elastic films behind an ideal source only; its speed: the benchmark report). | — | auto |
 //! | `dt` | Step of rk4. | s | 1e-5 |
 //! | `rtol` | Relative tolerance of the adaptive solvers. | — | 1e-11 |
 //! | `atol` | Absolute tolerance of the adaptive solvers. | — | 1e-13 |

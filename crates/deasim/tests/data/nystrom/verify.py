@@ -40,7 +40,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import tableaux as T  # noqa: E402
 
-RUST_FILE = HERE.parents[2] / "src" / "solver" / "nystrom" / "tableaux.rs"
+RUST_FILE = HERE.parents[2] / "src" / "numerics" / "solver" / "nystrom" / "tableaux.rs"
 
 # DPRKN12's published coefficients are rationals close to (not equal to) the roots of
 # the order conditions: residuals up to ~1e-53 are in the table itself.
