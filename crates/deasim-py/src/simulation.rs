@@ -23,13 +23,16 @@ use std::sync::atomic::AtomicBool;
 #[pyclass(frozen, module = "deasim._core")]
 pub struct Simulation {
     case: Case,
+    /// The plausibility warnings of the case, in the terms its keys were given in.
+    case_warnings: Vec<String>,
     sim: std::sync::Mutex<deasim::run::simulate::Simulation>,
 }
 
 impl Simulation {
-    fn new(case: Case, sim: deasim::run::simulate::Simulation) -> Self {
+    fn new(case: Case, case_warnings: Vec<String>, sim: deasim::run::simulate::Simulation) -> Self {
         Simulation {
             case,
+            case_warnings,
             sim: std::sync::Mutex::new(sim),
         }
     }
@@ -121,10 +124,7 @@ impl Simulation {
     /// The plausibility warnings of the case (a value far outside the paper's
     /// ranges), as `deasim simulate` prints them.
     fn case_warnings(&self) -> Vec<String> {
-        deasim::run::case::plausibility(&self.case)
-            .iter()
-            .map(ToString::to_string)
-            .collect()
+        self.case_warnings.clone()
     }
 
     /// `trajectory.csv`'s columns, by the file's names and in its order, as numpy
@@ -216,9 +216,9 @@ pub fn simulate(
     settings: &Bound<'_, PyDict>,
     config: Option<std::path::PathBuf>,
 ) -> PyResult<Simulation> {
-    let case = build(settings, config.as_deref())?;
+    let (case, warnings) = build_with_warnings(settings, config.as_deref())?;
     let sim = crate::interrupt::long(py, || deasim::run::simulate::simulate(&case))?;
-    Ok(Simulation::new(case, sim))
+    Ok(Simulation::new(case, warnings, sim))
 }
 
 /// The note `deasim simulate` prints before a run estimated at more than 30 s
@@ -285,10 +285,25 @@ pub fn analyse_regime<'py>(
 
 /// The case of `settings` on top of the case file `config` (None: the baseline).
 pub fn build(settings: &Bound<'_, PyDict>, config: Option<&std::path::Path>) -> PyResult<Case> {
+    Ok(build_with_warnings(settings, config)?.0)
+}
+
+/// [`build`], with the case's plausibility warnings in the terms its keys were given
+/// in (`film_thickness = 50 m`, not the `thickness` it sets), as `deasim simulate`
+/// prints them.
+fn build_with_warnings(
+    settings: &Bound<'_, PyDict>,
+    config: Option<&std::path::Path>,
+) -> PyResult<(Case, Vec<String>)> {
     let config = config.map(|p| p.to_string_lossy().into_owned());
-    convert::case_builder(settings, config.as_deref())?
-        .build()
-        .map_err(errors::input)
+    let builder = convert::case_builder(settings, config.as_deref())?;
+    let case = builder.build().map_err(errors::input)?;
+    let warnings = builder
+        .plausibility(&case)
+        .iter()
+        .map(ToString::to_string)
+        .collect();
+    Ok((case, warnings))
 }
 
 /// Runs many cases in parallel on `threads` threads (None or 0: all cores); the
@@ -304,7 +319,7 @@ pub fn simulate_many(
 ) -> PyResult<Vec<Simulation>> {
     let threads = threads.unwrap_or(0);
     deasim_study::source::check_threads(threads).map_err(errors::study)?;
-    let built: Vec<Case> = cases
+    let built: Vec<(Case, Vec<String>)> = cases
         .iter()
         .enumerate()
         .map(|(i, c)| {
@@ -315,7 +330,7 @@ pub fn simulate_many(
                     "each case must be a dict of case keys",
                 )
             })?;
-            build(d, None)
+            build_with_warnings(d, None)
                 .map_err(|e| errors::DeasimError::new_err(format!("case {i}: {}", e.value(py))))
         })
         .collect::<PyResult<_>>()?;
@@ -330,7 +345,7 @@ pub fn simulate_many(
         || {
             // Four cases at a time in lockstep on each thread (simulate_each: the
             // same bits as one at a time, sooner), in the order given.
-            let refs: Vec<&deasim::run::case::Case> = built.iter().collect();
+            let refs: Vec<&deasim::run::case::Case> = built.iter().map(|(c, _)| c).collect();
             let order: Vec<usize> = (0..refs.len()).collect();
             let out: std::sync::Mutex<
                 Vec<Option<deasim::Result<deasim::run::simulate::Simulation>>>,
@@ -352,11 +367,11 @@ pub fn simulate_many(
         .into_iter()
         .zip(runs)
         .enumerate()
-        .map(|(i, (case, run))| {
+        .map(|(i, ((case, warnings), run))| {
             let sim = run.expect("no stop without an interrupt").map_err(|e| {
                 errors::DeasimError::new_err(format!("case {i}: {}", errors::message(&e)))
             })?;
-            Ok(Simulation::new(case, sim))
+            Ok(Simulation::new(case, warnings, sim))
         })
         .collect()
 }

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import doctest
 import inspect
+import re
 from typing import Iterator
 
 import pytest
@@ -33,10 +34,22 @@ def public_names() -> Iterator[str]:
                     yield f"deasim.{name}.{member}"
 
 
+# Case keys whose meaning starts with a symbol ("β of …", "k of …"): a capital would
+# change the symbol, so numpydoc's "start with a capital letter" does not apply.
+SYMBOL_FIRST = {k["name"] for k in deasim.case_keys() if not re.match(r"[a-z]{2,}\b", k["meaning"])}
+
+
+def _applies(code: str, message: str) -> bool:
+    if code in IGNORED:
+        return False
+    quoted = re.search(r'Parameter "(\w+)"', message)
+    return not (code == "PR08" and quoted is not None and quoted.group(1) in SYMBOL_FIRST)
+
+
 @pytest.mark.parametrize("name", list(public_names()))
 def test_numpydoc(name: str) -> None:
     result = numpydoc_validate.validate(name)
-    errors = [f"{code}: {message}" for code, message in result["errors"] if code not in IGNORED]
+    errors = [f"{code}: {message}" for code, message in result["errors"] if _applies(code, message)]
     assert not errors, f"{name}'s docstring:\n" + "\n".join(errors)
 
 
@@ -53,6 +66,9 @@ def test_case_keys_are_other_parameters() -> None:
     sections = [line for i, line in enumerate(doc.splitlines()[:-1]) if set(doc.splitlines()[i + 1]) == {"-"}]
     assert sections == ["Parameters", "Returns", "Other Parameters", "Raises", "Warns", "See Also", "Examples"]
     assert "film_voltage : float or str (V), default 20kV" in doc
+    # A meaning that starts with a symbol keeps its case; an ordinary word is capitalised.
+    assert "\n    β of a stretch-dependent permittivity" in doc
+    assert "\n    Sine, square, triangle" in doc
 
 
 def test_docstring_examples_run() -> None:

@@ -283,6 +283,20 @@ def test_plausibility_warnings_are_python_warnings():
         deasim.simulate(length=40, duration=0.01)
 
 
+def test_plausibility_warnings_name_the_key_given(cli, tmp_path):
+    # A whole-film key is warned about as that key, with its own value and
+    # suggestion, as `deasim simulate` prints it (not as the half it sets).
+    with pytest.warns(deasim.DeasimWarning) as caught:
+        deasim.simulate(film_thickness=50, duration=0.01)
+    text = [str(w.message) for w in caught]
+    assert any(t.startswith("film_thickness = 50 m") and "50um" in t for t in text), text
+    _, _, err = cli("simulate", "--film-thickness", "50", "--duration", "0.01s", "--out", tmp_path / "c")
+    assert any(t in err for t in text), (text, err)
+    with pytest.warns(deasim.DeasimWarning) as caught:
+        deasim.simulate_many([{"film_length": 60, "duration": 0.01}])
+    assert any(str(w.message).startswith("film_length = 60 m") for w in caught)
+
+
 def test_statics_refuses_a_curve_it_cannot_draw():
     with pytest.raises(deasim.DeasimError, match="curve_points"):
         deasim.statics(curve_points=3)

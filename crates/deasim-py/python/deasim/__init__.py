@@ -143,6 +143,13 @@ def _python_words(text: str) -> str:
 _LATER_SECTIONS = ("Raises", "Warns", "Warnings", "See Also", "Notes", "References", "Examples")
 
 
+def _sentence(text: str) -> str:
+    """``text`` starting with a capital when it starts with an ordinary word
+    ("sine or square" → "Sine or square"), unchanged when it starts with a symbol
+    ("β of …", "k of …", "λp …"), which keeps its case."""
+    return text[:1].upper() + text[1:] if re.match(r"[a-z]{2,}\b", text) else text
+
+
 def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
     """Lists every case key (``case_keys()``, but ``skipped``) in the decorated
     function's signature, as a keyword-only parameter defaulting to None (the
@@ -169,8 +176,7 @@ def _case_keywords(*skipped: str) -> Callable[[_F], _F]:
             kind = _KEY_TYPES[k["kind"]][1]
             unit = "" if k["unit"] == "—" else f" ({k['unit']})"
             section.append(f"{k['name']} : {kind}{unit}, default {k['default']}")
-            meaning = _python_words(k["meaning"])
-            section.append(f"    {meaning[:1].upper()}{meaning[1:]}")
+            section.append(f"    {_sentence(_python_words(k['meaning']))}")
         lines = inspect.cleandoc(fn.__doc__ or "").splitlines()
         at = next(
             (i for i in range(len(lines) - 1) if lines[i] in _LATER_SECTIONS and set(lines[i + 1]) == {"-"}),
