@@ -245,11 +245,17 @@ pub fn dict_error(e: deasim::Error, file: &str, what: &str, text: &str) -> PyErr
         let tail = &rest[i + 5..];
         match position(tail) {
             Some((line, next)) => {
-                // Named unless the message names it already ("unknown key 'densty'").
+                // Named unless the message names it already ("unknown key 'densty'"),
+                // when only its table is ("baseline: unknown key 'durration'").
                 if let Some(key) = key_on_line(text, line) {
-                    let last = key.rsplit('.').next().unwrap_or(&key);
-                    if !next.contains(&format!("'{last}'")) {
-                        out.push_str(&key);
+                    let (table, last) = key.rsplit_once('.').unwrap_or(("", &key));
+                    let named = if next.contains(&format!("'{last}'")) {
+                        table
+                    } else {
+                        &key
+                    };
+                    if !named.is_empty() {
+                        out.push_str(named);
                         out.push_str(": ");
                     }
                 }

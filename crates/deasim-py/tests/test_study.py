@@ -210,7 +210,10 @@ def test_python_users_read_python_advice(tmp_path):
 def test_dict_errors_name_the_dict_and_the_key_not_a_line():
     with pytest.raises(deasim.DeasimError) as e:
         deasim.run_study({"baseline": {"durration": "1s"}, "vary": {"mode": "oat", "voltage": ["1kV"]}})
-    assert str(e.value).startswith("study dict: unknown key 'durration' (did you mean 'duration'?)")
+    assert str(e.value).startswith("study dict: baseline: unknown key 'durration' (did you mean 'duration'?)")
+    with pytest.raises(deasim.DeasimError) as e:
+        deasim.run_study({"vary": {"mode": "oat", "film_voltag": ["1kV"]}})
+    assert str(e.value).startswith("study dict: vary: unknown key 'film_voltag' (did you mean 'film_voltage'?)"), e.value
     assert "line" not in str(e.value)
     with pytest.raises(deasim.DeasimError, match=r"^material dict: "):
         deasim.simulate(material={"model": "ogden", "density": "960", "relative_permittivity": 4.7, "mu": [1e4], "alpha": [2]})

@@ -1914,7 +1914,10 @@ def run_study(
     ----------
     study : str, os.PathLike or dict
         ``"paper"`` (the paper's Table A1 study; ``preload="released"`` chooses its
-        other mode), a study TOML file, or a dict of its keys.
+        other mode), a study TOML file, or a dict of its keys: ``"name"``,
+        ``"baseline"`` (case keys) and ``"vary"`` (``"mode"``: ``"oat"``,
+        ``"factorial"``, ``"list"``, ``"sobol"`` or ``"morris"``, then each varied
+        key's values or range), as the manual's studies page describes.
     out : str or os.PathLike, optional
         A result folder, written as ``deasim study --out`` writes it, journaled as
         cases finish. Without it nothing is written.
