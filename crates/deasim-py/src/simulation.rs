@@ -285,7 +285,10 @@ pub fn analyse_regime<'py>(
 
 /// The case of `settings` on top of the case file `config` (None: the baseline).
 pub fn build(settings: &Bound<'_, PyDict>, config: Option<&std::path::Path>) -> PyResult<Case> {
-    Ok(build_with_warnings(settings, config)?.0)
+    let config = config.map(|p| p.to_string_lossy().into_owned());
+    convert::case_builder(settings, config.as_deref())?
+        .build()
+        .map_err(errors::input)
 }
 
 /// [`build`], with the case's plausibility warnings in the terms its keys were given
